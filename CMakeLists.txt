@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(lapedit VERSION 0.1.0 LANGUAGES C CXX)
+
+# lapedit: an interactive Laplacian mesh editor. See README.md and docs/architecture.md.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LAPEDIT_BUILD_TESTS "Build the tests" ON)
+option(LAPEDIT_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(LAPEDIT_BUILD_GUI "Build the render engine, the editor UI and GLFW/EGL code" ON)
+option(LAPEDIT_TSAN "Build with ThreadSanitizer" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+if(LAPEDIT_TSAN)
+  add_compile_options(-fsanitize=thread -g)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# Warnings for our own targets only (system headers are -isystem).
+set(LAPEDIT_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+# Everything comes from Debian packages; third_party/ holds the glue.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+add_subdirectory(third_party)
+
+add_subdirectory(engine)
+if(LAPEDIT_BUILD_GUI)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+if(LAPEDIT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,16 @@
+# Executables. app/ only parses arguments and drives engine code; no algorithm lives here.
+add_library(lapedit_cli STATIC lap/lap_options.cpp lap/lap_batch.cpp)
+target_include_directories(lapedit_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lapedit_cli PUBLIC lapedit::geometry)
+target_compile_options(lapedit_cli PRIVATE ${LAPEDIT_WARNINGS})
+
+add_executable(lap lap/main.cpp)
+target_link_libraries(lap PRIVATE lapedit_cli)
+target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
+
+add_executable(lapedit lapedit/main.cpp)
+target_link_libraries(lapedit PRIVATE lapedit::geometry)
+target_compile_definitions(lapedit PRIVATE LAPEDIT_VERSION="${PROJECT_VERSION}")
+target_compile_options(lapedit PRIVATE ${LAPEDIT_WARNINGS})
+
+set_target_properties(lap lapedit PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

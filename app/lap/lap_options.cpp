@@ -1,0 +1,1 @@
+#include "app/lap/lap_options.h"

@@ -1,0 +1,48 @@
+#pragma once
+
+//! \file Mesh file IO. Vertex order and count are preserved exactly (anchor ids are the user's
+//! handles on a mesh), except for STL, which stores no shared vertices: coincident corners are
+//! welded there, in order of first appearance.
+//!
+//! Every reader throws IOException whose message names the file, the line (text formats) or
+//! element (binary formats), and what was expected. Writers write a temporary file beside the
+//! target and rename it, so a failed write never leaves a truncated file behind.
+
+#include <iosfwd>
+#include <string>
+
+#include "engine/geometry/mesh.h"
+
+namespace lapedit {
+
+//! Reads OFF, OBJ, PLY or STL, chosen by the file extension (case-insensitive).
+//! \throw IOException if the file cannot be opened, its extension is unknown, or it is
+//! malformed; InvalidInputException (rethrown as IOException naming the file) if the mesh is.
+Mesh read_mesh(const std::string& path);
+
+//! OFF with `#` comments, the `OFF`, `COFF`, `NOFF`, `CNOFF` headers (extra per-vertex values
+//! ignored), polygons fan-triangulated. `name` is used in error messages.
+Mesh read_off(std::istream& in, const std::string& name);
+//! OBJ through tinyobjloader (polygons triangulated, texture coordinates ignored).
+Mesh read_obj(const std::string& path);
+//! PLY, ascii and binary little-endian; vertex x/y/z of any numeric type, face lists of any
+//! index type (`vertex_indices` or `vertex_index`), polygons fan-triangulated.
+Mesh read_ply(std::istream& in, const std::string& name);
+//! STL, ascii and binary (told apart by the size a binary file must have); corners welded.
+Mesh read_stl(std::istream& in, const std::string& name);
+
+//! Writes OFF, OBJ or PLY (ascii) by extension. When `uv` (#V by 2) is given and the format is
+//! OBJ, it is written as `vt` lines and faces refer to it as `f v/vt`.
+//! \throw IOException if the extension is unknown or the file cannot be written.
+void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv = nullptr);
+
+//! Writes with full double precision (max_digits10), so a round trip is exact.
+void write_off(const Mesh& mesh, std::ostream& out);
+void write_obj(const Mesh& mesh, std::ostream& out, const MatrixXd* uv = nullptr);
+void write_ply(const Mesh& mesh, std::ostream& out);
+
+//! Writes `contents` to `path` through a temporary file and a rename.
+//! \throw IOException naming the path if it cannot.
+void write_file_atomically(const std::string& path, const std::string& contents);
+
+}  // namespace lapedit

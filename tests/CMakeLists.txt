@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Real meshes from Debian's libcgal-demo, unpacked by tests/fetch_cgal_meshes.sh (./test.sh runs
+# it). Tests that need them fail, not skip, when they are missing.
+set(LAPEDIT_CGAL_MESHES ${PROJECT_BINARY_DIR}/cgal-data/data/meshes)
+
+# One executable per tests/unit/test_<area>.cpp, so an area builds and runs on its own.
+file(GLOB LAPEDIT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+foreach(src ${LAPEDIT_UNIT_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_support.cpp)
+  target_link_libraries(${name} PRIVATE lapedit::geometry lapedit_cli GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
+    LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+if(LAPEDIT_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,43 @@
+#include "tests/unit/test_support.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace lapedit::test {
+
+std::string temp_dir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "global";
+    for (char& c : name) {
+        if (c == '/') c = '_';
+    }
+    const std::filesystem::path dir = std::filesystem::path(LAPEDIT_TEST_TMP) / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir.string();
+}
+
+std::string write_temp_file(const std::string& name, const std::string& contents) {
+    const std::filesystem::path dir = std::filesystem::path(LAPEDIT_TEST_TMP) / "files";
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / name).string();
+    std::ofstream(path, std::ios::binary) << contents;
+    return path;
+}
+
+std::string cgal_mesh_path(const std::string& name) {
+    const std::filesystem::path path = std::filesystem::path(LAPEDIT_CGAL_MESHES) / name;
+    if (!std::filesystem::exists(path)) {
+        ADD_FAILURE() << "libcgal-demo mesh " << path
+                      << " is missing: run tests/fetch_cgal_meshes.sh (./test.sh does)";
+    }
+    return path.string();
+}
+
+std::string source_path(const std::string& relative) {
+    return (std::filesystem::path(LAPEDIT_SOURCE_DIR) / relative).string();
+}
+
+}  // namespace lapedit::test

@@ -1,0 +1,24 @@
+#pragma once
+
+//! \file Helpers shared by the unit tests: temporary files and the libcgal-demo meshes.
+
+#include <string>
+
+#include "engine/geometry/mesh.h"
+
+namespace lapedit::test {
+
+//! A fresh, empty directory for one test (under the build tree), named after the test.
+std::string temp_dir();
+
+//! Writes `contents` to `name` inside temp_dir() and returns the full path.
+std::string write_temp_file(const std::string& name, const std::string& contents);
+
+//! Path of a libcgal-demo mesh, e.g. cgal_mesh_path("homer.off"). Fails the test (not skips)
+//! when the data set was not unpacked: ./test.sh runs tests/fetch_cgal_meshes.sh first.
+std::string cgal_mesh_path(const std::string& name);
+
+//! Path of a file under the source tree, e.g. source_path("assets/meshes/bar.off").
+std::string source_path(const std::string& relative);
+
+}  // namespace lapedit::test
