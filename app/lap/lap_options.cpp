@@ -1,1 +1,302 @@
 #include "app/lap/lap_options.h"
+
+#include <charconv>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "engine/geometry/exceptions.h"
+
+namespace lapedit::lap {
+namespace {
+
+[[noreturn]] void fail(const std::string& message) {
+    throw InvalidInputException("lap: " + message);
+}
+
+double to_double(const std::string& flag, const std::string& text) {
+    double value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (ec != std::errc() || ptr != end || !std::isfinite(value)) {
+        fail(flag + ": '" + text + "' is not a finite number");
+    }
+    return value;
+}
+
+int to_int(const std::string& flag, const std::string& text) {
+    int value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (ec != std::errc() || ptr != end)
+        fail(flag + ": '" + text + "' is not an integer");
+    return value;
+}
+
+// One row of the flag table: how many values it takes, what they are, and where they go.
+struct Flag {
+    std::vector<std::string> values;  // names of the values, for messages and usage
+    std::string help;
+    std::function<void(LapOptions&, const std::vector<std::string>&, const std::string&)> apply;
+};
+
+template <class T>
+auto set_string(T LapOptions::*member) {
+    return [member](LapOptions& o, const std::vector<std::string>& v, const std::string&) {
+        o.*member = v[0];
+    };
+}
+
+auto set_true(bool LapOptions::*member) {
+    return [member](LapOptions& o, const std::vector<std::string>&, const std::string&) {
+        o.*member = true;
+    };
+}
+
+auto one_of(std::string LapOptions::*member, std::vector<std::string> allowed) {
+    return [member, allowed](LapOptions& o, const std::vector<std::string>& v,
+                             const std::string& flag) {
+        for (const auto& a : allowed) {
+            if (v[0] == a) {
+                o.*member = v[0];
+                return;
+            }
+        }
+        std::string list;
+        for (const auto& a : allowed)
+            list += (list.empty() ? "" : "|") + a;
+        fail(flag + ": expected " + list + ", got '" + v[0] + "'");
+    };
+}
+
+const std::vector<std::pair<std::string, Flag>>& flag_table() {
+    using V = std::vector<std::string>;
+    static const std::vector<std::pair<std::string, Flag>> table = {
+        {"-v",
+         {{},
+          "verbose printing: timings of build, factorization and solve",
+          set_true(&LapOptions::verbose)}},
+        {"-batch", {{}, "no display: process and save the outputs", set_true(&LapOptions::batch)}},
+        {"-help", {{}, "print this text", set_true(&LapOptions::help)}},
+        {"-input_mesh",
+         {{"file"}, "the input mesh (.off .obj .ply .stl)", set_string(&LapOptions::input_mesh)}},
+        {"-output_mesh",
+         {{"file"},
+          "write the resulting mesh (.off .obj .ply; .obj carries uvs)",
+          set_string(&LapOptions::output_mesh)}},
+        {"-input_function",
+         {{"file"},
+          "one value per vertex per line (nan = unknown)",
+          set_string(&LapOptions::input_function)}},
+        {"-output_function",
+         {{"file"},
+          "write the interpolated function, one value per line",
+          set_string(&LapOptions::output_function)}},
+        {"-output_image",
+         {{"file.png"},
+          "render the result headlessly to a PNG",
+          set_string(&LapOptions::output_image)}},
+        {"-empty_value",
+         {{"v"},
+          "input function value that marks an unknown vertex",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.empty_value = to_double(f, v[0]);
+          }}},
+        {"-curvature",
+         {{"file"},
+          "write the cotangent mean curvature, one value per line",
+          set_string(&LapOptions::curvature)}},
+        {"-curvature_naive",
+         {{"file"},
+          "write the naive curvature |delta| (umbrella)",
+          set_string(&LapOptions::curvature_naive)}},
+        {"-anchor",
+         {{"vertexID", "x", "y", "z"},
+          "anchor vertex vertexID at (x, y, z)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.anchors.push_back(
+                  {to_int(f, v[0]), to_double(f, v[1]), to_double(f, v[2]), to_double(f, v[3])});
+          }}},
+        {"-parameterize",
+         {{"file"},
+          "parameterize and write 'u v' per vertex per line",
+          set_string(&LapOptions::parameterize)}},
+        {"-textureMapping",
+         {{"image", "coordsFile"},
+          "texture the mesh through these uvs",
+          [](LapOptions& o, const V& v, const std::string&) {
+              o.texture_image = v[0];
+              o.texture_coords = v[1];
+          }}},
+        {"-membrane",
+         {{},
+          "membrane surface over the anchors (100 random ones when none)",
+          set_true(&LapOptions::membrane)}},
+        {"-membraneColor",
+         {{},
+          "membrane, drawing fixed points red and the rest yellow",
+          [](LapOptions& o, const V&, const std::string&) {
+              o.membrane = o.membrane_color = true;
+          }}},
+        {"-noInterp",
+         {{}, "show the function values without interpolating", set_true(&LapOptions::no_interp)}},
+        {"-drawReds",
+         {{}, "red colormap instead of the three-channel one", set_true(&LapOptions::draw_reds)}},
+        {"-spectral",
+         {{"name"},
+          "eigenpairs to namevalues.txt and namevectors.txt",
+          set_string(&LapOptions::spectral)}},
+        {"-umbrella", {{}, "uniform (umbrella) weights", set_true(&LapOptions::umbrella)}},
+        {"-cotangent",
+         {{},
+          "cotangent weights (the default)",
+          [](LapOptions& o, const V&, const std::string&) { o.umbrella = false; }}},
+        {"-anchor_weight",
+         {{"w"},
+          "weight of the soft anchor rows (default 1)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.anchor_weight = to_double(f, v[0]);
+              if (o.anchor_weight <= 0)
+                  fail(f + ": must be positive");
+          }}},
+        {"-hard",
+         {{}, "anchors as hard constraints instead of weighted rows", set_true(&LapOptions::hard)}},
+        {"-roi",
+         {{"centerID", "radius"},
+          "edit only within geodesic radius of centerID",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.roi = std::pair{to_int(f, v[0]), to_double(f, v[1])};
+              if (o.roi->second <= 0)
+                  fail(f + ": radius must be positive");
+          }}},
+        {"-roi_handle_boundary",
+         {{},
+          "ROI: handles as pure boundary conditions (no L row)",
+          set_true(&LapOptions::handle_as_boundary)}},
+        {"-seed",
+         {{"n"},
+          "random seed of the membrane's sampled anchors (default 1)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              const int s = to_int(f, v[0]);
+              if (s < 0)
+                  fail(f + ": must be >= 0");
+              o.seed = static_cast<unsigned>(s);
+          }}},
+        {"-eigs",
+         {{"K|all"},
+          "how many eigenpairs -spectral computes (default 100)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.eigs = v[0] == "all" ? -1 : to_int(f, v[0]);
+              if (*o.eigs == 0 || *o.eigs < -1)
+                  fail(f + ": must be positive or 'all'");
+          }}},
+        {"-mass",
+         {{},
+          "spectral: the generalized problem L phi = lambda M phi",
+          set_true(&LapOptions::mass)}},
+        {"-spectral_filter",
+         {{"K", "out.off"},
+          "rebuild the mesh from its first K eigenvectors",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.spectral_filter_k = to_int(f, v[0]);
+              if (*o.spectral_filter_k < 1)
+                  fail(f + ": K must be >= 1");
+              o.spectral_filter_out = v[1];
+          }}},
+        {"-dump_matrices",
+         {{"dir"},
+          "write L, AtA, delta, solution (Matrix Market)",
+          set_string(&LapOptions::dump_matrices)}},
+        {"-method",
+         {{"laplacian|bilaplacian|arap"},
+          "deformation method (default laplacian)",
+          one_of(&LapOptions::method, {"laplacian", "bilaplacian", "arap"})}},
+        {"-iterations",
+         {{"k"},
+          "ARAP iterations (default 10)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.iterations = to_int(f, v[0]);
+              if (o.iterations < 1)
+                  fail(f + ": must be >= 1");
+          }}},
+        {"-param_method",
+         {{"seed|harmonic|lscm"},
+          "parameterization method (default seed)",
+          one_of(&LapOptions::param_method, {"seed", "harmonic", "lscm"})}},
+        {"-param_edge",
+         {{"v1", "v2"},
+          "seed parameterization: cut at the edge v1 v2",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.param_edge = std::pair{to_int(f, v[0]), to_int(f, v[1])};
+          }}},
+        {"-param_boundary",
+         {{"square|circle"},
+          "harmonic/LSCM boundary shape (default square)",
+          one_of(&LapOptions::param_boundary, {"square", "circle"})}},
+    };
+    return table;
+}
+
+}  // namespace
+
+LapOptions parse_lap_options(const std::vector<std::string>& args) {
+    LapOptions options;
+    std::map<std::string, const Flag*> flags;
+    for (const auto& [name, flag] : flag_table())
+        flags[name] = &flag;
+    flags["parameterize"] = flags["-parameterize"];  // the seed's own spelling, without a dash
+    flags["--help"] = flags["-h"] = flags["-help"];
+
+    for (size_t i = 0; i < args.size(); ++i) {
+        const std::string& arg = args[i];
+        const auto it = flags.find(arg);
+        if (it == flags.end()) {
+            if (!arg.empty() && arg[0] == '-' && arg.size() > 1) {
+                fail("unknown option " + arg + " (lap -help lists them)");
+            }
+            if (!options.input_mesh.empty()) {
+                fail("unexpected argument '" + arg + "': the input mesh is already " +
+                     options.input_mesh);
+            }
+            options.input_mesh = arg;
+            continue;
+        }
+        const Flag& flag = *it->second;
+        const size_t count = flag.values.size();
+        // A value that is itself a flag means the value was left out ("-output_mesh -v").
+        size_t given = 0;
+        while (given < count && i + 1 + given < args.size() && !flags.count(args[i + 1 + given])) {
+            ++given;
+        }
+        if (given < count) {
+            std::string expected;
+            for (const auto& v : flag.values)
+                expected += " " + v;
+            fail(arg + " expects " + std::to_string(count) + " value" + (count > 1 ? "s" : "") +
+                 " (" + expected.substr(1) + "), got " + std::to_string(given));
+        }
+        const std::vector<std::string> values(args.begin() + i + 1, args.begin() + i + 1 + count);
+        flag.apply(options, values, arg);
+        i += count;
+    }
+    return options;
+}
+
+std::string lap_usage() {
+    std::ostringstream out;
+    out << "usage: lap input_mesh [options]\n"
+           "       lap -batch -input_mesh file [options]\n\noptions:\n";
+    for (const auto& [name, flag] : flag_table()) {
+        std::string line = "  " + name;
+        for (const auto& v : flag.values)
+            line += " " + v;
+        if (line.size() < 34)
+            line.resize(34, ' ');
+        out << line << " " << flag.help << "\n";
+    }
+    out << "  parameterize file                the seed's spelling of -parameterize\n";
+    return out.str();
+}
+
+}  // namespace lapedit::lap

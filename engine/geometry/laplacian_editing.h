@@ -21,41 +21,41 @@
 namespace lapedit {
 
 struct EditingOptions {
-    WeightOptions weights;       //!< cotangent by default, as in `lap`
-    double anchor_weight = 1.0;  //!< w, soft anchors only
-    bool restore_anchors = true; //!< soft anchors: snap anchors onto their targets afterwards
+    WeightOptions weights;        //!< cotangent by default, as in `lap`
+    double anchor_weight = 1.0;   //!< w, soft anchors only
+    bool restore_anchors = true;  //!< soft anchors: snap anchors onto their targets afterwards
     SolverBackend backend = default_solver_backend();
 };
 
 //! Everything that depends on the anchor set but not on the targets.
 struct LeastSquaresEditingData {
-    std::vector<int> anchors;    //!< #a anchored vertex ids, as given
+    std::vector<int> anchors;  //!< #a anchored vertex ids, as given
     EditingOptions options;
-    SparseMatrix L;              //!< #V by #V normalized Laplacian of the rest pose
-    MatrixXd rest;               //!< #V by 3 rest positions
-    MatrixXd Lt_delta;           //!< #V by 3, Lᵀ·L·V_rest
-    Factorization solver;        //!< of LᵀL + w² SᵀS (+ pins of isolated vertices)
+    SparseMatrix L;             //!< #V by #V normalized Laplacian of the rest pose
+    MatrixXd rest;              //!< #V by 3 rest positions
+    MatrixXd Lt_delta;          //!< #V by 3, Lᵀ·L·V_rest
+    std::vector<int> isolated;  //!< vertices without faces, pinned at their rest positions
+    Factorization solver;       //!< of LᵀL + w² SᵀS (+ pins of isolated vertices)
 };
 
 //! \throw InvalidInputException for an out-of-range or repeated anchor id, a non-positive or
 //! non-finite weight, or a component without an anchor (named, with one of its vertices).
 void least_squares_editing_precompute(const Mesh& rest, const std::vector<int>& anchors,
-                                      const EditingOptions& options,
-                                      LeastSquaresEditingData& data);
+                                      const EditingOptions& options, LeastSquaresEditingData& data);
 
 //! New positions (#V by 3) for the anchor targets T (#a by 3, in the order of `anchors`).
 //! \throw InvalidInputException if T has the wrong shape or a non-finite entry.
 MatrixXd least_squares_editing_solve(const LeastSquaresEditingData& data, const MatrixXd& T);
 
 //! One-shot precompute + solve (tests, batch runs).
-MatrixXd least_squares_editing(const Mesh& rest, const std::vector<int>& anchors,
-                               const MatrixXd& T, const EditingOptions& options = {});
+MatrixXd least_squares_editing(const Mesh& rest, const std::vector<int>& anchors, const MatrixXd& T,
+                               const EditingOptions& options = {});
 
 //! Hard-constrained variant: anchors exactly at their targets, the rest least squares.
 struct HardEditingData {
     std::vector<int> anchors;
-    MatrixXd Lt_delta;           //!< #V by 3
-    MinQuadWithFixedData system; //!< Q = LᵀL with the anchors (and isolated vertices) known
+    MatrixXd Lt_delta;            //!< #V by 3
+    MinQuadWithFixedData system;  //!< Q = LᵀL with the anchors (and isolated vertices) known
     MatrixXd rest;
     std::vector<int> isolated;
 };

@@ -39,13 +39,15 @@ void check_finite(const MatrixXd& V, const char* who) {
 void vertex_faces(int n, const MatrixXi& F, std::vector<int>& offsets, std::vector<int>& faces) {
     offsets.assign(n + 1, 0);
     for (int f = 0; f < F.rows(); ++f) {
-        for (int k = 0; k < 3; ++k) ++offsets[F(f, k) + 1];
+        for (int k = 0; k < 3; ++k)
+            ++offsets[F(f, k) + 1];
     }
     std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
     faces.resize(offsets[n]);
     std::vector<int> fill(offsets.begin(), offsets.end() - 1);
     for (int f = 0; f < F.rows(); ++f) {
-        for (int k = 0; k < 3; ++k) faces[fill[F(f, k)]++] = f;
+        for (int k = 0; k < 3; ++k)
+            faces[fill[F(f, k)]++] = f;
     }
 }
 
@@ -68,7 +70,8 @@ Topology compute_topology(int n, const MatrixXi& F) {
     std::vector<int64_t> unique_keys;
     for (size_t i = 0; i < keys.size();) {
         size_t j = i;
-        while (j < keys.size() && keys[j] == keys[i]) ++j;
+        while (j < keys.size() && keys[j] == keys[i])
+            ++j;
         unique_keys.push_back(keys[i]);
         t.edge_face_count.push_back(static_cast<int>(j - i));
         i = j;
@@ -77,7 +80,8 @@ Topology compute_topology(int n, const MatrixXi& F) {
     for (size_t e = 0; e < unique_keys.size(); ++e) {
         t.edges(e, 0) = static_cast<int>(unique_keys[e] / n);
         t.edges(e, 1) = static_cast<int>(unique_keys[e] % n);
-        if (t.edge_face_count[e] > 2) t.non_manifold_edges.push_back(static_cast<int>(e));
+        if (t.edge_face_count[e] > 2)
+            t.non_manifold_edges.push_back(static_cast<int>(e));
     }
 
     // CSR adjacency from the edge list (already sorted, so each row comes out ascending).
@@ -97,7 +101,8 @@ Topology compute_topology(int n, const MatrixXi& F) {
     for (int v = 0; v < n; ++v) {
         std::sort(t.adjacency.begin() + t.adjacency_offsets[v],
                   t.adjacency.begin() + t.adjacency_offsets[v + 1]);
-        if (t.valence(v) == 0) t.isolated_vertices.push_back(v);
+        if (t.valence(v) == 0)
+            t.isolated_vertices.push_back(v);
     }
 
     // Connected components over the faces.
@@ -110,7 +115,8 @@ Topology compute_topology(int n, const MatrixXi& F) {
     std::vector<int> root_id(n, -1);
     for (int v = 0; v < n; ++v) {
         const int r = sets.find(v);
-        if (root_id[r] < 0) root_id[r] = t.num_components++;
+        if (root_id[r] < 0)
+            root_id[r] = t.num_components++;
         t.component[v] = root_id[r];
     }
 
@@ -119,7 +125,8 @@ Topology compute_topology(int n, const MatrixXi& F) {
     vertex_faces(n, F, vf_offsets, vf);
     for (int v = 0; v < n; ++v) {
         const auto nbrs = t.neighbors(v);
-        if (nbrs.size() < 2) continue;
+        if (nbrs.size() < 2)
+            continue;
         DisjointSets link(static_cast<int>(nbrs.size()));
         auto local = [&](int u) {
             return static_cast<int>(std::lower_bound(nbrs.begin(), nbrs.end(), u) - nbrs.begin());
@@ -128,13 +135,16 @@ Topology compute_topology(int n, const MatrixXi& F) {
             const int f = vf[i];
             int others[2], c = 0;
             for (int k = 0; k < 3; ++k) {
-                if (F(f, k) != v) others[c++] = F(f, k);
+                if (F(f, k) != v)
+                    others[c++] = F(f, k);
             }
             link.unite(local(others[0]), local(others[1]));
         }
         int pieces = 0;
-        for (int i = 0; i < static_cast<int>(nbrs.size()); ++i) pieces += link.find(i) == i;
-        if (pieces > 1) t.non_manifold_vertices.push_back(v);
+        for (int i = 0; i < static_cast<int>(nbrs.size()); ++i)
+            pieces += link.find(i) == i;
+        if (pieces > 1)
+            t.non_manifold_vertices.push_back(v);
     }
 
     // Boundary loops: follow the boundary half-edges in face orientation.
@@ -144,7 +154,8 @@ Topology compute_topology(int n, const MatrixXi& F) {
             const int a = F(f, k), b = F(f, (k + 1) % 3);
             const int64_t key = int64_t(std::min(a, b)) * n + std::max(a, b);
             const auto it = std::lower_bound(unique_keys.begin(), unique_keys.end(), key);
-            if (t.edge_face_count[it - unique_keys.begin()] == 1) out[a].push_back(b);
+            if (t.edge_face_count[it - unique_keys.begin()] == 1)
+                out[a].push_back(b);
         }
     }
     for (int start = 0; start < n; ++start) {
@@ -156,7 +167,8 @@ Topology compute_topology(int n, const MatrixXi& F) {
                 const int next = out[v].back();
                 out[v].pop_back();
                 v = next;
-                if (v == start) break;
+                if (v == start)
+                    break;
             }
             t.boundary_loops.push_back(std::move(loop));
         }
@@ -186,10 +198,9 @@ Mesh::Mesh(MatrixXd V, MatrixXi F) : V_(std::move(V)), F_(std::move(F)) {
             }
         }
         if (F_(f, 0) == F_(f, 1) || F_(f, 1) == F_(f, 2) || F_(f, 0) == F_(f, 2)) {
-            throw InvalidInputException("Mesh: face " + std::to_string(f) +
-                                        " is degenerate (repeats vertex " +
-                                        std::to_string(F_(f, 0) == F_(f, 1) ? F_(f, 1) : F_(f, 2)) +
-                                        ")");
+            throw InvalidInputException(
+                "Mesh: face " + std::to_string(f) + " is degenerate (repeats vertex " +
+                std::to_string(F_(f, 0) == F_(f, 1) ? F_(f, 1) : F_(f, 2)) + ")");
         }
     }
     topology_ = std::make_shared<const Topology>(compute_topology(n, F_));
@@ -206,13 +217,15 @@ void Mesh::set_positions(const MatrixXd& V) {
 }
 
 double Mesh::bounding_box_diagonal() const {
-    if (V_.rows() == 0) return 0.0;
+    if (V_.rows() == 0)
+        return 0.0;
     return (V_.colwise().maxCoeff() - V_.colwise().minCoeff()).norm();
 }
 
 double Mesh::mean_edge_length() const {
     const Topology& t = topology();
-    if (t.num_edges() == 0) return 0.0;
+    if (t.num_edges() == 0)
+        return 0.0;
     double sum = 0.0;
     for (int e = 0; e < t.num_edges(); ++e) {
         sum += (V_.row(t.edges(e, 0)) - V_.row(t.edges(e, 1))).norm();
@@ -231,8 +244,7 @@ void check_vertex_ids(const Mesh& mesh, std::span<const int> ids, const char* wh
         if (id < 0 || id >= mesh.num_vertices()) {
             throw InvalidInputException(std::string(who) + ": vertex id " + std::to_string(id) +
                                         " is out of range (the mesh has " +
-                                        std::to_string(mesh.num_vertices()) +
-                                        " vertices, ids 0.." +
+                                        std::to_string(mesh.num_vertices()) + " vertices, ids 0.." +
                                         std::to_string(mesh.num_vertices() - 1) + ")");
         }
     }

@@ -13,10 +13,10 @@ namespace lapedit {
 
 struct MinQuadWithFixedData {
     int n = 0;
-    std::vector<int> known;     //!< #k known row ids, in the order given to precompute
-    std::vector<int> unknown;   //!< #u the others, ascending
-    SparseMatrix Q_uk;          //!< #u by #k coupling block, columns in the order of `known`
-    Factorization solver;       //!< of Q_uu
+    std::vector<int> known;    //!< #k known row ids, in the order given to precompute
+    std::vector<int> unknown;  //!< #u the others, ascending
+    SparseMatrix Q_uk;         //!< #u by #k coupling block, columns in the order of `known`
+    Factorization solver;      //!< of Q_uu
 };
 
 //! Factors Q_uu for the given known rows (any order, duplicates rejected).

@@ -18,20 +18,23 @@ struct Welder {
         const std::array<long long, 3> key{std::llround(p.x() * 1e9), std::llround(p.y() * 1e9),
                                            std::llround(p.z() * 1e9)};
         auto [it, inserted] = index.emplace(key, static_cast<int>(points.size()));
-        if (inserted) points.push_back(p);
+        if (inserted)
+            points.push_back(p);
         return it->second;
     }
 };
 
 MatrixXd to_matrix(const std::vector<Vector3d>& points) {
     MatrixXd V(points.size(), 3);
-    for (size_t i = 0; i < points.size(); ++i) V.row(i) = points[i].transpose();
+    for (size_t i = 0; i < points.size(); ++i)
+        V.row(i) = points[i].transpose();
     return V;
 }
 
 MatrixXi to_matrix(const std::vector<std::array<int, 3>>& faces) {
     MatrixXi F(faces.size(), 3);
-    for (size_t i = 0; i < faces.size(); ++i) F.row(i) << faces[i][0], faces[i][1], faces[i][2];
+    for (size_t i = 0; i < faces.size(); ++i)
+        F.row(i) << faces[i][0], faces[i][1], faces[i][2];
     return F;
 }
 
@@ -53,17 +56,19 @@ Mesh icosphere(int subdivisions, double radius) {
     std::vector<Vector3d> P = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                                {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
                                {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    for (auto& p : P) p.normalize();
-    std::vector<std::array<int, 3>> T = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                                         {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                                         {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                                         {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+    for (auto& p : P)
+        p.normalize();
+    std::vector<std::array<int, 3>> T = {
+        {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+        {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
+        {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
     for (int s = 0; s < subdivisions; ++s) {
         std::map<std::pair<int, int>, int> midpoint;
         auto mid = [&](int a, int b) {
             const auto key = std::minmax(a, b);
             auto it = midpoint.find(key);
-            if (it != midpoint.end()) return it->second;
+            if (it != midpoint.end())
+                return it->second;
             P.push_back((P[a] + P[b]).normalized());
             return midpoint[key] = static_cast<int>(P.size()) - 1;
         };
@@ -78,7 +83,8 @@ Mesh icosphere(int subdivisions, double radius) {
         }
         T = std::move(next);
     }
-    for (auto& p : P) p *= radius;
+    for (auto& p : P)
+        p *= radius;
     return Mesh(to_matrix(P), to_matrix(T));
 }
 
@@ -87,7 +93,8 @@ Mesh grid(int nx, int ny, double sx, double sy) {
     require_positive(ny, "grid", "ny");
     std::vector<Vector3d> P;
     for (int j = 0; j <= ny; ++j) {
-        for (int i = 0; i <= nx; ++i) P.emplace_back(sx * i / nx, sy * j / ny, 0.0);
+        for (int i = 0; i <= nx; ++i)
+            P.emplace_back(sx * i / nx, sy * j / ny, 0.0);
     }
     std::vector<std::array<int, 3>> T;
     for (int j = 0; j < ny; ++j) {
@@ -108,9 +115,9 @@ Mesh cube(int n, double size) {
     const Vector3d X(1, 0, 0), Y(0, 1, 0), Z(0, 0, 1);
     const struct Side {
         Vector3d o, u, v;
-    } sides[6] = {{Vector3d(-1, -1, 1), 2 * X, 2 * Y},  {Vector3d(-1, 1, -1), 2 * X, -2 * Y},
-                  {Vector3d(1, -1, -1), 2 * Y, 2 * Z},  {Vector3d(-1, 1, -1), -2 * Y, 2 * Z},
-                  {Vector3d(-1, 1, -1), 2 * Z, 2 * X},  {Vector3d(-1, -1, -1), 2 * X, 2 * Z}};
+    } sides[6] = {{Vector3d(-1, -1, 1), 2 * X, 2 * Y}, {Vector3d(-1, 1, -1), 2 * X, -2 * Y},
+                  {Vector3d(1, -1, -1), 2 * Y, 2 * Z}, {Vector3d(-1, 1, -1), -2 * Y, 2 * Z},
+                  {Vector3d(-1, 1, -1), 2 * Z, 2 * X}, {Vector3d(-1, -1, -1), 2 * X, 2 * Z}};
     for (const Side& s : sides) {
         std::vector<int> id((n + 1) * (n + 1));
         for (int j = 0; j <= n; ++j) {
@@ -166,7 +173,8 @@ Mesh bar(int segments, double length, double width) {
     auto quad_strip = [&](auto&& at, int nu, int nv) {
         std::vector<int> id((nu + 1) * (nv + 1));
         for (int j = 0; j <= nv; ++j) {
-            for (int i = 0; i <= nu; ++i) id[j * (nu + 1) + i] = welder.add(at(i, j));
+            for (int i = 0; i <= nu; ++i)
+                id[j * (nu + 1) + i] = welder.add(at(i, j));
         }
         for (int j = 0; j < nv; ++j) {
             for (int i = 0; i < nu; ++i) {
@@ -181,12 +189,12 @@ Mesh bar(int segments, double length, double width) {
     auto x = [&](int i) { return -h + width * i / nx; };
     auto z = [&](int j) { return length * j / nz; };
     // Four long sides, each with u across and v along z, oriented outwards.
-    quad_strip([&](int i, int j) { return Vector3d(x(i), -h, z(j)); }, nx, nz);       // y = -h
-    quad_strip([&](int i, int j) { return Vector3d(h, x(i), z(j)); }, nx, nz);        // x = +h
-    quad_strip([&](int i, int j) { return Vector3d(-x(i), h, z(j)); }, nx, nz);       // y = +h
-    quad_strip([&](int i, int j) { return Vector3d(-h, -x(i), z(j)); }, nx, nz);      // x = -h
-    quad_strip([&](int i, int j) { return Vector3d(x(i), -x(j), 0.0); }, nx, nx);     // z = 0
-    quad_strip([&](int i, int j) { return Vector3d(x(i), x(j), length); }, nx, nx);   // z = L
+    quad_strip([&](int i, int j) { return Vector3d(x(i), -h, z(j)); }, nx, nz);      // y = -h
+    quad_strip([&](int i, int j) { return Vector3d(h, x(i), z(j)); }, nx, nz);       // x = +h
+    quad_strip([&](int i, int j) { return Vector3d(-x(i), h, z(j)); }, nx, nz);      // y = +h
+    quad_strip([&](int i, int j) { return Vector3d(-h, -x(i), z(j)); }, nx, nz);     // x = -h
+    quad_strip([&](int i, int j) { return Vector3d(x(i), -x(j), 0.0); }, nx, nx);    // z = 0
+    quad_strip([&](int i, int j) { return Vector3d(x(i), x(j), length); }, nx, nx);  // z = L
     return Mesh(to_matrix(welder.points), to_matrix(T));
 }
 

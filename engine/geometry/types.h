@@ -17,6 +17,8 @@ using Eigen::VectorXd;
 using Eigen::VectorXi;
 
 //! Row i of a #V by 3 matrix as a 3-vector.
-inline Vector3d row3(const MatrixXd& V, int i) { return V.row(i).transpose(); }
+inline Vector3d row3(const MatrixXd& V, int i) {
+    return V.row(i).transpose();
+}
 
 }  // namespace lapedit

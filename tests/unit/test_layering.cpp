@@ -1,21 +1,23 @@
 // engine/geometry is pure C++ + Eigen: no GL, GLFW, ImGui, EGL or GLM include may appear in it
 // (DESIGN.md). This test reads the sources, so it fails the moment one is added.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <string>
 
+#include <gtest/gtest.h>
+
 namespace fs = std::filesystem;
 
 TEST(Layering, geometry_includes_no_gl_or_ui_header) {
-    const std::regex forbidden(R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render|engine/edit|ui/))");
+    const std::regex forbidden(
+        R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render|engine/edit|ui/))");
     const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "geometry";
     int files = 0;
     for (const auto& entry : fs::directory_iterator(dir)) {
         const auto ext = entry.path().extension();
-        if (ext != ".h" && ext != ".cpp") continue;
+        if (ext != ".h" && ext != ".cpp")
+            continue;
         ++files;
         std::ifstream in(entry.path());
         std::string line;

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/mesh.h"
@@ -15,11 +15,13 @@ bool consistently_oriented_closed(const Mesh& m) {
     std::set<std::pair<int, int>> half_edges;
     for (int f = 0; f < m.num_faces(); ++f) {
         for (int k = 0; k < 3; ++k) {
-            if (!half_edges.insert({m.faces()(f, k), m.faces()(f, (k + 1) % 3)}).second) return false;
+            if (!half_edges.insert({m.faces()(f, k), m.faces()(f, (k + 1) % 3)}).second)
+                return false;
         }
     }
     for (const auto& [a, b] : half_edges) {
-        if (!half_edges.count({b, a})) return false;
+        if (!half_edges.count({b, a}))
+            return false;
     }
     return true;
 }
@@ -60,7 +62,8 @@ TEST(Shapes, closed_shapes_are_oriented_outwards_with_the_right_euler_characteri
 }
 
 TEST(Shapes, icosphere_vertex_count) {
-    for (int s = 0; s < 4; ++s) EXPECT_EQ(icosphere(s).num_vertices(), 10 * (1 << (2 * s)) + 2);
+    for (int s = 0; s < 4; ++s)
+        EXPECT_EQ(icosphere(s).num_vertices(), 10 * (1 << (2 * s)) + 2);
 }
 
 TEST(Topology, grid_has_one_boundary_loop_through_its_rim) {

@@ -1,9 +1,9 @@
 #include "tests/unit/test_support.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 namespace lapedit::test {
 
@@ -11,7 +11,8 @@ std::string temp_dir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "global";
     for (char& c : name) {
-        if (c == '/') c = '_';
+        if (c == '/')
+            c = '_';
     }
     const std::filesystem::path dir = std::filesystem::path(LAPEDIT_TEST_TMP) / name;
     std::filesystem::remove_all(dir);
