@@ -1,0 +1,83 @@
+#include "engine/geometry/geodesic.h"
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+#include <string>
+
+#include "engine/geometry/exceptions.h"
+
+namespace lapedit {
+
+VectorXd dijkstra_distances(const Mesh& mesh, const std::vector<int>& sources) {
+    if (sources.empty()) {
+        throw InvalidInputException("dijkstra_distances: no source vertex given");
+    }
+    check_vertex_ids(mesh, sources, "dijkstra_distances");
+    const Topology& t = mesh.topology();
+    const MatrixXd& V = mesh.positions();
+    VectorXd dist =
+        VectorXd::Constant(mesh.num_vertices(), std::numeric_limits<double>::infinity());
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    for (const int s : sources) {
+        dist[s] = 0.0;
+        queue.emplace(0.0, s);
+    }
+    while (!queue.empty()) {
+        const auto [d, v] = queue.top();
+        queue.pop();
+        if (d > dist[v])
+            continue;  // stale entry: a shorter path was found after it was queued
+        for (const int u : t.neighbors(v)) {
+            const double du = d + (V.row(v) - V.row(u)).norm();
+            if (du < dist[u]) {
+                dist[u] = du;
+                queue.emplace(du, u);
+            }
+        }
+    }
+    return dist;
+}
+
+std::vector<int> vertices_within(const Mesh& mesh, int center, double radius) {
+    if (!(radius > 0)) {
+        throw InvalidInputException("vertices_within: radius must be positive, got " +
+                                    std::to_string(radius));
+    }
+    const VectorXd dist = dijkstra_distances(mesh, {center});
+    std::vector<int> inside;
+    for (int v = 0; v < dist.size(); ++v) {
+        if (dist[v] <= radius)
+            inside.push_back(v);
+    }
+    return inside;
+}
+
+Region region_from_vertices(const Mesh& mesh, std::vector<int> vertices) {
+    check_vertex_ids(mesh, vertices, "region_from_vertices");
+    std::sort(vertices.begin(), vertices.end());
+    vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+    std::vector<char> in(mesh.num_vertices(), 0), ring(mesh.num_vertices(), 0);
+    for (const int v : vertices)
+        in[v] = 1;
+    for (const int v : vertices) {
+        for (const int u : mesh.topology().neighbors(v)) {
+            if (!in[u])
+                ring[u] = 1;
+        }
+    }
+    Region region;
+    region.inside = std::move(vertices);
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        if (ring[v])
+            region.ring.push_back(v);
+    }
+    return region;
+}
+
+Region geodesic_region(const Mesh& mesh, int center, double radius) {
+    return region_from_vertices(mesh, vertices_within(mesh, center, radius));
+}
+
+}  // namespace lapedit
