@@ -1,4 +1,5 @@
 add_subdirectory(geometry)
+add_subdirectory(edit)
 if(LAPEDIT_BUILD_GUI)
-  # engine/render and engine/edit arrive with the editor (see docs/architecture.md).
+  # engine/render arrives with the editor (see docs/architecture.md).
 endif()

@@ -1,0 +1,8 @@
+# engine/edit: the editor model (EditorState, Commands, sessions) and the SolveService thread.
+# GL-free: it depends on engine/geometry only, so it is tested without a display.
+file(GLOB LAPEDIT_EDIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(lapedit_edit STATIC ${LAPEDIT_EDIT_SOURCES})
+add_library(lapedit::edit ALIAS lapedit_edit)
+target_include_directories(lapedit_edit PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lapedit_edit PUBLIC lapedit::geometry nlohmann_json::nlohmann_json)
+target_compile_options(lapedit_edit PRIVATE ${LAPEDIT_WARNINGS})

@@ -1,0 +1,138 @@
+#include "engine/edit/solve_service.h"
+
+#include <algorithm>
+
+#include "engine/geometry/exceptions.h"
+
+namespace lapedit {
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+        .count();
+}
+
+}  // namespace
+
+SolveService::SolveService(std::unique_ptr<SolverFactory> factory,
+                           std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size)
+    : factory_(std::move(factory)),
+      normals_(std::move(normals)),
+      cache_size_(std::max<size_t>(cache_size, 1)),
+      worker_([this] { run(); }) {}
+
+SolveService::~SolveService() {
+    {
+        std::lock_guard lock(mutex_);
+        stop_ = true;
+        newer_structure_ = true;  // let a cooperative factory give up early
+    }
+    wake_.notify_all();
+    published_.notify_all();
+    worker_.join();
+}
+
+uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
+    uint64_t seq;
+    {
+        std::lock_guard lock(mutex_);
+        seq = next_seq_++;
+        if (status_.phase == SolveStatus::Phase::Preparing && structure_key != preparing_key_) {
+            newer_structure_ = true;
+        }
+        pending_ = SolveRequest{seq, std::move(structure_key), std::move(targets)};
+    }
+    wake_.notify_one();
+    return seq;
+}
+
+std::shared_ptr<const SolveResult> SolveService::take_newer(uint64_t after_seq) const {
+    std::lock_guard lock(mutex_);
+    if (latest_ && latest_->seq > after_seq)
+        return latest_;
+    return nullptr;
+}
+
+std::shared_ptr<const SolveResult> SolveService::wait(uint64_t seq) {
+    std::unique_lock lock(mutex_);
+    published_.wait(lock, [&] { return stop_ || (latest_ && latest_->seq >= seq); });
+    return latest_;
+}
+
+SolveStatus SolveService::status() const {
+    std::lock_guard lock(mutex_);
+    return status_;
+}
+
+int SolveService::prepare_count() const {
+    std::lock_guard lock(mutex_);
+    return prepare_count_;
+}
+
+void SolveService::run() {
+    for (;;) {
+        SolveRequest request;
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [&] { return stop_ || pending_.has_value(); });
+            if (stop_)
+                return;
+            request = std::move(*pending_);
+            pending_.reset();
+            status_ = {SolveStatus::Phase::Solving, std::chrono::steady_clock::now(), request.seq};
+        }
+        auto result = std::make_shared<SolveResult>();
+        result->seq = request.seq;
+        result->structure_key = request.structure_key;
+        try {
+            auto it = std::find_if(cache_.begin(), cache_.end(),
+                                   [&](const auto& e) { return e.key == request.structure_key; });
+            if (it == cache_.end()) {
+                {
+                    std::lock_guard lock(mutex_);
+                    status_.phase = SolveStatus::Phase::Preparing;
+                    newer_structure_ = false;
+                    preparing_key_ = request.structure_key;
+                    ++prepare_count_;
+                }
+                const auto start = std::chrono::steady_clock::now();
+                auto solver = factory_->prepare(request.structure_key, newer_structure_);
+                result->prepare_ms = ms_since(start);
+                if (!solver)
+                    continue;  // the factory gave up: a newer structure is waiting
+                cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
+                if (cache_.size() > cache_size_)
+                    cache_.pop_back();
+                it = cache_.begin();
+                {
+                    std::lock_guard lock(mutex_);
+                    // Stale preparation: a newer request of another structure is queued. Keep
+                    // the factorization cached (the person may come back) but do not solve.
+                    if (pending_ && pending_->structure_key != request.structure_key)
+                        continue;
+                    status_.phase = SolveStatus::Phase::Solving;
+                }
+            } else if (it != cache_.begin()) {
+                std::rotate(cache_.begin(), it, it + 1);
+                it = cache_.begin();
+            }
+            const auto start = std::chrono::steady_clock::now();
+            result->positions = it->solver->solve(request.targets);
+            result->energies = it->solver->last_energies();
+            result->normals = normals_ ? normals_(result->positions) : MatrixXd();
+            result->solve_ms = ms_since(start);
+        } catch (const std::exception& e) {
+            result->positions.resize(0, 0);
+            result->error = e.what();
+        }
+        {
+            std::lock_guard lock(mutex_);
+            if (!latest_ || result->seq > latest_->seq)
+                latest_ = std::move(result);
+            status_ = {SolveStatus::Phase::Idle, std::chrono::steady_clock::now(), 0};
+        }
+        published_.notify_all();
+    }
+}
+
+}  // namespace lapedit

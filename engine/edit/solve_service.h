@@ -1,0 +1,131 @@
+#pragma once
+
+//! \file The asynchronous SolveService: a worker thread that owns the factorizations and turns
+//! drag requests into new positions, so the UI thread never waits on a factorization or a
+//! solve (DESIGN.md "Threads and real time").
+//!
+//! - Latest wins: post() replaces any request not yet started; older drags are dropped.
+//! - Each result carries the sequence number of the request that made it.
+//! - Prepared solvers are cached by their constraint structure (its key); moving a handle only
+//!   solves. A structure change prepares in the background; if yet another request arrives
+//!   while preparing, the stale preparation's result is not solved or published.
+//! - Replay uses wait() to run each request to completion, through the same code.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/geometry/types.h"
+
+namespace lapedit {
+
+//! One prepared solver (one constraint structure): solve() maps targets to positions.
+class PreparedSolver {
+public:
+    virtual ~PreparedSolver() = default;
+    //! #V by 3 positions for #targets by 3 targets. May keep state (ARAP's warm start).
+    virtual MatrixXd solve(const MatrixXd& targets) = 0;
+    //! Per-iteration energies of the last solve, if the method has them (ARAP).
+    virtual std::vector<double> last_energies() const { return {}; }
+};
+
+//! Builds the PreparedSolver for a structure key. Runs on the worker thread. `cancelled`
+//! becomes true when a newer structure has been posted; a factory may poll it between phases
+//! and return nullptr to give up early.
+class SolverFactory {
+public:
+    virtual ~SolverFactory() = default;
+    virtual std::unique_ptr<PreparedSolver> prepare(const std::string& key,
+                                                    const std::atomic<bool>& cancelled) = 0;
+};
+
+//! A request: which structure (its key, e.g. the JSON of method + weights + anchor ids + ROI)
+//! and where the handles should go.
+struct SolveRequest {
+    uint64_t seq = 0;
+    std::string structure_key;
+    MatrixXd targets;  //!< #anchors by 3
+};
+
+//! What the worker publishes: immutable, shared with the UI thread by shared_ptr swap.
+struct SolveResult {
+    uint64_t seq = 0;
+    std::string structure_key;
+    MatrixXd positions;     //!< #V by 3
+    MatrixXd normals;       //!< #V by 3, computed on the worker
+    double prepare_ms = 0;  //!< 0 when the structure came from the cache
+    double solve_ms = 0;
+    std::vector<double> energies;
+    std::string error;  //!< non-empty if preparing or solving failed; positions then empty
+};
+
+//! What the worker is doing now, for the progress indicator.
+struct SolveStatus {
+    enum class Phase { Idle, Preparing, Solving } phase = Phase::Idle;
+    std::chrono::steady_clock::time_point since{};
+    uint64_t seq = 0;
+};
+
+class SolveService {
+public:
+    //! `normals` computes vertex normals of the solved positions (on the worker thread).
+    //! `cache_size` structures stay prepared (least recently used goes first).
+    SolveService(std::unique_ptr<SolverFactory> factory,
+                 std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size = 4);
+    //! Stops the worker; a preparation in flight finishes (it cannot be interrupted inside
+    //! CHOLMOD) and is discarded.
+    ~SolveService();
+    SolveService(const SolveService&) = delete;
+    SolveService& operator=(const SolveService&) = delete;
+
+    //! Queues a request (replacing any queued one) and returns its sequence number. Never
+    //! blocks on work.
+    uint64_t post(std::string structure_key, MatrixXd targets);
+
+    //! The newest published result if it is newer than `after_seq`, else nullptr. Never blocks.
+    std::shared_ptr<const SolveResult> take_newer(uint64_t after_seq) const;
+
+    //! Blocks until the result of request `seq` (or a newer one) is published and returns it.
+    std::shared_ptr<const SolveResult> wait(uint64_t seq);
+
+    SolveStatus status() const;
+
+    //! Number of preparations actually run (cache misses), for tests and the Info panel.
+    int prepare_count() const;
+
+private:
+    void run();
+
+    struct CacheEntry {
+        std::string key;
+        std::unique_ptr<PreparedSolver> solver;
+    };
+
+    std::unique_ptr<SolverFactory> factory_;
+    std::function<MatrixXd(const MatrixXd&)> normals_;
+    size_t cache_size_;
+    std::vector<CacheEntry> cache_;  // worker thread only; front = most recent
+
+    mutable std::mutex mutex_;
+    std::condition_variable wake_;       // worker waits for requests
+    std::condition_variable published_;  // wait() waits for results
+    std::optional<SolveRequest> pending_;
+    std::shared_ptr<const SolveResult> latest_;
+    SolveStatus status_;
+    std::string preparing_key_;  // the structure being prepared, for post()'s staleness test
+    uint64_t next_seq_ = 1;
+    int prepare_count_ = 0;
+    bool stop_ = false;
+    std::atomic<bool> newer_structure_{false};
+    std::thread worker_;
+};
+
+}  // namespace lapedit
