@@ -1,0 +1,558 @@
+#include "engine/edit/commands.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "engine/geometry/exceptions.h"
+
+namespace lapedit {
+
+using nlohmann::json;
+
+// ---- names ----------------------------------------------------------------------------------
+
+const char* to_string(DeformationMethod method) {
+    switch (method) {
+        case DeformationMethod::Laplacian:
+            return "laplacian";
+        case DeformationMethod::Bilaplacian:
+            return "bilaplacian";
+        case DeformationMethod::Arap:
+            return "arap";
+    }
+    return "?";
+}
+
+DeformationMethod parse_deformation_method(const std::string& name) {
+    for (auto m :
+         {DeformationMethod::Laplacian, DeformationMethod::Bilaplacian, DeformationMethod::Arap}) {
+        if (name == to_string(m))
+            return m;
+    }
+    throw InvalidInputException("parse_deformation_method: unknown method '" + name +
+                                "' (laplacian, bilaplacian, arap)");
+}
+
+const char* to_string(FieldKind kind) {
+    switch (kind) {
+        case FieldKind::None:
+            return "none";
+        case FieldKind::MeanCurvature:
+            return "mean_curvature";
+        case FieldKind::NaiveCurvature:
+            return "naive_curvature";
+        case FieldKind::Function:
+            return "function";
+        case FieldKind::Eigenvector:
+            return "eigenvector";
+        case FieldKind::Distortion:
+            return "distortion";
+    }
+    return "?";
+}
+
+FieldKind parse_field_kind(const std::string& name) {
+    for (auto k : {FieldKind::None, FieldKind::MeanCurvature, FieldKind::NaiveCurvature,
+                   FieldKind::Function, FieldKind::Eigenvector, FieldKind::Distortion}) {
+        if (name == to_string(k))
+            return k;
+    }
+    throw InvalidInputException(
+        "parse_field_kind: unknown field '" + name +
+        "' (none, mean_curvature, naive_curvature, function, eigenvector, distortion)");
+}
+
+int Document::find_anchor(int vertex) const {
+    for (size_t i = 0; i < anchors.size(); ++i) {
+        if (anchors[i].vertex == vertex)
+            return static_cast<int>(i);
+    }
+    return -1;
+}
+
+namespace {
+
+// ---- argument access with messages that name the command and the argument ------------------
+
+class Args {
+public:
+    Args(const json& command, const Mesh& mesh) : c_(command), mesh_(mesh) {
+        type_ = c_.at("type").get<std::string>();
+    }
+
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InvalidInputException(type_ + ": " + what);
+    }
+    bool has(const char* key) const { return c_.contains(key); }
+    const json& raw(const char* key) const {
+        if (!c_.contains(key))
+            fail(std::string("missing argument \"") + key + "\"");
+        return c_.at(key);
+    }
+    double number(const char* key) const {
+        const json& v = raw(key);
+        if (!v.is_number())
+            fail(std::string("\"") + key + "\" must be a number");
+        const double d = v.get<double>();
+        if (!std::isfinite(d))
+            fail(std::string("\"") + key + "\" must be finite");
+        return d;
+    }
+    double number(const char* key, double fallback) const {
+        return has(key) ? number(key) : fallback;
+    }
+    int integer(const char* key) const {
+        const json& v = raw(key);
+        if (!v.is_number_integer())
+            fail(std::string("\"") + key + "\" must be an integer");
+        return v.get<int>();
+    }
+    int integer(const char* key, int fallback) const { return has(key) ? integer(key) : fallback; }
+    bool boolean(const char* key) const {
+        const json& v = raw(key);
+        if (!v.is_boolean())
+            fail(std::string("\"") + key + "\" must be true or false");
+        return v.get<bool>();
+    }
+    bool boolean(const char* key, bool fallback) const {
+        return has(key) ? boolean(key) : fallback;
+    }
+    std::string text(const char* key) const {
+        const json& v = raw(key);
+        if (!v.is_string())
+            fail(std::string("\"") + key + "\" must be a string");
+        return v.get<std::string>();
+    }
+    std::string text(const char* key, const std::string& fallback) const {
+        return has(key) ? text(key) : fallback;
+    }
+    int vertex(const char* key) const { return checked_vertex(integer(key), key); }
+    int checked_vertex(int v, const char* key) const {
+        if (v < 0 || v >= mesh_.num_vertices()) {
+            fail(std::string("\"") + key + "\": vertex " + std::to_string(v) +
+                 " is out of range (the mesh has " + std::to_string(mesh_.num_vertices()) +
+                 " vertices)");
+        }
+        return v;
+    }
+    std::vector<int> vertices(const char* key) const {
+        const json& v = raw(key);
+        if (!v.is_array())
+            fail(std::string("\"") + key + "\" must be an array of vertex ids");
+        std::vector<int> ids;
+        for (const json& e : v) {
+            if (!e.is_number_integer())
+                fail(std::string("\"") + key + "\" must hold integers");
+            ids.push_back(checked_vertex(e.get<int>(), key));
+        }
+        return ids;
+    }
+    Vector3d point(const char* key) const {
+        const json& v = raw(key);
+        if (!v.is_array() || v.size() != 3)
+            fail(std::string("\"") + key + "\" must be [x, y, z]");
+        Vector3d p;
+        for (int k = 0; k < 3; ++k) {
+            if (!v[k].is_number() || !std::isfinite(v[k].get<double>())) {
+                fail(std::string("\"") + key + "\" must hold three finite numbers");
+            }
+            p[k] = v[k].get<double>();
+        }
+        return p;
+    }
+    template <class T>
+    T choice(const char* key, const std::map<std::string, T>& options) const {
+        const std::string name = text(key);
+        const auto it = options.find(name);
+        if (it == options.end()) {
+            std::string list;
+            for (const auto& [k, _] : options)
+                list += (list.empty() ? "" : ", ") + k;
+            fail(std::string("\"") + key + "\" must be one of " + list + ", got \"" + name + "\"");
+        }
+        return it->second;
+    }
+    const std::string& type() const { return type_; }
+
+    //! A misspelt argument must not be silently ignored.
+    void reject_unused() const {
+        for (const auto& [key, _] : c_.items()) {
+            if (key != "type" && !used_.count(key)) fail("unknown argument \"" + key + "\"");
+        }
+    }
+
+private:
+    mutable std::set<std::string> used_;
+    const json& c_;
+    const Mesh& mesh_;
+    std::string type_;
+};
+
+Vector3d rest_or_current(const Mesh& mesh, const Document& doc, int v) {
+    const MatrixXd& V = doc.positions ? *doc.positions : mesh.positions();
+    return V.row(v).transpose();
+}
+
+const std::map<std::string, Weights> kWeights = {{"uniform", Weights::Uniform},
+                                                 {"cotangent", Weights::Cotangent}};
+
+using Handler = CommandEffects (*)(const Args&, const Mesh&, Document&);
+
+CommandEffects add_anchor(const Args& a, const Mesh& mesh, Document& doc) {
+    const int v = a.vertex("vertex");
+    if (doc.find_anchor(v) >= 0)
+        a.fail("vertex " + std::to_string(v) + " is already anchored");
+    Anchor anchor;
+    anchor.vertex = v;
+    anchor.kind = a.choice<AnchorKind>(
+        "kind", {{"handle", AnchorKind::Handle}, {"fixed", AnchorKind::Fixed}});
+    anchor.target = a.has("position") ? a.point("position") : rest_or_current(mesh, doc, v);
+    doc.anchors.push_back(anchor);
+    return {.solve = doc.deform.live};
+}
+
+CommandEffects move_anchor(const Args& a, const Mesh&, Document& doc) {
+    const int v = a.vertex("vertex");
+    const int i = doc.find_anchor(v);
+    if (i < 0)
+        a.fail("vertex " + std::to_string(v) + " is not anchored");
+    doc.anchors[i].target = a.point("position");
+    return {.solve = doc.deform.live};
+}
+
+CommandEffects remove_anchor(const Args& a, const Mesh&, Document& doc) {
+    const int v = a.vertex("vertex");
+    const int i = doc.find_anchor(v);
+    if (i < 0)
+        a.fail("vertex " + std::to_string(v) + " is not anchored");
+    doc.anchors.erase(doc.anchors.begin() + i);
+    return {.solve = doc.deform.live && !doc.anchors.empty()};
+}
+
+CommandEffects clear_anchors(const Args&, const Mesh&, Document& doc) {
+    doc.anchors.clear();
+    return {};
+}
+
+CommandEffects set_weights(const Args& a, const Mesh&, Document& doc) {
+    doc.deform.weights = a.choice("weights", kWeights);
+    return {.solve = doc.deform.live && !doc.anchors.empty(), .field = true};
+}
+
+CommandEffects set_anchor_weight(const Args& a, const Mesh&, Document& doc) {
+    const double w = a.number("weight");
+    if (!(w > 0))
+        a.fail("\"weight\" must be positive");
+    doc.deform.anchor_weight = w;
+    return {.solve = doc.deform.live && !doc.anchors.empty()};
+}
+
+CommandEffects set_method(const Args& a, const Mesh&, Document& doc) {
+    doc.deform.method =
+        a.choice<DeformationMethod>("method", {{"laplacian", DeformationMethod::Laplacian},
+                                               {"bilaplacian", DeformationMethod::Bilaplacian},
+                                               {"arap", DeformationMethod::Arap}});
+    const int iterations = a.integer("iterations", doc.deform.iterations);
+    if (iterations < 1)
+        a.fail("\"iterations\" must be at least 1");
+    doc.deform.iterations = iterations;
+    return {.solve = doc.deform.live && !doc.anchors.empty()};
+}
+
+CommandEffects set_constraints(const Args& a, const Mesh&, Document& doc) {
+    doc.deform.hard = a.boolean("hard", doc.deform.hard);
+    doc.deform.handle_as_boundary = a.boolean("handle_as_boundary", doc.deform.handle_as_boundary);
+    doc.deform.live = a.boolean("live", doc.deform.live);
+    return {.solve = doc.deform.live && !doc.anchors.empty()};
+}
+
+CommandEffects update(const Args& a, const Mesh&, Document& doc) {
+    if (doc.anchors.empty())
+        a.fail("no anchor to solve for (add one first)");
+    return {.solve = true};
+}
+
+CommandEffects reset(const Args&, const Mesh&, Document& doc) {
+    doc.anchors.clear();
+    doc.membrane_fixed.clear();
+    doc.positions.reset();
+    doc.normals.reset();
+    return {.reset_positions = true, .field = true};
+}
+
+std::vector<int> merged(std::vector<int> a, const std::vector<int>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+    return a;
+}
+
+CommandEffects roi_paint(const Args& a, const Mesh&, Document& doc) {
+    const std::vector<int> ids = a.vertices("vertices");
+    if (a.boolean("erase", false)) {
+        std::vector<int> keep;
+        std::vector<int> sorted = ids;
+        std::sort(sorted.begin(), sorted.end());
+        for (const int v : doc.roi) {
+            if (!std::binary_search(sorted.begin(), sorted.end(), v))
+                keep.push_back(v);
+        }
+        doc.roi = std::move(keep);
+    } else {
+        doc.roi = merged(doc.roi, ids);
+    }
+    return {.solve = doc.deform.live && !doc.anchors.empty()};
+}
+
+CommandEffects roi_set(const Args& a, const Mesh&, Document& doc) {
+    doc.roi = merged({}, a.vertices("vertices"));
+    return {.solve = doc.deform.live && !doc.anchors.empty()};
+}
+
+CommandEffects clear_roi(const Args&, const Mesh&, Document& doc) {
+    doc.roi.clear();
+    return {.solve = doc.deform.live && !doc.anchors.empty()};
+}
+
+CommandEffects paint_function(const Args& a, const Mesh& mesh, Document& doc) {
+    const std::vector<int> ids = a.vertices("vertices");
+    const double value = a.number("value");
+    auto values = std::make_shared<VectorXd>(
+        doc.function_values ? *doc.function_values
+                            : VectorXd::Constant(mesh.num_vertices(), std::nan("")));
+    for (const int v : ids)
+        (*values)[v] = value;
+    doc.function_values = std::move(values);
+    return {.field = doc.field.kind == FieldKind::Function};
+}
+
+CommandEffects clear_function(const Args&, const Mesh&, Document& doc) {
+    doc.function_values.reset();
+    return {.field = doc.field.kind == FieldKind::Function};
+}
+
+CommandEffects membrane(const Args& a, const Mesh&, Document&) {
+    const int count = a.integer("count", 100);
+    if (count < 1)
+        a.fail("\"count\" must be at least 1");
+    a.integer("seed", 1);
+    if (a.has("center")) {
+        a.vertex("center");
+        if (!(a.number("radius") > 0))
+            a.fail("\"radius\" must be positive");
+    }
+    return {.membrane = true};
+}
+
+CommandEffects parameterize(const Args& a, const Mesh&, Document& doc) {
+    a.choice<int>("method", {{"seed", 0}, {"harmonic", 1}, {"lscm", 2}});
+    if (a.has("vertex"))
+        a.vertex("vertex");
+    if (a.has("edge")) {
+        const std::vector<int> e = a.vertices("edge");
+        if (e.size() != 2)
+            a.fail("\"edge\" must be [v1, v2]");
+    }
+    if (a.has("boundary"))
+        a.choice<int>("boundary", {{"square", 0}, {"circle", 1}});
+    (void)doc;
+    return {.parameterize = true, .field = doc.field.kind == FieldKind::Distortion};
+}
+
+CommandEffects show_field(const Args& a, const Mesh&, Document& doc) {
+    FieldSettings& f = doc.field;
+    f.kind = a.choice<FieldKind>("field", {{"none", FieldKind::None},
+                                           {"mean_curvature", FieldKind::MeanCurvature},
+                                           {"naive_curvature", FieldKind::NaiveCurvature},
+                                           {"function", FieldKind::Function},
+                                           {"eigenvector", FieldKind::Eigenvector},
+                                           {"distortion", FieldKind::Distortion}});
+    f.eigen_index = a.integer("index", f.eigen_index);
+    if (f.eigen_index < 0)
+        a.fail("\"index\" must be >= 0");
+    if (a.has("colormap")) {
+        f.colormap = a.choice<std::string>("colormap", {{"viridis", "viridis"},
+                                                        {"coolwarm", "coolwarm"},
+                                                        {"reds", "reds"},
+                                                        {"three_channel", "three_channel"}});
+    }
+    if (a.has("range")) {
+        f.range = a.choice<RangeMode>("range", {{"auto", RangeMode::Auto},
+                                                {"percentile", RangeMode::Percentile},
+                                                {"manual", RangeMode::Manual}});
+    }
+    f.percentile = a.number("percentile", f.percentile);
+    if (f.percentile < 0 || f.percentile >= 50)
+        a.fail("\"percentile\" must be in [0, 50)");
+    f.min = a.number("min", f.min);
+    f.max = a.number("max", f.max);
+    if (f.range == RangeMode::Manual && !(f.min < f.max))
+        a.fail("\"min\" must be below \"max\"");
+    f.interpolate = a.boolean("interpolate", f.interpolate);
+    return {.field = true};
+}
+
+CommandEffects set_view(const Args& a, const Mesh&, Document& doc) {
+    ViewSettings& v = doc.view;
+    if (a.has("mode"))
+        v.uv_view = a.choice<bool>("mode", {{"3d", false}, {"uv", true}});
+    v.checker = a.boolean("checker", v.checker);
+    v.wireframe = a.boolean("wireframe", v.wireframe);
+    if (a.has("shading"))
+        v.flat = a.choice<bool>("shading", {{"smooth", false}, {"flat", true}});
+    return {};
+}
+
+CommandEffects camera(const Args& a, const Mesh&, Document& doc) {
+    CameraState& c = doc.camera;
+    if (a.has("target"))
+        c.target = a.point("target");
+    c.distance = a.number("distance", c.distance);
+    if (!(c.distance > 0))
+        a.fail("\"distance\" must be positive");
+    c.yaw = a.number("yaw", c.yaw);
+    c.pitch = a.number("pitch", c.pitch);
+    c.fov = a.number("fov", c.fov);
+    if (!(c.fov > 1 && c.fov < 179))
+        a.fail("\"fov\" must be in (1, 179) degrees");
+    c.fitted = true;
+    return {};
+}
+
+CommandEffects screenshot(const Args& a, const Mesh&, Document&) {
+    const std::string name = a.text("name");
+    if (name.empty() || name.find('/') != std::string::npos ||
+        name.find("..") != std::string::npos) {
+        a.fail("\"name\" must be a plain file name");
+    }
+    for (const char* key : {"width", "height"}) {
+        if (a.has(key) && (a.integer(key) < 16 || a.integer(key) > 8192)) {
+            a.fail(std::string("\"") + key + "\" must be in [16, 8192]");
+        }
+    }
+    return {.screenshot = true};
+}
+
+const std::vector<std::pair<std::string, Handler>>& handlers() {
+    static const std::vector<std::pair<std::string, Handler>> table = {
+        {"add_anchor", add_anchor},
+        {"move_anchor", move_anchor},
+        {"remove_anchor", remove_anchor},
+        {"clear_anchors", clear_anchors},
+        {"set_weights", set_weights},
+        {"set_anchor_weight", set_anchor_weight},
+        {"set_method", set_method},
+        {"set_constraints", set_constraints},
+        {"update", update},
+        {"reset", reset},
+        {"roi_set", roi_set},
+        {"roi_paint", roi_paint},
+        {"clear_roi", clear_roi},
+        {"paint_function", paint_function},
+        {"clear_function", clear_function},
+        {"membrane", membrane},
+        {"parameterize", parameterize},
+        {"show_field", show_field},
+        {"set_view", set_view},
+        {"camera", camera},
+        {"screenshot", screenshot},
+    };
+    return table;
+}
+
+}  // namespace
+
+const std::vector<std::string>& command_types() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n;
+        for (const auto& [name, _] : handlers())
+            n.push_back(name);
+        return n;
+    }();
+    return names;
+}
+
+CommandEffects apply_command(const Mesh& mesh, const Command& command, Document& doc) {
+    if (!command.is_object() || !command.contains("type") || !command["type"].is_string()) {
+        throw InvalidInputException("apply_command: a command must be an object with a \"type\"");
+    }
+    const std::string type = command["type"].get<std::string>();
+    const auto& table = handlers();
+    const auto it =
+        std::find_if(table.begin(), table.end(), [&](const auto& h) { return h.first == type; });
+    if (it == table.end()) {
+        throw InvalidInputException("apply_command: unknown command type \"" + type + "\"");
+    }
+    Document next = doc;  // applied to a copy: a bad argument leaves `doc` untouched
+    const Args args(command, mesh);
+    const CommandEffects effects = it->second(args, mesh, next);
+    args.reject_unused();
+    doc = std::move(next);
+    return effects;
+}
+
+json settings_to_json(const DeformSettings& s) {
+    return {{"weights", s.weights == Weights::Uniform ? "uniform" : "cotangent"},
+            {"anchor_weight", s.anchor_weight},
+            {"method", to_string(s.method)},
+            {"iterations", s.iterations},
+            {"hard", s.hard},
+            {"handle_as_boundary", s.handle_as_boundary},
+            {"live", s.live}};
+}
+
+DeformSettings settings_from_json(const json& j) {
+    if (!j.is_object())
+        throw InvalidInputException("settings: must be an object");
+    Document doc;
+    const Mesh none;
+    json c = j;
+    c["type"] = "settings";
+    const Args a(c, none);
+    for (const auto& [key, _] : j.items()) {
+        static const char* known[] = {"weights", "anchor_weight",      "method", "iterations",
+                                      "hard",    "handle_as_boundary", "live"};
+        if (std::find_if(std::begin(known), std::end(known),
+                         [&](const char* k) { return key == k; }) == std::end(known)) {
+            a.fail("unknown setting \"" + key + "\"");
+        }
+    }
+    DeformSettings s;
+    if (a.has("weights"))
+        s.weights = a.choice("weights", kWeights);
+    s.anchor_weight = a.number("anchor_weight", s.anchor_weight);
+    if (!(s.anchor_weight > 0))
+        a.fail("\"anchor_weight\" must be positive");
+    if (a.has("method"))
+        s.method = parse_deformation_method(a.text("method"));
+    s.iterations = a.integer("iterations", s.iterations);
+    if (s.iterations < 1)
+        a.fail("\"iterations\" must be at least 1");
+    s.hard = a.boolean("hard", s.hard);
+    s.handle_as_boundary = a.boolean("handle_as_boundary", s.handle_as_boundary);
+    s.live = a.boolean("live", s.live);
+    return s;
+}
+
+json camera_to_json(const CameraState& c) {
+    return {{"target", {c.target.x(), c.target.y(), c.target.z()}},
+            {"distance", c.distance},
+            {"yaw", c.yaw},
+            {"pitch", c.pitch},
+            {"fov", c.fov}};
+}
+
+CameraState camera_from_json(const json& j) {
+    Document doc;
+    json c = j;
+    if (!c.is_object())
+        throw InvalidInputException("camera: must be an object");
+    c["type"] = "camera";
+    const Mesh none;
+    camera(Args(c, none), none, doc);
+    return doc.camera;
+}
+
+}  // namespace lapedit

@@ -1,0 +1,45 @@
+#pragma once
+
+//! \file Commands: the only way the Document changes. A command is a JSON object with a
+//! "type" and its arguments (docs/session-format.md lists every type). apply_command checks
+//! a command against the mesh and applies it to a Document; the work it implies (a solve, a
+//! membrane, a parameterization, a field) is returned as effects, for the Editor to run in
+//! the background.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/edit/editor_state.h"
+#include "engine/geometry/mesh.h"
+
+namespace lapedit {
+
+using Command = nlohmann::json;
+
+//! What applying a command asks the Editor to compute next.
+struct CommandEffects {
+    bool solve = false;  //!< positions must be solved for the current anchors
+    bool reset_positions = false;
+    bool membrane = false;      //!< run the membrane the command describes
+    bool parameterize = false;  //!< run the parameterization the command describes
+    bool field = false;         //!< the shown field must be recomputed
+    bool screenshot = false;    //!< take the screenshot the command describes
+};
+
+//! Every command type, in the order docs/session-format.md documents them.
+const std::vector<std::string>& command_types();
+
+//! Validates `command` against `mesh` and applies it to `doc`.
+//! \throw InvalidInputException naming the command type and the argument at fault (unknown
+//! type, missing or mistyped argument, vertex id out of range, NaN); `doc` is then unchanged.
+CommandEffects apply_command(const Mesh& mesh, const Command& command, Document& doc);
+
+//! Settings as JSON (the session's "settings" object) and back; unknown keys are an error.
+nlohmann::json settings_to_json(const DeformSettings& settings);
+DeformSettings settings_from_json(const nlohmann::json& json);
+nlohmann::json camera_to_json(const CameraState& camera);
+CameraState camera_from_json(const nlohmann::json& json);
+
+}  // namespace lapedit

@@ -1,0 +1,99 @@
+#pragma once
+
+//! \file The editor's document: everything a Command changes, and so everything undo restores
+//! and a session replays. Plain data, no GL, no ImGui; results of background work (positions,
+//! fields, uvs) are shared immutable arrays, so an undo snapshot costs pointers, not copies.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/geometry/laplacian.h"
+
+namespace lapedit {
+
+enum class AnchorKind { Fixed, Handle };
+
+//! A constrained vertex and where it should go.
+struct Anchor {
+    int vertex = -1;
+    Vector3d target = Vector3d::Zero();
+    AnchorKind kind = AnchorKind::Handle;
+};
+
+enum class DeformationMethod { Laplacian, Bilaplacian, Arap };
+const char* to_string(DeformationMethod method);
+//! \throw InvalidInputException naming the unknown name.
+DeformationMethod parse_deformation_method(const std::string& name);
+
+//! Settings that define the constraint *structure*: changing one refactors in the background.
+struct DeformSettings {
+    Weights weights = Weights::Cotangent;
+    double anchor_weight = 1.0;
+    DeformationMethod method = DeformationMethod::Laplacian;
+    int iterations = 10;              //!< ARAP
+    bool hard = false;                //!< anchors as hard constraints
+    bool handle_as_boundary = false;  //!< ROI: handle without its Laplacian row
+    bool live = true;                 //!< solve on every move, or only on `update` (SPACE)
+};
+
+enum class FieldKind { None, MeanCurvature, NaiveCurvature, Function, Eigenvector, Distortion };
+const char* to_string(FieldKind kind);
+FieldKind parse_field_kind(const std::string& name);
+
+enum class RangeMode { Auto, Percentile, Manual };
+
+//! Which scalar field is shown and how it maps to colours.
+struct FieldSettings {
+    FieldKind kind = FieldKind::None;
+    int eigen_index = 1;               //!< which eigenvector (0 = the constant one)
+    std::string colormap = "viridis";  //!< viridis | coolwarm | reds | three_channel
+    RangeMode range = RangeMode::Auto;
+    double percentile = 2.0;  //!< clip this percentage at both ends
+    double min = 0, max = 1;  //!< manual range
+    bool interpolate = true;  //!< function painting: show the harmonic interpolation
+};
+
+//! How the mesh is drawn.
+struct ViewSettings {
+    bool uv_view = false;  //!< the 2D parameterization instead of the surface
+    bool checker = false;  //!< checkerboard texture through the uvs
+    bool wireframe = false;
+    bool flat = false;
+};
+
+//! Orbit camera: looks at `target` from `distance`, yaw/pitch in degrees.
+struct CameraState {
+    Vector3d target = Vector3d::Zero();
+    double distance = 3.0;
+    double yaw = 0, pitch = 0;
+    double fov = 45.0;    //!< vertical, degrees
+    bool fitted = false;  //!< false: frame the mesh when first drawn
+};
+
+//! Everything a Command changes. Copied for undo (the heavy arrays are shared).
+struct Document {
+    std::vector<Anchor> anchors;
+    std::vector<int> roi;  //!< ascending; empty = the whole mesh is free
+    DeformSettings deform;
+    FieldSettings field;
+    ViewSettings view;
+    CameraState camera;
+    //! Painted function values, #V, NaN where unknown; empty until something is painted.
+    std::shared_ptr<const VectorXd> function_values;
+    //! Current positions (#V by 3) and normals; null = the rest pose.
+    std::shared_ptr<const MatrixXd> positions, normals;
+    //! The last parameterization (#V by 2) and the faces it kept (the seed cut removes two).
+    std::shared_ptr<const MatrixXd> uv;
+    std::shared_ptr<const MatrixXi> uv_faces;
+    //! Vertices the last membrane held fixed (drawn red, the rest yellow).
+    std::vector<int> membrane_fixed;
+    //! The field being shown, #V; null when none or not computed yet.
+    std::shared_ptr<const VectorXd> field_values;
+
+    //! Index into anchors of the anchor on `vertex`, or -1.
+    int find_anchor(int vertex) const;
+};
+
+}  // namespace lapedit

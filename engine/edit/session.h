@@ -1,0 +1,62 @@
+#pragma once
+
+//! \file Session files: the mesh reference, the settings and camera at the start, and the
+//! ordered commands (docs/session-format.md). Saved atomically; loaded with every error named
+//! (not JSON, wrong format, newer version, unknown command at index i, ...).
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/edit/commands.h"
+
+namespace lapedit {
+
+inline constexpr const char* kSessionFormat = "lapedit-session";
+inline constexpr int kSessionVersion = 1;
+
+//! Which mesh file a session was recorded on.
+struct MeshReference {
+    std::string path;  //!< as written: relative paths are relative to the session file
+    int vertices = 0;
+    int faces = 0;
+    std::string sha256;  //!< of the file's bytes; empty = not checked
+};
+
+struct Session {
+    MeshReference mesh;
+    DeformSettings settings;
+    CameraState camera;
+    bool has_camera = false;  //!< false: frame the mesh
+    std::vector<Command> commands;
+};
+
+nlohmann::json session_to_json(const Session& session);
+
+//! \throw InvalidInputException naming the field at fault: format, version (a newer one is
+//! refused), settings, camera, commands[i] not an object or of unknown type.
+Session session_from_json(const nlohmann::json& json);
+
+//! Writes the session through a temporary file and a rename.
+void save_session(const Session& session, const std::string& path);
+
+//! \throw IOException if the file cannot be read or is not JSON (with the parser's position),
+//! InvalidInputException as session_from_json (prefixed with the file name).
+Session load_session(const std::string& path);
+
+//! The mesh file a session refers to, resolved against the session file's directory.
+std::string resolve_mesh_path(const Session& session, const std::string& session_path);
+
+//! Checks that `mesh` (read from `mesh_path`) is the one the session was recorded on: vertex
+//! and face counts, then the SHA-256 of the file unless `force`.
+//! \throw InvalidInputException saying what differs (and that --force skips the hash check).
+void check_session_mesh(const Session& session, const Mesh& mesh, const std::string& mesh_path,
+                        bool force);
+
+//! Applies every command to a scratch document without computing anything, so that a bad
+//! command is found before anything changes.
+//! \throw InvalidInputException "command i (type): ..." for the first bad one.
+void validate_session_commands(const Session& session, const Mesh& mesh);
+
+}  // namespace lapedit
