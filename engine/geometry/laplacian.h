@@ -12,6 +12,14 @@
 //! - normalized form L = I − D⁻¹W: 1 on the diagonal, −w_ij / Σ_k w_ik off it; the seed's
 //!   δ = L·V. Not symmetric. Used by the seed's least-squares editing.
 //! An isolated vertex (no incident face) gets an all-zero row and column in every form.
+//!
+//! Every form is assembled in one pass over the faces (cotangent) or the edges (uniform) into
+//! triplets, summed by setFromTriplets. The off-diagonal pattern is exactly the edge set: a
+//! weight that sums to 0 (the diagonals of a right isosceles grid) stays as an explicit zero,
+//! so the pattern depends on the connectivity only. The forms with a diagonal store it for
+//! every vertex that has an edge.
+//! A face has "zero area" when twice its area is at most 1e-13 times its longest edge squared
+//! (zero up to the rounding of the cross product).
 
 #include "engine/geometry/mesh.h"
 
@@ -22,7 +30,8 @@ enum class Weights { Uniform, Cotangent };
 //! Options of the weight computation.
 struct WeightOptions {
     Weights weights = Weights::Cotangent;
-    //! Clamp each cotangent weight from below at `clamp_min` (off by default).
+    //! Clamp each cotangent weight from below at `clamp_min` (off by default). The summed edge
+    //! weight w_ij is clamped, not the two half-terms; uniform weights are never clamped.
     bool clamp = false;
     double clamp_min = 0.0;
 };
@@ -36,14 +45,20 @@ const char* to_string(Weights weights);
 SparseMatrix weight_matrix(const Mesh& mesh, const WeightOptions& options = {});
 
 //! D − W.
+//! \throw InvalidInputException if a face has zero area and cotangent weights are asked for.
 SparseMatrix symmetric_laplacian(const Mesh& mesh, const WeightOptions& options = {});
 
-//! I − D⁻¹W (1 on the diagonal).
-//! \throw InvalidInputException if a vertex's weights sum to zero or less (possible with
-//! unclamped cotangent weights on badly shaped meshes; the message names the vertex).
+//! I − D⁻¹W (1 on the diagonal). An isolated vertex's row is all zero, its diagonal included.
+//! A vertex's cotangent weights always sum to a positive value, even when some are negative:
+//! each incident face adds (cot β + cot γ) / 2 = sin α / (2 sin β sin γ) > 0, α its angle at
+//! the vertex, and clamping only raises weights. The check is a guard against rounding.
+//! \throw InvalidInputException if a vertex's weights sum to zero or less (the message names
+//! the vertex), or, with cotangent weights, if a face has zero area (the message names the face).
 SparseMatrix normalized_laplacian(const Mesh& mesh, const WeightOptions& options = {});
 
 //! Cotangents of the three corner angles of each face: #F by 3, column k the angle at corner k.
+//! cot = (a·b) / |a×b| with a, b the two edges leaving the corner.
+//! \throw InvalidInputException if a face has zero area (the message names the face).
 MatrixXd face_cotangents(const Mesh& mesh);
 
 //! Area of each face, #F.
@@ -54,6 +69,8 @@ enum class MassType { Barycentric, MixedVoronoi };
 //! Per-vertex area (#V): a third of the incident faces' areas (barycentric), or the mixed
 //! Voronoi area of Meyer et al. 2003 (Voronoi region for non-obtuse triangles, half / quarter
 //! of the area at the obtuse / other corners of obtuse ones). Both sum to the total area.
+//! A zero-area face contributes nothing (no exception: it has no area to share). Right
+//! triangles take the Voronoi branch (the circumcentre is on the hypotenuse).
 VectorXd vertex_areas(const Mesh& mesh, MassType type = MassType::MixedVoronoi);
 
 //! Diagonal mass matrix diag(vertex_areas). Isolated vertices get mass 0.
