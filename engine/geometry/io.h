@@ -33,15 +33,21 @@ Mesh read_stl(std::istream& in, const std::string& name);
 
 //! Writes OFF, OBJ or PLY (ascii) by extension. When `uv` (#V by 2) is given and the format is
 //! OBJ, it is written as `vt` lines and faces refer to it as `f v/vt`.
-//! \throw IOException if the extension is unknown or the file cannot be written.
+//! The file is written with write_file_atomically().
+//! \throw IOException if the extension is unknown or the file cannot be written;
+//! InvalidInputException if `uv` is given for OBJ but is not #V by 2 or not finite.
 void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv = nullptr);
 
-//! Writes with full double precision (max_digits10), so a round trip is exact.
+//! Writes every double in the shortest form that reads back as exactly the same value
+//! (std::to_chars; never more than max_digits10 digits), so a round trip is bit-exact.
+//! \throw IOException if the stream fails; write_obj: InvalidInputException for a bad `uv`.
 void write_off(const Mesh& mesh, std::ostream& out);
 void write_obj(const Mesh& mesh, std::ostream& out, const MatrixXd* uv = nullptr);
 void write_ply(const Mesh& mesh, std::ostream& out);
 
-//! Writes `contents` to `path` through a temporary file and a rename.
+//! Writes `contents` to `path` through a temporary file `path.tmp-XXXXXX` in the same
+//! directory, flushed to disk and renamed over `path` (an existing file keeps its permissions).
+//! On failure the temporary is removed and an existing `path` is left untouched.
 //! \throw IOException naming the path if it cannot.
 void write_file_atomically(const std::string& path, const std::string& contents);
 
