@@ -80,6 +80,9 @@ void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv) {
         case Format::Ply:
             return write_file_atomically(path, io_detail::ply_text(mesh));
         case Format::Stl:
+            throw IOException(std::string(__func__) + ": STL is read-only here, cannot write " +
+                              io_detail::quote(path, path.size()) +
+                              " (expected .off, .obj or .ply)");
         case Format::Unknown:
             break;
     }

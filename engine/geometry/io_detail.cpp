@@ -125,6 +125,8 @@ std::string message(const char* who, const std::string& name, const std::string&
 }
 
 std::string message(const char* who, const std::string& name, int line, const std::string& what) {
+    if (line <= 0)
+        return message(who, name, what);
     return std::string(who) + ": " + name + ":" + std::to_string(line) + ": " + what;
 }
 

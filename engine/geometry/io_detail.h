@@ -68,7 +68,7 @@ std::string quote(std::string_view s, std::size_t max_length = 60);
 
 //! Formats "who: name: what".
 std::string message(const char* who, const std::string& name, const std::string& what);
-//! Formats "who: name:line: what".
+//! Formats "who: name:line: what" ("who: name: what" for line 0, before the first line).
 std::string message(const char* who, const std::string& name, int line, const std::string& what);
 
 //! Reads the whole stream.

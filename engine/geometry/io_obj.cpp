@@ -50,8 +50,12 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
             while (next_token(it, token)) {
                 double x = 0;
                 if (!parse_double(token, x)) {
-                    count = -1;
-                    break;
+                    if (count < 3)
+                        break;
+                    throw IOException(message(kWho, name, lines.line_number(),
+                                              "unexpected " + quote(token) +
+                                                  " after the vertex coordinates in " +
+                                                  quote(values)));
                 }
                 if (count < 3) {
                     if (!std::isfinite(x)) {

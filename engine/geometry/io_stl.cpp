@@ -177,7 +177,7 @@ Mesh parse_ascii(std::string_view text, const std::string& name) {
         }
         if (corners.size() < 9) {
             tokens.fail("facet " + std::to_string(facet) + " has " +
-                        std::to_string(corners.size() / 3) + " vertices, expected 3");
+                        std::to_string(corners.size() / 3) + " vertices, expected at least 3");
         }
         // A loop of more than three corners (not in the standard) is fan-triangulated.
         for (std::size_t c = 3; c + 3 < corners.size(); c += 3) {
