@@ -12,7 +12,8 @@ namespace lapedit {
 //! Which sparse Cholesky does the work. See docs/solvers.md for the measurements behind the
 //! default.
 enum class SolverBackend {
-    Cholmod,        //!< SuiteSparse CHOLMOD (supernodal, through Eigen's CholmodSupport).
+    Cholmod,        //!< SuiteSparse CHOLMOD through its C API (supernodal or simplicial, as
+                    //!< CHOLMOD chooses), with lapedit's own sweeps and rank-1 updates.
     SimplicialLLT,  //!< Eigen's SimplicialLLT, with lapedit's own multi-column sweeps.
 };
 
@@ -20,6 +21,20 @@ const char* to_string(SolverBackend backend);
 
 //! The backend used when none is named (chosen by measurement, docs/solvers.md).
 SolverBackend default_solver_backend();
+
+//! How solve() runs its triangular sweeps. The default is right for every use; the others are
+//! there for tests and benchmarks (docs/solvers.md has the figures).
+enum class SolveKernel {
+    Auto,      //!< Parallel when the factor is large enough to pay for a thread, else Serial.
+    Parallel,  //!< lapedit's one-pass sweeps, two subtrees of the elimination tree on two
+               //!< threads; bitwise the same result as Serial.
+    Serial,    //!< lapedit's one-pass sweeps (all right-hand sides per factor entry) on one
+               //!< thread.
+    Backend,   //!< the backend's own solve: Eigen's SimplicialLLT::solve (one pass per column)
+               //!< or cholmod_solve2 (BLAS on the supernodes).
+};
+
+const char* to_string(SolveKernel kernel);
 
 //! Cholesky factorization A = P'LL'P of a symmetric positive definite matrix, computed once and
 //! reused for any number of solves. Moving a handle only calls solve().
@@ -45,7 +60,26 @@ public:
 
     //! X = A⁻¹B for B #n by k, all k columns in one sweep over the factor.
     //! \throw SolverException if not ready() or B has the wrong number of rows.
+    //! Safe to call from several threads at once (except with SolveKernel::Backend on
+    //! CHOLMOD, which serialises on an internal lock).
     MatrixXd solve(const MatrixXd& B) const;
+
+    //! solve() with a chosen kernel (tests and benchmarks).
+    MatrixXd solve(const MatrixXd& B, SolveKernel kernel) const;
+
+    //! Adds `delta` to A(row, row) by a rank-1 update (delta > 0) or downdate (delta < 0) of
+    //! the factor instead of refactoring: adding or removing a soft anchor of weight w is
+    //! delta = ±w². Cost is proportional to the path from the row to the root of the
+    //! elimination tree (plus one copy of the factor for the sweeps), not to a factorization.
+    //! 	hrow SolverException if the backend is not Cholmod, not ready(), row is out of
+    //! range, or a downdate leaves the matrix not positive definite (then ready() is false
+    //! and refactor() is needed).
+    void update_diagonal(int row, double delta);
+
+    //! Entries of the factor L that the sweeps stream (0 if not ready()).
+    long long factor_nonzeros() const;
+    //! Bytes one triangular sweep reads from the factor (values, row ids, column pointers).
+    long long factor_bytes() const;
 
     bool ready() const;
     int rows() const;

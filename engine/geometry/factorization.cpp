@@ -1,0 +1,404 @@
+#include "engine/geometry/factorization.h"
+
+#include <cholmod.h>
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <cmath>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/factorization_sweep.h"
+
+namespace lapedit {
+
+namespace {
+
+using EigenLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
+
+// Below this many factor entries a solve takes tens of microseconds, about what starting a
+// thread costs, so Auto stays serial (docs/solvers.md, "threads").
+constexpr long long parallel_min_nonzeros = 150000;
+
+std::string size_text(const SparseMatrix& A) {
+    return std::to_string(A.rows()) + " by " + std::to_string(A.cols());
+}
+
+// CHOLMOD reads Eigen's compressed column storage in place: no copy of A.
+cholmod_sparse cholmod_view(const SparseMatrix& A) {
+    cholmod_sparse s{};
+    s.nrow = static_cast<size_t>(A.rows());
+    s.ncol = static_cast<size_t>(A.cols());
+    s.nzmax = static_cast<size_t>(A.nonZeros());
+    s.p = const_cast<int*>(A.outerIndexPtr());
+    s.i = const_cast<int*>(A.innerIndexPtr());
+    s.nz = nullptr;
+    s.x = const_cast<double*>(A.valuePtr());
+    s.z = nullptr;
+    s.stype = -1;  // symmetric, lower triangle used
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 0;  // Eigen does not promise sorted rows after every operation
+    s.packed = 1;
+    return s;
+}
+
+}  // namespace
+
+const char* to_string(SolverBackend backend) {
+    switch (backend) {
+        case SolverBackend::Cholmod: return "cholmod";
+        case SolverBackend::SimplicialLLT: return "simplicial_llt";
+    }
+    return "unknown";
+}
+
+const char* to_string(SolveKernel kernel) {
+    switch (kernel) {
+        case SolveKernel::Auto: return "auto";
+        case SolveKernel::Parallel: return "parallel";
+        case SolveKernel::Serial: return "serial";
+        case SolveKernel::Backend: return "backend";
+    }
+    return "unknown";
+}
+
+SolverBackend default_solver_backend() { return SolverBackend::Cholmod; }
+
+struct Factorization::Impl {
+    explicit Impl(SolverBackend b) : backend(b) {
+        if (backend == SolverBackend::Cholmod) {
+            cholmod_start(&common);
+            common.print = 0;  // failures are reported by exceptions, not on stdout
+        }
+    }
+    ~Impl() {
+        if (backend == SolverBackend::Cholmod) {
+            drop_cholmod_factors();
+            cholmod_free_dense(&X, &common);
+            cholmod_free_dense(&Y, &common);
+            cholmod_free_dense(&E, &common);
+            cholmod_finish(&common);
+        }
+    }
+    Impl(const Impl&) = delete;
+    Impl& operator=(const Impl&) = delete;
+
+    void drop_cholmod_factors() {
+        cholmod_free_factor(&L_updated, &common);
+        cholmod_free_factor(&L, &common);
+    }
+
+    void check_input(const SparseMatrix& A, const char* who) const {
+        if (A.rows() != A.cols()) {
+            throw InvalidInputException(std::string(who) + ": matrix is " + size_text(A) +
+                                        ", not square");
+        }
+        for (int j = 0; j < A.outerSize(); ++j) {
+            for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
+                if (!std::isfinite(it.value())) {
+                    throw InvalidInputException(std::string(who) + ": entry (" +
+                                                std::to_string(it.row()) + ", " +
+                                                std::to_string(j) + ") is not finite");
+                }
+            }
+        }
+    }
+
+    bool same_pattern(const SparseMatrix& A) const {
+        if (A.rows() != n || A.nonZeros() != static_cast<Eigen::Index>(pattern_inner.size())) {
+            return false;
+        }
+        return std::equal(pattern_outer.begin(), pattern_outer.end(), A.outerIndexPtr()) &&
+               std::equal(pattern_inner.begin(), pattern_inner.end(), A.innerIndexPtr());
+    }
+
+    void analyze(const SparseMatrix& A, const char* who) {
+        ready = false;
+        analyzed = false;
+        sweep.clear();
+        llt.reset();
+        if (backend == SolverBackend::Cholmod) drop_cholmod_factors();
+        n = static_cast<int>(A.rows());
+        pattern_outer.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+        pattern_inner.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+        if (n == 0) {
+            analyzed = true;
+            return;
+        }
+        if (backend == SolverBackend::SimplicialLLT) {
+            llt = std::make_unique<EigenLLT>();
+            llt->analyzePattern(A);
+            if (llt->info() != Eigen::Success) {
+                throw SolverException(std::string(who) + ": symbolic analysis failed");
+            }
+        } else {
+            cholmod_sparse view = cholmod_view(A);
+            L = cholmod_analyze(&view, &common);
+            if (!L || common.status < CHOLMOD_OK) {
+                throw SolverException(std::string(who) + ": CHOLMOD analysis failed (status " +
+                                      std::to_string(common.status) + ")");
+            }
+        }
+        analyzed = true;
+    }
+
+    void factorize(const SparseMatrix& A, const char* who) {
+        ready = false;
+        sweep.clear();
+        if (backend == SolverBackend::Cholmod) cholmod_free_factor(&L_updated, &common);
+        if (n == 0) {
+            ready = true;
+            return;
+        }
+        const std::string not_pd = std::string(who) + ": matrix is not positive definite";
+        // A positive definite matrix has a positive diagonal: name the first row that has not.
+        a_diag.assign(n, 0.0);
+        for (int j = 0; j < n; ++j) {
+            for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
+                if (it.row() == j) a_diag[j] = it.value();
+            }
+            if (!(a_diag[j] > 0.0)) {
+                throw SolverException(not_pd + " (A(" + std::to_string(j) + ", " +
+                                      std::to_string(j) + ") = " + std::to_string(a_diag[j]) +
+                                      " is not positive)");
+            }
+        }
+        if (backend == SolverBackend::SimplicialLLT) {
+            llt->factorize(A);
+            if (llt->info() != Eigen::Success) {
+                throw SolverException(not_pd + " (SimplicialLLT found a non-positive pivot)");
+            }
+            const SparseMatrix& factor = llt->matrixL().nestedExpression();
+            try {
+                sweep.build(n, factor.outerIndexPtr(), factor.innerNonZeroPtr(),
+                            factor.innerIndexPtr(), factor.valuePtr(),
+                            llt->permutationPinv().indices().data(), false, a_diag.data());
+            } catch (const SolverException& e) {
+                throw SolverException(std::string(who) + ": " + e.what());
+            }
+        } else {
+            cholmod_sparse view = cholmod_view(A);
+            const int ok = cholmod_factorize(&view, L, &common);
+            if (!ok || common.status == CHOLMOD_NOT_POSDEF || L->minor < L->n) {
+                throw SolverException(not_pd + " (CHOLMOD: pivot " + std::to_string(L->minor) +
+                                      " of " + std::to_string(n) +
+                                      " in the permuted order is not positive)");
+            }
+            if (common.status < CHOLMOD_OK) {
+                throw SolverException(std::string(who) + ": CHOLMOD factorization failed " +
+                                      "(status " + std::to_string(common.status) + ")");
+            }
+            build_sweep_from_cholmod(L, who);
+        }
+        ready = true;
+    }
+
+    // Our sweeps need a simplicial factor; a supernodal one is converted on a copy, so L keeps
+    // its supernodal symbolic analysis for the next refactor().
+    void build_sweep_from_cholmod(cholmod_factor* F, const char* who) {
+        cholmod_factor* simplicial = F;
+        if (F->is_super) {
+            simplicial = cholmod_copy_factor(F, &common);
+            if (!simplicial ||
+                !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, simplicial, &common)) {
+                cholmod_free_factor(&simplicial, &common);
+                throw SolverException(std::string(who) + ": out of memory converting the factor");
+            }
+        }
+        try {
+            // Simplicial CHOLMOD columns may have slack: always read their counts from nz.
+            sweep.build(n, static_cast<const int*>(simplicial->p),
+                        static_cast<const int*>(simplicial->nz),
+                        static_cast<const int*>(simplicial->i),
+                        static_cast<const double*>(simplicial->x),
+                        static_cast<const int*>(simplicial->Perm), !simplicial->is_ll,
+                        a_diag.data());
+        } catch (const SolverException& e) {
+            if (simplicial != F) cholmod_free_factor(&simplicial, &common);
+            throw SolverException(std::string(who) + ": " + e.what());
+        }
+        if (simplicial != F) cholmod_free_factor(&simplicial, &common);
+        const int* perm = static_cast<const int*>(F->Perm);
+        inverse_perm.resize(n);
+        for (int i = 0; i < n; ++i) inverse_perm[perm[i]] = i;
+    }
+
+    MatrixXd cholmod_solve(const MatrixXd& B) const {
+        std::lock_guard<std::mutex> lock(solve_mutex);
+        cholmod_dense b{};
+        b.nrow = static_cast<size_t>(B.rows());
+        b.ncol = static_cast<size_t>(B.cols());
+        b.nzmax = b.nrow * b.ncol;
+        b.d = b.nrow;
+        b.x = const_cast<double*>(B.data());
+        b.xtype = CHOLMOD_REAL;
+        b.dtype = CHOLMOD_DOUBLE;
+        cholmod_factor* F = L_updated ? L_updated : L;
+        if (!cholmod_solve2(CHOLMOD_A, F, &b, nullptr, &X, nullptr, &Y, &E, &common)) {
+            throw SolverException("Factorization::solve: cholmod_solve2 failed (status " +
+                                  std::to_string(common.status) + ")");
+        }
+        return Eigen::Map<const MatrixXd>(static_cast<const double*>(X->x), B.rows(),
+                                          B.cols());
+    }
+
+    SolverBackend backend;
+    int n = 0;
+    bool analyzed = false;
+    bool ready = false;
+    std::vector<int> pattern_outer, pattern_inner;  // of the analysed A, to check refactor()
+    std::vector<double> a_diag;                     // diagonal of the factored A
+    detail::SweepFactor sweep;
+
+    std::unique_ptr<EigenLLT> llt;
+
+    // CHOLMOD state. solve2 reuses its workspaces X, Y, E between calls.
+    mutable cholmod_common common{};
+    cholmod_factor* L = nullptr;          // analysis + numeric factor of the last A
+    cholmod_factor* L_updated = nullptr;  // simplicial LDLᵀ after update_diagonal()
+    std::vector<int> inverse_perm;        // row of A -> row of the permuted system
+    mutable std::mutex solve_mutex;
+    mutable cholmod_dense* X = nullptr;
+    mutable cholmod_dense* Y = nullptr;
+    mutable cholmod_dense* E = nullptr;
+};
+
+Factorization::Factorization(SolverBackend backend) : impl_(std::make_unique<Impl>(backend)) {}
+Factorization::~Factorization() = default;
+Factorization::Factorization(Factorization&&) noexcept = default;
+Factorization& Factorization::operator=(Factorization&&) noexcept = default;
+
+void Factorization::compute(const SparseMatrix& A) {
+    constexpr const char* who = "Factorization::compute";
+    impl_->ready = false;
+    impl_->check_input(A, who);
+    if (!A.isCompressed()) {
+        SparseMatrix compressed = A;
+        compressed.makeCompressed();
+        compute(compressed);
+        return;
+    }
+    impl_->analyze(A, who);
+    impl_->factorize(A, who);
+}
+
+void Factorization::refactor(const SparseMatrix& A) {
+    constexpr const char* who = "Factorization::refactor";
+    impl_->ready = false;
+    if (!impl_->analyzed) {
+        throw SolverException(std::string(who) + ": no symbolic analysis (call compute() first)");
+    }
+    impl_->check_input(A, who);
+    if (!A.isCompressed()) {
+        SparseMatrix compressed = A;
+        compressed.makeCompressed();
+        refactor(compressed);
+        return;
+    }
+    if (A.rows() != impl_->n) {
+        throw SolverException(std::string(who) + ": matrix is " + size_text(A) +
+                              " but the analysis is for " + std::to_string(impl_->n) + " by " +
+                              std::to_string(impl_->n));
+    }
+    if (!impl_->same_pattern(A)) {
+        throw SolverException(std::string(who) +
+                              ": sparsity pattern differs from the analysed one (call compute())");
+    }
+    impl_->factorize(A, who);
+}
+
+MatrixXd Factorization::solve(const MatrixXd& B) const { return solve(B, SolveKernel::Auto); }
+
+MatrixXd Factorization::solve(const MatrixXd& B, SolveKernel kernel) const {
+    if (!ready()) {
+        throw SolverException(
+            "Factorization::solve: nothing is factored (compute() was not called or failed)");
+    }
+    if (B.rows() != impl_->n) {
+        throw SolverException("Factorization::solve: right-hand side has " +
+                              std::to_string(B.rows()) + " rows, the matrix " +
+                              std::to_string(impl_->n));
+    }
+    if (impl_->n == 0 || B.cols() == 0) return MatrixXd::Zero(B.rows(), B.cols());
+    switch (kernel) {
+        case SolveKernel::Backend:
+            if (impl_->backend == SolverBackend::SimplicialLLT) return impl_->llt->solve(B);
+            return impl_->cholmod_solve(B);
+        case SolveKernel::Serial: return impl_->sweep.solve(B, false);
+        case SolveKernel::Parallel: return impl_->sweep.solve(B, true);
+        case SolveKernel::Auto: break;
+    }
+    const bool parallel = std::thread::hardware_concurrency() >= 2 &&
+                          impl_->sweep.nonzeros() >= parallel_min_nonzeros;
+    return impl_->sweep.solve(B, parallel);
+}
+
+void Factorization::update_diagonal(int row, double delta) {
+    constexpr const char* who = "Factorization::update_diagonal";
+    Impl& m = *impl_;
+    if (m.backend != SolverBackend::Cholmod) {
+        throw SolverException(std::string(who) + ": the " + to_string(m.backend) +
+                              " backend has no rank-1 update; refactor() instead");
+    }
+    if (!m.ready) throw SolverException(std::string(who) + ": nothing is factored");
+    if (row < 0 || row >= m.n) {
+        throw InvalidInputException(std::string(who) + ": row " + std::to_string(row) +
+                                    " is out of range [0, " + std::to_string(m.n) + ")");
+    }
+    if (!std::isfinite(delta)) {
+        throw InvalidInputException(std::string(who) + ": delta is not finite");
+    }
+    if (delta == 0.0) return;
+
+    m.ready = false;  // until the factor and the sweeps agree again
+    m.sweep.clear();
+    if (!m.L_updated) {
+        m.L_updated = cholmod_copy_factor(m.L, &m.common);
+        if (!m.L_updated ||
+            !cholmod_change_factor(CHOLMOD_REAL, 0, 0, 1, 1, m.L_updated, &m.common)) {
+            cholmod_free_factor(&m.L_updated, &m.common);
+            throw SolverException(std::string(who) + ": out of memory converting the factor");
+        }
+    }
+    // C = sqrt|delta| e_row, in the permuted order of L as cholmod_updown expects.
+    cholmod_sparse* C = cholmod_allocate_sparse(static_cast<size_t>(m.n), 1, 1, 1, 1, 0,
+                                                CHOLMOD_REAL, &m.common);
+    if (!C) throw SolverException(std::string(who) + ": out of memory");
+    static_cast<int*>(C->p)[0] = 0;
+    static_cast<int*>(C->p)[1] = 1;
+    static_cast<int*>(C->i)[0] = m.inverse_perm[row];
+    static_cast<double*>(C->x)[0] = std::sqrt(std::abs(delta));
+    const int ok = cholmod_updown(delta > 0 ? 1 : 0, C, m.L_updated, &m.common);
+    cholmod_free_sparse(&C, &m.common);
+    if (!ok || m.common.status == CHOLMOD_NOT_POSDEF) {
+        cholmod_free_factor(&m.L_updated, &m.common);
+        throw SolverException(std::string(who) + ": downdate of row " + std::to_string(row) +
+                              " leaves the matrix not positive definite (refactor() needed)");
+    }
+    m.a_diag[row] += delta;
+    try {
+        m.build_sweep_from_cholmod(m.L_updated, who);
+    } catch (const SolverException&) {
+        cholmod_free_factor(&m.L_updated, &m.common);
+        throw;
+    }
+    m.ready = true;
+}
+
+// A moved-from Factorization has no Impl; it reports not ready.
+bool Factorization::ready() const { return impl_ && impl_->ready; }
+int Factorization::rows() const { return impl_ ? impl_->n : 0; }
+SolverBackend Factorization::backend() const { return impl_->backend; }
+long long Factorization::factor_nonzeros() const {
+    return impl_->ready ? impl_->sweep.nonzeros() : 0;
+}
+long long Factorization::factor_bytes() const {
+    return impl_->ready ? impl_->sweep.factor_bytes() : 0;
+}
+
+}  // namespace lapedit

@@ -1,0 +1,80 @@
+#pragma once
+
+//! \file Private to factorization.cpp: lapedit's own triangular sweeps over a simplicial
+//! Cholesky factor, for all right-hand sides in one pass and on two threads.
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/geometry/types.h"
+
+namespace lapedit::detail {
+
+//! A lower-triangular Cholesky factor L of P A Pᵀ in lapedit's own layout, ready for
+//! multi-column forward and backward sweeps.
+//!
+//! The columns are renumbered (a topological order of the elimination tree, so L stays
+//! lower triangular with the same entries) such that two disjoint unions of subtrees come
+//! first, [0, n1) and [n1, n1 + n2), and the remaining top part T last. Columns of the first
+//! part only touch rows of the first part and of T, those of the second part only rows of the
+//! second part and of T, so the two parts are swept on two threads without locks. Within
+//! every column the rows are ascending, and the rows in T come last (split_ marks where).
+class SweepFactor {
+public:
+    //! Copies a simplicial factor in compressed-column form. Column j holds its diagonal
+    //! first, then ascending rows, at p[j] .. p[j] + count(j), count(j) = nz ? nz[j] :
+    //! p[j+1] - p[j]. With `ldl`, the diagonal holds D(j,j) of an LDLᵀ factor with unit L,
+    //! converted here to LLᵀ. perm[i] is the row of A that is row i of P A Pᵀ (null:
+    //! identity). a_diag[r] is A(r, r), for the singularity test.
+    //! \throw SolverException if a pivot L(j,j)² is not finite or not above
+    //! pivot_tolerance · A(j,j) of the permuted matrix: the matrix is (numerically) singular.
+    //! The message names the pivot and has no function name (the caller adds its own).
+    void build(int n, const int* p, const int* nz, const int* rows, const double* values,
+               const int* perm, bool ldl, const double* a_diag);
+
+    //! Relative pivot below which a factorization counts as singular. A singular positive
+    //! semi-definite matrix (a Laplacian without a pinned vertex) ends in a pivot of
+    //! rounding size, 1e-16 relative, which LLᵀ codes accept as positive.
+    static constexpr double pivot_tolerance = 1e-12;
+
+    void clear();
+    bool empty() const { return n_ == 0 && diag_.empty(); }
+    int rows() const { return n_; }
+
+    //! Off-diagonal plus diagonal entries of L.
+    std::int64_t nonzeros() const { return static_cast<std::int64_t>(values_.size()) + n_; }
+
+    //! Bytes one sweep reads from the factor (values, row indices, column pointers, diagonal).
+    std::int64_t factor_bytes() const;
+
+    //! Sizes of the two independent parts and of the top part (for tests and benchmarks).
+    int part1() const { return n1_; }
+    int part2() const { return n2_; }
+    int top() const { return n_ - n1_ - n2_; }
+
+    //! X = A⁻¹B. With `parallel`, the two parts go to two threads; the result is bitwise the
+    //! same as the serial sweep because every row sees its updates in the same order.
+    MatrixXd solve(const MatrixXd& B, bool parallel) const;
+
+private:
+    template <int K>
+    void solve_block(double* y, bool parallel) const;
+    template <int K>
+    void forward(double* y, int c0, int c1, bool interior_only) const;
+    template <int K>
+    void forward_top_rows(double* y, int c0, int c1) const;
+    template <int K>
+    void backward(double* y, int c0, int c1) const;
+
+    int n_ = 0;
+    int n1_ = 0;
+    int n2_ = 0;
+    std::vector<int> perm_;     // row i of the permuted system is row perm_[i] of A
+    std::vector<double> diag_;  // L(j,j)
+    std::vector<int> colptr_;   // #n+1 off-diagonal entries of column j at colptr_[j] ..
+    std::vector<int> split_;    // .. colptr_[j+1]; rows in T from split_[j] on
+    std::vector<int> rows_;
+    std::vector<double> values_;
+};
+
+}  // namespace lapedit::detail
