@@ -17,7 +17,7 @@ Mesh submesh(const Mesh& mesh, const std::vector<int>& face_ids);
 //! Ascending ids of the faces not in `removed`.
 std::vector<int> complement_faces(int num_faces, const std::vector<int>& removed);
 
-//! Number of connected components that hold at least one face, and one vertex of each.
+//! One vertex of each connected component that holds at least one face.
 std::vector<int> face_component_examples(const Mesh& mesh);
 
 //! \throw TopologyException naming `who` if the mesh's faces form more than one component.

@@ -178,7 +178,8 @@ TEST(SeedParameterization, equals_the_documents_overwritten_rows_square_system) 
     // The document: normalized umbrella Laplacian of the mesh without the two faces, the four
     // rows overwritten by identity rows, zero deltas elsewhere; solved here by sparse LU.
     const Mesh mesh = icosphere(2);
-    const ParameterizationResult r = seed_parameterization(mesh, 5, 6);
+    const ParameterizationResult r =
+        seed_parameterization(mesh, 5, mesh.topology().neighbors(5).back());
     const SeedCut& c = *r.seed_cut;
     const int n = mesh.num_vertices();
     const auto nbrs = neighbour_sets(n, r.faces);
@@ -425,6 +426,35 @@ TEST(HarmonicParameterization, homer_through_a_disk_cut) {
     }
 }
 
+TEST(HarmonicParameterization, tutte_embeds_real_disk_meshes_with_their_own_boundary) {
+    // Tutte / Floater: positive weights and a strictly convex boundary (the circle) give an
+    // embedding of any disk triangulation. Cotangent weights carry no such guarantee on meshes
+    // with obtuse triangles: measured.
+    for (const std::string name : {"lion-head.off", "nefertiti.off", "three_peaks.off"}) {
+        const Mesh mesh = read_mesh(test::cgal_mesh_path(name));
+        ASSERT_EQ(mesh.topology().boundary_loops.size(), 1u) << name;
+        ASSERT_EQ(mesh.euler_characteristic(), 1) << name;
+        HarmonicOptions options;
+        options.shape = BoundaryShape::Circle;
+        options.weights = Weights::Uniform;
+        const ParameterizationResult tutte = harmonic_parameterization(mesh, options);
+        EXPECT_FALSE(tutte.disk_cut);
+        EXPECT_EQ(tutte.face_ids.size(), static_cast<size_t>(mesh.num_faces()));
+        EXPECT_EQ(count_non_positive(tutte.uv, tutte.faces), 0) << name;
+        EXPECT_LT(umbrella_residual(tutte.uv, tutte.faces, tutte.pinned), 1e-10) << name;
+        options.weights = Weights::Cotangent;
+        const DistortionReport cot =
+            parameterization_distortion(mesh, harmonic_parameterization(mesh, options));
+        const DistortionReport lscm =
+            parameterization_distortion(mesh, lscm_parameterization(mesh, {}));
+        const DistortionReport td = parameterization_distortion(mesh, tutte);
+        std::cout << "[ measured ] " << name << ": Tutte angle median " << td.angle.median
+                  << "; cotangent flipped " << cot.flipped << ", angle median " << cot.angle.median
+                  << "; LSCM flipped " << lscm.flipped << ", angle median " << lscm.angle.median
+                  << " p99 " << lscm.angle.p99 << "\n";
+    }
+}
+
 TEST(HarmonicParameterization, rejects_unusable_meshes) {
     const Mesh sphere = icosphere(2);
     HarmonicOptions boundary_only;
@@ -536,25 +566,99 @@ TEST(LscmParameterization, unrolls_a_developable_cylinder_patch_conformally) {
     EXPECT_LT(d.area_symmetric.max - 1, 1e-8);  // even isometric up to scale
 }
 
-TEST(LscmParameterization, closed_meshes_through_a_disk_cut) {
+namespace {
+
+// The conformal energy Σ_f A_f (½|J|² − det J), evaluated face by face from its definition.
+double conformal_energy(const Mesh& mesh, const MatrixXd& uv, const MatrixXi& F) {
+    const MatrixXd& V = mesh.positions();
+    double energy = 0;
+    for (int f = 0; f < F.rows(); ++f) {
+        const Vector3d p0 = row3(V, F(f, 0)), e1 = row3(V, F(f, 1)) - p0,
+                       e2 = row3(V, F(f, 2)) - p0;
+        const Vector3d n = e1.cross(e2);
+        const Vector3d x = e1.normalized(), y = n.normalized().cross(x);
+        Eigen::Matrix2d P, U;
+        P << e1.dot(x), e2.dot(x), e1.dot(y), e2.dot(y);
+        U.col(0) = (uv.row(F(f, 1)) - uv.row(F(f, 0))).transpose();
+        U.col(1) = (uv.row(F(f, 2)) - uv.row(F(f, 0))).transpose();
+        const Eigen::Matrix2d J = U * P.inverse();
+        energy += 0.5 * n.norm() * (0.5 * J.squaredNorm() - J.determinant());
+    }
+    return energy;
+}
+
+// The map z ↦ αz + β of uv that sends the pins a, b to (0,0) and (1,0).
+MatrixXd align_to_pins(const MatrixXd& uv, int a, int b) {
+    using C = std::complex<double>;
+    const C za(uv(a, 0), uv(a, 1)), zb(uv(b, 0), uv(b, 1));
+    const C alpha = 1.0 / (zb - za);
+    MatrixXd out(uv.rows(), 2);
+    for (int v = 0; v < uv.rows(); ++v) {
+        const C w = alpha * (C(uv(v, 0), uv(v, 1)) - za);
+        out.row(v) = Eigen::RowVector2d(w.real(), w.imag());
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(LscmParameterization, minimizes_the_conformal_energy_on_closed_meshes) {
+    // LSCM is the minimizer of E_C among maps with the two pins fixed, so any other map of the
+    // same faces, moved by a similarity onto the pins, has at least its energy: here the
+    // stereographic projection (conformal in the continuum) and the cotangent harmonic map.
     for (const std::string name : {"icosphere", "homer"}) {
         const Mesh mesh =
             name == "homer" ? read_mesh(test::cgal_mesh_path("homer.off")) : icosphere(3);
+        const int center = name == "homer" ? 2441 : 0;
         LscmOptions options;
-        options.cut_center = name == "homer" ? 2441 : 0;
+        options.cut_center = center;
+        options.normalize = false;
         const ParameterizationResult r = lscm_parameterization(mesh, options);
+        const int a = r.pinned[0], b = r.pinned[1];
+        EXPECT_EQ(r.uv.row(a), Eigen::RowVector2d(0, 0));
+        EXPECT_EQ(r.uv.row(b), Eigen::RowVector2d(1, 0));
+        const double e_lscm = conformal_energy(mesh, r.uv, r.faces);
+
+        HarmonicOptions h;
+        h.cut_center = center;
+        h.cut_radius = r.disk_cut->radius;  // the same cut
+        h.shape = BoundaryShape::Circle;
+        const ParameterizationResult harmonic = harmonic_parameterization(mesh, h);
+        ASSERT_EQ(harmonic.face_ids, r.face_ids);
+        const double e_harmonic = conformal_energy(mesh, align_to_pins(harmonic.uv, a, b), r.faces);
+        EXPECT_LE(e_lscm, e_harmonic * (1 + 1e-9)) << name;
+
         const DistortionReport d = parameterization_distortion(mesh, r);
+        const DistortionReport dh = parameterization_distortion(mesh, harmonic);
         std::cout << "[ measured ] LSCM " << name << ", disk radius " << r.disk_cut->radius
-                  << ": flipped " << d.flipped << ", degenerate " << d.degenerate_uv
-                  << ", angle median " << d.angle.median << " p99 " << d.angle.p99 << " max "
-                  << d.angle.max << ", area factor median " << d.area_symmetric.median << " p99 "
+                  << ": E_C " << e_lscm << " (harmonic " << e_harmonic << "), flipped " << d.flipped
+                  << ", degenerate " << d.degenerate_uv << ", angle median " << d.angle.median
+                  << " p99 " << d.angle.p99 << " max " << d.angle.max
+                  << " (harmonic circle: median " << dh.angle.median << " p99 " << dh.angle.p99
+                  << "), area factor median " << d.area_symmetric.median << " p99 "
                   << d.area_symmetric.p99 << "\n";
         EXPECT_EQ(d.orientation, 1);
-        EXPECT_GE(r.uv.minCoeff(), -1e-12);
-        EXPECT_LE(r.uv.maxCoeff(), 1 + 1e-12);
+
         if (name == "icosphere") {
+            // Stereographic projection from the cut's centre, oriented like the faces.
+            const Vector3d n = row3(mesh.positions(), center);
+            const Vector3d x = n.unitOrthogonal(), y = n.cross(x);
+            MatrixXd stereo(mesh.num_vertices(), 2);
+            for (int v = 0; v < mesh.num_vertices(); ++v) {
+                const Vector3d p = row3(mesh.positions(), v);
+                const double k = v == center ? 0.0 : 1.0 / (1.0 - p.dot(n));
+                stereo.row(v) = Eigen::RowVector2d(k * p.dot(x), k * p.dot(y));
+            }
+            if (parameterization_distortion(mesh, stereo, r.face_ids).orientation < 0)
+                stereo.col(1) *= -1.0;
+            const MatrixXd aligned = align_to_pins(stereo, a, b);
+            const double e_stereo = conformal_energy(mesh, aligned, r.faces);
+            const DistortionReport ds = parameterization_distortion(mesh, aligned, r.face_ids);
+            std::cout << "[ measured ] stereographic icosphere: E_C " << e_stereo
+                      << ", angle median " << ds.angle.median << " p99 " << ds.angle.p99 << " max "
+                      << ds.angle.max << "\n";
+            EXPECT_LE(e_lscm, e_stereo * (1 + 1e-9));
             EXPECT_EQ(d.flipped, 0);
-            EXPECT_LT(d.angle.p99, 1.2);  // a sphere minus a cap: close to conformal
         }
     }
 }
