@@ -20,15 +20,23 @@ namespace lapedit {
 //! malformed; InvalidInputException (rethrown as IOException naming the file) if the mesh is.
 Mesh read_mesh(const std::string& path);
 
-//! OFF with `#` comments, the `OFF`, `COFF`, `NOFF`, `CNOFF` headers (extra per-vertex values
-//! ignored), polygons fan-triangulated. `name` is used in error messages.
+//! OFF with `#` comments, the `[ST][C][N]OFF` headers (extra per-vertex values and face colours
+//! ignored), counts on the header line or the next, one vertex or polygon per line, polygons
+//! fan-triangulated. `name` is used in error messages.
 Mesh read_off(std::istream& in, const std::string& name);
-//! OBJ through tinyobjloader (polygons triangulated, texture coordinates ignored).
+//! OBJ through tinyobjloader (polygons fan-triangulated, texture coordinates, normals and
+//! materials ignored). The `v` lines are also parsed and checked here: tinyobjloader reads
+//! garbage as 0 and does not round decimals correctly, so positions come from std::from_chars.
+//! \throw IOException also for a file with no vertices and no faces.
 Mesh read_obj(const std::string& path);
-//! PLY, ascii and binary little-endian; vertex x/y/z of any numeric type, face lists of any
-//! index type (`vertex_indices` or `vertex_index`), polygons fan-triangulated.
+//! PLY, ascii and binary (little- and big-endian); vertex x/y/z of any numeric type, face lists
+//! of any integer type (`vertex_indices` or `vertex_index`), polygons fan-triangulated; other
+//! properties and elements are read past. Ascii values keep the precision of their text.
+//! Ascii PLY holds one element per line.
 Mesh read_ply(std::istream& in, const std::string& name);
-//! STL, ascii and binary (told apart by the size a binary file must have); corners welded.
+//! STL, ascii and binary (told apart by the size a binary file must have, not by "solid");
+//! corners at exactly the same position welded, in order of first appearance. A triangle whose
+//! corners weld together is degenerate and an error.
 Mesh read_stl(std::istream& in, const std::string& name);
 
 //! Writes OFF, OBJ or PLY (ascii) by extension. When `uv` (#V by 2) is given and the format is

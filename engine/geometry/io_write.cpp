@@ -160,7 +160,7 @@ void write_file_atomically(const std::string& path, const std::string& contents)
     // An existing file keeps its permissions.
     struct stat existing;
     if (::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) {
-        ::fchmod(fd, existing.st_mode & 07777);
+        (void)::fchmod(fd, existing.st_mode & 07777);  // best effort
     }
 
     const char* data = contents.data();

@@ -869,13 +869,37 @@ TEST(IoCgal, quad_and_coloured_off_files) {
     EXPECT_EQ(coloured.num_vertices(), 8);
 }
 
-TEST(IoCgal, pig_stl_is_binary_and_welds_into_a_closed_mesh) {
+TEST(IoCgal, pig_stl_is_binary_and_welds_into_one_component) {
     const std::string path = test::cgal_mesh_path("pig.stl");
     const Mesh m = read_mesh(path);
     const auto size = static_cast<int>(fs::file_size(path));
     EXPECT_EQ(m.num_faces(), (size - 84) / 50);
+    EXPECT_EQ(m.num_faces(), 16848);
+    // Welded: 8642 vertices rather than 3 per triangle. The pig is not closed (it has holes and
+    // non-manifold spots), but it is one piece and uses every vertex.
+    EXPECT_EQ(m.num_vertices(), 8642);
+    EXPECT_EQ(m.topology().num_components, 1);
     EXPECT_TRUE(m.topology().isolated_vertices.empty());
-    EXPECT_LT(m.num_vertices(), m.num_faces());  // welded: a closed mesh has about F/2
+    EXPECT_FALSE(m.topology().boundary_loops.empty());
+}
+
+TEST(IoCgal, sphere_stl_welds_to_the_vertices_of_sphere_off) {
+    const Mesh stl = read_mesh(test::cgal_mesh_path("sphere.stl"));
+    const Mesh off = read_mesh(test::cgal_mesh_path("sphere.off"));
+    EXPECT_EQ(stl.num_vertices(), off.num_vertices());
+    EXPECT_EQ(stl.num_faces(), off.num_faces());
+    EXPECT_EQ(stl.euler_characteristic(), 2);
+    EXPECT_TRUE(stl.topology().is_manifold());
+    // Same positions (STL stores floats), in a different order: STL has no vertex ids.
+    const auto float_rows = [](const Mesh& m) {
+        std::set<std::array<float, 3>> rows;
+        for (int i = 0; i < m.num_vertices(); ++i) {
+            rows.insert({float(m.positions()(i, 0)), float(m.positions()(i, 1)),
+                         float(m.positions()(i, 2))});
+        }
+        return rows;
+    };
+    EXPECT_EQ(float_rows(stl), float_rows(off));
 }
 
 TEST(IoCgal, sphere_ply_and_the_b9_point_cloud) {
@@ -908,9 +932,9 @@ TEST(IoCgal, every_cgal_mesh_reads_or_fails_with_an_io_error_naming_it) {
             ++failed;
         }
     }
+    // Debian 12's libcgal-demo has 143 meshes and none repeats a vertex in a face, so all read.
     EXPECT_GT(read, 120);
-    RecordProperty("read", read);
-    RecordProperty("failed", failed);
+    EXPECT_EQ(failed, 0);
 }
 
 // ---------------------------------------------------------------------------------------------
