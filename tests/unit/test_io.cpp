@@ -590,6 +590,10 @@ TEST(IoObj, malformed_files_name_file_and_line) {
          three + "f -1 -2 -4\n",
          {"relative.obj:4: face refers to a vertex before the first"}},
         {"two.obj", three + "f 1 2\n", {"two.obj:4: face 0 has 2 vertices, expected at least 3"}},
+        // Faces in several groups and materials still map back to their lines.
+        {"groups.obj",
+         three + "g a\nf 1 2 3\ng b\nusemtl m\nf 1 2 3\no c\nf 3 2 7\n",
+         {"groups.obj:10: face refers to vertex 7 but the file has 3 vertices"}},
         // tinyobjloader's own error (index 0 is not valid OBJ), with its line number.
         {"zero.obj", three + "f 0 1 2\n", {"read_obj: ", "zero.obj: tinyobjloader: ", "line 4"}},
     };
