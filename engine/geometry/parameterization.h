@@ -128,7 +128,9 @@ struct ParameterizationResult {
 //! (0,0), (0,1), (1,1), (1,0); every other vertex is the average of its neighbours (umbrella
 //! weights, zero deltas). Positive weights keep each vertex in the convex hull of its
 //! neighbours, so on a closed genus-0 mesh the remainder (a disk with the square as boundary)
-//! is embedded without flips inside the square (Tutte's theorem).
+//! is embedded without flips inside the square (Tutte's theorem). The remainder's rim runs
+//! v1 → v3 → v2 → v4, i.e. (1,0) → (1,1) → (0,1) → (0,0): counter-clockwise, so the remaining
+//! faces keep a positive uv orientation (the two removed faces would cover the whole square).
 //! The document overwrites the four rows of the square normalized Laplacian with identity rows;
 //! here min_quad_with_fixed eliminates those four vertices from the symmetric uniform Laplacian
 //! of the mesh without the two faces. Both leave, for each free vertex i, the equation
