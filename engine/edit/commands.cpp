@@ -85,8 +85,12 @@ public:
     [[noreturn]] void fail(const std::string& what) const {
         throw InvalidInputException(type_ + ": " + what);
     }
-    bool has(const char* key) const { return c_.contains(key); }
+    bool has(const char* key) const {
+        used_.insert(key);
+        return c_.contains(key);
+    }
     const json& raw(const char* key) const {
+        used_.insert(key);
         if (!c_.contains(key))
             fail(std::string("missing argument \"") + key + "\"");
         return c_.at(key);
@@ -179,7 +183,8 @@ public:
     //! A misspelt argument must not be silently ignored.
     void reject_unused() const {
         for (const auto& [key, _] : c_.items()) {
-            if (key != "type" && !used_.count(key)) fail("unknown argument \"" + key + "\"");
+            if (key != "type" && !used_.count(key))
+                fail("unknown argument \"" + key + "\"");
         }
     }
 

@@ -17,7 +17,7 @@
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 namespace fs = std::filesystem;

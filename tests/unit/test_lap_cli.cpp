@@ -8,19 +8,19 @@
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 using namespace lapedit::lap;
 
 namespace {
 
-struct Run {
+struct LapRun {
     int code;
     std::string out, err;
 };
 
-Run lap(const std::vector<std::string>& args) {
+LapRun lap_cli(const std::vector<std::string>& args) {
     std::ostringstream out, err;
     const int code = lap_main(args, out, err);
     return {code, out.str(), err.str()};
@@ -81,17 +81,17 @@ TEST(LapBatch, reconstructs_translated_with_one_anchor_and_deforms_with_several)
     const std::string dir = test::temp_dir();
     const Mesh mesh = icosphere(3);
     write_mesh(mesh, dir + "/in.off");
-    const Run one = lap({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh", dir + "/out.off",
-                         "-anchor", "0", "1", "2", "3"});
+    const LapRun one = lap_cli({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh",
+                                dir + "/out.off", "-anchor", "0", "1", "2", "3"});
     ASSERT_EQ(one.code, 0) << one.err;
     const Mesh out = read_mesh(dir + "/out.off");
     const Eigen::RowVector3d shift = Eigen::RowVector3d(1, 2, 3) - mesh.positions().row(0);
     EXPECT_LT((out.positions() - (mesh.positions().rowwise() + shift)).cwiseAbs().maxCoeff(),
               1e-9 * mesh.bounding_box_diagonal());
 
-    const Run many =
-        lap({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh", dir + "/deformed.off",
-             "-anchor", "0", "0", "0", "1.5", "-anchor", "3", "0", "0", "-1", "-v"});
+    const LapRun many =
+        lap_cli({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh", dir + "/deformed.off",
+                 "-anchor", "0", "0", "0", "1.5", "-anchor", "3", "0", "0", "-1", "-v"});
     ASSERT_EQ(many.code, 0) << many.err;
     EXPECT_NE(many.out.find("solve"), std::string::npos) << many.out;
     const Mesh deformed = read_mesh(dir + "/deformed.off");
@@ -102,8 +102,8 @@ TEST(LapBatch, reconstructs_translated_with_one_anchor_and_deforms_with_several)
 TEST(LapBatch, a_wrong_anchor_id_fails_cleanly_and_writes_nothing) {
     const std::string dir = test::temp_dir();
     write_mesh(icosphere(1), dir + "/in.off");
-    const Run r = lap({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh", dir + "/out.off",
-                       "-anchor", "999", "0", "0", "0"});
+    const LapRun r = lap_cli({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh",
+                              dir + "/out.off", "-anchor", "999", "0", "0", "0"});
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("vertex id 999 is out of range"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/out.off"));
@@ -111,11 +111,11 @@ TEST(LapBatch, a_wrong_anchor_id_fails_cleanly_and_writes_nothing) {
 
 TEST(LapBatch, unreadable_mesh_and_missing_values_fail_with_messages) {
     const std::string dir = test::temp_dir();
-    const Run missing =
-        lap({"-batch", "-input_mesh", dir + "/nope.off", "-output_mesh", dir + "/out.off"});
+    const LapRun missing =
+        lap_cli({"-batch", "-input_mesh", dir + "/nope.off", "-output_mesh", dir + "/out.off"});
     EXPECT_EQ(missing.code, 1);
     EXPECT_NE(missing.err.find("nope.off"), std::string::npos) << missing.err;
-    const Run usage = lap({"-batch", "-input_mesh"});
+    const LapRun usage = lap_cli({"-batch", "-input_mesh"});
     EXPECT_EQ(usage.code, 2);
     EXPECT_NE(usage.err.find("-input_mesh expects 1 value"), std::string::npos) << usage.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/out.off"));

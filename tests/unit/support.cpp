@@ -1,4 +1,4 @@
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 #include <filesystem>
 #include <fstream>
