@@ -16,7 +16,7 @@
 #include "engine/geometry/parameterization.h"
 #include "engine/geometry/shapes.h"
 #include "engine/geometry/texture.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 
