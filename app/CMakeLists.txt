@@ -1,5 +1,5 @@
 # Executables. app/ only parses arguments and drives engine code; no algorithm lives here.
-add_library(lapedit_cli STATIC lap/lap_options.cpp lap/lap_batch.cpp)
+add_library(lapedit_cli STATIC lap/lap_options.cpp lap/lap_batch.cpp lap/lap_steps.cpp)
 target_include_directories(lapedit_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lapedit_cli PUBLIC lapedit::geometry)
 target_compile_options(lapedit_cli PRIVATE ${LAPEDIT_WARNINGS})

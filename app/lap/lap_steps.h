@@ -1,0 +1,67 @@
+#pragma once
+
+//! \file The steps `lap -batch` runs, each a thin call into engine/geometry. A step reads the
+//! options and the current mesh, and queues the files it wants written; lap_batch writes them
+//! only after every step succeeded.
+
+#include <chrono>
+#include <functional>
+#include <iosfwd>
+#include <ostream>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "app/lap/lap_options.h"
+#include "engine/geometry/mesh.h"
+
+namespace lapedit::lap {
+
+//! Prints "lap: <what> <ms> ms" under -v.
+class Timer {
+public:
+    Timer(bool verbose, std::ostream& out) : verbose_(verbose), out_(out) {}
+    template <class F>
+    auto operator()(const char* what, F&& f) {
+        const auto start = std::chrono::steady_clock::now();
+        auto finish = [&] {
+            if (!verbose_)
+                return;
+            const std::chrono::duration<double, std::milli> ms =
+                std::chrono::steady_clock::now() - start;
+            out_ << "lap: " << what << " " << ms.count() << " ms\n";
+        };
+        if constexpr (std::is_void_v<decltype(f())>) {
+            f();
+            finish();
+        } else {
+            auto result = f();
+            finish();
+            return result;
+        }
+    }
+
+private:
+    bool verbose_;
+    std::ostream& out_;
+};
+
+//! The state of one `lap -batch` run.
+struct BatchRun {
+    const LapOptions& options;
+    Timer& time;
+    std::ostream& out;
+    Mesh mesh;  //!< positions change as steps deform it
+    std::vector<std::pair<std::string, std::function<void()>>> writes;
+    MatrixXd uv;  //!< #V by 2 once parameterized (written as vt into an .obj output)
+};
+
+//! Refuses contradictory or not-yet-available options with a message naming them.
+void check_option_combinations(const LapOptions& options);
+
+//! Runs every step the options ask for, in a fixed order: membrane / interpolation /
+//! parameterization / deformation, then curvature, spectra and the matrix dump.
+void run_steps(BatchRun& run);
+
+}  // namespace lapedit::lap
