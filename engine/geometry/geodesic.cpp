@@ -9,11 +9,12 @@
 
 namespace lapedit {
 
-VectorXd dijkstra_distances(const Mesh& mesh, const std::vector<int>& sources) {
-    if (sources.empty()) {
-        throw InvalidInputException("dijkstra_distances: no source vertex given");
-    }
-    check_vertex_ids(mesh, sources, "dijkstra_distances");
+namespace {
+
+// Dijkstra from `sources`, stopping once the nearest unsettled vertex is farther than `cutoff`:
+// every vertex within the cutoff is settled by then with its exact distance, so a small region
+// of a large mesh costs the region, not the mesh. Farther vertices hold an upper bound or +inf.
+VectorXd dijkstra(const Mesh& mesh, const std::vector<int>& sources, double cutoff) {
     const Topology& t = mesh.topology();
     const MatrixXd& V = mesh.positions();
     VectorXd dist =
@@ -27,6 +28,8 @@ VectorXd dijkstra_distances(const Mesh& mesh, const std::vector<int>& sources) {
     while (!queue.empty()) {
         const auto [d, v] = queue.top();
         queue.pop();
+        if (d > cutoff)
+            break;
         if (d > dist[v])
             continue;  // stale entry: a shorter path was found after it was queued
         for (const int u : t.neighbors(v)) {
@@ -40,12 +43,23 @@ VectorXd dijkstra_distances(const Mesh& mesh, const std::vector<int>& sources) {
     return dist;
 }
 
+}  // namespace
+
+VectorXd dijkstra_distances(const Mesh& mesh, const std::vector<int>& sources) {
+    if (sources.empty()) {
+        throw InvalidInputException("dijkstra_distances: no source vertex given");
+    }
+    check_vertex_ids(mesh, sources, "dijkstra_distances");
+    return dijkstra(mesh, sources, std::numeric_limits<double>::infinity());
+}
+
 std::vector<int> vertices_within(const Mesh& mesh, int center, double radius) {
     if (!(radius > 0)) {
         throw InvalidInputException("vertices_within: radius must be positive, got " +
                                     std::to_string(radius));
     }
-    const VectorXd dist = dijkstra_distances(mesh, {center});
+    check_vertex_ids(mesh, std::vector<int>{center}, "vertices_within");
+    const VectorXd dist = dijkstra(mesh, {center}, radius);
     std::vector<int> inside;
     for (int v = 0; v < dist.size(); ++v) {
         if (dist[v] <= radius)

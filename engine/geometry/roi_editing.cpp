@@ -154,7 +154,7 @@ void roi_editing_precompute(const Mesh& rest, const std::vector<int>& roi,
         for (const int f : touching) {
             for (int k = 0; k < 3; ++k) {
                 const int v = rest.faces()(f, k);
-                if (global_to_local[v] < 0) {
+                if (global_to_local[v] == -1) {
                     global_to_local[v] = -2;  // seen, numbered below in ascending order
                     held.push_back(v);
                 }

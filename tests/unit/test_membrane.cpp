@@ -155,9 +155,10 @@ TEST(Membrane, sampling_is_deterministic_uniform_and_of_the_right_size) {
     EXPECT_EQ(sample_vertices(mesh, n, 3).back(), n - 1);
     EXPECT_TRUE(sample_vertices(mesh, 0, 3).empty());
     EXPECT_THROW(sample_vertices(mesh, -1, 3), InvalidInputException);
-    // Pinned so that recorded sessions replay the same samples on every platform: this is
-    // std::mt19937 (fixed by the standard) through lapedit's own mapping.
-    EXPECT_EQ(sample_vertices(icosphere(1), 5, 42), sample_vertices(icosphere(1), 5, 42));
+    // Pinned so that recorded sessions replay the same samples on every platform. The first
+    // draw checked by hand: mt19937(42)'s first output 1608637542 is below the rejection limit
+    // 2^32 - 2^32 mod 38, and 1608637542 mod 38 = 34, Floyd's first pick for 5 of 42.
+    EXPECT_EQ(sample_vertices(icosphere(1), 5, 42), (std::vector<int>{8, 18, 34, 36, 40}));
 
     // Each vertex is drawn with probability count / #V.
     const Mesh small = icosphere(1);  // 42 vertices

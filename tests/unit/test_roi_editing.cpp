@@ -265,21 +265,29 @@ TEST(RoiEditing, factors_only_the_roi_of_a_large_mesh) {
     ASSERT_GT(roi.size(), 200u);
     const Region region = region_from_vertices(mesh, roi);
     for (const RoiHandleMode mode : kModes) {
-        RoiEditingData data;
-        const auto t0 = std::chrono::steady_clock::now();
-        roi_editing_precompute(mesh, roi, {h}, options_for(mode), data);
-        const auto t1 = std::chrono::steady_clock::now();
-        const MatrixXd X =
-            roi_editing_solve(data, shifted(mesh.positions(), {h}, 0.02 * mesh.positions().row(h)));
-        const auto t2 = std::chrono::steady_clock::now();
-        const size_t solved = mode == RoiHandleMode::KeepLaplacianRow ? roi.size() : roi.size() - 1;
-        EXPECT_EQ(data.system.unknown.size(), solved);
-        EXPECT_EQ(data.local_to_global.size(), roi.size() + region.ring.size());
-        EXPECT_GT((X.row(h) - mesh.positions().row(h)).norm(), 0.01);
-        std::printf("[ info ] %s: #V %d, ROI %zu: precompute %.1f ms, solve %.2f ms\n",
-                    to_string(mode), mesh.num_vertices(), roi.size(),
+        // Timed on the second round: the first one also pays for page faults of fresh buffers.
+        for (int round = 0; round < 2; ++round) {
+            RoiEditingData data;
+            const auto t0 = std::chrono::steady_clock::now();
+            roi_editing_precompute(mesh, roi, {h}, options_for(mode), data);
+            const auto t1 = std::chrono::steady_clock::now();
+            const MatrixXd X = roi_editing_solve(
+                data, shifted(mesh.positions(), {h}, 0.02 * mesh.positions().row(h)));
+            const auto t2 = std::chrono::steady_clock::now();
+            const bool keep = mode == RoiHandleMode::KeepLaplacianRow;
+            EXPECT_EQ(data.system.unknown.size(), keep ? roi.size() : roi.size() - 1);
+            EXPECT_EQ(data.num_solved, static_cast<int>(data.system.unknown.size()));
+            EXPECT_EQ(data.local_to_global.size(), roi.size() + region.ring.size());
+            EXPECT_GT((X.row(h) - mesh.positions().row(h)).norm(), 0.01);
+            if (round == 1) {
+                std::printf(
+                    "[ info ] %s: #V %d, ROI %zu, ring %zu: precompute %.1f ms, solve "
+                    "%.2f ms\n",
+                    to_string(mode), mesh.num_vertices(), roi.size(), region.ring.size(),
                     std::chrono::duration<double, std::milli>(t1 - t0).count(),
                     std::chrono::duration<double, std::milli>(t2 - t1).count());
+            }
+        }
     }
 }
 
@@ -377,4 +385,21 @@ TEST(RoiEditing, isolated_vertices_in_the_roi) {
         EXPECT_EQ(X.row(lonely), V.row(lonely)) << to_string(mode);
         EXPECT_EQ(X.row(handle), T.row(1)) << to_string(mode);
     }
+}
+
+TEST(RoiEditing, roi_selection_by_radius_equals_thresholding_the_full_distance_field) {
+    // vertices_within stops its Dijkstra at the radius (geodesic.cpp); it must select exactly the
+    // vertices the full distance field puts within it.
+    const Mesh mesh = read_mesh(test::cgal_mesh_path("armadillo.off"));
+    const VectorXd dist = dijkstra_distances(mesh, {321});
+    for (const double fraction : {0.01, 0.1, 0.3, 2.0}) {
+        const double radius = fraction * mesh.bounding_box_diagonal();
+        std::vector<int> expected;
+        for (int v = 0; v < mesh.num_vertices(); ++v) {
+            if (dist[v] <= radius)
+                expected.push_back(v);
+        }
+        EXPECT_EQ(vertices_within(mesh, 321, radius), expected) << fraction;
+    }
+    EXPECT_THROW(vertices_within(mesh, -1, 1.0), InvalidInputException);
 }
