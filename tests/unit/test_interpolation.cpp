@@ -10,7 +10,7 @@
 #include "engine/geometry/field_io.h"
 #include "engine/geometry/interpolation.h"
 #include "engine/geometry/shapes.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 
