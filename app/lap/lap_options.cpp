@@ -157,7 +157,7 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
           "weight of the soft anchor rows (default 1)",
           [](LapOptions& o, const V& v, const std::string& f) {
               o.anchor_weight = to_double(f, v[0]);
-              if (o.anchor_weight <= 0)
+              if (*o.anchor_weight <= 0)
                   fail(f + ": must be positive");
           }}},
         {"-hard",

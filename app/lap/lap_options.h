@@ -35,9 +35,9 @@ struct LapOptions {
     bool membrane_color = false;
     bool no_interp = false;
     bool draw_reds = false;
-    std::string spectral;   //!< -spectral name → namevalues.txt, namevectors.txt
-    bool umbrella = false;  //!< -umbrella; the default is cotangent weights
-    double anchor_weight = 1.0;
+    std::string spectral;                 //!< -spectral name → namevalues.txt, namevectors.txt
+    bool umbrella = false;                //!< -umbrella; the default is cotangent weights
+    std::optional<double> anchor_weight;  //!< -anchor_weight w: 1 (seed), 1000 (ROI handle)
     // Additions of the Laplacian toolkit.
     std::optional<std::pair<int, double>> roi;  //!< -roi centerID radius
     bool handle_as_boundary = false;            //!< -roi_handle_boundary

@@ -8,9 +8,13 @@
 #include "engine/geometry/distortion.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/field_io.h"
+#include "engine/geometry/geodesic.h"
+#include "engine/geometry/interpolation.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/membrane.h"
 #include "engine/geometry/parameterization.h"
+#include "engine/geometry/roi_editing.h"
 #include "engine/geometry/texture.h"
 
 namespace lapedit::lap {
@@ -83,7 +87,7 @@ void deform(BatchRun& run) {
     const LapOptions& o = run.options;
     EditingOptions options;
     options.weights.weights = weights_of(o);
-    options.anchor_weight = o.anchor_weight;
+    options.anchor_weight = o.anchor_weight.value_or(1.0);
     const std::vector<int> ids = anchor_ids(o);
     const MatrixXd T = anchor_targets(o);
     MatrixXd X;
@@ -102,7 +106,7 @@ void deform(BatchRun& run) {
             const std::string dir = o.dump_matrices;
             SparseMatrix AtA = data.L.transpose() * data.L;
             for (const int a : ids)
-                AtA.coeffRef(a, a) += o.anchor_weight * o.anchor_weight;
+                AtA.coeffRef(a, a) += options.anchor_weight * options.anchor_weight;
             const MatrixXd delta = data.L * run.mesh.positions();
             run.writes.emplace_back(dir, [dir, L = data.L, AtA, delta, X] {
                 std::filesystem::create_directories(dir);
@@ -114,6 +118,75 @@ void deform(BatchRun& run) {
         }
     }
     run.mesh.set_positions(X);
+}
+
+void membrane_step(BatchRun& run) {
+    const LapOptions& o = run.options;
+    WeightOptions weights;
+    weights.weights = weights_of(o);
+    MembraneResult result;
+    if (o.roi) {
+        result = run.time("membrane in region", [&] {
+            return membrane_in_region(run.mesh, o.roi->first, o.roi->second, weights);
+        });
+    } else if (!o.anchors.empty()) {
+        result.fixed = anchor_ids(o);
+        result.positions = run.time("membrane", [&] {
+            return membrane(run.mesh, result.fixed, anchor_targets(o), weights);
+        });
+    } else {
+        result = run.time("membrane (sampled anchors)", [&] {
+            return membrane_sampled(run.mesh, kDefaultMembraneSamples, o.seed, weights);
+        });
+    }
+    run.mesh.set_positions(result.positions);
+    run.point_flags = VectorXd::Zero(run.mesh.num_vertices());
+    for (const int v : result.fixed)
+        run.point_flags[v] = 1.0;
+    if (o.verbose)
+        run.out << "lap: membrane over " << result.fixed.size() << " fixed vertices\n";
+    if (!o.output_function.empty()) {
+        // The membrane's function: 1 at the fixed vertices, 0 where interpolated.
+        run.writes.emplace_back(o.output_function, [p = o.output_function, f = run.point_flags] {
+            write_vertex_function(p, f);
+        });
+    }
+}
+
+void interpolation_step(BatchRun& run) {
+    const LapOptions& o = run.options;
+    const VectorXd raw =
+        read_vertex_function(o.input_function, run.mesh.num_vertices(), o.empty_value);
+    WeightOptions weights;
+    weights.weights = weights_of(o);
+    run.function = o.no_interp ? raw : run.time("interpolate function", [&] {
+        return interpolate_function(run.mesh, raw, weights);
+    });
+    if (!o.output_function.empty()) {
+        run.writes.emplace_back(o.output_function, [p = o.output_function, f = run.function] {
+            write_vertex_function(p, f);
+        });
+    }
+}
+
+void roi_deform(BatchRun& run) {
+    const LapOptions& o = run.options;
+    RoiEditingOptions options;
+    options.weights.weights = weights_of(o);
+    options.handle_mode =
+        o.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
+    if (o.anchor_weight)
+        options.handle_weight = *o.anchor_weight;
+    const std::vector<int> roi = run.time("region of interest", [&] {
+        return vertices_within(run.mesh, o.roi->first, o.roi->second);
+    });
+    if (o.verbose)
+        run.out << "lap: region of interest: " << roi.size() << " vertices\n";
+    RoiEditingData data;
+    run.time("build and factorization",
+             [&] { roi_editing_precompute(run.mesh, roi, anchor_ids(o), options, data); });
+    run.mesh.set_positions(
+        run.time("solve", [&] { return roi_editing_solve(data, anchor_targets(o)); }));
 }
 
 void curvature(BatchRun& run) {
@@ -147,15 +220,8 @@ void texture_mapping(BatchRun& run) {
 
 void check_option_combinations(const LapOptions& o) {
     const std::pair<bool, const char*> pending[] = {
-        {!o.input_function.empty(), "-input_function"},
-        {!o.output_function.empty(), "-output_function"},
         {!o.output_image.empty(), "-output_image"},
-        {o.empty_value.has_value(), "-empty_value"},
-        {o.membrane, "-membrane"},
-        {o.no_interp, "-noInterp"},
-        {o.draw_reds, "-drawReds"},
         {!o.spectral.empty(), "-spectral"},
-        {o.roi.has_value(), "-roi"},
         {o.eigs.has_value(), "-eigs"},
         {o.mass, "-mass"},
         {o.spectral_filter_k.has_value(), "-spectral_filter"},
@@ -174,9 +240,34 @@ void check_option_combinations(const LapOptions& o) {
         fail("-param_edge needs -parameterize file");
     if (o.param_edge && o.param_method != "seed")
         fail("-param_edge is for -param_method seed");
+    if (o.membrane && !o.input_function.empty()) {
+        fail("-membrane and -input_function exclude each other");
+    }
+    if (o.membrane && !o.parameterize.empty()) {
+        fail("-membrane and -parameterize exclude each other");
+    }
+    if (!o.input_function.empty() && !o.parameterize.empty()) {
+        fail("-input_function and -parameterize exclude each other");
+    }
+    if (!o.output_function.empty() && !o.membrane && o.input_function.empty()) {
+        fail("-output_function writes the function of -input_function or -membrane");
+    }
+    if (o.empty_value && o.input_function.empty()) {
+        fail("-empty_value needs -input_function");
+    }
+    if (o.no_interp && o.input_function.empty()) {
+        fail("-noInterp needs -input_function");
+    }
+    if (o.roi && !o.membrane && o.anchors.empty()) {
+        fail("-roi needs a handle: give -anchor (or -membrane for the region's membrane)");
+    }
+    if (o.handle_as_boundary && !o.roi) {
+        fail("-roi_handle_boundary needs -roi");
+    }
     const bool writes_something = !o.output_mesh.empty() || !o.parameterize.empty() ||
                                   !o.curvature.empty() || !o.curvature_naive.empty() ||
-                                  !o.dump_matrices.empty() || !o.output_image.empty();
+                                  !o.dump_matrices.empty() || !o.output_image.empty() ||
+                                  !o.output_function.empty();
     if (o.batch && !writes_something) {
         fail("-batch has nothing to write: give -output_mesh, -parameterize, -curvature, ...");
     }
@@ -184,8 +275,14 @@ void check_option_combinations(const LapOptions& o) {
 
 void run_steps(BatchRun& run) {
     const LapOptions& o = run.options;
-    if (!o.parameterize.empty()) {
+    if (o.membrane) {
+        membrane_step(run);
+    } else if (!o.input_function.empty()) {
+        interpolation_step(run);
+    } else if (!o.parameterize.empty()) {
         parameterize(run);
+    } else if (!o.anchors.empty() && o.roi) {
+        roi_deform(run);
     } else if (!o.anchors.empty()) {
         deform(run);
     }

@@ -54,7 +54,9 @@ struct BatchRun {
     std::ostream& out;
     Mesh mesh;  //!< positions change as steps deform it
     std::vector<std::pair<std::string, std::function<void()>>> writes;
-    MatrixXd uv;  //!< #V by 2 once parameterized (written as vt into an .obj output)
+    MatrixXd uv;           //!< #V by 2 once parameterized (written as vt into an .obj output)
+    VectorXd function;     //!< #V, the (interpolated) input function
+    VectorXd point_flags;  //!< #V, 1 at the membrane's fixed vertices
 };
 
 //! Refuses contradictory or not-yet-available options with a message naming them.

@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -119,4 +120,113 @@ TEST(LapBatch, unreadable_mesh_and_missing_values_fail_with_messages) {
     EXPECT_EQ(usage.code, 2);
     EXPECT_NE(usage.err.find("-input_mesh expects 1 value"), std::string::npos) << usage.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/out.off"));
+}
+
+namespace {
+
+std::vector<double> read_numbers(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<double> v;
+    for (std::string line; std::getline(in, line);)
+        v.push_back(std::stod(line));
+    return v;
+}
+
+}  // namespace
+
+TEST(LapBatch, membrane_over_sampled_anchors_writes_mesh_and_fixed_flags) {
+    const std::string dir = test::temp_dir();
+    const Mesh mesh = icosphere(3);
+    write_mesh(mesh, dir + "/in.off");
+    const LapRun r =
+        lap_cli({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh", dir + "/m.off",
+                 "-membrane", "-output_function", dir + "/f.txt", "-seed", "7"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::vector<double> flags = read_numbers(dir + "/f.txt");
+    ASSERT_EQ(flags.size(), size_t(mesh.num_vertices()));
+    EXPECT_EQ(std::count(flags.begin(), flags.end(), 1.0), 100);
+    // The membrane shrinks the sphere: every vertex lies inside the unit ball.
+    const Mesh m = read_mesh(dir + "/m.off");
+    EXPECT_LE(m.positions().rowwise().norm().maxCoeff(), 1.0 + 1e-12);
+    EXPECT_LT(m.positions().rowwise().norm().minCoeff(), 0.99);
+}
+
+TEST(LapBatch, interpolates_a_function_file_with_an_empty_value) {
+    const std::string dir = test::temp_dir();
+    const Mesh strip = grid(10, 1);
+    write_mesh(strip, dir + "/strip.off");
+    std::ofstream f(dir + "/f.txt");
+    for (int v = 0; v < strip.num_vertices(); ++v) {
+        const int i = v % 11;
+        f << (i == 0 ? "0" : i == 10 ? "1" : "-1") << "\n";
+    }
+    f.close();
+    const LapRun r =
+        lap_cli({"-batch", "-input_mesh", dir + "/strip.off", "-input_function", dir + "/f.txt",
+                 "-empty_value", "-1", "-output_function", dir + "/out.txt"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::vector<double> out = read_numbers(dir + "/out.txt");
+    ASSERT_EQ(out.size(), size_t(strip.num_vertices()));
+    for (int v = 0; v < strip.num_vertices(); ++v)
+        EXPECT_NEAR(out[v], (v % 11) / 10.0, 1e-10);
+}
+
+TEST(LapBatch, roi_editing_moves_only_the_region) {
+    const std::string dir = test::temp_dir();
+    const Mesh mesh = icosphere(3);
+    write_mesh(mesh, dir + "/in.off");
+    const LapRun r =
+        lap_cli({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh", dir + "/out.off", "-roi",
+                 "0", "0.6", "-anchor", "0", "0", "1.2", "0.5"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Mesh out = read_mesh(dir + "/out.off");
+    int moved = 0;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        const double d = (out.positions().row(v) - mesh.positions().row(v)).norm();
+        if (d > 0)
+            ++moved;
+        if ((mesh.positions().row(v) - mesh.positions().row(0)).norm() > 0.7)
+            EXPECT_EQ(d, 0.0);
+    }
+    EXPECT_GT(moved, 5);
+}
+
+TEST(LapBatch, parameterize_writes_uvs_in_the_unit_square_and_obj_texture_coordinates) {
+    const std::string dir = test::temp_dir();
+    write_mesh(icosphere(2), dir + "/in.off");
+    const LapRun r = lap_cli({"-batch", "-input_mesh", dir + "/in.off", "parameterize",
+                              dir + "/uv.txt", "-output_mesh", dir + "/out.obj"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("0 flipped"), std::string::npos) << r.out;
+    std::ifstream uv(dir + "/uv.txt");
+    double u, v;
+    int rows = 0;
+    while (uv >> u >> v) {
+        EXPECT_GE(u, -1e-12);
+        EXPECT_LE(v, 1 + 1e-12);
+        ++rows;
+    }
+    EXPECT_EQ(rows, icosphere(2).num_vertices());
+    std::ifstream obj(dir + "/out.obj");
+    std::string text((std::istreambuf_iterator<char>(obj)), {});
+    EXPECT_NE(text.find("\nvt "), std::string::npos);
+}
+
+TEST(LapBatch, contradictory_or_incomplete_options_are_refused) {
+    const std::string dir = test::temp_dir();
+    write_mesh(icosphere(1), dir + "/in.off");
+    const std::string in = dir + "/in.off";
+    EXPECT_NE(lap_cli({"-batch", in, "-noInterp", "-output_mesh", dir + "/o.off"})
+                  .err.find("-noInterp needs -input_function"),
+              std::string::npos);
+    EXPECT_NE(lap_cli({"-batch", in, "-roi", "0", "1", "-output_mesh", dir + "/o.off"})
+                  .err.find("-roi needs a handle"),
+              std::string::npos);
+    EXPECT_NE(lap_cli({"-batch", in}).err.find("nothing to write"), std::string::npos);
+    EXPECT_NE(lap_cli({"-batch", in, "-input_function", dir + "/none.txt", "-output_function",
+                       dir + "/o.txt"})
+                  .err.find("none.txt"),
+              std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(dir + "/o.off"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/o.txt"));
 }
