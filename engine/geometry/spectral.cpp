@@ -1,0 +1,287 @@
+#include "engine/geometry/spectral.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <string>
+
+#include <Eigen/Eigenvalues>
+#include <Spectra/SymEigsShiftSolver.h>
+
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/field_io.h"
+
+namespace lapedit {
+namespace {
+
+constexpr const char* kEigenpairs = "laplacian_eigenpairs";
+
+// Below this size the dense solver is cheap (milliseconds) and exact, so Auto never runs Lanczos.
+constexpr int kSmallMesh = 256;
+
+// σ = −kShift·s, s the scale of the spectrum: small enough that the wanted eigenvalues stay well
+// separated after the shift-invert map ν = 1/(λ − σ) even on meshes of millions of vertices, and
+// large enough that the smallest pivot of L − σM (about kShift·s·m) is far above rounding.
+constexpr double kShift = 1e-6;
+
+// The operator Spectra's shift-invert Lanczos iterates with, in the symmetric form of the
+// problem: with M = S², Lφ = λMφ is equivalent to (S⁻¹LS⁻¹)ψ = λψ, ψ = Sφ, and
+// (S⁻¹LS⁻¹ − σI)⁻¹ = S (L − σM)⁻¹ S. So both problems are one standard symmetric problem whose
+// shift-inverse costs one back-substitution with the Cholesky factor of L − σM (S = I for the
+// standard problem); M diagonal makes this cheaper and simpler than a B-inner-product Lanczos.
+class ShiftInvertOp {
+public:
+    using Scalar = double;
+
+    ShiftInvertOp(const SparseMatrix& L, const VectorXd& mass, SolverBackend backend)
+        : L_(L), mass_(mass), sqrt_mass_(mass.cwiseSqrt()), factorization_(backend) {}
+
+    Eigen::Index rows() const { return L_.rows(); }
+    Eigen::Index cols() const { return L_.cols(); }
+
+    // Factors L − σM once; called by Spectra's solver when it is built.
+    void set_shift(double sigma) {
+        SparseMatrix A = L_;
+        for (int i = 0; i < A.rows(); ++i)
+            A.coeffRef(i, i) -= sigma * mass_(i);
+        A.makeCompressed();
+        try {
+            factorization_.compute(A);
+        } catch (const SolverException& e) {
+            throw SolverException(std::string(kEigenpairs) +
+                                  ": cannot factor L - sigma*M at sigma = " +
+                                  std::to_string(sigma) + " (" + e.what() + ")");
+        }
+    }
+
+    // y = S (L − σM)⁻¹ S x.
+    void perform_op(const double* x_in, double* y_out) const {
+        const Eigen::Map<const VectorXd> x(x_in, rows());
+        const MatrixXd z = factorization_.solve(sqrt_mass_.cwiseProduct(x));
+        Eigen::Map<VectorXd>(y_out, rows()) = sqrt_mass_.cwiseProduct(z.col(0));
+    }
+
+private:
+    const SparseMatrix& L_;
+    const VectorXd& mass_;
+    VectorXd sqrt_mass_;
+    Factorization factorization_;
+};
+
+// Masses of the generalized problem: the mesh's vertex areas with each isolated vertex given the
+// mean mass of the others (a zero would make the pencil singular there).
+VectorXd generalized_mass(const Mesh& mesh, MassType type) {
+    VectorXd mass = vertex_areas(mesh, type);
+    const Topology& t = mesh.topology();
+    std::vector<char> isolated(mesh.num_vertices(), 0);
+    for (const int v : t.isolated_vertices)
+        isolated[v] = 1;
+    double sum = 0.0;
+    int counted = 0;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        if (isolated[v])
+            continue;
+        if (!(mass(v) > 0.0) || !std::isfinite(mass(v))) {
+            throw InvalidInputException(std::string(kEigenpairs) + ": vertex " + std::to_string(v) +
+                                        " has mass " + std::to_string(mass(v)) +
+                                        " (degenerate incident faces); the generalized problem "
+                                        "needs a positive mass at every vertex with faces");
+        }
+        sum += mass(v);
+        ++counted;
+    }
+    const double mean = sum / counted;  // counted > 0: the mesh has faces
+    for (const int v : t.isolated_vertices)
+        mass(v) = mean;
+    return mass;
+}
+
+// Makes each column's entry of largest magnitude positive, so results do not depend on the
+// solver's arbitrary signs (stable heatmaps, comparable files).
+void fix_signs(MatrixXd& vectors) {
+    for (Eigen::Index k = 0; k < vectors.cols(); ++k) {
+        Eigen::Index i = 0;
+        vectors.col(k).cwiseAbs().maxCoeff(&i);
+        if (vectors(i, k) < 0.0)
+            vectors.col(k) = -vectors.col(k);
+    }
+}
+
+void dense_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
+                      SpectralResult& result) {
+    const VectorXd inv_sqrt_mass = mass.cwiseSqrt().cwiseInverse();
+    const MatrixXd A = inv_sqrt_mass.asDiagonal() * MatrixXd(L) * inv_sqrt_mass.asDiagonal();
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> solver(A);
+    if (solver.info() != Eigen::Success) {
+        throw SolverException(std::string(kEigenpairs) +
+                              ": the dense symmetric eigensolver did not converge (" +
+                              std::to_string(L.rows()) + " vertices)");
+    }
+    result.values = solver.eigenvalues().head(count);
+    result.vectors = inv_sqrt_mass.asDiagonal() * solver.eigenvectors().leftCols(count);
+    result.method = SpectralMethod::Dense;
+}
+
+void lanczos_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
+                        const SpectralOptions& options, SpectralResult& result) {
+    const int n = static_cast<int>(L.rows());
+    // Scale of the spectrum: the mean of diag(L) / m, positive since L ≠ 0 is PSD.
+    double scale = L.diagonal().mean() / mass.mean();
+    if (!(scale > 0.0) || !std::isfinite(scale))
+        scale = 1.0;
+    const double sigma = -kShift * scale;
+    // Krylov dimension: twice the wanted pairs (Spectra's advice), at least 20 extra.
+    const int ncv = std::min(n, std::max(2 * count + 1, count + 20));
+
+    ShiftInvertOp op(L, mass, options.backend);
+    try {
+        Spectra::SymEigsShiftSolver<ShiftInvertOp> solver(op, count, ncv, sigma);
+        solver.init();
+        // Largest ν = 1/(λ − σ) are the smallest λ; returned ascending in λ.
+        solver.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance,
+                       Spectra::SortRule::SmallestAlge);
+        result.iterations = static_cast<int>(solver.num_iterations());
+        result.operations = static_cast<int>(solver.num_operations());
+        if (solver.info() != Spectra::CompInfo::Successful) {
+            const Eigen::Index converged = solver.eigenvalues().size();
+            throw SolverException(std::string(kEigenpairs) +
+                                  ": Lanczos did not converge: " + std::to_string(converged) +
+                                  " of " + std::to_string(count) + " eigenpairs after " +
+                                  std::to_string(result.iterations) + " restarts (tolerance " +
+                                  std::to_string(options.tolerance) + ", max_iterations " +
+                                  std::to_string(options.max_iterations) + ")");
+        }
+        result.values = solver.eigenvalues();
+        result.vectors = mass.cwiseSqrt().cwiseInverse().asDiagonal() * solver.eigenvectors();
+    } catch (const Exception&) {
+        throw;
+    } catch (const std::exception& e) {
+        // Spectra reports internal failures as standard exceptions.
+        throw SolverException(std::string(kEigenpairs) + ": Lanczos failed: " + e.what());
+    }
+    if (result.values.size() != count || !result.values.allFinite() ||
+        !result.vectors.allFinite()) {
+        throw SolverException(std::string(kEigenpairs) +
+                              ": Lanczos returned non-finite or missing eigenpairs");
+    }
+    result.method = SpectralMethod::Lanczos;
+}
+
+void check_positions(const MatrixXd& V, const SpectralResult& result, const char* who) {
+    if (V.rows() != result.vectors.rows()) {
+        throw InvalidInputException(std::string(who) + ": positions have " +
+                                    std::to_string(V.rows()) + " rows, the eigenvectors " +
+                                    std::to_string(result.vectors.rows()));
+    }
+}
+
+}  // namespace
+
+const char* to_string(SpectralMethod method) {
+    switch (method) {
+        case SpectralMethod::Auto:
+            return "auto";
+        case SpectralMethod::Lanczos:
+            return "lanczos";
+        case SpectralMethod::Dense:
+            return "dense";
+    }
+    return "unknown";
+}
+
+SpectralResult laplacian_eigenpairs(const Mesh& mesh, const SpectralOptions& options) {
+    const std::string who = kEigenpairs;
+    const int n = mesh.num_vertices();
+    if (mesh.empty())
+        throw InvalidInputException(who + ": the mesh is empty");
+    if (mesh.num_faces() == 0)
+        throw InvalidInputException(who + ": the mesh has no faces, so its Laplacian is zero");
+    if (options.count == 0 || options.count < -1 || options.count > n) {
+        throw InvalidInputException(who + ": count must be in [1, " + std::to_string(n) +
+                                    "] (the number of vertices) or -1 for all, got " +
+                                    std::to_string(options.count));
+    }
+    if (!(options.tolerance > 0.0) || !std::isfinite(options.tolerance) ||
+        options.max_iterations < 1) {
+        throw InvalidInputException(who +
+                                    ": tolerance must be positive and max_iterations at "
+                                    "least 1, got " +
+                                    std::to_string(options.tolerance) + " and " +
+                                    std::to_string(options.max_iterations));
+    }
+    const int count = options.count == -1 ? n : options.count;
+
+    SpectralMethod method = options.method;
+    if (method == SpectralMethod::Auto) {
+        const bool dense = options.count == -1 || 2 * count > n || n <= kSmallMesh;
+        method = dense ? SpectralMethod::Dense : SpectralMethod::Lanczos;
+    }
+    if (method == SpectralMethod::Lanczos && count > n - 1) {
+        throw InvalidInputException(
+            who + ": Lanczos returns at most #V - 1 = " + std::to_string(n - 1) + " eigenpairs, " +
+            std::to_string(count) + " asked; use the dense solver");
+    }
+    if (method == SpectralMethod::Dense && n > options.max_dense_vertices) {
+        throw InvalidInputException(
+            who + ": " + std::to_string(count) + " of " + std::to_string(n) +
+            " eigenpairs need the dense solver, limited to " +
+            std::to_string(options.max_dense_vertices) +
+            " vertices (max_dense_vertices); ask for at most half of the vertices");
+    }
+
+    const SparseMatrix L = symmetric_laplacian(mesh, options.weights);
+    SpectralResult result;
+    result.mass = options.generalized ? generalized_mass(mesh, options.mass) : VectorXd::Ones(n);
+    if (method == SpectralMethod::Dense)
+        dense_eigenpairs(L, result.mass, count, result);
+    else
+        lanczos_eigenpairs(L, result.mass, count, options, result);
+    fix_signs(result.vectors);
+    return result;
+}
+
+MatrixXd spectral_coefficients(const MatrixXd& V, const SpectralResult& result) {
+    check_positions(V, result, __func__);
+    return result.vectors.transpose() * (result.mass.asDiagonal() * V);
+}
+
+MatrixXd spectral_reconstruction(const MatrixXd& V, const SpectralResult& result, int K) {
+    check_positions(V, result, __func__);
+    const auto available = result.vectors.cols();
+    if (K < 1 || K > available) {
+        throw InvalidInputException(std::string(__func__) + ": K must be in [1, " +
+                                    std::to_string(available) +
+                                    "] (the computed eigenpairs), got " + std::to_string(K));
+    }
+    const auto Phi = result.vectors.leftCols(K);
+    return Phi * (Phi.transpose() * (result.mass.asDiagonal() * V));
+}
+
+MatrixXd spectral_reconstruction(const Mesh& mesh, int K, const SpectralOptions& options) {
+    SpectralOptions with_count = options;
+    with_count.count = K;
+    const SpectralResult result = laplacian_eigenpairs(mesh, with_count);
+    return spectral_reconstruction(mesh.positions(), result,
+                                   static_cast<int>(result.vectors.cols()));
+}
+
+VectorXd spectral_reconstruction_errors(const MatrixXd& V, const SpectralResult& result) {
+    check_positions(V, result, __func__);
+    const MatrixXd C = spectral_coefficients(V, result);
+    const double total_mass = result.mass.sum();
+    // The residual after K terms, updated one eigenvector at a time: O(#V·#K) in all.
+    MatrixXd R = V;
+    VectorXd errors(result.vectors.cols());
+    for (Eigen::Index k = 0; k < result.vectors.cols(); ++k) {
+        R.noalias() -= result.vectors.col(k) * C.row(k);
+        errors(k) = std::sqrt((result.mass.asDiagonal() * R.cwiseAbs2()).sum() / total_mass);
+    }
+    return errors;
+}
+
+void write_spectrum(const std::string& name, const SpectralResult& result) {
+    write_vertex_function(name + "values.txt", result.values);
+    write_matrix(name + "vectors.txt", result.vectors);
+}
+
+}  // namespace lapedit
