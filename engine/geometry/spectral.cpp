@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Spectra/SymEigsShiftSolver.h>
 
 #include "engine/geometry/exceptions.h"
@@ -122,6 +123,97 @@ void dense_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
     result.method = SpectralMethod::Dense;
 }
 
+// The shift-inverse restricted to the orthogonal complement of found eigenvectors Ψ (ψ-space):
+// y = Q op(Q x), Q = I − ΨΨᵀ. The found pairs map to ν = 0, so Lanczos on it returns the
+// smallest eigenvalues not yet found. The factorization is the inner operator's: no new shift.
+class DeflatedOp {
+public:
+    using Scalar = double;
+
+    DeflatedOp(const ShiftInvertOp& op, const MatrixXd& found) : op_(op), found_(found) {}
+
+    Eigen::Index rows() const { return op_.rows(); }
+    Eigen::Index cols() const { return op_.cols(); }
+    void set_shift(double) {}
+
+    void perform_op(const double* x_in, double* y_out) const {
+        VectorXd x = Eigen::Map<const VectorXd>(x_in, rows());
+        project(x);
+        Eigen::Map<VectorXd> y(y_out, rows());
+        op_.perform_op(x.data(), y_out);
+        VectorXd t = y;
+        project(t);
+        y = t;
+    }
+
+    void project(VectorXd& x) const { x.noalias() -= found_ * (found_.transpose() * x); }
+
+private:
+    const ShiftInvertOp& op_;
+    const MatrixXd& found_;
+};
+
+// Extra pairs each deflation pass looks for, and the most passes before giving up.
+constexpr int kCheckPairs = 8;
+constexpr int kMaxPasses = 32;
+
+// One implicitly restarted shift-invert Lanczos run: the `nev` smallest eigenvalues of the
+// symmetric problem behind `op`, ascending, and their ψ-space eigenvectors (orthonormal).
+template <class Op>
+void run_lanczos(Op& op, int nev, double sigma, const VectorXd& start,
+                 const SpectralOptions& options, VectorXd& values, MatrixXd& vectors,
+                 SpectralResult& stats) {
+    const int n = static_cast<int>(op.rows());
+    // Krylov dimension: twice the wanted pairs (Spectra's advice), at least 20 extra.
+    const int ncv = std::min(n, std::max(2 * nev + 1, nev + 20));
+    try {
+        Spectra::SymEigsShiftSolver<Op> solver(op, nev, ncv, sigma);
+        solver.init(start.data());
+        // Largest ν = 1/(λ − σ) are the smallest λ; returned ascending in λ.
+        solver.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance,
+                       Spectra::SortRule::SmallestAlge);
+        stats.iterations += static_cast<int>(solver.num_iterations());
+        stats.operations += static_cast<int>(solver.num_operations());
+        if (solver.info() != Spectra::CompInfo::Successful) {
+            const Eigen::Index converged = solver.eigenvalues().size();
+            throw SolverException(std::string(kEigenpairs) + ": Lanczos did not converge: " +
+                                  std::to_string(converged) + " of " + std::to_string(nev) +
+                                  " eigenpairs after " + std::to_string(solver.num_iterations()) +
+                                  " restarts (tolerance " + std::to_string(options.tolerance) +
+                                  ", max_iterations " + std::to_string(options.max_iterations) +
+                                  ")");
+        }
+        values = solver.eigenvalues();
+        vectors = solver.eigenvectors();
+    } catch (const Exception&) {
+        throw;
+    } catch (const std::exception& e) {
+        // Spectra reports internal failures as standard exceptions.
+        throw SolverException(std::string(kEigenpairs) + ": Lanczos failed: " + e.what());
+    }
+    if (values.size() != nev || !values.allFinite() || !vectors.allFinite()) {
+        throw SolverException(std::string(kEigenpairs) +
+                              ": Lanczos returned non-finite or missing eigenpairs");
+    }
+}
+
+// Columns of `vectors` reordered by ascending `values`.
+void sort_pairs(VectorXd& values, MatrixXd& vectors) {
+    std::vector<int> order(values.size());
+    for (int i = 0; i < static_cast<int>(order.size()); ++i)
+        order[i] = i;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return values(a) < values(b); });
+    VectorXd v(values.size());
+    MatrixXd X(vectors.rows(), vectors.cols());
+    for (int i = 0; i < static_cast<int>(order.size()); ++i) {
+        v(i) = values(order[i]);
+        X.col(i) = vectors.col(order[i]);
+    }
+    values.swap(v);
+    vectors.swap(X);
+}
+
 void lanczos_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
                         const SpectralOptions& options, SpectralResult& result) {
     const int n = static_cast<int>(L.rows());
@@ -130,40 +222,74 @@ void lanczos_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
     if (!(scale > 0.0) || !std::isfinite(scale))
         scale = 1.0;
     const double sigma = -kShift * scale;
-    // Krylov dimension: twice the wanted pairs (Spectra's advice), at least 20 extra.
-    const int ncv = std::min(n, std::max(2 * count + 1, count + 20));
+    // Spectra's own seeded start vector would do; ours is fixed too, so runs are reproducible.
+    const VectorXd start = VectorXd::LinSpaced(n, 1.0, 2.0).array().sin() + 0.5;
 
     ShiftInvertOp op(L, mass, options.backend);
-    try {
-        Spectra::SymEigsShiftSolver<ShiftInvertOp> solver(op, count, ncv, sigma);
-        solver.init();
-        // Largest ν = 1/(λ − σ) are the smallest λ; returned ascending in λ.
-        solver.compute(Spectra::SortRule::LargestMagn, options.max_iterations, options.tolerance,
-                       Spectra::SortRule::SmallestAlge);
-        result.iterations = static_cast<int>(solver.num_iterations());
-        result.operations = static_cast<int>(solver.num_operations());
-        if (solver.info() != Spectra::CompInfo::Successful) {
-            const Eigen::Index converged = solver.eigenvalues().size();
-            throw SolverException(std::string(kEigenpairs) +
-                                  ": Lanczos did not converge: " + std::to_string(converged) +
-                                  " of " + std::to_string(count) + " eigenpairs after " +
-                                  std::to_string(result.iterations) + " restarts (tolerance " +
-                                  std::to_string(options.tolerance) + ", max_iterations " +
-                                  std::to_string(options.max_iterations) + ")");
+    VectorXd values;
+    MatrixXd psi;
+    run_lanczos(op, count, sigma, start, options, values, psi, result);
+
+    // A Krylov space holds one direction per distinct eigenvalue: on symmetric meshes (grids,
+    // tori, spheres) copies of a repeated eigenvalue can be missed silently. Look again in the
+    // complement of what was found until nothing smaller than the largest found turns up.
+    result.passes = 1;
+    for (int pass = 0;; ++pass) {
+        const int room = n - static_cast<int>(psi.cols());
+        const int nev = std::min(kCheckPairs, room - 21);
+        if (nev < 1)
+            break;  // the complement is too small for a Lanczos run; count is close to #V
+        if (pass == kMaxPasses) {
+            throw SolverException(std::string(kEigenpairs) + ": Lanczos kept finding missed " +
+                                  "eigenvalues after " + std::to_string(kMaxPasses) +
+                                  " deflation passes; use the dense solver");
         }
-        result.values = solver.eigenvalues();
-        result.vectors = mass.cwiseSqrt().cwiseInverse().asDiagonal() * solver.eigenvectors();
-    } catch (const Exception&) {
-        throw;
-    } catch (const std::exception& e) {
-        // Spectra reports internal failures as standard exceptions.
-        throw SolverException(std::string(kEigenpairs) + ": Lanczos failed: " + e.what());
+        DeflatedOp deflated(op, psi);
+        VectorXd q = start;
+        deflated.project(q);
+        VectorXd more_values;
+        MatrixXd more;
+        run_lanczos(deflated, nev, sigma, q, options, more_values, more, result);
+        ++result.passes;
+        const double largest = values(count - 1);
+        const double margin = 1e-8 * std::max(std::abs(largest), kShift * scale);
+        int missed = 0;
+        while (missed < nev && more_values(missed) < largest - margin)
+            ++missed;
+        if (missed == 0)
+            break;
+        // Re-orthogonalize against the found vectors (the start vector's round-off), then merge.
+        MatrixXd extra = more.leftCols(missed);
+        for (int j = 0; j < missed; ++j) {
+            VectorXd x = extra.col(j);
+            deflated.project(x);
+            x -= extra.leftCols(j) * (extra.leftCols(j).transpose() * x);
+            extra.col(j) = x.normalized();
+        }
+        VectorXd merged_values(count + missed);
+        merged_values << values, more_values.head(missed);
+        MatrixXd merged(n, count + missed);
+        merged << psi, extra;
+        sort_pairs(merged_values, merged);
+        values = merged_values.head(count);
+        psi = merged.leftCols(count);
     }
-    if (result.values.size() != count || !result.values.allFinite() ||
-        !result.vectors.allFinite()) {
+    // Rayleigh–Ritz with L itself on the span found: the huge ν of the kernel costs Lanczos some
+    // orthogonality (about 1e-9 measured on icosphere(3)); this restores it to rounding and takes
+    // the eigenvalues from L rather than through the shift-inverse. O(#V·count²).
+    const VectorXd inv_sqrt_mass = mass.cwiseSqrt().cwiseInverse();
+    const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(psi).householderQ() *
+                       MatrixXd::Identity(n, static_cast<int>(psi.cols()));
+    const MatrixXd AQ = inv_sqrt_mass.asDiagonal() * (L * (inv_sqrt_mass.asDiagonal() * Q));
+    MatrixXd H = Q.transpose() * AQ;
+    H = 0.5 * (H + H.transpose()).eval();
+    const Eigen::SelfAdjointEigenSolver<MatrixXd> ritz(H);
+    if (ritz.info() != Eigen::Success) {
         throw SolverException(std::string(kEigenpairs) +
-                              ": Lanczos returned non-finite or missing eigenpairs");
+                              ": the Rayleigh-Ritz step after Lanczos did not converge");
     }
+    result.values = ritz.eigenvalues();
+    result.vectors = inv_sqrt_mass.asDiagonal() * (Q * ritz.eigenvectors());
     result.method = SpectralMethod::Lanczos;
 }
 

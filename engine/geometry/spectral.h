@@ -22,7 +22,11 @@
 //! - Lanczos (Spectra's implicitly restarted shift-invert Lanczos) around a small negative
 //!   shift σ = −1e-6·s (s the mean of diag(L), divided by the mean mass for the generalized
 //!   problem), so L − σM is positive definite; it is factored once by lapedit's Factorization and
-//!   every Lanczos step is one back-substitution. Used when 2·count ≤ #V and #V > 256.
+//!   every Lanczos step is one back-substitution. A single Krylov space sees one direction per
+//!   distinct eigenvalue, so on symmetric meshes copies of a repeated eigenvalue can be missed;
+//!   each run is therefore followed by a short run (8 pairs) in the orthogonal complement of
+//!   the pairs found, merging anything smaller than the largest found, until nothing is (one
+//!   extra run when nothing was missed). Used when 2·count ≤ #V and #V > 256.
 //! - dense (Eigen's SelfAdjointEigenSolver on M^{-1/2} L M^{-1/2}, O(#V³) time, 8·#V² bytes):
 //!   used for count = -1 (all pairs: Lanczos cannot return all of them), 2·count > #V, or
 //!   #V ≤ 256. Refused above `max_dense_vertices`.
@@ -81,6 +85,9 @@ struct SpectralResult {
     //! Lanczos restarts and operator applications (one back-substitution each); 0 for dense.
     int iterations = 0;
     int operations = 0;
+    //! Lanczos runs: the first, then one per check in the complement of the pairs found (which
+    //! catches copies of repeated eigenvalues one Krylov space cannot see); 0 for dense.
+    int passes = 0;
 };
 
 //! The first `options.count` eigenpairs of L (or of the pencil (L, M)), smallest first.
