@@ -211,9 +211,9 @@ TEST(Spectral, standard_problem_residuals_are_small_and_vectors_orthonormal) {
 }
 
 TEST(Spectral, one_zero_eigenvalue_per_component) {
-    const Mesh two = concatenate(icosphere(3), torus(30, 12), Vector3d(4.0, 0.0, 0.0));
+    const Mesh two = concatenate(icosphere(2), torus(20, 10), Vector3d(4.0, 0.0, 0.0));
     ASSERT_EQ(two.topology().num_components, 2);
-    const Mesh three = concatenate(icosphere(3), torus(30, 12), Vector3d(4.0, 0.0, 0.0), 1);
+    const Mesh three = concatenate(icosphere(2), torus(20, 10), Vector3d(4.0, 0.0, 0.0), 1);
     ASSERT_EQ(three.topology().num_components, 3);
     for (const bool generalized : {false, true}) {
         for (const SpectralMethod method : {SpectralMethod::Lanczos, SpectralMethod::Dense}) {
@@ -390,6 +390,24 @@ TEST(Spectral, convergence_failure_is_a_solver_exception) {
         EXPECT_NE(what.find("laplacian_eigenpairs"), std::string::npos) << what;
         EXPECT_NE(what.find("did not converge"), std::string::npos) << what;
     }
+}
+
+TEST(Spectral, auto_uses_dense_for_all_or_most_pairs_and_small_meshes) {
+    const Mesh mesh = icosphere(3);  // 642 vertices
+    SpectralOptions options;
+    options.count = 100;
+    EXPECT_EQ(laplacian_eigenpairs(mesh, options).method, SpectralMethod::Lanczos);
+    options.count = 322;  // more than half
+    const SpectralResult most = laplacian_eigenpairs(mesh, options);
+    EXPECT_EQ(most.method, SpectralMethod::Dense);
+    EXPECT_EQ(most.passes, 0);
+    options.count = -1;
+    const SpectralResult all = laplacian_eigenpairs(mesh, options);
+    EXPECT_EQ(all.method, SpectralMethod::Dense);
+    ASSERT_EQ(all.values.size(), 642);
+    EXPECT_LT((all.values.head(322) - most.values).cwiseAbs().maxCoeff(), 1e-10);
+    options.count = 5;
+    EXPECT_EQ(laplacian_eigenpairs(icosphere(2), options).method, SpectralMethod::Dense);
 }
 
 TEST(Spectral, bad_input_is_rejected) {
