@@ -14,7 +14,7 @@
 #include "engine/geometry/laplacian.h"
 #include "engine/geometry/shapes.h"
 #include "engine/geometry/spectral.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 
