@@ -15,6 +15,7 @@
 #include "engine/geometry/membrane.h"
 #include "engine/geometry/parameterization.h"
 #include "engine/geometry/roi_editing.h"
+#include "engine/geometry/spectral.h"
 #include "engine/geometry/texture.h"
 
 namespace lapedit::lap {
@@ -189,6 +190,48 @@ void roi_deform(BatchRun& run) {
         run.time("solve", [&] { return roi_editing_solve(data, anchor_targets(o)); }));
 }
 
+SpectralOptions spectral_options(const LapOptions& o) {
+    SpectralOptions s;
+    s.count = o.eigs.value_or(100);
+    s.weights.weights = weights_of(o);
+    s.generalized = o.mass;
+    return s;
+}
+
+void spectral(BatchRun& run) {
+    const LapOptions& o = run.options;
+    SpectralOptions options = spectral_options(o);
+    if (options.count > run.mesh.num_vertices()) {
+        fail("-eigs " + std::to_string(options.count) + " is more than the mesh's " +
+             std::to_string(run.mesh.num_vertices()) + " vertices (use -eigs all)");
+    }
+    if (!o.spectral.empty()) {
+        auto result = std::make_shared<SpectralResult>(
+            run.time("eigenpairs", [&] { return laplacian_eigenpairs(run.mesh, options); }));
+        if (o.verbose) {
+            run.out << "lap: " << result->values.size() << " eigenpairs ("
+                    << to_string(result->method) << "), lambda in [" << result->values.minCoeff()
+                    << ", " << result->values.maxCoeff() << "]\n";
+        }
+        run.writes.emplace_back(o.spectral + "values.txt / vectors.txt",
+                                [name = o.spectral, result] { write_spectrum(name, *result); });
+    }
+    if (o.spectral_filter_k) {
+        const int K = *o.spectral_filter_k;
+        if (K > run.mesh.num_vertices())
+            fail("-spectral_filter: K is more than #V");
+        options.count = std::max(options.count, K);
+        if (options.count > run.mesh.num_vertices() / 2)
+            options.count = -1;
+        const MatrixXd X = run.time("spectral filter",
+                                    [&] { return spectral_reconstruction(run.mesh, K, options); });
+        Mesh filtered = run.mesh;
+        filtered.set_positions(X);
+        run.writes.emplace_back(o.spectral_filter_out,
+                                [p = o.spectral_filter_out, filtered] { write_mesh(filtered, p); });
+    }
+}
+
 void curvature(BatchRun& run) {
     const LapOptions& o = run.options;
     if (!o.curvature.empty()) {
@@ -221,10 +264,6 @@ void texture_mapping(BatchRun& run) {
 void check_option_combinations(const LapOptions& o) {
     const std::pair<bool, const char*> pending[] = {
         {!o.output_image.empty(), "-output_image"},
-        {!o.spectral.empty(), "-spectral"},
-        {o.eigs.has_value(), "-eigs"},
-        {o.mass, "-mass"},
-        {o.spectral_filter_k.has_value(), "-spectral_filter"},
         {o.method != "laplacian", "-method"},
     };
     for (const auto& [given, flag] : pending) {
@@ -240,6 +279,9 @@ void check_option_combinations(const LapOptions& o) {
         fail("-param_edge needs -parameterize file");
     if (o.param_edge && o.param_method != "seed")
         fail("-param_edge is for -param_method seed");
+    if ((o.eigs || o.mass) && o.spectral.empty() && !o.spectral_filter_k) {
+        fail("-eigs and -mass go with -spectral or -spectral_filter");
+    }
     if (o.membrane && !o.input_function.empty()) {
         fail("-membrane and -input_function exclude each other");
     }
@@ -264,10 +306,10 @@ void check_option_combinations(const LapOptions& o) {
     if (o.handle_as_boundary && !o.roi) {
         fail("-roi_handle_boundary needs -roi");
     }
-    const bool writes_something = !o.output_mesh.empty() || !o.parameterize.empty() ||
-                                  !o.curvature.empty() || !o.curvature_naive.empty() ||
-                                  !o.dump_matrices.empty() || !o.output_image.empty() ||
-                                  !o.output_function.empty();
+    const bool writes_something =
+        !o.output_mesh.empty() || !o.parameterize.empty() || !o.curvature.empty() ||
+        !o.curvature_naive.empty() || !o.dump_matrices.empty() || !o.output_image.empty() ||
+        !o.output_function.empty() || !o.spectral.empty() || o.spectral_filter_k.has_value();
     if (o.batch && !writes_something) {
         fail("-batch has nothing to write: give -output_mesh, -parameterize, -curvature, ...");
     }
@@ -289,6 +331,8 @@ void run_steps(BatchRun& run) {
     if (!o.texture_image.empty())
         texture_mapping(run);
     curvature(run);
+    if (!o.spectral.empty() || o.spectral_filter_k)
+        spectral(run);
     if (!o.output_mesh.empty()) {
         const bool with_uv = run.uv.size() > 0 && ends_with_obj(o.output_mesh);
         run.writes.emplace_back(o.output_mesh, [&run, with_uv] {

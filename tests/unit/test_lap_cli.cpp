@@ -230,3 +230,30 @@ TEST(LapBatch, contradictory_or_incomplete_options_are_refused) {
     EXPECT_FALSE(std::filesystem::exists(dir + "/o.off"));
     EXPECT_FALSE(std::filesystem::exists(dir + "/o.txt"));
 }
+
+TEST(LapBatch, spectral_writes_the_seed_files_with_sphere_eigenvalues) {
+    const std::string dir = test::temp_dir();
+    const Mesh sphere = icosphere(3);
+    write_mesh(sphere, dir + "/s.off");
+    const LapRun r = lap_cli({"-batch", "-input_mesh", dir + "/s.off", "-spectral", dir + "/sp",
+                              "-eigs", "9", "-mass"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const std::vector<double> values = read_numbers(dir + "/spvalues.txt");
+    ASSERT_EQ(values.size(), 9u);
+    // Unit sphere: l(l+1) with multiplicity 2l+1 -> 0, 2, 2, 2, 6 x 5.
+    const double expected[9] = {0, 2, 2, 2, 6, 6, 6, 6, 6};
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(values[i], expected[i], 0.02 * expected[i] + 1e-8);
+    std::ifstream vectors(dir + "/spvectors.txt");
+    int rows = 0;
+    for (std::string line; std::getline(vectors, line);) {
+        std::istringstream words(line);
+        int cols = 0;
+        for (double x; words >> x;) ++cols;
+        EXPECT_EQ(cols, 9);
+        ++rows;
+    }
+    EXPECT_EQ(rows, sphere.num_vertices());
+    const LapRun bad = lap_cli({"-batch", "-input_mesh", dir + "/s.off", "-spectral", dir + "/x",
+                                "-eigs", "100000"});
+    EXPECT_NE(bad.err.find("more than the mesh's"), std::string::npos) << bad.err;
+}
