@@ -1,6 +1,7 @@
 #include "engine/edit/solve_service.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "engine/geometry/exceptions.h"
 
@@ -37,13 +38,38 @@ uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
     {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
-        if (status_.phase == SolveStatus::Phase::Preparing && structure_key != preparing_key_) {
-            newer_structure_ = true;
-        }
-        pending_ = SolveRequest{seq, std::move(structure_key), std::move(targets)};
+        cancel_stale_preparation(structure_key);
+        pending_ = SolveRequest{seq, false, std::move(structure_key), std::move(targets)};
     }
     wake_.notify_one();
     return seq;
+}
+
+uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets) {
+    uint64_t seq;
+    {
+        std::lock_guard lock(mutex_);
+        seq = next_seq_++;
+        cancel_stale_preparation(structure_key);
+        pending_commits_.push_back(
+            SolveRequest{seq, true, std::move(structure_key), std::move(targets)});
+        pending_.reset();  // a preview queued before a commit is older than it
+    }
+    wake_.notify_one();
+    return seq;
+}
+
+void SolveService::cancel_stale_preparation(const std::string& structure_key) {
+    // A preview's preparation is abandoned for a newer structure; a commit's never is.
+    if (status_.phase == SolveStatus::Phase::Preparing && !preparing_commit_ &&
+        structure_key != preparing_key_) {
+        newer_structure_ = true;
+    }
+}
+
+std::vector<std::shared_ptr<const SolveResult>> SolveService::take_commits() {
+    std::lock_guard lock(mutex_);
+    return std::exchange(finished_commits_, {});
 }
 
 std::shared_ptr<const SolveResult> SolveService::take_newer(uint64_t after_seq) const {
@@ -74,15 +100,23 @@ void SolveService::run() {
         SolveRequest request;
         {
             std::unique_lock lock(mutex_);
-            wake_.wait(lock, [&] { return stop_ || pending_.has_value(); });
-            if (stop_)
+            wake_.wait(lock,
+                       [&] { return stop_ || pending_.has_value() || !pending_commits_.empty(); });
+            if (stop_) {
                 return;
-            request = std::move(*pending_);
-            pending_.reset();
+            }
+            if (!pending_commits_.empty()) {
+                request = std::move(pending_commits_.front());
+                pending_commits_.pop_front();
+            } else {
+                request = std::move(*pending_);
+                pending_.reset();
+            }
             status_ = {SolveStatus::Phase::Solving, std::chrono::steady_clock::now(), request.seq};
         }
         auto result = std::make_shared<SolveResult>();
         result->seq = request.seq;
+        result->commit = request.commit;
         result->structure_key = request.structure_key;
         try {
             auto it = std::find_if(cache_.begin(), cache_.end(),
@@ -93,23 +127,33 @@ void SolveService::run() {
                     status_.phase = SolveStatus::Phase::Preparing;
                     newer_structure_ = false;
                     preparing_key_ = request.structure_key;
+                    preparing_commit_ = request.commit;
                     ++prepare_count_;
                 }
                 const auto start = std::chrono::steady_clock::now();
                 auto solver = factory_->prepare(request.structure_key, newer_structure_);
                 result->prepare_ms = ms_since(start);
-                if (!solver)
+                if (!solver && !request.commit) {
                     continue;  // the factory gave up: a newer structure is waiting
+                }
+                if (!solver) {
+                    throw SolverException("SolveService: preparation cancelled");
+                }
                 cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
-                if (cache_.size() > cache_size_)
+                if (cache_.size() > cache_size_) {
                     cache_.pop_back();
+                }
                 it = cache_.begin();
                 {
                     std::lock_guard lock(mutex_);
-                    // Stale preparation: a newer request of another structure is queued. Keep
-                    // the factorization cached (the person may come back) but do not solve.
-                    if (pending_ && pending_->structure_key != request.structure_key)
+                    // A stale preview: a request of another structure is queued. Keep the
+                    // factorization cached (the person may come back) but do not solve.
+                    const bool newer_elsewhere =
+                        !pending_commits_.empty() ||
+                        (pending_ && pending_->structure_key != request.structure_key);
+                    if (!request.commit && newer_elsewhere) {
                         continue;
+                    }
                     status_.phase = SolveStatus::Phase::Solving;
                 }
             } else if (it != cache_.begin()) {
@@ -127,8 +171,12 @@ void SolveService::run() {
         }
         {
             std::lock_guard lock(mutex_);
-            if (!latest_ || result->seq > latest_->seq)
+            if (result->commit) {
+                finished_commits_.push_back(result);
+            }
+            if (!latest_ || result->seq > latest_->seq) {
                 latest_ = std::move(result);
+            }
             status_ = {SolveStatus::Phase::Idle, std::chrono::steady_clock::now(), 0};
         }
         published_.notify_all();

@@ -4,7 +4,9 @@
 //! drag requests into new positions, so the UI thread never waits on a factorization or a
 //! solve (DESIGN.md "Threads and real time").
 //!
-//! - Latest wins: post() replaces any request not yet started; older drags are dropped.
+//! - Previews (drag moves) coalesce: the latest wins, older ones not yet started are dropped.
+//!   Commits (the end of a drag, a command) are never dropped and run in order, before any
+//!   queued preview.
 //! - Each result carries the sequence number of the request that made it.
 //! - Prepared solvers are cached by their constraint structure (its key); moving a handle only
 //!   solves. A structure change prepares in the background; if yet another request arrives
@@ -15,6 +17,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -51,6 +54,7 @@ public:
 //! and where the handles should go.
 struct SolveRequest {
     uint64_t seq = 0;
+    bool commit = false;
     std::string structure_key;
     MatrixXd targets;  //!< #anchors by 3
 };
@@ -58,6 +62,7 @@ struct SolveRequest {
 //! What the worker publishes: immutable, shared with the UI thread by shared_ptr swap.
 struct SolveResult {
     uint64_t seq = 0;
+    bool commit = false;
     std::string structure_key;
     MatrixXd positions;     //!< #V by 3
     MatrixXd normals;       //!< #V by 3, computed on the worker
@@ -86,12 +91,18 @@ public:
     SolveService(const SolveService&) = delete;
     SolveService& operator=(const SolveService&) = delete;
 
-    //! Queues a request (replacing any queued one) and returns its sequence number. Never
-    //! blocks on work.
+    //! Queues a preview (replacing any queued preview) and returns its sequence number.
+    //! Never blocks on work.
     uint64_t post(std::string structure_key, MatrixXd targets);
+
+    //! Queues a commit: never dropped, solved in order. Returns its sequence number.
+    uint64_t post_commit(std::string structure_key, MatrixXd targets);
 
     //! The newest published result if it is newer than `after_seq`, else nullptr. Never blocks.
     std::shared_ptr<const SolveResult> take_newer(uint64_t after_seq) const;
+
+    //! The commit results published since the last call, in order. Never blocks.
+    std::vector<std::shared_ptr<const SolveResult>> take_commits();
 
     //! Blocks until the result of request `seq` (or a newer one) is published and returns it.
     std::shared_ptr<const SolveResult> wait(uint64_t seq);
@@ -103,6 +114,7 @@ public:
 
 private:
     void run();
+    void cancel_stale_preparation(const std::string& structure_key);  // mutex_ held
 
     struct CacheEntry {
         std::string key;
@@ -115,12 +127,15 @@ private:
     std::vector<CacheEntry> cache_;  // worker thread only; front = most recent
 
     mutable std::mutex mutex_;
-    std::condition_variable wake_;       // worker waits for requests
-    std::condition_variable published_;  // wait() waits for results
-    std::optional<SolveRequest> pending_;
+    std::condition_variable wake_;              // worker waits for requests
+    std::condition_variable published_;         // wait() waits for results
+    std::optional<SolveRequest> pending_;       // the latest preview
+    std::deque<SolveRequest> pending_commits_;  // every commit, in order
+    std::vector<std::shared_ptr<const SolveResult>> finished_commits_;
     std::shared_ptr<const SolveResult> latest_;
     SolveStatus status_;
     std::string preparing_key_;  // the structure being prepared, for post()'s staleness test
+    bool preparing_commit_ = false;
     uint64_t next_seq_ = 1;
     int prepare_count_ = 0;
     bool stop_ = false;

@@ -175,3 +175,39 @@ TEST(SolveService, shuts_down_cleanly_with_work_in_flight) {
         EXPECT_LT(std::chrono::steady_clock::now() - start, 1500ms);
     }
 }
+
+TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
+    Fixture f(2ms);
+    std::vector<uint64_t> commits;
+    for (int i = 0; i < 10; ++i) {
+        f.service->post("k", target(100 + i));  // previews in between may be dropped
+        commits.push_back(f.service->post_commit("k", target(i)));
+    }
+    f.service->wait(commits.back());
+    std::vector<std::shared_ptr<const SolveResult>> results;
+    while (results.size() < commits.size()) {
+        auto more = f.service->take_commits();
+        results.insert(results.end(), more.begin(), more.end());
+        if (more.empty())
+            std::this_thread::sleep_for(1ms);
+    }
+    ASSERT_EQ(results.size(), commits.size());
+    for (size_t i = 0; i < commits.size(); ++i) {
+        EXPECT_EQ(results[i]->seq, commits[i]);
+        EXPECT_TRUE(results[i]->commit);
+        EXPECT_EQ(results[i]->positions(0, 1), double(i));
+    }
+}
+
+TEST(SolveService, a_preview_does_not_cancel_a_commits_preparation) {
+    Fixture f;
+    const uint64_t c = f.service->post_commit("slow-commit", target(5));
+    while (f.service->status().phase != SolveStatus::Phase::Preparing)
+        std::this_thread::sleep_for(1ms);
+    f.service->post("other", target(1));
+    f.service->wait(c);
+    auto commits = f.service->take_commits();
+    ASSERT_EQ(commits.size(), 1u);
+    EXPECT_TRUE(commits[0]->error.empty()) << commits[0]->error;
+    EXPECT_EQ(f.factory->cancelled_prepares.load(), 0);
+}
