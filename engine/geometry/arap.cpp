@@ -1,0 +1,245 @@
+#include "engine/geometry/arap.h"
+
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include <Eigen/SVD>
+
+#include "engine/geometry/exceptions.h"
+
+namespace lapedit {
+namespace {
+
+int rotation_count(const DeformationPatch& patch) {
+    return patch.whole_mesh ? patch.size() : patch.layer_end[1];
+}
+
+bool run_parallel(const ArapData& data, int n) {
+    if (data.options.threads == 1)
+        return false;
+    return data.options.threads == 2 || n >= data.options.parallel_min_vertices;
+}
+
+// f(begin, end) over [0, n) as two halves, the first on a second thread when `parallel`. The
+// halves are the same either way and their sums are added in the same order, so the result
+// does not depend on the thread count.
+template <class F>
+double for_two_halves(int n, bool parallel, F&& f) {
+    const int mid = n / 2;
+    if (!parallel)
+        return f(0, mid) + f(mid, n);
+    double first = 0;
+    std::thread worker([&] { first = f(0, mid); });
+    const double second = f(mid, n);
+    worker.join();
+    return first + second;
+}
+
+// Local step on vertices [begin, end): best rotations for the current positions, and their
+// part of E with those rotations.
+double local_step(ArapData& d, int begin, int end) {
+    double energy = 0;
+    for (int a = begin; a < end; ++a) {
+        const Eigen::Vector3d pa = d.positions.col(a);
+        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+            const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
+            S.noalias() += d.weights[h] * d.rest_edges.col(h) * e_new.transpose();
+        }
+        const Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::Matrix3d U = svd.matrixU();
+        Eigen::Matrix3d R = svd.matrixV() * U.transpose();
+        if (R.determinant() < 0) {
+            // Singular values come sorted in decreasing order: the last one is the smallest.
+            U.col(2) = -U.col(2);
+            R = svd.matrixV() * U.transpose();
+        }
+        d.rotations[a] = R;
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+            const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
+            energy += d.weights[h] * (e_new - R * d.rest_edges.col(h)).squaredNorm();
+        }
+    }
+    return energy;
+}
+
+// b_a = Σ_b (w_ab / 2)(R_a + R_b) e_ab on the ROI rows [begin, end).
+double build_rhs(ArapData& d, int begin, int end) {
+    for (int a = begin; a < end; ++a) {
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+            b.noalias() += (0.5 * d.weights[h]) *
+                           ((d.rotations[a] + d.rotations[d.neighbors[h]]) * d.rest_edges.col(h));
+        }
+        d.rhs.row(a) = b.transpose();
+    }
+    return 0;
+}
+
+}  // namespace
+
+void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,
+                     const ArapOptions& options, ArapData& data) {
+    constexpr const char* who = "arap_precompute";
+    if (options.threads < 0 || options.threads > 2) {
+        throw InvalidInputException(std::string(who) + ": threads must be 0 (auto), 1 or 2, got " +
+                                    std::to_string(options.threads));
+    }
+    if (options.iterations < 1) {
+        throw InvalidInputException(std::string(who) + ": iterations must be at least 1, got " +
+                                    std::to_string(options.iterations));
+    }
+    ArapData next;
+    next.options = options;
+    next.handles = handles;
+    next.patch = make_deformation_patch(rest, handles, roi, 2, who);
+    next.rest = rest.positions();
+    next.guess = next.rest;
+    const DeformationPatch& patch = next.patch;
+    const MatrixXd& V = rest.positions();
+    const int nrot = rotation_count(patch);
+
+    const SparseMatrix W = weight_matrix(rest, options.weights);
+    next.offsets.assign(1, 0);
+    std::vector<Triplet> entries;
+    std::vector<double> weight_sum(nrot, 0.0);
+    for (int a = 0; a < nrot; ++a) {
+        const int v = patch.vertices[a];
+        for (SparseMatrix::InnerIterator it(W, v); it; ++it) {  // column v = row v: W symmetric
+            if (it.value() == 0)
+                continue;  // clamped away: adds nothing to E
+            const int b = patch.local[it.row()];
+            next.neighbors.push_back(b);
+            next.weights.push_back(it.value());
+            weight_sum[a] += it.value();
+            entries.emplace_back(a, a, it.value());
+            if (b < nrot)
+                entries.emplace_back(a, b, -it.value());
+        }
+        next.offsets.push_back(static_cast<int>(next.neighbors.size()));
+    }
+    next.rest_edges.resize(3, static_cast<Eigen::Index>(next.neighbors.size()));
+    for (int a = 0; a < nrot; ++a) {
+        for (int h = next.offsets[a]; h < next.offsets[a + 1]; ++h) {
+            next.rest_edges.col(h) =
+                (V.row(patch.vertices[a]) - V.row(patch.vertices[next.neighbors[h]])).transpose();
+        }
+    }
+
+    std::vector<char> is_known(nrot, 0);
+    std::vector<int> known;
+    for (const int h : handles) {
+        known.push_back(patch.local[h]);
+        is_known[known.back()] = 1;
+    }
+    for (int k = patch.roi_size(); k < nrot; ++k) {
+        known.push_back(k);
+        is_known[k] = 1;
+    }
+    for (int k = 0; k < patch.roi_size(); ++k) {
+        if (is_known[k])
+            continue;
+        const int v = patch.vertices[k];
+        if (rest.topology().valence(v) == 0) {
+            known.push_back(k);  // isolated: stays where it is
+            is_known[k] = 1;
+        } else if (!(weight_sum[k] > 0)) {
+            throw InvalidInputException(
+                std::string(who) + ": vertex " + std::to_string(v) +
+                " has no positive edge weight (its cotangent weights are all clamped to zero); "
+                "use uniform weights or a positive clamp_min");
+        }
+    }
+    next.known_values.resize(static_cast<Eigen::Index>(known.size()), 3);
+    for (size_t i = 0; i < known.size(); ++i)
+        next.known_values.row(i) = V.row(patch.vertices[known[i]]);
+    if (static_cast<int>(known.size()) < nrot) {
+        SparseMatrix Q(nrot, nrot);
+        Q.setFromTriplets(entries.begin(), entries.end());
+        min_quad_with_fixed_precompute(Q, known, next.system, options.backend);
+    } else {
+        // Nothing is free (every ROI vertex is a handle): no system to factor.
+        next.system.n = nrot;
+        next.system.known = std::move(known);
+    }
+
+    next.rotations.assign(nrot, Eigen::Matrix3d::Identity());
+    next.positions.resize(3, patch.size());
+    next.rhs = MatrixXd::Zero(nrot, 3);
+    data = std::move(next);
+}
+
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
+    constexpr const char* who = "arap_solve";
+    check_deformation_targets(targets, data.handles.size(), who);
+    if (iterations < 1) {
+        throw InvalidInputException(std::string(who) + ": iterations must be at least 1, got " +
+                                    std::to_string(iterations));
+    }
+    if (data.guess.rows() != data.rest.rows() || data.guess.cols() != 3 ||
+        !data.guess.allFinite()) {
+        throw InvalidInputException(std::string(who) + ": the initial guess must be " +
+                                    std::to_string(data.rest.rows()) + " by 3 and finite, got " +
+                                    std::to_string(data.guess.rows()) + " by " +
+                                    std::to_string(data.guess.cols()));
+    }
+    using Clock = std::chrono::steady_clock;
+    const DeformationPatch& patch = data.patch;
+    const int nrot = rotation_count(patch);
+    const int h = static_cast<int>(data.handles.size());
+    const bool parallel = run_parallel(data, nrot);
+    const bool has_unknowns = !data.system.unknown.empty();
+
+    // The guess inside the ROI, the rest pose on the rings, the handles on their targets.
+    for (int k = 0; k < patch.size(); ++k) {
+        const MatrixXd& from = k < patch.roi_size() ? data.guess : data.rest;
+        data.positions.col(k) = from.row(patch.vertices[k]).transpose();
+    }
+    for (int i = 0; i < h; ++i) {
+        data.positions.col(patch.local[data.handles[i]]) = targets.row(i).transpose();
+        data.known_values.row(i) = targets.row(i);
+    }
+
+    auto local = [&](int b, int e) { return local_step(data, b, e); };
+    auto rhs = [&](int b, int e) { return build_rhs(data, b, e); };
+    ArapResult result;
+    result.initial_energy = for_two_halves(nrot, parallel, local);
+    result.energy.reserve(iterations);
+    result.iteration_seconds.reserve(iterations);
+    for (int it = 0; it < iterations; ++it) {
+        const auto start = Clock::now();
+        if (has_unknowns) {
+            for_two_halves(patch.roi_size(), parallel, rhs);
+            const MatrixXd X = min_quad_with_fixed_solve(data.system, data.rhs, data.known_values);
+            for (const int k : data.system.unknown)
+                data.positions.col(k) = X.row(k).transpose();
+        }
+        result.energy.push_back(for_two_halves(nrot, parallel, local));
+        result.iteration_seconds.push_back(
+            std::chrono::duration<double>(Clock::now() - start).count());
+    }
+
+    // Only the ROI's free vertices change, so everything else stays bit for bit.
+    result.positions = data.rest;
+    for (const int k : data.system.unknown)
+        result.positions.row(patch.vertices[k]) = data.positions.col(k).transpose();
+    for (int i = 0; i < h; ++i)
+        result.positions.row(data.handles[i]) = targets.row(i);
+    data.guess = result.positions;
+    return result;
+}
+
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets) {
+    return arap_solve(data, targets, data.options.iterations);
+}
+
+ArapResult arap_deform(const Mesh& rest, const std::vector<int>& handles,
+                       const std::vector<int>& roi, const MatrixXd& targets,
+                       const ArapOptions& options) {
+    ArapData data;
+    arap_precompute(rest, handles, roi, options, data);
+    return arap_solve(data, targets, options.iterations);
+}
+
+}  // namespace lapedit

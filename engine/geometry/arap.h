@@ -1,0 +1,114 @@
+#pragma once
+
+//! \file As-rigid-as-possible surface modeling (Sorkine & Alexa 2007): minimize
+//!     E(V′, R) = Σ_i Σ_{j∈N(i)} w_ij ‖(v′_i − v′_j) − R_i (v_i − v_j)‖²
+//! over the deformed positions V′ and one rotation R_i per vertex, with the handles at their
+//! targets and every vertex outside the region of interest at its rest position.
+//!
+//! Each iteration alternates the two exact block minimizations:
+//! - local: R_i = argmin over SO(3) = V Uᵀ from the SVD U Σ Vᵀ of the covariance
+//!   S_i = Σ_j w_ij e_ij e′_ijᵀ (e rest edges, e′ deformed ones); if det < 0 the column of U of
+//!   the smallest singular value changes sign (the best rotation, not a reflection);
+//! - global: L V′ = b with L = D − W and b_i = Σ_j (w_ij/2)(R_i + R_j)(v_i − v_j), the handles
+//!   and the ROI's boundary ring known. L is factored once in precompute
+//!   (min_quad_with_fixed); an iteration only rebuilds b and back-substitutes.
+//!
+//! Weights: cotangent, clamped at 0 by default. Both steps minimize E exactly only when every
+//! w_ij ≥ 0: with a negative weight L can be indefinite, the global step is then a saddle
+//! point rather than a minimum, and E may rise between iterations (or go negative).
+//!
+//! ROI: ARAP is second order, so one fixed ring around the ROI bounds the global step; the
+//! second ring enters through the ring-1 rotations (their edges to ring 2 are in E). Vertices
+//! beyond keep their rest positions and rotation I and add nothing to E, so the work of an
+//! iteration scales with the ROI.
+//!
+//! Warm start: ArapData::guess is the initial guess of the next solve: the rest positions after
+//! precompute, the solve's result after each solve (in an interactive drag, the previous
+//! frame). Assign to it to start elsewhere (e.g. data.guess = data.rest to start cold, or the
+//! current positions after a re-precompute when a handle is added).
+
+#include <vector>
+
+#include "engine/geometry/deformation_method.h"
+#include "engine/geometry/laplacian.h"
+#include "engine/geometry/min_quad_with_fixed.h"
+
+namespace lapedit {
+
+struct ArapOptions {
+    //! Cotangent, clamped at 0: the monotone-energy guarantee needs w ≥ 0 (see the file comment).
+    WeightOptions weights{Weights::Cotangent, true, 0.0};
+    //! Iterations of the solve without an explicit count (`lap -iterations k`).
+    int iterations = 10;
+    //! Threads of the local step: 1 = serial, 2 = two halves of the ROI, 0 = two when the ROI
+    //! has at least `parallel_min_vertices` vertices (below that, thread start-up costs more than
+    //! it saves). The result does not depend on it.
+    int threads = 0;
+    int parallel_min_vertices = 4000;
+    SolverBackend backend = default_solver_backend();
+};
+
+//! The constraint structure of one ARAP problem, its factored global step, the warm-start guess
+//! and the solve's workspaces. A solve mutates it: one solve at a time per object.
+struct ArapData {
+    ArapOptions options;
+    std::vector<int> handles;  //!< #h handle vertex ids, as given
+    DeformationPatch patch;    //!< ROI (all vertices without one), ring 1 (fixed), ring 2
+    MatrixXd rest;             //!< #V by 3 rest positions
+    MatrixXd guess;            //!< #V by 3 initial guess of the next solve (see the file comment)
+
+    //! Half-edges out of each rotation vertex (local ids 0 .. #ROI + #ring1), CSR: the
+    //! neighbour's local id, w_ij and the rest edge v_i − v_j (3 by #half-edges).
+    std::vector<int> offsets;
+    std::vector<int> neighbors;
+    std::vector<double> weights;
+    Eigen::Matrix3Xd rest_edges;
+
+    //! Global step over the ROI and ring 1 (local ids): Q = L; known = the handles (in order),
+    //! then ring 1 and any isolated vertex of the ROI, at their rest positions.
+    MinQuadWithFixedData system;
+    MatrixXd known_values;  //!< #known by 3; the handles' rows are the targets of each solve
+
+    // Workspaces of the solve, sized once in precompute.
+    std::vector<Eigen::Matrix3d> rotations;  //!< #ROI + #ring1
+    Eigen::Matrix3Xd positions;              //!< 3 by #patch, local
+    MatrixXd rhs;                            //!< #ROI + #ring1 by 3
+};
+
+struct ArapResult {
+    MatrixXd positions;  //!< #V by 3
+    //! E of the initial guess (handles moved onto their targets) with its best rotations.
+    double initial_energy = 0;
+    //! #iterations: E(V′_k, R(V′_k)) after iteration k, the rotations the best for V′_k, so this
+    //! is the ARAP energy of the positions returned so far. Non-increasing for w ≥ 0.
+    std::vector<double> energy;
+    std::vector<double> iteration_seconds;  //!< #iterations wall time of each iteration
+};
+
+//! Builds and factors the ARAP problem of one constraint structure (see deformation_method.h):
+//! `handles` #h ids, `roi` empty = whole mesh. Sets data.guess to the rest positions.
+//! \throw InvalidInputException for bad ids, a handle outside the ROI, a component without a
+//! fixed vertex, or bad options (threads not 0..2, iterations < 1); SolverException if the
+//! factorization fails (e.g. a free vertex whose clamped weights are all zero). `data` is left
+//! as it was on failure.
+void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,
+                     const ArapOptions& options, ArapData& data);
+
+//! `iterations` local/global iterations from data.guess with the handles at `targets` (#h by
+//! 3, in the order of `handles`); data.guess becomes the result. Per iteration: the rotations,
+//! the right-hand side and one back-substitution; no factorization, no matrix assembly.
+//! Handles land exactly on their targets; vertices outside the ROI keep their rest positions
+//! bit for bit.
+//! \throw InvalidInputException if the targets have the wrong shape or a non-finite entry,
+//! iterations < 1, or data.guess is not #V by 3 and finite. `data.guess` is unchanged then.
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations);
+
+//! As above with data.options.iterations.
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets);
+
+//! One-shot precompute + solve from the rest pose (tests, batch runs).
+ArapResult arap_deform(const Mesh& rest, const std::vector<int>& handles,
+                       const std::vector<int>& roi, const MatrixXd& targets,
+                       const ArapOptions& options = {});
+
+}  // namespace lapedit

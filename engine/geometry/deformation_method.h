@@ -1,0 +1,61 @@
+#pragma once
+
+//! \file What the deformation methods have in common, so `lap` and the editor can treat them
+//! alike: the method names, and the region a method solves over (the region of interest plus
+//! the rings of fixed vertices around it).
+//!
+//! Every method takes the same constraint structure:
+//! - `handles`  #h constrained vertex ids; each solve gives one target per handle, in this order.
+//!   A vertex that should stay where it is is a handle whose target is its rest position.
+//! - `roi`      the vertices that may move (a set: order and repetition do not matter), e.g.
+//!   `vertices_within(mesh, center, radius)` for `lap -roi centerID radius`. Empty means the
+//!   whole mesh. Every vertex outside the ROI keeps its rest position exactly, without a target.
+//! Vertices referenced by no face never move unless they are handles.
+
+#include <string_view>
+#include <vector>
+
+#include "engine/geometry/mesh.h"
+
+namespace lapedit {
+
+enum class DeformationMethod {
+    Laplacian,    //!< the seed's least-squares Laplacian editing (laplacian_editing.h)
+    Bilaplacian,  //!< biharmonic displacement, C¹ at the ROI boundary (bilaplacian_editing.h)
+    Arap,         //!< as-rigid-as-possible, Sorkine & Alexa 2007 (arap.h)
+};
+
+//! "laplacian" / "bilaplacian" / "arap", the names of `lap -method`.
+const char* to_string(DeformationMethod method);
+
+//! Inverse of to_string (exact, lower case).
+//! \throw InvalidInputException naming the text and the accepted names.
+DeformationMethod parse_deformation_method(std::string_view name);
+
+//! The vertices a deformation solves over, in local numbering: the ROI first (ascending ids),
+//! then each ring of fixed vertices around it (ring r = vertices outside the ROI at graph
+//! distance r from it, ascending). With no ROI the patch is the whole mesh and has no rings.
+struct DeformationPatch {
+    std::vector<int> vertices;  //!< local -> global vertex id
+    //! layer_end[0] = #ROI; layer_end[r] = end of ring r in `vertices`.
+    std::vector<int> layer_end;
+    std::vector<int> local;  //!< #V global -> local id, -1 outside the patch
+    bool whole_mesh = false;
+
+    int roi_size() const { return layer_end.front(); }
+    int size() const { return static_cast<int>(vertices.size()); }
+};
+
+//! Checks a constraint structure (see the file comment) and builds its patch with `rings` rings
+//! of fixed vertices around the ROI.
+//! \throw InvalidInputException naming `who` for an out-of-range or repeated handle, an
+//! out-of-range ROI vertex, a handle outside a non-empty ROI, or a connected component that
+//! would have no fixed vertex (no handle and no vertex outside the ROI: the system is singular).
+DeformationPatch make_deformation_patch(const Mesh& mesh, const std::vector<int>& handles,
+                                        const std::vector<int>& roi, int rings, const char* who);
+
+//! Checks a solve's targets: #h by 3 and finite.
+//! \throw InvalidInputException naming `who` and the shape found.
+void check_deformation_targets(const MatrixXd& targets, size_t num_handles, const char* who);
+
+}  // namespace lapedit
