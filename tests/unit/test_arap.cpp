@@ -121,7 +121,7 @@ TEST(Arap, rigidly_moved_handles_give_the_rigid_motion) {
     const Eigen::RowVector3d t(0.5, -0.2, 1.0);
     const MatrixXd moved = (mesh.positions() * R.transpose()).rowwise() + t;
     ArapOptions options;
-    options.iterations = 300;
+    options.iterations = 150;  // measured: 1e-6 after 64, 1e-11 after 128
     const ArapResult r =
         arap_deform(mesh, handles, {}, rest_rows(Mesh(moved, mesh.faces()), handles), options);
     EXPECT_LT((r.positions - moved).cwiseAbs().maxCoeff(), 1e-6 * mesh.bounding_box_diagonal());
@@ -133,7 +133,7 @@ TEST(Arap, energy_never_increases_while_bending_a_bar) {
     const BentBar b;
     // The bar's triangles are right or acute: every cotangent weight is >= 0 even unclamped,
     // so both block steps are exact minimizations with and without the clamp.
-    ASSERT_GE(Eigen::MatrixXd(weight_matrix(b.mesh)).minCoeff(), 0.0);
+    ASSERT_GE(weight_matrix(b.mesh).coeffs().minCoeff(), 0.0);
     for (const bool clamp : {true, false}) {
         ArapOptions options;
         options.weights.clamp = clamp;
@@ -271,7 +271,7 @@ TEST(Arap, thread_count_does_not_change_the_result) {
 TEST(Arap, real_mesh_energy_is_monotone_with_clamped_weights) {
     // homer has obtuse triangles (negative cotangent weights); clamped at 0 the guarantee holds.
     const Mesh mesh = read_mesh(test::cgal_mesh_path("homer.off"));
-    ASSERT_LT(Eigen::MatrixXd(weight_matrix(mesh)).minCoeff(), 0.0);
+    ASSERT_LT(weight_matrix(mesh).coeffs().minCoeff(), 0.0);
     const int hand = 41;
     const std::vector<int> roi = vertices_within(mesh, hand, 0.3 * mesh.bounding_box_diagonal());
     MatrixXd T = mesh.positions().row(hand);

@@ -64,7 +64,12 @@ double relative_free_residual(const SparseMatrix& Q, const MatrixXd& d,
     double worst = 0;
     for (const int v : free)
         worst = std::max(worst, r.row(v).cwiseAbs().maxCoeff());
-    const double q_norm = Eigen::MatrixXd(Q).cwiseAbs().rowwise().sum().maxCoeff();
+    VectorXd row_sums = VectorXd::Zero(Q.rows());
+    for (int c = 0; c < Q.outerSize(); ++c) {
+        for (SparseMatrix::InnerIterator it(Q, c); it; ++it)
+            row_sums[it.row()] += std::abs(it.value());
+    }
+    const double q_norm = row_sums.maxCoeff();
     return worst / (q_norm * d.cwiseAbs().maxCoeff());
 }
 
@@ -218,12 +223,14 @@ TEST(Bilaplacian, reproduces_a_cubic_height_field_on_a_planar_grid) {
     EXPECT_LT(worst, 1e-10);
 }
 
-TEST(Bilaplacian, fades_in_at_the_roi_boundary_much_flatter_than_the_harmonic_solution) {
-    // C¹ against C⁰: one ring inside the ROI boundary the biharmonic displacement is second
-    // order in the distance, the harmonic one (the membrane; the Laplacian ROI editing's
-    // behaviour) first order. The harmonic solve is min_quad_with_fixed with Q = L directly.
-    const Mesh mesh = grid(40, 40);
-    const int center = 20 * 41 + 20;
+namespace {
+
+// Largest |d_z| on the ROI's innermost ring (ROI vertices next to one outside, not handles),
+// bi-Laplacian and harmonic, on an N by N unit grid with a disk of handles lifted by 0.2.
+// The harmonic solve is min_quad_with_fixed with Q = L, the same hard constraints.
+std::pair<double, double> boundary_ring_displacements(int N) {
+    const Mesh mesh = grid(N, N);
+    const int center = (N / 2) * (N + 1) + N / 2;
     const std::vector<int> roi = vertices_within(mesh, center, 0.3);
     const std::vector<int> handles = vertices_within(mesh, center, 0.08);
     MatrixXd T = rest_rows(mesh, handles);
@@ -246,7 +253,6 @@ TEST(Bilaplacian, fades_in_at_the_roi_boundary_much_flatter_than_the_harmonic_so
     min_quad_with_fixed_precompute(symmetric_laplacian(mesh), known, harmonic);
     const MatrixXd d_harm = min_quad_with_fixed_solve(harmonic, MatrixXd(), Y);
 
-    // ROI vertices next to a vertex outside: the innermost ring of the boundary.
     double bi = 0, harm = 0;
     for (const int v : roi) {
         bool at_boundary = false;
@@ -257,8 +263,21 @@ TEST(Bilaplacian, fades_in_at_the_roi_boundary_much_flatter_than_the_harmonic_so
             harm = std::max(harm, std::abs(d_harm(v, 2)));
         }
     }
-    EXPECT_GT(harm, 0.0);
-    EXPECT_LT(bi, 0.4 * harm) << "biharmonic " << bi << ", harmonic " << harm;
+    return {bi, harm};
+}
+
+}  // namespace
+
+TEST(Bilaplacian, fades_in_with_a_c1_falloff_at_the_roi_boundary) {
+    // C¹ against C⁰: one ring inside the ROI boundary the biharmonic displacement is second
+    // order in the spacing h, the harmonic one (the membrane, like the Laplacian ROI editing)
+    // first order. Dividing h by 4 must divide the first by about 16, the second by about 4
+    // (measured: 11.2 and 3.8 from N = 40 to 160, the geodesic disk being jagged on a grid).
+    const auto [bi40, harm40] = boundary_ring_displacements(40);
+    const auto [bi160, harm160] = boundary_ring_displacements(160);
+    EXPECT_LT(bi160, bi40 / 8) << bi40 << " -> " << bi160;
+    EXPECT_GT(harm160, harm40 / 5) << harm40 << " -> " << harm160;
+    EXPECT_LT(bi160, harm160 / 2);
 }
 
 TEST(Bilaplacian, a_precompute_serves_many_solves_and_is_linear_in_the_targets) {
