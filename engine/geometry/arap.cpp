@@ -4,6 +4,7 @@
 #include <string>
 #include <thread>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "engine/geometry/exceptions.h"
@@ -36,6 +37,32 @@ double for_two_halves(int n, bool parallel, F&& f) {
     return first + second;
 }
 
+// The rotation R maximizing tr(R S), i.e. minimizing Σ w ‖e′ − R e‖² for S = Σ w e e′ᵀ:
+// R = V Uᵀ from S = U Σ Vᵀ, with the smallest singular pair's sign flipped when det(V Uᵀ) < 0.
+// Fast path: V's first two columns from the eigenvectors of SᵀS, u_k = S v_k / σ_k, and the
+// third pair as the cross products of the first two: that pair has det +1 on both sides, which
+// is exactly the reflection fix, and σ_3 (0 on a flat one-ring) is never divided by. Half the
+// cost of a 3 by 3 JacobiSVD. When σ_2 is small against σ_1 that path loses accuracy (it
+// squares the condition number), so it falls back to the SVD.
+Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& S) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S.transpose() * S);
+    const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+    if (lambda[2] > 0 && lambda[1] > 1e-4 * lambda[2]) {
+        const Eigen::Vector3d v1 = eig.eigenvectors().col(2), v2 = eig.eigenvectors().col(1);
+        const Eigen::Vector3d u1 = (S * v1).normalized();
+        Eigen::Vector3d u2 = S * v2;
+        u2 = (u2 - u1.dot(u2) * u1).normalized();
+        return v1 * u1.transpose() + v2 * u2.transpose() + v1.cross(v2) * u1.cross(u2).transpose();
+    }
+    if (!(lambda[2] > 0))
+        return Eigen::Matrix3d::Identity();  // no deformed edge: every rotation is as good
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d U = svd.matrixU();
+    if ((svd.matrixV() * U.transpose()).determinant() < 0)
+        U.col(2) = -U.col(2);  // singular values are sorted: the last is the smallest
+    return svd.matrixV() * U.transpose();
+}
+
 // Local step on vertices [begin, end): best rotations for the current positions, and their
 // part of E with those rotations.
 double local_step(ArapData& d, int begin, int end) {
@@ -47,14 +74,7 @@ double local_step(ArapData& d, int begin, int end) {
             const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
             S.noalias() += d.weights[h] * d.rest_edges.col(h) * e_new.transpose();
         }
-        const Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        Eigen::Matrix3d U = svd.matrixU();
-        Eigen::Matrix3d R = svd.matrixV() * U.transpose();
-        if (R.determinant() < 0) {
-            // Singular values come sorted in decreasing order: the last one is the smallest.
-            U.col(2) = -U.col(2);
-            R = svd.matrixV() * U.transpose();
-        }
+        const Eigen::Matrix3d R = best_rotation(S);
         d.rotations[a] = R;
         for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
             const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);

@@ -172,6 +172,26 @@ TEST(Arap, reported_energy_is_the_arap_energy_of_the_returned_positions) {
     EXPECT_NEAR(r.energy.back(), ref_final, 1e-10 * ref_final);
 }
 
+TEST(Arap, energy_is_right_for_squashed_and_collapsed_one_rings) {
+    // Every vertex a handle: the solve is the local step alone, so its energy checks the best
+    // rotations directly, from a well-conditioned covariance down to a one-ring squashed onto a
+    // line (rank 1, where the best rotation is not unique but the energy is).
+    const Mesh mesh = grid(6, 5);
+    std::vector<int> all(mesh.num_vertices());
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+        all[v] = v;
+    for (const double squash : {1.0, 0.5, 0.05, 0.005, 1e-7, 0.0}) {
+        MatrixXd T = mesh.positions();
+        T.col(1) *= squash;
+        T.col(2) = 0.3 * T.col(0).array().square();  // and bent, so it is not planar
+        ArapOptions options;
+        const ArapResult r = arap_deform(mesh, all, {}, T, options);
+        const double ref = arap_energy(mesh, T, options.weights);
+        EXPECT_NEAR(r.energy.back(), ref, 1e-10 * ref) << "squash " << squash;
+        EXPECT_EQ(r.positions, T);
+    }
+}
+
 TEST(Arap, warm_start_from_the_previous_frame_beats_a_cold_start) {
     const BentBar b;
     ArapData data;
