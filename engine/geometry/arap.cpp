@@ -192,6 +192,8 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
 
 ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
     constexpr const char* who = "arap_solve";
+    if (data.patch.layer_end.empty())
+        throw InvalidInputException(std::string(who) + ": arap_precompute was not run");
     check_deformation_targets(targets, data.handles.size(), who);
     if (iterations < 1) {
         throw InvalidInputException(std::string(who) + ": iterations must be at least 1, got " +

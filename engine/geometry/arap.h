@@ -8,7 +8,9 @@
 //! Each iteration alternates the two exact block minimizations:
 //! - local: R_i = argmin over SO(3) = V Uᵀ from the SVD U Σ Vᵀ of the covariance
 //!   S_i = Σ_j w_ij e_ij e′_ijᵀ (e rest edges, e′ deformed ones); if det < 0 the column of U of
-//!   the smallest singular value changes sign (the best rotation, not a reflection);
+//!   the smallest singular value changes sign (the best rotation, not a reflection). Computed
+//!   from the eigenvectors of SᵀS (half the cost of a 3 by 3 SVD), with the SVD itself as the
+//!   fallback when S is ill-conditioned;
 //! - global: L V′ = b with L = D − W and b_i = Σ_j (w_ij/2)(R_i + R_j)(v_i − v_j), the handles
 //!   and the ROI's boundary ring known. L is factored once in precompute
 //!   (min_quad_with_fixed); an iteration only rebuilds b and back-substitutes.

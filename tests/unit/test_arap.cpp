@@ -347,4 +347,6 @@ TEST(Arap, bad_input_is_rejected_with_typed_errors) {
         EXPECT_EQ(std::string(e.what()).rfind("arap_solve:", 0), 0u) << e.what();
     }
     EXPECT_NO_THROW(arap_solve(data, T));
+    ArapData empty;
+    EXPECT_THROW(arap_solve(empty, MatrixXd(0, 3), 1), InvalidInputException);
 }
