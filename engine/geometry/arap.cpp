@@ -16,12 +16,6 @@ int rotation_count(const DeformationPatch& patch) {
     return patch.whole_mesh ? patch.size() : patch.layer_end[1];
 }
 
-bool run_parallel(const ArapData& data, int n) {
-    if (data.options.threads == 1)
-        return false;
-    return data.options.threads == 2 || n >= data.options.parallel_min_vertices;
-}
-
 // f(begin, end) over [0, n) as two halves, the first on a second thread when `parallel`. The
 // halves are the same either way and their sums are added in the same order, so the result
 // does not depend on the thread count.
@@ -102,8 +96,8 @@ double build_rhs(ArapData& d, int begin, int end) {
 void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,
                      const ArapOptions& options, ArapData& data) {
     constexpr const char* who = "arap_precompute";
-    if (options.threads < 0 || options.threads > 2) {
-        throw InvalidInputException(std::string(who) + ": threads must be 0 (auto), 1 or 2, got " +
+    if (options.threads != 1 && options.threads != 2) {
+        throw InvalidInputException(std::string(who) + ": threads must be 1 or 2, got " +
                                     std::to_string(options.threads));
     }
     if (options.iterations < 1) {
@@ -210,7 +204,7 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
     const DeformationPatch& patch = data.patch;
     const int nrot = rotation_count(patch);
     const int h = static_cast<int>(data.handles.size());
-    const bool parallel = run_parallel(data, nrot);
+    const bool parallel = data.options.threads == 2;
     const bool has_unknowns = !data.system.unknown.empty();
 
     // The guess inside the ROI, the rest pose on the rings, the handles on their targets.

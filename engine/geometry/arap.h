@@ -42,11 +42,11 @@ struct ArapOptions {
     WeightOptions weights{Weights::Cotangent, true, 0.0};
     //! Iterations of the solve without an explicit count (`lap -iterations k`).
     int iterations = 10;
-    //! Threads of the local step: 1 = serial, 2 = two halves of the ROI, 0 = two when the ROI
-    //! has at least `parallel_min_vertices` vertices (below that, thread start-up costs more than
-    //! it saves). The result does not depend on it.
-    int threads = 0;
-    int parallel_min_vertices = 4000;
+    //! Threads of the local step and the right-hand side: 1, or 2 (two halves of the ROI on two
+    //! threads; the result is bitwise the same). Serial by default: on the 2-core build machine,
+    //! shared with other jobs, two threads made an iteration slower (icosphere(5): 26 ms against
+    //! 17 ms), a thread started per step waiting for a core.
+    int threads = 1;
     SolverBackend backend = default_solver_backend();
 };
 
@@ -90,7 +90,7 @@ struct ArapResult {
 //! Builds and factors the ARAP problem of one constraint structure (see deformation_method.h):
 //! `handles` #h ids, `roi` empty = whole mesh. Sets data.guess to the rest positions.
 //! \throw InvalidInputException for bad ids, a handle outside the ROI, a component without a
-//! fixed vertex, or bad options (threads not 0..2, iterations < 1); SolverException if the
+//! fixed vertex, or bad options (threads not 1 or 2, iterations < 1); SolverException if the
 //! factorization fails (e.g. a free vertex whose clamped weights are all zero). `data` is left
 //! as it was on failure.
 void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,

@@ -322,7 +322,7 @@ TEST(Arap, bad_input_is_rejected_with_typed_errors) {
     bad.iterations = 0;
     EXPECT_THROW(arap_precompute(mesh, {0}, {}, bad, data), InvalidInputException);
     bad = {};
-    bad.threads = 3;
+    bad.threads = 0;
     EXPECT_THROW(arap_precompute(mesh, {0}, {}, bad, data), InvalidInputException);
     // Nothing changed by the failures.
     EXPECT_EQ(data.handles, std::vector<int>{0});
