@@ -44,8 +44,9 @@ struct ArapOptions {
     int iterations = 10;
     //! Threads of the local step and the right-hand side: 1, or 2 (two halves of the ROI on two
     //! threads; the result is bitwise the same). Serial by default: on the 2-core build machine,
-    //! shared with other jobs, two threads made an iteration slower (icosphere(5): 26 ms against
-    //! 17 ms), a thread started per step waiting for a core.
+    //! shared with other jobs, two threads made an iteration slower in every run (icosphere(5):
+    //! 7.7 ms against 6.6 ms, homer 3.1 against 2.8), a thread started per step waiting for a
+    //! core. tests/bench/bench_deformation measures it again.
     int threads = 1;
     SolverBackend backend = default_solver_backend();
 };
