@@ -1,0 +1,300 @@
+#include "app/lap/lap_steps.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+
+#include "engine/geometry/curvature.h"
+#include "engine/geometry/distortion.h"
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/field_io.h"
+#include "engine/geometry/geodesic.h"
+#include "engine/geometry/interpolation.h"
+#include "engine/geometry/io.h"
+#include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/membrane.h"
+#include "engine/geometry/parameterization.h"
+#include "engine/geometry/roi_editing.h"
+#include "engine/geometry/texture.h"
+
+namespace lapedit::lap {
+namespace {
+
+[[noreturn]] void fail(const std::string& message) {
+    throw InvalidInputException("lap: " + message);
+}
+
+bool ends_with_obj(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    return ext == ".obj";
+}
+
+Weights weights_of(const LapOptions& o) {
+    return o.umbrella ? Weights::Uniform : Weights::Cotangent;
+}
+
+std::vector<int> anchor_ids(const LapOptions& o) {
+    std::vector<int> ids;
+    for (const auto& a : o.anchors)
+        ids.push_back(a.vertex);
+    return ids;
+}
+
+MatrixXd anchor_targets(const LapOptions& o) {
+    MatrixXd T(o.anchors.size(), 3);
+    for (size_t i = 0; i < o.anchors.size(); ++i) {
+        T.row(i) << o.anchors[i].x, o.anchors[i].y, o.anchors[i].z;
+    }
+    return T;
+}
+
+// ---- steps ---------------------------------------------------------------------------------
+
+void parameterize(BatchRun& run) {
+    const LapOptions& o = run.options;
+    const int v1 = o.param_edge ? o.param_edge->first : o.anchors.empty() ? 0 : o.anchors[0].vertex;
+    ParameterizationResult result;
+    if (o.param_method == "seed") {
+        std::optional<int> v2;
+        if (o.param_edge)
+            v2 = o.param_edge->second;
+        result = run.time("parameterize (seed square cut)",
+                          [&] { return seed_parameterization(run.mesh, v1, v2); });
+    } else if (o.param_method == "harmonic") {
+        HarmonicOptions h;
+        h.weights = weights_of(o);
+        h.shape = boundary_shape_from_string(o.param_boundary);
+        h.cut_center = v1;
+        result = run.time("parameterize (harmonic)",
+                          [&] { return harmonic_parameterization(run.mesh, h); });
+    } else {
+        LscmOptions l;
+        l.cut_center = v1;
+        result =
+            run.time("parameterize (lscm)", [&] { return lscm_parameterization(run.mesh, l); });
+    }
+    const DistortionReport report = parameterization_distortion(run.mesh, result);
+    run.out << "lap: parameterization (" << to_string(result.method) << "): " << report.flipped
+            << " flipped of " << report.num_faces << " triangles, angle distortion median "
+            << report.angle.median << " max " << report.angle.max << "\n";
+    run.uv = result.uv;
+    const std::string path = o.parameterize;
+    run.writes.emplace_back(path, [path, uv = result.uv] { write_uv(path, uv); });
+}
+
+void deform(BatchRun& run) {
+    const LapOptions& o = run.options;
+    EditingOptions options;
+    options.weights.weights = weights_of(o);
+    options.anchor_weight = o.anchor_weight.value_or(1.0);
+    const std::vector<int> ids = anchor_ids(o);
+    const MatrixXd T = anchor_targets(o);
+    MatrixXd X;
+    if (o.hard) {
+        HardEditingData data;
+        run.time("build and factorization",
+                 [&] { hard_editing_precompute(run.mesh, ids, options, data); });
+        X = run.time("solve", [&] { return hard_editing_solve(data, T); });
+    } else {
+        LeastSquaresEditingData data;
+        run.time("build and factorization",
+                 [&] { least_squares_editing_precompute(run.mesh, ids, options, data); });
+        X = run.time("solve", [&] { return least_squares_editing_solve(data, T); });
+        if (!o.dump_matrices.empty()) {
+            // The seed's Matlab dump: L, AᵀA, δ and the solution, in Matrix Market format.
+            const std::string dir = o.dump_matrices;
+            SparseMatrix AtA = data.L.transpose() * data.L;
+            for (const int a : ids)
+                AtA.coeffRef(a, a) += options.anchor_weight * options.anchor_weight;
+            const MatrixXd delta = data.L * run.mesh.positions();
+            run.writes.emplace_back(dir, [dir, L = data.L, AtA, delta, X] {
+                std::filesystem::create_directories(dir);
+                write_matrix_market(dir + "/L.mtx", L);
+                write_matrix_market(dir + "/AtA.mtx", AtA);
+                write_matrix_market(dir + "/delta.mtx", delta);
+                write_matrix_market(dir + "/solution.mtx", X);
+            });
+        }
+    }
+    run.mesh.set_positions(X);
+}
+
+void membrane_step(BatchRun& run) {
+    const LapOptions& o = run.options;
+    WeightOptions weights;
+    weights.weights = weights_of(o);
+    MembraneResult result;
+    if (o.roi) {
+        result = run.time("membrane in region", [&] {
+            return membrane_in_region(run.mesh, o.roi->first, o.roi->second, weights);
+        });
+    } else if (!o.anchors.empty()) {
+        result.fixed = anchor_ids(o);
+        result.positions = run.time("membrane", [&] {
+            return membrane(run.mesh, result.fixed, anchor_targets(o), weights);
+        });
+    } else {
+        result = run.time("membrane (sampled anchors)", [&] {
+            return membrane_sampled(run.mesh, kDefaultMembraneSamples, o.seed, weights);
+        });
+    }
+    run.mesh.set_positions(result.positions);
+    run.point_flags = VectorXd::Zero(run.mesh.num_vertices());
+    for (const int v : result.fixed)
+        run.point_flags[v] = 1.0;
+    if (o.verbose)
+        run.out << "lap: membrane over " << result.fixed.size() << " fixed vertices\n";
+    if (!o.output_function.empty()) {
+        // The membrane's function: 1 at the fixed vertices, 0 where interpolated.
+        run.writes.emplace_back(o.output_function, [p = o.output_function, f = run.point_flags] {
+            write_vertex_function(p, f);
+        });
+    }
+}
+
+void interpolation_step(BatchRun& run) {
+    const LapOptions& o = run.options;
+    const VectorXd raw =
+        read_vertex_function(o.input_function, run.mesh.num_vertices(), o.empty_value);
+    WeightOptions weights;
+    weights.weights = weights_of(o);
+    run.function = o.no_interp ? raw : run.time("interpolate function", [&] {
+        return interpolate_function(run.mesh, raw, weights);
+    });
+    if (!o.output_function.empty()) {
+        run.writes.emplace_back(o.output_function, [p = o.output_function, f = run.function] {
+            write_vertex_function(p, f);
+        });
+    }
+}
+
+void roi_deform(BatchRun& run) {
+    const LapOptions& o = run.options;
+    RoiEditingOptions options;
+    options.weights.weights = weights_of(o);
+    options.handle_mode =
+        o.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
+    if (o.anchor_weight)
+        options.handle_weight = *o.anchor_weight;
+    const std::vector<int> roi = run.time("region of interest", [&] {
+        return vertices_within(run.mesh, o.roi->first, o.roi->second);
+    });
+    if (o.verbose)
+        run.out << "lap: region of interest: " << roi.size() << " vertices\n";
+    RoiEditingData data;
+    run.time("build and factorization",
+             [&] { roi_editing_precompute(run.mesh, roi, anchor_ids(o), options, data); });
+    run.mesh.set_positions(
+        run.time("solve", [&] { return roi_editing_solve(data, anchor_targets(o)); }));
+}
+
+void curvature(BatchRun& run) {
+    const LapOptions& o = run.options;
+    if (!o.curvature.empty()) {
+        const VectorXd H = run.time("mean curvature", [&] { return mean_curvature(run.mesh); });
+        run.writes.emplace_back(o.curvature, [p = o.curvature, H] { write_vertex_function(p, H); });
+    }
+    if (!o.curvature_naive.empty()) {
+        const VectorXd H =
+            run.time("naive curvature", [&] { return naive_mean_curvature(run.mesh); });
+        run.writes.emplace_back(o.curvature_naive,
+                                [p = o.curvature_naive, H] { write_vertex_function(p, H); });
+    }
+}
+
+void texture_mapping(BatchRun& run) {
+    const LapOptions& o = run.options;
+    const Texture texture = load_texture(o.texture_image);
+    const MatrixXd uv = read_uv(o.texture_coords, run.mesh.num_vertices());
+    validate_texture_coordinates(uv, run.mesh.num_vertices(), o.texture_coords);
+    if (o.verbose) {
+        run.out << "lap: texture " << o.texture_image << " " << texture.width << "x"
+                << texture.height << ", " << uv.rows() << " texture coordinates\n";
+    }
+    if (run.uv.size() == 0)
+        run.uv = uv;
+}
+
+}  // namespace
+
+void check_option_combinations(const LapOptions& o) {
+    const std::pair<bool, const char*> pending[] = {
+        {!o.output_image.empty(), "-output_image"},
+        {!o.spectral.empty(), "-spectral"},
+        {o.eigs.has_value(), "-eigs"},
+        {o.mass, "-mass"},
+        {o.spectral_filter_k.has_value(), "-spectral_filter"},
+        {o.method != "laplacian", "-method"},
+    };
+    for (const auto& [given, flag] : pending) {
+        if (given)
+            fail(std::string(flag) + " is recognised but not implemented yet");
+    }
+    if (!o.dump_matrices.empty() && (o.anchors.empty() || o.hard)) {
+        fail(
+            "-dump_matrices writes the least-squares deformation's matrices: give -anchor "
+            "(without -hard)");
+    }
+    if (o.param_edge && o.parameterize.empty())
+        fail("-param_edge needs -parameterize file");
+    if (o.param_edge && o.param_method != "seed")
+        fail("-param_edge is for -param_method seed");
+    if (o.membrane && !o.input_function.empty()) {
+        fail("-membrane and -input_function exclude each other");
+    }
+    if (o.membrane && !o.parameterize.empty()) {
+        fail("-membrane and -parameterize exclude each other");
+    }
+    if (!o.input_function.empty() && !o.parameterize.empty()) {
+        fail("-input_function and -parameterize exclude each other");
+    }
+    if (!o.output_function.empty() && !o.membrane && o.input_function.empty()) {
+        fail("-output_function writes the function of -input_function or -membrane");
+    }
+    if (o.empty_value && o.input_function.empty()) {
+        fail("-empty_value needs -input_function");
+    }
+    if (o.no_interp && o.input_function.empty()) {
+        fail("-noInterp needs -input_function");
+    }
+    if (o.roi && !o.membrane && o.anchors.empty()) {
+        fail("-roi needs a handle: give -anchor (or -membrane for the region's membrane)");
+    }
+    if (o.handle_as_boundary && !o.roi) {
+        fail("-roi_handle_boundary needs -roi");
+    }
+    const bool writes_something = !o.output_mesh.empty() || !o.parameterize.empty() ||
+                                  !o.curvature.empty() || !o.curvature_naive.empty() ||
+                                  !o.dump_matrices.empty() || !o.output_image.empty() ||
+                                  !o.output_function.empty();
+    if (o.batch && !writes_something) {
+        fail("-batch has nothing to write: give -output_mesh, -parameterize, -curvature, ...");
+    }
+}
+
+void run_steps(BatchRun& run) {
+    const LapOptions& o = run.options;
+    if (o.membrane) {
+        membrane_step(run);
+    } else if (!o.input_function.empty()) {
+        interpolation_step(run);
+    } else if (!o.parameterize.empty()) {
+        parameterize(run);
+    } else if (!o.anchors.empty() && o.roi) {
+        roi_deform(run);
+    } else if (!o.anchors.empty()) {
+        deform(run);
+    }
+    if (!o.texture_image.empty())
+        texture_mapping(run);
+    curvature(run);
+    if (!o.output_mesh.empty()) {
+        const bool with_uv = run.uv.size() > 0 && ends_with_obj(o.output_mesh);
+        run.writes.emplace_back(o.output_mesh, [&run, with_uv] {
+            write_mesh(run.mesh, run.options.output_mesh, with_uv ? &run.uv : nullptr);
+        });
+    }
+}
+
+}  // namespace lapedit::lap
