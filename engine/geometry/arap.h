@@ -31,7 +31,7 @@
 
 #include <vector>
 
-#include "engine/geometry/deformation_method.h"
+#include "engine/geometry/deformation_patch.h"
 #include "engine/geometry/laplacian.h"
 #include "engine/geometry/min_quad_with_fixed.h"
 
@@ -88,7 +88,7 @@ struct ArapResult {
     std::vector<double> iteration_seconds;  //!< #iterations wall time of each iteration
 };
 
-//! Builds and factors the ARAP problem of one constraint structure (see deformation_method.h):
+//! Builds and factors the ARAP problem of one constraint structure (see deformation_patch.h):
 //! `handles` #h ids, `roi` empty = whole mesh. Sets data.guess to the rest positions.
 //! \throw InvalidInputException for bad ids, a handle outside the ROI, a component without a
 //! fixed vertex, or bad options (threads not 1 or 2, iterations < 1); SolverException if the

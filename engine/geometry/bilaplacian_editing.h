@@ -27,7 +27,7 @@
 
 #include <vector>
 
-#include "engine/geometry/deformation_method.h"
+#include "engine/geometry/deformation_patch.h"
 #include "engine/geometry/laplacian.h"
 #include "engine/geometry/min_quad_with_fixed.h"
 
@@ -50,7 +50,7 @@ struct BilaplacianData {
     MinQuadWithFixedData system;
 };
 
-//! Factors the bi-Laplacian system of one constraint structure (see deformation_method.h).
+//! Factors the bi-Laplacian system of one constraint structure (see deformation_patch.h).
 //! `rest` #V by 3 positions via the mesh; `handles` #h ids; `roi` empty = whole mesh.
 //! \throw InvalidInputException for bad ids, a handle outside the ROI, a component without a
 //! fixed vertex, or a non-isolated vertex of zero area; SolverException if the factorization

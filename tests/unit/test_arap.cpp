@@ -9,7 +9,7 @@
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 

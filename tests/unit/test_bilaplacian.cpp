@@ -4,12 +4,12 @@
 #include <gtest/gtest.h>
 
 #include "engine/geometry/bilaplacian_editing.h"
-#include "engine/geometry/deformation_method.h"
+#include "engine/geometry/deformation_patch.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 
@@ -75,16 +75,7 @@ double relative_free_residual(const SparseMatrix& Q, const MatrixXd& d,
 
 }  // namespace
 
-TEST(DeformationMethod, names_round_trip_and_unknown_names_are_rejected) {
-    for (const auto m :
-         {DeformationMethod::Laplacian, DeformationMethod::Bilaplacian, DeformationMethod::Arap})
-        EXPECT_EQ(parse_deformation_method(to_string(m)), m);
-    EXPECT_STREQ(to_string(DeformationMethod::Bilaplacian), "bilaplacian");
-    EXPECT_THROW(parse_deformation_method("ARAP"), InvalidInputException);
-    EXPECT_THROW(parse_deformation_method(""), InvalidInputException);
-}
-
-TEST(DeformationMethod, patch_has_the_roi_then_two_rings) {
+TEST(DeformationPatch, has_the_roi_then_two_rings) {
     const Mesh mesh = grid(10, 10);
     const std::vector<int> roi = {5 * 11 + 5};  // the centre vertex
     const DeformationPatch patch = make_deformation_patch(mesh, {}, roi, 2, "test");

@@ -1,8 +1,9 @@
 #pragma once
 
-//! \file What the deformation methods have in common, so `lap` and the editor can treat them
-//! alike: the method names, and the region a method solves over (the region of interest plus
-//! the rings of fixed vertices around it).
+//! \file What the bi-Laplacian and ARAP deformations have in common, so `lap` and the editor
+//! can treat them alike: the constraint structure, and the region a method solves over (the
+//! region of interest plus the rings of fixed vertices around it). The method names
+//! (DeformationMethod) live with the editor's settings, engine/edit/editor_state.h.
 //!
 //! Every method takes the same constraint structure:
 //! - `handles`  #h constrained vertex ids; each solve gives one target per handle, in this order.
@@ -12,25 +13,11 @@
 //!   whole mesh. Every vertex outside the ROI keeps its rest position exactly, without a target.
 //! Vertices referenced by no face never move unless they are handles.
 
-#include <string_view>
 #include <vector>
 
 #include "engine/geometry/mesh.h"
 
 namespace lapedit {
-
-enum class DeformationMethod {
-    Laplacian,    //!< the seed's least-squares Laplacian editing (laplacian_editing.h)
-    Bilaplacian,  //!< biharmonic displacement, C¹ at the ROI boundary (bilaplacian_editing.h)
-    Arap,         //!< as-rigid-as-possible, Sorkine & Alexa 2007 (arap.h)
-};
-
-//! "laplacian" / "bilaplacian" / "arap", the names of `lap -method`.
-const char* to_string(DeformationMethod method);
-
-//! Inverse of to_string (exact, lower case).
-//! \throw InvalidInputException naming the text and the accepted names.
-DeformationMethod parse_deformation_method(std::string_view name);
 
 //! The vertices a deformation solves over, in local numbering: the ROI first (ascending ids),
 //! then each ring of fixed vertices around it (ring r = vertices outside the ROI at graph

@@ -1,4 +1,4 @@
-#include "engine/geometry/deformation_method.h"
+#include "engine/geometry/deformation_patch.h"
 
 #include <algorithm>
 #include <numeric>
@@ -8,28 +8,6 @@
 #include "engine/geometry/laplacian_editing.h"
 
 namespace lapedit {
-
-const char* to_string(DeformationMethod method) {
-    switch (method) {
-        case DeformationMethod::Laplacian:
-            return "laplacian";
-        case DeformationMethod::Bilaplacian:
-            return "bilaplacian";
-        case DeformationMethod::Arap:
-            return "arap";
-    }
-    return "unknown";
-}
-
-DeformationMethod parse_deformation_method(std::string_view name) {
-    for (const auto m :
-         {DeformationMethod::Laplacian, DeformationMethod::Bilaplacian, DeformationMethod::Arap}) {
-        if (name == to_string(m))
-            return m;
-    }
-    throw InvalidInputException("parse_deformation_method: unknown method '" + std::string(name) +
-                                "' (expected laplacian, bilaplacian or arap)");
-}
 
 DeformationPatch make_deformation_patch(const Mesh& mesh, const std::vector<int>& handles,
                                         const std::vector<int>& roi, int rings, const char* who) {
