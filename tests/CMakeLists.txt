@@ -23,3 +23,11 @@ endforeach()
 if(LAPEDIT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# Render engine tests: GL-free camera/picking/image tests and headless EGL golden renders.
+if(LAPEDIT_BUILD_GUI)
+  add_subdirectory(render)
+endif()
+if(TARGET bench_picking)
+  target_link_libraries(bench_picking PRIVATE lapedit::picking)
+endif()

@@ -1,0 +1,40 @@
+#pragma once
+
+//! \file RGBA8 images: screenshots, golden images and textures, with PNG files (stb). GL-free.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lapedit {
+
+//! Row-major RGBA, 8 bits a channel, first row at the top (as in a PNG file).
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba;  // width·height·4 bytes
+
+    Image() = default;
+    //! A width by height image filled with one colour.
+    Image(int width, int height, std::uint32_t fill_rgba = 0x000000ffu);
+
+    bool empty() const { return width == 0 || height == 0; }
+    std::uint8_t* pixel(int x, int y) { return &rgba[4 * (static_cast<size_t>(y) * width + x)]; }
+    const std::uint8_t* pixel(int x, int y) const {
+        return &rgba[4 * (static_cast<size_t>(y) * width + x)];
+    }
+};
+
+//! Writes a PNG; the parent directory must exist.
+//! \throw IOException naming the path if the image is empty or the file cannot be written.
+void write_png(const std::string& path, const Image& image);
+
+//! Reads a PNG, JPEG, BMP or TGA file as RGBA (stb_image).
+//! \throw IOException naming the path and stb's reason if it cannot.
+Image read_image(const std::string& path);
+
+//! A size by size checkerboard of cells by cells squares in two colours (for UV inspection).
+Image make_checkerboard(int size, int cells, std::uint32_t color_a_rgba = 0xe6e6e6ffu,
+                        std::uint32_t color_b_rgba = 0x4d4d4dffu);
+
+}  // namespace lapedit
