@@ -21,18 +21,17 @@ Eigen::Quaterniond axis_angle(double angle, const Eigen::Vector3d& axis) {
 
 // Room for handles dragged out of the fitted sphere before anything is clipped.
 constexpr double kDepthRoom = 3.0;
+constexpr double kFitMargin = 1.05;
 
 }  // namespace
 
 Eigen::Vector2d window_to_framebuffer(const Eigen::Vector2d& cursor,
                                       const Eigen::Vector2i& window_size,
                                       const Eigen::Vector2i& framebuffer_size) {
-    const double sx = window_size.x() > 0
-                          ? static_cast<double>(framebuffer_size.x()) / window_size.x()
-                          : 1.0;
-    const double sy = window_size.y() > 0
-                          ? static_cast<double>(framebuffer_size.y()) / window_size.y()
-                          : 1.0;
+    const double sx =
+        window_size.x() > 0 ? static_cast<double>(framebuffer_size.x()) / window_size.x() : 1.0;
+    const double sy =
+        window_size.y() > 0 ? static_cast<double>(framebuffer_size.y()) / window_size.y() : 1.0;
     return {cursor.x() * sx, cursor.y() * sy};
 }
 
@@ -58,20 +57,38 @@ void Camera::set_pose(const CameraPose& pose) {
 void Camera::fit_to_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
     if (!lo.allFinite() || !hi.allFinite() || (hi - lo).minCoeff() < 0.0)
         throw InvalidInputException("Camera::fit_to_box: box is empty or not finite");
-    scene_center_ = 0.5 * (lo + hi);
-    scene_radius_ = 0.5 * (hi - lo).norm();
+    fit_to_sphere(0.5 * (lo + hi), 0.5 * (hi - lo).norm());
+}
+
+void Camera::fit_to_points(const MatrixXd& V) {
+    if (V.rows() == 0 || V.cols() != 3 || !V.allFinite())
+        throw InvalidInputException("Camera::fit_to_points: need #V by 3 finite points, got " +
+                                    std::to_string(V.rows()) + " by " + std::to_string(V.cols()));
+    const Eigen::Vector3d center =
+        0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff()).transpose();
+    const double radius = (V.rowwise() - center.transpose()).rowwise().norm().maxCoeff();
+    fit_to_sphere(center, radius);
+}
+
+void Camera::fit_to_sphere(const Eigen::Vector3d& center, double radius) {
+    if (!center.allFinite() || !std::isfinite(radius) || radius < 0.0)
+        throw InvalidInputException("Camera::fit_to_sphere: centre or radius is not finite");
+    scene_center_ = center;
+    scene_radius_ = radius;
     if (!(scene_radius_ > 0.0))
         scene_radius_ = 1.0;  // a single point: any scale will do
     pose_.target = scene_center_;
+    // A 5% margin, so the silhouette does not touch the frame.
+    const double r = kFitMargin * scene_radius_;
     const double half_fov_y = 0.5 * radians(pose_.fov_y_degrees);
     const double tan_y = std::tan(half_fov_y);
     const double tan_min = tan_y * std::min(1.0, aspect());
     if (pose_.projection == Projection::Perspective) {
         // The sphere is inside the frustum when its centre is r / sin(half angle) away.
         const double half_min = std::atan(tan_min);
-        pose_.distance = scene_radius_ / std::sin(half_min);
+        pose_.distance = r / std::sin(half_min);
     } else {
-        pose_.distance = scene_radius_ / tan_min;
+        pose_.distance = r / tan_min;
     }
     home_ = pose_;
 }
@@ -227,8 +244,7 @@ Ray Camera::ray_through_pixel(double x, double y) const {
 Eigen::Vector3d Camera::project(const Eigen::Vector3d& point) const {
     const Eigen::Vector4d clip = projection_matrix() * view_matrix() * point.homogeneous();
     const Eigen::Vector3d ndc = clip.head<3>() / clip.w();
-    return {(ndc.x() + 1.0) * 0.5 * width_, (1.0 - ndc.y()) * 0.5 * height_,
-            (ndc.z() + 1.0) * 0.5};
+    return {(ndc.x() + 1.0) * 0.5 * width_, (1.0 - ndc.y()) * 0.5 * height_, (ndc.z() + 1.0) * 0.5};
 }
 
 Camera make_uv_camera(const MatrixXd& uv, int width, int height) {

@@ -54,9 +54,15 @@ public:
     void set_pose(const CameraPose& pose);
     void set_projection(Projection projection) { pose_.projection = projection; }
 
-    //! Centres the box and backs off until its bounding sphere fits the viewport (both axes),
+    //! Centres the box and backs off until its bounding sphere, plus a 5% margin, fits the
+    //! viewport (both axes),
     //! keeping the orientation; also sets the depth range and remembers this as the home view.
     void fit_to_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+    //! As fit_to_box for the sphere around the centre of the points' bounding box that holds
+    //! them all (tighter than the box's sphere: a unit sphere fills the frame). V  #V by 3.
+    void fit_to_points(const MatrixXd& V);
+    //! As fit_to_box for a sphere; a radius of 0 is treated as 1.
+    void fit_to_sphere(const Eigen::Vector3d& center, double radius);
     //! Back to the view of the last fit_to_box (or the default pose).
     void reset() { pose_ = home_; }
     //! Orientation of a preset; target and distance are kept.

@@ -12,9 +12,9 @@ using Rgb = std::array<double, 3>;
 
 // Viridis sampled at t = 0, 0.1, ..., 1 (matplotlib's published key colours); the table
 // interpolates between them, which stays within a few 8-bit steps of the full map.
-constexpr std::array<std::uint32_t, 11> kViridisKeys = {
-    0x440154, 0x482475, 0x414487, 0x355f8d, 0x2a788e, 0x21918c,
-    0x22a884, 0x44bf70, 0x7ad151, 0xbddf26, 0xfde725};
+constexpr std::array<std::uint32_t, 11> kViridisKeys = {0x440154, 0x482475, 0x414487, 0x355f8d,
+                                                        0x2a788e, 0x21918c, 0x22a884, 0x44bf70,
+                                                        0x7ad151, 0xbddf26, 0xfde725};
 
 Rgb from_hex(std::uint32_t hex) {
     return {((hex >> 16) & 0xff) / 255.0, ((hex >> 8) & 0xff) / 255.0, (hex & 0xff) / 255.0};
@@ -74,8 +74,8 @@ Rgb msh_to_srgb(const Rgb& msh) {
 double adjust_hue(const Rgb& saturated, double m_unsaturated) {
     if (saturated[0] >= m_unsaturated)
         return saturated[2];
-    const double spin = saturated[1] * std::sqrt(m_unsaturated * m_unsaturated -
-                                                 saturated[0] * saturated[0]) /
+    const double spin = saturated[1] *
+                        std::sqrt(m_unsaturated * m_unsaturated - saturated[0] * saturated[0]) /
                         (saturated[0] * std::sin(saturated[1]));
     return saturated[2] > -std::numbers::pi / 3.0 ? saturated[2] + spin : saturated[2] - spin;
 }
@@ -97,8 +97,8 @@ Rgb coolwarm(double t) {
         a[2] = adjust_hue(b, a[0]);
     else if (b[1] < 0.05 && a[1] > 0.05)
         b[2] = adjust_hue(a, b[0]);
-    return msh_to_srgb({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]),
-                        a[2] + t * (b[2] - a[2])});
+    return msh_to_srgb(
+        {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])});
 }
 
 Rgb rainbow(double t) {
@@ -148,10 +148,9 @@ ColormapTable make_table(Colormap map) {
 
 const ColormapTable& colormap_table(Colormap map) {
     // Immutable tables computed on first use (constant data, not mutable global state).
-    static const ColormapTable tables[] = {make_table(Colormap::Viridis),
-                                           make_table(Colormap::Coolwarm),
-                                           make_table(Colormap::Reds),
-                                           make_table(Colormap::Rainbow)};
+    static const ColormapTable tables[] = {
+        make_table(Colormap::Viridis), make_table(Colormap::Coolwarm), make_table(Colormap::Reds),
+        make_table(Colormap::Rainbow)};
     return tables[static_cast<int>(map)];
 }
 

@@ -1,10 +1,10 @@
 // Headless OpenGL through EGL on Mesa's surfaceless platform (no X, no Wayland, no GBM device):
 // the context has no default framebuffer and everything is drawn into FBOs.
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
-
 #include <cstdio>
 #include <string>
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
 
 #include "engine/render/context.h"
 #include "engine/render/render_error.h"
@@ -16,8 +16,8 @@ namespace {
 [[noreturn]] void fail(const char* call) {
     char code[16];
     std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(eglGetError()));
-    throw RenderException(std::string("create_headless_context: ") + call +
-                          " failed (EGL error " + code + ")");
+    throw RenderException(std::string("create_headless_context: ") + call + " failed (EGL error " +
+                          code + ")");
 }
 
 class EglContext final : public RenderContext {
@@ -27,8 +27,8 @@ public:
             eglGetProcAddress("eglGetPlatformDisplayEXT"));
         if (!get_platform_display)
             fail("eglGetProcAddress(eglGetPlatformDisplayEXT)");
-        display_ = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY,
-                                        nullptr);
+        display_ =
+            get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
         if (display_ == EGL_NO_DISPLAY)
             fail("eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA)");
         EGLint major = 0, minor = 0;
@@ -37,7 +37,10 @@ public:
         if (!eglBindAPI(EGL_OPENGL_API))
             fail("eglBindAPI(EGL_OPENGL_API)");
 
-        const EGLint config_attributes[] = {EGL_RENDERABLE_TYPE,
+        // EGL_SURFACE_TYPE defaults to EGL_WINDOW_BIT, which surfaceless has none of.
+        const EGLint config_attributes[] = {EGL_SURFACE_TYPE,
+                                            EGL_PBUFFER_BIT,
+                                            EGL_RENDERABLE_TYPE,
                                             EGL_OPENGL_BIT,
                                             EGL_RED_SIZE,
                                             8,

@@ -1,3 +1,5 @@
+// GLFW must not pull in GL/gl.h: the core prototypes come from glcorearb.h.
+#define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
 #include "engine/render/context.h"
@@ -27,13 +29,13 @@ GlfwWindow::GlfwWindow(const WindowOptions& options) {
     glfwWindowHint(GLFW_DEPTH_BITS, 0);
     glfwWindowHint(GLFW_STENCIL_BITS, 8);
     glfwWindowHint(GLFW_SCALE_TO_MONITOR, GLFW_TRUE);
-    window_ = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr,
-                               nullptr);
+    window_ =
+        glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
     if (!window_) {
         const std::string reason = glfw_reason();
         glfwTerminate();
-        throw RenderException("GlfwWindow: cannot create a " + std::to_string(options.width) +
-                              "x" + std::to_string(options.height) +
+        throw RenderException("GlfwWindow: cannot create a " + std::to_string(options.width) + "x" +
+                              std::to_string(options.height) +
                               " window with OpenGL 3.3 core: " + reason);
     }
     glfwMakeContextCurrent(window_);

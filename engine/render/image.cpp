@@ -1,10 +1,10 @@
 #include "engine/render/image.h"
 
 // The Debian libstb already contains the implementations: no STB_*_IMPLEMENTATION here.
+#include <algorithm>
+
 #include <stb_image.h>
 #include <stb_image_write.h>
-
-#include <algorithm>
 
 #include "engine/geometry/exceptions.h"
 

@@ -18,8 +18,8 @@ std::string ImageDiffResult::summary() const {
 ImageDiffResult compare_images(const Image& expected, const Image& actual,
                                const ImageDiffOptions& options) {
     ImageDiffResult result;
-    result.same_size = expected.width == actual.width && expected.height == actual.height &&
-                       !expected.empty();
+    result.same_size =
+        expected.width == actual.width && expected.height == actual.height && !expected.empty();
     if (!result.same_size)
         return result;
     result.diff = Image(expected.width, expected.height);

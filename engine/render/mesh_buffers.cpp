@@ -49,8 +49,7 @@ void MeshBuffers::upload(unsigned int& buffer, const std::vector<float>& data) {
     }
 }
 
-void MeshBuffers::attach(unsigned int location, unsigned int buffer, int components,
-                         bool enable) {
+void MeshBuffers::attach(unsigned int location, unsigned int buffer, int components, bool enable) {
     for (GLuint vao : {ids_.surface_vao, ids_.uv_vao}) {
         glBindVertexArray(vao);
         if (enable) {

@@ -65,10 +65,10 @@ Picker::Picker(const MatrixXd& V, const MatrixXi& F) {
     for (int f = 0; f < F.rows(); ++f)
         for (int k = 0; k < 3; ++k)
             if (F(f, k) < 0 || F(f, k) >= V.rows())
-                throw InvalidInputException(
-                    "Picker: face " + std::to_string(f) + " refers to vertex " +
-                    std::to_string(F(f, k)) + ", valid ids are [0, " + std::to_string(V.rows()) +
-                    ")");
+                throw InvalidInputException("Picker: face " + std::to_string(f) +
+                                            " refers to vertex " + std::to_string(F(f, k)) +
+                                            ", valid ids are [0, " + std::to_string(V.rows()) +
+                                            ")");
 
     positions_.resize(3 * V.rows());
     for (Eigen::Index i = 0; i < V.rows(); ++i)
@@ -311,8 +311,7 @@ std::optional<PickHit> Picker::pick(const Ray& ray, double t_max) const {
                 const double u = (tv[0] * pv[0] + tv[1] * pv[1] + tv[2] * pv[2]) * inv_det;
                 if (u < 0.0 || u > 1.0)
                     continue;
-                const double qv[3] = {tv[1] * e1[2] - tv[2] * e1[1],
-                                      tv[2] * e1[0] - tv[0] * e1[2],
+                const double qv[3] = {tv[1] * e1[2] - tv[2] * e1[1], tv[2] * e1[0] - tv[0] * e1[2],
                                       tv[0] * e1[1] - tv[1] * e1[0]};
                 const double v = (d[0] * qv[0] + d[1] * qv[1] + d[2] * qv[2]) * inv_det;
                 if (v < 0.0 || u + v > 1.0)

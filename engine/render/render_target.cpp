@@ -11,8 +11,8 @@ namespace lapedit {
 
 RenderTarget::RenderTarget(int width, int height, int samples) {
     if (width < 1 || height < 1)
-        throw RenderException("RenderTarget: size must be positive, got " +
-                              std::to_string(width) + " by " + std::to_string(height));
+        throw RenderException("RenderTarget: size must be positive, got " + std::to_string(width) +
+                              " by " + std::to_string(height));
     GLint max_samples = 0;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     samples_ = std::clamp(samples, 0, static_cast<int>(max_samples));

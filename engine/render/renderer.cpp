@@ -114,16 +114,15 @@ struct Renderer::Impl {
         glDeleteVertexArrays(1, &overlay_vao);
     }
 
-    void draw_mesh(const ViewState& view, const Camera& camera, const Eigen::Matrix4f& V,
-                   const Eigen::Matrix4f& P, int width, int height);
+    void draw_mesh(const ViewState& view, const Eigen::Matrix4f& V, const Eigen::Matrix4f& P,
+                   int width, int height);
     void draw_markers(const ViewState& view, const Camera& camera, const Eigen::Matrix4f& V,
                       const Eigen::Matrix4f& P);
     void draw_legend(const ViewState& view, int width, int height);
 };
 
-void Renderer::Impl::draw_mesh(const ViewState& view, const Camera& camera,
-                               const Eigen::Matrix4f& V, const Eigen::Matrix4f& P, int width,
-                               int height) {
+void Renderer::Impl::draw_mesh(const ViewState& view, const Eigen::Matrix4f& V,
+                               const Eigen::Matrix4f& P, int width, int height) {
     if (buffers.num_faces() == 0 || !(view.show_surface || view.show_wireframe))
         return;
     if (view.uv_view && !buffers.has_uv())
@@ -153,8 +152,6 @@ void Renderer::Impl::draw_mesh(const ViewState& view, const Camera& camera,
     set_color(p.uniform("u_base_color"), view.surface_color);
     glUniform1i(p.uniform("u_lighting"), view.lighting && !view.uv_view);
     glUniform1i(p.uniform("u_flat"), view.shading == Shading::Flat);
-    glUniform1i(p.uniform("u_orthographic"),
-                camera.pose().projection == Projection::Orthographic);
     glUniform1i(p.uniform("u_show_surface"), view.show_surface);
     glUniform1i(p.uniform("u_wireframe"), view.show_wireframe);
     glUniform1f(p.uniform("u_wire_width"), view.wireframe_width * view.pixel_scale);
@@ -212,8 +209,8 @@ void Renderer::Impl::draw_markers(const ViewState& view, const Camera& camera,
         }
     if (!view.uv_view)
         for (const AnchorMarker& a : view.anchors) {
-            const Rgba& c = a.role == AnchorRole::Handle ? view.handle_color
-                                                         : view.fixed_anchor_color;
+            const Rgba& c =
+                a.role == AnchorRole::Handle ? view.handle_color : view.fixed_anchor_color;
             const float size = view.anchor_size * view.pixel_scale * (a.selected ? 1.4f : 1.0f);
             stream.insert(stream.end(),
                           {static_cast<float>(a.position.x()), static_cast<float>(a.position.y()),
@@ -224,8 +221,8 @@ void Renderer::Impl::draw_markers(const ViewState& view, const Camera& camera,
         return;
 
     const bool ortho = camera.pose().projection == Projection::Orthographic;
-    const double per_pixel =
-        ortho ? camera.pixel_size_at_target() : camera.pixel_size_at_target() / camera.pose().distance;
+    const double per_pixel = ortho ? camera.pixel_size_at_target()
+                                   : camera.pixel_size_at_target() / camera.pose().distance;
     const ShaderProgram& p = point_program;
     glUseProgram(p.id());
     glUniformMatrix4fv(p.uniform("u_view"), 1, GL_FALSE, V.data());
@@ -320,21 +317,20 @@ void Renderer::update_positions(const MatrixXd& V, const MatrixXd& N) {
     const int n = impl_->buffers.num_vertices();
     if (V.rows() != n || V.cols() != 3 || N.rows() != n || N.cols() != 3)
         throw InvalidInputException("Renderer::update_positions: V and N must be " +
-                                    std::to_string(n) + " by 3, got " +
-                                    std::to_string(V.rows()) + " by " + std::to_string(V.cols()) +
-                                    " and " + std::to_string(N.rows()) + " by " +
-                                    std::to_string(N.cols()));
+                                    std::to_string(n) + " by 3, got " + std::to_string(V.rows()) +
+                                    " by " + std::to_string(V.cols()) + " and " +
+                                    std::to_string(N.rows()) + " by " + std::to_string(N.cols()));
     if (!V.allFinite() || !N.allFinite())
-        throw InvalidInputException("Renderer::update_positions: a position or normal is not finite");
+        throw InvalidInputException(
+            "Renderer::update_positions: a position or normal is not finite");
     impl_->buffers.update_positions(V, N);
 }
 
 void Renderer::update_positions(const MatrixXd& V) {
     if (V.rows() != impl_->buffers.num_vertices() || V.cols() != 3)
         throw InvalidInputException("Renderer::update_positions: V must be " +
-                                    std::to_string(impl_->buffers.num_vertices()) +
-                                    " by 3, got " + std::to_string(V.rows()) + " by " +
-                                    std::to_string(V.cols()));
+                                    std::to_string(impl_->buffers.num_vertices()) + " by 3, got " +
+                                    std::to_string(V.rows()) + " by " + std::to_string(V.cols()));
     compute_vertex_normals(V, impl_->faces, impl_->normals);
     update_positions(V, impl_->normals);
 }
@@ -344,8 +340,8 @@ namespace {
 void check_rows(Eigen::Index rows, Eigen::Index cols, Eigen::Index want_cols, int n,
                 const char* who) {
     if (rows != 0 && (rows != n || cols != want_cols))
-        throw InvalidInputException(std::string(who) + ": expected " + std::to_string(n) +
-                                    " by " + std::to_string(want_cols) + " (or empty), got " +
+        throw InvalidInputException(std::string(who) + ": expected " + std::to_string(n) + " by " +
+                                    std::to_string(want_cols) + " (or empty), got " +
                                     std::to_string(rows) + " by " + std::to_string(cols));
 }
 
@@ -418,7 +414,7 @@ void Renderer::draw(const ViewState& view, const Camera& camera, RenderTarget& t
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
-    impl_->draw_mesh(view, cam, V, P, target.width(), target.height());
+    impl_->draw_mesh(view, V, P, target.width(), target.height());
     if (!view.uv_view || uv_points)
         impl_->draw_markers(view, cam, V, P);
     if (view.show_legend && view.color_source == SurfaceColor::ScalarField &&
@@ -430,8 +426,7 @@ void Renderer::draw(const ViewState& view, const Camera& camera, RenderTarget& t
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-Image Renderer::render_image(const ViewState& view, const Camera& camera, int width,
-                             int height) {
+Image Renderer::render_image(const ViewState& view, const Camera& camera, int width, int height) {
     if (!impl_->screenshot_target)
         impl_->screenshot_target = std::make_unique<RenderTarget>(width, height);
     else

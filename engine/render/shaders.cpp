@@ -56,7 +56,6 @@ in vec3 v_color[];
 in vec2 v_uv[];
 in float v_roi[];
 uniform vec2 u_viewport;
-out vec3 f_view_pos;
 out vec3 f_normal;
 flat out vec3 f_face_normal;
 noperspective out vec3 f_edge;
@@ -81,7 +80,6 @@ void main() {
     vec3 fn = normalize(cross(v_view_pos[1] - v_view_pos[0], v_view_pos[2] - v_view_pos[0]));
     for (int i = 0; i < 3; ++i) {
         gl_Position = gl_in[i].gl_Position;
-        f_view_pos = v_view_pos[i];
         f_normal = v_normal[i];
         f_face_normal = fn;
         f_edge = vec3(i == 0 ? h.x : 0.0, i == 1 ? h.y : 0.0, i == 2 ? h.z : 0.0);
@@ -96,7 +94,6 @@ void main() {
 )";
 
 constexpr const char* kMeshFragment = R"(#version 330 core
-in vec3 f_view_pos;
 in vec3 f_normal;
 flat in vec3 f_face_normal;
 noperspective in vec3 f_edge;
@@ -108,7 +105,6 @@ uniform int u_color_source;  // 0 uniform, 1 scalar field, 2 vertex colours, 3 t
 uniform vec4 u_base_color;
 uniform bool u_lighting;
 uniform bool u_flat;
-uniform bool u_orthographic;
 uniform bool u_show_surface;
 uniform bool u_wireframe;
 uniform float u_wire_width;
@@ -140,12 +136,12 @@ void main() {
 
     vec3 color = base;
     if (u_lighting) {
-        // Headlight: light and eye coincide, two-sided.
+        // Directional headlight along the view axis, two-sided. A constant light and view
+        // direction keeps each face of flat shading one colour.
         vec3 n = normalize(u_flat ? f_face_normal : f_normal);
         if (!gl_FrontFacing)
             n = -n;
-        vec3 to_eye = u_orthographic ? vec3(0.0, 0.0, 1.0) : normalize(-f_view_pos);
-        float diffuse = max(dot(n, to_eye), 0.0);
+        float diffuse = max(n.z, 0.0);
         float specular = 0.18 * pow(diffuse, 48.0);
         color = base * (0.25 + 0.75 * diffuse) + vec3(specular);
     }
@@ -211,8 +207,10 @@ void main() {
     vec3 color = v_color.rgb;
     if (v_ring > 0.5 && r > 0.62)
         color = u_ring_color.rgb;
-    // A dark outline keeps the dot readable on any surface colour.
-    color = mix(color, vec3(0.05), smoothstep(1.0 - 2.5 * pixel, 1.0 - 1.5 * pixel, r));
+    // A dark outline of about a pixel keeps the dot readable on any surface colour; small dots
+    // keep at least three quarters of their radius in colour.
+    float outline = min(1.2 * pixel, 0.25);
+    color = mix(color, vec3(0.05), smoothstep(1.0 - outline - 0.5 * pixel, 1.0 - outline, r));
     frag_color = vec4(color, coverage * v_color.a);
 }
 )";

@@ -74,12 +74,42 @@ TEST(Camera, fit_to_box_contains_the_bounding_sphere) {
         }
 }
 
+TEST(Camera, fit_to_points_keeps_every_point_in_view_and_is_tight) {
+    MatrixXd V(400, 3);
+    for (int i = 0; i < V.rows(); ++i) {
+        const double a = 0.1 * i, b = 0.37 * i;
+        V.row(i) << 2.0 + std::cos(a) * std::sin(b), -1.0 + std::sin(a) * std::sin(b), std::cos(b);
+    }
+    for (Projection projection : {Projection::Perspective, Projection::Orthographic}) {
+        Camera camera;
+        camera.set_viewport(500, 300);
+        camera.set_projection(projection);
+        camera.orbit(33, 12);
+        camera.fit_to_points(V);
+        double extent = 0.0;
+        for (int i = 0; i < V.rows(); ++i) {
+            const Vector3d q = camera.project(V.row(i).transpose());
+            EXPECT_GE(q.x(), 0.0);
+            EXPECT_LE(q.x(), 500.0);
+            EXPECT_GE(q.y(), 0.0);
+            EXPECT_LE(q.y(), 300.0);
+            extent = std::max(
+                {extent, std::abs(q.x() - 250.0) / 250.0, std::abs(q.y() - 150.0) / 150.0});
+        }
+        EXPECT_GT(extent, 0.7);  // the box's sphere would leave more room
+        Camera loose = camera;
+        loose.fit_to_box(V.colwise().minCoeff().transpose(), V.colwise().maxCoeff().transpose());
+        EXPECT_LT(camera.pose().distance, loose.pose().distance);
+    }
+    EXPECT_THROW(Camera().fit_to_points(MatrixXd(0, 3)), InvalidInputException);
+}
+
 TEST(Camera, perspective_fit_distance_is_radius_over_sine_of_half_fov) {
     Camera camera;
     camera.set_viewport(400, 400);
     camera.fit_to_box(Vector3d(-1, -1, -1), Vector3d(1, 1, 1));
     const double half_fov = 0.5 * 45.0 * std::numbers::pi / 180.0;
-    EXPECT_NEAR(camera.pose().distance, std::sqrt(3.0) / std::sin(half_fov), 1e-12);
+    EXPECT_NEAR(camera.pose().distance, 1.05 * std::sqrt(3.0) / std::sin(half_fov), 1e-12);
     EXPECT_NEAR((camera.pose().target).norm(), 0.0, 1e-15);
 }
 
@@ -96,7 +126,8 @@ TEST(Camera, ray_through_the_centre_pixel_passes_through_the_target) {
 TEST(Camera, ray_and_projection_agree) {
     for (Projection projection : {Projection::Perspective, Projection::Orthographic}) {
         const Camera camera = moved_camera(projection);
-        for (const Vector2d& pixel : {Vector2d(0.5, 0.5), Vector2d(639.5, 10.25), Vector2d(100, 300)}) {
+        for (const Vector2d& pixel :
+             {Vector2d(0.5, 0.5), Vector2d(639.5, 10.25), Vector2d(100, 300)}) {
             const Ray ray = camera.ray_through_pixel(pixel.x(), pixel.y());
             for (double t : {0.5, 2.0, 5.0}) {
                 const Vector3d q = camera.project(ray.at(t));
