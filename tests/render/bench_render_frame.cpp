@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <sys/resource.h>
+
 #include "engine/geometry/shapes.h"
 #include "engine/render/context.h"
 #include "engine/render/gl.h"
@@ -17,6 +19,15 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// CPU time of all threads (llvmpipe rasterizes on worker threads): a fairer figure than wall
+// time on a shared, loaded machine.
+double cpu_ms() {
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    return 1e3 * (usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+           1e-3 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
 }
 
 }  // namespace
@@ -35,7 +46,9 @@ int main(int argc, char** argv) {
     glFinish();
     std::printf("mesh: %d vertices, %d faces; set_mesh %.1f ms\n", mesh.num_vertices(),
                 mesh.num_faces(), ms_since(start));
-    RenderTarget target(w, h);
+    const int samples = argc > 3 ? std::atoi(argv[3]) : 4;
+    RenderTarget target(w, h, samples);
+    std::printf("target: %dx%d, %d samples\n", w, h, target.samples());
     Camera camera;
     camera.set_viewport(w, h);
     camera.fit_to_points(mesh.positions());
@@ -44,12 +57,14 @@ int main(int argc, char** argv) {
         renderer.draw(view, camera, target);  // warm up
         glFinish();
         const auto t0 = Clock::now();
+        const double c0 = cpu_ms();
         for (int i = 0; i < frames; ++i) {
             camera.orbit(3.0, 0.0);
             renderer.draw(view, camera, target);
             glFinish();
         }
-        std::printf("%-34s %.1f ms/frame\n", what, ms_since(t0) / frames);
+        std::printf("%-24s %7.1f ms/frame wall, %7.1f ms/frame CPU (all threads)\n", what,
+                    ms_since(t0) / frames, (cpu_ms() - c0) / frames);
     };
     ViewState view;
     time_frames("shaded", view);
