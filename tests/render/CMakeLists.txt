@@ -6,7 +6,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(glfw3 3.3 REQUIRED)
 
 function(lapedit_render_test name)
-  add_executable(${name} ${name}.cpp ${PROJECT_SOURCE_DIR}/tests/unit/test_support.cpp)
+  add_executable(${name} ${name}.cpp ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${LAPEDIT_WARNINGS})

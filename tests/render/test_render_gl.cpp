@@ -19,7 +19,7 @@
 #include "engine/render/picking.h"
 #include "engine/render/render_error.h"
 #include "engine/render/renderer.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 namespace lapedit {
 namespace {

@@ -11,7 +11,7 @@
 #include "engine/render/font.h"
 #include "engine/render/image_diff.h"
 #include "engine/render/normals.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 namespace lapedit {
 namespace {

@@ -14,7 +14,7 @@
 #include "engine/render/gl.h"
 #include "engine/render/image_diff.h"
 #include "engine/render/renderer.h"
-#include "tests/unit/test_support.h"
+#include "tests/unit/support.h"
 
 namespace lapedit {
 namespace {
