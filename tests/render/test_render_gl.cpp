@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/colormap.h"
 #include "engine/render/context.h"
@@ -281,6 +282,19 @@ TEST_F(RenderGl, golden_markers_and_roi) {
     Camera camera = fitted(mesh);
     camera.set_preset(ViewPreset::Front);
     expect_golden(renderer_->render_image(markers_view(mesh), camera, kW, kH), "markers_roi");
+}
+
+TEST_F(RenderGl, golden_cgal_homer) {
+    // A real mesh from Debian's libcgal-demo, as the seed's examples use.
+    const Mesh mesh = read_mesh(test::cgal_mesh_path("homer.off"));
+    renderer_->set_mesh(mesh);
+    Camera camera = fitted(mesh);
+    camera.orbit(-25, 0);
+    ViewState view;
+    view.anchors.push_back({row3(mesh.positions(), 2441), AnchorRole::Handle, true});
+    view.anchors.push_back({row3(mesh.positions(), 746), AnchorRole::Fixed, false});
+    view.anchors.push_back({row3(mesh.positions(), 629), AnchorRole::Fixed, false});
+    expect_golden(renderer_->render_image(view, camera, kW, kH), "cgal_homer");
 }
 
 // ----------------------------------------------------------- checks with other answers ---

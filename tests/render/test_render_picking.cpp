@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/picking.h"
+#include "tests/unit/support.h"
 
 namespace lapedit {
 namespace {
@@ -43,16 +45,19 @@ std::optional<BruteHit> brute_force(const MatrixXd& V, const MatrixXi& F, const 
     return best;
 }
 
-std::vector<Ray> random_rays(int count, double radius, unsigned seed) {
+// Origins on a sphere of `radius`·scale around `center`, aimed at random points of the box of
+// half size 1.2·scale there: most rays hit a unit-sized mesh, some miss.
+std::vector<Ray> random_rays(int count, double radius, unsigned seed,
+                             const Vector3d& center = Vector3d::Zero(), double scale = 1.0) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> normal;
     std::uniform_real_distribution<double> uniform(-1.0, 1.0);
     std::vector<Ray> rays;
     for (int i = 0; i < count; ++i) {
         Vector3d o(normal(rng), normal(rng), normal(rng));
-        o = radius * o.normalized();
-        // Aim at a random point of the [-1.2, 1.2]^3 box: most hit, some miss.
-        const Vector3d aim(1.2 * uniform(rng), 1.2 * uniform(rng), 1.2 * uniform(rng));
+        o = center + scale * radius * o.normalized();
+        const Vector3d aim =
+            center + 1.2 * scale * Vector3d(uniform(rng), uniform(rng), uniform(rng));
         rays.push_back({o, (aim - o).normalized()});
     }
     return rays;
@@ -141,6 +146,22 @@ TEST(Picking, bvh_equals_brute_force_for_random_rays) {
                                    random_rays(1000, 4.0, 7), &hits);
         EXPECT_GT(hits, 300);   // the test exercises hits ...
         EXPECT_LT(hits, 1000);  // ... and misses
+    }
+}
+
+TEST(Picking, bvh_equals_brute_force_on_real_meshes) {
+    for (const char* name : {"homer.off", "elephant.off"}) {
+        const Mesh mesh = read_mesh(test::cgal_mesh_path(name));
+        // Scale the rays to the mesh: origins around it, aimed inside its box.
+        const Vector3d lo = mesh.positions().colwise().minCoeff().transpose();
+        const Vector3d hi = mesh.positions().colwise().maxCoeff().transpose();
+        const Vector3d c = 0.5 * (lo + hi);
+        const double r = 0.5 * (hi - lo).norm();
+        const std::vector<Ray> rays = random_rays(400, 4.0, 5, c, r / 1.7);
+        const Picker picker(mesh);
+        int hits = 0;
+        expect_same_as_brute_force(picker, mesh.positions(), mesh.faces(), rays, &hits);
+        EXPECT_GT(hits, 50) << name;
     }
 }
 
