@@ -1,7 +1,8 @@
 #pragma once
 
 //! \file The renderer: owns the GL programs and the mesh's buffers and draws a ViewState into
-//! a RenderTarget. One per GL context, used only on the thread that owns the context.
+//! a RenderTarget. One per GL context, used only on the thread that owns the context, and
+//! destroyed while that context is current (before the context itself).
 //!
 //! \code
 //!   auto context = create_headless_context(800, 600);
