@@ -2,11 +2,13 @@
 
 // The Debian libstb already contains the implementations: no STB_*_IMPLEMENTATION here.
 #include <algorithm>
+#include <utility>
 
 #include <stb_image.h>
 #include <stb_image_write.h>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/texture.h"
 
 namespace lapedit {
 
@@ -36,28 +38,11 @@ void write_png(const std::string& path, const Image& image) {
 }
 
 Image read_image(const std::string& path) {
-    int w = 0, h = 0, channels = 0;
-    std::uint8_t* data = stbi_load(path.c_str(), &w, &h, &channels, 4);
-    if (!data)
-        throw IOException("read_image: cannot read " + path + ": " + stbi_failure_reason());
+    Texture texture = load_texture(path);
     Image image;
-    image.width = w;
-    image.height = h;
-    image.rgba.assign(data, data + 4 * size_t(w) * size_t(h));
-    stbi_image_free(data);
-    return image;
-}
-
-Image make_checkerboard(int size, int cells, std::uint32_t color_a_rgba,
-                        std::uint32_t color_b_rgba) {
-    if (size < 1 || cells < 1)
-        throw InvalidInputException("make_checkerboard: size and cells must be positive");
-    Image image(size, size);
-    for (int y = 0; y < size; ++y)
-        for (int x = 0; x < size; ++x) {
-            const bool a = ((x * cells / size) + (y * cells / size)) % 2 == 0;
-            put(image.pixel(x, y), a ? color_a_rgba : color_b_rgba);
-        }
+    image.width = texture.width;
+    image.height = texture.height;
+    image.rgba = std::move(texture.rgba);
     return image;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
-//! \file RGBA8 images: screenshots, golden images and textures, with PNG files (stb). GL-free.
+//! \file RGBA8 images: screenshots and golden images, with PNG files (stb). GL-free. Textures
+//! for texture mapping are engine/geometry's Texture (same layout).
 
 #include <cstdint>
 #include <string>
@@ -29,12 +30,8 @@ struct Image {
 //! \throw IOException naming the path if the image is empty or the file cannot be written.
 void write_png(const std::string& path, const Image& image);
 
-//! Reads a PNG, JPEG, BMP or TGA file as RGBA (stb_image).
+//! Reads an image file as RGBA (through load_texture of engine/geometry/texture.h).
 //! \throw IOException naming the path and stb's reason if it cannot.
 Image read_image(const std::string& path);
-
-//! A size by size checkerboard of cells by cells squares in two colours (for UV inspection).
-Image make_checkerboard(int size, int cells, std::uint32_t color_a_rgba = 0xe6e6e6ffu,
-                        std::uint32_t color_b_rgba = 0x4d4d4dffu);
 
 }  // namespace lapedit

@@ -370,19 +370,16 @@ void Renderer::set_roi_mask(const VectorXd& mask) {
     impl_->buffers.set_roi(mask);
 }
 
-void Renderer::set_texture(const Image& image) {
-    impl_->has_texture = !image.empty();
+void Renderer::set_texture(const Texture& texture) {
+    impl_->has_texture = !texture.empty();
     if (!impl_->has_texture)
         return;
-    // Flip rows: GL's texture row 0 is v = 0, the bottom of the picture.
-    std::vector<std::uint8_t> flipped(image.rgba.size());
-    const size_t row = 4 * static_cast<size_t>(image.width);
-    for (int y = 0; y < image.height; ++y)
-        std::copy_n(&image.rgba[(image.height - 1 - y) * row], row, &flipped[y * row]);
+    // GL's texture row 0 is v = 0, the bottom of the picture.
+    const Texture flipped = flipped_vertically(texture);
     glBindTexture(GL_TEXTURE_2D, impl_->texture);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
-                 GL_UNSIGNED_BYTE, flipped.data());
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, flipped.width, flipped.height, 0, GL_RGBA,
+                 GL_UNSIGNED_BYTE, flipped.rgba.data());
     glGenerateMipmap(GL_TEXTURE_2D);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);

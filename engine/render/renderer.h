@@ -17,6 +17,7 @@
 #include <memory>
 
 #include "engine/geometry/mesh.h"
+#include "engine/geometry/texture.h"
 #include "engine/render/camera.h"
 #include "engine/render/image.h"
 #include "engine/render/mesh_buffers.h"
@@ -54,9 +55,10 @@ public:
     void set_uv(const MatrixXd& uv);
     //! Region-of-interest weights in [0, 1] per vertex (#V; 1 = inside); empty clears.
     void set_roi_mask(const VectorXd& mask);
-    //! The texture looked up through the uvs, repeated outside [0, 1]; v = 0 is the bottom
-    //! row of the image. An empty image clears it.
-    void set_texture(const Image& image);
+    //! The texture looked up through the uvs (linear, mipmapped), repeated outside [0, 1],
+    //! with engine/geometry/texture.h's convention: v = 0 is the bottom row of the image. An
+    //! empty texture clears it.
+    void set_texture(const Texture& texture);
 
     //! Draws `view` seen by `camera` (its viewport is taken from the target) into `target`
     //! and resolves it, ready for read_pixels() or blit_to_default_framebuffer().

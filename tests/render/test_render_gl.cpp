@@ -246,7 +246,7 @@ TEST_F(RenderGl, golden_checker_texture) {
     const Mesh mesh = icosphere(4);
     renderer_->set_mesh(mesh);
     renderer_->set_uv(spherical_uv(mesh));
-    renderer_->set_texture(make_checkerboard(256, 16));
+    renderer_->set_texture(checkerboard_texture(256, 16));
     ViewState view;
     view.color_source = SurfaceColor::Texture;
     Camera camera = fitted(mesh);
@@ -399,26 +399,38 @@ TEST_F(RenderGl, flat_shading_has_one_colour_per_face) {
 }
 
 TEST_F(RenderGl, texture_is_upright_through_the_uvs) {
-    // A unit grid seen from the front with uv = (x, y): texture v = 0 is the bottom.
+    // Four quadrants of distinct colours, top row first as in an image file.
+    Texture texture;
+    texture.width = texture.height = 64;
+    texture.rgba.resize(4 * 64 * 64);
+    const std::uint8_t quadrant[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 255}};
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const auto* c = quadrant[(y >= 32) * 2 + (x >= 32)];
+            std::copy_n(c, 3, &texture.rgba[4 * (y * 64 + x)]);
+            texture.rgba[4 * (y * 64 + x) + 3] = 255;
+        }
+    // A unit grid seen from the front with uv = (x, y).
     const Mesh mesh = grid(8, 8);
     renderer_->set_mesh(mesh);
     renderer_->set_uv(mesh.positions().leftCols(2));
-    const std::uint32_t a = 0xff0000ffu, b = 0x0000ffffu;
-    renderer_->set_texture(make_checkerboard(64, 2, a, b));  // 2x2 cells: A B / B A
+    renderer_->set_texture(texture);
     ViewState view;
     view.color_source = SurfaceColor::Texture;
     view.lighting = false;
     const Camera camera = fitted(mesh);
     const Image image = renderer_->render_image(view, camera, kW, kH);
-    auto at_uv = [&](double u, double v) {
-        const Vector3d q = camera.project(Vector3d(u, v, 0.0));
-        return rgb_at(image, q.x(), q.y());
-    };
-    // Image row 0 (top) is A B: the top-left quadrant (u < .5, v > .5) is A.
-    expect_near_rgb(at_uv(0.25, 0.75), {255, 0, 0}, 2, "top-left");
-    expect_near_rgb(at_uv(0.75, 0.75), {0, 0, 255}, 2, "top-right");
-    expect_near_rgb(at_uv(0.25, 0.25), {0, 0, 255}, 2, "bottom-left");
-    expect_near_rgb(at_uv(0.75, 0.25), {255, 0, 0}, 2, "bottom-right");
+    for (double u : {0.25, 0.75})
+        for (double v : {0.25, 0.75}) {
+            const Vector3d q = camera.project(Vector3d(u, v, 0.0));
+            // The CPU reference of engine/geometry/texture.h: v = 0 is the bottom row.
+            const auto want = sample_nearest(texture, u, v);
+            expect_near_rgb(rgb_at(image, q.x(), q.y()), {want[0], want[1], want[2]}, 2,
+                            "uv " + std::to_string(u) + "," + std::to_string(v));
+        }
+    // And spelled out: the image's top-left quadrant (red) is at u < 0.5, v > 0.5.
+    const Vector3d top_left = camera.project(Vector3d(0.25, 0.75, 0.0));
+    expect_near_rgb(rgb_at(image, top_left.x(), top_left.y()), {255, 0, 0}, 2, "top-left");
 }
 
 TEST_F(RenderGl, uv_view_draws_the_mesh_at_its_uvs) {

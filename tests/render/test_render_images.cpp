@@ -92,15 +92,6 @@ TEST(ImageFiles, errors_name_the_file) {
     EXPECT_THROW(write_png(test::temp_dir() + "/e.png", Image()), IOException);
 }
 
-TEST(ImageFiles, checkerboard_alternates) {
-    const Image c = make_checkerboard(64, 4, 0xffffffffu, 0x000000ffu);
-    EXPECT_EQ(c.pixel(0, 0)[0], 255);
-    EXPECT_EQ(c.pixel(16, 0)[0], 0);
-    EXPECT_EQ(c.pixel(16, 16)[0], 255);
-    EXPECT_EQ(c.pixel(63, 0)[0], 0);
-    EXPECT_THROW(make_checkerboard(0, 4), InvalidInputException);
-}
-
 TEST(Colormap, end_colours) {
     auto rgb = [](Colormap m, int i) {
         const auto& e = colormap_table(m)[i];
