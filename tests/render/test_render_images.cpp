@@ -167,7 +167,7 @@ TEST(Font, legend_values) {
         EXPECT_TRUE(font_has_glyph(c)) << c;
 }
 
-TEST(Normals, sphere_normals_are_radial_and_a_plane_is_flat) {
+TEST(RenderNormals, sphere_normals_are_radial_and_a_plane_is_flat) {
     const Mesh sphere = icosphere(3);
     MatrixXd N;
     compute_vertex_normals(sphere.positions(), sphere.faces(), N);
