@@ -3,6 +3,7 @@
 // offscreen image, and that image must match the headless golden. Registered in ctest as
 // render_window_under_xvfb (label "xvfb"), run through xvfb-run.
 #include <cstring>
+#include <iostream>
 
 // GLFW must not pull in GL/gl.h: the core prototypes come from glcorearb.h.
 #define GLFW_INCLUDE_NONE
@@ -86,6 +87,7 @@ TEST(RenderWindow, window_shows_the_offscreen_image) {
         options_diff.channel_threshold = 16;
         options_diff.max_differing_fraction = 0.005;
         const ImageDiffResult r = compare_images(golden, shown, options_diff);
+        std::cout << "window vs headless golden: " << r.summary() << "\n";
         if (!r.match) {
             const std::string dir = test::temp_dir();
             write_png(dir + "/window.png", shown);
