@@ -1,4 +1,6 @@
 add_subdirectory(geometry)
+# render: its GL-free targets (picking, camera, images) always, the GL renderer with the GUI.
+add_subdirectory(render)
 add_subdirectory(edit)
 if(LAPEDIT_BUILD_GUI)
   # engine/render arrives with the editor (see docs/architecture.md).

@@ -1,0 +1,49 @@
+#include "engine/render/image.h"
+
+// The Debian libstb already contains the implementations: no STB_*_IMPLEMENTATION here.
+#include <algorithm>
+#include <utility>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/texture.h"
+
+namespace lapedit {
+
+namespace {
+
+void put(std::uint8_t* p, std::uint32_t rgba) {
+    p[0] = static_cast<std::uint8_t>(rgba >> 24);
+    p[1] = static_cast<std::uint8_t>(rgba >> 16);
+    p[2] = static_cast<std::uint8_t>(rgba >> 8);
+    p[3] = static_cast<std::uint8_t>(rgba);
+}
+
+}  // namespace
+
+Image::Image(int w, int h, std::uint32_t fill_rgba)
+    : width(std::max(0, w)), height(std::max(0, h)), rgba(4 * size_t(width) * size_t(height)) {
+    for (size_t i = 0; i < rgba.size(); i += 4)
+        put(&rgba[i], fill_rgba);
+}
+
+void write_png(const std::string& path, const Image& image) {
+    if (image.empty() || image.rgba.size() != 4 * size_t(image.width) * size_t(image.height))
+        throw IOException("write_png: " + path + ": image is empty or its size is inconsistent");
+    if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.rgba.data(),
+                        4 * image.width))
+        throw IOException("write_png: cannot write " + path);
+}
+
+Image read_image(const std::string& path) {
+    Texture texture = load_texture(path);
+    Image image;
+    image.width = texture.width;
+    image.height = texture.height;
+    image.rgba = std::move(texture.rgba);
+    return image;
+}
+
+}  // namespace lapedit
