@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iomanip>
 
+#include "engine/geometry/arap.h"
+#include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/curvature.h"
 #include "engine/geometry/distortion.h"
 #include "engine/geometry/exceptions.h"
@@ -232,6 +234,39 @@ void spectral(BatchRun& run) {
     }
 }
 
+// Bi-Laplacian and ARAP: every anchor is a handle; -roi limits the solve to a region.
+void method_deform(BatchRun& run) {
+    const LapOptions& o = run.options;
+    const std::vector<int> handles = anchor_ids(o);
+    const MatrixXd T = anchor_targets(o);
+    std::vector<int> roi;
+    if (o.roi)
+        roi = vertices_within(run.mesh, o.roi->first, o.roi->second);
+    if (o.method == "bilaplacian") {
+        BilaplacianOptions options;
+        options.weights.weights = weights_of(o);
+        BilaplacianData data;
+        run.time("build and factorization",
+                 [&] { bilaplacian_precompute(run.mesh, handles, roi, options, data); });
+        run.mesh.set_positions(run.time("solve", [&] { return bilaplacian_solve(data, T); }));
+        return;
+    }
+    ArapOptions options;
+    options.weights.weights = weights_of(o);
+    options.iterations = o.iterations;
+    ArapData data;
+    run.time("build and factorization",
+             [&] { arap_precompute(run.mesh, handles, roi, options, data); });
+    const ArapResult result = run.time("solve", [&] { return arap_solve(data, T); });
+    if (o.verbose) {
+        run.out << "lap: ARAP energy " << result.initial_energy;
+        for (const double e : result.energy)
+            run.out << " -> " << e;
+        run.out << "\n";
+    }
+    run.mesh.set_positions(result.positions);
+}
+
 void curvature(BatchRun& run) {
     const LapOptions& o = run.options;
     if (!o.curvature.empty()) {
@@ -264,7 +299,6 @@ void texture_mapping(BatchRun& run) {
 void check_option_combinations(const LapOptions& o) {
     const std::pair<bool, const char*> pending[] = {
         {!o.output_image.empty(), "-output_image"},
-        {o.method != "laplacian", "-method"},
     };
     for (const auto& [given, flag] : pending) {
         if (given)
@@ -323,6 +357,8 @@ void run_steps(BatchRun& run) {
         interpolation_step(run);
     } else if (!o.parameterize.empty()) {
         parameterize(run);
+    } else if (!o.anchors.empty() && o.method != "laplacian") {
+        method_deform(run);
     } else if (!o.anchors.empty() && o.roi) {
         roi_deform(run);
     } else if (!o.anchors.empty()) {

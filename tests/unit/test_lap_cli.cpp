@@ -235,25 +235,86 @@ TEST(LapBatch, spectral_writes_the_seed_files_with_sphere_eigenvalues) {
     const std::string dir = test::temp_dir();
     const Mesh sphere = icosphere(3);
     write_mesh(sphere, dir + "/s.off");
-    const LapRun r = lap_cli({"-batch", "-input_mesh", dir + "/s.off", "-spectral", dir + "/sp",
-                              "-eigs", "9", "-mass"});
+    const LapRun r = lap_cli(
+        {"-batch", "-input_mesh", dir + "/s.off", "-spectral", dir + "/sp", "-eigs", "9", "-mass"});
     ASSERT_EQ(r.code, 0) << r.err;
     const std::vector<double> values = read_numbers(dir + "/spvalues.txt");
     ASSERT_EQ(values.size(), 9u);
     // Unit sphere: l(l+1) with multiplicity 2l+1 -> 0, 2, 2, 2, 6 x 5.
     const double expected[9] = {0, 2, 2, 2, 6, 6, 6, 6, 6};
-    for (int i = 0; i < 9; ++i) EXPECT_NEAR(values[i], expected[i], 0.02 * expected[i] + 1e-8);
+    for (int i = 0; i < 9; ++i)
+        EXPECT_NEAR(values[i], expected[i], 0.02 * expected[i] + 1e-8);
     std::ifstream vectors(dir + "/spvectors.txt");
     int rows = 0;
     for (std::string line; std::getline(vectors, line);) {
         std::istringstream words(line);
         int cols = 0;
-        for (double x; words >> x;) ++cols;
+        for (double x; words >> x;)
+            ++cols;
         EXPECT_EQ(cols, 9);
         ++rows;
     }
     EXPECT_EQ(rows, sphere.num_vertices());
-    const LapRun bad = lap_cli({"-batch", "-input_mesh", dir + "/s.off", "-spectral", dir + "/x",
-                                "-eigs", "100000"});
+    const LapRun bad = lap_cli(
+        {"-batch", "-input_mesh", dir + "/s.off", "-spectral", dir + "/x", "-eigs", "100000"});
     EXPECT_NE(bad.err.find("more than the mesh's"), std::string::npos) << bad.err;
+}
+
+TEST(LapBatch, arap_and_bilaplacian_methods) {
+    const std::string dir = test::temp_dir();
+    const Mesh bar_mesh = bar(8);
+    write_mesh(bar_mesh, dir + "/bar.off");
+    // Translating every handle rigidly: the rigid motion is the minimum, and ARAP's energy
+    // falls towards it monotonically.
+    auto exact = [](double x) {
+        std::ostringstream out;
+        out.precision(17);
+        out << x;
+        return out.str();
+    };
+    std::vector<std::string> args = {"-batch",       "-input_mesh",     dir + "/bar.off",
+                                     "-output_mesh", dir + "/arap.off", "-method",
+                                     "arap",         "-iterations",     "200"};
+    for (const int v : {0, 20, bar_mesh.num_vertices() - 1}) {
+        const Eigen::RowVector3d p = bar_mesh.positions().row(v);
+        for (const std::string& s : {std::string("-anchor"), std::to_string(v), exact(p.x() + 1.0),
+                                     exact(p.y()), exact(p.z())}) {
+            args.push_back(s);
+        }
+    }
+    args.push_back("-v");
+    const LapRun r = lap_cli(args);
+    ASSERT_EQ(r.code, 0) << r.err;
+    // -v prints the ARAP energy per iteration: it never increases and ends near zero.
+    const auto at = r.out.find("ARAP energy ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    std::istringstream energies(r.out.substr(at + 12, r.out.find('\n', at) - at - 12));
+    std::vector<double> e;
+    for (std::string word; energies >> word;) {
+        if (word != "->")
+            e.push_back(std::stod(word));
+    }
+    ASSERT_EQ(e.size(), 201u);
+    for (size_t i = 1; i < e.size(); ++i)
+        EXPECT_LE(e[i], e[i - 1] * (1 + 1e-12));
+    EXPECT_LT(e.back(), 1e-3 * e.front());
+    const Mesh out = read_mesh(dir + "/arap.off");
+    const MatrixXd expected = bar_mesh.positions().rowwise() + Eigen::RowVector3d(1, 0, 0);
+    EXPECT_LT((out.positions() - expected).cwiseAbs().maxCoeff(), 0.1);
+
+    write_mesh(icosphere(3), dir + "/s.off");
+    const LapRun b =
+        lap_cli({"-batch", "-input_mesh", dir + "/s.off", "-output_mesh", dir + "/bl.off",
+                 "-method", "bilaplacian", "-roi", "0", "0.5", "-anchor", "0", "0", "1.1", "0.55"});
+    ASSERT_EQ(b.code, 0) << b.err;
+    const Mesh sphere = icosphere(3), bl = read_mesh(dir + "/bl.off");
+    for (int v = 0; v < sphere.num_vertices(); ++v) {
+        if ((sphere.positions().row(v) - sphere.positions().row(0)).norm() > 0.9) {
+            EXPECT_EQ(bl.positions().row(v), sphere.positions().row(v));
+        }
+    }
+    EXPECT_NE(lap_cli({"-batch", "-input_mesh", dir + "/s.off", "-output_mesh", dir + "/x.off",
+                       "-method", "arap", "-iterations", "0", "-anchor", "0", "0", "0", "0"})
+                  .err.find("-iterations: must be >= 1"),
+              std::string::npos);
 }
