@@ -45,14 +45,15 @@ uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
     return seq;
 }
 
-uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets) {
+uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets,
+                                   std::shared_ptr<const MatrixXd> initial) {
     uint64_t seq;
     {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
         cancel_stale_preparation(structure_key);
-        pending_commits_.push_back(
-            SolveRequest{seq, true, std::move(structure_key), std::move(targets)});
+        pending_commits_.push_back(SolveRequest{seq, true, std::move(structure_key),
+                                                std::move(targets), std::move(initial)});
         pending_.reset();  // a preview queued before a commit is older than it
     }
     wake_.notify_one();
@@ -161,7 +162,7 @@ void SolveService::run() {
                 it = cache_.begin();
             }
             const auto start = std::chrono::steady_clock::now();
-            result->positions = it->solver->solve(request.targets);
+            result->positions = it->solver->solve(request.targets, request.initial.get());
             result->energies = it->solver->last_energies();
             result->normals = normals_ ? normals_(result->positions) : MatrixXd();
             result->solve_ms = ms_since(start);

@@ -34,8 +34,10 @@ namespace lapedit {
 class PreparedSolver {
 public:
     virtual ~PreparedSolver() = default;
-    //! #V by 3 positions for #targets by 3 targets. May keep state (ARAP's warm start).
-    virtual MatrixXd solve(const MatrixXd& targets) = 0;
+    //! #V by 3 positions for #targets by 3 targets. May keep state (ARAP's warm start from
+    //! the previous solve); a non-null `initial` (#V by 3) restarts from it instead, which is
+    //! how a commit gives the same result however many previews ran before it.
+    virtual MatrixXd solve(const MatrixXd& targets, const MatrixXd* initial) = 0;
     //! Per-iteration energies of the last solve, if the method has them (ARAP).
     virtual std::vector<double> last_energies() const { return {}; }
 };
@@ -56,7 +58,8 @@ struct SolveRequest {
     uint64_t seq = 0;
     bool commit = false;
     std::string structure_key;
-    MatrixXd targets;  //!< #anchors by 3
+    MatrixXd targets;                         //!< #anchors by 3
+    std::shared_ptr<const MatrixXd> initial;  //!< commits: where an iterative method starts
 };
 
 //! What the worker publishes: immutable, shared with the UI thread by shared_ptr swap.
@@ -96,7 +99,8 @@ public:
     uint64_t post(std::string structure_key, MatrixXd targets);
 
     //! Queues a commit: never dropped, solved in order. Returns its sequence number.
-    uint64_t post_commit(std::string structure_key, MatrixXd targets);
+    uint64_t post_commit(std::string structure_key, MatrixXd targets,
+                         std::shared_ptr<const MatrixXd> initial = nullptr);
 
     //! The newest published result if it is newer than `after_seq`, else nullptr. Never blocks.
     std::shared_ptr<const SolveResult> take_newer(uint64_t after_seq) const;

@@ -17,7 +17,7 @@ struct FakeSolver : PreparedSolver {
     explicit FakeSolver(std::string key, std::chrono::milliseconds solve_time,
                         std::atomic<int>* solves)
         : key_(std::move(key)), solve_time_(solve_time), solves_(solves) {}
-    MatrixXd solve(const MatrixXd& targets) override {
+    MatrixXd solve(const MatrixXd& targets, const MatrixXd*) override {
         std::this_thread::sleep_for(solve_time_);
         ++*solves_;
         if (targets.rows() == 0)

@@ -1,0 +1,404 @@
+#include "engine/edit/editor.h"
+
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "engine/edit/deformers.h"
+#include "engine/geometry/curvature.h"
+#include "engine/geometry/distortion.h"
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/interpolation.h"
+#include "engine/geometry/membrane.h"
+#include "engine/geometry/normals.h"
+#include "engine/geometry/parameterization.h"
+#include "engine/geometry/spectral.h"
+
+namespace lapedit {
+
+//! What a background job hands back to the UI thread.
+struct JobOutput {
+    enum class Kind { Positions, Parameterization, Field } kind = Kind::Field;
+    uint64_t seq = 0;
+    std::shared_ptr<const MatrixXd> positions, normals, uv;
+    std::shared_ptr<const MatrixXi> uv_faces;
+    std::vector<int> fixed;
+    std::shared_ptr<const VectorXd> field;
+    std::string error;
+};
+
+//! One worker thread running jobs in order (membranes, parameterizations, fields).
+class JobRunner {
+public:
+    using Job = std::function<JobOutput()>;
+    JobRunner() : worker_([this] { run(); }) {}
+    ~JobRunner() {
+        {
+            std::lock_guard lock(mutex_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        worker_.join();
+    }
+    uint64_t post(Job job) {
+        std::lock_guard lock(mutex_);
+        const uint64_t seq = ++next_;
+        queue_.emplace_back(seq, std::move(job));
+        wake_.notify_all();
+        return seq;
+    }
+    std::vector<JobOutput> take() {
+        std::lock_guard lock(mutex_);
+        return std::exchange(done_, {});
+    }
+    void wait_idle() {
+        std::unique_lock lock(mutex_);
+        idle_.wait(lock, [&] { return queue_.empty() && !running_; });
+    }
+
+private:
+    void run() {
+        for (;;) {
+            std::pair<uint64_t, Job> item;
+            {
+                std::unique_lock lock(mutex_);
+                wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
+                if (stop_) {
+                    return;
+                }
+                item = std::move(queue_.front());
+                queue_.pop_front();
+                running_ = true;
+            }
+            JobOutput out;
+            try {
+                out = item.second();
+            } catch (const std::exception& e) {
+                out.error = e.what();
+            }
+            out.seq = item.first;
+            {
+                std::lock_guard lock(mutex_);
+                done_.push_back(std::move(out));
+                running_ = false;
+            }
+            idle_.notify_all();
+        }
+    }
+
+    std::mutex mutex_;
+    std::condition_variable wake_, idle_;
+    std::deque<std::pair<uint64_t, Job>> queue_;
+    std::vector<JobOutput> done_;
+    uint64_t next_ = 0;
+    bool running_ = false, stop_ = false;
+    std::thread worker_;
+};
+
+namespace {
+
+Mesh with_positions(const Mesh& rest, const Document& doc) {
+    Mesh m = rest;
+    if (doc.positions)
+        m.set_positions(*doc.positions);
+    return m;
+}
+
+JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) {
+    WeightOptions w;
+    w.weights = doc.deform.weights;
+    const Mesh mesh = with_positions(rest, doc);
+    MembraneResult r;
+    if (c.contains("center")) {
+        r = membrane_in_region(mesh, c["center"], c["radius"], w);
+    } else if (!doc.anchors.empty()) {
+        std::vector<int> ids;
+        for (const Anchor& a : doc.anchors)
+            ids.push_back(a.vertex);
+        r.fixed = ids;
+        r.positions = membrane(mesh, ids, anchor_targets(doc), w);
+    } else {
+        r = membrane_sampled(mesh, c.value("count", kDefaultMembraneSamples), c.value("seed", 1u),
+                             w);
+    }
+    JobOutput out;
+    out.kind = JobOutput::Kind::Positions;
+    out.positions = std::make_shared<MatrixXd>(r.positions);
+    Mesh moved = rest;
+    moved.set_positions(r.positions);
+    out.normals = std::make_shared<MatrixXd>(vertex_normals(moved));
+    out.fixed = r.fixed;
+    return out;
+}
+
+JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& c) {
+    const Mesh mesh = with_positions(rest, doc);
+    const std::string method = c["method"];
+    int v1 = c.value("vertex", 0);
+    std::optional<int> v2;
+    if (c.contains("edge")) {
+        v1 = c["edge"][0];
+        v2 = c["edge"][1].get<int>();
+    }
+    ParameterizationResult r;
+    if (method == "seed") {
+        r = seed_parameterization(mesh, v1, v2);
+    } else if (method == "harmonic") {
+        HarmonicOptions h;
+        h.cut_center = v1;
+        h.shape = boundary_shape_from_string(c.value("boundary", std::string("square")));
+        r = harmonic_parameterization(mesh, h);
+    } else {
+        LscmOptions l;
+        l.cut_center = v1;
+        r = lscm_parameterization(mesh, l);
+    }
+    JobOutput out;
+    out.kind = JobOutput::Kind::Parameterization;
+    out.uv = std::make_shared<MatrixXd>(r.uv);
+    out.uv_faces = std::make_shared<MatrixXi>(r.faces);
+    return out;
+}
+
+JobOutput field_job(const Mesh& rest, const Document& doc) {
+    const Mesh mesh = with_positions(rest, doc);
+    const FieldSettings& f = doc.field;
+    VectorXd values;
+    switch (f.kind) {
+        case FieldKind::None:
+            break;
+        case FieldKind::MeanCurvature:
+            values = mean_curvature(mesh);
+            break;
+        case FieldKind::NaiveCurvature:
+            values = naive_mean_curvature(mesh);
+            break;
+        case FieldKind::Function:
+            if (doc.function_values) {
+                WeightOptions w;
+                w.weights = doc.deform.weights;
+                values = f.interpolate ? interpolate_function(mesh, *doc.function_values, w)
+                                       : *doc.function_values;
+            }
+            break;
+        case FieldKind::Eigenvector: {
+            SpectralOptions s;
+            s.weights.weights = doc.deform.weights;
+            s.generalized = true;
+            s.count = std::min(mesh.num_vertices(), std::max(f.eigen_index + 1, 10));
+            values = laplacian_eigenpairs(mesh, s).vectors.col(f.eigen_index);
+            break;
+        }
+        case FieldKind::Distortion:
+            if (doc.uv) {
+                const DistortionReport d = parameterization_distortion(mesh, *doc.uv);
+                values = VectorXd::Zero(mesh.num_vertices());
+                VectorXd count = VectorXd::Zero(mesh.num_vertices());
+                for (size_t i = 0; i < d.face_ids.size(); ++i) {
+                    for (int k = 0; k < 3; ++k) {
+                        const int v = mesh.faces()(d.face_ids[i], k);
+                        values[v] += d.angle_distortion[i];
+                        count[v] += 1;
+                    }
+                }
+                values = values.cwiseQuotient(count.cwiseMax(1.0));
+            }
+            break;
+    }
+    JobOutput out;
+    out.kind = JobOutput::Kind::Field;
+    if (values.size())
+        out.field = std::make_shared<VectorXd>(std::move(values));
+    return out;
+}
+
+}  // namespace
+
+Editor::Editor(Mesh rest, DeformSettings settings)
+    : rest_(std::make_shared<const Mesh>(std::move(rest))),
+      initial_settings_(settings),
+      solver_(make_deformer_factory(rest_),
+              [rest = rest_](const MatrixXd& V) {
+                  Mesh m = *rest;
+                  m.set_positions(V);
+                  return vertex_normals(m);
+              }),
+      jobs_(std::make_unique<JobRunner>()) {
+    present_.doc.deform = settings;
+}
+
+Editor::~Editor() = default;
+
+void Editor::execute(const Command& command) {
+    Entry next = present_;
+    const CommandEffects effects = apply_command(*rest_, command, next.doc);
+    next.command = command;
+    undo_.push_back(std::move(present_));
+    redo_.clear();
+    present_ = std::move(next);
+    start_work(command, effects);
+}
+
+void Editor::start_work(const Command& command, const CommandEffects& effects) {
+    Document& doc = present_.doc;
+    if (effects.reset_positions)
+        preview_.reset();
+    if (effects.solve && !doc.anchors.empty()) {
+        auto initial =
+            doc.positions ? doc.positions : std::make_shared<const MatrixXd>(rest_->positions());
+        present_.solve_seq = solver_.post_commit(structure_key(doc), anchor_targets(doc), initial);
+        last_posted_ = present_.solve_seq;
+    }
+    if (effects.membrane) {
+        present_.job_seq =
+            jobs_->post([rest = rest_, doc, command] { return membrane_job(*rest, doc, command); });
+    }
+    if (effects.parameterize) {
+        present_.job_seq = jobs_->post(
+            [rest = rest_, doc, command] { return parameterize_job(*rest, doc, command); });
+    }
+    if (effects.field)
+        post_field();
+    if (effects.screenshot)
+        screenshots_.push_back(command);
+}
+
+void Editor::post_field() {
+    present_.field_seq =
+        jobs_->post([rest = rest_, doc = present_.doc] { return field_job(*rest, doc); });
+}
+
+bool Editor::undo() {
+    if (undo_.empty())
+        return false;
+    redo_.push_back(std::move(present_));
+    present_ = std::move(undo_.back());
+    undo_.pop_back();
+    preview_.reset();
+    return true;
+}
+
+bool Editor::redo() {
+    if (redo_.empty())
+        return false;
+    undo_.push_back(std::move(present_));
+    present_ = std::move(redo_.back());
+    redo_.pop_back();
+    preview_.reset();
+    return true;
+}
+
+void Editor::preview_move(int vertex, const Vector3d& target) {
+    Document doc = present_.doc;
+    const int i = doc.find_anchor(vertex);
+    if (i < 0)
+        return;
+    doc.anchors[i].target = target;
+    preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc));
+}
+
+Editor::Entry* Editor::find_pending(uint64_t Entry::*member, uint64_t seq) {
+    if (present_.*member == seq)
+        return &present_;
+    for (auto* stack : {&undo_, &redo_}) {
+        for (Entry& e : *stack) {
+            if (e.*member == seq)
+                return &e;
+        }
+    }
+    return nullptr;
+}
+
+bool Editor::poll() {
+    bool changed = false;
+    for (const auto& r : solver_.take_commits()) {
+        last_prepare_ms_ = r->prepare_ms;
+        last_solve_ms_ = r->solve_ms;
+        last_energies_ = r->energies;
+        Entry* e = find_pending(&Entry::solve_seq, r->seq);
+        if (!e)
+            continue;
+        e->solve_seq = 0;
+        if (!r->error.empty()) {
+            error_ = r->error;
+            continue;
+        }
+        e->doc.positions = std::make_shared<const MatrixXd>(r->positions);
+        e->doc.normals = std::make_shared<const MatrixXd>(r->normals);
+        if (e == &present_) {
+            changed = true;
+            if (present_.doc.field.kind == FieldKind::MeanCurvature ||
+                present_.doc.field.kind == FieldKind::NaiveCurvature) {
+                post_field();
+            }
+        }
+    }
+    if (auto p = solver_.take_newer(preview_seq_ ? preview_seq_ - 1 : ~0ull)) {
+        if (!p->commit && p->seq == preview_seq_ && p->error.empty()) {
+            preview_ = std::make_shared<const MatrixXd>(p->positions);
+            changed = true;
+        }
+    }
+    for (JobOutput& out : jobs_->take()) {
+        Entry* e = find_pending(
+            out.kind == JobOutput::Kind::Field ? &Entry::field_seq : &Entry::job_seq, out.seq);
+        if (!e)
+            continue;
+        (out.kind == JobOutput::Kind::Field ? e->field_seq : e->job_seq) = 0;
+        if (!out.error.empty()) {
+            error_ = out.error;
+            continue;
+        }
+        Document& d = e->doc;
+        if (out.kind == JobOutput::Kind::Positions) {
+            d.positions = out.positions;
+            d.normals = out.normals;
+            d.membrane_fixed = out.fixed;
+        } else if (out.kind == JobOutput::Kind::Parameterization) {
+            d.uv = out.uv;
+            d.uv_faces = out.uv_faces;
+        } else {
+            d.field_values = out.field;
+        }
+        changed |= e == &present_;
+    }
+    return changed;
+}
+
+void Editor::finish() {
+    // A solve result may post a field job, and a job may not post solves: two rounds suffice.
+    for (int round = 0; round < 2; ++round) {
+        if (last_posted_)
+            solver_.wait(last_posted_);
+        jobs_->wait_idle();
+        poll();
+    }
+}
+
+const MatrixXd& Editor::display_positions() const {
+    if (preview_)
+        return *preview_;
+    return present_.doc.positions ? *present_.doc.positions : rest_->positions();
+}
+
+std::vector<Command> Editor::commands() const {
+    std::vector<Command> list;
+    for (const Entry& e : undo_) {
+        if (!e.command.is_null())
+            list.push_back(e.command);
+    }
+    if (!present_.command.is_null())
+        list.push_back(present_.command);
+    return list;
+}
+
+std::string Editor::take_error() {
+    return std::exchange(error_, {});
+}
+
+std::vector<Command> Editor::take_screenshot_requests() {
+    return std::exchange(screenshots_, {});
+}
+
+}  // namespace lapedit
