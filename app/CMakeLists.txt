@@ -8,8 +8,8 @@ add_executable(lap lap/main.cpp)
 target_link_libraries(lap PRIVATE lapedit_cli)
 target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
 
-add_executable(lapedit lapedit/main.cpp)
-target_link_libraries(lapedit PRIVATE lapedit::geometry)
+add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp)
+target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit)
 target_compile_definitions(lapedit PRIVATE LAPEDIT_VERSION="${PROJECT_VERSION}")
 target_compile_options(lapedit PRIVATE ${LAPEDIT_WARNINGS})
 

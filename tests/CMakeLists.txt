@@ -17,6 +17,7 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
     LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
     LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
     LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  add_dependencies(${name} lap lapedit)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "app/lapedit/replay.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
@@ -13,6 +14,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: lapedit [--version | --help]\n"
     "       lapedit generate sphere|cube|torus|bar|grid OUT.{off,obj,ply} [resolution]\n"
+    "       lapedit replay session.json [more.json ...] --out DIR [--force]\n"
     "\n"
     "The interactive editor arrives with the editor milestone; until then use `lap -batch`\n"
     "(lap -help lists its options).\n";
@@ -61,6 +63,9 @@ int main(int argc, char** argv) {
         }
         if (args[0] == "generate")
             return generate({args.begin() + 1, args.end()});
+        if (args[0] == "replay") {
+            return lapedit::replay_main({args.begin() + 1, args.end()});
+        }
         std::cerr << "lapedit: unknown command '" << args[0] << "'\n" << kUsage;
         return 2;
     } catch (const lapedit::Exception& e) {
