@@ -23,6 +23,9 @@ using EigenLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrde
 // thread costs, so Auto stays serial (docs/solvers.md, "threads").
 constexpr long long parallel_min_nonzeros = 150000;
 
+// Below this size AMD orders as well as METIS and analyses faster.
+constexpr int metis_min_rows = 2000;
+
 std::string size_text(const SparseMatrix& A) {
     return std::to_string(A.rows()) + " by " + std::to_string(A.cols());
 }
@@ -137,6 +140,12 @@ struct Factorization::Impl {
                 throw SolverException(std::string(who) + ": symbolic analysis failed");
             }
         } else {
+            // METIS nested dissection: on the editing systems it leaves 25-35% fewer entries
+            // in L than AMD (fewer bytes per solve) and halves the factorization flops, for a
+            // slower analysis that runs once per constraint structure (docs/solvers.md).
+            common.nmethods = 1;
+            common.method[0].ordering = n >= metis_min_rows ? CHOLMOD_METIS : CHOLMOD_AMD;
+            common.postorder = 1;
             cholmod_sparse view = cholmod_view(A);
             L = cholmod_analyze(&view, &common);
             if (!L || common.status < CHOLMOD_OK) {
@@ -175,8 +184,9 @@ struct Factorization::Impl {
             }
             const SparseMatrix& factor = llt->matrixL().nestedExpression();
             try {
-                sweep.build(n, factor.outerIndexPtr(), factor.innerNonZeroPtr(),
-                            factor.innerIndexPtr(), factor.valuePtr(),
+                sweep.build(detail::SweepFactor::csc_columns(
+                                n, factor.outerIndexPtr(), factor.innerNonZeroPtr(),
+                                factor.innerIndexPtr(), factor.valuePtr()),
                             llt->permutationPinv().indices().data(), false, a_diag.data());
             } catch (const SolverException& e) {
                 throw SolverException(std::string(who) + ": " + e.what());
@@ -198,34 +208,49 @@ struct Factorization::Impl {
         ready = true;
     }
 
-    // Our sweeps need a simplicial factor; a supernodal one is converted on a copy, so L keeps
-    // its supernodal symbolic analysis for the next refactor().
-    void build_sweep_from_cholmod(cholmod_factor* F, const char* who) {
-        cholmod_factor* simplicial = F;
-        if (F->is_super) {
-            simplicial = cholmod_copy_factor(F, &common);
-            if (!simplicial ||
-                !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, simplicial, &common)) {
-                cholmod_free_factor(&simplicial, &common);
-                throw SolverException(std::string(who) + ": out of memory converting the factor");
-            }
-        }
+    // The sweeps read the columns of L in place, simplicial or supernodal, so the factor is
+    // never converted or copied twice.
+    void build_sweep_from_cholmod(const cholmod_factor* F, const char* who) {
         try {
-            // Simplicial CHOLMOD columns may have slack: always read their counts from nz.
-            sweep.build(n, static_cast<const int*>(simplicial->p),
-                        static_cast<const int*>(simplicial->nz),
-                        static_cast<const int*>(simplicial->i),
-                        static_cast<const double*>(simplicial->x),
-                        static_cast<const int*>(simplicial->Perm), !simplicial->is_ll,
+            sweep.build(cholmod_columns(F), static_cast<const int*>(F->Perm), !F->is_ll,
                         a_diag.data());
         } catch (const SolverException& e) {
-            if (simplicial != F) cholmod_free_factor(&simplicial, &common);
             throw SolverException(std::string(who) + ": " + e.what());
         }
-        if (simplicial != F) cholmod_free_factor(&simplicial, &common);
         const int* perm = static_cast<const int*>(F->Perm);
         inverse_perm.resize(n);
         for (int i = 0; i < n; ++i) inverse_perm[perm[i]] = i;
+    }
+
+    // A supernode holds columns super[s] .. super[s+1] as a dense column-major block of
+    // nrows = pi[s+1] - pi[s] rows (ids at L->s + pi[s]); column c of the block starts at its
+    // diagonal, row c. Simplicial columns may have slack: their counts come from nz.
+    static detail::SweepFactor::Columns cholmod_columns(const cholmod_factor* F) {
+        const int n = static_cast<int>(F->n);
+        if (!F->is_super) {
+            return detail::SweepFactor::csc_columns(
+                n, static_cast<const int*>(F->p), static_cast<const int*>(F->nz),
+                static_cast<const int*>(F->i), static_cast<const double*>(F->x));
+        }
+        const int* super = static_cast<const int*>(F->super);
+        const int* pi = static_cast<const int*>(F->pi);
+        const int* px = static_cast<const int*>(F->px);
+        const int* srows = static_cast<const int*>(F->s);
+        const double* x = static_cast<const double*>(F->x);
+        detail::SweepFactor::Columns c;
+        c.rows.resize(n);
+        c.values.resize(n);
+        c.count.resize(n);
+        for (size_t s = 0; s < F->nsuper; ++s) {
+            const int nrows = pi[s + 1] - pi[s];
+            for (int j = super[s]; j < super[s + 1]; ++j) {
+                const int offset = j - super[s];
+                c.rows[j] = srows + pi[s] + offset;
+                c.values[j] = x + px[s] + static_cast<std::ptrdiff_t>(offset) * nrows + offset;
+                c.count[j] = nrows - offset;
+            }
+        }
+        return c;
     }
 
     MatrixXd cholmod_solve(const MatrixXd& B) const {

@@ -15,16 +15,6 @@ namespace lapedit::detail {
 
 namespace {
 
-// Column j of the input factor: count(j) entries from p[j], the diagonal first.
-struct InputFactor {
-    const int* p;
-    const int* nz;
-    const int* rows;
-    const double* values;
-    int begin(int j) const { return p[j]; }
-    int end(int j) const { return nz ? p[j] + nz[j] : p[j + 1]; }
-};
-
 // Which columns go to which thread. Splits the elimination tree greedily from the root: the
 // heaviest subtree of the frontier is cut (its root joins the serial top part) until the
 // frontier, packed into two bins largest-first, minimises top work + the heavier bin.
@@ -125,11 +115,23 @@ std::int64_t SweepFactor::factor_bytes() const {
            static_cast<std::int64_t>(n_) * (sizeof(double) + sizeof(int));
 }
 
-void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
-                        const double* values, const int* perm, bool ldl,
-                        const double* a_diag) {
+SweepFactor::Columns SweepFactor::csc_columns(int n, const int* p, const int* nz,
+                                              const int* rows, const double* values) {
+    Columns c;
+    c.rows.resize(n);
+    c.values.resize(n);
+    c.count.resize(n);
+    for (int j = 0; j < n; ++j) {
+        c.rows[j] = rows + p[j];
+        c.values[j] = values + p[j];
+        c.count[j] = nz ? nz[j] : p[j + 1] - p[j];
+    }
+    return c;
+}
+
+void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const double* a_diag) {
     clear();
-    const InputFactor in{p, nz, rows, values};
+    const int n = static_cast<int>(in.count.size());
 
     // Check the diagonal, then read the elimination tree off the factor: the parent of j is
     // the smallest off-diagonal row of column j.
@@ -137,7 +139,9 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
     std::vector<std::int64_t> work(n);
     bool sorted = true;
     for (int j = 0; j < n; ++j) {
-        const int b = in.begin(j), e = in.end(j);
+        const int* rows = in.rows[j];
+        const double* values = in.values[j];
+        const int b = 0, e = in.count[j];
         if (e <= b || rows[b] != j) {
             throw SolverException("column " + std::to_string(j) +
                                   " of the factor does not start with its diagonal");
@@ -178,7 +182,7 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
     }
 
     std::int64_t total = 0;
-    for (int j = 0; j < n; ++j) total += in.end(j) - in.begin(j) - 1;
+    for (int j = 0; j < n; ++j) total += in.count[j] - 1;
     if (total > std::numeric_limits<int>::max()) {
         throw SolverException("Factorization: the factor has more than 2^31 entries");
     }
@@ -194,7 +198,9 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
     for (int c = 0; c < n; ++c) {
         const int j = old_id[c];
         perm_[c] = perm ? perm[j] : j;
-        const int b = in.begin(j), e = in.end(j);
+        const int* rows = in.rows[j];
+        const double* values = in.values[j];
+        const int b = 0, e = in.count[j];
         const double d = values[b];
         const double scale = ldl ? std::sqrt(d) : 1.0;
         diag_[c] = ldl ? std::sqrt(d) : d;

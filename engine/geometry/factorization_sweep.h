@@ -21,16 +21,28 @@ namespace lapedit::detail {
 //! every column the rows are ascending, and the rows in T come last (split_ marks where).
 class SweepFactor {
 public:
-    //! Copies a simplicial factor in compressed-column form. Column j holds its diagonal
-    //! first, then ascending rows, at p[j] .. p[j] + count(j), count(j) = nz ? nz[j] :
-    //! p[j+1] - p[j]. With `ldl`, the diagonal holds D(j,j) of an LDLᵀ factor with unit L,
-    //! converted here to LLᵀ. perm[i] is the row of A that is row i of P A Pᵀ (null:
-    //! identity). a_diag[r] is A(r, r), for the singularity test.
+    //! Where the columns of an input factor are: column j has count[j] entries, the diagonal
+    //! first, its row ids at rows[j][0 .. count[j]) and values at values[j][0 .. count[j]).
+    //! Both a compressed-column (simplicial) and a supernodal factor fit this.
+    struct Columns {
+        std::vector<const int*> rows;
+        std::vector<const double*> values;
+        std::vector<int> count;
+    };
+
+    //! The columns of a compressed-column factor: column j at p[j] .. p[j] + (nz ? nz[j] :
+    //! p[j+1] - p[j]).
+    static Columns csc_columns(int n, const int* p, const int* nz, const int* rows,
+                               const double* values);
+
+    //! Copies a factor L of P A Pᵀ into the sweep layout. With `ldl`, the diagonal entries hold
+    //! D(j,j) of an LDLᵀ factor with unit L, converted here to LLᵀ. perm[i] is the row of A
+    //! that is row i of P A Pᵀ (null: identity); a_diag[r] is A(r, r), for the singularity
+    //! test.
     //! \throw SolverException if a pivot L(j,j)² is not finite or not above
     //! pivot_tolerance · A(j,j) of the permuted matrix: the matrix is (numerically) singular.
     //! The message names the pivot and has no function name (the caller adds its own).
-    void build(int n, const int* p, const int* nz, const int* rows, const double* values,
-               const int* perm, bool ldl, const double* a_diag);
+    void build(const Columns& columns, const int* perm, bool ldl, const double* a_diag);
 
     //! Relative pivot below which a factorization counts as singular. A singular positive
     //! semi-definite matrix (a Laplacian without a pinned vertex) ends in a pivot of

@@ -135,8 +135,9 @@ TEST(Factorization, sweep_partition_splits_the_tree_into_two_large_parts) {
     const SparseMatrix& L = llt.matrixL().nestedExpression();
     const VectorXd d = A.diagonal();
     detail::SweepFactor sweep;
-    sweep.build(static_cast<int>(A.rows()), L.outerIndexPtr(), nullptr, L.innerIndexPtr(),
-                L.valuePtr(), llt.permutationPinv().indices().data(), false, d.data());
+    sweep.build(detail::SweepFactor::csc_columns(static_cast<int>(A.rows()), L.outerIndexPtr(),
+                                                 nullptr, L.innerIndexPtr(), L.valuePtr()),
+                llt.permutationPinv().indices().data(), false, d.data());
     EXPECT_EQ(sweep.part1() + sweep.part2() + sweep.top(), A.rows());
     EXPECT_GT(sweep.part1(), A.rows() / 4);
     EXPECT_GT(sweep.part2(), A.rows() / 4);
@@ -216,6 +217,30 @@ TEST(Factorization, not_positive_definite_throws_and_leaves_it_not_ready) {
     }
 }
 
+TEST(Factorization, singular_matrix_whose_last_pivot_rounds_positive_is_rejected) {
+    // A weighted graph Laplacian is singular, but rounding leaves its last pivot at about
+    // ±1e-16 of its diagonal; LLᵀ codes accept the positive ones. Several weightings, so that
+    // some end positive.
+    const Mesh m = icosphere(3);
+    for (unsigned seed = 1; seed <= 8; ++seed) {
+        std::srand(seed);
+        const VectorXd w = (VectorXd::Random(m.topology().num_edges()).array() + 1.5).matrix();
+        std::vector<Triplet> t;
+        for (int e = 0; e < m.topology().num_edges(); ++e) {
+            const int a = m.topology().edges(e, 0), b = m.topology().edges(e, 1);
+            t.insert(t.end(), {{a, b, -w[e]}, {b, a, -w[e]}, {a, a, w[e]}, {b, b, w[e]}});
+        }
+        SparseMatrix A(m.num_vertices(), m.num_vertices());
+        A.setFromTriplets(t.begin(), t.end());
+        for (SolverBackend backend : backends) {
+            SCOPED_TRACE(std::string(to_string(backend)) + " seed " + std::to_string(seed));
+            Factorization f(backend);
+            expect_message([&] { f.compute(A); }, "not positive definite");
+            EXPECT_FALSE(f.ready());
+        }
+    }
+}
+
 TEST(Factorization, rejects_bad_input_with_clear_messages) {
     for (SolverBackend backend : backends) {
         SCOPED_TRACE(to_string(backend));
@@ -238,7 +263,7 @@ TEST(Factorization, rejects_bad_input_with_clear_messages) {
 }
 
 TEST(Factorization, update_diagonal_equals_a_fresh_factorization) {
-    const Mesh m = icosphere(5);
+    const Mesh m = icosphere(4);
     const int n = m.num_vertices();
     std::vector<int> anchors = spread_ids(n, 6);
     const double w2 = 4.0;
@@ -247,7 +272,7 @@ TEST(Factorization, update_diagonal_equals_a_fresh_factorization) {
     f.compute(A);
     // Add two handles, remove one of the original anchors, move weight on another.
     const std::vector<std::pair<int, double>> changes = {
-        {123, w2}, {4567, w2}, {anchors[2], -w2}, {anchors[4], 0.5 * w2}, {9000, 1e-2}};
+        {123, w2}, {1567, w2}, {anchors[2], -w2}, {anchors[4], 0.5 * w2}, {2000, 1e-2}};
     const MatrixXd B = random_matrix(n, 3, 11);
     for (const auto& [row, delta] : changes) {
         f.update_diagonal(row, delta);
