@@ -1,14 +1,14 @@
 #include "engine/geometry/factorization.h"
 
-#include <cholmod.h>
-
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseCholesky>
 #include <cmath>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <cholmod.h>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/factorization_sweep.h"
@@ -54,23 +54,31 @@ cholmod_sparse cholmod_view(const SparseMatrix& A) {
 
 const char* to_string(SolverBackend backend) {
     switch (backend) {
-        case SolverBackend::Cholmod: return "cholmod";
-        case SolverBackend::SimplicialLLT: return "simplicial_llt";
+        case SolverBackend::Cholmod:
+            return "cholmod";
+        case SolverBackend::SimplicialLLT:
+            return "simplicial_llt";
     }
     return "unknown";
 }
 
 const char* to_string(SolveKernel kernel) {
     switch (kernel) {
-        case SolveKernel::Auto: return "auto";
-        case SolveKernel::Parallel: return "parallel";
-        case SolveKernel::Serial: return "serial";
-        case SolveKernel::Backend: return "backend";
+        case SolveKernel::Auto:
+            return "auto";
+        case SolveKernel::Parallel:
+            return "parallel";
+        case SolveKernel::Serial:
+            return "serial";
+        case SolveKernel::Backend:
+            return "backend";
     }
     return "unknown";
 }
 
-SolverBackend default_solver_backend() { return SolverBackend::Cholmod; }
+SolverBackend default_solver_backend() {
+    return SolverBackend::Cholmod;
+}
 
 struct Factorization::Impl {
     explicit Impl(SolverBackend b) : backend(b) {
@@ -125,7 +133,8 @@ struct Factorization::Impl {
         analyzed = false;
         sweep.clear();
         llt.reset();
-        if (backend == SolverBackend::Cholmod) drop_cholmod_factors();
+        if (backend == SolverBackend::Cholmod)
+            drop_cholmod_factors();
         n = static_cast<int>(A.rows());
         pattern_outer.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
         pattern_inner.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
@@ -159,7 +168,8 @@ struct Factorization::Impl {
     void factorize(const SparseMatrix& A, const char* who) {
         ready = false;
         sweep.clear();
-        if (backend == SolverBackend::Cholmod) cholmod_free_factor(&L_updated, &common);
+        if (backend == SolverBackend::Cholmod)
+            cholmod_free_factor(&L_updated, &common);
         if (n == 0) {
             ready = true;
             return;
@@ -169,7 +179,8 @@ struct Factorization::Impl {
         a_diag.assign(n, 0.0);
         for (int j = 0; j < n; ++j) {
             for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
-                if (it.row() == j) a_diag[j] = it.value();
+                if (it.row() == j)
+                    a_diag[j] = it.value();
             }
             if (!(a_diag[j] > 0.0)) {
                 throw SolverException(not_pd + " (A(" + std::to_string(j) + ", " +
@@ -219,7 +230,8 @@ struct Factorization::Impl {
         }
         const int* perm = static_cast<const int*>(F->Perm);
         inverse_perm.resize(n);
-        for (int i = 0; i < n; ++i) inverse_perm[perm[i]] = i;
+        for (int i = 0; i < n; ++i)
+            inverse_perm[perm[i]] = i;
     }
 
     // A supernode holds columns super[s] .. super[s+1] as a dense column-major block of
@@ -268,8 +280,7 @@ struct Factorization::Impl {
             throw SolverException("Factorization::solve: cholmod_solve2 failed (status " +
                                   std::to_string(common.status) + ")");
         }
-        return Eigen::Map<const MatrixXd>(static_cast<const double*>(X->x), B.rows(),
-                                          B.cols());
+        return Eigen::Map<const MatrixXd>(static_cast<const double*>(X->x), B.rows(), B.cols());
     }
 
     SolverBackend backend;
@@ -337,7 +348,9 @@ void Factorization::refactor(const SparseMatrix& A) {
     impl_->factorize(A, who);
 }
 
-MatrixXd Factorization::solve(const MatrixXd& B) const { return solve(B, SolveKernel::Auto); }
+MatrixXd Factorization::solve(const MatrixXd& B) const {
+    return solve(B, SolveKernel::Auto);
+}
 
 MatrixXd Factorization::solve(const MatrixXd& B, SolveKernel kernel) const {
     if (!ready()) {
@@ -349,14 +362,19 @@ MatrixXd Factorization::solve(const MatrixXd& B, SolveKernel kernel) const {
                               std::to_string(B.rows()) + " rows, the matrix " +
                               std::to_string(impl_->n));
     }
-    if (impl_->n == 0 || B.cols() == 0) return MatrixXd::Zero(B.rows(), B.cols());
+    if (impl_->n == 0 || B.cols() == 0)
+        return MatrixXd::Zero(B.rows(), B.cols());
     switch (kernel) {
         case SolveKernel::Backend:
-            if (impl_->backend == SolverBackend::SimplicialLLT) return impl_->llt->solve(B);
+            if (impl_->backend == SolverBackend::SimplicialLLT)
+                return impl_->llt->solve(B);
             return impl_->cholmod_solve(B);
-        case SolveKernel::Serial: return impl_->sweep.solve(B, false);
-        case SolveKernel::Parallel: return impl_->sweep.solve(B, true);
-        case SolveKernel::Auto: break;
+        case SolveKernel::Serial:
+            return impl_->sweep.solve(B, false);
+        case SolveKernel::Parallel:
+            return impl_->sweep.solve(B, true);
+        case SolveKernel::Auto:
+            break;
     }
     const bool parallel = std::thread::hardware_concurrency() >= 2 &&
                           impl_->sweep.nonzeros() >= parallel_min_nonzeros;
@@ -370,7 +388,8 @@ void Factorization::update_diagonal(int row, double delta) {
         throw SolverException(std::string(who) + ": the " + to_string(m.backend) +
                               " backend has no rank-1 update; refactor() instead");
     }
-    if (!m.ready) throw SolverException(std::string(who) + ": nothing is factored");
+    if (!m.ready)
+        throw SolverException(std::string(who) + ": nothing is factored");
     if (row < 0 || row >= m.n) {
         throw InvalidInputException(std::string(who) + ": row " + std::to_string(row) +
                                     " is out of range [0, " + std::to_string(m.n) + ")");
@@ -378,7 +397,8 @@ void Factorization::update_diagonal(int row, double delta) {
     if (!std::isfinite(delta)) {
         throw InvalidInputException(std::string(who) + ": delta is not finite");
     }
-    if (delta == 0.0) return;
+    if (delta == 0.0)
+        return;
 
     m.ready = false;  // until the factor and the sweeps agree again
     m.sweep.clear();
@@ -391,9 +411,10 @@ void Factorization::update_diagonal(int row, double delta) {
         }
     }
     // C = sqrt|delta| e_row, in the permuted order of L as cholmod_updown expects.
-    cholmod_sparse* C = cholmod_allocate_sparse(static_cast<size_t>(m.n), 1, 1, 1, 1, 0,
-                                                CHOLMOD_REAL, &m.common);
-    if (!C) throw SolverException(std::string(who) + ": out of memory");
+    cholmod_sparse* C =
+        cholmod_allocate_sparse(static_cast<size_t>(m.n), 1, 1, 1, 1, 0, CHOLMOD_REAL, &m.common);
+    if (!C)
+        throw SolverException(std::string(who) + ": out of memory");
     static_cast<int*>(C->p)[0] = 0;
     static_cast<int*>(C->p)[1] = 1;
     static_cast<int*>(C->i)[0] = m.inverse_perm[row];
@@ -416,9 +437,15 @@ void Factorization::update_diagonal(int row, double delta) {
 }
 
 // A moved-from Factorization has no Impl; it reports not ready.
-bool Factorization::ready() const { return impl_ && impl_->ready; }
-int Factorization::rows() const { return impl_ ? impl_->n : 0; }
-SolverBackend Factorization::backend() const { return impl_->backend; }
+bool Factorization::ready() const {
+    return impl_ && impl_->ready;
+}
+int Factorization::rows() const {
+    return impl_ ? impl_->n : 0;
+}
+SolverBackend Factorization::backend() const {
+    return impl_->backend;
+}
 long long Factorization::factor_nonzeros() const {
     return impl_->ready ? impl_->sweep.nonzeros() : 0;
 }

@@ -23,24 +23,29 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
                                  const std::vector<std::int64_t>& work) {
     std::vector<std::int64_t> subtree(work);
     for (int j = 0; j < n; ++j) {
-        if (parent[j] >= 0) subtree[parent[j]] += subtree[j];
+        if (parent[j] >= 0)
+            subtree[parent[j]] += subtree[j];
     }
     std::vector<int> child_offsets(n + 1, 0), children(n);
     for (int j = 0; j < n; ++j) {
-        if (parent[j] >= 0) ++child_offsets[parent[j] + 1];
+        if (parent[j] >= 0)
+            ++child_offsets[parent[j] + 1];
     }
-    for (int j = 0; j < n; ++j) child_offsets[j + 1] += child_offsets[j];
+    for (int j = 0; j < n; ++j)
+        child_offsets[j + 1] += child_offsets[j];
     {
         std::vector<int> fill(child_offsets.begin(), child_offsets.end() - 1);
         for (int j = 0; j < n; ++j) {
-            if (parent[j] >= 0) children[fill[parent[j]]++] = j;
+            if (parent[j] >= 0)
+                children[fill[parent[j]]++] = j;
         }
     }
 
     using Entry = std::pair<std::int64_t, int>;  // (subtree work, root); ties by id
     std::vector<Entry> frontier;
     for (int j = 0; j < n; ++j) {
-        if (parent[j] < 0) frontier.push_back({subtree[j], j});
+        if (parent[j] < 0)
+            frontier.push_back({subtree[j], j});
     }
     std::make_heap(frontier.begin(), frontier.end());
 
@@ -53,7 +58,8 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
         for (const auto& [w, root] : sorted) {
             const int b = bins[0] <= bins[1] ? 0 : 1;
             bins[b] += w;
-            if (bin_of_root) (*bin_of_root)[root] = b;
+            if (bin_of_root)
+                (*bin_of_root)[root] = b;
         }
         return std::max(bins[0], bins[1]);
     };
@@ -69,7 +75,8 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
         frontier.pop_back();
         cut.push_back(root);
         top_work += work[root];
-        if (top_work >= best_cost) break;  // the top alone already costs more
+        if (top_work >= best_cost)
+            break;  // the top alone already costs more
         for (int c = child_offsets[root]; c < child_offsets[root + 1]; ++c) {
             frontier.push_back({subtree[children[c]], children[c]});
             std::push_heap(frontier.begin(), frontier.end());
@@ -84,7 +91,8 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
     // Replay the best number of cuts and assign every column.
     std::vector<char> group(n, 0);
     std::vector<char> in_top(n, 0);
-    for (std::size_t c = 0; c < best_cuts; ++c) in_top[cut[c]] = 1;
+    for (std::size_t c = 0; c < best_cuts; ++c)
+        in_top[cut[c]] = 1;
     frontier.clear();
     for (int j = 0; j < n; ++j) {
         if (!in_top[j] && (parent[j] < 0 || in_top[parent[j]])) {
@@ -108,15 +116,17 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
 
 }  // namespace
 
-void SweepFactor::clear() { *this = SweepFactor(); }
+void SweepFactor::clear() {
+    *this = SweepFactor();
+}
 
 std::int64_t SweepFactor::factor_bytes() const {
     return static_cast<std::int64_t>(values_.size()) * (sizeof(double) + sizeof(int)) +
            static_cast<std::int64_t>(n_) * (sizeof(double) + sizeof(int));
 }
 
-SweepFactor::Columns SweepFactor::csc_columns(int n, const int* p, const int* nz,
-                                              const int* rows, const double* values) {
+SweepFactor::Columns SweepFactor::csc_columns(int n, const int* p, const int* nz, const int* rows,
+                                              const double* values) {
     Columns c;
     c.rows.resize(n);
     c.values.resize(n);
@@ -157,15 +167,18 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
         int smallest = n;
         for (int q = b + 1; q < e; ++q) {
             smallest = std::min(smallest, rows[q]);
-            if (rows[q] <= rows[q - 1]) sorted = false;
+            if (rows[q] <= rows[q - 1])
+                sorted = false;
         }
-        if (smallest < n) parent[j] = smallest;
+        if (smallest < n)
+            parent[j] = smallest;
         work[j] = e - b;
     }
 
     const std::vector<char> group = partition_tree(n, parent, work);
     int count[3] = {0, 0, 0};
-    for (int j = 0; j < n; ++j) ++count[static_cast<int>(group[j])];
+    for (int j = 0; j < n; ++j)
+        ++count[static_cast<int>(group[j])];
     n_ = n;
     n1_ = count[0];
     n2_ = count[1];
@@ -182,7 +195,8 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
     }
 
     std::int64_t total = 0;
-    for (int j = 0; j < n; ++j) total += in.count[j] - 1;
+    for (int j = 0; j < n; ++j)
+        total += in.count[j] - 1;
     if (total > std::numeric_limits<int>::max()) {
         throw SolverException("Factorization: the factor has more than 2^31 entries");
     }
@@ -224,7 +238,8 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
             continue;
         }
         column.clear();
-        for (int r = b + 1; r < e; ++r) column.push_back({new_id[rows[r]], values[r] * scale});
+        for (int r = b + 1; r < e; ++r)
+            column.push_back({new_id[rows[r]], values[r] * scale});
         std::sort(column.begin(), column.end(),
                   [](const auto& x, const auto& y) { return x.first < y.first; });
         bool in_top_rows = false;
@@ -237,7 +252,8 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
             values_[q] = value;
             ++q;
         }
-        if (!in_top_rows) split_[c] = q;
+        if (!in_top_rows)
+            split_[c] = q;
     }
     colptr_[n] = q;
 }
@@ -248,12 +264,14 @@ void SweepFactor::forward(double* y, int c0, int c1, bool interior_only) const {
         double* yc = y + static_cast<std::ptrdiff_t>(c) * K;
         const double d = diag_[c];
         double t[K];
-        for (int k = 0; k < K; ++k) yc[k] = t[k] = yc[k] / d;
+        for (int k = 0; k < K; ++k)
+            yc[k] = t[k] = yc[k] / d;
         const int end = interior_only ? split_[c] : colptr_[c + 1];
         for (int p = colptr_[c]; p < end; ++p) {
             double* yr = y + static_cast<std::ptrdiff_t>(rows_[p]) * K;
             const double v = values_[p];
-            for (int k = 0; k < K; ++k) yr[k] -= v * t[k];
+            for (int k = 0; k < K; ++k)
+                yr[k] -= v * t[k];
         }
     }
 }
@@ -265,7 +283,8 @@ void SweepFactor::forward_top_rows(double* y, int c0, int c1) const {
         for (int p = split_[c]; p < colptr_[c + 1]; ++p) {
             double* yr = y + static_cast<std::ptrdiff_t>(rows_[p]) * K;
             const double v = values_[p];
-            for (int k = 0; k < K; ++k) yr[k] -= v * yc[k];
+            for (int k = 0; k < K; ++k)
+                yr[k] -= v * yc[k];
         }
     }
 }
@@ -277,14 +296,17 @@ void SweepFactor::backward(double* y, int c0, int c1) const {
     for (int c = c1 - 1; c >= c0; --c) {
         double* yc = y + static_cast<std::ptrdiff_t>(c) * K;
         double s[K];
-        for (int k = 0; k < K; ++k) s[k] = yc[k];
+        for (int k = 0; k < K; ++k)
+            s[k] = yc[k];
         for (int p = colptr_[c + 1] - 1; p >= colptr_[c]; --p) {
             const double* yr = y + static_cast<std::ptrdiff_t>(rows_[p]) * K;
             const double v = values_[p];
-            for (int k = 0; k < K; ++k) s[k] -= v * yr[k];
+            for (int k = 0; k < K; ++k)
+                s[k] -= v * yr[k];
         }
         const double d = diag_[c];
-        for (int k = 0; k < K; ++k) yc[k] = s[k] / d;
+        for (int k = 0; k < K; ++k)
+            yc[k] = s[k] / d;
     }
 }
 
@@ -327,16 +349,26 @@ MatrixXd SweepFactor::solve(const MatrixXd& B, bool parallel) const {
         const int K = std::min(4, k - c0);
         y.resize(static_cast<std::size_t>(n_) * K);
         for (int i = 0; i < n_; ++i) {
-            for (int c = 0; c < K; ++c) y[static_cast<std::size_t>(i) * K + c] = B(perm_[i], c0 + c);
+            for (int c = 0; c < K; ++c)
+                y[static_cast<std::size_t>(i) * K + c] = B(perm_[i], c0 + c);
         }
         switch (K) {
-            case 1: solve_block<1>(y.data(), parallel); break;
-            case 2: solve_block<2>(y.data(), parallel); break;
-            case 3: solve_block<3>(y.data(), parallel); break;
-            default: solve_block<4>(y.data(), parallel); break;
+            case 1:
+                solve_block<1>(y.data(), parallel);
+                break;
+            case 2:
+                solve_block<2>(y.data(), parallel);
+                break;
+            case 3:
+                solve_block<3>(y.data(), parallel);
+                break;
+            default:
+                solve_block<4>(y.data(), parallel);
+                break;
         }
         for (int i = 0; i < n_; ++i) {
-            for (int c = 0; c < K; ++c) X(perm_[i], c0 + c) = y[static_cast<std::size_t>(i) * K + c];
+            for (int c = 0; c < K; ++c)
+                X(perm_[i], c0 + c) = y[static_cast<std::size_t>(i) * K + c];
         }
     }
     return X;

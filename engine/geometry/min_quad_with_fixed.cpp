@@ -19,7 +19,8 @@ SparseMatrix select_block(const SparseMatrix& Q, const std::vector<int>& new_row
     for (int c = 0; c < num_cols; ++c) {
         int count = 0;
         for (SparseMatrix::InnerIterator it(Q, cols[c]); it; ++it) {
-            if (new_row[it.row()] >= 0) ++count;
+            if (new_row[it.row()] >= 0)
+                ++count;
         }
         outer[c + 1] = outer[c] + count;
     }
@@ -30,7 +31,8 @@ SparseMatrix select_block(const SparseMatrix& Q, const std::vector<int>& new_row
     for (int c = 0; c < num_cols; ++c) {
         for (SparseMatrix::InnerIterator it(Q, cols[c]); it; ++it) {
             const int r = new_row[it.row()];
-            if (r < 0) continue;
+            if (r < 0)
+                continue;
             S.innerIndexPtr()[q] = r;
             S.valuePtr()[q] = it.value();
             ++q;
@@ -59,9 +61,8 @@ void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int
         }
         if (slot[id] >= 0) {
             throw InvalidInputException(who + ": known id " + std::to_string(id) +
-                                        " is given twice (positions " +
-                                        std::to_string(slot[id]) + " and " + std::to_string(c) +
-                                        ")");
+                                        " is given twice (positions " + std::to_string(slot[id]) +
+                                        " and " + std::to_string(c) + ")");
         }
         slot[id] = c;
     }
@@ -105,8 +106,8 @@ MatrixXd min_quad_with_fixed_solve(const MinQuadWithFixedData& data, const Matri
     const int k = static_cast<int>(data.known.size());
     const int u = static_cast<int>(data.unknown.size());
     if (Y.rows() != k) {
-        throw InvalidInputException(who + ": Y has " + std::to_string(Y.rows()) +
-                                    " rows for " + std::to_string(k) + " known rows");
+        throw InvalidInputException(who + ": Y has " + std::to_string(Y.rows()) + " rows for " +
+                                    std::to_string(k) + " known rows");
     }
     if (B.rows() != 0 && B.rows() != n) {
         throw InvalidInputException(who + ": B has " + std::to_string(B.rows()) +
@@ -123,16 +124,20 @@ MatrixXd min_quad_with_fixed_solve(const MinQuadWithFixedData& data, const Matri
     }
     const int d = static_cast<int>(y_gives_columns ? Y.cols() : B.cols());
     MatrixXd X(n, d);
-    for (int c = 0; c < k; ++c) X.row(data.known[c]) = Y.row(c);
-    if (u == 0) return X;
+    for (int c = 0; c < k; ++c)
+        X.row(data.known[c]) = Y.row(c);
+    if (u == 0)
+        return X;
 
     // rhs = B_u − Q_uk Y
     MatrixXd rhs = k > 0 ? MatrixXd(-(data.Q_uk * Y)) : MatrixXd::Zero(u, d);
     if (B.rows() != 0) {
-        for (int i = 0; i < u; ++i) rhs.row(i) += B.row(data.unknown[i]);
+        for (int i = 0; i < u; ++i)
+            rhs.row(i) += B.row(data.unknown[i]);
     }
     const MatrixXd X_u = data.solver.solve(rhs);
-    for (int i = 0; i < u; ++i) X.row(data.unknown[i]) = X_u.row(i);
+    for (int i = 0; i < u; ++i)
+        X.row(data.unknown[i]) = X_u.row(i);
     return X;
 }
 

@@ -9,14 +9,14 @@
 //   nrm  least-squares editing normal matrix LᵀL + SᵀS, L = I − D⁻¹W, 16 anchors (2-ring)
 // Each figure is repeated; read the `_min` rows (other builds share the two cores).
 
-#include <benchmark/benchmark.h>
-
 #include <algorithm>
 #include <map>
 #include <memory>
 #include <numeric>
 #include <thread>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "engine/geometry/factorization.h"
 #include "engine/geometry/shapes.h"
@@ -52,7 +52,9 @@ const Factorization& factored(SolverBackend backend, int subdivisions, int kind)
     return *slot;
 }
 
-double min_of(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
+double min_of(const std::vector<double>& v) {
+    return *std::min_element(v.begin(), v.end());
+}
 
 void label(benchmark::State& state, SolverBackend backend, int s, int kind,
            const std::string& prefix = "") {
@@ -84,7 +86,8 @@ void BM_refactor(benchmark::State& state) {
     const SparseMatrix& A = system(s, kind);
     Factorization f(backend);
     f.compute(A);
-    for (auto _ : state) f.refactor(A);
+    for (auto _ : state)
+        f.refactor(A);
     label(state, backend, s, kind);
 }
 
@@ -123,7 +126,20 @@ void BM_update_diagonal(benchmark::State& state) {
     label(state, SolverBackend::Cholmod, s, kind);
 }
 
-// Reference: sequential read bandwidth of this machine (sum of a 512 MB array), 1 or 2 threads.
+// Reference: read bandwidth of this machine (sum of a 512 MB array with independent partial
+// sums, so the adds are not what limits it), 1 or 2 threads.
+double sum_range(const double* a, size_t n) {
+    double s[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        for (int k = 0; k < 8; ++k)
+            s[k] += a[i + k];
+    }
+    for (; i < n; ++i)
+        s[0] += a[i];
+    return s[0] + s[1] + s[2] + s[3] + s[4] + s[5] + s[6] + s[7];
+}
+
 void BM_memory_read(benchmark::State& state) {
     const int threads = static_cast<int>(state.range(0));
     static std::vector<double> data(64 << 20, 1.0);
@@ -132,12 +148,10 @@ void BM_memory_read(benchmark::State& state) {
         std::vector<std::thread> pool;
         const size_t chunk = data.size() / threads;
         for (int t = 0; t < threads; ++t) {
-            pool.emplace_back([&, t] {
-                sums[t] = std::accumulate(data.begin() + t * chunk,
-                                          data.begin() + (t + 1) * chunk, 0.0);
-            });
+            pool.emplace_back([&, t] { sums[t] = sum_range(data.data() + t * chunk, chunk); });
         }
-        for (auto& th : pool) th.join();
+        for (auto& th : pool)
+            th.join();
         benchmark::DoNotOptimize(sums.data());
     }
     state.counters["GB/s"] = benchmark::Counter(static_cast<double>(data.size() * sizeof(double)),
@@ -151,21 +165,30 @@ void add_min(benchmark::internal::Benchmark* b) {
     b->Unit(benchmark::kMillisecond);
 }
 
+// SimplicialLLT (AMD) on the 655K normal matrix needs minutes and several GB: left out.
+bool feasible(SolverBackend backend, int s, int kind) {
+    return !(s == 8 && kind == Normal && backend == SolverBackend::SimplicialLLT);
+}
+
 void factor_args(benchmark::internal::Benchmark* b) {
     for (int s : {5, 7, 8}) {
         for (int kind : {Laplacian, Normal}) {
             for (SolverBackend backend : {SolverBackend::Cholmod, SolverBackend::SimplicialLLT}) {
-                b->Args({static_cast<int>(backend), s, kind});
+                if (feasible(backend, s, kind))
+                    b->Args({static_cast<int>(backend), s, kind});
             }
         }
     }
-    add_min(b);
+    b->Repetitions(3)->ReportAggregatesOnly(true)->ComputeStatistics("min", min_of);
+    b->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
 void solve_args(benchmark::internal::Benchmark* b) {
     for (int s : {5, 7, 8}) {
         for (int kind : {Laplacian, Normal}) {
             for (SolverBackend backend : {SolverBackend::Cholmod, SolverBackend::SimplicialLLT}) {
+                if (!feasible(backend, s, kind))
+                    continue;
                 for (SolveKernel kernel : {SolveKernel::Backend, SolveKernel::Serial,
                                            SolveKernel::Parallel, SolveKernel::Auto}) {
                     b->Args({static_cast<int>(backend), s, kind, static_cast<int>(kernel)});
@@ -182,10 +205,6 @@ BENCHMARK(BM_memory_read)->Arg(1)->Arg(2)->Apply(add_min);
 BENCHMARK(BM_factor)->Apply(factor_args);
 BENCHMARK(BM_refactor)->Apply(factor_args);
 BENCHMARK(BM_solve3)->Apply(solve_args);
-BENCHMARK(BM_update_diagonal)
-    ->Args({5, Normal})
-    ->Args({7, Normal})
-    ->Args({8, Normal})
-    ->Apply(add_min);
+BENCHMARK(BM_update_diagonal)->Args({5, Normal})->Args({7, Normal})->Apply(add_min);
 
 BENCHMARK_MAIN();

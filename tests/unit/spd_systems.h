@@ -25,7 +25,8 @@ inline SparseMatrix graph_laplacian(const Mesh& mesh, double shift = 0.0) {
         entries.emplace_back(a, a, 1.0);
         entries.emplace_back(b, b, 1.0);
     }
-    for (int v = 0; v < n; ++v) entries.emplace_back(v, v, shift);
+    for (int v = 0; v < n; ++v)
+        entries.emplace_back(v, v, shift);
     SparseMatrix L(n, n);
     L.setFromTriplets(entries.begin(), entries.end());
     return L;
@@ -39,7 +40,8 @@ inline SparseMatrix normalized_graph_laplacian(const Mesh& mesh) {
     for (int v = 0; v < n; ++v) {
         entries.emplace_back(v, v, 1.0);
         const double inv = t.valence(v) > 0 ? 1.0 / t.valence(v) : 0.0;
-        for (int u : t.neighbors(v)) entries.emplace_back(v, u, -inv);
+        for (int u : t.neighbors(v))
+            entries.emplace_back(v, u, -inv);
     }
     SparseMatrix L(n, n);
     L.setFromTriplets(entries.begin(), entries.end());
@@ -52,7 +54,8 @@ inline SparseMatrix editing_normal_matrix(const Mesh& mesh, const std::vector<in
                                           double weight) {
     const SparseMatrix L = normalized_graph_laplacian(mesh);
     SparseMatrix A = SparseMatrix(L.transpose()) * L;
-    for (int a : anchors) A.coeffRef(a, a) += weight * weight;
+    for (int a : anchors)
+        A.coeffRef(a, a) += weight * weight;
     A.makeCompressed();
     return A;
 }
@@ -60,7 +63,8 @@ inline SparseMatrix editing_normal_matrix(const Mesh& mesh, const std::vector<in
 // `count` vertex ids spread over [0, n).
 inline std::vector<int> spread_ids(int n, int count) {
     std::vector<int> ids;
-    for (int i = 0; i < count; ++i) ids.push_back(static_cast<int>((2 * i + 1) * (long long)n / (2 * count)));
+    for (int i = 0; i < count; ++i)
+        ids.push_back(static_cast<int>((2 * i + 1) * (long long)n / (2 * count)));
     return ids;
 }
 

@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
+#include <string>
 
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
-#include <string>
+#include <gtest/gtest.h>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/factorization.h"
@@ -22,7 +22,9 @@ const SolverBackend backends[] = {SolverBackend::Cholmod, SolverBackend::Simplic
 const SolveKernel kernels[] = {SolveKernel::Auto, SolveKernel::Serial, SolveKernel::Parallel,
                                SolveKernel::Backend};
 
-double relative(const MatrixXd& a, const MatrixXd& b) { return (a - b).norm() / b.norm(); }
+double relative(const MatrixXd& a, const MatrixXd& b) {
+    return (a - b).norm() / b.norm();
+}
 
 MatrixXd random_matrix(int rows, int cols, unsigned seed) {
     std::srand(seed);
@@ -39,7 +41,8 @@ const std::vector<System>& systems() {
         const Mesh m = icosphere(5);
         return std::vector<System>{
             {"shifted graph laplacian", graph_laplacian(m, 1e-2)},
-            {"editing normal matrix", editing_normal_matrix(m, spread_ids(m.num_vertices(), 8), 1.0)},
+            {"editing normal matrix",
+             editing_normal_matrix(m, spread_ids(m.num_vertices(), 8), 1.0)},
         };
     }();
     return s;
@@ -120,8 +123,8 @@ TEST(Factorization, parallel_sweep_is_bitwise_the_serial_sweep) {
                 const MatrixXd B = random_matrix(static_cast<int>(s.A.rows()), k, 3u + k);
                 const MatrixXd serial = f.solve(B, SolveKernel::Serial);
                 const MatrixXd parallel = f.solve(B, SolveKernel::Parallel);
-                EXPECT_TRUE(serial == parallel) << "k=" << k << " max difference "
-                                                << (serial - parallel).cwiseAbs().maxCoeff();
+                EXPECT_TRUE(serial == parallel)
+                    << "k=" << k << " max difference " << (serial - parallel).cwiseAbs().maxCoeff();
             }
         }
     }
@@ -149,7 +152,8 @@ TEST(Factorization, sweep_partition_splits_the_tree_into_two_large_parts) {
 TEST(Factorization, refactor_uses_the_new_values_of_the_same_pattern) {
     const SparseMatrix A1 = systems()[1].A;
     SparseMatrix A2 = A1 * 2.0;
-    for (int j = 0; j < A2.outerSize(); ++j) A2.coeffRef(j, j) += 0.5 + (j % 7) * 0.1;
+    for (int j = 0; j < A2.outerSize(); ++j)
+        A2.coeffRef(j, j) += 0.5 + (j % 7) * 0.1;
     const MatrixXd B = random_matrix(static_cast<int>(A1.rows()), 3, 2);
     for (SolverBackend backend : backends) {
         SCOPED_TRACE(to_string(backend));
@@ -198,7 +202,8 @@ TEST(Factorization, not_positive_definite_throws_and_leaves_it_not_ready) {
     indefinite.coeffRef(5, 5) = 0.1;
     for (SolverBackend backend : backends) {
         SCOPED_TRACE(to_string(backend));
-        for (const SparseMatrix* bad : std::vector<const SparseMatrix*>{&singular, &negative, &indefinite}) {
+        for (const SparseMatrix* bad :
+             std::vector<const SparseMatrix*>{&singular, &negative, &indefinite}) {
             Factorization f(backend);
             f.compute(good);
             ASSERT_TRUE(f.ready());
@@ -356,7 +361,8 @@ TEST(MinQuadWithFixed, grid_laplacian_reproduces_a_linear_boundary_function) {
     const std::vector<int>& rim = g.topology().boundary_loops.at(0);
     auto f = [](const Vector3d& p) { return 2.0 * p.x() - 3.0 * p.y() + 1.0; };
     MatrixXd Y(rim.size(), 1);
-    for (size_t c = 0; c < rim.size(); ++c) Y(c, 0) = f(row3(g.positions(), rim[c]));
+    for (size_t c = 0; c < rim.size(); ++c)
+        Y(c, 0) = f(row3(g.positions(), rim[c]));
     for (SolverBackend backend : backends) {
         MinQuadWithFixedData data;
         min_quad_with_fixed_precompute(graph_laplacian(g), rim, data, backend);
@@ -381,7 +387,8 @@ TEST(MinQuadWithFixed, equals_the_dense_lagrange_solution) {
     // min ½xᵀQx − xᵀB s.t. x_known = Y:  [Q Sᵀ; S 0] [x; λ] = [B; Y].
     MatrixXd K = MatrixXd::Zero(n + k, n + k), rhs(n + k, d);
     K.topLeftCorner(n, n) = Qd;
-    for (int c = 0; c < k; ++c) K(n + c, known[c]) = K(known[c], n + c) = 1.0;
+    for (int c = 0; c < k; ++c)
+        K(n + c, known[c]) = K(known[c], n + c) = 1.0;
     rhs << B, Y;
     const MatrixXd expected = K.fullPivLu().solve(rhs).topRows(n);
     for (SolverBackend backend : backends) {
@@ -389,7 +396,8 @@ TEST(MinQuadWithFixed, equals_the_dense_lagrange_solution) {
         min_quad_with_fixed_precompute(Q, known, data, backend);
         const MatrixXd X = min_quad_with_fixed_solve(data, B, Y);
         EXPECT_LT(relative(X, expected), 1e-10);
-        for (int c = 0; c < k; ++c) EXPECT_EQ(X.row(known[c]), Y.row(c));  // exactly Y
+        for (int c = 0; c < k; ++c)
+            EXPECT_EQ(X.row(known[c]), Y.row(c));  // exactly Y
         // B empty means zero.
         EXPECT_LT(relative(min_quad_with_fixed_solve(data, MatrixXd(), Y),
                            min_quad_with_fixed_solve(data, MatrixXd::Zero(n, d), Y)),
@@ -405,7 +413,8 @@ TEST(MinQuadWithFixed, no_known_or_all_known_rows) {
     min_quad_with_fixed_precompute(Q, {}, data);
     EXPECT_LT((Q * min_quad_with_fixed_solve(data, B, MatrixXd()) - B).norm(), 1e-10);
     std::vector<int> all(n);
-    for (int i = 0; i < n; ++i) all[i] = n - 1 - i;
+    for (int i = 0; i < n; ++i)
+        all[i] = n - 1 - i;
     min_quad_with_fixed_precompute(Q, all, data);
     const MatrixXd Y = random_matrix(n, 2, 4);
     EXPECT_EQ(min_quad_with_fixed_solve(data, B, Y), Y.colwise().reverse().eval());
@@ -414,21 +423,29 @@ TEST(MinQuadWithFixed, no_known_or_all_known_rows) {
 TEST(MinQuadWithFixed, rejects_bad_ids_and_shapes) {
     const SparseMatrix Q = path_laplacian(10);
     MinQuadWithFixedData data;
-    expect_message([&] { min_quad_with_fixed_precompute(Q, {0, 10}, data); },
-                   "min_quad_with_fixed_precompute: known id 10 is out of range [0, 10)");
+    expect_message(
+        [&] {
+            min_quad_with_fixed_precompute(Q, {0, 10}, data);
+        },
+        "min_quad_with_fixed_precompute: known id 10 is out of range [0, 10)");
     expect_message([&] { min_quad_with_fixed_precompute(Q, {-1}, data); }, "known id -1");
-    expect_message([&] { min_quad_with_fixed_precompute(Q, {3, 5, 3}, data); },
-                   "known id 3 is given twice");
+    expect_message(
+        [&] {
+            min_quad_with_fixed_precompute(Q, {3, 5, 3}, data);
+        },
+        "known id 3 is given twice");
     EXPECT_THROW(min_quad_with_fixed_precompute(Q, {0, 0}, data), InvalidInputException);
     EXPECT_THROW(min_quad_with_fixed_precompute(SparseMatrix(3, 4), {0}, data),
                  InvalidInputException);
     min_quad_with_fixed_precompute(Q, {0, 9}, data);
     expect_message([&] { min_quad_with_fixed_solve(data, MatrixXd(), MatrixXd::Zero(3, 1)); },
                    "Y has 3 rows for 2 known rows");
-    expect_message([&] { min_quad_with_fixed_solve(data, MatrixXd::Zero(10, 2), MatrixXd::Zero(2, 1)); },
-                   "B has 2 columns but Y has 1");
-    expect_message([&] { min_quad_with_fixed_solve(data, MatrixXd::Zero(9, 1), MatrixXd::Zero(2, 1)); },
-                   "B has 9 rows");
+    expect_message(
+        [&] { min_quad_with_fixed_solve(data, MatrixXd::Zero(10, 2), MatrixXd::Zero(2, 1)); },
+        "B has 2 columns but Y has 1");
+    expect_message(
+        [&] { min_quad_with_fixed_solve(data, MatrixXd::Zero(9, 1), MatrixXd::Zero(2, 1)); },
+        "B has 9 rows");
 }
 
 TEST(MinQuadWithFixed, component_without_a_fixed_vertex_is_reported_as_singular) {
@@ -448,10 +465,16 @@ TEST(MinQuadWithFixed, component_without_a_fixed_vertex_is_reported_as_singular)
     for (SolverBackend backend : backends) {
         MinQuadWithFixedData data;
         min_quad_with_fixed_precompute(Q, {0, 7}, data, backend);  // a valid state ...
-        expect_message([&] { min_quad_with_fixed_precompute(Q, {0, 4}, data, backend); },
-                       "min_quad_with_fixed_precompute: the system is singular");
-        expect_message([&] { min_quad_with_fixed_precompute(Q, {0, 4}, data, backend); },
-                       "a connected component may lack a fixed vertex");
+        expect_message(
+            [&] {
+                min_quad_with_fixed_precompute(Q, {0, 4}, data, backend);
+            },
+            "min_quad_with_fixed_precompute: the system is singular");
+        expect_message(
+            [&] {
+                min_quad_with_fixed_precompute(Q, {0, 4}, data, backend);
+            },
+            "a connected component may lack a fixed vertex");
         EXPECT_EQ(data.known, (std::vector<int>{0, 7}));  // ... a failure leaves untouched
         EXPECT_TRUE(data.solver.ready());
         EXPECT_THROW(min_quad_with_fixed_precompute(Q, {0, 4}, data, backend), SolverException);
