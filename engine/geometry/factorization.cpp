@@ -1,5 +1,6 @@
 #include "engine/geometry/factorization.h"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <string>
@@ -106,8 +107,8 @@ struct Factorization::Impl {
 
     void check_input(const SparseMatrix& A, const char* who) const {
         if (A.rows() != A.cols()) {
-            throw InvalidInputException(std::string(who) + ": matrix is " + size_text(A) +
-                                        ", not square");
+            throw SolverException(std::string(who) + ": matrix is " + size_text(A) +
+                                  ", not square");
         }
         for (int j = 0; j < A.outerSize(); ++j) {
             for (SparseMatrix::InnerIterator it(A, j); it; ++it) {

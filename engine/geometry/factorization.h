@@ -49,8 +49,11 @@ public:
 
     //! Symbolic analysis (fill-reducing ordering) and numeric factorization of A (#n by #n,
     //! both triangles stored).
-    //! \throw SolverException if A is not square or not positive definite; the previous
-    //! factorization is then dropped (ready() is false), never left half-updated.
+    //! \throw SolverException if A is not square or not positive definite (also when it is
+    //! only numerically so: a pivot below 1e-12 of its diagonal entry); the previous
+    //! factorization is then dropped (ready() is false), never left half-updated, while the new
+    //! symbolic analysis is kept for refactor(). InvalidInputException if an entry is not
+    //! finite.
     void compute(const SparseMatrix& A);
 
     //! Numeric factorization only, reusing the symbolic analysis of the last compute(); A must

@@ -159,6 +159,15 @@ void BM_memory_read(benchmark::State& state) {
                                                 benchmark::Counter::kIs1000);
 }
 
+// What the parallel sweep pays per solve to start and join its worker thread.
+void BM_thread_spawn(benchmark::State& state) {
+    for (auto _ : state) {
+        int x = 0;
+        std::thread t([&] { benchmark::DoNotOptimize(x += 1); });
+        t.join();
+    }
+}
+
 void add_min(benchmark::internal::Benchmark* b) {
     b->Repetitions(5)->ReportAggregatesOnly(true)->ComputeStatistics("min", min_of);
     b->UseRealTime();
@@ -179,7 +188,8 @@ void factor_args(benchmark::internal::Benchmark* b) {
             }
         }
     }
-    b->Repetitions(3)->ReportAggregatesOnly(true)->ComputeStatistics("min", min_of);
+    // A 655K factorization takes minutes on this machine: fewer repetitions there.
+    b->Repetitions(2)->ReportAggregatesOnly(true)->ComputeStatistics("min", min_of);
     b->Iterations(1)->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
@@ -201,6 +211,12 @@ void solve_args(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
+BENCHMARK(BM_thread_spawn)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true)
+    ->ComputeStatistics("min", min_of)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_memory_read)->Arg(1)->Arg(2)->Apply(add_min);
 BENCHMARK(BM_factor)->Apply(factor_args);
 BENCHMARK(BM_refactor)->Apply(factor_args);

@@ -253,7 +253,7 @@ TEST(Factorization, rejects_bad_input_with_clear_messages) {
         EXPECT_FALSE(f.ready());
         expect_message([&] { f.solve(MatrixXd::Ones(3, 1)); }, "Factorization::solve: nothing");
         expect_message([&] { f.compute(SparseMatrix(3, 4)); }, "matrix is 3 by 4, not square");
-        EXPECT_THROW(f.compute(SparseMatrix(3, 4)), InvalidInputException);
+        EXPECT_THROW(f.compute(SparseMatrix(3, 4)), SolverException);
         SparseMatrix nan = graph_laplacian(icosphere(1), 1.0);
         nan.coeffRef(2, 3) = std::numeric_limits<double>::quiet_NaN();
         expect_message([&] { f.compute(nan); }, "entry (2, 3) is not finite");
