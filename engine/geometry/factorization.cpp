@@ -132,7 +132,6 @@ struct Factorization::Impl {
     void analyze(const SparseMatrix& A, const char* who) {
         ready = false;
         analyzed = false;
-        sweep.clear();
         llt.reset();
         if (backend == SolverBackend::Cholmod)
             drop_cholmod_factors();
@@ -402,7 +401,6 @@ void Factorization::update_diagonal(int row, double delta) {
         return;
 
     m.ready = false;  // until the factor and the sweeps agree again
-    m.sweep.clear();
     if (!m.L_updated) {
         m.L_updated = cholmod_copy_factor(m.L, &m.common);
         if (!m.L_updated ||
@@ -428,11 +426,32 @@ void Factorization::update_diagonal(int row, double delta) {
                               " leaves the matrix not positive definite (refactor() needed)");
     }
     m.a_diag[row] += delta;
+    // The update changed the columns on the path from the row to the root of the elimination
+    // tree; only those are copied into the sweep layout.
+    const int* Lp = static_cast<const int*>(m.L_updated->p);
+    const int* Lnz = static_cast<const int*>(m.L_updated->nz);
+    const int* Li = static_cast<const int*>(m.L_updated->i);
+    std::vector<int> path;
+    for (int j = m.inverse_perm[row]; j >= 0;) {
+        path.push_back(j);
+        int parent = -1;
+        for (int q = Lp[j] + 1; q < Lp[j] + Lnz[j]; ++q) {
+            if (parent < 0 || Li[q] < parent)
+                parent = Li[q];
+        }
+        j = parent;
+    }
     try {
-        m.build_sweep_from_cholmod(m.L_updated, who);
-    } catch (const SolverException&) {
+        const bool ldl = !m.L_updated->is_ll;
+        if (!m.sweep.update_columns(Impl::cholmod_columns(m.L_updated), path, ldl,
+                                    m.a_diag.data())) {
+            m.build_sweep_from_cholmod(m.L_updated, who);
+        }
+    } catch (const SolverException& e) {
         cholmod_free_factor(&m.L_updated, &m.common);
-        throw;
+        throw SolverException(
+            std::string(who) + ": downdate of row " + std::to_string(row) +
+            " leaves the matrix not positive definite (refactor() needed): " + e.what());
     }
     m.ready = true;
 }

@@ -139,9 +139,20 @@ SweepFactor::Columns SweepFactor::csc_columns(int n, const int* p, const int* nz
     return c;
 }
 
+void SweepFactor::check_pivot(int j, double pivot, double a) const {
+    if (!(pivot > pivot_tolerance * a) || !std::isfinite(pivot)) {
+        throw SolverException("matrix is not positive definite (pivot " + std::to_string(j) +
+                              " of " + std::to_string(n_) + " is " + std::to_string(pivot) +
+                              " for a diagonal entry " + std::to_string(a) +
+                              ": numerically singular)");
+    }
+}
+
 void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const double* a_diag) {
-    clear();
+    // The arrays keep their capacity: a refactor of the same pattern allocates nothing.
     const int n = static_cast<int>(in.count.size());
+    n_ = n;
+    n1_ = n2_ = 0;
 
     // Check the diagonal, then read the elimination tree off the factor: the parent of j is
     // the smallest off-diagonal row of column j.
@@ -156,14 +167,7 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
             throw SolverException("column " + std::to_string(j) +
                                   " of the factor does not start with its diagonal");
         }
-        const double pivot = ldl ? values[b] : values[b] * values[b];
-        const double a = a_diag[perm ? perm[j] : j];
-        if (!(pivot > pivot_tolerance * a) || !std::isfinite(pivot)) {
-            throw SolverException("matrix is not positive definite (pivot " + std::to_string(j) +
-                                  " of " + std::to_string(n) + " is " + std::to_string(pivot) +
-                                  " for a diagonal entry " + std::to_string(a) +
-                                  ": numerically singular)");
-        }
+        check_pivot(j, ldl ? values[b] : values[b] * values[b], a_diag[perm ? perm[j] : j]);
         int smallest = n;
         for (int q = b + 1; q < e; ++q) {
             smallest = std::min(smallest, rows[q]);
@@ -179,12 +183,13 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
     int count[3] = {0, 0, 0};
     for (int j = 0; j < n; ++j)
         ++count[static_cast<int>(group[j])];
-    n_ = n;
     n1_ = count[0];
     n2_ = count[1];
 
     // New ids: part 1, part 2, top, each in the original (topological) order.
-    std::vector<int> new_id(n), old_id(n);
+    std::vector<int>& new_id = new_id_;
+    new_id.resize(n);
+    std::vector<int> old_id(n);
     {
         int next[3] = {0, n1_, n1_ + n2_};
         for (int j = 0; j < n; ++j) {
@@ -208,6 +213,7 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
     values_.resize(static_cast<std::size_t>(total));
     const int top_begin = n1_ + n2_;
     std::vector<std::pair<int, double>> column;
+    sorted_ = sorted;
     int q = 0;
     for (int c = 0; c < n; ++c) {
         const int j = old_id[c];
@@ -256,6 +262,37 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
             split_[c] = q;
     }
     colptr_[n] = q;
+}
+
+bool SweepFactor::update_columns(const Columns& in, const std::vector<int>& columns, bool ldl,
+                                 const double* a_diag) {
+    if (!sorted_ || static_cast<int>(in.count.size()) != n_)
+        return false;
+    const int top_begin = n1_ + n2_;
+    for (int j : columns) {
+        const int c = new_id_[j];
+        const int* rows = in.rows[j];
+        const double* values = in.values[j];
+        const int e = in.count[j];
+        if (e - 1 != colptr_[c + 1] - colptr_[c] || rows[0] != j)
+            return false;
+        check_pivot(j, ldl ? values[0] : values[0] * values[0], a_diag[perm_[c]]);
+        const double scale = ldl ? std::sqrt(values[0]) : 1.0;
+        diag_[c] = ldl ? scale : values[0];
+        // Same two passes as build(), so the entries land where build() put them.
+        int q = colptr_[c];
+        for (int pass = 0; pass < 2; ++pass) {
+            for (int r = 1; r < e; ++r) {
+                const int row = new_id_[rows[r]];
+                if ((row >= top_begin) != (pass == 1))
+                    continue;
+                if (rows_[q] != row)
+                    return false;
+                values_[q++] = values[r] * scale;
+            }
+        }
+    }
+    return true;
 }
 
 template <int K>

@@ -49,6 +49,14 @@ public:
     //! rounding size, 1e-16 relative, which LLᵀ codes accept as positive.
     static constexpr double pivot_tolerance = 1e-12;
 
+    //! Rewrites the values of the given input columns after a change that kept the pattern
+    //! (a rank-1 update touches the columns on one path of the elimination tree), with the
+    //! same meaning of `ldl` and `a_diag` as build(). Returns false when the pattern is not
+    //! the built one; the values are then partly rewritten and build() must run again.
+    //! \throw SolverException as build() for a bad pivot (the factor is then unusable).
+    bool update_columns(const Columns& columns, const std::vector<int>& changed, bool ldl,
+                        const double* a_diag);
+
     void clear();
     bool empty() const { return n_ == 0 && diag_.empty(); }
     int rows() const { return n_; }
@@ -78,6 +86,8 @@ private:
     template <int K>
     void backward(double* y, int c0, int c1) const;
 
+    void check_pivot(int j, double pivot, double a) const;
+
     int n_ = 0;
     int n1_ = 0;
     int n2_ = 0;
@@ -87,6 +97,8 @@ private:
     std::vector<int> split_;    // .. colptr_[j+1]; rows in T from split_[j] on
     std::vector<int> rows_;
     std::vector<double> values_;
+    std::vector<int> new_id_;  // input column j is column new_id_[j] here
+    bool sorted_ = false;      // input rows were ascending: the two-pass layout of build()
 };
 
 }  // namespace lapedit::detail

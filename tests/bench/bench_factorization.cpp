@@ -117,6 +117,9 @@ void BM_update_diagonal(benchmark::State& state) {
     Factorization f(SolverBackend::Cholmod);
     f.compute(system(s, kind));
     const int row = f.rows() / 3;
+    // The first update converts the supernodal factor to simplicial LDLᵀ once (O(nnz L)).
+    f.update_diagonal(row, 1.0);
+    f.update_diagonal(row, -1.0);
     for (auto _ : state) {
         f.update_diagonal(row, 1.0);
         f.update_diagonal(row, -1.0);
