@@ -37,7 +37,8 @@ enum class SolveKernel {
 const char* to_string(SolveKernel kernel);
 
 //! Cholesky factorization A = P'LL'P of a symmetric positive definite matrix, computed once and
-//! reused for any number of solves. Moving a handle only calls solve().
+//! reused for any number of solves. Moving a handle only calls solve(). A moved-from
+//! Factorization reports ready() false and may only be assigned to or destroyed.
 class Factorization {
 public:
     explicit Factorization(SolverBackend backend = default_solver_backend());
