@@ -20,8 +20,8 @@ namespace {
 
 using EigenLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
 
-// Below this many factor entries a solve takes tens of microseconds, about what starting a
-// thread costs, so Auto stays serial (docs/solvers.md, "threads").
+// Below this many factor entries a 3-column solve takes about 0.3 ms, and the ~50 µs of
+// starting and joining the worker thread would eat the gain (docs/solvers.md).
 constexpr long long parallel_min_nonzeros = 150000;
 
 // Below this size AMD orders as well as METIS and analyses faster.
@@ -77,6 +77,8 @@ const char* to_string(SolveKernel kernel) {
     return "unknown";
 }
 
+// Fastest solves from 164K vertices on, 2-5x faster factorizations there, and the only one
+// with rank-1 updates (docs/solvers.md, "The default").
 SolverBackend default_solver_backend() {
     return SolverBackend::Cholmod;
 }
