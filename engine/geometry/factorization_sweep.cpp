@@ -174,6 +174,10 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
             if (rows[q] <= rows[q - 1])
                 sorted = false;
         }
+        if (smallest <= j) {
+            throw SolverException("column " + std::to_string(j) +
+                                  " of the factor has a row above its diagonal");
+        }
         if (smallest < n)
             parent[j] = smallest;
         work[j] = e - b;
@@ -203,7 +207,7 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
     for (int j = 0; j < n; ++j)
         total += in.count[j] - 1;
     if (total > std::numeric_limits<int>::max()) {
-        throw SolverException("Factorization: the factor has more than 2^31 entries");
+        throw SolverException("the factor has more than 2^31 entries");
     }
     perm_.resize(n);
     diag_.resize(n);
@@ -262,6 +266,19 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
             split_[c] = q;
     }
     colptr_[n] = q;
+
+    // The parts are independent when every column's rows outside the top part lie in its own
+    // part; true for any factor pattern, but a wrong guess would be a data race, so verify.
+    independent_ = true;
+    for (int c = 0; c < top_begin && independent_; ++c) {
+        const int lo = c < n1_ ? 0 : n1_, hi = c < n1_ ? n1_ : top_begin;
+        for (int p = colptr_[c]; p < split_[c]; ++p) {
+            if (rows_[p] < lo || rows_[p] >= hi) {
+                independent_ = false;
+                break;
+            }
+        }
+    }
 }
 
 bool SweepFactor::update_columns(const Columns& in, const std::vector<int>& columns, bool ldl,
@@ -350,7 +367,7 @@ void SweepFactor::backward(double* y, int c0, int c1) const {
 template <int K>
 void SweepFactor::solve_block(double* y, bool parallel) const {
     const int top_begin = n1_ + n2_;
-    if (!parallel || n1_ == 0 || n2_ == 0) {
+    if (!parallel || !independent_ || n1_ == 0 || n2_ == 0) {
         forward<K>(y, 0, n_, false);
         backward<K>(y, 0, n_);
         return;

@@ -71,6 +71,8 @@ public:
     int part1() const { return n1_; }
     int part2() const { return n2_; }
     int top() const { return n_ - n1_ - n2_; }
+    //! True when the two parts were verified to touch disjoint rows (else solve is serial).
+    bool independent() const { return independent_; }
 
     //! X = A⁻¹B. With `parallel`, the two parts go to two threads; the result is bitwise the
     //! same as the serial sweep because every row sees its updates in the same order.
@@ -97,8 +99,9 @@ private:
     std::vector<int> split_;    // .. colptr_[j+1]; rows in T from split_[j] on
     std::vector<int> rows_;
     std::vector<double> values_;
-    std::vector<int> new_id_;  // input column j is column new_id_[j] here
-    bool sorted_ = false;      // input rows were ascending: the two-pass layout of build()
+    std::vector<int> new_id_;   // input column j is column new_id_[j] here
+    bool sorted_ = false;       // input rows were ascending: the two-pass layout of build()
+    bool independent_ = false;  // the two parts touch disjoint rows (checked in build())
 };
 
 }  // namespace lapedit::detail

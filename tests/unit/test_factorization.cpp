@@ -145,6 +145,7 @@ TEST(Factorization, sweep_partition_splits_the_tree_into_two_large_parts) {
     EXPECT_GT(sweep.part1(), A.rows() / 4);
     EXPECT_GT(sweep.part2(), A.rows() / 4);
     EXPECT_LT(sweep.top(), A.rows() / 10);
+    EXPECT_TRUE(sweep.independent());
     const MatrixXd B = random_matrix(static_cast<int>(A.rows()), 3, 1);
     EXPECT_LT(relative(sweep.solve(B, true), llt.solve(B)), 1e-12);
 }
