@@ -1,14 +1,15 @@
 #include "engine/geometry/factorization.h"
 
-#include <cholmod.h>
-
-#include <Eigen/OrderingMethods>
-#include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <cholmod.h>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/factorization_sweep.h"
@@ -19,9 +20,12 @@ namespace {
 
 using EigenLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
 
-// Below this many factor entries a solve takes tens of microseconds, about what starting a
-// thread costs, so Auto stays serial (docs/solvers.md, "threads").
+// Below this many factor entries a 3-column solve takes about 0.3 ms, and the ~50 µs of
+// starting and joining the worker thread would eat the gain (docs/solvers.md).
 constexpr long long parallel_min_nonzeros = 150000;
+
+// Below this size AMD orders as well as METIS and analyses faster.
+constexpr int metis_min_rows = 2000;
 
 std::string size_text(const SparseMatrix& A) {
     return std::to_string(A.rows()) + " by " + std::to_string(A.cols());
@@ -51,23 +55,33 @@ cholmod_sparse cholmod_view(const SparseMatrix& A) {
 
 const char* to_string(SolverBackend backend) {
     switch (backend) {
-        case SolverBackend::Cholmod: return "cholmod";
-        case SolverBackend::SimplicialLLT: return "simplicial_llt";
+        case SolverBackend::Cholmod:
+            return "cholmod";
+        case SolverBackend::SimplicialLLT:
+            return "simplicial_llt";
     }
     return "unknown";
 }
 
 const char* to_string(SolveKernel kernel) {
     switch (kernel) {
-        case SolveKernel::Auto: return "auto";
-        case SolveKernel::Parallel: return "parallel";
-        case SolveKernel::Serial: return "serial";
-        case SolveKernel::Backend: return "backend";
+        case SolveKernel::Auto:
+            return "auto";
+        case SolveKernel::Parallel:
+            return "parallel";
+        case SolveKernel::Serial:
+            return "serial";
+        case SolveKernel::Backend:
+            return "backend";
     }
     return "unknown";
 }
 
-SolverBackend default_solver_backend() { return SolverBackend::Cholmod; }
+// Fastest solves from 164K vertices on, 2-5x faster factorizations there, and the only one
+// with rank-1 updates (docs/solvers.md, "The default").
+SolverBackend default_solver_backend() {
+    return SolverBackend::Cholmod;
+}
 
 struct Factorization::Impl {
     explicit Impl(SolverBackend b) : backend(b) {
@@ -95,8 +109,8 @@ struct Factorization::Impl {
 
     void check_input(const SparseMatrix& A, const char* who) const {
         if (A.rows() != A.cols()) {
-            throw InvalidInputException(std::string(who) + ": matrix is " + size_text(A) +
-                                        ", not square");
+            throw SolverException(std::string(who) + ": matrix is " + size_text(A) +
+                                  ", not square");
         }
         for (int j = 0; j < A.outerSize(); ++j) {
             for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
@@ -120,9 +134,9 @@ struct Factorization::Impl {
     void analyze(const SparseMatrix& A, const char* who) {
         ready = false;
         analyzed = false;
-        sweep.clear();
         llt.reset();
-        if (backend == SolverBackend::Cholmod) drop_cholmod_factors();
+        if (backend == SolverBackend::Cholmod)
+            drop_cholmod_factors();
         n = static_cast<int>(A.rows());
         pattern_outer.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
         pattern_inner.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
@@ -137,6 +151,12 @@ struct Factorization::Impl {
                 throw SolverException(std::string(who) + ": symbolic analysis failed");
             }
         } else {
+            // METIS nested dissection: on the editing systems it leaves 25-35% fewer entries
+            // in L than AMD (fewer bytes per solve) and halves the factorization flops, for a
+            // slower analysis that runs once per constraint structure (docs/solvers.md).
+            common.nmethods = 1;
+            common.method[0].ordering = n >= metis_min_rows ? CHOLMOD_METIS : CHOLMOD_AMD;
+            common.postorder = 1;
             cholmod_sparse view = cholmod_view(A);
             L = cholmod_analyze(&view, &common);
             if (!L || common.status < CHOLMOD_OK) {
@@ -150,7 +170,8 @@ struct Factorization::Impl {
     void factorize(const SparseMatrix& A, const char* who) {
         ready = false;
         sweep.clear();
-        if (backend == SolverBackend::Cholmod) cholmod_free_factor(&L_updated, &common);
+        if (backend == SolverBackend::Cholmod)
+            cholmod_free_factor(&L_updated, &common);
         if (n == 0) {
             ready = true;
             return;
@@ -160,7 +181,8 @@ struct Factorization::Impl {
         a_diag.assign(n, 0.0);
         for (int j = 0; j < n; ++j) {
             for (SparseMatrix::InnerIterator it(A, j); it; ++it) {
-                if (it.row() == j) a_diag[j] = it.value();
+                if (it.row() == j)
+                    a_diag[j] = it.value();
             }
             if (!(a_diag[j] > 0.0)) {
                 throw SolverException(not_pd + " (A(" + std::to_string(j) + ", " +
@@ -175,8 +197,9 @@ struct Factorization::Impl {
             }
             const SparseMatrix& factor = llt->matrixL().nestedExpression();
             try {
-                sweep.build(n, factor.outerIndexPtr(), factor.innerNonZeroPtr(),
-                            factor.innerIndexPtr(), factor.valuePtr(),
+                sweep.build(detail::SweepFactor::csc_columns(
+                                n, factor.outerIndexPtr(), factor.innerNonZeroPtr(),
+                                factor.innerIndexPtr(), factor.valuePtr()),
                             llt->permutationPinv().indices().data(), false, a_diag.data());
             } catch (const SolverException& e) {
                 throw SolverException(std::string(who) + ": " + e.what());
@@ -198,34 +221,50 @@ struct Factorization::Impl {
         ready = true;
     }
 
-    // Our sweeps need a simplicial factor; a supernodal one is converted on a copy, so L keeps
-    // its supernodal symbolic analysis for the next refactor().
-    void build_sweep_from_cholmod(cholmod_factor* F, const char* who) {
-        cholmod_factor* simplicial = F;
-        if (F->is_super) {
-            simplicial = cholmod_copy_factor(F, &common);
-            if (!simplicial ||
-                !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, simplicial, &common)) {
-                cholmod_free_factor(&simplicial, &common);
-                throw SolverException(std::string(who) + ": out of memory converting the factor");
-            }
-        }
+    // The sweeps read the columns of L in place, simplicial or supernodal, so the factor is
+    // never converted or copied twice.
+    void build_sweep_from_cholmod(const cholmod_factor* F, const char* who) {
         try {
-            // Simplicial CHOLMOD columns may have slack: always read their counts from nz.
-            sweep.build(n, static_cast<const int*>(simplicial->p),
-                        static_cast<const int*>(simplicial->nz),
-                        static_cast<const int*>(simplicial->i),
-                        static_cast<const double*>(simplicial->x),
-                        static_cast<const int*>(simplicial->Perm), !simplicial->is_ll,
+            sweep.build(cholmod_columns(F), static_cast<const int*>(F->Perm), !F->is_ll,
                         a_diag.data());
         } catch (const SolverException& e) {
-            if (simplicial != F) cholmod_free_factor(&simplicial, &common);
             throw SolverException(std::string(who) + ": " + e.what());
         }
-        if (simplicial != F) cholmod_free_factor(&simplicial, &common);
         const int* perm = static_cast<const int*>(F->Perm);
         inverse_perm.resize(n);
-        for (int i = 0; i < n; ++i) inverse_perm[perm[i]] = i;
+        for (int i = 0; i < n; ++i)
+            inverse_perm[perm[i]] = i;
+    }
+
+    // A supernode holds columns super[s] .. super[s+1] as a dense column-major block of
+    // nrows = pi[s+1] - pi[s] rows (ids at L->s + pi[s]); column c of the block starts at its
+    // diagonal, row c. Simplicial columns may have slack: their counts come from nz.
+    static detail::SweepFactor::Columns cholmod_columns(const cholmod_factor* F) {
+        const int n = static_cast<int>(F->n);
+        if (!F->is_super) {
+            return detail::SweepFactor::csc_columns(
+                n, static_cast<const int*>(F->p), static_cast<const int*>(F->nz),
+                static_cast<const int*>(F->i), static_cast<const double*>(F->x));
+        }
+        const int* super = static_cast<const int*>(F->super);
+        const int* pi = static_cast<const int*>(F->pi);
+        const int* px = static_cast<const int*>(F->px);
+        const int* srows = static_cast<const int*>(F->s);
+        const double* x = static_cast<const double*>(F->x);
+        detail::SweepFactor::Columns c;
+        c.rows.resize(n);
+        c.values.resize(n);
+        c.count.resize(n);
+        for (size_t s = 0; s < F->nsuper; ++s) {
+            const int nrows = pi[s + 1] - pi[s];
+            for (int j = super[s]; j < super[s + 1]; ++j) {
+                const int offset = j - super[s];
+                c.rows[j] = srows + pi[s] + offset;
+                c.values[j] = x + px[s] + static_cast<std::ptrdiff_t>(offset) * nrows + offset;
+                c.count[j] = nrows - offset;
+            }
+        }
+        return c;
     }
 
     MatrixXd cholmod_solve(const MatrixXd& B) const {
@@ -243,8 +282,7 @@ struct Factorization::Impl {
             throw SolverException("Factorization::solve: cholmod_solve2 failed (status " +
                                   std::to_string(common.status) + ")");
         }
-        return Eigen::Map<const MatrixXd>(static_cast<const double*>(X->x), B.rows(),
-                                          B.cols());
+        return Eigen::Map<const MatrixXd>(static_cast<const double*>(X->x), B.rows(), B.cols());
     }
 
     SolverBackend backend;
@@ -312,7 +350,9 @@ void Factorization::refactor(const SparseMatrix& A) {
     impl_->factorize(A, who);
 }
 
-MatrixXd Factorization::solve(const MatrixXd& B) const { return solve(B, SolveKernel::Auto); }
+MatrixXd Factorization::solve(const MatrixXd& B) const {
+    return solve(B, SolveKernel::Auto);
+}
 
 MatrixXd Factorization::solve(const MatrixXd& B, SolveKernel kernel) const {
     if (!ready()) {
@@ -324,14 +364,19 @@ MatrixXd Factorization::solve(const MatrixXd& B, SolveKernel kernel) const {
                               std::to_string(B.rows()) + " rows, the matrix " +
                               std::to_string(impl_->n));
     }
-    if (impl_->n == 0 || B.cols() == 0) return MatrixXd::Zero(B.rows(), B.cols());
+    if (impl_->n == 0 || B.cols() == 0)
+        return MatrixXd::Zero(B.rows(), B.cols());
     switch (kernel) {
         case SolveKernel::Backend:
-            if (impl_->backend == SolverBackend::SimplicialLLT) return impl_->llt->solve(B);
+            if (impl_->backend == SolverBackend::SimplicialLLT)
+                return impl_->llt->solve(B);
             return impl_->cholmod_solve(B);
-        case SolveKernel::Serial: return impl_->sweep.solve(B, false);
-        case SolveKernel::Parallel: return impl_->sweep.solve(B, true);
-        case SolveKernel::Auto: break;
+        case SolveKernel::Serial:
+            return impl_->sweep.solve(B, false);
+        case SolveKernel::Parallel:
+            return impl_->sweep.solve(B, true);
+        case SolveKernel::Auto:
+            break;
     }
     const bool parallel = std::thread::hardware_concurrency() >= 2 &&
                           impl_->sweep.nonzeros() >= parallel_min_nonzeros;
@@ -345,7 +390,8 @@ void Factorization::update_diagonal(int row, double delta) {
         throw SolverException(std::string(who) + ": the " + to_string(m.backend) +
                               " backend has no rank-1 update; refactor() instead");
     }
-    if (!m.ready) throw SolverException(std::string(who) + ": nothing is factored");
+    if (!m.ready)
+        throw SolverException(std::string(who) + ": nothing is factored");
     if (row < 0 || row >= m.n) {
         throw InvalidInputException(std::string(who) + ": row " + std::to_string(row) +
                                     " is out of range [0, " + std::to_string(m.n) + ")");
@@ -353,10 +399,10 @@ void Factorization::update_diagonal(int row, double delta) {
     if (!std::isfinite(delta)) {
         throw InvalidInputException(std::string(who) + ": delta is not finite");
     }
-    if (delta == 0.0) return;
+    if (delta == 0.0)
+        return;
 
     m.ready = false;  // until the factor and the sweeps agree again
-    m.sweep.clear();
     if (!m.L_updated) {
         m.L_updated = cholmod_copy_factor(m.L, &m.common);
         if (!m.L_updated ||
@@ -366,9 +412,10 @@ void Factorization::update_diagonal(int row, double delta) {
         }
     }
     // C = sqrt|delta| e_row, in the permuted order of L as cholmod_updown expects.
-    cholmod_sparse* C = cholmod_allocate_sparse(static_cast<size_t>(m.n), 1, 1, 1, 1, 0,
-                                                CHOLMOD_REAL, &m.common);
-    if (!C) throw SolverException(std::string(who) + ": out of memory");
+    cholmod_sparse* C =
+        cholmod_allocate_sparse(static_cast<size_t>(m.n), 1, 1, 1, 1, 0, CHOLMOD_REAL, &m.common);
+    if (!C)
+        throw SolverException(std::string(who) + ": out of memory");
     static_cast<int*>(C->p)[0] = 0;
     static_cast<int*>(C->p)[1] = 1;
     static_cast<int*>(C->i)[0] = m.inverse_perm[row];
@@ -381,19 +428,46 @@ void Factorization::update_diagonal(int row, double delta) {
                               " leaves the matrix not positive definite (refactor() needed)");
     }
     m.a_diag[row] += delta;
+    // The update changed the columns on the path from the row to the root of the elimination
+    // tree; only those are copied into the sweep layout.
+    const int* Lp = static_cast<const int*>(m.L_updated->p);
+    const int* Lnz = static_cast<const int*>(m.L_updated->nz);
+    const int* Li = static_cast<const int*>(m.L_updated->i);
+    std::vector<int> path;
+    for (int j = m.inverse_perm[row]; j >= 0;) {
+        path.push_back(j);
+        int parent = -1;
+        for (int q = Lp[j] + 1; q < Lp[j] + Lnz[j]; ++q) {
+            if (parent < 0 || Li[q] < parent)
+                parent = Li[q];
+        }
+        j = parent;
+    }
     try {
-        m.build_sweep_from_cholmod(m.L_updated, who);
-    } catch (const SolverException&) {
+        const bool ldl = !m.L_updated->is_ll;
+        if (!m.sweep.update_columns(Impl::cholmod_columns(m.L_updated), path, ldl,
+                                    m.a_diag.data())) {
+            m.build_sweep_from_cholmod(m.L_updated, who);
+        }
+    } catch (const SolverException& e) {
         cholmod_free_factor(&m.L_updated, &m.common);
-        throw;
+        throw SolverException(
+            std::string(who) + ": downdate of row " + std::to_string(row) +
+            " leaves the matrix not positive definite (refactor() needed): " + e.what());
     }
     m.ready = true;
 }
 
 // A moved-from Factorization has no Impl; it reports not ready.
-bool Factorization::ready() const { return impl_ && impl_->ready; }
-int Factorization::rows() const { return impl_ ? impl_->n : 0; }
-SolverBackend Factorization::backend() const { return impl_->backend; }
+bool Factorization::ready() const {
+    return impl_ && impl_->ready;
+}
+int Factorization::rows() const {
+    return impl_ ? impl_->n : 0;
+}
+SolverBackend Factorization::backend() const {
+    return impl_->backend;
+}
 long long Factorization::factor_nonzeros() const {
     return impl_->ready ? impl_->sweep.nonzeros() : 0;
 }

@@ -37,7 +37,8 @@ enum class SolveKernel {
 const char* to_string(SolveKernel kernel);
 
 //! Cholesky factorization A = P'LL'P of a symmetric positive definite matrix, computed once and
-//! reused for any number of solves. Moving a handle only calls solve().
+//! reused for any number of solves. Moving a handle only calls solve(). A moved-from
+//! Factorization reports ready() false and may only be assigned to or destroyed.
 class Factorization {
 public:
     explicit Factorization(SolverBackend backend = default_solver_backend());
@@ -49,8 +50,11 @@ public:
 
     //! Symbolic analysis (fill-reducing ordering) and numeric factorization of A (#n by #n,
     //! both triangles stored).
-    //! \throw SolverException if A is not square or not positive definite; the previous
-    //! factorization is then dropped (ready() is false), never left half-updated.
+    //! \throw SolverException if A is not square or not positive definite (also when it is
+    //! only numerically so: a pivot below 1e-12 of its diagonal entry); the previous
+    //! factorization is then dropped (ready() is false), never left half-updated, while the new
+    //! symbolic analysis is kept for refactor(). InvalidInputException if an entry is not
+    //! finite.
     void compute(const SparseMatrix& A);
 
     //! Numeric factorization only, reusing the symbolic analysis of the last compute(); A must

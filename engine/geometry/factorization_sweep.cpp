@@ -15,16 +15,6 @@ namespace lapedit::detail {
 
 namespace {
 
-// Column j of the input factor: count(j) entries from p[j], the diagonal first.
-struct InputFactor {
-    const int* p;
-    const int* nz;
-    const int* rows;
-    const double* values;
-    int begin(int j) const { return p[j]; }
-    int end(int j) const { return nz ? p[j] + nz[j] : p[j + 1]; }
-};
-
 // Which columns go to which thread. Splits the elimination tree greedily from the root: the
 // heaviest subtree of the frontier is cut (its root joins the serial top part) until the
 // frontier, packed into two bins largest-first, minimises top work + the heavier bin.
@@ -33,24 +23,29 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
                                  const std::vector<std::int64_t>& work) {
     std::vector<std::int64_t> subtree(work);
     for (int j = 0; j < n; ++j) {
-        if (parent[j] >= 0) subtree[parent[j]] += subtree[j];
+        if (parent[j] >= 0)
+            subtree[parent[j]] += subtree[j];
     }
     std::vector<int> child_offsets(n + 1, 0), children(n);
     for (int j = 0; j < n; ++j) {
-        if (parent[j] >= 0) ++child_offsets[parent[j] + 1];
+        if (parent[j] >= 0)
+            ++child_offsets[parent[j] + 1];
     }
-    for (int j = 0; j < n; ++j) child_offsets[j + 1] += child_offsets[j];
+    for (int j = 0; j < n; ++j)
+        child_offsets[j + 1] += child_offsets[j];
     {
         std::vector<int> fill(child_offsets.begin(), child_offsets.end() - 1);
         for (int j = 0; j < n; ++j) {
-            if (parent[j] >= 0) children[fill[parent[j]]++] = j;
+            if (parent[j] >= 0)
+                children[fill[parent[j]]++] = j;
         }
     }
 
     using Entry = std::pair<std::int64_t, int>;  // (subtree work, root); ties by id
     std::vector<Entry> frontier;
     for (int j = 0; j < n; ++j) {
-        if (parent[j] < 0) frontier.push_back({subtree[j], j});
+        if (parent[j] < 0)
+            frontier.push_back({subtree[j], j});
     }
     std::make_heap(frontier.begin(), frontier.end());
 
@@ -63,7 +58,8 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
         for (const auto& [w, root] : sorted) {
             const int b = bins[0] <= bins[1] ? 0 : 1;
             bins[b] += w;
-            if (bin_of_root) (*bin_of_root)[root] = b;
+            if (bin_of_root)
+                (*bin_of_root)[root] = b;
         }
         return std::max(bins[0], bins[1]);
     };
@@ -79,7 +75,8 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
         frontier.pop_back();
         cut.push_back(root);
         top_work += work[root];
-        if (top_work >= best_cost) break;  // the top alone already costs more
+        if (top_work >= best_cost)
+            break;  // the top alone already costs more
         for (int c = child_offsets[root]; c < child_offsets[root + 1]; ++c) {
             frontier.push_back({subtree[children[c]], children[c]});
             std::push_heap(frontier.begin(), frontier.end());
@@ -94,7 +91,8 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
     // Replay the best number of cuts and assign every column.
     std::vector<char> group(n, 0);
     std::vector<char> in_top(n, 0);
-    for (std::size_t c = 0; c < best_cuts; ++c) in_top[cut[c]] = 1;
+    for (std::size_t c = 0; c < best_cuts; ++c)
+        in_top[cut[c]] = 1;
     frontier.clear();
     for (int j = 0; j < n; ++j) {
         if (!in_top[j] && (parent[j] < 0 || in_top[parent[j]])) {
@@ -118,18 +116,43 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
 
 }  // namespace
 
-void SweepFactor::clear() { *this = SweepFactor(); }
+void SweepFactor::clear() {
+    *this = SweepFactor();
+}
 
 std::int64_t SweepFactor::factor_bytes() const {
     return static_cast<std::int64_t>(values_.size()) * (sizeof(double) + sizeof(int)) +
            static_cast<std::int64_t>(n_) * (sizeof(double) + sizeof(int));
 }
 
-void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
-                        const double* values, const int* perm, bool ldl,
-                        const double* a_diag) {
-    clear();
-    const InputFactor in{p, nz, rows, values};
+SweepFactor::Columns SweepFactor::csc_columns(int n, const int* p, const int* nz, const int* rows,
+                                              const double* values) {
+    Columns c;
+    c.rows.resize(n);
+    c.values.resize(n);
+    c.count.resize(n);
+    for (int j = 0; j < n; ++j) {
+        c.rows[j] = rows + p[j];
+        c.values[j] = values + p[j];
+        c.count[j] = nz ? nz[j] : p[j + 1] - p[j];
+    }
+    return c;
+}
+
+void SweepFactor::check_pivot(int j, double pivot, double a) const {
+    if (!(pivot > pivot_tolerance * a) || !std::isfinite(pivot)) {
+        throw SolverException("matrix is not positive definite (pivot " + std::to_string(j) +
+                              " of " + std::to_string(n_) + " is " + std::to_string(pivot) +
+                              " for a diagonal entry " + std::to_string(a) +
+                              ": numerically singular)");
+    }
+}
+
+void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const double* a_diag) {
+    // The arrays keep their capacity: a refactor of the same pattern allocates nothing.
+    const int n = static_cast<int>(in.count.size());
+    n_ = n;
+    n1_ = n2_ = 0;
 
     // Check the diagonal, then read the elimination tree off the factor: the parent of j is
     // the smallest off-diagonal row of column j.
@@ -137,37 +160,40 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
     std::vector<std::int64_t> work(n);
     bool sorted = true;
     for (int j = 0; j < n; ++j) {
-        const int b = in.begin(j), e = in.end(j);
+        const int* rows = in.rows[j];
+        const double* values = in.values[j];
+        const int b = 0, e = in.count[j];
         if (e <= b || rows[b] != j) {
             throw SolverException("column " + std::to_string(j) +
                                   " of the factor does not start with its diagonal");
         }
-        const double pivot = ldl ? values[b] : values[b] * values[b];
-        const double a = a_diag[perm ? perm[j] : j];
-        if (!(pivot > pivot_tolerance * a) || !std::isfinite(pivot)) {
-            throw SolverException("matrix is not positive definite (pivot " + std::to_string(j) +
-                                  " of " + std::to_string(n) + " is " + std::to_string(pivot) +
-                                  " for a diagonal entry " + std::to_string(a) +
-                                  ": numerically singular)");
-        }
+        check_pivot(j, ldl ? values[b] : values[b] * values[b], a_diag[perm ? perm[j] : j]);
         int smallest = n;
         for (int q = b + 1; q < e; ++q) {
             smallest = std::min(smallest, rows[q]);
-            if (rows[q] <= rows[q - 1]) sorted = false;
+            if (rows[q] <= rows[q - 1])
+                sorted = false;
         }
-        if (smallest < n) parent[j] = smallest;
+        if (smallest <= j) {
+            throw SolverException("column " + std::to_string(j) +
+                                  " of the factor has a row above its diagonal");
+        }
+        if (smallest < n)
+            parent[j] = smallest;
         work[j] = e - b;
     }
 
     const std::vector<char> group = partition_tree(n, parent, work);
     int count[3] = {0, 0, 0};
-    for (int j = 0; j < n; ++j) ++count[static_cast<int>(group[j])];
-    n_ = n;
+    for (int j = 0; j < n; ++j)
+        ++count[static_cast<int>(group[j])];
     n1_ = count[0];
     n2_ = count[1];
 
     // New ids: part 1, part 2, top, each in the original (topological) order.
-    std::vector<int> new_id(n), old_id(n);
+    std::vector<int>& new_id = new_id_;
+    new_id.resize(n);
+    std::vector<int> old_id(n);
     {
         int next[3] = {0, n1_, n1_ + n2_};
         for (int j = 0; j < n; ++j) {
@@ -178,9 +204,10 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
     }
 
     std::int64_t total = 0;
-    for (int j = 0; j < n; ++j) total += in.end(j) - in.begin(j) - 1;
+    for (int j = 0; j < n; ++j)
+        total += in.count[j] - 1;
     if (total > std::numeric_limits<int>::max()) {
-        throw SolverException("Factorization: the factor has more than 2^31 entries");
+        throw SolverException("the factor has more than 2^31 entries");
     }
     perm_.resize(n);
     diag_.resize(n);
@@ -190,11 +217,14 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
     values_.resize(static_cast<std::size_t>(total));
     const int top_begin = n1_ + n2_;
     std::vector<std::pair<int, double>> column;
+    sorted_ = sorted;
     int q = 0;
     for (int c = 0; c < n; ++c) {
         const int j = old_id[c];
         perm_[c] = perm ? perm[j] : j;
-        const int b = in.begin(j), e = in.end(j);
+        const int* rows = in.rows[j];
+        const double* values = in.values[j];
+        const int b = 0, e = in.count[j];
         const double d = values[b];
         const double scale = ldl ? std::sqrt(d) : 1.0;
         diag_[c] = ldl ? std::sqrt(d) : d;
@@ -218,7 +248,8 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
             continue;
         }
         column.clear();
-        for (int r = b + 1; r < e; ++r) column.push_back({new_id[rows[r]], values[r] * scale});
+        for (int r = b + 1; r < e; ++r)
+            column.push_back({new_id[rows[r]], values[r] * scale});
         std::sort(column.begin(), column.end(),
                   [](const auto& x, const auto& y) { return x.first < y.first; });
         bool in_top_rows = false;
@@ -231,9 +262,54 @@ void SweepFactor::build(int n, const int* p, const int* nz, const int* rows,
             values_[q] = value;
             ++q;
         }
-        if (!in_top_rows) split_[c] = q;
+        if (!in_top_rows)
+            split_[c] = q;
     }
     colptr_[n] = q;
+
+    // The parts are independent when every column's rows outside the top part lie in its own
+    // part; true for any factor pattern, but a wrong guess would be a data race, so verify.
+    independent_ = true;
+    for (int c = 0; c < top_begin && independent_; ++c) {
+        const int lo = c < n1_ ? 0 : n1_, hi = c < n1_ ? n1_ : top_begin;
+        for (int p = colptr_[c]; p < split_[c]; ++p) {
+            if (rows_[p] < lo || rows_[p] >= hi) {
+                independent_ = false;
+                break;
+            }
+        }
+    }
+}
+
+bool SweepFactor::update_columns(const Columns& in, const std::vector<int>& columns, bool ldl,
+                                 const double* a_diag) {
+    if (!sorted_ || static_cast<int>(in.count.size()) != n_)
+        return false;
+    const int top_begin = n1_ + n2_;
+    for (int j : columns) {
+        const int c = new_id_[j];
+        const int* rows = in.rows[j];
+        const double* values = in.values[j];
+        const int e = in.count[j];
+        if (e - 1 != colptr_[c + 1] - colptr_[c] || rows[0] != j)
+            return false;
+        check_pivot(j, ldl ? values[0] : values[0] * values[0], a_diag[perm_[c]]);
+        const double scale = ldl ? std::sqrt(values[0]) : 1.0;
+        diag_[c] = ldl ? scale : values[0];
+        // Same two passes as build(), so the entries land where build() put them.
+        int q = colptr_[c];
+        for (int pass = 0; pass < 2; ++pass) {
+            for (int r = 1; r < e; ++r) {
+                const int row = new_id_[rows[r]];
+                if ((row >= top_begin) != (pass == 1))
+                    continue;
+                if (rows_[q] != row)
+                    return false;
+                values_[q++] = values[r] * scale;
+            }
+        }
+    }
+    return true;
 }
 
 template <int K>
@@ -242,12 +318,14 @@ void SweepFactor::forward(double* y, int c0, int c1, bool interior_only) const {
         double* yc = y + static_cast<std::ptrdiff_t>(c) * K;
         const double d = diag_[c];
         double t[K];
-        for (int k = 0; k < K; ++k) yc[k] = t[k] = yc[k] / d;
+        for (int k = 0; k < K; ++k)
+            yc[k] = t[k] = yc[k] / d;
         const int end = interior_only ? split_[c] : colptr_[c + 1];
         for (int p = colptr_[c]; p < end; ++p) {
             double* yr = y + static_cast<std::ptrdiff_t>(rows_[p]) * K;
             const double v = values_[p];
-            for (int k = 0; k < K; ++k) yr[k] -= v * t[k];
+            for (int k = 0; k < K; ++k)
+                yr[k] -= v * t[k];
         }
     }
 }
@@ -259,7 +337,8 @@ void SweepFactor::forward_top_rows(double* y, int c0, int c1) const {
         for (int p = split_[c]; p < colptr_[c + 1]; ++p) {
             double* yr = y + static_cast<std::ptrdiff_t>(rows_[p]) * K;
             const double v = values_[p];
-            for (int k = 0; k < K; ++k) yr[k] -= v * yc[k];
+            for (int k = 0; k < K; ++k)
+                yr[k] -= v * yc[k];
         }
     }
 }
@@ -271,21 +350,24 @@ void SweepFactor::backward(double* y, int c0, int c1) const {
     for (int c = c1 - 1; c >= c0; --c) {
         double* yc = y + static_cast<std::ptrdiff_t>(c) * K;
         double s[K];
-        for (int k = 0; k < K; ++k) s[k] = yc[k];
+        for (int k = 0; k < K; ++k)
+            s[k] = yc[k];
         for (int p = colptr_[c + 1] - 1; p >= colptr_[c]; --p) {
             const double* yr = y + static_cast<std::ptrdiff_t>(rows_[p]) * K;
             const double v = values_[p];
-            for (int k = 0; k < K; ++k) s[k] -= v * yr[k];
+            for (int k = 0; k < K; ++k)
+                s[k] -= v * yr[k];
         }
         const double d = diag_[c];
-        for (int k = 0; k < K; ++k) yc[k] = s[k] / d;
+        for (int k = 0; k < K; ++k)
+            yc[k] = s[k] / d;
     }
 }
 
 template <int K>
 void SweepFactor::solve_block(double* y, bool parallel) const {
     const int top_begin = n1_ + n2_;
-    if (!parallel || n1_ == 0 || n2_ == 0) {
+    if (!parallel || !independent_ || n1_ == 0 || n2_ == 0) {
         forward<K>(y, 0, n_, false);
         backward<K>(y, 0, n_);
         return;
@@ -321,16 +403,26 @@ MatrixXd SweepFactor::solve(const MatrixXd& B, bool parallel) const {
         const int K = std::min(4, k - c0);
         y.resize(static_cast<std::size_t>(n_) * K);
         for (int i = 0; i < n_; ++i) {
-            for (int c = 0; c < K; ++c) y[static_cast<std::size_t>(i) * K + c] = B(perm_[i], c0 + c);
+            for (int c = 0; c < K; ++c)
+                y[static_cast<std::size_t>(i) * K + c] = B(perm_[i], c0 + c);
         }
         switch (K) {
-            case 1: solve_block<1>(y.data(), parallel); break;
-            case 2: solve_block<2>(y.data(), parallel); break;
-            case 3: solve_block<3>(y.data(), parallel); break;
-            default: solve_block<4>(y.data(), parallel); break;
+            case 1:
+                solve_block<1>(y.data(), parallel);
+                break;
+            case 2:
+                solve_block<2>(y.data(), parallel);
+                break;
+            case 3:
+                solve_block<3>(y.data(), parallel);
+                break;
+            default:
+                solve_block<4>(y.data(), parallel);
+                break;
         }
         for (int i = 0; i < n_; ++i) {
-            for (int c = 0; c < K; ++c) X(perm_[i], c0 + c) = y[static_cast<std::size_t>(i) * K + c];
+            for (int c = 0; c < K; ++c)
+                X(perm_[i], c0 + c) = y[static_cast<std::size_t>(i) * K + c];
         }
     }
     return X;
