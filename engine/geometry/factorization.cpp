@@ -471,6 +471,15 @@ SolverBackend Factorization::backend() const {
 long long Factorization::factor_nonzeros() const {
     return impl_->ready ? impl_->sweep.nonzeros() : 0;
 }
+std::array<int, 3> Factorization::sweep_partition() const {
+    if (!ready())
+        return {0, 0, 0};
+    const detail::SweepFactor& s = impl_->sweep;
+    if (!s.independent())
+        return {0, 0, s.rows()};
+    return {s.part1(), s.part2(), s.top()};
+}
+
 long long Factorization::factor_bytes() const {
     return impl_->ready ? impl_->sweep.factor_bytes() : 0;
 }

@@ -3,6 +3,7 @@
 //! \file A factor-once sparse Cholesky behind a pimpl (after geometry-central's solvers), so
 //! CHOLMOD and Eigen's sparse Cholesky headers stay out of every other header.
 
+#include <array>
 #include <memory>
 
 #include "engine/geometry/types.h"
@@ -84,6 +85,10 @@ public:
     long long factor_nonzeros() const;
     //! Bytes one triangular sweep reads from the factor (values, row ids, column pointers).
     long long factor_bytes() const;
+    //! Columns of the two independent subtrees the parallel sweep runs side by side, and of
+    //! the serial top part; {0, 0, n} when the parallel sweep would run serially. For tests
+    //! and benchmarks.
+    std::array<int, 3> sweep_partition() const;
 
     bool ready() const;
     int rows() const;

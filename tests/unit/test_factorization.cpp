@@ -148,6 +148,20 @@ TEST(Factorization, sweep_partition_splits_the_tree_into_two_large_parts) {
     EXPECT_TRUE(sweep.independent());
     const MatrixXd B = random_matrix(static_cast<int>(A.rows()), 3, 1);
     EXPECT_LT(relative(sweep.solve(B, true), llt.solve(B)), 1e-12);
+
+    // The same for the factors the backends hand to the sweep (CHOLMOD's supernodal one).
+    for (const System& s : systems()) {
+        for (SolverBackend backend : backends) {
+            SCOPED_TRACE(std::string(s.name) + " " + to_string(backend));
+            Factorization f(backend);
+            f.compute(s.A);
+            const auto [part1, part2, top] = f.sweep_partition();
+            EXPECT_EQ(part1 + part2 + top, s.A.rows());
+            EXPECT_GT(part1, s.A.rows() / 4);
+            EXPECT_GT(part2, s.A.rows() / 4);
+            EXPECT_LT(top, s.A.rows() / 10);
+        }
+    }
 }
 
 TEST(Factorization, refactor_uses_the_new_values_of_the_same_pattern) {
