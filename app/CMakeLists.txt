@@ -1,7 +1,13 @@
 # Executables. app/ only parses arguments and drives engine code; no algorithm lives here.
-add_library(lapedit_cli STATIC lap/lap_options.cpp lap/lap_batch.cpp lap/lap_steps.cpp)
+add_library(lapedit_cli STATIC
+  lap/lap_options.cpp lap/lap_batch.cpp lap/lap_steps.cpp lap/lap_render.cpp)
 target_include_directories(lapedit_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lapedit_cli PUBLIC lapedit::geometry)
+# -output_image renders through the headless render engine when the build has it.
+if(TARGET lapedit_render)
+  target_link_libraries(lapedit_cli PUBLIC lapedit::render)
+  target_compile_definitions(lapedit_cli PUBLIC LAPEDIT_HAVE_RENDER)
+endif()
 target_compile_options(lapedit_cli PRIVATE ${LAPEDIT_WARNINGS})
 
 add_executable(lap lap/main.cpp)

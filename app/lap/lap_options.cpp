@@ -97,6 +97,12 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
          {{"file.png"},
           "render the result headlessly to a PNG",
           set_string(&LapOptions::output_image)}},
+        {"-image_size",
+         {{"W", "H"},
+          "size of the -output_image in pixels (default 800 600)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.image_size = std::pair{to_int(f, v[0]), to_int(f, v[1])};
+          }}},
         {"-empty_value",
          {{"v"},
           "input function value that marks an unknown vertex",

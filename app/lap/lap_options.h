@@ -25,6 +25,7 @@ struct LapOptions {
     std::string input_function;
     std::string output_function;
     std::string output_image;
+    std::optional<std::pair<int, int>> image_size;  //!< -image_size W H (default 800 600)
     std::optional<double> empty_value;
     std::string curvature;        //!< -curvature file (cotangent mean curvature)
     std::string curvature_naive;  //!< -curvature_naive file (|δ| with umbrella weights)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iomanip>
 
+#include "app/lap/lap_render.h"
 #include "engine/geometry/curvature.h"
 #include "engine/geometry/distortion.h"
 #include "engine/geometry/exceptions.h"
@@ -263,7 +264,6 @@ void texture_mapping(BatchRun& run) {
 
 void check_option_combinations(const LapOptions& o) {
     const std::pair<bool, const char*> pending[] = {
-        {!o.output_image.empty(), "-output_image"},
         {o.method != "laplacian", "-method"},
     };
     for (const auto& [given, flag] : pending) {
@@ -275,6 +275,9 @@ void check_option_combinations(const LapOptions& o) {
             "-dump_matrices writes the least-squares deformation's matrices: give -anchor "
             "(without -hard)");
     }
+    check_image_options(o);
+    if (o.image_size && o.output_image.empty())
+        fail("-image_size needs -output_image");
     if (o.param_edge && o.parameterize.empty())
         fail("-param_edge needs -parameterize file");
     if (o.param_edge && o.param_method != "seed")
@@ -339,6 +342,8 @@ void run_steps(BatchRun& run) {
             write_mesh(run.mesh, run.options.output_mesh, with_uv ? &run.uv : nullptr);
         });
     }
+    if (!o.output_image.empty())
+        render_image_step(run);
 }
 
 }  // namespace lapedit::lap
