@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <vector>
 
 #include "engine/geometry/curvature.h"
 #include "engine/geometry/exceptions.h"
@@ -83,6 +84,24 @@ std::pair<double, double> finite_range(const VectorXd& values) {
     return {lo, hi};
 }
 
+std::pair<double, double> quantile_range(const VectorXd& values, double fraction) {
+    std::vector<double> finite;
+    for (const double x : values)
+        if (std::isfinite(x))
+            finite.push_back(x);
+    if (finite.empty())
+        return finite_range(values);
+    std::sort(finite.begin(), finite.end());
+    const auto rank = [&](double q) {
+        const double r = std::round(q * static_cast<double>(finite.size() - 1));
+        return finite[static_cast<size_t>(r)];
+    };
+    const double lo = rank(fraction), hi = rank(1.0 - fraction);
+    if (!(lo < hi))
+        return finite_range(values);
+    return {lo, hi};
+}
+
 #ifdef LAPEDIT_HAVE_RENDER
 
 void render_image_step(BatchRun& run) {
@@ -122,7 +141,9 @@ void render_image_step(BatchRun& run) {
                 content == ImageContent::Function
                     ? run.function
                     : run.time("mean curvature (image)", [&] { return mean_curvature(run.mesh); });
-            const auto [lo, hi] = finite_range(field);
+            // A few creases would take the whole map of the curvature: quantiles for it.
+            const auto [lo, hi] = content == ImageContent::Function ? finite_range(field)
+                                                                    : quantile_range(field, 0.02);
             view.color_source = SurfaceColor::ScalarField;
             view.colormap = content == ImageContent::Function && o.draw_reds ? Colormap::Reds
                                                                              : Colormap::Rainbow;

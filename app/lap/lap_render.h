@@ -3,7 +3,8 @@
 //! \file `lap ... -output_image file.png`: renders the result of the steps headlessly (EGL
 //! surfaceless, no display server) with the seed's display flags: -membraneColor, the
 //! (interpolated) -input_function through the three-channel or -drawReds colormap, -curvature,
-//! -textureMapping / -parameterize uvs, else the shaded surface.
+//! -textureMapping / -parameterize uvs, else the shaded surface. The input function's range is
+//! the min/max of its finite values; the curvature's is its 2%..98% quantile range.
 
 #include "app/lap/lap_options.h"
 #include "app/lap/lap_steps.h"
@@ -32,6 +33,11 @@ ImageContent image_content(const BatchRun& run);
 //! The field range shown for `values`: min and max of the finite entries (a constant field
 //! gets a range of width 1 around its value; no finite entry gives [0, 1]).
 std::pair<double, double> finite_range(const VectorXd& values);
+
+//! A robust range for `values`: the `fraction` and 1 - `fraction` quantiles of the finite
+//! entries (nearest rank), so a few outliers (curvature spikes at creases) do not take the whole
+//! colormap; falls back to finite_range when they coincide.
+std::pair<double, double> quantile_range(const VectorXd& values, double fraction);
 
 //! Renders run.mesh as image_content(run) says, fitted to the mesh, and queues the PNG in
 //! run.writes (written only if every step succeeded).

@@ -69,6 +69,23 @@ std::string write_end_values(const std::string& dir) {
 
 }  // namespace
 
+TEST(LapImage, field_ranges_come_from_the_finite_values) {
+    const double nan = std::nan("");
+    VectorXd f(5);
+    f << nan, 3.0, -1.0, nan, 2.0;
+    EXPECT_EQ(finite_range(f), std::make_pair(-1.0, 3.0));
+    EXPECT_EQ(finite_range(VectorXd::Constant(3, 2.0)), std::make_pair(1.5, 2.5));
+    EXPECT_EQ(finite_range(VectorXd::Constant(3, nan)), std::make_pair(0.0, 1.0));
+    // 0..100 plus one outlier: the 2% quantiles are 2 and 98, whatever the outlier.
+    VectorXd g(102);
+    for (int i = 0; i <= 100; ++i)
+        g[i] = i;
+    g[101] = 1e6;
+    const auto [lo, hi] = quantile_range(g, 0.02);
+    EXPECT_NEAR(lo, 2.0, 1.0);
+    EXPECT_NEAR(hi, 99.0, 1.0);
+}
+
 TEST(LapImage, bad_combinations_are_refused_with_the_flag_named) {
     const std::string dir = test::temp_dir();
     const std::string mesh = write_strip(dir);
