@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iomanip>
 
+#include "app/lap/lap_render.h"
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/curvature.h"
@@ -297,18 +298,14 @@ void texture_mapping(BatchRun& run) {
 }  // namespace
 
 void check_option_combinations(const LapOptions& o) {
-    const std::pair<bool, const char*> pending[] = {
-        {!o.output_image.empty(), "-output_image"},
-    };
-    for (const auto& [given, flag] : pending) {
-        if (given)
-            fail(std::string(flag) + " is recognised but not implemented yet");
-    }
     if (!o.dump_matrices.empty() && (o.anchors.empty() || o.hard)) {
         fail(
             "-dump_matrices writes the least-squares deformation's matrices: give -anchor "
             "(without -hard)");
     }
+    check_image_options(o);
+    if (o.image_size && o.output_image.empty())
+        fail("-image_size needs -output_image");
     if (o.param_edge && o.parameterize.empty())
         fail("-param_edge needs -parameterize file");
     if (o.param_edge && o.param_method != "seed")
@@ -375,6 +372,8 @@ void run_steps(BatchRun& run) {
             write_mesh(run.mesh, run.options.output_mesh, with_uv ? &run.uv : nullptr);
         });
     }
+    if (!o.output_image.empty())
+        render_image_step(run);
 }
 
 }  // namespace lapedit::lap
