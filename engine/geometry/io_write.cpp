@@ -52,6 +52,18 @@ void write_text(std::ostream& out, const std::string& text, const char* who) {
         throw IOException(std::string(who) + ": writing to the stream failed");
 }
 
+// "3 a b c" lines: the face format OFF and PLY share.
+void append_counted_faces(std::string& out, const MatrixXi& F) {
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        out += '3';
+        for (int k = 0; k < 3; ++k) {
+            out += ' ';
+            append_number(out, std::int64_t{F(f, k)});
+        }
+        out += '\n';
+    }
+}
+
 }  // namespace
 
 std::string off_text(const Mesh& mesh) {
@@ -61,15 +73,7 @@ std::string off_text(const Mesh& mesh) {
     append_number(out, std::int64_t{mesh.num_faces()});
     out += " 0\n";
     append_vertices(out, "", mesh.positions());
-    const MatrixXi& F = mesh.faces();
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-        out += '3';
-        for (int k = 0; k < 3; ++k) {
-            out += ' ';
-            append_number(out, std::int64_t{F(f, k)});
-        }
-        out += '\n';
-    }
+    append_counted_faces(out, mesh.faces());
     return out;
 }
 
@@ -104,15 +108,7 @@ std::string ply_text(const Mesh& mesh) {
     append_number(out, std::int64_t{mesh.num_faces()});
     out += "\nproperty list uchar int vertex_indices\nend_header\n";
     append_vertices(out, "", mesh.positions());
-    const MatrixXi& F = mesh.faces();
-    for (Eigen::Index f = 0; f < F.rows(); ++f) {
-        out += '3';
-        for (int k = 0; k < 3; ++k) {
-            out += ' ';
-            append_number(out, std::int64_t{F(f, k)});
-        }
-        out += '\n';
-    }
+    append_counted_faces(out, mesh.faces());
     return out;
 }
 

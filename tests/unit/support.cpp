@@ -1,9 +1,13 @@
 #include "tests/unit/support.h"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "app/lap/lap_batch.h"
 
 namespace lapedit::test {
 
@@ -39,6 +43,15 @@ std::string cgal_mesh_path(const std::string& name) {
 
 std::string source_path(const std::string& relative) {
     return (std::filesystem::path(LAPEDIT_SOURCE_DIR) / relative).string();
+}
+
+LapRun lap_cli(const std::vector<std::string>& args) {
+    // Headless means no display server at all.
+    unsetenv("DISPLAY");
+    unsetenv("WAYLAND_DISPLAY");
+    std::ostringstream out, err;
+    const int code = lap::lap_main(args, out, err);
+    return {code, out.str(), err.str()};
 }
 
 }  // namespace lapedit::test

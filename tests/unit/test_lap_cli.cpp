@@ -16,16 +16,8 @@ using namespace lapedit::lap;
 
 namespace {
 
-struct LapRun {
-    int code;
-    std::string out, err;
-};
-
-LapRun lap_cli(const std::vector<std::string>& args) {
-    std::ostringstream out, err;
-    const int code = lap_main(args, out, err);
-    return {code, out.str(), err.str()};
-}
+using test::lap_cli;
+using test::LapRun;
 
 std::string parse_error(const std::vector<std::string>& args) {
     try {

@@ -29,19 +29,8 @@ using namespace lapedit::lap;
 
 namespace {
 
-struct LapRun {
-    int code;
-    std::string out, err;
-};
-
-LapRun lap_cli(const std::vector<std::string>& args) {
-    // Headless means no display server at all.
-    unsetenv("DISPLAY");
-    unsetenv("WAYLAND_DISPLAY");
-    std::ostringstream out, err;
-    const int code = lap_main(args, out, err);
-    return {code, out.str(), err.str()};
-}
+using test::lap_cli;
+using test::LapRun;
 
 // A 4 by 1 strip in the z = 0 plane, 21 by 5 vertices: vertex (i, j) = (i / 5, j / 4, 0).
 constexpr int kNx = 20, kNy = 4;
