@@ -9,7 +9,8 @@ set(LAPEDIT_CGAL_MESHES ${PROJECT_BINARY_DIR}/cgal-data/data/meshes)
 file(GLOB LAPEDIT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 foreach(src ${LAPEDIT_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/unit/support.cpp)
+  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/unit/support.cpp
+                         ${CMAKE_CURRENT_SOURCE_DIR}/unit/lap_runner.cpp)
   target_link_libraries(${name} PRIVATE lapedit::geometry lapedit::edit lapedit_cli GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE

@@ -45,13 +45,4 @@ std::string source_path(const std::string& relative) {
     return (std::filesystem::path(LAPEDIT_SOURCE_DIR) / relative).string();
 }
 
-LapRun lap_cli(const std::vector<std::string>& args) {
-    // Headless means no display server at all.
-    unsetenv("DISPLAY");
-    unsetenv("WAYLAND_DISPLAY");
-    std::ostringstream out, err;
-    const int code = lap::lap_main(args, out, err);
-    return {code, out.str(), err.str()};
-}
-
 }  // namespace lapedit::test

@@ -3,7 +3,6 @@
 //! \file Helpers shared by the unit tests: temporary files and the libcgal-demo meshes.
 
 #include <string>
-#include <vector>
 
 #include "engine/geometry/mesh.h"
 
@@ -21,14 +20,5 @@ std::string cgal_mesh_path(const std::string& name);
 
 //! Path of a file under the source tree, e.g. source_path("assets/meshes/bar.off").
 std::string source_path(const std::string& relative);
-
-//! What `lap` printed and returned.
-struct LapRun {
-    int code;
-    std::string out, err;
-};
-
-//! Runs `lap` in-process with these arguments, headless (DISPLAY unset).
-LapRun lap_cli(const std::vector<std::string>& args);
 
 }  // namespace lapedit::test

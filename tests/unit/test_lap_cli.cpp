@@ -9,6 +9,7 @@
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
+#include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

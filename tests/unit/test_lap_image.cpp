@@ -16,6 +16,7 @@
 #include "engine/geometry/field_io.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
+#include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 
 #ifdef LAPEDIT_HAVE_RENDER
