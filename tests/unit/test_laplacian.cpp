@@ -396,9 +396,22 @@ TEST(Laplacian, dirichlet_energy_of_z_on_the_unit_sphere) {
     EXPECT_NEAR(energy, 4.0 * M_PI / 3.0, 0.01 * 4.0 * M_PI / 3.0);
     RecordProperty("dirichlet_energy_relative_error",
                    std::to_string(std::abs(energy / (4.0 * M_PI / 3.0) - 1.0)));
-    // x, y and z together: ∫|∇x|² + |∇y|² + |∇z|² = ∫ 2 dA = 8π.
+    // x, y and z together: ∫|∇x|² + |∇y|² + |∇z|² = ∫ 2 dA = 8π. On a triangle the gradients
+    // of the coordinates form the projection onto its plane (trace 2), so on any mesh
+    // trace(Vᵀ(D − W)V) is exactly twice the total area.
     const double all = (m.positions().transpose() * symmetric_laplacian(m) * m.positions()).trace();
     EXPECT_NEAR(all, 8.0 * M_PI, 0.01 * 8.0 * M_PI);
+    Mesh t = torus(20, 9);
+    MatrixXd V = t.positions();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    for (int i = 0; i < V.rows(); ++i) {
+        for (int k = 0; k < 3; ++k)
+            V(i, k) += u(rng);
+    }
+    t.set_positions(V);
+    const double trace = (V.transpose() * symmetric_laplacian(t) * V).trace();
+    EXPECT_NEAR(trace, 2.0 * reference_total_area(t), 1e-12 * trace);
 }
 
 TEST(Laplacian, clamp_raises_negative_cotangent_weights_only) {
