@@ -1,6 +1,5 @@
 #include "engine/geometry/field_io.h"
 
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -10,6 +9,7 @@
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
+#include "engine/geometry/io_detail.h"
 
 namespace lapedit {
 namespace {
@@ -49,9 +49,7 @@ double parse_value(const std::string& token, const std::string& path, int line, 
         return std::numeric_limits<double>::quiet_NaN();
     }
     double value = 0;
-    const char* end = token.data() + token.size();
-    const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-    if (ec != std::errc() || ptr != end || std::isinf(value)) {
+    if (!io_detail::parse_double(token, value) || std::isinf(value)) {
         throw IOException(std::string(who) + ": " + path + ":" + std::to_string(line) +
                           ": expected a number, got \"" + token + "\"");
     }
