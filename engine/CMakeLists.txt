@@ -3,5 +3,5 @@ add_subdirectory(geometry)
 add_subdirectory(render)
 add_subdirectory(edit)
 if(LAPEDIT_BUILD_GUI)
-  # engine/render arrives with the editor (see docs/architecture.md).
+  add_subdirectory(edit/scene)
 endif()

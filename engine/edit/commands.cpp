@@ -419,6 +419,7 @@ CommandEffects camera(const Args& a, const Mesh&, Document& doc) {
         a.fail("\"distance\" must be positive");
     c.yaw = a.number("yaw", c.yaw);
     c.pitch = a.number("pitch", c.pitch);
+    c.roll = a.number("roll", c.roll);
     c.fov = a.number("fov", c.fov);
     if (!(c.fov > 1 && c.fov < 179))
         a.fail("\"fov\" must be in (1, 179) degrees");
@@ -546,6 +547,7 @@ json camera_to_json(const CameraState& c) {
             {"distance", c.distance},
             {"yaw", c.yaw},
             {"pitch", c.pitch},
+            {"roll", c.roll},
             {"fov", c.fov}};
 }
 

@@ -24,7 +24,8 @@ struct JobOutput {
     std::shared_ptr<const MatrixXd> positions, normals, uv;
     std::shared_ptr<const MatrixXi> uv_faces;
     std::vector<int> fixed;
-    std::shared_ptr<const VectorXd> field;
+    std::shared_ptr<const VectorXd> field, eigenvalues;
+    std::shared_ptr<const DistortionReport> distortion;
     std::string error;
 };
 
@@ -158,6 +159,7 @@ JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command&
     out.kind = JobOutput::Kind::Parameterization;
     out.uv = std::make_shared<MatrixXd>(r.uv);
     out.uv_faces = std::make_shared<MatrixXi>(r.faces);
+    out.distortion = std::make_shared<DistortionReport>(parameterization_distortion(mesh, r));
     return out;
 }
 
@@ -165,6 +167,7 @@ JobOutput field_job(const Mesh& rest, const Document& doc) {
     const Mesh mesh = with_positions(rest, doc);
     const FieldSettings& f = doc.field;
     VectorXd values;
+    std::shared_ptr<const VectorXd> eigenvalues;
     switch (f.kind) {
         case FieldKind::None:
             break;
@@ -187,7 +190,9 @@ JobOutput field_job(const Mesh& rest, const Document& doc) {
             s.weights.weights = doc.deform.weights;
             s.generalized = true;
             s.count = std::min(mesh.num_vertices(), std::max(f.eigen_index + 1, 10));
-            values = laplacian_eigenpairs(mesh, s).vectors.col(f.eigen_index);
+            const SpectralResult spectrum = laplacian_eigenpairs(mesh, s);
+            values = spectrum.vectors.col(f.eigen_index);
+            eigenvalues = std::make_shared<VectorXd>(spectrum.values);
             break;
         }
         case FieldKind::Distortion:
@@ -210,6 +215,7 @@ JobOutput field_job(const Mesh& rest, const Document& doc) {
     out.kind = JobOutput::Kind::Field;
     if (values.size())
         out.field = std::make_shared<VectorXd>(std::move(values));
+    out.eigenvalues = std::move(eigenvalues);
     return out;
 }
 
@@ -237,13 +243,16 @@ void Editor::execute(const Command& command) {
     undo_.push_back(std::move(present_));
     redo_.clear();
     present_ = std::move(next);
+    ++revision_;
     start_work(command, effects);
 }
 
 void Editor::start_work(const Command& command, const CommandEffects& effects) {
     Document& doc = present_.doc;
-    if (effects.reset_positions)
+    if (effects.reset_positions) {
         preview_.reset();
+        preview_normals_.reset();
+    }
     if (effects.solve && !doc.anchors.empty()) {
         auto initial =
             doc.positions ? doc.positions : std::make_shared<const MatrixXd>(rest_->positions());
@@ -276,6 +285,8 @@ bool Editor::undo() {
     present_ = std::move(undo_.back());
     undo_.pop_back();
     preview_.reset();
+    preview_normals_.reset();
+    ++revision_;
     return true;
 }
 
@@ -286,6 +297,8 @@ bool Editor::redo() {
     present_ = std::move(redo_.back());
     redo_.pop_back();
     preview_.reset();
+    preview_normals_.reset();
+    ++revision_;
     return true;
 }
 
@@ -328,6 +341,11 @@ bool Editor::poll() {
         e->doc.normals = std::make_shared<const MatrixXd>(r->normals);
         if (e == &present_) {
             changed = true;
+            // The committed result replaces the drag preview that led to it.
+            if (r->seq > preview_seq_) {
+                preview_.reset();
+                preview_normals_.reset();
+            }
             if (present_.doc.field.kind == FieldKind::MeanCurvature ||
                 present_.doc.field.kind == FieldKind::NaiveCurvature) {
                 post_field();
@@ -335,8 +353,11 @@ bool Editor::poll() {
         }
     }
     if (auto p = solver_.take_newer(preview_seq_ ? preview_seq_ - 1 : ~0ull)) {
-        if (!p->commit && p->seq == preview_seq_ && p->error.empty()) {
+        // A preview older than the last commit is stale even if it finished later.
+        if (!p->commit && p->seq == preview_seq_ && preview_seq_ > last_posted_ &&
+            p->error.empty()) {
             preview_ = std::make_shared<const MatrixXd>(p->positions);
+            preview_normals_ = std::make_shared<const MatrixXd>(p->normals);
             changed = true;
         }
     }
@@ -358,8 +379,11 @@ bool Editor::poll() {
         } else if (out.kind == JobOutput::Kind::Parameterization) {
             d.uv = out.uv;
             d.uv_faces = out.uv_faces;
+            d.distortion = out.distortion;
         } else {
             d.field_values = out.field;
+            if (out.eigenvalues)
+                d.eigenvalues = out.eigenvalues;
         }
         changed |= e == &present_;
     }
@@ -380,6 +404,27 @@ const MatrixXd& Editor::display_positions() const {
     if (preview_)
         return *preview_;
     return present_.doc.positions ? *present_.doc.positions : rest_->positions();
+}
+
+std::shared_ptr<const MatrixXd> Editor::display_positions_shared() const {
+    return preview_ ? preview_ : present_.doc.positions;
+}
+
+std::shared_ptr<const MatrixXd> Editor::display_normals_shared() const {
+    return preview_ ? preview_normals_ : present_.doc.normals;
+}
+
+bool Editor::busy() const {
+    const auto pending = [](const Entry& e) { return e.solve_seq || e.job_seq || e.field_seq; };
+    if (pending(present_))
+        return true;
+    for (const auto* stack : {&undo_, &redo_}) {
+        for (const Entry& e : *stack) {
+            if (pending(e))
+                return true;
+        }
+    }
+    return false;
 }
 
 std::vector<Command> Editor::commands() const {

@@ -50,6 +50,16 @@ public:
 
     //! Positions to draw (the newest preview while dragging, else the document's).
     const MatrixXd& display_positions() const;
+    //! The same as shared arrays with their normals (computed off the UI thread); null means
+    //! the rest pose. A new result is a new pointer, so a renderer uploads on pointer change.
+    std::shared_ptr<const MatrixXd> display_positions_shared() const;
+    std::shared_ptr<const MatrixXd> display_normals_shared() const;
+    //! Whether a drag preview is showing (positions differ from the document's).
+    bool previewing() const { return preview_ != nullptr; }
+    //! Background work still to arrive: solves, membranes, parameterizations, fields.
+    bool busy() const;
+    //! Counts every change of the timeline (execute, undo, redo): autosave and "unsaved" marks.
+    uint64_t revision() const { return revision_; }
 
     //! The commands of the current timeline (what a saved session holds).
     std::vector<Command> commands() const;
@@ -84,9 +94,10 @@ private:
     std::vector<Entry> undo_, redo_;
     SolveService solver_;
     std::unique_ptr<JobRunner> jobs_;
-    std::shared_ptr<const MatrixXd> preview_;
+    std::shared_ptr<const MatrixXd> preview_, preview_normals_;
     uint64_t preview_seq_ = 0;
     uint64_t last_posted_ = 0;
+    uint64_t revision_ = 0;
     std::string error_;
     std::vector<Command> screenshots_;
     double last_prepare_ms_ = 0, last_solve_ms_ = 0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/geometry/distortion.h"
 #include "engine/geometry/laplacian.h"
 
 namespace lapedit {
@@ -67,9 +68,9 @@ struct ViewSettings {
 struct CameraState {
     Vector3d target = Vector3d::Zero();
     double distance = 3.0;
-    double yaw = 0, pitch = 0;
-    double fov = 45.0;    //!< vertical, degrees
-    bool fitted = false;  //!< false: frame the mesh when first drawn
+    double yaw = 0, pitch = 0, roll = 0;  //!< degrees: about +y, then the camera's x, then z
+    double fov = 45.0;                    //!< vertical, degrees
+    bool fitted = false;                  //!< false: frame the mesh when first drawn
 };
 
 //! Everything a Command changes. Copied for undo (the heavy arrays are shared).
@@ -89,8 +90,12 @@ struct Document {
     std::shared_ptr<const MatrixXi> uv_faces;
     //! Vertices the last membrane held fixed (drawn red, the rest yellow).
     std::vector<int> membrane_fixed;
+    //! How much the last parameterization distorts (flips, angle and area distortion).
+    std::shared_ptr<const DistortionReport> distortion;
     //! The field being shown, #V; null when none or not computed yet.
     std::shared_ptr<const VectorXd> field_values;
+    //! Eigenvalues computed with the last eigenvector field (ascending), for the spectrum plot.
+    std::shared_ptr<const VectorXd> eigenvalues;
 
     //! Index into anchors of the anchor on `vertex`, or -1.
     int find_anchor(int vertex) const;
