@@ -221,9 +221,10 @@ JobOutput field_job(const Mesh& rest, const Document& doc) {
 
 }  // namespace
 
-Editor::Editor(Mesh rest, DeformSettings settings)
+Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> camera)
     : rest_(std::make_shared<const Mesh>(std::move(rest))),
       initial_settings_(settings),
+      initial_camera_(camera),
       solver_(make_deformer_factory(rest_),
               [rest = rest_](const MatrixXd& V) {
                   Mesh m = *rest;
@@ -232,6 +233,8 @@ Editor::Editor(Mesh rest, DeformSettings settings)
               }),
       jobs_(std::make_unique<JobRunner>()) {
     present_.doc.deform = settings;
+    if (camera)
+        present_.doc.camera = *camera;
 }
 
 Editor::~Editor() = default;

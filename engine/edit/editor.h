@@ -10,6 +10,7 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,8 @@ class JobRunner;
 class Editor {
 public:
     //! \param settings the deformation settings at the start (a session's "settings").
-    Editor(Mesh rest, DeformSettings settings = {});
+    //! \param camera the camera at the start (a session's "camera"); unset = frame the mesh.
+    Editor(Mesh rest, DeformSettings settings = {}, std::optional<CameraState> camera = {});
     ~Editor();
     Editor(const Editor&) = delete;
     Editor& operator=(const Editor&) = delete;
@@ -64,6 +66,7 @@ public:
     //! The commands of the current timeline (what a saved session holds).
     std::vector<Command> commands() const;
     const DeformSettings& initial_settings() const { return initial_settings_; }
+    const std::optional<CameraState>& initial_camera() const { return initial_camera_; }
 
     //! Errors of background work since the last call ("" when none).
     std::string take_error();
@@ -90,6 +93,7 @@ private:
 
     std::shared_ptr<const Mesh> rest_;
     DeformSettings initial_settings_;
+    std::optional<CameraState> initial_camera_;
     Entry present_;
     std::vector<Entry> undo_, redo_;
     SolveService solver_;

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/edit/editor.h"
 #include "engine/edit/sha256.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
@@ -151,6 +152,18 @@ void validate_session_commands(const Session& session, const Mesh& mesh) {
             throw InvalidInputException("command " + std::to_string(i) + ": " + e.what());
         }
     }
+}
+
+Session record_session(const Editor& editor, const MeshReference& mesh) {
+    Session s;
+    s.mesh = mesh;
+    s.settings = editor.initial_settings();
+    if (editor.initial_camera()) {
+        s.camera = *editor.initial_camera();
+        s.has_camera = true;
+    }
+    s.commands = editor.commands();
+    return s;
 }
 
 }  // namespace lapedit

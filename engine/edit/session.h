@@ -38,6 +38,12 @@ nlohmann::json session_to_json(const Session& session);
 //! refused), settings, camera, commands[i] not an object or of unknown type.
 Session session_from_json(const nlohmann::json& json);
 
+class Editor;
+
+//! The session an editor has recorded so far: its initial settings and camera and the
+//! commands of its current timeline (what undo has not taken back), on the mesh `mesh`.
+Session record_session(const Editor& editor, const MeshReference& mesh);
+
 //! Writes the session through a temporary file and a rename.
 void save_session(const Session& session, const std::string& path);
 

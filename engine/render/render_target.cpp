@@ -136,10 +136,14 @@ Image RenderTarget::read_pixels() const {
 }
 
 void RenderTarget::blit_to_default_framebuffer(int width, int height) const {
+    blit_to_default_framebuffer(0, 0, width, height);
+}
+
+void RenderTarget::blit_to_default_framebuffer(int x, int y, int width, int height) const {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
     const bool same = width == width_ && height == height_;
-    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width, height, GL_COLOR_BUFFER_BIT,
+    glBlitFramebuffer(0, 0, width_, height_, x, y, x + width, y + height, GL_COLOR_BUFFER_BIT,
                       same ? GL_NEAREST : GL_LINEAR);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }

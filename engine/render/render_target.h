@@ -35,6 +35,8 @@ public:
     //! Copies the resolved image into the default framebuffer (a window's back buffer) of the
     //! given size, scaling if it differs.
     void blit_to_default_framebuffer(int width, int height) const;
+    //! The same into the rectangle at (x, y) (pixels from the bottom-left, GL's convention).
+    void blit_to_default_framebuffer(int x, int y, int width, int height) const;
 
 private:
     void allocate();

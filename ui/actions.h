@@ -1,0 +1,43 @@
+#pragma once
+
+//! \file What the UI asks for in one frame. Panels and tools only fill this; the app executes
+//! it after the frame is built (commands through Editor::execute, files through the session
+//! code), so no panel touches a solver, a file or GL.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/edit/commands.h"
+
+namespace lapedit::ui {
+
+//! A drag in progress: solve for this handle at this target without committing.
+struct PreviewMove {
+    int vertex = -1;
+    Vector3d target = Vector3d::Zero();
+};
+
+struct UiActions {
+    //! Executed in order; each becomes one undo step and one entry of the session.
+    std::vector<Command> commands;
+    std::optional<PreviewMove> preview;
+    bool undo = false;
+    bool redo = false;
+
+    std::optional<std::string> open_mesh;     //!< replace the mesh (a new, empty session)
+    std::optional<std::string> save_mesh;     //!< write the displayed positions
+    std::optional<std::string> open_session;  //!< load and replay a session (undo intact)
+    std::optional<std::string> save_session;  //!< write the session atomically
+    //! Write a screenshot of the scene (no panels) to this PNG path, and mark it in the
+    //! session with a `screenshot` command.
+    std::optional<std::string> screenshot;
+    bool restore_recovery = false;  //!< accept the offered recovery file
+    bool discard_recovery = false;  //!< decline it (the file is removed)
+    bool quit = false;
+
+    //! Shorthand for commands.push_back.
+    void emit(Command command) { commands.push_back(std::move(command)); }
+};
+
+}  // namespace lapedit::ui

@@ -1,0 +1,9 @@
+#include <imgui.h>
+
+#include "ui/panels/panels.h"
+
+namespace lapedit::ui {
+
+void deformation_panel(const EditorView&, UiState&, UiActions&) {}
+
+}  // namespace lapedit::ui

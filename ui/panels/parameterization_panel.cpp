@@ -1,0 +1,9 @@
+#include <imgui.h>
+
+#include "ui/panels/panels.h"
+
+namespace lapedit::ui {
+
+void parameterization_panel(const EditorView&, UiState&, UiActions&) {}
+
+}  // namespace lapedit::ui
