@@ -16,6 +16,18 @@ target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
 
 add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp)
 target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit)
+# The editor window: EditorApp (window-system independent, also driven by headless tests) and
+# the GLFW main loop.
+if(TARGET lapedit_ui)
+  find_package(glfw3 3.3 REQUIRED)
+  add_library(lapedit_app STATIC lapedit/editor_app.cpp lapedit/gui_main.cpp)
+  target_include_directories(lapedit_app PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(lapedit_app PUBLIC lapedit::ui PRIVATE glfw)
+  target_compile_definitions(lapedit_app PRIVATE LAPEDIT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+  target_compile_options(lapedit_app PRIVATE ${LAPEDIT_WARNINGS})
+  target_link_libraries(lapedit PRIVATE lapedit_app)
+  target_compile_definitions(lapedit PRIVATE LAPEDIT_HAVE_GUI)
+endif()
 target_compile_definitions(lapedit PRIVATE LAPEDIT_VERSION="${PROJECT_VERSION}")
 target_compile_options(lapedit PRIVATE ${LAPEDIT_WARNINGS})
 

@@ -1,10 +1,14 @@
-// lapedit: the editor executable. Subcommands grow with the editor (docs/cli.md); today:
-// version, usage and `generate`, which writes the meshes the project ships in assets/.
+// lapedit: the editor executable (docs/cli.md). Without a subcommand it opens the editor window
+// on a mesh or a session; `replay` runs sessions headlessly; `generate` writes the meshes the
+// project ships in assets/.
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "app/lapedit/replay.h"
+#ifdef LAPEDIT_HAVE_GUI
+#include "app/lapedit/gui_main.h"
+#endif
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
@@ -12,12 +16,14 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: lapedit [--version | --help]\n"
+    "usage: lapedit [mesh.{off,obj,ply,stl} | session.json [--force]] [--window-shot=PNG]\n"
+    "       (opens the editor; --window-shot writes the window once idle and quits)\n"
+    "       lapedit --version | --help\n"
     "       lapedit generate sphere|cube|torus|bar|grid OUT.{off,obj,ply} [resolution]\n"
     "       lapedit replay session.json [more.json ...] --out DIR [--force]\n"
     "\n"
-    "The interactive editor arrives with the editor milestone; until then use `lap -batch`\n"
-    "(lap -help lists its options).\n";
+    "Without a file the editor opens on the bar of assets/meshes. The controls are in the\n"
+    "editor's help window (H) and docs/editor.md.\n";
 
 int generate(const std::vector<std::string>& args) {
     if (args.size() < 2 || args.size() > 3) {
@@ -47,12 +53,43 @@ int generate(const std::vector<std::string>& args) {
     return 0;
 }
 
+int open_editor(const std::vector<std::string>& args) {
+#ifdef LAPEDIT_HAVE_GUI
+    lapedit::AppOptions options;
+    for (const std::string& a : args) {
+        if (a == "--force") {
+            options.force = true;
+        } else if (a.rfind("--window-shot=", 0) == 0) {
+            options.window_shot = a.substr(14);
+        } else if (a.size() > 5 && a.substr(a.size() - 5) == ".json") {
+            options.session_path = a;
+        } else if (options.mesh_path.empty()) {
+            options.mesh_path = a;
+        } else {
+            std::cerr << "lapedit: one mesh or session at a time\n" << kUsage;
+            return 2;
+        }
+    }
+    return lapedit::run_editor_window(std::move(options));
+#else
+    (void)args;
+    std::cerr << "lapedit: this build has no editor window (configure with "
+                 "-DLAPEDIT_BUILD_GUI=ON)\n";
+    return 1;
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     try {
-        if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+        if (args.empty() ||
+            (args[0] != "generate" && args[0] != "replay" && args[0].rfind("--", 0) != 0) ||
+            args[0] == "--force" || args[0].rfind("--window-shot=", 0) == 0) {
+            return open_editor(args);
+        }
+        if (args[0] == "--help" || args[0] == "-h") {
             std::cout << "lapedit " << LAPEDIT_VERSION << ": interactive Laplacian mesh editor\n"
                       << kUsage;
             return 0;

@@ -68,9 +68,10 @@ struct ViewSettings {
 struct CameraState {
     Vector3d target = Vector3d::Zero();
     double distance = 3.0;
-    double yaw = 0, pitch = 0, roll = 0;  //!< degrees: about +y, then the camera's x, then z
-    double fov = 45.0;                    //!< vertical, degrees
-    bool fitted = false;                  //!< false: frame the mesh when first drawn
+    // A three-quarter view from above: an axis-aligned model shows three of its sides.
+    double yaw = 35, pitch = 20, roll = 0;  //!< degrees: about +y, then the camera's x, then z
+    double fov = 45.0;                      //!< vertical, degrees
+    bool fitted = false;                    //!< false: frame the mesh when first drawn
 };
 
 //! Everything a Command changes. Copied for undo (the heavy arrays are shared).

@@ -148,4 +148,28 @@ void RenderTarget::blit_to_default_framebuffer(int x, int y, int width, int heig
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+void clear_default_framebuffer(int width, int height, float r, float g, float b) {
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    glViewport(0, 0, width, height);
+    glClearColor(r, g, b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+}
+
+Image read_default_framebuffer(int width, int height) {
+    Image image(width, height);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+    // GL's rows go bottom-up; images go top-down.
+    const size_t row = static_cast<size_t>(width) * 4;
+    for (int y = 0; y < height / 2; ++y) {
+        std::swap_ranges(image.rgba.begin() + y * row, image.rgba.begin() + (y + 1) * row,
+                         image.rgba.begin() + (height - 1 - y) * row);
+    }
+    for (size_t i = 3; i < image.rgba.size(); i += 4)
+        image.rgba[i] = 255;  // the window is opaque whatever its alpha channel holds
+    return image;
+}
+
 }  // namespace lapedit

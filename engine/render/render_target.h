@@ -47,4 +47,12 @@ private:
     unsigned int resolve_fbo_ = 0, resolve_color_ = 0;
 };
 
+//! Binds the default framebuffer (a window's back buffer), sets the viewport to its size and
+//! clears it to the colour (straight RGB in [0, 1]), for a frame that blits into part of it.
+void clear_default_framebuffer(int width, int height, float r, float g, float b);
+
+//! The default framebuffer's back buffer (what a window will show after present), first row
+//! at the top: window screenshots including the UI.
+Image read_default_framebuffer(int width, int height);
+
 }  // namespace lapedit

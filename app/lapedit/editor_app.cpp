@@ -1,0 +1,405 @@
+#include "app/lapedit/editor_app.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+
+#include <imgui.h>
+#include <imgui_impl_opengl3.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/edit/sha256.h"
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/geodesic.h"
+#include "engine/geometry/io.h"
+#include "engine/geometry/shapes.h"
+#include "engine/render/image.h"
+#include "ui/editor_ui.h"
+
+namespace lapedit {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr size_t kMaxRecentFiles = 10;
+constexpr float kStatusBarHeight = 24.0f;
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+bool is_session_file(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    return ext == ".json";
+}
+
+double bounding_box_diagonal(const MatrixXd& V) {
+    if (V.rows() == 0)
+        return 1.0;
+    const double d = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+    return d > 0 ? d : 1.0;
+}
+
+}  // namespace
+
+fs::path default_state_dir() {
+    if (const char* dir = std::getenv("LAPEDIT_STATE_DIR"); dir && *dir)
+        return dir;
+    if (const char* xdg = std::getenv("XDG_STATE_HOME"); xdg && *xdg)
+        return fs::path(xdg) / "lapedit";
+    if (const char* home = std::getenv("HOME"); home && *home)
+        return fs::path(home) / ".local" / "state" / "lapedit";
+    return fs::temp_directory_path() / "lapedit";
+}
+
+//! A mesh and its editor, built completely before anything the person has is replaced.
+struct EditorApp::Opened {
+    std::unique_ptr<Editor> editor;
+    std::string sha256;
+};
+
+EditorApp::EditorApp(AppOptions options)
+    : options_(std::move(options)),
+      state_dir_(options_.state_dir.empty() ? default_state_dir() : options_.state_dir) {
+    renderer_ = std::make_unique<Renderer>();
+    load_recent();
+    if (!options_.session_path.empty()) {
+        if (!open_session(options_.session_path, options_.force))
+            throw InvalidInputException(ui_.status);
+    } else {
+        std::string path = options_.mesh_path;
+        if (path.empty()) {
+#ifdef LAPEDIT_ASSET_DIR
+            path = std::string(LAPEDIT_ASSET_DIR) + "/meshes/bar.off";
+            if (!fs::exists(path))
+                path.clear();
+#endif
+        }
+        if (path.empty()) {
+            // No file at all: a generated bar, so the editor always starts on something.
+            auto opened = std::make_unique<Opened>();
+            opened->editor = std::make_unique<Editor>(bar(24), options_.settings);
+            install(std::move(opened), "", "");
+        } else if (!open_mesh(path)) {
+            throw InvalidInputException(ui_.status);
+        }
+    }
+    for (const Command& c : options_.initial_commands)
+        execute(c);
+    saved_revision_ = editor_->revision();
+}
+
+EditorApp::~EditorApp() = default;
+
+void EditorApp::install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
+                        const std::string& session_path) {
+    // The scene refers to the editor: drop it first.
+    scene_.reset();
+    editor_ = std::move(opened->editor);
+    mesh_sha256_ = opened->sha256;
+    mesh_path_ = mesh_path;
+    session_path_ = session_path;
+    scene_ = std::make_unique<DocumentScene>(*editor_, *renderer_);
+    picker_ = Picker(editor_->rest());
+    picker_positions_.reset();
+    picker_fresh_ = true;
+    bbox_diagonal_ = bounding_box_diagonal(editor_->rest().positions());
+    ui_.camera_initialized = false;
+    ui_.selected_vertex = -1;
+    ui_.tools.drag = {};
+    saved_revision_ = editor_->revision();
+    if (!mesh_path.empty())
+        add_recent(session_path.empty() ? mesh_path : session_path);
+}
+
+bool EditorApp::open_mesh(const std::string& path) {
+    try {
+        auto opened = std::make_unique<Opened>();
+        Mesh mesh = read_mesh(path);
+        opened->sha256 = sha256_file(path);
+        opened->editor = std::make_unique<Editor>(std::move(mesh), options_.settings);
+        const int nv = opened->editor->rest().num_vertices();
+        install(std::move(opened), path, "");
+        ui_.status = "opened " + path + " (" + std::to_string(nv) + " vertices)";
+        return true;
+    } catch (const std::exception& e) {
+        ui_.status = std::string("could not open mesh: ") + e.what();
+        return false;
+    }
+}
+
+bool EditorApp::open_session(const std::string& path, bool force) {
+    try {
+        const Session session = load_session(path);
+        const std::string mesh_path = resolve_mesh_path(session, path);
+        Mesh mesh = read_mesh(mesh_path);
+        check_session_mesh(session, mesh, mesh_path, force);
+        validate_session_commands(session, mesh);
+        auto opened = std::make_unique<Opened>();
+        opened->sha256 = sha256_file(mesh_path);
+        std::optional<CameraState> camera;
+        if (session.has_camera)
+            camera = session.camera;
+        opened->editor = std::make_unique<Editor>(std::move(mesh), session.settings, camera);
+        // As `lapedit replay` does: each command runs to completion, so iterative methods
+        // start where the recording did, and every command is an undo step.
+        for (size_t i = 0; i < session.commands.size(); ++i) {
+            opened->editor->execute(session.commands[i]);
+            opened->editor->finish();
+            if (const std::string error = opened->editor->take_error(); !error.empty()) {
+                throw SolverException("command " + std::to_string(i) + ": " + error);
+            }
+        }
+        opened->editor->take_screenshot_requests();  // the session's marks are not re-shot
+        install(std::move(opened), mesh_path, path);
+        ui_.status = "opened session " + path + " (" + std::to_string(session.commands.size()) +
+                     " commands)";
+        return true;
+    } catch (const std::exception& e) {
+        ui_.status = std::string("could not open session: ") + e.what();
+        return false;
+    }
+}
+
+void EditorApp::record_camera() {
+    if (editor_->document().view.uv_view)
+        return;  // the uv view has its own camera
+    const CameraState now = camera_state_from(ui_.camera);
+    const CameraState& doc = editor_->document().camera;
+    const bool same = doc.fitted && (doc.target - now.target).norm() <= 1e-12 * bbox_diagonal_ &&
+                      std::abs(doc.distance - now.distance) <= 1e-12 * bbox_diagonal_ &&
+                      std::abs(doc.yaw - now.yaw) < 1e-9 &&
+                      std::abs(doc.pitch - now.pitch) < 1e-9 &&
+                      std::abs(doc.roll - now.roll) < 1e-9 && std::abs(doc.fov - now.fov) < 1e-9;
+    if (same)
+        return;
+    Command c = camera_to_json(now);
+    c["type"] = "camera";
+    execute(c);
+}
+
+bool EditorApp::save_session(const std::string& path) {
+    try {
+        record_camera();
+        MeshReference ref;
+        ref.path = mesh_path_;
+        if (!mesh_path_.empty()) {
+            // Relative to the session's folder when that is shorter to read and portable.
+            std::error_code ec;
+            const fs::path rel =
+                fs::relative(fs::absolute(mesh_path_), fs::absolute(path).parent_path(), ec);
+            if (!ec && !rel.empty())
+                ref.path = rel.string();
+        }
+        ref.vertices = editor_->rest().num_vertices();
+        ref.faces = editor_->rest().num_faces();
+        ref.sha256 = mesh_sha256_;
+        lapedit::save_session(record_session(*editor_, ref), path);
+        session_path_ = path;
+        saved_revision_ = editor_->revision();
+        add_recent(path);
+        ui_.status = "saved session " + path;
+        return true;
+    } catch (const std::exception& e) {
+        ui_.status = std::string("could not save session: ") + e.what();
+        return false;
+    }
+}
+
+bool EditorApp::screenshot(const std::string& path) {
+    try {
+        const std::string name = fs::path(path).filename().string();
+        record_camera();
+        const int w = std::max(16, ui_.camera.width()), h = std::max(16, ui_.camera.height());
+        Command c = {{"type", "screenshot"}, {"name", name}, {"width", w}, {"height", h}};
+        execute(c);
+        editor_->take_screenshot_requests();
+        scene_->sync();
+        ui::UiState& u = ui_;
+        SceneOverlay overlay;
+        overlay.selected_vertex = u.selected_vertex;
+        const Camera camera = editor_->document().view.uv_view ? scene_->camera(w, h) : ui_.camera;
+        write_png(path, renderer_->render_image(scene_->view_state(overlay), camera, w, h));
+        ui_.status = "wrote " + path;
+        return true;
+    } catch (const std::exception& e) {
+        ui_.status = std::string("screenshot failed: ") + e.what();
+        return false;
+    }
+}
+
+void EditorApp::execute(const Command& command) {
+    try {
+        editor_->execute(command);
+    } catch (const std::exception& e) {
+        ui_.status = e.what();
+    }
+}
+
+void EditorApp::apply(ui::UiActions& a) {
+    for (const Command& c : a.commands)
+        execute(c);
+    if (a.preview)
+        editor_->preview_move(a.preview->vertex, a.preview->target);
+    if (a.undo && !editor_->undo())
+        ui_.status = "nothing to undo";
+    if (a.redo && !editor_->redo())
+        ui_.status = "nothing to redo";
+    if (a.open_mesh)
+        open_mesh(*a.open_mesh);
+    if (a.open_session)
+        open_session(*a.open_session);
+    if (a.save_session)
+        save_session(*a.save_session);
+    if (a.save_mesh) {
+        try {
+            Mesh m = editor_->rest();
+            m.set_positions(editor_->display_positions());
+            write_mesh(m, *a.save_mesh);
+            ui_.status = "wrote " + *a.save_mesh;
+        } catch (const std::exception& e) {
+            ui_.status = std::string("could not save mesh: ") + e.what();
+        }
+    }
+    if (a.screenshot)
+        screenshot(*a.screenshot);
+    if (a.quit)
+        quit_ = true;
+}
+
+std::optional<PickHit> EditorApp::pick(double x, double y) {
+    if (editor_->document().view.uv_view)
+        return std::nullopt;
+    auto positions = editor_->display_positions_shared();
+    if (!picker_fresh_ || positions != picker_positions_) {
+        // Refit, not rebuild: the topology never changes while editing.
+        picker_.refit(editor_->display_positions());
+        picker_positions_ = positions;
+        picker_fresh_ = true;
+    }
+    return picker_.pick(ui_.camera.ray_through_pixel(x, y));
+}
+
+bool EditorApp::animating() const {
+    return editor_->busy() || editor_->previewing() || ui_.tools.drag.active ||
+           ui_.tools.camera_drag.mode != ui::CameraDrag::Mode::None ||
+           editor_->solve_status().phase != SolveStatus::Phase::Idle;
+}
+
+void EditorApp::frame(const FrameSize& size) {
+    const auto start = std::chrono::steady_clock::now();
+    if (dropped_) {
+        const std::string path = std::exchange(dropped_, std::nullopt).value();
+        is_session_file(path) ? open_session(path) : open_mesh(path);
+    }
+    editor_->poll();
+    if (const std::string error = editor_->take_error(); !error.empty())
+        ui_.status = error;
+
+    ImGui::NewFrame();
+    const float scale =
+        size.window_width > 0 ? float(size.framebuffer_width) / size.window_width : 1.0f;
+    const float top = ImGui::GetFrameHeight();  // the main menu bar
+    const float left = ui_.show_panels ? ui::kSidePanelWidth : 0.0f;
+    const float width = std::max(1.0f, size.window_width - left);
+    const float height = std::max(1.0f, size.window_height - top - kStatusBarHeight);
+    const int vw = std::max(1, int(width * scale)), vh = std::max(1, int(height * scale));
+    ui_.camera.set_viewport(vw, vh);
+    if (!ui_.camera_initialized) {
+        ui_.camera = document_camera(editor_->document(), editor_->rest().positions(), vw, vh);
+        ui_.camera_initialized = true;
+    }
+
+    ui::EditorView view{.editor = *editor_};
+    view.mesh_path = mesh_path_;
+    view.session_path = session_path_;
+    view.unsaved = unsaved();
+    view.frame_ms = last_frame_ms_;
+    view.viewport_x = left;
+    view.viewport_y = top;
+    view.viewport_width = vw;
+    view.viewport_height = vh;
+    view.pixel_scale = scale;
+    view.bbox_diagonal = bbox_diagonal_;
+    view.pick = [this](double x, double y) { return pick(x, y); };
+    view.geodesic_disk = [this](int vertex, double radius) {
+        return vertices_within(editor_->rest(), vertex, radius);
+    };
+    ui::UiActions actions;
+    ui::draw_editor_ui(view, ui_, actions);
+    ImGui::Render();
+    apply(actions);
+
+    scene_->sync();
+    clear_default_framebuffer(size.framebuffer_width, size.framebuffer_height, 0.18f, 0.19f, 0.21f);
+    const int x = int(left * scale);
+    const int y_top = int(top * scale);
+    draw_scene(x, size.framebuffer_height - y_top - vh, vw, vh);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    last_frame_ms_ = ms_since(start);
+}
+
+void EditorApp::draw_scene(int x, int y, int width, int height) {
+    const bool interactive =
+        options_.interactive_downscale &&
+        (ui_.tools.drag.active || ui_.tools.camera_drag.mode != ui::CameraDrag::Mode::None);
+    // While dragging: half resolution, no multisampling (llvmpipe draws 4x fewer samples).
+    const int w = interactive ? std::max(1, width / 2) : width;
+    const int h = interactive ? std::max(1, height / 2) : height;
+    auto& target = interactive ? fast_target_ : full_target_;
+    if (!target) {
+        target = std::make_unique<RenderTarget>(w, h, interactive ? 0 : 4);
+    } else {
+        target->resize(w, h);
+    }
+    SceneOverlay overlay;
+    overlay.selected_vertex = ui_.selected_vertex;
+    overlay.pixel_scale =
+        float(w) / std::max(1, ui_.camera.width()) * (ImGui::GetIO().DisplayFramebufferScale.x);
+    if (ui_.tools.drag.active && !ui_.tools.drag.placing) {
+        overlay.dragged_vertex = ui_.tools.drag.vertex;
+        overlay.dragged_target = ui_.tools.drag.target;
+    }
+    Camera camera = editor_->document().view.uv_view ? scene_->camera(w, h) : ui_.camera;
+    camera.set_viewport(w, h);
+    renderer_->draw(scene_->view_state(overlay), camera, *target);
+    target->blit_to_default_framebuffer(x, y, width, height);
+    last_target_ = target.get();
+}
+
+Image EditorApp::read_viewport() const {
+    return last_target_ ? last_target_->read_pixels() : Image();
+}
+
+void EditorApp::load_recent() {
+    std::ifstream in(state_dir_ / "recent.json");
+    if (!in)
+        return;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        for (const auto& p : j.at("files"))
+            ui_.recent_files.push_back(p.get<std::string>());
+    } catch (const std::exception&) {
+        ui_.recent_files.clear();  // a damaged list is not worth an error: start a new one
+    }
+}
+
+void EditorApp::add_recent(const std::string& path) {
+    std::error_code ec;
+    const std::string abs = fs::absolute(path, ec).lexically_normal().string();
+    auto& r = ui_.recent_files;
+    r.erase(std::remove(r.begin(), r.end(), abs), r.end());
+    r.insert(r.begin(), abs);
+    if (r.size() > kMaxRecentFiles)
+        r.resize(kMaxRecentFiles);
+    try {
+        fs::create_directories(state_dir_);
+        write_file_atomically((state_dir_ / "recent.json").string(),
+                              nlohmann::json{{"files", r}}.dump(2) + "\n");
+    } catch (const std::exception&) {
+        // Not being able to remember recent files must not stop the editor.
+    }
+}
+
+}  // namespace lapedit

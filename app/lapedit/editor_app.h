@@ -1,0 +1,125 @@
+#pragma once
+
+//! \file The interactive editor, independent of the window system: one Editor (the document,
+//! undo and background work), the Renderer and its DocumentScene, the UI state, and the frame
+//! function that builds the ImGui interface, executes what it asked for and draws. The GLFW
+//! main loop (gui_main.cpp) and the headless tests drive the same object.
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/edit/editor.h"
+#include "engine/edit/scene/document_scene.h"
+#include "engine/edit/session.h"
+#include "engine/render/picking.h"
+#include "engine/render/render_target.h"
+#include "engine/render/renderer.h"
+#include "ui/actions.h"
+#include "ui/ui_state.h"
+
+namespace lapedit {
+
+struct AppOptions {
+    std::string mesh_path;     //!< empty: the default scene (assets' bar, else a generated one)
+    std::string session_path;  //!< a session to open instead of a mesh
+    bool force = false;        //!< open a session whose mesh hash differs
+    DeformSettings settings;   //!< the settings a new mesh starts with
+    //! Executed after the mesh is open (e.g. `lap`'s anchors and display options).
+    std::vector<Command> initial_commands;
+    //! Recent files, recovery files. Empty: default_state_dir().
+    std::filesystem::path state_dir;
+    bool autosave = true;
+    //! While dragging, draw at half resolution without multisampling (llvmpipe needs it).
+    bool interactive_downscale = true;
+    //! Write a PNG of the whole window (panels included) once the editor is idle, then quit
+    //! (README screenshots, GUI smoke tests).
+    std::string window_shot;
+};
+
+//! $LAPEDIT_STATE_DIR, else $XDG_STATE_HOME/lapedit, else ~/.local/state/lapedit.
+std::filesystem::path default_state_dir();
+
+//! Sizes of one frame: the window in window units, its framebuffer in pixels.
+struct FrameSize {
+    int window_width = 1, window_height = 1;
+    int framebuffer_width = 1, framebuffer_height = 1;
+};
+
+class EditorApp {
+public:
+    //! Needs a current GL context and an ImGui context with its OpenGL3 backend initialized.
+    //! \throw Exception if the initial mesh or session cannot be opened.
+    explicit EditorApp(AppOptions options);
+    ~EditorApp();
+    EditorApp(const EditorApp&) = delete;
+    EditorApp& operator=(const EditorApp&) = delete;
+
+    //! One frame: ImGui::NewFrame (after the platform backend's NewFrame), the interface,
+    //! the actions it produced, the editor's finished results, the scene and ImGui drawn into
+    //! the default framebuffer. The caller presents.
+    void frame(const FrameSize& size);
+
+    //! Replaces the mesh (a new session); on failure nothing changes and the error is the
+    //! status line. Returns whether it opened.
+    bool open_mesh(const std::string& path);
+    //! Opens a session: validated completely, then replayed command by command (waiting for
+    //! each, as `lapedit replay` does) so the undo history is the session's.
+    bool open_session(const std::string& path, bool force = false);
+    //! Records the camera and writes the session atomically.
+    bool save_session(const std::string& path);
+    //! Writes a PNG of the scene at the viewport's size and marks it in the session.
+    bool screenshot(const std::string& path);
+
+    //! A mesh dropped on the window (opened at the next frame).
+    void request_open(const std::string& path) { dropped_ = path; }
+    bool quit_requested() const { return quit_; }
+    //! Something is moving (a drag, background work): keep drawing frames.
+    bool animating() const;
+
+    const Editor& editor() const { return *editor_; }
+    Editor& editor() { return *editor_; }
+    ui::UiState& ui() { return ui_; }
+    const std::string& status() const { return ui_.status; }
+    const std::string& mesh_path() const { return mesh_path_; }
+    bool unsaved() const { return editor_->revision() != saved_revision_; }
+    //! Duration of the last frame() call (for the frame-loop test and the status bar).
+    double last_frame_ms() const { return last_frame_ms_; }
+    //! The viewport's last drawn scene (no panels), read back from the render target.
+    Image read_viewport() const;
+
+private:
+    struct Opened;
+    void install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
+                 const std::string& session_path);
+    void apply(ui::UiActions& actions);
+    void execute(const Command& command);
+    void record_camera();
+    void draw_scene(int x, int y, int width, int height);
+    void add_recent(const std::string& path);
+    void load_recent();
+    std::optional<PickHit> pick(double x, double y);
+
+    AppOptions options_;
+    std::filesystem::path state_dir_;
+    std::unique_ptr<Editor> editor_;
+    std::unique_ptr<Renderer> renderer_;
+    std::unique_ptr<DocumentScene> scene_;
+    std::unique_ptr<RenderTarget> full_target_, fast_target_;
+    RenderTarget* last_target_ = nullptr;
+    Picker picker_;
+    std::shared_ptr<const MatrixXd> picker_positions_;
+    bool picker_fresh_ = false;
+    ui::UiState ui_;
+    std::string mesh_path_, mesh_sha256_, session_path_;
+    uint64_t saved_revision_ = 0;
+    double bbox_diagonal_ = 1;
+    std::optional<std::string> dropped_;
+    bool quit_ = false;
+    double last_frame_ms_ = 0;
+};
+
+}  // namespace lapedit

@@ -1,0 +1,115 @@
+#include "app/lapedit/gui_main.h"
+
+#include <cstdlib>
+#include <iostream>
+
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+#define GLFW_INCLUDE_NONE
+#include <filesystem>
+
+#include <GLFW/glfw3.h>
+
+#include "engine/render/context.h"
+#include "engine/render/image.h"
+#include "engine/render/render_target.h"
+
+namespace lapedit {
+namespace {
+
+//! ImGui's context and backends, shut down in reverse order even when a frame throws.
+struct ImGuiSession {
+    explicit ImGuiSession(GLFWwindow* window) {
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGuiIO& io = ImGui::GetIO();
+        io.IniFilename = nullptr;  // layout is code: no imgui.ini next to the user's files
+        ImGui::StyleColorsDark();
+        ImGui_ImplGlfw_InitForOpenGL(window, true);
+        ImGui_ImplOpenGL3_Init(GlfwWindow::glsl_version());
+    }
+    ~ImGuiSession() {
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+    }
+};
+
+//! lapedit-window-N.png with the first N not taken, in the working directory.
+std::string next_window_shot_name() {
+    for (int i = 1;; ++i) {
+        const std::string name = "lapedit-window-" + std::to_string(i) + ".png";
+        if (!std::filesystem::exists(name))
+            return name;
+    }
+}
+
+void on_drop(GLFWwindow* window, int count, const char** paths) {
+    auto* app = static_cast<EditorApp*>(glfwGetWindowUserPointer(window));
+    if (app && count > 0)
+        app->request_open(paths[0]);  // one mesh at a time: the first dropped file
+}
+
+}  // namespace
+
+int run_editor_window(AppOptions options) {
+    if (!std::getenv("DISPLAY") && !std::getenv("WAYLAND_DISPLAY")) {
+        std::cerr << "lapedit: no display (DISPLAY is unset). Replay a session headlessly with\n"
+                     "  lapedit replay session.json --out DIR\n";
+        return 1;
+    }
+    try {
+        WindowOptions wo;
+        wo.title = "lapedit";
+        GlfwWindow window(wo);
+        ImGuiSession imgui(window.handle());
+        const std::string window_shot = options.window_shot;
+        int idle_frames = 0;
+        EditorApp app(std::move(options));
+        glfwSetWindowUserPointer(window.handle(), &app);
+        glfwSetDropCallback(window.handle(), on_drop);
+        std::string title;
+        while (!window.should_close() && !app.quit_requested()) {
+            // Idle: sleep until an event (or a short timeout for background results).
+            if (app.animating()) {
+                glfwPollEvents();
+            } else {
+                glfwWaitEventsTimeout(0.1);
+            }
+            const std::string want = "lapedit - " +
+                                     (app.mesh_path().empty() ? "untitled" : app.mesh_path()) +
+                                     (app.unsaved() ? " *" : "");
+            if (want != title) {
+                title = want;
+                glfwSetWindowTitle(window.handle(), title.c_str());
+            }
+            ImGui_ImplOpenGL3_NewFrame();
+            ImGui_ImplGlfw_NewFrame();
+            const Size2i win = window.window_size(), fb = window.framebuffer_size();
+            app.frame({win.width, win.height, fb.width, fb.height});
+            // F12: the whole window (with panels) as a PNG; --window-shot: once idle, then quit.
+            const bool f12 = ImGui::IsKeyPressed(GLFW_KEY_F12, false);
+            idle_frames = app.animating() ? 0 : idle_frames + 1;
+            if (f12 || (!window_shot.empty() && idle_frames >= 3)) {
+                const std::string path = f12 ? next_window_shot_name() : window_shot;
+                try {
+                    write_png(path, read_default_framebuffer(fb.width, fb.height));
+                    std::cout << "lapedit: wrote " << path << "\n";
+                } catch (const std::exception& e) {
+                    std::cerr << "lapedit: " << e.what() << "\n";
+                }
+                if (!f12)
+                    break;
+            }
+            window.present();
+        }
+        glfwSetWindowUserPointer(window.handle(), nullptr);
+        return 0;
+    } catch (const std::exception& e) {
+        std::cerr << "lapedit: " << e.what() << "\n";
+        return 1;
+    }
+}
+
+}  // namespace lapedit
