@@ -21,6 +21,7 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
   add_dependencies(${name} lap lapedit)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+add_subdirectory(tsan)
 
 if(LAPEDIT_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -1,5 +1,15 @@
+// SolveService with a fake solver factory: no CHOLMOD, no geometry, so the same file also builds
+// under ThreadSanitizer (tests/tsan: test_solve_service_tsan). Waits are on conditions with a
+// generous deadline, never on a sleep being long enough, so a loaded machine or TSan's slowdown
+// does not make them flaky.
+
+#include <algorithm>
 #include <atomic>
+#include <functional>
+#include <map>
+#include <set>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -11,66 +21,139 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// Far longer than any test needs; reached only when the code under test is broken.
+constexpr auto kDeadline = 60s;
+
+// What the fakes did, owned by the test so it can be read after the service is gone.
+struct Counters {
+    std::atomic<int> prepares{0}, cancelled_prepares{0}, finished_prepares{0}, solves{0};
+    std::atomic<bool> preparing{false};  // a prepare() call is running now
+    std::atomic<bool> solving{false};    // a solve() call is running now
+    std::atomic<bool> release{false};    // lets a "slow"/"stubborn" preparation, a "held" solve end
+};
+
+// Waits until `release` is set (or kDeadline passes).
+void wait_for_release(const Counters& c) {
+    const auto deadline = std::chrono::steady_clock::now() + kDeadline;
+    while (!c.release && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(1ms);
+    }
+}
+
 // A fake method: positions = targets' first row broadcast to 4 vertices, plus the key's length
-// in x, so a result tells which structure and which targets made it.
+// in x, so a result tells which structure and which targets made it. Keys starting with "held"
+// solve until the test releases them.
 struct FakeSolver : PreparedSolver {
-    explicit FakeSolver(std::string key, std::chrono::milliseconds solve_time,
-                        std::atomic<int>* solves)
-        : key_(std::move(key)), solve_time_(solve_time), solves_(solves) {}
+    FakeSolver(std::string key, std::chrono::milliseconds solve_time, Counters* counters)
+        : key_(std::move(key)), solve_time_(solve_time), counters_(counters) {}
     MatrixXd solve(const MatrixXd& targets, const MatrixXd*) override {
+        counters_->solving = true;
         std::this_thread::sleep_for(solve_time_);
-        ++*solves_;
-        if (targets.rows() == 0)
+        if (key_.rfind("held", 0) == 0) {
+            wait_for_release(*counters_);
+        }
+        ++counters_->solves;
+        counters_->solving = false;
+        if (targets.rows() == 0) {
             throw InvalidInputException("FakeSolver: no targets");
+        }
         MatrixXd X = targets.row(0).replicate(4, 1);
         X.col(0).array() += static_cast<double>(key_.size());
         return X;
     }
     std::string key_;
     std::chrono::milliseconds solve_time_;
-    std::atomic<int>* solves_;
+    Counters* counters_;
 };
 
+// Keys starting with "slow" factor until the test releases them or a newer structure cancels
+// them (polling the flag like a real factory between its phases). Keys starting with "stubborn"
+// ignore cancellation until released (a factorization inside CHOLMOD). "broken" throws.
 struct FakeFactory : SolverFactory {
+    FakeFactory(std::chrono::milliseconds solve_time, Counters* counters)
+        : solve_time_(solve_time), counters_(counters) {}
     std::unique_ptr<PreparedSolver> prepare(const std::string& key,
                                             const std::atomic<bool>& cancelled) override {
-        ++prepares;
-        // "slow" keys take long to factor, polling the cancellation flag like a real factory
-        // between its phases.
-        const auto deadline =
-            std::chrono::steady_clock::now() + (key.rfind("slow", 0) == 0 ? 2s : 0s);
-        while (std::chrono::steady_clock::now() < deadline) {
-            if (cancelled) {
-                ++cancelled_prepares;
-                return nullptr;
+        ++counters_->prepares;
+        counters_->preparing = true;
+        struct Done {
+            Counters* c;
+            ~Done() {
+                c->preparing = false;
+                ++c->finished_prepares;
             }
-            std::this_thread::sleep_for(1ms);
+        } done{counters_};
+        if (key.rfind("slow", 0) == 0) {
+            const auto deadline = std::chrono::steady_clock::now() + kDeadline;
+            while (!counters_->release && std::chrono::steady_clock::now() < deadline) {
+                if (cancelled) {
+                    ++counters_->cancelled_prepares;
+                    return nullptr;
+                }
+                std::this_thread::sleep_for(1ms);
+            }
         }
-        if (key == "broken")
+        if (key.rfind("stubborn", 0) == 0) {
+            wait_for_release(*counters_);
+        }
+        if (key == "broken") {
             throw SolverException("FakeFactory: matrix not positive definite");
-        return std::make_unique<FakeSolver>(key, solve_time, solves);
+        }
+        return std::make_unique<FakeSolver>(key, solve_time_, counters_);
     }
-    std::atomic<int> prepares{0}, cancelled_prepares{0};
-    std::chrono::milliseconds solve_time{0};
-    std::atomic<int>* solves = nullptr;
+    std::chrono::milliseconds solve_time_;
+    Counters* counters_;
 };
 
 struct Fixture {
-    explicit Fixture(std::chrono::milliseconds solve_time = 0ms) {
-        auto f = std::make_unique<FakeFactory>();
-        f->solve_time = solve_time;
-        f->solves = &solves;
-        factory = f.get();
+    explicit Fixture(std::chrono::milliseconds solve_time = 0ms, size_t cache_size = 4) {
         service = std::make_unique<SolveService>(
-            std::move(f), [](const MatrixXd& X) { return MatrixXd::Ones(X.rows(), 3); });
+            std::make_unique<FakeFactory>(solve_time, &counters),
+            [](const MatrixXd& X) { return MatrixXd::Ones(X.rows(), 3); }, cache_size);
     }
-    std::atomic<int> solves{0};
-    FakeFactory* factory;
-    std::unique_ptr<SolveService> service;
+    Counters counters;                      // outlives the service (declared first)
+    std::unique_ptr<SolveService> service;  // its worker is joined before counters go
 };
 
 MatrixXd target(double x) {
     return MatrixXd::Constant(1, 3, x);
+}
+
+// Polls `done` until it holds or kDeadline passes; true if it held.
+bool eventually(const std::function<bool()>& done) {
+    const auto deadline = std::chrono::steady_clock::now() + kDeadline;
+    while (!done()) {
+        if (std::chrono::steady_clock::now() > deadline) {
+            return false;
+        }
+        std::this_thread::sleep_for(1ms);
+    }
+    return true;
+}
+
+// Sets c.release once `s` is being destroyed: wait() returns when the destructor has set its stop
+// flag, and the destructor is then joining a worker that is held until the release, so `s` is
+// still whole while wait() runs.
+std::thread release_when_stopping(SolveService* s, Counters& c) {
+    return std::thread([s, &c] {
+        s->wait(UINT64_MAX);
+        c.release = true;
+    });
+}
+
+bool preparing(const SolveService& s) {
+    return s.status().phase == SolveStatus::Phase::Preparing;
+}
+
+// Drains take_commits() until `count` results came (or kDeadline passed).
+std::vector<std::shared_ptr<const SolveResult>> take_commits(SolveService& s, size_t count) {
+    std::vector<std::shared_ptr<const SolveResult>> results;
+    eventually([&] {
+        auto more = s.take_commits();
+        results.insert(results.end(), more.begin(), more.end());
+        return results.size() >= count;
+    });
+    return results;
 }
 
 }  // namespace
@@ -87,14 +170,17 @@ TEST(SolveService, result_carries_positions_normals_and_sequence) {
 }
 
 TEST(SolveService, a_storm_of_drags_coalesces_and_the_last_one_wins) {
-    Fixture f(5ms);
+    // 200 posts take well under a millisecond each even under TSan; with 20 ms per solve, 50
+    // solves would need the posting loop to last a second.
+    Fixture f(20ms);
     uint64_t last = 0;
-    for (int i = 1; i <= 200; ++i)
+    for (int i = 1; i <= 200; ++i) {
         last = f.service->post("drag", target(i));
+    }
     const auto result = f.service->wait(last);
     EXPECT_EQ(result->seq, last);
     EXPECT_EQ(result->positions(0, 1), 200.0);
-    EXPECT_LT(f.solves.load(), 50) << "requests were not coalesced";
+    EXPECT_LT(f.counters.solves.load(), 50) << "requests were not coalesced";
     EXPECT_EQ(f.service->prepare_count(), 1) << "moving a handle must not prepare again";
 }
 
@@ -114,13 +200,12 @@ TEST(SolveService, take_newer_never_returns_a_stale_result) {
 TEST(SolveService, a_new_structure_cancels_a_preparation_in_flight) {
     Fixture f;
     f.service->post("slow-structure", target(1));
-    while (f.service->status().phase != SolveStatus::Phase::Preparing)
-        std::this_thread::sleep_for(1ms);
+    ASSERT_TRUE(eventually([&] { return preparing(*f.service); }));
     const uint64_t seq = f.service->post("fast", target(7));
     const auto result = f.service->wait(seq);
     EXPECT_EQ(result->seq, seq);
     EXPECT_EQ(result->structure_key, "fast");
-    EXPECT_EQ(f.factory->cancelled_prepares.load(), 1);
+    EXPECT_EQ(f.counters.cancelled_prepares.load(), 1);
 }
 
 TEST(SolveService, structures_are_cached_and_reused) {
@@ -145,10 +230,10 @@ TEST(SolveService, errors_are_reported_not_thrown) {
 TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {
     Fixture f;
     f.service->post("slow-big", target(1));
-    while (f.service->status().phase != SolveStatus::Phase::Preparing)
-        std::this_thread::sleep_for(1ms);
-    // A frame loop: post a drag, poll for a result, read the status. None may wait on the
-    // preparation (2 s); the bound is generous for a loaded machine, two orders below it.
+    ASSERT_TRUE(eventually([&] { return f.counters.preparing.load(); }));
+    // A frame loop: post a drag, poll for a result, read the status. The preparation does not
+    // end before the test releases it, so a frame that waited on it would never return; the
+    // time bound leaves room for a thread descheduled on a loaded machine under TSan.
     std::chrono::duration<double, std::milli> worst{0};
     for (int frame = 0; frame < 50; ++frame) {
         const auto start = std::chrono::steady_clock::now();
@@ -157,23 +242,56 @@ TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {
         f.service->status();
         worst = std::max(worst, std::chrono::duration<double, std::milli>(
                                     std::chrono::steady_clock::now() - start));
+        ASSERT_TRUE(f.counters.preparing) << "frame " << frame << " ran after the preparation";
         std::this_thread::sleep_for(2ms);
     }
-    EXPECT_LT(worst.count(), 20.0);
-    EXPECT_EQ(f.service->status().phase, SolveStatus::Phase::Preparing);
+    EXPECT_LT(worst.count(), 250.0);
+    EXPECT_TRUE(preparing(*f.service));
+    EXPECT_EQ(f.counters.finished_prepares.load(), 0);
+    EXPECT_FALSE(f.service->take_newer(0)) << "nothing can be published before the preparation";
 }
 
 TEST(SolveService, shuts_down_cleanly_with_work_in_flight) {
     for (int i = 0; i < 5; ++i) {
         Fixture f(2ms);
         f.service->post("slow-x", target(1));
-        for (int k = 0; k < 20; ++k)
+        for (int k = 0; k < 20; ++k) {
             f.service->post("drag", target(k));
+        }
         std::this_thread::sleep_for(std::chrono::milliseconds(i));
         const auto start = std::chrono::steady_clock::now();
         f.service.reset();  // must neither hang nor crash
         EXPECT_LT(std::chrono::steady_clock::now() - start, 1500ms);
     }
+}
+
+TEST(SolveService, destruction_waits_for_a_preparation_that_ignores_cancellation) {
+    Fixture f(1ms);
+    f.service->post("stubborn", target(1));
+    ASSERT_TRUE(eventually([&] { return f.counters.preparing.load(); }));
+    for (int k = 0; k < 20; ++k) {
+        f.service->post("drag", target(k));  // makes the stubborn preparation stale
+    }
+    std::thread releaser = release_when_stopping(f.service.get(), f.counters);
+    f.service.reset();
+    releaser.join();
+    // The worker was joined, so the preparation had ended; its solver was not used and the
+    // queued drags were not started.
+    EXPECT_EQ(f.counters.finished_prepares.load(), 1);
+    EXPECT_FALSE(f.counters.preparing);
+    EXPECT_EQ(f.counters.solves.load(), 0);
+}
+
+TEST(SolveService, destruction_while_a_solve_runs_waits_for_it) {
+    Fixture f;
+    f.service->post("held", target(1));
+    ASSERT_TRUE(eventually([&] { return f.counters.solving.load(); }));
+    f.service->post("held", target(2));  // queued behind the running solve
+    std::thread releaser = release_when_stopping(f.service.get(), f.counters);
+    f.service.reset();
+    releaser.join();
+    EXPECT_FALSE(f.counters.solving);
+    EXPECT_EQ(f.counters.solves.load(), 1) << "the queued preview must not start after stop";
 }
 
 TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
@@ -184,13 +302,7 @@ TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
         commits.push_back(f.service->post_commit("k", target(i)));
     }
     f.service->wait(commits.back());
-    std::vector<std::shared_ptr<const SolveResult>> results;
-    while (results.size() < commits.size()) {
-        auto more = f.service->take_commits();
-        results.insert(results.end(), more.begin(), more.end());
-        if (more.empty())
-            std::this_thread::sleep_for(1ms);
-    }
+    const auto results = take_commits(*f.service, commits.size());
     ASSERT_EQ(results.size(), commits.size());
     for (size_t i = 0; i < commits.size(); ++i) {
         EXPECT_EQ(results[i]->seq, commits[i]);
@@ -202,12 +314,194 @@ TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
 TEST(SolveService, a_preview_does_not_cancel_a_commits_preparation) {
     Fixture f;
     const uint64_t c = f.service->post_commit("slow-commit", target(5));
-    while (f.service->status().phase != SolveStatus::Phase::Preparing)
-        std::this_thread::sleep_for(1ms);
+    ASSERT_TRUE(eventually([&] { return preparing(*f.service); }));
     f.service->post("other", target(1));
+    // A wrong cancellation is already visible to the factory, which checks it first.
+    f.counters.release = true;
     f.service->wait(c);
     auto commits = f.service->take_commits();
     ASSERT_EQ(commits.size(), 1u);
     EXPECT_TRUE(commits[0]->error.empty()) << commits[0]->error;
-    EXPECT_EQ(f.factory->cancelled_prepares.load(), 0);
+    EXPECT_EQ(commits[0]->positions(0, 1), 5.0);
+    EXPECT_EQ(f.counters.cancelled_prepares.load(), 0);
+}
+
+// The UI thread posts previews and commits across three structures (cache of two, so some are
+// prepared again) and polls take_newer/take_commits/status every frame while the worker
+// publishes, and a replay-like thread blocks in wait(). Every result read must be complete and
+// belong to the request of its sequence number; TSan checks the hand-over itself.
+TEST(SolveService, the_ui_polls_while_the_worker_publishes) {
+    Fixture f(0ms, 2);
+    const std::vector<std::string> keys = {"a", "bb", "ccc"};
+    std::map<uint64_t, std::pair<std::string, double>> posted;  // seq -> key, target
+    std::vector<uint64_t> commit_seqs;
+    std::atomic<uint64_t> last_commit{0};
+    std::atomic<bool> done{false};
+    std::atomic<int> waiter_bad{0}, waiter_calls{0};
+
+    std::thread waiter([&] {
+        while (!done) {
+            const uint64_t s = last_commit;
+            if (s == 0) {
+                std::this_thread::yield();
+                continue;
+            }
+            const auto r = f.service->wait(s);
+            ++waiter_calls;
+            // Read the whole result, as replay would: x - y is the key's length for every row.
+            if (!r || r->seq < s || !r->error.empty() || r->positions.rows() != 4 ||
+                ((r->positions.col(0) - r->positions.col(1)).array() !=
+                 double(r->structure_key.size()))
+                    .any()) {
+                ++waiter_bad;
+            }
+        }
+    });
+
+    uint64_t seen = 0;
+    int bad_result = 0, bad_order = 0, bad_status = 0, newer = 0, prepares = 0;
+    std::vector<std::shared_ptr<const SolveResult>> commits;
+    auto check = [&](const SolveResult& r) {
+        const auto it = posted.find(r.seq);
+        if (it == posted.end() || r.structure_key != it->second.first || !r.error.empty() ||
+            r.positions.rows() != 4 || r.normals.rows() != 4 ||
+            r.positions(3, 1) != it->second.second ||
+            r.positions(3, 0) != it->second.second + double(r.structure_key.size())) {
+            ++bad_result;
+        }
+    };
+    for (int frame = 0; frame < 1500; ++frame) {
+        const std::string& key = keys[(frame / 100) % keys.size()];
+        const double x = frame;
+        const bool commit = frame % 25 == 24;
+        const uint64_t seq =
+            commit ? f.service->post_commit(key, target(x)) : f.service->post(key, target(x));
+        posted[seq] = {key, x};
+        if (commit) {
+            commit_seqs.push_back(seq);
+            last_commit = seq;
+        }
+        if (const auto r = f.service->take_newer(seen)) {
+            if (r->seq <= seen) {
+                ++bad_order;
+            }
+            seen = r->seq;
+            ++newer;
+            check(*r);
+        }
+        for (const auto& r : f.service->take_commits()) {
+            commits.push_back(r);
+        }
+        const SolveStatus s = f.service->status();
+        if (s.phase != SolveStatus::Phase::Idle && s.seq > seq) {
+            ++bad_status;  // the worker cannot be on a request not posted yet
+        }
+        const int p = f.service->prepare_count();
+        if (p < prepares) {
+            ++bad_status;
+        }
+        prepares = p;
+        if (frame % 4 == 0) {
+            std::this_thread::sleep_for(100us);
+        }
+    }
+    const uint64_t last = f.service->post(keys[0], target(-1));
+    posted[last] = {keys[0], -1};
+    const auto final_result = f.service->wait(last);
+    done = true;
+    waiter.join();
+
+    ASSERT_TRUE(final_result);
+    EXPECT_EQ(final_result->seq, last);
+    check(*final_result);
+    EXPECT_EQ(bad_order, 0);
+    EXPECT_EQ(bad_status, 0);
+    EXPECT_GT(newer, 0);
+    EXPECT_EQ(waiter_bad.load(), 0);
+    EXPECT_GT(waiter_calls.load(), 0);
+    const auto rest = take_commits(*f.service, commit_seqs.size() - commits.size());
+    commits.insert(commits.end(), rest.begin(), rest.end());
+    ASSERT_EQ(commits.size(), commit_seqs.size());
+    for (size_t i = 0; i < commits.size(); ++i) {
+        EXPECT_EQ(commits[i]->seq, commit_seqs[i]);
+        EXPECT_TRUE(commits[i]->commit);
+        check(*commits[i]);
+    }
+    EXPECT_EQ(bad_result, 0);
+    EXPECT_GT(f.service->prepare_count(), 3) << "the cache of two must have evicted";
+}
+
+// Two threads post at once (the UI and, say, a command runner): sequence numbers are unique,
+// every commit is solved once, in the order of its sequence number, with its own targets.
+TEST(SolveService, posts_from_two_threads_get_unique_sequences_and_every_commit) {
+    Fixture f(0ms);
+    struct Posted {
+        std::vector<std::pair<uint64_t, double>> previews, commits;
+    };
+    Posted left, right;
+    auto poster = [&](Posted& out, const std::string& key, double base) {
+        for (int i = 0; i < 300; ++i) {
+            const double x = base + i;
+            if (i % 10 == 9) {
+                out.commits.emplace_back(f.service->post_commit(key, target(x)), x);
+            } else {
+                out.previews.emplace_back(f.service->post(key, target(x)), x);
+            }
+        }
+    };
+    std::thread t1(poster, std::ref(left), "left", 0.0);
+    std::thread t2(poster, std::ref(right), "right", 1000.0);
+    t1.join();
+    t2.join();
+
+    std::set<uint64_t> seqs;
+    std::map<uint64_t, double> commit_target;
+    for (const Posted* p : {&left, &right}) {
+        for (const auto& [s, x] : p->previews) {
+            seqs.insert(s);
+        }
+        for (const auto& [s, x] : p->commits) {
+            seqs.insert(s);
+            commit_target[s] = x;
+        }
+    }
+    EXPECT_EQ(seqs.size(), 600u) << "sequence numbers must be unique";
+    f.service->wait(*seqs.rbegin());
+    const auto results = take_commits(*f.service, commit_target.size());
+    ASSERT_EQ(results.size(), commit_target.size());
+    auto expected = commit_target.begin();
+    for (const auto& r : results) {
+        EXPECT_EQ(r->seq, expected->first);
+        ASSERT_TRUE(r->error.empty()) << r->error;
+        EXPECT_EQ(r->positions(0, 1), expected->second);
+        ++expected;
+    }
+}
+
+// Commits are collected on one thread in a tight loop while another posts them and the worker
+// publishes them: each arrives once, in order, with its own targets.
+TEST(SolveService, commits_are_taken_while_the_worker_publishes_them) {
+    Fixture f;
+    constexpr int kCommits = 300;
+    std::vector<std::shared_ptr<const SolveResult>> taken;
+    std::thread collector([&] {
+        const auto deadline = std::chrono::steady_clock::now() + kDeadline;
+        while (taken.size() < size_t(kCommits) && std::chrono::steady_clock::now() < deadline) {
+            for (auto& r : f.service->take_commits()) {
+                taken.push_back(std::move(r));
+            }
+        }
+    });
+    std::vector<uint64_t> seqs;
+    for (int i = 0; i < kCommits; ++i) {
+        seqs.push_back(f.service->post_commit("k", target(i)));
+        f.service->post("k", target(-i));
+    }
+    collector.join();
+    ASSERT_EQ(taken.size(), seqs.size());
+    for (int i = 0; i < kCommits; ++i) {
+        EXPECT_EQ(taken[i]->seq, seqs[i]);
+        ASSERT_TRUE(taken[i]->error.empty()) << taken[i]->error;
+        EXPECT_EQ(taken[i]->positions(0, 1), double(i));
+    }
 }
