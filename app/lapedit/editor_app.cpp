@@ -43,16 +43,6 @@ double bounding_box_diagonal(const MatrixXd& V) {
 
 }  // namespace
 
-fs::path default_state_dir() {
-    if (const char* dir = std::getenv("LAPEDIT_STATE_DIR"); dir && *dir)
-        return dir;
-    if (const char* xdg = std::getenv("XDG_STATE_HOME"); xdg && *xdg)
-        return fs::path(xdg) / "lapedit";
-    if (const char* home = std::getenv("HOME"); home && *home)
-        return fs::path(home) / ".local" / "state" / "lapedit";
-    return fs::temp_directory_path() / "lapedit";
-}
-
 //! A mesh and its editor, built completely before anything the person has is replaced.
 struct EditorApp::Opened {
     std::unique_ptr<Editor> editor;
@@ -61,7 +51,7 @@ struct EditorApp::Opened {
 
 EditorApp::EditorApp(AppOptions options)
     : options_(std::move(options)),
-      state_dir_(options_.state_dir.empty() ? default_state_dir() : options_.state_dir) {
+      state_dir_(options_.state_dir.empty() ? default_recovery_dir() : options_.state_dir) {
     renderer_ = std::make_unique<Renderer>();
     load_recent();
     if (!options_.session_path.empty()) {
@@ -87,10 +77,100 @@ EditorApp::EditorApp(AppOptions options)
     }
     for (const Command& c : options_.initial_commands)
         execute(c);
-    saved_revision_ = editor_->revision();
+    saved_revision_ = revision();
+    if (options_.autosave) {
+        offer_recovery();
+        recovery_ = std::make_unique<RecoveryStore>(state_dir_);
+    }
 }
 
-EditorApp::~EditorApp() = default;
+EditorApp::~EditorApp() {
+    // A clean exit without unsaved edits needs no recovery file; with unsaved edits it stays
+    // (written once more now), so the next start offers them back and nothing is lost.
+    if (!recovery_)
+        return;
+    if (unsaved()) {
+        recovery_->note_change(revision());
+        recovery_->save(record_session(*editor_, mesh_reference("")), RecoveryStore::Clock::now());
+    } else {
+        recovery_->discard();
+    }
+}
+
+void EditorApp::offer_recovery() {
+    std::string error;
+    for (RecoveryCandidate& c : find_recoverable(state_dir_, &error)) {
+        if (c.damaged()) {
+            ui_.status = "recovery file " + c.session_file.string() + " is damaged: " + c.error;
+        } else {
+            recovery_offers_.push_back(std::move(c));
+        }
+    }
+}
+
+std::string EditorApp::recovery_offer() const {
+    if (recovery_offers_.empty())
+        return "";
+    const RecoveryCandidate& c = recovery_offers_.front();
+    return "Unsaved edits from an editor that did not close: " + std::to_string(c.command_count) +
+           " commands on " + c.mesh_path +
+           (c.document_path.empty() ? "" : " (session " + c.document_path + ")");
+}
+
+void EditorApp::restore_recovery(bool accept) {
+    if (recovery_offers_.empty())
+        return;
+    const RecoveryCandidate c = recovery_offers_.front();
+    if (accept) {
+        if (!open_session(c.session_file.string(), true))
+            return;  // the offer stays, with the reason in the status line
+        // The restored edits are unsaved until the person saves them.
+        session_path_ = c.document_path;
+        saved_revision_ = ~0ull;
+        ui_.status = "restored " + std::to_string(c.command_count) + " commands";
+        if (recovery_) {
+            // Written under this editor's name before the old file goes: a crash now loses
+            // nothing.
+            recovery_->note_change(revision());
+            recovery_->save(record_session(*editor_, mesh_reference("")),
+                            RecoveryStore::Clock::now());
+        }
+    }
+    if (const std::string error = remove_candidate(c); !error.empty())
+        ui_.status = error;
+    recovery_offers_.erase(recovery_offers_.begin());
+}
+
+void EditorApp::autosave() {
+    if (!recovery_ || mesh_path_.empty())
+        return;
+    recovery_->note_change(revision());
+    const auto now = RecoveryStore::Clock::now();
+    if (unsaved() && recovery_->due(now)) {
+        if (const std::string error =
+                recovery_->save(record_session(*editor_, mesh_reference("")), now);
+            !error.empty()) {
+            ui_.status = "autosave failed: " + error;
+        }
+    }
+}
+
+MeshReference EditorApp::mesh_reference(const std::string& session_path) const {
+    MeshReference ref;
+    std::error_code ec;
+    ref.path = mesh_path_.empty() ? "" : fs::absolute(mesh_path_, ec).string();
+    if (!mesh_path_.empty() && !session_path.empty()) {
+        // Relative to the session's folder, so a project folder can move as a whole.
+        const fs::path rel =
+            fs::relative(fs::absolute(mesh_path_), fs::absolute(session_path).parent_path(), ec);
+        if (!ec && !rel.empty())
+            ref.path = rel.string();
+    }
+    ref.vertices = editor_->rest().num_vertices();
+    ref.faces = editor_->rest().num_faces();
+    ref.sha256 = mesh_sha256_;
+    return ref;
+}
 
 void EditorApp::install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
                         const std::string& session_path) {
@@ -108,7 +188,8 @@ void EditorApp::install(std::unique_ptr<Opened> opened, const std::string& mesh_
     ui_.camera_initialized = false;
     ui_.selected_vertex = -1;
     ui_.tools.drag = {};
-    saved_revision_ = editor_->revision();
+    ++generation_;
+    saved_revision_ = revision();
     if (!mesh_path.empty())
         add_recent(session_path.empty() ? mesh_path : session_path);
 }
@@ -181,23 +262,16 @@ void EditorApp::record_camera() {
 
 bool EditorApp::save_session(const std::string& path) {
     try {
+        if (mesh_path_.empty())
+            throw InvalidInputException("the generated mesh has no file: save the mesh first");
         record_camera();
-        MeshReference ref;
-        ref.path = mesh_path_;
-        if (!mesh_path_.empty()) {
-            // Relative to the session's folder when that is shorter to read and portable.
-            std::error_code ec;
-            const fs::path rel =
-                fs::relative(fs::absolute(mesh_path_), fs::absolute(path).parent_path(), ec);
-            if (!ec && !rel.empty())
-                ref.path = rel.string();
-        }
-        ref.vertices = editor_->rest().num_vertices();
-        ref.faces = editor_->rest().num_faces();
-        ref.sha256 = mesh_sha256_;
-        lapedit::save_session(record_session(*editor_, ref), path);
+        lapedit::save_session(record_session(*editor_, mesh_reference(path)), path);
         session_path_ = path;
-        saved_revision_ = editor_->revision();
+        saved_revision_ = revision();
+        if (recovery_) {
+            recovery_->set_document_path(fs::absolute(path).string());
+            recovery_->mark_saved(revision());
+        }
         add_recent(path);
         ui_.status = "saved session " + path;
         return true;
@@ -264,6 +338,10 @@ void EditorApp::apply(ui::UiActions& a) {
     }
     if (a.screenshot)
         screenshot(*a.screenshot);
+    if (a.restore_recovery)
+        restore_recovery(true);
+    if (a.discard_recovery)
+        restore_recovery(false);
     if (a.quit)
         quit_ = true;
 }
@@ -315,6 +393,7 @@ void EditorApp::frame(const FrameSize& size) {
     view.mesh_path = mesh_path_;
     view.session_path = session_path_;
     view.unsaved = unsaved();
+    view.recovery_offer = recovery_offer();
     view.frame_ms = last_frame_ms_;
     view.viewport_x = left;
     view.viewport_y = top;
@@ -337,6 +416,7 @@ void EditorApp::frame(const FrameSize& size) {
     const int y_top = int(top * scale);
     draw_scene(x, size.framebuffer_height - y_top - vh, vw, vh);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    autosave();
     last_frame_ms_ = ms_since(start);
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/recovery.h"
 #include "engine/edit/scene/document_scene.h"
 #include "engine/edit/session.h"
 #include "engine/render/picking.h"
@@ -30,7 +31,7 @@ struct AppOptions {
     DeformSettings settings;   //!< the settings a new mesh starts with
     //! Executed after the mesh is open (e.g. `lap`'s anchors and display options).
     std::vector<Command> initial_commands;
-    //! Recent files, recovery files. Empty: default_state_dir().
+    //! Recent files, recovery files. Empty: default_recovery_dir() (engine/edit/recovery.h).
     std::filesystem::path state_dir;
     bool autosave = true;
     //! While dragging, draw at half resolution without multisampling (llvmpipe needs it).
@@ -39,9 +40,6 @@ struct AppOptions {
     //! (README screenshots, GUI smoke tests).
     std::string window_shot;
 };
-
-//! $LAPEDIT_STATE_DIR, else $XDG_STATE_HOME/lapedit, else ~/.local/state/lapedit.
-std::filesystem::path default_state_dir();
 
 //! Sizes of one frame: the window in window units, its framebuffer in pixels.
 struct FrameSize {
@@ -85,7 +83,9 @@ public:
     ui::UiState& ui() { return ui_; }
     const std::string& status() const { return ui_.status; }
     const std::string& mesh_path() const { return mesh_path_; }
-    bool unsaved() const { return editor_->revision() != saved_revision_; }
+    bool unsaved() const { return revision() != saved_revision_; }
+    //! The recovery file offered at start ("" when none): what the restore dialog describes.
+    std::string recovery_offer() const;
     //! Duration of the last frame() call (for the frame-loop test and the status bar).
     double last_frame_ms() const { return last_frame_ms_; }
     //! The viewport's last drawn scene (no panels), read back from the render target.
@@ -100,6 +100,11 @@ private:
     void record_camera();
     void draw_scene(int x, int y, int width, int height);
     void add_recent(const std::string& path);
+    MeshReference mesh_reference(const std::string& session_path) const;
+    uint64_t revision() const { return (generation_ << 32) + editor_->revision(); }
+    void autosave();
+    void offer_recovery();
+    void restore_recovery(bool accept);
     void load_recent();
     std::optional<PickHit> pick(double x, double y);
 
@@ -118,6 +123,10 @@ private:
     uint64_t saved_revision_ = 0;
     double bbox_diagonal_ = 1;
     std::optional<std::string> dropped_;
+    //! Counts opened meshes/sessions, so the app revision changes when the editor does.
+    uint64_t generation_ = 0;
+    std::unique_ptr<RecoveryStore> recovery_;
+    std::vector<RecoveryCandidate> recovery_offers_;
     bool quit_ = false;
     double last_frame_ms_ = 0;
 };

@@ -39,7 +39,7 @@ uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
         cancel_stale_preparation(structure_key);
-        pending_ = SolveRequest{seq, false, std::move(structure_key), std::move(targets)};
+        pending_ = SolveRequest{seq, false, std::move(structure_key), std::move(targets), nullptr};
     }
     wake_.notify_one();
     return seq;
@@ -134,6 +134,12 @@ void SolveService::run() {
                 const auto start = std::chrono::steady_clock::now();
                 auto solver = factory_->prepare(request.structure_key, newer_structure_);
                 result->prepare_ms = ms_since(start);
+                {
+                    std::lock_guard lock(mutex_);
+                    if (stop_) {
+                        return;  // shutting down: the preparation is discarded, not solved
+                    }
+                }
                 if (!solver && !request.commit) {
                     continue;  // the factory gave up: a newer structure is waiting
                 }
