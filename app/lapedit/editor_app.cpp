@@ -411,16 +411,19 @@ void EditorApp::frame(const FrameSize& size) {
     apply(actions);
 
     scene_->sync();
-    clear_default_framebuffer(size.framebuffer_width, size.framebuffer_height, 0.18f, 0.19f, 0.21f);
+    clear_default_framebuffer(size.framebuffer_width, size.framebuffer_height, 0.18f, 0.19f, 0.21f,
+                              size.framebuffer);
     const int x = int(left * scale);
     const int y_top = int(top * scale);
-    draw_scene(x, size.framebuffer_height - y_top - vh, vw, vh);
+    draw_scene(x, size.framebuffer_height - y_top - vh, vw, vh, size.framebuffer);
+    // ImGui's backend draws into whatever framebuffer is bound.
+    bind_window_framebuffer(size.framebuffer, size.framebuffer_width, size.framebuffer_height);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     autosave();
     last_frame_ms_ = ms_since(start);
 }
 
-void EditorApp::draw_scene(int x, int y, int width, int height) {
+void EditorApp::draw_scene(int x, int y, int width, int height, unsigned int framebuffer) {
     const bool interactive =
         options_.interactive_downscale &&
         (ui_.tools.drag.active || ui_.tools.camera_drag.mode != ui::CameraDrag::Mode::None);
@@ -444,7 +447,7 @@ void EditorApp::draw_scene(int x, int y, int width, int height) {
     Camera camera = editor_->document().view.uv_view ? scene_->camera(w, h) : ui_.camera;
     camera.set_viewport(w, h);
     renderer_->draw(scene_->view_state(overlay), camera, *target);
-    target->blit_to_default_framebuffer(x, y, width, height);
+    target->blit_to_framebuffer(framebuffer, x, y, width, height);
     last_target_ = target.get();
 }
 

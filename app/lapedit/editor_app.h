@@ -45,6 +45,9 @@ struct AppOptions {
 struct FrameSize {
     int window_width = 1, window_height = 1;
     int framebuffer_width = 1, framebuffer_height = 1;
+    //! Where the frame goes: 0 is the window's framebuffer; headless runs pass a
+    //! RenderTarget's framebuffer_id().
+    unsigned int framebuffer = 0;
 };
 
 class EditorApp {
@@ -86,6 +89,8 @@ public:
     bool unsaved() const { return revision() != saved_revision_; }
     //! The recovery file offered at start ("" when none): what the restore dialog describes.
     std::string recovery_offer() const;
+    //! Restores (replays) the offered recovery file, or declines it; either way it is removed.
+    void restore_recovery(bool accept);
     //! Duration of the last frame() call (for the frame-loop test and the status bar).
     double last_frame_ms() const { return last_frame_ms_; }
     //! The viewport's last drawn scene (no panels), read back from the render target.
@@ -98,13 +103,12 @@ private:
     void apply(ui::UiActions& actions);
     void execute(const Command& command);
     void record_camera();
-    void draw_scene(int x, int y, int width, int height);
+    void draw_scene(int x, int y, int width, int height, unsigned int framebuffer);
     void add_recent(const std::string& path);
     MeshReference mesh_reference(const std::string& session_path) const;
     uint64_t revision() const { return (generation_ << 32) + editor_->revision(); }
     void autosave();
     void offer_recovery();
-    void restore_recovery(bool accept);
     void load_recent();
     std::optional<PickHit> pick(double x, double y);
 

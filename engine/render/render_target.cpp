@@ -140,25 +140,36 @@ void RenderTarget::blit_to_default_framebuffer(int width, int height) const {
 }
 
 void RenderTarget::blit_to_default_framebuffer(int x, int y, int width, int height) const {
+    blit_to_framebuffer(0, x, y, width, height);
+}
+
+void RenderTarget::blit_to_framebuffer(unsigned int framebuffer, int x, int y, int width,
+                                       int height) const {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
     const bool same = width == width_ && height == height_;
     glBlitFramebuffer(0, 0, width_, height_, x, y, x + width, y + height, GL_COLOR_BUFFER_BIT,
                       same ? GL_NEAREST : GL_LINEAR);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
-void clear_default_framebuffer(int width, int height, float r, float g, float b) {
-    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+void clear_default_framebuffer(int width, int height, float r, float g, float b,
+                               unsigned int framebuffer) {
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
     glViewport(0, 0, width, height);
     glClearColor(r, g, b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
 }
 
-Image read_default_framebuffer(int width, int height) {
+void bind_window_framebuffer(unsigned int framebuffer, int width, int height) {
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glViewport(0, 0, width, height);
+}
+
+Image read_default_framebuffer(int width, int height, unsigned int framebuffer) {
     Image image(width, height);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-    glReadBuffer(GL_BACK);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadBuffer(framebuffer == 0 ? GL_BACK : GL_COLOR_ATTACHMENT0);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
     glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
     // GL's rows go bottom-up; images go top-down.

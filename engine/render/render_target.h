@@ -37,6 +37,11 @@ public:
     void blit_to_default_framebuffer(int width, int height) const;
     //! The same into the rectangle at (x, y) (pixels from the bottom-left, GL's convention).
     void blit_to_default_framebuffer(int x, int y, int width, int height) const;
+    //! The same into another framebuffer (by GL name; 0 is the window's).
+    void blit_to_framebuffer(unsigned int framebuffer, int x, int y, int width, int height) const;
+    //! GL name of the resolved (single-sampled) framebuffer: headless, it stands in for a
+    //! window's default framebuffer (the editor's whole frame, UI included, is drawn into it).
+    unsigned int framebuffer_id() const { return resolve_fbo_; }
 
 private:
     void allocate();
@@ -49,10 +54,15 @@ private:
 
 //! Binds the default framebuffer (a window's back buffer), sets the viewport to its size and
 //! clears it to the colour (straight RGB in [0, 1]), for a frame that blits into part of it.
-void clear_default_framebuffer(int width, int height, float r, float g, float b);
+//! `framebuffer` 0 is the window's; headless, a RenderTarget's framebuffer_id().
+void clear_default_framebuffer(int width, int height, float r, float g, float b,
+                               unsigned int framebuffer = 0);
+
+//! Binds a window framebuffer (0 = the window's) for drawing over its whole size.
+void bind_window_framebuffer(unsigned int framebuffer, int width, int height);
 
 //! The default framebuffer's back buffer (what a window will show after present), first row
 //! at the top: window screenshots including the UI.
-Image read_default_framebuffer(int width, int height);
+Image read_default_framebuffer(int width, int height, unsigned int framebuffer = 0);
 
 }  // namespace lapedit
