@@ -1,8 +1,8 @@
 # Executables. app/ only parses arguments and drives engine code; no algorithm lives here.
 add_library(lapedit_cli STATIC
-  lap/lap_options.cpp lap/lap_batch.cpp lap/lap_steps.cpp lap/lap_render.cpp)
+  lap/lap_options.cpp lap/lap_batch.cpp lap/lap_steps.cpp lap/lap_render.cpp lap/lap_editor.cpp)
 target_include_directories(lapedit_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lapedit_cli PUBLIC lapedit::geometry)
+target_link_libraries(lapedit_cli PUBLIC lapedit::geometry lapedit::edit)
 # -output_image renders through the headless render engine when the build has it.
 if(TARGET lapedit_render)
   target_link_libraries(lapedit_cli PUBLIC lapedit::render)
@@ -27,6 +27,9 @@ if(TARGET lapedit_ui)
   target_compile_options(lapedit_app PRIVATE ${LAPEDIT_WARNINGS})
   target_link_libraries(lapedit PRIVATE lapedit_app)
   target_compile_definitions(lapedit PRIVATE LAPEDIT_HAVE_GUI)
+  # lap without -batch opens the same editor.
+  target_link_libraries(lap PRIVATE lapedit_app)
+  target_compile_definitions(lap PRIVATE LAPEDIT_HAVE_GUI)
 endif()
 target_compile_definitions(lapedit PRIVATE LAPEDIT_VERSION="${PROJECT_VERSION}")
 target_compile_options(lapedit PRIVATE ${LAPEDIT_WARNINGS})

@@ -11,7 +11,8 @@
 
 namespace lapedit::lap {
 
-int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err) {
+int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
+            const EditorLauncher& editor) {
     try {
         if (o.help) {
             out << lap_usage();
@@ -23,8 +24,11 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err) {
         }
         check_option_combinations(o);
         if (!o.batch && o.output_image.empty()) {
+            if (editor)
+                return editor(o);
             throw InvalidInputException(
-                "lap: the interactive editor is not available in this build yet; add -batch");
+                "lap: this build has no editor window (configure with -DLAPEDIT_BUILD_GUI=ON); "
+                "add -batch");
         }
         Timer time(o.verbose, out);
         BatchRun run{o, time, out, time("read mesh", [&] { return read_mesh(o.input_mesh); }), {}};
@@ -55,7 +59,8 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err) {
     }
 }
 
-int lap_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int lap_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err,
+             const EditorLauncher& editor) {
     LapOptions options;
     try {
         options = parse_lap_options(args);
@@ -63,7 +68,7 @@ int lap_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
         err << e.what() << "\n";
         return 2;
     }
-    return run_lap(options, out, err);
+    return run_lap(options, out, err, editor);
 }
 
 }  // namespace lapedit::lap

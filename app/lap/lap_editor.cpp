@@ -1,0 +1,70 @@
+#include "app/lap/lap_editor.h"
+
+#include <cmath>
+#include <map>
+
+#include "engine/geometry/field_io.h"
+#include "engine/geometry/geodesic.h"
+
+namespace lapedit::lap {
+
+DeformSettings editor_settings(const LapOptions& o) {
+    DeformSettings s;
+    s.weights = o.umbrella ? Weights::Uniform : Weights::Cotangent;
+    if (o.anchor_weight)
+        s.anchor_weight = *o.anchor_weight;
+    s.method = parse_deformation_method(o.method);
+    s.iterations = o.iterations;
+    s.hard = o.hard;
+    s.handle_as_boundary = o.handle_as_boundary;
+    return s;
+}
+
+std::vector<Command> editor_commands(const LapOptions& o, const Mesh& mesh) {
+    std::vector<Command> out;
+    if (o.roi) {
+        out.push_back({{"type", "roi_set"},
+                       {"vertices", vertices_within(mesh, o.roi->first, o.roi->second)}});
+    }
+    for (const AnchorArg& a : o.anchors) {
+        out.push_back({{"type", "add_anchor"},
+                       {"vertex", a.vertex},
+                       {"kind", "handle"},
+                       {"position", {a.x, a.y, a.z}}});
+    }
+    const std::string map = o.draw_reds ? "reds" : "three_channel";
+    if (o.membrane)
+        out.push_back({{"type", "membrane"}});
+    if (!o.parameterize.empty()) {
+        Command p = {{"type", "parameterize"}, {"method", o.param_method}};
+        if (o.param_edge)
+            p["edge"] = {o.param_edge->first, o.param_edge->second};
+        if (o.param_method == "harmonic")
+            p["boundary"] = o.param_boundary;
+        out.push_back(p);
+        out.push_back({{"type", "set_view"}, {"checker", true}});
+    }
+    if (!o.input_function.empty()) {
+        // One paint command per distinct value keeps the session readable.
+        const VectorXd f =
+            read_vertex_function(o.input_function, mesh.num_vertices(), o.empty_value);
+        std::map<double, std::vector<int>> by_value;
+        for (int v = 0; v < f.size(); ++v) {
+            if (std::isfinite(f[v]))
+                by_value[f[v]].push_back(v);
+        }
+        for (const auto& [value, vertices] : by_value)
+            out.push_back({{"type", "paint_function"}, {"vertices", vertices}, {"value", value}});
+        out.push_back({{"type", "show_field"},
+                       {"field", "function"},
+                       {"colormap", map},
+                       {"interpolate", !o.no_interp}});
+    } else if (!o.curvature.empty() || !o.curvature_naive.empty()) {
+        out.push_back({{"type", "show_field"},
+                       {"field", o.curvature.empty() ? "naive_curvature" : "mean_curvature"},
+                       {"colormap", map}});
+    }
+    return out;
+}
+
+}  // namespace lapedit::lap
