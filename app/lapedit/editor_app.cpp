@@ -78,6 +78,8 @@ EditorApp::EditorApp(AppOptions options)
     for (const Command& c : options_.initial_commands)
         execute(c);
     saved_revision_ = revision();
+    if (!options_.save_as.empty())
+        session_path_ = options_.save_as;
     if (options_.autosave) {
         offer_recovery();
         recovery_ = std::make_unique<RecoveryStore>(state_dir_);
@@ -449,6 +451,20 @@ void EditorApp::draw_scene(int x, int y, int width, int height, unsigned int fra
     renderer_->draw(scene_->view_state(overlay), camera, *target);
     target->blit_to_framebuffer(framebuffer, x, y, width, height);
     last_target_ = target.get();
+}
+
+std::string EditorApp::dump(const std::string& dir) {
+    try {
+        fs::create_directories(dir);
+        Mesh m = editor_->rest();
+        m.set_positions(editor_->display_positions());
+        write_mesh(m, (fs::path(dir) / "final.off").string());
+        // The idle frame's picture: full resolution, multisampled, as a replay renders it.
+        write_png((fs::path(dir) / "scene.png").string(), read_viewport());
+        return "";
+    } catch (const std::exception& e) {
+        return e.what();
+    }
 }
 
 Image EditorApp::read_viewport() const {

@@ -39,6 +39,14 @@ struct AppOptions {
     //! Write a PNG of the whole window (panels included) once the editor is idle, then quit
     //! (README screenshots, GUI smoke tests).
     std::string window_shot;
+    //! Window size in window units.
+    int window_width = 1280, window_height = 800;
+    //! Where File → Save session (Ctrl+S) writes before the person chose a file.
+    std::string save_as;
+    //! On exit, write DIR/final.off (the displayed positions), DIR/scene.png (the 3D view, no
+    //! panels) and DIR/window.png (the whole window): what the window showed, for end-to-end
+    //! tests that compare it with a headless replay.
+    std::string dump_on_exit;
 };
 
 //! Sizes of one frame: the window in window units, its framebuffer in pixels.
@@ -95,6 +103,9 @@ public:
     double last_frame_ms() const { return last_frame_ms_; }
     //! The viewport's last drawn scene (no panels), read back from the render target.
     Image read_viewport() const;
+    //! Writes what --dump-on-exit asks for (final.off, scene.png) into `dir`; the window image
+    //! is the caller's (it owns the framebuffer). Returns an error message or "".
+    std::string dump(const std::string& dir);
 
 private:
     struct Opened;

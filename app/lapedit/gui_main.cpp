@@ -61,10 +61,13 @@ int run_editor_window(AppOptions options) {
     }
     try {
         WindowOptions wo;
+        wo.width = options.window_width;
+        wo.height = options.window_height;
         wo.title = "lapedit";
         GlfwWindow window(wo);
         ImGuiSession imgui(window.handle());
         const std::string window_shot = options.window_shot;
+        const std::string dump_dir = options.dump_on_exit;
         int idle_frames = 0;
         EditorApp app(std::move(options));
         glfwSetWindowUserPointer(window.handle(), &app);
@@ -102,7 +105,25 @@ int run_editor_window(AppOptions options) {
                 if (!f12)
                     break;
             }
+            // Ctrl+Q quits (the window manager's close button does too).
+            const bool quit_key = ImGui::GetIO().KeyCtrl && !ImGui::GetIO().WantTextInput &&
+                                  ImGui::IsKeyPressed(GLFW_KEY_Q, false);
+            const bool exiting = quit_key || window.should_close() || app.quit_requested();
+            if (!dump_dir.empty() && exiting) {
+                // The frame just drawn is the last one the person saw.
+                std::string error = app.dump(dump_dir);
+                try {
+                    write_png(dump_dir + "/window.png",
+                              read_default_framebuffer(fb.width, fb.height));
+                } catch (const std::exception& e) {
+                    error = e.what();
+                }
+                if (!error.empty())
+                    std::cerr << "lapedit: --dump-on-exit: " << error << "\n";
+            }
             window.present();
+            if (quit_key)
+                break;
         }
         glfwSetWindowUserPointer(window.handle(), nullptr);
         return 0;

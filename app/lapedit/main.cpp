@@ -17,7 +17,11 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: lapedit [mesh.{off,obj,ply,stl} | session.json [--force]] [--window-shot=PNG]\n"
-    "       (opens the editor; --window-shot writes the window once idle and quits)\n"
+    "               [--window-size=WxH] [--save-as=SESSION.json] [--dump-on-exit=DIR]\n"
+    "               [--no-autosave]\n"
+    "       (opens the editor; --window-shot writes the window once idle and quits;\n"
+    "       --save-as is where Ctrl+S saves; --dump-on-exit writes final.off, scene.png and\n"
+    "       window.png when the window closes)\n"
     "       lapedit --version | --help\n"
     "       lapedit generate sphere|cube|torus|bar|grid OUT.{off,obj,ply} [resolution]\n"
     "       lapedit replay session.json [more.json ...] --out DIR [--force]\n"
@@ -61,6 +65,31 @@ int open_editor(const std::vector<std::string>& args) {
             options.force = true;
         } else if (a.rfind("--window-shot=", 0) == 0) {
             options.window_shot = a.substr(14);
+        } else if (a.rfind("--save-as=", 0) == 0) {
+            options.save_as = a.substr(10);
+        } else if (a.rfind("--dump-on-exit=", 0) == 0) {
+            options.dump_on_exit = a.substr(15);
+        } else if (a == "--no-autosave") {
+            options.autosave = false;
+        } else if (a.rfind("--window-size=", 0) == 0) {
+            const std::string v = a.substr(14);
+            const size_t x = v.find('x');
+            try {
+                options.window_width = std::stoi(v.substr(0, x));
+                options.window_height = std::stoi(v.substr(x + 1));
+            } catch (const std::exception&) {
+                std::cerr << "lapedit: --window-size wants WxH, got '" << v << "'\n";
+                return 2;
+            }
+            if (x == std::string::npos || options.window_width < 200 ||
+                options.window_height < 150) {
+                std::cerr << "lapedit: --window-size wants WxH (at least 200x150), got '" << v
+                          << "'\n";
+                return 2;
+            }
+        } else if (a.rfind("--", 0) == 0) {
+            std::cerr << "lapedit: unknown option " << a << "\n" << kUsage;
+            return 2;
         } else if (a.size() > 5 && a.substr(a.size() - 5) == ".json") {
             options.session_path = a;
         } else if (options.mesh_path.empty()) {
@@ -86,7 +115,8 @@ int main(int argc, char** argv) {
     try {
         if (args.empty() ||
             (args[0] != "generate" && args[0] != "replay" && args[0].rfind("--", 0) != 0) ||
-            args[0] == "--force" || args[0].rfind("--window-shot=", 0) == 0) {
+            args[0] == "--force" || args[0] == "--no-autosave" ||
+            (args[0].rfind("--", 0) == 0 && args[0].find('=') != std::string::npos)) {
             return open_editor(args);
         }
         if (args[0] == "--help" || args[0] == "-h") {
