@@ -1,24 +1,28 @@
 #!/usr/bin/env bash
-# ./run.sh — install what is missing, build Release into build/, and run lapedit's demo.
-# Until the interactive editor lands, the demo runs headlessly: `lap -batch` reconstructs a bar
-# from one anchor and bends it with two, then `lapedit replay` replays the demo session; it
-# says where the output went.
+# ./run.sh — install what is missing, build Release into build/, and open the editor on the
+# default scene (the demo session: an ARAP bend of a bar with its mean curvature shown).
+# With no display (DISPLAY and WAYLAND_DISPLAY unset) it replays the same session headlessly
+# through the editor's code (EGL, no X needed) and says where the output went.
+# Extra arguments go to the editor: ./run.sh path/to/mesh.off
 set -euo pipefail
 cd "$(dirname "$0")"
 source third_party/bootstrap.sh
 lapedit_install_dependencies
 lapedit_build
+bin=build/bin
+demo=assets/sessions/demo.json
+if [[ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]]; then
+    echo "lapedit: opening the editor (press H in the window for the controls)"
+    if [[ $# -gt 0 ]]; then
+        exec "$bin/lapedit" "$@"
+    fi
+    exec "$bin/lapedit" "$demo"
+fi
 out=out/demo
 mkdir -p "$out"
-bin=build/bin
-# Bar vertex 0 sits at the bottom (z = 0) corner, the last vertex on the top (z = 4) face.
-top=$(( $(sed -n 2p assets/meshes/bar.off | cut -d' ' -f1) - 1 ))
-"$bin/lap" -batch -v -input_mesh assets/meshes/bar.off -output_mesh "$out/bar_translated.off" \
-    -anchor 0 1 1 1
-"$bin/lap" -batch -v -input_mesh assets/meshes/bar.off -output_mesh "$out/bar_bent.off" \
-    -anchor 0 -0.5 -0.5 0 -anchor "$top" 1.5 0.5 3.5
-# The demo session (assets/sessions/demo.json) replays headlessly through the editor's code.
-"$bin/lapedit" replay assets/sessions/demo.json --out "$out/session"
+echo "lapedit: no display, replaying $demo headlessly"
+"$bin/lapedit" replay "$demo" --out "$out/session"
 echo
-echo "lapedit demo: wrote $(pwd)/$out/bar_translated.off, $(pwd)/$out/bar_bent.off"
-echo "              and the replayed session in $(pwd)/$out/session (final.off, field.txt, report.json)"
+echo "lapedit demo: the replayed session is in $(pwd)/$out/session"
+echo "  (final.off, field.txt, report.json with per-command timings, and the screenshots)"
+ls "$out/session"
