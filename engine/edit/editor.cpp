@@ -255,11 +255,16 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
     if (effects.reset_positions) {
         preview_.reset();
         preview_normals_.reset();
+        present_.solve_seq = present_.job_seq = 0;  // pending results belong to the old pose
     }
     if (effects.solve && !doc.anchors.empty()) {
         auto initial =
             doc.positions ? doc.positions : std::make_shared<const MatrixXd>(rest_->positions());
-        present_.solve_seq = solver_.post_commit(structure_key(doc), anchor_targets(doc), initial);
+        // If the previous state's solve is still running, start from its result, as a replay
+        // (which waits for every command) would: iterative methods then agree exactly.
+        const uint64_t previous = present_.solve_seq;
+        present_.solve_seq =
+            solver_.post_commit(structure_key(doc), anchor_targets(doc), initial, previous);
         last_posted_ = present_.solve_seq;
     }
     if (effects.membrane) {
@@ -314,16 +319,18 @@ void Editor::preview_move(int vertex, const Vector3d& target) {
     preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc));
 }
 
-Editor::Entry* Editor::find_pending(uint64_t Entry::*member, uint64_t seq) {
+std::vector<Editor::Entry*> Editor::pending_entries(uint64_t Entry::*member, uint64_t seq) {
+    // A command executed while work was pending copies its seq: every copy gets the result.
+    std::vector<Entry*> found;
     if (present_.*member == seq)
-        return &present_;
+        found.push_back(&present_);
     for (auto* stack : {&undo_, &redo_}) {
         for (Entry& e : *stack) {
             if (e.*member == seq)
-                return &e;
+                found.push_back(&e);
         }
     }
-    return nullptr;
+    return found;
 }
 
 bool Editor::poll() {
@@ -332,26 +339,26 @@ bool Editor::poll() {
         last_prepare_ms_ = r->prepare_ms;
         last_solve_ms_ = r->solve_ms;
         last_energies_ = r->energies;
-        Entry* e = find_pending(&Entry::solve_seq, r->seq);
-        if (!e)
-            continue;
-        e->solve_seq = 0;
-        if (!r->error.empty()) {
+        const std::vector<Entry*> entries = pending_entries(&Entry::solve_seq, r->seq);
+        if (!r->error.empty() && !entries.empty())
             error_ = r->error;
-            continue;
-        }
-        e->doc.positions = std::make_shared<const MatrixXd>(r->positions);
-        e->doc.normals = std::make_shared<const MatrixXd>(r->normals);
-        if (e == &present_) {
-            changed = true;
-            // The committed result replaces the drag preview that led to it.
-            if (r->seq > preview_seq_) {
-                preview_.reset();
-                preview_normals_.reset();
-            }
-            if (present_.doc.field.kind == FieldKind::MeanCurvature ||
-                present_.doc.field.kind == FieldKind::NaiveCurvature) {
-                post_field();
+        for (Entry* e : entries) {
+            e->solve_seq = 0;
+            if (!r->error.empty())
+                continue;
+            e->doc.positions = std::make_shared<const MatrixXd>(r->positions);
+            e->doc.normals = std::make_shared<const MatrixXd>(r->normals);
+            if (e == &present_) {
+                changed = true;
+                // The committed result replaces the drag preview that led to it.
+                if (r->seq > preview_seq_) {
+                    preview_.reset();
+                    preview_normals_.reset();
+                }
+                // Every field depends on the positions (curvature, eigenvectors, the
+                // cotangent weights of interpolation, distortion): recompute it.
+                if (present_.doc.field.kind != FieldKind::None)
+                    post_field();
             }
         }
     }
@@ -365,30 +372,30 @@ bool Editor::poll() {
         }
     }
     for (JobOutput& out : jobs_->take()) {
-        Entry* e = find_pending(
-            out.kind == JobOutput::Kind::Field ? &Entry::field_seq : &Entry::job_seq, out.seq);
-        if (!e)
-            continue;
-        (out.kind == JobOutput::Kind::Field ? e->field_seq : e->job_seq) = 0;
-        if (!out.error.empty()) {
+        auto member = out.kind == JobOutput::Kind::Field ? &Entry::field_seq : &Entry::job_seq;
+        const std::vector<Entry*> entries = pending_entries(member, out.seq);
+        if (!out.error.empty() && !entries.empty())
             error_ = out.error;
-            continue;
+        for (Entry* e : entries) {
+            e->*member = 0;
+            if (!out.error.empty())
+                continue;
+            Document& d = e->doc;
+            if (out.kind == JobOutput::Kind::Positions) {
+                d.positions = out.positions;
+                d.normals = out.normals;
+                d.membrane_fixed = out.fixed;
+            } else if (out.kind == JobOutput::Kind::Parameterization) {
+                d.uv = out.uv;
+                d.uv_faces = out.uv_faces;
+                d.distortion = out.distortion;
+            } else {
+                d.field_values = out.field;
+                if (out.eigenvalues)
+                    d.eigenvalues = out.eigenvalues;
+            }
+            changed |= e == &present_;
         }
-        Document& d = e->doc;
-        if (out.kind == JobOutput::Kind::Positions) {
-            d.positions = out.positions;
-            d.normals = out.normals;
-            d.membrane_fixed = out.fixed;
-        } else if (out.kind == JobOutput::Kind::Parameterization) {
-            d.uv = out.uv;
-            d.uv_faces = out.uv_faces;
-            d.distortion = out.distortion;
-        } else {
-            d.field_values = out.field;
-            if (out.eigenvalues)
-                d.eigenvalues = out.eigenvalues;
-        }
-        changed |= e == &present_;
     }
     return changed;
 }

@@ -89,7 +89,7 @@ private:
 
     void start_work(const Command& command, const CommandEffects& effects);
     void post_field();
-    Entry* find_pending(uint64_t Entry::*member, uint64_t seq);
+    std::vector<Entry*> pending_entries(uint64_t Entry::*member, uint64_t seq);
 
     std::shared_ptr<const Mesh> rest_;
     DeformSettings initial_settings_;

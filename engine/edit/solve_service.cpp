@@ -39,21 +39,23 @@ uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
         cancel_stale_preparation(structure_key);
-        pending_ = SolveRequest{seq, false, std::move(structure_key), std::move(targets), nullptr};
+        pending_ =
+            SolveRequest{seq, false, std::move(structure_key), std::move(targets), nullptr, 0};
     }
     wake_.notify_one();
     return seq;
 }
 
 uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets,
-                                   std::shared_ptr<const MatrixXd> initial) {
+                                   std::shared_ptr<const MatrixXd> initial, uint64_t initial_from) {
     uint64_t seq;
     {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
         cancel_stale_preparation(structure_key);
         pending_commits_.push_back(SolveRequest{seq, true, std::move(structure_key),
-                                                std::move(targets), std::move(initial)});
+                                                std::move(targets), std::move(initial),
+                                                initial_from});
         pending_.reset();  // a preview queued before a commit is older than it
     }
     wake_.notify_one();
@@ -168,7 +170,12 @@ void SolveService::run() {
                 it = cache_.begin();
             }
             const auto start = std::chrono::steady_clock::now();
-            result->positions = it->solver->solve(request.targets, request.initial.get());
+            const MatrixXd* initial = request.initial.get();
+            if (request.initial_from && last_commit_ && last_commit_->seq == request.initial_from &&
+                last_commit_->error.empty()) {
+                initial = &last_commit_->positions;
+            }
+            result->positions = it->solver->solve(request.targets, initial);
             result->energies = it->solver->last_energies();
             result->normals = normals_ ? normals_(result->positions) : MatrixXd();
             result->solve_ms = ms_since(start);
@@ -180,6 +187,7 @@ void SolveService::run() {
             std::lock_guard lock(mutex_);
             if (result->commit) {
                 finished_commits_.push_back(result);
+                last_commit_ = result;
             }
             if (!latest_ || result->seq > latest_->seq) {
                 latest_ = std::move(result);

@@ -60,6 +60,9 @@ struct SolveRequest {
     std::string structure_key;
     MatrixXd targets;                         //!< #anchors by 3
     std::shared_ptr<const MatrixXd> initial;  //!< commits: where an iterative method starts
+    //! Commits: start from the result of this earlier commit instead of `initial`, if it is the
+    //! last commit solved and it succeeded (0 = use `initial`).
+    uint64_t initial_from = 0;
 };
 
 //! What the worker publishes: immutable, shared with the UI thread by shared_ptr swap.
@@ -100,7 +103,8 @@ public:
 
     //! Queues a commit: never dropped, solved in order. Returns its sequence number.
     uint64_t post_commit(std::string structure_key, MatrixXd targets,
-                         std::shared_ptr<const MatrixXd> initial = nullptr);
+                         std::shared_ptr<const MatrixXd> initial = nullptr,
+                         uint64_t initial_from = 0);
 
     //! The newest published result if it is newer than `after_seq`, else nullptr. Never blocks.
     std::shared_ptr<const SolveResult> take_newer(uint64_t after_seq) const;
@@ -128,7 +132,8 @@ private:
     std::unique_ptr<SolverFactory> factory_;
     std::function<MatrixXd(const MatrixXd&)> normals_;
     size_t cache_size_;
-    std::vector<CacheEntry> cache_;  // worker thread only; front = most recent
+    std::vector<CacheEntry> cache_;                   // worker thread only; front = most recent
+    std::shared_ptr<const SolveResult> last_commit_;  // worker thread only
 
     mutable std::mutex mutex_;
     std::condition_variable wake_;              // worker waits for requests

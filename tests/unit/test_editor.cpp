@@ -128,3 +128,43 @@ TEST(Editor, a_failing_solve_is_reported_and_keeps_the_last_positions) {
     EXPECT_NE(editor.take_error().find("has no anchor"), std::string::npos);
     EXPECT_EQ(editor.display_positions(), V);
 }
+
+TEST(Editor, commands_issued_before_a_solve_lands_give_what_a_replay_gives) {
+    // ARAP starts from the previous positions, so the result depends on when each command was
+    // posted; the Editor chains commits so that not waiting equals waiting (what replay does).
+    const Mesh mesh = bar(6);
+    const int top = mesh.num_vertices() - 1;
+    DeformSettings s;
+    s.method = DeformationMethod::Arap;
+    s.iterations = 4;
+    const std::vector<Command> commands = {
+        {{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
+        {{"type", "add_anchor"}, {"vertex", 1}, {"kind", "fixed"}},
+        {{"type", "add_anchor"}, {"vertex", top}, {"kind", "handle"}},
+        {{"type", "move_anchor"}, {"vertex", top}, {"position", {1.0, 0.0, 3.5}}},
+        {{"type", "show_field"}, {"field", "mean_curvature"}},
+        {{"type", "move_anchor"}, {"vertex", top}, {"position", {1.5, 0.5, 3.0}}},
+        {{"type", "move_anchor"}, {"vertex", top}, {"position", {2.0, 0.5, 2.5}}},
+    };
+    Editor waiting(mesh, s), hurried(mesh, s);
+    for (const Command& c : commands) {
+        waiting.execute(c);
+        waiting.finish();
+        hurried.execute(c);  // no wait: every solve is still queued when the next comes
+    }
+    hurried.finish();
+    EXPECT_FALSE(hurried.busy());
+    EXPECT_LE((hurried.display_positions() - waiting.display_positions()).cwiseAbs().maxCoeff(),
+              1e-12);
+    // Intermediate states got their results too (the show_field entry copied a pending solve).
+    for (int i = 0; i < 3; ++i) {
+        ASSERT_TRUE(hurried.undo());
+        ASSERT_TRUE(waiting.undo());
+        hurried.finish();
+        EXPECT_FALSE(hurried.busy());
+        EXPECT_LE((hurried.display_positions() - waiting.display_positions()).cwiseAbs().maxCoeff(),
+                  1e-12)
+            << "after " << i + 1 << " undos";
+    }
+    EXPECT_GT((hurried.display_positions() - mesh.positions()).cwiseAbs().maxCoeff(), 0.1);
+}
