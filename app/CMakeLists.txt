@@ -16,6 +16,11 @@ target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
 
 add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp)
 target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit)
+# replay renders screenshots through the scene layer when the build has the render engine.
+if(TARGET lapedit_scene)
+  target_link_libraries(lapedit PRIVATE lapedit::scene)
+  target_compile_definitions(lapedit PRIVATE LAPEDIT_HAVE_SCENE)
+endif()
 target_compile_definitions(lapedit PRIVATE LAPEDIT_VERSION="${PROJECT_VERSION}")
 target_compile_options(lapedit PRIVATE ${LAPEDIT_WARNINGS})
 

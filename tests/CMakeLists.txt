@@ -29,6 +29,7 @@ endif()
 # Render engine tests: GL-free camera/picking/image tests and headless EGL golden renders.
 if(LAPEDIT_BUILD_GUI)
   add_subdirectory(render)
+  add_subdirectory(sessions)
 endif()
 if(TARGET bench_picking)
   target_link_libraries(bench_picking PRIVATE lapedit::picking)

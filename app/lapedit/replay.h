@@ -1,17 +1,46 @@
 #pragma once
 
 //! \file `lapedit replay`: runs saved sessions with no display through the same Editor (and so
-//! the same SolveService) as the interactive editor, waiting for each command's work.
+//! the same SolveService) as the interactive editor, waiting for each command's work, and
+//! renders the screenshots a session marks headlessly (EGL surfaceless) through the same
+//! DocumentScene as the editor window.
 
 #include <string>
 #include <vector>
 
 namespace lapedit {
 
-//! `lapedit replay a.json [b.json ...] --out DIR [--force]`. Writes per session DIR/<name>/:
+//! Which images a replay writes.
+enum class ReplayScreenshots {
+    None,    //!< no images (and no GL)
+    Marked,  //!< each `screenshot` command's image, plus final.png
+    Every,   //!< as Marked, plus shots/NNN_<type>.png after every command
+};
+
+struct ReplayOptions {
+    std::string out;  //!< output directory (one session), or its parent (several)
+    int width = 800;  //!< --size: final.png, shots/ and screenshots without a size of their own
+    int height = 600;
+    ReplayScreenshots screenshots = ReplayScreenshots::Marked;
+    bool force = false;  //!< replay on a mesh file whose SHA-256 differs
+};
+
+//! Parses `--size`'s "WxH" (each in [16, 8192], the `screenshot` command's range).
+//! \throw InvalidInputException quoting the text and saying what is expected.
+void parse_image_size(const std::string& text, int& width, int& height);
+
+//! Replays each session into options.out (DIR/<session name>/ when there are several), printing
+//! one line per session and the errors of those that fail.
+//! \return 0 when every session replayed, else 1.
+int replay_sessions(const std::vector<std::string>& sessions, const ReplayOptions& options);
+
+//! `lapedit replay a.json [b.json ...] --out DIR [--size WxH] [--screenshots none|marked|every]
+//! [--force]`. Writes per session DIR/ (one session) or DIR/<session name>/ (several):
 //! final.off (the final positions), field.txt (the shown field, if any), uv.txt (the last
-//! parameterization, if any) and report.json (per-command timings and results).
-//! \return the exit code (0 when every session replayed).
+//! parameterization, if any), the marked screenshots, final.png, shots/ (`every`) and
+//! report.json (per-command timings and results, per-image sizes and timings). A session's
+//! files appear only once it replayed completely.
+//! \return the exit code: 0 when every session replayed, 1 if one failed, 2 for a usage error.
 int replay_main(const std::vector<std::string>& args);
 
 }  // namespace lapedit
