@@ -162,13 +162,15 @@ struct Replayed {
     }
 };
 
-//! Replays tests/sessions/<name>.json into <build>/tests/sessions/out/<name>.
-Replayed replay_session(const std::string& name, const std::string& extra = "") {
+//! Replays tests/sessions/<name>.json into <build>/tests/sessions/out/<out_name> (the session's
+//! name by default; tests that may run in parallel with the golden test use their own).
+Replayed replay_session(const std::string& name, const std::string& extra = "",
+                        const std::string& out_name = "") {
     Replayed r;
     r.name = name;
     const fs::path session = sessions_dir() / (name + ".json");
     r.session = read_json(session);
-    r.out = fs::path(LAPEDIT_SESSION_OUT) / name;
+    r.out = fs::path(LAPEDIT_SESSION_OUT) / (out_name.empty() ? name : out_name);
     fs::remove_all(r.out);
     fs::create_directories(r.out.parent_path());
     const RunResult run = run_lapedit(
@@ -381,8 +383,7 @@ INSTANTIATE_TEST_SUITE_P(Golden, Sessions, ::testing::ValuesIn(session_names()),
                          [](const auto& info) { return info.param; });
 
 TEST(SessionGoldens, every_golden_belongs_to_a_screenshot_of_a_session) {
-    if (!fs::exists(goldens_dir()))
-        return;
+    ASSERT_TRUE(fs::is_directory(goldens_dir())) << goldens_dir();
     for (const auto& dir : fs::directory_iterator(goldens_dir())) {
         const fs::path session = sessions_dir() / (dir.path().filename().string() + ".json");
         ASSERT_TRUE(fs::exists(session)) << dir.path() << " has no session " << session;
@@ -403,11 +404,11 @@ TEST(SessionGoldens, every_golden_belongs_to_a_screenshot_of_a_session) {
 
 TEST(ReplayScreenshots, replaying_twice_writes_byte_identical_images) {
     // ARAP runs on the SolveService thread: the images must not depend on its timing.
-    const Replayed a = replay_session("arap", "--screenshots every");
+    const Replayed a = replay_session("arap", "--screenshots every", "arap.twice");
     const fs::path first = a.out.string() + ".first";
     fs::remove_all(first);
     fs::rename(a.out, first);
-    const Replayed b = replay_session("arap", "--screenshots every");
+    const Replayed b = replay_session("arap", "--screenshots every", "arap.twice");
     int images = 0;
     for (const auto& e : fs::recursive_directory_iterator(first)) {
         if (e.path().extension() != ".png" && e.path().extension() != ".off")
@@ -422,7 +423,8 @@ TEST(ReplayScreenshots, replaying_twice_writes_byte_identical_images) {
 }
 
 TEST(ReplayScreenshots, every_mode_names_a_shot_after_each_command) {
-    const Replayed r = replay_session("wireframe_flat", "--screenshots every");
+    const Replayed r =
+        replay_session("wireframe_flat", "--screenshots every", "wireframe_flat.every");
     EXPECT_TRUE(fs::exists(r.out / "shots/000_set_view.png"));
     EXPECT_TRUE(fs::exists(r.out / "shots/001_screenshot.png"));
     EXPECT_TRUE(fs::exists(r.out / "shots/003_screenshot.png"));
