@@ -4,6 +4,15 @@
 //! handle drags, anchor placement, brushes, and the key bindings. Reads ImGui's IO (so the
 //! GLFW backend and headless tests drive it the same way) and stays out of the way when ImGui
 //! wants the mouse or keyboard.
+//!
+//! Mouse (Select tool): left-drag on empty space, or anywhere with Alt: orbit; right- or
+//! middle-drag: pan; wheel: zoom about the surface point under the cursor. Click a vertex:
+//! select it and add a handle there (select the anchor if it has one); shift-click: a fixed
+//! anchor; drag a handle: live edit in the plane through it parallel to the screen; CTRL-drag
+//! a vertex: place a handle at the release point. Brush tools: left-drag paints, right-drag
+//! erases (ROI brush), middle-drag pans.
+
+#include <vector>
 
 #include "ui/actions.h"
 #include "ui/editor_view.h"
@@ -15,11 +24,44 @@ namespace lapedit::ui {
 //! after the panels (so io.WantCaptureMouse is up to date).
 void viewport_tools(const EditorView& view, UiState& ui, UiActions& out);
 
-//! Keyboard shortcuts that work anywhere unless a text field has focus: SPACE update,
-//! p parameterize, m membrane, Ctrl+Z undo, Ctrl+Shift+Z / Ctrl+Y redo, Delete, F fit, H help.
+//! Keyboard shortcuts that work anywhere unless a text field has focus or a popup is open:
+//! SPACE update, p parameterize, m membrane, Ctrl+Z undo, Ctrl+Shift+Z / Ctrl+Y redo,
+//! Delete/Backspace remove the selected anchor, Ctrl+S save the session, F fit, R reset view,
+//! 1–6 view presets, B / G / S (Esc) tools, [ ] brush radius, H help.
 void key_bindings(const EditorView& view, UiState& ui, UiActions& out);
 
-//! Screen-space overlays of the tools (brush circle, hovered vertex) via ImGui's draw list.
+//! Screen-space overlays of the tools (brush circle, brushed vertices, hovered vertex, the
+//! CTRL-drag line) via ImGui's background draw list (panels stay on top).
 void tool_overlays(const EditorView& view, const UiState& ui);
+
+// ---- the geometry behind the tools (pure; tested on their own) ------------------------------
+
+//! Mouse slop (window units): a press and release closer than this is a click.
+inline constexpr double kClickSlop = 3.0;
+//! A press this close (window units) to a handle marker grabs the handle.
+inline constexpr double kHandleGrabRadius = 10.0;
+//! Zoom factor per wheel notch (< 1: wheel up moves closer).
+inline constexpr double kWheelZoom = 0.85;
+
+//! The point under viewport pixel (x, y) on the plane through `through` parallel to the view
+//! plane: it projects to (x, y) and keeps the depth of `through`.
+Vector3d point_on_view_plane(const Camera& camera, const Vector3d& through, double x, double y);
+
+//! The vertex of the handle anchor whose marker (drawn at its target) projects nearest to
+//! `cursor` (viewport pixels) and within `radius` pixels, or -1. Markers off the depth range
+//! do not count.
+int handle_near_cursor(const Document& doc, const Camera& camera, const Eigen::Vector2d& cursor,
+                       double radius);
+
+//! Whether displayed vertex `v` is seen through its own pixel: the pick there misses, or hits a
+//! face around `v`, or hits no nearer than `v` less a depth tolerance of 1e-4 bounding-box
+//! diagonals (round-off of the projection and of the ray; far below a feature size).
+bool vertex_visible(const EditorView& view, const Camera& camera, int v);
+
+//! The screen-space brush: the visible vertices whose projection lies within `radius` pixels of
+//! the segment from `from` to `to` (viewport pixels; from == to is a single stamp), ascending.
+std::vector<int> screen_brush_vertices(const EditorView& view, const Camera& camera,
+                                       const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                       double radius);
 
 }  // namespace lapedit::ui

@@ -1,0 +1,109 @@
+// Screen-space overlays of the tools, on ImGui's background draw list: over the 3D view
+// (drawn before ImGui), under every panel.
+#include <algorithm>
+#include <cmath>
+
+#include <imgui.h>
+
+#include "ui/tools/tool_detail.h"
+#include "ui/tools/viewport_tools.h"
+
+namespace lapedit::ui {
+
+namespace {
+
+// Dots drawn for a stroke in progress; past this a stroke shows only its circle.
+constexpr size_t kMaxStrokeDots = 20000;
+
+ImVec2 to_window(const EditorView& view, double x, double y) {
+    const double s = view.pixel_scale > 0 ? view.pixel_scale : 1.0;
+    return ImVec2(static_cast<float>(view.viewport_x + x / s),
+                  static_cast<float>(view.viewport_y + y / s));
+}
+
+bool project_to_window(const EditorView& view, const Camera& camera, const Vector3d& p,
+                       ImVec2& out) {
+    const Vector3d q = camera.project(p);
+    if (!q.allFinite() || q.z() < 0.0 || q.z() > 1.0)
+        return false;
+    out = to_window(view, q.x(), q.y());
+    return true;
+}
+
+}  // namespace
+
+void tool_overlays(const EditorView& view, const UiState& ui) {
+    const ImGuiIO& io = ImGui::GetIO();
+    ImDrawList* draw = ImGui::GetBackgroundDrawList();
+    const ToolState& t = ui.tools;
+    const Camera& camera = ui.camera;
+    const MatrixXd& V = view.positions();
+    const bool mouse_valid = ImGui::IsMousePosValid(&io.MousePos);
+    const bool over_view =
+        mouse_valid && view.in_viewport(io.MousePos.x, io.MousePos.y) && !io.WantCaptureMouse;
+
+    // Brush: the circle at the cursor and the vertices the stroke has collected so far.
+    const bool brush_tool = t.tool != Tool::Select;
+    if (t.brush.active || (brush_tool && over_view)) {
+        const Tool tool = t.brush.active ? t.brush.tool : t.tool;
+        const BrushSettings& b = detail::brush_settings(t, tool);
+        const bool erase =
+            t.brush.active ? t.brush.erase : (tool == Tool::RoiBrush && t.brush_erase);
+        const ImU32 color = erase                         ? IM_COL32(235, 70, 60, 230)
+                            : tool == Tool::FunctionBrush ? IM_COL32(250, 170, 40, 230)
+                                                          : IM_COL32(90, 220, 120, 230);
+        if (t.brush.active && t.stroke.size() <= kMaxStrokeDots) {
+            for (const int v : t.stroke) {
+                ImVec2 w;
+                if (project_to_window(view, camera, row3(V, v), w))
+                    draw->AddCircleFilled(w, 2.0f, color, 6);
+            }
+        }
+        if (mouse_valid) {
+            float radius = b.radius_pixels;
+            bool draw_circle = true;
+            if (b.geodesic) {
+                // The disk's size on screen where the cursor touches the surface.
+                draw_circle = t.hover_hit;
+                if (draw_circle) {
+                    const double r = b.radius_geodesic * view.bbox_diagonal;
+                    const Vector3d c = camera.project(t.hover_point);
+                    const Vector3d e = camera.project(t.hover_point + r * camera.right());
+                    radius = static_cast<float>((e - c).head<2>().norm() /
+                                                std::max(1e-6f, view.pixel_scale));
+                }
+            }
+            if (draw_circle && std::isfinite(radius))
+                draw->AddCircle(io.MousePos, std::max(1.0f, radius), color, 48, 1.5f);
+        }
+    }
+
+    // Hovered vertex (Select tool, nothing dragged).
+    if (t.tool == Tool::Select && !t.drag.active && t.hovered_vertex >= 0 &&
+        t.hovered_vertex < V.rows()) {
+        ImVec2 w;
+        if (project_to_window(view, camera, row3(V, t.hovered_vertex), w)) {
+            draw->AddCircleFilled(w, 4.0f, IM_COL32(255, 230, 80, 220), 12);
+            draw->AddCircle(w, 5.0f, IM_COL32(30, 30, 30, 200), 12, 1.0f);
+        }
+    }
+
+    // Drags: CTRL placement shows where the anchor will go; a handle drag its path.
+    if (t.drag.active && t.drag.vertex >= 0 && t.drag.vertex < V.rows()) {
+        ImVec2 from;
+        const Vector3d origin = t.drag.placing ? row3(V, t.drag.vertex) : t.drag.start;
+        if (project_to_window(view, camera, origin, from)) {
+            if (t.drag.placing) {
+                const ImVec2 to = mouse_valid ? io.MousePos : from;
+                draw->AddLine(from, to, IM_COL32(255, 140, 40, 240), 2.0f);
+                draw->AddCircleFilled(to, 4.0f, IM_COL32(255, 140, 40, 240), 12);
+            } else if (t.drag.moved) {
+                ImVec2 to;
+                if (project_to_window(view, camera, t.drag.target, to))
+                    draw->AddLine(from, to, IM_COL32(255, 255, 255, 120), 1.0f);
+            }
+        }
+    }
+}
+
+}  // namespace lapedit::ui

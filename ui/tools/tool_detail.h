@@ -1,0 +1,59 @@
+#pragma once
+
+//! \file Internal to ui/tools: this frame's pointer, read once from ImGui's IO, and the pieces
+//! viewport_tools() dispatches to (camera drags, the select tool, brushes).
+
+#include <optional>
+
+#include "ui/actions.h"
+#include "ui/editor_view.h"
+#include "ui/ui_state.h"
+
+namespace lapedit::ui::detail {
+
+//! The mouse this frame, in viewport framebuffer pixels.
+struct Pointer {
+    Eigen::Vector2d cursor = Eigen::Vector2d::Zero();
+    bool valid = false;    //!< ImGui knows where the mouse is
+    bool in_view = false;  //!< over the viewport rectangle
+    //! Over the viewport and not wanted by ImGui: hover, wheel and new presses act.
+    bool free = false;
+    bool down[3] = {false, false, false};     //!< left, right, middle
+    bool pressed[3] = {false, false, false};  //!< went down this frame
+    bool ctrl = false, shift = false, alt = false;
+    double wheel = 0;
+    double slop = 3;          //!< click slop in framebuffer pixels
+    double grab_radius = 10;  //!< handle grab radius in framebuffer pixels
+};
+
+Pointer read_pointer(const EditorView& view);
+
+//! view.pick at viewport pixel `p`, or nothing when the view has no picker.
+std::optional<PickHit> pick_at(const EditorView& view, const Eigen::Vector2d& p);
+
+// ---- camera (camera_controls.cpp) ----------------------------------------------------------
+
+void begin_camera_drag(UiState& ui, CameraDrag::Mode mode, int button, const Eigen::Vector2d& from);
+//! Follows the cursor while the drag's button is down; ends it on release.
+void continue_camera_drag(UiState& ui, const Pointer& p);
+//! Zoom about the surface point under the cursor (the target plane when there is none).
+void wheel_zoom(const EditorView& view, UiState& ui, const Pointer& p);
+
+// ---- select tool (handle_drag.cpp) ---------------------------------------------------------
+
+//! A left press in the Select tool (no Alt): a handle drag, a CTRL placement or a pending click.
+void begin_select_press(const EditorView& view, UiState& ui, const Pointer& p);
+void continue_handle_drag(const EditorView& view, UiState& ui, UiActions& out, const Pointer& p);
+//! A pending click: a click on release, an orbit once the cursor leaves the slop.
+void continue_click(const EditorView& view, UiState& ui, UiActions& out, const Pointer& p);
+
+// ---- brushes (brush.cpp) -------------------------------------------------------------------
+
+void begin_stroke(const EditorView& view, UiState& ui, int button, bool erase, const Pointer& p);
+//! Collects under the brush along the cursor's path; emits the stroke's command on release.
+void continue_stroke(const EditorView& view, UiState& ui, UiActions& out, const Pointer& p);
+//! The brush settings of a brush tool (the ROI brush's for Select).
+BrushSettings& brush_settings(ToolState& tools, Tool tool);
+const BrushSettings& brush_settings(const ToolState& tools, Tool tool);
+
+}  // namespace lapedit::ui::detail
