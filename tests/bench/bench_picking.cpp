@@ -47,6 +47,22 @@ void BM_Pick(benchmark::State& state) {
 }
 BENCHMARK(BM_Pick)->Arg(7)->Arg(8)->Unit(benchmark::kMicrosecond);
 
+// The 400K-vertex figure itself: a torus of 800 x 500 = 400,000 vertices (R 1, r 0.35).
+void BM_Pick400K(benchmark::State& state) {
+    static const lapedit::Mesh mesh = lapedit::torus(800, 500);
+    const Picker picker(mesh);
+    const std::vector<Ray> rays = camera_rays(4096);
+    size_t i = 0, hits = 0;
+    for (auto _ : state) {
+        const auto hit = picker.pick(rays[i++ % rays.size()]);
+        hits += hit.has_value();
+        benchmark::DoNotOptimize(hit);
+    }
+    state.counters["vertices"] = mesh.num_vertices();
+    state.counters["hit_fraction"] = double(hits) / double(state.iterations());
+}
+BENCHMARK(BM_Pick400K)->Unit(benchmark::kMicrosecond);
+
 void BM_Build(benchmark::State& state) {
     const lapedit::Mesh& mesh = sphere(static_cast<int>(state.range(0)));
     for (auto _ : state) {

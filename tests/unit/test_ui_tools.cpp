@@ -224,6 +224,17 @@ TEST_F(ToolsTest, click_on_empty_space_deselects) {
     EXPECT_EQ(ui_.selected_vertex, -1);
 }
 
+TEST_F(ToolsTest, the_uv_view_has_no_3d_tools) {
+    const int k = vertex_toward({0.3, 0.2, 1.0});
+    run({{"type", "set_view"}, {"mode", "uv"}});
+    const CameraPose before = ui_.camera.pose();
+    EXPECT_TRUE(click(window_of_vertex(k)).commands.empty());
+    EXPECT_EQ(ui_.tools.hovered_vertex, -1);
+    EXPECT_EQ(ui_.camera.pose().distance, before.distance);
+    run({{"type", "set_view"}, {"mode", "3d"}});
+    EXPECT_EQ(click(window_of_vertex(k)).commands.size(), 1u);
+}
+
 TEST_F(ToolsTest, hover_tracks_the_vertex_under_the_cursor) {
     const int k = vertex_toward({0.2, 0.4, 1.0});
     Input in;

@@ -74,6 +74,12 @@ void viewport_tools(const EditorView& view, UiState& ui, UiActions& out) {
     using namespace detail;
     const Pointer p = read_pointer(view);
     ToolState& t = ui.tools;
+    if (view.doc().view.uv_view) {
+        // The 2D uv view has its own fixed camera: picking through ui.camera would be wrong.
+        t.hovered_vertex = -1;
+        t.hover_hit = false;
+        return;
+    }
 
     // Gestures in progress follow the mouse wherever it is (a drag may cross a panel) and end
     // when their button is up, so a release over a panel still finishes them.
