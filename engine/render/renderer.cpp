@@ -263,6 +263,12 @@ void Renderer::Impl::draw_legend(const ViewState& view, int width, int height) {
 
     stream.clear();
     const Rgba& ink = view.legend_text_color;
+    // A backing panel in the background colour keeps the labels readable over the mesh.
+    Rgba panel = view.background;
+    panel.a = 0.85f;
+    const float pad = gap + frame;
+    push_rect(stream, {bar_x - pad, bar_y - pad, bar_w + 2 * pad, bar_h + gap + label_h + 2 * pad},
+              panel);
     push_rect(stream, {bar_x - frame, bar_y - frame, bar_w + 2 * frame, bar_h + 2 * frame}, ink);
     push_rect(stream, {bar_x, bar_y, bar_w, bar_h}, ink, 0.0f, 1.0f);
     const std::string lo = format_legend_value(view.field_min);
