@@ -1,11 +1,196 @@
+#include <filesystem>
+
 #include <imgui.h>
 
+#include "ui/panels/file_menu.h"
 #include "ui/panels/panels.h"
 
 namespace lapedit::ui {
 
-void main_menu(const EditorView&, UiState&, UiActions&) {}
+namespace {
 
-void file_dialogs(const EditorView&, UiState&, UiActions&) {}
+using Purpose = FileBrowserState::Purpose;
+
+// The default font covers Latin-1 only, so menus say "..." rather than an ellipsis.
+void file_menu(const EditorView& view, UiState& ui, UiActions& out) {
+    if (ImGui::MenuItem("Open mesh..."))
+        ask_for_file(view, ui, Purpose::OpenMesh);
+    if (ImGui::MenuItem("Save mesh as..."))
+        ask_for_file(view, ui, Purpose::SaveMesh);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Open session..."))
+        ask_for_file(view, ui, Purpose::OpenSession);
+    if (ImGui::MenuItem("Save session", "Ctrl+S"))
+        save_session_or_ask(view, ui, out);
+    if (ImGui::MenuItem("Save session as..."))
+        ask_for_file(view, ui, Purpose::SaveSession);
+    ImGui::Separator();
+    if (ImGui::BeginMenu("Recent files", !ui.recent_files.empty())) {
+        std::string chosen;
+        for (const std::string& path : ui.recent_files) {
+            // The name shows; the full path (after "##") keeps same-named files apart.
+            const std::string label = std::filesystem::path(path).filename().string() + "##" + path;
+            if (ImGui::MenuItem(label.c_str()))
+                chosen = path;
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("%s", path.c_str());
+        }
+        ImGui::Separator();
+        const bool clear = ImGui::MenuItem("Clear list");
+        ImGui::EndMenu();
+        if (!chosen.empty() && !request_open(chosen, out))
+            ui.status = "cannot open '" + chosen + "': not a mesh or a session";
+        if (clear)
+            ui.recent_files.clear();
+    }
+    if (ImGui::MenuItem("Screenshot..."))
+        ask_for_file(view, ui, Purpose::Screenshot);
+    ImGui::Separator();
+    if (ImGui::MenuItem("Quit"))
+        request_quit(view, ui, out);
+}
+
+void edit_menu(const EditorView& view, UiActions& out) {
+    if (ImGui::MenuItem("Undo", "Ctrl+Z", false, view.editor.can_undo()))
+        out.undo = true;
+    if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, view.editor.can_redo()))
+        out.redo = true;
+}
+
+void view_menu(const EditorView& view, UiState& ui, UiActions& out) {
+    ImGui::MenuItem("Panels", nullptr, &ui.show_panels);
+    ImGui::MenuItem("Help", "H", &ui.show_help);
+    ImGui::Separator();
+    // The window's camera is UI state: the menu moves it directly, no command.
+    if (ImGui::MenuItem("Fit view", "F") && view.positions().rows() > 0)
+        ui.camera.fit_to_points(view.positions());
+    if (ImGui::MenuItem("Reset view", "R"))
+        ui.camera.reset();
+    if (ImGui::BeginMenu("Preset views")) {
+        for (int i = 0; i < 6; ++i) {
+            const std::string key = std::to_string(i + 1);
+            if (ImGui::MenuItem(preset_name(kViewPresets[i]), key.c_str()))
+                ui.camera.set_preset(kViewPresets[i]);
+        }
+        ImGui::EndMenu();
+    }
+    ImGui::MenuItem("Trackball rotation", nullptr, &ui.tools.trackball);
+    ImGui::Separator();
+    const ViewSettings& v = view.doc().view;
+    const bool has_uv = view.doc().uv != nullptr;
+    if (ImGui::MenuItem("Wireframe", nullptr, v.wireframe))
+        out.emit(toggle_view_command(v, ViewToggle::Wireframe));
+    if (ImGui::MenuItem("Flat shading", nullptr, v.flat))
+        out.emit(toggle_view_command(v, ViewToggle::FlatShading));
+    if (ImGui::MenuItem("UV view", nullptr, v.uv_view, has_uv || v.uv_view))
+        out.emit(toggle_view_command(v, ViewToggle::UvView));
+    if (ImGui::MenuItem("Checkerboard", nullptr, v.checker, has_uv || v.checker))
+        out.emit(toggle_view_command(v, ViewToggle::Checker));
+    if (!has_uv && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+        ImGui::SetTooltip("Parameterize first (Parameterization panel or p)");
+}
+
+// A modal's buttons in one row, the same width.
+bool modal_button(const char* label) {
+    return ImGui::Button(label, ImVec2(150.0f, 0.0f));
+}
+
+void center_next_window() {
+    const ImGuiViewport* viewport = ImGui::GetMainViewport();
+    ImGui::SetNextWindowPos(viewport->GetCenter(), ImGuiCond_Appearing, ImVec2(0.5f, 0.5f));
+}
+
+constexpr const char* kRecoveryPopup = "Restore unsaved session?";
+constexpr const char* kQuitPopup = "Quit with unsaved edits?";
+
+void recovery_dialog(const EditorView& view, UiActions& out) {
+    // Never on top of another popup (opening one at the same level would close the other).
+    if (!view.recovery_offer.empty() && !ImGui::IsPopupOpen(kRecoveryPopup) &&
+        !ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel))
+        ImGui::OpenPopup(kRecoveryPopup);
+    center_next_window();
+    if (!ImGui::BeginPopupModal(kRecoveryPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+        return;
+    ImGui::TextUnformatted("lapedit did not close normally last time.");
+    ImGui::TextUnformatted("Its session was saved for recovery:");
+    ImGui::Indent();
+    ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 480.0f);
+    ImGui::TextWrapped("%s", view.recovery_offer.c_str());
+    ImGui::PopTextWrapPos();
+    ImGui::Unindent();
+    ImGui::Spacing();
+    if (modal_button("Restore")) {
+        out.restore_recovery = true;
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (modal_button("Discard")) {
+        out.discard_recovery = true;
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+}
+
+void quit_dialog(const EditorView& view, UiState& ui, UiActions& out) {
+    if (ui.file_browser.quit_requested && !ImGui::IsPopupOpen(kQuitPopup) &&
+        !ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel))
+        ImGui::OpenPopup(kQuitPopup);
+    center_next_window();
+    if (!ImGui::BeginPopupModal(kQuitPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+        return;
+    ImGui::TextUnformatted("The session has edits that are not saved.");
+    ImGui::Spacing();
+    bool close = false;
+    if (!view.session_path.empty()) {
+        // The app saves before it quits, and stays if the save fails.
+        if (modal_button("Save and quit")) {
+            out.save_session = view.session_path;
+            out.quit = true;
+            close = true;
+        }
+        ImGui::SameLine();
+    }
+    if (modal_button("Quit without saving")) {
+        out.quit = true;
+        close = true;
+    }
+    ImGui::SameLine();
+    if (modal_button("Cancel"))
+        close = true;
+    if (close) {
+        ui.file_browser.quit_requested = false;
+        ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+}
+
+}  // namespace
+
+void main_menu(const EditorView& view, UiState& ui, UiActions& out) {
+    if (!ImGui::BeginMainMenuBar())
+        return;
+    if (ImGui::BeginMenu("File")) {
+        file_menu(view, ui, out);
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Edit")) {
+        edit_menu(view, out);
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+        view_menu(view, ui, out);
+        ImGui::EndMenu();
+    }
+    ImGui::EndMainMenuBar();
+}
+
+void file_dialogs(const EditorView& view, UiState& ui, UiActions& out) {
+    const Purpose purpose = ui.file_browser.purpose;
+    std::string chosen;
+    if (file_browser(ui.file_browser, chosen))
+        apply_browser_choice(purpose, chosen, out);
+    recovery_dialog(view, out);
+    quit_dialog(view, ui, out);
+}
 
 }  // namespace lapedit::ui

@@ -1,11 +1,160 @@
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
 #include <imgui.h>
 
+#include "ui/editor_ui.h"
+#include "ui/panels/info_stats.h"
 #include "ui/panels/panels.h"
 
 namespace lapedit::ui {
 
-void help_window(const EditorView&, UiState&) {}
+namespace {
 
-void status_bar(const EditorView&, UiState&) {}
+struct Control {
+    const char* input;
+    const char* action;
+};
+
+struct ControlGroup {
+    const char* title;
+    std::initializer_list<Control> controls;
+};
+
+// The bindings viewport_tools and key_bindings implement; keep the two in step.
+const ControlGroup kControls[] = {
+    {"Camera",
+     {{"Left-drag on empty space, or Alt+left-drag", "orbit (turntable; trackball if enabled)"},
+      {"Right-drag or middle-drag", "pan"},
+      {"Wheel", "zoom to the cursor"},
+      {"F", "fit the mesh to the view"},
+      {"R", "reset the view"},
+      {"1 - 6", "preset views: front, back, left, right, top, bottom"}}},
+    {"Editing",
+     {{"Click a vertex", "make it a handle (select it)"},
+      {"Shift+click a vertex", "make it a fixed anchor"},
+      {"Drag a handle", "live edit"},
+      {"Ctrl+drag a vertex", "place an anchor at the release position"},
+      {"Delete / Backspace", "remove the selected anchor"},
+      {"Space", "update (solve now)"},
+      {"P", "parameterize from the selected vertex"},
+      {"M", "membrane"}}},
+    {"Tools",
+     {{"B", "ROI brush"},
+      {"G", "function brush"},
+      {"S / Esc", "select tool"},
+      {"Left-drag (brush tools)", "paint"},
+      {"Right-drag (brush tools)", "erase"},
+      {"[ and ]", "brush radius smaller / larger"}}},
+    {"Commands",
+     {{"Ctrl+Z", "undo"},
+      {"Ctrl+Shift+Z / Ctrl+Y", "redo"},
+      {"Ctrl+S", "save the session"},
+      {"H", "show or hide this help"},
+      {"Drop a file on the window", "open a mesh (.off .obj .ply .stl) or a session (.json)"}}},
+};
+
+// Must match the height editor_ui leaves under the side panel.
+constexpr float kStatusBarHeight = 24.0f;
+
+}  // namespace
+
+void help_window(const EditorView&, UiState& ui) {
+    const ImGuiViewport* viewport = ImGui::GetMainViewport();
+    ImGui::SetNextWindowPos(
+        ImVec2(viewport->WorkPos.x + kSidePanelWidth + 16.0f, viewport->WorkPos.y + 16.0f),
+        ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(560.0f, 0.0f), ImGuiCond_FirstUseEver);
+    if (!ImGui::Begin("Help", &ui.show_help)) {
+        ImGui::End();
+        return;
+    }
+    const ImGuiTableFlags flags =
+        ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
+    for (const ControlGroup& group : kControls) {
+        ImGui::TextDisabled("%s", group.title);
+        if (ImGui::BeginTable(group.title, 2, flags)) {
+            ImGui::TableSetupColumn("input", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+            ImGui::TableSetupColumn("action", ImGuiTableColumnFlags_WidthStretch, 1.3f);
+            for (const Control& c : group.controls) {
+                ImGui::TableNextRow();
+                ImGui::TableNextColumn();
+                ImGui::TextUnformatted(c.input);
+                ImGui::TableNextColumn();
+                ImGui::TextWrapped("%s", c.action);
+            }
+            ImGui::EndTable();
+        }
+        ImGui::Spacing();
+    }
+    ImGui::End();
+}
+
+void status_bar(const EditorView& view, UiState& ui) {
+    const ImGuiViewport* viewport = ImGui::GetMainViewport();
+    ImGui::SetNextWindowPos(
+        ImVec2(viewport->WorkPos.x, viewport->WorkPos.y + viewport->WorkSize.y - kStatusBarHeight));
+    ImGui::SetNextWindowSize(ImVec2(viewport->WorkSize.x, kStatusBarHeight));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(8.0f, 4.0f));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowRounding, 0.0f);
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowMinSize, ImVec2(1.0f, 1.0f));  // thinner than 32
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                                   ImGuiWindowFlags_NoSavedSettings |
+                                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav |
+                                   ImGuiWindowFlags_NoBringToFrontOnFocus;
+    const bool visible = ImGui::Begin("##status_bar", nullptr, flags);
+    ImGui::PopStyleVar(3);
+    if (!visible) {
+        ImGui::End();
+        return;
+    }
+
+    // Background jobs (membrane, parameterization) have no start time in the editor; the
+    // status bar notes when it first saw them busy, in its own window storage.
+    const bool busy = view.editor.busy();
+    ImGuiStorage* storage = ImGui::GetStateStorage();
+    const ImGuiID busy_key = ImGui::GetID("busy_since");
+    float& busy_since = *storage->GetFloatRef(busy_key, -1.0f);
+    if (!busy) {
+        busy_since = -1.0f;
+    } else if (busy_since < 0.0f) {
+        busy_since = static_cast<float>(ImGui::GetTime());
+    }
+    const double busy_seconds = busy ? ImGui::GetTime() - busy_since : -1.0;
+    const std::string progress = progress_text(view.editor.solve_status(), busy,
+                                               std::chrono::steady_clock::now(), busy_seconds);
+
+    if (!progress.empty()) {
+        const char* spinner = "|/-\\";
+        const int frame = static_cast<int>(ImGui::GetTime() * 8.0) % 4;
+        ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "%c %s", spinner[frame],
+                           progress.c_str());
+        ImGui::SameLine(0.0f, 24.0f);
+    }
+    const std::string mesh_name = view.mesh_path.empty()
+                                      ? std::string("(no file)")
+                                      : std::filesystem::path(view.mesh_path).filename().string();
+    ImGui::Text("%s%s", mesh_name.c_str(), view.unsaved ? "*" : "");
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("%s%s", view.session_path.empty() ? "session not saved" : "session: ",
+                          view.session_path.c_str());
+    }
+    if (!ui.status.empty()) {
+        ImGui::SameLine(0.0f, 24.0f);
+        ImGui::TextUnformatted(ui.status.c_str());
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("%s", ui.status.c_str());
+    }
+
+    char frame_text[32];
+    std::snprintf(frame_text, sizeof frame_text, "%.1f ms", view.frame_ms);
+    const float width = ImGui::CalcTextSize(frame_text).x;
+    const float after_last = ImGui::GetItemRectMax().x - ImGui::GetWindowPos().x + 16.0f;
+    ImGui::SameLine(std::max(after_last, ImGui::GetWindowContentRegionMax().x - width));
+    ImGui::TextDisabled("%s", frame_text);
+    ImGui::End();
+}
 
 }  // namespace lapedit::ui

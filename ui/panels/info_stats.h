@@ -1,0 +1,76 @@
+#pragma once
+
+//! \file Mesh statistics for the Info panel: counts, Euler characteristic and genus per
+//! connected component, boundary loops, manifoldness and orientability. Pure functions of the
+//! Mesh (no ImGui), computed once per mesh (the topology never changes in a session).
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/edit/solve_service.h"
+#include "engine/geometry/mesh.h"
+
+namespace lapedit::ui {
+
+//! One connected component that has faces (isolated vertices are counted apart).
+struct ComponentStatistics {
+    int vertices = 0, edges = 0, faces = 0;
+    int boundary_loops = 0;
+    int euler_characteristic = 0;       //!< V - E + F of the component
+    bool manifold = true;               //!< no non-manifold edge or vertex in it
+    bool orientable = true;             //!< its faces can be oriented consistently
+    bool consistently_oriented = true;  //!< and they already are
+    //! (2 - χ - b) / 2 for a manifold orientable component; unset otherwise.
+    std::optional<int> genus;
+};
+
+struct MeshStatistics {
+    int vertices = 0, faces = 0, edges = 0;
+    int components = 0;  //!< components with faces (isolated vertices not included)
+    int isolated_vertices = 0;
+    //! Connected pieces of the boundary edges (one-face edges), orientation not needed.
+    int boundary_loops = 0;
+    int non_manifold_edges = 0, non_manifold_vertices = 0;
+    int euler_characteristic = 0;  //!< V - E + F over referenced vertices (sum over components)
+    bool orientable = true;        //!< every component is
+    bool consistently_oriented = true;
+    //! The genus when the mesh is one manifold orientable component (the usual formula's
+    //! assumption); unset otherwise: then read the components.
+    std::optional<int> genus;
+    std::vector<ComponentStatistics> per_component;  //!< largest (by faces) first
+    Vector3d bbox_min = Vector3d::Zero(), bbox_max = Vector3d::Zero();  //!< rest positions
+};
+
+//! Statistics of `mesh`. Orientability is decided by propagating face orientations across
+//! manifold edges (a component is non-orientable when the propagation contradicts itself, as
+//! on a Möbius strip); faces across a non-manifold edge are not linked.
+MeshStatistics mesh_statistics(const Mesh& mesh);
+
+//! Axis-aligned bounds of V (#V by 3); zeros for an empty matrix.
+void bounding_box(const MatrixXd& V, Vector3d& lo, Vector3d& hi);
+
+//! "idle", "preparing", "solving".
+const char* phase_name(SolveStatus::Phase phase);
+
+//! The progress line while something runs in the background: the solver's phase with the
+//! seconds since it began ("preparing... 1.2 s"), else "working... 3.0 s" for other work
+//! (membrane, parameterization, field) with `busy_seconds` when known (negative: not shown);
+//! "" when nothing runs.
+std::string progress_text(const SolveStatus& status, bool busy,
+                          std::chrono::steady_clock::time_point now, double busy_seconds = -1);
+
+//! mesh_statistics computed once per mesh: recomputed only when the mesh passed differs from
+//! the last one (by its topology object and counts). Lives in the panel state, not a static.
+class MeshStatisticsCache {
+public:
+    const MeshStatistics& get(const Mesh& mesh);
+
+private:
+    const Topology* topology_ = nullptr;
+    int vertices_ = -1, faces_ = -1, edges_ = -1;
+    MeshStatistics stats_;
+};
+
+}  // namespace lapedit::ui
