@@ -176,6 +176,26 @@ TEST(MeshStatistics, empty_mesh) {
     EXPECT_FALSE(s.genus);
 }
 
+TEST(MeshStatistics, quick_statistics_agree_with_the_full_ones_on_oriented_meshes) {
+    const Mesh meshes[] = {torus(24, 12), icosphere(2),
+                           grid(4, 3),    band(12, false),
+                           bar(6),        combine(torus(12, 6), icosphere(1), Vector3d(4, 0, 0))};
+    for (const Mesh& m : meshes) {
+        const MeshStatistics q = quick_statistics(m), f = mesh_statistics(m);
+        EXPECT_FALSE(q.detailed);
+        EXPECT_TRUE(f.detailed);
+        EXPECT_EQ(q.vertices, f.vertices);
+        EXPECT_EQ(q.edges, f.edges);
+        EXPECT_EQ(q.faces, f.faces);
+        EXPECT_EQ(q.components, f.components);
+        EXPECT_EQ(q.boundary_loops, f.boundary_loops);
+        EXPECT_EQ(q.euler_characteristic, f.euler_characteristic);
+        EXPECT_EQ(q.genus, f.genus);
+    }
+    EXPECT_EQ(quick_statistics(torus(24, 12)).genus, 1);
+    EXPECT_FALSE(quick_statistics(meshes[5]).genus);  // two components
+}
+
 TEST(MeshStatistics, cache_recomputes_only_for_another_mesh) {
     const Mesh a = torus(12, 6), b = icosphere(1);
     const Mesh a_copy = a;  // copies share the topology: the same mesh
@@ -214,7 +234,7 @@ protected:
     }
 
     // Draws the panel (open) a few frames; returns the height it took.
-    float draw(const Editor& editor) {
+    float draw(const Editor& editor, bool details = false) {
         EditorView view{editor};
         view.mesh_path = "/m/shape.off";
         view.frame_ms = 16.7;
@@ -225,6 +245,9 @@ protected:
             ImGui::NewFrame();
             ImGui::SetNextWindowSize(ImVec2(330, 780));
             ImGui::Begin("Panels");
+            if (details) {  // the node's open state, as a click would leave it
+                ImGui::GetStateStorage()->SetInt(ImGui::GetID("Orientation and components"), 1);
+            }
             const float top = ImGui::GetCursorPosY();
             info_panel(view, ui, out);
             height = ImGui::GetCursorPosY() - top;
@@ -259,7 +282,10 @@ TEST_F(InfoPanel, draws_for_several_editor_states) {
 
 TEST_F(InfoPanel, lists_components_of_a_multi_component_mesh) {
     Editor editor(combine(torus(12, 6), icosphere(1), Vector3d(4, 0, 0)));
-    EXPECT_GT(draw(editor), 200.0f);
+    const float closed = draw(editor);
+    const float open = draw(editor, true);
+    // Orientation, loops, genus, the caption and a table of two components.
+    EXPECT_GT(open, closed + 5 * ImGui::GetTextLineHeight());
 }
 
 }  // namespace

@@ -111,13 +111,10 @@ void recovery_dialog(const EditorView& view, UiActions& out) {
     center_next_window();
     if (!ImGui::BeginPopupModal(kRecoveryPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize))
         return;
-    ImGui::TextUnformatted("lapedit did not close normally last time.");
-    ImGui::TextUnformatted("Its session was saved for recovery:");
-    ImGui::Indent();
+    // The offer says what would come back (commands, mesh, session), as the app words it.
     ImGui::PushTextWrapPos(ImGui::GetCursorPosX() + 480.0f);
-    ImGui::TextWrapped("%s", view.recovery_offer.c_str());
+    ImGui::TextUnformatted(view.recovery_offer.c_str());
     ImGui::PopTextWrapPos();
-    ImGui::Unindent();
     ImGui::Spacing();
     if (modal_button("Restore")) {
         out.restore_recovery = true;

@@ -26,7 +26,8 @@ struct ControlGroup {
 // The bindings viewport_tools and key_bindings implement; keep the two in step.
 const ControlGroup kControls[] = {
     {"Camera",
-     {{"Left-drag on empty space, or Alt+left-drag", "orbit (turntable; trackball if enabled)"},
+     {{"Left-drag on empty space", "orbit (turntable; trackball if enabled)"},
+      {"Alt+left-drag", "orbit, also over the mesh"},
       {"Right-drag or middle-drag", "pan"},
       {"Wheel", "zoom to the cursor"},
       {"F", "fit the mesh to the view"},
@@ -81,7 +82,7 @@ void help_window(const EditorView&, UiState& ui) {
             for (const Control& c : group.controls) {
                 ImGui::TableNextRow();
                 ImGui::TableNextColumn();
-                ImGui::TextUnformatted(c.input);
+                ImGui::TextWrapped("%s", c.input);
                 ImGui::TableNextColumn();
                 ImGui::TextWrapped("%s", c.action);
             }

@@ -29,21 +29,34 @@ void row(const char* name, const char* format, ...) {
 bool begin_rows(const char* id) {
     if (!ImGui::BeginTable(id, 2, ImGuiTableFlags_SizingStretchProp))
         return false;
-    ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthStretch, 1.0f);
-    ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch, 1.4f);
+    // The longest name sets the first column, so no name is cut.
+    ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthFixed,
+                            ImGui::CalcTextSize("Non-manifold vertices").x);
+    ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch);
     return true;
 }
 
+// The genus, or why there is none; before the orientation check it says what it assumes.
 std::string genus_text(const MeshStatistics& s) {
     if (s.genus)
-        return std::to_string(*s.genus);
+        return std::to_string(*s.genus) + (s.detailed ? "" : " (if orientable)");
     if (s.components == 0)
         return "-";
     if (s.non_manifold_edges > 0 || s.non_manifold_vertices > 0)
         return "- (non-manifold)";
-    if (!s.orientable)
+    if (s.detailed && !s.orientable)
         return "- (non-orientable)";
-    return "- (" + std::to_string(s.components) + " components, see below)";
+    if (s.components > 1)
+        return "- (" + std::to_string(s.components) + " components)";
+    return "-";
+}
+
+void genus_tooltip() {
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip(
+            "(2 - chi - boundary loops) / 2, for one connected, manifold,\n"
+            "orientable surface. With several components, each has its own.");
+    }
 }
 
 void mesh_section(const EditorView& view, const MeshStatistics& s) {
@@ -61,61 +74,60 @@ void mesh_section(const EditorView& view, const MeshStatistics& s) {
     row("Boundary loops", "%d", s.boundary_loops);
     row("Euler char. V-E+F", "%d", s.euler_characteristic);
     row("Genus", "%s", genus_text(s).c_str());
-    if (ImGui::IsItemHovered()) {
-        ImGui::SetTooltip(
-            "(2 - chi - boundary loops) / 2, for one connected, manifold,\n"
-            "orientable surface. With several components, each has its own.");
-    }
-    row("Orientation", "%s",
-        !s.orientable ? "non-orientable"
-                      : (s.consistently_oriented ? "consistent" : "orientable, faces flipped"));
+    genus_tooltip();
     row("Isolated vertices", "%d", s.isolated_vertices);
     row("Non-manifold edges", "%d", s.non_manifold_edges);
     row("Non-manifold vertices", "%d", s.non_manifold_vertices);
     ImGui::EndTable();
 }
 
-void components_section(const MeshStatistics& s) {
+// Orientation, boundary loops counted by edges, and each component: linear in the mesh.
+void detail_section(const MeshStatistics& s) {
+    if (begin_rows("##detail")) {
+        row("Orientation", "%s",
+            !s.orientable ? "non-orientable"
+                          : (s.consistently_oriented ? "consistent" : "orientable, faces flipped"));
+        row("Boundary loops", "%d", s.boundary_loops);
+        row("Genus", "%s", genus_text(s).c_str());
+        genus_tooltip();
+        ImGui::EndTable();
+    }
     if (s.components < 2)
         return;
-    const std::string title = "Components (" + std::to_string(s.components) + ")";
-    if (!ImGui::TreeNode(title.c_str()))
-        return;
-    ImGui::TextDisabled("genus if connected and orientable");
+    ImGui::TextDisabled("%d components; genus if connected and orientable", s.components);
     const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV |
                                   ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingStretchSame;
     const float height = ImGui::GetTextLineHeightWithSpacing() *
-                         static_cast<float>(std::min(s.components, 8) + 1.5f);
-    if (ImGui::BeginTable("##components", 5, flags, ImVec2(0.0f, height))) {
-        ImGui::TableSetupScrollFreeze(0, 1);
-        for (const char* name : {"V", "F", "b", "chi", "genus"})
-            ImGui::TableSetupColumn(name);
-        ImGui::TableHeadersRow();
-        ImGuiListClipper clipper;  // thousands of components (a triangle soup) stay cheap
-        clipper.Begin(s.components);
-        while (clipper.Step()) {
-            for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
-                const ComponentStatistics& c = s.per_component[i];
-                ImGui::TableNextRow();
-                ImGui::TableNextColumn();
-                ImGui::Text("%d", c.vertices);
-                ImGui::TableNextColumn();
-                ImGui::Text("%d", c.faces);
-                ImGui::TableNextColumn();
-                ImGui::Text("%d", c.boundary_loops);
-                ImGui::TableNextColumn();
-                ImGui::Text("%d", c.euler_characteristic);
-                ImGui::TableNextColumn();
-                if (c.genus) {
-                    ImGui::Text("%d", *c.genus);
-                } else {
-                    ImGui::TextDisabled("%s", c.manifold ? "non-orient." : "non-manif.");
-                }
+                         (static_cast<float>(std::min(s.components, 8)) + 1.5f);
+    if (!ImGui::BeginTable("##components", 5, flags, ImVec2(0.0f, height)))
+        return;
+    ImGui::TableSetupScrollFreeze(0, 1);
+    for (const char* name : {"V", "F", "b", "chi", "genus"})
+        ImGui::TableSetupColumn(name);
+    ImGui::TableHeadersRow();
+    ImGuiListClipper clipper;  // thousands of components (a triangle soup) stay cheap
+    clipper.Begin(s.components);
+    while (clipper.Step()) {
+        for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
+            const ComponentStatistics& c = s.per_component[i];
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::Text("%d", c.vertices);
+            ImGui::TableNextColumn();
+            ImGui::Text("%d", c.faces);
+            ImGui::TableNextColumn();
+            ImGui::Text("%d", c.boundary_loops);
+            ImGui::TableNextColumn();
+            ImGui::Text("%d", c.euler_characteristic);
+            ImGui::TableNextColumn();
+            if (c.genus) {
+                ImGui::Text("%d", *c.genus);
+            } else {
+                ImGui::TextDisabled("%s", c.manifold ? "non-orient." : "non-manif.");
             }
         }
-        ImGui::EndTable();
     }
-    ImGui::TreePop();
+    ImGui::EndTable();
 }
 
 void bounds_section(const EditorView& view) {
@@ -169,10 +181,12 @@ void editing_section(const EditorView& view) {
 }  // namespace
 
 void info_panel(const EditorView& view, UiState&, UiActions&) {
-    // Linear in the mesh size (no sorting, no hashing) and only while the section is open.
-    const MeshStatistics stats = mesh_statistics(view.editor.rest());
-    mesh_section(view, stats);
-    components_section(stats);
+    mesh_section(view, quick_statistics(view.editor.rest()));
+    // The linear part runs only while its node is open (a few ms per frame at 100k faces).
+    if (ImGui::TreeNode("Orientation and components")) {
+        detail_section(mesh_statistics(view.editor.rest()));
+        ImGui::TreePop();
+    }
     ImGui::Separator();
     bounds_section(view);
     ImGui::Separator();

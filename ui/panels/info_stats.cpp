@@ -56,6 +56,25 @@ void bounding_box(const MatrixXd& V, Vector3d& lo, Vector3d& hi) {
     hi = V.colwise().maxCoeff().transpose();
 }
 
+MeshStatistics quick_statistics(const Mesh& mesh) {
+    const Topology& t = mesh.topology();
+    MeshStatistics s;
+    s.vertices = mesh.num_vertices();
+    s.faces = mesh.num_faces();
+    s.edges = t.num_edges();
+    s.isolated_vertices = static_cast<int>(t.isolated_vertices.size());
+    // Each isolated vertex is a component of its own in the Topology.
+    s.components = t.num_components - s.isolated_vertices;
+    s.boundary_loops = static_cast<int>(t.boundary_loops.size());
+    s.non_manifold_edges = static_cast<int>(t.non_manifold_edges.size());
+    s.non_manifold_vertices = static_cast<int>(t.non_manifold_vertices.size());
+    s.euler_characteristic = mesh.euler_characteristic();
+    const int twice_genus = 2 - s.euler_characteristic - s.boundary_loops;
+    if (s.components == 1 && t.is_manifold() && twice_genus >= 0 && twice_genus % 2 == 0)
+        s.genus = twice_genus / 2;
+    return s;
+}
+
 MeshStatistics mesh_statistics(const Mesh& mesh) {
     const Topology& t = mesh.topology();
     const MatrixXi& F = mesh.faces();
@@ -63,6 +82,7 @@ MeshStatistics mesh_statistics(const Mesh& mesh) {
     const int ne = t.num_edges();
 
     MeshStatistics s;
+    s.detailed = true;
     s.vertices = mesh.num_vertices();
     s.faces = nf;
     s.edges = ne;

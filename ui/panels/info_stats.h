@@ -2,7 +2,9 @@
 
 //! \file Mesh statistics for the Info panel: counts, Euler characteristic and genus per
 //! connected component, boundary loops, manifoldness and orientability. Pure functions of the
-//! Mesh (no ImGui), computed once per mesh (the topology never changes in a session).
+//! Mesh (no ImGui). quick_statistics reads the Mesh's cached Topology in constant time (every
+//! frame is fine); mesh_statistics is linear in the mesh (a few ms at 100k faces), for once per
+//! mesh (MeshStatisticsCache: the topology never changes in a session) or on demand.
 
 #include <chrono>
 #include <optional>
@@ -31,17 +33,27 @@ struct MeshStatistics {
     int components = 0;  //!< components with faces (isolated vertices not included)
     int isolated_vertices = 0;
     //! Connected pieces of the boundary edges (one-face edges), orientation not needed.
+    //! quick_statistics: Topology::boundary_loops, which follows half-edges and is exact only
+    //! when the faces along the boundary are consistently oriented.
     int boundary_loops = 0;
     int non_manifold_edges = 0, non_manifold_vertices = 0;
     int euler_characteristic = 0;  //!< V - E + F over referenced vertices (sum over components)
-    bool orientable = true;        //!< every component is
+    //! Whether orientation, per-component figures and the bounds below were computed
+    //! (mesh_statistics); quick_statistics leaves them at their defaults.
+    bool detailed = false;
+    bool orientable = true;  //!< every component is
     bool consistently_oriented = true;
-    //! The genus when the mesh is one manifold orientable component (the usual formula's
-    //! assumption); unset otherwise: then read the components.
+    //! The genus when the mesh is one manifold component: (2 - χ - b) / 2, which assumes it
+    //! orientable (checked when `detailed`); unset otherwise: then read the components.
     std::optional<int> genus;
     std::vector<ComponentStatistics> per_component;  //!< largest (by faces) first
     Vector3d bbox_min = Vector3d::Zero(), bbox_max = Vector3d::Zero();  //!< rest positions
 };
+
+//! The counts the Topology already holds, in constant time: vertices, faces, edges,
+//! components, isolated and non-manifold elements, χ, boundary loops as traced by the
+//! Topology, and the genus of a single manifold component assuming it is orientable.
+MeshStatistics quick_statistics(const Mesh& mesh);
 
 //! Statistics of `mesh`. Orientability is decided by propagating face orientations across
 //! manifold edges (a component is non-orientable when the propagation contradicts itself, as
