@@ -655,6 +655,43 @@ TEST_F(ImGuiTest, status_bar_spans_the_bottom) {
     EXPECT_LE(bar->Size.y, 30.0f);
 }
 
+TEST(StatusBar, line_names_the_file_marks_unsaved_edits_and_shows_the_status) {
+    EditorFixture f;
+    EditorView view = f.view();
+    view.frame_ms = 16.66;
+    UiState ui;
+    ui.status = "saved /s/x.json";
+    const auto now = std::chrono::steady_clock::now();
+    StatusLine line = status_line(view, ui, now);
+    EXPECT_EQ(line.file, "grid.off");
+    EXPECT_EQ(line.status, "saved /s/x.json");
+    EXPECT_EQ(line.frame, "16.7 ms");
+    EXPECT_EQ(line.progress, "");
+    view.unsaved = true;
+    EXPECT_EQ(status_line(view, ui, now).file, "grid.off*");
+}
+
+TEST(StatusBar, line_shows_progress_while_work_is_pending) {
+    EditorFixture f;
+    // Results reach the document only in poll(), which this test never calls: the editor
+    // stays busy however fast the worker is, so the assertion does not depend on timing.
+    f.editor.execute({{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}});
+    f.editor.execute({{"type", "add_anchor"}, {"vertex", 24}, {"kind", "handle"}});
+    f.editor.execute({{"type", "move_anchor"}, {"vertex", 24}, {"position", {1.0, 1.0, 0.5}}});
+    ASSERT_TRUE(f.editor.busy());
+    const EditorView view = f.view();
+    const UiState ui;
+    const std::string progress =
+        status_line(view, ui, std::chrono::steady_clock::now(), 2.0).progress;
+    // Preparing or solving (with the solver's own start), or waiting to be taken.
+    EXPECT_TRUE(progress == "working... 2.0 s" || progress.starts_with("preparing... ") ||
+                progress.starts_with("solving... "))
+        << progress;
+    EXPECT_TRUE(progress.ends_with(" s")) << progress;
+    f.editor.finish();
+    EXPECT_EQ(status_line(view, ui, std::chrono::steady_clock::now(), 2.0).progress, "");
+}
+
 TEST_F(ImGuiTest, help_window_draws_and_closes) {
     ui_.show_help = true;
     frames(3);

@@ -263,6 +263,78 @@ protected:
     }
 };
 
+std::string value_of(const std::vector<InfoRow>& rows, const std::string& name) {
+    for (const InfoRow& r : rows) {
+        if (r.name == name)
+            return r.value;
+    }
+    return "(no row " + name + ")";
+}
+
+TEST(InfoRows, mesh_rows_state_the_genus_assumption_until_orientation_is_checked) {
+    const Mesh t = torus(24, 12);
+    const std::vector<InfoRow> quick = mesh_rows(quick_statistics(t), "/m/torus.off");
+    EXPECT_EQ(quick.front(), (InfoRow{"Mesh", "torus.off"}));
+    EXPECT_EQ(value_of(quick, "Vertices"), "288");
+    EXPECT_EQ(value_of(quick, "Euler char. V-E+F"), "0");
+    EXPECT_EQ(value_of(quick, "Genus"), "1 (if orientable)");
+    const MeshStatistics full = mesh_statistics(t);
+    EXPECT_EQ(value_of(mesh_rows(full, ""), "Genus"), "1");
+    EXPECT_EQ(mesh_rows(full, "").front().name, "Vertices");  // no file, no row
+    EXPECT_EQ(value_of(detail_rows(full), "Orientation"), "consistent");
+
+    const MeshStatistics two =
+        mesh_statistics(combine(torus(12, 6), icosphere(1), Vector3d(4, 0, 0)));
+    EXPECT_EQ(value_of(mesh_rows(two, ""), "Genus"), "- (2 components)");
+    const MeshStatistics moebius = mesh_statistics(band(12, true));
+    EXPECT_EQ(value_of(detail_rows(moebius), "Genus"), "- (non-orientable)");
+    EXPECT_EQ(value_of(detail_rows(moebius), "Orientation"), "non-orientable");
+    EXPECT_EQ(value_of(detail_rows(moebius), "Boundary loops"), "1");
+}
+
+TEST(InfoRows, bounds_rows) {
+    MatrixXd V(2, 3);
+    V << -1, 0, 2, 3, 0.5, 2;
+    const std::vector<InfoRow> rows = bounds_rows(V, 9.0);
+    EXPECT_EQ(value_of(rows, "Bounds min"), "-1 0 2");
+    EXPECT_EQ(value_of(rows, "Bounds max"), "3 0.5 2");
+    EXPECT_EQ(value_of(rows, "Size"), "4 x 0.5 x 0");
+    EXPECT_EQ(value_of(rows, "Diagonal"), "4.031 (rest 9)");
+}
+
+TEST(InfoRows, editing_rows_count_anchors_and_show_the_solver) {
+    Editor editor(bar(8));
+    EditorView view{editor};
+    view.frame_ms = 20.0;
+    const auto now = std::chrono::steady_clock::now();
+    std::vector<InfoRow> rows = editing_rows(view, now);
+    EXPECT_EQ(value_of(rows, "Anchors"), "0 (0 handles, 0 fixed)");
+    EXPECT_EQ(value_of(rows, "Region of interest"), "whole mesh");
+    EXPECT_EQ(value_of(rows, "Solver"), "idle");
+    EXPECT_EQ(value_of(rows, "Last prepare"), "-");  // nothing solved yet
+    EXPECT_EQ(value_of(rows, "Frame"), "20.0 ms (50 fps)");
+    EXPECT_EQ(value_of(rows, "ARAP energy"), "(no row ARAP energy)");
+
+    editor.execute({{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}});
+    editor.execute({{"type", "add_anchor"}, {"vertex", 10}, {"kind", "handle"}});
+    editor.execute({{"type", "add_anchor"}, {"vertex", 11}, {"kind", "handle"}});
+    editor.execute({{"type", "roi_set"}, {"vertices", {0, 1, 2, 10, 11}}});
+    editor.execute({{"type", "set_method"}, {"method", "arap"}, {"iterations", 3}});
+    editor.execute({{"type", "set_constraints"}, {"hard", true}});
+    editor.execute({{"type", "move_anchor"}, {"vertex", 10}, {"position", {0.2, 0.1, 0.3}}});
+    editor.finish();
+    rows = editing_rows(view, now);
+    EXPECT_EQ(value_of(rows, "Anchors"), "3 (2 handles, 1 fixed)");
+    EXPECT_EQ(value_of(rows, "Region of interest"), "5 vertices");
+    EXPECT_EQ(value_of(rows, "Method"), "arap, hard constraints");
+    EXPECT_NE(value_of(rows, "ARAP energy").find("(3 iterations)"), std::string::npos)
+        << value_of(rows, "ARAP energy");
+    const std::string prepare = value_of(rows, "Last prepare");
+    EXPECT_TRUE(prepare == "cached" || (prepare.ends_with(" ms") && prepare != "0.0 ms"))
+        << prepare;
+    EXPECT_TRUE(value_of(rows, "Last solve").ends_with(" ms"));
+}
+
 TEST_F(InfoPanel, draws_for_several_editor_states) {
     Editor editor(bar(8));
     const float empty = draw(editor);

@@ -1,7 +1,5 @@
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <filesystem>
 
 #include <imgui.h>
 
@@ -124,37 +122,30 @@ void status_bar(const EditorView& view, UiState& ui) {
         busy_since = static_cast<float>(ImGui::GetTime());
     }
     const double busy_seconds = busy ? ImGui::GetTime() - busy_since : -1.0;
-    const std::string progress = progress_text(view.editor.solve_status(), busy,
-                                               std::chrono::steady_clock::now(), busy_seconds);
+    const StatusLine line = status_line(view, ui, std::chrono::steady_clock::now(), busy_seconds);
 
-    if (!progress.empty()) {
+    if (!line.progress.empty()) {
         const char* spinner = "|/-\\";
         const int frame = static_cast<int>(ImGui::GetTime() * 8.0) % 4;
         ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "%c %s", spinner[frame],
-                           progress.c_str());
+                           line.progress.c_str());
         ImGui::SameLine(0.0f, 24.0f);
     }
-    const std::string mesh_name = view.mesh_path.empty()
-                                      ? std::string("(no file)")
-                                      : std::filesystem::path(view.mesh_path).filename().string();
-    ImGui::Text("%s%s", mesh_name.c_str(), view.unsaved ? "*" : "");
+    ImGui::TextUnformatted(line.file.c_str());
     if (ImGui::IsItemHovered()) {
         ImGui::SetTooltip("%s%s", view.session_path.empty() ? "session not saved" : "session: ",
                           view.session_path.c_str());
     }
-    if (!ui.status.empty()) {
+    if (!line.status.empty()) {
         ImGui::SameLine(0.0f, 24.0f);
-        ImGui::TextUnformatted(ui.status.c_str());
+        ImGui::TextUnformatted(line.status.c_str());
         if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("%s", ui.status.c_str());
+            ImGui::SetTooltip("%s", line.status.c_str());
     }
-
-    char frame_text[32];
-    std::snprintf(frame_text, sizeof frame_text, "%.1f ms", view.frame_ms);
-    const float width = ImGui::CalcTextSize(frame_text).x;
+    const float width = ImGui::CalcTextSize(line.frame.c_str()).x;
     const float after_last = ImGui::GetItemRectMax().x - ImGui::GetWindowPos().x + 16.0f;
     ImGui::SameLine(std::max(after_last, ImGui::GetWindowContentRegionMax().x - width));
-    ImGui::TextDisabled("%s", frame_text);
+    ImGui::TextDisabled("%s", line.frame.c_str());
     ImGui::End();
 }
 

@@ -13,6 +13,8 @@
 
 #include "engine/edit/solve_service.h"
 #include "engine/geometry/mesh.h"
+#include "ui/editor_view.h"
+#include "ui/ui_state.h"
 
 namespace lapedit::ui {
 
@@ -72,6 +74,34 @@ const char* phase_name(SolveStatus::Phase phase);
 //! "" when nothing runs.
 std::string progress_text(const SolveStatus& status, bool busy,
                           std::chrono::steady_clock::time_point now, double busy_seconds = -1);
+
+//! One name / value line of the Info panel.
+struct InfoRow {
+    std::string name, value;
+    bool operator==(const InfoRow&) const = default;
+};
+
+//! Mesh file name (when `mesh_path` is set), counts, boundary loops, χ, genus (saying what
+//! it assumes until `s.detailed`), isolated and non-manifold elements.
+std::vector<InfoRow> mesh_rows(const MeshStatistics& s, const std::string& mesh_path);
+//! From mesh_statistics: orientation, boundary loops counted by edges, the checked genus.
+std::vector<InfoRow> detail_rows(const MeshStatistics& s);
+//! The bounds of the displayed positions V (#V by 3) and the rest diagonal.
+std::vector<InfoRow> bounds_rows(const MatrixXd& V, double rest_diagonal);
+//! Anchors, region of interest, method, the solver's phase (with seconds since it began at
+//! `now`), last prepare / solve times, the ARAP energy, the frame time.
+std::vector<InfoRow> editing_rows(const EditorView& view,
+                                  std::chrono::steady_clock::time_point now);
+
+//! What the status bar shows, left to right.
+struct StatusLine {
+    std::string progress;  //!< progress_text(); "" when idle
+    std::string file;      //!< mesh file name, "*" appended with unsaved edits
+    std::string status;    //!< ui.status (messages and errors)
+    std::string frame;     //!< frame time
+};
+StatusLine status_line(const EditorView& view, const UiState& ui,
+                       std::chrono::steady_clock::time_point now, double busy_seconds = -1);
 
 //! mesh_statistics computed once per mesh: recomputed only when the mesh passed differs from
 //! the last one (by its topology object and counts). Lives in the panel state, not a static.
