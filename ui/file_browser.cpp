@@ -422,29 +422,34 @@ bool file_browser(FileBrowserState& state, std::string& chosen) {
             if (ImGui::Selectable("../", false, folder_flags))
                 enter = parent_directory(state.directory);
         }
-        for (size_t i = 0; i < state.listing.entries.size(); ++i) {
-            const DirectoryEntry& entry = state.listing.entries[i];
-            ImGui::PushID(static_cast<int>(i));
-            ImGui::TableNextRow();
-            ImGui::TableNextColumn();
-            if (entry.is_directory) {
-                const std::string label = entry.name + "/";
-                if (ImGui::Selectable(label.c_str(), false, folder_flags))
-                    enter = (fs::path(state.directory) / entry.name).string();
-            } else {
-                // The first click of a double click picks the file, so a double click that
-                // starts on a folder does not confirm whatever file lands under the cursor.
-                const bool was_picked = entry.name == state.file_name;
-                if (ImGui::Selectable(entry.name.c_str(), was_picked, file_flags)) {
-                    state.file_name = entry.name;
-                    state.confirm_overwrite.clear();
-                    if (was_picked && ImGui::IsMouseDoubleClicked(0))
-                        confirmed = true;
-                }
+        // Only the visible rows are submitted: a folder of thousands of files stays cheap.
+        ImGuiListClipper clipper;
+        clipper.Begin(static_cast<int>(state.listing.entries.size()));
+        while (clipper.Step()) {
+            for (int i = clipper.DisplayStart; i < clipper.DisplayEnd; ++i) {
+                const DirectoryEntry& entry = state.listing.entries[i];
+                ImGui::PushID(i);
+                ImGui::TableNextRow();
                 ImGui::TableNextColumn();
-                ImGui::TextDisabled("%s", format_size(entry.size).c_str());
+                if (entry.is_directory) {
+                    const std::string label = entry.name + "/";
+                    if (ImGui::Selectable(label.c_str(), false, folder_flags))
+                        enter = (fs::path(state.directory) / entry.name).string();
+                } else {
+                    // The first click of a double click picks the file, so a double click
+                    // that starts on a folder does not confirm the file that lands under it.
+                    const bool was_picked = entry.name == state.file_name;
+                    if (ImGui::Selectable(entry.name.c_str(), was_picked, file_flags)) {
+                        state.file_name = entry.name;
+                        state.confirm_overwrite.clear();
+                        if (was_picked && ImGui::IsMouseDoubleClicked(0))
+                            confirmed = true;
+                    }
+                    ImGui::TableNextColumn();
+                    ImGui::TextDisabled("%s", format_size(entry.size).c_str());
+                }
+                ImGui::PopID();
             }
-            ImGui::PopID();
         }
         ImGui::EndTable();
     }

@@ -591,6 +591,22 @@ TEST_F(ImGuiTest, browser_lists_the_folder_and_opens_a_clicked_file) {
     EXPECT_EQ(out_.open_mesh, (dir / "bar.off").string());
 }
 
+TEST_F(ImGuiTest, browser_handles_a_large_folder) {
+    const fs::path dir = test::temp_dir();
+    for (int i = 0; i < 2000; ++i)
+        touch(dir / ("m" + std::to_string(i) + ".obj"));
+    ui_.file_browser.directory = dir.string();
+    open_file_browser(ui_.file_browser, Purpose::OpenMesh);
+    frames(3);
+    ASSERT_EQ(ui_.file_browser.listing.entries.size(), 2000u);
+    EXPECT_EQ(ui_.file_browser.listing.entries[0].name, "m0.obj");
+    EXPECT_EQ(ui_.file_browser.listing.entries[1].name, "m1.obj");  // by name, not number
+    EXPECT_EQ(ui_.file_browser.listing.entries[2].name, "m10.obj");
+    type("m1999.obj");
+    press(kKeyEnter);
+    EXPECT_EQ(out_.open_mesh, (dir / "m1999.obj").string());
+}
+
 TEST_F(ImGuiTest, browser_escape_cancels) {
     open_file_browser(ui_.file_browser, Purpose::OpenSession);
     frames(3);
