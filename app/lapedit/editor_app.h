@@ -39,12 +39,23 @@ struct AppOptions {
     //! Write a PNG of the whole window (panels included) once the editor is idle, then quit
     //! (README screenshots, GUI smoke tests).
     std::string window_shot;
+    //! Window size in window units.
+    int window_width = 1280, window_height = 800;
+    //! Where File → Save session (Ctrl+S) writes before the person chose a file.
+    std::string save_as;
+    //! On exit, write DIR/final.off (the displayed positions), DIR/scene.png (the 3D view, no
+    //! panels) and DIR/window.png (the whole window): what the window showed, for end-to-end
+    //! tests that compare it with a headless replay.
+    std::string dump_on_exit;
 };
 
 //! Sizes of one frame: the window in window units, its framebuffer in pixels.
 struct FrameSize {
     int window_width = 1, window_height = 1;
     int framebuffer_width = 1, framebuffer_height = 1;
+    //! Where the frame goes: 0 is the window's framebuffer; headless runs pass a
+    //! RenderTarget's framebuffer_id().
+    unsigned int framebuffer = 0;
 };
 
 class EditorApp {
@@ -86,10 +97,15 @@ public:
     bool unsaved() const { return revision() != saved_revision_; }
     //! The recovery file offered at start ("" when none): what the restore dialog describes.
     std::string recovery_offer() const;
+    //! Restores (replays) the offered recovery file, or declines it; either way it is removed.
+    void restore_recovery(bool accept);
     //! Duration of the last frame() call (for the frame-loop test and the status bar).
     double last_frame_ms() const { return last_frame_ms_; }
     //! The viewport's last drawn scene (no panels), read back from the render target.
     Image read_viewport() const;
+    //! Writes what --dump-on-exit asks for (final.off, scene.png) into `dir`; the window image
+    //! is the caller's (it owns the framebuffer). Returns an error message or "".
+    std::string dump(const std::string& dir);
 
 private:
     struct Opened;
@@ -98,13 +114,12 @@ private:
     void apply(ui::UiActions& actions);
     void execute(const Command& command);
     void record_camera();
-    void draw_scene(int x, int y, int width, int height);
+    void draw_scene(int x, int y, int width, int height, unsigned int framebuffer);
     void add_recent(const std::string& path);
     MeshReference mesh_reference(const std::string& session_path) const;
     uint64_t revision() const { return (generation_ << 32) + editor_->revision(); }
     void autosave();
     void offer_recovery();
-    void restore_recovery(bool accept);
     void load_recent();
     std::optional<PickHit> pick(double x, double y);
 
