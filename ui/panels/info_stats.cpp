@@ -329,8 +329,7 @@ std::vector<InfoRow> editing_rows(const EditorView& view,
     } else {
         const double seconds =
             std::max(0.0, std::chrono::duration<double>(now - status.since).count());
-        rows.push_back({"Solver", format("%s %.1f s (request %llu)", phase_name(status.phase),
-                                         seconds, static_cast<unsigned long long>(status.seq))});
+        rows.push_back({"Solver", format("%s %.1f s", phase_name(status.phase), seconds)});
     }
     // A structure found in the solver's cache is not prepared again: its prepare time is 0.
     const double prepare = editor.last_prepare_ms(), solve = editor.last_solve_ms();
