@@ -15,6 +15,8 @@
 #include "engine/geometry/shapes.h"
 #include "engine/render/image.h"
 #include "ui/editor_ui.h"
+#include "ui/file_browser.h"
+#include "ui/panels/file_menu.h"
 
 namespace lapedit {
 namespace {
@@ -26,12 +28,6 @@ constexpr float kStatusBarHeight = 24.0f;
 
 double ms_since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
-bool is_session_file(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
-    return ext == ".json";
 }
 
 double bounding_box_diagonal(const MatrixXd& V) {
@@ -326,8 +322,8 @@ void EditorApp::apply(ui::UiActions& a) {
         open_mesh(*a.open_mesh);
     if (a.open_session)
         open_session(*a.open_session);
-    if (a.save_session)
-        save_session(*a.save_session);
+    // "Save and quit" stays open when the save fails: the person sees why.
+    const bool saved = !a.save_session || save_session(*a.save_session);
     if (a.save_mesh) {
         try {
             Mesh m = editor_->rest();
@@ -344,7 +340,7 @@ void EditorApp::apply(ui::UiActions& a) {
         restore_recovery(true);
     if (a.discard_recovery)
         restore_recovery(false);
-    if (a.quit)
+    if (a.quit && saved)
         quit_ = true;
 }
 
@@ -369,9 +365,10 @@ bool EditorApp::animating() const {
 
 void EditorApp::frame(const FrameSize& size) {
     const auto start = std::chrono::steady_clock::now();
-    if (dropped_) {
-        const std::string path = std::exchange(dropped_, std::nullopt).value();
-        is_session_file(path) ? open_session(path) : open_mesh(path);
+    if (!dropped_.empty()) {
+        ui::UiActions drop;
+        if (ui::open_dropped_files(std::exchange(dropped_, {}), drop, ui_.status))
+            apply(drop);
     }
     editor_->poll();
     if (const std::string error = editor_->take_error(); !error.empty())
@@ -486,16 +483,12 @@ void EditorApp::load_recent() {
 
 void EditorApp::add_recent(const std::string& path) {
     std::error_code ec;
-    const std::string abs = fs::absolute(path, ec).lexically_normal().string();
-    auto& r = ui_.recent_files;
-    r.erase(std::remove(r.begin(), r.end(), abs), r.end());
-    r.insert(r.begin(), abs);
-    if (r.size() > kMaxRecentFiles)
-        r.resize(kMaxRecentFiles);
+    ui::add_recent_file(ui_.recent_files, fs::absolute(path, ec).lexically_normal().string(),
+                        kMaxRecentFiles);
     try {
         fs::create_directories(state_dir_);
         write_file_atomically((state_dir_ / "recent.json").string(),
-                              nlohmann::json{{"files", r}}.dump(2) + "\n");
+                              nlohmann::json{{"files", ui_.recent_files}}.dump(2) + "\n");
     } catch (const std::exception&) {
         // Not being able to remember recent files must not stop the editor.
     }

@@ -84,7 +84,7 @@ public:
     bool screenshot(const std::string& path);
 
     //! A mesh dropped on the window (opened at the next frame).
-    void request_open(const std::string& path) { dropped_ = path; }
+    void request_open(const std::string& path) { dropped_.push_back(path); }
     bool quit_requested() const { return quit_; }
     //! Something is moving (a drag, background work): keep drawing frames.
     bool animating() const;
@@ -137,7 +137,7 @@ private:
     std::string mesh_path_, mesh_sha256_, session_path_;
     uint64_t saved_revision_ = 0;
     double bbox_diagonal_ = 1;
-    std::optional<std::string> dropped_;
+    std::vector<std::string> dropped_;
     //! Counts opened meshes/sessions, so the app revision changes when the editor does.
     uint64_t generation_ = 0;
     std::unique_ptr<RecoveryStore> recovery_;

@@ -1,7 +1,10 @@
 #include "app/lapedit/gui_main.h"
 
+#include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <iostream>
+#include <vector>
 
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
@@ -45,10 +48,43 @@ std::string next_window_shot_name() {
     }
 }
 
+//! What the window's callbacks reach through glfwGetWindowUserPointer.
+struct WindowHooks {
+    EditorApp* app = nullptr;
+    //! ImGui 1.86 reads key state once per frame, so a key pressed and released within one
+    //! event poll (a quick tap on a slow llvmpipe frame, or xdotool) would never be seen: such
+    //! a release is held back until the frame has run.
+    GLFWkeyfun imgui_key_callback = nullptr;
+    std::vector<int> pressed_this_poll;
+    std::vector<std::array<int, 4>> held_releases;  // key, scancode, action, mods
+};
+
 void on_drop(GLFWwindow* window, int count, const char** paths) {
-    auto* app = static_cast<EditorApp*>(glfwGetWindowUserPointer(window));
-    if (app && count > 0)
-        app->request_open(paths[0]);  // one mesh at a time: the first dropped file
+    auto* hooks = static_cast<WindowHooks*>(glfwGetWindowUserPointer(window));
+    for (int i = 0; hooks && hooks->app && i < count; ++i)
+        hooks->app->request_open(paths[i]);  // the first one that can be opened is
+}
+
+void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
+    auto* hooks = static_cast<WindowHooks*>(glfwGetWindowUserPointer(window));
+    if (!hooks || !hooks->imgui_key_callback)
+        return;
+    auto& pressed = hooks->pressed_this_poll;
+    if (action == GLFW_PRESS) {
+        pressed.push_back(key);
+    } else if (action == GLFW_RELEASE &&
+               std::find(pressed.begin(), pressed.end(), key) != pressed.end()) {
+        hooks->held_releases.push_back({key, scancode, action, mods});
+        return;
+    }
+    hooks->imgui_key_callback(window, key, scancode, action, mods);
+}
+
+void release_held_keys(GLFWwindow* window, WindowHooks& hooks) {
+    for (const auto& [key, scancode, action, mods] : hooks.held_releases)
+        hooks.imgui_key_callback(window, key, scancode, action, mods);
+    hooks.held_releases.clear();
+    hooks.pressed_this_poll.clear();
 }
 
 }  // namespace
@@ -70,8 +106,12 @@ int run_editor_window(AppOptions options) {
         const std::string dump_dir = options.dump_on_exit;
         int idle_frames = 0;
         EditorApp app(std::move(options));
-        glfwSetWindowUserPointer(window.handle(), &app);
+        WindowHooks hooks;
+        hooks.app = &app;
+        glfwSetWindowUserPointer(window.handle(), &hooks);
         glfwSetDropCallback(window.handle(), on_drop);
+        // ImGui installed its callbacks; ours goes in front of its key callback.
+        hooks.imgui_key_callback = glfwSetKeyCallback(window.handle(), on_key);
         std::string title;
         while (!window.should_close() && !app.quit_requested()) {
             // Idle: sleep until an event (or a short timeout for background results).
@@ -122,6 +162,7 @@ int run_editor_window(AppOptions options) {
                     std::cerr << "lapedit: --dump-on-exit: " << error << "\n";
             }
             window.present();
+            release_held_keys(window.handle(), hooks);
             if (quit_key)
                 break;
         }

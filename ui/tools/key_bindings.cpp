@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ui/file_browser.h"
+#include "ui/panels/file_menu.h"
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -58,12 +59,8 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
         }
         if (pressed('Y', true))
             out.redo = true;
-        if (pressed('S')) {
-            if (!view.session_path.empty())
-                out.save_session = view.session_path;
-            else
-                open_file_browser(ui.file_browser, FileBrowserState::Purpose::SaveSession);
-        }
+        if (pressed('S'))
+            save_session_or_ask(view, ui, out);
         return;  // Ctrl+letter never falls through to the plain binding
     }
     if (io.KeyAlt)
