@@ -74,6 +74,8 @@ public:
     std::vector<Command> take_screenshot_requests();
 
     SolveStatus solve_status() const { return solver_.status(); }
+    //! Factorizations prepared so far (cache misses of the SolveService), for the Info panel.
+    int prepare_count() const { return solver_.prepare_count(); }
     double last_prepare_ms() const { return last_prepare_ms_; }
     double last_solve_ms() const { return last_solve_ms_; }
     const std::vector<double>& last_energies() const { return last_energies_; }
