@@ -12,6 +12,9 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
   add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/unit/support.cpp
                          ${CMAKE_CURRENT_SOURCE_DIR}/unit/lap_runner.cpp)
   target_link_libraries(${name} PRIVATE lapedit::geometry lapedit::edit lapedit_cli GTest::gtest_main)
+  if(name MATCHES "^test_ui_" AND TARGET lapedit_ui)
+    target_link_libraries(${name} PRIVATE lapedit::ui)
+  endif()
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

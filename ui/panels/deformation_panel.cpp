@@ -1,9 +1,181 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
 #include <imgui.h>
 
+#include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
+#include "ui/panels/plots.h"
 
 namespace lapedit::ui {
 
-void deformation_panel(const EditorView&, UiState&, UiActions&) {}
+namespace {
+
+void method_controls(const DeformSettings& s, PanelState& panels, UiActions& out) {
+    struct Choice {
+        const char* label;
+        DeformationMethod method;
+    };
+    static const Choice choices[] = {
+        {"Laplacian", DeformationMethod::Laplacian},
+        {"Bi-Laplacian", DeformationMethod::Bilaplacian},
+        {"ARAP", DeformationMethod::Arap},
+    };
+    for (const Choice& c : choices) {
+        if (&c != choices)
+            ImGui::SameLine();
+        if (ImGui::RadioButton(c.label, s.method == c.method) && s.method != c.method)
+            out.emit(set_method_command(c.method, s.iterations));
+    }
+    if (s.method == DeformationMethod::Arap &&
+        slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, 100)) {
+        out.emit(set_method_command(s.method, static_cast<int>(panels.iterations.value)));
+    }
+}
+
+void constraint_controls(const DeformSettings& s, UiActions& out) {
+    DeformSettings next = s;
+    bool changed = ImGui::Checkbox("Hard constraints", &next.hard);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("Anchors exactly where they are put (no anchor weight)");
+    changed = ImGui::Checkbox("Handle as boundary", &next.handle_as_boundary) || changed;
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("ROI editing: the handle without its Laplacian row");
+    changed = ImGui::Checkbox("Live (solve on every move)", &next.live) || changed;
+    if (changed)
+        out.emit(set_constraints_command(next));
+}
+
+void solve_controls(const Document& doc, UiActions& out) {
+    int handles = 0;
+    for (const Anchor& a : doc.anchors)
+        handles += a.kind == AnchorKind::Handle;
+    ImGui::Text("%d anchors (%d handles, %d fixed)", static_cast<int>(doc.anchors.size()), handles,
+                static_cast<int>(doc.anchors.size()) - handles);
+    ImGui::BeginDisabled(doc.anchors.empty());
+    if (ImGui::Button(doc.deform.live ? "Update" : "Update (SPACE)"))
+        out.emit(update_command());
+    ImGui::SameLine();
+    if (ImGui::Button("Clear anchors"))
+        out.emit(clear_anchors_command());
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(doc.anchors.empty() && !doc.positions);
+    if (ImGui::Button("Reset"))
+        out.emit(reset_command());
+    ImGui::EndDisabled();
+}
+
+void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    const int nv = view.editor.rest().num_vertices();
+    if (doc.roi.empty()) {
+        ImGui::TextUnformatted("Region of interest: the whole mesh");
+    } else {
+        ImGui::Text("Region of interest: %d vertices", static_cast<int>(doc.roi.size()));
+        // Said before the solve fails: ARAP and the bi-Laplacian need every anchor inside the
+        // region, Laplacian ROI editing at least one.
+        int outside = 0;
+        for (const Anchor& a : doc.anchors)
+            outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
+        if (outside > 0) {
+            ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it",
+                               outside, static_cast<int>(doc.anchors.size()));
+        }
+    }
+
+    tool_selector(ui.tools);
+    if (ui.tools.tool == Tool::RoiBrush) {
+        ImGui::PushID("roi_brush");
+        brush_radius_settings(ui.tools.roi_brush);
+        ImGui::Checkbox("Erase (or the right button)", &ui.tools.brush_erase);
+        ImGui::PopID();
+    }
+
+    // Dijkstra ROI: the geodesic disk around a centre, re-applied when the radius is let go.
+    PanelState& p = ui.panels;
+    ImGui::SetNextItemWidth(120);
+    if (ImGui::InputInt("Centre (-1: selected)", &p.dijkstra_center))
+        p.dijkstra_center = std::clamp(p.dijkstra_center, -1, nv - 1);
+    const int center = pick_vertex(p.dijkstra_center, ui.selected_vertex, nv);
+    const double lo = 0.002, hi = 1.0;
+    ImGui::SliderScalar("Radius (x diagonal)", ImGuiDataType_Double, &p.dijkstra_radius, &lo, &hi,
+                        "%.3f", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    const bool released = ImGui::IsItemDeactivatedAfterEdit();
+    ImGui::BeginDisabled(center < 0 || !view.geodesic_disk);
+    const bool apply = ImGui::Button("Set ROI from disk");
+    ImGui::EndDisabled();
+    if (center < 0) {
+        ImGui::SameLine();
+        ImGui::TextDisabled("select a vertex or type an id");
+    }
+    if ((apply || released) && center >= 0 && view.geodesic_disk) {
+        const std::vector<int> disk =
+            view.geodesic_disk(center, world_radius(p.dijkstra_radius, view.bbox_diagonal));
+        if (!disk.empty())
+            out.emit(roi_set_command(disk));
+    }
+    ImGui::SameLine();
+    ImGui::BeginDisabled(doc.roi.empty());
+    if (ImGui::Button("Clear ROI"))
+        out.emit(clear_roi_command());
+    ImGui::EndDisabled();
+}
+
+const char* phase_name(SolveStatus::Phase phase) {
+    switch (phase) {
+        case SolveStatus::Phase::Idle:
+            return "idle";
+        case SolveStatus::Phase::Preparing:
+            return "factoring";
+        case SolveStatus::Phase::Solving:
+            return "solving";
+    }
+    return "?";
+}
+
+void figures(const EditorView& view) {
+    const Editor& editor = view.editor;
+    const SolveStatus status = editor.solve_status();
+    if (status.phase == SolveStatus::Phase::Idle) {
+        ImGui::Text("Solver: idle%s", editor.busy() ? " (work queued)" : "");
+    } else {
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - status.since).count();
+        ImGui::Text("Solver: %s for %.1f s", phase_name(status.phase), s);
+    }
+    ImGui::Text("Factor (prepare): %.1f ms", editor.last_prepare_ms());
+    ImGui::Text("Solve: %.2f ms", editor.last_solve_ms());
+
+    const std::vector<double>& energies = editor.last_energies();
+    if (energies.empty() || view.doc().deform.method != DeformationMethod::Arap)
+        return;
+    // Energies fall over orders of magnitude: plot log10 so the tail stays visible.
+    const std::vector<double> logs = log10_values(energies);
+    const auto [lo, hi] = finite_range(logs);
+    std::vector<float> plot;
+    for (const double v : logs)
+        plot.push_back(static_cast<float>(std::isfinite(v) ? v : lo));
+    ImGui::Text("ARAP energy: %.4g -> %.4g (%d iterations)", energies.front(), energies.back(),
+                static_cast<int>(energies.size()));
+    ImGui::PlotLines("##arap_energy", plot.data(), static_cast<int>(plot.size()), 0, "log10 energy",
+                     static_cast<float>(lo), static_cast<float>(hi),
+                     ImVec2(ImGui::GetContentRegionAvail().x, 70));
+}
+
+}  // namespace
+
+void deformation_panel(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    method_controls(doc.deform, ui.panels, out);
+    constraint_controls(doc.deform, out);
+    solve_controls(doc, out);
+    ImGui::Separator();
+    roi_controls(view, ui, out);
+    ImGui::Separator();
+    figures(view);
+}
 
 }  // namespace lapedit::ui

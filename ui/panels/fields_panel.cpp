@@ -1,9 +1,188 @@
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <vector>
+
 #include <imgui.h>
 
+#include "engine/edit/scene/document_scene.h"
+#include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
+#include "ui/panels/plots.h"
 
 namespace lapedit::ui {
 
-void fields_panel(const EditorView&, UiState&, UiActions&) {}
+namespace {
+
+// Eigenvectors the index slider offers (the editor computes max(index + 1, 10) of them).
+constexpr int kMaxEigenIndex = 49;
+
+// Emits `f` if show_field would accept it, else says why in the status line.
+void apply(const FieldSettings& f, UiState& ui, UiActions& out) {
+    if (valid_field_settings(f))
+        out.emit(show_field_command(f));
+    else
+        ui.status = "Fields: the range needs min < max";
+}
+
+void field_choice(const Document& doc, UiState& ui, UiActions& out) {
+    struct Choice {
+        const char* label;
+        FieldKind kind;
+    };
+    static const Choice choices[] = {
+        {"None", FieldKind::None},
+        {"Mean curvature (cotangent)", FieldKind::MeanCurvature},
+        {"Mean curvature (naive)", FieldKind::NaiveCurvature},
+        {"Painted function", FieldKind::Function},
+        {"Laplacian eigenvector", FieldKind::Eigenvector},
+        {"Parameterization distortion", FieldKind::Distortion},
+    };
+    const char* current = "?";
+    for (const Choice& c : choices) {
+        if (c.kind == doc.field.kind)
+            current = c.label;
+    }
+    if (ImGui::BeginCombo("Field", current)) {
+        for (const Choice& c : choices) {
+            if (ImGui::Selectable(c.label, c.kind == doc.field.kind) && c.kind != doc.field.kind) {
+                FieldSettings f = doc.field;
+                f.kind = c.kind;
+                apply(f, ui, out);
+            }
+        }
+        ImGui::EndCombo();
+    }
+}
+
+void eigen_controls(const Document& doc, UiState& ui, UiActions& out) {
+    FieldSettings f = doc.field;
+    if (slider_int_on_release("Index", ui.panels.eigen_index, f.eigen_index, 0, kMaxEigenIndex)) {
+        f.eigen_index = static_cast<int>(ui.panels.eigen_index.value);
+        apply(f, ui, out);
+    }
+    if (!doc.eigenvalues) {
+        ImGui::TextDisabled("spectrum: computed with the eigenvector");
+        return;
+    }
+    const VectorXd& lambda = *doc.eigenvalues;
+    const std::vector<double> values(lambda.data(), lambda.data() + lambda.size());
+    const int clicked = series_plot("spectrum", values, f.eigen_index,
+                                    ImVec2(ImGui::GetContentRegionAvail().x, 90));
+    if (clicked >= 0 && clicked != f.eigen_index) {
+        f.eigen_index = clicked;
+        apply(f, ui, out);
+    }
+    if (f.eigen_index < lambda.size())
+        ImGui::Text("lambda[%d] = %.6g", f.eigen_index, lambda[f.eigen_index]);
+    ImGui::TextDisabled("%d eigenvalues (ascending); click one to show it",
+                        static_cast<int>(lambda.size()));
+}
+
+void colormap_choice(const Document& doc, UiState& ui, UiActions& out) {
+    if (ImGui::BeginCombo("Colormap", doc.field.colormap.c_str())) {
+        for (const std::string& name : colormap_names()) {
+            if (ImGui::Selectable(name.c_str(), name == doc.field.colormap) &&
+                name != doc.field.colormap) {
+                FieldSettings f = doc.field;
+                f.colormap = name;
+                apply(f, ui, out);
+            }
+        }
+        ImGui::EndCombo();
+    }
+}
+
+void range_controls(const Document& doc, UiState& ui, UiActions& out) {
+    const FieldSettings& cur = doc.field;
+    struct Choice {
+        const char* label;
+        RangeMode mode;
+    };
+    static const Choice choices[] = {
+        {"Auto", RangeMode::Auto},
+        {"Percentile", RangeMode::Percentile},
+        {"Manual", RangeMode::Manual},
+    };
+    ImGui::TextUnformatted("Range:");
+    for (const Choice& c : choices) {
+        ImGui::SameLine();
+        if (ImGui::RadioButton(c.label, cur.range == c.mode) && cur.range != c.mode) {
+            FieldSettings f = cur;
+            f.range = c.mode;
+            // Manual starts from the range on screen, so switching does not change colours.
+            if (c.mode == RangeMode::Manual && doc.field_values) {
+                std::tie(f.min, f.max) = field_range(*doc.field_values, cur);
+            }
+            apply(f, ui, out);
+        }
+    }
+    PanelState& p = ui.panels;
+    if (cur.range == RangeMode::Percentile &&
+        slider_on_release("Clip % at each end", p.percentile, cur.percentile, 0.0, 49.0, "%.1f",
+                          ImGuiSliderFlags_AlwaysClamp)) {
+        FieldSettings f = cur;
+        f.percentile = p.percentile.value;
+        apply(f, ui, out);
+    }
+    if (cur.range == RangeMode::Manual) {
+        if (input_on_release("Min", p.range_min, cur.min)) {
+            FieldSettings f = cur;
+            f.min = p.range_min.value;
+            apply(f, ui, out);
+        }
+        if (input_on_release("Max", p.range_max, cur.max)) {
+            FieldSettings f = cur;
+            f.max = p.range_max.value;
+            apply(f, ui, out);
+        }
+    }
+}
+
+void range_display(const EditorView& view) {
+    const Document& doc = view.doc();
+    if (doc.field.kind == FieldKind::None)
+        return;
+    if (!doc.field_values) {
+        if (view.editor.busy())
+            ImGui::TextDisabled("computing the field ...");
+        else if (doc.field.kind == FieldKind::Function)
+            ImGui::TextDisabled("no values: paint some first");
+        else if (doc.field.kind == FieldKind::Distortion)
+            ImGui::TextDisabled("no values: parameterize first");
+        else
+            ImGui::TextDisabled("no values");
+        return;
+    }
+    const VectorXd& values = *doc.field_values;
+    // The numbers the renderer maps to the colormap's ends.
+    const auto [shown_lo, shown_hi] = field_range(values, doc.field);
+    ImGui::Text("Colours span [%.4g, %.4g]", shown_lo, shown_hi);
+    double lo = INFINITY, hi = -INFINITY;
+    int finite = 0;
+    for (const double v : values) {
+        if (std::isfinite(v)) {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+            ++finite;
+        }
+    }
+    if (finite > 0) {
+        ImGui::TextDisabled("values in [%.4g, %.4g] at %d of %d vertices", lo, hi, finite,
+                            static_cast<int>(values.size()));
+    }
+}
+
+}  // namespace
+
+void fields_panel(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    field_choice(doc, ui, out);
+    if (doc.field.kind == FieldKind::Eigenvector)
+        eigen_controls(doc, ui, out);
+    colormap_choice(doc, ui, out);
+    range_controls(doc, ui, out);
+    range_display(view);
+}
 
 }  // namespace lapedit::ui

@@ -1,9 +1,60 @@
+#include <algorithm>
+
 #include <imgui.h>
 
+#include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 
 namespace lapedit::ui {
 
-void membrane_panel(const EditorView&, UiState&, UiActions&) {}
+void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    PanelState& p = ui.panels;
+    const int nv = view.editor.rest().num_vertices();
+
+    if (ImGui::RadioButton("Fixed points", !p.membrane_region))
+        p.membrane_region = false;
+    ImGui::SameLine();
+    if (ImGui::RadioButton("Geodesic disk", p.membrane_region))
+        p.membrane_region = true;
+
+    if (!p.membrane_region) {
+        if (!doc.anchors.empty()) {
+            ImGui::Text("Over the %d anchors (at their targets)",
+                        static_cast<int>(doc.anchors.size()));
+        } else {
+            ImGui::TextUnformatted("No anchors: over random vertices");
+            ImGui::SetNextItemWidth(120);
+            if (ImGui::InputInt("Count", &p.membrane_count))
+                p.membrane_count = std::clamp(p.membrane_count, 1, std::max(nv, 1));
+            ImGui::SetNextItemWidth(120);
+            if (ImGui::InputInt("Seed", &p.membrane_seed))
+                p.membrane_seed = std::max(p.membrane_seed, 0);
+        }
+        if (ImGui::Button("Build membrane (m)"))
+            out.emit(membrane_command(p, !doc.anchors.empty()));
+    } else {
+        const int center = pick_vertex(-1, ui.selected_vertex, nv);
+        const double lo = 0.002, hi = 1.0;
+        ImGui::SliderScalar("Radius (x diagonal)", ImGuiDataType_Double, &p.membrane_radius, &lo,
+                            &hi, "%.3f",
+                            ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+        ImGui::BeginDisabled(center < 0);
+        if (ImGui::Button("Build membrane in disk")) {
+            out.emit(membrane_region_command(center,
+                                             world_radius(p.membrane_radius, view.bbox_diagonal)));
+        }
+        ImGui::EndDisabled();
+        ImGui::SameLine();
+        if (center < 0)
+            ImGui::TextDisabled("select a centre vertex");
+        else
+            ImGui::TextDisabled("centre: vertex %d", center);
+    }
+    if (!doc.membrane_fixed.empty()) {
+        ImGui::TextWrapped("Last membrane: %d fixed points (red), the rest free (yellow)",
+                           static_cast<int>(doc.membrane_fixed.size()));
+    }
+}
 
 }  // namespace lapedit::ui

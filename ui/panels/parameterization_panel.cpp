@@ -1,9 +1,98 @@
+#include <algorithm>
+
 #include <imgui.h>
 
+#include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
+#include "ui/panels/plots.h"
 
 namespace lapedit::ui {
 
-void parameterization_panel(const EditorView&, UiState&, UiActions&) {}
+namespace {
+
+void method_controls(const EditorView& view, UiState& ui, UiActions& out) {
+    PanelState& p = ui.panels;
+    const int nv = view.editor.rest().num_vertices();
+    static const char* const methods[] = {"Seed (square cut)", "Harmonic", "LSCM"};
+    for (int m = 0; m < 3; ++m) {
+        if (m > 0)
+            ImGui::SameLine();
+        ImGui::RadioButton(methods[m], &p.parameterize_method, m);
+    }
+    if (p.parameterize_method == 1) {
+        ImGui::TextUnformatted("Boundary:");
+        ImGui::SameLine();
+        ImGui::RadioButton("Square", &p.parameterize_boundary, 0);
+        ImGui::SameLine();
+        ImGui::RadioButton("Circle", &p.parameterize_boundary, 1);
+    }
+    // The cut: the seed cuts at an edge of this vertex; harmonic and LSCM open the surface
+    // around it when the mesh is closed.
+    ImGui::SetNextItemWidth(120);
+    if (ImGui::InputInt("Cut vertex (-1: selected)", &p.parameterize_vertex))
+        p.parameterize_vertex = std::clamp(p.parameterize_vertex, -1, nv - 1);
+    const int vertex = pick_vertex(p.parameterize_vertex, ui.selected_vertex, nv, 0);
+    ImGui::TextDisabled("cut at vertex %d", vertex);
+    if (ImGui::Button("Parameterize (p)"))
+        out.emit(parameterize_command(p, vertex));
+}
+
+void view_controls(const Document& doc, UiActions& out) {
+    ImGui::BeginDisabled(!doc.uv);
+    if (ImGui::RadioButton("3D", !doc.view.uv_view) && doc.view.uv_view)
+        out.emit(set_view_command(false, doc.view.checker));
+    ImGui::SameLine();
+    if (ImGui::RadioButton("2D uv", doc.view.uv_view) && !doc.view.uv_view)
+        out.emit(set_view_command(true, doc.view.checker));
+    ImGui::SameLine();
+    bool checker = doc.view.checker;
+    if (ImGui::Checkbox("Checker", &checker))
+        out.emit(set_view_command(doc.view.uv_view, checker));
+    ImGui::EndDisabled();
+}
+
+void stats_row(const char* name, const DistortionStats& s) {
+    ImGui::Text("%s: mean %.3g, median %.3g, p95 %.3g, max %.3g", name, s.mean, s.median, s.p95,
+                s.max);
+}
+
+void distortion_report(const DistortionReport& d, PanelState& p, const Document& doc,
+                       UiActions& out) {
+    ImGui::Text("%d faces, %d flipped", d.num_faces, d.flipped);
+    if (d.flipped > 0) {
+        ImGui::SameLine();
+        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.3f, 1.0f), "(not a bijection)");
+    }
+    ImGui::Text("Degenerate: %d in uv, %d in 3D", d.degenerate_uv, d.degenerate_3d);
+    stats_row("Angle (s1/s2)", d.angle);
+    stats_row("Area ratio", d.area);
+    ImGui::SetNextItemWidth(120);
+    ImGui::SliderInt("Bins", &p.histogram_bins, 5, 100);
+    const ImVec2 size(ImGui::GetContentRegionAvail().x, 70);
+    histogram_plot("angle distortion", angle_distortion_histogram(d, p.histogram_bins), size);
+    histogram_plot("log2 area ratio", area_distortion_histogram(d, p.histogram_bins), size);
+    if (doc.field.kind != FieldKind::Distortion && ImGui::Button("Show distortion field")) {
+        FieldSettings f = doc.field;
+        f.kind = FieldKind::Distortion;
+        out.emit(show_field_command(f));
+    }
+}
+
+}  // namespace
+
+void parameterization_panel(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    method_controls(view, ui, out);
+    ImGui::Separator();
+    view_controls(doc, out);
+    ImGui::Separator();
+    if (doc.distortion) {
+        distortion_report(*doc.distortion, ui.panels, doc, out);
+    } else if (doc.uv) {
+        ImGui::TextDisabled("distortion not computed yet");
+    } else {
+        ImGui::TextDisabled("no parameterization yet");
+    }
+}
 
 }  // namespace lapedit::ui

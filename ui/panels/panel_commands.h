@@ -1,0 +1,64 @@
+#pragma once
+
+//! \file The commands the panels emit, built from panel inputs by pure functions (no ImGui),
+//! so what a button sends is tested without a window. Each returns a command that
+//! apply_command accepts for any valid input; docs/session-format.md documents them.
+
+#include <string>
+#include <vector>
+
+#include "engine/edit/commands.h"
+#include "ui/panels/panel_state.h"
+
+namespace lapedit::ui {
+
+//! `set_weights`: umbrella (uniform) or cotangent.
+Command set_weights_command(Weights weights);
+//! `set_anchor_weight`: `weight` > 0.
+Command set_anchor_weight_command(double weight);
+//! `set_method` with its ARAP iteration count (>= 1).
+Command set_method_command(DeformationMethod method, int iterations);
+//! `set_constraints` with all three flags of `settings`.
+Command set_constraints_command(const DeformSettings& settings);
+Command update_command();
+Command reset_command();
+Command clear_anchors_command();
+//! `roi_set`: exactly these vertices.
+Command roi_set_command(const std::vector<int>& vertices);
+Command clear_roi_command();
+Command clear_function_command();
+
+//! A radius given in units of the bounding-box diagonal, in world units.
+double world_radius(double relative, double bbox_diagonal);
+
+//! The vertex `preferred` if it is a vertex of a #V-vertex mesh, else `selected` if it is
+//! one, else `fallback` (-1: none).
+int pick_vertex(int preferred, int selected, int num_vertices, int fallback = -1);
+
+//! `membrane` as the membrane panel (and the `m` key) asks for it: over the anchors when there
+//! are any (the Editor fixes them), else over `panels.membrane_count` random vertices drawn
+//! with `panels.membrane_seed`.
+Command membrane_command(const PanelState& panels, bool has_anchors);
+//! `membrane` inside the geodesic disk of `radius` (world units) around `center`.
+Command membrane_region_command(int center, double radius);
+
+//! `parameterize` with `panels.parameterize_method` cut at `vertex`; harmonic maps add the
+//! boundary shape.
+Command parameterize_command(const PanelState& panels, int vertex);
+
+//! `set_view` with the 3D / uv mode and the checker texture.
+Command set_view_command(bool uv_view, bool checker);
+
+//! `show_field` for every setting of `field` that matters to its kind and range mode: the
+//! index for an eigenvector, `interpolate` for the painted function, `percentile` or `min` and
+//! `max` for those range modes. Applying it makes the document's FieldSettings equal `field` in
+//! those settings.
+Command show_field_command(const FieldSettings& field);
+//! Whether show_field_command(field) would be accepted (percentile in [0, 50), a manual range
+//! with min < max, a non-negative index); a panel offers to apply only then.
+bool valid_field_settings(const FieldSettings& field);
+
+//! The colormap names show_field accepts, in the order the Fields panel lists them.
+const std::vector<std::string>& colormap_names();
+
+}  // namespace lapedit::ui

@@ -1,0 +1,259 @@
+#include "ui/panels/plots.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace lapedit::ui {
+
+float Histogram::max_count() const {
+    float m = 0;
+    for (const float c : counts)
+        m = std::max(m, c);
+    return m;
+}
+
+int Histogram::total() const {
+    double t = 0;
+    for (const float c : counts)
+        t += c;
+    return static_cast<int>(t);
+}
+
+Histogram histogram(const VectorXd& values, int bins, double lo, double hi) {
+    Histogram h;
+    h.lo = lo;
+    h.hi = hi;
+    h.counts.assign(static_cast<size_t>(std::max(bins, 1)), 0.0f);
+    const int n = static_cast<int>(h.counts.size());
+    const double width = (hi - lo) / n;
+    for (const double x : values) {
+        if (!std::isfinite(x)) {
+            ++h.skipped;
+        } else if (x < lo) {
+            ++h.below;
+        } else if (x > hi) {
+            ++h.above;
+        } else {
+            const int k = std::min(n - 1, static_cast<int>((x - lo) / width));
+            h.counts[static_cast<size_t>(k)] += 1.0f;
+        }
+    }
+    return h;
+}
+
+Histogram angle_distortion_histogram(const DistortionReport& report, int bins) {
+    const double hi = std::max(report.angle.p99, 1.01);
+    return histogram(report.angle_distortion, bins, 1.0, hi);
+}
+
+Histogram area_distortion_histogram(const DistortionReport& report, int bins) {
+    // log2(0) of a degenerate uv triangle is -inf: skipped, like the NaN of a degenerate face.
+    const VectorXd logs = report.area_distortion.array().log() / std::log(2.0);
+    const double p99 = report.area_symmetric.p99;
+    const double half = std::max(p99 > 0 ? std::log2(p99) : 0.0, 0.01);
+    return histogram(logs, bins, -half, half);
+}
+
+double PlotFrame::x(int i) const {
+    if (n <= 1)
+        return 0.5 * (x0 + x1);
+    return x0 + (x1 - x0) * i / (n - 1);
+}
+
+double PlotFrame::y(double v) const {
+    return y1 - (y1 - y0) * (v - lo) / (hi - lo);
+}
+
+int PlotFrame::nearest(double px) const {
+    if (n <= 1 || !(x1 > x0))
+        return 0;
+    const double t = (px - x0) / (x1 - x0) * (n - 1);
+    return std::clamp(static_cast<int>(std::lround(t)), 0, n - 1);
+}
+
+std::pair<double, double> finite_range(const std::vector<double>& values) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const double v : values) {
+        if (std::isfinite(v)) {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+    }
+    if (!(lo <= hi))
+        return {0.0, 1.0};
+    if (!(hi > lo))
+        return {lo - 0.5, lo + 0.5};
+    return {lo, hi};
+}
+
+std::vector<double> log10_values(const std::vector<double>& values) {
+    std::vector<double> out;
+    out.reserve(values.size());
+    for (const double v : values)
+        out.push_back(v > 0 ? std::log10(v) : std::nan(""));
+    return out;
+}
+
+namespace {
+
+// The widget shows the held value while active and the document's otherwise; the value is
+// committed only on the frame ImGui reports the edit finished.
+template <class Widget>
+bool held_value(SliderDraft& draft, double current, Widget widget) {
+    double v = draft.active ? draft.value : current;
+    widget(v);
+    if (ImGui::IsItemActive()) {
+        draft.active = true;
+        draft.value = v;
+    }
+    const bool commit = ImGui::IsItemDeactivatedAfterEdit();
+    if (commit)
+        draft.value = v;
+    if (!ImGui::IsItemActive())
+        draft.active = false;
+    return commit && v != current;
+}
+
+}  // namespace
+
+bool slider_on_release(const char* label, SliderDraft& draft, double current, double min,
+                       double max, const char* format, ImGuiSliderFlags flags) {
+    return held_value(draft, current, [&](double& v) {
+        ImGui::SliderScalar(label, ImGuiDataType_Double, &v, &min, &max, format, flags);
+    });
+}
+
+bool slider_int_on_release(const char* label, SliderDraft& draft, int current, int min, int max) {
+    return held_value(draft, current, [&](double& v) {
+        int i = static_cast<int>(std::lround(v));
+        ImGui::SliderInt(label, &i, min, max);
+        v = i;
+    });
+}
+
+bool input_on_release(const char* label, SliderDraft& draft, double current, const char* format) {
+    return held_value(draft, current, [&](double& v) {
+        ImGui::InputDouble(label, &v, 0.0, 0.0, format);
+        if (!std::isfinite(v))
+            v = current;
+    });
+}
+
+int series_plot(const char* id, const std::vector<double>& values, int highlight, ImVec2 size) {
+    ImGui::PushID(id);
+    if (size.x <= 0)
+        size.x = ImGui::GetContentRegionAvail().x;
+    size.x = std::max(size.x, 16.0f);
+    size.y = std::max(size.y, 16.0f);
+    const ImVec2 p0 = ImGui::GetCursorScreenPos();
+    const ImVec2 p1(p0.x + size.x, p0.y + size.y);
+    ImGui::InvisibleButton("plot", size);
+    const bool hovered = ImGui::IsItemHovered();
+    const bool clicked = ImGui::IsItemClicked(ImGuiMouseButton_Left);
+    ImDrawList* draw = ImGui::GetWindowDrawList();
+    draw->AddRectFilled(p0, p1, ImGui::GetColorU32(ImGuiCol_FrameBg), 3.0f);
+
+    int picked = -1;
+    if (values.empty()) {
+        draw->AddText(ImVec2(p0.x + 6, p0.y + 4), ImGui::GetColorU32(ImGuiCol_TextDisabled),
+                      "no data");
+        ImGui::PopID();
+        return picked;
+    }
+    const auto [lo, hi] = finite_range(values);
+    const double pad = 6.0;
+    PlotFrame frame;
+    frame.x0 = p0.x + pad;
+    frame.x1 = p1.x - pad;
+    frame.y0 = p0.y + pad;
+    frame.y1 = p1.y - pad;
+    frame.lo = lo;
+    frame.hi = hi;
+    frame.n = static_cast<int>(values.size());
+
+    const ImU32 line = ImGui::GetColorU32(ImGuiCol_PlotLines);
+    const ImU32 mark = ImGui::GetColorU32(ImGuiCol_PlotLinesHovered);
+    std::vector<ImVec2> points;
+    for (int i = 0; i < frame.n; ++i) {
+        if (!std::isfinite(values[i])) {
+            // A gap in the series breaks the line.
+            if (points.size() > 1)
+                draw->AddPolyline(points.data(), static_cast<int>(points.size()), line, 0, 1.5f);
+            points.clear();
+            continue;
+        }
+        points.emplace_back(static_cast<float>(frame.x(i)), static_cast<float>(frame.y(values[i])));
+        draw->AddCircleFilled(points.back(), 2.0f, line);
+    }
+    if (points.size() > 1)
+        draw->AddPolyline(points.data(), static_cast<int>(points.size()), line, 0, 1.5f);
+
+    char text[64];
+    if (highlight >= 0 && highlight < frame.n && std::isfinite(values[highlight])) {
+        const ImVec2 c(static_cast<float>(frame.x(highlight)),
+                       static_cast<float>(frame.y(values[highlight])));
+        draw->AddCircle(c, 5.0f, mark, 0, 2.0f);
+        std::snprintf(text, sizeof(text), "[%d] %.4g", highlight, values[highlight]);
+        draw->AddText(ImVec2(p0.x + 6, p0.y + 4), mark, text);
+    }
+    if (hovered) {
+        const int i = frame.nearest(ImGui::GetIO().MousePos.x);
+        ImGui::SetTooltip("[%d] %.6g", i, values[i]);
+        if (clicked)
+            picked = i;
+    }
+    ImGui::PopID();
+    return picked;
+}
+
+void histogram_plot(const char* label, const Histogram& h, ImVec2 size) {
+    if (h.counts.empty() || h.total() == 0) {
+        ImGui::TextDisabled("%s: no data", label);
+        return;
+    }
+    char overlay[64];
+    std::snprintf(overlay, sizeof(overlay), "%s (%d)", label, h.total());
+    ImGui::PushID(label);
+    ImGui::PlotHistogram("##histogram", h.counts.data(), static_cast<int>(h.counts.size()), 0,
+                         overlay, 0.0f, h.max_count() * 1.1f, size);
+    ImGui::PopID();
+    ImGui::TextDisabled("%.3g .. %.3g", h.lo, h.hi);
+    if (h.below + h.above + h.skipped > 0) {
+        ImGui::SameLine();
+        ImGui::TextDisabled("(%d below, %d above, %d degenerate)", h.below, h.above, h.skipped);
+    }
+}
+
+void tool_selector(ToolState& tools) {
+    struct Choice {
+        const char* label;
+        Tool tool;
+    };
+    static const Choice choices[] = {
+        {"Select", Tool::Select},
+        {"ROI brush", Tool::RoiBrush},
+        {"Function brush", Tool::FunctionBrush},
+    };
+    for (const Choice& c : choices) {
+        if (&c != choices)
+            ImGui::SameLine();
+        if (ImGui::RadioButton(c.label, tools.tool == c.tool))
+            tools.tool = c.tool;
+    }
+}
+
+void brush_radius_settings(BrushSettings& brush) {
+    ImGui::Checkbox("Geodesic radius", &brush.geodesic);
+    if (brush.geodesic) {
+        const double lo = 0.002, hi = 0.5;
+        ImGui::SliderScalar("Radius (x diagonal)", ImGuiDataType_Double, &brush.radius_geodesic,
+                            &lo, &hi, "%.3f",
+                            ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    } else {
+        ImGui::SliderFloat("Radius (pixels)", &brush.radius_pixels, 2.0f, 200.0f, "%.0f",
+                           ImGuiSliderFlags_AlwaysClamp);
+    }
+}
+
+}  // namespace lapedit::ui
