@@ -140,12 +140,47 @@ void RenderTarget::blit_to_default_framebuffer(int width, int height) const {
 }
 
 void RenderTarget::blit_to_default_framebuffer(int x, int y, int width, int height) const {
+    blit_to_framebuffer(0, x, y, width, height);
+}
+
+void RenderTarget::blit_to_framebuffer(unsigned int framebuffer, int x, int y, int width,
+                                       int height) const {
     glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_fbo_);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, framebuffer);
     const bool same = width == width_ && height == height_;
     glBlitFramebuffer(0, 0, width_, height_, x, y, x + width, y + height, GL_COLOR_BUFFER_BIT,
                       same ? GL_NEAREST : GL_LINEAR);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+void clear_default_framebuffer(int width, int height, float r, float g, float b,
+                               unsigned int framebuffer) {
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glViewport(0, 0, width, height);
+    glClearColor(r, g, b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+}
+
+void bind_window_framebuffer(unsigned int framebuffer, int width, int height) {
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glViewport(0, 0, width, height);
+}
+
+Image read_default_framebuffer(int width, int height, unsigned int framebuffer) {
+    Image image(width, height);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer);
+    glReadBuffer(framebuffer == 0 ? GL_BACK : GL_COLOR_ATTACHMENT0);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, image.rgba.data());
+    // GL's rows go bottom-up; images go top-down.
+    const size_t row = static_cast<size_t>(width) * 4;
+    for (int y = 0; y < height / 2; ++y) {
+        std::swap_ranges(image.rgba.begin() + y * row, image.rgba.begin() + (y + 1) * row,
+                         image.rgba.begin() + (height - 1 - y) * row);
+    }
+    for (size_t i = 3; i < image.rgba.size(); i += 4)
+        image.rgba[i] = 255;  // the window is opaque whatever its alpha channel holds
+    return image;
 }
 
 }  // namespace lapedit
