@@ -96,21 +96,27 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
 
     // Dijkstra ROI: the geodesic disk around a centre, re-applied when the radius is let go.
     PanelState& p = ui.panels;
+    ImGui::TextUnformatted("Geodesic disk (Dijkstra):");
     ImGui::SetNextItemWidth(120);
-    if (ImGui::InputInt("Centre (-1: selected)", &p.dijkstra_center))
+    if (ImGui::InputInt("Centre", &p.dijkstra_center))
         p.dijkstra_center = std::clamp(p.dijkstra_center, -1, nv - 1);
+    item_tooltip("A vertex id, or -1 for the selected vertex");
     const int center = pick_vertex(p.dijkstra_center, ui.selected_vertex, nv);
+    ImGui::SameLine();
+    if (center >= 0)
+        ImGui::TextDisabled("vertex %d", center);
+    else
+        ImGui::TextDisabled("none selected");
     const double lo = 0.002, hi = 1.0;
-    ImGui::SliderScalar("Radius (x diagonal)", ImGuiDataType_Double, &p.dijkstra_radius, &lo, &hi,
-                        "%.3f", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    ImGui::SliderScalar("Radius", ImGuiDataType_Double, &p.dijkstra_radius, &lo, &hi, "%.3f",
+                        ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+    item_tooltip(
+        "Along the surface, in units of the bounding-box diagonal; letting go of "
+        "the slider sets the region");
     const bool released = ImGui::IsItemDeactivatedAfterEdit();
     ImGui::BeginDisabled(center < 0 || !view.geodesic_disk);
     const bool apply = ImGui::Button("Set ROI from disk");
     ImGui::EndDisabled();
-    if (center < 0) {
-        ImGui::SameLine();
-        ImGui::TextDisabled("select a vertex or type an id");
-    }
     if ((apply || released) && center >= 0 && view.geodesic_disk) {
         const std::vector<int> disk =
             view.geodesic_disk(center, world_radius(p.dijkstra_radius, view.bbox_diagonal));

@@ -75,8 +75,7 @@ void eigen_controls(const Document& doc, UiState& ui, UiActions& out) {
     }
     if (f.eigen_index < lambda.size())
         ImGui::Text("lambda[%d] = %.6g", f.eigen_index, lambda[f.eigen_index]);
-    ImGui::TextDisabled("%d eigenvalues (ascending); click one to show it",
-                        static_cast<int>(lambda.size()));
+    ImGui::TextDisabled("%d eigenvalues; click one to show it", static_cast<int>(lambda.size()));
 }
 
 void colormap_choice(const Document& doc, UiState& ui, UiActions& out) {
@@ -118,12 +117,15 @@ void range_controls(const Document& doc, UiState& ui, UiActions& out) {
         }
     }
     PanelState& p = ui.panels;
-    if (cur.range == RangeMode::Percentile &&
-        slider_on_release("Clip % at each end", p.percentile, cur.percentile, 0.0, 49.0, "%.1f",
-                          ImGuiSliderFlags_AlwaysClamp)) {
-        FieldSettings f = cur;
-        f.percentile = p.percentile.value;
-        apply(f, ui, out);
+    if (cur.range == RangeMode::Percentile) {
+        const bool commit = slider_on_release("Clip %", p.percentile, cur.percentile, 0.0, 49.0,
+                                              "%.1f", ImGuiSliderFlags_AlwaysClamp);
+        item_tooltip("Percent of the values left out at each end (robust to a few spikes)");
+        if (commit) {
+            FieldSettings f = cur;
+            f.percentile = p.percentile.value;
+            apply(f, ui, out);
+        }
     }
     if (cur.range == RangeMode::Manual) {
         if (input_on_release("Min", p.range_min, cur.min)) {
@@ -167,10 +169,11 @@ void range_display(const EditorView& view) {
             ++finite;
         }
     }
-    if (finite > 0) {
-        ImGui::TextDisabled("values in [%.4g, %.4g] at %d of %d vertices", lo, hi, finite,
-                            static_cast<int>(values.size()));
-    }
+    if (finite > 0)
+        ImGui::TextDisabled("values in [%.4g, %.4g]", lo, hi);
+    if (finite < values.size())
+        ImGui::TextDisabled("%d vertices without a value",
+                            static_cast<int>(values.size()) - finite);
 }
 
 }  // namespace

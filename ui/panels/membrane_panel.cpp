@@ -4,6 +4,7 @@
 
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
+#include "ui/panels/plots.h"
 
 namespace lapedit::ui {
 
@@ -36,9 +37,9 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
     } else {
         const int center = pick_vertex(-1, ui.selected_vertex, nv);
         const double lo = 0.002, hi = 1.0;
-        ImGui::SliderScalar("Radius (x diagonal)", ImGuiDataType_Double, &p.membrane_radius, &lo,
-                            &hi, "%.3f",
+        ImGui::SliderScalar("Radius", ImGuiDataType_Double, &p.membrane_radius, &lo, &hi, "%.3f",
                             ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+        item_tooltip("Along the surface, in units of the bounding-box diagonal");
         ImGui::BeginDisabled(center < 0);
         if (ImGui::Button("Build membrane in disk")) {
             out.emit(membrane_region_command(center,
@@ -52,8 +53,8 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
             ImGui::TextDisabled("centre: vertex %d", center);
     }
     if (!doc.membrane_fixed.empty()) {
-        ImGui::TextWrapped("Last membrane: %d fixed points (red), the rest free (yellow)",
-                           static_cast<int>(doc.membrane_fixed.size()));
+        ImGui::Text("Last membrane: %d fixed points (red)",
+                    static_cast<int>(doc.membrane_fixed.size()));
     }
 }
 

@@ -29,10 +29,12 @@ void method_controls(const EditorView& view, UiState& ui, UiActions& out) {
     // The cut: the seed cuts at an edge of this vertex; harmonic and LSCM open the surface
     // around it when the mesh is closed.
     ImGui::SetNextItemWidth(120);
-    if (ImGui::InputInt("Cut vertex (-1: selected)", &p.parameterize_vertex))
+    if (ImGui::InputInt("Cut", &p.parameterize_vertex))
         p.parameterize_vertex = std::clamp(p.parameterize_vertex, -1, nv - 1);
+    item_tooltip("The vertex to cut at: an id, or -1 for the selected vertex (0 if none)");
     const int vertex = pick_vertex(p.parameterize_vertex, ui.selected_vertex, nv, 0);
-    ImGui::TextDisabled("cut at vertex %d", vertex);
+    ImGui::SameLine();
+    ImGui::TextDisabled("vertex %d", vertex);
     if (ImGui::Button("Parameterize (p)"))
         out.emit(parameterize_command(p, vertex));
 }
@@ -51,9 +53,33 @@ void view_controls(const Document& doc, UiActions& out) {
     ImGui::EndDisabled();
 }
 
-void stats_row(const char* name, const DistortionStats& s) {
-    ImGui::Text("%s: mean %.3g, median %.3g, p95 %.3g, max %.3g", name, s.mean, s.median, s.p95,
-                s.max);
+void stats_table(const DistortionReport& d) {
+    struct Row {
+        const char* name;
+        const char* tip;
+        const DistortionStats& stats;
+    };
+    const Row rows[] = {
+        {"angle", "s1/s2 of each face's Jacobian: 1 for a similarity", d.angle},
+        {"area", "uv share of the area over the 3D share: 1 keeps it", d.area},
+        {"area x", "max(r, 1/r) of the area ratio r: the factor either way", d.area_symmetric},
+    };
+    if (!ImGui::BeginTable("distortion", 5, ImGuiTableFlags_SizingStretchSame))
+        return;
+    for (const char* h : {"", "mean", "median", "p95", "max"})
+        ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    for (const Row& r : rows) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(r.name);
+        item_tooltip(r.tip);
+        for (const double v : {r.stats.mean, r.stats.median, r.stats.p95, r.stats.max}) {
+            ImGui::TableNextColumn();
+            ImGui::Text("%.3g", v);
+        }
+    }
+    ImGui::EndTable();
 }
 
 void distortion_report(const DistortionReport& d, PanelState& p, const Document& doc,
@@ -63,9 +89,11 @@ void distortion_report(const DistortionReport& d, PanelState& p, const Document&
         ImGui::SameLine();
         ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.3f, 1.0f), "(not a bijection)");
     }
-    ImGui::Text("Degenerate: %d in uv, %d in 3D", d.degenerate_uv, d.degenerate_3d);
-    stats_row("Angle (s1/s2)", d.angle);
-    stats_row("Area ratio", d.area);
+    if (d.degenerate_uv + d.degenerate_3d > 0)
+        ImGui::Text("Degenerate: %d in uv, %d in 3D", d.degenerate_uv, d.degenerate_3d);
+    else
+        ImGui::TextDisabled("no degenerate triangles");
+    stats_table(d);
     ImGui::SetNextItemWidth(120);
     ImGui::SliderInt("Bins", &p.histogram_bins, 5, 100);
     const ImVec2 size(ImGui::GetContentRegionAvail().x, 70);

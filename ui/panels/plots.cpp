@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace lapedit::ui {
 
@@ -96,6 +97,12 @@ std::vector<double> log10_values(const std::vector<double>& values) {
 }
 
 namespace {
+
+std::string format_number(const char* format, double v) {
+    char text[32];
+    std::snprintf(text, sizeof(text), format, v);
+    return text;
+}
 
 // The widget shows the held value while active and the document's otherwise; the value is
 // committed only on the frame ImGui reports the edit finished.
@@ -218,11 +225,20 @@ void histogram_plot(const char* label, const Histogram& h, ImVec2 size) {
     ImGui::PlotHistogram("##histogram", h.counts.data(), static_cast<int>(h.counts.size()), 0,
                          overlay, 0.0f, h.max_count() * 1.1f, size);
     ImGui::PopID();
-    ImGui::TextDisabled("%.3g .. %.3g", h.lo, h.hi);
-    if (h.below + h.above + h.skipped > 0) {
-        ImGui::SameLine();
-        ImGui::TextDisabled("(%d below, %d above, %d degenerate)", h.below, h.above, h.skipped);
+    // The range, and what fell outside it (only the counts that are not zero).
+    std::string caption = format_number("%.3g", h.lo) + " .. " + format_number("%.3g", h.hi);
+    const std::pair<const char*, int> outside[] = {
+        {"below", h.below}, {"above", h.above}, {"not finite", h.skipped}};
+    for (const auto& [what, count] : outside) {
+        if (count > 0)
+            caption += ", " + std::to_string(count) + " " + what;
     }
+    ImGui::TextDisabled("%s", caption.c_str());
+}
+
+void item_tooltip(const char* text) {
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", text);
 }
 
 void tool_selector(ToolState& tools) {
@@ -247,12 +263,13 @@ void brush_radius_settings(BrushSettings& brush) {
     ImGui::Checkbox("Geodesic radius", &brush.geodesic);
     if (brush.geodesic) {
         const double lo = 0.002, hi = 0.5;
-        ImGui::SliderScalar("Radius (x diagonal)", ImGuiDataType_Double, &brush.radius_geodesic,
-                            &lo, &hi, "%.3f",
-                            ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+        ImGui::SliderScalar("Radius", ImGuiDataType_Double, &brush.radius_geodesic, &lo, &hi,
+                            "%.3f", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
+        item_tooltip("Along the surface, in units of the bounding-box diagonal");
     } else {
-        ImGui::SliderFloat("Radius (pixels)", &brush.radius_pixels, 2.0f, 200.0f, "%.0f",
+        ImGui::SliderFloat("Radius", &brush.radius_pixels, 2.0f, 200.0f, "%.0f px",
                            ImGuiSliderFlags_AlwaysClamp);
+        item_tooltip("On the screen, in pixels");
     }
 }
 

@@ -74,6 +74,9 @@ int series_plot(const char* id, const std::vector<double>& values, int highlight
 //! A histogram with its range under it (and what fell outside it).
 void histogram_plot(const char* label, const Histogram& histogram, ImVec2 size);
 
+//! A tooltip on the last item while it is hovered.
+void item_tooltip(const char* text);
+
 //! Radio buttons choosing the viewport tool: Select, ROI brush, Function brush.
 void tool_selector(ToolState& tools);
 //! A brush's radius: on the screen (pixels) or along the surface (units of the bounding-box
