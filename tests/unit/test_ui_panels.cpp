@@ -286,6 +286,46 @@ TEST(Plots, distortion_histograms_account_for_every_face_of_a_real_map) {
     }
 }
 
+TEST(Plots, the_field_range_is_recomputed_only_when_the_field_or_its_range_changes) {
+    auto values = std::make_shared<VectorXd>(VectorXd::LinSpaced(101, 0.0, 100.0));
+    (*values)[50] = std::nan("");  // not counted, and not in the range
+    FieldSettings f;
+    f.range = RangeMode::Percentile;
+    f.percentile = 2.0;
+    FieldRangeCache cache;
+    ASSERT_TRUE(update_field_range(cache, values, f));
+    // Nearest rank over the 100 finite values 0..49, 51..100: ranks 2 and 97.
+    EXPECT_EQ(cache.shown, (std::pair<double, double>{2.0, 98.0}));
+    EXPECT_EQ(cache.lo, 0.0);
+    EXPECT_EQ(cache.hi, 100.0);
+    EXPECT_EQ(cache.finite, 100);
+    EXPECT_FALSE(update_field_range(cache, values, f));  // same field, same settings
+    f.range = RangeMode::Manual;
+    f.min = -1;
+    f.max = 5;
+    ASSERT_TRUE(update_field_range(cache, values, f));
+    EXPECT_EQ(cache.shown, (std::pair<double, double>{-1.0, 5.0}));
+    // An equal field in a new array (a recomputation) is a new field.
+    EXPECT_TRUE(update_field_range(cache, std::make_shared<VectorXd>(*values), f));
+    EXPECT_FALSE(update_field_range(cache, nullptr, f));
+}
+
+TEST(Plots, distortion_histograms_are_recomputed_for_a_new_report_or_bin_count) {
+    auto report = std::make_shared<DistortionReport>();
+    report->angle_distortion = VectorXd::Constant(4, 1.0);
+    report->area_distortion = VectorXd::Constant(4, 1.0);
+    DistortionHistograms cache;
+    ASSERT_TRUE(update_distortion_histograms(cache, report, 10));
+    EXPECT_EQ(cache.angle.counts.size(), 10u);
+    EXPECT_EQ(cache.angle.total(), 4);
+    EXPECT_EQ(cache.area.total(), 4);
+    EXPECT_FALSE(update_distortion_histograms(cache, report, 10));
+    EXPECT_TRUE(update_distortion_histograms(cache, report, 20));
+    EXPECT_EQ(cache.area.counts.size(), 20u);
+    EXPECT_TRUE(
+        update_distortion_histograms(cache, std::make_shared<DistortionReport>(*report), 20));
+}
+
 TEST(Plots, plot_frame_maps_samples_to_the_rectangle_and_back) {
     PlotFrame f;
     f.x0 = 10;

@@ -5,7 +5,6 @@
 
 #include <imgui.h>
 
-#include "engine/edit/scene/document_scene.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -111,7 +110,8 @@ void range_controls(const Document& doc, UiState& ui, UiActions& out) {
             f.range = c.mode;
             // Manual starts from the range on screen, so switching does not change colours.
             if (c.mode == RangeMode::Manual && doc.field_values) {
-                std::tie(f.min, f.max) = field_range(*doc.field_values, cur);
+                update_field_range(ui.panels.field_range, doc.field_values, cur);
+                std::tie(f.min, f.max) = ui.panels.field_range.shown;
             }
             apply(f, ui, out);
         }
@@ -141,7 +141,7 @@ void range_controls(const Document& doc, UiState& ui, UiActions& out) {
     }
 }
 
-void range_display(const EditorView& view) {
+void range_display(const EditorView& view, FieldRangeCache& cache) {
     const Document& doc = view.doc();
     if (doc.field.kind == FieldKind::None)
         return;
@@ -156,24 +156,14 @@ void range_display(const EditorView& view) {
             ImGui::TextDisabled("no values");
         return;
     }
-    const VectorXd& values = *doc.field_values;
+    update_field_range(cache, doc.field_values, doc.field);
     // The numbers the renderer maps to the colormap's ends.
-    const auto [shown_lo, shown_hi] = field_range(values, doc.field);
-    ImGui::Text("Colours span [%.4g, %.4g]", shown_lo, shown_hi);
-    double lo = INFINITY, hi = -INFINITY;
-    int finite = 0;
-    for (const double v : values) {
-        if (std::isfinite(v)) {
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-            ++finite;
-        }
-    }
-    if (finite > 0)
-        ImGui::TextDisabled("values in [%.4g, %.4g]", lo, hi);
-    if (finite < values.size())
-        ImGui::TextDisabled("%d vertices without a value",
-                            static_cast<int>(values.size()) - finite);
+    ImGui::Text("Colours span [%.4g, %.4g]", cache.shown.first, cache.shown.second);
+    const int n = static_cast<int>(doc.field_values->size());
+    if (cache.finite > 0)
+        ImGui::TextDisabled("values in [%.4g, %.4g]", cache.lo, cache.hi);
+    if (cache.finite < n)
+        ImGui::TextDisabled("%d vertices without a value", n - cache.finite);
 }
 
 }  // namespace
@@ -185,7 +175,7 @@ void fields_panel(const EditorView& view, UiState& ui, UiActions& out) {
         eigen_controls(doc, ui, out);
     colormap_choice(doc, ui, out);
     range_controls(doc, ui, out);
-    range_display(view);
+    range_display(view, ui.panels.field_range);
 }
 
 }  // namespace lapedit::ui

@@ -1,7 +1,15 @@
 #pragma once
 
 //! \file What the panels remember between frames (part of UiState): inputs that become
-//! commands when a button is pressed, and the values of sliders being dragged.
+//! commands when a button is pressed, the values of sliders being dragged, and figures derived
+//! from the document's arrays (recomputed only when an array changes: a percentile range sorts
+//! every value, a histogram visits every face, neither belongs in every frame).
+
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "engine/edit/editor_state.h"
 
 namespace lapedit::ui {
 
@@ -10,6 +18,33 @@ namespace lapedit::ui {
 struct SliderDraft {
     bool active = false;
     double value = 0;
+};
+
+//! Counts of values in equal bins over [lo, hi].
+struct Histogram {
+    double lo = 0, hi = 1;
+    std::vector<float> counts;  //!< #bins (float: what ImGui::PlotHistogram takes)
+    int below = 0, above = 0;   //!< finite values outside [lo, hi]
+    int skipped = 0;            //!< values that are not finite
+    float max_count() const;
+    int total() const;  //!< values counted in the bins
+};
+
+//! The shown field's range: what the colormap spans (field_range) and the finite values' extent.
+struct FieldRangeCache {
+    std::weak_ptr<const VectorXd> values;  //!< the field it was computed from
+    RangeMode mode = RangeMode::Auto;      //!< and its range settings
+    double percentile = 0, min = 0, max = 0;
+    std::pair<double, double> shown{0.0, 1.0};
+    double lo = 0, hi = 0;  //!< of the finite values
+    int finite = 0;         //!< how many values are finite
+};
+
+//! Angle and log2 area distortion histograms of one DistortionReport at one bin count.
+struct DistortionHistograms {
+    std::weak_ptr<const DistortionReport> report;
+    int bins = 0;
+    Histogram angle, area;
 };
 
 struct PanelState {
@@ -31,6 +66,9 @@ struct PanelState {
 
     //! Sliders over document values (see SliderDraft).
     SliderDraft anchor_weight, iterations, eigen_index, percentile, range_min, range_max;
+
+    FieldRangeCache field_range;
+    DistortionHistograms distortion_histograms;
 };
 
 }  // namespace lapedit::ui

@@ -82,8 +82,8 @@ void stats_table(const DistortionReport& d) {
     ImGui::EndTable();
 }
 
-void distortion_report(const DistortionReport& d, PanelState& p, const Document& doc,
-                       UiActions& out) {
+void distortion_report(const Document& doc, PanelState& p, UiActions& out) {
+    const DistortionReport& d = *doc.distortion;
     ImGui::Text("%d faces, %d flipped", d.num_faces, d.flipped);
     if (d.flipped > 0) {
         ImGui::SameLine();
@@ -97,8 +97,9 @@ void distortion_report(const DistortionReport& d, PanelState& p, const Document&
     ImGui::SetNextItemWidth(120);
     ImGui::SliderInt("Bins", &p.histogram_bins, 5, 100);
     const ImVec2 size(ImGui::GetContentRegionAvail().x, 70);
-    histogram_plot("angle distortion", angle_distortion_histogram(d, p.histogram_bins), size);
-    histogram_plot("log2 area ratio", area_distortion_histogram(d, p.histogram_bins), size);
+    update_distortion_histograms(p.distortion_histograms, doc.distortion, p.histogram_bins);
+    histogram_plot("angle distortion", p.distortion_histograms.angle, size);
+    histogram_plot("log2 area ratio", p.distortion_histograms.area, size);
     if (doc.field.kind != FieldKind::Distortion && ImGui::Button("Show distortion field")) {
         FieldSettings f = doc.field;
         f.kind = FieldKind::Distortion;
@@ -115,7 +116,7 @@ void parameterization_panel(const EditorView& view, UiState& ui, UiActions& out)
     view_controls(doc, out);
     ImGui::Separator();
     if (doc.distortion) {
-        distortion_report(*doc.distortion, ui.panels, doc, out);
+        distortion_report(doc, ui.panels, out);
     } else if (doc.uv) {
         ImGui::TextDisabled("distortion not computed yet");
     } else {

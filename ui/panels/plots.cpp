@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "engine/edit/scene/document_scene.h"
+
 namespace lapedit::ui {
 
 float Histogram::max_count() const {
@@ -54,6 +56,55 @@ Histogram area_distortion_histogram(const DistortionReport& report, int bins) {
     const double p99 = report.area_symmetric.p99;
     const double half = std::max(p99 > 0 ? std::log2(p99) : 0.0, 0.01);
     return histogram(logs, bins, -half, half);
+}
+
+namespace {
+
+// Whether `w` still refers to the object `s` owns (an expired one never does).
+template <class T>
+bool same_object(const std::weak_ptr<T>& w, const std::shared_ptr<T>& s) {
+    return !w.expired() && !w.owner_before(s) && !s.owner_before(w);
+}
+
+}  // namespace
+
+bool update_field_range(FieldRangeCache& cache, const std::shared_ptr<const VectorXd>& values,
+                        const FieldSettings& settings) {
+    if (!values)
+        return false;
+    if (same_object(cache.values, values) && cache.mode == settings.range &&
+        cache.percentile == settings.percentile && cache.min == settings.min &&
+        cache.max == settings.max) {
+        return false;
+    }
+    cache.values = values;
+    cache.mode = settings.range;
+    cache.percentile = settings.percentile;
+    cache.min = settings.min;
+    cache.max = settings.max;
+    cache.shown = field_range(*values, settings);
+    cache.lo = INFINITY;
+    cache.hi = -INFINITY;
+    cache.finite = 0;
+    for (const double v : *values) {
+        if (std::isfinite(v)) {
+            cache.lo = std::min(cache.lo, v);
+            cache.hi = std::max(cache.hi, v);
+            ++cache.finite;
+        }
+    }
+    return true;
+}
+
+bool update_distortion_histograms(DistortionHistograms& cache,
+                                  const std::shared_ptr<const DistortionReport>& report, int bins) {
+    if (!report || (same_object(cache.report, report) && cache.bins == bins))
+        return false;
+    cache.report = report;
+    cache.bins = bins;
+    cache.angle = angle_distortion_histogram(*report, bins);
+    cache.area = area_distortion_histogram(*report, bins);
+    return true;
 }
 
 double PlotFrame::x(int i) const {

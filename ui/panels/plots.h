@@ -15,16 +15,6 @@
 
 namespace lapedit::ui {
 
-//! Counts of values in equal bins over [lo, hi].
-struct Histogram {
-    double lo = 0, hi = 1;
-    std::vector<float> counts;  //!< #bins (float: what ImGui::PlotHistogram takes)
-    int below = 0, above = 0;   //!< finite values outside [lo, hi]
-    int skipped = 0;            //!< values that are not finite
-    float max_count() const;
-    int total() const;  //!< values counted in the bins
-};
-
 //! Bins `values` into `bins` (>= 1) equal bins over [lo, hi] (lo < hi); bin k holds
 //! [lo + k w, lo + (k+1) w), the last one also hi.
 Histogram histogram(const VectorXd& values, int bins, double lo, double hi);
@@ -36,6 +26,15 @@ Histogram angle_distortion_histogram(const DistortionReport& report, int bins);
 //! log2 of the area distortion over [-L, L], L = log2 of the p99 of max(r, 1/r) (at least
 //! 0.01): 0 where a face keeps its share of the area, ±1 where it doubles or halves it.
 Histogram area_distortion_histogram(const DistortionReport& report, int bins);
+
+//! Brings `cache` up to date with the field `values` shown with `settings` (nothing to do when
+//! neither changed); returns true if it recomputed. A null field leaves it untouched.
+bool update_field_range(FieldRangeCache& cache, const std::shared_ptr<const VectorXd>& values,
+                        const FieldSettings& settings);
+
+//! The same for the distortion histograms of `report` at `bins` bins.
+bool update_distortion_histograms(DistortionHistograms& cache,
+                                  const std::shared_ptr<const DistortionReport>& report, int bins);
 
 //! Layout of a series plot: sample i of n at x, value v at y (screen y grows downwards) in the
 //! rectangle [x0, x1] by [y0, y1] over the value range [lo, hi].
