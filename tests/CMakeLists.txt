@@ -33,6 +33,7 @@ endif()
 # Render engine tests: GL-free camera/picking/image tests and headless EGL golden renders.
 if(LAPEDIT_BUILD_GUI)
   add_subdirectory(render)
+  add_subdirectory(sessions)
 endif()
 if(TARGET lapedit_app)
   add_subdirectory(app)
