@@ -142,7 +142,7 @@ const char* phase_name(SolveStatus::Phase phase) {
     return "?";
 }
 
-void figures(const EditorView& view) {
+void figures(const EditorView& view, PanelState& panels) {
     const Editor& editor = view.editor;
     const SolveStatus status = editor.solve_status();
     if (status.phase == SolveStatus::Phase::Idle) {
@@ -152,7 +152,15 @@ void figures(const EditorView& view) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - status.since).count();
         ImGui::Text("Solver: %s for %.1f s", phase_name(status.phase), s);
     }
-    ImGui::Text("Factor (prepare): %.1f ms", editor.last_prepare_ms());
+    // A solve whose structure was already factored reports 0: say so, with the last real one.
+    if (editor.last_prepare_ms() > 0) {
+        panels.last_factor_ms = editor.last_prepare_ms();
+        ImGui::Text("Factor (prepare): %.1f ms", editor.last_prepare_ms());
+    } else if (panels.last_factor_ms > 0 && editor.last_solve_ms() > 0) {
+        ImGui::Text("Factor: reused (last built in %.1f ms)", panels.last_factor_ms);
+    } else {
+        ImGui::TextUnformatted("Factor (prepare): -");
+    }
     ImGui::Text("Solve: %.2f ms", editor.last_solve_ms());
 
     const std::vector<double>& energies = editor.last_energies();
@@ -181,7 +189,7 @@ void deformation_panel(const EditorView& view, UiState& ui, UiActions& out) {
     ImGui::Separator();
     roi_controls(view, ui, out);
     ImGui::Separator();
-    figures(view);
+    figures(view, ui.panels);
 }
 
 }  // namespace lapedit::ui

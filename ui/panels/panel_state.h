@@ -67,6 +67,7 @@ struct PanelState {
     //! Sliders over document values (see SliderDraft).
     SliderDraft anchor_weight, iterations, eigen_index, percentile, range_min, range_max;
 
+    double last_factor_ms = 0;  //!< the last factorization that took time (0 = reused)
     FieldRangeCache field_range;
     DistortionHistograms distortion_histograms;
 };
