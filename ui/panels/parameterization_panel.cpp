@@ -1,9 +1,127 @@
+#include <algorithm>
+
 #include <imgui.h>
 
+#include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
+#include "ui/panels/plots.h"
 
 namespace lapedit::ui {
 
-void parameterization_panel(const EditorView&, UiState&, UiActions&) {}
+namespace {
+
+void method_controls(const EditorView& view, UiState& ui, UiActions& out) {
+    PanelState& p = ui.panels;
+    const int nv = view.editor.rest().num_vertices();
+    static const char* const methods[] = {"Seed (square cut)", "Harmonic", "LSCM"};
+    for (int m = 0; m < 3; ++m) {
+        if (m > 0)
+            ImGui::SameLine();
+        ImGui::RadioButton(methods[m], &p.parameterize_method, m);
+    }
+    if (p.parameterize_method == 1) {
+        ImGui::TextUnformatted("Boundary:");
+        ImGui::SameLine();
+        ImGui::RadioButton("Square", &p.parameterize_boundary, 0);
+        ImGui::SameLine();
+        ImGui::RadioButton("Circle", &p.parameterize_boundary, 1);
+    }
+    // The cut: the seed cuts at an edge of this vertex; harmonic and LSCM open the surface
+    // around it when the mesh is closed.
+    ImGui::SetNextItemWidth(120);
+    if (ImGui::InputInt("Cut", &p.parameterize_vertex))
+        p.parameterize_vertex = std::clamp(p.parameterize_vertex, -1, nv - 1);
+    item_tooltip("The vertex to cut at: an id, or -1 for the selected vertex (0 if none)");
+    const int vertex = pick_vertex(p.parameterize_vertex, ui.selected_vertex, nv, 0);
+    ImGui::SameLine();
+    ImGui::TextDisabled("vertex %d", vertex);
+    if (ImGui::Button("Parameterize (p)"))
+        out.emit(parameterize_command(p, vertex));
+}
+
+void view_controls(const Document& doc, UiActions& out) {
+    ImGui::BeginDisabled(!doc.uv);
+    if (ImGui::RadioButton("3D", !doc.view.uv_view) && doc.view.uv_view)
+        out.emit(set_view_command(false, doc.view.checker));
+    ImGui::SameLine();
+    if (ImGui::RadioButton("2D uv", doc.view.uv_view) && !doc.view.uv_view)
+        out.emit(set_view_command(true, doc.view.checker));
+    ImGui::SameLine();
+    bool checker = doc.view.checker;
+    if (ImGui::Checkbox("Checker", &checker))
+        out.emit(set_view_command(doc.view.uv_view, checker));
+    ImGui::EndDisabled();
+}
+
+void stats_table(const DistortionReport& d) {
+    struct Row {
+        const char* name;
+        const char* tip;
+        const DistortionStats& stats;
+    };
+    const Row rows[] = {
+        {"angle", "s1/s2 of each face's Jacobian: 1 for a similarity", d.angle},
+        {"area", "uv share of the area over the 3D share: 1 keeps it", d.area},
+        {"area x", "max(r, 1/r) of the area ratio r: the factor either way", d.area_symmetric},
+    };
+    if (!ImGui::BeginTable("distortion", 5, ImGuiTableFlags_SizingStretchSame))
+        return;
+    for (const char* h : {"", "mean", "median", "p95", "max"})
+        ImGui::TableSetupColumn(h);
+    ImGui::TableHeadersRow();
+    for (const Row& r : rows) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::TextUnformatted(r.name);
+        item_tooltip(r.tip);
+        for (const double v : {r.stats.mean, r.stats.median, r.stats.p95, r.stats.max}) {
+            ImGui::TableNextColumn();
+            ImGui::Text("%.3g", v);
+        }
+    }
+    ImGui::EndTable();
+}
+
+void distortion_report(const Document& doc, PanelState& p, UiActions& out) {
+    const DistortionReport& d = *doc.distortion;
+    ImGui::Text("%d faces, %d flipped", d.num_faces, d.flipped);
+    if (d.flipped > 0) {
+        ImGui::SameLine();
+        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.3f, 1.0f), "(not a bijection)");
+    }
+    if (d.degenerate_uv + d.degenerate_3d > 0)
+        ImGui::Text("Degenerate: %d in uv, %d in 3D", d.degenerate_uv, d.degenerate_3d);
+    else
+        ImGui::TextDisabled("no degenerate triangles");
+    stats_table(d);
+    ImGui::SetNextItemWidth(120);
+    ImGui::SliderInt("Bins", &p.histogram_bins, 5, 100);
+    const ImVec2 size(ImGui::GetContentRegionAvail().x, 70);
+    update_distortion_histograms(p.distortion_histograms, doc.distortion, p.histogram_bins);
+    histogram_plot("angle distortion", p.distortion_histograms.angle, size);
+    histogram_plot("log2 area ratio", p.distortion_histograms.area, size);
+    if (doc.field.kind != FieldKind::Distortion && ImGui::Button("Show distortion field")) {
+        FieldSettings f = doc.field;
+        f.kind = FieldKind::Distortion;
+        out.emit(show_field_command(f));
+    }
+}
+
+}  // namespace
+
+void parameterization_panel(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    method_controls(view, ui, out);
+    ImGui::Separator();
+    view_controls(doc, out);
+    ImGui::Separator();
+    if (doc.distortion) {
+        distortion_report(doc, ui.panels, out);
+    } else if (doc.uv) {
+        ImGui::TextDisabled("distortion not computed yet");
+    } else {
+        ImGui::TextDisabled("no parameterization yet");
+    }
+}
 
 }  // namespace lapedit::ui
