@@ -63,8 +63,11 @@ TEST(EditorApp, the_window_shows_the_offscreen_scene_and_the_panels) {
     }
     EXPECT_EQ(differing, 0);
     EXPECT_GT(mesh_pixels, scene.width * scene.height / 20) << "the bar should fill the view";
-    // Left of the viewport: the dark side panel, not the scene.
-    EXPECT_LT(window.pixel(10, window.height / 2)[0], 80);
+    // Left of the viewport: the dark side panel (text aside), not the white scene.
+    int dark = 0;
+    for (int y = 0; y < window.height; ++y)
+        dark += window.pixel(x0 / 2, y)[0] < 80;
+    EXPECT_GT(dark, window.height * 3 / 4);
 }
 
 TEST(EditorApp, the_frame_loop_runs_while_a_long_factorization_runs) {

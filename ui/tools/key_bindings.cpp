@@ -9,6 +9,7 @@
 
 #include "ui/file_browser.h"
 #include "ui/panels/file_menu.h"
+#include "ui/panels/panel_commands.h"
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -18,17 +19,6 @@ namespace {
 
 bool pressed(int key, bool repeat = false) {
     return ImGui::IsKeyPressed(key, repeat);
-}
-
-const char* parameterize_method_name(int method) {
-    switch (method) {
-        case 1:
-            return "harmonic";
-        case 2:
-            return "lscm";
-        default:
-            return "seed";
-    }
 }
 
 void resize_brush(UiState& ui, double factor) {
@@ -73,25 +63,14 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
         if (ui.selected_vertex >= 0 && doc.find_anchor(ui.selected_vertex) >= 0)
             out.emit({{"type", "remove_anchor"}, {"vertex", ui.selected_vertex}});
     }
+    // The same commands as the panels' buttons (ui/panels/panel_commands.h); `p` cuts at the
+    // selected vertex, as the first document's binding does.
     if (pressed('P')) {
         const int n = view.editor.rest().num_vertices();
-        const int v = ui.selected_vertex >= 0 && ui.selected_vertex < n ? ui.selected_vertex : 0;
-        const int method = ui.panels.parameterize_method;
-        Command c = {
-            {"type", "parameterize"}, {"method", parameterize_method_name(method)}, {"vertex", v}};
-        if (method == 1)
-            c["boundary"] = ui.panels.parameterize_boundary == 1 ? "circle" : "square";
-        out.emit(std::move(c));
+        out.emit(parameterize_command(ui.panels, pick_vertex(ui.selected_vertex, -1, n, 0)));
     }
-    if (pressed('M')) {
-        // With anchors the membrane is over them (commands.cpp ignores count and seed then).
-        Command c = {{"type", "membrane"}};
-        if (doc.anchors.empty()) {
-            c["count"] = std::max(1, ui.panels.membrane_count);
-            c["seed"] = ui.panels.membrane_seed;
-        }
-        out.emit(std::move(c));
-    }
+    if (pressed('M'))
+        out.emit(membrane_command(ui.panels, !doc.anchors.empty()));
 
     // Camera.
     if (pressed('F') && view.positions().rows() > 0)

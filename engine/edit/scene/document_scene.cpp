@@ -59,7 +59,8 @@ std::pair<double, double> field_range(const VectorXd& values, const FieldSetting
     return {lo, hi};
 }
 
-ViewState document_view_state(const Document& doc, const SceneOverlay& overlay) {
+ViewState document_view_state(const Document& doc, const SceneOverlay& overlay,
+                              const std::pair<double, double>* range) {
     ViewState v;
     v.pixel_scale = overlay.pixel_scale;
     v.shading = doc.view.flat ? Shading::Flat : Shading::Smooth;
@@ -69,7 +70,8 @@ ViewState document_view_state(const Document& doc, const SceneOverlay& overlay) 
     if (doc.field.kind != FieldKind::None && doc.field_values) {
         v.color_source = SurfaceColor::ScalarField;
         v.colormap = colormap_for(doc.field.colormap);
-        std::tie(v.field_min, v.field_max) = field_range(*doc.field_values, doc.field);
+        std::tie(v.field_min, v.field_max) =
+            range ? *range : field_range(*doc.field_values, doc.field);
         v.show_legend = true;
     } else if (doc.view.checker && doc.uv) {
         v.color_source = SurfaceColor::Texture;
@@ -186,7 +188,20 @@ void DocumentScene::sync() {
 }
 
 ViewState DocumentScene::view_state(const SceneOverlay& overlay) const {
-    return document_view_state(editor_.document(), overlay);
+    const Document& doc = editor_.document();
+    if (!doc.field_values)
+        return document_view_state(doc, overlay);
+    RangeCache& c = range_cache_;
+    const FieldSettings& f = doc.field;
+    const bool same = c.values == doc.field_values && c.settings.range == f.range &&
+                      c.settings.percentile == f.percentile && c.settings.min == f.min &&
+                      c.settings.max == f.max;
+    if (!same) {
+        c.values = doc.field_values;
+        c.settings = f;
+        c.range = field_range(*doc.field_values, f);
+    }
+    return document_view_state(doc, overlay, &c.range);
 }
 
 Camera DocumentScene::camera(int width, int height) const {

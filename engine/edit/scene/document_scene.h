@@ -34,7 +34,10 @@ Colormap colormap_for(const std::string& name);
 std::pair<double, double> field_range(const VectorXd& values, const FieldSettings& settings);
 
 //! The ViewState of `doc` (anchors, field, ROI, membrane points, uv view, wireframe ...).
-ViewState document_view_state(const Document& doc, const SceneOverlay& overlay = {});
+//! `range`, when given, is field_range() of the shown field, computed earlier (it sorts every
+//! value in percentile mode, too slow to redo each frame on a large mesh).
+ViewState document_view_state(const Document& doc, const SceneOverlay& overlay = {},
+                              const std::pair<double, double>* range = nullptr);
 
 //! The camera of `doc` for a width × height viewport: framed on `V` (#V by 3, the rest pose, so
 //! framing does not move while editing) unless the document's camera was set, in which case
@@ -70,6 +73,13 @@ private:
     std::shared_ptr<const MatrixXd> positions_, normals_, uv_;
     std::shared_ptr<const VectorXd> field_, function_;
     std::vector<int> roi_;
+    // field_range() of the shown field, for the values and settings it was computed from.
+    struct RangeCache {
+        std::shared_ptr<const VectorXd> values;
+        FieldSettings settings;
+        std::pair<double, double> range{0.0, 1.0};
+    };
+    mutable RangeCache range_cache_;
     bool checker_uploaded_ = false;
     bool first_ = true;
 };
