@@ -14,6 +14,7 @@
 #include <imgui_internal.h>
 
 #include "engine/geometry/shapes.h"
+#include "tests/unit/imgui_support.h"
 #include "tests/unit/support.h"
 #include "ui/file_browser.h"
 #include "ui/panels/file_menu.h"
@@ -345,29 +346,14 @@ constexpr int kKeyEnter = 257, kKeyEscape = 256, kKeyBackspace = 259;
 class ImGuiTest : public ::testing::Test {
 protected:
     void SetUp() override {
-        ImGui::CreateContext();
+        test::create_headless_imgui(1280, 800);
         ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(1280, 800);
-        io.DeltaTime = 1.0f / 60.0f;
-        io.IniFilename = nullptr;
         io.KeyMap[ImGuiKey_Enter] = kKeyEnter;
         io.KeyMap[ImGuiKey_Escape] = kKeyEscape;
         io.KeyMap[ImGuiKey_Backspace] = kKeyBackspace;
-        unsigned char* pixels = nullptr;
-        int w = 0, h = 0;
-        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
         view_ = std::make_unique<EditorView>(fixture_.view());
     }
     void TearDown() override { ImGui::DestroyContext(); }
-
-    static void log_error(void* user, const char* fmt, ...) {
-        char text[512];
-        va_list args;
-        va_start(args, fmt);
-        std::vsnprintf(text, sizeof text, fmt, args);
-        va_end(args);
-        static_cast<std::vector<std::string>*>(user)->push_back(text);
-    }
 
     //! One frame of `draw` (default: the File menu, the dialogs, the status bar); unbalanced
     //! Begin/End or Push/Pop fail the test.
@@ -383,7 +369,7 @@ protected:
             status_bar(*view_, ui_);
         }
         std::vector<std::string> errors;
-        ImGui::ErrorCheckEndFrameRecover(log_error, &errors);
+        ImGui::ErrorCheckEndFrameRecover(test::collect_imgui_error, &errors);
         for (const std::string& e : errors)
             ADD_FAILURE() << "ImGui: " << e;
         ImGui::Render();

@@ -11,6 +11,7 @@
 
 #include "engine/edit/editor.h"
 #include "engine/geometry/shapes.h"
+#include "tests/unit/imgui_support.h"
 #include "ui/panels/info_stats.h"
 #include "ui/panels/panels.h"
 
@@ -212,26 +213,8 @@ TEST(MeshStatistics, cache_recomputes_only_for_another_mesh) {
 
 class InfoPanel : public ::testing::Test {
 protected:
-    void SetUp() override {
-        ImGui::CreateContext();
-        ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(1280, 800);
-        io.DeltaTime = 1.0f / 60.0f;
-        io.IniFilename = nullptr;
-        unsigned char* pixels = nullptr;
-        int w = 0, h = 0;
-        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-    }
+    void SetUp() override { test::create_headless_imgui(1280, 800); }
     void TearDown() override { ImGui::DestroyContext(); }
-
-    static void log_error(void* user, const char* fmt, ...) {
-        char text[512];
-        va_list args;
-        va_start(args, fmt);
-        std::vsnprintf(text, sizeof text, fmt, args);
-        va_end(args);
-        static_cast<std::vector<std::string>*>(user)->push_back(text);
-    }
 
     // Draws the panel (open) a few frames; returns the height it took.
     float draw(const Editor& editor, bool details = false) {
@@ -253,7 +236,7 @@ protected:
             height = ImGui::GetCursorPosY() - top;
             ImGui::End();
             std::vector<std::string> errors;
-            ImGui::ErrorCheckEndFrameRecover(log_error, &errors);
+            ImGui::ErrorCheckEndFrameRecover(test::collect_imgui_error, &errors);
             for (const std::string& e : errors)
                 ADD_FAILURE() << "ImGui: " << e;
             ImGui::Render();

@@ -18,6 +18,7 @@
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
+#include "tests/unit/imgui_support.h"
 #include "tests/unit/support.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
@@ -364,16 +365,7 @@ namespace {
 // editor's side panel.
 class HeadlessImGui {
 public:
-    HeadlessImGui() {
-        ImGui::CreateContext();
-        ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(1280, 900);
-        io.DeltaTime = 1.0f / 60.0f;
-        io.IniFilename = nullptr;
-        unsigned char* pixels = nullptr;
-        int w = 0, h = 0;
-        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-    }
+    HeadlessImGui() { test::create_headless_imgui(1280, 900); }
     ~HeadlessImGui() { ImGui::DestroyContext(); }
     HeadlessImGui(const HeadlessImGui&) = delete;
     HeadlessImGui& operator=(const HeadlessImGui&) = delete;

@@ -18,6 +18,7 @@
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/picking.h"
+#include "tests/unit/imgui_support.h"
 #include "ui/tools/viewport_tools.h"
 
 namespace lapedit::ui {
@@ -68,14 +69,7 @@ class ToolsTest : public ::testing::Test {
 protected:
     explicit ToolsTest(Mesh mesh = icosphere(3))
         : editor_(std::move(mesh)), picker_(editor_.rest()) {
-        ctx_ = ImGui::CreateContext();
-        ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(1280, 800);
-        io.DeltaTime = 1.0f / 60.0f;
-        io.IniFilename = nullptr;
-        unsigned char* pixels = nullptr;
-        int w = 0, h = 0;
-        io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+        ctx_ = test::create_headless_imgui(1280, 800);
 
         view_.viewport_x = kViewX;
         view_.viewport_y = kViewY;
