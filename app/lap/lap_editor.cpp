@@ -62,7 +62,10 @@ std::vector<Command> editor_commands(const LapOptions& o, const Mesh& mesh) {
     } else if (!o.curvature.empty() || !o.curvature_naive.empty()) {
         out.push_back({{"type", "show_field"},
                        {"field", o.curvature.empty() ? "naive_curvature" : "mean_curvature"},
-                       {"colormap", map}});
+                       {"colormap", map},
+                       // A few spiky vertices would otherwise take the whole colour range.
+                       {"range", "percentile"},
+                       {"percentile", 2.0}});
     }
     return out;
 }
