@@ -1,0 +1,479 @@
+// End to end: the real editor window under Xvfb, driven by X input (xdotool, XTEST) the way a
+// person would: a fixed anchor (shift-click), a handle placed by CTRL-drag, SPACE, a live drag
+// of the handle, undo, redo, Ctrl+S, Ctrl+Q. Then the saved session is replayed headlessly
+// (DISPLAY unset) and must reproduce the mesh and the picture the window showed at exit
+// (--dump-on-exit).
+//
+// Where to click comes from the same camera code the editor starts with (document_camera on
+// the rest pose) and the window layout (side panel, menu bar, status bar); where the handle
+// must end up is computed here from the cursor positions (a ray onto the screen-parallel plane
+// through the dragged point), not taken from the editor.
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/edit/editor.h"
+#include "engine/edit/recovery.h"
+#include "engine/edit/scene/document_scene.h"
+#include "engine/geometry/io.h"
+#include "engine/render/camera.h"
+#include "engine/render/image_diff.h"
+#include "engine/render/picking.h"
+#include "tests/gui/gui_driver.h"
+#include "tests/gui/gui_layout.h"
+#include "tests/unit/support.h"
+
+namespace lapedit {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+using test::GuiTestError;
+using test::Millis;
+using test::WindowLayout;
+
+constexpr int kWidth = 1280, kHeight = 800;
+//! How long Z is held for Ctrl+Z: at least one frame, well under ImGui's key repeat delay
+//! (0.25 s), since a repeat would undo twice.
+constexpr Millis kRepeatableKeyHold(100);
+
+double seconds_since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+//! Where a cursor ray through viewport point `c` meets the plane through `through` parallel to
+//! the screen: where a dragged point goes.
+Vector3d on_view_plane(const Camera& camera, const Vector3d& through, const Eigen::Vector2d& c) {
+    const Ray ray = camera.ray_through_pixel(c.x(), c.y());
+    const Vector3d n = camera.forward();
+    return ray.at((through - ray.origin).dot(n) / ray.direction.dot(n));
+}
+
+Vector3d json_point(const json& j) {
+    return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
+
+std::string str(const Vector3d& p) {
+    std::ostringstream s;
+    s.precision(17);
+    s << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
+    return s.str();
+}
+
+//! What the test knows about the window: the camera it starts with and how window positions
+//! map to viewport pixels.
+struct View {
+    WindowLayout layout{kWidth, kHeight};
+    Camera camera;
+    //! Window position (cursor, integer) to the viewport pixel coordinates the tools use.
+    Eigen::Vector2d to_viewport(const Eigen::Vector2i& w) const {
+        return {double(w.x() - layout.viewport_x()), double(w.y() - layout.viewport_y())};
+    }
+    Eigen::Vector2i to_window(const Vector3d& p) const {
+        const Vector3d q = camera.project(p);
+        return {int(std::lround(q.x())) + layout.viewport_x(),
+                int(std::lround(q.y())) + layout.viewport_y()};
+    }
+};
+
+//! The window position over vertex `v` where picking finds `v` at that pixel and its eight
+//! neighbours (so a press there selects it without depending on rounding), or nothing.
+std::optional<Eigen::Vector2i> aim_at(const View& view, const Picker& picker, const Mesh& mesh,
+                                      int v) {
+    const Eigen::Vector2i w = view.to_window(mesh.positions().row(v).transpose());
+    for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+            const Eigen::Vector2d c = view.to_viewport(w + Eigen::Vector2i(dx, dy));
+            if (c.x() < 20 || c.y() < 20 || c.x() > view.layout.viewport_width() - 20 ||
+                c.y() > view.layout.viewport_height() - 20) {
+                return std::nullopt;
+            }
+            const auto hit = picker.pick(view.camera.ray_through_pixel(c.x(), c.y()));
+            if (!hit || hit->vertex != v)
+                return std::nullopt;
+        }
+    }
+    return w;
+}
+
+//! The editor window and the input it gets; every step logs what it does.
+class Session {
+public:
+    Session(const std::string& dir, const std::string& mesh) : dir_(dir), input_(dir + "/xdotool") {
+        app_ = std::make_unique<test::Process>(
+            std::vector<std::string>{
+                test::lapedit_binary(), mesh,
+                "--window-size=" + std::to_string(kWidth) + "x" + std::to_string(kHeight),
+                "--save-as=" + dir + "/e2e.json", "--dump-on-exit=" + dir + "/dump"},
+            std::vector<std::string>{"LAPEDIT_STATE_DIR=" + dir + "/state"}, dir,
+            dir + "/lapedit.out", dir + "/lapedit.err");
+    }
+
+    test::Process& app() { return *app_; }
+    test::XInput& input() { return input_; }
+
+    //! Waits for the window and its first frames; gives it the keyboard focus.
+    void open() {
+        window_ = input_.wait_for_window("^lapedit", Millis(30000));
+        // The main loop names the window after the mesh before its first frame.
+        require(wait_until([&] { return title().rfind("lapedit - ", 0) == 0; }, Millis(30000)),
+                "the window title never named the mesh");
+        geometry_ = input_.window_geometry(window_);
+        if (geometry_.width != kWidth || geometry_.height != kHeight) {
+            throw GuiTestError("window is " + std::to_string(geometry_.width) + "x" +
+                               std::to_string(geometry_.height) + ", asked for " +
+                               std::to_string(kWidth) + "x" + std::to_string(kHeight));
+        }
+        input_.xdotool({"windowfocus", "--sync", std::to_string(window_)});
+        test::pause_step(2);
+    }
+
+    std::string title() { return input_.window_name(window_); }
+    bool unsaved() {
+        const std::string t = title();
+        return t.size() >= 2 && t.substr(t.size() - 2) == " *";
+    }
+    void require(bool ok, const std::string& what) {
+        if (!ok)
+            throw GuiTestError(what);
+    }
+    bool wait_until(const std::function<bool()>& c, Millis timeout) {
+        return test::wait_until(
+            [&] {
+                if (!app_->running())
+                    throw GuiTestError("lapedit exited early");
+                return c();
+            },
+            timeout);
+    }
+
+    //! Moves the pointer to a window position (steps > 1: along a line, a frame per step).
+    void move_to(const Eigen::Vector2i& w, int steps = 1) {
+        const Eigen::Vector2d from = cursor_.cast<double>();
+        for (int i = 1; i <= steps; ++i) {
+            const Eigen::Vector2d p = from + (w.cast<double>() - from) * (double(i) / steps);
+            const Eigen::Vector2i q(int(std::lround(p.x())), int(std::lround(p.y())));
+            input_.move(geometry_.x + q.x(), geometry_.y + q.y());
+            test::pause_step();
+        }
+        cursor_ = w;
+    }
+    void press() {
+        input_.button_down(1);
+        test::pause_step();
+    }
+    void release() {
+        input_.button_up(1);
+        test::pause_step();
+    }
+    void hold(const std::string& key) {
+        input_.key_down(key);
+        test::pause_step();
+    }
+    void let_go(const std::string& key) {
+        input_.key_up(key);
+        test::pause_step();
+    }
+    void tap(const std::string& key, Millis hold) {
+        input_.key_down(key);
+        std::this_thread::sleep_for(hold);
+        input_.key_up(key);
+        test::pause_step();
+    }
+    void tap(const std::string& key) { tap(key, test::input_step()); }
+
+    //! F12: the editor writes lapedit-window-N.png into its working directory.
+    Image window_shot() {
+        const std::string path = dir_ + "/lapedit-window-" + std::to_string(++shots_) + ".png";
+        tap("F12");
+        Image image;
+        const bool ok = wait_until(
+            [&] {
+                if (!fs::exists(path))
+                    return false;
+                try {
+                    image = read_image(path);  // written in one frame: retried until complete
+                    return image.width == kWidth && image.height == kHeight;
+                } catch (const std::exception&) {
+                    return false;
+                }
+            },
+            Millis(20000));
+        require(ok, "F12 did not write " + path);
+        return image;
+    }
+
+private:
+    std::string dir_;
+    test::XInput input_;
+    std::unique_ptr<test::Process> app_;
+    unsigned long window_ = 0;
+    test::XInput::Geometry geometry_;
+    Eigen::Vector2i cursor_ = Eigen::Vector2i(kWidth / 2, kHeight / 2);
+    int shots_ = 0;
+};
+
+void write_failure_images(const std::string& dir, const std::string& name, const Image& actual,
+                          const ImageDiffResult& diff) {
+    const std::string a = dir + "/" + name + ".actual.png", d = dir + "/" + name + ".diff.png";
+    write_png(a, actual);
+    if (!diff.diff.empty())
+        write_png(d, diff.diff);
+    std::cout << "  " << name << ": " << diff.summary() << "\n    actual: " << a
+              << "\n    diff:   " << d << "\n";
+}
+
+TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
+    const auto start = Clock::now();
+    const std::string dir = test::temp_dir();
+    const std::string mesh_path = test::source_path("assets/meshes/bar.off");
+    const Mesh rest = read_mesh(mesh_path);
+    const double diag =
+        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
+
+    // The camera the editor starts with, as EditorApp computes it.
+    View view;
+    {
+        const Editor editor(rest);
+        view.camera = document_camera(editor.document(), rest.positions(),
+                                      view.layout.viewport_width(), view.layout.viewport_height());
+    }
+    const Picker picker(rest);
+
+    // B, a fixed anchor, at the far left of the picture; A, the handle, at the far right.
+    int a = -1, b = -1;
+    Eigen::Vector2i at_a, at_b;
+    for (int v = 0; v < rest.num_vertices(); ++v) {
+        const auto w = aim_at(view, picker, rest, v);
+        if (!w)
+            continue;
+        if (a < 0 || w->x() > at_a.x())
+            a = v, at_a = *w;
+        if (b < 0 || w->x() < at_b.x())
+            b = v, at_b = *w;
+    }
+    ASSERT_GE(a, 0) << "no vertex can be aimed at";
+    ASSERT_GT(at_a.x() - at_b.x(), view.layout.viewport_width() / 4) << "A and B too close";
+    // Empty background: a click there selects nothing (and the cursor there hovers nothing).
+    const Eigen::Vector2i corner(view.layout.viewport_x() + 15, view.layout.viewport_y() + 15);
+    ASSERT_FALSE(picker.pick(view.camera.ray_through_pixel(15, 15)));
+
+    // Where the handle goes: CTRL-drag from A to 110 px above it, then the live drag moves the
+    // handle 120 px to the right (the mid-drag picture is taken halfway).
+    const Eigen::Vector2i release1 = at_a + Eigen::Vector2i(-10, -110);
+    const Vector3d p1 =
+        on_view_plane(view.camera, rest.positions().row(a).transpose(), view.to_viewport(release1));
+    const Eigen::Vector2i grab2 = view.to_window(p1);
+    const Eigen::Vector2i middle2 = grab2 + Eigen::Vector2i(60, 0);
+    const Eigen::Vector2i release2 = grab2 + Eigen::Vector2i(120, 0);
+    const Vector3d p2 = on_view_plane(view.camera, p1, view.to_viewport(release2));
+    std::cout << "  A = vertex " << a << " at window (" << at_a.transpose() << "), B = vertex " << b
+              << " at (" << at_b.transpose() << ")\n";
+
+    Session s(dir, mesh_path);
+    std::vector<Image> shots;  // the viewports of the F12 window shots
+    try {
+        s.open();
+        std::cout << "  window up after " << seconds_since(start) << " s\n";
+        s.move_to(corner);
+
+        // Shift-click B: a fixed anchor.
+        s.move_to(at_b);
+        s.hold("shift");
+        s.press();
+        s.release();
+        s.let_go("shift");
+        s.require(s.wait_until([&] { return s.unsaved(); }, Millis(10000)),
+                  "shift-click on B did not change the document (window title \"" + s.title() +
+                      "\" has no '*'): are the viewport tools (ui/tools) in this build?");
+
+        // CTRL-drag from A: a handle placed where the button is released.
+        s.move_to(at_a);
+        s.hold("ctrl");
+        s.press();
+        s.move_to(release1, 6);
+        s.release();
+        s.let_go("ctrl");
+
+        s.tap("space");  // update
+
+        s.move_to(corner);
+        shots.push_back(viewport_of(s.window_shot(), view.layout));  // 0: before the drag
+
+        // The live drag of the handle's marker.
+        s.move_to(grab2);
+        s.press();
+        s.move_to(middle2, 4);
+        test::pause_step(2);
+        shots.push_back(viewport_of(s.window_shot(), view.layout));  // 1: mid-drag
+        s.move_to(release2, 4);
+        s.release();
+
+        s.move_to(corner);
+        shots.push_back(viewport_of(s.window_shot(), view.layout));  // 2: after the drag
+
+        s.hold("ctrl");
+        s.tap("z", kRepeatableKeyHold);
+        s.let_go("ctrl");
+        shots.push_back(viewport_of(s.window_shot(), view.layout));  // 3: undone
+
+        s.hold("ctrl");
+        s.hold("shift");
+        s.tap("z", kRepeatableKeyHold);
+        s.let_go("shift");
+        s.let_go("ctrl");
+        shots.push_back(viewport_of(s.window_shot(), view.layout));  // 4: redone
+
+        // A click on the background deselects (the replay draws no selection).
+        s.press();
+        s.release();
+
+        s.hold("ctrl");
+        s.tap("s");
+        s.let_go("ctrl");
+        s.require(s.wait_until([&] { return fs::exists(dir + "/e2e.json") && !s.unsaved(); },
+                               Millis(20000)),
+                  "Ctrl+S did not save " + dir + "/e2e.json");
+
+        s.hold("ctrl");
+        s.input().key_down("q");
+        std::this_thread::sleep_for(test::input_step());
+        s.input().key_up("q");
+        s.input().key_up("ctrl");
+    } catch (const std::exception& e) {
+        FAIL() << e.what() << "\n" << s.app().describe();
+    }
+    const std::optional<int> rc = s.app().wait_for_exit(Millis(30000));
+    ASSERT_TRUE(rc) << "Ctrl+Q did not close the editor within 30 s\n" << s.app().describe();
+    ASSERT_EQ(*rc, 0) << s.app().describe();
+    const double interactive_s = seconds_since(start);
+    std::cout << "  editor closed after " << interactive_s << " s\n";
+
+    // --- The saved session: the commands in the order they were made, with the targets the
+    // cursor positions imply.
+    const json session = json::parse(test::read_text(dir + "/e2e.json"));
+    const json& cmds = session.at("commands");
+    std::vector<std::string> types;
+    for (const json& c : cmds)
+        types.push_back(c.at("type").get<std::string>());
+    const std::vector<std::string> expected_types = {"add_anchor", "add_anchor", "update",
+                                                     "move_anchor", "camera"};
+    ASSERT_EQ(types, expected_types) << cmds.dump(1);
+    EXPECT_EQ(cmds[0].at("vertex"), b);
+    EXPECT_EQ(cmds[0].at("kind"), "fixed");
+    EXPECT_EQ(cmds[1].at("vertex"), a);
+    EXPECT_EQ(cmds[1].at("kind"), "handle");
+    const double tol = 1e-9 * diag;
+    EXPECT_LE((json_point(cmds[1].at("position")) - p1).norm(), tol)
+        << "placed at " << cmds[1].at("position") << ", the cursor implies " << str(p1);
+    EXPECT_EQ(cmds[3].at("vertex"), a);
+    EXPECT_LE((json_point(cmds[3].at("position")) - p2).norm(), tol)
+        << "moved to " << cmds[3].at("position") << ", the cursor implies " << str(p2);
+    const CameraState cam = camera_state_from(view.camera);
+    EXPECT_LE((json_point(cmds[4].at("target")) - cam.target).norm(), tol);
+    EXPECT_NEAR(cmds[4].at("distance").get<double>(), cam.distance, tol);
+    EXPECT_NEAR(cmds[4].at("yaw").get<double>(), cam.yaw, 1e-9);
+    EXPECT_NEAR(cmds[4].at("pitch").get<double>(), cam.pitch, 1e-9);
+
+    // A save followed by a clean exit leaves nothing to recover.
+    EXPECT_TRUE(find_recoverable(dir + "/state").empty());
+
+    // --- What the window showed at exit.
+    const std::string dump = dir + "/dump";
+    ASSERT_TRUE(fs::exists(dump + "/final.off")) << s.app().describe();
+    const Mesh shown = read_mesh(dump + "/final.off");
+    ASSERT_EQ(shown.num_vertices(), rest.num_vertices());
+    // The anchors sit on their targets (soft anchors are restored after the solve), and the
+    // bar bent: the handle moved by much more than the tolerance.
+    EXPECT_LE((shown.positions().row(b) - rest.positions().row(b)).norm(), tol);
+    EXPECT_LE((shown.positions().row(a).transpose() - p2).norm(), tol);
+    EXPECT_GT((p2 - rest.positions().row(a).transpose()).norm(), 0.1 * diag);
+    const Image scene = read_image(dump + "/scene.png");
+    const Image window = read_image(dump + "/window.png");
+    ASSERT_EQ(scene.width, view.layout.viewport_width());
+    ASSERT_EQ(scene.height, view.layout.viewport_height());
+    ASSERT_EQ(window.width, kWidth);
+    ASSERT_EQ(window.height, kHeight);
+    // The viewport is where the layout says: the scene sits in the window 1:1 there.
+    const ImageDiffResult placed =
+        compare_images(scene, viewport_of(window, view.layout),
+                       {.channel_threshold = 0, .max_differing_fraction = 0.001});
+    EXPECT_TRUE(placed.match) << "the scene is not at the layout's viewport: " << placed.summary();
+
+    // --- The pictures along the way (viewport parts of the F12 shots).
+    ASSERT_EQ(shots.size(), 5u);
+    const ImageDiffOptions same_state{.channel_threshold = 8, .max_differing_fraction = 0.002};
+    const ImageDiffResult undone = compare_images(shots[0], shots[3], same_state);
+    EXPECT_TRUE(undone.match) << "after Ctrl+Z the view should be as before the drag: "
+                              << undone.summary();
+    if (!undone.match)
+        write_failure_images(dir, "undone", shots[3], undone);
+    const ImageDiffResult redone = compare_images(shots[2], shots[4], same_state);
+    EXPECT_TRUE(redone.match) << "after Ctrl+Shift+Z the view should be as after the drag: "
+                              << redone.summary();
+    if (!redone.match)
+        write_failure_images(dir, "redone", shots[4], redone);
+    EXPECT_FALSE(compare_images(shots[0], shots[2], same_state).match)
+        << "the drag changed nothing";
+    // Live: halfway through the drag the bar already reaches the cursor (A is the rightmost
+    // vertex and sits on its target), and before the drag it did not.
+    const int mid_x = middle2.x() - view.layout.viewport_x();
+    const int end_x = release2.x() - view.layout.viewport_x();
+    const test::Coverage before = test::coverage(shots[0]), during = test::coverage(shots[1]),
+                         after = test::coverage(shots[2]);
+    EXPECT_LT(before.x1, mid_x - 30);
+    EXPECT_GE(during.x1, mid_x - 4) << "the mid-drag picture does not show the live edit";
+    EXPECT_LT(during.x1, end_x - 30);
+    EXPECT_GE(after.x1, end_x - 2);
+    std::cout << "  right edge of the bar: " << before.x1 << " before, " << during.x1
+              << " mid-drag (cursor " << mid_x << "), " << after.x1 << " after (cursor " << end_x
+              << ")\n";
+
+    // --- The replay, headless: the same mesh and the same picture.
+    const auto replay_start = Clock::now();
+    const std::string out = dir + "/replay";
+    const std::string size = std::to_string(scene.width) + "x" + std::to_string(scene.height);
+    const std::vector<std::string> no_display = {"DISPLAY", "WAYLAND_DISPLAY"};
+    test::RunResult r = test::run_command(
+        {test::lapedit_binary(), "replay", dir + "/e2e.json", "--out", out, "--size", size},
+        no_display, dir + "/replay");
+    bool have_image = true;
+    if (r.exit_code == 2 && r.err.find("--size") != std::string::npos) {
+        // A replay without screenshots yet (before `lapedit replay --size`): the mesh only.
+        have_image = false;
+        r = test::run_command({test::lapedit_binary(), "replay", dir + "/e2e.json", "--out", out},
+                              no_display, dir + "/replay");
+    }
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    std::cout << "  replay took " << seconds_since(replay_start) << " s\n";
+    const Mesh replayed = read_mesh(out + "/final.off");
+    ASSERT_EQ(replayed.num_vertices(), shown.num_vertices());
+    const double mesh_error = (replayed.positions() - shown.positions()).cwiseAbs().maxCoeff();
+    EXPECT_LE(mesh_error, 1e-12 * diag) << "the replayed mesh differs from the window's";
+    std::cout << "  replayed mesh vs window: max |difference| = " << mesh_error << " ("
+              << mesh_error / diag << " of the diagonal)\n";
+
+    if (!have_image || !fs::exists(out + "/final.png")) {
+        std::cout << "  NOTE: this lapedit replay writes no final.png at --size: the picture is "
+                     "not compared\n";
+    } else {
+        const Image final_image = read_image(out + "/final.png");
+        const ImageDiffResult d = compare_images(scene, final_image, same_state);
+        EXPECT_TRUE(d.match) << "the replay's final.png differs from the window's view: "
+                             << d.summary();
+        if (!d.match)
+            write_failure_images(dir, "replay_final", final_image, d);
+        std::cout << "  replay final.png vs window: " << d.summary() << "\n";
+    }
+    std::cout << "  total " << seconds_since(start) << " s\n";
+}
+
+}  // namespace
+}  // namespace lapedit
