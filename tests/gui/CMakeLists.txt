@@ -1,32 +1,30 @@
-#GUI tests : the real lapedit window under Xvfb, driven with X input(xdotool).Each binary
-#re - executes itself under `xvfb - run - a` when run by hand; ctest wraps it explicitly.Label
-#"xvfb"(ctest - LE xvfb skips them); RUN_SERIAL because they move the pointer of their own X
-#server and time their input events, which a loaded machine stretches.
-find_program(LAPEDIT_XVFB_RUN xvfb - run) find_program(LAPEDIT_XDOTOOL xdotool)
+# GUI tests: the real lapedit window under Xvfb, driven with X input (xdotool). Each binary
+# re-executes itself under `xvfb-run -a` when run by hand; ctest wraps it explicitly. Label
+# "xvfb" (ctest -LE xvfb skips them); RUN_SERIAL because they move the pointer of their own X
+# server and time their input events, which a loaded machine stretches.
+find_program(LAPEDIT_XVFB_RUN xvfb-run)
+find_program(LAPEDIT_XDOTOOL xdotool)
 
-    foreach (name test_gui_smoke test_gui_e2e) add_executable(${name} ${name}.cpp gui_driver.cpp ${
-                                                                  PROJECT_SOURCE_DIR} /
-                                                              tests / unit /
-                                                              support.cpp) target_link_libraries(${
-        name} PRIVATE lapedit_app GTest::gtest) target_include_directories(${name} PRIVATE ${
-        PROJECT_SOURCE_DIR}) target_compile_options(${name} PRIVATE ${LAPEDIT_WARNINGS})
-        target_compile_definitions(
-            ${name} PRIVATE LAPEDIT_SOURCE_DIR = "${PROJECT_SOURCE_DIR}" LAPEDIT_CGAL_MESHES =
-                "${LAPEDIT_CGAL_MESHES}" LAPEDIT_TEST_TMP =
-                    "${CMAKE_CURRENT_BINARY_DIR}/tmp" LAPEDIT_BIN_DIR = "${PROJECT_BINARY_DIR}/bin")
-            add_dependencies(${name} lapedit) endforeach()
+foreach(name test_gui_smoke test_gui_e2e)
+  add_executable(${name} ${name}.cpp gui_driver.cpp ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
+  target_link_libraries(${name} PRIVATE lapedit_app GTest::gtest)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${LAPEDIT_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
+    LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  add_dependencies(${name} lapedit)
+endforeach()
 
-                if (LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
-                    add_test(NAME gui_smoke COMMAND ${LAPEDIT_XVFB_RUN} - a -
-                                     s "-screen 0 1600x1000x24" $ <
-                                 TARGET_FILE
-                             : test_gui_smoke >) add_test(NAME gui_e2e COMMAND ${LAPEDIT_XVFB_RUN} -
-                                                                  a - s "-screen 0 1600x1000x24" $ <
-                                                              TARGET_FILE
-                                                          : test_gui_e2e >)
-                        set_tests_properties(gui_smoke gui_e2e PROPERTIES LABELS
-                                             "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 180 ENVIRONMENT
-                                             "LAPEDIT_GUI_UNDER_XVFB=1") else()
-                            message(WARNING
-                                    "xvfb-run or xdotool not found: the GUI tests (gui_smoke, "
-                                    "gui_e2e) are not registered") endif()
+if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
+  add_test(NAME gui_smoke
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_smoke>)
+  add_test(NAME gui_e2e
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_e2e>)
+  set_tests_properties(gui_smoke gui_e2e PROPERTIES
+    LABELS "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 180 ENVIRONMENT "LAPEDIT_GUI_UNDER_XVFB=1")
+else()
+  message(WARNING "xvfb-run or xdotool not found: the GUI tests (gui_smoke, gui_e2e) are not registered")
+endif()
