@@ -412,6 +412,9 @@ CommandEffects set_view(const Args& a, const Mesh&, Document& doc) {
 
 CommandEffects camera(const Args& a, const Mesh&, Document& doc) {
     CameraState& c = doc.camera;
+    // Orientation alone keeps the automatic framing; a target or distance fixes the view.
+    if (a.has("target") || a.has("distance"))
+        c.fitted = true;
     if (a.has("target"))
         c.target = a.point("target");
     c.distance = a.number("distance", c.distance);
@@ -423,7 +426,6 @@ CommandEffects camera(const Args& a, const Mesh&, Document& doc) {
     c.fov = a.number("fov", c.fov);
     if (!(c.fov > 1 && c.fov < 179))
         a.fail("\"fov\" must be in (1, 179) degrees");
-    c.fitted = true;
     return {};
 }
 
