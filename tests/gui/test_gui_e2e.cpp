@@ -220,14 +220,15 @@ private:
     int shots_ = 0;
 };
 
-void write_failure_images(const std::string& dir, const std::string& name, const Image& actual,
+void write_failure_images(const std::string& dir, const std::string& name,
+                          const std::string& expected, const Image& actual,
                           const ImageDiffResult& diff) {
     const std::string a = dir + "/" + name + ".actual.png", d = dir + "/" + name + ".diff.png";
     write_png(a, actual);
     if (!diff.diff.empty())
         write_png(d, diff.diff);
-    std::cout << "  " << name << ": " << diff.summary() << "\n    actual: " << a
-              << "\n    diff:   " << d << "\n";
+    std::cout << "  " << name << ": " << diff.summary() << "\n    expected: " << expected
+              << "\n    actual: " << a << "\n    diff:   " << d << "\n";
 }
 
 TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
@@ -353,6 +354,7 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     const std::optional<int> rc = s.app().wait_for_exit(Millis(30000));
     ASSERT_TRUE(rc) << "Ctrl+Q did not close the editor within 30 s\n" << s.app().describe();
     ASSERT_EQ(*rc, 0) << s.app().describe();
+    EXPECT_EQ(s.app().stderr_text(), "") << "the editor reported errors";
     const double interactive_s = seconds_since(start);
     std::cout << "  editor closed after " << interactive_s << " s\n";
 
@@ -414,12 +416,14 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     EXPECT_TRUE(undone.match) << "after Ctrl+Z the view should be as before the drag: "
                               << undone.summary();
     if (!undone.match)
-        write_failure_images(dir, "undone", shots[3], undone);
+        write_failure_images(dir, "undone", dir + "/lapedit-window-1.png (viewport)", shots[3],
+                             undone);
     const ImageDiffResult redone = compare_images(shots[2], shots[4], same_state);
     EXPECT_TRUE(redone.match) << "after Ctrl+Shift+Z the view should be as after the drag: "
                               << redone.summary();
     if (!redone.match)
-        write_failure_images(dir, "redone", shots[4], redone);
+        write_failure_images(dir, "redone", dir + "/lapedit-window-3.png (viewport)", shots[4],
+                             redone);
     EXPECT_FALSE(compare_images(shots[0], shots[2], same_state).match)
         << "the drag changed nothing";
     // Live: halfway through the drag the bar already reaches the cursor (A is the rightmost
@@ -440,17 +444,9 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     const auto replay_start = Clock::now();
     const std::string out = dir + "/replay";
     const std::string size = std::to_string(scene.width) + "x" + std::to_string(scene.height);
-    const std::vector<std::string> no_display = {"DISPLAY", "WAYLAND_DISPLAY"};
-    test::RunResult r = test::run_command(
+    const test::RunResult r = test::run_command(
         {test::lapedit_binary(), "replay", dir + "/e2e.json", "--out", out, "--size", size},
-        no_display, dir + "/replay");
-    bool have_image = true;
-    if (r.exit_code == 2 && r.err.find("--size") != std::string::npos) {
-        // A replay without screenshots yet (before `lapedit replay --size`): the mesh only.
-        have_image = false;
-        r = test::run_command({test::lapedit_binary(), "replay", dir + "/e2e.json", "--out", out},
-                              no_display, dir + "/replay");
-    }
+        {"DISPLAY", "WAYLAND_DISPLAY"}, dir + "/replay");
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     std::cout << "  replay took " << seconds_since(replay_start) << " s\n";
     const Mesh replayed = read_mesh(out + "/final.off");
@@ -460,18 +456,13 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     std::cout << "  replayed mesh vs window: max |difference| = " << mesh_error << " ("
               << mesh_error / diag << " of the diagonal)\n";
 
-    if (!have_image || !fs::exists(out + "/final.png")) {
-        std::cout << "  NOTE: this lapedit replay writes no final.png at --size: the picture is "
-                     "not compared\n";
-    } else {
-        const Image final_image = read_image(out + "/final.png");
-        const ImageDiffResult d = compare_images(scene, final_image, same_state);
-        EXPECT_TRUE(d.match) << "the replay's final.png differs from the window's view: "
-                             << d.summary();
-        if (!d.match)
-            write_failure_images(dir, "replay_final", final_image, d);
-        std::cout << "  replay final.png vs window: " << d.summary() << "\n";
-    }
+    const Image final_image = read_image(out + "/final.png");
+    const ImageDiffResult d = compare_images(scene, final_image, same_state);
+    EXPECT_TRUE(d.match) << "the replay's final.png differs from the window's view: "
+                         << d.summary();
+    if (!d.match)
+        write_failure_images(dir, "replay_final", dump + "/scene.png", final_image, d);
+    std::cout << "  replay final.png vs window: " << d.summary() << "\n";
     std::cout << "  total " << seconds_since(start) << " s\n";
 }
 
