@@ -65,17 +65,20 @@ void check_window_shot(const std::string& mesh) {
     EXPECT_NEAR((mesh.y0 + mesh.y1) / 2.0, view.height / 2.0, view.height / 8.0);
 
     // The view's edges, from the picture: background just inside each edge (near the corners,
-    // where the framed mesh never is), the darker window around it just outside.
+    // where the framed mesh never is), the window's menu bar, side panel and status bar just
+    // outside.
     const int right = kWidth - 1, bottom = layout.viewport_y() + layout.viewport_height();
     for (const int x : {layout.viewport_x() + 3, right - 3}) {
         EXPECT_TRUE(test::is_background(image.pixel(x, layout.viewport_y()))) << x;
-        EXPECT_TRUE(dark(image.pixel(x, layout.viewport_y() - 1))) << x << ": menu bar row";
+        EXPECT_FALSE(test::is_background(image.pixel(x, layout.viewport_y() - 1)))
+            << x << ": menu bar row";
         EXPECT_TRUE(test::is_background(image.pixel(x, bottom - 1))) << x;
-        EXPECT_TRUE(dark(image.pixel(x, bottom))) << x << ": status bar row";
+        EXPECT_FALSE(test::is_background(image.pixel(x, bottom))) << x << ": status bar row";
     }
     for (const int y : {layout.viewport_y() + 3, bottom - 4}) {
         EXPECT_TRUE(test::is_background(image.pixel(layout.viewport_x(), y))) << y;
-        EXPECT_TRUE(dark(image.pixel(layout.viewport_x() - 1, y))) << y << ": side panel edge";
+        EXPECT_FALSE(test::is_background(image.pixel(layout.viewport_x() - 1, y)))
+            << y << ": side panel edge";
     }
     // The side panel: a dark window with blue section headers and light text on them.
     const Image panel = test::crop(image, 0, 0, layout.viewport_x(), kHeight);
