@@ -104,9 +104,10 @@ std::optional<Eigen::Vector2i> aim_at(const View& view, const Picker& picker, co
 }
 
 //! The editor window and the input it gets; every step logs what it does.
-class Session {
+class EditorWindow {
 public:
-    Session(const std::string& dir, const std::string& mesh) : dir_(dir), input_(dir + "/xdotool") {
+    EditorWindow(const std::string& dir, const std::string& mesh)
+        : dir_(dir), input_(dir + "/xdotool") {
         app_ = std::make_unique<test::Process>(
             std::vector<std::string>{
                 test::lapedit_binary(), mesh,
@@ -278,7 +279,7 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     std::cout << "  A = vertex " << a << " at window (" << at_a.transpose() << "), B = vertex " << b
               << " at (" << at_b.transpose() << ")\n";
 
-    Session s(dir, mesh_path);
+    EditorWindow s(dir, mesh_path);
     std::vector<Image> shots;  // the viewports of the F12 window shots
     try {
         s.open();
