@@ -287,18 +287,23 @@ bool EditorApp::screenshot(const std::string& path) {
         Command c = {{"type", "screenshot"}, {"name", name}, {"width", w}, {"height", h}};
         execute(c);
         editor_->take_screenshot_requests();
-        scene_->sync();
-        ui::UiState& u = ui_;
-        SceneOverlay overlay;
-        overlay.selected_vertex = u.selected_vertex;
-        const Camera camera = editor_->document().view.uv_view ? scene_->camera(w, h) : ui_.camera;
-        write_png(path, renderer_->render_image(scene_->view_state(overlay), camera, w, h));
+        write_png(path, render_scene(w, h));
         ui_.status = "wrote " + path;
         return true;
     } catch (const std::exception& e) {
         ui_.status = std::string("screenshot failed: ") + e.what();
         return false;
     }
+}
+
+Image EditorApp::render_scene(int width, int height) {
+    // Full resolution, multisampled: what an idle frame and a replay draw.
+    scene_->sync();
+    SceneOverlay overlay;
+    overlay.selected_vertex = ui_.selected_vertex;
+    const Camera camera =
+        editor_->document().view.uv_view ? scene_->camera(width, height) : ui_.camera;
+    return renderer_->render_image(scene_->view_state(overlay), camera, width, height);
 }
 
 void EditorApp::execute(const Command& command) {
@@ -453,11 +458,13 @@ void EditorApp::draw_scene(int x, int y, int width, int height, unsigned int fra
 std::string EditorApp::dump(const std::string& dir) {
     try {
         fs::create_directories(dir);
+        // What the window settles on: every pending solve and job finished.
+        editor_->finish();
         Mesh m = editor_->rest();
         m.set_positions(editor_->display_positions());
         write_mesh(m, (fs::path(dir) / "final.off").string());
-        // The idle frame's picture: full resolution, multisampled, as a replay renders it.
-        write_png((fs::path(dir) / "scene.png").string(), read_viewport());
+        write_png((fs::path(dir) / "scene.png").string(),
+                  render_scene(ui_.camera.width(), ui_.camera.height()));
         return "";
     } catch (const std::exception& e) {
         return e.what();

@@ -103,8 +103,9 @@ public:
     double last_frame_ms() const { return last_frame_ms_; }
     //! The viewport's last drawn scene (no panels), read back from the render target.
     Image read_viewport() const;
-    //! Writes what --dump-on-exit asks for (final.off, scene.png) into `dir`; the window image
-    //! is the caller's (it owns the framebuffer). Returns an error message or "".
+    //! Writes what --dump-on-exit asks for (final.off, scene.png) into `dir`, after waiting for
+    //! pending work; the window image is the caller's (it owns the framebuffer). Returns an
+    //! error message or "".
     std::string dump(const std::string& dir);
 
 private:
@@ -114,6 +115,8 @@ private:
     void apply(ui::UiActions& actions);
     void execute(const Command& command);
     void record_camera();
+    //! The scene (no panels) at width × height with the window's camera.
+    Image render_scene(int width, int height);
     void draw_scene(int x, int y, int width, int height, unsigned int framebuffer);
     void add_recent(const std::string& path);
     MeshReference mesh_reference(const std::string& session_path) const;
