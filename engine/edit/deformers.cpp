@@ -1,10 +1,14 @@
 #include "engine/edit/deformers.h"
 
+#include <algorithm>
+#include <limits>
+
 #include <nlohmann/json.hpp>
 
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/laplacian.h"
 #include "engine/geometry/laplacian_editing.h"
 #include "engine/geometry/roi_editing.h"
 
@@ -59,6 +63,38 @@ struct ArapSolver : PreparedSolver {
     std::vector<double> last_energies() const override { return energies; }
 };
 
+// Every method's solution measured the same way: the relative residual of the Laplacian
+// coordinates, ‖L·V′ − δ‖ / ‖δ‖ with δ = L·V of the rest pose (L normalized, the structure's
+// weights). One sparse product per solve, on the worker thread.
+struct WithResidual : PreparedSolver {
+    std::unique_ptr<PreparedSolver> inner;
+    SparseMatrix L;
+    MatrixXd delta;
+    double delta_norm = 1;
+    double residual = std::numeric_limits<double>::quiet_NaN();
+    MatrixXd solve(const MatrixXd& T, const MatrixXd* initial) override {
+        MatrixXd x = inner->solve(T, initial);
+        residual = (L * x - delta).norm() / delta_norm;
+        return x;
+    }
+    std::vector<double> last_energies() const override { return inner->last_energies(); }
+    double last_residual() const override { return residual; }
+};
+
+std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> solver,
+                                              const Mesh& mesh, Weights weights) {
+    if (!solver)
+        return solver;
+    auto s = std::make_unique<WithResidual>();
+    WeightOptions w;
+    w.weights = weights;
+    s->L = normalized_laplacian(mesh, w);
+    s->delta = s->L * mesh.positions();
+    s->delta_norm = std::max(s->delta.norm(), std::numeric_limits<double>::min());
+    s->inner = std::move(solver);
+    return s;
+}
+
 class DeformerFactory : public SolverFactory {
 public:
     explicit DeformerFactory(std::shared_ptr<const Mesh> rest) : rest_(std::move(rest)) {}
@@ -66,6 +102,13 @@ public:
     std::unique_ptr<PreparedSolver> prepare(const std::string& key,
                                             const std::atomic<bool>& cancelled) override {
         const json k = json::parse(key);
+        const Weights weights = k["weights"] == "uniform" ? Weights::Uniform : Weights::Cotangent;
+        return with_residual(prepare_method(k, cancelled), *rest_, weights);
+    }
+
+private:
+    std::unique_ptr<PreparedSolver> prepare_method(const json& k,
+                                                   const std::atomic<bool>& cancelled) {
         const std::vector<int> ids = k["anchors"].get<std::vector<int>>();
         const std::vector<int> roi = k["roi"].get<std::vector<int>>();
         const Weights weights = k["weights"] == "uniform" ? Weights::Uniform : Weights::Cotangent;
@@ -120,7 +163,6 @@ public:
         return s;
     }
 
-private:
     std::shared_ptr<const Mesh> rest_;
 };
 

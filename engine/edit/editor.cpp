@@ -339,6 +339,7 @@ bool Editor::poll() {
         last_prepare_ms_ = r->prepare_ms;
         last_solve_ms_ = r->solve_ms;
         last_energies_ = r->energies;
+        last_residual_ = r->residual;
         const std::vector<Entry*> entries = pending_entries(&Entry::solve_seq, r->seq);
         if (!r->error.empty() && !entries.empty())
             error_ = r->error;

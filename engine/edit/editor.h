@@ -79,6 +79,9 @@ public:
     double last_prepare_ms() const { return last_prepare_ms_; }
     double last_solve_ms() const { return last_solve_ms_; }
     const std::vector<double>& last_energies() const { return last_energies_; }
+    //! ‖L·V′ − δ‖ / ‖δ‖ of the last committed solve: how far the solution's Laplacian
+    //! coordinates are from the rest pose's (the least-squares objective's data term).
+    double last_residual() const { return last_residual_; }
 
 private:
     struct Entry {
@@ -108,6 +111,7 @@ private:
     std::vector<Command> screenshots_;
     double last_prepare_ms_ = 0, last_solve_ms_ = 0;
     std::vector<double> last_energies_;
+    double last_residual_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace lapedit

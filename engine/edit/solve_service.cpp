@@ -177,6 +177,7 @@ void SolveService::run() {
             }
             result->positions = it->solver->solve(request.targets, initial);
             result->energies = it->solver->last_energies();
+            result->residual = it->solver->last_residual();
             result->normals = normals_ ? normals_(result->positions) : MatrixXd();
             result->solve_ms = ms_since(start);
         } catch (const std::exception& e) {

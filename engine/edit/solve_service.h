@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -40,6 +41,8 @@ public:
     virtual MatrixXd solve(const MatrixXd& targets, const MatrixXd* initial) = 0;
     //! Per-iteration energies of the last solve, if the method has them (ARAP).
     virtual std::vector<double> last_energies() const { return {}; }
+    //! A relative residual of the last solve (NaN when the method has none).
+    virtual double last_residual() const { return std::numeric_limits<double>::quiet_NaN(); }
 };
 
 //! Builds the PreparedSolver for a structure key. Runs on the worker thread. `cancelled`
@@ -75,6 +78,7 @@ struct SolveResult {
     double prepare_ms = 0;  //!< 0 when the structure came from the cache
     double solve_ms = 0;
     std::vector<double> energies;
+    double residual = std::numeric_limits<double>::quiet_NaN();  //!< PreparedSolver's
     std::string error;  //!< non-empty if preparing or solving failed; positions then empty
 };
 

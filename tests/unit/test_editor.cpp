@@ -168,3 +168,22 @@ TEST(Editor, commands_issued_before_a_solve_lands_give_what_a_replay_gives) {
     }
     EXPECT_GT((hurried.display_positions() - mesh.positions()).cwiseAbs().maxCoeff(), 0.1);
 }
+
+TEST(Editor, the_residual_is_zero_for_a_translation_and_grows_with_a_bend) {
+    // One anchor reconstructs the mesh translated: L·1 = 0, so the Laplacian coordinates are
+    // those of the rest pose exactly. A bend must change them.
+    const Mesh mesh = bar(6);
+    const int top = mesh.num_vertices() - 1;
+    Editor editor(mesh);
+    editor.execute({{"type", "add_anchor"},
+                    {"vertex", 0},
+                    {"kind", "handle"},
+                    {"position", point(Vector3d(mesh.positions().row(0)) + Vector3d(1, 2, 3))}});
+    editor.finish();
+    EXPECT_LE(editor.last_residual(), 1e-9);
+    editor.execute({{"type", "add_anchor"}, {"vertex", top}, {"kind", "handle"}});
+    editor.execute({{"type", "move_anchor"}, {"vertex", top}, {"position", {2.0, 0.0, 3.0}}});
+    editor.finish();
+    EXPECT_GT(editor.last_residual(), 1e-3);
+    EXPECT_LT(editor.last_residual(), 10.0);
+}

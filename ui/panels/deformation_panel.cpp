@@ -162,6 +162,12 @@ void figures(const EditorView& view, PanelState& panels) {
         ImGui::TextUnformatted("Factor (prepare): -");
     }
     ImGui::Text("Solve: %.2f ms", editor.last_solve_ms());
+    if (std::isfinite(editor.last_residual())) {
+        ImGui::Text("Residual: %.3g", editor.last_residual());
+        item_tooltip(
+            "|L V' - delta| / |delta|: how far the Laplacian coordinates of the result are from "
+            "the rest pose's");
+    }
 
     const std::vector<double>& energies = editor.last_energies();
     if (energies.empty() || view.doc().deform.method != DeformationMethod::Arap)
