@@ -4,6 +4,7 @@
 //! camera, the selection, the tools' and panels' state, the file browser. One plain struct
 //! owned by the app (no `static` locals anywhere in ui/).
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,8 @@
 #include "ui/tools/tool_state.h"
 
 namespace lapedit::ui {
+
+class MeshStatisticsCache;  // ui/panels/info_stats.h
 
 struct UiState {
     //! The window's camera, its viewport the 3D view in framebuffer pixels. The document's
@@ -27,6 +30,8 @@ struct UiState {
     PanelState panels;
     FileBrowserState file_browser;
     std::vector<std::string> recent_files;  //!< most recent first (the app persists them)
+    //! The Info panel's full statistics (linear in the mesh), computed once per mesh.
+    std::shared_ptr<MeshStatisticsCache> info_stats;
 
     bool show_help = false;
     bool show_panels = true;

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <chrono>
+#include <memory>
 
 #include <imgui.h>
 
@@ -71,11 +72,13 @@ void components_table(const MeshStatistics& s) {
 
 }  // namespace
 
-void info_panel(const EditorView& view, UiState&, UiActions&) {
+void info_panel(const EditorView& view, UiState& ui, UiActions&) {
     draw_rows("##mesh", mesh_rows(quick_statistics(view.editor.rest()), view.mesh_path));
     // The linear part runs only while its node is open (a few ms per frame at 100k faces).
     if (ImGui::TreeNode("Orientation and components")) {
-        const MeshStatistics stats = mesh_statistics(view.editor.rest());
+        if (!ui.info_stats)
+            ui.info_stats = std::make_shared<MeshStatisticsCache>();
+        const MeshStatistics& stats = ui.info_stats->get(view.editor.rest());
         draw_rows("##detail", detail_rows(stats));
         components_table(stats);
         ImGui::TreePop();
