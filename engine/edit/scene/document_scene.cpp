@@ -187,7 +187,39 @@ void DocumentScene::sync() {
     first_ = false;
 }
 
+namespace {
+
+//! The fixed vertices that touch a free one: a membrane held fixed outside a disk shows its
+//! rim, not a dot on every outside vertex; scattered fixed points all stay.
+std::vector<int> fixed_rim(const Topology& t, const std::vector<int>& fixed, int num_vertices) {
+    std::vector<char> is_fixed(num_vertices, 0);
+    for (const int v : fixed)
+        is_fixed[v] = 1;
+    std::vector<int> rim;
+    for (const int v : fixed) {
+        for (int k = t.adjacency_offsets[v]; k < t.adjacency_offsets[v + 1]; ++k) {
+            if (!is_fixed[t.adjacency[k]]) {
+                rim.push_back(v);
+                break;
+            }
+        }
+    }
+    return rim.empty() ? fixed : rim;
+}
+
+}  // namespace
+
 ViewState DocumentScene::view_state(const SceneOverlay& overlay) const {
+    ViewState v = field_view_state(overlay);
+    const Document& doc = editor_.document();
+    if (!v.point_sets.empty() && !doc.membrane_fixed.empty()) {
+        v.point_sets.front().vertices =
+            fixed_rim(editor_.rest().topology(), doc.membrane_fixed, editor_.rest().num_vertices());
+    }
+    return v;
+}
+
+ViewState DocumentScene::field_view_state(const SceneOverlay& overlay) const {
     const Document& doc = editor_.document();
     if (!doc.field_values)
         return document_view_state(doc, overlay);

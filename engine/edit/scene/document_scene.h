@@ -68,6 +68,8 @@ public:
     Camera camera(int width, int height) const;
 
 private:
+    ViewState field_view_state(const SceneOverlay& overlay) const;
+
     const Editor& editor_;
     Renderer& renderer_;
     std::shared_ptr<const MatrixXd> positions_, normals_, uv_;
