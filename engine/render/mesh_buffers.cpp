@@ -23,8 +23,8 @@ MeshBuffers::~MeshBuffers() {
 }
 
 void MeshBuffers::release() {
-    GLuint buffers[] = {ids_.position, ids_.normal, ids_.index, ids_.scalar,
-                        ids_.color,    ids_.uv,     ids_.roi};
+    GLuint buffers[] = {ids_.position, ids_.normal, ids_.index,    ids_.scalar,
+                        ids_.color,    ids_.uv,     ids_.uv_index, ids_.roi};
     for (GLuint b : buffers)
         if (b)
             glDeleteBuffers(1, &b);
@@ -34,7 +34,7 @@ void MeshBuffers::release() {
             glDeleteVertexArrays(1, &a);
     ids_ = {};
     has_scalar_ = has_colors_ = has_uv_ = has_roi_ = false;
-    num_vertices_ = num_faces_ = 0;
+    num_vertices_ = num_faces_ = num_uv_faces_ = 0;
 }
 
 void MeshBuffers::upload(unsigned int& buffer, const std::vector<float>& data) {
@@ -66,7 +66,7 @@ void MeshBuffers::attach(unsigned int location, unsigned int buffer, int compone
 void MeshBuffers::build(const MatrixXd& V, const MatrixXd& N, const MatrixXi& F) {
     release();
     num_vertices_ = static_cast<int>(V.rows());
-    num_faces_ = static_cast<int>(F.rows());
+    num_faces_ = num_uv_faces_ = static_cast<int>(F.rows());
     glGenVertexArrays(1, &ids_.surface_vao);
     glGenVertexArrays(1, &ids_.uv_vao);
 
@@ -158,11 +158,32 @@ void MeshBuffers::set_roi(const VectorXd& mask) {
     attach(kAttribRoi, ids_.roi, 1, has_roi_);
 }
 
+void MeshBuffers::set_uv_faces(const MatrixXi& F) {
+    glBindVertexArray(ids_.uv_vao);
+    if (F.rows() == 0) {
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ids_.index);
+        num_uv_faces_ = num_faces_;
+    } else {
+        std::vector<std::uint32_t> indices(3 * static_cast<size_t>(F.rows()));
+        for (Eigen::Index f = 0; f < F.rows(); ++f)
+            for (int k = 0; k < 3; ++k)
+                indices[3 * f + k] = static_cast<std::uint32_t>(F(f, k));
+        if (ids_.uv_index == 0)
+            glGenBuffers(1, &ids_.uv_index);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ids_.uv_index);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(std::uint32_t),
+                     indices.data(), GL_STATIC_DRAW);
+        num_uv_faces_ = static_cast<int>(F.rows());
+    }
+    glBindVertexArray(0);
+}
+
 void MeshBuffers::draw(bool uv_positions) const {
     if (num_faces_ == 0 || (uv_positions && !has_uv_))
         return;
     glBindVertexArray(uv_positions ? ids_.uv_vao : ids_.surface_vao);
-    glDrawElements(GL_TRIANGLES, 3 * num_faces_, GL_UNSIGNED_INT, nullptr);
+    glDrawElements(GL_TRIANGLES, 3 * (uv_positions ? num_uv_faces_ : num_faces_), GL_UNSIGNED_INT,
+                   nullptr);
     glBindVertexArray(0);
 }
 

@@ -19,6 +19,7 @@ struct MeshBufferIds {
     unsigned int scalar = 0;
     unsigned int color = 0;
     unsigned int uv = 0;
+    unsigned int uv_index = 0;  //!< the faces the parameterization kept (set_uv_faces)
     unsigned int roi = 0;
     unsigned int surface_vao = 0;
     unsigned int uv_vao = 0;
@@ -52,6 +53,8 @@ public:
     void set_scalar(const VectorXd& values);
     void set_colors(const MatrixXd& colors);
     void set_uv(const MatrixXd& uv);
+    //! The faces the uv view draws (#faces by 3); empty: all of them.
+    void set_uv_faces(const MatrixXi& F);
     void set_roi(const VectorXd& mask);
 
     bool has_scalar() const { return has_scalar_; }
@@ -76,6 +79,7 @@ private:
     MeshBufferIds ids_;
     int num_vertices_ = 0;
     int num_faces_ = 0;
+    int num_uv_faces_ = 0;
     bool has_scalar_ = false, has_colors_ = false, has_uv_ = false, has_roi_ = false;
     std::vector<float> positions_, normals_, scratch_;
 };

@@ -371,6 +371,12 @@ void Renderer::set_uv(const MatrixXd& uv) {
     impl_->uv = uv;
 }
 
+void Renderer::set_uv_faces(const MatrixXi& F) {
+    if (F.rows() > 0 && (F.cols() != 3 || F.minCoeff() < 0 || F.maxCoeff() >= num_vertices()))
+        throw InvalidInputException("Renderer::set_uv_faces: need #F by 3 ids in [0, #V)");
+    impl_->buffers.set_uv_faces(F);
+}
+
 void Renderer::set_roi_mask(const VectorXd& mask) {
     check_rows(mask.size(), 1, 1, num_vertices(), "Renderer::set_roi_mask");
     impl_->buffers.set_roi(mask);

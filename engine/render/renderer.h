@@ -53,6 +53,9 @@ public:
     void set_vertex_colors(const MatrixXd& colors);
     //! Per-vertex texture coordinates (#V by 2), for the texture and the uv view; empty clears.
     void set_uv(const MatrixXd& uv);
+    //! The faces the uv view draws (a parameterization may drop some: the seed's cut removes
+    //! two); empty: every face. \throw InvalidInputException for a vertex id out of range.
+    void set_uv_faces(const MatrixXi& F);
     //! Region-of-interest weights in [0, 1] per vertex (#V; 1 = inside); empty clears.
     void set_roi_mask(const VectorXd& mask);
     //! The texture looked up through the uvs (linear, mipmapped), repeated outside [0, 1],

@@ -454,6 +454,40 @@ TEST_F(RenderGl, uv_view_draws_the_mesh_at_its_uvs) {
                     "outside");
 }
 
+TEST_F(RenderGl, uv_view_draws_only_the_faces_the_parameterization_kept) {
+    const Mesh mesh = grid(6, 6);
+    renderer_->set_mesh(mesh);
+    const MatrixXd uv = mesh.positions().leftCols(2);
+    renderer_->set_uv(uv);
+    // Keep the faces whose centroid lies left of x = 0.5: the right half must be background.
+    std::vector<int> kept;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        double x = 0;
+        for (int k = 0; k < 3; ++k)
+            x += uv(mesh.faces()(f, k), 0) / 3.0;
+        if (x < 0.5)
+            kept.push_back(f);
+    }
+    MatrixXi F(kept.size(), 3);
+    for (size_t i = 0; i < kept.size(); ++i)
+        F.row(i) = mesh.faces().row(kept[i]);
+    renderer_->set_uv_faces(F);
+    ViewState view;
+    view.uv_view = true;
+    view.surface_color = {0.2f, 0.6f, 0.2f, 1.0f};
+    const Camera camera = make_uv_camera(uv, kW, kH);
+    const Image image = renderer_->render_image(view, camera, kW, kH);
+    const Vector3d left = camera.project(Vector3d(0.25, 0.5, 0.0));
+    const Vector3d right = camera.project(Vector3d(0.75, 0.5, 0.0));
+    expect_near_rgb(rgb_at(image, left.x(), left.y()), to_bytes(view.surface_color), 1, "kept");
+    expect_near_rgb(rgb_at(image, right.x(), right.y()), to_bytes(view.background), 0, "cut");
+    // Clearing draws every face again; the 3D view never used the subset.
+    renderer_->set_uv_faces(MatrixXi());
+    const Image all = renderer_->render_image(view, camera, kW, kH);
+    expect_near_rgb(rgb_at(all, right.x(), right.y()), to_bytes(view.surface_color), 1, "all");
+    EXPECT_THROW(renderer_->set_uv_faces(MatrixXi::Constant(1, 3, 999)), InvalidInputException);
+}
+
 TEST_F(RenderGl, anchors_have_their_colours_and_hidden_ones_do_not_show) {
     const Mesh mesh = icosphere(3);
     renderer_->set_mesh(mesh);

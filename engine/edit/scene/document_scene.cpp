@@ -168,6 +168,7 @@ void DocumentScene::sync() {
     }
     if (first_ || doc.uv != uv_) {
         renderer_.set_uv(doc.uv ? *doc.uv : MatrixXd());
+        renderer_.set_uv_faces(doc.uv_faces ? *doc.uv_faces : MatrixXi());
         uv_ = doc.uv;
     }
     if (doc.view.checker && !checker_uploaded_) {
