@@ -147,28 +147,53 @@ Topology compute_topology(int n, const MatrixXi& F) {
             t.non_manifold_vertices.push_back(v);
     }
 
-    // Boundary loops: follow the boundary half-edges in face orientation.
-    std::vector<std::vector<int>> out(n);  // boundary half-edge targets leaving each vertex
+    // Boundary loops: walk the boundary edges (one face each), in face orientation where a
+    // boundary half-edge leaves the vertex, so that a boundary along inconsistently oriented
+    // faces (a Moebius strip) is still one loop.
+    struct BoundaryStep {
+        int to, edge;
+        bool forward;  // the half-edge v -> to belongs to the edge's face
+    };
+    std::vector<std::vector<BoundaryStep>> steps(n);
     for (int f = 0; f < m; ++f) {
         for (int k = 0; k < 3; ++k) {
             const int a = F(f, k), b = F(f, (k + 1) % 3);
             const int64_t key = int64_t(std::min(a, b)) * n + std::max(a, b);
-            const auto it = std::lower_bound(unique_keys.begin(), unique_keys.end(), key);
-            if (t.edge_face_count[it - unique_keys.begin()] == 1)
-                out[a].push_back(b);
+            const int e = int(std::lower_bound(unique_keys.begin(), unique_keys.end(), key) -
+                              unique_keys.begin());
+            if (t.edge_face_count[e] == 1) {
+                steps[a].push_back({b, e, true});
+                steps[b].push_back({a, e, false});
+            }
         }
     }
+    std::vector<char> walked(unique_keys.size(), 0);
+    // The next unwalked boundary edge from v, the last forward one first (at a bow tie this
+    // makes one closed walk through the shared vertex); -1 when none is left.
+    const auto step_from = [&](int v) {
+        const BoundaryStep* pick = nullptr;
+        for (const BoundaryStep& s : steps[v]) {
+            if (!walked[s.edge] && (!pick || s.forward || !pick->forward))
+                pick = &s;
+        }
+        if (!pick)
+            return -1;
+        walked[pick->edge] = 1;
+        return pick->to;
+    };
     for (int start = 0; start < n; ++start) {
-        while (!out[start].empty()) {
+        for (;;) {
             std::vector<int> loop;
             int v = start;
-            while (!out[v].empty()) {
+            int next = step_from(v);
+            if (next < 0)
+                break;
+            while (next >= 0) {
                 loop.push_back(v);
-                const int next = out[v].back();
-                out[v].pop_back();
                 v = next;
                 if (v == start)
                     break;
+                next = step_from(v);
             }
             t.boundary_loops.push_back(std::move(loop));
         }

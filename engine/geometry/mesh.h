@@ -21,7 +21,8 @@ struct Topology {
     MatrixXi edges;
     //! #E number of faces incident to each edge (1 = boundary, 2 = interior, >2 = non-manifold).
     std::vector<int> edge_face_count;
-    //! Closed boundary loops, each an ordered list of vertex ids following the face orientation.
+    //! Closed boundary loops, each an ordered list of vertex ids following the face orientation
+    //! (where the faces along it are consistently oriented; a Moebius strip's is still one loop).
     std::vector<std::vector<int>> boundary_loops;
     //! #V connected component id of each vertex (isolated vertices get their own component).
     std::vector<int> component;

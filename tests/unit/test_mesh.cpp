@@ -1,3 +1,4 @@
+#include <cmath>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -64,6 +65,44 @@ TEST(Shapes, closed_shapes_are_oriented_outwards_with_the_right_euler_characteri
 TEST(Shapes, icosphere_vertex_count) {
     for (int s = 0; s < 4; ++s)
         EXPECT_EQ(icosphere(s).num_vertices(), 10 * (1 << (2 * s)) + 2);
+}
+
+TEST(Topology, a_moebius_strip_and_a_flipped_face_keep_one_boundary_loop) {
+    // A band of quads with a half twist: its faces cannot be oriented consistently, and its
+    // boundary is one loop through all 2n vertices.
+    const int n = 12;
+    MatrixXd V(2 * n, 3);
+    for (int i = 0; i < n; ++i) {
+        const double theta = 2 * M_PI * i / n, phi = theta / 2;
+        for (int side = 0; side < 2; ++side) {
+            const double r = side == 0 ? 0.3 : -0.3;
+            V.row(2 * i + side) << (1 + r * std::cos(phi)) * std::cos(theta),
+                (1 + r * std::cos(phi)) * std::sin(theta), r * std::sin(phi);
+        }
+    }
+    MatrixXi F(2 * n, 3);
+    for (int i = 0; i < n; ++i) {
+        const int a = 2 * i, b = 2 * i + 1;
+        int c = 2 * ((i + 1) % n) + 1, d = 2 * ((i + 1) % n);
+        if (i == n - 1)
+            std::swap(c, d);
+        F.row(2 * i) << a, b, c;
+        F.row(2 * i + 1) << a, c, d;
+    }
+    const Mesh strip(V, F);
+    const Topology& mobius = strip.topology();
+    ASSERT_EQ(mobius.boundary_loops.size(), 1u);
+    EXPECT_EQ(mobius.boundary_loops[0].size(), size_t(2 * n));
+
+    // A grid with one face flipped: still one loop around the rim.
+    Mesh g = grid(4, 4);
+    MatrixXi G = g.faces();
+    const int f = 0;  // a corner face, on the boundary
+    std::swap(G(f, 1), G(f, 2));
+    const Mesh flipped_grid(g.positions(), G);
+    const Topology& flipped = flipped_grid.topology();
+    ASSERT_EQ(flipped.boundary_loops.size(), 1u);
+    EXPECT_EQ(flipped.boundary_loops[0].size(), grid(4, 4).topology().boundary_loops[0].size());
 }
 
 TEST(Topology, grid_has_one_boundary_loop_through_its_rim) {

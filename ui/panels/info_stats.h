@@ -35,8 +35,8 @@ struct MeshStatistics {
     int components = 0;  //!< components with faces (isolated vertices not included)
     int isolated_vertices = 0;
     //! Connected pieces of the boundary edges (one-face edges), orientation not needed.
-    //! quick_statistics: Topology::boundary_loops, which follows half-edges and is exact only
-    //! when the faces along the boundary are consistently oriented.
+    //! quick_statistics: Topology::boundary_loops (a closed walk through a bow-tie vertex
+    //! counts once there).
     int boundary_loops = 0;
     int non_manifold_edges = 0, non_manifold_vertices = 0;
     int euler_characteristic = 0;  //!< V - E + F over referenced vertices (sum over components)
