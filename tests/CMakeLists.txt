@@ -5,6 +5,17 @@ include(GoogleTest)
 # it). Tests that need them fail, not skip, when they are missing.
 set(LAPEDIT_CGAL_MESHES ${PROJECT_BINARY_DIR}/cgal-data/data/meshes)
 
+# What tests/unit/support.h needs of every test executable: the include root and the paths
+# of the sources, the CGAL meshes, a scratch folder (in the caller's build folder) and bin/.
+function(lapedit_test_paths target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
+    LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+endfunction()
+
 # One executable per tests/unit/test_<area>.cpp, so an area builds and runs on its own.
 file(GLOB LAPEDIT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 foreach(src ${LAPEDIT_UNIT_TESTS})
@@ -15,12 +26,7 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
   if(name MATCHES "^test_ui_" AND TARGET lapedit_ui)
     target_link_libraries(${name} PRIVATE lapedit::ui)
   endif()
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
-    LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-    LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  lapedit_test_paths(${name})
   add_dependencies(${name} lap lapedit)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

@@ -5,12 +5,7 @@ foreach(src ${LAPEDIT_APP_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
   target_link_libraries(${name} PRIVATE lapedit_app GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
-    LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-    LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
+  lapedit_test_paths(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 600 ENVIRONMENT "DISPLAY=;LAPEDIT_STATE_DIR=${CMAKE_CURRENT_BINARY_DIR}/state")
 endforeach()

@@ -8,13 +8,8 @@ find_program(LAPEDIT_XDOTOOL xdotool)
 foreach(name test_gui_smoke test_gui_e2e)
   add_executable(${name} ${name}.cpp gui_driver.cpp ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
   target_link_libraries(${name} PRIVATE lapedit_app GTest::gtest)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  lapedit_test_paths(${name})
   target_compile_options(${name} PRIVATE ${LAPEDIT_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
-    LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-    LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
   add_dependencies(${name} lapedit)
 endforeach()
 

@@ -8,13 +8,8 @@ find_package(glfw3 3.3 REQUIRED)
 function(lapedit_render_test name)
   add_executable(${name} ${name}.cpp ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  lapedit_test_paths(${name})
   target_compile_options(${name} PRIVATE ${LAPEDIT_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
-    LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-    LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 endfunction()
 
 lapedit_render_test(test_render_camera lapedit::render_core)

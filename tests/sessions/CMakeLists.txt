@@ -5,13 +5,9 @@
 add_executable(test_sessions test_sessions.cpp ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
 target_link_libraries(test_sessions PRIVATE
   lapedit::geometry lapedit::render_core nlohmann_json::nlohmann_json GTest::gtest_main)
-target_include_directories(test_sessions PRIVATE ${PROJECT_SOURCE_DIR})
+lapedit_test_paths(test_sessions)
 target_compile_options(test_sessions PRIVATE ${LAPEDIT_WARNINGS})
 target_compile_definitions(test_sessions PRIVATE
-  LAPEDIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  LAPEDIT_CGAL_MESHES="${LAPEDIT_CGAL_MESHES}"
-  LAPEDIT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin"
   LAPEDIT_SESSION_OUT="${CMAKE_CURRENT_BINARY_DIR}/out"
   LAPEDIT_SESSION_FAILURES="${CMAKE_CURRENT_BINARY_DIR}/failures")
 # The tests run the lapedit binary: rebuild it with them.
