@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 
+#include "app/lap/lap_steps.h"
 #include "engine/geometry/field_io.h"
 #include "engine/geometry/geodesic.h"
 
@@ -11,10 +12,10 @@ namespace lapedit::lap {
 DeformSettings editor_settings(const LapOptions& o) {
     DeformSettings s;
     s.weights = o.umbrella ? Weights::Uniform : Weights::Cotangent;
-    if (o.anchor_weight)
-        s.anchor_weight = *o.anchor_weight;
-    s.method = parse_deformation_method(o.method);
+    s.anchor_weight = o.anchor_weight;
+    s.method = o.method;
     s.iterations = o.iterations;
+    s.tolerance = o.tolerance;
     s.hard = o.hard;
     s.handle_as_boundary = o.handle_as_boundary;
     return s;
@@ -32,15 +33,22 @@ std::vector<Command> editor_commands(const LapOptions& o, const Mesh& mesh) {
                        {"kind", "handle"},
                        {"position", {a.x, a.y, a.z}}});
     }
-    const std::string map = o.draw_reds ? "reds" : "three_channel";
-    if (o.membrane)
-        out.push_back({{"type", "membrane"}});
+    const char* map = colormap_name(o.draw_reds ? Colormap::Reds : Colormap::ThreeChannel).data();
+    if (o.membrane) {
+        Command m = {{"type", "membrane"}, {"seed", o.random_seed}};
+        if (o.roi)
+            m.update({{"center", o.roi->first}, {"radius", o.roi->second}});
+        out.push_back(m);
+    }
     if (!o.parameterize.empty()) {
-        Command p = {{"type", "parameterize"}, {"method", o.param_method}};
-        if (o.param_edge)
-            p["edge"] = {o.param_edge->first, o.param_edge->second};
-        if (o.param_method == "harmonic")
-            p["boundary"] = o.param_boundary;
+        Command p = {{"type", "parameterize"}, {"method", to_string(o.param_method)}};
+        const ParameterizeRequest r = parameterize_request(o);
+        if (r.second)
+            p["edge"] = {r.vertex, *r.second};
+        else
+            p["vertex"] = r.vertex;
+        if (o.param_method == ParameterizationMethod::Harmonic)
+            p["boundary"] = to_string(o.param_boundary);
         out.push_back(p);
         out.push_back({{"type", "set_view"}, {"checker", true}});
     }

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "engine/edit/editing_methods.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit::lap {
@@ -54,20 +55,25 @@ auto set_true(bool LapOptions::*member) {
     };
 }
 
-auto one_of(std::string LapOptions::*member, std::vector<std::string> allowed) {
-    return [member, allowed](LapOptions& o, const std::vector<std::string>& v,
-                             const std::string& flag) {
-        for (const auto& a : allowed) {
-            if (v[0] == a) {
-                o.*member = v[0];
-                return;
-            }
-        }
-        std::string list;
-        for (const auto& a : allowed)
-            list += (list.empty() ? "" : "|") + a;
-        fail(flag + ": expected " + list + ", got '" + v[0] + "'");
+// A choice read through the enum's one name table (enum_names.h).
+template <class E>
+auto one_of(E LapOptions::*member, const NameTable<E>& names) {
+    return [member, &names](LapOptions& o, const std::vector<std::string>& v,
+                            const std::string& flag) {
+        const std::optional<E> value = find_name(names, v[0]);
+        if (!value)
+            fail(flag + ": expected " + name_list(names, "|") + ", got '" + v[0] + "'");
+        o.*member = *value;
     };
+}
+
+// A numeric option of the editing methods, checked against the range they declare.
+void check_method_option(const char* name, double value, const std::string& flag) {
+    try {
+        check_setting(name, value, flag);
+    } catch (const InvalidInputException& e) {
+        fail(e.what());
+    }
 }
 
 const std::vector<std::pair<std::string, Flag>>& flag_table() {
@@ -128,6 +134,10 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
          {{"file"},
           "parameterize and write 'u v' per vertex per line",
           set_string(&LapOptions::parameterize)}},
+        {"-distortion",
+         {{"file"},
+          "write the per-vertex angle distortion of -parameterize, one value per line",
+          set_string(&LapOptions::distortion)}},
         {"-textureMapping",
          {{"image", "coordsFile"},
           "texture the mesh through these uvs",
@@ -163,8 +173,7 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
           "weight of the soft anchor rows (default 1)",
           [](LapOptions& o, const V& v, const std::string& f) {
               o.anchor_weight = to_double(f, v[0]);
-              if (*o.anchor_weight <= 0)
-                  fail(f + ": must be positive");
+              check_method_option("anchor_weight", *o.anchor_weight, f);
           }}},
         {"-hard",
          {{}, "anchors as hard constraints instead of weighted rows", set_true(&LapOptions::hard)}},
@@ -182,12 +191,12 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
           set_true(&LapOptions::handle_as_boundary)}},
         {"-seed",
          {{"n"},
-          "random seed of the membrane's sampled anchors (default 1)",
+          "random seed of the membrane's sampled fixed vertices (default 1)",
           [](LapOptions& o, const V& v, const std::string& f) {
               const int s = to_int(f, v[0]);
               if (s < 0)
                   fail(f + ": must be >= 0");
-              o.seed = static_cast<unsigned>(s);
+              o.random_seed = static_cast<unsigned>(s);
           }}},
         {"-eigs",
          {{"K|all"},
@@ -215,31 +224,38 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
           "write L, AtA, delta, solution (Matrix Market)",
           set_string(&LapOptions::dump_matrices)}},
         {"-method",
-         {{"laplacian|bilaplacian|arap"},
+         {{name_list(deformation_method_names(), "|")},
           "deformation method (default laplacian)",
-          one_of(&LapOptions::method, {"laplacian", "bilaplacian", "arap"})}},
+          one_of(&LapOptions::method, deformation_method_names())}},
         {"-iterations",
          {{"k"},
-          "ARAP iterations (default 10)",
+          "ARAP: at most k iterations (default 10, at most 10000)",
           [](LapOptions& o, const V& v, const std::string& f) {
               o.iterations = to_int(f, v[0]);
-              if (o.iterations < 1)
-                  fail(f + ": must be >= 1");
+              check_method_option("iterations", o.iterations, f);
+          }}},
+        {"-tolerance",
+         {{"t"},
+          "ARAP: stop once an iteration lowers the energy by less than t (relative; "
+          "default 1e-6, 0 = never)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.tolerance = to_double(f, v[0]);
+              check_method_option("tolerance", o.tolerance, f);
           }}},
         {"-param_method",
-         {{"seed|harmonic|lscm"},
-          "parameterization method (default seed)",
-          one_of(&LapOptions::param_method, {"seed", "harmonic", "lscm"})}},
+         {{name_list(parameterization_method_names(), "|")},
+          "parameterization method (default square_cut; 'seed' is its old name)",
+          one_of(&LapOptions::param_method, parameterization_method_names())}},
         {"-param_edge",
          {{"v1", "v2"},
-          "seed parameterization: cut at the edge v1 v2",
+          "square cut parameterization: cut at the edge v1 v2",
           [](LapOptions& o, const V& v, const std::string& f) {
               o.param_edge = std::pair{to_int(f, v[0]), to_int(f, v[1])};
           }}},
         {"-param_boundary",
-         {{"square|circle"},
-          "harmonic/LSCM boundary shape (default square)",
-          one_of(&LapOptions::param_boundary, {"square", "circle"})}},
+         {{name_list(boundary_shape_names(), "|")},
+          "harmonic map: boundary shape (default square)",
+          one_of(&LapOptions::param_boundary, boundary_shape_names())}},
     };
     return table;
 }
@@ -251,7 +267,8 @@ LapOptions parse_lap_options(const std::vector<std::string>& args) {
     std::map<std::string, const Flag*> flags;
     for (const auto& [name, flag] : flag_table())
         flags[name] = &flag;
-    flags["parameterize"] = flags["-parameterize"];  // the seed's own spelling, without a dash
+    flags["parameterize"] =
+        flags["-parameterize"];  // the first write-up's spelling, without a dash
     flags["--help"] = flags["-h"] = flags["-help"];
 
     for (size_t i = 0; i < args.size(); ++i) {
@@ -301,7 +318,7 @@ std::string lap_usage() {
             line.resize(34, ' ');
         out << line << " " << flag.help << "\n";
     }
-    out << "  parameterize file                the seed's spelling of -parameterize\n";
+    out << "  parameterize file                the first write-up's spelling of -parameterize\n";
     return out.str();
 }
 

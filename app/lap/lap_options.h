@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "engine/edit/document.h"
+#include "engine/geometry/parameterization.h"
+
 namespace lapedit::lap {
 
 //! One `-anchor vertexID x y z`.
@@ -31,29 +34,33 @@ struct LapOptions {
     std::string curvature_naive;  //!< -curvature_naive file (|δ| with umbrella weights)
     std::vector<AnchorArg> anchors;
     std::string parameterize;  //!< -parameterize file / `parameterize file`
+    std::string distortion;    //!< -distortion file: per-vertex angle distortion of the uvs
     std::string texture_image, texture_coords;
     bool membrane = false;
     bool membrane_color = false;
     bool no_interp = false;
     bool draw_reds = false;
-    std::string spectral;                 //!< -spectral name → namevalues.txt, namevectors.txt
-    bool umbrella = false;                //!< -umbrella; the default is cotangent weights
-    std::optional<double> anchor_weight;  //!< -anchor_weight w: 1 (seed), 1000 (ROI handle)
+    std::string spectral;   //!< -spectral name → namevalues.txt, namevectors.txt
+    bool umbrella = false;  //!< -umbrella; the default is cotangent weights
+    std::optional<double>
+        anchor_weight;  //!< -anchor_weight w (default: the method's, editing_methods.h)
     // Additions of the Laplacian toolkit.
     std::optional<std::pair<int, double>> roi;  //!< -roi centerID radius
     bool handle_as_boundary = false;            //!< -roi_handle_boundary
-    unsigned seed = 1;                          //!< -seed n (random membrane anchors)
-    std::optional<int> eigs;                    //!< -eigs K; -1 means all
-    bool mass = false;                          //!< -mass: generalized eigenproblem
-    std::optional<int> spectral_filter_k;       //!< -spectral_filter K out.off
+    unsigned random_seed = 1;  //!< -seed n: random seed of the membrane's sampled fixed vertices
+    std::optional<int> eigs;   //!< -eigs K; -1 means all
+    bool mass = false;         //!< -mass: generalized eigenproblem
+    std::optional<int> spectral_filter_k;  //!< -spectral_filter K out.off
     std::string spectral_filter_out;
-    std::string dump_matrices;                      //!< -dump_matrices dir
-    std::string method = "laplacian";               //!< -method laplacian|bilaplacian|arap
-    int iterations = 10;                            //!< -iterations k (ARAP)
-    bool hard = false;                              //!< -hard: anchors as hard constraints
-    std::string param_method = "seed";              //!< -param_method seed|harmonic|lscm
-    std::optional<std::pair<int, int>> param_edge;  //!< -param_edge v1 v2 (second document)
-    std::string param_boundary = "square";          //!< -param_boundary square|circle
+    std::string dump_matrices;                                //!< -dump_matrices dir
+    DeformationMethod method = DeformationMethod::Laplacian;  //!< -method (method_families())
+    int iterations = DeformSettings{}.iterations;             //!< -iterations k (ARAP)
+    double tolerance = DeformSettings{}.tolerance;            //!< -tolerance t (ARAP)
+    bool hard = false;  //!< -hard: anchors as hard constraints
+    //! -param_method square_cut|harmonic|lscm ("seed" is the square cut's old name)
+    ParameterizationMethod param_method = ParameterizationMethod::SquareCut;
+    std::optional<std::pair<int, int>> param_edge;         //!< -param_edge v1 v2 (square cut)
+    BoundaryShape param_boundary = BoundaryShape::Square;  //!< -param_boundary square|circle
 };
 
 //! Parses argv (without argv[0]). The first argument that is not a flag is the input mesh.

@@ -145,8 +145,9 @@ void render_image_step(BatchRun& run) {
             const auto [lo, hi] = content == ImageContent::Function ? finite_range(field)
                                                                     : quantile_range(field, 0.02);
             view.color_source = SurfaceColor::ScalarField;
-            view.colormap = content == ImageContent::Function && o.draw_reds ? Colormap::Reds
-                                                                             : Colormap::Rainbow;
+            view.colormap = content == ImageContent::Function && o.draw_reds
+                                ? Colormap::Reds
+                                : Colormap::ThreeChannel;
             view.field_min = lo;
             view.field_max = hi;
             view.show_legend = true;

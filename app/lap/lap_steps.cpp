@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <iomanip>
 
+#include "app/lap/lap_editor.h"
 #include "app/lap/lap_render.h"
+#include "engine/edit/editing_methods.h"
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/curvature.h"
@@ -57,92 +59,81 @@ MatrixXd anchor_targets(const LapOptions& o) {
 
 void parameterize(BatchRun& run) {
     const LapOptions& o = run.options;
-    const int v1 = o.param_edge ? o.param_edge->first : o.anchors.empty() ? 0 : o.anchors[0].vertex;
-    ParameterizationResult result;
-    if (o.param_method == "seed") {
-        std::optional<int> v2;
-        if (o.param_edge)
-            v2 = o.param_edge->second;
-        result = run.time("parameterize (seed square cut)",
-                          [&] { return seed_parameterization(run.mesh, v1, v2); });
-    } else if (o.param_method == "harmonic") {
-        HarmonicOptions h;
-        h.weights = weights_of(o);
-        h.shape = boundary_shape_from_string(o.param_boundary);
-        h.cut_center = v1;
-        result = run.time("parameterize (harmonic)",
-                          [&] { return harmonic_parameterization(run.mesh, h); });
-    } else {
-        LscmOptions l;
-        l.cut_center = v1;
-        result =
-            run.time("parameterize (lscm)", [&] { return lscm_parameterization(run.mesh, l); });
-    }
+    const ParameterizeRequest request = parameterize_request(o);
+    const std::string what = std::string("parameterize (") + to_string(request.method) + ")";
+    const ParameterizationResult result =
+        run.time(what.c_str(), [&] { return run_parameterization(run.mesh, request); });
     const DistortionReport report = parameterization_distortion(run.mesh, result);
     run.out << "lap: parameterization (" << to_string(result.method) << "): " << report.flipped
             << " flipped of " << report.num_faces << " triangles, angle distortion median "
             << report.angle.median << " max " << report.angle.max << "\n";
     run.uv = result.uv;
+    if (!o.distortion.empty()) {
+        FieldRequest field{.kind = FieldKind::Distortion};
+        field.uv = &result.uv;
+        field.uv_faces = &result.faces;
+        const VectorXd d = compute_field(run.mesh, field).values;
+        run.writes.emplace_back(o.distortion,
+                                [p = o.distortion, d] { write_vertex_function(p, d); });
+    }
     const std::string path = o.parameterize;
     run.writes.emplace_back(path, [path, uv = result.uv] { write_uv(path, uv); });
 }
 
+// Every editing method through its one definition (engine/edit/editing_methods.h), as the
+// editor's SolveService runs it: the same settings, anchors and ROI give the same bits.
 void deform(BatchRun& run) {
     const LapOptions& o = run.options;
-    EditingOptions options;
-    options.weights.weights = weights_of(o);
-    options.anchor_weight = o.anchor_weight.value_or(1.0);
-    const std::vector<int> ids = anchor_ids(o);
+    std::vector<int> roi;
+    if (o.roi) {
+        roi = run.time("region of interest",
+                       [&] { return vertices_within(run.mesh, o.roi->first, o.roi->second); });
+        if (o.verbose)
+            run.out << "lap: region of interest: " << roi.size() << " vertices\n";
+    }
+    const DeformSettings settings = editor_settings(o);
+    const StructureKey key = make_structure_key(settings, anchor_ids(o), roi);
     const MatrixXd T = anchor_targets(o);
-    MatrixXd X;
-    if (o.hard) {
-        HardEditingData data;
-        run.time("build and factorization",
-                 [&] { hard_editing_precompute(run.mesh, ids, options, data); });
-        X = run.time("solve", [&] { return hard_editing_solve(data, T); });
-    } else {
-        LeastSquaresEditingData data;
-        run.time("build and factorization",
-                 [&] { least_squares_editing_precompute(run.mesh, ids, options, data); });
-        X = run.time("solve", [&] { return least_squares_editing_solve(data, T); });
-        if (!o.dump_matrices.empty()) {
-            // The seed's Matlab dump: L, AᵀA, δ and the solution, in Matrix Market format.
-            const std::string dir = o.dump_matrices;
-            SparseMatrix AtA = data.L.transpose() * data.L;
-            for (const int a : ids)
-                AtA.coeffRef(a, a) += options.anchor_weight * options.anchor_weight;
-            const MatrixXd delta = data.L * run.mesh.positions();
-            run.writes.emplace_back(dir, [dir, L = data.L, AtA, delta, X] {
-                std::filesystem::create_directories(dir);
-                write_matrix_market(dir + "/L.mtx", L);
-                write_matrix_market(dir + "/AtA.mtx", AtA);
-                write_matrix_market(dir + "/delta.mtx", delta);
-                write_matrix_market(dir + "/solution.mtx", X);
-            });
-        }
+    if (o.verbose)
+        run.out << "lap: method " << to_string(key.method) << "\n";
+    std::unique_ptr<PreparedSolver> solver =
+        run.time("build and factorization", [&] { return prepare_editing(run.mesh, key); });
+    const MatrixXd& rest = run.mesh.positions();
+    const MatrixXd X =
+        run.time("solve", [&] { return solver->solve(T, &rest, make_solve_values(settings)); });
+    if (o.verbose && !solver->last_energies().empty()) {
+        // One energy per iteration run (fewer than -iterations once -tolerance is met).
+        const std::vector<double> energies = solver->last_energies();
+        run.out << "lap: ARAP energy";
+        for (size_t i = 0; i < energies.size(); ++i)
+            run.out << (i ? " -> " : " ") << energies[i];
+        run.out << "\n";
+    }
+    if (!o.dump_matrices.empty()) {
+        // The first write-up's Matlab dump: L, AᵀA, δ and the solution, in Matrix Market format
+        // (least squares only, check_option_combinations).
+        const std::string dir = o.dump_matrices;
+        const SparseMatrix L = normalized_laplacian(run.mesh, {key.weights});
+        SparseMatrix AtA = L.transpose() * L;
+        for (const int a : key.anchors)
+            AtA.coeffRef(a, a) += key.anchor_weight * key.anchor_weight;
+        const MatrixXd delta = L * run.mesh.positions();
+        run.writes.emplace_back(dir, [dir, L, AtA, delta, X] {
+            std::filesystem::create_directories(dir);
+            write_matrix_market(dir + "/L.mtx", L);
+            write_matrix_market(dir + "/AtA.mtx", AtA);
+            write_matrix_market(dir + "/delta.mtx", delta);
+            write_matrix_market(dir + "/solution.mtx", X);
+        });
     }
     run.mesh.set_positions(X);
 }
 
 void membrane_step(BatchRun& run) {
     const LapOptions& o = run.options;
-    WeightOptions weights;
-    weights.weights = weights_of(o);
-    MembraneResult result;
-    if (o.roi) {
-        result = run.time("membrane in region", [&] {
-            return membrane_in_region(run.mesh, o.roi->first, o.roi->second, weights);
-        });
-    } else if (!o.anchors.empty()) {
-        result.fixed = anchor_ids(o);
-        result.positions = run.time("membrane", [&] {
-            return membrane(run.mesh, result.fixed, anchor_targets(o), weights);
-        });
-    } else {
-        result = run.time("membrane (sampled anchors)", [&] {
-            return membrane_sampled(run.mesh, kDefaultMembraneSamples, o.seed, weights);
-        });
-    }
+    const MembraneRequest request = membrane_request(o);
+    const MembraneResult result =
+        run.time("membrane", [&] { return run_membrane(run.mesh, request); });
     run.mesh.set_positions(result.positions);
     run.point_flags = VectorXd::Zero(run.mesh.num_vertices());
     for (const int v : result.fixed)
@@ -171,26 +162,6 @@ void interpolation_step(BatchRun& run) {
             write_vertex_function(p, f);
         });
     }
-}
-
-void roi_deform(BatchRun& run) {
-    const LapOptions& o = run.options;
-    RoiEditingOptions options;
-    options.weights.weights = weights_of(o);
-    options.handle_mode =
-        o.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
-    if (o.anchor_weight)
-        options.handle_weight = *o.anchor_weight;
-    const std::vector<int> roi = run.time("region of interest", [&] {
-        return vertices_within(run.mesh, o.roi->first, o.roi->second);
-    });
-    if (o.verbose)
-        run.out << "lap: region of interest: " << roi.size() << " vertices\n";
-    RoiEditingData data;
-    run.time("build and factorization",
-             [&] { roi_editing_precompute(run.mesh, roi, anchor_ids(o), options, data); });
-    run.mesh.set_positions(
-        run.time("solve", [&] { return roi_editing_solve(data, anchor_targets(o)); }));
 }
 
 SpectralOptions spectral_options(const LapOptions& o) {
@@ -235,48 +206,18 @@ void spectral(BatchRun& run) {
     }
 }
 
-// Bi-Laplacian and ARAP: every anchor is a handle; -roi limits the solve to a region.
-void method_deform(BatchRun& run) {
-    const LapOptions& o = run.options;
-    const std::vector<int> handles = anchor_ids(o);
-    const MatrixXd T = anchor_targets(o);
-    std::vector<int> roi;
-    if (o.roi)
-        roi = vertices_within(run.mesh, o.roi->first, o.roi->second);
-    if (o.method == "bilaplacian") {
-        BilaplacianOptions options;
-        options.weights.weights = weights_of(o);
-        BilaplacianData data;
-        run.time("build and factorization",
-                 [&] { bilaplacian_precompute(run.mesh, handles, roi, options, data); });
-        run.mesh.set_positions(run.time("solve", [&] { return bilaplacian_solve(data, T); }));
-        return;
-    }
-    ArapOptions options;
-    options.weights.weights = weights_of(o);
-    options.iterations = o.iterations;
-    ArapData data;
-    run.time("build and factorization",
-             [&] { arap_precompute(run.mesh, handles, roi, options, data); });
-    const ArapResult result = run.time("solve", [&] { return arap_solve(data, T); });
-    if (o.verbose) {
-        run.out << "lap: ARAP energy " << result.initial_energy;
-        for (const double e : result.energy)
-            run.out << " -> " << e;
-        run.out << "\n";
-    }
-    run.mesh.set_positions(result.positions);
-}
-
 void curvature(BatchRun& run) {
     const LapOptions& o = run.options;
     if (!o.curvature.empty()) {
-        const VectorXd H = run.time("mean curvature", [&] { return mean_curvature(run.mesh); });
+        const VectorXd H = run.time("mean curvature", [&] {
+            return compute_field(run.mesh, {.kind = FieldKind::MeanCurvature}).values;
+        });
         run.writes.emplace_back(o.curvature, [p = o.curvature, H] { write_vertex_function(p, H); });
     }
     if (!o.curvature_naive.empty()) {
-        const VectorXd H =
-            run.time("naive curvature", [&] { return naive_mean_curvature(run.mesh); });
+        const VectorXd H = run.time("naive curvature", [&] {
+            return compute_field(run.mesh, {.kind = FieldKind::NaiveCurvature}).values;
+        });
         run.writes.emplace_back(o.curvature_naive,
                                 [p = o.curvature_naive, H] { write_vertex_function(p, H); });
     }
@@ -297,19 +238,46 @@ void texture_mapping(BatchRun& run) {
 
 }  // namespace
 
+MembraneRequest membrane_request(const LapOptions& o) {
+    MembraneRequest r;
+    r.weights = weights_of(o);
+    if (o.roi) {
+        r.region = *o.roi;
+    } else if (!o.anchors.empty()) {
+        r.anchors = anchor_ids(o);
+        r.targets = anchor_targets(o);
+    }
+    r.random_seed = o.random_seed;
+    return r;
+}
+
+ParameterizeRequest parameterize_request(const LapOptions& o) {
+    ParameterizeRequest r;
+    r.method = o.param_method;
+    r.weights = weights_of(o);
+    r.vertex = o.param_edge ? o.param_edge->first : o.anchors.empty() ? 0 : o.anchors[0].vertex;
+    if (o.param_edge)
+        r.second = o.param_edge->second;
+    r.boundary = o.param_boundary;
+    return r;
+}
+
 void check_option_combinations(const LapOptions& o) {
-    if (!o.dump_matrices.empty() && (o.anchors.empty() || o.hard)) {
+    if (!o.dump_matrices.empty() &&
+        (o.anchors.empty() || o.hard || o.roi || o.method != DeformationMethod::Laplacian)) {
         fail(
             "-dump_matrices writes the least-squares deformation's matrices: give -anchor "
-            "(without -hard)");
+            "(without -hard, -roi or another -method)");
     }
     check_image_options(o);
     if (o.image_size && o.output_image.empty())
         fail("-image_size needs -output_image");
+    if (!o.distortion.empty() && o.parameterize.empty())
+        fail("-distortion needs -parameterize file");
     if (o.param_edge && o.parameterize.empty())
         fail("-param_edge needs -parameterize file");
-    if (o.param_edge && o.param_method != "seed")
-        fail("-param_edge is for -param_method seed");
+    if (o.param_edge && o.param_method != ParameterizationMethod::SquareCut)
+        fail("-param_edge is for -param_method square_cut");
     if ((o.eigs || o.mass) && o.spectral.empty() && !o.spectral_filter_k) {
         fail("-eigs and -mass go with -spectral or -spectral_filter");
     }
@@ -337,10 +305,11 @@ void check_option_combinations(const LapOptions& o) {
     if (o.handle_as_boundary && !o.roi) {
         fail("-roi_handle_boundary needs -roi");
     }
-    const bool writes_something =
-        !o.output_mesh.empty() || !o.parameterize.empty() || !o.curvature.empty() ||
-        !o.curvature_naive.empty() || !o.dump_matrices.empty() || !o.output_image.empty() ||
-        !o.output_function.empty() || !o.spectral.empty() || o.spectral_filter_k.has_value();
+    const bool writes_something = !o.output_mesh.empty() || !o.parameterize.empty() ||
+                                  !o.curvature.empty() || !o.distortion.empty() ||
+                                  !o.curvature_naive.empty() || !o.dump_matrices.empty() ||
+                                  !o.output_image.empty() || !o.output_function.empty() ||
+                                  !o.spectral.empty() || o.spectral_filter_k.has_value();
     if (o.batch && !writes_something) {
         fail("-batch has nothing to write: give -output_mesh, -parameterize, -curvature, ...");
     }
@@ -354,10 +323,6 @@ void run_steps(BatchRun& run) {
         interpolation_step(run);
     } else if (!o.parameterize.empty()) {
         parameterize(run);
-    } else if (!o.anchors.empty() && o.method != "laplacian") {
-        method_deform(run);
-    } else if (!o.anchors.empty() && o.roi) {
-        roi_deform(run);
     } else if (!o.anchors.empty()) {
         deform(run);
     }

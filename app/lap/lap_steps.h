@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/lap/lap_options.h"
+#include "engine/edit/operations.h"
 #include "engine/geometry/mesh.h"
 
 namespace lapedit::lap {
@@ -58,6 +59,12 @@ struct BatchRun {
     VectorXd function;     //!< #V, the (interpolated) input function
     VectorXd point_flags;  //!< #V, 1 at the membrane's fixed vertices
 };
+
+//! The requests of engine/edit/operations.h the options ask for (the editor's jobs build the
+//! same ones from a session): the membrane (-membrane, over -roi's disk, the anchors or -seed's
+//! sample) and the parameterization (-param_method, cut at -param_edge or the first anchor).
+MembraneRequest membrane_request(const LapOptions& options);
+ParameterizeRequest parameterize_request(const LapOptions& options);
 
 //! Refuses contradictory or not-yet-available options with a message naming them.
 void check_option_combinations(const LapOptions& options);

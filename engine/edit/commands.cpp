@@ -2,75 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <optional>
 #include <set>
 
+#include "engine/edit/editing_methods.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
 
 using nlohmann::json;
-
-// ---- names ----------------------------------------------------------------------------------
-
-const char* to_string(DeformationMethod method) {
-    switch (method) {
-        case DeformationMethod::Laplacian:
-            return "laplacian";
-        case DeformationMethod::Bilaplacian:
-            return "bilaplacian";
-        case DeformationMethod::Arap:
-            return "arap";
-    }
-    return "?";
-}
-
-DeformationMethod parse_deformation_method(const std::string& name) {
-    for (auto m :
-         {DeformationMethod::Laplacian, DeformationMethod::Bilaplacian, DeformationMethod::Arap}) {
-        if (name == to_string(m))
-            return m;
-    }
-    throw InvalidInputException("parse_deformation_method: unknown method '" + name +
-                                "' (laplacian, bilaplacian, arap)");
-}
-
-const char* to_string(FieldKind kind) {
-    switch (kind) {
-        case FieldKind::None:
-            return "none";
-        case FieldKind::MeanCurvature:
-            return "mean_curvature";
-        case FieldKind::NaiveCurvature:
-            return "naive_curvature";
-        case FieldKind::Function:
-            return "function";
-        case FieldKind::Eigenvector:
-            return "eigenvector";
-        case FieldKind::Distortion:
-            return "distortion";
-    }
-    return "?";
-}
-
-FieldKind parse_field_kind(const std::string& name) {
-    for (auto k : {FieldKind::None, FieldKind::MeanCurvature, FieldKind::NaiveCurvature,
-                   FieldKind::Function, FieldKind::Eigenvector, FieldKind::Distortion}) {
-        if (name == to_string(k))
-            return k;
-    }
-    throw InvalidInputException(
-        "parse_field_kind: unknown field '" + name +
-        "' (none, mean_curvature, naive_curvature, function, eigenvector, distortion)");
-}
-
-int Document::find_anchor(int vertex) const {
-    for (size_t i = 0; i < anchors.size(); ++i) {
-        if (anchors[i].vertex == vertex)
-            return static_cast<int>(i);
-    }
-    return -1;
-}
 
 namespace {
 
@@ -167,16 +107,20 @@ public:
         return p;
     }
     template <class T>
-    T choice(const char* key, const std::map<std::string, T>& options) const {
+    T choice(const char* key, const NameTable<T>& names) const {
         const std::string name = text(key);
-        const auto it = options.find(name);
-        if (it == options.end()) {
-            std::string list;
-            for (const auto& [k, _] : options)
-                list += (list.empty() ? "" : ", ") + k;
-            fail(std::string("\"") + key + "\" must be one of " + list + ", got \"" + name + "\"");
+        const std::optional<T> value = find_name(names, name);
+        if (!value) {
+            fail(std::string("\"") + key + "\" must be one of " + name_list(names) + ", got \"" +
+                 name + "\"");
         }
-        return it->second;
+        return *value;
+    }
+    //! A numeric setting, checked against the range the editing methods declare.
+    double setting(const char* key, double fallback) const {
+        const double value = has(key) ? number(key) : fallback;
+        check_setting(key, value, type_);
+        return value;
     }
     const std::string& type() const { return type_; }
 
@@ -200,9 +144,6 @@ Vector3d rest_or_current(const Mesh& mesh, const Document& doc, int v) {
     return V.row(v).transpose();
 }
 
-const std::map<std::string, Weights> kWeights = {{"uniform", Weights::Uniform},
-                                                 {"cotangent", Weights::Cotangent}};
-
 using Handler = CommandEffects (*)(const Args&, const Mesh&, Document&);
 
 CommandEffects add_anchor(const Args& a, const Mesh& mesh, Document& doc) {
@@ -211,8 +152,7 @@ CommandEffects add_anchor(const Args& a, const Mesh& mesh, Document& doc) {
         a.fail("vertex " + std::to_string(v) + " is already anchored");
     Anchor anchor;
     anchor.vertex = v;
-    anchor.kind = a.choice<AnchorKind>(
-        "kind", {{"handle", AnchorKind::Handle}, {"fixed", AnchorKind::Fixed}});
+    anchor.kind = a.choice("kind", anchor_kind_names());
     anchor.target = a.has("position") ? a.point("position") : rest_or_current(mesh, doc, v);
     doc.anchors.push_back(anchor);
     return {.solve = doc.deform.live};
@@ -242,27 +182,23 @@ CommandEffects clear_anchors(const Args&, const Mesh&, Document& doc) {
 }
 
 CommandEffects set_weights(const Args& a, const Mesh&, Document& doc) {
-    doc.deform.weights = a.choice("weights", kWeights);
+    doc.deform.weights = a.choice("weights", weights_names());
     return {.solve = doc.deform.live && !doc.anchors.empty(), .field = true};
 }
 
 CommandEffects set_anchor_weight(const Args& a, const Mesh&, Document& doc) {
     const double w = a.number("weight");
-    if (!(w > 0))
-        a.fail("\"weight\" must be positive");
+    check_setting("anchor_weight", w, a.type());
     doc.deform.anchor_weight = w;
     return {.solve = doc.deform.live && !doc.anchors.empty()};
 }
 
 CommandEffects set_method(const Args& a, const Mesh&, Document& doc) {
-    doc.deform.method =
-        a.choice<DeformationMethod>("method", {{"laplacian", DeformationMethod::Laplacian},
-                                               {"bilaplacian", DeformationMethod::Bilaplacian},
-                                               {"arap", DeformationMethod::Arap}});
+    doc.deform.method = a.choice("method", deformation_method_names());
     const int iterations = a.integer("iterations", doc.deform.iterations);
-    if (iterations < 1)
-        a.fail("\"iterations\" must be at least 1");
+    check_setting("iterations", iterations, a.type());
     doc.deform.iterations = iterations;
+    doc.deform.tolerance = a.setting("tolerance", doc.deform.tolerance);
     return {.solve = doc.deform.live && !doc.anchors.empty()};
 }
 
@@ -352,42 +288,34 @@ CommandEffects membrane(const Args& a, const Mesh&, Document&) {
 }
 
 CommandEffects parameterize(const Args& a, const Mesh&, Document& doc) {
-    a.choice<int>("method", {{"seed", 0}, {"harmonic", 1}, {"lscm", 2}});
+    const ParameterizationMethod method = a.choice("method", parameterization_method_names());
     if (a.has("vertex"))
         a.vertex("vertex");
     if (a.has("edge")) {
         const std::vector<int> e = a.vertices("edge");
         if (e.size() != 2)
             a.fail("\"edge\" must be [v1, v2]");
+        // As `lap -param_edge`: the cut edge belongs to the square cut only.
+        if (method != ParameterizationMethod::SquareCut)
+            a.fail("\"edge\" is for the square_cut method");
     }
     if (a.has("boundary"))
-        a.choice<int>("boundary", {{"square", 0}, {"circle", 1}});
-    (void)doc;
+        a.choice("boundary", boundary_shape_names());
     return {.parameterize = true, .field = doc.field.kind == FieldKind::Distortion};
 }
 
-CommandEffects show_field(const Args& a, const Mesh&, Document& doc) {
+CommandEffects show_field(const Args& a, const Mesh& mesh, Document& doc) {
     FieldSettings& f = doc.field;
-    f.kind = a.choice<FieldKind>("field", {{"none", FieldKind::None},
-                                           {"mean_curvature", FieldKind::MeanCurvature},
-                                           {"naive_curvature", FieldKind::NaiveCurvature},
-                                           {"function", FieldKind::Function},
-                                           {"eigenvector", FieldKind::Eigenvector},
-                                           {"distortion", FieldKind::Distortion}});
+    f.kind = a.choice("field", field_kind_names());
     f.eigen_index = a.integer("index", f.eigen_index);
-    if (f.eigen_index < 0)
-        a.fail("\"index\" must be >= 0");
-    if (a.has("colormap")) {
-        f.colormap = a.choice<std::string>("colormap", {{"viridis", "viridis"},
-                                                        {"coolwarm", "coolwarm"},
-                                                        {"reds", "reds"},
-                                                        {"three_channel", "three_channel"}});
+    if (f.eigen_index < 0 || f.eigen_index >= mesh.num_vertices()) {
+        a.fail("\"index\" must be in [0, " + std::to_string(mesh.num_vertices()) +
+               ") (the mesh's vertex count), got " + std::to_string(f.eigen_index));
     }
-    if (a.has("range")) {
-        f.range = a.choice<RangeMode>("range", {{"auto", RangeMode::Auto},
-                                                {"percentile", RangeMode::Percentile},
-                                                {"manual", RangeMode::Manual}});
-    }
+    if (a.has("colormap"))
+        f.colormap = a.choice("colormap", colormap_names());
+    if (a.has("range"))
+        f.range = a.choice("range", range_mode_names());
     f.percentile = a.number("percentile", f.percentile);
     if (f.percentile < 0 || f.percentile >= 50)
         a.fail("\"percentile\" must be in [0, 50)");
@@ -402,11 +330,11 @@ CommandEffects show_field(const Args& a, const Mesh&, Document& doc) {
 CommandEffects set_view(const Args& a, const Mesh&, Document& doc) {
     ViewSettings& v = doc.view;
     if (a.has("mode"))
-        v.uv_view = a.choice<bool>("mode", {{"3d", false}, {"uv", true}});
+        v.uv_view = a.choice("mode", NameTable<bool>{{false, "3d"}, {true, "uv"}});
     v.checker = a.boolean("checker", v.checker);
     v.wireframe = a.boolean("wireframe", v.wireframe);
     if (a.has("shading"))
-        v.flat = a.choice<bool>("shading", {{"smooth", false}, {"flat", true}});
+        v.flat = a.choice("shading", NameTable<bool>{{false, "smooth"}, {true, "flat"}});
     return {};
 }
 
@@ -502,13 +430,16 @@ CommandEffects apply_command(const Mesh& mesh, const Command& command, Document&
 }
 
 json settings_to_json(const DeformSettings& s) {
-    return {{"weights", s.weights == Weights::Uniform ? "uniform" : "cotangent"},
-            {"anchor_weight", s.anchor_weight},
-            {"method", to_string(s.method)},
-            {"iterations", s.iterations},
-            {"hard", s.hard},
-            {"handle_as_boundary", s.handle_as_boundary},
-            {"live", s.live}};
+    json j = {{"weights", to_string(s.weights)},
+              {"method", to_string(s.method)},
+              {"iterations", s.iterations},
+              {"tolerance", s.tolerance},
+              {"hard", s.hard},
+              {"handle_as_boundary", s.handle_as_boundary},
+              {"live", s.live}};
+    if (s.anchor_weight)
+        j["anchor_weight"] = *s.anchor_weight;
+    return j;
 }
 
 DeformSettings settings_from_json(const json& j) {
@@ -520,8 +451,9 @@ DeformSettings settings_from_json(const json& j) {
     c["type"] = "settings";
     const Args a(c, none);
     for (const auto& [key, _] : j.items()) {
-        static const char* known[] = {"weights", "anchor_weight",      "method", "iterations",
-                                      "hard",    "handle_as_boundary", "live"};
+        static const char* known[] = {
+            "weights", "anchor_weight",      "method", "iterations", "tolerance",
+            "hard",    "handle_as_boundary", "live"};
         if (std::find_if(std::begin(known), std::end(known),
                          [&](const char* k) { return key == k; }) == std::end(known)) {
             a.fail("unknown setting \"" + key + "\"");
@@ -529,15 +461,14 @@ DeformSettings settings_from_json(const json& j) {
     }
     DeformSettings s;
     if (a.has("weights"))
-        s.weights = a.choice("weights", kWeights);
-    s.anchor_weight = a.number("anchor_weight", s.anchor_weight);
-    if (!(s.anchor_weight > 0))
-        a.fail("\"anchor_weight\" must be positive");
+        s.weights = a.choice("weights", weights_names());
+    if (a.has("anchor_weight"))
+        s.anchor_weight = a.setting("anchor_weight", 0);
     if (a.has("method"))
-        s.method = parse_deformation_method(a.text("method"));
+        s.method = a.choice("method", deformation_method_names());
     s.iterations = a.integer("iterations", s.iterations);
-    if (s.iterations < 1)
-        a.fail("\"iterations\" must be at least 1");
+    check_setting("iterations", s.iterations, a.type());
+    s.tolerance = a.setting("tolerance", s.tolerance);
     s.hard = a.boolean("hard", s.hard);
     s.handle_as_boundary = a.boolean("handle_as_boundary", s.handle_as_boundary);
     s.live = a.boolean("live", s.live);

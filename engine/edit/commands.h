@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/edit/editor_state.h"
+#include "engine/edit/document.h"
 #include "engine/geometry/mesh.h"
 
 namespace lapedit {

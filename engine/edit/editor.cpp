@@ -6,28 +6,11 @@
 #include <thread>
 
 #include "engine/edit/deformers.h"
-#include "engine/geometry/curvature.h"
-#include "engine/geometry/distortion.h"
+#include "engine/edit/jobs.h"
 #include "engine/geometry/exceptions.h"
-#include "engine/geometry/interpolation.h"
-#include "engine/geometry/membrane.h"
 #include "engine/geometry/normals.h"
-#include "engine/geometry/parameterization.h"
-#include "engine/geometry/spectral.h"
 
 namespace lapedit {
-
-//! What a background job hands back to the UI thread.
-struct JobOutput {
-    enum class Kind { Positions, Parameterization, Field } kind = Kind::Field;
-    uint64_t seq = 0;
-    std::shared_ptr<const MatrixXd> positions, normals, uv;
-    std::shared_ptr<const MatrixXi> uv_faces;
-    std::vector<int> fixed;
-    std::shared_ptr<const VectorXd> field, eigenvalues;
-    std::shared_ptr<const DistortionReport> distortion;
-    std::string error;
-};
 
 //! One worker thread running jobs in order (membranes, parameterizations, fields).
 class JobRunner {
@@ -97,130 +80,6 @@ private:
     std::thread worker_;
 };
 
-namespace {
-
-Mesh with_positions(const Mesh& rest, const Document& doc) {
-    Mesh m = rest;
-    if (doc.positions)
-        m.set_positions(*doc.positions);
-    return m;
-}
-
-JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) {
-    WeightOptions w;
-    w.weights = doc.deform.weights;
-    const Mesh mesh = with_positions(rest, doc);
-    MembraneResult r;
-    if (c.contains("center")) {
-        r = membrane_in_region(mesh, c["center"], c["radius"], w);
-    } else if (!doc.anchors.empty()) {
-        std::vector<int> ids;
-        for (const Anchor& a : doc.anchors)
-            ids.push_back(a.vertex);
-        r.fixed = ids;
-        r.positions = membrane(mesh, ids, anchor_targets(doc), w);
-    } else {
-        r = membrane_sampled(mesh, c.value("count", kDefaultMembraneSamples), c.value("seed", 1u),
-                             w);
-    }
-    JobOutput out;
-    out.kind = JobOutput::Kind::Positions;
-    out.positions = std::make_shared<MatrixXd>(r.positions);
-    Mesh moved = rest;
-    moved.set_positions(r.positions);
-    out.normals = std::make_shared<MatrixXd>(vertex_normals(moved));
-    out.fixed = r.fixed;
-    return out;
-}
-
-JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& c) {
-    const Mesh mesh = with_positions(rest, doc);
-    const std::string method = c["method"];
-    int v1 = c.value("vertex", 0);
-    std::optional<int> v2;
-    if (c.contains("edge")) {
-        v1 = c["edge"][0];
-        v2 = c["edge"][1].get<int>();
-    }
-    ParameterizationResult r;
-    if (method == "seed") {
-        r = seed_parameterization(mesh, v1, v2);
-    } else if (method == "harmonic") {
-        HarmonicOptions h;
-        h.cut_center = v1;
-        h.shape = boundary_shape_from_string(c.value("boundary", std::string("square")));
-        r = harmonic_parameterization(mesh, h);
-    } else {
-        LscmOptions l;
-        l.cut_center = v1;
-        r = lscm_parameterization(mesh, l);
-    }
-    JobOutput out;
-    out.kind = JobOutput::Kind::Parameterization;
-    out.uv = std::make_shared<MatrixXd>(r.uv);
-    out.uv_faces = std::make_shared<MatrixXi>(r.faces);
-    out.distortion = std::make_shared<DistortionReport>(parameterization_distortion(mesh, r));
-    return out;
-}
-
-JobOutput field_job(const Mesh& rest, const Document& doc) {
-    const Mesh mesh = with_positions(rest, doc);
-    const FieldSettings& f = doc.field;
-    VectorXd values;
-    std::shared_ptr<const VectorXd> eigenvalues;
-    switch (f.kind) {
-        case FieldKind::None:
-            break;
-        case FieldKind::MeanCurvature:
-            values = mean_curvature(mesh);
-            break;
-        case FieldKind::NaiveCurvature:
-            values = naive_mean_curvature(mesh);
-            break;
-        case FieldKind::Function:
-            if (doc.function_values) {
-                WeightOptions w;
-                w.weights = doc.deform.weights;
-                values = f.interpolate ? interpolate_function(mesh, *doc.function_values, w)
-                                       : *doc.function_values;
-            }
-            break;
-        case FieldKind::Eigenvector: {
-            SpectralOptions s;
-            s.weights.weights = doc.deform.weights;
-            s.generalized = true;
-            s.count = std::min(mesh.num_vertices(), std::max(f.eigen_index + 1, 10));
-            const SpectralResult spectrum = laplacian_eigenpairs(mesh, s);
-            values = spectrum.vectors.col(f.eigen_index);
-            eigenvalues = std::make_shared<VectorXd>(spectrum.values);
-            break;
-        }
-        case FieldKind::Distortion:
-            if (doc.uv) {
-                const DistortionReport d = parameterization_distortion(mesh, *doc.uv);
-                values = VectorXd::Zero(mesh.num_vertices());
-                VectorXd count = VectorXd::Zero(mesh.num_vertices());
-                for (size_t i = 0; i < d.face_ids.size(); ++i) {
-                    for (int k = 0; k < 3; ++k) {
-                        const int v = mesh.faces()(d.face_ids[i], k);
-                        values[v] += d.angle_distortion[i];
-                        count[v] += 1;
-                    }
-                }
-                values = values.cwiseQuotient(count.cwiseMax(1.0));
-            }
-            break;
-    }
-    JobOutput out;
-    out.kind = JobOutput::Kind::Field;
-    if (values.size())
-        out.field = std::make_shared<VectorXd>(std::move(values));
-    out.eigenvalues = std::move(eigenvalues);
-    return out;
-}
-
-}  // namespace
-
 Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> camera)
     : rest_(std::make_shared<const Mesh>(std::move(rest))),
       initial_settings_(settings),
@@ -263,8 +122,8 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
         // If the previous state's solve is still running, start from its result, as a replay
         // (which waits for every command) would: iterative methods then agree exactly.
         const uint64_t previous = present_.solve_seq;
-        present_.solve_seq =
-            solver_.post_commit(structure_key(doc), anchor_targets(doc), initial, previous);
+        present_.solve_seq = solver_.post_commit(structure_key(doc), anchor_targets(doc),
+                                                 make_solve_values(doc.deform), initial, previous);
         last_posted_ = present_.solve_seq;
     }
     if (effects.membrane) {
@@ -316,7 +175,8 @@ void Editor::preview_move(int vertex, const Vector3d& target) {
     if (i < 0)
         return;
     doc.anchors[i].target = target;
-    preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc));
+    preview_seq_ =
+        solver_.post(structure_key(doc), anchor_targets(doc), make_solve_values(doc.deform));
 }
 
 std::vector<Editor::Entry*> Editor::pending_entries(uint64_t Entry::*member, uint64_t seq) {

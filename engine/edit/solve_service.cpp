@@ -33,20 +33,20 @@ SolveService::~SolveService() {
     worker_.join();
 }
 
-uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
+uint64_t SolveService::post(StructureKey structure_key, MatrixXd targets, SolveValues values) {
     uint64_t seq;
     {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
         cancel_stale_preparation(structure_key);
-        pending_ =
-            SolveRequest{seq, false, std::move(structure_key), std::move(targets), nullptr, 0};
+        pending_ = SolveRequest{
+            seq, false, std::move(structure_key), std::move(targets), values, nullptr, 0};
     }
     wake_.notify_one();
     return seq;
 }
 
-uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets,
+uint64_t SolveService::post_commit(StructureKey structure_key, MatrixXd targets, SolveValues values,
                                    std::shared_ptr<const MatrixXd> initial, uint64_t initial_from) {
     uint64_t seq;
     {
@@ -54,7 +54,7 @@ uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets,
         seq = next_seq_++;
         cancel_stale_preparation(structure_key);
         pending_commits_.push_back(SolveRequest{seq, true, std::move(structure_key),
-                                                std::move(targets), std::move(initial),
+                                                std::move(targets), values, std::move(initial),
                                                 initial_from});
         pending_.reset();  // a preview queued before a commit is older than it
     }
@@ -62,7 +62,7 @@ uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets,
     return seq;
 }
 
-void SolveService::cancel_stale_preparation(const std::string& structure_key) {
+void SolveService::cancel_stale_preparation(const StructureKey& structure_key) {
     // A preview's preparation is abandoned for a newer structure; a commit's never is.
     if (status_.phase == SolveStatus::Phase::Preparing && !preparing_commit_ &&
         structure_key != preparing_key_) {
@@ -175,7 +175,7 @@ void SolveService::run() {
                 last_commit_->error.empty()) {
                 initial = &last_commit_->positions;
             }
-            result->positions = it->solver->solve(request.targets, initial);
+            result->positions = it->solver->solve(request.targets, initial, request.values);
             result->energies = it->solver->last_energies();
             result->residual = it->solver->last_residual();
             result->normals = normals_ ? normals_(result->positions) : MatrixXd();

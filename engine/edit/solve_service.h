@@ -27,23 +27,10 @@
 #include <thread>
 #include <vector>
 
+#include "engine/edit/editing_methods.h"
 #include "engine/geometry/types.h"
 
 namespace lapedit {
-
-//! One prepared solver (one constraint structure): solve() maps targets to positions.
-class PreparedSolver {
-public:
-    virtual ~PreparedSolver() = default;
-    //! #V by 3 positions for #targets by 3 targets. May keep state (ARAP's warm start from
-    //! the previous solve); a non-null `initial` (#V by 3) restarts from it instead, which is
-    //! how a commit gives the same result however many previews ran before it.
-    virtual MatrixXd solve(const MatrixXd& targets, const MatrixXd* initial) = 0;
-    //! Per-iteration energies of the last solve, if the method has them (ARAP).
-    virtual std::vector<double> last_energies() const { return {}; }
-    //! A relative residual of the last solve (NaN when the method has none).
-    virtual double last_residual() const { return std::numeric_limits<double>::quiet_NaN(); }
-};
 
 //! Builds the PreparedSolver for a structure key. Runs on the worker thread. `cancelled`
 //! becomes true when a newer structure has been posted; a factory may poll it between phases
@@ -51,17 +38,18 @@ public:
 class SolverFactory {
 public:
     virtual ~SolverFactory() = default;
-    virtual std::unique_ptr<PreparedSolver> prepare(const std::string& key,
+    virtual std::unique_ptr<PreparedSolver> prepare(const StructureKey& key,
                                                     const std::atomic<bool>& cancelled) = 0;
 };
 
-//! A request: which structure (its key, e.g. the JSON of method + weights + anchor ids + ROI)
-//! and where the handles should go.
+//! A request: which structure (its key: method, weights, anchor ids, ROI), where the anchors
+//! should go and the values the solve reads (ARAP's iterations and tolerance).
 struct SolveRequest {
     uint64_t seq = 0;
     bool commit = false;
-    std::string structure_key;
-    MatrixXd targets;                         //!< #anchors by 3
+    StructureKey structure_key;
+    MatrixXd targets;  //!< #anchors by 3
+    SolveValues values;
     std::shared_ptr<const MatrixXd> initial;  //!< commits: where an iterative method starts
     //! Commits: start from the result of this earlier commit instead of `initial`, if it is the
     //! last commit solved and it succeeded (0 = use `initial`).
@@ -72,7 +60,7 @@ struct SolveRequest {
 struct SolveResult {
     uint64_t seq = 0;
     bool commit = false;
-    std::string structure_key;
+    StructureKey structure_key;
     MatrixXd positions;     //!< #V by 3
     MatrixXd normals;       //!< #V by 3, computed on the worker
     double prepare_ms = 0;  //!< 0 when the structure came from the cache
@@ -103,10 +91,10 @@ public:
 
     //! Queues a preview (replacing any queued preview) and returns its sequence number.
     //! Never blocks on work.
-    uint64_t post(std::string structure_key, MatrixXd targets);
+    uint64_t post(StructureKey structure_key, MatrixXd targets, SolveValues values = {});
 
     //! Queues a commit: never dropped, solved in order. Returns its sequence number.
-    uint64_t post_commit(std::string structure_key, MatrixXd targets,
+    uint64_t post_commit(StructureKey structure_key, MatrixXd targets, SolveValues values = {},
                          std::shared_ptr<const MatrixXd> initial = nullptr,
                          uint64_t initial_from = 0);
 
@@ -126,10 +114,10 @@ public:
 
 private:
     void run();
-    void cancel_stale_preparation(const std::string& structure_key);  // mutex_ held
+    void cancel_stale_preparation(const StructureKey& structure_key);  // mutex_ held
 
     struct CacheEntry {
-        std::string key;
+        StructureKey key;
         std::unique_ptr<PreparedSolver> solver;
     };
 
@@ -147,7 +135,7 @@ private:
     std::vector<std::shared_ptr<const SolveResult>> finished_commits_;
     std::shared_ptr<const SolveResult> latest_;
     SolveStatus status_;
-    std::string preparing_key_;  // the structure being prepared, for post()'s staleness test
+    StructureKey preparing_key_;  // the structure being prepared, for post()'s staleness test
     bool preparing_commit_ = false;
     uint64_t next_seq_ = 1;
     int prepare_count_ = 0;

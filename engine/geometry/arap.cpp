@@ -1,6 +1,7 @@
 #include "engine/geometry/arap.h"
 
 #include <chrono>
+#include <cmath>
 #include <string>
 #include <thread>
 
@@ -11,6 +12,18 @@
 
 namespace lapedit {
 namespace {
+
+void check_iterations(int iterations, double tolerance, const char* who) {
+    if (iterations < 1 || iterations > kArapMaxIterations) {
+        throw InvalidInputException(std::string(who) + ": iterations must be in [1, " +
+                                    std::to_string(kArapMaxIterations) + "], got " +
+                                    std::to_string(iterations));
+    }
+    if (!(tolerance >= 0) || !std::isfinite(tolerance)) {
+        throw InvalidInputException(std::string(who) + ": tolerance must be >= 0 and finite, got " +
+                                    std::to_string(tolerance));
+    }
+}
 
 int rotation_count(const DeformationPatch& patch) {
     return patch.whole_mesh ? patch.size() : patch.layer_end[1];
@@ -100,10 +113,7 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
         throw InvalidInputException(std::string(who) + ": threads must be 1 or 2, got " +
                                     std::to_string(options.threads));
     }
-    if (options.iterations < 1) {
-        throw InvalidInputException(std::string(who) + ": iterations must be at least 1, got " +
-                                    std::to_string(options.iterations));
-    }
+    check_iterations(options.iterations, options.tolerance, who);
     ArapData next;
     next.options = options;
     next.handles = handles;
@@ -184,15 +194,12 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     data = std::move(next);
 }
 
-ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, double tolerance) {
     constexpr const char* who = "arap_solve";
     if (data.patch.layer_end.empty())
         throw InvalidInputException(std::string(who) + ": arap_precompute was not run");
     check_deformation_targets(targets, data.handles.size(), who);
-    if (iterations < 1) {
-        throw InvalidInputException(std::string(who) + ": iterations must be at least 1, got " +
-                                    std::to_string(iterations));
-    }
+    check_iterations(iterations, tolerance, who);
     if (data.guess.rows() != data.rest.rows() || data.guess.cols() != 3 ||
         !data.guess.allFinite()) {
         throw InvalidInputException(std::string(who) + ": the initial guess must be " +
@@ -221,8 +228,7 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
     auto rhs = [&](int b, int e) { return build_rhs(data, b, e); };
     ArapResult result;
     result.initial_energy = for_two_halves(nrot, parallel, local);
-    result.energy.reserve(iterations);
-    result.iteration_seconds.reserve(iterations);
+    double previous = result.initial_energy;
     for (int it = 0; it < iterations; ++it) {
         const auto start = Clock::now();
         if (has_unknowns) {
@@ -234,6 +240,11 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
         result.energy.push_back(for_two_halves(nrot, parallel, local));
         result.iteration_seconds.push_back(
             std::chrono::duration<double>(Clock::now() - start).count());
+        // Converged: the energy no longer falls by a relative `tolerance` (also when it is 0).
+        const double energy = result.energy.back();
+        if (tolerance > 0 && previous - energy <= tolerance * previous)
+            break;
+        previous = energy;
     }
 
     // Only the ROI's free vertices change, so everything else stays bit for bit.
@@ -247,7 +258,7 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
 }
 
 ArapResult arap_solve(ArapData& data, const MatrixXd& targets) {
-    return arap_solve(data, targets, data.options.iterations);
+    return arap_solve(data, targets, data.options.iterations, data.options.tolerance);
 }
 
 ArapResult arap_deform(const Mesh& rest, const std::vector<int>& handles,
@@ -255,7 +266,7 @@ ArapResult arap_deform(const Mesh& rest, const std::vector<int>& handles,
                        const ArapOptions& options) {
     ArapData data;
     arap_precompute(rest, handles, roi, options, data);
-    return arap_solve(data, targets, options.iterations);
+    return arap_solve(data, targets, options.iterations, options.tolerance);
 }
 
 }  // namespace lapedit

@@ -37,11 +37,18 @@
 
 namespace lapedit {
 
+//! The most iterations one solve runs (a bound on its time: ~10⁴ back-substitutions).
+inline constexpr int kArapMaxIterations = 10000;
+
 struct ArapOptions {
     //! Cotangent, clamped at 0: the monotone-energy guarantee needs w ≥ 0 (see the file comment).
     WeightOptions weights{Weights::Cotangent, true, 0.0};
-    //! Iterations of the solve without an explicit count (`lap -iterations k`).
+    //! Iterations of the solve without an explicit count (`lap -iterations k`), at most
+    //! kArapMaxIterations.
     int iterations = 10;
+    //! Stop early once an iteration lowers the energy by no more than `tolerance` times the
+    //! energy before it: E_{k-1} − E_k <= tolerance · E_{k-1}. 0 runs every iteration.
+    double tolerance = 0;
     //! Threads of the local step and the right-hand side: 1, or 2 (two halves of the ROI on two
     //! threads; the result is bitwise the same). Serial by default: on the 2-core build machine,
     //! shared with other jobs, two threads made an iteration slower in every run (icosphere(5):
@@ -82,31 +89,35 @@ struct ArapResult {
     MatrixXd positions;  //!< #V by 3
     //! E of the initial guess (handles moved onto their targets) with its best rotations.
     double initial_energy = 0;
-    //! #iterations: E(V′_k, R(V′_k)) after iteration k, the rotations the best for V′_k, so this
-    //! is the ARAP energy of the positions returned so far. Non-increasing for w ≥ 0.
+    //! One per iteration run: E(V′_k, R(V′_k)) after iteration k, the rotations the best for V′_k,
+    //! so this is the ARAP energy of the positions returned so far. Non-increasing for w ≥ 0.
     std::vector<double> energy;
-    std::vector<double> iteration_seconds;  //!< #iterations wall time of each iteration
+    std::vector<double> iteration_seconds;  //!< wall time of each iteration run
 };
 
 //! Builds and factors the ARAP problem of one constraint structure (see deformation_patch.h):
 //! `handles` #h ids, `roi` empty = whole mesh. Sets data.guess to the rest positions.
 //! \throw InvalidInputException for bad ids, a handle outside the ROI, a component without a
-//! fixed vertex, or bad options (threads not 1 or 2, iterations < 1); SolverException if the
+//! fixed vertex, or bad options (threads not 1 or 2, iterations outside
+//! [1, kArapMaxIterations], a negative tolerance); SolverException if the
 //! factorization fails (e.g. a free vertex whose clamped weights are all zero). `data` is left
 //! as it was on failure.
 void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,
                      const ArapOptions& options, ArapData& data);
 
-//! `iterations` local/global iterations from data.guess with the handles at `targets` (#h by
+//! Up to `iterations` local/global iterations (stopping early by `tolerance`, see ArapOptions)
+//! from data.guess with the handles at `targets` (#h by
 //! 3, in the order of `handles`); data.guess becomes the result. Per iteration: the rotations,
 //! the right-hand side and one back-substitution; no factorization, no matrix assembly.
 //! Handles land exactly on their targets; vertices outside the ROI keep their rest positions
 //! bit for bit.
 //! \throw InvalidInputException if the targets have the wrong shape or a non-finite entry,
-//! iterations < 1, or data.guess is not #V by 3 and finite. `data.guess` is unchanged then.
-ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations);
+//! iterations outside [1, kArapMaxIterations], a negative or non-finite tolerance, or
+//! data.guess is not #V by 3 and finite. `data.guess` is unchanged then.
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations,
+                      double tolerance = 0);
 
-//! As above with data.options.iterations.
+//! As above with data.options.iterations and data.options.tolerance.
 ArapResult arap_solve(ArapData& data, const MatrixXd& targets);
 
 //! One-shot precompute + solve from the rest pose (tests, batch runs).

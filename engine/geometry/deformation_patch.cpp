@@ -4,6 +4,7 @@
 #include <numeric>
 #include <string>
 
+#include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/laplacian_editing.h"
 
@@ -13,12 +14,7 @@ DeformationPatch make_deformation_patch(const Mesh& mesh, const std::vector<int>
                                         const std::vector<int>& roi, int rings, const char* who) {
     const int n = mesh.num_vertices();
     check_vertex_ids(mesh, handles, who);
-    std::vector<int> sorted = handles;
-    std::sort(sorted.begin(), sorted.end());
-    if (const auto dup = std::adjacent_find(sorted.begin(), sorted.end()); dup != sorted.end()) {
-        throw InvalidInputException(std::string(who) + ": vertex " + std::to_string(*dup) +
-                                    " is given twice as a handle");
-    }
+    check_distinct_ids(handles, who, "given as a handle");
     for (const int v : roi) {
         if (v < 0 || v >= n) {
             throw InvalidInputException(std::string(who) + ": region-of-interest vertex " +

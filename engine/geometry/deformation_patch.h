@@ -3,7 +3,7 @@
 //! \file What the bi-Laplacian and ARAP deformations have in common, so `lap` and the editor
 //! can treat them alike: the constraint structure, and the region a method solves over (the
 //! region of interest plus the rings of fixed vertices around it). The method names
-//! (DeformationMethod) live with the editor's settings, engine/edit/editor_state.h.
+//! (DeformationMethod) live with the editor's settings, engine/edit/document.h.
 //!
 //! Every method takes the same constraint structure:
 //! - `handles`  #h constrained vertex ids; each solve gives one target per handle, in this order.

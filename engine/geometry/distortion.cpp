@@ -153,4 +153,17 @@ DistortionReport parameterization_distortion(const Mesh& mesh,
     return parameterization_distortion(mesh, result.uv, result.face_ids);
 }
 
+VectorXd vertex_angle_distortion(const Mesh& mesh, const DistortionReport& report) {
+    VectorXd sum = VectorXd::Zero(mesh.num_vertices());
+    VectorXd count = VectorXd::Zero(mesh.num_vertices());
+    for (size_t i = 0; i < report.face_ids.size(); ++i) {
+        for (int k = 0; k < 3; ++k) {
+            const int v = mesh.faces()(report.face_ids[i], k);
+            sum[v] += report.angle_distortion[static_cast<Eigen::Index>(i)];
+            count[v] += 1;
+        }
+    }
+    return sum.cwiseQuotient(count.cwiseMax(1.0));
+}
+
 }  // namespace lapedit

@@ -56,4 +56,8 @@ DistortionReport parameterization_distortion(const Mesh& mesh, const MatrixXd& u
 DistortionReport parameterization_distortion(const Mesh& mesh,
                                              const ParameterizationResult& result);
 
+//! Per-vertex angle distortion (#V): the mean of report.angle_distortion over the considered
+//! faces around each vertex, 0 at a vertex on none of them (the editor's distortion field).
+VectorXd vertex_angle_distortion(const Mesh& mesh, const DistortionReport& report);
+
 }  // namespace lapedit

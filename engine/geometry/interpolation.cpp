@@ -5,6 +5,7 @@
 #include <map>
 #include <string>
 
+#include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -14,22 +15,14 @@ namespace {
 // without any known one in reach has no value to average towards ((D − W)_uu is singular there).
 void require_known_per_component(const Mesh& mesh, const std::vector<char>& is_known,
                                  const std::string& who) {
-    const Topology& t = mesh.topology();
-    std::vector<char> reached(t.num_components, 0);
+    std::vector<int> known;
     for (int v = 0; v < mesh.num_vertices(); ++v) {
         if (is_known[v])
-            reached[t.component[v]] = 1;
+            known.push_back(v);
     }
-    for (int c = 0; c < t.num_components; ++c) {
-        if (reached[c])
-            continue;
-        const int example = static_cast<int>(std::find(t.component.begin(), t.component.end(), c) -
-                                             t.component.begin());
-        const auto size = std::count(t.component.begin(), t.component.end(), c);
-        throw InvalidInputException(who + ": connected component " + std::to_string(c) + " (" +
-                                    std::to_string(size) + " vertices, e.g. vertex " +
-                                    std::to_string(example) +
-                                    ") has unknown values but no known value to interpolate from");
+    if (const std::optional<int> c = component_without(mesh, known, true)) {
+        throw InvalidInputException(who + ": " + describe_component(mesh, *c) +
+                                    " has unknown values but no known value to interpolate from");
     }
 }
 

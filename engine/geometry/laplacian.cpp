@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/weights_names.h"
 
 namespace lapedit {
 namespace {
@@ -136,14 +137,18 @@ SparseMatrix assemble(const Mesh& mesh, const WeightOptions& options, Form form,
 
 }  // namespace
 
+const NameTable<Weights>& weights_names() {
+    static const NameTable<Weights> table = {{Weights::Uniform, "uniform"},
+                                             {Weights::Cotangent, "cotangent"}};
+    return table;
+}
+
 const char* to_string(Weights weights) {
-    switch (weights) {
-        case Weights::Uniform:
-            return "uniform";
-        case Weights::Cotangent:
-            return "cotangent";
-    }
-    return "unknown";
+    return name_in(weights_names(), weights);
+}
+
+Weights weights_from_string(const std::string& text) {
+    return parse_name(weights_names(), text, __func__, "weights");
 }
 
 SparseMatrix weight_matrix(const Mesh& mesh, const WeightOptions& options) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -11,13 +12,7 @@ namespace {
 
 void validate_anchors(const Mesh& mesh, const std::vector<int>& anchors, const char* who) {
     check_vertex_ids(mesh, anchors, who);
-    std::vector<int> sorted = anchors;
-    std::sort(sorted.begin(), sorted.end());
-    const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
-    if (dup != sorted.end()) {
-        throw InvalidInputException(std::string(who) + ": vertex " + std::to_string(*dup) +
-                                    " is anchored twice");
-    }
+    check_distinct_ids(anchors, who, "anchored");
     if (anchors.empty()) {
         throw InvalidInputException(std::string(who) +
                                     ": at least one anchor is needed to fix the translation");
@@ -36,27 +31,29 @@ void validate_targets(const MatrixXd& T, size_t count, const char* who) {
     }
 }
 
+// Vertices without faces have no Laplacian row: the unanchored ones are pinned at their rest
+// positions; an anchored one is held by its anchor alone (so it goes to its target, and a hard
+// constraint does not fix it twice).
+std::vector<int> unanchored_isolated(const Mesh& mesh, const std::vector<int>& anchors) {
+    std::vector<int> sorted = anchors;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<int> out;
+    for (const int v : mesh.topology().isolated_vertices) {
+        if (!std::binary_search(sorted.begin(), sorted.end(), v))
+            out.push_back(v);
+    }
+    return out;
+}
+
 }  // namespace
 
 void require_anchor_per_component(const Mesh& mesh, const std::vector<int>& vertices,
                                   const char* who) {
-    const Topology& t = mesh.topology();
-    std::vector<char> anchored(t.num_components, 0), has_face(t.num_components, 0);
-    for (const int v : vertices)
-        anchored[t.component[v]] = 1;
-    for (int f = 0; f < mesh.num_faces(); ++f)
-        has_face[t.component[mesh.faces()(f, 0)]] = 1;
-    for (int c = 0; c < t.num_components; ++c) {
-        if (anchored[c] || !has_face[c])
-            continue;
-        const int example = static_cast<int>(std::find(t.component.begin(), t.component.end(), c) -
-                                             t.component.begin());
-        const auto size = std::count(t.component.begin(), t.component.end(), c);
-        throw InvalidInputException(
-            std::string(who) + ": connected component " + std::to_string(c) + " (" +
-            std::to_string(size) + " vertices, e.g. vertex " + std::to_string(example) +
-            ") has no anchor; the mesh has " + std::to_string(t.num_components) +
-            " components and each needs at least one");
+    if (const std::optional<int> c = component_without(mesh, vertices)) {
+        throw InvalidInputException(std::string(who) + ": " + describe_component(mesh, *c) +
+                                    " has no anchor; the mesh has " +
+                                    std::to_string(mesh.topology().num_components) +
+                                    " components and each needs at least one");
     }
 }
 
@@ -74,7 +71,7 @@ void least_squares_editing_precompute(const Mesh& rest, const std::vector<int>& 
     next.anchors = anchors;
     next.options = options;
     next.rest = rest.positions();
-    next.isolated = rest.topology().isolated_vertices;
+    next.isolated = unanchored_isolated(rest, anchors);
     next.solver = Factorization(options.backend);
     next.L = normalized_laplacian(rest, options.weights);
     const SparseMatrix Lt = next.L.transpose();
@@ -124,7 +121,7 @@ void hard_editing_precompute(const Mesh& rest, const std::vector<int>& anchors,
     HardEditingData next;
     next.anchors = anchors;
     next.rest = rest.positions();
-    next.isolated = rest.topology().isolated_vertices;
+    next.isolated = unanchored_isolated(rest, anchors);
     const SparseMatrix L = normalized_laplacian(rest, options.weights);
     const SparseMatrix Lt = L.transpose();
     next.Lt_delta = Lt * (L * next.rest);

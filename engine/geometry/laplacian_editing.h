@@ -9,7 +9,8 @@
 //! solve the anchors are set exactly to their targets (the seed's step 4, optional).
 //! Hard constraints: minimize ‖L V′ − δ‖² with V′_a = t_a exactly (anchors eliminated).
 //!
-//! Vertices referenced by no face have no Laplacian row; they keep their rest positions.
+//! Vertices referenced by no face have no Laplacian row; they keep their rest positions, unless
+//! anchored: then they go to their targets.
 //! Each connected component needs at least one anchor, or the system is singular: precompute
 //! says which component has none.
 

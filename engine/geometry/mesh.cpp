@@ -5,6 +5,7 @@
 #include <numeric>
 #include <string>
 
+#include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -273,6 +274,39 @@ void check_vertex_ids(const Mesh& mesh, std::span<const int> ids, const char* wh
                                         std::to_string(mesh.num_vertices() - 1) + ")");
         }
     }
+}
+
+void check_distinct_ids(std::span<const int> ids, const char* who, const char* what) {
+    std::vector<int> sorted(ids.begin(), ids.end());
+    std::sort(sorted.begin(), sorted.end());
+    const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+    if (dup != sorted.end()) {
+        throw InvalidInputException(std::string(who) + ": vertex " + std::to_string(*dup) + " is " +
+                                    what + " twice");
+    }
+}
+
+std::optional<int> component_without(const Mesh& mesh, std::span<const int> fixed,
+                                     bool isolated_too) {
+    const Topology& t = mesh.topology();
+    std::vector<char> held(t.num_components, 0), counts(t.num_components, isolated_too ? 1 : 0);
+    for (const int v : fixed)
+        held[t.component[v]] = 1;
+    for (int f = 0; f < mesh.num_faces(); ++f)
+        counts[t.component[mesh.faces()(f, 0)]] = 1;
+    for (int c = 0; c < t.num_components; ++c) {
+        if (counts[c] && !held[c])
+            return c;
+    }
+    return std::nullopt;
+}
+
+std::string describe_component(const Mesh& mesh, int c) {
+    const Topology& t = mesh.topology();
+    const auto example = std::find(t.component.begin(), t.component.end(), c) - t.component.begin();
+    const auto size = std::count(t.component.begin(), t.component.end(), c);
+    return "connected component " + std::to_string(c) + " (" + std::to_string(size) +
+           " vertices, e.g. vertex " + std::to_string(example) + ")";
 }
 
 }  // namespace lapedit

@@ -4,6 +4,11 @@
 //! min_quad_with_fixed): the hard-constraint machinery behind membranes, function
 //! interpolation, parameterization, bi-Laplacian and ARAP. Q is #n by #n symmetric positive
 //! definite on the unknown rows; the unknown block is factored once in precompute.
+//!
+//! Sign convention: the linear term is *subtracted* here (− xᵀb, so the minimizer solves Q x = b
+//! on the unknowns), whereas libigl's igl::min_quad_with_fixed minimizes ½ xᵀAx + xᵀB (its B
+//! enters with a plus, so it solves A x = −B). Passing libigl's B means passing −B here. The
+//! callers' right-hand sides (Lᵀδ, ARAP's b, ...) are the b of "Q x = b" as the papers write it.
 
 #include <vector>
 

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <string>
 
+#include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/min_quad_with_fixed.h"
@@ -16,61 +17,53 @@ namespace lapedit {
 // ---------------------------------------------------------------------------------------------
 // Names
 
+const NameTable<ParameterizationMethod>& parameterization_method_names() {
+    // "seed" was the square cut's name before the write-ups and the random seed took the word.
+    static const NameTable<ParameterizationMethod> table = {
+        {ParameterizationMethod::SquareCut, "square_cut"},
+        {ParameterizationMethod::Harmonic, "harmonic"},
+        {ParameterizationMethod::Lscm, "lscm"},
+        {ParameterizationMethod::SquareCut, "seed"},
+    };
+    return table;
+}
+
+const NameTable<BoundaryShape>& boundary_shape_names() {
+    static const NameTable<BoundaryShape> table = {{BoundaryShape::Square, "square"},
+                                                   {BoundaryShape::Circle, "circle"}};
+    return table;
+}
+
+const NameTable<BoundarySource>& boundary_source_names() {
+    static const NameTable<BoundarySource> table = {
+        {BoundarySource::Auto, "auto"},
+        {BoundarySource::MeshBoundary, "mesh_boundary"},
+        {BoundarySource::GeodesicDisk, "geodesic_disk"}};
+    return table;
+}
+
 const char* to_string(ParameterizationMethod method) {
-    switch (method) {
-        case ParameterizationMethod::Seed:
-            return "seed";
-        case ParameterizationMethod::Harmonic:
-            return "harmonic";
-        case ParameterizationMethod::Lscm:
-            return "lscm";
-    }
-    return "unknown";
+    return name_in(parameterization_method_names(), method);
 }
 
 const char* to_string(BoundaryShape shape) {
-    return shape == BoundaryShape::Square ? "square" : "circle";
+    return name_in(boundary_shape_names(), shape);
 }
 
 const char* to_string(BoundarySource source) {
-    switch (source) {
-        case BoundarySource::Auto:
-            return "auto";
-        case BoundarySource::MeshBoundary:
-            return "mesh_boundary";
-        case BoundarySource::GeodesicDisk:
-            return "geodesic_disk";
-    }
-    return "unknown";
+    return name_in(boundary_source_names(), source);
 }
 
 ParameterizationMethod parameterization_method_from_string(const std::string& text) {
-    for (const auto m : {ParameterizationMethod::Seed, ParameterizationMethod::Harmonic,
-                         ParameterizationMethod::Lscm}) {
-        if (text == to_string(m))
-            return m;
-    }
-    throw InvalidInputException("parameterization_method_from_string: unknown method '" + text +
-                                "' (expected seed, harmonic or lscm)");
+    return parse_name(parameterization_method_names(), text, __func__, "parameterization method");
 }
 
 BoundaryShape boundary_shape_from_string(const std::string& text) {
-    if (text == "square")
-        return BoundaryShape::Square;
-    if (text == "circle")
-        return BoundaryShape::Circle;
-    throw InvalidInputException("boundary_shape_from_string: unknown boundary shape '" + text +
-                                "' (expected square or circle)");
+    return parse_name(boundary_shape_names(), text, __func__, "boundary shape");
 }
 
 BoundarySource boundary_source_from_string(const std::string& text) {
-    for (const auto s :
-         {BoundarySource::Auto, BoundarySource::MeshBoundary, BoundarySource::GeodesicDisk}) {
-        if (text == to_string(s))
-            return s;
-    }
-    throw InvalidInputException("boundary_source_from_string: unknown boundary source '" + text +
-                                "' (expected auto, mesh_boundary or geodesic_disk)");
+    return parse_name(boundary_source_names(), text, __func__, "boundary source");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -127,20 +120,10 @@ void require_single_component(const Mesh& mesh, const char* who) {
 
 void require_pinned_per_component(const Mesh& mesh, const std::vector<int>& pinned,
                                   const char* who) {
-    const Topology& t = mesh.topology();
-    std::vector<char> has_pin(t.num_components, 0);
-    for (const int v : pinned)
-        has_pin[t.component[v]] = 1;
-    for (int f = 0; f < mesh.num_faces(); ++f) {
-        const int v = mesh.faces()(f, 0);
-        const int c = t.component[v];
-        if (has_pin[c])
-            continue;
-        const auto size = std::count(t.component.begin(), t.component.end(), c);
+    if (const std::optional<int> c = component_without(mesh, pinned)) {
         throw TopologyException(
-            std::string(who) + ": connected component " + std::to_string(c) + " (" +
-            std::to_string(size) + " vertices, e.g. vertex " + std::to_string(v) +
-            ") holds no pinned vertex, so its uv would be unconstrained; the mesh has " +
+            std::string(who) + ": " + describe_component(mesh, *c) +
+            " holds no pinned vertex, so its uv would be unconstrained; the mesh has " +
             std::to_string(face_component_examples(mesh).size()) +
             " components with faces: parameterize each component on its own");
     }

@@ -1,11 +1,11 @@
 #pragma once
 
-//! \file 2D parameterizations of a triangle mesh: the first seed document's square cut (umbrella
+//! \file 2D parameterizations of a triangle mesh: the first write-up's square cut (umbrella
 //! weights, four vertices pinned to the unit square), harmonic maps (Tutte / cotangent) onto a
 //! square or a circle, and least-squares conformal maps (Lévy et al. 2002).
 //!
 //! Every method maps a disk-like set of faces: the mesh minus a cut. The cut is
-//! - seed: the two faces on one edge (v1, v2); the quad (v4, v2, v3, v1) goes to the square;
+//! - square cut: the two faces on one edge (v1, v2); the quad (v4, v2, v3, v1) goes to the square;
 //! - harmonic / LSCM on a mesh with a boundary: nothing; the longest boundary loop is the
 //!   boundary (other loops, holes, stay free);
 //! - harmonic / LSCM on a closed mesh: a geodesic disk around a vertex. A closed genus-0
@@ -25,13 +25,15 @@
 #include <string>
 #include <vector>
 
+#include "engine/geometry/enum_names.h"
 #include "engine/geometry/factorization.h"
 #include "engine/geometry/laplacian.h"
 
 namespace lapedit {
 
-//! The methods behind `lap -param_method seed|harmonic|lscm`.
-enum class ParameterizationMethod { Seed, Harmonic, Lscm };
+//! The methods behind `lap -param_method square_cut|harmonic|lscm` (the first write-up's square
+//! cut was called "seed"; that spelling is still accepted).
+enum class ParameterizationMethod { SquareCut, Harmonic, Lscm };
 //! Where a harmonic map puts the boundary loop (`-param_boundary square|circle`).
 enum class BoundaryShape { Square, Circle };
 //! Which loop is the boundary of a harmonic map or LSCM.
@@ -41,7 +43,11 @@ enum class BoundarySource {
     GeodesicDisk,  //!< cut a geodesic disk around a vertex and use its rim
 };
 
-//! "seed" / "harmonic" / "lscm", "square" / "circle", "auto" / "mesh_boundary" / "geodesic_disk".
+//! The name tables (enum_names.h): "square_cut" (old spelling "seed") / "harmonic" / "lscm",
+//! "square" / "circle", "auto" / "mesh_boundary" / "geodesic_disk".
+const NameTable<ParameterizationMethod>& parameterization_method_names();
+const NameTable<BoundaryShape>& boundary_shape_names();
+const NameTable<BoundarySource>& boundary_source_names();
 const char* to_string(ParameterizationMethod method);
 const char* to_string(BoundaryShape shape);
 const char* to_string(BoundarySource source);
@@ -51,23 +57,23 @@ ParameterizationMethod parameterization_method_from_string(const std::string& te
 BoundaryShape boundary_shape_from_string(const std::string& text);
 BoundarySource boundary_source_from_string(const std::string& text);
 
-//! The seed's cut: edge (v1, v2) and the third vertices of its two faces.
+//! The square cut of the first write-up: edge (v1, v2) and the third vertices of its two faces.
 //! With faces counter-clockwise seen from outside, the face in which v1→v2 appears in its own
 //! order has its third vertex on the left of v1→v2: v1, v2, v3 is the counter-clockwise turn.
 //! The other face holds v2→v1; its third vertex v4 makes the clockwise turn.
-struct SeedCut {
+struct SquareCut {
     int v1 = -1, v2 = -1, v3 = -1, v4 = -1;
     //! Face ids: [0] holds v1→v2 (gives v3), [1] holds v2→v1 (gives v4).
     std::array<int, 2> removed_faces{-1, -1};
 };
 
-//! Finds the seed's cut at vertex v1. Without v2, v2 is the lowest-id neighbour of v1 across an
+//! Finds the square cut at vertex v1. Without v2, v2 is the lowest-id neighbour of v1 across an
 //! interior edge (two faces), so the choice is deterministic.
 //! \throw InvalidInputException if v1 or v2 is out of range, v1 == v2, or (v1, v2) is not an
 //! edge; TopologyException if the edge is on the boundary (one face), non-manifold (more than
 //! two faces), its two faces are inconsistently oriented or share their third vertex, or v1 has
 //! no interior edge at all.
-SeedCut seed_square_cut(const Mesh& mesh, int v1, std::optional<int> v2 = std::nullopt);
+SquareCut find_square_cut(const Mesh& mesh, int v1, std::optional<int> v2 = std::nullopt);
 
 //! A geodesic disk cut out of a closed mesh.
 struct DiskCut {
@@ -111,19 +117,19 @@ MatrixXd map_boundary_to_circle(const Mesh& mesh, const std::vector<int>& loop);
 
 //! A parameterization: uv for every vertex plus what was mapped.
 struct ParameterizationResult {
-    ParameterizationMethod method = ParameterizationMethod::Seed;
+    ParameterizationMethod method = ParameterizationMethod::SquareCut;
     MatrixXd uv;                     //!< #V by 2
     std::vector<int> face_ids;       //!< ascending ids of the faces that were parameterized
     MatrixXi faces;                  //!< #face_ids by 3, those faces' rows of mesh.faces()
     std::vector<int> removed_faces;  //!< ascending ids of the cut faces (not in face_ids)
     std::vector<int> boundary;       //!< the loop that carries the boundary condition, in
-                                     //!< order (seed: v1, v3, v2, v4 — the quad's rim)
+                                     //!< order (square cut: v1, v3, v2, v4 — the quad's rim)
     std::vector<int> pinned;         //!< vertices whose uv was prescribed, in that order
-    std::optional<SeedCut> seed_cut;
+    std::optional<SquareCut> square_cut;
     std::optional<DiskCut> disk_cut;
 };
 
-//! The first seed document's parameterization. With the cut of seed_square_cut(mesh, v1, v2),
+//! The first write-up's parameterization. With the cut of find_square_cut(mesh, v1, v2),
 //! the two faces on edge (v1, v2) are removed and (v4, v2, v3, v1) are pinned at
 //! (0,0), (0,1), (1,1), (1,0); every other vertex is the average of its neighbours (umbrella
 //! weights, zero deltas). Positive weights keep each vertex in the convex hull of its
@@ -139,11 +145,11 @@ struct ParameterizationResult {
 //! positive definite system for Cholesky.
 //! Works on any connected mesh (e.g. a torus, with more distortion and no guarantee against
 //! flips); faces of other components would be unconstrained.
-//! \throw as seed_square_cut; TopologyException if the mesh without the two faces has a
+//! \throw as find_square_cut; TopologyException if the mesh without the two faces has a
 //! component without a pinned vertex (the message names it).
-ParameterizationResult seed_parameterization(const Mesh& mesh, int v1,
-                                             std::optional<int> v2 = std::nullopt,
-                                             SolverBackend backend = default_solver_backend());
+ParameterizationResult square_cut_parameterization(
+    const Mesh& mesh, int v1, std::optional<int> v2 = std::nullopt,
+    SolverBackend backend = default_solver_backend());
 
 struct HarmonicOptions {
     //! Cotangent: discrete harmonic map (linear precision: a planar mesh with its boundary

@@ -127,7 +127,7 @@ Rgb evaluate(Colormap map, double t) {
             return coolwarm(t);
         case Colormap::Reds:
             return {t, 0.0, 0.0};
-        case Colormap::Rainbow:
+        case Colormap::ThreeChannel:
             return rainbow(t);
     }
     return {t, t, t};
@@ -150,7 +150,7 @@ const ColormapTable& colormap_table(Colormap map) {
     // Immutable tables computed on first use (constant data, not mutable global state).
     static const ColormapTable tables[] = {
         make_table(Colormap::Viridis), make_table(Colormap::Coolwarm), make_table(Colormap::Reds),
-        make_table(Colormap::Rainbow)};
+        make_table(Colormap::ThreeChannel)};
     return tables[static_cast<int>(map)];
 }
 
@@ -159,25 +159,20 @@ std::array<float, 3> colormap_color(Colormap map, double t) {
     return {float(c[0]), float(c[1]), float(c[2])};
 }
 
+const NameTable<Colormap>& colormap_names() {
+    static const NameTable<Colormap> table = {{Colormap::Viridis, "viridis"},
+                                              {Colormap::Coolwarm, "coolwarm"},
+                                              {Colormap::Reds, "reds"},
+                                              {Colormap::ThreeChannel, "three_channel"}};
+    return table;
+}
+
 std::string_view colormap_name(Colormap map) {
-    switch (map) {
-        case Colormap::Viridis:
-            return "viridis";
-        case Colormap::Coolwarm:
-            return "coolwarm";
-        case Colormap::Reds:
-            return "reds";
-        case Colormap::Rainbow:
-            return "rainbow";
-    }
-    return "viridis";
+    return name_in(colormap_names(), map);
 }
 
 std::optional<Colormap> colormap_from_name(std::string_view name) {
-    for (Colormap map : {Colormap::Viridis, Colormap::Coolwarm, Colormap::Reds, Colormap::Rainbow})
-        if (colormap_name(map) == name)
-            return map;
-    return std::nullopt;
+    return find_name(colormap_names(), name);
 }
 
 }  // namespace lapedit

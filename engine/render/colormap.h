@@ -8,6 +8,8 @@
 #include <optional>
 #include <string_view>
 
+#include "engine/geometry/enum_names.h"
+
 namespace lapedit {
 
 enum class Colormap {
@@ -18,7 +20,7 @@ enum class Colormap {
     //! The first seed's `-drawReds`: black -> red, "easier to tell the absolute value".
     Reds,
     //! The first seed's default three-channel map: red (low) -> green -> blue (high).
-    Rainbow,
+    ThreeChannel,
 };
 
 //! Number of entries of a table (the 1D texture width).
@@ -32,7 +34,9 @@ const ColormapTable& colormap_table(Colormap map);
 //! Colour of t in [0, 1] (clamped) as linear-interpolated sRGB components in [0, 1].
 std::array<float, 3> colormap_color(Colormap map, double t);
 
-//! "viridis", "coolwarm", "reds", "rainbow".
+//! The name table (enum_names.h), in the order the Fields panel lists them: "viridis",
+//! "coolwarm", "reds", "three_channel" (sessions and the panels use these names).
+const NameTable<Colormap>& colormap_names();
 std::string_view colormap_name(Colormap map);
 //! The inverse of colormap_name; nullopt for an unknown name.
 std::optional<Colormap> colormap_from_name(std::string_view name);

@@ -59,7 +59,7 @@ struct Renderer::Impl {
 
     Impl() {
         for (Colormap map :
-             {Colormap::Viridis, Colormap::Coolwarm, Colormap::Reds, Colormap::Rainbow}) {
+             {Colormap::Viridis, Colormap::Coolwarm, Colormap::Reds, Colormap::ThreeChannel}) {
             GLuint& tex = colormaps[static_cast<int>(map)];
             glGenTextures(1, &tex);
             glBindTexture(GL_TEXTURE_1D, tex);

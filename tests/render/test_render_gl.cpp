@@ -199,7 +199,7 @@ TEST_F(RenderGl, golden_rainbow_and_reds) {
     Camera camera = fitted(mesh, kW, kH / 2);
     camera.zoom(1.6);
     camera.pan(0, -22);  // above the legend
-    view.colormap = Colormap::Rainbow;
+    view.colormap = Colormap::ThreeChannel;
     const Image top = renderer_->render_image(view, camera, kW, kH / 2);
     view.colormap = Colormap::Reds;
     const Image bottom = renderer_->render_image(view, camera, kW, kH / 2);
@@ -545,7 +545,7 @@ TEST_F(RenderGl, legend_shows_the_colormap_ends_and_the_range) {
     renderer_->set_scalar_field(mesh.positions().col(1));
     ViewState view;
     view.color_source = SurfaceColor::ScalarField;
-    view.colormap = Colormap::Rainbow;
+    view.colormap = Colormap::ThreeChannel;
     view.field_min = -2.0;
     view.field_max = 5.0;
     Camera camera = fitted(mesh);

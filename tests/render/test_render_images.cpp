@@ -112,9 +112,9 @@ TEST(Colormap, end_colours) {
     // The seed's maps: black -> red; red (low) -> green -> blue (high).
     EXPECT_EQ(rgb(Colormap::Reds, 0), (std::array<int, 3>{0, 0, 0}));
     EXPECT_EQ(rgb(Colormap::Reds, last), (std::array<int, 3>{255, 0, 0}));
-    EXPECT_EQ(rgb(Colormap::Rainbow, 0), (std::array<int, 3>{255, 0, 0}));
-    EXPECT_EQ(rgb(Colormap::Rainbow, last), (std::array<int, 3>{0, 0, 255}));
-    const auto green = colormap_color(Colormap::Rainbow, 0.5);
+    EXPECT_EQ(rgb(Colormap::ThreeChannel, 0), (std::array<int, 3>{255, 0, 0}));
+    EXPECT_EQ(rgb(Colormap::ThreeChannel, last), (std::array<int, 3>{0, 0, 255}));
+    const auto green = colormap_color(Colormap::ThreeChannel, 0.5);
     EXPECT_EQ(green, (std::array<float, 3>{0.0f, 1.0f, 0.0f}));
 }
 
@@ -131,7 +131,8 @@ TEST(Colormap, sequential_maps_brighten_monotonically) {
 }
 
 TEST(Colormap, names_round_trip) {
-    for (Colormap m : {Colormap::Viridis, Colormap::Coolwarm, Colormap::Reds, Colormap::Rainbow})
+    for (Colormap m :
+         {Colormap::Viridis, Colormap::Coolwarm, Colormap::Reds, Colormap::ThreeChannel})
         EXPECT_EQ(colormap_from_name(colormap_name(m)), m);
     EXPECT_FALSE(colormap_from_name("jet"));
 }

@@ -62,7 +62,8 @@ TEST(LapOptions, names_the_flag_and_what_it_expects) {
     EXPECT_NE(parse_error({"-output_mesh", "-v"}).find("-output_mesh expects 1 value"),
               std::string::npos);
     EXPECT_NE(parse_error({"-frobnicate"}).find("unknown option -frobnicate"), std::string::npos);
-    EXPECT_NE(parse_error({"-anchor_weight", "0"}).find("must be positive"), std::string::npos);
+    EXPECT_NE(parse_error({"-anchor_weight", "0"}).find("\"anchor_weight\" must be in (0, "),
+              std::string::npos);
     EXPECT_NE(parse_error({"-method", "fem"}).find("expected laplacian|bilaplacian|arap"),
               std::string::npos);
     EXPECT_NE(parse_error({"a.off", "b.off"}).find("unexpected argument 'b.off'"),
@@ -265,9 +266,10 @@ TEST(LapBatch, arap_and_bilaplacian_methods) {
         out << x;
         return out.str();
     };
-    std::vector<std::string> args = {"-batch",       "-input_mesh",     dir + "/bar.off",
-                                     "-output_mesh", dir + "/arap.off", "-method",
-                                     "arap",         "-iterations",     "200"};
+    std::vector<std::string> args = {
+        "-batch",  "-input_mesh", dir + "/bar.off", "-output_mesh", dir + "/arap.off",
+        "-method", "arap",        "-iterations",    "200",          "-tolerance",
+        "0"};
     for (const int v : {0, 20, bar_mesh.num_vertices() - 1}) {
         const Eigen::RowVector3d p = bar_mesh.positions().row(v);
         for (const std::string& s : {std::string("-anchor"), std::to_string(v), exact(p.x() + 1.0),
@@ -287,7 +289,7 @@ TEST(LapBatch, arap_and_bilaplacian_methods) {
         if (word != "->")
             e.push_back(std::stod(word));
     }
-    ASSERT_EQ(e.size(), 201u);
+    ASSERT_EQ(e.size(), 200u);  // -tolerance 0: every iteration runs
     for (size_t i = 1; i < e.size(); ++i)
         EXPECT_LE(e[i], e[i - 1] * (1 + 1e-12));
     EXPECT_LT(e.back(), 1e-3 * e.front());
@@ -308,6 +310,6 @@ TEST(LapBatch, arap_and_bilaplacian_methods) {
     }
     EXPECT_NE(lap_cli({"-batch", "-input_mesh", dir + "/s.off", "-output_mesh", dir + "/x.off",
                        "-method", "arap", "-iterations", "0", "-anchor", "0", "0", "0", "0"})
-                  .err.find("-iterations: must be >= 1"),
+                  .err.find("-iterations: \"iterations\" must be in [1, 10000]"),
               std::string::npos);
 }

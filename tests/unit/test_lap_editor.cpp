@@ -68,7 +68,7 @@ TEST(LapEditor, roi_function_and_display_options_become_commands_the_editor_acce
     EXPECT_EQ((*d.function_values)[20], -2.0);
     EXPECT_TRUE(std::isnan((*d.function_values)[3]));
     EXPECT_EQ(d.field.kind, FieldKind::Function);
-    EXPECT_EQ(d.field.colormap, "reds");
+    EXPECT_EQ(d.field.colormap, Colormap::Reds);
     ASSERT_TRUE(d.field_values);  // the harmonic interpolation was computed
     EXPECT_NEAR((*d.field_values)[7], 1.0, 1e-9);
 }

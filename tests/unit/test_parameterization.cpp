@@ -71,9 +71,9 @@ void expect_in_unit_square(const MatrixXd& uv, double slack) {
 
 // The seed's checks on a closed genus-0 mesh, with everything it promises.
 void check_seed_on_closed_genus0(const Mesh& mesh, int v1, const std::string& name) {
-    const ParameterizationResult r = seed_parameterization(mesh, v1);
-    ASSERT_TRUE(r.seed_cut);
-    const SeedCut& c = *r.seed_cut;
+    const ParameterizationResult r = square_cut_parameterization(mesh, v1);
+    ASSERT_TRUE(r.square_cut);
+    const SquareCut& c = *r.square_cut;
     EXPECT_EQ(r.uv.rows(), mesh.num_vertices());
     EXPECT_EQ(r.faces.rows(), mesh.num_faces() - 2);
     expect_in_unit_square(r.uv, 1e-12);
@@ -129,14 +129,14 @@ Mesh two_copies(const Mesh& m) {
 // ---------------------------------------------------------------------------------------------
 // The seed's square cut
 
-TEST(SeedCut, v3_turns_counter_clockwise_and_v4_clockwise_seen_from_outside) {
+TEST(SquareCut, v3_turns_counter_clockwise_and_v4_clockwise_seen_from_outside) {
     // On a sphere centred at 0 "outside" is the position itself: the turn v1→v2→x is
     // counter-clockwise seen from outside when ((v2 − v1) × (x − v1)) · v1 > 0.
     const Mesh mesh = icosphere(2);
     const MatrixXd& V = mesh.positions();
     for (int v1 = 0; v1 < mesh.num_vertices(); v1 += 7) {
         for (const int v2 : mesh.topology().neighbors(v1)) {
-            const SeedCut c = seed_square_cut(mesh, v1, v2);
+            const SquareCut c = find_square_cut(mesh, v1, v2);
             const Vector3d a = row3(V, c.v1), e = row3(V, c.v2) - a;
             EXPECT_GT(e.cross(row3(V, c.v3) - a).dot(a), 0) << v1 << " " << v2;
             EXPECT_LT(e.cross(row3(V, c.v4) - a).dot(a), 0) << v1 << " " << v2;
@@ -150,15 +150,15 @@ TEST(SeedCut, v3_turns_counter_clockwise_and_v4_clockwise_seen_from_outside) {
     }
 }
 
-TEST(SeedCut, default_v2_is_the_lowest_id_neighbour) {
+TEST(SquareCut, default_v2_is_the_lowest_id_neighbour) {
     const Mesh mesh = icosphere(2);
     for (const int v1 : {0, 11, 100}) {
         const auto nbrs = mesh.topology().neighbors(v1);
-        EXPECT_EQ(seed_square_cut(mesh, v1).v2, *std::min_element(nbrs.begin(), nbrs.end()));
+        EXPECT_EQ(find_square_cut(mesh, v1).v2, *std::min_element(nbrs.begin(), nbrs.end()));
     }
     // On a grid corner the lowest neighbour is across a boundary edge: the next interior one.
     const Mesh g = grid(3, 3);
-    const SeedCut c = seed_square_cut(g, 0);  // neighbours 1, 4 (boundary), 5 (diagonal)
+    const SquareCut c = find_square_cut(g, 0);  // neighbours 1, 4 (boundary), 5 (diagonal)
     EXPECT_EQ(c.v2, 5);
 }
 
@@ -179,8 +179,8 @@ TEST(SeedParameterization, equals_the_documents_overwritten_rows_square_system) 
     // rows overwritten by identity rows, zero deltas elsewhere; solved here by sparse LU.
     const Mesh mesh = icosphere(2);
     const ParameterizationResult r =
-        seed_parameterization(mesh, 5, mesh.topology().neighbors(5).back());
-    const SeedCut& c = *r.seed_cut;
+        square_cut_parameterization(mesh, 5, mesh.topology().neighbors(5).back());
+    const SquareCut& c = *r.square_cut;
     const int n = mesh.num_vertices();
     const auto nbrs = neighbour_sets(n, r.faces);
     std::vector<Triplet> t;
@@ -209,9 +209,9 @@ TEST(SeedParameterization, equals_the_documents_overwritten_rows_square_system) 
 TEST(SeedParameterization, second_documents_explicit_edge) {
     const Mesh mesh = icosphere(2);
     const int v1 = 17, v2 = mesh.topology().neighbors(17).back();
-    const ParameterizationResult r = seed_parameterization(mesh, v1, v2);
-    EXPECT_EQ(r.seed_cut->v1, v1);
-    EXPECT_EQ(r.seed_cut->v2, v2);
+    const ParameterizationResult r = square_cut_parameterization(mesh, v1, v2);
+    EXPECT_EQ(r.square_cut->v1, v1);
+    EXPECT_EQ(r.square_cut->v2, v2);
     EXPECT_EQ(r.uv(v2, 0), 0.0);
     EXPECT_EQ(r.uv(v2, 1), 1.0);
     EXPECT_EQ(count_non_positive(r.uv, r.faces), 0);
@@ -223,12 +223,12 @@ TEST(SeedParameterization, torus_works_with_more_distortion) {
     // Genus 1: the remainder is a punctured torus, not a disk, so Tutte promises nothing;
     // the square and the umbrella property still hold. Flips are measured, not assumed.
     const Mesh torus_mesh = torus(32, 16);
-    const ParameterizationResult r = seed_parameterization(torus_mesh, 0);
+    const ParameterizationResult r = square_cut_parameterization(torus_mesh, 0);
     expect_in_unit_square(r.uv, 1e-12);
     EXPECT_LT(umbrella_residual(r.uv, r.faces, r.pinned), 1e-10);
     const DistortionReport d = parameterization_distortion(torus_mesh, r);
     const DistortionReport sphere =
-        parameterization_distortion(icosphere(3), seed_parameterization(icosphere(3), 0));
+        parameterization_distortion(icosphere(3), square_cut_parameterization(icosphere(3), 0));
     std::cout << "[ measured ] seed torus(32,16): " << d.num_faces << " faces, flipped "
               << d.flipped << ", degenerate " << d.degenerate_uv << ", angle distortion median "
               << d.angle.median << " p99 " << d.angle.p99 << " (icosphere(3) median "
@@ -262,26 +262,27 @@ TEST(SeedParameterization, torus_works_with_more_distortion) {
 TEST(SeedParameterization, rejects_bad_edges_and_meshes) {
     const Mesh sphere = icosphere(1);
     const Mesh g = grid(3, 3);
-    EXPECT_THROW(seed_parameterization(g, 0, 1), TopologyException);  // boundary edge
-    EXPECT_THROW(seed_parameterization(sphere, 0, 0), InvalidInputException);
-    EXPECT_THROW(seed_parameterization(sphere, -1), InvalidInputException);
-    EXPECT_THROW(seed_parameterization(sphere, sphere.num_vertices()), InvalidInputException);
-    EXPECT_THROW(seed_parameterization(sphere, 0, sphere.num_vertices()), InvalidInputException);
+    EXPECT_THROW(square_cut_parameterization(g, 0, 1), TopologyException);  // boundary edge
+    EXPECT_THROW(square_cut_parameterization(sphere, 0, 0), InvalidInputException);
+    EXPECT_THROW(square_cut_parameterization(sphere, -1), InvalidInputException);
+    EXPECT_THROW(square_cut_parameterization(sphere, sphere.num_vertices()), InvalidInputException);
+    EXPECT_THROW(square_cut_parameterization(sphere, 0, sphere.num_vertices()),
+                 InvalidInputException);
     // Non-adjacent.
     const auto nbrs = sphere.topology().neighbors(0);
     int far = 1;
     while (std::find(nbrs.begin(), nbrs.end(), far) != nbrs.end())
         ++far;
     try {
-        seed_parameterization(sphere, 0, far);
+        square_cut_parameterization(sphere, 0, far);
         ADD_FAILURE() << "no exception";
     } catch (const InvalidInputException& e) {
         EXPECT_NE(std::string(e.what()).find("not adjacent"), std::string::npos) << e.what();
-        EXPECT_EQ(std::string(e.what()).rfind("seed_square_cut", 0), 0u) << e.what();
+        EXPECT_EQ(std::string(e.what()).rfind("find_square_cut", 0), 0u) << e.what();
     }
     // Several components: the other copy would be unconstrained.
     try {
-        seed_parameterization(two_copies(sphere), 0);
+        square_cut_parameterization(two_copies(sphere), 0);
         ADD_FAILURE() << "no exception";
     } catch (const TopologyException& e) {
         EXPECT_NE(std::string(e.what()).find("component"), std::string::npos) << e.what();
@@ -291,13 +292,13 @@ TEST(SeedParameterization, rejects_bad_edges_and_meshes) {
     V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1;
     MatrixXi F(3, 3);
     F << 0, 1, 2, 1, 0, 3, 0, 1, 4;
-    EXPECT_THROW(seed_square_cut(Mesh(V, F), 0, 1), TopologyException);
+    EXPECT_THROW(find_square_cut(Mesh(V, F), 0, 1), TopologyException);
     // Vertex on no face.
     MatrixXd V2(4, 3);
     V2 << 0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 5, 5;
     MatrixXi F2(1, 3);
     F2 << 0, 1, 2;
-    EXPECT_THROW(seed_square_cut(Mesh(V2, F2), 3), TopologyException);
+    EXPECT_THROW(find_square_cut(Mesh(V2, F2), 3), TopologyException);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -757,7 +758,7 @@ TEST(Distortion, degenerate_triangles_and_statistics) {
 }
 
 TEST(ParameterizationNames, round_trip_and_reject) {
-    for (const auto m : {ParameterizationMethod::Seed, ParameterizationMethod::Harmonic,
+    for (const auto m : {ParameterizationMethod::SquareCut, ParameterizationMethod::Harmonic,
                          ParameterizationMethod::Lscm})
         EXPECT_EQ(parameterization_method_from_string(to_string(m)), m);
     EXPECT_EQ(boundary_shape_from_string("circle"), BoundaryShape::Circle);

@@ -21,6 +21,18 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// The fakes' structures by name: a StructureKey whose `roi` spells the name (the SolveService
+// only compares keys).
+StructureKey K(const std::string& name) {
+    StructureKey key;
+    key.roi.assign(name.begin(), name.end());
+    return key;
+}
+
+std::string name_of(const StructureKey& key) {
+    return std::string(key.roi.begin(), key.roi.end());
+}
+
 // Far longer than any test needs; reached only when the code under test is broken.
 constexpr auto kDeadline = 60s;
 
@@ -46,7 +58,7 @@ void wait_for_release(const Counters& c) {
 struct FakeSolver : PreparedSolver {
     FakeSolver(std::string key, std::chrono::milliseconds solve_time, Counters* counters)
         : key_(std::move(key)), solve_time_(solve_time), counters_(counters) {}
-    MatrixXd solve(const MatrixXd& targets, const MatrixXd*) override {
+    MatrixXd solve(const MatrixXd& targets, const MatrixXd*, const SolveValues&) override {
         counters_->solving = true;
         std::this_thread::sleep_for(solve_time_);
         if (key_.rfind("held", 0) == 0) {
@@ -72,8 +84,9 @@ struct FakeSolver : PreparedSolver {
 struct FakeFactory : SolverFactory {
     FakeFactory(std::chrono::milliseconds solve_time, Counters* counters)
         : solve_time_(solve_time), counters_(counters) {}
-    std::unique_ptr<PreparedSolver> prepare(const std::string& key,
+    std::unique_ptr<PreparedSolver> prepare(const StructureKey& structure,
                                             const std::atomic<bool>& cancelled) override {
+        const std::string key = name_of(structure);
         ++counters_->prepares;
         counters_->preparing = true;
         struct Done {
@@ -160,7 +173,7 @@ std::vector<std::shared_ptr<const SolveResult>> take_commits(SolveService& s, si
 
 TEST(SolveService, result_carries_positions_normals_and_sequence) {
     Fixture f;
-    const uint64_t seq = f.service->post("key", target(2.0));
+    const uint64_t seq = f.service->post(K("key"), target(2.0));
     const auto result = f.service->wait(seq);
     ASSERT_TRUE(result);
     EXPECT_EQ(result->seq, seq);
@@ -175,7 +188,7 @@ TEST(SolveService, a_storm_of_drags_coalesces_and_the_last_one_wins) {
     Fixture f(20ms);
     uint64_t last = 0;
     for (int i = 1; i <= 200; ++i) {
-        last = f.service->post("drag", target(i));
+        last = f.service->post(K("drag"), target(i));
     }
     const auto result = f.service->wait(last);
     EXPECT_EQ(result->seq, last);
@@ -186,11 +199,11 @@ TEST(SolveService, a_storm_of_drags_coalesces_and_the_last_one_wins) {
 
 TEST(SolveService, take_newer_never_returns_a_stale_result) {
     Fixture f;
-    const uint64_t a = f.service->post("k", target(1));
+    const uint64_t a = f.service->post(K("k"), target(1));
     f.service->wait(a);
     EXPECT_TRUE(f.service->take_newer(0));
     EXPECT_FALSE(f.service->take_newer(a)) << "the same result is not newer than itself";
-    const uint64_t b = f.service->post("k", target(2));
+    const uint64_t b = f.service->post(K("k"), target(2));
     f.service->wait(b);
     const auto r = f.service->take_newer(a);
     ASSERT_TRUE(r);
@@ -199,37 +212,37 @@ TEST(SolveService, take_newer_never_returns_a_stale_result) {
 
 TEST(SolveService, a_new_structure_cancels_a_preparation_in_flight) {
     Fixture f;
-    f.service->post("slow-structure", target(1));
+    f.service->post(K("slow-structure"), target(1));
     ASSERT_TRUE(eventually([&] { return preparing(*f.service); }));
-    const uint64_t seq = f.service->post("fast", target(7));
+    const uint64_t seq = f.service->post(K("fast"), target(7));
     const auto result = f.service->wait(seq);
     EXPECT_EQ(result->seq, seq);
-    EXPECT_EQ(result->structure_key, "fast");
+    EXPECT_EQ(name_of(result->structure_key), "fast");
     EXPECT_EQ(f.counters.cancelled_prepares.load(), 1);
 }
 
 TEST(SolveService, structures_are_cached_and_reused) {
     Fixture f;
-    f.service->wait(f.service->post("a", target(1)));
-    f.service->wait(f.service->post("b", target(1)));
-    f.service->wait(f.service->post("a", target(2)));
+    f.service->wait(f.service->post(K("a"), target(1)));
+    f.service->wait(f.service->post(K("b"), target(1)));
+    f.service->wait(f.service->post(K("a"), target(2)));
     EXPECT_EQ(f.service->prepare_count(), 2);
 }
 
 TEST(SolveService, errors_are_reported_not_thrown) {
     Fixture f;
-    auto r = f.service->wait(f.service->post("broken", target(1)));
+    auto r = f.service->wait(f.service->post(K("broken"), target(1)));
     EXPECT_NE(r->error.find("not positive definite"), std::string::npos) << r->error;
     EXPECT_EQ(r->positions.size(), 0);
-    r = f.service->wait(f.service->post("ok", MatrixXd(0, 3)));
+    r = f.service->wait(f.service->post(K("ok"), MatrixXd(0, 3)));
     EXPECT_NE(r->error.find("no targets"), std::string::npos);
-    r = f.service->wait(f.service->post("ok", target(3)));
+    r = f.service->wait(f.service->post(K("ok"), target(3)));
     EXPECT_TRUE(r->error.empty()) << "the service recovers after an error";
 }
 
 TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {
     Fixture f;
-    f.service->post("slow-big", target(1));
+    f.service->post(K("slow-big"), target(1));
     ASSERT_TRUE(eventually([&] { return f.counters.preparing.load(); }));
     // A frame loop: post a drag, poll for a result, read the status. The preparation does not
     // end before the test releases it, so a frame that waited on it would never return; the
@@ -237,7 +250,7 @@ TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {
     std::chrono::duration<double, std::milli> worst{0};
     for (int frame = 0; frame < 50; ++frame) {
         const auto start = std::chrono::steady_clock::now();
-        f.service->post("slow-big", target(frame));
+        f.service->post(K("slow-big"), target(frame));
         f.service->take_newer(0);
         f.service->status();
         worst = std::max(worst, std::chrono::duration<double, std::milli>(
@@ -254,9 +267,9 @@ TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {
 TEST(SolveService, shuts_down_cleanly_with_work_in_flight) {
     for (int i = 0; i < 5; ++i) {
         Fixture f(2ms);
-        f.service->post("slow-x", target(1));
+        f.service->post(K("slow-x"), target(1));
         for (int k = 0; k < 20; ++k) {
-            f.service->post("drag", target(k));
+            f.service->post(K("drag"), target(k));
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(i));
         const auto start = std::chrono::steady_clock::now();
@@ -267,10 +280,10 @@ TEST(SolveService, shuts_down_cleanly_with_work_in_flight) {
 
 TEST(SolveService, destruction_waits_for_a_preparation_that_ignores_cancellation) {
     Fixture f(1ms);
-    f.service->post("stubborn", target(1));
+    f.service->post(K("stubborn"), target(1));
     ASSERT_TRUE(eventually([&] { return f.counters.preparing.load(); }));
     for (int k = 0; k < 20; ++k) {
-        f.service->post("drag", target(k));  // makes the stubborn preparation stale
+        f.service->post(K("drag"), target(k));  // makes the stubborn preparation stale
     }
     std::thread releaser = release_when_stopping(f.service.get(), f.counters);
     f.service.reset();
@@ -284,9 +297,9 @@ TEST(SolveService, destruction_waits_for_a_preparation_that_ignores_cancellation
 
 TEST(SolveService, destruction_while_a_solve_runs_waits_for_it) {
     Fixture f;
-    f.service->post("held", target(1));
+    f.service->post(K("held"), target(1));
     ASSERT_TRUE(eventually([&] { return f.counters.solving.load(); }));
-    f.service->post("held", target(2));  // queued behind the running solve
+    f.service->post(K("held"), target(2));  // queued behind the running solve
     std::thread releaser = release_when_stopping(f.service.get(), f.counters);
     f.service.reset();
     releaser.join();
@@ -298,8 +311,8 @@ TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
     Fixture f(2ms);
     std::vector<uint64_t> commits;
     for (int i = 0; i < 10; ++i) {
-        f.service->post("k", target(100 + i));  // previews in between may be dropped
-        commits.push_back(f.service->post_commit("k", target(i)));
+        f.service->post(K("k"), target(100 + i));  // previews in between may be dropped
+        commits.push_back(f.service->post_commit(K("k"), target(i)));
     }
     f.service->wait(commits.back());
     const auto results = take_commits(*f.service, commits.size());
@@ -313,9 +326,9 @@ TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
 
 TEST(SolveService, a_preview_does_not_cancel_a_commits_preparation) {
     Fixture f;
-    const uint64_t c = f.service->post_commit("slow-commit", target(5));
+    const uint64_t c = f.service->post_commit(K("slow-commit"), target(5));
     ASSERT_TRUE(eventually([&] { return preparing(*f.service); }));
-    f.service->post("other", target(1));
+    f.service->post(K("other"), target(1));
     // A wrong cancellation is already visible to the factory, which checks it first.
     f.counters.release = true;
     f.service->wait(c);
@@ -351,7 +364,7 @@ TEST(SolveService, the_ui_polls_while_the_worker_publishes) {
             // Read the whole result, as replay would: x - y is the key's length for every row.
             if (!r || r->seq < s || !r->error.empty() || r->positions.rows() != 4 ||
                 ((r->positions.col(0) - r->positions.col(1)).array() !=
-                 double(r->structure_key.size()))
+                 double(name_of(r->structure_key).size()))
                     .any()) {
                 ++waiter_bad;
             }
@@ -363,10 +376,10 @@ TEST(SolveService, the_ui_polls_while_the_worker_publishes) {
     std::vector<std::shared_ptr<const SolveResult>> commits;
     auto check = [&](const SolveResult& r) {
         const auto it = posted.find(r.seq);
-        if (it == posted.end() || r.structure_key != it->second.first || !r.error.empty() ||
-            r.positions.rows() != 4 || r.normals.rows() != 4 ||
+        if (it == posted.end() || name_of(r.structure_key) != it->second.first ||
+            !r.error.empty() || r.positions.rows() != 4 || r.normals.rows() != 4 ||
             r.positions(3, 1) != it->second.second ||
-            r.positions(3, 0) != it->second.second + double(r.structure_key.size())) {
+            r.positions(3, 0) != it->second.second + double(name_of(r.structure_key).size())) {
             ++bad_result;
         }
     };
@@ -375,7 +388,7 @@ TEST(SolveService, the_ui_polls_while_the_worker_publishes) {
         const double x = frame;
         const bool commit = frame % 25 == 24;
         const uint64_t seq =
-            commit ? f.service->post_commit(key, target(x)) : f.service->post(key, target(x));
+            commit ? f.service->post_commit(K(key), target(x)) : f.service->post(K(key), target(x));
         posted[seq] = {key, x};
         if (commit) {
             commit_seqs.push_back(seq);
@@ -405,7 +418,7 @@ TEST(SolveService, the_ui_polls_while_the_worker_publishes) {
             std::this_thread::sleep_for(100us);
         }
     }
-    const uint64_t last = f.service->post(keys[0], target(-1));
+    const uint64_t last = f.service->post(K(keys[0]), target(-1));
     posted[last] = {keys[0], -1};
     const auto final_result = f.service->wait(last);
     done = true;
@@ -443,9 +456,9 @@ TEST(SolveService, posts_from_two_threads_get_unique_sequences_and_every_commit)
         for (int i = 0; i < 300; ++i) {
             const double x = base + i;
             if (i % 10 == 9) {
-                out.commits.emplace_back(f.service->post_commit(key, target(x)), x);
+                out.commits.emplace_back(f.service->post_commit(K(key), target(x)), x);
             } else {
-                out.previews.emplace_back(f.service->post(key, target(x)), x);
+                out.previews.emplace_back(f.service->post(K(key), target(x)), x);
             }
         }
     };
@@ -494,8 +507,8 @@ TEST(SolveService, commits_are_taken_while_the_worker_publishes_them) {
     });
     std::vector<uint64_t> seqs;
     for (int i = 0; i < kCommits; ++i) {
-        seqs.push_back(f.service->post_commit("k", target(i)));
-        f.service->post("k", target(-i));
+        seqs.push_back(f.service->post_commit(K("k"), target(i)));
+        f.service->post(K("k"), target(-i));
     }
     collector.join();
     ASSERT_EQ(taken.size(), seqs.size());

@@ -152,7 +152,7 @@ TEST(Texture, sampling_wraps_and_puts_v_zero_at_the_bottom_row) {
 
 TEST(Texture, coordinates_are_validated_against_the_mesh) {
     const Mesh mesh = icosphere(1);
-    const ParameterizationResult r = seed_parameterization(mesh, 0);
+    const ParameterizationResult r = square_cut_parameterization(mesh, 0);
     EXPECT_NO_THROW(validate_texture_coordinates(r.uv, mesh.num_vertices(), "seed"));
     MatrixXd outside = r.uv.array() * 3.0 - 1.0;  // outside [0,1]: allowed, it wraps
     EXPECT_NO_THROW(validate_texture_coordinates(outside, mesh.num_vertices(), "scaled"));

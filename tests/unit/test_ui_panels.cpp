@@ -133,12 +133,12 @@ TEST(PanelCommands, membrane_samples_without_anchors_and_fixes_the_anchors_other
 }
 
 TEST(PanelCommands, parameterize_names_method_vertex_and_the_harmonic_boundary) {
-    const char* methods[] = {"seed", "harmonic", "lscm"};
+    const char* methods[] = {"square_cut", "harmonic", "lscm"};
     for (int m = 0; m < 3; ++m) {
         for (int b = 0; b < 2; ++b) {
             PanelState p;
-            p.parameterize_method = m;
-            p.parameterize_boundary = b;
+            p.parameterize_method = static_cast<ParameterizationMethod>(m);
+            p.parameterize_boundary = static_cast<BoundaryShape>(b);
             const Command c = parameterize_command(p, 321);
             Document doc;
             EXPECT_TRUE(accept(c, doc).parameterize);
@@ -170,7 +170,7 @@ TEST(PanelCommands, show_field_round_trips_every_kind_range_and_colormap) {
     const RangeMode ranges[] = {RangeMode::Auto, RangeMode::Percentile, RangeMode::Manual};
     for (const FieldKind kind : kinds) {
         for (const RangeMode range : ranges) {
-            for (const std::string& colormap : colormap_names()) {
+            for (const auto& [colormap, _] : colormap_names()) {
                 FieldSettings f;
                 f.kind = kind;
                 f.range = range;
@@ -209,7 +209,7 @@ TEST(PanelCommands, valid_field_settings_agrees_with_apply_command) {
     half_clipped.range = RangeMode::Percentile;
     half_clipped.percentile = 50;
     FieldSettings unknown_map;
-    unknown_map.colormap = "jet";
+    unknown_map.colormap = static_cast<Colormap>(99);
     FieldSettings negative_index;
     negative_index.kind = FieldKind::Eigenvector;
     negative_index.eigen_index = -1;
@@ -457,7 +457,7 @@ std::vector<std::pair<std::string, std::vector<Command>>> document_states(const 
          {paint, show_field_command({.kind = FieldKind::Function, .interpolate = false})}},
         {"uv", {parameterize_command({}, 0), set_view_command(true, true)}},
         {"distortion",
-         {parameterize_command({.parameterize_method = 2}, 5),
+         {parameterize_command({.parameterize_method = ParameterizationMethod::Lscm}, 5),
           show_field_command({.kind = FieldKind::Distortion, .range = RangeMode::Percentile})}},
         {"manual range",
          {show_field_command({.kind = FieldKind::NaiveCurvature,

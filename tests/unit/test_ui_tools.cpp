@@ -582,9 +582,9 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     out = key('P');
     ASSERT_EQ(out.commands.size(), 1u);
     EXPECT_EQ(out.commands[0],
-              (Command{{"type", "parameterize"}, {"method", "seed"}, {"vertex", 17}}));
-    ui_.panels.parameterize_method = 1;
-    ui_.panels.parameterize_boundary = 1;
+              (Command{{"type", "parameterize"}, {"method", "square_cut"}, {"vertex", 17}}));
+    ui_.panels.parameterize_method = ParameterizationMethod::Harmonic;
+    ui_.panels.parameterize_boundary = BoundaryShape::Circle;
     ui_.selected_vertex = -1;
     out = key('P');
     ASSERT_EQ(out.commands.size(), 1u);

@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "engine/edit/editing_methods.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -13,24 +14,22 @@ namespace lapedit::ui {
 
 namespace {
 
-void method_controls(const DeformSettings& s, PanelState& panels, UiActions& out) {
-    struct Choice {
-        const char* label;
-        DeformationMethod method;
-    };
-    static const Choice choices[] = {
-        {"Laplacian", DeformationMethod::Laplacian},
-        {"Bi-Laplacian", DeformationMethod::Bilaplacian},
-        {"ARAP", DeformationMethod::Arap},
-    };
-    for (const Choice& c : choices) {
-        if (&c != choices)
+void method_controls(const DeformSettings& s, bool has_roi, PanelState& panels, UiActions& out) {
+    // The choices and their options come from the one table of methods.
+    const std::vector<MethodFamily>& families = method_families();
+    for (const MethodFamily& f : families) {
+        if (&f != families.data())
             ImGui::SameLine();
-        if (ImGui::RadioButton(c.label, s.method == c.method) && s.method != c.method)
-            out.emit(set_method_command(c.method, s.iterations));
+        if (ImGui::RadioButton(f.label, s.method == f.family) && s.method != f.family)
+            out.emit(set_method_command(f.family, s.iterations));
     }
-    if (s.method == DeformationMethod::Arap &&
-        slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, 100)) {
+    const EditingMethodDef& def = editing_method(resolve_editing_method(s, has_roi));
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", def.summary);
+    const MethodOption* iterations = def.option("iterations");
+    // The slider spans the useful range; sessions and `lap` accept up to iterations->max.
+    if (iterations && slider_int_on_release("Iterations", panels.iterations, s.iterations, 1,
+                                            std::min(100, static_cast<int>(iterations->max)))) {
         out.emit(set_method_command(s.method, static_cast<int>(panels.iterations.value)));
     }
 }
@@ -75,8 +74,8 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
         ImGui::TextUnformatted("Region of interest: the whole mesh");
     } else {
         ImGui::Text("Region of interest: %d vertices", static_cast<int>(doc.roi.size()));
-        // Said before the solve fails: ARAP and the bi-Laplacian need every anchor inside the
-        // region, Laplacian ROI editing at least one.
+        // Said before the solve fails: every method needs every anchor inside the region
+        // (prepare_editing, the same rule in `lap` and replay).
         int outside = 0;
         for (const Anchor& a : doc.anchors)
             outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
@@ -170,7 +169,7 @@ void figures(const EditorView& view, PanelState& panels) {
     }
 
     const std::vector<double>& energies = editor.last_energies();
-    if (energies.empty() || view.doc().deform.method != DeformationMethod::Arap)
+    if (energies.empty())
         return;
     // Energies fall over orders of magnitude: plot log10 so the tail stays visible.
     const std::vector<double> logs = log10_values(energies);
@@ -189,7 +188,7 @@ void figures(const EditorView& view, PanelState& panels) {
 
 void deformation_panel(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
-    method_controls(doc.deform, ui.panels, out);
+    method_controls(doc.deform, !doc.roi.empty(), ui.panels, out);
     constraint_controls(doc.deform, out);
     solve_controls(doc, out);
     ImGui::Separator();

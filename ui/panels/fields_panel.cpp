@@ -78,12 +78,11 @@ void eigen_controls(const Document& doc, UiState& ui, UiActions& out) {
 }
 
 void colormap_choice(const Document& doc, UiState& ui, UiActions& out) {
-    if (ImGui::BeginCombo("Colormap", doc.field.colormap.c_str())) {
-        for (const std::string& name : colormap_names()) {
-            if (ImGui::Selectable(name.c_str(), name == doc.field.colormap) &&
-                name != doc.field.colormap) {
+    if (ImGui::BeginCombo("Colormap", colormap_name(doc.field.colormap).data())) {
+        for (const auto& [map, name] : colormap_names()) {
+            if (ImGui::Selectable(name, map == doc.field.colormap) && map != doc.field.colormap) {
                 FieldSettings f = doc.field;
-                f.colormap = name;
+                f.colormap = map;
                 apply(f, ui, out);
             }
         }

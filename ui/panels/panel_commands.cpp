@@ -5,8 +5,7 @@
 namespace lapedit::ui {
 
 Command set_weights_command(Weights weights) {
-    return {{"type", "set_weights"},
-            {"weights", weights == Weights::Uniform ? "uniform" : "cotangent"}};
+    return {{"type", "set_weights"}, {"weights", to_string(weights)}};
 }
 
 Command set_anchor_weight_command(double weight) {
@@ -73,13 +72,10 @@ Command membrane_region_command(int center, double radius) {
 }
 
 Command parameterize_command(const PanelState& panels, int vertex) {
-    static const char* const methods[] = {"seed", "harmonic", "lscm"};
-    const int m = panels.parameterize_method >= 0 && panels.parameterize_method < 3
-                      ? panels.parameterize_method
-                      : 0;
-    Command c = {{"type", "parameterize"}, {"method", methods[m]}, {"vertex", vertex}};
-    if (m == 1)
-        c["boundary"] = panels.parameterize_boundary == 1 ? "circle" : "square";
+    const ParameterizationMethod m = panels.parameterize_method;
+    Command c = {{"type", "parameterize"}, {"method", to_string(m)}, {"vertex", vertex}};
+    if (m == ParameterizationMethod::Harmonic)
+        c["boundary"] = to_string(panels.parameterize_boundary);
     return c;
 }
 
@@ -88,11 +84,10 @@ Command set_view_command(bool uv_view, bool checker) {
 }
 
 Command show_field_command(const FieldSettings& field) {
-    static const char* const ranges[] = {"auto", "percentile", "manual"};
     Command c = {{"type", "show_field"},
                  {"field", to_string(field.kind)},
-                 {"colormap", field.colormap},
-                 {"range", ranges[static_cast<int>(field.range)]}};
+                 {"colormap", std::string(colormap_name(field.colormap))},
+                 {"range", name_in(range_mode_names(), field.range)}};
     if (field.kind == FieldKind::Eigenvector)
         c["index"] = field.eigen_index;
     if (field.kind == FieldKind::Function)
@@ -107,9 +102,8 @@ Command show_field_command(const FieldSettings& field) {
 }
 
 bool valid_field_settings(const FieldSettings& field) {
-    bool known_colormap = false;
-    for (const std::string& name : colormap_names())
-        known_colormap = known_colormap || name == field.colormap;
+    const bool known_colormap =
+        find_name(colormap_names(), colormap_name(field.colormap)).has_value();
     const bool percentile_ok =
         field.range != RangeMode::Percentile ||
         (std::isfinite(field.percentile) && field.percentile >= 0 && field.percentile < 50);
@@ -117,11 +111,6 @@ bool valid_field_settings(const FieldSettings& field) {
         field.range != RangeMode::Manual ||
         (std::isfinite(field.min) && std::isfinite(field.max) && field.min < field.max);
     return known_colormap && percentile_ok && manual_ok && field.eigen_index >= 0;
-}
-
-const std::vector<std::string>& colormap_names() {
-    static const std::vector<std::string> names = {"viridis", "coolwarm", "reds", "three_channel"};
-    return names;
 }
 
 }  // namespace lapedit::ui

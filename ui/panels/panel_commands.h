@@ -58,7 +58,4 @@ Command show_field_command(const FieldSettings& field);
 //! with min < max, a non-negative index); a panel offers to apply only then.
 bool valid_field_settings(const FieldSettings& field);
 
-//! The colormap names show_field accepts, in the order the Fields panel lists them.
-const std::vector<std::string>& colormap_names();
-
 }  // namespace lapedit::ui

@@ -9,7 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "engine/edit/editor_state.h"
+#include "engine/edit/document.h"
+#include "engine/geometry/parameterization.h"
 
 namespace lapedit::ui {
 
@@ -59,9 +60,9 @@ struct PanelState {
     bool membrane_region = false;
     double membrane_radius = 0.1;  //!< in units of the bounding-box diagonal
 
-    int parameterize_method = 0;    //!< 0 seed, 1 harmonic, 2 lscm
-    int parameterize_boundary = 0;  //!< harmonic: 0 square, 1 circle
-    int parameterize_vertex = -1;   //!< the cut's vertex; -1: the selected vertex (or 0)
+    ParameterizationMethod parameterize_method = ParameterizationMethod::SquareCut;
+    BoundaryShape parameterize_boundary = BoundaryShape::Square;  //!< harmonic maps
+    int parameterize_vertex = -1;  //!< the cut's vertex; -1: the selected vertex (or 0)
     int histogram_bins = 30;
 
     //! Sliders over document values (see SliderDraft).

@@ -13,20 +13,29 @@ namespace {
 void method_controls(const EditorView& view, UiState& ui, UiActions& out) {
     PanelState& p = ui.panels;
     const int nv = view.editor.rest().num_vertices();
-    static const char* const methods[] = {"Seed (square cut)", "Harmonic", "LSCM"};
-    for (int m = 0; m < 3; ++m) {
-        if (m > 0)
+    struct Choice {
+        const char* label;
+        ParameterizationMethod method;
+    };
+    static const Choice methods[] = {{"Square cut", ParameterizationMethod::SquareCut},
+                                     {"Harmonic", ParameterizationMethod::Harmonic},
+                                     {"LSCM", ParameterizationMethod::Lscm}};
+    for (const Choice& c : methods) {
+        if (&c != methods)
             ImGui::SameLine();
-        ImGui::RadioButton(methods[m], &p.parameterize_method, m);
+        if (ImGui::RadioButton(c.label, p.parameterize_method == c.method))
+            p.parameterize_method = c.method;
     }
-    if (p.parameterize_method == 1) {
+    if (p.parameterize_method == ParameterizationMethod::Harmonic) {
         ImGui::TextUnformatted("Boundary:");
         ImGui::SameLine();
-        ImGui::RadioButton("Square", &p.parameterize_boundary, 0);
+        if (ImGui::RadioButton("Square", p.parameterize_boundary == BoundaryShape::Square))
+            p.parameterize_boundary = BoundaryShape::Square;
         ImGui::SameLine();
-        ImGui::RadioButton("Circle", &p.parameterize_boundary, 1);
+        if (ImGui::RadioButton("Circle", p.parameterize_boundary == BoundaryShape::Circle))
+            p.parameterize_boundary = BoundaryShape::Circle;
     }
-    // The cut: the seed cuts at an edge of this vertex; harmonic and LSCM open the surface
+    // The cut: the square cut cuts at an edge of this vertex; harmonic and LSCM open the surface
     // around it when the mesh is closed.
     ImGui::SetNextItemWidth(120);
     if (ImGui::InputInt("Cut", &p.parameterize_vertex))

@@ -1,5 +1,6 @@
 #include <imgui.h>
 
+#include "engine/edit/editing_methods.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -20,8 +21,9 @@ void weights_panel(const EditorView& view, UiState& ui, UiActions& out) {
     }
     // Soft anchors: the weight of their rows against the Laplacian rows (log scale: useful
     // values span orders of magnitude).
-    if (slider_on_release("Anchor weight", ui.panels.anchor_weight, s.anchor_weight, 0.01, 1000.0,
-                          "%.3g", ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp)) {
+    const double w = anchor_weight_in_effect(s, !view.doc().roi.empty());
+    if (slider_on_release("Anchor weight", ui.panels.anchor_weight, w, 0.01, 1000.0, "%.3g",
+                          ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp)) {
         out.emit(set_anchor_weight_command(ui.panels.anchor_weight.value));
     }
     if (s.hard)

@@ -19,18 +19,6 @@ double degrees(double radians) {
 
 }  // namespace
 
-Colormap colormap_for(const std::string& name) {
-    if (name == "viridis")
-        return Colormap::Viridis;
-    if (name == "coolwarm")
-        return Colormap::Coolwarm;
-    if (name == "reds")
-        return Colormap::Reds;
-    if (name == "three_channel")
-        return Colormap::Rainbow;
-    throw InvalidInputException("colormap_for: unknown colormap \"" + name + "\"");
-}
-
 std::pair<double, double> field_range(const VectorXd& values, const FieldSettings& settings) {
     if (settings.range == RangeMode::Manual)
         return {settings.min, settings.max};
@@ -69,7 +57,7 @@ ViewState document_view_state(const Document& doc, const SceneOverlay& overlay,
 
     if (doc.field.kind != FieldKind::None && doc.field_values) {
         v.color_source = SurfaceColor::ScalarField;
-        v.colormap = colormap_for(doc.field.colormap);
+        v.colormap = doc.field.colormap;
         std::tie(v.field_min, v.field_max) =
             range ? *range : field_range(*doc.field_values, doc.field);
         v.show_legend = true;

@@ -24,10 +24,6 @@ struct SceneOverlay {
     float pixel_scale = 1.0f;  //!< framebuffer pixels per window unit (HiDPI)
 };
 
-//! The colormap a FieldSettings name stands for ("three_channel" is the seed's red → green →
-//! blue map). \throw InvalidInputException for an unknown name.
-Colormap colormap_for(const std::string& name);
-
 //! The [min, max] the field is mapped over: its finite range (auto), the range with
 //! `percentile` percent clipped at each end, or the manual one. A constant field gets a range
 //! of width 1 around its value; a field without finite values gets [0, 1].

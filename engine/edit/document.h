@@ -10,11 +10,20 @@
 #include <vector>
 
 #include "engine/geometry/distortion.h"
+#include "engine/geometry/enum_names.h"
 #include "engine/geometry/laplacian.h"
+#include "engine/geometry/weights_names.h"
+#include "engine/render/colormap.h"
 
 namespace lapedit {
 
+//! Words: an *anchor* is any constrained vertex (the session's add_anchor, `lap -anchor`); its
+//! kind says how the person uses it: a *handle* is meant to be dragged, a *fixed* anchor to stay.
+//! The solvers treat both alike (every anchor row constrains its vertex to its target); the
+//! engine's algorithm headers say "handle" for the constrained vertices of the ROI,
+//! bi-Laplacian and ARAP methods, where the outside of the region is what stays fixed.
 enum class AnchorKind { Fixed, Handle };
+const NameTable<AnchorKind>& anchor_kind_names();
 
 //! A constrained vertex and where it should go.
 struct Anchor {
@@ -23,33 +32,43 @@ struct Anchor {
     AnchorKind kind = AnchorKind::Handle;
 };
 
+//! The method the person picks (the session's "method", `lap -method`). "laplacian" runs least
+//! squares, hard or ROI editing depending on `hard` and the ROI: engine/edit/editing_methods.h
+//! resolves it and defines each method once.
 enum class DeformationMethod { Laplacian, Bilaplacian, Arap };
+const NameTable<DeformationMethod>& deformation_method_names();
 const char* to_string(DeformationMethod method);
 //! \throw InvalidInputException naming the unknown name.
 DeformationMethod parse_deformation_method(const std::string& name);
 
-//! Settings that define the constraint *structure*: changing one refactors in the background.
+//! The deformation settings. Their defaults and ranges, and which of them change the constraint
+//! structure (a new factorization) for which method, are in engine/edit/editing_methods.h.
 struct DeformSettings {
     Weights weights = Weights::Cotangent;
-    double anchor_weight = 1.0;
+    //! w of the soft anchor rows (least squares) or handle rows (ROI); unset = the method's
+    //! default (1 and 1000).
+    std::optional<double> anchor_weight;
     DeformationMethod method = DeformationMethod::Laplacian;
-    int iterations = 10;              //!< ARAP
+    int iterations = 10;              //!< ARAP: at most this many iterations
+    double tolerance = 1e-6;          //!< ARAP: stop once the energy falls by less (relative)
     bool hard = false;                //!< anchors as hard constraints
     bool handle_as_boundary = false;  //!< ROI: handle without its Laplacian row
     bool live = true;                 //!< solve on every move, or only on `update` (SPACE)
 };
 
 enum class FieldKind { None, MeanCurvature, NaiveCurvature, Function, Eigenvector, Distortion };
+const NameTable<FieldKind>& field_kind_names();
 const char* to_string(FieldKind kind);
 FieldKind parse_field_kind(const std::string& name);
 
 enum class RangeMode { Auto, Percentile, Manual };
+const NameTable<RangeMode>& range_mode_names();
 
 //! Which scalar field is shown and how it maps to colours.
 struct FieldSettings {
     FieldKind kind = FieldKind::None;
-    int eigen_index = 1;               //!< which eigenvector (0 = the constant one)
-    std::string colormap = "viridis";  //!< viridis | coolwarm | reds | three_channel
+    int eigen_index = 1;  //!< which eigenvector (0 = the constant one), < #V
+    Colormap colormap = Colormap::Viridis;
     RangeMode range = RangeMode::Auto;
     double percentile = 2.0;  //!< clip this percentage at both ends
     double min = 0, max = 1;  //!< manual range

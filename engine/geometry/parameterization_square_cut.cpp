@@ -9,8 +9,8 @@
 
 namespace lapedit {
 
-SeedCut seed_square_cut(const Mesh& mesh, int v1, std::optional<int> v2) {
-    constexpr const char* who = "seed_square_cut";
+SquareCut find_square_cut(const Mesh& mesh, int v1, std::optional<int> v2) {
+    constexpr const char* who = "find_square_cut";
     check_vertex_ids(mesh, std::span<const int>(&v1, 1), who);
     const Topology& t = mesh.topology();
     int edge = -1;
@@ -59,7 +59,7 @@ SeedCut seed_square_cut(const Mesh& mesh, int v1, std::optional<int> v2) {
         }
     }
 
-    SeedCut cut;
+    SquareCut cut;
     cut.v1 = v1;
     cut.v2 = *v2;
     const MatrixXi& F = mesh.faces();
@@ -103,10 +103,10 @@ SeedCut seed_square_cut(const Mesh& mesh, int v1, std::optional<int> v2) {
     return cut;
 }
 
-ParameterizationResult seed_parameterization(const Mesh& mesh, int v1, std::optional<int> v2,
-                                             SolverBackend backend) {
-    constexpr const char* who = "seed_parameterization";
-    const SeedCut cut = seed_square_cut(mesh, v1, v2);
+ParameterizationResult square_cut_parameterization(const Mesh& mesh, int v1, std::optional<int> v2,
+                                                   SolverBackend backend) {
+    constexpr const char* who = "square_cut_parameterization";
+    const SquareCut cut = find_square_cut(mesh, v1, v2);
     std::vector<int> removed{cut.removed_faces[0], cut.removed_faces[1]};
     std::sort(removed.begin(), removed.end());
     std::vector<int> kept = detail::complement_faces(mesh.num_faces(), removed);
@@ -131,14 +131,14 @@ ParameterizationResult seed_parameterization(const Mesh& mesh, int v1, std::opti
     MatrixXd uv = detail::solve_pinned(L, known, Y, backend);
 
     ParameterizationResult result;
-    result.method = ParameterizationMethod::Seed;
+    result.method = ParameterizationMethod::SquareCut;
     result.uv = std::move(uv);
     result.faces = part.faces();
     result.face_ids = std::move(kept);
     result.removed_faces = std::move(removed);
     result.boundary = {cut.v1, cut.v3, cut.v2, cut.v4};
     result.pinned = {cut.v4, cut.v2, cut.v3, cut.v1};
-    result.seed_cut = cut;
+    result.square_cut = cut;
     return result;
 }
 

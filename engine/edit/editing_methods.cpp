@@ -1,0 +1,340 @@
+#include "engine/edit/editing_methods.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <string>
+
+#include "engine/geometry/arap.h"
+#include "engine/geometry/bilaplacian_editing.h"
+#include "engine/geometry/checks.h"
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/roi_editing.h"
+
+namespace lapedit {
+namespace {
+
+// ---- the methods' adapters: a PreparedSolver over each algorithm's precompute/solve ----------
+
+struct LeastSquaresSolver : PreparedSolver {
+    LeastSquaresEditingData data;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
+        return least_squares_editing_solve(data, T);
+    }
+};
+
+std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
+    auto s = std::make_unique<LeastSquaresSolver>();
+    EditingOptions o;
+    o.weights.weights = k.weights;
+    o.anchor_weight = k.anchor_weight;
+    least_squares_editing_precompute(mesh, k.anchors, o, s->data);
+    return s;
+}
+
+struct HardSolver : PreparedSolver {
+    HardEditingData data;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
+        return hard_editing_solve(data, T);
+    }
+};
+
+std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKey& k) {
+    auto s = std::make_unique<HardSolver>();
+    EditingOptions o;
+    o.weights.weights = k.weights;
+    hard_editing_precompute(mesh, k.anchors, o, s->data);
+    return s;
+}
+
+// Every anchor is a handle of the region (prepare_editing refused anchors outside it).
+struct RoiSolver : PreparedSolver {
+    RoiEditingData data;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
+        return roi_editing_solve(data, T);
+    }
+};
+
+std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey& k) {
+    auto s = std::make_unique<RoiSolver>();
+    RoiEditingOptions o;
+    o.weights.weights = k.weights;
+    o.handle_mode =
+        k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
+    o.handle_weight = k.anchor_weight;
+    roi_editing_precompute(mesh, k.roi, k.anchors, o, s->data);
+    return s;
+}
+
+struct BilaplacianSolver : PreparedSolver {
+    BilaplacianData data;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
+        return bilaplacian_solve(data, T);
+    }
+};
+
+std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const StructureKey& k) {
+    auto s = std::make_unique<BilaplacianSolver>();
+    BilaplacianOptions o;
+    o.weights.weights = k.weights;
+    bilaplacian_precompute(mesh, k.anchors, k.roi, o, s->data);
+    return s;
+}
+
+struct ArapSolver : PreparedSolver {
+    ArapData data;
+    std::vector<double> energies;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
+        if (initial)
+            data.guess = *initial;
+        ArapResult r = arap_solve(data, T, v.iterations, v.tolerance);
+        energies = std::move(r.energy);
+        return r.positions;
+    }
+    std::vector<double> last_energies() const override { return energies; }
+};
+
+std::unique_ptr<PreparedSolver> prepare_arap(const Mesh& mesh, const StructureKey& k) {
+    auto s = std::make_unique<ArapSolver>();
+    ArapOptions o;  // cotangent weights clamped at 0 (arap.h), the kind from the key
+    o.weights.weights = k.weights;
+    arap_precompute(mesh, k.anchors, k.roi, o, s->data);
+    return s;
+}
+
+// ---- options ----------------------------------------------------------------------------------
+
+const MethodOption kWeights{"weights", true};
+const MethodOption kHandleAsBoundary{"handle_as_boundary", true};
+MethodOption anchor_weight(double default_value) {
+    return {"anchor_weight", true, default_value, 0.0, 1e12, true};
+}
+const MethodOption kIterations{"iterations", false, double(DeformSettings{}.iterations), 1.0,
+                               double(kArapMaxIterations)};
+const MethodOption kTolerance{"tolerance", false, DeformSettings{}.tolerance, 0.0, 1.0};
+
+bool reads_roi(EditingMethod m) {
+    const EditingMethodDef& def = editing_method(m);
+    return def.family != DeformationMethod::Laplacian || m == EditingMethod::Roi;
+}
+
+}  // namespace
+
+// ---- the table ----------------------------------------------------------------------------------
+
+const std::vector<EditingMethodDef>& editing_methods() {
+    static const std::vector<EditingMethodDef> table = {
+        {EditingMethod::LeastSquares,
+         DeformationMethod::Laplacian,
+         "Laplacian editing, soft anchors: min |L V' - delta|^2 + w^2 sum |v'_a - t_a|^2",
+         {kWeights, anchor_weight(1.0)},
+         prepare_least_squares},
+        {EditingMethod::Hard,
+         DeformationMethod::Laplacian,
+         "Laplacian editing, anchors exactly at their targets (-hard)",
+         {kWeights},
+         prepare_hard},
+        {EditingMethod::Roi,
+         DeformationMethod::Laplacian,
+         "Laplacian editing inside a region of interest, the outside held (-roi)",
+         // w = 1000 for the handle rows, as the second write-up.
+         {kWeights, anchor_weight(1000.0), kHandleAsBoundary},
+         prepare_roi},
+        {EditingMethod::Bilaplacian,
+         DeformationMethod::Bilaplacian,
+         "bi-Laplacian (thin plate) displacement, C1 at the region's boundary",
+         {kWeights},
+         prepare_bilaplacian},
+        {EditingMethod::Arap,
+         DeformationMethod::Arap,
+         "as-rigid-as-possible (local/global iterations from the current pose)",
+         {kWeights, kIterations, kTolerance},
+         prepare_arap},
+    };
+    return table;
+}
+
+const MethodOption* EditingMethodDef::option(const char* name) const {
+    for (const MethodOption& o : options) {
+        if (std::string(o.name) == name)
+            return &o;
+    }
+    return nullptr;
+}
+
+const EditingMethodDef& editing_method(EditingMethod method) {
+    for (const EditingMethodDef& def : editing_methods()) {
+        if (def.method == method)
+            return def;
+    }
+    throw InvalidInputException("editing_method: no definition for method " +
+                                std::to_string(static_cast<int>(method)));
+}
+
+const NameTable<EditingMethod>& editing_method_names() {
+    static const NameTable<EditingMethod> table = {{EditingMethod::LeastSquares, "least_squares"},
+                                                   {EditingMethod::Hard, "hard"},
+                                                   {EditingMethod::Roi, "roi"},
+                                                   {EditingMethod::Bilaplacian, "bilaplacian"},
+                                                   {EditingMethod::Arap, "arap"}};
+    return table;
+}
+
+const char* to_string(EditingMethod method) {
+    return name_in(editing_method_names(), method);
+}
+
+const std::vector<MethodFamily>& method_families() {
+    static const std::vector<MethodFamily> table = {
+        {DeformationMethod::Laplacian, "laplacian", "Laplacian"},
+        {DeformationMethod::Bilaplacian, "bilaplacian", "Bi-Laplacian"},
+        {DeformationMethod::Arap, "arap", "ARAP"},
+    };
+    return table;
+}
+
+const NameTable<DeformationMethod>& deformation_method_names() {
+    static const NameTable<DeformationMethod> table = [] {
+        NameTable<DeformationMethod> t;
+        for (const MethodFamily& f : method_families())
+            t.emplace_back(f.family, f.name);
+        return t;
+    }();
+    return table;
+}
+
+const char* to_string(DeformationMethod method) {
+    return name_in(deformation_method_names(), method);
+}
+
+DeformationMethod parse_deformation_method(const std::string& name) {
+    return parse_name(deformation_method_names(), name, __func__, "method");
+}
+
+EditingMethod resolve_editing_method(const DeformSettings& s, bool has_roi) {
+    // No default: a family without a case is a compiler warning here and an error below,
+    // never another method.
+    switch (s.method) {
+        case DeformationMethod::Laplacian:
+            return has_roi  ? EditingMethod::Roi
+                   : s.hard ? EditingMethod::Hard
+                            : EditingMethod::LeastSquares;
+        case DeformationMethod::Bilaplacian:
+            return EditingMethod::Bilaplacian;
+        case DeformationMethod::Arap:
+            return EditingMethod::Arap;
+    }
+    throw InvalidInputException("resolve_editing_method: no editing method for method " +
+                                std::to_string(static_cast<int>(s.method)));
+}
+
+StructureKey make_structure_key(const DeformSettings& s, std::vector<int> anchors,
+                                std::vector<int> roi) {
+    std::sort(roi.begin(), roi.end());
+    roi.erase(std::unique(roi.begin(), roi.end()), roi.end());
+    StructureKey key;
+    key.method = resolve_editing_method(s, !roi.empty());
+    const EditingMethodDef& def = editing_method(key.method);
+    // Only what the method reads: the rest keeps the defaults of StructureKey.
+    if (def.option("weights"))
+        key.weights = s.weights;
+    if (const MethodOption* w = def.option("anchor_weight"))
+        key.anchor_weight = s.anchor_weight.value_or(w->default_value);
+    if (def.option("handle_as_boundary"))
+        key.handle_as_boundary = s.handle_as_boundary;
+    key.anchors = std::move(anchors);
+    if (reads_roi(key.method))
+        key.roi = std::move(roi);
+    return key;
+}
+
+double anchor_weight_in_effect(const DeformSettings& s, bool has_roi) {
+    const MethodOption* o =
+        editing_method(resolve_editing_method(s, has_roi)).option("anchor_weight");
+    if (!o)
+        o = editing_method(EditingMethod::LeastSquares).option("anchor_weight");
+    return s.anchor_weight.value_or(o->default_value);
+}
+
+SolveValues make_solve_values(const DeformSettings& s) {
+    SolveValues v;
+    v.iterations = s.iterations;
+    v.tolerance = s.tolerance;
+    return v;
+}
+
+void check_setting(const char* name, double value, const std::string& who) {
+    bool known = false;
+    for (const EditingMethodDef& def : editing_methods()) {
+        const MethodOption* o = def.option(name);
+        if (!o || std::isnan(o->min))
+            continue;
+        known = true;
+        const bool low = o->above_min ? !(value > o->min) : !(value >= o->min);
+        if (low || !(value <= o->max)) {
+            char range[96];
+            std::snprintf(range, sizeof range, "%s%g, %g]", o->above_min ? "(" : "[", o->min,
+                          o->max);
+            throw InvalidInputException(who + ": \"" + name + "\" must be in " + range + ", got " +
+                                        std::to_string(value));
+        }
+    }
+    if (!known)
+        throw InvalidInputException(who + ": no method has a numeric option \"" + name + "\"");
+}
+
+std::unique_ptr<PreparedSolver> prepare_editing(const Mesh& rest, const StructureKey& key) {
+    const std::string who = std::string("prepare_editing (") + to_string(key.method) + ")";
+    check_vertex_ids(rest, key.anchors, who.c_str());
+    check_distinct_ids(key.anchors, who.c_str(), "anchored");
+    check_vertex_ids(rest, key.roi, who.c_str());
+    if (key.anchors.empty())
+        throw InvalidInputException(who + ": at least one anchor is needed");
+    // The rule for anchors outside the region of interest, the same in `lap`, the editor and
+    // replay: an error naming the first of them (not dropped, not held silently).
+    if (!key.roi.empty()) {
+        int outside = 0, first = -1;
+        for (const int v : key.anchors) {
+            if (!std::binary_search(key.roi.begin(), key.roi.end(), v)) {
+                outside += 1;
+                first = first < 0 ? v : first;
+            }
+        }
+        if (outside > 0) {
+            throw InvalidInputException(who + ": the anchor on vertex " + std::to_string(first) +
+                                        " is outside the " + "region of interest (" +
+                                        std::to_string(outside) + " of " +
+                                        std::to_string(key.anchors.size()) +
+                                        " anchors are); every anchor must lie inside it");
+        }
+    }
+    return editing_method(key.method).prepare(rest, key);
+}
+
+MatrixXd run_editing(const Mesh& rest, const StructureKey& key, const MatrixXd& targets,
+                     const SolveValues& values, std::vector<double>* energies) {
+    const std::unique_ptr<PreparedSolver> solver = prepare_editing(rest, key);
+    const MatrixXd& initial = rest.positions();
+    MatrixXd X = solver->solve(targets, &initial, values);
+    if (energies)
+        *energies = solver->last_energies();
+    return X;
+}
+
+size_t StructureKeyHash::operator()(const StructureKey& k) const {
+    size_t h = std::hash<int>()(static_cast<int>(k.method));
+    const auto mix = [&h](size_t v) { h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2); };
+    mix(std::hash<int>()(static_cast<int>(k.weights)));
+    mix(std::hash<double>()(k.anchor_weight));
+    mix(std::hash<bool>()(k.handle_as_boundary));
+    for (const int v : k.anchors)
+        mix(std::hash<int>()(v));
+    mix(0x51ed);  // separates the anchors from the ROI
+    for (const int v : k.roi)
+        mix(std::hash<int>()(v));
+    return h;
+}
+
+}  // namespace lapedit

@@ -1,0 +1,143 @@
+#pragma once
+
+//! \file One definition per editing method: its name, the options it reads with their defaults
+//! and ranges, which of them change the constraint *structure* (a new precompute) and which only
+//! the values of a solve, and its precompute/solve. `lap`'s option parser and deformation step,
+//! the session's validation (commands.cpp), the Deformation panel and the SolveService's
+//! deformers all read this table, so the same settings run the same code in every front end.
+//!
+//! Adding a method: its algorithm file in engine/geometry (precompute/solve), one value of
+//! EditingMethod below and one entry in editing_methods.cpp (its options and its PreparedSolver
+//! adapter). A new family the person picks by name (the session's "method") is one more value of
+//! DeformationMethod (document.h) and one row of method_families(). Every front end and the
+//! equivalence test (tests/unit/test_method_registry.cpp) pick it up from the table.
+
+#include <atomic>
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "engine/edit/document.h"
+#include "engine/geometry/mesh.h"
+
+namespace lapedit {
+
+//! The algorithm that runs. "laplacian" resolves to LeastSquares, Hard (with `hard`) or Roi
+//! (with a region of interest); see resolve_editing_method.
+enum class EditingMethod { LeastSquares, Hard, Roi, Bilaplacian, Arap };
+const NameTable<EditingMethod>& editing_method_names();
+const char* to_string(EditingMethod method);
+
+//! What a solve reads besides the targets: changing it needs no new precompute.
+struct SolveValues {
+    int iterations = DeformSettings{}.iterations;   //!< ARAP: at most this many
+    double tolerance = DeformSettings{}.tolerance;  //!< ARAP: relative energy decrease to stop
+};
+
+//! Exactly what a method's precompute reads: equal keys share a factorization. Fields the
+//! method does not read keep their defaults (make_structure_key), so changing them (anchor
+//! kinds, ARAP iterations, the anchor weight under ARAP) prepares nothing.
+struct StructureKey {
+    EditingMethod method = EditingMethod::LeastSquares;
+    Weights weights = Weights::Cotangent;
+    double anchor_weight = 0;         //!< LeastSquares, Roi: w of the anchor (handle) rows
+    bool handle_as_boundary = false;  //!< Roi
+    std::vector<int> anchors;         //!< anchored vertex ids, in anchor order
+    std::vector<int> roi;             //!< Roi, Bilaplacian, Arap: ascending; empty = whole mesh
+
+    bool operator==(const StructureKey& other) const = default;
+};
+
+struct StructureKeyHash {
+    size_t operator()(const StructureKey& key) const;
+};
+
+//! One prepared solver (one constraint structure): solve() maps targets to positions.
+class PreparedSolver {
+public:
+    virtual ~PreparedSolver() = default;
+    //! #V by 3 positions for #targets by 3 targets (in anchor order). May keep state (ARAP's
+    //! warm start from the previous solve); a non-null `initial` (#V by 3) restarts from it
+    //! instead, which is how a commit gives the same result however many previews ran before.
+    virtual MatrixXd solve(const MatrixXd& targets, const MatrixXd* initial,
+                           const SolveValues& values) = 0;
+    //! Per-iteration energies of the last solve, if the method has them (ARAP).
+    virtual std::vector<double> last_energies() const { return {}; }
+    //! A relative residual of the last solve (NaN when the method has none).
+    virtual double last_residual() const { return std::numeric_limits<double>::quiet_NaN(); }
+};
+
+//! One option a method reads.
+struct MethodOption {
+    const char* name;  //!< the session's settings key (and set_* argument), `lap -<name>`
+    //! true: part of the StructureKey (changing it prepares again); false: a SolveValues value.
+    bool structural;
+    //! Numbers: the method's default and the accepted range (min exclusive when `above_min`).
+    //! Choices and flags (weights, handle_as_boundary) have NaN here.
+    double default_value = std::numeric_limits<double>::quiet_NaN();
+    double min = std::numeric_limits<double>::quiet_NaN();
+    double max = std::numeric_limits<double>::quiet_NaN();
+    bool above_min = false;
+};
+
+//! One editing method.
+struct EditingMethodDef {
+    EditingMethod method;
+    DeformationMethod family;  //!< the "method" setting that selects it
+    const char* summary;       //!< one line, for usage texts and tooltips
+    std::vector<MethodOption> options;
+    //! Precompute for a key of this method (ids, ROI and options already checked by
+    //! prepare_editing). \throw as the algorithm's precompute.
+    std::unique_ptr<PreparedSolver> (*prepare)(const Mesh& rest, const StructureKey& key);
+
+    //! The option `name`, or null if the method does not read it.
+    const MethodOption* option(const char* name) const;
+};
+
+//! Every method, in EditingMethod order.
+const std::vector<EditingMethodDef>& editing_methods();
+//! \throw InvalidInputException naming the method if it has no entry (never for a built one:
+//! tests/unit/test_method_registry.cpp checks every value).
+const EditingMethodDef& editing_method(EditingMethod method);
+
+//! A family the person picks (the "method" setting), with the label the panel shows.
+struct MethodFamily {
+    DeformationMethod family;
+    const char* name;   //!< "laplacian", "bilaplacian", "arap"
+    const char* label;  //!< "Laplacian", "Bi-Laplacian", "ARAP"
+};
+const std::vector<MethodFamily>& method_families();
+
+//! The method `settings` run with (has_roi: the document has a region of interest).
+//! \throw InvalidInputException for a family no method handles (never falls through).
+EditingMethod resolve_editing_method(const DeformSettings& settings, bool has_roi);
+
+//! The structure key of a deformation: `anchors` in anchor order, `roi` any order (sorted and
+//! deduplicated here; empty = whole mesh).
+StructureKey make_structure_key(const DeformSettings& settings, std::vector<int> anchors,
+                                std::vector<int> roi);
+//! The anchor weight the method of `settings` uses: the setting, else that method's default
+//! (least squares 1, ROI 1000); for methods without one, the least-squares default.
+double anchor_weight_in_effect(const DeformSettings& settings, bool has_roi);
+
+//! The values a solve of `method` reads from `settings`.
+SolveValues make_solve_values(const DeformSettings& settings);
+
+//! Checks a numeric setting (anchor_weight, iterations, tolerance) against the range the
+//! methods that read it declare.
+//! \throw InvalidInputException "<who>: "<name>" must be ...", naming the range.
+void check_setting(const char* name, double value, const std::string& who);
+
+//! Checks the key against `rest` and runs the method's precompute. The rules shared by every
+//! method live here once: ids in range, no vertex anchored twice, at least one anchor, and for
+//! the methods with a region of interest every anchor inside it.
+//! \throw InvalidInputException naming the vertex or component at fault; SolverException.
+std::unique_ptr<PreparedSolver> prepare_editing(const Mesh& rest, const StructureKey& key);
+
+//! The whole deformation at once (`lap -batch`): prepare, then one solve from the rest pose.
+//! `energies` (if given) receives the ARAP energies.
+MatrixXd run_editing(const Mesh& rest, const StructureKey& key, const MatrixXd& targets,
+                     const SolveValues& values, std::vector<double>* energies = nullptr);
+
+}  // namespace lapedit

@@ -1,0 +1,93 @@
+#include "engine/edit/jobs.h"
+
+#include "engine/edit/deformers.h"
+#include "engine/geometry/normals.h"
+
+namespace lapedit {
+namespace {
+
+Mesh with_positions(const Mesh& rest, const Document& doc) {
+    Mesh m = rest;
+    if (doc.positions)
+        m.set_positions(*doc.positions);
+    return m;
+}
+
+}  // namespace
+
+MembraneRequest membrane_request(const Document& doc, const Command& c) {
+    MembraneRequest r;
+    r.weights = doc.deform.weights;
+    if (c.contains("center")) {
+        r.region = std::pair{c["center"].get<int>(), c["radius"].get<double>()};
+    } else if (!doc.anchors.empty()) {
+        for (const Anchor& a : doc.anchors)
+            r.anchors.push_back(a.vertex);
+        r.targets = anchor_targets(doc);
+    }
+    r.count = c.value("count", kDefaultMembraneSamples);
+    r.random_seed = c.value("seed", 1u);
+    return r;
+}
+
+ParameterizeRequest parameterize_request(const Document& doc, const Command& c) {
+    ParameterizeRequest r;
+    r.method = parameterization_method_from_string(c["method"].get<std::string>());
+    r.weights = doc.deform.weights;
+    r.vertex = c.value("vertex", 0);
+    if (c.contains("edge")) {
+        r.vertex = c["edge"][0].get<int>();
+        r.second = c["edge"][1].get<int>();
+    }
+    if (c.contains("boundary"))
+        r.boundary = boundary_shape_from_string(c["boundary"].get<std::string>());
+    return r;
+}
+
+FieldRequest field_request(const Document& doc) {
+    FieldRequest r;
+    r.kind = doc.field.kind;
+    r.weights = doc.deform.weights;
+    r.eigen_index = doc.field.eigen_index;
+    r.interpolate = doc.field.interpolate;
+    r.function_values = doc.function_values.get();
+    r.uv = doc.uv.get();
+    r.uv_faces = doc.uv_faces.get();
+    return r;
+}
+
+JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) {
+    const MembraneResult r = run_membrane(with_positions(rest, doc), membrane_request(doc, c));
+    JobOutput out;
+    out.kind = JobOutput::Kind::Positions;
+    out.positions = std::make_shared<MatrixXd>(r.positions);
+    Mesh moved = rest;
+    moved.set_positions(r.positions);
+    out.normals = std::make_shared<MatrixXd>(vertex_normals(moved));
+    out.fixed = r.fixed;
+    return out;
+}
+
+JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& c) {
+    const Mesh mesh = with_positions(rest, doc);
+    const ParameterizationResult r = run_parameterization(mesh, parameterize_request(doc, c));
+    JobOutput out;
+    out.kind = JobOutput::Kind::Parameterization;
+    out.uv = std::make_shared<MatrixXd>(r.uv);
+    out.uv_faces = std::make_shared<MatrixXi>(r.faces);
+    out.distortion = std::make_shared<DistortionReport>(parameterization_distortion(mesh, r));
+    return out;
+}
+
+JobOutput field_job(const Mesh& rest, const Document& doc) {
+    FieldResult r = compute_field(with_positions(rest, doc), field_request(doc));
+    JobOutput out;
+    out.kind = JobOutput::Kind::Field;
+    if (r.values.size())
+        out.field = std::make_shared<VectorXd>(std::move(r.values));
+    if (r.eigenvalues)
+        out.eigenvalues = std::make_shared<VectorXd>(std::move(*r.eigenvalues));
+    return out;
+}
+
+}  // namespace lapedit

@@ -1,0 +1,39 @@
+#pragma once
+
+//! \file The Editor's background jobs (membrane, parameterization, field): each translates the
+//! document and its command into a request of engine/edit/operations.h, the definitions `lap`
+//! calls too, and packs the result for the UI thread.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/edit/commands.h"
+#include "engine/edit/document.h"
+#include "engine/edit/operations.h"
+
+namespace lapedit {
+
+//! What a background job hands back to the UI thread.
+struct JobOutput {
+    enum class Kind { Positions, Parameterization, Field } kind = Kind::Field;
+    uint64_t seq = 0;
+    std::shared_ptr<const MatrixXd> positions, normals, uv;
+    std::shared_ptr<const MatrixXi> uv_faces;
+    std::vector<int> fixed;
+    std::shared_ptr<const VectorXd> field, eigenvalues;
+    std::shared_ptr<const DistortionReport> distortion;
+    std::string error;
+};
+
+//! The request a `membrane` / `parameterize` command asks for on `doc` (validated commands).
+MembraneRequest membrane_request(const Document& doc, const Command& command);
+ParameterizeRequest parameterize_request(const Document& doc, const Command& command);
+//! The field `doc` shows (pointers into `doc`).
+FieldRequest field_request(const Document& doc);
+
+JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& command);
+JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& command);
+JobOutput field_job(const Mesh& rest, const Document& doc);
+
+}  // namespace lapedit
