@@ -309,8 +309,13 @@ Image EditorApp::render_scene(int width, int height) {
 void EditorApp::execute(const Command& command) {
     try {
         editor_->execute(command);
+        // An error refused an earlier command; this one went through: the error is old.
+        if (status_is_error_)
+            ui_.status.clear();
+        status_is_error_ = false;
     } catch (const std::exception& e) {
         ui_.status = e.what();
+        status_is_error_ = true;
     }
 }
 
@@ -376,8 +381,11 @@ void EditorApp::frame(const FrameSize& size) {
             apply(drop);
     }
     editor_->poll();
-    if (const std::string error = editor_->take_error(); !error.empty())
-        ui_.status = error;
+    // Failed background work shows as the editor's problem (status bar, Info, Deformation)
+    // for as long as it holds, so the error itself is not copied into the status line.
+    editor_->take_error();
+    if (const std::string message = editor_->take_message(); !message.empty())
+        ui_.status = message;
 
     ImGui::NewFrame();
     const float scale =

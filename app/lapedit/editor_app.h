@@ -146,6 +146,7 @@ private:
     std::unique_ptr<RecoveryStore> recovery_;
     std::vector<RecoveryCandidate> recovery_offers_;
     bool quit_ = false;
+    bool status_is_error_ = false;  //!< ui_.status is a refused command's error
     double last_frame_ms_ = 0;
 };
 

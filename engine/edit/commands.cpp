@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "engine/edit/deformers.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -227,18 +228,48 @@ CommandEffects move_anchor(const Args& a, const Mesh&, Document& doc) {
     return {.solve = doc.deform.live};
 }
 
+//! Without anchors the document shows its rest pose (docs/editor.md, "Clearing anchors"): a
+//! shape kept with no anchor holding it would jump back the moment the next one is added.
+CommandEffects back_to_rest_pose(Document& doc) {
+    doc.positions = doc.rest_positions;
+    doc.normals = doc.rest_normals;
+    return {.reset_positions = true, .field = doc.field.kind != FieldKind::None};
+}
+
 CommandEffects remove_anchor(const Args& a, const Mesh&, Document& doc) {
     const int v = a.vertex("vertex");
     const int i = doc.find_anchor(v);
     if (i < 0)
         a.fail("vertex " + std::to_string(v) + " is not anchored");
     doc.anchors.erase(doc.anchors.begin() + i);
-    return {.solve = doc.deform.live && !doc.anchors.empty()};
+    if (doc.anchors.empty())
+        return back_to_rest_pose(doc);
+    return {.solve = doc.deform.live};
 }
 
 CommandEffects clear_anchors(const Args&, const Mesh&, Document& doc) {
     doc.anchors.clear();
-    return {};
+    return back_to_rest_pose(doc);
+}
+
+CommandEffects apply_shape_as_rest(const Args&, const Mesh& mesh, Document& doc) {
+    // The anchors stay where they are, on the new rest pose: nothing moves.
+    if (!doc.positions) {
+        doc.rest_positions.reset();
+        doc.rest_normals.reset();
+        doc.rest_id.clear();
+        return {};
+    }
+    doc.rest_positions = doc.positions;
+    doc.rest_normals = doc.normals;
+    doc.rest_id = *doc.positions == mesh.positions() ? "" : rest_pose_id(*doc.positions);
+    if (doc.rest_id.empty()) {
+        doc.rest_positions.reset();
+        doc.rest_normals.reset();
+    }
+    for (Anchor& anchor : doc.anchors)
+        anchor.target = doc.positions->row(anchor.vertex).transpose();
+    return {.rest_changed = true};
 }
 
 CommandEffects set_weights(const Args& a, const Mesh&, Document& doc) {
@@ -282,9 +313,7 @@ CommandEffects update(const Args& a, const Mesh&, Document& doc) {
 CommandEffects reset(const Args&, const Mesh&, Document& doc) {
     doc.anchors.clear();
     doc.membrane_fixed.clear();
-    doc.positions.reset();
-    doc.normals.reset();
-    return {.reset_positions = true, .field = true};
+    return back_to_rest_pose(doc);
 }
 
 std::vector<int> merged(std::vector<int> a, const std::vector<int>& b) {
@@ -368,6 +397,7 @@ CommandEffects parameterize(const Args& a, const Mesh&, Document& doc) {
 
 CommandEffects show_field(const Args& a, const Mesh&, Document& doc) {
     FieldSettings& f = doc.field;
+    const FieldSettings before = f;
     f.kind = a.choice<FieldKind>("field", {{"none", FieldKind::None},
                                            {"mean_curvature", FieldKind::MeanCurvature},
                                            {"naive_curvature", FieldKind::NaiveCurvature},
@@ -396,7 +426,13 @@ CommandEffects show_field(const Args& a, const Mesh&, Document& doc) {
     if (f.range == RangeMode::Manual && !(f.min < f.max))
         a.fail("\"min\" must be below \"max\"");
     f.interpolate = a.boolean("interpolate", f.interpolate);
-    return {.field = true};
+    // Colormap and range are display settings: only what the values depend on recomputes them
+    // (50 eigenpairs take seconds). A field still being computed lands on this state too.
+    const bool data_changed =
+        f.kind != before.kind ||
+        (f.kind == FieldKind::Eigenvector && f.eigen_index != before.eigen_index) ||
+        (f.kind == FieldKind::Function && f.interpolate != before.interpolate);
+    return {.field = data_changed};
 }
 
 CommandEffects set_view(const Args& a, const Mesh&, Document& doc) {
@@ -466,6 +502,7 @@ const std::vector<std::pair<std::string, Handler>>& handlers() {
         {"set_view", set_view},
         {"camera", camera},
         {"screenshot", screenshot},
+        {"apply_shape_as_rest", apply_shape_as_rest},
     };
     return table;
 }
@@ -495,6 +532,8 @@ CommandEffects apply_command(const Mesh& mesh, const Command& command, Document&
     }
     Document next = doc;  // applied to a copy: a bad argument leaves `doc` untouched
     const Args args(command, mesh);
+    if (args.has("failed") && !command["failed"].is_string())
+        args.fail("\"failed\" must be a string (the reason the command's work failed)");
     const CommandEffects effects = it->second(args, mesh, next);
     args.reject_unused();
     doc = std::move(next);

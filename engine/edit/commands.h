@@ -26,7 +26,12 @@ struct CommandEffects {
     bool parameterize = false;  //!< run the parameterization the command describes
     bool field = false;         //!< the shown field must be recomputed
     bool screenshot = false;    //!< take the screenshot the command describes
+    bool rest_changed = false;  //!< a new rest pose (the solver cache must see it)
 };
+
+//! The member a recorded command carries when its background work failed: the reason
+//! (docs/session-format.md, "Failed commands").
+inline constexpr const char* kFailedMember = "failed";
 
 //! Every command type, in the order docs/session-format.md documents them.
 const std::vector<std::string>& command_types();

@@ -1,6 +1,7 @@
 #include "engine/edit/deformers.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 
 #include <nlohmann/json.hpp>
@@ -50,14 +51,36 @@ struct BilaplacianSolver : PreparedSolver {
     }
 };
 
+// A drag preview gets about one frame of iterations, from the previous preview (data.guess);
+// the commit at the release runs them all from the document's positions and converges.
+constexpr double kPreviewBudgetSeconds = 0.030;
+
 struct ArapSolver : PreparedSolver {
     ArapData data;
     std::vector<double> energies;
+    double seconds_per_iteration = 0;  // measured by the last solve (0 = unknown)
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial) override {
         if (initial)
             data.guess = *initial;
-        ArapResult r = arap_solve(data, T);
+        return run(T, data.options.iterations);
+    }
+    MatrixXd solve_preview(const MatrixXd& T) override {
+        int budget = data.options.iterations;
+        if (seconds_per_iteration > 0) {
+            const double fit = kPreviewBudgetSeconds / seconds_per_iteration;
+            budget = static_cast<int>(std::clamp(fit, 1.0, double(budget)));
+        }
+        return run(T, budget);
+    }
+    MatrixXd run(const MatrixXd& T, int iterations) {
+        ArapResult r = arap_solve(data, T, iterations);
         energies = r.energy;
+        if (!r.iteration_seconds.empty()) {
+            double total = 0;
+            for (const double t : r.iteration_seconds)
+                total += t;
+            seconds_per_iteration = total / r.iteration_seconds.size();
+        }
         return r.positions;
     }
     std::vector<double> last_energies() const override { return energies; }
@@ -74,6 +97,11 @@ struct WithResidual : PreparedSolver {
     double residual = std::numeric_limits<double>::quiet_NaN();
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial) override {
         MatrixXd x = inner->solve(T, initial);
+        residual = (L * x - delta).norm() / delta_norm;
+        return x;
+    }
+    MatrixXd solve_preview(const MatrixXd& T) override {
+        MatrixXd x = inner->solve_preview(T);
         residual = (L * x - delta).norm() / delta_norm;
         return x;
     }
@@ -97,17 +125,26 @@ std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> so
 
 class DeformerFactory : public SolverFactory {
 public:
-    explicit DeformerFactory(std::shared_ptr<const Mesh> rest) : rest_(std::move(rest)) {}
+    DeformerFactory(std::shared_ptr<const Mesh> rest, std::shared_ptr<const RestPoses> poses)
+        : rest_(std::move(rest)), poses_(std::move(poses)) {}
 
     std::unique_ptr<PreparedSolver> prepare(const std::string& key,
                                             const std::atomic<bool>& cancelled) override {
         const json k = json::parse(key);
         const Weights weights = k["weights"] == "uniform" ? Weights::Uniform : Weights::Cotangent;
-        return with_residual(prepare_method(k, cancelled), *rest_, weights);
+        // A shape applied as the rest pose: the same topology with those positions.
+        Mesh rest = *rest_;
+        if (k.contains("rest")) {
+            const auto positions = poses_ ? poses_->find(k["rest"].get<std::string>()) : nullptr;
+            if (!positions)
+                throw SolverException("DeformerFactory: unknown rest pose " + k["rest"].dump());
+            rest.set_positions(*positions);
+        }
+        return with_residual(prepare_method(k, rest, cancelled), rest, weights);
     }
 
 private:
-    std::unique_ptr<PreparedSolver> prepare_method(const json& k,
+    std::unique_ptr<PreparedSolver> prepare_method(const json& k, const Mesh& mesh,
                                                    const std::atomic<bool>& cancelled) {
         const std::vector<int> ids = k["anchors"].get<std::vector<int>>();
         const std::vector<int> roi = k["roi"].get<std::vector<int>>();
@@ -115,7 +152,6 @@ private:
         const DeformationMethod method = parse_deformation_method(k["method"]);
         if (cancelled)
             return nullptr;
-        const Mesh& mesh = *rest_;
         if (method == DeformationMethod::Arap) {
             auto s = std::make_unique<ArapSolver>();
             ArapOptions o;
@@ -164,9 +200,36 @@ private:
     }
 
     std::shared_ptr<const Mesh> rest_;
+    std::shared_ptr<const RestPoses> poses_;
 };
 
 }  // namespace
+
+void RestPoses::add(const std::string& id, std::shared_ptr<const MatrixXd> positions) {
+    std::lock_guard lock(mutex_);
+    poses_.emplace(id, std::move(positions));
+}
+
+std::shared_ptr<const MatrixXd> RestPoses::find(const std::string& id) const {
+    std::lock_guard lock(mutex_);
+    const auto it = poses_.find(id);
+    return it == poses_.end() ? nullptr : it->second;
+}
+
+std::string rest_pose_id(const MatrixXd& positions) {
+    // FNV-1a over the bytes: equal shapes share an id (and a factorization), a different
+    // shape gets another one.
+    uint64_t h = 1469598103934665603ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(positions.data());
+    const size_t n = sizeof(double) * static_cast<size_t>(positions.size());
+    for (size_t i = 0; i < n; ++i) {
+        h ^= bytes[i];
+        h *= 1099511628211ull;
+    }
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+    return text;
+}
 
 std::string structure_key(const Document& doc) {
     std::vector<int> ids;
@@ -185,6 +248,8 @@ std::string structure_key(const Document& doc) {
               {"anchors", ids},
               {"kinds", kinds},
               {"roi", doc.roi}};
+    if (!doc.rest_id.empty())
+        k["rest"] = doc.rest_id;
     return k.dump();
 }
 
@@ -195,8 +260,9 @@ MatrixXd anchor_targets(const Document& doc) {
     return T;
 }
 
-std::unique_ptr<SolverFactory> make_deformer_factory(std::shared_ptr<const Mesh> rest) {
-    return std::make_unique<DeformerFactory>(std::move(rest));
+std::unique_ptr<SolverFactory> make_deformer_factory(std::shared_ptr<const Mesh> rest,
+                                                     std::shared_ptr<const RestPoses> poses) {
+    return std::make_unique<DeformerFactory>(std::move(rest), std::move(poses));
 }
 
 }  // namespace lapedit

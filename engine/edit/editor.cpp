@@ -3,6 +3,7 @@
 #include <condition_variable>
 #include <functional>
 #include <mutex>
+#include <new>
 #include <thread>
 
 #include "engine/edit/deformers.h"
@@ -20,13 +21,87 @@ namespace lapedit {
 //! What a background job hands back to the UI thread.
 struct JobOutput {
     enum class Kind { Positions, Parameterization, Field } kind = Kind::Field;
-    uint64_t seq = 0;
     std::shared_ptr<const MatrixXd> positions, normals, uv;
     std::shared_ptr<const MatrixXi> uv_faces;
     std::vector<int> fixed;
     std::shared_ptr<const VectorXd> field, eigenvalues;
     std::shared_ptr<const DistortionReport> distortion;
     std::string error;
+    //! The work it finishes (set by the runner, whatever the job returned or threw).
+    std::shared_ptr<PendingWork> work;
+};
+
+//! Positions with their normals (null = the mesh's own positions).
+struct Pose {
+    std::shared_ptr<const MatrixXd> positions, normals;
+};
+
+//! The positions a state will have once the work it waits for (a solve, a membrane) is done:
+//! that work's result, or, if it failed, what was there before it. Later work (jobs, the
+//! starting point of ARAP commits) reads it on the worker threads, so a job posted right after
+//! a command sees that command's result, as a replay (which waits for each command) does.
+class PoseFuture {
+public:
+    explicit PoseFuture(Pose known) : done_(true), ok_(true), value_(std::move(known)) {}
+    explicit PoseFuture(std::shared_ptr<PoseFuture> before) : before_(std::move(before)) {}
+
+    //! The work ended: its result, or nullopt if it failed. Only the first call counts.
+    void finish(std::optional<Pose> result) {
+        {
+            std::lock_guard lock(mutex_);
+            if (done_)
+                return;
+            done_ = true;
+            if (result) {
+                ok_ = true;
+                value_ = std::move(*result);
+                before_.reset();
+            }
+        }
+        ready_.notify_all();
+    }
+
+    //! Blocks until the work ended. Only worker threads call it: the UI thread never waits.
+    Pose get() {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [&] { return done_; });
+        if (ok_)
+            return value_;
+        const std::shared_ptr<PoseFuture> before = before_;
+        lock.unlock();
+        // A failed work keeps what was before it. That one ended earlier (work is ordered and
+        // each work read its own starting point first), so this neither waits nor recurses deep.
+        Pose p = before ? before->get() : Pose{};
+        lock.lock();
+        ok_ = true;
+        value_ = p;
+        before_.reset();
+        return value_;
+    }
+
+private:
+    std::mutex mutex_;
+    std::condition_variable ready_;
+    bool done_ = false, ok_ = false;
+    Pose value_;
+    std::shared_ptr<PoseFuture> before_;
+};
+
+//! Marks a PoseFuture failed when the work that should finish it is dropped unfinished
+//! (a service shutting down), so nothing waits for it forever.
+struct PoseGuard {
+    std::shared_ptr<PoseFuture> future;
+    ~PoseGuard() {
+        if (future)
+            future->finish(std::nullopt);
+    }
+};
+
+//! One piece of posted background work: the states waiting for it hold it in their slot.
+struct PendingWork {
+    int slot = 0;
+    uint64_t origin = 0;               //!< id of the state whose command posted it
+    std::shared_ptr<PoseFuture> pose;  //!< positions slot: what later work reads
 };
 
 //! One worker thread running jobs in order (membranes, parameterizations, fields).
@@ -41,13 +116,15 @@ public:
         }
         wake_.notify_all();
         worker_.join();
+        for (Item& item : queue_) {
+            if (item.work->pose)
+                item.work->pose->finish(std::nullopt);  // never run: nothing may wait for it
+        }
     }
-    uint64_t post(Job job) {
+    void post(std::shared_ptr<PendingWork> work, Job job) {
         std::lock_guard lock(mutex_);
-        const uint64_t seq = ++next_;
-        queue_.emplace_back(seq, std::move(job));
+        queue_.push_back({std::move(work), std::move(job)});
         wake_.notify_all();
-        return seq;
     }
     std::vector<JobOutput> take() {
         std::lock_guard lock(mutex_);
@@ -59,9 +136,14 @@ public:
     }
 
 private:
+    struct Item {
+        std::shared_ptr<PendingWork> work;
+        Job job;
+    };
+
     void run() {
         for (;;) {
-            std::pair<uint64_t, Job> item;
+            Item item;
             {
                 std::unique_lock lock(mutex_);
                 wake_.wait(lock, [&] { return stop_ || !queue_.empty(); });
@@ -72,16 +154,39 @@ private:
                 queue_.pop_front();
                 running_ = true;
             }
+            // Nothing may escape this thread: std::bad_alloc and anything else thrown becomes
+            // the job's error (the last-resort messages fit std::string's small buffer).
             JobOutput out;
             try {
-                out = item.second();
+                out = item.job();
+            } catch (const std::bad_alloc&) {
+                out = JobOutput{};
+                out.error = "out of memory";
             } catch (const std::exception& e) {
-                out.error = e.what();
+                out = JobOutput{};
+                try {
+                    out.error = e.what();
+                } catch (...) {
+                    out.error = "out of memory";
+                }
+            } catch (...) {
+                out = JobOutput{};
+                out.error = "unknown error";
             }
-            out.seq = item.first;
+            out.work = item.work;
+            if (item.work->pose) {
+                if (out.error.empty())
+                    item.work->pose->finish(Pose{out.positions, out.normals});
+                else
+                    item.work->pose->finish(std::nullopt);
+            }
             {
                 std::lock_guard lock(mutex_);
-                done_.push_back(std::move(out));
+                try {
+                    done_.push_back(std::move(out));
+                } catch (...) {
+                    // Out of memory: the result is lost, the thread goes on.
+                }
                 running_ = false;
             }
             idle_.notify_all();
@@ -90,9 +195,8 @@ private:
 
     std::mutex mutex_;
     std::condition_variable wake_, idle_;
-    std::deque<std::pair<uint64_t, Job>> queue_;
+    std::deque<Item> queue_;
     std::vector<JobOutput> done_;
-    uint64_t next_ = 0;
     bool running_ = false, stop_ = false;
     std::thread worker_;
 };
@@ -221,11 +325,47 @@ JobOutput field_job(const Mesh& rest, const Document& doc) {
 
 }  // namespace
 
-Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> camera)
+namespace {
+
+std::shared_ptr<const MatrixXd> positions_of(const std::shared_ptr<const SolveResult>& r) {
+    return std::shared_ptr<const MatrixXd>(r, &r->positions);  // aliasing: no copy
+}
+
+std::shared_ptr<const MatrixXd> normals_of(const std::shared_ptr<const SolveResult>& r) {
+    return std::shared_ptr<const MatrixXd>(r, &r->normals);
+}
+
+//! Bytes a command takes in memory (nlohmann::json nodes), roughly; commands are shallow
+//! (apply_command refuses unknown arguments before this runs).
+size_t json_bytes(const nlohmann::json& j) {
+    size_t n = sizeof(nlohmann::json);
+    if (j.is_object()) {
+        for (const auto& [key, value] : j.items())
+            n += 48 + key.size() + json_bytes(value);
+    } else if (j.is_array()) {
+        for (const auto& value : j)
+            n += json_bytes(value);
+    } else if (j.is_string()) {
+        n += 32 + j.get_ref<const std::string&>().size();
+    }
+    return n;
+}
+
+template <class T>
+size_t vector_bytes(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+}
+
+}  // namespace
+
+Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> camera,
+               std::unique_ptr<SolverFactory> factory)
     : rest_(std::make_shared<const Mesh>(std::move(rest))),
+      rest_positions_(rest_, &rest_->positions()),
+      rest_poses_(std::make_shared<RestPoses>()),
       initial_settings_(settings),
       initial_camera_(camera),
-      solver_(make_deformer_factory(rest_),
+      solver_(factory ? std::move(factory) : make_deformer_factory(rest_, rest_poses_),
               [rest = rest_](const MatrixXd& V) {
                   Mesh m = *rest;
                   m.set_positions(V);
@@ -235,6 +375,7 @@ Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> ca
     present_.doc.deform = settings;
     if (camera)
         present_.doc.camera = *camera;
+    account(present_, +1);
 }
 
 Editor::~Editor() = default;
@@ -242,12 +383,18 @@ Editor::~Editor() = default;
 void Editor::execute(const Command& command) {
     Entry next = present_;
     const CommandEffects effects = apply_command(*rest_, command, next.doc);
+    next.id = ++next_id_;
     next.command = command;
-    undo_.push_back(std::move(present_));
+    next.command_bytes = json_bytes(command);
+    for (Entry& e : redo_)
+        account(e, -1);
     redo_.clear();
+    undo_.push_back(std::move(present_));
     present_ = std::move(next);
     ++revision_;
     start_work(command, effects);
+    account(present_, +1);
+    enforce_budget();
 }
 
 void Editor::start_work(const Command& command, const CommandEffects& effects) {
@@ -255,35 +402,99 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
     if (effects.reset_positions) {
         preview_.reset();
         preview_normals_.reset();
-        present_.solve_seq = present_.job_seq = 0;  // pending results belong to the old pose
+        preview_floor_ = std::max(preview_seq_, last_posted_);
+        // Pending positions belong to the old pose; the rest pose has no problem.
+        present_.work[kPose].reset();
+        present_.problem[kPose].clear();
     }
+    if (effects.rest_changed && doc.rest_positions)
+        rest_poses_->add(doc.rest_id, doc.rest_positions);
+    bool moves = false;
     if (effects.solve && !doc.anchors.empty()) {
-        auto initial =
-            doc.positions ? doc.positions : std::make_shared<const MatrixXd>(rest_->positions());
-        // If the previous state's solve is still running, start from its result, as a replay
-        // (which waits for every command) would: iterative methods then agree exactly.
-        const uint64_t previous = present_.solve_seq;
-        present_.solve_seq =
-            solver_.post_commit(structure_key(doc), anchor_targets(doc), initial, previous);
-        last_posted_ = present_.solve_seq;
+        post_solve();
+        moves = true;
     }
     if (effects.membrane) {
-        present_.job_seq =
-            jobs_->post([rest = rest_, doc, command] { return membrane_job(*rest, doc, command); });
+        post_job(kPose, [rest = rest_, doc, command](const Pose& pose) {
+            Document d = doc;
+            d.positions = pose.positions;
+            return membrane_job(*rest, d, command);
+        });
+        moves = true;
     }
     if (effects.parameterize) {
-        present_.job_seq = jobs_->post(
-            [rest = rest_, doc, command] { return parameterize_job(*rest, doc, command); });
+        post_job(kUv, [rest = rest_, doc, command](const Pose& pose) {
+            Document d = doc;
+            d.positions = pose.positions;
+            return parameterize_job(*rest, d, command);
+        });
     }
-    if (effects.field)
+    // Every field depends on the positions (curvature, eigenvectors, the cotangent weights of
+    // interpolation, distortion): new positions recompute it, after them.
+    if (effects.field || (moves && doc.field.kind != FieldKind::None))
         post_field();
     if (effects.screenshot)
         screenshots_.push_back(command);
 }
 
+std::shared_ptr<PoseFuture> Editor::pose_now() const {
+    if (present_.work[kPose])
+        return present_.work[kPose]->pose;
+    return std::make_shared<PoseFuture>(Pose{present_.doc.positions, present_.doc.normals});
+}
+
+void Editor::post_solve() {
+    const Document& doc = present_.doc;
+    auto work = std::make_shared<PendingWork>();
+    work->slot = kPose;
+    work->origin = present_.id;
+    const std::shared_ptr<PoseFuture> before = pose_now();
+    work->pose = std::make_shared<PoseFuture>(before);
+    SolveRequest request;
+    request.structure_key = structure_key(doc);
+    request.targets = anchor_targets(doc);
+    // An iterative method starts where the state before this command is once its own work
+    // has landed, as in a replay, which waits for every command.
+    request.initial_source = [before, rest = rest_positions_] {
+        const Pose p = before->get();
+        return p.positions ? p.positions : rest;
+    };
+    auto guard = std::make_shared<PoseGuard>();  // (a temporary guard would fire at once)
+    guard->future = work->pose;
+    request.on_done = [guard](const std::shared_ptr<const SolveResult>& r) {
+        if (r->error.empty())
+            guard->future->finish(Pose{positions_of(r), normals_of(r)});
+        else
+            guard->future->finish(std::nullopt);
+    };
+    last_posted_ = solver_.post_commit(std::move(request));
+    commit_work_[last_posted_] = work;
+    present_.work[kPose] = std::move(work);
+    present_.problem[kPose].clear();
+    ++outstanding_;
+}
+
+void Editor::post_job(Slot slot, std::function<JobOutput(const Pose&)> job) {
+    auto work = std::make_shared<PendingWork>();
+    work->slot = slot;
+    work->origin = present_.id;
+    const std::shared_ptr<PoseFuture> before = pose_now();
+    if (slot == kPose)
+        work->pose = std::make_shared<PoseFuture>(before);
+    jobs_->post(work, [before, job = std::move(job)] { return job(before->get()); });
+    present_.work[slot] = std::move(work);
+    present_.problem[slot].clear();
+    ++outstanding_;
+}
+
 void Editor::post_field() {
-    present_.field_seq =
-        jobs_->post([rest = rest_, doc = present_.doc] { return field_job(*rest, doc); });
+    post_job(kField,
+             [rest = rest_, doc = present_.doc, count = &field_computations_](const Pose& pose) {
+                 Document d = doc;
+                 d.positions = pose.positions;
+                 ++*count;
+                 return field_job(*rest, d);
+             });
 }
 
 bool Editor::undo() {
@@ -294,6 +505,7 @@ bool Editor::undo() {
     undo_.pop_back();
     preview_.reset();
     preview_normals_.reset();
+    preview_floor_ = std::max(preview_seq_, last_posted_);
     ++revision_;
     return true;
 }
@@ -306,6 +518,7 @@ bool Editor::redo() {
     redo_.pop_back();
     preview_.reset();
     preview_normals_.reset();
+    preview_floor_ = std::max(preview_seq_, last_posted_);
     ++revision_;
     return true;
 }
@@ -319,18 +532,70 @@ void Editor::preview_move(int vertex, const Vector3d& target) {
     preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc));
 }
 
-std::vector<Editor::Entry*> Editor::pending_entries(uint64_t Entry::*member, uint64_t seq) {
-    // A command executed while work was pending copies its seq: every copy gets the result.
-    std::vector<Entry*> found;
-    if (present_.*member == seq)
-        found.push_back(&present_);
-    for (auto* stack : {&undo_, &redo_}) {
-        for (Entry& e : *stack) {
-            if (e.*member == seq)
-                found.push_back(&e);
-        }
+Editor::Entry& Editor::at(size_t i) {
+    if (i < undo_.size())
+        return undo_[i];
+    if (i == undo_.size())
+        return present_;
+    return redo_[redo_.size() - 1 - (i - undo_.size() - 1)];
+}
+
+bool Editor::find_index(uint64_t id, size_t& index) {
+    size_t lo = 0, hi = timeline_size();
+    while (lo < hi) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (at(mid).id < id)
+            lo = mid + 1;
+        else
+            hi = mid;
     }
-    return found;
+    index = lo;
+    return lo < timeline_size() && at(lo).id == id;
+}
+
+bool Editor::land(const PendingWork& work, const std::string& error,
+                  const std::function<void(Document&)>& apply) {
+    --outstanding_;
+    // The states waiting for this work are its origin and the ones made from it while it ran:
+    // a contiguous run of the timeline (ids increase along it), then the states waiting for
+    // later work of the same slot, until one has nothing pending there.
+    size_t i = 0;
+    if (!find_index(work.origin, i))
+        return false;  // the origin was undone and replaced: nobody waits any more
+    bool changed = false;
+    for (; i < timeline_size(); ++i) {
+        Entry& e = at(i);
+        const PendingWork* held = e.work[work.slot].get();
+        if (held != &work) {
+            // A later state waiting for later work of this slot was copied before this result
+            // arrived: it shows this one until its own lands (and keeps it if that fails).
+            // A state with nothing pending here has a newer result, or reset it: stop.
+            if (!held || !error.empty())
+                break;
+            account(e, -1);
+            apply(e.doc);
+            account(e, +1);
+            changed |= &e == &present_;
+            continue;
+        }
+        account(e, -1);
+        e.work[work.slot].reset();
+        if (error.empty()) {
+            apply(e.doc);
+        } else {
+            e.problem[work.slot] = error;
+            // The command is recorded with its failure, so its session reopens to this state.
+            // A failure it came with (a replayed session) was expected: not an error.
+            if (e.id == work.origin && !e.command.contains(kFailedMember)) {
+                e.command[kFailedMember] = error;
+                e.command_bytes = json_bytes(e.command);
+                error_ = error;
+            }
+        }
+        account(e, +1);
+        changed |= &e == &present_;
+    }
+    return changed;
 }
 
 bool Editor::poll() {
@@ -340,48 +605,38 @@ bool Editor::poll() {
         last_solve_ms_ = r->solve_ms;
         last_energies_ = r->energies;
         last_residual_ = r->residual;
-        const std::vector<Entry*> entries = pending_entries(&Entry::solve_seq, r->seq);
-        if (!r->error.empty() && !entries.empty())
-            error_ = r->error;
-        for (Entry* e : entries) {
-            e->solve_seq = 0;
-            if (!r->error.empty())
-                continue;
-            e->doc.positions = std::make_shared<const MatrixXd>(r->positions);
-            e->doc.normals = std::make_shared<const MatrixXd>(r->normals);
-            if (e == &present_) {
-                changed = true;
-                // The committed result replaces the drag preview that led to it.
-                if (r->seq > preview_seq_) {
-                    preview_.reset();
-                    preview_normals_.reset();
-                }
-                // Every field depends on the positions (curvature, eigenvectors, the
-                // cotangent weights of interpolation, distortion): recompute it.
-                if (present_.doc.field.kind != FieldKind::None)
-                    post_field();
+        const auto it = commit_work_.find(r->seq);
+        if (it == commit_work_.end())
+            continue;
+        const std::shared_ptr<PendingWork> work = std::move(it->second);
+        commit_work_.erase(it);
+        const bool here = land(*work, r->error, [&](Document& d) {
+            d.positions = positions_of(r);
+            d.normals = normals_of(r);
+        });
+        if (here) {
+            changed = true;
+            // The committed result replaces the drag preview that led to it.
+            if (r->seq > preview_seq_) {
+                preview_.reset();
+                preview_normals_.reset();
             }
         }
     }
-    if (auto p = solver_.take_newer(preview_seq_ ? preview_seq_ - 1 : ~0ull)) {
-        // A preview older than the last commit is stale even if it finished later.
-        if (!p->commit && p->seq == preview_seq_ && preview_seq_ > last_posted_ &&
-            p->error.empty()) {
-            preview_ = std::make_shared<const MatrixXd>(p->positions);
-            preview_normals_ = std::make_shared<const MatrixXd>(p->normals);
+    // The newest *finished* preview, even if newer ones were posted since: a slow solver then
+    // still shows the drag. Not one older than the last commit, an undo or a reset.
+    if (auto p = solver_.take_newer(std::max(shown_preview_seq_, preview_floor_))) {
+        if (!p->commit && p->error.empty() && p->seq > last_posted_ &&
+            preview_seq_ > last_posted_) {
+            preview_ = positions_of(p);
+            preview_normals_ = normals_of(p);
+            shown_preview_seq_ = p->seq;
             changed = true;
         }
     }
     for (JobOutput& out : jobs_->take()) {
-        auto member = out.kind == JobOutput::Kind::Field ? &Entry::field_seq : &Entry::job_seq;
-        const std::vector<Entry*> entries = pending_entries(member, out.seq);
-        if (!out.error.empty() && !entries.empty())
-            error_ = out.error;
-        for (Entry* e : entries) {
-            e->*member = 0;
-            if (!out.error.empty())
-                continue;
-            Document& d = e->doc;
+        const std::shared_ptr<PendingWork> work = out.work;
+        changed |= land(*work, out.error, [&](Document& d) {
             if (out.kind == JobOutput::Kind::Positions) {
                 d.positions = out.positions;
                 d.normals = out.normals;
@@ -395,15 +650,16 @@ bool Editor::poll() {
                 if (out.eigenvalues)
                     d.eigenvalues = out.eigenvalues;
             }
-            changed |= e == &present_;
-        }
+        });
     }
+    enforce_budget();
     return changed;
 }
 
 void Editor::finish() {
-    // A solve result may post a field job, and a job may not post solves: two rounds suffice.
-    for (int round = 0; round < 2; ++round) {
+    // Work chains on earlier work on the worker threads, so the last solve and an idle job
+    // thread mean everything posted has ended; a second round only if a result came late.
+    for (int round = 0; round < 2 && busy(); ++round) {
         if (last_posted_)
             solver_.wait(last_posted_);
         jobs_->wait_idle();
@@ -425,21 +681,8 @@ std::shared_ptr<const MatrixXd> Editor::display_normals_shared() const {
     return preview_ ? preview_normals_ : present_.doc.normals;
 }
 
-bool Editor::busy() const {
-    const auto pending = [](const Entry& e) { return e.solve_seq || e.job_seq || e.field_seq; };
-    if (pending(present_))
-        return true;
-    for (const auto* stack : {&undo_, &redo_}) {
-        for (const Entry& e : *stack) {
-            if (pending(e))
-                return true;
-        }
-    }
-    return false;
-}
-
 std::vector<Command> Editor::commands() const {
-    std::vector<Command> list;
+    std::vector<Command> list = dropped_commands_;
     for (const Entry& e : undo_) {
         if (!e.command.is_null())
             list.push_back(e.command);
@@ -453,8 +696,95 @@ std::string Editor::take_error() {
     return std::exchange(error_, {});
 }
 
+std::string Editor::problem() const {
+    for (const std::string& p : present_.problem) {
+        if (!p.empty())
+            return p;
+    }
+    return "";
+}
+
+std::string Editor::take_message() {
+    return std::exchange(message_, {});
+}
+
 std::vector<Command> Editor::take_screenshot_requests() {
     return std::exchange(screenshots_, {});
+}
+
+void Editor::set_history_budget(size_t bytes) {
+    history_budget_ = bytes;
+    enforce_budget();
+}
+
+void Editor::account(const Entry& e, int sign) {
+    const Document& d = e.doc;
+    const size_t own = sizeof(Entry) + e.command_bytes + vector_bytes(d.anchors) +
+                       vector_bytes(d.roi) + vector_bytes(d.membrane_fixed) + d.rest_id.size() +
+                       e.problem[0].size() + e.problem[1].size() + e.problem[2].size();
+    history_bytes_ = sign > 0 ? history_bytes_ + own : history_bytes_ - own;
+    // Arrays shared between states (positions, fields, uvs) count once, however many states
+    // hold them: an undo step that did not change them costs a pointer.
+    const auto shared = [&](const void* p, size_t bytes) {
+        if (!p)
+            return;
+        if (sign > 0) {
+            SharedArray& a = shared_[p];
+            if (a.refs++ == 0) {
+                a.bytes = bytes;
+                history_bytes_ += bytes;
+            }
+        } else {
+            const auto it = shared_.find(p);
+            if (it != shared_.end() && --it->second.refs == 0) {
+                history_bytes_ -= it->second.bytes;
+                shared_.erase(it);
+            }
+        }
+    };
+    const auto matrix = [&](const auto& m) {
+        if (m)
+            shared(m.get(), sizeof(*m) + sizeof(typename std::decay_t<decltype(*m)>::Scalar) *
+                                             static_cast<size_t>(m->size()));
+    };
+    matrix(d.positions);
+    matrix(d.normals);
+    matrix(d.rest_positions);
+    matrix(d.rest_normals);
+    matrix(d.uv);
+    matrix(d.uv_faces);
+    matrix(d.function_values);
+    matrix(d.field_values);
+    matrix(d.eigenvalues);
+    if (d.distortion) {
+        const DistortionReport& r = *d.distortion;
+        // face ids, flipped faces and the per-face values: about five numbers per face
+        shared(d.distortion.get(), sizeof(r) + vector_bytes(r.face_ids) +
+                                       vector_bytes(r.flipped_faces) +
+                                       4 * sizeof(double) * r.face_ids.size());
+    }
+}
+
+void Editor::enforce_budget() {
+    size_t dropped = 0;
+    // Oldest first; a step still waiting for work stays (its result, or its failure, must
+    // reach its command).
+    while (history_bytes_ > history_budget_ && !undo_.empty()) {
+        Entry& oldest = undo_.front();
+        if (oldest.work[kPose] || oldest.work[kUv] || oldest.work[kField])
+            break;
+        account(oldest, -1);
+        if (!oldest.command.is_null())
+            dropped_commands_.push_back(std::move(oldest.command));
+        undo_.pop_front();
+        ++dropped;
+    }
+    if (dropped) {
+        message_ = "undo history over its " + std::to_string(history_budget_ >> 20) +
+                   " MB budget: the oldest " + std::to_string(dropped) +
+                   (dropped == 1 ? " step was" : " steps were") +
+                   " dropped (they stay in the session)";
+    }
 }
 
 }  // namespace lapedit

@@ -8,10 +8,14 @@
 //! parameterizations and fields on a job thread. poll() (once per frame) takes finished
 //! results into the document without waiting; finish() waits for all of them (replay).
 
+#include <atomic>
 #include <deque>
+#include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/edit/commands.h"
@@ -21,12 +25,23 @@
 namespace lapedit {
 
 class JobRunner;
+class PoseFuture;
+class RestPoses;
+struct JobOutput;
+struct PendingWork;
+struct Pose;
+
+//! The undo history's default byte budget (Blender's "undo memory limit" is the model): past
+//! it the oldest steps are dropped; their commands stay in the session.
+inline constexpr size_t kDefaultHistoryBudget = size_t(512) << 20;
 
 class Editor {
 public:
     //! \param settings the deformation settings at the start (a session's "settings").
     //! \param camera the camera at the start (a session's "camera"); unset = frame the mesh.
-    Editor(Mesh rest, DeformSettings settings = {}, std::optional<CameraState> camera = {});
+    //! \param factory the solvers (tests); null = make_deformer_factory (engine/edit/deformers.h).
+    Editor(Mesh rest, DeformSettings settings = {}, std::optional<CameraState> camera = {},
+           std::unique_ptr<SolverFactory> factory = nullptr);
     ~Editor();
     Editor(const Editor&) = delete;
     Editor& operator=(const Editor&) = delete;
@@ -35,6 +50,8 @@ public:
     const Document& document() const { return present_.doc; }
 
     //! \throw InvalidInputException (from apply_command); nothing changes then.
+    //! A command may carry a recorded failure (its "failed" member): the same failure when
+    //! its work runs again is then expected, not an error (docs/session-format.md).
     void execute(const Command& command);
 
     bool can_undo() const { return !undo_.empty(); }
@@ -50,7 +67,7 @@ public:
     //! Waits for every posted solve and job, then polls.
     void finish();
 
-    //! Positions to draw (the newest preview while dragging, else the document's).
+    //! Positions to draw (the newest finished preview while dragging, else the document's).
     const MatrixXd& display_positions() const;
     //! The same as shared arrays with their normals (computed off the UI thread); null means
     //! the rest pose. A new result is a new pointer, so a renderer uploads on pointer change.
@@ -59,23 +76,40 @@ public:
     //! Whether a drag preview is showing (positions differ from the document's).
     bool previewing() const { return preview_ != nullptr; }
     //! Background work still to arrive: solves, membranes, parameterizations, fields.
-    bool busy() const;
+    bool busy() const { return outstanding_ > 0; }
     //! Counts every change of the timeline (execute, undo, redo): autosave and "unsaved" marks.
     uint64_t revision() const { return revision_; }
 
-    //! The commands of the current timeline (what a saved session holds).
+    //! The commands of the current timeline (what a saved session holds), each failed one
+    //! with its "failed" reason; steps dropped from the undo history included.
     std::vector<Command> commands() const;
     const DeformSettings& initial_settings() const { return initial_settings_; }
     const std::optional<CameraState>& initial_camera() const { return initial_camera_; }
 
-    //! Errors of background work since the last call ("" when none).
+    //! Failures of background work since the last call that were not recorded on their
+    //! command beforehand ("" when none): what replay treats as an error.
     std::string take_error();
+    //! The current state's problem ("" when none): the last failure of its solve, membrane,
+    //! parameterization or field that no later command of the same kind has replaced. What
+    //! the status bar, Info and Deformation panels show; it clears with the next such command.
+    std::string problem() const;
+    //! Notices since the last call ("" when none): the oldest undo steps were dropped.
+    std::string take_message();
     //! Screenshot commands executed since the last call, for the layer that owns GL.
     std::vector<Command> take_screenshot_requests();
+
+    //! Bytes the undo history holds (every state's own data, each shared array counted once).
+    size_t history_bytes() const { return history_bytes_; }
+    size_t history_budget() const { return history_budget_; }
+    void set_history_budget(size_t bytes);
+    //! Undo steps dropped so far for the budget.
+    size_t dropped_steps() const { return dropped_commands_.size(); }
 
     SolveStatus solve_status() const { return solver_.status(); }
     //! Factorizations prepared so far (cache misses of the SolveService), for the Info panel.
     int prepare_count() const { return solver_.prepare_count(); }
+    //! Fields computed so far (curvature, eigenvectors, ...), for the Info panel and tests.
+    int field_computations() const { return field_computations_; }
     double last_prepare_ms() const { return last_prepare_ms_; }
     double last_solve_ms() const { return last_solve_ms_; }
     const std::vector<double>& last_energies() const { return last_energies_; }
@@ -84,31 +118,61 @@ public:
     double last_residual() const { return last_residual_; }
 
 private:
+    //! What background work fills: positions (solves, membranes), uvs, the field.
+    enum Slot { kPose = 0, kUv = 1, kField = 2, kSlots = 3 };
+
     struct Entry {
+        uint64_t id = 0;  // increases along the timeline (undo_, present_, redo_ reversed)
         Document doc;
         Command command;
-        uint64_t solve_seq = 0;  // pending commit solve for this state
-        uint64_t job_seq = 0;    // pending job (membrane, parameterization)
-        uint64_t field_seq = 0;  // pending field computation
+        size_t command_bytes = 0;
+        //! Work this state waits for, per slot; shared with the states made while it ran.
+        std::shared_ptr<PendingWork> work[kSlots];
+        std::string problem[kSlots];
     };
 
     void start_work(const Command& command, const CommandEffects& effects);
+    std::shared_ptr<PoseFuture> pose_now() const;
+    void post_solve();
+    void post_job(Slot slot, std::function<JobOutput(const Pose&)> job);
     void post_field();
-    std::vector<Entry*> pending_entries(uint64_t Entry::*member, uint64_t seq);
+    //! Hands a finished work's result to the states waiting for it; true if present_ changed.
+    bool land(const PendingWork& work, const std::string& error,
+              const std::function<void(Document&)>& apply);
+
+    size_t timeline_size() const { return undo_.size() + 1 + redo_.size(); }
+    Entry& at(size_t i);
+    bool find_index(uint64_t id, size_t& index);
+    void account(const Entry& e, int sign);
+    void enforce_budget();
 
     std::shared_ptr<const Mesh> rest_;
+    std::shared_ptr<const MatrixXd> rest_positions_;  // rest_'s positions (aliasing)
+    std::shared_ptr<RestPoses> rest_poses_;
     DeformSettings initial_settings_;
     std::optional<CameraState> initial_camera_;
     Entry present_;
-    std::vector<Entry> undo_, redo_;
+    std::deque<Entry> undo_;
+    std::vector<Entry> redo_;
+    std::vector<Command> dropped_commands_;
+    uint64_t next_id_ = 0;
+    std::unordered_map<uint64_t, std::shared_ptr<PendingWork>> commit_work_;
+    size_t outstanding_ = 0;
     SolveService solver_;
-    std::unique_ptr<JobRunner> jobs_;
+    std::atomic<int> field_computations_{0};
+    std::unique_ptr<JobRunner> jobs_;  // after what its jobs use: destroyed (joined) first
     std::shared_ptr<const MatrixXd> preview_, preview_normals_;
-    uint64_t preview_seq_ = 0;
+    uint64_t preview_seq_ = 0, shown_preview_seq_ = 0, preview_floor_ = 0;
     uint64_t last_posted_ = 0;
     uint64_t revision_ = 0;
-    std::string error_;
+    std::string error_, message_;
     std::vector<Command> screenshots_;
+    size_t history_bytes_ = 0, history_budget_ = kDefaultHistoryBudget;
+    struct SharedArray {
+        size_t bytes = 0;
+        int refs = 0;
+    };
+    std::unordered_map<const void*, SharedArray> shared_;
     double last_prepare_ms_ = 0, last_solve_ms_ = 0;
     std::vector<double> last_energies_;
     double last_residual_ = std::numeric_limits<double>::quiet_NaN();

@@ -84,8 +84,13 @@ struct Document {
     CameraState camera;
     //! Painted function values, #V, NaN where unknown; empty until something is painted.
     std::shared_ptr<const VectorXd> function_values;
-    //! Current positions (#V by 3) and normals; null = the rest pose.
+    //! Current positions (#V by 3) and normals; null = the mesh's own positions.
     std::shared_ptr<const MatrixXd> positions, normals;
+    //! The rest pose, when a shape was applied as rest (`apply_shape_as_rest`): #V by 3 with
+    //! its normals, and its id in the solver cache's key (deformers.h). Null / "" = the mesh's
+    //! own positions. Deformations are solved from it; clearing the anchors returns to it.
+    std::shared_ptr<const MatrixXd> rest_positions, rest_normals;
+    std::string rest_id;
     //! The last parameterization (#V by 2) and the faces it kept (the seed cut removes two).
     std::shared_ptr<const MatrixXd> uv;
     std::shared_ptr<const MatrixXi> uv_faces;

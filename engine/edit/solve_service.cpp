@@ -1,6 +1,7 @@
 #include "engine/edit/solve_service.h"
 
 #include <algorithm>
+#include <new>
 #include <utility>
 
 #include "engine/geometry/exceptions.h"
@@ -20,6 +21,7 @@ SolveService::SolveService(std::unique_ptr<SolverFactory> factory,
     : factory_(std::move(factory)),
       normals_(std::move(normals)),
       cache_size_(std::max<size_t>(cache_size, 1)),
+      spare_(std::make_shared<SolveResult>()),
       worker_([this] { run(); }) {}
 
 SolveService::~SolveService() {
@@ -39,8 +41,11 @@ uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
         cancel_stale_preparation(structure_key);
-        pending_ =
-            SolveRequest{seq, false, std::move(structure_key), std::move(targets), nullptr, 0};
+        SolveRequest request;
+        request.seq = seq;
+        request.structure_key = std::move(structure_key);
+        request.targets = std::move(targets);
+        pending_ = std::move(request);
     }
     wake_.notify_one();
     return seq;
@@ -48,14 +53,23 @@ uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
 
 uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets,
                                    std::shared_ptr<const MatrixXd> initial, uint64_t initial_from) {
+    SolveRequest request;
+    request.structure_key = std::move(structure_key);
+    request.targets = std::move(targets);
+    request.initial = std::move(initial);
+    request.initial_from = initial_from;
+    return post_commit(std::move(request));
+}
+
+uint64_t SolveService::post_commit(SolveRequest request) {
     uint64_t seq;
     {
         std::lock_guard lock(mutex_);
         seq = next_seq_++;
-        cancel_stale_preparation(structure_key);
-        pending_commits_.push_back(SolveRequest{seq, true, std::move(structure_key),
-                                                std::move(targets), std::move(initial),
-                                                initial_from});
+        request.seq = seq;
+        request.commit = true;
+        cancel_stale_preparation(request.structure_key);
+        pending_commits_.push_back(std::move(request));
         pending_.reset();  // a preview queued before a commit is older than it
     }
     wake_.notify_one();
@@ -117,85 +131,156 @@ void SolveService::run() {
             }
             status_ = {SolveStatus::Phase::Solving, std::chrono::steady_clock::now(), request.seq};
         }
-        auto result = std::make_shared<SolveResult>();
-        result->seq = request.seq;
-        result->commit = request.commit;
-        result->structure_key = request.structure_key;
+        // Nothing may escape this thread (std::terminate): every failure, std::bad_alloc and
+        // non-standard exceptions included, becomes the request's error. The messages of the
+        // last resort fit std::string's small buffer, so making them allocates nothing.
+        std::shared_ptr<SolveResult> result;
         try {
-            auto it = std::find_if(cache_.begin(), cache_.end(),
-                                   [&](const auto& e) { return e.key == request.structure_key; });
-            if (it == cache_.end()) {
-                {
-                    std::lock_guard lock(mutex_);
-                    status_.phase = SolveStatus::Phase::Preparing;
-                    newer_structure_ = false;
-                    preparing_key_ = request.structure_key;
-                    preparing_commit_ = request.commit;
-                    ++prepare_count_;
-                }
-                const auto start = std::chrono::steady_clock::now();
-                auto solver = factory_->prepare(request.structure_key, newer_structure_);
-                result->prepare_ms = ms_since(start);
-                {
-                    std::lock_guard lock(mutex_);
-                    if (stop_) {
-                        return;  // shutting down: the preparation is discarded, not solved
-                    }
-                }
-                if (!solver && !request.commit) {
-                    continue;  // the factory gave up: a newer structure is waiting
-                }
-                if (!solver) {
-                    throw SolverException("SolveService: preparation cancelled");
-                }
-                cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
-                if (cache_.size() > cache_size_) {
-                    cache_.pop_back();
-                }
-                it = cache_.begin();
-                {
-                    std::lock_guard lock(mutex_);
-                    // A stale preview: a request of another structure is queued. Keep the
-                    // factorization cached (the person may come back) but do not solve.
-                    const bool newer_elsewhere =
-                        !pending_commits_.empty() ||
-                        (pending_ && pending_->structure_key != request.structure_key);
-                    if (!request.commit && newer_elsewhere) {
-                        continue;
-                    }
-                    status_.phase = SolveStatus::Phase::Solving;
-                }
-            } else if (it != cache_.begin()) {
-                std::rotate(cache_.begin(), it, it + 1);
-                it = cache_.begin();
-            }
-            const auto start = std::chrono::steady_clock::now();
-            const MatrixXd* initial = request.initial.get();
-            if (request.initial_from && last_commit_ && last_commit_->seq == request.initial_from &&
-                last_commit_->error.empty()) {
-                initial = &last_commit_->positions;
-            }
-            result->positions = it->solver->solve(request.targets, initial);
-            result->energies = it->solver->last_energies();
-            result->residual = it->solver->last_residual();
-            result->normals = normals_ ? normals_(result->positions) : MatrixXd();
-            result->solve_ms = ms_since(start);
-        } catch (const std::exception& e) {
-            result->positions.resize(0, 0);
-            result->error = e.what();
+            result = std::make_shared<SolveResult>();
+        } catch (...) {
+            result = std::exchange(spare_, nullptr);  // allocated while memory was there
         }
+        if (!result)
+            continue;  // nothing can be published; the request is lost, the thread goes on
+        std::string error;
+        bool keep = true;
+        try {
+            result->seq = request.seq;
+            result->commit = request.commit;
+            result->structure_key = request.structure_key;
+            keep = process(request, *result);
+        } catch (const std::bad_alloc&) {
+            error = "out of memory";
+        } catch (const std::exception& e) {
+            try {
+                error = e.what();
+            } catch (...) {
+                error = "out of memory";
+            }
+        } catch (...) {
+            error = "unknown error";
+        }
+        if (!keep) {
+            std::lock_guard lock(mutex_);
+            if (stop_) {
+                return;  // shutting down: the preparation is discarded, not solved
+            }
+            continue;  // a stale preview: a newer request is waiting
+        }
+        if (!error.empty()) {
+            result->seq = request.seq;
+            result->commit = request.commit;
+            result->positions.resize(0, 0);
+            result->normals.resize(0, 0);
+            result->error = std::move(error);
+        }
+        publish(request, std::move(result));
+    }
+}
+
+bool SolveService::process(SolveRequest& request, SolveResult& result) {
+    // The commit's starting point first: it may wait for earlier background work, which must
+    // be over before anything of this request (even a failing preparation) is published.
+    std::shared_ptr<const MatrixXd> source;
+    if (request.initial_source)
+        source = request.initial_source();
+    auto it = std::find_if(cache_.begin(), cache_.end(),
+                           [&](const auto& e) { return e.key == request.structure_key; });
+    if (it == cache_.end()) {
         {
             std::lock_guard lock(mutex_);
-            if (result->commit) {
-                finished_commits_.push_back(result);
-                last_commit_ = result;
-            }
-            if (!latest_ || result->seq > latest_->seq) {
-                latest_ = std::move(result);
-            }
-            status_ = {SolveStatus::Phase::Idle, std::chrono::steady_clock::now(), 0};
+            status_.phase = SolveStatus::Phase::Preparing;
+            newer_structure_ = false;
+            preparing_key_ = request.structure_key;
+            preparing_commit_ = request.commit;
+            ++prepare_count_;
         }
-        published_.notify_all();
+        const auto start = std::chrono::steady_clock::now();
+        auto solver = factory_->prepare(request.structure_key, newer_structure_);
+        result.prepare_ms = ms_since(start);
+        {
+            std::lock_guard lock(mutex_);
+            if (stop_) {
+                return false;
+            }
+        }
+        if (!solver && !request.commit) {
+            return false;  // the factory gave up: a newer structure is waiting
+        }
+        if (!solver) {
+            throw SolverException("SolveService: preparation cancelled");
+        }
+        cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
+        if (cache_.size() > cache_size_) {
+            cache_.pop_back();
+        }
+        it = cache_.begin();
+        {
+            std::lock_guard lock(mutex_);
+            // A stale preview: a request of another structure is queued. Keep the
+            // factorization cached (the person may come back) but do not solve.
+            const bool newer_elsewhere =
+                !pending_commits_.empty() ||
+                (pending_ && pending_->structure_key != request.structure_key);
+            if (!request.commit && newer_elsewhere) {
+                return false;
+            }
+            status_.phase = SolveStatus::Phase::Solving;
+        }
+    } else if (it != cache_.begin()) {
+        std::rotate(cache_.begin(), it, it + 1);
+        it = cache_.begin();
+    }
+    const auto start = std::chrono::steady_clock::now();
+    if (request.commit) {
+        const MatrixXd* initial = request.initial.get();
+        if (source) {
+            initial = source.get();
+        } else if (request.initial_from && last_commit_ &&
+                   last_commit_->seq == request.initial_from && last_commit_->error.empty()) {
+            initial = &last_commit_->positions;
+        }
+        result.positions = it->solver->solve(request.targets, initial);
+    } else {
+        result.positions = it->solver->solve_preview(request.targets);
+    }
+    result.energies = it->solver->last_energies();
+    result.residual = it->solver->last_residual();
+    result.normals = normals_ ? normals_(result.positions) : MatrixXd();
+    result.solve_ms = ms_since(start);
+    return true;
+}
+
+void SolveService::publish(const SolveRequest& request, std::shared_ptr<SolveResult> result) {
+    std::shared_ptr<const SolveResult> published = result;
+    {
+        std::lock_guard lock(mutex_);
+        if (published->commit) {
+            try {
+                finished_commits_.push_back(published);
+            } catch (...) {
+                // Out of memory: the Editor misses this commit; the thread goes on.
+            }
+            last_commit_ = published;
+        }
+        if (!latest_ || published->seq > latest_->seq) {
+            latest_ = published;
+        }
+        status_ = {SolveStatus::Phase::Idle, std::chrono::steady_clock::now(), 0};
+    }
+    published_.notify_all();
+    if (!spare_) {
+        try {
+            spare_ = std::make_shared<SolveResult>();
+        } catch (...) {
+        }
+    }
+    if (request.on_done) {
+        try {
+            request.on_done(published);
+        } catch (...) {
+            // The callback's own failure (it only hands the result on) must not end the thread.
+        }
     }
 }
 

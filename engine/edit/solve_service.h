@@ -12,6 +12,8 @@
 //!   solves. A structure change prepares in the background; if yet another request arrives
 //!   while preparing, the stale preparation's result is not solved or published.
 //! - Replay uses wait() to run each request to completion, through the same code.
+//! - No exception leaves the worker: std::bad_alloc and anything else thrown while preparing or
+//!   solving becomes the request's error.
 
 #include <atomic>
 #include <chrono>
@@ -39,6 +41,9 @@ public:
     //! the previous solve); a non-null `initial` (#V by 3) restarts from it instead, which is
     //! how a commit gives the same result however many previews ran before it.
     virtual MatrixXd solve(const MatrixXd& targets, const MatrixXd* initial) = 0;
+    //! A drag preview: the same problem within a frame's budget, warm-started from the previous
+    //! solve (ARAP runs fewer iterations; the commit at the release converges). Default: solve.
+    virtual MatrixXd solve_preview(const MatrixXd& targets) { return solve(targets, nullptr); }
     //! Per-iteration energies of the last solve, if the method has them (ARAP).
     virtual std::vector<double> last_energies() const { return {}; }
     //! A relative residual of the last solve (NaN when the method has none).
@@ -55,6 +60,8 @@ public:
                                                     const std::atomic<bool>& cancelled) = 0;
 };
 
+struct SolveResult;
+
 //! A request: which structure (its key, e.g. the JSON of method + weights + anchor ids + ROI)
 //! and where the handles should go.
 struct SolveRequest {
@@ -66,6 +73,12 @@ struct SolveRequest {
     //! Commits: start from the result of this earlier commit instead of `initial`, if it is the
     //! last commit solved and it succeeded (0 = use `initial`).
     uint64_t initial_from = 0;
+    //! Commits: called on the worker before anything else; its result (if not null) is where an
+    //! iterative method starts, instead of `initial` and `initial_from`. It may block until
+    //! earlier background work has finished (the Editor's order rule: a membrane posted before).
+    std::function<std::shared_ptr<const MatrixXd>()> initial_source;
+    //! Called on the worker once the result is published (also when it failed).
+    std::function<void(const std::shared_ptr<const SolveResult>&)> on_done;
 };
 
 //! What the worker publishes: immutable, shared with the UI thread by shared_ptr swap.
@@ -109,6 +122,8 @@ public:
     uint64_t post_commit(std::string structure_key, MatrixXd targets,
                          std::shared_ptr<const MatrixXd> initial = nullptr,
                          uint64_t initial_from = 0);
+    //! The same with every field of the request (its seq and commit flag are set here).
+    uint64_t post_commit(SolveRequest request);
 
     //! The newest published result if it is newer than `after_seq`, else nullptr. Never blocks.
     std::shared_ptr<const SolveResult> take_newer(uint64_t after_seq) const;
@@ -126,6 +141,10 @@ public:
 
 private:
     void run();
+    //! Prepares (or finds) and solves one request into `result`; throws on failure.
+    //! \return false if the request was dropped (a stale preview, shutting down).
+    bool process(SolveRequest& request, SolveResult& result);
+    void publish(const SolveRequest& request, std::shared_ptr<SolveResult> result);
     void cancel_stale_preparation(const std::string& structure_key);  // mutex_ held
 
     struct CacheEntry {
@@ -138,6 +157,7 @@ private:
     size_t cache_size_;
     std::vector<CacheEntry> cache_;                   // worker thread only; front = most recent
     std::shared_ptr<const SolveResult> last_commit_;  // worker thread only
+    std::shared_ptr<SolveResult> spare_;  // worker thread only: used when allocating fails
 
     mutable std::mutex mutex_;
     std::condition_variable wake_;              // worker waits for requests

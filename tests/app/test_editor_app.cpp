@@ -182,5 +182,46 @@ TEST(EditorApp, unsaved_edits_are_offered_back_by_the_next_editor) {
     EXPECT_TRUE(h.app().unsaved());
 }
 
+TEST(EditorApp, a_session_saved_after_a_failed_solve_reopens_and_restores) {
+    // Issue 13.1: bi-Laplacian, a handle and a fixed anchor, an ROI containing neither. The
+    // solve fails; the editor goes on; the saved session and the recovery file must reopen.
+    const std::string dir = test::temp_dir();
+    const std::string session = dir + "/failed.json";
+    const std::string mesh = test::source_path("assets/meshes/bar.off");
+    MatrixXd positions;
+    std::string problem;
+    {
+        HeadlessEditor h(options_for(mesh, dir + "/s1"));
+        h.frames(1);
+        Editor& e = h.app().editor();
+        e.execute(cmd(R"({"type": "set_method", "method": "bilaplacian"})"));
+        e.execute(cmd(R"({"type": "add_anchor", "vertex": 0, "kind": "fixed"})"));
+        e.execute(cmd(R"({"type": "add_anchor", "vertex": 201, "kind": "handle"})"));
+        e.execute(cmd(R"({"type": "move_anchor", "vertex": 201, "position": [0.5, 0.2, 3.9]})"));
+        e.execute(cmd(R"({"type": "roi_set", "vertices": [90, 91, 92, 93, 94, 95]})"));
+        h.settle();
+        problem = e.problem();
+        ASSERT_NE(problem, "");
+        ASSERT_TRUE(h.app().save_session(session)) << h.app().status();
+        positions = e.display_positions();
+        e.execute(cmd(R"({"type": "camera", "yaw": 12})"));  // unsaved: a recovery file stays
+    }
+    {
+        HeadlessEditor h(options_for("", dir + "/s2"));
+        ASSERT_TRUE(h.app().open_session(session)) << h.app().status();
+        h.settle();
+        EXPECT_EQ(h.app().editor().display_positions(), positions);
+        EXPECT_EQ(h.app().editor().problem(), problem);
+    }
+    HeadlessEditor h(options_for(mesh, dir + "/s1"));
+    h.frames(1);
+    ASSERT_NE(h.app().recovery_offer(), "");
+    h.app().restore_recovery(true);
+    h.settle();
+    EXPECT_EQ(h.app().recovery_offer(), "") << h.app().status();
+    EXPECT_EQ(h.app().editor().commands().size(), 7u);
+    EXPECT_EQ(h.app().editor().display_positions(), positions);
+}
+
 }  // namespace
 }  // namespace lapedit

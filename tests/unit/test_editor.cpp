@@ -1,6 +1,12 @@
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+
 #include <gtest/gtest.h>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/session.h"
+#include "engine/geometry/curvature.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/laplacian_editing.h"
 #include "engine/geometry/shapes.h"
@@ -186,4 +192,405 @@ TEST(Editor, the_residual_is_zero_for_a_translation_and_grows_with_a_bend) {
     editor.finish();
     EXPECT_GT(editor.last_residual(), 1e-3);
     EXPECT_LT(editor.last_residual(), 10.0);
+}
+
+namespace {
+
+// Replays `commands` as `lapedit replay`, File → Open and recovery do (each to completion)
+// and returns the first unrecorded failure as "command i: reason", or "".
+std::string replay_into(Editor& editor, const std::vector<Command>& commands) {
+    for (size_t i = 0; i < commands.size(); ++i) {
+        editor.execute(commands[i]);
+        editor.finish();
+        if (const std::string e = editor.take_error(); !e.empty())
+            return "command " + std::to_string(i) + ": " + e;
+    }
+    return "";
+}
+
+// The case: bi-Laplacian, a handle and a fixed anchor, then an ROI with neither.
+std::vector<Command> roi_without_anchors(const Mesh& mesh) {
+    std::vector<int> roi;
+    for (int v = 200; v < 230; ++v)
+        roi.push_back(v);
+    return {{{"type", "set_method"}, {"method", "bilaplacian"}},
+            {{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
+            {{"type", "add_anchor"}, {"vertex", 100}, {"kind", "handle"}},
+            {{"type", "move_anchor"},
+             {"vertex", 100},
+             {"position", point(Vector3d(mesh.positions().row(100)) + Vector3d(0.2, 0, 0))}},
+            {{"type", "roi_set"}, {"vertices", roi}},
+            {{"type", "move_anchor"},
+             {"vertex", 100},
+             {"position", point(Vector3d(mesh.positions().row(100)) + Vector3d(0.3, 0, 0))}},
+            {{"type", "show_field"}, {"field", "mean_curvature"}}};
+}
+
+Mesh two_spheres() {
+    const Mesh a = icosphere(1);
+    MatrixXd V(2 * a.num_vertices(), 3);
+    V << a.positions(), a.positions().rowwise() + Eigen::RowVector3d(3, 0, 0);
+    MatrixXi F(2 * a.num_faces(), 3);
+    F << a.faces(), a.faces().array() + a.num_vertices();
+    return Mesh(V, F);
+}
+
+}  // namespace
+
+TEST(Editor, a_failed_solve_is_recorded_on_its_command_and_the_session_replays_to_that_state) {
+    const Mesh mesh = icosphere(3);
+    Editor editor(mesh);
+    const std::vector<Command> commands = roi_without_anchors(mesh);
+    for (const Command& c : commands)
+        editor.execute(c);  // not waiting, as a person works
+    editor.finish();
+    EXPECT_FALSE(editor.busy());
+    EXPECT_NE(editor.take_error(), "");
+    EXPECT_NE(editor.problem().find("outside the region of interest"), std::string::npos)
+        << editor.problem();
+    const std::vector<Command> recorded = editor.commands();
+    ASSERT_EQ(recorded.size(), commands.size());
+    for (size_t i = 0; i < recorded.size(); ++i) {
+        EXPECT_EQ(recorded[i].contains("failed"), i == 4 || i == 5) << i << ": " << recorded[i];
+    }
+    // The failed commands kept the positions of the last good solve.
+    ASSERT_TRUE(editor.document().positions);
+    const MatrixXd shown = *editor.document().positions;
+    ASSERT_TRUE(editor.document().field_values);
+
+    // What a saved session holds reopens: the recorded failures are expected.
+    Session session;
+    session.mesh.path = "icosphere.off";
+    session.commands = recorded;
+    const Session loaded =
+        session_from_json(nlohmann::json::parse(session_to_json(session).dump()));
+    EXPECT_NO_THROW(validate_session_commands(loaded, mesh));
+    Editor replayed(mesh);
+    EXPECT_EQ(replay_into(replayed, loaded.commands), "");
+    EXPECT_EQ(*replayed.document().positions, shown);
+    EXPECT_EQ(*replayed.document().field_values, *editor.document().field_values);
+    EXPECT_EQ(replayed.problem(), editor.problem());
+    EXPECT_EQ(replayed.commands(), recorded);
+
+    // A failure that was not recorded fails the replay, naming the command and the reason.
+    std::vector<Command> unrecorded = recorded;
+    unrecorded[4].erase("failed");
+    Editor strict(mesh);
+    const std::string error = replay_into(strict, unrecorded);
+    EXPECT_EQ(error.rfind("command 4: ", 0), 0u) << error;
+    EXPECT_NE(error.find("outside the region of interest"), std::string::npos) << error;
+}
+
+TEST(Editor, the_problem_clears_with_the_next_command_that_succeeds) {
+    const Mesh mesh = icosphere(3);
+    Editor editor(mesh);
+    for (const Command& c : roi_without_anchors(mesh))
+        editor.execute(c);
+    editor.finish();
+    ASSERT_NE(editor.problem(), "");
+    editor.execute({{"type", "camera"}, {"yaw", 10}});  // changes nothing of the problem
+    EXPECT_NE(editor.problem(), "");
+    editor.execute({{"type", "clear_roi"}});  // the solve works again
+    editor.finish();
+    EXPECT_EQ(editor.problem(), "");
+    EXPECT_FALSE(editor.commands().back().contains("failed"));
+    ASSERT_TRUE(editor.undo());  // the state with the problem has it again
+    EXPECT_NE(editor.problem(), "");
+}
+
+TEST(Editor, membrane_then_parameterization_without_waiting_keeps_both_as_a_replay_does) {
+    const Mesh mesh = icosphere(3);
+    const std::vector<std::vector<Command>> orders = {
+        {{{"type", "membrane"}, {"count", 20}, {"seed", 2}},
+         {{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 7}}},
+        {{{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 7}},
+         {{"type", "membrane"}, {"count", 20}, {"seed", 2}}}};
+    for (const auto& commands : orders) {
+        Editor hurried(mesh), waiting(mesh);
+        for (const Command& c : commands)
+            hurried.execute(c);
+        hurried.finish();
+        EXPECT_EQ(replay_into(waiting, commands), "");
+        EXPECT_EQ(hurried.take_error(), "");
+        const Document& h = hurried.document();
+        const Document& w = waiting.document();
+        ASSERT_TRUE(h.positions && h.uv) << commands[0]["type"];
+        EXPECT_EQ(h.membrane_fixed.size(), 20u);
+        EXPECT_EQ(*h.positions, *w.positions);
+        EXPECT_EQ(*h.uv, *w.uv);
+        EXPECT_GT((*h.positions - mesh.positions()).cwiseAbs().maxCoeff(), 1e-3);
+    }
+}
+
+TEST(Editor, a_job_posted_right_after_a_move_uses_the_moved_positions) {
+    const Mesh mesh = icosphere(3);
+    std::vector<Command> commands = drag_session(mesh);
+    commands.push_back({{"type", "show_field"}, {"field", "mean_curvature"}});
+    commands.push_back({{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 3}});
+    Editor hurried(mesh), waiting(mesh);
+    for (const Command& c : commands)
+        hurried.execute(c);
+    hurried.finish();
+    EXPECT_EQ(replay_into(waiting, commands), "");
+    ASSERT_TRUE(hurried.document().field_values && hurried.document().uv);
+    EXPECT_EQ(*hurried.document().field_values, *waiting.document().field_values);
+    EXPECT_EQ(*hurried.document().uv, *waiting.document().uv);
+    EXPECT_EQ(*hurried.document().positions, *waiting.document().positions);
+    // The field is the moved shape's, not the rest pose's.
+    Mesh moved = mesh;
+    ASSERT_TRUE(hurried.undo());
+    moved.set_positions(*hurried.document().positions);
+    EXPECT_EQ(*hurried.document().field_values, mean_curvature(moved));
+    EXPECT_GT((moved.positions() - mesh.positions()).cwiseAbs().maxCoeff(), 0.1);
+}
+
+TEST(Editor, a_failing_job_is_reported_and_recorded_and_the_editor_is_not_busy_forever) {
+    const Mesh mesh = two_spheres();
+    Editor editor(mesh);
+    const Command p = {{"type", "parameterize"}, {"method", "lscm"}, {"vertex", 0}};
+    editor.execute(p);
+    editor.finish();
+    EXPECT_FALSE(editor.busy());
+    const std::string error = editor.take_error();
+    EXPECT_NE(error, "");
+    EXPECT_EQ(editor.problem(), error);
+    EXPECT_FALSE(editor.document().uv);
+    ASSERT_EQ(editor.commands().size(), 1u);
+    EXPECT_EQ(editor.commands()[0]["failed"], error);
+    Editor replayed(mesh);
+    EXPECT_EQ(replay_into(replayed, editor.commands()), "");
+    Editor strict(mesh);
+    EXPECT_EQ(replay_into(strict, {p}), "command 0: " + error);
+}
+
+TEST(Editor, display_only_field_changes_do_not_recompute_the_field) {
+    const Mesh mesh = icosphere(2);
+    Editor editor(mesh);
+    editor.execute({{"type", "show_field"}, {"field", "eigenvector"}, {"index", 3}});
+    editor.finish();
+    EXPECT_EQ(editor.field_computations(), 1);
+    ASSERT_TRUE(editor.document().field_values);
+    const auto values = editor.document().field_values;
+    for (const Command& c : std::vector<Command>{
+             {{"type", "show_field"}, {"field", "eigenvector"}, {"colormap", "coolwarm"}},
+             {{"type", "show_field"}, {"field", "eigenvector"}, {"range", "percentile"}},
+             {{"type", "show_field"}, {"field", "eigenvector"}, {"percentile", 5.0}},
+             {{"type", "show_field"},
+              {"field", "eigenvector"},
+              {"range", "manual"},
+              {"min", -0.1},
+              {"max", 0.2}},
+             {{"type", "set_view"}, {"wireframe", true}}}) {
+        editor.execute(c);
+        editor.finish();
+    }
+    EXPECT_EQ(editor.field_computations(), 1);
+    EXPECT_EQ(editor.document().field_values, values);  // the same array, shown differently
+    EXPECT_EQ(editor.document().field.colormap, "coolwarm");
+    editor.execute({{"type", "show_field"}, {"field", "eigenvector"}, {"index", 4}});
+    editor.finish();
+    EXPECT_EQ(editor.field_computations(), 2);
+    EXPECT_NE(*editor.document().field_values, *values);
+}
+
+TEST(Editor, clearing_the_anchors_returns_to_the_rest_pose_so_the_next_one_does_not_jump) {
+    const Mesh mesh = icosphere(3);
+    Editor editor(mesh);
+    for (const Command& c : drag_session(mesh))
+        editor.execute(c);
+    editor.finish();
+    ASSERT_GT((editor.display_positions() - mesh.positions()).cwiseAbs().maxCoeff(), 0.05);
+    editor.execute({{"type", "clear_anchors"}});
+    editor.finish();
+    const MatrixXd cleared = editor.display_positions();
+    EXPECT_EQ(cleared, mesh.positions());
+    editor.execute({{"type", "add_anchor"}, {"vertex", 50}, {"kind", "handle"}});
+    editor.finish();
+    EXPECT_LT((editor.display_positions() - cleared).cwiseAbs().maxCoeff(),
+              1e-9 * mesh.bounding_box_diagonal());
+    // The same when the last anchor is removed one by one.
+    editor.execute({{"type", "move_anchor"}, {"vertex", 50}, {"position", {2.0, 0.0, 0.0}}});
+    editor.execute({{"type", "remove_anchor"}, {"vertex", 50}});
+    editor.finish();
+    EXPECT_EQ(editor.display_positions(), mesh.positions());
+}
+
+TEST(Editor, apply_shape_as_rest_keeps_the_shape_and_deforms_from_it_undoably) {
+    const Mesh mesh = icosphere(3);
+    Editor editor(mesh);
+    std::vector<Command> commands = drag_session(mesh);
+    commands.push_back({{"type", "apply_shape_as_rest"}});
+    commands.push_back({{"type", "clear_anchors"}});
+    commands.push_back({{"type", "add_anchor"}, {"vertex", 10}, {"kind", "fixed"}});
+    commands.push_back({{"type", "add_anchor"}, {"vertex", 200}, {"kind", "handle"}});
+    for (size_t i = 0; i < 3; ++i)
+        editor.execute(commands[i]);
+    editor.finish();
+    const MatrixXd shape = editor.display_positions();
+    editor.execute(commands[3]);
+    editor.finish();
+    EXPECT_EQ(editor.display_positions(), shape);  // nothing moves
+    editor.execute(commands[4]);
+    editor.finish();
+    EXPECT_EQ(editor.display_positions(), shape);  // the rest pose is the shape now
+    for (size_t i = 5; i < commands.size(); ++i)
+        editor.execute(commands[i]);
+    const Vector3d target = shape.row(200).transpose() + Vector3d(0, 0.25, 0);
+    commands.push_back({{"type", "move_anchor"}, {"vertex", 200}, {"position", point(target)}});
+    editor.execute(commands.back());
+    editor.finish();
+    // The least-squares solution on the applied rest pose (a new factorization, not the
+    // cached one of the old rest pose with the same anchors).
+    Mesh applied = mesh;
+    applied.set_positions(shape);
+    MatrixXd T(2, 3);
+    T.row(0) = shape.row(10);
+    T.row(1) = target.transpose();
+    const MatrixXd expected = least_squares_editing(applied, {10, 200}, T);
+    const MatrixXd after = editor.display_positions();
+    EXPECT_LT((after - expected).cwiseAbs().maxCoeff(), 1e-10);
+
+    // Undo back past the apply: the original rest pose again.
+    for (int i = 0; i < 5; ++i)
+        ASSERT_TRUE(editor.undo());
+    editor.finish();
+    EXPECT_EQ(editor.display_positions(), shape);
+    EXPECT_FALSE(editor.document().rest_positions);
+    ASSERT_TRUE(editor.undo());
+    editor.execute({{"type", "clear_anchors"}});
+    editor.finish();
+    EXPECT_EQ(editor.display_positions(), mesh.positions());
+    ASSERT_TRUE(editor.undo());
+    // Redo is gone after a new command; replay the whole session instead, bit for bit.
+    Editor replayed(mesh);
+    EXPECT_EQ(replay_into(replayed, commands), "");
+    EXPECT_EQ(replayed.display_positions(), after);
+}
+
+namespace {
+
+// A solver that blocks every solve until the test hands it a token: a slow solver, but
+// deterministic (no sleeps).
+struct Gate {
+    std::mutex mutex;
+    std::condition_variable changed;
+    int tokens = 0, entered = 0, solved = 0;
+    void give() {
+        std::lock_guard lock(mutex);
+        ++tokens;
+        changed.notify_all();
+    }
+    bool wait_for(const std::function<bool()>& done) {
+        std::unique_lock lock(mutex);
+        return changed.wait_for(lock, std::chrono::seconds(60), done);
+    }
+};
+
+struct GatedSolver : PreparedSolver {
+    GatedSolver(const Mesh& mesh, std::shared_ptr<Gate> gate)
+        : rest(mesh.positions()), gate(gate) {}
+    MatrixXd solve(const MatrixXd& targets, const MatrixXd*) override {
+        std::unique_lock lock(gate->mutex);
+        ++gate->entered;
+        gate->changed.notify_all();
+        gate->changed.wait(lock, [&] { return gate->tokens > 0; });
+        --gate->tokens;
+        ++gate->solved;
+        gate->changed.notify_all();
+        MatrixXd V = rest;
+        V.rowwise() += targets.row(targets.rows() - 1);
+        return V;
+    }
+    MatrixXd rest;
+    std::shared_ptr<Gate> gate;
+};
+
+struct GatedFactory : SolverFactory {
+    GatedFactory(const Mesh& mesh, std::shared_ptr<Gate> gate) : mesh(mesh), gate(gate) {}
+    std::unique_ptr<PreparedSolver> prepare(const std::string&, const std::atomic<bool>&) override {
+        return std::make_unique<GatedSolver>(mesh, gate);
+    }
+    Mesh mesh;
+    std::shared_ptr<Gate> gate;
+};
+
+}  // namespace
+
+TEST(Editor, a_slow_solver_still_shows_the_drag_the_newest_finished_preview_wins) {
+    const Mesh mesh = icosphere(2);
+    auto gate = std::make_shared<Gate>();
+    Editor editor(mesh, {}, {}, std::make_unique<GatedFactory>(mesh, gate));
+    editor.execute({{"type", "add_anchor"}, {"vertex", 5}, {"kind", "handle"}});
+    gate->give();
+    editor.finish();
+    ASSERT_EQ(gate->solved, 1);
+    // Each move is posted while the previous one is still solving (as on a 1 s ARAP solve
+    // with a 16 ms frame): the newest posted is never finished when a frame looks.
+    const auto move = [&](int i) { editor.preview_move(5, Vector3d(0.01 * i, 0, 0)); };
+    move(0);
+    ASSERT_TRUE(gate->wait_for([&] { return gate->entered == 2; }));
+    int shown = 0;
+    auto last = editor.display_positions_shared();
+    for (int i = 1; i <= 30; ++i) {
+        move(i);
+        gate->give();  // the solve of move i - 1 ends; the worker takes move i
+        ASSERT_TRUE(
+            gate->wait_for([&] { return gate->solved == i + 1 && gate->entered == i + 2; }));
+        editor.poll();
+        if (editor.display_positions_shared() != last) {
+            ++shown;
+            last = editor.display_positions_shared();
+            EXPECT_NEAR(editor.display_positions()(0, 0) - mesh.positions()(0, 0), 0.01 * (i - 1),
+                        1e-12);
+        }
+    }
+    EXPECT_GE(shown, 10) << "of 30 moves";
+    gate->give();
+    editor.finish();
+}
+
+TEST(Editor, undo_memory_is_bounded_by_its_budget_and_the_session_keeps_every_command) {
+    const Mesh mesh = bar(6);
+    const int top = mesh.num_vertices() - 1;
+    Editor editor(mesh);
+    editor.execute({{"type", "set_constraints"}, {"live", false}});
+    editor.execute({{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}});
+    editor.execute({{"type", "add_anchor"}, {"vertex", top}, {"kind", "handle"}});
+    const size_t start = editor.history_bytes();
+    const size_t budget = size_t(1) << 20;
+    const int n = 100000;
+    Vector3d target;
+    for (int i = 0; i < n; ++i) {
+        target = Vector3d(mesh.positions().row(top)) + Vector3d(1e-5 * i, 0, 0);
+        editor.execute({{"type", "move_anchor"}, {"vertex", top}, {"position", point(target)}});
+        if (i % 10000 == 0) {
+            editor.execute({{"type", "update"}});
+            editor.finish();
+        }
+        if (i == 1000) {
+            // Without a budget every step is kept, and costs bytes; then the budget holds.
+            EXPECT_GT(editor.history_bytes(), start + 1000 * sizeof(Document));
+            EXPECT_EQ(editor.dropped_steps(), 0u);
+            editor.set_history_budget(budget);
+        }
+        if (i >= 1000)
+            ASSERT_LE(editor.history_bytes(), budget);
+    }
+    EXPECT_GT(editor.dropped_steps(), 90000u);
+    EXPECT_NE(editor.take_message().find("dropped"), std::string::npos);
+    EXPECT_EQ(editor.commands().size(), size_t(3 + n + n / 10000));
+    editor.execute({{"type", "update"}});
+    editor.finish();
+    MatrixXd T(2, 3);
+    T.row(0) = mesh.positions().row(0);
+    T.row(1) = target.transpose();
+    const MatrixXd expected = least_squares_editing(mesh, {0, top}, T);
+    EXPECT_LT((editor.display_positions() - expected).cwiseAbs().maxCoeff(), 1e-10);
+    // The steps kept still undo and redo exactly.
+    const MatrixXd last = editor.display_positions();
+    ASSERT_TRUE(editor.undo());
+    ASSERT_TRUE(editor.undo());
+    ASSERT_TRUE(editor.redo());
+    ASSERT_TRUE(editor.redo());
+    EXPECT_EQ(editor.display_positions(), last);
 }

@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -61,4 +63,42 @@ TEST(Replay, a_bad_session_fails_and_writes_nothing) {
     std::ofstream(bad) << json.dump();
     EXPECT_NE(run(kLapedit + " replay " + bad + " --out " + dir + "/out"), 0);
     EXPECT_EQ(run(kLapedit + " replay " + bad + " --force --out " + dir + "/out"), 0);
+}
+
+TEST(Replay, a_recorded_failure_replays_and_an_unrecorded_one_fails_naming_the_command) {
+    // The issue 13.1 session: bi-Laplacian, a handle and a fixed anchor, an ROI with neither.
+    const std::string dir = test::temp_dir();
+    nlohmann::json session = {
+        {"format", "lapedit-session"},
+        {"version", 1},
+        {"mesh", {{"path", test::source_path("assets/meshes/bar.off")}}},
+        {"commands",
+         {{{"type", "set_method"}, {"method", "bilaplacian"}},
+          {{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
+          {{"type", "add_anchor"}, {"vertex", 201}, {"kind", "handle"}},
+          {{"type", "move_anchor"}, {"vertex", 201}, {"position", {0.5, 0.2, 3.9}}},
+          {{"type", "roi_set"}, {"vertices", {90, 91, 92, 93}}}}}};
+    const std::string path = dir + "/s.json";
+    std::ofstream(path) << session.dump();
+    const std::string replay = "env -u DISPLAY " + kLapedit + " replay " + path +
+                               " --screenshots none --out " + dir + "/out";
+    const std::string log = dir + "/log.txt";
+    EXPECT_NE(std::system((replay + " > " + log + " 2>&1").c_str()), 0);
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("command 4 (roi_set)"), std::string::npos) << text;
+    EXPECT_NE(text.find("outside the region of interest"), std::string::npos) << text;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+
+    session["commands"][4]["failed"] = "bilaplacian: the handle is outside the region of interest";
+    std::ofstream(path) << session.dump();
+    ASSERT_EQ(run(replay), 0);
+    // The state is the one before the failed solve: the move's.
+    session["commands"].erase(4);
+    std::ofstream(dir + "/before.json") << session.dump();
+    ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + dir +
+                  "/before.json --screenshots none --out " + dir + "/before"),
+              0);
+    EXPECT_EQ(read_mesh(dir + "/out/final.off").positions(),
+              read_mesh(dir + "/before/final.off").positions());
 }

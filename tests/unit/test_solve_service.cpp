@@ -99,6 +99,12 @@ struct FakeFactory : SolverFactory {
         if (key == "broken") {
             throw SolverException("FakeFactory: matrix not positive definite");
         }
+        if (key == "oom") {
+            throw std::bad_alloc();
+        }
+        if (key == "odd") {
+            throw 42;  // not a std::exception
+        }
         return std::make_unique<FakeSolver>(key, solve_time_, counters_);
     }
     std::chrono::milliseconds solve_time_;
@@ -225,6 +231,46 @@ TEST(SolveService, errors_are_reported_not_thrown) {
     EXPECT_NE(r->error.find("no targets"), std::string::npos);
     r = f.service->wait(f.service->post("ok", target(3)));
     EXPECT_TRUE(r->error.empty()) << "the service recovers after an error";
+}
+
+TEST(SolveService, out_of_memory_and_any_other_exception_become_the_requests_error) {
+    // Before: std::bad_alloc on the worker aborted the process (issue 12); anything thrown
+    // must become an error of the request that caused it.
+    Fixture f;
+    std::atomic<bool> called{false};
+    SolveRequest request;
+    request.structure_key = "oom";
+    request.targets = target(1);
+    request.on_done = [&](const std::shared_ptr<const SolveResult>& r) {
+        called = r->error == "out of memory";
+    };
+    const uint64_t seq = f.service->post_commit(std::move(request));
+    auto r = f.service->wait(seq);
+    EXPECT_EQ(r->error, "out of memory");
+    EXPECT_TRUE(r->commit);
+    r = f.service->wait(f.service->post("odd", target(1)));
+    EXPECT_EQ(r->error, "unknown error");
+    r = f.service->wait(f.service->post("ok", target(3)));
+    EXPECT_TRUE(r->error.empty()) << "the service goes on";
+    const auto commits = f.service->take_commits();
+    ASSERT_EQ(commits.size(), 1u);
+    EXPECT_EQ(commits[0]->seq, seq);
+    EXPECT_TRUE(eventually([&] { return called.load(); })) << "on_done saw the error";
+}
+
+TEST(SolveService, a_commit_starts_where_its_initial_source_says_after_it_returns) {
+    Fixture f;
+    std::atomic<bool> asked{false};
+    SolveRequest request;
+    request.structure_key = "ok";
+    request.targets = target(2);
+    request.initial_source = [&] {
+        asked = true;
+        return std::make_shared<const MatrixXd>(MatrixXd::Zero(4, 3));
+    };
+    const auto r = f.service->wait(f.service->post_commit(std::move(request)));
+    EXPECT_TRUE(asked);
+    EXPECT_TRUE(r->error.empty());
 }
 
 TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {

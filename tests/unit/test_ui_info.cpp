@@ -297,6 +297,7 @@ TEST(InfoRows, editing_rows_count_anchors_and_show_the_solver) {
     EXPECT_EQ(value_of(rows, "Last prepare"), "-");  // nothing solved yet
     EXPECT_EQ(value_of(rows, "Frame"), "20.0 ms (50 fps)");
     EXPECT_EQ(value_of(rows, "ARAP energy"), "(no row ARAP energy)");
+    EXPECT_EQ(value_of(rows, "Problem"), "none");
 
     editor.execute({{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}});
     editor.execute({{"type", "add_anchor"}, {"vertex", 10}, {"kind", "handle"}});
@@ -316,6 +317,13 @@ TEST(InfoRows, editing_rows_count_anchors_and_show_the_solver) {
     EXPECT_TRUE(prepare == "cached" || (prepare.ends_with(" ms") && prepare != "0.0 ms"))
         << prepare;
     EXPECT_TRUE(value_of(rows, "Last solve").ends_with(" ms"));
+    EXPECT_EQ(value_of(rows, "Problem"), "none");
+    // An ROI without the handles: the solve fails and the row says why (issue 13.6).
+    editor.execute({{"type", "roi_set"}, {"vertices", {3, 4, 5}}});
+    editor.finish();
+    rows = editing_rows(view, now);
+    EXPECT_NE(value_of(rows, "Problem"), "none");
+    EXPECT_EQ(value_of(rows, "Problem"), editor.problem());
 }
 
 TEST_F(InfoPanel, draws_for_several_editor_states) {

@@ -66,6 +66,14 @@ void solve_controls(const Document& doc, UiActions& out) {
     if (ImGui::Button("Reset"))
         out.emit(reset_command());
     ImGui::EndDisabled();
+    // Clearing anchors returns to the rest pose; this keeps the shape instead (docs/editor.md).
+    ImGui::BeginDisabled(!doc.positions || doc.positions == doc.rest_positions);
+    if (ImGui::Button("Apply shape as rest"))
+        out.emit(apply_shape_as_rest_command());
+    ImGui::EndDisabled();
+    item_tooltip(
+        "Make the current shape the rest pose: later edits deform it, clearing the "
+        "anchors returns to it (undoable)");
 }
 
 void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
@@ -162,6 +170,14 @@ void figures(const EditorView& view, PanelState& panels) {
         ImGui::TextUnformatted("Factor (prepare): -");
     }
     ImGui::Text("Solve: %.2f ms", editor.last_solve_ms());
+    // Always drawn (the layout stays put): the state's problem in red, or "none" greyed.
+    if (const std::string problem = editor.problem(); !problem.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+        ImGui::TextWrapped("Problem: %s", problem.c_str());
+        ImGui::PopStyleColor();
+    } else {
+        ImGui::TextDisabled("Problem: none");
+    }
     if (std::isfinite(editor.last_residual())) {
         ImGui::Text("Residual: %.3g", editor.last_residual());
         item_tooltip(

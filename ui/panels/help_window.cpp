@@ -140,7 +140,10 @@ void status_bar(const EditorView& view, UiState& ui) {
     }
     if (!line.status.empty()) {
         ImGui::SameLine(0.0f, 24.0f);
-        ImGui::TextUnformatted(line.status.c_str());
+        if (!line.problem.empty())
+            ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", line.status.c_str());
+        else
+            ImGui::TextUnformatted(line.status.c_str());
         if (ImGui::IsItemHovered())
             ImGui::SetTooltip("%s", line.status.c_str());
     }

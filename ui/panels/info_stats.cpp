@@ -336,6 +336,9 @@ std::vector<InfoRow> editing_rows(const EditorView& view,
     rows.push_back({"Last prepare", prepare > 0 ? format("%.1f ms", prepare)
                                                 : std::string(solve > 0 ? "cached" : "-")});
     rows.push_back({"Last solve", solve > 0 ? format("%.2f ms", solve) : std::string("-")});
+    // Always a row (the layout stays put): the current state's problem, or "none".
+    const std::string problem = editor.problem();
+    rows.push_back({"Problem", problem.empty() ? std::string("none") : problem});
     if (!editor.last_energies().empty()) {
         rows.push_back(
             {"ARAP energy", format("%.4g (%zu iterations)", editor.last_energies().back(),
@@ -355,7 +358,10 @@ StatusLine status_line(const EditorView& view, const UiState& ui,
                                        : std::filesystem::path(view.mesh_path).filename().string();
     if (view.unsaved)
         line.file += "*";
-    line.status = ui.status;
+    // The document's current problem first: it stays while it holds and clears with the next
+    // command that succeeds; ui.status holds the app's own messages.
+    line.problem = view.editor.problem();
+    line.status = line.problem.empty() ? ui.status : line.problem;
     line.frame = format("%.1f ms", view.frame_ms);
     return line;
 }

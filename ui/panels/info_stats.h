@@ -97,7 +97,8 @@ std::vector<InfoRow> editing_rows(const EditorView& view,
 struct StatusLine {
     std::string progress;  //!< progress_text(); "" when idle
     std::string file;      //!< mesh file name, "*" appended with unsaved edits
-    std::string status;    //!< ui.status (messages and errors)
+    std::string status;    //!< the editor's problem if any, else ui.status (messages, errors)
+    std::string problem;   //!< the editor's current problem ("" when none)
     std::string frame;     //!< frame time
 };
 StatusLine status_line(const EditorView& view, const UiState& ui,

@@ -36,6 +36,10 @@ Command clear_anchors_command() {
     return {{"type", "clear_anchors"}};
 }
 
+Command apply_shape_as_rest_command() {
+    return {{"type", "apply_shape_as_rest"}};
+}
+
 Command roi_set_command(const std::vector<int>& vertices) {
     return {{"type", "roi_set"}, {"vertices", vertices}};
 }

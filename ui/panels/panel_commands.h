@@ -23,6 +23,8 @@ Command set_constraints_command(const DeformSettings& settings);
 Command update_command();
 Command reset_command();
 Command clear_anchors_command();
+//! `apply_shape_as_rest`: the current shape becomes the rest pose.
+Command apply_shape_as_rest_command();
 //! `roi_set`: exactly these vertices.
 Command roi_set_command(const std::vector<int>& vertices);
 Command clear_roi_command();
