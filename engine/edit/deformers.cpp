@@ -1,8 +1,10 @@
 #include "engine/edit/deformers.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 
+#include "engine/geometry/exceptions.h"
 #include "engine/geometry/laplacian.h"
 
 namespace lapedit {
@@ -19,6 +21,11 @@ struct WithResidual : PreparedSolver {
     double residual = std::numeric_limits<double>::quiet_NaN();
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
         MatrixXd x = inner->solve(T, initial, v);
+        residual = (L * x - delta).norm() / delta_norm;
+        return x;
+    }
+    MatrixXd solve_preview(const MatrixXd& T, const SolveValues& v) override {
+        MatrixXd x = inner->solve_preview(T, v);
         residual = (L * x - delta).norm() / delta_norm;
         return x;
     }
@@ -42,26 +49,64 @@ std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> so
 
 class DeformerFactory : public SolverFactory {
 public:
-    explicit DeformerFactory(std::shared_ptr<const Mesh> rest) : rest_(std::move(rest)) {}
+    DeformerFactory(std::shared_ptr<const Mesh> rest, std::shared_ptr<const RestPoses> poses)
+        : rest_(std::move(rest)), poses_(std::move(poses)) {}
 
     std::unique_ptr<PreparedSolver> prepare(const StructureKey& key,
                                             const std::atomic<bool>& cancelled) override {
         if (cancelled)
             return nullptr;
-        return with_residual(prepare_editing(*rest_, key), *rest_, key.weights);
+        // A shape applied as the rest pose: the same topology with those positions.
+        Mesh rest = *rest_;
+        if (!key.rest.empty()) {
+            const auto positions = poses_ ? poses_->find(key.rest) : nullptr;
+            if (!positions)
+                throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
+            rest.set_positions(*positions);
+        }
+        return with_residual(prepare_editing(rest, key), rest, key.weights);
     }
 
 private:
     std::shared_ptr<const Mesh> rest_;
+    std::shared_ptr<const RestPoses> poses_;
 };
 
 }  // namespace
+
+void RestPoses::add(const std::string& id, std::shared_ptr<const MatrixXd> positions) {
+    std::lock_guard lock(mutex_);
+    poses_.emplace(id, std::move(positions));
+}
+
+std::shared_ptr<const MatrixXd> RestPoses::find(const std::string& id) const {
+    std::lock_guard lock(mutex_);
+    const auto it = poses_.find(id);
+    return it == poses_.end() ? nullptr : it->second;
+}
+
+std::string rest_pose_id(const MatrixXd& positions) {
+    // FNV-1a over the bytes: equal shapes share an id (and a factorization), a different
+    // shape gets another one.
+    uint64_t h = 1469598103934665603ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(positions.data());
+    const size_t n = sizeof(double) * static_cast<size_t>(positions.size());
+    for (size_t i = 0; i < n; ++i) {
+        h ^= bytes[i];
+        h *= 1099511628211ull;
+    }
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+    return text;
+}
 
 StructureKey structure_key(const Document& doc) {
     std::vector<int> ids;
     for (const Anchor& a : doc.anchors)
         ids.push_back(a.vertex);
-    return make_structure_key(doc.deform, std::move(ids), doc.roi);
+    StructureKey key = make_structure_key(doc.deform, std::move(ids), doc.roi);
+    key.rest = doc.rest_id;
+    return key;
 }
 
 MatrixXd anchor_targets(const Document& doc) {
@@ -71,8 +116,9 @@ MatrixXd anchor_targets(const Document& doc) {
     return T;
 }
 
-std::unique_ptr<SolverFactory> make_deformer_factory(std::shared_ptr<const Mesh> rest) {
-    return std::make_unique<DeformerFactory>(std::move(rest));
+std::unique_ptr<SolverFactory> make_deformer_factory(std::shared_ptr<const Mesh> rest,
+                                                     std::shared_ptr<const RestPoses> poses) {
+    return std::make_unique<DeformerFactory>(std::move(rest), std::move(poses));
 }
 
 }  // namespace lapedit

@@ -1,10 +1,13 @@
 #pragma once
 
 //! \file The bridge between the editor's document and the editing methods
-//! (engine/edit/editing_methods.h): a document's structure key, its targets and solve values,
-//! and the SolverFactory the SolveService prepares solvers with.
+//! (engine/edit/editing_methods.h): a document's structure key, its targets, the shapes applied
+//! as rest poses, and the SolverFactory the SolveService prepares solvers with.
 
+#include <map>
 #include <memory>
+#include <mutex>
+#include <string>
 
 #include "engine/edit/document.h"
 #include "engine/edit/editing_methods.h"
@@ -13,14 +16,34 @@
 
 namespace lapedit {
 
-//! The structure of `doc`'s deformation: what the precompute of its method reads.
+//! Shapes applied as the rest pose (`apply_shape_as_rest`), by their id (rest_pose_id): what the
+//! factory prepares a key with a "rest" id on. Shared by the Editor (which adds) and the
+//! factory (which reads on the worker thread). Entries stay: undo may come back to them.
+class RestPoses {
+public:
+    void add(const std::string& id, std::shared_ptr<const MatrixXd> positions);
+    //! nullptr if unknown.
+    std::shared_ptr<const MatrixXd> find(const std::string& id) const;
+
+private:
+    mutable std::mutex mutex_;
+    std::map<std::string, std::shared_ptr<const MatrixXd>> poses_;
+};
+
+//! A content hash of #V by 3 positions (16 hex digits): the id of a rest pose.
+std::string rest_pose_id(const MatrixXd& positions);
+
+//! The structure of `doc`'s deformation: what the precompute of its method reads
+//! (make_structure_key), plus the rest pose's id if a shape was applied as rest.
 StructureKey structure_key(const Document& doc);
 
 //! #anchors by 3 targets of `doc`, in anchor order.
 MatrixXd anchor_targets(const Document& doc);
 
-//! Prepares solvers for structure keys over one rest mesh (prepare_editing, plus the residual
-//! of every solve).
-std::unique_ptr<SolverFactory> make_deformer_factory(std::shared_ptr<const Mesh> rest);
+//! Prepares solvers for structure keys over one rest mesh (its positions replaced by
+//! `poses`' entry when the key names a rest pose): prepare_editing, plus the residual of every
+//! solve.
+std::unique_ptr<SolverFactory> make_deformer_factory(
+    std::shared_ptr<const Mesh> rest, std::shared_ptr<const RestPoses> poses = nullptr);
 
 }  // namespace lapedit

@@ -83,14 +83,36 @@ std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const Stru
     return s;
 }
 
+// A drag preview gets about one frame of iterations, from the previous preview (data.guess);
+// the commit at the release runs them all from the document's positions and converges.
+constexpr double kPreviewBudgetSeconds = 0.030;
+
 struct ArapSolver : PreparedSolver {
     ArapData data;
     std::vector<double> energies;
+    double seconds_per_iteration = 0;  // measured by the last solve (0 = unknown)
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
         if (initial)
             data.guess = *initial;
-        ArapResult r = arap_solve(data, T, v.iterations, v.tolerance);
+        return run(T, v.iterations, v.tolerance);
+    }
+    MatrixXd solve_preview(const MatrixXd& T, const SolveValues& v) override {
+        int budget = v.iterations;
+        if (seconds_per_iteration > 0) {
+            const double fit = kPreviewBudgetSeconds / seconds_per_iteration;
+            budget = static_cast<int>(std::clamp(fit, 1.0, double(budget)));
+        }
+        return run(T, budget, v.tolerance);
+    }
+    MatrixXd run(const MatrixXd& T, int iterations, double tolerance) {
+        ArapResult r = arap_solve(data, T, iterations, tolerance);
         energies = std::move(r.energy);
+        if (!r.iteration_seconds.empty()) {
+            double total = 0;
+            for (const double t : r.iteration_seconds)
+                total += t;
+            seconds_per_iteration = total / r.iteration_seconds.size();
+        }
         return r.positions;
     }
     std::vector<double> last_energies() const override { return energies; }
@@ -334,6 +356,7 @@ size_t StructureKeyHash::operator()(const StructureKey& k) const {
     mix(0x51ed);  // separates the anchors from the ROI
     for (const int v : k.roi)
         mix(std::hash<int>()(v));
+    mix(std::hash<std::string>()(k.rest));
     return h;
 }
 

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "engine/edit/document.h"
@@ -45,6 +46,9 @@ struct StructureKey {
     bool handle_as_boundary = false;  //!< Roi
     std::vector<int> anchors;         //!< anchored vertex ids, in anchor order
     std::vector<int> roi;             //!< Roi, Bilaplacian, Arap: ascending; empty = whole mesh
+    //! The id of a shape applied as the rest pose (deformers.h, RestPoses); empty = the mesh's
+    //! own positions. Every method reads the rest positions.
+    std::string rest;
 
     bool operator==(const StructureKey& other) const = default;
 };
@@ -62,6 +66,11 @@ public:
     //! instead, which is how a commit gives the same result however many previews ran before.
     virtual MatrixXd solve(const MatrixXd& targets, const MatrixXd* initial,
                            const SolveValues& values) = 0;
+    //! A drag preview: the same problem within a frame's budget, warm-started from the previous
+    //! solve (ARAP runs fewer iterations; the commit at the release converges). Default: solve.
+    virtual MatrixXd solve_preview(const MatrixXd& targets, const SolveValues& values) {
+        return solve(targets, nullptr, values);
+    }
     //! Per-iteration energies of the last solve, if the method has them (ARAP).
     virtual std::vector<double> last_energies() const { return {}; }
     //! A relative residual of the last solve (NaN when the method has none).

@@ -14,16 +14,19 @@
 
 namespace lapedit {
 
+struct PendingWork;  // the Editor's record of work in flight (editor.cpp)
+
 //! What a background job hands back to the UI thread.
 struct JobOutput {
     enum class Kind { Positions, Parameterization, Field } kind = Kind::Field;
-    uint64_t seq = 0;
     std::shared_ptr<const MatrixXd> positions, normals, uv;
     std::shared_ptr<const MatrixXi> uv_faces;
     std::vector<int> fixed;
     std::shared_ptr<const VectorXd> field, eigenvalues;
     std::shared_ptr<const DistortionReport> distortion;
     std::string error;
+    //! The work it finishes (set by the runner, whatever the job returned or threw).
+    std::shared_ptr<PendingWork> work;
 };
 
 //! The request a `membrane` / `parameterize` command asks for on `doc` (validated commands).

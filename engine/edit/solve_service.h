@@ -12,6 +12,8 @@
 //!   solves. A structure change prepares in the background; if yet another request arrives
 //!   while preparing, the stale preparation's result is not solved or published.
 //! - Replay uses wait() to run each request to completion, through the same code.
+//! - No exception leaves the worker: std::bad_alloc and anything else thrown while preparing or
+//!   solving becomes the request's error.
 
 #include <atomic>
 #include <chrono>
@@ -42,8 +44,10 @@ public:
                                                     const std::atomic<bool>& cancelled) = 0;
 };
 
-//! A request: which structure (its key: method, weights, anchor ids, ROI), where the anchors
-//! should go and the values the solve reads (ARAP's iterations and tolerance).
+struct SolveResult;
+
+//! A request: which structure (its key: method, weights, anchor ids, ROI, rest pose), where the
+//! anchors should go and the values the solve reads (ARAP's iterations and tolerance).
 struct SolveRequest {
     uint64_t seq = 0;
     bool commit = false;
@@ -54,6 +58,12 @@ struct SolveRequest {
     //! Commits: start from the result of this earlier commit instead of `initial`, if it is the
     //! last commit solved and it succeeded (0 = use `initial`).
     uint64_t initial_from = 0;
+    //! Commits: called on the worker before anything else; its result (if not null) is where an
+    //! iterative method starts, instead of `initial` and `initial_from`. It may block until
+    //! earlier background work has finished (the Editor's order rule: a membrane posted before).
+    std::function<std::shared_ptr<const MatrixXd>()> initial_source;
+    //! Called on the worker once the result is published (also when it failed).
+    std::function<void(const std::shared_ptr<const SolveResult>&)> on_done;
 };
 
 //! What the worker publishes: immutable, shared with the UI thread by shared_ptr swap.
@@ -97,6 +107,8 @@ public:
     uint64_t post_commit(StructureKey structure_key, MatrixXd targets, SolveValues values = {},
                          std::shared_ptr<const MatrixXd> initial = nullptr,
                          uint64_t initial_from = 0);
+    //! The same with every field of the request (its seq and commit flag are set here).
+    uint64_t post_commit(SolveRequest request);
 
     //! The newest published result if it is newer than `after_seq`, else nullptr. Never blocks.
     std::shared_ptr<const SolveResult> take_newer(uint64_t after_seq) const;
@@ -114,6 +126,10 @@ public:
 
 private:
     void run();
+    //! Prepares (or finds) and solves one request into `result`; throws on failure.
+    //! \return false if the request was dropped (a stale preview, shutting down).
+    bool process(SolveRequest& request, SolveResult& result);
+    void publish(const SolveRequest& request, std::shared_ptr<SolveResult> result);
     void cancel_stale_preparation(const StructureKey& structure_key);  // mutex_ held
 
     struct CacheEntry {
@@ -126,6 +142,7 @@ private:
     size_t cache_size_;
     std::vector<CacheEntry> cache_;                   // worker thread only; front = most recent
     std::shared_ptr<const SolveResult> last_commit_;  // worker thread only
+    std::shared_ptr<SolveResult> spare_;  // worker thread only: used when allocating fails
 
     mutable std::mutex mutex_;
     std::condition_variable wake_;              // worker waits for requests
