@@ -153,9 +153,10 @@ std::unique_ptr<Editor> replay(const Fixture& f, const json& j) {
     const Session s = session_from_json(j);
     validate_session_commands(s, f.mesh);
     auto editor = std::make_unique<Editor>(f.mesh, s.settings);
-    for (const Command& c : s.commands)
+    for (const Command& c : s.commands) {
         editor->execute(c);
-    editor->finish();
+        editor->finish();  // replay waits for each command's work
+    }
     return editor;
 }
 
@@ -265,10 +266,10 @@ TEST(MethodRegistry, lap_and_a_replayed_session_give_the_same_bits_for_every_met
                 const EditingMethod method = resolve_editing_method(base, roi);
                 const EditingMethodDef& def = editing_method(method);
                 // `hard` selects a method of its own or changes nothing: run it once.
-                if (hard && resolve_editing_method(DeformSettings{.method = family.family}, roi) ==
-                                method) {
+                DeformSettings soft;
+                soft.method = family.family;
+                if (hard && resolve_editing_method(soft, roi) == method)
                     continue;
-                }
                 for (const std::vector<Choice>& choices : combinations(def.options)) {
                     std::vector<std::string> args = {"-batch",       f.mesh_path,
                                                      "-output_mesh", f.dir + "/out.off",
