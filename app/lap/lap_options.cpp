@@ -170,7 +170,7 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
           [](LapOptions& o, const V&, const std::string&) { o.umbrella = false; }}},
         {"-anchor_weight",
          {{"w"},
-          "weight of the soft anchor rows (default 1)",
+          "weight of the soft anchor rows (default 1; ROI handles 1000)",
           [](LapOptions& o, const V& v, const std::string& f) {
               o.anchor_weight = to_double(f, v[0]);
               check_method_option("anchor_weight", *o.anchor_weight, f);

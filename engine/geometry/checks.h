@@ -16,6 +16,11 @@ namespace lapedit {
 //! lists). \throw InvalidInputException "<who>: vertex <id> is <what> twice".
 void check_distinct_ids(std::span<const int> ids, const char* who, const char* what);
 
+//! Checks that `targets` is #count by 3 and finite (the one target-shape check of the editing
+//! solvers). \throw InvalidInputException "<who>: expected <count> by 3 <what> targets, got ..."
+//! or "<who>: a <what> target is not finite".
+void check_targets(const MatrixXd& targets, size_t count, const char* who, const char* what);
+
 //! The "every component has a fixed vertex" check of every solver: the lowest connected
 //! component that holds none of `fixed` (components without a face count only if
 //! `isolated_too`), or nullopt. Callers throw their own message around describe_component.

@@ -83,14 +83,7 @@ DeformationPatch make_deformation_patch(const Mesh& mesh, const std::vector<int>
 }
 
 void check_deformation_targets(const MatrixXd& targets, size_t num_handles, const char* who) {
-    if (targets.rows() != static_cast<Eigen::Index>(num_handles) || targets.cols() != 3) {
-        throw InvalidInputException(std::string(who) + ": expected " + std::to_string(num_handles) +
-                                    " by 3 handle targets, got " + std::to_string(targets.rows()) +
-                                    " by " + std::to_string(targets.cols()));
-    }
-    if (!targets.allFinite()) {
-        throw InvalidInputException(std::string(who) + ": a handle target is not finite");
-    }
+    check_targets(targets, num_handles, who, "handle");
 }
 
 }  // namespace lapedit

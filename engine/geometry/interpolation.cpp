@@ -58,13 +58,10 @@ void harmonic_interpolation_precompute(const Mesh& mesh, const std::vector<int>&
         throw InvalidInputException(who + ": no known vertex given");
     }
     check_vertex_ids(mesh, known, who.c_str());
+    check_distinct_ids(known, who.c_str(), "given");
     std::vector<char> is_known(mesh.num_vertices(), 0);
-    for (const int v : known) {
-        if (is_known[v]) {
-            throw InvalidInputException(who + ": vertex " + std::to_string(v) + " is given twice");
-        }
+    for (const int v : known)
         is_known[v] = 1;
-    }
     require_known_per_component(mesh, is_known, who);
     // Build into a fresh object, so a failure leaves `data` as it was.
     HarmonicInterpolationData next;

@@ -21,14 +21,7 @@ void validate_anchors(const Mesh& mesh, const std::vector<int>& anchors, const c
 }
 
 void validate_targets(const MatrixXd& T, size_t count, const char* who) {
-    if (T.rows() != static_cast<Eigen::Index>(count) || T.cols() != 3) {
-        throw InvalidInputException(std::string(who) + ": expected " + std::to_string(count) +
-                                    " by 3 anchor targets, got " + std::to_string(T.rows()) +
-                                    " by " + std::to_string(T.cols()));
-    }
-    if (!T.allFinite()) {
-        throw InvalidInputException(std::string(who) + ": an anchor target is not finite");
-    }
+    check_targets(T, count, who, "anchor");
 }
 
 // Vertices without faces have no Laplacian row: the unanchored ones are pinned at their rest

@@ -309,4 +309,15 @@ std::string describe_component(const Mesh& mesh, int c) {
            " vertices, e.g. vertex " + std::to_string(example) + ")";
 }
 
+void check_targets(const MatrixXd& targets, size_t count, const char* who, const char* what) {
+    if (targets.rows() != static_cast<Eigen::Index>(count) || targets.cols() != 3) {
+        throw InvalidInputException(std::string(who) + ": expected " + std::to_string(count) +
+                                    " by 3 " + what + " targets, got " +
+                                    std::to_string(targets.rows()) + " by " +
+                                    std::to_string(targets.cols()));
+    }
+    if (!targets.allFinite())
+        throw InvalidInputException(std::string(who) + ": a " + what + " target is not finite");
+}
+
 }  // namespace lapedit

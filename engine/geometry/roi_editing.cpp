@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -106,11 +107,8 @@ void roi_editing_precompute(const Mesh& rest, const std::vector<int>& roi,
     std::vector<char> in_roi(n, 0), is_handle(n, 0);
     for (const int v : roi)
         in_roi[v] = 1;
+    check_distinct_ids(handles, who.c_str(), "given as a handle");
     for (const int h : handles) {
-        if (is_handle[h]) {
-            throw InvalidInputException(who + ": handle vertex " + std::to_string(h) +
-                                        " is given twice");
-        }
         if (!in_roi[h]) {
             throw InvalidInputException(who + ": handle vertex " + std::to_string(h) +
                                         " is not inside the region of interest");
@@ -204,14 +202,7 @@ void roi_editing_precompute(const Mesh& rest, const std::vector<int>& roi,
 MatrixXd roi_editing_solve(const RoiEditingData& data, const MatrixXd& handle_targets) {
     const std::string who = "roi_editing_solve";
     const MatrixXd& T = handle_targets;
-    if (T.rows() != static_cast<Eigen::Index>(data.handles.size()) || T.cols() != 3) {
-        throw InvalidInputException(who + ": expected " + std::to_string(data.handles.size()) +
-                                    " by 3 handle targets, got " + std::to_string(T.rows()) +
-                                    " by " + std::to_string(T.cols()));
-    }
-    if (!T.allFinite()) {
-        throw InvalidInputException(who + ": a handle target is not finite");
-    }
+    check_targets(T, data.handles.size(), who.c_str(), "handle");
     MatrixXd X = data.rest;
     auto shift = [&](int k) { return T.row(k) - data.rest.row(data.handles[k]); };
     if (data.num_solved > 0) {

@@ -324,7 +324,7 @@ TEST(RoiEditing, rejects_bad_input_with_clear_messages) {
                   .find("handle vertex " + std::to_string(outside) +
                         " is not inside the region of interest"),
               std::string::npos);
-    EXPECT_NE(error_of(mesh, roi, {0, 0}).find("handle vertex 0 is given twice"),
+    EXPECT_NE(error_of(mesh, roi, {0, 0}).find("vertex 0 is given as a handle twice"),
               std::string::npos);
     EXPECT_NE(error_of(mesh, {0, 999}, {0}).find("999"), std::string::npos);
     RoiEditingOptions bad;
