@@ -182,7 +182,9 @@ TEST(PanelCommands, show_field_round_trips_every_kind_range_and_colormap) {
                 f.interpolate = false;
                 ASSERT_TRUE(valid_field_settings(f));
                 Document doc;
-                EXPECT_TRUE(accept(show_field_command(f), doc).field);
+                // Only a change of what the values depend on recomputes (issue 13.8): from
+                // the default (no field) every other kind does.
+                EXPECT_EQ(accept(show_field_command(f), doc).field, kind != FieldKind::None);
                 EXPECT_EQ(doc.field.kind, kind);
                 EXPECT_EQ(doc.field.range, range);
                 EXPECT_EQ(doc.field.colormap, colormap);
@@ -592,9 +594,12 @@ TEST(UiPanels, random_clicks_only_emit_commands_the_editor_accepts) {
                 }
             }
             // A region can leave anchors out, which the solver refuses (and the panel warns
-            // about): that is the editor reporting, not a bad command. Nothing else may fail.
+            // about), and a membrane over a few anchors can collapse faces, on which the shown
+            // field (recomputed after it) is undefined: that is the editor reporting, not a
+            // bad command. Nothing else may fail.
             const std::string error = editor.take_error();
-            if (error.find("region") == std::string::npos)
+            if (error.find("region") == std::string::npos &&
+                error.find("zero area") == std::string::npos)
                 EXPECT_EQ(error, "");
         }
     }
