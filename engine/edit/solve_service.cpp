@@ -35,7 +35,7 @@ SolveService::~SolveService() {
     worker_.join();
 }
 
-uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
+uint64_t SolveService::post(StructureKey structure_key, MatrixXd targets, SolveValues values) {
     uint64_t seq;
     {
         std::lock_guard lock(mutex_);
@@ -45,17 +45,20 @@ uint64_t SolveService::post(std::string structure_key, MatrixXd targets) {
         request.seq = seq;
         request.structure_key = std::move(structure_key);
         request.targets = std::move(targets);
+        request.values = values;
         pending_ = std::move(request);
     }
     wake_.notify_one();
     return seq;
 }
 
-uint64_t SolveService::post_commit(std::string structure_key, MatrixXd targets,
-                                   std::shared_ptr<const MatrixXd> initial, uint64_t initial_from) {
+uint64_t SolveService::post_commit(StructureKey structure_key, MatrixXd targets,
+                                   SolveValues values, std::shared_ptr<const MatrixXd> initial,
+                                   uint64_t initial_from) {
     SolveRequest request;
     request.structure_key = std::move(structure_key);
     request.targets = std::move(targets);
+    request.values = values;
     request.initial = std::move(initial);
     request.initial_from = initial_from;
     return post_commit(std::move(request));
@@ -76,7 +79,7 @@ uint64_t SolveService::post_commit(SolveRequest request) {
     return seq;
 }
 
-void SolveService::cancel_stale_preparation(const std::string& structure_key) {
+void SolveService::cancel_stale_preparation(const StructureKey& structure_key) {
     // A preview's preparation is abandoned for a newer structure; a commit's never is.
     if (status_.phase == SolveStatus::Phase::Preparing && !preparing_commit_ &&
         structure_key != preparing_key_) {
@@ -240,9 +243,9 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
                    last_commit_->seq == request.initial_from && last_commit_->error.empty()) {
             initial = &last_commit_->positions;
         }
-        result.positions = it->solver->solve(request.targets, initial);
+        result.positions = it->solver->solve(request.targets, initial, request.values);
     } else {
-        result.positions = it->solver->solve_preview(request.targets);
+        result.positions = it->solver->solve_preview(request.targets, request.values);
     }
     result.energies = it->solver->last_energies();
     result.residual = it->solver->last_residual();
