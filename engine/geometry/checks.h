@@ -18,7 +18,7 @@ void check_distinct_ids(std::span<const int> ids, const char* who, const char* w
 
 //! Checks that `targets` is #count by 3 and finite (the one target-shape check of the editing
 //! solvers). \throw InvalidInputException "<who>: expected <count> by 3 <what> targets, got ..."
-//! or "<who>: a <what> target is not finite".
+//! or "<who>: the <what> targets must be finite ...".
 void check_targets(const MatrixXd& targets, size_t count, const char* who, const char* what);
 
 //! The "every component has a fixed vertex" check of every solver: the lowest connected

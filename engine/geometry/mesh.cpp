@@ -317,7 +317,8 @@ void check_targets(const MatrixXd& targets, size_t count, const char* who, const
                                     std::to_string(targets.cols()));
     }
     if (!targets.allFinite())
-        throw InvalidInputException(std::string(who) + ": a " + what + " target is not finite");
+        throw InvalidInputException(std::string(who) + ": the " + what +
+                                    " targets must be finite (one is NaN or infinite)");
 }
 
 }  // namespace lapedit
