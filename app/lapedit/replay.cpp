@@ -302,9 +302,6 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
                                       {"ms", ms_since(t)},
                                       {"prepare_ms", editor.last_prepare_ms()},
                                       {"solve_ms", editor.last_solve_ms()}});
-        // A recorded failure that happened again: the state is the one before its work.
-        if (const Command& done = editor.present_command(); done.contains(kFailedMember))
-            report["commands"].back()["failed"] = done[kFailedMember];
         // The state right after this command: later commands must not show in its image.
         for (const Command& shot : editor.take_screenshot_requests()) {
             if (!images)

@@ -83,9 +83,6 @@ public:
     //! The commands of the current timeline (what a saved session holds), each failed one
     //! with its "failed" reason; steps dropped from the undo history included.
     std::vector<Command> commands() const;
-    //! The command that made the current state (null for the opening state), with its
-    //! "failed" reason once its work failed.
-    const Command& present_command() const { return present_.command; }
     const DeformSettings& initial_settings() const { return initial_settings_; }
     const std::optional<CameraState>& initial_camera() const { return initial_camera_; }
 

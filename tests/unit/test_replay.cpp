@@ -93,11 +93,6 @@ TEST(Replay, a_recorded_failure_replays_and_an_unrecorded_one_fails_naming_the_c
     session["commands"][4]["failed"] = "bilaplacian: the handle is outside the region of interest";
     std::ofstream(path) << session.dump();
     ASSERT_EQ(run(replay), 0);
-    const auto report = nlohmann::json::parse(std::ifstream(dir + "/out/report.json"));
-    EXPECT_NE(report["commands"][4]["failed"].get<std::string>().find("outside the region"),
-              std::string::npos)
-        << report["commands"][4];
-    EXPECT_FALSE(report["commands"][3].contains("failed"));
     // The state is the one before the failed solve: the move's.
     session["commands"].erase(4);
     std::ofstream(dir + "/before.json") << session.dump();
