@@ -27,6 +27,24 @@ if(LAPEDIT_TSAN)
   add_link_options(-fsanitize=thread)
 endif()
 
+# Sanitizer builds (tests/sanitize.sh): e.g. -DLAPEDIT_SANITIZE=address,undefined. UBSan
+# reports are made fatal, so a test with undefined behaviour fails.
+set(LAPEDIT_SANITIZE "" CACHE STRING "Build with these -fsanitize= checks (e.g. address,undefined)")
+if(LAPEDIT_SANITIZE)
+  add_compile_options(-fsanitize=${LAPEDIT_SANITIZE} -fno-omit-frame-pointer -g
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=${LAPEDIT_SANITIZE})
+endif()
+
+# libFuzzer targets (tests/fuzz/run.sh, clang only): the engine built with coverage and
+# ASan + UBSan; only the fuzz targets are meant to be built in such a tree.
+option(LAPEDIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(LAPEDIT_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings for our own targets only (system headers are -isystem).
 set(LAPEDIT_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
@@ -46,4 +64,7 @@ add_subdirectory(app)
 if(LAPEDIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LAPEDIT_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -7,5 +7,10 @@ source third_party/bootstrap.sh
 lapedit_install_dependencies
 lapedit_build
 tests/fetch_cgal_meshes.sh build/cgal-data
-cd build
-ctest --output-on-failure --timeout 900 -j"$(nproc)" "$@"
+(cd build && ctest --output-on-failure --timeout 900 -j"$(nproc)" "$@")
+# The sanitizer builds and the fuzz regression check (docs/testing.md, docs/robustness.md), on a
+# full run only (no ctest arguments); LAPEDIT_SKIP_SANITIZERS=1 skips them.
+if [ $# -eq 0 ] && [ "${LAPEDIT_SKIP_SANITIZERS:-0}" != 1 ]; then
+  tests/sanitize.sh all
+  if command -v clang++ >/dev/null; then tests/fuzz/run.sh --regress; fi
+fi

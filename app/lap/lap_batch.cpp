@@ -1,6 +1,7 @@
 #include "app/lap/lap_batch.h"
 
 #include <chrono>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <sstream>
@@ -8,8 +9,36 @@
 #include "app/lap/lap_steps.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
+#include "engine/geometry/laplacian.h"
 
 namespace lapedit::lap {
+
+namespace {
+
+// An output that is the input mesh would replace it: refused, so a typo cannot destroy the
+// input (write elsewhere, then move the file).
+void check_outputs_spare_the_input(const LapOptions& o) {
+    std::error_code ec;
+    for (const auto& [flag, path] :
+         {std::pair<const char*, const std::string&>{"-output_mesh", o.output_mesh},
+          {"-spectral_filter", o.spectral_filter_out},
+          {"-curvature", o.curvature},
+          {"-curvature_naive", o.curvature_naive},
+          {"-output_function", o.output_function},
+          {"-parameterize", o.parameterize}}) {
+        if (path.empty())
+            continue;
+        const bool same =
+            path == o.input_mesh || std::filesystem::equivalent(path, o.input_mesh, ec);
+        if (same) {
+            throw InvalidInputException(std::string("lap: ") + flag + " \"" + path +
+                                        "\" is the input mesh: it would be replaced; write "
+                                        "to another file");
+        }
+    }
+}
+
+}  // namespace
 
 int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
             const EditorLauncher& editor) {
@@ -31,22 +60,34 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
                 "add -batch");
         }
         Timer time(o.verbose, out);
-        BatchRun run{o, time, out, time("read mesh", [&] { return read_mesh(o.input_mesh); }), {}};
+        check_outputs_spare_the_input(o);
+        BatchRun run{o,
+                     time,
+                     out,
+                     time("read mesh", [&] { return read_mesh(o.input_mesh, o.max_input_bytes); }),
+                     {}};
         if (o.verbose) {
             out << "lap: " << o.input_mesh << ": " << run.mesh.num_vertices() << " vertices, "
                 << run.mesh.num_faces() << " faces, " << run.mesh.topology().num_components
                 << " component(s)\n";
         }
+        if (const std::string note = mollification_note(run.mesh); !note.empty())
+            out << "lap: note: " << o.input_mesh << ": " << note << "\n";
         std::vector<int> ids;
         for (const auto& a : o.anchors)
             ids.push_back(a.vertex);
         check_vertex_ids(run.mesh, ids, "lap: -anchor");
 
-        // Everything is computed first; files are written only once all steps succeeded.
+        // Everything is computed first; files are written only once all steps succeeded, and
+        // then all together: each is staged beside its target and they are renamed at the end,
+        // so a write that fails leaves every output as it was.
         run_steps(run);
-        for (const auto& [path, write] : run.writes) {
+        StagedWrites staged;
+        for (const auto& [path, write] : run.writes)
             time("write", write);
-            if (o.verbose)
+        staged.commit();
+        if (o.verbose) {
+            for (const auto& [path, write] : run.writes)
                 out << "lap: wrote " << path << "\n";
         }
         return 0;
@@ -55,6 +96,10 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
         return 1;
     } catch (const std::bad_alloc&) {
         err << "lap: out of memory\n";
+        return 1;
+    } catch (const std::exception& e) {
+        // (std::filesystem errors and the like: never an abort)
+        err << "lap: " << e.what() << "\n";
         return 1;
     }
 }

@@ -180,6 +180,15 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
          {{},
           "ROI: handles as pure boundary conditions (no L row)",
           set_true(&LapOptions::handle_as_boundary)}},
+        {"-max_input_mb",
+         {{"n"},
+          "the largest mesh or function file read, in MiB (default 1024)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              const int mb = to_int(f, v[0]);
+              if (mb < 1 || mb > 9999999)
+                  fail(f + ": must be in [1, 9999999]");
+              o.max_input_bytes = static_cast<std::uint64_t>(mb) << 20;
+          }}},
         {"-seed",
          {{"n"},
           "random seed of the membrane's sampled anchors (default 1)",

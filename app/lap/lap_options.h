@@ -3,6 +3,7 @@
 //! \file The command line of the seed program `lap` ("Program Usage" table of the first source
 //! document), flag for flag, plus lapedit's additions. Parsing only: no mesh is read here.
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -54,6 +55,7 @@ struct LapOptions {
     std::string param_method = "seed";              //!< -param_method seed|harmonic|lscm
     std::optional<std::pair<int, int>> param_edge;  //!< -param_edge v1 v2 (second document)
     std::string param_boundary = "square";          //!< -param_boundary square|circle
+    std::uint64_t max_input_bytes = std::uint64_t{1} << 30;  //!< -max_input_mb n
 };
 
 //! Parses argv (without argv[0]). The first argument that is not a flag is the input mesh.

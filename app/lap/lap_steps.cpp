@@ -113,7 +113,7 @@ void deform(BatchRun& run) {
                 AtA.coeffRef(a, a) += options.anchor_weight * options.anchor_weight;
             const MatrixXd delta = data.L * run.mesh.positions();
             run.writes.emplace_back(dir, [dir, L = data.L, AtA, delta, X] {
-                std::filesystem::create_directories(dir);
+                make_output_folder(dir, "-dump_matrices");
                 write_matrix_market(dir + "/L.mtx", L);
                 write_matrix_market(dir + "/AtA.mtx", AtA);
                 write_matrix_market(dir + "/delta.mtx", delta);

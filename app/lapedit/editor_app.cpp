@@ -12,6 +12,7 @@
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/io.h"
+#include "engine/geometry/laplacian.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/image.h"
 #include "ui/editor_ui.h"
@@ -89,7 +90,7 @@ EditorApp::~EditorApp() {
         return;
     if (unsaved()) {
         recovery_->note_change(revision());
-        recovery_->save(record_session(*editor_, mesh_reference("")), RecoveryStore::Clock::now());
+        save_recovery(RecoveryStore::Clock::now());
     } else {
         recovery_->discard();
     }
@@ -120,7 +121,9 @@ void EditorApp::restore_recovery(bool accept) {
         return;
     const RecoveryCandidate c = recovery_offers_.front();
     if (accept) {
-        if (!open_session(c.session_file.string(), true))
+        // Not forced: the recovery file holds the mesh's SHA-256, and edits restored onto a
+        // mesh file that changed since would not be the edits that were made.
+        if (!open_session(c.session_file.string(), false))
             return;  // the offer stays, with the reason in the status line
         // The restored edits are unsaved until the person saves them.
         session_path_ = c.document_path;
@@ -130,8 +133,7 @@ void EditorApp::restore_recovery(bool accept) {
             // Written under this editor's name before the old file goes: a crash now loses
             // nothing.
             recovery_->note_change(revision());
-            recovery_->save(record_session(*editor_, mesh_reference("")),
-                            RecoveryStore::Clock::now());
+            save_recovery(RecoveryStore::Clock::now());
         }
     }
     if (const std::string error = remove_candidate(c); !error.empty())
@@ -145,12 +147,19 @@ void EditorApp::autosave() {
     recovery_->note_change(revision());
     const auto now = RecoveryStore::Clock::now();
     if (unsaved() && recovery_->due(now)) {
-        if (const std::string error =
-                recovery_->save(record_session(*editor_, mesh_reference("")), now);
-            !error.empty()) {
+        if (const std::string error = save_recovery(now); !error.empty()) {
             ui_.status = "autosave failed: " + error;
         }
     }
+}
+
+std::string EditorApp::save_recovery(RecoveryStore::Clock::time_point now) {
+    // The session file this document belongs to goes with every write, so that a restored
+    // document saves back to it (also when it was opened, not saved, in this editor).
+    std::error_code ec;
+    recovery_->set_document_path(session_path_.empty() ? ""
+                                                       : fs::absolute(session_path_, ec).string());
+    return recovery_->save(record_session(*editor_, mesh_reference("")), now);
 }
 
 MeshReference EditorApp::mesh_reference(const std::string& session_path) const {
@@ -200,7 +209,9 @@ bool EditorApp::open_mesh(const std::string& path) {
         opened->editor = std::make_unique<Editor>(std::move(mesh), options_.settings);
         const int nv = opened->editor->rest().num_vertices();
         install(std::move(opened), path, "");
-        ui_.status = "opened " + path + " (" + std::to_string(nv) + " vertices)";
+        const std::string note = mollification_note(editor_->rest());
+        ui_.status = "opened " + path + " (" + std::to_string(nv) + " vertices" +
+                     (note.empty() ? "" : "; " + note) + ")";
         return true;
     } catch (const std::exception& e) {
         ui_.status = std::string("could not open mesh: ") + e.what();

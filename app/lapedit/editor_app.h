@@ -94,6 +94,8 @@ public:
     ui::UiState& ui() { return ui_; }
     const std::string& status() const { return ui_.status; }
     const std::string& mesh_path() const { return mesh_path_; }
+    //! The session file the document belongs to ("" = never saved): where Save writes.
+    const std::string& session_path() const { return session_path_; }
     bool unsaved() const { return revision() != saved_revision_; }
     //! The recovery file offered at start ("" when none): what the restore dialog describes.
     std::string recovery_offer() const;
@@ -120,6 +122,8 @@ private:
     void draw_scene(int x, int y, int width, int height, unsigned int framebuffer);
     void add_recent(const std::string& path);
     MeshReference mesh_reference(const std::string& session_path) const;
+    //! Writes the recovery file with the document's session path. Returns "" or the error.
+    std::string save_recovery(RecoveryStore::Clock::time_point now);
     uint64_t revision() const { return (generation_ << 32) + editor_->revision(); }
     void autosave();
     void offer_recovery();

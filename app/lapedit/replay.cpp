@@ -1,5 +1,6 @@
 #include "app/lapedit/replay.h"
 
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include "engine/edit/editor.h"
@@ -14,6 +16,7 @@
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/field_io.h"
 #include "engine/geometry/io.h"
+#include "engine/geometry/laplacian.h"
 #include "engine/render/image.h"
 
 #ifdef LAPEDIT_HAVE_SCENE
@@ -153,7 +156,8 @@ struct SessionScope {
 //! One session's output files, written into a hidden staging directory and moved into DIR
 //! only by commit(): a session that fails leaves DIR as it was (the staging directory is
 //! removed). Staging sits inside DIR when DIR exists, else next to it, so that every move is
-//! a rename within one file system.
+//! a rename within one file system. Staging folders that a killed replay left behind (their
+//! pid is gone) are removed on the way.
 class StagedOutput {
 public:
     explicit StagedOutput(const fs::path& dir) {
@@ -162,12 +166,18 @@ public:
             dir_ = dir_.parent_path();  // "out/" -> "out"
         const std::string tag = ".replay-" + std::to_string(::getpid());
         if (fs::is_directory(dir_)) {
+            remove_stale(dir_, "");
             staging_ = dir_ / tag;
             into_existing_ = true;
         } else {
+            if (fs::exists(dir_)) {
+                throw IOException("replay: --out " + dir_.string() +
+                                  " exists and is not a directory");
+            }
             fs::create_directories(dir_.parent_path());
             std::string hidden = ".";  // (built in steps: GCC 12 warns falsely on "." + string)
             hidden += dir_.filename().string();
+            remove_stale(dir_.parent_path(), hidden);
             hidden += tag;
             staging_ = dir_.parent_path() / hidden;
         }
@@ -190,23 +200,65 @@ public:
         return p.string();
     }
 
-    //! Moves every staged file into DIR; a staged folder (shots/) replaces DIR's.
+    //! Moves every staged file into DIR; a staged folder (shots/) replaces DIR's. All or
+    //! nothing: what DIR held under those names is first moved aside into the staging folder,
+    //! and put back if a move fails.
     void commit() {
         if (!into_existing_) {
             fs::rename(staging_, dir_);
-        } else {
-            for (const fs::directory_entry& e : fs::directory_iterator(staging_)) {
-                const fs::path target = dir_ / e.path().filename();
-                if (e.is_directory())
-                    fs::remove_all(target);
-                fs::rename(e.path(), target);
+            committed_ = true;
+            return;
+        }
+        const fs::path old = staging_ / ".previous";
+        fs::create_directories(old);
+        std::vector<fs::path> names, moved_aside, moved_in;
+        for (const fs::directory_entry& e : fs::directory_iterator(staging_)) {
+            if (e.path() != old)
+                names.push_back(e.path().filename());
+        }
+        try {
+            for (const fs::path& name : names) {
+                if (fs::symlink_status(dir_ / name).type() != fs::file_type::not_found) {
+                    fs::rename(dir_ / name, old / name);
+                    moved_aside.push_back(name);
+                }
+                fs::rename(staging_ / name, dir_ / name);
+                moved_in.push_back(name);
             }
-            fs::remove(staging_);
+        } catch (const fs::filesystem_error&) {
+            std::error_code ignored;
+            for (const fs::path& name : moved_in)
+                fs::rename(dir_ / name, staging_ / name, ignored);
+            for (const fs::path& name : moved_aside)
+                fs::rename(old / name, dir_ / name, ignored);
+            throw;
         }
         committed_ = true;
+        std::error_code ignored;
+        fs::remove_all(staging_, ignored);
     }
 
 private:
+    // Removes `<prefix>.replay-<pid>` folders in `parent` whose replay is no longer running.
+    static void remove_stale(const fs::path& parent, const std::string& prefix) {
+        const std::string marker = prefix + ".replay-";
+        std::error_code ec;
+        for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+            const std::string name = it->path().filename().string();
+            if (name.rfind(marker, 0) != 0)
+                continue;
+            const std::string digits = name.substr(marker.size());
+            if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+                digits.size() > 9)
+                continue;
+            const int pid = std::stoi(digits);
+            if (pid > 0 && pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) {
+                std::error_code ignored;
+                fs::remove_all(it->path(), ignored);
+            }
+        }
+    }
+
     fs::path dir_, staging_;
     bool into_existing_ = false;
     bool committed_ = false;
@@ -260,9 +312,9 @@ void write_shot(ShotRenderer& renderer, const Editor& editor, const StagedOutput
 //! and every file was written. \return the number of images written.
 int replay_one(const std::string& session_path, const fs::path& dir, const ReplayOptions& options,
                ShotRenderer& renderer) {
-    const Session session = load_session(session_path);
+    const Session session = load_session(session_path, options.max_session_bytes);
     const std::string mesh_path = resolve_mesh_path(session, session_path);
-    Mesh mesh = read_mesh(mesh_path);
+    Mesh mesh = read_mesh(mesh_path, options.max_mesh_bytes);
     check_session_mesh(session, mesh, mesh_path, options.force);
     validate_session_commands(session, mesh);
     const bool images = options.screenshots != ReplayScreenshots::None;
@@ -285,6 +337,10 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
                    {"size", {options.width, options.height}},
                    {"commands", json::array()},
                    {"screenshots", json::array()}};
+    if (const std::string note = mollification_note(mesh); !note.empty()) {
+        report["notes"].push_back(note);
+        std::cout << "lapedit replay: " << session_path << ": note: " << note << "\n";
+    }
     const auto start = std::chrono::steady_clock::now();
     const size_t n = session.commands.size();
     for (size_t i = 0; i < n; ++i) {
@@ -337,11 +393,12 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
 
 constexpr const char* kReplayUsage =
     "usage: lapedit replay session.json [more.json ...] --out DIR [--size WxH]\n"
-    "                      [--screenshots none|marked|every] [--force]\n"
+    "                      [--screenshots none|marked|every] [--force] [--max-input-mb N]\n"
     "  --size WxH       final.png, shots/ and screenshots without their own size (800x600)\n"
     "  --screenshots    none: no images (no GL); marked: the session's screenshots and\n"
     "                   final.png (default); every: also shots/NNN_<type>.png per command\n"
-    "  --force          replay even if the mesh file's SHA-256 differs from the session's\n";
+    "  --force          replay even if the mesh file's SHA-256 differs from the session's\n"
+    "  --max-input-mb N the largest session and mesh file read (default 256 and 1024)\n";
 
 }  // namespace
 
@@ -366,12 +423,33 @@ void parse_image_size(const std::string& text, int& width, int& height) {
     height = parsed[1];
 }
 
+std::vector<std::string> replay_output_dirs(const std::vector<std::string>& sessions,
+                                            const std::string& out) {
+    if (sessions.size() == 1)
+        return {out};
+    std::vector<std::string> dirs;
+    std::set<std::string> taken;
+    for (size_t i = 0; i < sessions.size(); ++i) {
+        std::string stem = fs::path(sessions[i]).stem().string();
+        // `...json` has the stem "..": DIR/.. is outside DIR.
+        if (stem.empty() || stem == "." || stem == "..")
+            stem = "session-" + std::to_string(i);
+        std::string name = stem;
+        for (int k = 2; !taken.insert(name).second; ++k)
+            name = stem + "-" + std::to_string(k);
+        dirs.push_back((fs::path(out) / name).string());
+    }
+    return dirs;
+}
+
 int replay_sessions(const std::vector<std::string>& sessions, const ReplayOptions& options) {
     ShotRenderer renderer;
     int failures = 0;
-    for (const std::string& s : sessions) {
-        const fs::path dir = sessions.size() == 1 ? fs::path(options.out)
-                                                  : fs::path(options.out) / fs::path(s).stem();
+    const std::vector<std::string> dirs = replay_output_dirs(sessions, options.out);
+    for (size_t i = 0; i < sessions.size(); ++i) {
+        const std::string& s = sessions[i];
+        const fs::path dir = dirs[i];
+        // Every failure is this session's: it is named, and the batch goes on.
         try {
             const int written = replay_one(s, dir, options, renderer);
             std::cout << "lapedit replay: " << s << " -> " << dir.string() << "\n";
@@ -383,6 +461,12 @@ int replay_sessions(const std::vector<std::string>& sessions, const ReplayOption
         } catch (const fs::filesystem_error& e) {
             std::cerr << "lapedit replay: " << s << ": cannot write " << dir.string() << ": "
                       << e.what() << "\n";
+            ++failures;
+        } catch (const std::bad_alloc&) {
+            std::cerr << "lapedit replay: " << s << ": out of memory\n";
+            ++failures;
+        } catch (const std::exception& e) {
+            std::cerr << "lapedit replay: " << s << ": " << e.what() << "\n";
             ++failures;
         }
     }
@@ -403,12 +487,21 @@ int replay_main(const std::vector<std::string>& args) {
         if (a == "--help" || a == "-h") {
             std::cout << kReplayUsage;
             return 0;
-        } else if (a == "--out" || a == "--size" || a == "--screenshots") {
+        } else if (a == "--out" || a == "--size" || a == "--screenshots" || a == "--max-input-mb") {
             if (!has_value)
                 return usage_error(a + " needs a value");
             const std::string& value = args[++i];
             if (a == "--out") {
                 options.out = value;
+            } else if (a == "--max-input-mb") {
+                if (value.empty() || value.size() > 7 ||
+                    value.find_first_not_of("0123456789") != std::string::npos ||
+                    std::stoul(value) == 0) {
+                    return usage_error("--max-input-mb \"" + value +
+                                       "\": expected a whole number of MiB in [1, 9999999]");
+                }
+                options.max_session_bytes = options.max_mesh_bytes =
+                    std::uint64_t{std::stoul(value)} << 20;
             } else if (a == "--size") {
                 try {
                     parse_image_size(value, options.width, options.height);

@@ -5,8 +5,11 @@
 //! renders the screenshots a session marks headlessly (EGL surfaceless) through the same
 //! DocumentScene as the editor window.
 
+#include <cstdint>
 #include <string>
 #include <vector>
+
+#include "engine/geometry/io.h"
 
 namespace lapedit {
 
@@ -23,7 +26,17 @@ struct ReplayOptions {
     int height = 600;
     ReplayScreenshots screenshots = ReplayScreenshots::Marked;
     bool force = false;  //!< replay on a mesh file whose SHA-256 differs
+    //! --max-input-mb: the largest session and mesh file read (docs/robustness.md).
+    std::uint64_t max_session_bytes = kDefaultMaxSessionBytes;
+    std::uint64_t max_mesh_bytes = kDefaultMaxMeshBytes;
 };
+
+//! The output folder of each session of a batch: DIR/<file name without .json>, where a name
+//! that is not a plain folder name ("", ".", "..", from `...json`) becomes "session-<index>",
+//! and a name taken by an earlier session of the batch gets "-2", "-3", ...: a batch writes
+//! only inside DIR, and no session overwrites another's folder. One session: DIR itself.
+std::vector<std::string> replay_output_dirs(const std::vector<std::string>& sessions,
+                                            const std::string& out);
 
 //! Parses `--size`'s "WxH" (each in [16, 8192], the `screenshot` command's range).
 //! \throw InvalidInputException quoting the text and saying what is expected.
@@ -35,7 +48,7 @@ void parse_image_size(const std::string& text, int& width, int& height);
 int replay_sessions(const std::vector<std::string>& sessions, const ReplayOptions& options);
 
 //! `lapedit replay a.json [b.json ...] --out DIR [--size WxH] [--screenshots none|marked|every]
-//! [--force]`. Writes per session DIR/ (one session) or DIR/<session name>/ (several):
+//! [--force] [--max-input-mb N]`. Writes per session DIR/ (one session) or DIR/<session name>/ (several):
 //! final.off (the final positions), field.txt (the shown field, if any), uv.txt (the last
 //! parameterization, if any), the marked screenshots, final.png, shots/ (`every`) and
 //! report.json (per-command timings and results, per-image sizes and timings). A session's

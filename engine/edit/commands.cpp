@@ -1,10 +1,12 @@
 #include "engine/edit/commands.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <map>
 #include <set>
 
+#include "engine/edit/json_read.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -107,11 +109,14 @@ public:
     double number(const char* key, double fallback) const {
         return has(key) ? number(key) : fallback;
     }
-    int integer(const char* key) const {
-        const json& v = raw(key);
-        if (!v.is_number_integer())
-            fail(std::string("\"") + key + "\" must be an integer");
-        return v.get<int>();
+    int integer(const char* key) const { return integer(raw(key), key); }
+    //! Range-checked before narrowing: 4294967296 is not vertex 0.
+    int integer(const json& v, const char* key) const {
+        try {
+            return json_int(v, key, INT_MIN, INT_MAX);
+        } catch (const InvalidInputException& e) {
+            fail(e.what());
+        }
     }
     int integer(const char* key, int fallback) const { return has(key) ? integer(key) : fallback; }
     bool boolean(const char* key) const {
@@ -149,7 +154,7 @@ public:
         for (const json& e : v) {
             if (!e.is_number_integer())
                 fail(std::string("\"") + key + "\" must hold integers");
-            ids.push_back(checked_vertex(e.get<int>(), key));
+            ids.push_back(checked_vertex(integer(e, key), key));
         }
         return ids;
     }
@@ -431,9 +436,13 @@ CommandEffects camera(const Args& a, const Mesh&, Document& doc) {
 
 CommandEffects screenshot(const Args& a, const Mesh&, Document&) {
     const std::string name = a.text("name");
-    if (name.empty() || name.find('/') != std::string::npos ||
-        name.find("..") != std::string::npos) {
-        a.fail("\"name\" must be a plain file name");
+    // "." names the folder itself; a NUL would cut the name short where the file is made.
+    if (name.empty() || name == "." || name.find('/') != std::string::npos ||
+        name.find("..") != std::string::npos || name.find('\0') != std::string::npos ||
+        name.find('\\') != std::string::npos || name.size() > 255) {
+        a.fail(
+            "\"name\" must be a plain file name (no '/', '\\', \"..\" or NUL, not \".\", at "
+            "most 255 bytes)");
     }
     for (const char* key : {"width", "height"}) {
         if (a.has(key) && (a.integer(key) < 16 || a.integer(key) > 8192)) {

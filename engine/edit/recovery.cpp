@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <climits>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -18,6 +20,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "engine/edit/json_read.h"
 #include "engine/geometry/io.h"
 
 namespace lapedit {
@@ -31,6 +34,9 @@ constexpr const char* kPrefix = "recovery-";
 constexpr const char* kSessionSuffix = ".json";
 constexpr const char* kMetaSuffix = ".meta.json";
 constexpr const char* kLockSuffix = ".lock";
+constexpr std::uint64_t kMaxMetaBytes = 1 << 20;  // a meta file is about 300 bytes
+// Sessions are the person's work: the folder and its files are private.
+constexpr int kFilePermissions = 0600;
 
 bool ends_with(const std::string& s, const std::string& end) {
     return s.size() >= end.size() && s.compare(s.size() - end.size(), end.size(), end) == 0;
@@ -104,19 +110,27 @@ Meta read_meta(const fs::path& dir, const std::string& stem) {
     Meta meta;
     meta.owner.pid = pid_of_stem(stem);
     try {
-        const std::string text = read_small_file((dir / (stem + kMetaSuffix)).string());
-        if (text.empty())
+        const std::string path = (dir / (stem + kMetaSuffix)).string();
+        const json j = parse_json_bounded(read_input_file(path, "read_meta", kMaxMetaBytes),
+                                          "read_meta", path);
+        if (!j.is_object() || j.value("format", "") != kRecoveryFormat)
             return meta;
-        const json j = json::parse(text);
-        if (j.value("format", "") != kRecoveryFormat)
-            return meta;
-        meta.owner.pid = j.value("pid", meta.owner.pid);
-        meta.owner.start_ticks = j.value("process_start_ticks", std::uint64_t{0});
-        meta.owner.boot_id = j.value("boot_id", "");
-        meta.started_unix_ms = j.value("started_unix_ms", std::int64_t{0});
-        meta.document_path = j.value("document_path", "");
+        // Range-checked: a pid of 2^32 + 1 must not read as pid 1.
+        if (j.contains("pid"))
+            meta.owner.pid = json_int(j["pid"], "pid", 1, INT_MAX);
+        if (j.contains("process_start_ticks") && j["process_start_ticks"].is_number_unsigned())
+            meta.owner.start_ticks = j["process_start_ticks"].get<std::uint64_t>();
+        if (j.contains("boot_id") && j["boot_id"].is_string())
+            meta.owner.boot_id = j["boot_id"].get<std::string>();
+        if (j.contains("started_unix_ms"))
+            meta.started_unix_ms = json_integer(j["started_unix_ms"], "started_unix_ms", 0,
+                                                std::numeric_limits<std::int64_t>::max());
+        if (j.contains("document_path") && j["document_path"].is_string())
+            meta.document_path = j["document_path"].get<std::string>();
     } catch (const std::exception&) {
         // A damaged meta file only costs the extra facts; the stem still names the pid.
+        meta = Meta{};
+        meta.owner.pid = pid_of_stem(stem);
     }
     return meta;
 }
@@ -374,6 +388,13 @@ std::string RecoveryStore::save(const Session& session, Clock::time_point now) {
     attempted_ = true;
     last_attempt_ = now;
     try {
+        if (session.mesh.path.empty()) {
+            // A generated mesh has no file to replay the commands on: such a file could never
+            // be restored.
+            return last_error_ =
+                       "RecoveryStore::save: the document's mesh has no file (save the mesh "
+                       "first); nothing is written";
+        }
         std::error_code ec;
         if (!fs::is_directory(dir_, ec)) {
             fs::create_directories(dir_, ec);
@@ -381,8 +402,13 @@ std::string RecoveryStore::save(const Session& session, Clock::time_point now) {
                 return last_error_ = "RecoveryStore::save: cannot create the folder " +
                                      dir_.string() + ": " + ec.message();
             }
-            // Sessions are the person's work: keep the folder private.
-            fs::permissions(dir_, fs::perms::owner_all, ec);
+        }
+        // Sessions are the person's work: keep the folder private, also one that an older
+        // lapedit (or the umask) left open. Best effort: a folder of another owner stays.
+        struct stat st;
+        if (::stat(dir_.c_str(), &st) == 0 && (st.st_mode & 07777) != 0700 &&
+            st.st_uid == ::getuid()) {
+            (void)::chmod(dir_.c_str(), 0700);
         }
         if (lock_fd_ < 0) {
             if (std::string error = acquire_lock(); !error.empty())
@@ -397,13 +423,15 @@ std::string RecoveryStore::save(const Session& session, Clock::time_point now) {
                                {"boot_id", owner_.boot_id},
                                {"started_unix_ms", started_unix_ms_},
                                {"document_path", document_path_}};
-            write_file_atomically(file(kMetaSuffix).string(), meta.dump(2) + "\n");
+            write_file_atomically(file(kMetaSuffix).string(), meta.dump(2) + "\n",
+                                  kFilePermissions);
             meta_written_ = true;
         }
         Session copy = session;
         if (!copy.mesh.path.empty() && fs::path(copy.mesh.path).is_relative())
             copy.mesh.path = fs::absolute(copy.mesh.path).lexically_normal().string();
-        save_session(copy, session_file().string());
+        write_file_atomically(session_file().string(), session_to_json(copy).dump(2) + "\n",
+                              kFilePermissions);
         autosaved_revision_ = revision_;
         last_error_.clear();
         return "";

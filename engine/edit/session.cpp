@@ -1,10 +1,10 @@
 #include "engine/edit/session.h"
 
+#include <climits>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/json_read.h"
 #include "engine/edit/sha256.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
@@ -35,10 +35,14 @@ Session session_from_json(const json& j) {
     if (!j.contains("format") || j["format"] != kSessionFormat) {
         fail(std::string("\"format\" must be \"") + kSessionFormat + "\"");
     }
-    if (!j.contains("version") || !j["version"].is_number_integer()) {
+    if (!j.contains("version"))
         fail("\"version\" must be an integer");
+    int version = 0;
+    try {
+        version = json_int(j["version"], "version", INT_MIN, INT_MAX);
+    } catch (const InvalidInputException& e) {
+        fail(e.what());
     }
-    const int version = j["version"].get<int>();
     if (version > kSessionVersion) {
         fail("version " + std::to_string(version) + " is newer than this lapedit reads (" +
              std::to_string(kSessionVersion) + "); update lapedit");
@@ -53,13 +57,15 @@ Session session_from_json(const json& j) {
         fail("\"mesh.path\" must be a non-empty string");
     }
     s.mesh.path = m["path"].get<std::string>();
-    for (const char* key : {"vertices", "faces"}) {
-        if (m.contains(key) && !m[key].is_number_integer()) {
-            fail(std::string("\"mesh.") + key + "\" must be an integer");
-        }
+    // 0 (or absent) = not checked; a mesh has at most INT_MAX vertices and faces.
+    try {
+        if (m.contains("vertices"))
+            s.mesh.vertices = json_int(m["vertices"], "mesh.vertices", 0, INT_MAX);
+        if (m.contains("faces"))
+            s.mesh.faces = json_int(m["faces"], "mesh.faces", 0, INT_MAX);
+    } catch (const InvalidInputException& e) {
+        fail(e.what());
     }
-    s.mesh.vertices = m.value("vertices", 0);
-    s.mesh.faces = m.value("faces", 0);
     if (m.contains("sha256") && !m["sha256"].is_string())
         fail("\"mesh.sha256\" must be a string");
     s.mesh.sha256 = m.value("sha256", std::string());
@@ -94,18 +100,10 @@ void save_session(const Session& session, const std::string& path) {
     write_file_atomically(path, session_to_json(session).dump(2) + "\n");
 }
 
-Session load_session(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw IOException("load_session: cannot open \"" + path + "\"");
-    std::ostringstream text;
-    text << in.rdbuf();
-    json j;
-    try {
-        j = json::parse(text.str());
-    } catch (const json::parse_error& e) {
-        throw IOException("load_session: " + path + " is not valid JSON: " + e.what());
-    }
+Session load_session(const std::string& path, std::uint64_t max_bytes) {
+    // Regular files of a bounded size and depth only: nothing recursive sees a deeper tree.
+    const json j =
+        parse_json_bounded(read_input_file(path, "load_session", max_bytes), "load_session", path);
     try {
         return session_from_json(j);
     } catch (const InvalidInputException& e) {

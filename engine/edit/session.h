@@ -4,12 +4,14 @@
 //! ordered commands (docs/session-format.md). Saved atomically; loaded with every error named
 //! (not JSON, wrong format, newer version, unknown command at index i, ...).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/edit/commands.h"
+#include "engine/geometry/io.h"
 
 namespace lapedit {
 
@@ -47,9 +49,13 @@ Session record_session(const Editor& editor, const MeshReference& mesh);
 //! Writes the session through a temporary file and a rename.
 void save_session(const Session& session, const std::string& path);
 
-//! \throw IOException if the file cannot be read or is not JSON (with the parser's position),
+//! Reads the file with read_input_file() (a regular file of at most `max_bytes`) and
+//! parse_json_bounded() (nesting at most kMaxJsonDepth deep).
+//! \throw IOException if the file cannot be read, is not a regular file, is too large, nests too
+//! deep, is not JSON (with the parser's position) or holds a number beyond a double (1e999);
 //! InvalidInputException as session_from_json (prefixed with the file name).
-Session load_session(const std::string& path);
+Session load_session(const std::string& path,
+                     std::uint64_t max_bytes = kDefaultMaxSessionBytes);
 
 //! The mesh file a session refers to, resolved against the session file's directory.
 std::string resolve_mesh_path(const Session& session, const std::string& session_path);

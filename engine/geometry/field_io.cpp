@@ -22,10 +22,8 @@ struct Line {
 };
 
 std::vector<Line> read_lines(const std::string& path, const char* who) {
-    std::ifstream in(path);
-    if (!in) {
-        throw IOException(std::string(who) + ": cannot open \"" + path + "\"");
-    }
+    // A regular file of bounded size only (no FIFO, no /dev/zero).
+    std::istringstream in(read_input_file(path, who));
     std::vector<Line> lines;
     std::string text;
     int number = 0;

@@ -44,13 +44,13 @@ std::string unknown_extension(const char* who, const std::string& path, const st
 
 }  // namespace
 
-Mesh read_mesh(const std::string& path) {
+Mesh read_mesh(const std::string& path, std::uint64_t max_bytes) {
     const std::string ext = lowercase_extension(path);
     const Format format = format_of(ext);
     if (format == Format::Unknown) {
         throw IOException(unknown_extension(__func__, path, ext, ".off, .obj, .ply or .stl"));
     }
-    const std::string data = io_detail::read_file(path, __func__);
+    const std::string data = io_detail::read_file(path, __func__, max_bytes);
     try {
         switch (format) {
             case Format::Off:

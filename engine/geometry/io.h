@@ -8,17 +8,37 @@
 //! element (binary formats), and what was expected. Writers write a temporary file beside the
 //! target and rename it, so a failed write never leaves a truncated file behind.
 
+#include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "engine/geometry/mesh.h"
 
 namespace lapedit {
 
-//! Reads OFF, OBJ, PLY or STL, chosen by the file extension (case-insensitive).
-//! \throw IOException if the file cannot be opened, its extension is unknown, or it is
-//! malformed; InvalidInputException (rethrown as IOException naming the file) if the mesh is.
-Mesh read_mesh(const std::string& path);
+//! The largest mesh file read_mesh() reads unless told otherwise (1 GiB: armadillo's 26K
+//! vertices are 1.5 MB; a 20M-triangle binary STL is 1 GB).
+inline constexpr std::uint64_t kDefaultMaxMeshBytes = std::uint64_t{1} << 30;
+//! The largest session or other text input file read unless told otherwise (256 MiB: a
+//! 100k-command session is about 10 MB).
+inline constexpr std::uint64_t kDefaultMaxSessionBytes = std::uint64_t{256} << 20;
+
+//! Reads a whole input file, which must be a regular file (or a symbolic link to one) of at most
+//! `max_bytes` bytes. The file is opened with O_NONBLOCK and checked with fstat() before
+//! anything is read, so a FIFO, a device (/dev/zero, /dev/urandom, a tty) or a directory is
+//! refused at once instead of blocking or filling memory.
+//! \throw IOException `who: cannot open "path": <reason>`, `who: "path" is a FIFO, not a
+//! regular file`, `who: "path" is 3000000000 bytes, more than the limit of ...`.
+std::string read_input_file(const std::string& path, const char* who,
+                            std::uint64_t max_bytes = kDefaultMaxSessionBytes);
+
+//! Reads OFF, OBJ, PLY or STL, chosen by the file extension (case-insensitive), through
+//! read_input_file() with the size limit `max_bytes`.
+//! \throw IOException if the file cannot be opened, is not a regular file, is larger than
+//! `max_bytes`, its extension is unknown, or it is malformed; InvalidInputException (rethrown
+//! as IOException naming the file) if the mesh is.
+Mesh read_mesh(const std::string& path, std::uint64_t max_bytes = kDefaultMaxMeshBytes);
 
 //! OFF with `#` comments, the `[ST][C][N]OFF` headers (extra per-vertex values and face colours
 //! ignored), counts on the header line or the next, one vertex or polygon per line, polygons
@@ -28,7 +48,7 @@ Mesh read_off(std::istream& in, const std::string& name);
 //! materials ignored). The `v` lines are also parsed and checked here: tinyobjloader reads
 //! garbage as 0 and does not round decimals correctly, so positions come from std::from_chars.
 //! \throw IOException also for a file with no vertices and no faces.
-Mesh read_obj(const std::string& path);
+Mesh read_obj(const std::string& path, std::uint64_t max_bytes = kDefaultMaxMeshBytes);
 //! PLY, ascii and binary (little- and big-endian); vertex x/y/z of any numeric type, face lists
 //! of any integer type (`vertex_indices` or `vertex_index`), polygons fan-triangulated; other
 //! properties and elements are read past. Ascii values keep the precision of their text.
@@ -54,9 +74,60 @@ void write_obj(const Mesh& mesh, std::ostream& out, const MatrixXd* uv = nullptr
 void write_ply(const Mesh& mesh, std::ostream& out);
 
 //! Writes `contents` to `path` through a temporary file `path.tmp-XXXXXX` in the same
-//! directory, flushed to disk and renamed over `path` (an existing file keeps its permissions).
+//! directory, flushed to disk (fsync) and renamed over `path` (an existing file keeps its
+//! permissions), then the directory is flushed too, so the new name survives a power cut.
 //! On failure the temporary is removed and an existing `path` is left untouched.
+//! Outputs are regular files only: a `path` that is a directory, a device (/dev/null), a FIFO
+//! or a socket is refused, so that no special file is ever replaced by a regular one. A symbolic
+//! link is written through: the file it points to is replaced and the link stays (a dangling
+//! link, or one to a special file, is refused).
+//! While a StagedWrites is active on the calling thread, the rename waits for its commit().
+//! \param permissions -1: an existing file's, else 0666 less the umask; otherwise exactly
+//! these (0600 for private files), set before the contents are written.
 //! \throw IOException naming the path if it cannot.
-void write_file_atomically(const std::string& path, const std::string& contents);
+void write_file_atomically(const std::string& path, const std::string& contents,
+                           int permissions = -1);
+
+//! Makes the folder `path` (and its parents) for outputs, if it is not a folder already.
+//! \throw IOException "<who>: <path> is a file, not a folder" or naming why it cannot be made
+//! (permission, read-only file system, a parent that is a file).
+void make_output_folder(const std::string& path, const std::string& who);
+
+//! Makes several outputs appear all together or not at all (`lap`'s outputs of one run).
+//! While it is alive, write_file_atomically() calls on the constructing thread write and flush
+//! their temporaries but do not rename them; commit() renames them all, and if one rename
+//! fails puts back the files already replaced. Destroyed without commit(), it removes the
+//! temporaries: the targets stay as they were.
+//! \code
+//!   StagedWrites staged;
+//!   write_mesh(mesh, "out.off");          // out.off.tmp-XXXXXX, out.off untouched
+//!   write_vertex_function("h.txt", H);    // may throw: nothing was replaced
+//!   staged.commit();                      // both appear
+//! \endcode
+class StagedWrites {
+public:
+    //! \throw InvalidInputException if another StagedWrites is active on this thread.
+    StagedWrites();
+    ~StagedWrites();
+    StagedWrites(const StagedWrites&) = delete;
+    StagedWrites& operator=(const StagedWrites&) = delete;
+
+    //! Renames every staged temporary over its target (in the order written).
+    //! \throw IOException naming the target if a rename fails; the targets replaced before it
+    //! get their previous contents back, and the rest keep theirs.
+    void commit();
+
+    //! Called by write_file_atomically(): `temporary` is ready to replace `target`.
+    void add(std::string temporary, std::string target);
+    //! The StagedWrites active on this thread, or nullptr.
+    static StagedWrites* active();
+
+private:
+    struct Entry {
+        std::string temporary, target;
+    };
+    std::vector<Entry> entries_;
+    bool committed_ = false;
+};
 
 }  // namespace lapedit

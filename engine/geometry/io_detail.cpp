@@ -141,28 +141,8 @@ std::string read_stream(std::istream& in, const char* who, const std::string& na
     return data;
 }
 
-std::string read_file(const std::string& path, const char* who) {
-    const auto fail = [&](int error) {
-        return IOException(std::string(who) + ": cannot open " + quote(path, path.size()) + ": " +
-                           std::strerror(error));
-    };
-    errno = 0;
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                         &std::fclose);
-    if (!file)
-        throw fail(errno);
-    std::string data;
-    char buffer[1 << 16];
-    for (;;) {
-        const std::size_t n = std::fread(buffer, 1, sizeof buffer, file.get());
-        data.append(buffer, n);
-        if (n < sizeof buffer)
-            break;
-    }
-    // Reading a directory opens fine and fails here with EISDIR.
-    if (std::ferror(file.get()))
-        throw fail(errno ? errno : EIO);
-    return data;
+std::string read_file(const std::string& path, const char* who, std::uint64_t max_bytes) {
+    return read_input_file(path, who, max_bytes);
 }
 
 std::size_t bounded_count(std::uint64_t count, std::size_t available_bytes, std::size_t min_bytes) {

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/geometry/io.h"
 #include "engine/geometry/mesh.h"
 
 namespace lapedit::io_detail {
@@ -75,9 +76,9 @@ std::string message(const char* who, const std::string& name, int line, const st
 //! \throw IOException naming `who` and `name` if the stream fails before its end.
 std::string read_stream(std::istream& in, const char* who, const std::string& name);
 
-//! Reads the whole file.
-//! \throw IOException `who: cannot open "path": <strerror>` if it cannot be opened or read.
-std::string read_file(const std::string& path, const char* who);
+//! Reads the whole file: read_input_file().
+std::string read_file(const std::string& path, const char* who,
+                      std::uint64_t max_bytes = kDefaultMaxMeshBytes);
 
 //! At most `count`, and at most the number of `min_bytes` items that fit into `available_bytes`:
 //! the size to reserve for a count read from a file, so that a lying header cannot make us

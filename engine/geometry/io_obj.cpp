@@ -73,10 +73,22 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
                                           "expected 3 vertex coordinates, got " + quote(values)));
             }
         } else if (starts_statement(line, 'f', rest)) {
-            std::string_view it = rest;
+            std::string_view it = strip_comment(rest);
             int count = 0;
-            while (next_token(it, token))
+            while (next_token(it, token)) {
+                // tinyobjloader's own integer parser wraps past 32 bits (4294967299 became
+                // vertex 3): the vertex part of each corner is range-checked here first.
+                const std::string_view vertex = token.substr(0, token.find('/'));
+                std::int64_t index = 0;
+                if (!parse_int(vertex, index) || index == 0 || index > INT_MAX ||
+                    index < -std::int64_t{INT_MAX}) {
+                    throw IOException(message(
+                        kWho, name, lines.line_number(),
+                        "face " + std::to_string(scan.face_lines.size()) + ": " + quote(token) +
+                            " is not a vertex index (a non-zero integer of at most 2147483647)"));
+                }
                 ++count;
+            }
             if (count < 3) {
                 throw IOException(message(kWho, name, lines.line_number(),
                                           "face " + std::to_string(scan.face_lines.size()) +
@@ -191,8 +203,8 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
 
 }  // namespace io_detail
 
-Mesh read_obj(const std::string& path) {
-    return io_detail::parse_obj(io_detail::read_file(path, "read_obj"), path);
+Mesh read_obj(const std::string& path, std::uint64_t max_bytes) {
+    return io_detail::parse_obj(io_detail::read_file(path, "read_obj", max_bytes), path);
 }
 
 }  // namespace lapedit

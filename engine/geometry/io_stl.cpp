@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <istream>
-#include <unordered_map>
+#include <map>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
@@ -20,10 +20,13 @@ constexpr const char* kWho = "read_stl";
 constexpr std::size_t kHeaderBytes = 84;  // 80-byte header and a uint32 triangle count
 constexpr std::size_t kTriangleBytes = 50;
 
-// Welds corners by exact position. -0.0 and 0.0 compare equal, so they hash alike too.
+// Welds corners by exact position. -0.0 and 0.0 compare equal, and are stored as 0.0.
+// An ordered map, not a hash table: a file crafted so that every corner has the same hash made
+// a hash table's welding quadratic (13 MB in 76 s); the tree is O(log n) per corner whatever
+// the coordinates are (docs/robustness.md).
 class Welder {
 public:
-    explicit Welder(std::size_t expected_vertices) { ids_.reserve(expected_vertices); }
+    explicit Welder(std::size_t expected_vertices) { positions_.reserve(3 * expected_vertices); }
 
     int add(double x, double y, double z) {
         const Key key{x + 0.0, y + 0.0, z + 0.0};
@@ -36,16 +39,9 @@ public:
 
 private:
     using Key = std::array<double, 3>;
-    struct Hash {
-        std::size_t operator()(const Key& k) const {
-            std::uint64_t h = 0;
-            for (double d : k) {
-                h ^= std::bit_cast<std::uint64_t>(d) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-            }
-            return static_cast<std::size_t>(h);
-        }
-    };
-    std::unordered_map<Key, int, Hash> ids_;
+    // Lexicographic on the values; the coordinates are finite (add_triangle checks first), so
+    // this is a strict weak order, and -0.0 == 0.0 as welding wants.
+    std::map<Key, int> ids_;
     std::vector<double> positions_;
 };
 

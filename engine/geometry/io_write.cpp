@@ -1,15 +1,7 @@
-// Mesh writers (OFF, OBJ, ascii PLY) and the atomic file write they go through.
+// Mesh writers (OFF, OBJ, ascii PLY). The atomic file write they go through is in io_file.cpp.
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
 #include <ostream>
-#include <random>
-
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/io.h"
@@ -124,68 +116,6 @@ void write_obj(const Mesh& mesh, std::ostream& out, const MatrixXd* uv) {
 
 void write_ply(const Mesh& mesh, std::ostream& out) {
     io_detail::write_text(out, io_detail::ply_text(mesh), "write_ply");
-}
-
-void write_file_atomically(const std::string& path, const std::string& contents) {
-    const auto fail = [&](const std::string& what, int error) {
-        return IOException("write_file_atomically: cannot write " +
-                           io_detail::quote(path, path.size()) + ": " + what +
-                           std::strerror(error));
-    };
-
-    // A fresh temporary beside the target (same file system, so the rename is atomic).
-    std::random_device entropy;
-    std::string temp;
-    int fd = -1;
-    for (int attempt = 0; fd < 0; ++attempt) {
-        char suffix[16];
-        std::snprintf(suffix, sizeof suffix, ".tmp-%06x", entropy() & 0xffffffu);
-        temp = path + suffix;
-        fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        const int error = errno;
-        if (fd < 0 && (error != EEXIST || attempt == 100)) {
-            throw fail("cannot create " + io_detail::quote(temp, temp.size()) + ": ", error);
-        }
-    }
-    const auto abandon = [&](const std::string& what, int error) {
-        ::close(fd);
-        ::unlink(temp.c_str());
-        return fail(what, error);
-    };
-
-    // An existing file keeps its permissions.
-    struct stat existing;
-    if (::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) {
-        (void)::fchmod(fd, existing.st_mode & 07777);  // best effort
-    }
-
-    const char* data = contents.data();
-    std::size_t left = contents.size();
-    while (left > 0) {
-        const ssize_t n = ::write(fd, data, left);
-        if (n < 0 && errno == EINTR)
-            continue;
-        if (n <= 0) {
-            const int error = n < 0 ? errno : EIO;
-            throw abandon("", error);
-        }
-        data += n;
-        left -= static_cast<std::size_t>(n);
-    }
-    if (::fsync(fd) != 0) {
-        const int error = errno;
-        throw abandon("", error);
-    }
-    if (::close(fd) != 0) {
-        const int error = errno;
-        ::unlink(temp.c_str());
-        throw fail("", error);
-    }
-    if (::rename(temp.c_str(), path.c_str()) != 0) {
-        const int error = errno;
-        ::unlink(temp.c_str());
-        throw fail("", error);
-    }
 }
 
 }  // namespace lapedit

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -30,20 +31,53 @@ bool has_zero_area(const Corners& c, double twice_area) {
     return !(twice_area > kZeroAreaTolerance * l2);  // also true when l2 == 0
 }
 
-[[noreturn]] void throw_zero_area(const Mesh& mesh, int f, const char* who) {
-    const MatrixXi& F = mesh.faces();
-    throw InvalidInputException(std::string(who) + ": face " + std::to_string(f) +
-                                " has zero area (vertices " + std::to_string(F(f, 0)) + ", " +
-                                std::to_string(F(f, 1)) + ", " + std::to_string(F(f, 2)) + ")");
+bool face_is_degenerate(const Mesh& mesh, int f) {
+    const Corners c = corners(mesh, f);
+    return has_zero_area(c, (c.p[1] - c.p[0]).cross(c.p[2] - c.p[0]).norm());
+}
+
+// Lengths of the edges opposite corners 0, 1, 2 of face f, lengthened by epsilon.
+Vector3d mollified_lengths(const Mesh& mesh, int f, double epsilon) {
+    const Corners c = corners(mesh, f);
+    Vector3d l;
+    for (int k = 0; k < 3; ++k)
+        l[k] = (c.p[(k + 2) % 3] - c.p[(k + 1) % 3]).norm() + epsilon;
+    return l;
+}
+
+// Area from three lengths: Heron's formula in the form that stays accurate for needle-shaped
+// triangles (Kahan: a >= b >= c, parenthesised as written).
+double intrinsic_area(const Vector3d& l) {
+    double a = l[0], b = l[1], c = l[2];
+    if (a < b)
+        std::swap(a, b);
+    if (a < c)
+        std::swap(a, c);
+    if (b < c)
+        std::swap(b, c);
+    const double p = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
+    return 0.25 * std::sqrt(std::max(p, 0.0));
+}
+
+// The intrinsic cotangents of a face from its (mollified) lengths: the law of cosines gives
+// a·b = (b² + c² − a²) / 2 at the corner opposite a, and |a×b| = 2A.
+Vector3d intrinsic_cotangents(const Vector3d& l) {
+    const double twice_area = 2.0 * intrinsic_area(l);
+    Vector3d cot;
+    for (int k = 0; k < 3; ++k) {
+        const double i = l[(k + 1) % 3], j = l[(k + 2) % 3];
+        cot[k] = 0.5 * (i * i + j * j - l[k] * l[k]) / twice_area;
+    }
+    return cot;
 }
 
 // Cotangent of the angle at each corner k: cot = (a·b) / |a×b| with a, b the two edges leaving k.
-// All three share |a×b| = twice the area.
-Vector3d corner_cotangents(const Mesh& mesh, int f, const char* who) {
+// All three share |a×b| = twice the area. With `m` applied, from the mollified lengths.
+Vector3d corner_cotangents(const Mesh& mesh, int f, const Mollification& m) {
+    if (m.applied())
+        return intrinsic_cotangents(mollified_lengths(mesh, f, m.epsilon));
     const Corners c = corners(mesh, f);
     const double twice_area = (c.p[1] - c.p[0]).cross(c.p[2] - c.p[0]).norm();
-    if (has_zero_area(c, twice_area))
-        throw_zero_area(mesh, f, who);
     Vector3d cot;
     for (int k = 0; k < 3; ++k) {
         const Vector3d a = c.p[(k + 1) % 3] - c.p[k];
@@ -75,8 +109,9 @@ SparseMatrix assemble(const Mesh& mesh, const WeightOptions& options, Form form,
         }
     } else {
         triplets.reserve(6 * static_cast<size_t>(mesh.num_faces()) + (diagonal ? n : 0));
+        const Mollification m = mollification(mesh);
         for (int f = 0; f < mesh.num_faces(); ++f) {
-            const Vector3d cot = corner_cotangents(mesh, f, who);
+            const Vector3d cot = corner_cotangents(mesh, f, m);
             for (int k = 0; k < 3; ++k) {
                 const int i = F(f, (k + 1) % 3), j = F(f, (k + 2) % 3);
                 triplets.emplace_back(i, j, 0.5 * cot[k]);
@@ -111,7 +146,8 @@ SparseMatrix assemble(const Mesh& mesh, const WeightOptions& options, Form form,
         return M;
 
     if (form == Form::Normalized) {
-        // Unreachable for faces of non-zero area (see the header), kept against rounding.
+        // Unreachable (see the header; mollified faces have positive area too), kept against
+        // rounding.
         for (int v = 0; v < n; ++v) {
             if (topo.valence(v) > 0 && !(sums[v] > 0.0)) {
                 throw InvalidInputException(std::string(who) + ": vertex " + std::to_string(v) +
@@ -158,23 +194,110 @@ SparseMatrix normalized_laplacian(const Mesh& mesh, const WeightOptions& options
     return assemble(mesh, options, Form::Normalized, __func__);
 }
 
+Mollification mollification(const Mesh& mesh) {
+    Mollification m;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        if (face_is_degenerate(mesh, f))
+            ++m.degenerate_faces;
+    }
+    if (!m.applied())
+        return m;
+    // δ relative to the mean edge length; ε = max over faces and corners of δ − (l_i + l_j − l_k),
+    // the shortfall of the worst triangle inequality (lengthening all three edges by ε raises
+    // each l_i + l_j − l_k by exactly ε).
+    double total = 0;
+    for (int f = 0; f < mesh.num_faces(); ++f)
+        total += mollified_lengths(mesh, f, 0.0).sum();
+    const double mean = mesh.num_faces() ? total / (3.0 * mesh.num_faces()) : 0.0;
+    m.delta = kMollifyMargin * (mean > 0 ? mean : 1.0);
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        const Vector3d l = mollified_lengths(mesh, f, 0.0);
+        for (int k = 0; k < 3; ++k) {
+            const double slack = l[(k + 1) % 3] + l[(k + 2) % 3] - l[k];
+            m.epsilon = std::max(m.epsilon, m.delta - slack);
+        }
+    }
+    return m;
+}
+
+std::string mollification_note(const Mesh& mesh) {
+    const Mollification m = mollification(mesh);
+    if (!m.applied())
+        return "";
+    char epsilon[32];
+    std::snprintf(epsilon, sizeof epsilon, "%.3g", m.epsilon);
+    return std::to_string(m.degenerate_faces) + " degenerate face" +
+           (m.degenerate_faces == 1 ? "" : "s") +
+           ": cotangent weights and areas from edge lengths mollified by " + epsilon +
+           " (Sharp & Crane 2020)";
+}
+
 MatrixXd face_cotangents(const Mesh& mesh) {
+    const Mollification m = mollification(mesh);
     MatrixXd C(mesh.num_faces(), 3);
     for (int f = 0; f < mesh.num_faces(); ++f)
-        C.row(f) = corner_cotangents(mesh, f, __func__);
+        C.row(f) = corner_cotangents(mesh, f, m);
     return C;
 }
 
 VectorXd face_areas(const Mesh& mesh) {
+    const Mollification m = mollification(mesh);
     VectorXd A(mesh.num_faces());
     for (int f = 0; f < mesh.num_faces(); ++f) {
+        if (m.applied()) {
+            A[f] = intrinsic_area(mollified_lengths(mesh, f, m.epsilon));
+            continue;
+        }
         const Corners c = corners(mesh, f);
         A[f] = 0.5 * (c.p[1] - c.p[0]).cross(c.p[2] - c.p[0]).norm();
     }
     return A;
 }
 
+namespace {
+
+// Vertex areas from the mollified lengths: the same shares as below, with the dot products and
+// the area from the law of cosines and Heron's formula.
+VectorXd intrinsic_vertex_areas(const Mesh& mesh, MassType type, double epsilon) {
+    const MatrixXi& F = mesh.faces();
+    VectorXd A = VectorXd::Zero(mesh.num_vertices());
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        const Vector3d l = mollified_lengths(mesh, f, epsilon);
+        const double area = intrinsic_area(l);
+        if (type == MassType::Barycentric) {
+            for (int k = 0; k < 3; ++k)
+                A[F(f, k)] += area / 3.0;
+            continue;
+        }
+        Vector3d dot;
+        for (int k = 0; k < 3; ++k) {
+            const double i = l[(k + 1) % 3], j = l[(k + 2) % 3];
+            dot[k] = 0.5 * (i * i + j * j - l[k] * l[k]);
+        }
+        int obtuse = -1;
+        for (int k = 0; k < 3; ++k) {
+            if (dot[k] < 0.0)
+                obtuse = k;
+        }
+        if (obtuse >= 0) {
+            for (int k = 0; k < 3; ++k)
+                A[F(f, k)] += k == obtuse ? area / 2.0 : area / 4.0;
+            continue;
+        }
+        for (int k = 0; k < 3; ++k) {
+            const double share = l[k] * l[k] * (dot[k] / (2.0 * area)) / 8.0;
+            A[F(f, (k + 1) % 3)] += share;
+            A[F(f, (k + 2) % 3)] += share;
+        }
+    }
+    return A;
+}
+
+}  // namespace
+
 VectorXd vertex_areas(const Mesh& mesh, MassType type) {
+    if (const Mollification m = mollification(mesh); m.applied())
+        return intrinsic_vertex_areas(mesh, type, m.epsilon);
     const MatrixXi& F = mesh.faces();
     VectorXd A = VectorXd::Zero(mesh.num_vertices());
     for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -186,7 +309,7 @@ VectorXd vertex_areas(const Mesh& mesh, MassType type) {
                 A[F(f, k)] += area / 3.0;
             continue;
         }
-        // A degenerate face has nothing to share (and no meaningful cotangents).
+        // Not reached for a degenerate face (the mesh is mollified above); kept as a guard.
         if (has_zero_area(c, twice_area))
             continue;
         // dot[k] = (a·b) at corner k: negative exactly when the angle there is obtuse.

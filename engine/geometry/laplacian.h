@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 //! \file Laplacian operators over a triangle mesh, as free functions returning sparse matrices.
 //!
 //! Conventions (the seed documents' and Sorkine 2005's):
@@ -36,32 +38,55 @@ struct WeightOptions {
     double clamp_min = 0.0;
 };
 
+//! Intrinsic mollification (Sharp & Crane 2020, "A Laplacian for Nonmanifold Triangle
+//! Meshes", §4.5), used automatically when a mesh has a degenerate face (zero area up to
+//! rounding: |a×b| <= 1e-13 · (longest edge)²): every edge length is lengthened by the same ε,
+//! the least value for which every face satisfies each triangle inequality with the margin
+//! δ = kMollifyMargin · (mean edge length), and cotangent weights, cotangents and areas are
+//! computed from those lengths alone (Heron's formula, the law of cosines). A mesh without a
+//! degenerate face never takes this path: its results stay bitwise the same.
+inline constexpr double kMollifyMargin = 1e-5;
+
+//! What mollification does to a mesh (docs/robustness.md).
+struct Mollification {
+    int degenerate_faces = 0;  //!< faces of zero area; 0 = not mollified
+    double epsilon = 0;        //!< added to every edge length (0 when not mollified)
+    double delta = 0;          //!< the triangle-inequality margin it ensures
+    bool applied() const { return degenerate_faces > 0; }
+};
+
+//! Whether (and by how much) the cotangent operators below mollify `mesh`.
+Mollification mollification(const Mesh& mesh);
+
+//! "3 degenerate faces: cotangent weights and areas from edge lengths mollified by 1.2e-05
+//! (Sharp & Crane 2020)", or "" when the mesh has none. For front ends to show as a note.
+std::string mollification_note(const Mesh& mesh);
+
 //! Human-readable name: "uniform" / "cotangent".
 const char* to_string(Weights weights);
 
-//! Symmetric weight matrix W (#V by #V, zero diagonal).
-//! \throw InvalidInputException if a face has zero area and cotangent weights are asked for
-//! (the message names the face).
+//! Symmetric weight matrix W (#V by #V, zero diagonal). With cotangent weights, a mesh with a
+//! degenerate face is mollified (see Mollification).
 SparseMatrix weight_matrix(const Mesh& mesh, const WeightOptions& options = {});
 
-//! D − W.
-//! \throw InvalidInputException if a face has zero area and cotangent weights are asked for.
+//! D − W (mollified as weight_matrix).
 SparseMatrix symmetric_laplacian(const Mesh& mesh, const WeightOptions& options = {});
 
 //! I − D⁻¹W (1 on the diagonal). An isolated vertex's row is all zero, its diagonal included.
 //! A vertex's cotangent weights always sum to a positive value, even when some are negative:
 //! each incident face adds (cot β + cot γ) / 2 = sin α / (2 sin β sin γ) > 0, α its angle at
 //! the vertex, and clamping only raises weights. The check is a guard against rounding.
+//! With cotangent weights a mesh with a degenerate face is mollified (see Mollification).
 //! \throw InvalidInputException if a vertex's weights sum to zero or less (the message names
-//! the vertex), or, with cotangent weights, if a face has zero area (the message names the face).
+//! the vertex).
 SparseMatrix normalized_laplacian(const Mesh& mesh, const WeightOptions& options = {});
 
 //! Cotangents of the three corner angles of each face: #F by 3, column k the angle at corner k.
-//! cot = (a·b) / |a×b| with a, b the two edges leaving the corner.
-//! \throw InvalidInputException if a face has zero area (the message names the face).
+//! cot = (a·b) / |a×b| with a, b the two edges leaving the corner; for a mesh with a degenerate
+//! face, (b² + c² − a²) / 4A from the mollified lengths (see Mollification).
 MatrixXd face_cotangents(const Mesh& mesh);
 
-//! Area of each face, #F.
+//! Area of each face, #F (from the mollified lengths for a mesh with a degenerate face).
 VectorXd face_areas(const Mesh& mesh);
 
 enum class MassType { Barycentric, MixedVoronoi };
@@ -69,8 +94,8 @@ enum class MassType { Barycentric, MixedVoronoi };
 //! Per-vertex area (#V): a third of the incident faces' areas (barycentric), or the mixed
 //! Voronoi area of Meyer et al. 2003 (Voronoi region for non-obtuse triangles, half / quarter
 //! of the area at the obtuse / other corners of obtuse ones). Both sum to the total area.
-//! A zero-area face contributes nothing (no exception: it has no area to share). Right
-//! triangles take the Voronoi branch (the circumcentre is on the hypotenuse).
+//! A mesh with a degenerate face is mollified (see Mollification), so every face has an area
+//! to share. Right triangles take the Voronoi branch (the circumcentre is on the hypotenuse).
 VectorXd vertex_areas(const Mesh& mesh, MassType type = MassType::MixedVoronoi);
 
 //! Diagonal mass matrix diag(vertex_areas). Isolated vertices get mass 0.

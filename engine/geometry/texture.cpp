@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -13,21 +14,22 @@
 #include <stb_image.h>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/io.h"
 
 namespace lapedit {
 
 Texture load_texture(const std::string& path) {
     constexpr const char* who = "load_texture";
-    // Open it ourselves first: "cannot open" with errno reads better than stb's generic reason.
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
-                                                         &std::fclose);
-    if (!file) {
-        throw IOException(std::string(who) + ": cannot open '" + path +
-                          "': " + std::strerror(errno));
-    }
+    // Read it ourselves first: a regular file of bounded size only, and "cannot open" with the
+    // reason reads better than stb's generic one.
+    const std::string data = read_input_file(path, who, kDefaultMaxMeshBytes);
+    if (data.size() > static_cast<std::size_t>(INT_MAX))
+        throw IOException(std::string(who) + ": '" + path + "' is too large for an image");
     int width = 0, height = 0, channels = 0;
     std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
-        stbi_load_from_file(file.get(), &width, &height, &channels, 4), &stbi_image_free);
+        stbi_load_from_memory(reinterpret_cast<const stbi_uc*>(data.data()),
+                              static_cast<int>(data.size()), &width, &height, &channels, 4),
+        &stbi_image_free);
     if (!pixels) {
         const char* reason = stbi_failure_reason();
         throw IOException(std::string(who) + ": cannot read image '" + path +

@@ -2,12 +2,14 @@
 
 // The Debian libstb already contains the implementations: no STB_*_IMPLEMENTATION here.
 #include <algorithm>
+#include <string>
 #include <utility>
 
 #include <stb_image.h>
 #include <stb_image_write.h>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/io.h"
 #include "engine/geometry/texture.h"
 
 namespace lapedit {
@@ -32,9 +34,16 @@ Image::Image(int w, int h, std::uint32_t fill_rgba)
 void write_png(const std::string& path, const Image& image) {
     if (image.empty() || image.rgba.size() != 4 * size_t(image.width) * size_t(image.height))
         throw IOException("write_png: " + path + ": image is empty or its size is inconsistent");
-    if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.rgba.data(),
-                        4 * image.width))
-        throw IOException("write_png: cannot write " + path);
+    // Encoded in memory, then written like every other output: atomically, regular files only.
+    std::string png;
+    const auto append = [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                                   static_cast<std::size_t>(size));
+    };
+    if (!stbi_write_png_to_func(append, &png, image.width, image.height, 4, image.rgba.data(),
+                                4 * image.width))
+        throw IOException("write_png: cannot encode " + path);
+    write_file_atomically(path, png);
 }
 
 Image read_image(const std::string& path) {

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -180,6 +181,69 @@ TEST(EditorApp, unsaved_edits_are_offered_back_by_the_next_editor) {
     EXPECT_EQ(h.app().editor().commands().size(), 3u);
     EXPECT_LE(max_abs_diff(h.app().editor().display_positions(), positions), 1e-12);
     EXPECT_TRUE(h.app().unsaved());
+}
+
+}  // namespace
+}  // namespace lapedit
+
+namespace lapedit {
+namespace {
+
+// Issue 13 item 10: a document opened from a session, edited, then lost in a crash, comes back
+// bound to its session file (Save writes there, no "Save as" needed); and issue 12: restoring
+// checks the mesh's SHA-256.
+TEST(EditorApp, a_restored_document_keeps_its_session_file) {
+    const std::string dir = test::temp_dir();
+    const std::string mesh = dir + "/bar.off";
+    fs::copy_file(test::source_path("assets/meshes/bar.off"), mesh);
+    const std::string session = dir + "/edit.json";
+    {
+        HeadlessEditor h(options_for(mesh, dir + "/s0"));
+        h.frames(1);
+        h.app().editor().execute(cmd(R"({"type": "add_anchor", "vertex": 0, "kind": "fixed"})"));
+        h.settle();
+        ASSERT_TRUE(h.app().save_session(session)) << h.app().status();
+    }
+    const std::string state = dir + "/state";
+    {
+        // Opened (not saved) in this editor, then edited and "crashed".
+        AppOptions o = options_for("", state);
+        o.session_path = session;
+        HeadlessEditor h(o);
+        h.frames(1);
+        h.app().editor().execute(cmd(R"({"type": "add_anchor", "vertex": 201, "kind": "handle"})"));
+        h.settle();
+        h.frames(1);  // the autosave
+    }
+    {
+        HeadlessEditor h(options_for(mesh, state));
+        h.frames(1);
+        ASSERT_NE(h.app().recovery_offer(), "");
+        EXPECT_NE(h.app().recovery_offer().find(fs::absolute(session).string()), std::string::npos)
+            << h.app().recovery_offer();
+        h.app().restore_recovery(true);
+        h.settle();
+        const std::vector<Command>& commands = h.app().editor().commands();
+        ASSERT_GE(commands.size(), 2u) << h.app().status();
+        EXPECT_EQ(commands.back().value("vertex", -1), 201);
+        EXPECT_EQ(fs::absolute(h.app().session_path()), fs::absolute(session));
+        // Crash again before saving: the new recovery file still names the session.
+        h.app().editor().execute(cmd(R"({"type": "add_anchor", "vertex": 100, "kind": "fixed"})"));
+        h.settle();
+        h.frames(1);
+    }
+    {
+        // The mesh file changed meanwhile: the restore is refused with the reason.
+        std::ofstream(mesh, std::ios::app) << "# changed\n";
+        HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), state));
+        h.frames(1);
+        ASSERT_NE(h.app().recovery_offer(), "");
+        EXPECT_NE(h.app().recovery_offer().find(fs::absolute(session).string()), std::string::npos)
+            << h.app().recovery_offer();
+        h.app().restore_recovery(true);
+        EXPECT_NE(h.app().status().find("SHA-256"), std::string::npos) << h.app().status();
+        EXPECT_NE(h.app().recovery_offer(), "") << "the offer stays";
+    }
 }
 
 }  // namespace

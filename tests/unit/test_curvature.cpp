@@ -204,7 +204,7 @@ TEST(MeanCurvature, torus_matches_the_analytic_mean_curvature_with_its_sign) {
     EXPECT_GT(negative, 0);
 }
 
-TEST(MeanCurvature, isolated_vertex_gets_zero_and_zero_area_faces_are_named) {
+TEST(MeanCurvature, isolated_vertex_gets_zero_and_zero_area_faces_are_mollified) {
     const Mesh s = icosphere(2);
     MatrixXd V(s.num_vertices() + 1, 3);
     V << s.positions(), Eigen::RowVector3d(3, 0, 0);
@@ -220,24 +220,14 @@ TEST(MeanCurvature, isolated_vertex_gets_zero_and_zero_area_faces_are_named) {
     MatrixXd G = g.positions();
     G.row(15) = 0.5 * (G.row(10) + G.row(16));
     g.set_positions(G);
+    // A zero-area face is mollified (Sharp & Crane 2020), not refused: every curvature is
+    // finite, and away from the flat face the flat grid stays flat.
     for (auto* fn : {&mean_curvature, &signed_mean_curvature}) {
-        try {
-            fn(g);
-            ADD_FAILURE() << "zero-area face accepted";
-        } catch (const InvalidInputException& e) {
-            const std::string what = e.what();
-            EXPECT_TRUE(what.rfind("mean_curvature: ", 0) == 0 ||
-                        what.rfind("signed_mean_curvature: ", 0) == 0)
-                << what;
-            EXPECT_NE(what.find("face 17 has zero area"), std::string::npos) << what;
-        }
+        const VectorXd H = fn(g);
+        EXPECT_TRUE(H.allFinite());
+        EXPECT_NEAR(H[6], 0.0, 1e-3);  // an interior vertex away from the flat face
     }
-    try {
-        laplacian_curvature(g, Weights::Cotangent);
-        ADD_FAILURE() << "zero-area face accepted";
-    } catch (const InvalidInputException& e) {
-        EXPECT_EQ(std::string(e.what()).rfind("laplacian_curvature: ", 0), 0u) << e.what();
-    }
+    EXPECT_TRUE(laplacian_curvature(g, Weights::Cotangent).allFinite());
     EXPECT_NO_THROW(naive_mean_curvature(g));  // umbrella weights need no angles
 }
 

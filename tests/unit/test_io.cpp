@@ -374,7 +374,8 @@ TEST(IoDispatch, missing_files_and_directories_are_reported_with_the_system_erro
         read_mesh(dir + "/folder.obj");
         ADD_FAILURE() << "no exception";
     } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "folder.obj\": Is a directory"));
+        EXPECT_TRUE(contains(e.what(), "folder.obj\" is a directory, not a regular file"))
+            << e.what();
     }
     EXPECT_THROW(read_obj(missing), IOException);
 }

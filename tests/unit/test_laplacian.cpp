@@ -446,36 +446,36 @@ TEST(Laplacian, clamp_raises_negative_cotangent_weights_only) {
     }
 }
 
-TEST(Laplacian, zero_area_face_is_rejected_naming_the_face) {
-    // grid(4, 4): face 17 is (10, 16, 15); put vertex 15 on the segment 10-16.
+TEST(Laplacian, a_zero_area_face_is_mollified_not_rejected) {
+    // grid(4, 4): face 17 is (10, 16, 15); put vertex 15 on the segment 10-16. This was an
+    // error ("face 17 has zero area"); now the lengths are mollified (Sharp & Crane 2020,
+    // test_mollification.cpp) and every operator is finite.
     Mesh m = grid(4, 4);
     ASSERT_EQ(m.faces().row(17), (Eigen::RowVector3i(10, 16, 15)));
     MatrixXd V = m.positions();
     V.row(15) = 0.5 * (V.row(10) + V.row(16));
     m.set_positions(V);
-    auto expect_message = [&](auto&& call, const std::string& text) {
-        try {
-            call();
-            ADD_FAILURE() << "no exception, expected: " << text;
-        } catch (const InvalidInputException& e) {
-            EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-        }
-    };
-    expect_message([&] { weight_matrix(m); }, "weight_matrix: face 17 has zero area");
-    expect_message([&] { symmetric_laplacian(m); }, "symmetric_laplacian: face 17 has zero area");
-    expect_message([&] { normalized_laplacian(m); }, "normalized_laplacian: face 17 has zero area");
-    expect_message([&] { face_cotangents(m); }, "face_cotangents: face 17 has zero area");
-    // Uniform weights and the areas do not need the angles.
-    EXPECT_NO_THROW(weight_matrix(m, {Weights::Uniform}));
-    EXPECT_NEAR(face_areas(m)[17], 0.0, 1e-17);
-    EXPECT_NEAR(vertex_areas(m).sum(), reference_total_area(m), 1e-14);
+    EXPECT_EQ(mollification(m).degenerate_faces, 1);
+    EXPECT_TRUE(dense(weight_matrix(m)).allFinite());
+    EXPECT_TRUE(dense(symmetric_laplacian(m)).allFinite());
+    EXPECT_TRUE(dense(normalized_laplacian(m)).allFinite());
+    EXPECT_TRUE(face_cotangents(m).allFinite());
+    // Uniform weights do not need the angles and are unchanged.
+    EXPECT_EQ(dense(weight_matrix(m, {Weights::Uniform})).maxCoeff(), 1.0);
+    // Areas: the flat face gets a small positive one; the total moves by about ε / l.
+    EXPECT_GT(face_areas(m)[17], 0.0);
+    EXPECT_LT(face_areas(m)[17], 1e-2 * face_areas(m)[0]);
+    const double total = reference_total_area(m);
+    EXPECT_NEAR(vertex_areas(m).sum(), total, 1e-3 * total);
+    EXPECT_GT(vertex_areas(m).minCoeff(), 0.0);
 
     // Two coincident vertices make a zero-area face too.
     Mesh c = grid(2, 2);
     MatrixXd Vc = c.positions();
     Vc.row(4) = Vc.row(0);
     c.set_positions(Vc);
-    expect_message([&] { weight_matrix(c); }, "weight_matrix: face 0 has zero area");
+    EXPECT_GE(mollification(c).degenerate_faces, 1);
+    EXPECT_TRUE(dense(weight_matrix(c)).allFinite());
 }
 
 TEST(Mass, both_mass_types_sum_to_the_total_area) {

@@ -4,6 +4,7 @@
 // dead process's lock in the same way.
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -468,4 +469,66 @@ TEST(Recovery, a_recovered_session_replays_to_the_crashed_editors_positions) {
     EXPECT_LT((restored.display_positions() - expected).norm(), 1e-10 * expected.norm());
     EXPECT_GT((restored.display_positions() - mesh.positions()).norm(), 0.1) << "nothing moved";
     EXPECT_EQ(remove_candidate(found[0]), "");
+}
+
+TEST(Recovery, hostile_recovery_files_are_damaged_not_fatal) {
+    // The same files that crashed replay, in the recovery folder, crashed the editor at every
+    // start: 60,000 nested objects, and a FIFO (which blocked) in place of the session.
+    const std::string dir = test::temp_dir();
+    crash_after_save(dir, session_with(1), current_process_identity());
+    crash_after_save(dir, session_with(2), current_process_identity());
+    auto found = find_recoverable(dir);
+    ASSERT_EQ(found.size(), 2u);
+    std::map<std::size_t, fs::path> by_count;
+    for (const auto& c : found)
+        by_count[c.command_count] = c.session_file;
+    std::string deep = R"({"format": "lapedit-session", "version": 1, "mesh": {"path": "/m.off"},
+        "commands": [{"type": "clear_anchors", "x": )";
+    deep += std::string(60000, '[') + std::string(60000, ']') + "}]}";
+    std::ofstream(by_count[1], std::ios::trunc) << deep;
+    fs::remove(by_count[2]);
+    ASSERT_EQ(::mkfifo(by_count[2].c_str(), 0600), 0);
+    // A meta file whose pid is 2^32 + pid must not read as this (running) pid.
+    const fs::path meta = fs::path(by_count[1]).replace_extension(".meta.json");
+    json m = json::parse(read_file(meta));
+    m["pid"] = (1LL << 32) + ::getpid();
+    std::ofstream(meta, std::ios::trunc) << m.dump();
+
+    found = find_recoverable(dir);
+    ASSERT_EQ(found.size(), 2u);
+    for (const auto& c : found) {
+        EXPECT_TRUE(c.damaged()) << c.session_file;
+        const bool reason = c.error.find("more than 64 deep") != std::string::npos ||
+                            c.error.find("a FIFO") != std::string::npos;
+        EXPECT_TRUE(reason) << c.error;
+    }
+}
+
+TEST(Recovery, the_folder_is_private_and_so_are_its_files) {
+    const std::string dir = test::temp_dir() + "/state";
+    fs::create_directories(dir);
+    ::chmod(dir.c_str(), 0777);  // left open by an older lapedit, or a umask
+    RecoveryStore store(dir);
+    store.note_change(1);
+    ASSERT_EQ(store.save(session_with(1), t0), "");
+    struct stat st;
+    ASSERT_EQ(::stat(dir.c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 07777, 0700u);
+    for (const auto& name : files_in(dir)) {
+        ASSERT_EQ(::stat((fs::path(dir) / name).c_str(), &st), 0);
+        EXPECT_EQ(st.st_mode & 07777, 0600u) << name;
+    }
+    EXPECT_EQ(store.discard(), "");
+}
+
+TEST(Recovery, a_document_without_a_mesh_file_gets_no_recovery_file) {
+    // Such a file could never be restored (load_session refuses an empty mesh path).
+    const std::string dir = test::temp_dir();
+    RecoveryStore store(dir);
+    store.note_change(1);
+    Session s = session_with(1);
+    s.mesh.path = "";
+    const std::string error = store.save(s, t0);
+    EXPECT_NE(error.find("has no file"), std::string::npos) << error;
+    EXPECT_FALSE(fs::exists(store.session_file()));
 }
