@@ -12,6 +12,8 @@
 //!   solves. A structure change prepares in the background; if yet another request arrives
 //!   while preparing, the stale preparation's result is not solved or published.
 //! - Replay uses wait() to run each request to completion, through the same code.
+//! - No exception leaves the worker: std::bad_alloc and anything else thrown while preparing or
+//!   solving becomes the request's error.
 
 #include <atomic>
 #include <chrono>
@@ -27,23 +29,10 @@
 #include <thread>
 #include <vector>
 
+#include "engine/edit/editing_methods.h"
 #include "engine/geometry/types.h"
 
 namespace lapedit {
-
-//! One prepared solver (one constraint structure): solve() maps targets to positions.
-class PreparedSolver {
-public:
-    virtual ~PreparedSolver() = default;
-    //! #V by 3 positions for #targets by 3 targets. May keep state (ARAP's warm start from
-    //! the previous solve); a non-null `initial` (#V by 3) restarts from it instead, which is
-    //! how a commit gives the same result however many previews ran before it.
-    virtual MatrixXd solve(const MatrixXd& targets, const MatrixXd* initial) = 0;
-    //! Per-iteration energies of the last solve, if the method has them (ARAP).
-    virtual std::vector<double> last_energies() const { return {}; }
-    //! A relative residual of the last solve (NaN when the method has none).
-    virtual double last_residual() const { return std::numeric_limits<double>::quiet_NaN(); }
-};
 
 //! Builds the PreparedSolver for a structure key. Runs on the worker thread. `cancelled`
 //! becomes true when a newer structure has been posted; a factory may poll it between phases
@@ -51,28 +40,37 @@ public:
 class SolverFactory {
 public:
     virtual ~SolverFactory() = default;
-    virtual std::unique_ptr<PreparedSolver> prepare(const std::string& key,
+    virtual std::unique_ptr<PreparedSolver> prepare(const StructureKey& key,
                                                     const std::atomic<bool>& cancelled) = 0;
 };
 
-//! A request: which structure (its key, e.g. the JSON of method + weights + anchor ids + ROI)
-//! and where the handles should go.
+struct SolveResult;
+
+//! A request: which structure (its key: method, weights, anchor ids, ROI, rest pose), where the
+//! anchors should go and the values the solve reads (ARAP's iterations and tolerance).
 struct SolveRequest {
     uint64_t seq = 0;
     bool commit = false;
-    std::string structure_key;
-    MatrixXd targets;                         //!< #anchors by 3
+    StructureKey structure_key;
+    MatrixXd targets;  //!< #anchors by 3
+    SolveValues values;
     std::shared_ptr<const MatrixXd> initial;  //!< commits: where an iterative method starts
     //! Commits: start from the result of this earlier commit instead of `initial`, if it is the
     //! last commit solved and it succeeded (0 = use `initial`).
     uint64_t initial_from = 0;
+    //! Commits: called on the worker before anything else; its result (if not null) is where an
+    //! iterative method starts, instead of `initial` and `initial_from`. It may block until
+    //! earlier background work has finished (the Editor's order rule: a membrane posted before).
+    std::function<std::shared_ptr<const MatrixXd>()> initial_source;
+    //! Called on the worker once the result is published (also when it failed).
+    std::function<void(const std::shared_ptr<const SolveResult>&)> on_done;
 };
 
 //! What the worker publishes: immutable, shared with the UI thread by shared_ptr swap.
 struct SolveResult {
     uint64_t seq = 0;
     bool commit = false;
-    std::string structure_key;
+    StructureKey structure_key;
     MatrixXd positions;     //!< #V by 3
     MatrixXd normals;       //!< #V by 3, computed on the worker
     double prepare_ms = 0;  //!< 0 when the structure came from the cache
@@ -103,12 +101,14 @@ public:
 
     //! Queues a preview (replacing any queued preview) and returns its sequence number.
     //! Never blocks on work.
-    uint64_t post(std::string structure_key, MatrixXd targets);
+    uint64_t post(StructureKey structure_key, MatrixXd targets, SolveValues values = {});
 
     //! Queues a commit: never dropped, solved in order. Returns its sequence number.
-    uint64_t post_commit(std::string structure_key, MatrixXd targets,
+    uint64_t post_commit(StructureKey structure_key, MatrixXd targets, SolveValues values = {},
                          std::shared_ptr<const MatrixXd> initial = nullptr,
                          uint64_t initial_from = 0);
+    //! The same with every field of the request (its seq and commit flag are set here).
+    uint64_t post_commit(SolveRequest request);
 
     //! The newest published result if it is newer than `after_seq`, else nullptr. Never blocks.
     std::shared_ptr<const SolveResult> take_newer(uint64_t after_seq) const;
@@ -126,10 +126,14 @@ public:
 
 private:
     void run();
-    void cancel_stale_preparation(const std::string& structure_key);  // mutex_ held
+    //! Prepares (or finds) and solves one request into `result`; throws on failure.
+    //! \return false if the request was dropped (a stale preview, shutting down).
+    bool process(SolveRequest& request, SolveResult& result);
+    void publish(const SolveRequest& request, std::shared_ptr<SolveResult> result);
+    void cancel_stale_preparation(const StructureKey& structure_key);  // mutex_ held
 
     struct CacheEntry {
-        std::string key;
+        StructureKey key;
         std::unique_ptr<PreparedSolver> solver;
     };
 
@@ -138,6 +142,7 @@ private:
     size_t cache_size_;
     std::vector<CacheEntry> cache_;                   // worker thread only; front = most recent
     std::shared_ptr<const SolveResult> last_commit_;  // worker thread only
+    std::shared_ptr<SolveResult> spare_;  // worker thread only: used when allocating fails
 
     mutable std::mutex mutex_;
     std::condition_variable wake_;              // worker waits for requests
@@ -147,7 +152,7 @@ private:
     std::vector<std::shared_ptr<const SolveResult>> finished_commits_;
     std::shared_ptr<const SolveResult> latest_;
     SolveStatus status_;
-    std::string preparing_key_;  // the structure being prepared, for post()'s staleness test
+    StructureKey preparing_key_;  // the structure being prepared, for post()'s staleness test
     bool preparing_commit_ = false;
     uint64_t next_seq_ = 1;
     int prepare_count_ = 0;

@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "engine/edit/editing_methods.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -13,24 +14,22 @@ namespace lapedit::ui {
 
 namespace {
 
-void method_controls(const DeformSettings& s, PanelState& panels, UiActions& out) {
-    struct Choice {
-        const char* label;
-        DeformationMethod method;
-    };
-    static const Choice choices[] = {
-        {"Laplacian", DeformationMethod::Laplacian},
-        {"Bi-Laplacian", DeformationMethod::Bilaplacian},
-        {"ARAP", DeformationMethod::Arap},
-    };
-    for (const Choice& c : choices) {
-        if (&c != choices)
+void method_controls(const DeformSettings& s, bool has_roi, PanelState& panels, UiActions& out) {
+    // The choices and their options come from the one table of methods.
+    const std::vector<MethodFamily>& families = method_families();
+    for (const MethodFamily& f : families) {
+        if (&f != families.data())
             ImGui::SameLine();
-        if (ImGui::RadioButton(c.label, s.method == c.method) && s.method != c.method)
-            out.emit(set_method_command(c.method, s.iterations));
+        if (ImGui::RadioButton(f.label, s.method == f.family) && s.method != f.family)
+            out.emit(set_method_command(f.family, s.iterations));
     }
-    if (s.method == DeformationMethod::Arap &&
-        slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, 100)) {
+    const EditingMethodDef& def = editing_method(resolve_editing_method(s, has_roi));
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", def.summary);
+    const MethodOption* iterations = def.option("iterations");
+    // The slider spans the useful range; sessions and `lap` accept up to iterations->max.
+    if (iterations && slider_int_on_release("Iterations", panels.iterations, s.iterations, 1,
+                                            std::min(100, static_cast<int>(iterations->max)))) {
         out.emit(set_method_command(s.method, static_cast<int>(panels.iterations.value)));
     }
 }
@@ -66,6 +65,14 @@ void solve_controls(const Document& doc, UiActions& out) {
     if (ImGui::Button("Reset"))
         out.emit(reset_command());
     ImGui::EndDisabled();
+    // Clearing anchors returns to the rest pose; this keeps the shape instead (docs/editor.md).
+    ImGui::BeginDisabled(!doc.positions || doc.positions == doc.rest_positions);
+    if (ImGui::Button("Apply shape as rest"))
+        out.emit(apply_shape_as_rest_command());
+    ImGui::EndDisabled();
+    item_tooltip(
+        "Make the current shape the rest pose: later edits deform it, clearing the "
+        "anchors returns to it (undoable)");
 }
 
 void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
@@ -75,8 +82,8 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
         ImGui::TextUnformatted("Region of interest: the whole mesh");
     } else {
         ImGui::Text("Region of interest: %d vertices", static_cast<int>(doc.roi.size()));
-        // Said before the solve fails: ARAP and the bi-Laplacian need every anchor inside the
-        // region, Laplacian ROI editing at least one.
+        // Said before the solve fails: every method needs every anchor inside the region
+        // (prepare_editing, the same rule in `lap` and replay).
         int outside = 0;
         for (const Anchor& a : doc.anchors)
             outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
@@ -162,6 +169,14 @@ void figures(const EditorView& view, PanelState& panels) {
         ImGui::TextUnformatted("Factor (prepare): -");
     }
     ImGui::Text("Solve: %.2f ms", editor.last_solve_ms());
+    // Always drawn (the layout stays put): the state's problem in red, or "none" greyed.
+    if (const std::string problem = editor.problem(); !problem.empty()) {
+        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
+        ImGui::TextWrapped("Problem: %s", problem.c_str());
+        ImGui::PopStyleColor();
+    } else {
+        ImGui::TextDisabled("Problem: none");
+    }
     if (std::isfinite(editor.last_residual())) {
         ImGui::Text("Residual: %.3g", editor.last_residual());
         item_tooltip(
@@ -170,7 +185,7 @@ void figures(const EditorView& view, PanelState& panels) {
     }
 
     const std::vector<double>& energies = editor.last_energies();
-    if (energies.empty() || view.doc().deform.method != DeformationMethod::Arap)
+    if (energies.empty())
         return;
     // Energies fall over orders of magnitude: plot log10 so the tail stays visible.
     const std::vector<double> logs = log10_values(energies);
@@ -189,7 +204,7 @@ void figures(const EditorView& view, PanelState& panels) {
 
 void deformation_panel(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
-    method_controls(doc.deform, ui.panels, out);
+    method_controls(doc.deform, !doc.roi.empty(), ui.panels, out);
     constraint_controls(doc.deform, out);
     solve_controls(doc, out);
     ImGui::Separator();

@@ -23,6 +23,8 @@ Command set_constraints_command(const DeformSettings& settings);
 Command update_command();
 Command reset_command();
 Command clear_anchors_command();
+//! `apply_shape_as_rest`: the current shape becomes the rest pose.
+Command apply_shape_as_rest_command();
 //! `roi_set`: exactly these vertices.
 Command roi_set_command(const std::vector<int>& vertices);
 Command clear_roi_command();
@@ -57,8 +59,5 @@ Command show_field_command(const FieldSettings& field);
 //! Whether show_field_command(field) would be accepted (percentile in [0, 50), a manual range
 //! with min < max, a non-negative index); a panel offers to apply only then.
 bool valid_field_settings(const FieldSettings& field);
-
-//! The colormap names show_field accepts, in the order the Fields panel lists them.
-const std::vector<std::string>& colormap_names();
 
 }  // namespace lapedit::ui
