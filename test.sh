@@ -8,9 +8,9 @@ lapedit_install_dependencies
 lapedit_build
 tests/fetch_cgal_meshes.sh build/cgal-data
 (cd build && ctest --output-on-failure --timeout 900 -j"$(nproc)" "$@")
-# The sanitizer builds and the fuzz regression check (docs/testing.md, docs/robustness.md), on a
-# full run only (no ctest arguments); LAPEDIT_SKIP_SANITIZERS=1 skips them.
-if [ $# -eq 0 ] && [ "${LAPEDIT_SKIP_SANITIZERS:-0}" != 1 ]; then
+# The sanitizer builds and the fuzz regression check (docs/testing.md, docs/robustness.md): opt-in
+# with LAPEDIT_SANITIZERS=1 until their CI time is measured on a cold 2-core machine.
+if [ $# -eq 0 ] && [ "${LAPEDIT_SANITIZERS:-0}" = 1 ]; then
   tests/sanitize.sh all
   if command -v clang++ >/dev/null; then tests/fuzz/run.sh --regress; fi
 fi

@@ -8,8 +8,8 @@
 #         Editor's job-thread tests, the SolveService test, and `lapedit replay` over every
 #         session in tests/sessions and assets/sessions (the replay worker and its solves).
 #
-# Each exits non-zero on the first sanitizer report. ./test.sh runs `all` unless
-# LAPEDIT_SKIP_SANITIZERS=1. Both trees use ccache like build/.
+# Each exits non-zero on the first sanitizer report. ./test.sh runs `all` when
+# LAPEDIT_SANITIZERS=1. Both trees use ccache like build/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD

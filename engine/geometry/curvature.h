@@ -27,7 +27,7 @@ namespace lapedit {
 
 //! Unsigned mean curvature H_i = |Σ_j (cot α_ij + cot β_ij)(v_i − v_j)| / (4 A_i), #V.
 //! 0 on boundary vertices (endpoints of an edge with one face) and isolated vertices.
-//! \throw InvalidInputException if a face has zero area (the message names the face).
+//! A mesh with a zero-area face is mollified (laplacian.h, Mollification).
 VectorXd mean_curvature(const Mesh& mesh);
 
 //! mean_curvature with a sign, #V: positive where the mean-curvature normal
@@ -35,7 +35,7 @@ VectorXd mean_curvature(const Mesh& mesh);
 //! normals.h) vertex normal, i.e. where the surface is convex: a sphere with outward faces
 //! gives +1/r, the same sphere with flipped faces −1/r, a saddle with H = 0 about 0.
 //! 0 on boundary and isolated vertices.
-//! \throw InvalidInputException if a face has zero area (the message names the face).
+//! A mesh with a zero-area face is mollified (laplacian.h, Mollification).
 VectorXd signed_mean_curvature(const Mesh& mesh);
 
 //! The first seed document's first attempt, #V: |δ_i| with δ = L·V and L = I − D⁻¹W the
@@ -47,8 +47,8 @@ VectorXd naive_mean_curvature(const Mesh& mesh);
 //! normalized Laplacian of the given weights. Uniform weights give naive_mean_curvature / 2.
 //! Cotangent weights give exactly A_i H_i / Σ_j w_ij at interior vertices (A_i the mixed
 //! Voronoi area), about H·h²/4 on well-shaped meshes. Applied at every vertex.
-//! \throw InvalidInputException as normalized_laplacian does (zero-area face, or a vertex
-//! whose cotangent weights sum to zero or less).
+//! \throw InvalidInputException as normalized_laplacian does (a vertex whose cotangent weights
+//! sum to zero or less; a zero-area face is mollified).
 VectorXd laplacian_curvature(const Mesh& mesh, Weights weights);
 
 }  // namespace lapedit

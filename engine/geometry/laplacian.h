@@ -21,7 +21,8 @@
 //! so the pattern depends on the connectivity only. The forms with a diagonal store it for
 //! every vertex that has an edge.
 //! A face has "zero area" when twice its area is at most 1e-13 times its longest edge squared
-//! (zero up to the rounding of the cross product).
+//! (zero up to the rounding of the cross product); a mesh with such a face is mollified
+//! (Mollification below) instead of refused.
 
 #include "engine/geometry/mesh.h"
 

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/fuzz/run.sh SECONDS [target ...]  — builds the libFuzzer targets with clang in
 # build-fuzz/ (the engine with coverage, ASan and UBSan) and fuzzes each target for SECONDS
-# (default: all six; FUZZ_JOBS=N runs N targets at once, default 1). Corpora grow in
+# (default: all six; FUZZ_JOBS=N runs N targets at once, default 1; FUZZ_MAX_LEN=N caps the
+# input size, default 65536). Corpora grow in
 # build-fuzz/corpus/<target>/ (seeded from tests/fuzz/seeds, assets/, tests/sessions and the small
 # libcgal-demo meshes); crashes go to build-fuzz/artifacts/<target>/, logs to build-fuzz/logs/.
 # Prints one line per target: executions, executions per second, findings.
@@ -83,7 +84,7 @@ run_one() {
   mkdir -p "$artifacts"
   # -rss_limit_mb: a reader that allocates what a lying header says is a finding too.
   "$build/fuzz/$t" "$corpus" -max_total_time="$seconds" -print_final_stats=1 \
-    -rss_limit_mb=2048 -timeout=10 -max_len=65536 -artifact_prefix="$artifacts" \
+    -rss_limit_mb=2048 -timeout=10 -max_len="${FUZZ_MAX_LEN:-65536}" -artifact_prefix="$artifacts" \
     >"$build/logs/$t.log" 2>&1 || true
   local runs per_s findings
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build/logs/$t.log" | tail -1)
