@@ -119,7 +119,7 @@ void deform(BatchRun& run) {
             AtA.coeffRef(a, a) += key.anchor_weight * key.anchor_weight;
         const MatrixXd delta = L * run.mesh.positions();
         run.writes.emplace_back(dir, [dir, L, AtA, delta, X] {
-            std::filesystem::create_directories(dir);
+            make_output_folder(dir, "-dump_matrices");
             write_matrix_market(dir + "/L.mtx", L);
             write_matrix_market(dir + "/AtA.mtx", AtA);
             write_matrix_market(dir + "/delta.mtx", delta);
