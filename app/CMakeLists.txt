@@ -14,8 +14,23 @@ add_executable(lap lap/main.cpp)
 target_link_libraries(lap PRIVATE lapedit_cli)
 target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
 
-add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp)
-target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit)
+add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp lapedit/bench.cpp
+                       lapedit/bench_machine.cpp lapedit/bench_plot.cpp)
+target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit lapedit::stb)
+# `lapedit bench` measures the mesh of libcgal-demo that tests/fetch_cgal_meshes.sh unpacks.
+target_compile_definitions(lapedit PRIVATE
+  LAPEDIT_BENCH_MESH="${PROJECT_BINARY_DIR}/cgal-data/data/meshes/armadillo.off")
+# CGAL (Debian's libcgal-dev, header-only) is the bench's ARAP reference and compiled into
+# bench_cgal.cpp only; without it the bench runs without that column.
+find_package(CGAL QUIET CONFIG)
+if(CGAL_FOUND)
+  target_sources(lapedit PRIVATE lapedit/bench_cgal.cpp)
+  target_link_libraries(lapedit PRIVATE CGAL::CGAL)
+  message(STATUS "lapedit bench: with CGAL ${CGAL_VERSION}")
+else()
+  target_sources(lapedit PRIVATE lapedit/bench_cgal_stub.cpp)
+  message(STATUS "lapedit bench: CGAL not found, built without the CGAL reference")
+endif()
 # replay renders screenshots through the scene layer when the build has the render engine.
 if(TARGET lapedit_scene)
   target_link_libraries(lapedit PRIVATE lapedit::scene)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "app/lapedit/bench.h"
 #include "app/lapedit/replay.h"
 #ifdef LAPEDIT_HAVE_GUI
 #include "app/lapedit/gui_main.h"
@@ -25,6 +26,9 @@ constexpr const char* kUsage =
     "       lapedit --version | --help\n"
     "       lapedit generate sphere|cube|torus|bar|grid OUT.{off,obj,ply} [resolution]\n"
     "       lapedit replay session.json [more.json ...] --out DIR [--force]\n"
+    "       lapedit bench [--quick] [--sizes 1|2|3] [--json[=FILE]] [--plot FILE.png]\n"
+    "       (deformation timings against CGAL, Eigen and the bandwidth limit;\n"
+    "       docs/performance.md)\n"
     "\n"
     "Without a file the editor opens on the bar of assets/meshes. The controls are in the\n"
     "editor's help window (H) and docs/editor.md.\n";
@@ -114,7 +118,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     try {
         if (args.empty() ||
-            (args[0] != "generate" && args[0] != "replay" && args[0].rfind("--", 0) != 0) ||
+            (args[0] != "generate" && args[0] != "replay" && args[0] != "bench" &&
+             args[0].rfind("--", 0) != 0) ||
             args[0] == "--force" || args[0] == "--no-autosave" ||
             (args[0].rfind("--", 0) == 0 && args[0].find('=') != std::string::npos)) {
             return open_editor(args);
@@ -133,6 +138,8 @@ int main(int argc, char** argv) {
         if (args[0] == "replay") {
             return lapedit::replay_main({args.begin() + 1, args.end()});
         }
+        if (args[0] == "bench")
+            return lapedit::run_bench({args.begin() + 1, args.end()});
         std::cerr << "lapedit: unknown command '" << args[0] << "'\n" << kUsage;
         return 2;
     } catch (const lapedit::Exception& e) {

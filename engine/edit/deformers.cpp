@@ -1,10 +1,12 @@
 #include "engine/edit/deformers.h"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/edit/basis_frames.h"
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/exceptions.h"
@@ -17,36 +19,55 @@ namespace {
 
 using nlohmann::json;
 
+// The linear methods answer drag frames from their handle basis (engine/edit/basis_frames.h):
+// one column per handle anchor, the fixed anchors in the offset; the method's own solve
+// computes the offset and takes over when the basis would exceed its byte cap.
+template <class Data>
+void build_frames(BasisFrames& frames, const Data& data, const std::vector<bool>& moving,
+                  std::function<MatrixXd(const MatrixXd&)> solve) {
+    frames.solve = std::move(solve);
+    const std::vector<BasisBlock> blocks = moving_anchor_blocks(moving);
+    frames.have_basis = !blocks.empty() && handle_basis_precompute(data, blocks, frames.basis);
+}
+
 struct LeastSquaresSolver : PreparedSolver {
     LeastSquaresEditingData data;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override {
-        return least_squares_editing_solve(data, T);
-    }
+    BasisFrames frames;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override { return frames.frame(T); }
+    std::int64_t bytes() const override { return data.solver.memory_bytes() + frames.bytes(); }
 };
 
 struct HardSolver : PreparedSolver {
     HardEditingData data;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override {
-        return hard_editing_solve(data, T);
+    BasisFrames frames;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override { return frames.frame(T); }
+    std::int64_t bytes() const override {
+        return data.system.solver.memory_bytes() + frames.bytes();
     }
 };
 
 // ROI methods take the anchors inside the ROI as handles; the others are outside and fixed.
 struct RoiSolver : PreparedSolver {
     RoiEditingData data;
+    BasisFrames frames;     // over the handles
     std::vector<int> rows;  // which anchor rows are handles
     MatrixXd solve(const MatrixXd& T, const MatrixXd*) override {
         MatrixXd H(rows.size(), 3);
         for (size_t i = 0; i < rows.size(); ++i)
             H.row(i) = T.row(rows[i]);
-        return roi_editing_solve(data, H);
+        return frames.frame(H);
+    }
+    std::int64_t bytes() const override {
+        return data.system.solver.memory_bytes() + frames.bytes();
     }
 };
 
 struct BilaplacianSolver : PreparedSolver {
     BilaplacianData data;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override {
-        return bilaplacian_solve(data, T);
+    BasisFrames frames;
+    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override { return frames.frame(T); }
+    std::int64_t bytes() const override {
+        return data.system.solver.memory_bytes() + frames.bytes();
     }
 };
 
@@ -61,6 +82,7 @@ struct ArapSolver : PreparedSolver {
         return r.positions;
     }
     std::vector<double> last_energies() const override { return energies; }
+    std::int64_t bytes() const override { return data.system.solver.memory_bytes(); }
 };
 
 // Every method's solution measured the same way: the relative residual of the Laplacian
@@ -79,6 +101,10 @@ struct WithResidual : PreparedSolver {
     }
     std::vector<double> last_energies() const override { return inner->last_energies(); }
     double last_residual() const override { return residual; }
+    std::int64_t bytes() const override {
+        return inner->bytes() + static_cast<std::int64_t>(L.nonZeros()) * 12 +
+               static_cast<std::int64_t>(delta.size()) * 8;
+    }
 };
 
 std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> solver,
@@ -110,6 +136,9 @@ private:
     std::unique_ptr<PreparedSolver> prepare_method(const json& k,
                                                    const std::atomic<bool>& cancelled) {
         const std::vector<int> ids = k["anchors"].get<std::vector<int>>();
+        std::vector<bool> moving;  // the handle anchors (the others are fixed)
+        for (const std::string& kind : k["kinds"].get<std::vector<std::string>>())
+            moving.push_back(kind == "handle");
         const std::vector<int> roi = k["roi"].get<std::vector<int>>();
         const Weights weights = k["weights"] == "uniform" ? Weights::Uniform : Weights::Cotangent;
         const DeformationMethod method = parse_deformation_method(k["method"]);
@@ -129,6 +158,8 @@ private:
             BilaplacianOptions o;
             o.weights.weights = weights;
             bilaplacian_precompute(mesh, ids, roi, o, s->data);
+            build_frames(s->frames, s->data, moving,
+                         [d = &s->data](const MatrixXd& T) { return bilaplacian_solve(*d, T); });
             return s;
         }
         if (!roi.empty()) {
@@ -138,16 +169,20 @@ private:
             o.handle_mode = k["handle_as_boundary"] ? RoiHandleMode::BoundaryCondition
                                                     : RoiHandleMode::KeepLaplacianRow;
             std::vector<int> handles;
+            std::vector<bool> moving_handles;
             for (size_t i = 0; i < ids.size(); ++i) {
                 if (std::binary_search(roi.begin(), roi.end(), ids[i])) {
                     s->rows.push_back(static_cast<int>(i));
                     handles.push_back(ids[i]);
+                    moving_handles.push_back(moving[i]);
                 }
             }
             if (handles.empty()) {
                 throw InvalidInputException("ROI editing: no anchor lies inside the region");
             }
             roi_editing_precompute(mesh, roi, handles, o, s->data);
+            build_frames(s->frames, s->data, moving_handles,
+                         [d = &s->data](const MatrixXd& T) { return roi_editing_solve(*d, T); });
             return s;
         }
         EditingOptions o;
@@ -156,10 +191,15 @@ private:
         if (k["hard"]) {
             auto s = std::make_unique<HardSolver>();
             hard_editing_precompute(mesh, ids, o, s->data);
+            build_frames(s->frames, s->data, moving,
+                         [d = &s->data](const MatrixXd& T) { return hard_editing_solve(*d, T); });
             return s;
         }
         auto s = std::make_unique<LeastSquaresSolver>();
         least_squares_editing_precompute(mesh, ids, o, s->data);
+        build_frames(s->frames, s->data, moving, [d = &s->data](const MatrixXd& T) {
+            return least_squares_editing_solve(*d, T);
+        });
         return s;
     }
 

@@ -16,10 +16,12 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 SolveService::SolveService(std::unique_ptr<SolverFactory> factory,
-                           std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size)
+                           std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size,
+                           std::int64_t cache_bytes)
     : factory_(std::move(factory)),
       normals_(std::move(normals)),
       cache_size_(std::max<size_t>(cache_size, 1)),
+      cache_bytes_(cache_bytes),
       worker_([this] { run(); }) {}
 
 SolveService::~SolveService() {
@@ -98,6 +100,20 @@ int SolveService::prepare_count() const {
     return prepare_count_;
 }
 
+void SolveService::evict(std::int64_t room) {
+    auto total = [&] {
+        std::int64_t sum = room;
+        for (const CacheEntry& e : cache_)
+            sum += e.solver->bytes();
+        return sum;
+    };
+    // The front (most recent) entry stays even when it alone exceeds the bound: it is the one
+    // being dragged. When making room for a new one, every older entry may go.
+    const size_t keep = room > 0 ? 0 : 1;
+    while (cache_.size() > keep && (cache_.size() > cache_size_ || total() > cache_bytes_))
+        cache_.pop_back();
+}
+
 void SolveService::run() {
     for (;;) {
         SolveRequest request;
@@ -133,6 +149,11 @@ void SolveService::run() {
                     preparing_commit_ = request.commit;
                     ++prepare_count_;
                 }
+                // Room for one more structure like the largest cached one, before it is built.
+                std::int64_t largest = 0;
+                for (const CacheEntry& e : cache_)
+                    largest = std::max(largest, e.solver->bytes());
+                evict(largest);
                 const auto start = std::chrono::steady_clock::now();
                 auto solver = factory_->prepare(request.structure_key, newer_structure_);
                 result->prepare_ms = ms_since(start);
@@ -149,9 +170,7 @@ void SolveService::run() {
                     throw SolverException("SolveService: preparation cancelled");
                 }
                 cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
-                if (cache_.size() > cache_size_) {
-                    cache_.pop_back();
-                }
+                evict(0);
                 it = cache_.begin();
                 {
                     std::lock_guard lock(mutex_);

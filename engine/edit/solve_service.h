@@ -43,6 +43,9 @@ public:
     virtual std::vector<double> last_energies() const { return {}; }
     //! A relative residual of the last solve (NaN when the method has none).
     virtual double last_residual() const { return std::numeric_limits<double>::quiet_NaN(); }
+    //! Memory this prepared structure holds (factors, basis functions), in bytes: what the
+    //! SolveService's cache is bounded by.
+    virtual std::int64_t bytes() const { return 0; }
 };
 
 //! Builds the PreparedSolver for a structure key. Runs on the worker thread. `cancelled`
@@ -91,10 +94,17 @@ struct SolveStatus {
 
 class SolveService {
 public:
+    //! Default bound of the prepared structures' bytes (PreparedSolver::bytes).
+    static constexpr std::int64_t default_cache_bytes = std::int64_t(1) << 30;
+
     //! `normals` computes vertex normals of the solved positions (on the worker thread).
-    //! `cache_size` structures stay prepared (least recently used goes first).
+    //! At most `cache_size` structures stay prepared, and together at most `cache_bytes`
+    //! (least recently used goes first; the newest always stays). Before a preparation, older
+    //! entries go until the cache plus one more of its largest entry fits, so the peak while
+    //! preparing stays near the bound too.
     SolveService(std::unique_ptr<SolverFactory> factory,
-                 std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size = 4);
+                 std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size = 4,
+                 std::int64_t cache_bytes = default_cache_bytes);
     //! Stops the worker; a preparation in flight finishes (it cannot be interrupted inside
     //! CHOLMOD) and is discarded.
     ~SolveService();
@@ -127,6 +137,7 @@ public:
 private:
     void run();
     void cancel_stale_preparation(const std::string& structure_key);  // mutex_ held
+    void evict(std::int64_t room);                                    // worker thread
 
     struct CacheEntry {
         std::string key;
@@ -136,6 +147,7 @@ private:
     std::unique_ptr<SolverFactory> factory_;
     std::function<MatrixXd(const MatrixXd&)> normals_;
     size_t cache_size_;
+    std::int64_t cache_bytes_;
     std::vector<CacheEntry> cache_;                   // worker thread only; front = most recent
     std::shared_ptr<const SolveResult> last_commit_;  // worker thread only
 

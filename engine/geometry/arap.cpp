@@ -223,6 +223,8 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
     result.initial_energy = for_two_halves(nrot, parallel, local);
     result.energy.reserve(iterations);
     result.iteration_seconds.reserve(iterations);
+    result.global_seconds.reserve(iterations);
+    result.local_seconds.reserve(iterations);
     for (int it = 0; it < iterations; ++it) {
         const auto start = Clock::now();
         if (has_unknowns) {
@@ -231,9 +233,12 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations) {
             for (const int k : data.system.unknown)
                 data.positions.col(k) = X.row(k).transpose();
         }
+        const auto solved = Clock::now();
         result.energy.push_back(for_two_halves(nrot, parallel, local));
-        result.iteration_seconds.push_back(
-            std::chrono::duration<double>(Clock::now() - start).count());
+        const auto end = Clock::now();
+        result.iteration_seconds.push_back(std::chrono::duration<double>(end - start).count());
+        result.global_seconds.push_back(std::chrono::duration<double>(solved - start).count());
+        result.local_seconds.push_back(std::chrono::duration<double>(end - solved).count());
     }
 
     // Only the ROI's free vertices change, so everything else stays bit for bit.

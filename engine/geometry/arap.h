@@ -86,6 +86,8 @@ struct ArapResult {
     //! is the ARAP energy of the positions returned so far. Non-increasing for w ≥ 0.
     std::vector<double> energy;
     std::vector<double> iteration_seconds;  //!< #iterations wall time of each iteration
+    std::vector<double> global_seconds;     //!< #iterations: right-hand side and solve
+    std::vector<double> local_seconds;      //!< #iterations: rotations (and the energy)
 };
 
 //! Builds and factors the ARAP problem of one constraint structure (see deformation_patch.h):

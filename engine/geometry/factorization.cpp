@@ -1,6 +1,7 @@
 #include "engine/geometry/factorization.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <string>
@@ -289,6 +290,8 @@ struct Factorization::Impl {
     int n = 0;
     bool analyzed = false;
     bool ready = false;
+    double analyze_seconds = 0;
+    double factor_seconds = 0;
     std::vector<int> pattern_outer, pattern_inner;  // of the analysed A, to check refactor()
     std::vector<double> a_diag;                     // diagonal of the factored A
     detail::SweepFactor sweep;
@@ -321,8 +324,13 @@ void Factorization::compute(const SparseMatrix& A) {
         compute(compressed);
         return;
     }
+    const auto start = std::chrono::steady_clock::now();
     impl_->analyze(A, who);
+    const auto analysed = std::chrono::steady_clock::now();
+    impl_->analyze_seconds = std::chrono::duration<double>(analysed - start).count();
     impl_->factorize(A, who);
+    impl_->factor_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - analysed).count();
 }
 
 void Factorization::refactor(const SparseMatrix& A) {
@@ -347,7 +355,17 @@ void Factorization::refactor(const SparseMatrix& A) {
         throw SolverException(std::string(who) +
                               ": sparsity pattern differs from the analysed one (call compute())");
     }
+    const auto start = std::chrono::steady_clock::now();
     impl_->factorize(A, who);
+    impl_->factor_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+double Factorization::analyze_seconds() const {
+    return impl_ ? impl_->analyze_seconds : 0;
+}
+double Factorization::factor_seconds() const {
+    return impl_ ? impl_->factor_seconds : 0;
 }
 
 MatrixXd Factorization::solve(const MatrixXd& B) const {
@@ -478,6 +496,32 @@ std::array<int, 3> Factorization::sweep_partition() const {
     if (!s.independent())
         return {0, 0, s.rows()};
     return {s.part1(), s.part2(), s.top()};
+}
+
+long long Factorization::memory_bytes() const {
+    if (!impl_)
+        return 0;
+    long long bytes = impl_->sweep.factor_bytes();
+    auto cholmod_bytes = [](const cholmod_factor* F) -> long long {
+        if (!F)
+            return 0;
+        const long long n = static_cast<long long>(F->n);
+        long long b = 3 * n * static_cast<long long>(sizeof(int));  // Perm, ColCount, ...
+        if (F->is_super) {
+            b += static_cast<long long>(F->xsize) * static_cast<long long>(sizeof(double));
+            b += static_cast<long long>(F->ssize) * static_cast<long long>(sizeof(int));
+        } else {
+            b += static_cast<long long>(F->nzmax) *
+                 static_cast<long long>(sizeof(double) + sizeof(int));
+        }
+        return b;
+    };
+    bytes += cholmod_bytes(impl_->L) + cholmod_bytes(impl_->L_updated);
+    if (impl_->llt && impl_->ready) {
+        const long long nnz = impl_->llt->matrixL().nestedExpression().nonZeros();
+        bytes += nnz * static_cast<long long>(sizeof(double) + sizeof(int));
+    }
+    return bytes;
 }
 
 long long Factorization::factor_bytes() const {

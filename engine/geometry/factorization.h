@@ -81,10 +81,20 @@ public:
     //! and refactor() is needed).
     void update_diagonal(int row, double delta);
 
+    //! Wall time of the last compute()'s symbolic analysis and of the last numeric
+    //! factorization (compute() or refactor(), including the copy into the sweep layout), in
+    //! seconds; 0 before the first. For the Info panel and `lapedit bench`.
+    double analyze_seconds() const;
+    double factor_seconds() const;
+
     //! Entries of the factor L that the sweeps stream (0 if not ready()).
     long long factor_nonzeros() const;
     //! Bytes one triangular sweep reads from the factor (values, row ids, column pointers).
     long long factor_bytes() const;
+    //! Bytes the factorization holds: the sweep layout, the backend's own factor (CHOLMOD's
+    //! supernodal values and row ids, or Eigen's L), and the LDLᵀ copy update_diagonal() makes.
+    //! What a cache of prepared structures is bounded by.
+    long long memory_bytes() const;
     //! Columns of the two independent subtrees the parallel sweep runs side by side, and of
     //! the serial top part; {0, 0, n} when the parallel sweep would run serially. For tests
     //! and benchmarks.

@@ -110,6 +110,57 @@ MatrixXd least_squares_editing_solve(const LeastSquaresEditingData& data, const 
     return X;
 }
 
+void least_squares_editing_add_anchor(LeastSquaresEditingData& data, int vertex) {
+    const std::string who = "least_squares_editing_add_anchor";
+    const int n = static_cast<int>(data.rest.rows());
+    if (vertex < 0 || vertex >= n) {
+        throw InvalidInputException(who + ": vertex " + std::to_string(vertex) +
+                                    " is out of range [0, " + std::to_string(n) + ")");
+    }
+    if (std::find(data.anchors.begin(), data.anchors.end(), vertex) != data.anchors.end()) {
+        throw InvalidInputException(who + ": vertex " + std::to_string(vertex) +
+                                    " is already anchored");
+    }
+    if (data.solver.backend() != SolverBackend::Cholmod) {
+        throw SolverException(who + ": the " + to_string(data.solver.backend()) +
+                              " backend has no rank-1 update; precompute instead");
+    }
+    // An update (delta > 0) of a positive definite matrix cannot fail numerically.
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    data.solver.update_diagonal(vertex, w2);
+    data.anchors.push_back(vertex);
+}
+
+void least_squares_editing_remove_anchor(const Mesh& rest, LeastSquaresEditingData& data,
+                                         int index) {
+    const std::string who = "least_squares_editing_remove_anchor";
+    if (index < 0 || index >= static_cast<int>(data.anchors.size())) {
+        throw InvalidInputException(who + ": anchor " + std::to_string(index) +
+                                    " is out of range [0, " + std::to_string(data.anchors.size()) +
+                                    ")");
+    }
+    if (rest.num_vertices() != data.rest.rows()) {
+        throw InvalidInputException(who + ": the mesh has " + std::to_string(rest.num_vertices()) +
+                                    " vertices, the prepared system " +
+                                    std::to_string(data.rest.rows()));
+    }
+    if (data.solver.backend() != SolverBackend::Cholmod) {
+        throw SolverException(who + ": the " + to_string(data.solver.backend()) +
+                              " backend has no rank-1 update; precompute instead");
+    }
+    std::vector<int> remaining = data.anchors;
+    remaining.erase(remaining.begin() + index);
+    if (remaining.empty()) {
+        throw InvalidInputException(who + ": anchor " + std::to_string(index) +
+                                    " is the last one; at least one is needed");
+    }
+    require_anchor_per_component(rest, remaining, who.c_str());
+    // Every component keeps an anchor, so the downdated matrix stays positive definite.
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    data.solver.update_diagonal(data.anchors[index], -w2);
+    data.anchors = std::move(remaining);
+}
+
 MatrixXd least_squares_editing(const Mesh& rest, const std::vector<int>& anchors, const MatrixXd& T,
                                const EditingOptions& options) {
     LeastSquaresEditingData data;

@@ -47,6 +47,22 @@ void least_squares_editing_precompute(const Mesh& rest, const std::vector<int>& 
 //! \throw InvalidInputException if T has the wrong shape or a non-finite entry.
 MatrixXd least_squares_editing_solve(const LeastSquaresEditingData& data, const MatrixXd& T);
 
+//! Adds a soft anchor at `vertex` without refactoring: a rank-1 update of the factor
+//! (A(v,v) += w², Factorization::update_diagonal), milliseconds where a precompute takes
+//! seconds. The anchor goes last in data.anchors (its target is the last row of T). Equal, up
+//! to rounding, to a precompute with the longer anchor list.
+//! \throw InvalidInputException if `vertex` is out of range or already anchored;
+//! SolverException if the backend has no rank-1 update (SimplicialLLT). `data` is unchanged
+//! then.
+void least_squares_editing_add_anchor(LeastSquaresEditingData& data, int vertex);
+
+//! Removes anchor `index` (into data.anchors; the later ones move up) by a rank-1 downdate.
+//! \throw InvalidInputException if `index` is out of range or the anchor is the last one of
+//! its connected component of `rest` (the system would be singular); SolverException as
+//! above. `data` is unchanged then.
+void least_squares_editing_remove_anchor(const Mesh& rest, LeastSquaresEditingData& data,
+                                         int index);
+
 //! One-shot precompute + solve (tests, batch runs).
 MatrixXd least_squares_editing(const Mesh& rest, const std::vector<int>& anchors, const MatrixXd& T,
                                const EditingOptions& options = {});

@@ -61,6 +61,10 @@ struct FakeSolver : PreparedSolver {
         X.col(0).array() += static_cast<double>(key_.size());
         return X;
     }
+    // Keys "mb<N>:..." hold N megabytes (for the cache's byte bound).
+    std::int64_t bytes() const override {
+        return key_.rfind("mb", 0) == 0 ? std::stoll(key_.substr(2)) << 20 : 0;
+    }
     std::string key_;
     std::chrono::milliseconds solve_time_;
     Counters* counters_;
@@ -106,10 +110,11 @@ struct FakeFactory : SolverFactory {
 };
 
 struct Fixture {
-    explicit Fixture(std::chrono::milliseconds solve_time = 0ms, size_t cache_size = 4) {
+    explicit Fixture(std::chrono::milliseconds solve_time = 0ms, size_t cache_size = 4,
+                     std::int64_t cache_bytes = SolveService::default_cache_bytes) {
         service = std::make_unique<SolveService>(
             std::make_unique<FakeFactory>(solve_time, &counters),
-            [](const MatrixXd& X) { return MatrixXd::Ones(X.rows(), 3); }, cache_size);
+            [](const MatrixXd& X) { return MatrixXd::Ones(X.rows(), 3); }, cache_size, cache_bytes);
     }
     Counters counters;                      // outlives the service (declared first)
     std::unique_ptr<SolveService> service;  // its worker is joined before counters go
@@ -214,6 +219,31 @@ TEST(SolveService, structures_are_cached_and_reused) {
     f.service->wait(f.service->post("b", target(1)));
     f.service->wait(f.service->post("a", target(2)));
     EXPECT_EQ(f.service->prepare_count(), 2);
+}
+
+TEST(SolveService, the_cache_is_bounded_in_bytes_not_entries) {
+    // Room for two 100 MB structures: preparing a third first evicts the least recent.
+    Fixture f(0ms, 4, std::int64_t(250) << 20);
+    f.service->wait(f.service->post("mb100:a", target(1)));
+    f.service->wait(f.service->post("mb100:b", target(1)));
+    f.service->wait(f.service->post("mb100:c", target(1)));
+    EXPECT_EQ(f.service->prepare_count(), 3);
+    f.service->wait(f.service->post("mb100:b", target(2)));
+    EXPECT_EQ(f.service->prepare_count(), 3) << "b is still cached";
+    f.service->wait(f.service->post("mb100:a", target(2)));
+    EXPECT_EQ(f.service->prepare_count(), 4) << "a was evicted for c";
+    // A structure larger than the whole bound is kept while it is the one in use.
+    f.service->wait(f.service->post("mb900:big", target(1)));
+    f.service->wait(f.service->post("mb900:big", target(2)));
+    EXPECT_EQ(f.service->prepare_count(), 5);
+    // Preparing another structure first makes room for one as large as the largest cached
+    // (its size is unknown until built): the 900 MB one goes; the small ones then share the
+    // cache up to the entry bound.
+    for (const char* key : {"s1", "s2", "s3", "s1"})
+        f.service->wait(f.service->post(key, target(1)));
+    EXPECT_EQ(f.service->prepare_count(), 8) << "s1..s3 prepared once each";
+    f.service->wait(f.service->post("mb900:big", target(3)));
+    EXPECT_EQ(f.service->prepare_count(), 9) << "big was evicted";
 }
 
 TEST(SolveService, errors_are_reported_not_thrown) {

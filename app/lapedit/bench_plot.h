@@ -1,0 +1,27 @@
+#pragma once
+
+//! \file The figure of `lapedit bench --plot`: times against vertex counts on log-log axes, one
+//! polyline per series, with a legend; written as PNG through stb_image_write. Text is drawn
+//! with a built-in 5×7 capitals font (labels are shown upper case).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lapedit {
+
+struct PlotSeries {
+    std::string label;
+    std::vector<double> x;  //!< positive; points with a non-positive or non-finite x or y are
+    std::vector<double> y;  //!< left out
+    std::array<std::uint8_t, 3> rgb{0, 0, 0};
+    bool dashed = false;  //!< references (limits, other libraries) dashed, lapedit solid
+};
+
+//! \throw IOException if the file cannot be written.
+void write_log_log_plot(const std::string& path, const std::string& title,
+                        const std::string& x_label, const std::string& y_label,
+                        const std::vector<PlotSeries>& series);
+
+}  // namespace lapedit

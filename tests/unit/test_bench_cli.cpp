@@ -1,0 +1,71 @@
+// `lapedit bench --quick`: the smoke test of the benchmark (26K armadillo only). It checks that
+// the JSON is well formed and complete and that every figure is a finite number, never the
+// timings themselves (no timed tests: docs/testing.md).
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/unit/support.h"
+
+namespace {
+
+const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
+
+}  // namespace
+
+TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
+    // The bench reads the armadillo through its built-in path; fail clearly if it is missing.
+    lapedit::test::cgal_mesh_path("armadillo.off");
+    const std::string dir = lapedit::test::temp_dir();
+    const std::string json_path = dir + "/bench.json", png = dir + "/bench.png";
+    const std::string command = kLapedit + " bench --quick --json=" + json_path + " --plot " + png +
+                                " > " + dir + "/table.md 2> " + dir + "/log.txt";
+    ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir << "/log.txt";
+
+    std::ifstream in(json_path);
+    ASSERT_TRUE(in) << json_path;
+    const nlohmann::json j = nlohmann::json::parse(in);  // throws (fails) if malformed
+    ASSERT_GT(j.at("machine").at("read_bandwidth_GBps").get<double>(), 0.0);
+    ASSERT_EQ(j.at("sizes").size(), 1u);
+    const nlohmann::json& size = j.at("sizes")[0];
+    EXPECT_EQ(size.at("label"), "26K");
+    EXPECT_EQ(size.at("vertices"), 26002);
+    for (const char* method : {"least_squares", "hard", "bilaplacian"}) {
+        // The basis frames are the same solution as the sweep (docs/performance.md).
+        EXPECT_LE(size.at(method).at("basis_vs_solve_relative_difference").get<double>(), 1e-10)
+            << method;
+    }
+    const bool cgal = j.at("cgal_available").get<bool>();
+    const auto& targets = j.at("targets");
+    ASSERT_EQ(targets.size(), 16u);
+    std::set<std::string> names;
+    for (const auto& t : targets) {
+        const std::string name = t.at("name");
+        names.insert(name);
+        EXPECT_EQ(t.at("size"), "26K") << name;
+        EXPECT_GT(t.at("target").get<double>(), 0.0) << name;
+        const std::string unit = t.at("unit");
+        EXPECT_TRUE(unit == "ratio" || unit == "GB") << name;
+        if (t.at("value").is_null()) {
+            // Only the CGAL ratios may be missing, and only in a build without CGAL.
+            EXPECT_FALSE(cgal) << name;
+            EXPECT_NE(name.find("CGAL"), std::string::npos) << name;
+            EXPECT_FALSE(t.at("met").get<bool>()) << name;
+            continue;
+        }
+        const double value = t.at("value");
+        EXPECT_TRUE(std::isfinite(value) && value > 0) << name << " = " << value;
+        EXPECT_EQ(t.at("met").get<bool>(), value <= t.at("target").get<double>()) << name;
+    }
+    EXPECT_EQ(names.size(), targets.size()) << "one entry per target";
+
+    std::ifstream image(png, std::ios::binary);
+    char signature[8] = {};
+    image.read(signature, 8);
+    EXPECT_EQ(std::string(signature + 1, 3), "PNG");
+}
