@@ -2,111 +2,13 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <functional>
 #include <limits>
 
-#include <nlohmann/json.hpp>
-
-#include "engine/edit/basis_frames.h"
-#include "engine/geometry/arap.h"
-#include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/laplacian.h"
-#include "engine/geometry/laplacian_editing.h"
-#include "engine/geometry/roi_editing.h"
 
 namespace lapedit {
 namespace {
-
-using nlohmann::json;
-
-// The linear methods answer drag frames from their handle basis (engine/edit/basis_frames.h):
-// one column per handle anchor, the fixed anchors in the offset; the method's own solve
-// computes the offset and takes over when the basis would exceed its byte cap.
-template <class Data>
-void build_frames(BasisFrames& frames, const Data& data, const std::vector<bool>& moving,
-                  std::function<MatrixXd(const MatrixXd&)> solve) {
-    frames.solve = std::move(solve);
-    const std::vector<BasisBlock> blocks = moving_anchor_blocks(moving);
-    frames.have_basis = !blocks.empty() && handle_basis_precompute(data, blocks, frames.basis);
-}
-
-struct LeastSquaresSolver : PreparedSolver {
-    LeastSquaresEditingData data;
-    BasisFrames frames;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override { return frames.frame(T); }
-    std::int64_t bytes() const override { return data.solver.memory_bytes() + frames.bytes(); }
-};
-
-struct HardSolver : PreparedSolver {
-    HardEditingData data;
-    BasisFrames frames;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override { return frames.frame(T); }
-    std::int64_t bytes() const override {
-        return data.system.solver.memory_bytes() + frames.bytes();
-    }
-};
-
-// ROI methods take the anchors inside the ROI as handles; the others are outside and fixed.
-struct RoiSolver : PreparedSolver {
-    RoiEditingData data;
-    BasisFrames frames;     // over the handles
-    std::vector<int> rows;  // which anchor rows are handles
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override {
-        MatrixXd H(rows.size(), 3);
-        for (size_t i = 0; i < rows.size(); ++i)
-            H.row(i) = T.row(rows[i]);
-        return frames.frame(H);
-    }
-    std::int64_t bytes() const override {
-        return data.system.solver.memory_bytes() + frames.bytes();
-    }
-};
-
-struct BilaplacianSolver : PreparedSolver {
-    BilaplacianData data;
-    BasisFrames frames;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*) override { return frames.frame(T); }
-    std::int64_t bytes() const override {
-        return data.system.solver.memory_bytes() + frames.bytes();
-    }
-};
-
-// A drag preview gets about one frame of iterations, from the previous preview (data.guess);
-// the commit at the release runs them all from the document's positions and converges.
-constexpr double kPreviewBudgetSeconds = 0.030;
-
-struct ArapSolver : PreparedSolver {
-    ArapData data;
-    std::vector<double> energies;
-    double seconds_per_iteration = 0;  // measured by the last solve (0 = unknown)
-    MatrixXd solve(const MatrixXd& T, const MatrixXd* initial) override {
-        if (initial)
-            data.guess = *initial;
-        return run(T, data.options.iterations);
-    }
-    MatrixXd solve_preview(const MatrixXd& T) override {
-        int budget = data.options.iterations;
-        if (seconds_per_iteration > 0) {
-            const double fit = kPreviewBudgetSeconds / seconds_per_iteration;
-            budget = static_cast<int>(std::clamp(fit, 1.0, double(budget)));
-        }
-        return run(T, budget);
-    }
-    MatrixXd run(const MatrixXd& T, int iterations) {
-        ArapResult r = arap_solve(data, T, iterations);
-        energies = r.energy;
-        if (!r.iteration_seconds.empty()) {
-            double total = 0;
-            for (const double t : r.iteration_seconds)
-                total += t;
-            seconds_per_iteration = total / r.iteration_seconds.size();
-        }
-        return r.positions;
-    }
-    std::vector<double> last_energies() const override { return energies; }
-    std::int64_t bytes() const override { return data.system.solver.memory_bytes(); }
-};
 
 // Every method's solution measured the same way: the relative residual of the Laplacian
 // coordinates, ‖L·V′ − δ‖ / ‖δ‖ with δ = L·V of the rest pose (L normalized, the structure's
@@ -117,13 +19,13 @@ struct WithResidual : PreparedSolver {
     MatrixXd delta;
     double delta_norm = 1;
     double residual = std::numeric_limits<double>::quiet_NaN();
-    MatrixXd solve(const MatrixXd& T, const MatrixXd* initial) override {
-        MatrixXd x = inner->solve(T, initial);
+    MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
+        MatrixXd x = inner->solve(T, initial, v);
         residual = (L * x - delta).norm() / delta_norm;
         return x;
     }
-    MatrixXd solve_preview(const MatrixXd& T) override {
-        MatrixXd x = inner->solve_preview(T);
+    MatrixXd solve_preview(const MatrixXd& T, const SolveValues& v) override {
+        MatrixXd x = inner->solve_preview(T, v);
         residual = (L * x - delta).norm() / delta_norm;
         return x;
     }
@@ -154,91 +56,22 @@ public:
     DeformerFactory(std::shared_ptr<const Mesh> rest, std::shared_ptr<const RestPoses> poses)
         : rest_(std::move(rest)), poses_(std::move(poses)) {}
 
-    std::unique_ptr<PreparedSolver> prepare(const std::string& key,
+    std::unique_ptr<PreparedSolver> prepare(const StructureKey& key,
                                             const std::atomic<bool>& cancelled) override {
-        const json k = json::parse(key);
-        const Weights weights = k["weights"] == "uniform" ? Weights::Uniform : Weights::Cotangent;
+        if (cancelled)
+            return nullptr;
         // A shape applied as the rest pose: the same topology with those positions.
         Mesh rest = *rest_;
-        if (k.contains("rest")) {
-            const auto positions = poses_ ? poses_->find(k["rest"].get<std::string>()) : nullptr;
+        if (!key.rest.empty()) {
+            const auto positions = poses_ ? poses_->find(key.rest) : nullptr;
             if (!positions)
-                throw SolverException("DeformerFactory: unknown rest pose " + k["rest"].dump());
+                throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
             rest.set_positions(*positions);
         }
-        return with_residual(prepare_method(k, rest, cancelled), rest, weights);
+        return with_residual(prepare_editing(rest, key), rest, key.weights);
     }
 
 private:
-    std::unique_ptr<PreparedSolver> prepare_method(const json& k, const Mesh& mesh,
-                                                   const std::atomic<bool>& cancelled) {
-        const std::vector<int> ids = k["anchors"].get<std::vector<int>>();
-        std::vector<bool> moving;  // the handle anchors (the others are fixed)
-        for (const std::string& kind : k["kinds"].get<std::vector<std::string>>())
-            moving.push_back(kind == "handle");
-        const std::vector<int> roi = k["roi"].get<std::vector<int>>();
-        const Weights weights = k["weights"] == "uniform" ? Weights::Uniform : Weights::Cotangent;
-        const DeformationMethod method = parse_deformation_method(k["method"]);
-        if (cancelled)
-            return nullptr;
-        if (method == DeformationMethod::Arap) {
-            auto s = std::make_unique<ArapSolver>();
-            ArapOptions o;
-            o.weights.weights = weights;
-            o.iterations = k["iterations"];
-            arap_precompute(mesh, ids, roi, o, s->data);
-            return s;
-        }
-        if (method == DeformationMethod::Bilaplacian) {
-            auto s = std::make_unique<BilaplacianSolver>();
-            BilaplacianOptions o;
-            o.weights.weights = weights;
-            bilaplacian_precompute(mesh, ids, roi, o, s->data);
-            build_frames(s->frames, s->data, moving,
-                         [d = &s->data](const MatrixXd& T) { return bilaplacian_solve(*d, T); });
-            return s;
-        }
-        if (!roi.empty()) {
-            auto s = std::make_unique<RoiSolver>();
-            RoiEditingOptions o;
-            o.weights.weights = weights;
-            o.handle_mode = k["handle_as_boundary"] ? RoiHandleMode::BoundaryCondition
-                                                    : RoiHandleMode::KeepLaplacianRow;
-            std::vector<int> handles;
-            std::vector<bool> moving_handles;
-            for (size_t i = 0; i < ids.size(); ++i) {
-                if (std::binary_search(roi.begin(), roi.end(), ids[i])) {
-                    s->rows.push_back(static_cast<int>(i));
-                    handles.push_back(ids[i]);
-                    moving_handles.push_back(moving[i]);
-                }
-            }
-            if (handles.empty()) {
-                throw InvalidInputException("ROI editing: no anchor lies inside the region");
-            }
-            roi_editing_precompute(mesh, roi, handles, o, s->data);
-            build_frames(s->frames, s->data, moving_handles,
-                         [d = &s->data](const MatrixXd& T) { return roi_editing_solve(*d, T); });
-            return s;
-        }
-        EditingOptions o;
-        o.weights.weights = weights;
-        o.anchor_weight = k["anchor_weight"];
-        if (k["hard"]) {
-            auto s = std::make_unique<HardSolver>();
-            hard_editing_precompute(mesh, ids, o, s->data);
-            build_frames(s->frames, s->data, moving,
-                         [d = &s->data](const MatrixXd& T) { return hard_editing_solve(*d, T); });
-            return s;
-        }
-        auto s = std::make_unique<LeastSquaresSolver>();
-        least_squares_editing_precompute(mesh, ids, o, s->data);
-        build_frames(s->frames, s->data, moving, [d = &s->data](const MatrixXd& T) {
-            return least_squares_editing_solve(*d, T);
-        });
-        return s;
-    }
-
     std::shared_ptr<const Mesh> rest_;
     std::shared_ptr<const RestPoses> poses_;
 };
@@ -271,26 +104,13 @@ std::string rest_pose_id(const MatrixXd& positions) {
     return text;
 }
 
-std::string structure_key(const Document& doc) {
+StructureKey structure_key(const Document& doc) {
     std::vector<int> ids;
-    std::vector<std::string> kinds;
-    for (const Anchor& a : doc.anchors) {
+    for (const Anchor& a : doc.anchors)
         ids.push_back(a.vertex);
-        kinds.push_back(a.kind == AnchorKind::Fixed ? "fixed" : "handle");
-    }
-    const DeformSettings& d = doc.deform;
-    json k = {{"method", to_string(d.method)},
-              {"weights", d.weights == Weights::Uniform ? "uniform" : "cotangent"},
-              {"anchor_weight", d.anchor_weight},
-              {"hard", d.hard},
-              {"handle_as_boundary", d.handle_as_boundary},
-              {"iterations", d.iterations},
-              {"anchors", ids},
-              {"kinds", kinds},
-              {"roi", doc.roi}};
-    if (!doc.rest_id.empty())
-        k["rest"] = doc.rest_id;
-    return k.dump();
+    StructureKey key = make_structure_key(doc.deform, std::move(ids), doc.roi);
+    key.rest = doc.rest_id;
+    return key;
 }
 
 MatrixXd anchor_targets(const Document& doc) {
