@@ -134,11 +134,7 @@ MatrixXd frame_targets(const Mesh& mesh, const Controls& c, const std::vector<in
 // What the SolveService does to a solve's result before the UI uploads it: the vertex normals
 // (as the editor's normals callback) and the float copies the GPU buffers take.
 double normals_time(const Mesh& mesh, const MatrixXd& X, MatrixXd& N) {
-    return time_once([&] {
-        Mesh m = mesh;
-        m.set_positions(X);
-        N = vertex_normals(m);
-    });
+    return time_once([&] { N = vertex_normals(mesh, X); });
 }
 
 double buffer_time(const MatrixXd& X, const MatrixXd& N, std::vector<float>& buffer) {

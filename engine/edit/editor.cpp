@@ -224,11 +224,7 @@ Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> ca
       initial_settings_(settings),
       initial_camera_(camera),
       solver_(factory ? std::move(factory) : make_deformer_factory(rest_, rest_poses_),
-              [rest = rest_](const MatrixXd& V) {
-                  Mesh m = *rest;
-                  m.set_positions(V);
-                  return vertex_normals(m);
-              }),
+              [rest = rest_](const MatrixXd& V) { return vertex_normals(*rest, V); }),
       jobs_(std::make_unique<JobRunner>()) {
     present_.doc.deform = settings;
     if (camera)

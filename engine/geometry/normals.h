@@ -16,4 +16,9 @@ MatrixXd face_normals(const Mesh& mesh);
 //! normals cancel exactly, get a zero row.
 MatrixXd vertex_normals(const Mesh& mesh);
 
+//! vertex_normals of the mesh's faces at other `positions` (#V by 3), bitwise the same as
+//! building a Mesh with them, without copying the mesh: what a drag frame computes.
+//! \throw InvalidInputException if positions is not #V by 3.
+MatrixXd vertex_normals(const Mesh& mesh, const MatrixXd& positions);
+
 }  // namespace lapedit

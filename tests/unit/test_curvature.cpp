@@ -338,3 +338,19 @@ TEST(VertexNormals, weight_faces_by_area) {
     const Eigen::RowVector3d expected = Eigen::RowVector3d(0.5, 0, 2).normalized();
     EXPECT_LT((vertex_normals(m).row(0) - expected).norm(), 1e-15);
 }
+
+TEST(Normals, at_other_positions_equal_those_of_a_rebuilt_mesh_bitwise) {
+    const Mesh sphere = icosphere(3);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);
+    MatrixXd V = sphere.positions();
+    for (int i = 0; i < V.rows(); ++i)
+        V.row(i) += Eigen::RowVector3d(u(rng), u(rng), u(rng));
+    V.row(5) = V.row(6);  // a degenerate face or two on the way
+    Mesh moved = sphere;
+    moved.set_positions(V);
+    const MatrixXd expected = vertex_normals(moved);
+    EXPECT_EQ(vertex_normals(sphere, V), expected);
+    EXPECT_GT((expected - vertex_normals(sphere)).norm(), 1e-3) << "the positions matter";
+    EXPECT_THROW(vertex_normals(sphere, MatrixXd::Zero(3, 3)), InvalidInputException);
+}
