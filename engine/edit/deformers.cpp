@@ -31,6 +31,10 @@ struct WithResidual : PreparedSolver {
     }
     std::vector<double> last_energies() const override { return inner->last_energies(); }
     double last_residual() const override { return residual; }
+    std::int64_t bytes() const override {
+        return inner->bytes() + static_cast<std::int64_t>(L.nonZeros()) * 12 +
+               static_cast<std::int64_t>(delta.size()) * 8;
+    }
 };
 
 std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> solver,

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "engine/edit/basis_frames.h"
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/checks.h"
@@ -18,11 +19,24 @@ namespace {
 
 // ---- the methods' adapters: a PreparedSolver over each algorithm's precompute/solve ----------
 
+// The linear methods answer every solve from their handle basis (engine/edit/basis_frames.h):
+// one column per anchor (the key does not say which anchors the person drags), so a frame is
+// X_0 + G·T, no triangular sweep; over the basis's byte cap they solve by the sweep.
+template <class Data>
+void build_frames(BasisFrames& frames, const Data& data, size_t anchors,
+                  std::function<MatrixXd(const MatrixXd&)> solve) {
+    frames.solve = std::move(solve);
+    const std::vector<BasisBlock> blocks = moving_anchor_blocks(std::vector<bool>(anchors, true));
+    frames.have_basis = !blocks.empty() && handle_basis_precompute(data, blocks, frames.basis);
+}
+
 struct LeastSquaresSolver : PreparedSolver {
     LeastSquaresEditingData data;
+    BasisFrames frames;
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
-        return least_squares_editing_solve(data, T);
+        return frames.frame(T);
     }
+    std::int64_t bytes() const override { return data.solver.memory_bytes() + frames.bytes(); }
 };
 
 std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
@@ -31,13 +45,19 @@ std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const St
     o.weights.weights = k.weights;
     o.anchor_weight = k.anchor_weight;
     least_squares_editing_precompute(mesh, k.anchors, o, s->data);
+    build_frames(s->frames, s->data, k.anchors.size(),
+                 [d = &s->data](const MatrixXd& T) { return least_squares_editing_solve(*d, T); });
     return s;
 }
 
 struct HardSolver : PreparedSolver {
     HardEditingData data;
+    BasisFrames frames;
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
-        return hard_editing_solve(data, T);
+        return frames.frame(T);
+    }
+    std::int64_t bytes() const override {
+        return data.system.solver.memory_bytes() + frames.bytes();
     }
 };
 
@@ -46,14 +66,20 @@ std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKe
     EditingOptions o;
     o.weights.weights = k.weights;
     hard_editing_precompute(mesh, k.anchors, o, s->data);
+    build_frames(s->frames, s->data, k.anchors.size(),
+                 [d = &s->data](const MatrixXd& T) { return hard_editing_solve(*d, T); });
     return s;
 }
 
 // Every anchor is a handle of the region (prepare_editing refused anchors outside it).
 struct RoiSolver : PreparedSolver {
     RoiEditingData data;
+    BasisFrames frames;
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
-        return roi_editing_solve(data, T);
+        return frames.frame(T);
+    }
+    std::int64_t bytes() const override {
+        return data.system.solver.memory_bytes() + frames.bytes();
     }
 };
 
@@ -65,13 +91,19 @@ std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey
         k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
     o.handle_weight = k.anchor_weight;
     roi_editing_precompute(mesh, k.roi, k.anchors, o, s->data);
+    build_frames(s->frames, s->data, k.anchors.size(),
+                 [d = &s->data](const MatrixXd& T) { return roi_editing_solve(*d, T); });
     return s;
 }
 
 struct BilaplacianSolver : PreparedSolver {
     BilaplacianData data;
+    BasisFrames frames;
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
-        return bilaplacian_solve(data, T);
+        return frames.frame(T);
+    }
+    std::int64_t bytes() const override {
+        return data.system.solver.memory_bytes() + frames.bytes();
     }
 };
 
@@ -80,6 +112,8 @@ std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const Stru
     BilaplacianOptions o;
     o.weights.weights = k.weights;
     bilaplacian_precompute(mesh, k.anchors, k.roi, o, s->data);
+    build_frames(s->frames, s->data, k.anchors.size(),
+                 [d = &s->data](const MatrixXd& T) { return bilaplacian_solve(*d, T); });
     return s;
 }
 
@@ -116,6 +150,7 @@ struct ArapSolver : PreparedSolver {
         return r.positions;
     }
     std::vector<double> last_energies() const override { return energies; }
+    std::int64_t bytes() const override { return data.system.solver.memory_bytes(); }
 };
 
 std::unique_ptr<PreparedSolver> prepare_arap(const Mesh& mesh, const StructureKey& k) {

@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
@@ -75,6 +76,9 @@ public:
     virtual std::vector<double> last_energies() const { return {}; }
     //! A relative residual of the last solve (NaN when the method has none).
     virtual double last_residual() const { return std::numeric_limits<double>::quiet_NaN(); }
+    //! Memory this prepared structure holds (factors, basis functions), in bytes: what the
+    //! SolveService's cache is bounded by.
+    virtual std::int64_t bytes() const { return 0; }
 };
 
 //! One option a method reads.

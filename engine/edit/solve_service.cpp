@@ -17,10 +17,12 @@ double ms_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 SolveService::SolveService(std::unique_ptr<SolverFactory> factory,
-                           std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size)
+                           std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size,
+                           std::int64_t cache_bytes)
     : factory_(std::move(factory)),
       normals_(std::move(normals)),
       cache_size_(std::max<size_t>(cache_size, 1)),
+      cache_bytes_(cache_bytes),
       spare_(std::make_shared<SolveResult>()),
       worker_([this] { run(); }) {}
 
@@ -115,6 +117,20 @@ int SolveService::prepare_count() const {
     return prepare_count_;
 }
 
+void SolveService::evict(std::int64_t room) {
+    auto total = [&] {
+        std::int64_t sum = room;
+        for (const CacheEntry& e : cache_)
+            sum += e.solver->bytes();
+        return sum;
+    };
+    // The front (most recent) entry stays even when it alone exceeds the bound: it is the one
+    // being dragged. When making room for a new one, every older entry may go.
+    const size_t keep = room > 0 ? 0 : 1;
+    while (cache_.size() > keep && (cache_.size() > cache_size_ || total() > cache_bytes_))
+        cache_.pop_back();
+}
+
 void SolveService::run() {
     for (;;) {
         SolveRequest request;
@@ -198,6 +214,11 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
             preparing_commit_ = request.commit;
             ++prepare_count_;
         }
+        // Room for one more structure like the largest cached one, before it is built.
+        std::int64_t largest = 0;
+        for (const CacheEntry& e : cache_)
+            largest = std::max(largest, e.solver->bytes());
+        evict(largest);
         const auto start = std::chrono::steady_clock::now();
         auto solver = factory_->prepare(request.structure_key, newer_structure_);
         result.prepare_ms = ms_since(start);
@@ -214,9 +235,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
             throw SolverException("SolveService: preparation cancelled");
         }
         cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
-        if (cache_.size() > cache_size_) {
-            cache_.pop_back();
-        }
+        evict(0);
         it = cache_.begin();
         {
             std::lock_guard lock(mutex_);

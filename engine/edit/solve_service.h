@@ -89,10 +89,17 @@ struct SolveStatus {
 
 class SolveService {
 public:
+    //! Default bound of the prepared structures' bytes (PreparedSolver::bytes).
+    static constexpr std::int64_t default_cache_bytes = std::int64_t(1) << 30;
+
     //! `normals` computes vertex normals of the solved positions (on the worker thread).
-    //! `cache_size` structures stay prepared (least recently used goes first).
+    //! At most `cache_size` structures stay prepared, and together at most `cache_bytes`
+    //! (least recently used goes first; the newest always stays). Before a preparation, older
+    //! entries go until the cache plus one more of its largest entry fits, so the peak while
+    //! preparing stays near the bound too.
     SolveService(std::unique_ptr<SolverFactory> factory,
-                 std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size = 4);
+                 std::function<MatrixXd(const MatrixXd&)> normals, size_t cache_size = 4,
+                 std::int64_t cache_bytes = default_cache_bytes);
     //! Stops the worker; a preparation in flight finishes (it cannot be interrupted inside
     //! CHOLMOD) and is discarded.
     ~SolveService();
@@ -131,6 +138,7 @@ private:
     bool process(SolveRequest& request, SolveResult& result);
     void publish(const SolveRequest& request, std::shared_ptr<SolveResult> result);
     void cancel_stale_preparation(const StructureKey& structure_key);  // mutex_ held
+    void evict(std::int64_t room);                                     // worker thread
 
     struct CacheEntry {
         StructureKey key;
@@ -140,6 +148,7 @@ private:
     std::unique_ptr<SolverFactory> factory_;
     std::function<MatrixXd(const MatrixXd&)> normals_;
     size_t cache_size_;
+    std::int64_t cache_bytes_;
     std::vector<CacheEntry> cache_;                   // worker thread only; front = most recent
     std::shared_ptr<const SolveResult> last_commit_;  // worker thread only
     std::shared_ptr<SolveResult> spare_;  // worker thread only: used when allocating fails

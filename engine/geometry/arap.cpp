@@ -237,9 +237,12 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
             for (const int k : data.system.unknown)
                 data.positions.col(k) = X.row(k).transpose();
         }
+        const auto solved = Clock::now();
         result.energy.push_back(for_two_halves(nrot, parallel, local));
-        result.iteration_seconds.push_back(
-            std::chrono::duration<double>(Clock::now() - start).count());
+        const auto end = Clock::now();
+        result.iteration_seconds.push_back(std::chrono::duration<double>(end - start).count());
+        result.global_seconds.push_back(std::chrono::duration<double>(solved - start).count());
+        result.local_seconds.push_back(std::chrono::duration<double>(end - solved).count());
         // Converged: the energy no longer falls by a relative `tolerance` (also when it is 0).
         const double energy = result.energy.back();
         if (tolerance > 0 && previous - energy <= tolerance * previous)

@@ -93,6 +93,8 @@ struct ArapResult {
     //! so this is the ARAP energy of the positions returned so far. Non-increasing for w ≥ 0.
     std::vector<double> energy;
     std::vector<double> iteration_seconds;  //!< wall time of each iteration run
+    std::vector<double> global_seconds;     //!< each iteration run: right-hand side and solve
+    std::vector<double> local_seconds;      //!< each iteration run: rotations (and the energy)
 };
 
 //! Builds and factors the ARAP problem of one constraint structure (see deformation_patch.h):
