@@ -35,6 +35,8 @@ struct UiActions {
     bool restore_recovery = false;  //!< accept the offered recovery file
     bool discard_recovery = false;  //!< decline it (the file is removed)
     bool quit = false;
+    //! With quit: the unsaved edits are thrown away (no recovery file is left for them).
+    bool discard_edits = false;
 
     //! Shorthand for commands.push_back.
     void emit(Command command) { commands.push_back(std::move(command)); }

@@ -81,7 +81,7 @@ std::vector<std::string> purpose_extensions(FileBrowserState::Purpose purpose) {
         case P::OpenMesh:
             return {".off", ".obj", ".ply", ".stl"};
         case P::SaveMesh:
-            return {".off", ".obj", ".ply"};
+            return {".off", ".obj", ".ply", ".stl"};
         case P::OpenSession:
         case P::SaveSession:
             return {".json"};

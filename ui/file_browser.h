@@ -50,10 +50,13 @@ struct FileBrowserState {
 
     //! Quit was asked with unsaved edits: file_dialogs asks before out.quit is set.
     bool quit_requested = false;
+    //! The quit question's Save opened the "Save session as" browser: quit once it saved
+    //! (cleared when the browser is cancelled).
+    bool quit_after_save = false;
 };
 
 //! Extensions accepted for a purpose, the first being the default for new files: meshes
-//! {.off .obj .ply .stl} to open and {.off .obj .ply} to save (write_mesh has no STL),
+//! {.off .obj .ply .stl} to open and to save,
 //! sessions {.json}, screenshots {.png}.
 std::vector<std::string> purpose_extensions(FileBrowserState::Purpose purpose);
 //! Whether the purpose writes a file (a name field, overwrite confirmation).

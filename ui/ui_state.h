@@ -23,6 +23,12 @@ struct UiState {
     //! a replay sees what the window showed.
     Camera camera;
     bool camera_initialized = false;
+    //! The camera the document opened with (R returns to it, not to the last fit).
+    Camera opening_camera;
+    //! The 2D uv view's own camera (orthographic, zoomed and panned with the mouse), set from
+    //! the document's uv framing when the view is entered.
+    Camera uv_camera;
+    bool uv_camera_initialized = false;
     //! The selected anchor's vertex, or the last picked vertex (`p` parameterizes from it).
     int selected_vertex = -1;
 
@@ -32,6 +38,9 @@ struct UiState {
     std::vector<std::string> recent_files;  //!< most recent first (the app persists them)
     //! The Info panel's full statistics (linear in the mesh), computed once per mesh.
     std::shared_ptr<MeshStatisticsCache> info_stats;
+
+    //! Esc closed a menu this frame: the key bindings do not also act on it.
+    bool escape_closed_menu = false;
 
     bool show_help = false;
     bool show_panels = true;

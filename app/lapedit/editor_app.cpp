@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 
 #include <imgui.h>
 #include <imgui_impl_opengl3.h>
@@ -12,6 +13,7 @@
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/io.h"
+#include "engine/geometry/normals.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/image.h"
 #include "ui/editor_ui.h"
@@ -84,10 +86,11 @@ EditorApp::EditorApp(AppOptions options)
 
 EditorApp::~EditorApp() {
     // A clean exit without unsaved edits needs no recovery file; with unsaved edits it stays
-    // (written once more now), so the next start offers them back and nothing is lost.
+    // (written once more now), so the next start offers them back and nothing is lost --
+    // unless the person chose Discard when quitting: then the edits go for good.
     if (!recovery_)
         return;
-    if (unsaved()) {
+    if (unsaved() && !discard_on_exit_) {
         recovery_->note_change(revision());
         recovery_->save(record_session(*editor_, mesh_reference("")), RecoveryStore::Clock::now());
     } else {
@@ -184,6 +187,7 @@ void EditorApp::install(std::unique_ptr<Opened> opened, const std::string& mesh_
     picker_fresh_ = true;
     bbox_diagonal_ = bounding_box_diagonal(editor_->rest().positions());
     ui_.camera_initialized = false;
+    ui_.uv_camera_initialized = false;
     ui_.selected_vertex = -1;
     ui_.tools.drag = {};
     ++generation_;
@@ -279,6 +283,27 @@ bool EditorApp::save_session(const std::string& path) {
     }
 }
 
+bool EditorApp::save_mesh(const std::string& path) {
+    try {
+        Mesh m = editor_->rest();
+        m.set_positions(editor_->display_positions());
+        // What the view shows, as far as the format holds it: OBJ and PLY get the shading
+        // normals, PLY the shown field's colours (STL and OFF only the surface).
+        const auto shown_normals = editor_->display_normals_shared();
+        const MatrixXd normals = shown_normals ? *shown_normals : vertex_normals(m);
+        const MatrixXd colors = shown_field_colors(editor_->document());
+        MeshAttributes attributes{.normals = &normals};
+        if (colors.rows() == m.num_vertices())
+            attributes.colors = &colors;
+        write_mesh(m, path, attributes);
+        ui_.status = "wrote " + path;
+        return true;
+    } catch (const std::exception& e) {
+        ui_.status = std::string("could not save mesh: ") + e.what();
+        return false;
+    }
+}
+
 bool EditorApp::screenshot(const std::string& path) {
     try {
         const std::string name = fs::path(path).filename().string();
@@ -329,24 +354,81 @@ void EditorApp::apply(ui::UiActions& a) {
         open_session(*a.open_session);
     // "Save and quit" stays open when the save fails: the person sees why.
     const bool saved = !a.save_session || save_session(*a.save_session);
-    if (a.save_mesh) {
-        try {
-            Mesh m = editor_->rest();
-            m.set_positions(editor_->display_positions());
-            write_mesh(m, *a.save_mesh);
-            ui_.status = "wrote " + *a.save_mesh;
-        } catch (const std::exception& e) {
-            ui_.status = std::string("could not save mesh: ") + e.what();
-        }
-    }
+    if (a.save_mesh)
+        save_mesh(*a.save_mesh);
     if (a.screenshot)
         screenshot(*a.screenshot);
     if (a.restore_recovery)
         restore_recovery(true);
     if (a.discard_recovery)
         restore_recovery(false);
-    if (a.quit && saved)
+    if (a.quit && saved) {
         quit_ = true;
+        discard_on_exit_ = a.discard_edits;
+    }
+}
+
+void EditorApp::request_quit() {
+    ui::UiActions actions;
+    ui::request_quit(quit_view(), ui_, actions);
+    apply(actions);
+    redraw_frames_ = kSettleFrames;
+}
+
+void EditorApp::answer_quit(ui::QuitAnswer answer) {
+    ui::UiActions actions;
+    ui::answer_quit(answer, quit_view(), ui_, actions);
+    apply(actions);
+    redraw_frames_ = kSettleFrames;
+}
+
+ui::EditorView EditorApp::quit_view() const {
+    ui::EditorView view{.editor = *editor_};
+    view.mesh_path = mesh_path_;
+    view.session_path = session_path_;
+    view.unsaved = unsaved();
+    return view;
+}
+
+bool EditorApp::frame_needed() const {
+    if (redraw_frames_ > 0 || !dropped_.empty() || quit_)
+        return true;
+    // A drag held still needs no frame: its motion is input, its previews are poll() results.
+    // Changed outside a frame (a command executed by a test or a drop, a status line).
+    if (revision() != shown_revision_ || ui_.status != shown_status_)
+        return true;
+    if (working()) {
+        const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                           last_frame_end_)
+                                 .count();
+        return since >= kBusyFrameInterval;
+    }
+    return false;
+}
+
+double EditorApp::idle_timeout() const {
+    if (frame_needed())
+        return 0.0;
+    if (working())
+        return kBusyFrameInterval;
+    if (recovery_ && unsaved() && recovery_->dirty() && !mesh_path_.empty())
+        return 1.0;  // edits not yet in the recovery file: autosave within a second of due
+    return std::numeric_limits<double>::infinity();
+}
+
+void EditorApp::idle() {
+    if (editor_->poll())
+        redraw_frames_ = kSettleFrames;
+    if (const std::string error = editor_->take_error(); !error.empty()) {
+        ui_.status = error;
+        redraw_frames_ = kSettleFrames;
+    }
+    autosave();
+}
+
+bool EditorApp::working() const {
+    return editor_->busy() || editor_->previewing() ||
+           editor_->solve_status().phase != SolveStatus::Phase::Idle;
 }
 
 std::optional<PickHit> EditorApp::pick(double x, double y) {
@@ -375,9 +457,12 @@ void EditorApp::frame(const FrameSize& size) {
         if (ui::open_dropped_files(std::exchange(dropped_, {}), drop, ui_.status))
             apply(drop);
     }
-    editor_->poll();
+    if (editor_->poll())
+        redraw_frames_ = kSettleFrames;
     if (const std::string error = editor_->take_error(); !error.empty())
         ui_.status = error;
+    const uint64_t revision_before = revision();
+    const std::string status_before = ui_.status;
 
     ImGui::NewFrame();
     const float scale =
@@ -390,8 +475,17 @@ void EditorApp::frame(const FrameSize& size) {
     ui_.camera.set_viewport(vw, vh);
     if (!ui_.camera_initialized) {
         ui_.camera = document_camera(editor_->document(), editor_->rest().positions(), vw, vh);
+        ui_.opening_camera = ui_.camera;
         ui_.camera_initialized = true;
     }
+    // The uv view's camera: framed on the chart when the view is entered, then the person's.
+    if (!editor_->document().view.uv_view) {
+        ui_.uv_camera_initialized = false;
+    } else if (!ui_.uv_camera_initialized) {
+        ui_.uv_camera = scene_->camera(vw, vh);
+        ui_.uv_camera_initialized = true;
+    }
+    ui_.uv_camera.set_viewport(vw, vh);
 
     ui::EditorView view{.editor = *editor_};
     view.mesh_path = mesh_path_;
@@ -412,6 +506,10 @@ void EditorApp::frame(const FrameSize& size) {
     ui::UiActions actions;
     ui::draw_editor_ui(view, ui_, actions);
     ImGui::Render();
+    const bool acted = !actions.commands.empty() || actions.preview || actions.undo ||
+                       actions.redo || actions.open_mesh || actions.open_session ||
+                       actions.save_session || actions.save_mesh || actions.screenshot ||
+                       actions.restore_recovery || actions.discard_recovery || actions.quit;
     apply(actions);
 
     scene_->sync();
@@ -424,6 +522,17 @@ void EditorApp::frame(const FrameSize& size) {
     bind_window_framebuffer(size.framebuffer, size.framebuffer_width, size.framebuffer_height);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     autosave();
+    // What this frame showed; anything else that changes asks for the next frame. ImGui's own
+    // state (a popup opening, a menu, a camera moved by a key) changes only with input or with
+    // the frame's actions, after which a few more frames are drawn.
+    if (acted || revision() != revision_before || ui_.status != status_before)
+        redraw_frames_ = kSettleFrames;
+    else if (redraw_frames_ > 0)
+        --redraw_frames_;
+    shown_revision_ = revision();
+    shown_status_ = ui_.status;
+    ++frames_drawn_;
+    last_frame_end_ = std::chrono::steady_clock::now();
     last_frame_ms_ = ms_since(start);
 }
 
@@ -448,7 +557,7 @@ void EditorApp::draw_scene(int x, int y, int width, int height, unsigned int fra
         overlay.dragged_vertex = ui_.tools.drag.vertex;
         overlay.dragged_target = ui_.tools.drag.target;
     }
-    Camera camera = editor_->document().view.uv_view ? scene_->camera(w, h) : ui_.camera;
+    Camera camera = editor_->document().view.uv_view ? ui_.uv_camera : ui_.camera;
     camera.set_viewport(w, h);
     renderer_->draw(scene_->view_state(overlay), camera, *target);
     target->blit_to_framebuffer(framebuffer, x, y, width, height);

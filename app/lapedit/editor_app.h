@@ -20,6 +20,7 @@
 #include "engine/render/render_target.h"
 #include "engine/render/renderer.h"
 #include "ui/actions.h"
+#include "ui/panels/file_menu.h"
 #include "ui/ui_state.h"
 
 namespace lapedit {
@@ -80,14 +81,43 @@ public:
     bool open_session(const std::string& path, bool force = false);
     //! Records the camera and writes the session atomically.
     bool save_session(const std::string& path);
+    //! File > Save mesh as: the displayed positions, by extension (OFF, OBJ with normals, PLY
+    //! with normals and the shown field's colours, binary STL). Returns whether it wrote.
+    bool save_mesh(const std::string& path);
     //! Writes a PNG of the scene at the viewport's size and marks it in the session.
     bool screenshot(const std::string& path);
 
     //! A mesh dropped on the window (opened at the next frame).
-    void request_open(const std::string& path) { dropped_.push_back(path); }
+    void request_open(const std::string& path) {
+        dropped_.push_back(path);
+        redraw_frames_ = kSettleFrames;
+    }
+    //! The window's close button: the same question as File > Quit and Ctrl+Q
+    //! (ui::request_quit): quit at once without unsaved edits, else ask Save / Discard / Cancel.
+    void request_quit();
+    //! The answer to the quit question, as its buttons give it (tests call it directly).
+    void answer_quit(ui::QuitAnswer answer);
     bool quit_requested() const { return quit_; }
     //! Something is moving (a drag, background work): keep drawing frames.
     bool animating() const;
+
+    // ---- when to draw (the window draws only when something changed) ----------------------
+    //! Input reached ImGui for the coming frame: draw it and a few more while ImGui settles.
+    void note_input() { redraw_frames_ = kSettleFrames; }
+    //! Whether a frame must be drawn now: a change since the last frame (input, a command, a
+    //! new result, a status line, a dropped file) and the few frames after it in which ImGui
+    //! settles (popups open, windows size themselves), or a progress line
+    //! to refresh while background work runs (at most every kBusyFrameInterval).
+    bool frame_needed() const;
+    //! How long the window may sleep waiting for input before the next idle() call: 0 when a
+    //! frame is needed, the busy interval while background work runs, the autosave interval
+    //! while edits wait for their recovery file, infinity otherwise.
+    double idle_timeout() const;
+    //! What runs between frames and draws nothing: takes finished background results (a frame
+    //! is then needed) and autosaves.
+    void idle();
+    //! Frames drawn so far (the idle test counts them).
+    uint64_t frames_drawn() const { return frames_drawn_; }
 
     const Editor& editor() const { return *editor_; }
     Editor& editor() { return *editor_; }
@@ -110,6 +140,16 @@ public:
 
 private:
     struct Opened;
+    //! Frames drawn after any change: ImGui needs a couple to open a popup and size a window.
+    static constexpr int kSettleFrames = 3;
+    //! While background work runs and nothing else changes, the status line's clock is
+    //! redrawn this often (seconds).
+    static constexpr double kBusyFrameInterval = 0.1;
+
+    //! The view the quit question needs (outside a frame: the close button).
+    ui::EditorView quit_view() const;
+    //! Background work whose result or progress line is still to be shown.
+    bool working() const;
     void install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
                  const std::string& session_path);
     void apply(ui::UiActions& actions);
@@ -146,7 +186,15 @@ private:
     std::unique_ptr<RecoveryStore> recovery_;
     std::vector<RecoveryCandidate> recovery_offers_;
     bool quit_ = false;
+    //! The person chose Discard: the exit removes the recovery file instead of writing it.
+    bool discard_on_exit_ = false;
     double last_frame_ms_ = 0;
+    // When to draw (frame_needed): what the last frame showed, and the frames still owed.
+    int redraw_frames_ = kSettleFrames;
+    uint64_t shown_revision_ = ~0ull;
+    std::string shown_status_;
+    std::chrono::steady_clock::time_point last_frame_end_;
+    uint64_t frames_drawn_ = 0;
 };
 
 }  // namespace lapedit

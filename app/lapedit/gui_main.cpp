@@ -1,35 +1,39 @@
 #include "app/lapedit/gui_main.h"
 
-#include <algorithm>
-#include <array>
+#include <chrono>
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
-#include <vector>
+#include <string>
+#include <thread>
 
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_opengl3.h>
 #define GLFW_INCLUDE_NONE
-#include <filesystem>
-
 #include <GLFW/glfw3.h>
 
 #include "engine/render/context.h"
 #include "engine/render/image.h"
 #include "engine/render/render_target.h"
+#include "ui/input_queue.h"
 
 namespace lapedit {
 namespace {
 
-//! ImGui's context and backends, shut down in reverse order even when a frame throws.
+//! ImGui's context and backends, shut down in reverse order even when a frame throws. The GLFW
+//! backend installs no callbacks: ours queue the events (ui/input_queue.h).
 struct ImGuiSession {
     explicit ImGuiSession(GLFWwindow* window) {
         IMGUI_CHECKVERSION();
         ImGui::CreateContext();
         ImGuiIO& io = ImGui::GetIO();
         io.IniFilename = nullptr;  // layout is code: no imgui.ini next to the user's files
+        // A blinking text cursor would need a frame twice a second in an idle editor.
+        io.ConfigInputTextCursorBlink = false;
         ImGui::StyleColorsDark();
-        ImGui_ImplGlfw_InitForOpenGL(window, true);
+        ImGui_ImplGlfw_InitForOpenGL(window, false);
         ImGui_ImplOpenGL3_Init(GlfwWindow::glsl_version());
     }
     ~ImGuiSession() {
@@ -51,40 +55,86 @@ std::string next_window_shot_name() {
 //! What the window's callbacks reach through glfwGetWindowUserPointer.
 struct WindowHooks {
     EditorApp* app = nullptr;
-    //! ImGui 1.86 reads key state once per frame, so a key pressed and released within one
-    //! event poll (a quick tap on a slow llvmpipe frame, or xdotool) would never be seen: such
-    //! a release is held back until the frame has run.
-    GLFWkeyfun imgui_key_callback = nullptr;
-    std::vector<int> pressed_this_poll;
-    std::vector<std::array<int, 4>> held_releases;  // key, scancode, action, mods
+    ui::InputQueue input;
 };
 
+WindowHooks* hooks_of(GLFWwindow* window) {
+    return static_cast<WindowHooks*>(glfwGetWindowUserPointer(window));
+}
+
+void push(GLFWwindow* window, const ui::InputEvent& e) {
+    if (WindowHooks* hooks = hooks_of(window))
+        hooks->input.push(e);
+}
+
+using Type = ui::InputEvent::Type;
+
+void on_cursor_pos(GLFWwindow* window, double x, double y) {
+    push(window, {.type = Type::CursorPos, .x = x, .y = y});
+}
+void on_cursor_enter(GLFWwindow* window, int entered) {
+    ImGui_ImplGlfw_CursorEnterCallback(window, entered);
+    if (!entered) {
+        push(window, {.type = Type::CursorLeave});
+    } else {
+        double x = 0, y = 0;
+        glfwGetCursorPos(window, &x, &y);
+        push(window, {.type = Type::CursorPos, .x = x, .y = y});
+    }
+}
+void on_mouse_button(GLFWwindow* window, int button, int action, int) {
+    push(window, {.type = Type::MouseButton, .code = button, .down = action == GLFW_PRESS});
+}
+void on_scroll(GLFWwindow* window, double dx, double dy) {
+    push(window, {.type = Type::Scroll, .x = dx, .y = dy});
+}
+void on_key(GLFWwindow* window, int key, int, int action, int) {
+    if (action == GLFW_REPEAT) {
+        // ImGui repeats held keys itself; the event only has to wake the loop for a frame.
+        glfwPostEmptyEvent();
+        if (WindowHooks* hooks = hooks_of(window); hooks && hooks->app)
+            hooks->app->note_input();
+        return;
+    }
+    push(window, {.type = Type::Key, .code = key, .down = action == GLFW_PRESS});
+}
+void on_char(GLFWwindow* window, unsigned int c) {
+    push(window, {.type = Type::Char, .code = static_cast<int>(c)});
+}
+void on_focus(GLFWwindow* window, int focused) {
+    ImGui_ImplGlfw_WindowFocusCallback(window, focused);
+    if (!focused)
+        push(window, {.type = Type::FocusLost});
+}
 void on_drop(GLFWwindow* window, int count, const char** paths) {
-    auto* hooks = static_cast<WindowHooks*>(glfwGetWindowUserPointer(window));
+    WindowHooks* hooks = hooks_of(window);
     for (int i = 0; hooks && hooks->app && i < count; ++i)
         hooks->app->request_open(paths[i]);  // the first one that can be opened is
 }
-
-void on_key(GLFWwindow* window, int key, int scancode, int action, int mods) {
-    auto* hooks = static_cast<WindowHooks*>(glfwGetWindowUserPointer(window));
-    if (!hooks || !hooks->imgui_key_callback)
-        return;
-    auto& pressed = hooks->pressed_this_poll;
-    if (action == GLFW_PRESS) {
-        pressed.push_back(key);
-    } else if (action == GLFW_RELEASE &&
-               std::find(pressed.begin(), pressed.end(), key) != pressed.end()) {
-        hooks->held_releases.push_back({key, scancode, action, mods});
-        return;
-    }
-    hooks->imgui_key_callback(window, key, scancode, action, mods);
+//! The window manager's close button asks as File > Quit and Ctrl+Q do.
+void on_close(GLFWwindow* window) {
+    glfwSetWindowShouldClose(window, GLFW_FALSE);
+    if (WindowHooks* hooks = hooks_of(window); hooks && hooks->app)
+        hooks->app->request_quit();
 }
 
-void release_held_keys(GLFWwindow* window, WindowHooks& hooks) {
-    for (const auto& [key, scancode, action, mods] : hooks.held_releases)
-        hooks.imgui_key_callback(window, key, scancode, action, mods);
-    hooks.held_releases.clear();
-    hooks.pressed_this_poll.clear();
+void install_callbacks(GLFWwindow* window) {
+    glfwSetCursorPosCallback(window, on_cursor_pos);
+    glfwSetCursorEnterCallback(window, on_cursor_enter);
+    glfwSetMouseButtonCallback(window, on_mouse_button);
+    glfwSetScrollCallback(window, on_scroll);
+    glfwSetKeyCallback(window, on_key);
+    glfwSetCharCallback(window, on_char);
+    glfwSetWindowFocusCallback(window, on_focus);
+    glfwSetDropCallback(window, on_drop);
+    glfwSetWindowCloseCallback(window, on_close);
+}
+
+//! LAPEDIT_TEST_FRAME_DELAY_MS: a pause added to every drawn frame, so the GUI tests can make
+//! frames as slow as a 104K mesh on llvmpipe makes them (input must survive them).
+std::chrono::milliseconds test_frame_delay() {
+    const char* value = std::getenv("LAPEDIT_TEST_FRAME_DELAY_MS");
+    return std::chrono::milliseconds(value ? std::max(0, std::atoi(value)) : 0);
 }
 
 }  // namespace
@@ -104,22 +154,37 @@ int run_editor_window(AppOptions options) {
         ImGuiSession imgui(window.handle());
         const std::string window_shot = options.window_shot;
         const std::string dump_dir = options.dump_on_exit;
+        const auto frame_delay = test_frame_delay();
         int idle_frames = 0;
         EditorApp app(std::move(options));
         WindowHooks hooks;
         hooks.app = &app;
         glfwSetWindowUserPointer(window.handle(), &hooks);
-        glfwSetDropCallback(window.handle(), on_drop);
-        // ImGui installed its callbacks; ours goes in front of its key callback.
-        hooks.imgui_key_callback = glfwSetKeyCallback(window.handle(), on_key);
+        install_callbacks(window.handle());
+        {
+            double x = 0, y = 0;
+            glfwGetCursorPos(window.handle(), &x, &y);
+            hooks.input.push({.type = Type::CursorPos, .x = x, .y = y});
+        }
         std::string title;
-        while (!window.should_close() && !app.quit_requested()) {
-            // Idle: sleep until an event (or a short timeout for background results).
-            if (app.animating()) {
+        while (!app.quit_requested()) {
+            // Draw only when something changed: queued input, a drag, a new result, a job's
+            // progress, ImGui settling after a change. Otherwise sleep until an event, waking
+            // for background work and autosave (EditorApp::idle_timeout).
+            const bool forced = !window_shot.empty();
+            if (!hooks.input.empty() || forced || app.frame_needed()) {
                 glfwPollEvents();
             } else {
-                glfwWaitEventsTimeout(0.1);
+                const double timeout = app.idle_timeout();
+                if (std::isfinite(timeout))
+                    glfwWaitEventsTimeout(timeout);
+                else
+                    glfwWaitEvents();
             }
+            app.idle();
+            if (hooks.input.empty() && !forced && !app.frame_needed())
+                continue;
+
             const std::string want = "lapedit - " +
                                      (app.mesh_path().empty() ? "untitled" : app.mesh_path()) +
                                      (app.unsaved() ? " *" : "");
@@ -128,9 +193,17 @@ int run_editor_window(AppOptions options) {
                 glfwSetWindowTitle(window.handle(), title.c_str());
             }
             ImGui_ImplOpenGL3_NewFrame();
-            ImGui_ImplGlfw_NewFrame();
+            ImGui_ImplGlfw_NewFrame();  // display size, time step, cursor shape
+            if (!hooks.input.empty()) {
+                ui::apply_input_frame(hooks.input.next_frame());
+                app.note_input();
+            } else {
+                ui::apply_input_frame(hooks.input.state());
+            }
             const Size2i win = window.window_size(), fb = window.framebuffer_size();
             app.frame({win.width, win.height, fb.width, fb.height});
+            if (frame_delay.count() > 0)
+                std::this_thread::sleep_for(frame_delay);
             // F12: the whole window (with panels) as a PNG; --window-shot: once idle, then quit.
             const bool f12 = ImGui::IsKeyPressed(GLFW_KEY_F12, false);
             idle_frames = app.animating() ? 0 : idle_frames + 1;
@@ -145,11 +218,7 @@ int run_editor_window(AppOptions options) {
                 if (!f12)
                     break;
             }
-            // Ctrl+Q quits (the window manager's close button does too).
-            const bool quit_key = ImGui::GetIO().KeyCtrl && !ImGui::GetIO().WantTextInput &&
-                                  ImGui::IsKeyPressed(GLFW_KEY_Q, false);
-            const bool exiting = quit_key || window.should_close() || app.quit_requested();
-            if (!dump_dir.empty() && exiting) {
+            if (!dump_dir.empty() && app.quit_requested()) {
                 // The frame just drawn is the last one the person saw.
                 std::string error = app.dump(dump_dir);
                 try {
@@ -162,9 +231,6 @@ int run_editor_window(AppOptions options) {
                     std::cerr << "lapedit: --dump-on-exit: " << error << "\n";
             }
             window.present();
-            release_held_keys(window.handle(), hooks);
-            if (quit_key)
-                break;
         }
         glfwSetWindowUserPointer(window.handle(), nullptr);
         return 0;

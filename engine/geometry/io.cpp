@@ -71,22 +71,24 @@ Mesh read_mesh(const std::string& path) {
 }
 
 void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv) {
+    write_mesh(mesh, path, MeshAttributes{.uv = uv});
+}
+
+void write_mesh(const Mesh& mesh, const std::string& path, const MeshAttributes& attributes) {
     const std::string ext = lowercase_extension(path);
     switch (format_of(ext)) {
         case Format::Off:
             return write_file_atomically(path, io_detail::off_text(mesh));
         case Format::Obj:
-            return write_file_atomically(path, io_detail::obj_text(mesh, uv));
+            return write_file_atomically(path, io_detail::obj_text(mesh, attributes));
         case Format::Ply:
-            return write_file_atomically(path, io_detail::ply_text(mesh));
+            return write_file_atomically(path, io_detail::ply_text(mesh, attributes));
         case Format::Stl:
-            throw IOException(std::string(__func__) + ": STL is read-only here, cannot write " +
-                              io_detail::quote(path, path.size()) +
-                              " (expected .off, .obj or .ply)");
+            return write_file_atomically(path, io_detail::stl_binary(mesh));
         case Format::Unknown:
             break;
     }
-    throw IOException(unknown_extension(__func__, path, ext, ".off, .obj or .ply"));
+    throw IOException(unknown_extension(__func__, path, ext, ".off, .obj, .ply or .stl"));
 }
 
 }  // namespace lapedit

@@ -39,12 +39,26 @@ Mesh read_ply(std::istream& in, const std::string& name);
 //! corners weld together is degenerate and an error.
 Mesh read_stl(std::istream& in, const std::string& name);
 
-//! Writes OFF, OBJ or PLY (ascii) by extension. When `uv` (#V by 2) is given and the format is
-//! OBJ, it is written as `vt` lines and faces refer to it as `f v/vt`.
+//! Per-vertex data a writer stores beside positions and faces; each is optional (null: not
+//! written) and ignored by formats that cannot hold it.
+struct MeshAttributes {
+    const MatrixXd* uv = nullptr;       //!< #V by 2: OBJ `vt` lines
+    const MatrixXd* normals = nullptr;  //!< #V by 3: OBJ `vn` lines, PLY nx ny nz
+    //! #V by 3, channels in [0, 1] (clamped): PLY red green blue as uchar (what a field shows)
+    const MatrixXd* colors = nullptr;
+};
+
+//! Writes OFF, OBJ, PLY (ascii) or STL (binary, float32 corners, facet normals from the
+//! positions) by extension. When `uv` (#V by 2) is given and the format is OBJ, it is written
+//! as `vt` lines and faces refer to it as `f v/vt`.
 //! The file is written with write_file_atomically().
 //! \throw IOException if the extension is unknown or the file cannot be written;
 //! InvalidInputException if `uv` is given for OBJ but is not #V by 2 or not finite.
 void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv = nullptr);
+//! The same with every attribute the format can hold: OBJ uv and normals (`f v/vt/vn`), PLY
+//! normals and colours; OFF and STL store none.
+//! \throw InvalidInputException if an attribute given is not #V rows of finite values.
+void write_mesh(const Mesh& mesh, const std::string& path, const MeshAttributes& attributes);
 
 //! Writes every double in the shortest form that reads back as exactly the same value
 //! (std::to_chars; never more than max_digits10 digits), so a round trip is bit-exact.
@@ -52,6 +66,8 @@ void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv = 
 void write_off(const Mesh& mesh, std::ostream& out);
 void write_obj(const Mesh& mesh, std::ostream& out, const MatrixXd* uv = nullptr);
 void write_ply(const Mesh& mesh, std::ostream& out);
+//! Binary STL (float32: positions round to single precision).
+void write_stl(const Mesh& mesh, std::ostream& out);
 
 //! Writes `contents` to `path` through a temporary file `path.tmp-XXXXXX` in the same
 //! directory, flushed to disk and renamed over `path` (an existing file keeps its permissions).

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/geometry/io.h"
 #include "engine/geometry/mesh.h"
 
 namespace lapedit::io_detail {
@@ -115,7 +116,10 @@ Mesh parse_stl(std::string_view data, const std::string& name);
 
 //! The file contents the public writers produce.
 std::string off_text(const Mesh& mesh);
-std::string obj_text(const Mesh& mesh, const MatrixXd* uv);
-std::string ply_text(const Mesh& mesh);
+std::string obj_text(const Mesh& mesh, const MeshAttributes& attributes);
+std::string ply_text(const Mesh& mesh, const MeshAttributes& attributes);
+//! Binary STL: an 80-byte header, the face count and one facet (unit normal, three corners as
+//! little-endian float32) per face.
+std::string stl_binary(const Mesh& mesh);
 
 }  // namespace lapedit::io_detail

@@ -1,6 +1,9 @@
-// Mesh writers (OFF, OBJ, ascii PLY) and the atomic file write they go through.
+// Mesh writers (OFF, OBJ, ascii PLY, binary STL) and the atomic file write they go through.
 
+#include <algorithm>
+#include <bit>
 #include <cerrno>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -31,18 +34,45 @@ void append_vertices(std::string& out, const char* prefix, const MatrixXd& V) {
     }
 }
 
-void check_uv(const Mesh& mesh, const MatrixXd& uv) {
-    if (uv.rows() != mesh.num_vertices() || uv.cols() != 2) {
-        throw InvalidInputException("write_obj: uv must be #V by 2 (" +
-                                    std::to_string(mesh.num_vertices()) + " by 2), got " +
-                                    std::to_string(uv.rows()) + " by " + std::to_string(uv.cols()));
+// A per-vertex attribute must have one finite row of `cols` values per vertex.
+void check_attribute(const Mesh& mesh, const MatrixXd& a, int cols, const char* who,
+                     const char* what) {
+    if (a.rows() != mesh.num_vertices() || a.cols() != cols) {
+        throw InvalidInputException(std::string(who) + ": " + what + " must be #V by " +
+                                    std::to_string(cols) + " (" +
+                                    std::to_string(mesh.num_vertices()) + " by " +
+                                    std::to_string(cols) + "), got " + std::to_string(a.rows()) +
+                                    " by " + std::to_string(a.cols()));
     }
-    for (Eigen::Index i = 0; i < uv.rows(); ++i) {
-        if (!std::isfinite(uv(i, 0)) || !std::isfinite(uv(i, 1))) {
-            throw InvalidInputException("write_obj: uv of vertex " + std::to_string(i) +
-                                        " is not finite");
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+        if (!a.row(i).allFinite()) {
+            throw InvalidInputException(std::string(who) + ": " + what + " of vertex " +
+                                        std::to_string(i) + " is not finite");
         }
     }
+}
+
+void check_attributes(const Mesh& mesh, const MeshAttributes& a, const char* who) {
+    if (a.uv)
+        check_attribute(mesh, *a.uv, 2, who, "uv");
+    if (a.normals)
+        check_attribute(mesh, *a.normals, 3, who, "normals");
+    if (a.colors)
+        check_attribute(mesh, *a.colors, 3, who, "colors");
+}
+
+// A colour channel in [0, 1] as PLY's uchar (values outside are clamped).
+std::int64_t color_byte(double c) {
+    return std::lround(std::clamp(c, 0.0, 1.0) * 255.0);
+}
+
+void append_le32(std::string& out, std::uint32_t v) {
+    for (int b = 0; b < 4; ++b)
+        out += static_cast<char>((v >> (8 * b)) & 0xffu);
+}
+
+void append_float(std::string& out, double v) {
+    append_le32(out, std::bit_cast<std::uint32_t>(static_cast<float>(v)));
 }
 
 void write_text(std::ostream& out, const std::string& text, const char* who) {
@@ -77,21 +107,30 @@ std::string off_text(const Mesh& mesh) {
     return out;
 }
 
-std::string obj_text(const Mesh& mesh, const MatrixXd* uv) {
-    if (uv)
-        check_uv(mesh, *uv);
+std::string obj_text(const Mesh& mesh, const MeshAttributes& attributes) {
+    check_attributes(mesh, attributes, "write_obj");
+    const MatrixXd* uv = attributes.uv;
+    const MatrixXd* normals = attributes.normals;
     std::string out = "# lapedit\n";
     append_vertices(out, "v", mesh.positions());
     if (uv)
         append_vertices(out, "vt", *uv);
+    if (normals)
+        append_vertices(out, "vn", *normals);
     const MatrixXi& F = mesh.faces();
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
         out += 'f';
         for (int k = 0; k < 3; ++k) {
             out += ' ';
+            // Per-vertex attributes share the vertex's index: f v, v/vt, v//vn or v/vt/vn.
             const std::int64_t index = std::int64_t{F(f, k)} + 1;  // OBJ counts from 1
             append_number(out, index);
-            if (uv) {
+            if (uv || normals) {
+                out += '/';
+                if (uv)
+                    append_number(out, index);
+            }
+            if (normals) {
                 out += '/';
                 append_number(out, index);
             }
@@ -101,14 +140,65 @@ std::string obj_text(const Mesh& mesh, const MatrixXd* uv) {
     return out;
 }
 
-std::string ply_text(const Mesh& mesh) {
+std::string ply_text(const Mesh& mesh, const MeshAttributes& attributes) {
+    check_attributes(mesh, attributes, "write_ply");
+    const MatrixXd* normals = attributes.normals;
+    const MatrixXd* colors = attributes.colors;
     std::string out = "ply\nformat ascii 1.0\ncomment lapedit\nelement vertex ";
     append_number(out, std::int64_t{mesh.num_vertices()});
-    out += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
+    out += "\nproperty double x\nproperty double y\nproperty double z\n";
+    if (normals)
+        out += "property double nx\nproperty double ny\nproperty double nz\n";
+    if (colors)
+        out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    out += "element face ";
     append_number(out, std::int64_t{mesh.num_faces()});
     out += "\nproperty list uchar int vertex_indices\nend_header\n";
-    append_vertices(out, "", mesh.positions());
+    const MatrixXd& V = mesh.positions();
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+        for (int k = 0; k < 3; ++k) {
+            if (k > 0)
+                out += ' ';
+            append_number(out, V(i, k));
+        }
+        for (int k = 0; normals && k < 3; ++k) {
+            out += ' ';
+            append_number(out, (*normals)(i, k));
+        }
+        for (int k = 0; colors && k < 3; ++k) {
+            out += ' ';
+            append_number(out, color_byte((*colors)(i, k)));
+        }
+        out += '\n';
+    }
     append_counted_faces(out, mesh.faces());
+    return out;
+}
+
+std::string stl_binary(const Mesh& mesh) {
+    const MatrixXd& V = mesh.positions();
+    const MatrixXi& F = mesh.faces();
+    if (F.rows() > 0xffffffffLL)
+        throw InvalidInputException("write_stl: more faces than binary STL can count");
+    std::string out(80, ' ');
+    const std::string header = "lapedit binary STL";  // never "solid": that marks ascii STL
+    std::copy(header.begin(), header.end(), out.begin());
+    out.reserve(84 + 50 * static_cast<std::size_t>(F.rows()));
+    append_le32(out, static_cast<std::uint32_t>(F.rows()));
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        const Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+        const Vector3d n = (b - a).cross(c - a);
+        const double len = n.norm();
+        const Vector3d unit = len > 0 ? Vector3d(n / len) : Vector3d::Zero();
+        for (int k = 0; k < 3; ++k)
+            append_float(out, unit(k));
+        for (const Vector3d* p : {&a, &b, &c}) {
+            for (int k = 0; k < 3; ++k)
+                append_float(out, (*p)(k));
+        }
+        out += '\0';  // attribute byte count: 0
+        out += '\0';
+    }
     return out;
 }
 
@@ -119,11 +209,15 @@ void write_off(const Mesh& mesh, std::ostream& out) {
 }
 
 void write_obj(const Mesh& mesh, std::ostream& out, const MatrixXd* uv) {
-    io_detail::write_text(out, io_detail::obj_text(mesh, uv), "write_obj");
+    io_detail::write_text(out, io_detail::obj_text(mesh, {.uv = uv}), "write_obj");
 }
 
 void write_ply(const Mesh& mesh, std::ostream& out) {
-    io_detail::write_text(out, io_detail::ply_text(mesh), "write_ply");
+    io_detail::write_text(out, io_detail::ply_text(mesh, {}), "write_ply");
+}
+
+void write_stl(const Mesh& mesh, std::ostream& out) {
+    io_detail::write_text(out, io_detail::stl_binary(mesh), "write_stl");
 }
 
 void write_file_atomically(const std::string& path, const std::string& contents) {

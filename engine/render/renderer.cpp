@@ -271,6 +271,13 @@ void Renderer::Impl::draw_legend(const ViewState& view, int width, int height) {
               panel);
     push_rect(stream, {bar_x - frame, bar_y - frame, bar_w + 2 * frame, bar_h + 2 * frame}, ink);
     push_rect(stream, {bar_x, bar_y, bar_w, bar_h}, ink, 0.0f, 1.0f);
+    if (view.legend_unknown) {
+        // The unknown values' colour, apart from the bar: it is not a value of the range.
+        const float sx = bar_x - pad - 2 * gap - bar_h;
+        push_rect(stream, {sx - pad, bar_y - pad, bar_h + 2 * pad, bar_h + 2 * pad}, panel);
+        push_rect(stream, {sx - frame, bar_y - frame, bar_h + 2 * frame, bar_h + 2 * frame}, ink);
+        push_rect(stream, {sx, bar_y, bar_h, bar_h}, view.missing_color);
+    }
     const std::string lo = format_legend_value(view.field_min);
     const std::string hi = format_legend_value(view.field_max);
     const float label_y = bar_y + bar_h + gap;

@@ -87,6 +87,8 @@ struct ViewState {
     Rgba missing_color{1.0f, 0.9f, 0.1f, 1.0f};
     //! Colour bar with the range printed at its ends, when the field is shown.
     bool show_legend = true;
+    //! The legend also shows a swatch of missing_color left of the bar (some values unknown).
+    bool legend_unknown = false;
     Rgba legend_text_color{0.1f, 0.1f, 0.1f, 1.0f};
 
     // --- region of interest ---

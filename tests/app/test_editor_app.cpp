@@ -3,10 +3,15 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <iostream>
+#include <limits>
 
 #include <gtest/gtest.h>
+#include <imgui_internal.h>
 
+#include "engine/edit/recovery.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/shapes.h"
 #include "tests/app/headless_editor.h"
@@ -180,6 +185,244 @@ TEST(EditorApp, unsaved_edits_are_offered_back_by_the_next_editor) {
     EXPECT_EQ(h.app().editor().commands().size(), 3u);
     EXPECT_LE(max_abs_diff(h.app().editor().display_positions(), positions), 1e-12);
     EXPECT_TRUE(h.app().unsaved());
+}
+
+
+// ---- quitting: one path (File > Quit, Ctrl+Q, the close button), Save / Discard / Cancel ----
+
+//! Whether the quit question is on screen (the popup stack of the last frame).
+bool quit_question_open() {
+    for (const ImGuiPopupData& p : GImGui->OpenPopupStack) {
+        if (p.Window && std::string(p.Window->Name).starts_with("Quit with unsaved edits?"))
+            return true;
+    }
+    return false;
+}
+
+void add_three_edits(Editor& e) {
+    e.execute(cmd(R"({"type": "add_anchor", "vertex": 0, "kind": "fixed"})"));
+    e.execute(cmd(R"({"type": "add_anchor", "vertex": 201, "kind": "handle"})"));
+    e.execute(cmd(R"({"type": "move_anchor", "vertex": 201, "position": [1, 0, 3.5]})"));
+}
+
+TEST(EditorAppQuit, without_unsaved_edits_the_close_button_quits_at_once) {
+    const std::string dir = test::temp_dir();
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
+    h.frames(2);
+    h.app().request_quit();
+    EXPECT_TRUE(h.app().quit_requested());
+}
+
+TEST(EditorAppQuit, cancel_stays_and_keeps_the_edits) {
+    const std::string dir = test::temp_dir();
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
+    h.frames(1);
+    add_three_edits(h.app().editor());
+    h.settle();
+    h.app().request_quit();  // the close button
+    EXPECT_FALSE(h.app().quit_requested());
+    EXPECT_TRUE(h.app().ui().file_browser.quit_requested);  // the question is asked
+    h.frames(3);
+    EXPECT_TRUE(quit_question_open());
+    h.app().answer_quit(ui::QuitAnswer::Cancel);
+    h.frames(2);
+    EXPECT_FALSE(h.app().quit_requested());
+    EXPECT_FALSE(quit_question_open());
+    EXPECT_TRUE(h.app().unsaved());
+    EXPECT_EQ(h.app().editor().commands().size(), 3u);
+}
+
+TEST(EditorAppQuit, ctrl_q_asks_the_same_question) {
+    const std::string dir = test::temp_dir();
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
+    h.frames(1);
+    add_three_edits(h.app().editor());
+    h.settle();
+    ImGuiIO& io = h.io();
+    io.KeyCtrl = true;
+    io.KeysDown['Q'] = true;
+    h.frame();
+    io.KeysDown['Q'] = false;
+    io.KeyCtrl = false;
+    h.frames(3);
+    EXPECT_FALSE(h.app().quit_requested());
+    EXPECT_TRUE(quit_question_open());
+}
+
+TEST(EditorAppQuit, discard_quits_and_the_next_start_offers_nothing_back) {
+    const std::string dir = test::temp_dir();
+    const std::string state = dir + "/state";
+    {
+        HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), state));
+        h.frames(1);
+        add_three_edits(h.app().editor());
+        h.settle();
+        h.app().idle();  // autosave: the recovery file is written now
+        h.app().request_quit();
+        h.app().answer_quit(ui::QuitAnswer::Discard);
+        EXPECT_TRUE(h.app().quit_requested());
+    }
+    EXPECT_TRUE(find_recoverable(state).empty());
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), state));
+    h.frames(1);
+    EXPECT_EQ(h.app().recovery_offer(), "");
+}
+
+TEST(EditorAppQuit, a_quit_that_is_not_answered_keeps_the_edits_recoverable) {
+    // Not a discard: an editor that goes away with the question open (killed, or the session
+    // ended) leaves its edits to the next start, as before.
+    const std::string dir = test::temp_dir();
+    const std::string state = dir + "/state";
+    {
+        HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), state));
+        h.frames(1);
+        add_three_edits(h.app().editor());
+        h.settle();
+        h.app().request_quit();
+    }
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), state));
+    h.frames(1);
+    EXPECT_NE(h.app().recovery_offer().find("3 commands"), std::string::npos);
+}
+
+TEST(EditorAppQuit, save_writes_the_session_then_quits_and_leaves_nothing_to_recover) {
+    const std::string dir = test::temp_dir();
+    const std::string state = dir + "/state";
+    AppOptions o = options_for(test::source_path("assets/meshes/bar.off"), state);
+    o.save_as = dir + "/quit.json";
+    {
+        HeadlessEditor h(o);
+        h.frames(1);
+        add_three_edits(h.app().editor());
+        h.settle();
+        h.app().request_quit();
+        h.app().answer_quit(ui::QuitAnswer::Save);
+        EXPECT_TRUE(h.app().quit_requested());
+        EXPECT_FALSE(h.app().unsaved());
+    }
+    EXPECT_TRUE(find_recoverable(state).empty());
+    HeadlessEditor h(options_for("", dir + "/state2"));
+    ASSERT_TRUE(h.app().open_session(dir + "/quit.json")) << h.app().status();
+    EXPECT_EQ(h.app().editor().commands().size(), 4u);  // the three and the camera
+}
+
+TEST(EditorAppQuit, save_that_fails_stays_open_with_the_reason) {
+    const std::string dir = test::temp_dir();
+    AppOptions o = options_for(test::source_path("assets/meshes/bar.off"), dir + "/state");
+    o.save_as = dir + "/no/such/folder/quit.json";
+    HeadlessEditor h(o);
+    h.frames(1);
+    add_three_edits(h.app().editor());
+    h.settle();
+    h.app().request_quit();
+    h.app().answer_quit(ui::QuitAnswer::Save);
+    EXPECT_FALSE(h.app().quit_requested());
+    EXPECT_NE(h.app().status().find("could not save session"), std::string::npos);
+    EXPECT_TRUE(h.app().unsaved());
+}
+
+
+// ---- Save mesh as ----------------------------------------------------------------------------
+
+TEST(EditorAppSaveMesh, stl_ply_and_obj_hold_the_shown_mesh_and_read_back) {
+    const std::string dir = test::temp_dir();
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
+    h.frames(1);
+    add_three_edits(h.app().editor());
+    h.app().editor().execute(cmd(R"({"type": "show_field", "field": "mean_curvature"})"));
+    h.settle();
+    const MatrixXd shown = h.app().editor().display_positions();
+    for (const char* name : {"x.stl", "x.ply", "x.obj", "x.off"}) {
+        SCOPED_TRACE(name);
+        const std::string path = dir + "/" + name;
+        ASSERT_TRUE(h.app().save_mesh(path)) << h.app().status();
+        EXPECT_FALSE(fs::exists(path + ".off"));
+        const Mesh back = read_mesh(path);
+        ASSERT_EQ(back.num_faces(), h.app().editor().rest().num_faces());
+        if (std::string(name) == "x.stl") {
+            // Single precision, vertices renumbered by first appearance: compare as a set.
+            ASSERT_EQ(back.num_vertices(), shown.rows());
+            double worst = 0;
+            for (int v = 0; v < back.num_vertices(); ++v) {
+                double nearest = 1e300;
+                for (int w = 0; w < shown.rows(); ++w)
+                    nearest = std::min(nearest, (back.positions().row(v) - shown.row(w)).norm());
+                worst = std::max(worst, nearest);
+            }
+            EXPECT_LE(worst, 1e-6);
+        } else {
+            EXPECT_EQ(max_abs_diff(back.positions(), shown), 0.0);
+        }
+    }
+    std::ifstream ply(dir + "/x.ply");
+    const std::string text((std::istreambuf_iterator<char>(ply)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("property uchar red"), std::string::npos) << "the field as colours";
+    std::ifstream obj(dir + "/x.obj");
+    const std::string otext((std::istreambuf_iterator<char>(obj)), std::istreambuf_iterator<char>());
+    EXPECT_NE(otext.find("\nvn "), std::string::npos) << "normals";
+}
+
+// ---- drawing only on change ------------------------------------------------------------------
+
+//! A window loop over `steps` wake-ups with no input: idle() always, a frame only when the app
+//! asks for one. Returns the frames drawn.
+int idle_loop(HeadlessEditor& h, int steps) {
+    int frames = 0;
+    for (int i = 0; i < steps; ++i) {
+        h.app().idle();
+        if (h.app().frame_needed()) {
+            h.frame();
+            ++frames;
+        }
+    }
+    return frames;
+}
+
+TEST(EditorAppIdle, an_idle_editor_draws_no_frame) {
+    const std::string dir = test::temp_dir();
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
+    // Opening settles within a few frames, then nothing is drawn: 5 s of 60 Hz wake-ups.
+    const int opening = idle_loop(h, 20);
+    EXPECT_GT(opening, 0);
+    EXPECT_LE(opening, 10);
+    EXPECT_FALSE(h.app().frame_needed());
+    EXPECT_EQ(idle_loop(h, 300), 0);
+    EXPECT_EQ(h.app().idle_timeout(), std::numeric_limits<double>::infinity());
+}
+
+TEST(EditorAppIdle, an_edit_a_result_and_input_each_draw_then_it_is_idle_again) {
+    const std::string dir = test::temp_dir();
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
+    idle_loop(h, 20);
+    ASSERT_FALSE(h.app().frame_needed());
+
+    // A command from outside a frame (a test, a drop): frames until its solve is shown.
+    add_three_edits(h.app().editor());
+    EXPECT_TRUE(h.app().frame_needed());
+    const MatrixXd before = h.app().editor().display_positions();
+    int frames = 0;
+    for (int i = 0; i < 20000 && (h.app().frame_needed() || h.app().editor().busy()); ++i) {
+        h.app().idle();
+        if (h.app().frame_needed()) {
+            h.frame();
+            ++frames;
+        }
+    }
+    EXPECT_GT(frames, 0);
+    EXPECT_GT(max_abs_diff(h.app().editor().display_positions(), before), 0.1)
+        << "the solve's result reached the display";
+    EXPECT_FALSE(h.app().editor().busy());
+    // Unsaved edits already in the recovery file: nothing to draw and nothing to wake for.
+    EXPECT_EQ(idle_loop(h, 300), 0);
+    EXPECT_EQ(h.app().idle_timeout(), std::numeric_limits<double>::infinity());
+
+    // Input: a frame for it and a few while ImGui settles, then none.
+    h.io().MousePos = ImVec2(700, 400);
+    h.app().note_input();
+    const int after_input = idle_loop(h, 50);
+    EXPECT_GE(after_input, 1);
+    EXPECT_LE(after_input, 5);
+    EXPECT_EQ(idle_loop(h, 300), 0);
 }
 
 }  // namespace

@@ -106,15 +106,17 @@ std::optional<Eigen::Vector2i> aim_at(const View& view, const Picker& picker, co
 //! The editor window and the input it gets; every step logs what it does.
 class EditorWindow {
 public:
-    EditorWindow(const std::string& dir, const std::string& mesh)
+    //! \param env  more environment for the editor (e.g. LAPEDIT_TEST_FRAME_DELAY_MS).
+    EditorWindow(const std::string& dir, const std::string& mesh,
+                 std::vector<std::string> env = {})
         : dir_(dir), input_(dir + "/xdotool") {
+        env.push_back("LAPEDIT_STATE_DIR=" + dir + "/state");
         app_ = std::make_unique<test::Process>(
             std::vector<std::string>{
                 test::lapedit_binary(), mesh,
                 "--window-size=" + std::to_string(kWidth) + "x" + std::to_string(kHeight),
                 "--save-as=" + dir + "/e2e.json", "--dump-on-exit=" + dir + "/dump"},
-            std::vector<std::string>{"LAPEDIT_STATE_DIR=" + dir + "/state"}, dir,
-            dir + "/lapedit.out", dir + "/lapedit.err");
+            env, dir, dir + "/lapedit.out", dir + "/lapedit.err");
     }
 
     test::Process& app() { return *app_; }
@@ -189,6 +191,23 @@ public:
         test::pause_step();
     }
     void tap(const std::string& key) { tap(key, test::input_step()); }
+
+    //! One xdotool run of `steps` ("mousemove" steps take window positions, made screen
+    //! positions here): its events follow each other by the `sleep` steps only, with no pause
+    //! for a frame, as fast input does.
+    void burst(const std::vector<std::vector<std::string>>& steps) {
+        std::vector<std::string> args;
+        for (const auto& step : steps) {
+            if (step.at(0) == "mousemove") {
+                args.push_back("mousemove");
+                args.push_back(std::to_string(geometry_.x + std::stoi(step.at(1))));
+                args.push_back(std::to_string(geometry_.y + std::stoi(step.at(2))));
+            } else {
+                args.insert(args.end(), step.begin(), step.end());
+            }
+        }
+        input_.xdotool(args);
+    }
 
     //! F12: the editor writes lapedit-window-N.png into its working directory.
     Image window_shot() {
@@ -465,6 +484,120 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
         write_failure_images(dir, "replay_final", dump + "/scene.png", final_image, d);
     std::cout << "  replay final.png vs window: " << d.summary() << "\n";
     std::cout << "  total " << seconds_since(start) << " s\n";
+}
+
+
+// Input that arrives faster than frames: a 300 ms frame (LAPEDIT_TEST_FRAME_DELAY_MS, what a
+// 104K mesh costs on llvmpipe) and events 10-30 ms apart, each burst one xdotool run. ImGui
+// 1.86 samples the input once per frame; the window queues the events and hands them over one
+// transition per frame (ui/input_queue.h), so nothing merges or gets lost:
+//  - shift-click B: a fixed anchor (Shift is still down in the frame of the press);
+//  - click A, then press again 30 ms later and drag: a handle, then a drag of it (not an orbit);
+//  - Ctrl+S, Ctrl+Z twice, Ctrl+S, Ctrl+Q, each with 12 ms between its events.
+TEST(GuiEndToEnd, fast_input_across_slow_frames_loses_nothing) {
+    const std::string dir = test::temp_dir();
+    const std::string mesh_path = test::source_path("assets/meshes/bar.off");
+    const Mesh rest = read_mesh(mesh_path);
+    const double diag =
+        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
+    View view;
+    {
+        const Editor editor(rest);
+        view.camera = document_camera(editor.document(), rest.positions(),
+                                      view.layout.viewport_width(), view.layout.viewport_height());
+    }
+    const Picker picker(rest);
+    int a = -1, b = -1;
+    Eigen::Vector2i at_a, at_b;
+    for (int v = 0; v < rest.num_vertices(); ++v) {
+        const auto w = aim_at(view, picker, rest, v);
+        if (!w)
+            continue;
+        if (a < 0 || w->x() > at_a.x())
+            a = v, at_a = *w;
+        if (b < 0 || w->x() < at_b.x())
+            b = v, at_b = *w;
+    }
+    ASSERT_GE(a, 0);
+    const Eigen::Vector2i release = at_a + Eigen::Vector2i(-20, -90);
+    const Vector3d target =
+        on_view_plane(view.camera, rest.positions().row(a).transpose(), view.to_viewport(release));
+    const auto pos = [](const Eigen::Vector2i& w) {
+        return std::vector<std::string>{"mousemove", std::to_string(w.x()), std::to_string(w.y())};
+    };
+    const auto session_types = [&] {
+        std::vector<std::string> types;
+        try {
+            for (const json& c : json::parse(test::read_text(dir + "/e2e.json")).at("commands"))
+                types.push_back(c.at("type").get<std::string>());
+        } catch (const std::exception&) {
+            types = {"(unreadable)"};
+        }
+        return types;
+    };
+    const std::vector<std::vector<std::string>> ctrl_s = {
+        {"keydown", "ctrl"}, {"sleep", "0.012"}, {"keydown", "s"},
+        {"sleep", "0.012"},  {"keyup", "s"},     {"sleep", "0.012"},
+        {"keyup", "ctrl"}};
+
+    EditorWindow s(dir, mesh_path, {"LAPEDIT_TEST_FRAME_DELAY_MS=300"});
+    json first;
+    try {
+        s.open();
+        s.burst({pos(at_b), {"keydown", "shift"}, {"sleep", "0.01"}, {"mousedown", "1"},
+                 {"sleep", "0.01"}, {"mouseup", "1"}, {"sleep", "0.01"}, {"keyup", "shift"}});
+        const Eigen::Vector2i mid = (at_a + release) / 2;
+        s.burst({pos(at_a), {"mousedown", "1"}, {"sleep", "0.01"}, {"mouseup", "1"},
+                 {"sleep", "0.03"}, {"mousedown", "1"}, {"sleep", "0.02"}, pos(mid),
+                 {"sleep", "0.02"}, pos(release), {"sleep", "0.02"}, {"mouseup", "1"}});
+        s.burst(ctrl_s);
+        s.require(s.wait_until([&] { return fs::exists(dir + "/e2e.json") && !s.unsaved(); },
+                               Millis(60000)),
+                  "Ctrl+S (12 ms apart) did not save");
+        first = json::parse(test::read_text(dir + "/e2e.json"));
+        // Two undos: the camera command the save recorded, then the drag.
+        s.burst({{"keydown", "ctrl"}, {"sleep", "0.012"}, {"keydown", "z"}, {"sleep", "0.012"},
+                 {"keyup", "z"}, {"sleep", "0.012"}, {"keydown", "z"}, {"sleep", "0.012"},
+                 {"keyup", "z"}, {"sleep", "0.012"}, {"keyup", "ctrl"}});
+        s.require(s.wait_until([&] { return s.unsaved(); }, Millis(60000)),
+                  "Ctrl+Z (12 ms apart) changed nothing");
+        s.burst(ctrl_s);
+        s.require(s.wait_until(
+                      [&] {
+                          return !s.unsaved() && session_types() !=
+                                                     std::vector<std::string>{"(unreadable)"} &&
+                                 session_types().size() == 3;
+                      },
+                      Millis(60000)),
+                  "the second Ctrl+S did not save the undone session");
+        s.burst({{"keydown", "ctrl"}, {"sleep", "0.012"}, {"keydown", "q"}, {"sleep", "0.012"},
+                 {"keyup", "q"}, {"sleep", "0.012"}, {"keyup", "ctrl"}});
+    } catch (const std::exception& e) {
+        FAIL() << e.what() << "\n" << s.app().describe();
+    }
+    const std::optional<int> rc = s.app().wait_for_exit(Millis(60000));
+    ASSERT_TRUE(rc) << "Ctrl+Q (12 ms apart) did not close the editor\n" << s.app().describe();
+    EXPECT_EQ(*rc, 0) << s.app().describe();
+
+    const json& cmds = first.at("commands");
+    std::vector<std::string> types;
+    for (const json& c : cmds)
+        types.push_back(c.at("type").get<std::string>());
+    ASSERT_EQ(types, (std::vector<std::string>{"add_anchor", "add_anchor", "move_anchor", "camera"}))
+        << cmds.dump(1);
+    EXPECT_EQ(cmds[0].at("vertex"), b);
+    EXPECT_EQ(cmds[0].at("kind"), "fixed") << "the shift-click lost its Shift";
+    EXPECT_EQ(cmds[1].at("vertex"), a);
+    EXPECT_EQ(cmds[1].at("kind"), "handle");
+    EXPECT_EQ(cmds[2].at("vertex"), a);
+    EXPECT_LE((json_point(cmds[2].at("position")) - target).norm(), 1e-9 * diag)
+        << "dragged to " << cmds[2].at("position") << ", the cursor implies " << str(target);
+    // The camera did not orbit: the click and the press stayed apart.
+    const CameraState cam = camera_state_from(view.camera);
+    EXPECT_NEAR(cmds[3].at("yaw").get<double>(), cam.yaw, 1e-9);
+    EXPECT_NEAR(cmds[3].at("pitch").get<double>(), cam.pitch, 1e-9);
+    // Both undos happened: the drag is gone, the camera recorded again.
+    EXPECT_EQ(session_types(), (std::vector<std::string>{"add_anchor", "add_anchor", "camera"}));
 }
 
 }  // namespace

@@ -247,6 +247,135 @@ TEST(IoRoundTrip, every_writable_format_is_bit_exact_and_keeps_isolated_vertices
     EXPECT_EQ(awkward_mesh().topology().isolated_vertices, (std::vector<int>{3}));
 }
 
+// The editor's "Save mesh as": STL binary, PLY with the shown field's colours, OBJ with normals.
+TEST(IoExport, binary_stl_reads_back_as_the_mesh_in_single_precision) {
+    const Mesh m = icosphere(2);  // no two vertices coincide: the reader's welding keeps them all
+    const std::string path = test::temp_dir() + "/sphere.stl";
+    write_mesh(m, path);
+    const std::string bytes = file_contents(path);
+    ASSERT_EQ(bytes.size(), 84u + 50u * m.num_faces());  // binary, by the size rule
+    EXPECT_NE(bytes.substr(0, 5), "solid");
+    const Mesh back = read_mesh(path);
+    ASSERT_EQ(back.num_vertices(), m.num_vertices());
+    ASSERT_EQ(back.num_faces(), m.num_faces());
+    // STL has no vertex ids: the reader numbers corners by first appearance. Map them back.
+    std::vector<int> original(back.num_vertices(), -1);
+    for (int f = 0; f < m.num_faces(); ++f) {
+        for (int k = 0; k < 3; ++k) {
+            const int b = back.faces()(f, k), a = m.faces()(f, k);
+            ASSERT_TRUE(original[b] < 0 || original[b] == a) << "face " << f;
+            original[b] = a;
+        }
+    }
+    for (int v = 0; v < back.num_vertices(); ++v) {
+        ASSERT_GE(original[v], 0);
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(back.positions()(v, k),
+                      static_cast<double>(static_cast<float>(m.positions()(original[v], k))));
+        }
+    }
+    // The facet normals are the faces' unit normals (outward on the sphere).
+    for (int f = 0; f < m.num_faces(); f += 37) {
+        float n[3];
+        std::memcpy(n, bytes.data() + 84 + 50 * f, sizeof n);
+        const Vector3d a = m.positions().row(m.faces()(f, 0)), b = m.positions().row(m.faces()(f, 1)),
+                       c = m.positions().row(m.faces()(f, 2));
+        const Vector3d expected = (b - a).cross(c - a).normalized();
+        EXPECT_NEAR((Vector3d(n[0], n[1], n[2]) - expected).norm(), 0.0, 1e-6);
+        EXPECT_GT(expected.dot(a + b + c), 0.0);
+    }
+}
+
+TEST(IoExport, ply_with_colours_and_normals_reads_back_and_holds_them) {
+    const Mesh m = awkward_mesh();
+    const int n = m.num_vertices();
+    MatrixXd colors(n, 3), normals(n, 3);
+    for (int i = 0; i < n; ++i) {
+        colors.row(i) << i / double(n), 1.0 - i / double(n), i % 2 ? 1.5 : -0.25;  // clamped
+        normals.row(i) = Vector3d(1.0, i, -2.0).normalized();
+    }
+    const std::string path = test::temp_dir() + "/field.ply";
+    write_mesh(m, path, MeshAttributes{.normals = &normals, .colors = &colors});
+    const Mesh back = read_mesh(path);  // the reader reads past the extra properties
+    EXPECT_TRUE(bit_identical(back.positions(), m.positions()));
+    EXPECT_EQ(back.faces(), m.faces());
+    // The vertex lines: x y z nx ny nz red green blue, colours as bytes.
+    std::istringstream text(file_contents(path));
+    std::string line;
+    std::vector<std::string> header;
+    while (std::getline(text, line) && line != "end_header")
+        header.push_back(line);
+    EXPECT_NE(std::find(header.begin(), header.end(), "property uchar red"), header.end());
+    EXPECT_NE(std::find(header.begin(), header.end(), "property double nx"), header.end());
+    for (int i = 0; i < n; ++i) {
+        ASSERT_TRUE(std::getline(text, line));
+        std::istringstream row(line);
+        double x[6];
+        int rgb[3];
+        for (double& v : x)
+            row >> v;
+        for (int& c : rgb)
+            row >> c;
+        ASSERT_TRUE(row) << line;
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(x[3 + k], normals(i, k));
+            EXPECT_EQ(rgb[k], std::lround(std::clamp(colors(i, k), 0.0, 1.0) * 255));
+        }
+    }
+}
+
+TEST(IoExport, obj_with_normals_and_uv_reads_back) {
+    const Mesh m = icosphere(1);
+    MatrixXd normals = m.positions().rowwise().normalized();
+    MatrixXd uv(m.num_vertices(), 2);
+    for (int i = 0; i < m.num_vertices(); ++i)
+        uv.row(i) << i / 7.0, -i / 3.0;
+    const std::string dir = test::temp_dir();
+    write_mesh(m, dir + "/n.obj", MeshAttributes{.normals = &normals});
+    write_mesh(m, dir + "/nuv.obj", MeshAttributes{.uv = &uv, .normals = &normals});
+    for (const char* name : {"/n.obj", "/nuv.obj"}) {
+        SCOPED_TRACE(name);
+        const Mesh back = read_mesh(dir + name);
+        EXPECT_TRUE(bit_identical(back.positions(), m.positions()));
+        EXPECT_EQ(back.faces(), m.faces());
+        // One vn line per vertex, in order, with the normal's shortest exact text.
+        std::istringstream text(file_contents(dir + name));
+        std::string line;
+        int vn = 0;
+        while (std::getline(text, line)) {
+            if (line.rfind("vn ", 0) != 0)
+                continue;
+            std::istringstream row(line.substr(3));
+            Vector3d v;
+            row >> v.x() >> v.y() >> v.z();
+            ASSERT_LT(vn, m.num_vertices());
+            EXPECT_EQ(v, Vector3d(normals.row(vn)));
+            ++vn;
+        }
+        EXPECT_EQ(vn, m.num_vertices());
+    }
+    // Faces refer to the normal (and uv) of their own vertex: "f a//a ..." and "f a/a/a ...".
+    for (const auto& [name, sep] : {std::pair{"/n.obj", "//"}, std::pair{"/nuv.obj", "/"}}) {
+        const std::string text = file_contents(dir + name);
+        const std::size_t f = text.find("\nf ");
+        ASSERT_NE(f, std::string::npos);
+        std::istringstream row(text.substr(f + 3, text.find('\n', f + 1) - f - 3));
+        const int a = m.faces()(0, 0) + 1;
+        std::string corner;
+        row >> corner;
+        const std::string i = std::to_string(a);
+        EXPECT_EQ(corner, std::string(sep) == "//" ? i + "//" + i : i + "/" + i + "/" + i);
+    }
+    try {
+        const MatrixXd wrong = MatrixXd::Zero(3, 3);
+        write_mesh(m, dir + "/bad.ply", MeshAttributes{.colors = &wrong});
+        ADD_FAILURE() << "no exception";
+    } catch (const InvalidInputException& e) {
+        EXPECT_TRUE(contains(e.what(), "write_ply: colors must be #V by 3")) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(dir + "/bad.ply"));
+}
+
 TEST(IoRoundTrip, stream_writers_and_readers_agree) {
     const Mesh m = awkward_mesh();
     std::stringstream off, ply;
@@ -335,12 +464,6 @@ TEST(IoDispatch, extensions_are_case_insensitive_and_unknown_ones_are_named) {
     } catch (const IOException& e) {
         EXPECT_TRUE(contains(e.what(), "write_mesh: unknown file extension \".xyz\""));
         EXPECT_TRUE(contains(e.what(), "mesh.xyz"));
-    }
-    try {
-        write_mesh(m, dir + "/mesh.stl");
-        ADD_FAILURE() << "no exception";
-    } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "STL is read-only"));
     }
     EXPECT_FALSE(fs::exists(dir + "/mesh.xyz"));
 

@@ -20,6 +20,7 @@
 #include "ui/panels/file_menu.h"
 #include "ui/panels/info_stats.h"
 #include "ui/panels/panels.h"
+#include "ui/tools/viewport_tools.h"
 
 namespace lapedit::ui {
 namespace {
@@ -151,8 +152,8 @@ TEST(FileBrowserHelpers, default_names) {
     EXPECT_EQ(default_save_name(Purpose::SaveMesh, "meshes/bar.off", dir.string()),
               "bar_edited.off");
     EXPECT_EQ(default_save_name(Purpose::SaveMesh, "y.PLY", dir.string()), "y_edited.ply");
-    // STL cannot be written: OFF instead.
-    EXPECT_EQ(default_save_name(Purpose::SaveMesh, "x.stl", dir.string()), "x_edited.off");
+    // STL is written too (binary).
+    EXPECT_EQ(default_save_name(Purpose::SaveMesh, "x.stl", dir.string()), "x_edited.stl");
     EXPECT_EQ(default_save_name(Purpose::SaveSession, "/m/bar.off", dir.string()), "bar.json");
     EXPECT_EQ(default_save_name(Purpose::SaveSession, "", dir.string()), "mesh.json");
     touch(dir / "bar.png");
@@ -171,7 +172,7 @@ TEST(FileBrowserHelpers, extensions) {
     EXPECT_TRUE(is_save_purpose(Purpose::Screenshot));
     EXPECT_FALSE(is_save_purpose(Purpose::OpenSession));
     const std::vector<std::string> save = purpose_extensions(Purpose::SaveMesh);
-    EXPECT_EQ(std::count(save.begin(), save.end(), ".stl"), 0);  // write_mesh has no STL
+    EXPECT_EQ(std::count(save.begin(), save.end(), ".stl"), 1);  // binary STL since issue 13
 }
 
 TEST(FileBrowserHelpers, recent_files_are_most_recent_first_without_duplicates) {
@@ -625,7 +626,7 @@ TEST_F(ImGuiTest, recovery_offer_restore_and_discard) {
     EXPECT_FALSE(out_.restore_recovery);
 }
 
-TEST_F(ImGuiTest, quit_with_unsaved_edits_asks) {
+TEST_F(ImGuiTest, quit_with_unsaved_edits_asks_save_discard_or_cancel) {
     view_->unsaved = true;
     frames(2);
     ASSERT_TRUE(open_menu("File"));
@@ -637,12 +638,130 @@ TEST_F(ImGuiTest, quit_with_unsaved_edits_asks) {
     EXPECT_FALSE(out_.quit);
     EXPECT_FALSE(ui_.file_browser.quit_requested);
 
+    // Esc is Cancel.
     request_quit(*view_, ui_, out_);
     frames(3);
     ASSERT_NE(top_popup(), nullptr);
-    ASSERT_TRUE(click_button("Quit without saving"));
+    press(kKeyEscape);
+    frames(1);
+    EXPECT_EQ(top_popup(), nullptr);
+    EXPECT_FALSE(out_.quit);
+
+    request_quit(*view_, ui_, out_);
+    frames(3);
+    ASSERT_NE(top_popup(), nullptr);
+    ASSERT_TRUE(click_button("Discard"));
     EXPECT_TRUE(out_.quit);
+    EXPECT_TRUE(out_.discard_edits);
     EXPECT_FALSE(out_.save_session);
+}
+
+TEST_F(ImGuiTest, quit_save_without_a_session_file_asks_for_one_and_quits_after_saving_it) {
+    const fs::path dir = test::temp_dir();
+    ui_.file_browser.directory = dir.string();
+    view_->unsaved = true;
+    request_quit(*view_, ui_, out_);
+    frames(3);
+    ASSERT_TRUE(click_button("Save as..."));
+    EXPECT_FALSE(out_.quit);
+    frames(3);
+    ASSERT_NE(top_popup(), nullptr);
+    EXPECT_EQ(std::string(top_popup()->Name).find("Save session"), 0u);
+    type("edit");
+    press(kKeyEnter);
+    EXPECT_EQ(out_.save_session, (dir / "edit.json").string());
+    EXPECT_TRUE(out_.quit);  // the app quits only if that save succeeds
+    EXPECT_FALSE(out_.discard_edits);
+
+    // Cancelling the browser cancels the quit too.
+    out_ = {};
+    request_quit(*view_, ui_, out_);
+    frames(3);
+    ASSERT_TRUE(click_button("Save as..."));
+    frames(3);
+    press(kKeyEscape);
+    frames(2);
+    EXPECT_FALSE(ui_.file_browser.quit_after_save);
+    EXPECT_FALSE(out_.quit);
+}
+
+TEST_F(ImGuiTest, quit_save_with_a_session_file_saves_there_and_quits) {
+    view_->unsaved = true;
+    view_->session_path = "/s/known.json";
+    request_quit(*view_, ui_, out_);
+    frames(3);
+    ASSERT_TRUE(click_button("Save"));
+    EXPECT_EQ(out_.save_session, "/s/known.json");
+    EXPECT_TRUE(out_.quit);
+}
+
+TEST_F(ImGuiTest, escape_closes_an_open_menu_and_ctrl_chords_still_work) {
+    // The frame the editor builds: menus and dialogs first, then the key bindings.
+    auto with_keys = [this] {
+        main_menu(*view_, ui_, out_);
+        file_dialogs(*view_, ui_, out_);
+        key_bindings(*view_, ui_, out_);
+    };
+    auto key = [&](int k, bool ctrl = false) {
+        ImGuiIO& io = ImGui::GetIO();
+        io.KeyCtrl = ctrl;
+        io.KeysDown[k] = true;
+        frame(with_keys);
+        io.KeysDown[k] = false;
+        frame(with_keys);
+        io.KeyCtrl = false;
+    };
+    fixture_.editor.execute({{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}});
+    fixture_.editor.finish();
+    ui_.tools.tool = Tool::RoiBrush;
+    frames(2);
+    ASSERT_TRUE(open_menu("View"));
+    ASSERT_NE(top_popup(), nullptr);
+    // A plain key waits (H would toggle the help), a Ctrl chord works with the menu open.
+    key('H');
+    EXPECT_FALSE(ui_.show_help);
+    key('Z', true);
+    EXPECT_TRUE(out_.undo);
+    ASSERT_NE(top_popup(), nullptr);
+    // Esc closes the menu, and only that: the tool stays.
+    key(kKeyEscape);
+    EXPECT_EQ(top_popup(), nullptr);
+    EXPECT_EQ(ui_.tools.tool, Tool::RoiBrush);
+    // With no menu open Esc is the select tool again.
+    key(kKeyEscape);
+    EXPECT_EQ(ui_.tools.tool, Tool::Select);
+    // A submenu: Esc closes it and its parent.
+    ASSERT_TRUE(open_menu("View"));
+    ASSERT_TRUE(click_in_menu("Preset views"));
+    ASSERT_NE(top_popup(), nullptr);
+    key(kKeyEscape);
+    EXPECT_EQ(top_popup(), nullptr);
+}
+
+TEST_F(ImGuiTest, reset_view_returns_to_the_opening_camera_not_the_last_fit) {
+    ui_.camera.set_viewport(950, 776);
+    ui_.camera.fit_to_points(view_->positions());
+    ui_.camera.orbit(30, 10);
+    ui_.opening_camera = ui_.camera;  // what the document opened with
+    const CameraPose opening = ui_.camera.pose();
+    ui_.camera.orbit(200, -50);
+    ui_.camera.fit_to_points(view_->positions());  // a later fit: not where R goes
+    ui_.camera.zoom(0.5);
+    frames(2);
+    ASSERT_TRUE(open_menu("View"));
+    ASSERT_TRUE(click_in_menu("Reset view"));
+    EXPECT_TRUE(ui_.camera.pose().orientation.isApprox(opening.orientation));
+    EXPECT_NEAR(ui_.camera.pose().distance, opening.distance, 1e-12);
+    EXPECT_LE((ui_.camera.pose().target - opening.target).norm(), 1e-12);
+    EXPECT_EQ(ui_.camera.width(), 950);
+
+    // R does the same.
+    ui_.camera.orbit(100, 0);
+    ImGuiIO& io = ImGui::GetIO();
+    io.KeysDown['R'] = true;
+    frame([this] { key_bindings(*view_, ui_, out_); });
+    io.KeysDown['R'] = false;
+    EXPECT_TRUE(ui_.camera.pose().orientation.isApprox(opening.orientation));
 }
 
 TEST_F(ImGuiTest, status_bar_spans_the_bottom) {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <map>
 #include <random>
 #include <set>
 
@@ -14,6 +15,7 @@
 #include <imgui_internal.h>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/scene/document_scene.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/io.h"
@@ -690,4 +692,135 @@ TEST(UiPanels, clicking_the_spectrum_shows_that_eigenvector) {
     editor.execute(out.commands[0]);
     editor.finish();
     EXPECT_EQ(editor.document().field.eigen_index, out.commands[0]["index"].get<int>());
+}
+
+// ---- stable layouts ---------------------------------------------------------------------------
+
+namespace {
+
+//! Where each hoverable item of `body` is: the first point (in scan order) at which ImGui
+//! reports it hovered. Two documents whose panels differ only in state must give the same map
+//! for the items they share, or a button moved under the cursor.
+std::map<ImGuiID, std::pair<float, float>> item_map(HeadlessImGui& imgui,
+                                                     const std::function<void()>& body) {
+    std::map<ImGuiID, std::pair<float, float>> where;
+    for (float y = 4; y < 880; y += 4) {
+        for (float x = 12; x < 330; x += 20) {
+            imgui.mouse(x, y, false);
+            imgui.frame(body);
+            if (const ImGuiID id = GImGui->HoveredId; id != 0)
+                where.emplace(id, std::pair{x, y});
+        }
+    }
+    return where;
+}
+
+}  // namespace
+
+TEST(UiPanels, lines_that_depend_on_the_state_keep_their_place) {
+    // Two documents a person moves between without touching these panels: Laplacian, no
+    // region, the select tool, no field -- and ARAP with its iterations and energies, a region
+    // that leaves an anchor out (the warning line), the brushes chosen, the raw function shown.
+    // Every item both show must be at the same place.
+    const Mesh mesh = icosphere(2);
+    const Vector3d moved = mesh.positions().row(40).transpose() + Vector3d(0.2, 0.1, 0);
+    Editor plain(mesh), busy(mesh);
+    for (Editor* e : {&plain, &busy}) {
+        e->execute(add_anchor(0, "fixed"));
+        e->execute(add_anchor(40, "handle"));
+        e->execute(point_command("move_anchor", 40, moved));
+    }
+    busy.execute(set_method_command(DeformationMethod::Arap, 5));
+    busy.execute(point_command("move_anchor", 40, moved * 1.05));
+    busy.finish();
+    ASSERT_FALSE(busy.last_energies().empty());
+    busy.execute(roi_set_command({0, 1, 2, 3, 12}));  // vertex 40 outside: the warning line
+    busy.execute({{"type", "paint_function"}, {"vertices", {1, 2, 3}}, {"value", 1.0}});
+    busy.execute(show_field_command({.kind = FieldKind::Function, .interpolate = false}));
+    plain.finish();
+    busy.finish();
+    busy.take_error();  // the region refuses the handle: that is the state being shown
+
+    struct Case {
+        const char* name;
+        std::function<void(const EditorView&, UiState&, UiActions&)> draw;
+        Tool busy_tool;
+    };
+    const Case cases[] = {
+        {"deformation and weights",
+         [](const EditorView& v, UiState& ui, UiActions& out) {
+             deformation_panel(v, ui, out);
+             weights_panel(v, ui, out);
+         },
+         Tool::RoiBrush},
+        {"function", function_panel, Tool::FunctionBrush},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        std::map<ImGuiID, std::pair<float, float>> maps[2];
+        int k = 0;
+        for (const Editor* e : {&plain, &busy}) {
+            HeadlessImGui imgui;
+            UiState ui;
+            ui.selected_vertex = 40;
+            ui.tools.tool = e == &busy ? c.busy_tool : Tool::Select;
+            const EditorView view = view_of(*e);
+            UiActions out;
+            maps[k++] = item_map(imgui, [&] { c.draw(view, ui, out); });
+        }
+        int shared = 0;
+        for (const auto& [id, at] : maps[0]) {
+            const auto other = maps[1].find(id);
+            if (other == maps[1].end())
+                continue;
+            ++shared;
+            EXPECT_EQ(at, other->second) << "item " << id << " moved";
+        }
+        EXPECT_GE(shared, 5) << "the panels should share most of their items";
+    }
+}
+
+// ---- unknown values ---------------------------------------------------------------------------
+
+TEST(UnknownValues, their_colour_is_in_no_colormap) {
+    // Far from every entry of every table (a channel distance a person tells at a glance), so
+    // an unpainted vertex never reads as a colormap's end, as yellow did as viridis's maximum.
+    const Rgba u = kUnknownValueColor;
+    for (const Colormap m :
+         {Colormap::Viridis, Colormap::Coolwarm, Colormap::Reds, Colormap::Rainbow}) {
+        SCOPED_TRACE(std::string(colormap_name(m)));
+        double nearest = 1e9;
+        for (const auto& e : colormap_table(m)) {
+            const double d = std::max({std::abs(e[0] / 255.0 - u.r), std::abs(e[1] / 255.0 - u.g),
+                                       std::abs(e[2] / 255.0 - u.b)});
+            nearest = std::min(nearest, d);
+        }
+        EXPECT_GT(nearest, 0.35);
+    }
+}
+
+TEST(UnknownValues, the_raw_function_shows_them_in_that_colour_with_a_legend_swatch) {
+    const Mesh mesh = icosphere(2);
+    Editor editor(mesh);
+    editor.execute({{"type", "paint_function"}, {"vertices", {1, 2, 3}}, {"value", 1.0}});
+    editor.execute({{"type", "paint_function"}, {"vertices", {4}}, {"value", 0.0}});
+    editor.execute(show_field_command({.kind = FieldKind::Function, .interpolate = false}));
+    editor.finish();
+    const ViewState v = document_view_state(editor.document());
+    EXPECT_TRUE(v.legend_unknown);
+    EXPECT_EQ(v.missing_color.r, kUnknownValueColor.r);
+    EXPECT_EQ(v.missing_color.g, kUnknownValueColor.g);
+    EXPECT_EQ(v.missing_color.b, kUnknownValueColor.b);
+    // The export colours: the unknown vertices magenta, the painted ones the colormap's ends.
+    const MatrixXd colors = shown_field_colors(editor.document());
+    ASSERT_EQ(colors.rows(), mesh.num_vertices());
+    EXPECT_EQ(colors.row(0), Eigen::RowVector3d(1.0, 0.0, 1.0));
+    const Colormap map = colormap_for(editor.document().field.colormap);
+    const auto hi = colormap_color(map, 1.0), lo = colormap_color(map, 0.0);
+    EXPECT_NEAR(colors(1, 0), hi[0], 1e-6);
+    EXPECT_NEAR(colors(4, 2), lo[2], 1e-6);
+
+    editor.execute(show_field_command({.kind = FieldKind::Function, .interpolate = true}));
+    editor.finish();
+    EXPECT_FALSE(document_view_state(editor.document()).legend_unknown);
 }

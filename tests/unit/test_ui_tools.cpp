@@ -598,10 +598,16 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);
     EXPECT_EQ(out.commands[0], (Command{{"type", "membrane"}, {"count", 40}, {"seed", 7}}));
+    // Over one anchor the membrane would collapse the mesh onto it: a warning, no command.
     run({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
+    out = key('M');
+    EXPECT_TRUE(out.commands.empty());
+    EXPECT_NE(ui_.status.find("membrane not built: one anchor"), std::string::npos) << ui_.status;
+    run({{"type", "add_anchor"}, {"vertex", 9}, {"kind", "fixed"}});
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);
     EXPECT_EQ(out.commands[0], (Command{{"type", "membrane"}}));
+    run({{"type", "remove_anchor"}, {"vertex", 9}});
 
     // Delete removes the selected anchor, and only an anchor.
     ui_.selected_vertex = 4;
@@ -638,6 +644,10 @@ TEST_F(ToolsTest, save_help_and_tool_keys) {
     EXPECT_FALSE(out.save_session);
     EXPECT_TRUE(ui_.file_browser.open_requested);
     EXPECT_EQ(ui_.file_browser.purpose, FileBrowserState::Purpose::SaveSession);
+    // While the browser is (about to be) open the keys are its own.
+    EXPECT_FALSE(key('H').commands.size());
+    EXPECT_FALSE(ui_.show_help);
+    ui_.file_browser = {};  // the person cancelled it
     view_.session_path = "/tmp/x.json";
     out = key('S', true);
     EXPECT_EQ(out.save_session, "/tmp/x.json");

@@ -29,10 +29,13 @@ void method_controls(const DeformSettings& s, PanelState& panels, UiActions& out
         if (ImGui::RadioButton(c.label, s.method == c.method) && s.method != c.method)
             out.emit(set_method_command(c.method, s.iterations));
     }
-    if (s.method == DeformationMethod::Arap &&
-        slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, 100)) {
+    // Always there, greyed out unless ARAP: a line that appears moves what is below it.
+    ImGui::BeginDisabled(s.method != DeformationMethod::Arap);
+    if (slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, 100) &&
+        s.method == DeformationMethod::Arap) {
         out.emit(set_method_command(s.method, static_cast<int>(panels.iterations.value)));
     }
+    ImGui::EndDisabled();
 }
 
 void constraint_controls(const DeformSettings& s, UiActions& out) {
@@ -71,28 +74,34 @@ void solve_controls(const Document& doc, UiActions& out) {
 void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
     const int nv = view.editor.rest().num_vertices();
+    // Two lines whatever the region: the warning's line is kept when there is nothing to warn
+    // about, so the buttons below stay where they are.
+    int outside = 0;
     if (doc.roi.empty()) {
         ImGui::TextUnformatted("Region of interest: the whole mesh");
     } else {
         ImGui::Text("Region of interest: %d vertices", static_cast<int>(doc.roi.size()));
         // Said before the solve fails: ARAP and the bi-Laplacian need every anchor inside the
         // region, Laplacian ROI editing at least one.
-        int outside = 0;
         for (const Anchor& a : doc.anchors)
             outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
-        if (outside > 0) {
-            ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it",
-                               outside, static_cast<int>(doc.anchors.size()));
-        }
+    }
+    if (outside > 0) {
+        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it",
+                           outside, static_cast<int>(doc.anchors.size()));
+    } else {
+        ImGui::TextDisabled(doc.roi.empty() ? "(paint or set a region to limit the edit)"
+                                            : "every anchor inside it");
     }
 
     tool_selector(ui.tools);
-    if (ui.tools.tool == Tool::RoiBrush) {
-        ImGui::PushID("roi_brush");
-        brush_radius_settings(ui.tools.roi_brush);
-        ImGui::Checkbox("Erase (or the right button)", &ui.tools.brush_erase);
-        ImGui::PopID();
-    }
+    // The brush settings are always drawn, greyed out unless the ROI brush is the tool.
+    ImGui::BeginDisabled(ui.tools.tool != Tool::RoiBrush);
+    ImGui::PushID("roi_brush");
+    brush_radius_settings(ui.tools.roi_brush);
+    ImGui::Checkbox("Erase (or the right button)", &ui.tools.brush_erase);
+    ImGui::PopID();
+    ImGui::EndDisabled();
 
     // Dijkstra ROI: the geodesic disk around a centre, re-applied when the radius is let go.
     PanelState& p = ui.panels;
@@ -162,16 +171,22 @@ void figures(const EditorView& view, PanelState& panels) {
         ImGui::TextUnformatted("Factor (prepare): -");
     }
     ImGui::Text("Solve: %.2f ms", editor.last_solve_ms());
-    if (std::isfinite(editor.last_residual())) {
+    if (std::isfinite(editor.last_residual()))
         ImGui::Text("Residual: %.3g", editor.last_residual());
-        item_tooltip(
-            "|L V' - delta| / |delta|: how far the Laplacian coordinates of the result are from "
-            "the rest pose's");
-    }
+    else
+        ImGui::TextUnformatted("Residual: -");
+    item_tooltip(
+        "|L V' - delta| / |delta|: how far the Laplacian coordinates of the result are from "
+        "the rest pose's");
 
+    // The energy plot's place is kept for the other methods (the panels below stay put).
+    const float plot_height = 70;
     const std::vector<double>& energies = editor.last_energies();
-    if (energies.empty() || view.doc().deform.method != DeformationMethod::Arap)
+    if (energies.empty() || view.doc().deform.method != DeformationMethod::Arap) {
+        ImGui::TextDisabled("ARAP energy: - (ARAP solves only)");
+        ImGui::Dummy(ImVec2(ImGui::GetContentRegionAvail().x, plot_height));
         return;
+    }
     // Energies fall over orders of magnitude: plot log10 so the tail stays visible.
     const std::vector<double> logs = log10_values(energies);
     const auto [lo, hi] = finite_range(logs);
@@ -182,7 +197,7 @@ void figures(const EditorView& view, PanelState& panels) {
                 static_cast<int>(energies.size()));
     ImGui::PlotLines("##arap_energy", plot.data(), static_cast<int>(plot.size()), 0, "log10 energy",
                      static_cast<float>(lo), static_cast<float>(hi),
-                     ImVec2(ImGui::GetContentRegionAvail().x, 70));
+                     ImVec2(ImGui::GetContentRegionAvail().x, plot_height));
 }
 
 }  // namespace

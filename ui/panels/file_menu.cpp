@@ -57,6 +57,34 @@ void request_quit(const EditorView& view, UiState& ui, UiActions& out) {
     }
 }
 
+bool dialog_open(const EditorView& view, const UiState& ui) {
+    const FileBrowserState& b = ui.file_browser;
+    return b.purpose != FileBrowserState::Purpose::None || b.open_requested || b.quit_requested ||
+           !view.recovery_offer.empty();
+}
+
+void answer_quit(QuitAnswer answer, const EditorView& view, UiState& ui, UiActions& out) {
+    ui.file_browser.quit_requested = false;
+    switch (answer) {
+        case QuitAnswer::Save:
+            if (!view.session_path.empty()) {
+                // The app saves first and stays when the save fails (the status says why).
+                out.save_session = view.session_path;
+                out.quit = true;
+            } else {
+                ask_for_file(view, ui, FileBrowserState::Purpose::SaveSession);
+                ui.file_browser.quit_after_save = true;
+            }
+            break;
+        case QuitAnswer::Discard:
+            out.quit = true;
+            out.discard_edits = true;
+            break;
+        case QuitAnswer::Cancel:
+            break;
+    }
+}
+
 void apply_browser_choice(FileBrowserState::Purpose purpose, const std::string& path,
                           UiActions& out) {
     using P = FileBrowserState::Purpose;

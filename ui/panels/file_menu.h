@@ -29,8 +29,22 @@ void ask_for_file(const EditorView& view, UiState& ui, FileBrowserState::Purpose
 //! "Save session as" browser.
 void save_session_or_ask(const EditorView& view, UiState& ui, UiActions& out);
 
-//! Quit, or with unsaved edits, the question first (file_dialogs asks it).
+//! The one quit path (File > Quit, Ctrl+Q, the window's close button): quit at once when
+//! nothing is unsaved, else ask Save / Discard / Cancel (file_dialogs asks).
 void request_quit(const EditorView& view, UiState& ui, UiActions& out);
+
+//! A dialog is open or about to open (the quit question, the recovery offer, the file
+//! browser): keys are theirs, shortcuts wait.
+bool dialog_open(const EditorView& view, const UiState& ui);
+
+//! The answers to the quit question.
+enum class QuitAnswer {
+    Save,     //!< save the session (asking for a file the first time), quit once it saved
+    Discard,  //!< quit, and remove the recovery file: the next start offers nothing back
+    Cancel,   //!< stay
+};
+//! What an answer does; the question closes either way.
+void answer_quit(QuitAnswer answer, const EditorView& view, UiState& ui, UiActions& out);
 
 //! The browser confirmed `path` for `purpose`: the matching request in `out`.
 void apply_browser_choice(FileBrowserState::Purpose purpose, const std::string& path,

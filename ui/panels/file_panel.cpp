@@ -1,15 +1,27 @@
 #include <filesystem>
+#include <optional>
 
 #include <imgui.h>
 
 #include "ui/panels/file_menu.h"
 #include "ui/panels/panels.h"
+#include "ui/tools/viewport_tools.h"
 
 namespace lapedit::ui {
 
 namespace {
 
 using Purpose = FileBrowserState::Purpose;
+
+// Esc closes the open menu (ImGui 1.86 does it only with keyboard navigation on). Called inside
+// a menu: closing a menu closes its parent menus too, so Esc in "Recent files" closes them all.
+void close_menu_on_escape(UiState& ui) {
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false) &&
+        !ui.escape_closed_menu) {
+        ImGui::CloseCurrentPopup();
+        ui.escape_closed_menu = true;
+    }
+}
 
 // The default font covers Latin-1 only, so menus say "..." rather than an ellipsis.
 void file_menu(const EditorView& view, UiState& ui, UiActions& out) {
@@ -37,6 +49,7 @@ void file_menu(const EditorView& view, UiState& ui, UiActions& out) {
         }
         ImGui::Separator();
         const bool clear = ImGui::MenuItem("Clear list");
+        close_menu_on_escape(ui);
         ImGui::EndMenu();
         if (!chosen.empty() && !request_open(chosen, out))
             ui.status = "cannot open '" + chosen + "': not a mesh or a session";
@@ -65,13 +78,14 @@ void view_menu(const EditorView& view, UiState& ui, UiActions& out) {
     if (ImGui::MenuItem("Fit view", "F") && view.positions().rows() > 0)
         ui.camera.fit_to_points(view.positions());
     if (ImGui::MenuItem("Reset view", "R"))
-        ui.camera.reset();
+        reset_view(view, ui);
     if (ImGui::BeginMenu("Preset views")) {
         for (int i = 0; i < 6; ++i) {
             const std::string key = std::to_string(i + 1);
             if (ImGui::MenuItem(preset_name(kViewPresets[i]), key.c_str()))
                 ui.camera.set_preset(kViewPresets[i]);
         }
+        close_menu_on_escape(ui);
         ImGui::EndMenu();
     }
     ImGui::MenuItem("Trackball rotation", nullptr, &ui.tools.trackball);
@@ -135,27 +149,29 @@ void quit_dialog(const EditorView& view, UiState& ui, UiActions& out) {
     center_next_window();
     if (!ImGui::BeginPopupModal(kQuitPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize))
         return;
+    if (!ui.file_browser.quit_requested) {
+        // Answered elsewhere (EditorApp::answer_quit): the question goes.
+        ImGui::CloseCurrentPopup();
+        ImGui::EndPopup();
+        return;
+    }
     ImGui::TextUnformatted("The session has edits that are not saved.");
+    ImGui::TextDisabled("Discard removes them for good: the next start will not offer them.");
     ImGui::Spacing();
-    bool close = false;
-    if (!view.session_path.empty()) {
-        // The app saves before it quits, and stays if the save fails.
-        if (modal_button("Save and quit")) {
-            out.save_session = view.session_path;
-            out.quit = true;
-            close = true;
-        }
-        ImGui::SameLine();
-    }
-    if (modal_button("Quit without saving")) {
-        out.quit = true;
-        close = true;
-    }
+    std::optional<QuitAnswer> answer;
+    // "Save" names where it goes; without a session file it asks for one first.
+    if (modal_button(view.session_path.empty() ? "Save as..." : "Save"))
+        answer = QuitAnswer::Save;
+    if (!view.session_path.empty() && ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", view.session_path.c_str());
     ImGui::SameLine();
-    if (modal_button("Cancel"))
-        close = true;
-    if (close) {
-        ui.file_browser.quit_requested = false;
+    if (modal_button("Discard"))
+        answer = QuitAnswer::Discard;
+    ImGui::SameLine();
+    if (modal_button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false))
+        answer = QuitAnswer::Cancel;
+    if (answer) {
+        answer_quit(*answer, view, ui, out);
         ImGui::CloseCurrentPopup();
     }
     ImGui::EndPopup();
@@ -164,18 +180,22 @@ void quit_dialog(const EditorView& view, UiState& ui, UiActions& out) {
 }  // namespace
 
 void main_menu(const EditorView& view, UiState& ui, UiActions& out) {
+    ui.escape_closed_menu = false;
     if (!ImGui::BeginMainMenuBar())
         return;
     if (ImGui::BeginMenu("File")) {
         file_menu(view, ui, out);
+        close_menu_on_escape(ui);
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Edit")) {
         edit_menu(view, out);
+        close_menu_on_escape(ui);
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
         view_menu(view, ui, out);
+        close_menu_on_escape(ui);
         ImGui::EndMenu();
     }
     ImGui::EndMainMenuBar();
@@ -184,8 +204,14 @@ void main_menu(const EditorView& view, UiState& ui, UiActions& out) {
 void file_dialogs(const EditorView& view, UiState& ui, UiActions& out) {
     const Purpose purpose = ui.file_browser.purpose;
     std::string chosen;
-    if (file_browser(ui.file_browser, chosen))
+    if (file_browser(ui.file_browser, chosen)) {
         apply_browser_choice(purpose, chosen, out);
+        // The quit question's "Save as...": the app quits once this save succeeded.
+        if (purpose == Purpose::SaveSession && ui.file_browser.quit_after_save)
+            out.quit = true;
+    }
+    if (ui.file_browser.purpose == Purpose::None && !ui.file_browser.open_requested)
+        ui.file_browser.quit_after_save = false;  // cancelled, or done
     recovery_dialog(view, out);
     quit_dialog(view, ui, out);
 }

@@ -21,8 +21,10 @@ void function_panel(const EditorView& view, UiState& ui, UiActions& out) {
         brush.value = 0;
     brush_radius_settings(brush);
     ImGui::PopID();
-    if (ui.tools.tool != Tool::FunctionBrush)
-        ImGui::TextDisabled("choose Function brush to paint");
+    // Every line is always there (only its text or state changes), so nothing below moves
+    // under the cursor when the tool or the shown field changes.
+    ImGui::TextDisabled(ui.tools.tool == Tool::FunctionBrush ? "painting (left button)"
+                                                             : "choose Function brush to paint");
 
     int painted = 0;
     if (doc.function_values) {
@@ -39,8 +41,11 @@ void function_panel(const EditorView& view, UiState& ui, UiActions& out) {
         f.interpolate = !raw;
         out.emit(show_field_command(f));
     }
-    if (!shown && ImGui::Button(raw ? "Show painted values" : "Show interpolated function"))
+    ImGui::TextDisabled("unpainted vertices show magenta (in no colormap)");
+    ImGui::BeginDisabled(shown);
+    if (ImGui::Button(raw ? "Show painted values" : "Show interpolated function"))
         out.emit(show_field_command(f));
+    ImGui::EndDisabled();
     ImGui::BeginDisabled(!doc.function_values);
     if (ImGui::Button("Clear function"))
         out.emit(clear_function_command());

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <string>
 
 #include <imgui.h>
 
@@ -20,20 +21,32 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
         p.membrane_region = true;
 
     if (!p.membrane_region) {
-        if (!doc.anchors.empty()) {
+        // Count and seed are always drawn (greyed out with anchors), so the button keeps its
+        // place whatever the anchors.
+        const bool anchors = !doc.anchors.empty();
+        if (anchors) {
             ImGui::Text("Over the %d anchors (at their targets)",
                         static_cast<int>(doc.anchors.size()));
         } else {
             ImGui::TextUnformatted("No anchors: over random vertices");
-            ImGui::SetNextItemWidth(120);
-            if (ImGui::InputInt("Count", &p.membrane_count))
-                p.membrane_count = std::clamp(p.membrane_count, 1, std::max(nv, 1));
-            ImGui::SetNextItemWidth(120);
-            if (ImGui::InputInt("Seed", &p.membrane_seed))
-                p.membrane_seed = std::max(p.membrane_seed, 0);
         }
+        ImGui::BeginDisabled(anchors);
+        ImGui::SetNextItemWidth(120);
+        if (ImGui::InputInt("Count", &p.membrane_count))
+            p.membrane_count = std::clamp(p.membrane_count, 1, std::max(nv, 1));
+        ImGui::SetNextItemWidth(120);
+        if (ImGui::InputInt("Seed", &p.membrane_seed))
+            p.membrane_seed = std::max(p.membrane_seed, 0);
+        ImGui::EndDisabled();
+        const std::string refusal = membrane_refusal(doc);
+        ImGui::BeginDisabled(!refusal.empty());
         if (ImGui::Button("Build membrane (m)"))
-            out.emit(membrane_command(p, !doc.anchors.empty()));
+            out.emit(membrane_command(p, anchors));
+        ImGui::EndDisabled();
+        if (!refusal.empty())
+            ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%s", refusal.c_str());
+        else
+            ImGui::TextDisabled("(at least two anchors, or none)");
     } else {
         const int center = pick_vertex(-1, ui.selected_vertex, nv);
         const double lo = 0.002, hi = 1.0;

@@ -60,6 +60,13 @@ int pick_vertex(int preferred, int selected, int num_vertices, int fallback) {
     return fallback;
 }
 
+std::string membrane_refusal(const Document& doc) {
+    if (doc.anchors.size() != 1)
+        return "";
+    return "one anchor: the membrane would put every vertex at vertex " +
+           std::to_string(doc.anchors.front().vertex) + " (add a second anchor)";
+}
+
 Command membrane_command(const PanelState& panels, bool has_anchors) {
     // With anchors the Editor fixes them and ignores count and seed: leave those out so the
     // session does not claim a sampling that did not happen.

@@ -100,11 +100,13 @@ void distortion_report(const Document& doc, PanelState& p, UiActions& out) {
     update_distortion_histograms(p.distortion_histograms, doc.distortion, p.histogram_bins);
     histogram_plot("angle distortion", p.distortion_histograms.angle, size);
     histogram_plot("log2 area ratio", p.distortion_histograms.area, size);
-    if (doc.field.kind != FieldKind::Distortion && ImGui::Button("Show distortion field")) {
+    ImGui::BeginDisabled(doc.field.kind == FieldKind::Distortion);
+    if (ImGui::Button("Show distortion field")) {
         FieldSettings f = doc.field;
         f.kind = FieldKind::Distortion;
         out.emit(show_field_command(f));
     }
+    ImGui::EndDisabled();
 }
 
 }  // namespace

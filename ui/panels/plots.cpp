@@ -266,15 +266,18 @@ int series_plot(const char* id, const std::vector<double>& values, int highlight
 }
 
 void histogram_plot(const char* label, const Histogram& h, ImVec2 size) {
+    // The title is a line of its own above the bars (an overlay inside the plot was covered
+    // by them), and an empty histogram keeps the same height (the layout does not move).
     if (h.counts.empty() || h.total() == 0) {
         ImGui::TextDisabled("%s: no data", label);
+        ImGui::Dummy(size);
+        ImGui::TextDisabled("-");
         return;
     }
-    char overlay[64];
-    std::snprintf(overlay, sizeof(overlay), "%s (%d)", label, h.total());
+    ImGui::Text("%s (%d)", label, h.total());
     ImGui::PushID(label);
     ImGui::PlotHistogram("##histogram", h.counts.data(), static_cast<int>(h.counts.size()), 0,
-                         overlay, 0.0f, h.max_count() * 1.1f, size);
+                         nullptr, 0.0f, h.max_count() * 1.1f, size);
     ImGui::PopID();
     // The range, and what fell outside it (only the counts that are not zero).
     std::string caption = format_number("%.3g", h.lo) + " .. " + format_number("%.3g", h.hi);

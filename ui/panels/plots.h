@@ -70,7 +70,8 @@ bool input_on_release(const char* label, SliderDraft& draft, double current,
 //! `highlight` is ringed and labelled. Returns the sample clicked this frame, or -1.
 int series_plot(const char* id, const std::vector<double>& values, int highlight, ImVec2 size);
 
-//! A histogram with its range under it (and what fell outside it).
+//! A histogram: its title and count on a line above the bars, its range under them (and what
+//! fell outside it). Without data the same height stays reserved.
 void histogram_plot(const char* label, const Histogram& histogram, ImVec2 size);
 
 //! A tooltip on the last item while it is hovered.

@@ -1,6 +1,7 @@
 // Keyboard shortcuts. Dear ImGui 1.86's input API indexes io.KeysDown by the backend's key
 // codes, which are GLFW's here (letters and digits are their ASCII capitals).
 #include <algorithm>
+#include <utility>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -35,9 +36,15 @@ void resize_brush(UiState& ui, double factor) {
 
 void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
     const ImGuiIO& io = ImGui::GetIO();
-    // Typing in a field, or a menu or dialog open: the keys are theirs.
-    if (io.WantTextInput || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopup))
+    // An Esc that closed a menu this frame (main_menu) does nothing else.
+    const bool escape_used = ui.escape_closed_menu;
+    // Typing in a field, or a dialog open (the quit question, the recovery offer, the file
+    // browser): the keys are theirs (Esc cancels them).
+    if (io.WantTextInput || dialog_open(view, ui))
         return;
+    // A menu open: Esc closed it (main_menu); the Ctrl chords still work (they are what the
+    // menus offer: undo, redo, save, quit), plain keys wait until the menu is closed.
+    const bool menu_open = ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopup);
 
     if (io.KeyCtrl) {
         // Held Ctrl+Z steps through the history, as editors do.
@@ -51,9 +58,11 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
             out.redo = true;
         if (pressed('S'))
             save_session_or_ask(view, ui, out);
+        if (pressed('Q'))
+            request_quit(view, ui, out);
         return;  // Ctrl+letter never falls through to the plain binding
     }
-    if (io.KeyAlt)
+    if (io.KeyAlt || menu_open)
         return;
 
     const Document& doc = view.doc();
@@ -69,14 +78,18 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
         const int n = view.editor.rest().num_vertices();
         out.emit(parameterize_command(ui.panels, pick_vertex(ui.selected_vertex, -1, n, 0)));
     }
-    if (pressed('M'))
-        out.emit(membrane_command(ui.panels, !doc.anchors.empty()));
+    if (pressed('M')) {
+        if (const std::string refusal = membrane_refusal(doc); !refusal.empty())
+            ui.status = "membrane not built: " + refusal;
+        else
+            out.emit(membrane_command(ui.panels, !doc.anchors.empty()));
+    }
 
     // Camera.
     if (pressed('F') && view.positions().rows() > 0)
         ui.camera.fit_to_points(view.positions());
     if (pressed('R'))
-        ui.camera.reset();
+        reset_view(view, ui);
     const ViewPreset presets[] = {ViewPreset::Front, ViewPreset::Back, ViewPreset::Left,
                                   ViewPreset::Right, ViewPreset::Top,  ViewPreset::Bottom};
     for (int k = 0; k < 6; ++k) {
@@ -89,7 +102,7 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
         ui.tools.tool = Tool::RoiBrush;
     if (pressed('G'))
         ui.tools.tool = Tool::FunctionBrush;
-    if (pressed('S') || pressed(GLFW_KEY_ESCAPE))
+    if (pressed('S') || (pressed(GLFW_KEY_ESCAPE) && !escape_used))
         ui.tools.tool = Tool::Select;
     if (pressed(GLFW_KEY_LEFT_BRACKET, true))
         resize_brush(ui, 1.0 / 1.2);

@@ -70,14 +70,56 @@ int handle_near_cursor(const Document& doc, const Camera& camera, const Eigen::V
     return best;
 }
 
+void reset_view(const EditorView& view, UiState& ui) {
+    if (view.doc().view.uv_view) {
+        ui.uv_camera_initialized = false;  // framed on the chart again at the next frame
+        return;
+    }
+    const int w = ui.camera.width(), h = ui.camera.height();
+    ui.camera = ui.opening_camera;
+    ui.camera.set_viewport(w, h);
+}
+
+namespace {
+
+// The 2D uv view: any button drags the chart, the wheel zooms about the cursor. Nothing is
+// picked there (its vertices are at their uvs, not their positions).
+void uv_view_tools(UiState& ui, const detail::Pointer& p) {
+    using namespace detail;
+    CameraDrag& d = ui.tools.camera_drag;
+    if (d.mode != CameraDrag::Mode::None) {
+        if (p.valid) {
+            ui.uv_camera.pan(p.cursor.x() - d.last_x, p.cursor.y() - d.last_y);
+            d.last_x = p.cursor.x();
+            d.last_y = p.cursor.y();
+        }
+        if (!p.down[d.button])
+            d = CameraDrag{};
+        return;
+    }
+    if (!p.free)
+        return;
+    if (p.wheel != 0.0)
+        ui.uv_camera.zoom_to_cursor(p.cursor.x(), p.cursor.y(), std::pow(kWheelZoom, p.wheel));
+    for (int b = 0; b < 3; ++b) {
+        if (p.pressed[b]) {
+            begin_camera_drag(ui, CameraDrag::Mode::Pan, b, p.cursor);
+            break;
+        }
+    }
+}
+
+}  // namespace
+
 void viewport_tools(const EditorView& view, UiState& ui, UiActions& out) {
     using namespace detail;
     const Pointer p = read_pointer(view);
     ToolState& t = ui.tools;
     if (view.doc().view.uv_view) {
-        // The 2D uv view has its own fixed camera: picking through ui.camera would be wrong.
         t.hovered_vertex = -1;
         t.hover_hit = false;
+        if (ui.uv_camera_initialized)
+            uv_view_tools(ui, p);
         return;
     }
 

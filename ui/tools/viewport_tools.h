@@ -24,11 +24,18 @@ namespace lapedit::ui {
 //! after the panels (so io.WantCaptureMouse is up to date).
 void viewport_tools(const EditorView& view, UiState& ui, UiActions& out);
 
-//! Keyboard shortcuts that work anywhere unless a text field has focus or a popup is open:
+//! Keyboard shortcuts that work anywhere unless a text field has focus or a dialog is open
+//! (while a menu is open only the Ctrl chords work; Esc closes the menu):
 //! SPACE update, p parameterize, m membrane, Ctrl+Z undo, Ctrl+Shift+Z / Ctrl+Y redo,
-//! Delete/Backspace remove the selected anchor, Ctrl+S save the session, F fit, R reset view,
+//! Delete/Backspace remove the selected anchor, Ctrl+S save the session, Ctrl+Q quit (asks
+//! first with unsaved edits), F fit, R the opening view,
 //! 1–6 view presets, B / G / S (Esc) tools, [ ] brush radius, H help.
 void key_bindings(const EditorView& view, UiState& ui, UiActions& out);
+
+//! R and View > Reset view: the 3D camera back to the one the document opened with (not the
+//! last fit); in the uv view, the whole chart again. The one place that decides what "reset"
+//! means, for every binding that resets.
+void reset_view(const EditorView& view, UiState& ui);
 
 //! Screen-space overlays of the tools (brush circle, brushed vertices, hovered vertex, the
 //! CTRL-drag line) via ImGui's background draw list (panels stay on top).

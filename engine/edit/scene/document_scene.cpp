@@ -59,6 +59,24 @@ std::pair<double, double> field_range(const VectorXd& values, const FieldSetting
     return {lo, hi};
 }
 
+MatrixXd shown_field_colors(const Document& doc) {
+    if (doc.field.kind == FieldKind::None || !doc.field_values)
+        return MatrixXd();
+    const VectorXd& values = *doc.field_values;
+    const Colormap map = colormap_for(doc.field.colormap);
+    const auto [lo, hi] = field_range(values, doc.field);
+    MatrixXd colors(values.size(), 3);
+    for (Eigen::Index i = 0; i < values.size(); ++i) {
+        if (!std::isfinite(values[i])) {
+            colors.row(i) << kUnknownValueColor.r, kUnknownValueColor.g, kUnknownValueColor.b;
+            continue;
+        }
+        const auto c = colormap_color(map, (values[i] - lo) / (hi - lo));
+        colors.row(i) << c[0], c[1], c[2];
+    }
+    return colors;
+}
+
 ViewState document_view_state(const Document& doc, const SceneOverlay& overlay,
                               const std::pair<double, double>* range) {
     ViewState v;
@@ -73,6 +91,9 @@ ViewState document_view_state(const Document& doc, const SceneOverlay& overlay,
         std::tie(v.field_min, v.field_max) =
             range ? *range : field_range(*doc.field_values, doc.field);
         v.show_legend = true;
+        v.missing_color = kUnknownValueColor;
+        // Painted values shown raw: the vertices not painted have none.
+        v.legend_unknown = doc.field.kind == FieldKind::Function && !doc.field.interpolate;
     } else if (doc.view.checker && doc.uv) {
         v.color_source = SurfaceColor::Texture;
     }

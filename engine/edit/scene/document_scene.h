@@ -33,6 +33,16 @@ Colormap colormap_for(const std::string& name);
 //! of width 1 around its value; a field without finite values gets [0, 1].
 std::pair<double, double> field_range(const VectorXd& values, const FieldSettings& settings);
 
+//! The colour of vertices without a value (a painted function shown raw, unpainted vertices):
+//! magenta, which none of the colormaps contains (tests/unit/test_render_core checks), so an
+//! unknown value never reads as a colormap's end.
+inline constexpr Rgba kUnknownValueColor{1.0f, 0.0f, 1.0f, 1.0f};
+
+//! The shown field's colours per vertex (#V by 3 in [0, 1]: the colormap over the field's
+//! range, kUnknownValueColor where a value is not finite), for exports; empty when no field
+//! is shown.
+MatrixXd shown_field_colors(const Document& doc);
+
 //! The ViewState of `doc` (anchors, field, ROI, membrane points, uv view, wireframe ...).
 //! `range`, when given, is field_range() of the shown field, computed earlier (it sorts every
 //! value in percentile mode, too slow to redo each frame on a large mesh).
