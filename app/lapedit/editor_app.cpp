@@ -334,8 +334,13 @@ Image EditorApp::render_scene(int width, int height) {
 void EditorApp::execute(const Command& command) {
     try {
         editor_->execute(command);
+        // An error refused an earlier command; this one went through: the error is old.
+        if (status_is_error_)
+            ui_.status.clear();
+        status_is_error_ = false;
     } catch (const std::exception& e) {
         ui_.status = e.what();
+        status_is_error_ = true;
     }
 }
 
@@ -417,13 +422,20 @@ double EditorApp::idle_timeout() const {
 }
 
 void EditorApp::idle() {
+    take_results();
+    autosave();
+}
+
+void EditorApp::take_results() {
     if (editor_->poll())
         redraw_frames_ = kSettleFrames;
-    if (const std::string error = editor_->take_error(); !error.empty()) {
-        ui_.status = error;
+    // Failed background work shows as the editor's problem (status bar, Info, Deformation)
+    // for as long as it holds, so the error itself is not copied into the status line.
+    editor_->take_error();
+    if (const std::string message = editor_->take_message(); !message.empty()) {
+        ui_.status = message;
         redraw_frames_ = kSettleFrames;
     }
-    autosave();
 }
 
 bool EditorApp::working() const {
@@ -457,10 +469,7 @@ void EditorApp::frame(const FrameSize& size) {
         if (ui::open_dropped_files(std::exchange(dropped_, {}), drop, ui_.status))
             apply(drop);
     }
-    if (editor_->poll())
-        redraw_frames_ = kSettleFrames;
-    if (const std::string error = editor_->take_error(); !error.empty())
-        ui_.status = error;
+    take_results();
     const uint64_t revision_before = revision();
     const std::string status_before = ui_.status;
 

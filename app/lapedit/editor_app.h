@@ -150,6 +150,8 @@ private:
     ui::EditorView quit_view() const;
     //! Background work whose result or progress line is still to be shown.
     bool working() const;
+    //! Takes the editor's finished results and messages (asks for a frame when any came).
+    void take_results();
     void install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
                  const std::string& session_path);
     void apply(ui::UiActions& actions);
@@ -188,6 +190,7 @@ private:
     bool quit_ = false;
     //! The person chose Discard: the exit removes the recovery file instead of writing it.
     bool discard_on_exit_ = false;
+    bool status_is_error_ = false;  //!< ui_.status is a refused command's error
     double last_frame_ms_ = 0;
     // When to draw (frame_needed): what the last frame showed, and the frames still owed.
     int redraw_frames_ = kSettleFrames;
