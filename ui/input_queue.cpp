@@ -87,8 +87,8 @@ InputFrame InputQueue::next_frame() {
 
 void apply_input_frame(const InputFrame& f) {
     ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = f.cursor_valid ? ImVec2(float(f.cursor_x), float(f.cursor_y))
-                                 : ImVec2(-FLT_MAX, -FLT_MAX);
+    io.MousePos =
+        f.cursor_valid ? ImVec2(float(f.cursor_x), float(f.cursor_y)) : ImVec2(-FLT_MAX, -FLT_MAX);
     for (int b = 0; b < InputFrame::kButtons && b < IM_ARRAYSIZE(io.MouseDown); ++b)
         io.MouseDown[b] = f.buttons[b];
     for (int k = 0; k < InputFrame::kKeys && k < IM_ARRAYSIZE(io.KeysDown); ++k)

@@ -403,9 +403,9 @@ bool EditorApp::frame_needed() const {
     if (revision() != shown_revision_ || ui_.status != shown_status_)
         return true;
     if (working()) {
-        const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                                           last_frame_end_)
-                                 .count();
+        const double since =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - last_frame_end_)
+                .count();
         return since >= kBusyFrameInterval;
     }
     return false;

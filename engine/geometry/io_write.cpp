@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ostream>
@@ -38,11 +38,10 @@ void append_vertices(std::string& out, const char* prefix, const MatrixXd& V) {
 void check_attribute(const Mesh& mesh, const MatrixXd& a, int cols, const char* who,
                      const char* what) {
     if (a.rows() != mesh.num_vertices() || a.cols() != cols) {
-        throw InvalidInputException(std::string(who) + ": " + what + " must be #V by " +
-                                    std::to_string(cols) + " (" +
-                                    std::to_string(mesh.num_vertices()) + " by " +
-                                    std::to_string(cols) + "), got " + std::to_string(a.rows()) +
-                                    " by " + std::to_string(a.cols()));
+        throw InvalidInputException(
+            std::string(who) + ": " + what + " must be #V by " + std::to_string(cols) + " (" +
+            std::to_string(mesh.num_vertices()) + " by " + std::to_string(cols) + "), got " +
+            std::to_string(a.rows()) + " by " + std::to_string(a.cols()));
     }
     for (Eigen::Index i = 0; i < a.rows(); ++i) {
         if (!a.row(i).allFinite()) {

@@ -4,8 +4,8 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <iostream>
+#include <iterator>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -187,7 +187,6 @@ TEST(EditorApp, unsaved_edits_are_offered_back_by_the_next_editor) {
     EXPECT_TRUE(h.app().unsaved());
 }
 
-
 // ---- quitting: one path (File > Quit, Ctrl+Q, the close button), Save / Discard / Cancel ----
 
 //! Whether the quit question is on screen (the popup stack of the last frame).
@@ -321,7 +320,6 @@ TEST(EditorAppQuit, save_that_fails_stays_open_with_the_reason) {
     EXPECT_TRUE(h.app().unsaved());
 }
 
-
 // ---- Save mesh as ----------------------------------------------------------------------------
 
 TEST(EditorAppSaveMesh, stl_ply_and_obj_hold_the_shown_mesh_and_read_back) {
@@ -358,7 +356,8 @@ TEST(EditorAppSaveMesh, stl_ply_and_obj_hold_the_shown_mesh_and_read_back) {
     const std::string text((std::istreambuf_iterator<char>(ply)), std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("property uchar red"), std::string::npos) << "the field as colours";
     std::ifstream obj(dir + "/x.obj");
-    const std::string otext((std::istreambuf_iterator<char>(obj)), std::istreambuf_iterator<char>());
+    const std::string otext((std::istreambuf_iterator<char>(obj)),
+                            std::istreambuf_iterator<char>());
     EXPECT_NE(otext.find("\nvn "), std::string::npos) << "normals";
 }
 
@@ -423,6 +422,7 @@ TEST(EditorAppIdle, an_edit_a_result_and_input_each_draw_then_it_is_idle_again) 
     EXPECT_GE(after_input, 1);
     EXPECT_LE(after_input, 5);
     EXPECT_EQ(idle_loop(h, 300), 0);
+}
 
 TEST(EditorApp, a_session_saved_after_a_failed_solve_reopens_and_restores) {
     // Issue 13.1: bi-Laplacian, a handle and a fixed anchor, an ROI containing neither. The

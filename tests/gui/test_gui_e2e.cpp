@@ -107,8 +107,7 @@ std::optional<Eigen::Vector2i> aim_at(const View& view, const Picker& picker, co
 class EditorWindow {
 public:
     //! \param env  more environment for the editor (e.g. LAPEDIT_TEST_FRAME_DELAY_MS).
-    EditorWindow(const std::string& dir, const std::string& mesh,
-                 std::vector<std::string> env = {})
+    EditorWindow(const std::string& dir, const std::string& mesh, std::vector<std::string> env = {})
         : dir_(dir), input_(dir + "/xdotool") {
         env.push_back("LAPEDIT_STATE_DIR=" + dir + "/state");
         app_ = std::make_unique<test::Process>(
@@ -486,7 +485,6 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     std::cout << "  total " << seconds_since(start) << " s\n";
 }
 
-
 // Input that arrives faster than frames: a 300 ms frame (LAPEDIT_TEST_FRAME_DELAY_MS, what a
 // 104K mesh costs on llvmpipe) and events 10-30 ms apart, each burst one xdotool run. ImGui
 // 1.86 samples the input once per frame; the window queues the events and hands them over one
@@ -528,7 +526,9 @@ TEST(GuiEndToEnd, fast_input_across_slow_frames_loses_nothing) {
     const auto session_types = [&] {
         std::vector<std::string> types;
         try {
-            for (const json& c : json::parse(test::read_text(dir + "/e2e.json")).at("commands"))
+            // Kept in a local: a range-for over a member of a temporary would dangle.
+            const json session = json::parse(test::read_text(dir + "/e2e.json"));
+            for (const json& c : session.at("commands"))
                 types.push_back(c.at("type").get<std::string>());
         } catch (const std::exception&) {
             types = {"(unreadable)"};
@@ -536,42 +536,70 @@ TEST(GuiEndToEnd, fast_input_across_slow_frames_loses_nothing) {
         return types;
     };
     const std::vector<std::vector<std::string>> ctrl_s = {
-        {"keydown", "ctrl"}, {"sleep", "0.012"}, {"keydown", "s"},
-        {"sleep", "0.012"},  {"keyup", "s"},     {"sleep", "0.012"},
-        {"keyup", "ctrl"}};
+        {"keydown", "ctrl"}, {"sleep", "0.012"}, {"keydown", "s"}, {"sleep", "0.012"},
+        {"keyup", "s"},      {"sleep", "0.012"}, {"keyup", "ctrl"}};
 
     EditorWindow s(dir, mesh_path, {"LAPEDIT_TEST_FRAME_DELAY_MS=300"});
     json first;
     try {
         s.open();
-        s.burst({pos(at_b), {"keydown", "shift"}, {"sleep", "0.01"}, {"mousedown", "1"},
-                 {"sleep", "0.01"}, {"mouseup", "1"}, {"sleep", "0.01"}, {"keyup", "shift"}});
+        s.burst({pos(at_b),
+                 {"keydown", "shift"},
+                 {"sleep", "0.01"},
+                 {"mousedown", "1"},
+                 {"sleep", "0.01"},
+                 {"mouseup", "1"},
+                 {"sleep", "0.01"},
+                 {"keyup", "shift"}});
         const Eigen::Vector2i mid = (at_a + release) / 2;
-        s.burst({pos(at_a), {"mousedown", "1"}, {"sleep", "0.01"}, {"mouseup", "1"},
-                 {"sleep", "0.03"}, {"mousedown", "1"}, {"sleep", "0.02"}, pos(mid),
-                 {"sleep", "0.02"}, pos(release), {"sleep", "0.02"}, {"mouseup", "1"}});
+        s.burst({pos(at_a),
+                 {"mousedown", "1"},
+                 {"sleep", "0.01"},
+                 {"mouseup", "1"},
+                 {"sleep", "0.03"},
+                 {"mousedown", "1"},
+                 {"sleep", "0.02"},
+                 pos(mid),
+                 {"sleep", "0.02"},
+                 pos(release),
+                 {"sleep", "0.02"},
+                 {"mouseup", "1"}});
         s.burst(ctrl_s);
         s.require(s.wait_until([&] { return fs::exists(dir + "/e2e.json") && !s.unsaved(); },
                                Millis(60000)),
                   "Ctrl+S (12 ms apart) did not save");
         first = json::parse(test::read_text(dir + "/e2e.json"));
+        std::cout << "  first save: " << first.at("commands").size() << " commands\n";
         // Two undos: the camera command the save recorded, then the drag.
-        s.burst({{"keydown", "ctrl"}, {"sleep", "0.012"}, {"keydown", "z"}, {"sleep", "0.012"},
-                 {"keyup", "z"}, {"sleep", "0.012"}, {"keydown", "z"}, {"sleep", "0.012"},
-                 {"keyup", "z"}, {"sleep", "0.012"}, {"keyup", "ctrl"}});
+        s.burst({{"keydown", "ctrl"},
+                 {"sleep", "0.012"},
+                 {"keydown", "z"},
+                 {"sleep", "0.012"},
+                 {"keyup", "z"},
+                 {"sleep", "0.012"},
+                 {"keydown", "z"},
+                 {"sleep", "0.012"},
+                 {"keyup", "z"},
+                 {"sleep", "0.012"},
+                 {"keyup", "ctrl"}});
         s.require(s.wait_until([&] { return s.unsaved(); }, Millis(60000)),
                   "Ctrl+Z (12 ms apart) changed nothing");
         s.burst(ctrl_s);
         s.require(s.wait_until(
                       [&] {
-                          return !s.unsaved() && session_types() !=
-                                                     std::vector<std::string>{"(unreadable)"} &&
+                          return !s.unsaved() &&
+                                 session_types() != std::vector<std::string>{"(unreadable)"} &&
                                  session_types().size() == 3;
                       },
                       Millis(60000)),
                   "the second Ctrl+S did not save the undone session");
-        s.burst({{"keydown", "ctrl"}, {"sleep", "0.012"}, {"keydown", "q"}, {"sleep", "0.012"},
-                 {"keyup", "q"}, {"sleep", "0.012"}, {"keyup", "ctrl"}});
+        s.burst({{"keydown", "ctrl"},
+                 {"sleep", "0.012"},
+                 {"keydown", "q"},
+                 {"sleep", "0.012"},
+                 {"keyup", "q"},
+                 {"sleep", "0.012"},
+                 {"keyup", "ctrl"}});
     } catch (const std::exception& e) {
         FAIL() << e.what() << "\n" << s.app().describe();
     }
@@ -583,7 +611,8 @@ TEST(GuiEndToEnd, fast_input_across_slow_frames_loses_nothing) {
     std::vector<std::string> types;
     for (const json& c : cmds)
         types.push_back(c.at("type").get<std::string>());
-    ASSERT_EQ(types, (std::vector<std::string>{"add_anchor", "add_anchor", "move_anchor", "camera"}))
+    ASSERT_EQ(types,
+              (std::vector<std::string>{"add_anchor", "add_anchor", "move_anchor", "camera"}))
         << cmds.dump(1);
     EXPECT_EQ(cmds[0].at("vertex"), b);
     EXPECT_EQ(cmds[0].at("kind"), "fixed") << "the shift-click lost its Shift";

@@ -278,7 +278,8 @@ TEST(IoExport, binary_stl_reads_back_as_the_mesh_in_single_precision) {
     for (int f = 0; f < m.num_faces(); f += 37) {
         float n[3];
         std::memcpy(n, bytes.data() + 84 + 50 * f, sizeof n);
-        const Vector3d a = m.positions().row(m.faces()(f, 0)), b = m.positions().row(m.faces()(f, 1)),
+        const Vector3d a = m.positions().row(m.faces()(f, 0)),
+                       b = m.positions().row(m.faces()(f, 1)),
                        c = m.positions().row(m.faces()(f, 2));
         const Vector3d expected = (b - a).cross(c - a).normalized();
         EXPECT_NEAR((Vector3d(n[0], n[1], n[2]) - expected).norm(), 0.0, 1e-6);

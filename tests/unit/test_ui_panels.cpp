@@ -184,7 +184,8 @@ TEST(PanelCommands, show_field_round_trips_every_kind_range_and_colormap) {
                 f.interpolate = false;
                 ASSERT_TRUE(valid_field_settings(f));
                 Document doc;
-                EXPECT_TRUE(accept(show_field_command(f), doc).field);
+                // Showing no field (the document's state already) computes nothing.
+                EXPECT_EQ(accept(show_field_command(f), doc).field, kind != FieldKind::None);
                 EXPECT_EQ(doc.field.kind, kind);
                 EXPECT_EQ(doc.field.range, range);
                 EXPECT_EQ(doc.field.colormap, colormap);
@@ -702,7 +703,7 @@ namespace {
 //! reports it hovered. Two documents whose panels differ only in state must give the same map
 //! for the items they share, or a button moved under the cursor.
 std::map<ImGuiID, std::pair<float, float>> item_map(HeadlessImGui& imgui,
-                                                     const std::function<void()>& body) {
+                                                    const std::function<void()>& body) {
     std::map<ImGuiID, std::pair<float, float>> where;
     for (float y = 4; y < 880; y += 4) {
         for (float x = 12; x < 330; x += 20) {

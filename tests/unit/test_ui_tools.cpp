@@ -15,6 +15,7 @@
 #include <imgui.h>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/scene/document_scene.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/picking.h"
@@ -940,6 +941,63 @@ TEST(HandleNearCursor, takes_the_nearest_handle_marker_within_the_radius) {
     const Vector2d d = camera.project(Vector3d(0.04, 0, 0)).head<2>();
     EXPECT_EQ(handle_near_cursor(doc, camera, d, 10), 1);
     EXPECT_EQ(handle_near_cursor(doc, camera, d + Vector2d(50, 0), 10), -1);
+}
+
+// ---- the 2D uv view --------------------------------------------------------------------------
+
+TEST_F(ToolsTest, the_uv_view_zooms_about_the_cursor_pans_with_any_button_and_r_frames_it) {
+    run({{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 0}});
+    run({{"type", "set_view"}, {"mode", "uv"}});
+    ASSERT_TRUE(view_.doc().view.uv_view);
+    ASSERT_TRUE(view_.doc().uv);
+    // What the app does on entering the view: the uv camera framed on the chart.
+    ui_.uv_camera =
+        document_camera(view_.doc(), positions(), view_.viewport_width, view_.viewport_height);
+    ui_.uv_camera_initialized = true;
+    const CameraPose framed = ui_.uv_camera.pose();
+    const Camera camera3d = ui_.camera;
+
+    // The wheel zooms in about the cursor: the chart point under it stays under it.
+    const Vector2d at = window_of({300, 200});
+    const Ray before = ui_.uv_camera.ray_through_pixel(seen(at).x(), seen(at).y());
+    Input in;
+    in.mouse = at;
+    frame(in);
+    in.wheel = 2;
+    frame(in);
+    in.wheel = 0;
+    EXPECT_LT(ui_.uv_camera.pose().distance, framed.distance);
+    const Ray after = ui_.uv_camera.ray_through_pixel(seen(at).x(), seen(at).y());
+    const auto on_chart = [](const Ray& r) {  // where the ray meets the uv plane z = 0
+        return Vector3d(r.at(-r.origin.z() / r.direction.z()));
+    };
+    EXPECT_LE((on_chart(before) - on_chart(after)).norm(), 1e-9);
+
+    // Any button drags the chart: the point under the press follows the cursor.
+    for (int button = 0; button < 3; ++button) {
+        SCOPED_TRACE(button);
+        const Vector2d from = window_of({400, 300}), to = window_of({460, 250});
+        const Vector3d grabbed =
+            on_chart(ui_.uv_camera.ray_through_pixel(seen(from).x(), seen(from).y()));
+        Input drag;
+        drag.mouse = from;
+        frame(drag);
+        (button == 0 ? drag.left : button == 1 ? drag.right : drag.middle) = true;
+        EXPECT_TRUE(frame(drag).commands.empty());
+        drag.mouse = to;
+        EXPECT_TRUE(frame(drag).commands.empty());
+        drag.left = drag.right = drag.middle = false;
+        EXPECT_TRUE(frame(drag).commands.empty());
+        const Vector3d now = on_chart(ui_.uv_camera.ray_through_pixel(seen(to).x(), seen(to).y()));
+        EXPECT_LE((now - grabbed).norm(), 1e-9);
+    }
+    // Nothing of it touched the 3D camera.
+    EXPECT_TRUE(ui_.camera.pose().orientation.isApprox(camera3d.pose().orientation));
+    EXPECT_EQ(ui_.camera.pose().distance, camera3d.pose().distance);
+
+    // R: the whole chart again (the app frames it anew at the next frame).
+    key('R');
+    EXPECT_FALSE(ui_.uv_camera_initialized);
 }
 
 }  // namespace

@@ -95,8 +95,8 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
             outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
     }
     if (outside > 0) {
-        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it",
-                           outside, static_cast<int>(doc.anchors.size()));
+        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it", outside,
+                           static_cast<int>(doc.anchors.size()));
     } else {
         ImGui::TextDisabled(doc.roi.empty() ? "(paint or set a region to limit the edit)"
                                             : "every anchor inside it");

@@ -16,8 +16,7 @@ using Purpose = FileBrowserState::Purpose;
 // Esc closes the open menu (ImGui 1.86 does it only with keyboard navigation on). Called inside
 // a menu: closing a menu closes its parent menus too, so Esc in "Recent files" closes them all.
 void close_menu_on_escape(UiState& ui) {
-    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false) &&
-        !ui.escape_closed_menu) {
+    if (ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false) && !ui.escape_closed_menu) {
         ImGui::CloseCurrentPopup();
         ui.escape_closed_menu = true;
     }
