@@ -1,15 +1,16 @@
 #pragma once
 
-//! \file The bridge between the editor's document and engine/geometry's deformation methods:
-//! a document's constraint structure as a key, and the SolverFactory that prepares a
-//! PreparedSolver for a key (least squares, hard, ROI, bi-Laplacian, ARAP).
+//! \file The bridge between the editor's document and the editing methods
+//! (engine/edit/editing_methods.h): a document's structure key, its targets, the shapes applied
+//! as rest poses, and the SolverFactory the SolveService prepares solvers with.
 
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 
-#include "engine/edit/editor_state.h"
+#include "engine/edit/document.h"
+#include "engine/edit/editing_methods.h"
 #include "engine/edit/solve_service.h"
 #include "engine/geometry/mesh.h"
 
@@ -32,16 +33,16 @@ private:
 //! A content hash of #V by 3 positions (16 hex digits): the id of a rest pose.
 std::string rest_pose_id(const MatrixXd& positions);
 
-//! The structure of `doc`'s deformation as a canonical JSON string: method, weights, flags,
-//! anchor ids and kinds, ROI, the rest pose's id if a shape was applied as rest. Equal keys
-//! share a factorization.
-std::string structure_key(const Document& doc);
+//! The structure of `doc`'s deformation: what the precompute of its method reads
+//! (make_structure_key), plus the rest pose's id if a shape was applied as rest.
+StructureKey structure_key(const Document& doc);
 
 //! #anchors by 3 targets of `doc`, in anchor order.
 MatrixXd anchor_targets(const Document& doc);
 
 //! Prepares solvers for structure keys over one rest mesh (its positions replaced by
-//! `poses`' entry when the key names a rest pose).
+//! `poses`' entry when the key names a rest pose): prepare_editing, plus the residual of every
+//! solve.
 std::unique_ptr<SolverFactory> make_deformer_factory(
     std::shared_ptr<const Mesh> rest, std::shared_ptr<const RestPoses> poses = nullptr);
 

@@ -386,7 +386,7 @@ TEST(Editor, display_only_field_changes_do_not_recompute_the_field) {
     }
     EXPECT_EQ(editor.field_computations(), 1);
     EXPECT_EQ(editor.document().field_values, values);  // the same array, shown differently
-    EXPECT_EQ(editor.document().field.colormap, "coolwarm");
+    EXPECT_EQ(editor.document().field.colormap, Colormap::Coolwarm);
     editor.execute({{"type", "show_field"}, {"field", "eigenvector"}, {"index", 4}});
     editor.finish();
     EXPECT_EQ(editor.field_computations(), 2);
@@ -489,7 +489,7 @@ struct Gate {
 struct GatedSolver : PreparedSolver {
     GatedSolver(const Mesh& mesh, std::shared_ptr<Gate> gate)
         : rest(mesh.positions()), gate(gate) {}
-    MatrixXd solve(const MatrixXd& targets, const MatrixXd*) override {
+    MatrixXd solve(const MatrixXd& targets, const MatrixXd*, const SolveValues&) override {
         std::unique_lock lock(gate->mutex);
         ++gate->entered;
         gate->changed.notify_all();
@@ -507,7 +507,8 @@ struct GatedSolver : PreparedSolver {
 
 struct GatedFactory : SolverFactory {
     GatedFactory(const Mesh& mesh, std::shared_ptr<Gate> gate) : mesh(mesh), gate(gate) {}
-    std::unique_ptr<PreparedSolver> prepare(const std::string&, const std::atomic<bool>&) override {
+    std::unique_ptr<PreparedSolver> prepare(const StructureKey&,
+                                            const std::atomic<bool>&) override {
         return std::make_unique<GatedSolver>(mesh, gate);
     }
     Mesh mesh;

@@ -135,12 +135,12 @@ TEST(PanelCommands, membrane_samples_without_anchors_and_fixes_the_anchors_other
 }
 
 TEST(PanelCommands, parameterize_names_method_vertex_and_the_harmonic_boundary) {
-    const char* methods[] = {"seed", "harmonic", "lscm"};
+    const char* methods[] = {"square_cut", "harmonic", "lscm"};
     for (int m = 0; m < 3; ++m) {
         for (int b = 0; b < 2; ++b) {
             PanelState p;
-            p.parameterize_method = m;
-            p.parameterize_boundary = b;
+            p.parameterize_method = static_cast<ParameterizationMethod>(m);
+            p.parameterize_boundary = static_cast<BoundaryShape>(b);
             const Command c = parameterize_command(p, 321);
             Document doc;
             EXPECT_TRUE(accept(c, doc).parameterize);
@@ -172,7 +172,7 @@ TEST(PanelCommands, show_field_round_trips_every_kind_range_and_colormap) {
     const RangeMode ranges[] = {RangeMode::Auto, RangeMode::Percentile, RangeMode::Manual};
     for (const FieldKind kind : kinds) {
         for (const RangeMode range : ranges) {
-            for (const std::string& colormap : colormap_names()) {
+            for (const auto& [colormap, _] : colormap_names()) {
                 FieldSettings f;
                 f.kind = kind;
                 f.range = range;
@@ -184,7 +184,8 @@ TEST(PanelCommands, show_field_round_trips_every_kind_range_and_colormap) {
                 f.interpolate = false;
                 ASSERT_TRUE(valid_field_settings(f));
                 Document doc;
-                // Showing no field (the document's state already) computes nothing.
+                // Only a change of what the values depend on recomputes (issue 13.8): from
+                // the default (no field) every other kind does.
                 EXPECT_EQ(accept(show_field_command(f), doc).field, kind != FieldKind::None);
                 EXPECT_EQ(doc.field.kind, kind);
                 EXPECT_EQ(doc.field.range, range);
@@ -212,7 +213,7 @@ TEST(PanelCommands, valid_field_settings_agrees_with_apply_command) {
     half_clipped.range = RangeMode::Percentile;
     half_clipped.percentile = 50;
     FieldSettings unknown_map;
-    unknown_map.colormap = "jet";
+    unknown_map.colormap = static_cast<Colormap>(99);
     FieldSettings negative_index;
     negative_index.kind = FieldKind::Eigenvector;
     negative_index.eigen_index = -1;
@@ -460,7 +461,7 @@ std::vector<std::pair<std::string, std::vector<Command>>> document_states(const 
          {paint, show_field_command({.kind = FieldKind::Function, .interpolate = false})}},
         {"uv", {parameterize_command({}, 0), set_view_command(true, true)}},
         {"distortion",
-         {parameterize_command({.parameterize_method = 2}, 5),
+         {parameterize_command({.parameterize_method = ParameterizationMethod::Lscm}, 5),
           show_field_command({.kind = FieldKind::Distortion, .range = RangeMode::Percentile})}},
         {"manual range",
          {show_field_command({.kind = FieldKind::NaiveCurvature,
@@ -595,9 +596,12 @@ TEST(UiPanels, random_clicks_only_emit_commands_the_editor_accepts) {
                 }
             }
             // A region can leave anchors out, which the solver refuses (and the panel warns
-            // about): that is the editor reporting, not a bad command. Nothing else may fail.
+            // about), and a membrane over a few anchors can collapse faces, on which the shown
+            // field (recomputed after it) is undefined: that is the editor reporting, not a
+            // bad command. Nothing else may fail.
             const std::string error = editor.take_error();
-            if (error.find("region") == std::string::npos)
+            if (error.find("region") == std::string::npos &&
+                error.find("zero area") == std::string::npos)
                 EXPECT_EQ(error, "");
         }
     }

@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "engine/edit/editing_methods.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -13,26 +14,26 @@ namespace lapedit::ui {
 
 namespace {
 
-void method_controls(const DeformSettings& s, PanelState& panels, UiActions& out) {
-    struct Choice {
-        const char* label;
-        DeformationMethod method;
-    };
-    static const Choice choices[] = {
-        {"Laplacian", DeformationMethod::Laplacian},
-        {"Bi-Laplacian", DeformationMethod::Bilaplacian},
-        {"ARAP", DeformationMethod::Arap},
-    };
-    for (const Choice& c : choices) {
-        if (&c != choices)
+void method_controls(const DeformSettings& s, bool has_roi, PanelState& panels, UiActions& out) {
+    // The choices and their options come from the one table of methods.
+    const std::vector<MethodFamily>& families = method_families();
+    for (const MethodFamily& f : families) {
+        if (&f != families.data())
             ImGui::SameLine();
-        if (ImGui::RadioButton(c.label, s.method == c.method) && s.method != c.method)
-            out.emit(set_method_command(c.method, s.iterations));
+        if (ImGui::RadioButton(f.label, s.method == f.family) && s.method != f.family)
+            out.emit(set_method_command(f.family, s.iterations));
     }
-    // Always there, greyed out unless ARAP: a line that appears moves what is below it.
-    ImGui::BeginDisabled(s.method != DeformationMethod::Arap);
-    if (slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, 100) &&
-        s.method == DeformationMethod::Arap) {
+    const EditingMethodDef& def = editing_method(resolve_editing_method(s, has_roi));
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("%s", def.summary);
+    const MethodOption* iterations = def.option("iterations");
+    // Always there, greyed out for a method without iterations: a line that appears moves
+    // what is below it. The slider spans the useful range; sessions and `lap` accept up to
+    // iterations->max.
+    const int most = iterations ? std::min(100, static_cast<int>(iterations->max)) : 100;
+    ImGui::BeginDisabled(!iterations);
+    if (slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, most) &&
+        iterations) {
         out.emit(set_method_command(s.method, static_cast<int>(panels.iterations.value)));
     }
     ImGui::EndDisabled();
@@ -89,8 +90,8 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
         ImGui::TextUnformatted("Region of interest: the whole mesh");
     } else {
         ImGui::Text("Region of interest: %d vertices", static_cast<int>(doc.roi.size()));
-        // Said before the solve fails: ARAP and the bi-Laplacian need every anchor inside the
-        // region, Laplacian ROI editing at least one.
+        // Said before the solve fails: every method needs every anchor inside the region
+        // (prepare_editing, the same rule in `lap` and replay).
         for (const Anchor& a : doc.anchors)
             outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
     }
@@ -204,8 +205,8 @@ void figures(const EditorView& view, PanelState& panels) {
     // The energy plot's place is kept for the other methods (the panels below stay put).
     const float plot_height = 70;
     const std::vector<double>& energies = editor.last_energies();
-    if (energies.empty() || view.doc().deform.method != DeformationMethod::Arap) {
-        ImGui::TextDisabled("ARAP energy: - (ARAP solves only)");
+    if (energies.empty()) {
+        ImGui::TextDisabled("Energy: - (iterative methods only)");
         ImGui::Dummy(ImVec2(ImGui::GetContentRegionAvail().x, plot_height));
         return;
     }
@@ -226,7 +227,7 @@ void figures(const EditorView& view, PanelState& panels) {
 
 void deformation_panel(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
-    method_controls(doc.deform, ui.panels, out);
+    method_controls(doc.deform, !doc.roi.empty(), ui.panels, out);
     constraint_controls(doc.deform, out);
     solve_controls(doc, out);
     ImGui::Separator();
