@@ -820,7 +820,7 @@ TEST(UnknownValues, the_raw_function_shows_them_in_that_colour_with_a_legend_swa
     const MatrixXd colors = shown_field_colors(editor.document());
     ASSERT_EQ(colors.rows(), mesh.num_vertices());
     EXPECT_EQ(colors.row(0), Eigen::RowVector3d(1.0, 0.0, 1.0));
-    const Colormap map = colormap_for(editor.document().field.colormap);
+    const Colormap map = editor.document().field.colormap;
     const auto hi = colormap_color(map, 1.0), lo = colormap_color(map, 0.0);
     EXPECT_NEAR(colors(1, 0), hi[0], 1e-6);
     EXPECT_NEAR(colors(4, 2), lo[2], 1e-6);

@@ -51,7 +51,7 @@ MatrixXd shown_field_colors(const Document& doc) {
     if (doc.field.kind == FieldKind::None || !doc.field_values)
         return MatrixXd();
     const VectorXd& values = *doc.field_values;
-    const Colormap map = colormap_for(doc.field.colormap);
+    const Colormap map = doc.field.colormap;
     const auto [lo, hi] = field_range(values, doc.field);
     MatrixXd colors(values.size(), 3);
     for (Eigen::Index i = 0; i < values.size(); ++i) {
