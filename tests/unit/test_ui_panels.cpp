@@ -791,9 +791,8 @@ TEST(UnknownValues, their_colour_is_in_no_colormap) {
     // Far from every entry of every table (a channel distance a person tells at a glance), so
     // an unpainted vertex never reads as a colormap's end, as yellow did as viridis's maximum.
     const Rgba u = kUnknownValueColor;
-    for (const Colormap m :
-         {Colormap::Viridis, Colormap::Coolwarm, Colormap::Reds, Colormap::Rainbow}) {
-        SCOPED_TRACE(std::string(colormap_name(m)));
+    for (const auto& [m, name] : colormap_names()) {  // every colormap there is
+        SCOPED_TRACE(std::string(name));
         double nearest = 1e9;
         for (const auto& e : colormap_table(m)) {
             const double d = std::max({std::abs(e[0] / 255.0 - u.r), std::abs(e[1] / 255.0 - u.g),
