@@ -27,11 +27,16 @@ void method_controls(const DeformSettings& s, bool has_roi, PanelState& panels, 
     if (ImGui::IsItemHovered())
         ImGui::SetTooltip("%s", def.summary);
     const MethodOption* iterations = def.option("iterations");
-    // The slider spans the useful range; sessions and `lap` accept up to iterations->max.
-    if (iterations && slider_int_on_release("Iterations", panels.iterations, s.iterations, 1,
-                                            std::min(100, static_cast<int>(iterations->max)))) {
+    // Always there, greyed out for a method without iterations: a line that appears moves
+    // what is below it. The slider spans the useful range; sessions and `lap` accept up to
+    // iterations->max.
+    const int most = iterations ? std::min(100, static_cast<int>(iterations->max)) : 100;
+    ImGui::BeginDisabled(!iterations);
+    if (slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, most) &&
+        iterations) {
         out.emit(set_method_command(s.method, static_cast<int>(panels.iterations.value)));
     }
+    ImGui::EndDisabled();
 }
 
 void constraint_controls(const DeformSettings& s, UiActions& out) {
@@ -78,28 +83,34 @@ void solve_controls(const Document& doc, UiActions& out) {
 void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
     const int nv = view.editor.rest().num_vertices();
+    // Two lines whatever the region: the warning's line is kept when there is nothing to warn
+    // about, so the buttons below stay where they are.
+    int outside = 0;
     if (doc.roi.empty()) {
         ImGui::TextUnformatted("Region of interest: the whole mesh");
     } else {
         ImGui::Text("Region of interest: %d vertices", static_cast<int>(doc.roi.size()));
         // Said before the solve fails: every method needs every anchor inside the region
         // (prepare_editing, the same rule in `lap` and replay).
-        int outside = 0;
         for (const Anchor& a : doc.anchors)
             outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
-        if (outside > 0) {
-            ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it",
-                               outside, static_cast<int>(doc.anchors.size()));
-        }
+    }
+    if (outside > 0) {
+        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it", outside,
+                           static_cast<int>(doc.anchors.size()));
+    } else {
+        ImGui::TextDisabled(doc.roi.empty() ? "(paint or set a region to limit the edit)"
+                                            : "every anchor inside it");
     }
 
     tool_selector(ui.tools);
-    if (ui.tools.tool == Tool::RoiBrush) {
-        ImGui::PushID("roi_brush");
-        brush_radius_settings(ui.tools.roi_brush);
-        ImGui::Checkbox("Erase (or the right button)", &ui.tools.brush_erase);
-        ImGui::PopID();
-    }
+    // The brush settings are always drawn, greyed out unless the ROI brush is the tool.
+    ImGui::BeginDisabled(ui.tools.tool != Tool::RoiBrush);
+    ImGui::PushID("roi_brush");
+    brush_radius_settings(ui.tools.roi_brush);
+    ImGui::Checkbox("Erase (or the right button)", &ui.tools.brush_erase);
+    ImGui::PopID();
+    ImGui::EndDisabled();
 
     // Dijkstra ROI: the geodesic disk around a centre, re-applied when the radius is let go.
     PanelState& p = ui.panels;
@@ -169,24 +180,36 @@ void figures(const EditorView& view, PanelState& panels) {
         ImGui::TextUnformatted("Factor (prepare): -");
     }
     ImGui::Text("Solve: %.2f ms", editor.last_solve_ms());
-    // Always drawn (the layout stays put): the state's problem in red, or "none" greyed.
+    // Always one line (the layout stays put): the state's problem in red, or "none" greyed.
+    // A long problem is clipped at the panel's edge; the tooltip has all of it.
     if (const std::string problem = editor.problem(); !problem.empty()) {
-        ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.45f, 0.4f, 1.0f));
-        ImGui::TextWrapped("Problem: %s", problem.c_str());
-        ImGui::PopStyleColor();
+        ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "Problem: %s", problem.c_str());
+        if (ImGui::IsItemHovered()) {
+            ImGui::BeginTooltip();
+            ImGui::PushTextWrapPos(480.0f);
+            ImGui::TextUnformatted(problem.c_str());
+            ImGui::PopTextWrapPos();
+            ImGui::EndTooltip();
+        }
     } else {
         ImGui::TextDisabled("Problem: none");
     }
-    if (std::isfinite(editor.last_residual())) {
+    if (std::isfinite(editor.last_residual()))
         ImGui::Text("Residual: %.3g", editor.last_residual());
-        item_tooltip(
-            "|L V' - delta| / |delta|: how far the Laplacian coordinates of the result are from "
-            "the rest pose's");
-    }
+    else
+        ImGui::TextUnformatted("Residual: -");
+    item_tooltip(
+        "|L V' - delta| / |delta|: how far the Laplacian coordinates of the result are from "
+        "the rest pose's");
 
+    // The energy plot's place is kept for the other methods (the panels below stay put).
+    const float plot_height = 70;
     const std::vector<double>& energies = editor.last_energies();
-    if (energies.empty())
+    if (energies.empty()) {
+        ImGui::TextDisabled("Energy: - (iterative methods only)");
+        ImGui::Dummy(ImVec2(ImGui::GetContentRegionAvail().x, plot_height));
         return;
+    }
     // Energies fall over orders of magnitude: plot log10 so the tail stays visible.
     const std::vector<double> logs = log10_values(energies);
     const auto [lo, hi] = finite_range(logs);
@@ -197,7 +220,7 @@ void figures(const EditorView& view, PanelState& panels) {
                 static_cast<int>(energies.size()));
     ImGui::PlotLines("##arap_energy", plot.data(), static_cast<int>(plot.size()), 0, "log10 energy",
                      static_cast<float>(lo), static_cast<float>(hi),
-                     ImVec2(ImGui::GetContentRegionAvail().x, 70));
+                     ImVec2(ImGui::GetContentRegionAvail().x, plot_height));
 }
 
 }  // namespace
