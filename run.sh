@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # ./run.sh — install what is missing, build Release into build/, and open the editor on the
-# default scene (the demo session: an ARAP bend of a bar with its mean curvature shown).
+# default scene: the armadillo raising an arm (a handle group rotated with ARAP, the feet a
+# fixed group), or the bar demo session (an ARAP bend with its mean curvature) when
+# libcgal-demo's meshes cannot be unpacked.
 # With no display (DISPLAY and WAYLAND_DISPLAY unset) it replays the same session headlessly
 # through the editor's code (EGL, no X needed) and says where the output went.
 # Extra arguments go to the editor: ./run.sh path/to/mesh.off
@@ -11,6 +13,9 @@ lapedit_install_dependencies
 lapedit_build
 bin=build/bin
 demo=assets/sessions/demo.json
+if tests/fetch_cgal_meshes.sh build/cgal-data && [[ -f build/cgal-data/data/meshes/armadillo.off ]]; then
+    demo=assets/sessions/armadillo_arm.json
+fi
 if [[ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]]; then
     echo "lapedit: opening the editor (press H in the window for the controls)"
     if [[ $# -gt 0 ]]; then

@@ -18,10 +18,19 @@ struct PreviewMove {
     Vector3d target = Vector3d::Zero();
 };
 
+//! A gizmo transform in progress: solve with the group (its id) mapped by `affine`.
+struct PreviewGroup {
+    int group = -1;
+    Affine34d affine = Affine34d::Identity();
+};
+
 struct UiActions {
     //! Executed in order; each becomes one undo step and one entry of the session.
     std::vector<Command> commands;
     std::optional<PreviewMove> preview;
+    std::optional<PreviewGroup> preview_group;
+    //! A gizmo transform was cancelled: show the document's positions again.
+    bool cancel_preview = false;
     bool undo = false;
     bool redo = false;
 

@@ -25,6 +25,7 @@ void draw_editor_ui(const EditorView& view, UiState& ui, UiActions& out) {
             const Section sections[] = {
                 {"Deformation", deformation_panel, true},
                 {"Weights", weights_panel, true},
+                {"Groups", groups_panel, false},
                 {"Fields", fields_panel, false},
                 {"Function painting", function_panel, false},
                 {"Membrane", membrane_panel, false},

@@ -31,6 +31,8 @@ struct UiState {
     bool uv_camera_initialized = false;
     //! The selected anchor's vertex, or the last picked vertex (`p` parameterizes from it).
     int selected_vertex = -1;
+    //! The group (its id) the Groups panel and the gizmo act on, or -1.
+    int active_group = -1;
 
     ToolState tools;
     PanelState panels;

@@ -360,6 +360,10 @@ void EditorApp::apply(ui::UiActions& a) {
         execute(c);
     if (a.preview)
         editor_->preview_move(a.preview->vertex, a.preview->target);
+    if (a.preview_group)
+        editor_->preview_group(a.preview_group->group, a.preview_group->affine);
+    if (a.cancel_preview)
+        editor_->cancel_preview();
     if (a.undo && !editor_->undo())
         ui_.status = "nothing to undo";
     if (a.redo && !editor_->redo())
@@ -469,6 +473,7 @@ std::optional<PickHit> EditorApp::pick(double x, double y) {
 
 bool EditorApp::animating() const {
     return editor_->busy() || editor_->previewing() || ui_.tools.drag.active ||
+           ui_.tools.gizmo.mode != ui::GizmoMode::None ||
            ui_.tools.camera_drag.mode != ui::CameraDrag::Mode::None ||
            editor_->solve_status().phase != SolveStatus::Phase::Idle;
 }

@@ -9,6 +9,7 @@
 #include "engine/edit/deformers.h"
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/json_read.h"
+#include "engine/edit/groups.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -156,6 +157,9 @@ CommandEffects add_anchor(const Args& a, const Mesh& mesh, Document& doc) {
     const int v = a.vertex("vertex");
     if (doc.find_anchor(v) >= 0)
         a.fail("vertex " + std::to_string(v) + " is already anchored");
+    if (doc.group_of(v) >= 0)
+        a.fail("vertex " + std::to_string(v) + " is in group " +
+               std::to_string(doc.groups[doc.group_of(v)].id));
     Anchor anchor;
     anchor.vertex = v;
     anchor.kind = a.choice("kind", anchor_kind_names());
@@ -187,13 +191,16 @@ CommandEffects remove_anchor(const Args& a, const Mesh&, Document& doc) {
     if (i < 0)
         a.fail("vertex " + std::to_string(v) + " is not anchored");
     doc.anchors.erase(doc.anchors.begin() + i);
-    if (doc.anchors.empty())
+    if (!doc.has_constraints())
         return back_to_rest_pose(doc);
     return {.solve = doc.deform.live};
 }
 
 CommandEffects clear_anchors(const Args&, const Mesh&, Document& doc) {
     doc.anchors.clear();
+    // Groups still hold the shape: solve for them rather than jump back to the rest pose.
+    if (!doc.groups.empty())
+        return {.solve = doc.deform.live};
     return back_to_rest_pose(doc);
 }
 
@@ -214,19 +221,22 @@ CommandEffects apply_shape_as_rest(const Args&, const Mesh& mesh, Document& doc)
     }
     for (Anchor& anchor : doc.anchors)
         anchor.target = doc.positions->row(anchor.vertex).transpose();
+    // A group's map is of the rest pose: on the new one, where its vertices are is the identity.
+    for (Group& g : doc.groups)
+        g.affine = Affine34d::Identity();
     return {.rest_changed = true};
 }
 
 CommandEffects set_weights(const Args& a, const Mesh&, Document& doc) {
     doc.deform.weights = a.choice("weights", weights_names());
-    return {.solve = doc.deform.live && !doc.anchors.empty(), .field = true};
+    return {.solve = doc.deform.live && doc.has_constraints(), .field = true};
 }
 
 CommandEffects set_anchor_weight(const Args& a, const Mesh&, Document& doc) {
     const double w = a.number("weight");
     check_setting("anchor_weight", w, a.type());
     doc.deform.anchor_weight = w;
-    return {.solve = doc.deform.live && !doc.anchors.empty()};
+    return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
 CommandEffects set_method(const Args& a, const Mesh&, Document& doc) {
@@ -235,24 +245,25 @@ CommandEffects set_method(const Args& a, const Mesh&, Document& doc) {
     check_setting("iterations", iterations, a.type());
     doc.deform.iterations = iterations;
     doc.deform.tolerance = a.setting("tolerance", doc.deform.tolerance);
-    return {.solve = doc.deform.live && !doc.anchors.empty()};
+    return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
 CommandEffects set_constraints(const Args& a, const Mesh&, Document& doc) {
     doc.deform.hard = a.boolean("hard", doc.deform.hard);
     doc.deform.handle_as_boundary = a.boolean("handle_as_boundary", doc.deform.handle_as_boundary);
     doc.deform.live = a.boolean("live", doc.deform.live);
-    return {.solve = doc.deform.live && !doc.anchors.empty()};
+    return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
 CommandEffects update(const Args& a, const Mesh&, Document& doc) {
-    if (doc.anchors.empty())
+    if (!doc.has_constraints())
         a.fail("no anchor to solve for (add one first)");
     return {.solve = true};
 }
 
 CommandEffects reset(const Args&, const Mesh&, Document& doc) {
     doc.anchors.clear();
+    doc.groups.clear();
     doc.membrane_fixed.clear();
     return back_to_rest_pose(doc);
 }
@@ -278,17 +289,17 @@ CommandEffects roi_paint(const Args& a, const Mesh&, Document& doc) {
     } else {
         doc.roi = merged(doc.roi, ids);
     }
-    return {.solve = doc.deform.live && !doc.anchors.empty()};
+    return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
 CommandEffects roi_set(const Args& a, const Mesh&, Document& doc) {
     doc.roi = merged({}, a.vertices("vertices"));
-    return {.solve = doc.deform.live && !doc.anchors.empty()};
+    return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
 CommandEffects clear_roi(const Args&, const Mesh&, Document& doc) {
     doc.roi.clear();
-    return {.solve = doc.deform.live && !doc.anchors.empty()};
+    return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
 CommandEffects paint_function(const Args& a, const Mesh& mesh, Document& doc) {
@@ -416,6 +427,159 @@ CommandEffects screenshot(const Args& a, const Mesh&, Document&) {
     return {.screenshot = true};
 }
 
+// ---- groups and the selection (region handles, issue 11) -----------------------------------
+// Kept in one block: the rest of this file is shared with the settings and method parsing.
+
+//! `key`'s vertex ids, checked in range and without duplicates; `allow_empty` for selections.
+std::vector<int> distinct_vertices(const Args& a, const char* key, bool allow_empty) {
+    const std::vector<int> ids = a.vertices(key);
+    if (ids.empty() && !allow_empty)
+        a.fail(std::string("\"") + key + "\" must not be empty");
+    std::vector<int> sorted = ids;
+    std::sort(sorted.begin(), sorted.end());
+    const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+    if (dup != sorted.end())
+        a.fail(std::string("\"") + key + "\": vertex " + std::to_string(*dup) + " is listed twice");
+    return ids;
+}
+
+//! The index into doc.groups of the group named by the "group" argument.
+int group_index(const Args& a, const Document& doc) {
+    const int id = a.integer("group");
+    const int i = doc.find_group(id);
+    if (i < 0)
+        a.fail("no group " + std::to_string(id));
+    return i;
+}
+
+CommandEffects add_group(const Args& a, const Mesh&, Document& doc) {
+    const std::vector<int> ids = distinct_vertices(a, "vertices", false);
+    for (const int v : ids) {
+        if (doc.find_anchor(v) >= 0)
+            a.fail("vertex " + std::to_string(v) + " is already anchored");
+        if (const int g = doc.group_of(v); g >= 0)
+            a.fail("vertex " + std::to_string(v) + " is in group " +
+                   std::to_string(doc.groups[g].id));
+    }
+    Group g;
+    g.id = doc.next_group_id;
+    g.kind = a.choice("kind", anchor_kind_names());
+    g.name = a.text("name",
+                    (g.kind == AnchorKind::Handle ? "handle " : "fixed ") + std::to_string(g.id));
+    g.vertices = ids;
+    g.colour = default_group_colour(g.id, g.kind);
+    doc.groups.push_back(std::move(g));
+    ++doc.next_group_id;
+    return {.solve = doc.deform.live};
+}
+
+//! A 3-vector argument, or a number for all three components (the uniform scale).
+Vector3d scale_argument(const Args& a) {
+    const json& s = a.raw("scale");
+    if (s.is_number()) {
+        const double k = a.number("scale");
+        return Vector3d::Constant(k);
+    }
+    if (!s.is_array())
+        a.fail("\"scale\" must be a number or [sx, sy, sz]");
+    return a.point("scale");
+}
+
+CommandEffects transform_group(const Args& a, const Mesh& mesh, Document& doc) {
+    const int i = group_index(a, doc);
+    Group& g = doc.groups[i];
+    const bool parts = a.has("translate") || a.has("rotate") || a.has("scale") || a.has("pivot");
+    if (a.has("matrix")) {
+        if (parts)
+            a.fail("give either \"matrix\" or translate/rotate/scale/pivot, not both");
+        const json& m = a.raw("matrix");
+        if (!m.is_array() || m.size() != 3)
+            a.fail("\"matrix\" must be three rows [a0, a1, a2, c]");
+        Affine34d A;
+        for (int r = 0; r < 3; ++r) {
+            if (!m[r].is_array() || m[r].size() != 4)
+                a.fail("\"matrix\" row " + std::to_string(r) + " must hold four numbers");
+            for (int c = 0; c < 4; ++c) {
+                if (!m[r][c].is_number() || !std::isfinite(m[r][c].get<double>()))
+                    a.fail("\"matrix\" must hold finite numbers");
+                A(r, c) = m[r][c].get<double>();
+            }
+        }
+        g.affine = A;
+        return {.solve = doc.deform.live};
+    }
+    if (!parts)
+        a.fail("missing \"matrix\" or one of translate, rotate, scale");
+    const Vector3d translate = a.has("translate") ? a.point("translate") : Vector3d::Zero();
+    Vector3d axis = Vector3d::UnitZ();
+    double degrees = 0;
+    if (a.has("rotate")) {
+        const json& r = a.raw("rotate");
+        if (!r.is_object())
+            a.fail("\"rotate\" must be {\"axis\": [x, y, z], \"degrees\": d}");
+        json sub = r;
+        sub["type"] = a.type() + ": \"rotate\"";
+        const Args ra(sub, mesh);
+        axis = ra.point("axis");
+        degrees = ra.number("degrees");
+        ra.reject_unused();
+        if (!(axis.norm() > 1e-12))
+            a.fail("\"rotate\": the axis must not be zero");
+    }
+    const Vector3d scale = a.has("scale") ? scale_argument(a) : Vector3d::Ones();
+    if ((scale.array() == 0).any())
+        a.fail("\"scale\" must not be zero");
+    const Vector3d pivot =
+        a.has("pivot") ? a.point("pivot") : group_rest_centroid(g, document_rest(doc, mesh));
+    g.affine = compose_affine(translate, axis, degrees, scale, pivot);
+    return {.solve = doc.deform.live};
+}
+
+CommandEffects remove_group(const Args& a, const Mesh&, Document& doc) {
+    doc.groups.erase(doc.groups.begin() + group_index(a, doc));
+    if (!doc.has_constraints())
+        return back_to_rest_pose(doc);
+    return {.solve = doc.deform.live};
+}
+
+//! Display attributes and the kind of a group (rename, recolour, show or hide, switch kind).
+CommandEffects set_group(const Args& a, const Mesh&, Document& doc) {
+    Group& g = doc.groups[group_index(a, doc)];
+    g.name = a.text("name", g.name);
+    if (a.has("colour")) {
+        const Vector3d c = a.point("colour");
+        if ((c.array() < 0).any() || (c.array() > 1).any())
+            a.fail("\"colour\" components must be in [0, 1]");
+        g.colour = c.cast<float>();
+    }
+    g.shown = a.boolean("shown", g.shown);
+    const AnchorKind kind = a.has("kind") ? a.choice("kind", anchor_kind_names()) : g.kind;
+    const bool changed = kind != g.kind;
+    g.kind = kind;
+    return {.solve = changed && doc.deform.live};
+}
+
+//! Switch a single anchor between handle and fixed.
+CommandEffects set_anchor(const Args& a, const Mesh&, Document& doc) {
+    const int v = a.vertex("vertex");
+    const int i = doc.find_anchor(v);
+    if (i < 0)
+        a.fail("vertex " + std::to_string(v) + " is not anchored");
+    const AnchorKind kind = a.choice("kind", anchor_kind_names());
+    const bool changed = kind != doc.anchors[i].kind;
+    doc.anchors[i].kind = kind;
+    return {.solve = changed && doc.deform.live};
+}
+
+CommandEffects select(const Args& a, const Mesh&, Document& doc) {
+    std::vector<int> ids = distinct_vertices(a, "vertices", true);
+    std::sort(ids.begin(), ids.end());
+    doc.selection = std::move(ids);
+    return {};
+}
+
+// ---- end of the group block ------------------------------------------------------------------
+
 const std::vector<std::pair<std::string, Handler>>& handlers() {
     static const std::vector<std::pair<std::string, Handler>> table = {
         {"add_anchor", add_anchor},
@@ -439,6 +603,13 @@ const std::vector<std::pair<std::string, Handler>>& handlers() {
         {"set_view", set_view},
         {"camera", camera},
         {"screenshot", screenshot},
+        // groups and the selection
+        {"add_group", add_group},
+        {"transform_group", transform_group},
+        {"remove_group", remove_group},
+        {"set_group", set_group},
+        {"set_anchor", set_anchor},
+        {"select", select},
         {"apply_shape_as_rest", apply_shape_as_rest},
     };
     return table;

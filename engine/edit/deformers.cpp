@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "engine/edit/groups.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/laplacian.h"
 
@@ -106,17 +107,21 @@ std::string rest_pose_id(const MatrixXd& positions) {
 
 StructureKey structure_key(const Document& doc) {
     std::vector<int> ids;
+    // Groups are expanded into their vertices after the single anchors (constraint_anchors).
     for (const Anchor& a : doc.anchors)
         ids.push_back(a.vertex);
+    for (const Group& g : doc.groups)
+        ids.insert(ids.end(), g.vertices.begin(), g.vertices.end());
     StructureKey key = make_structure_key(doc.deform, std::move(ids), doc.roi);
     key.rest = doc.rest_id;
     return key;
 }
 
-MatrixXd anchor_targets(const Document& doc) {
-    MatrixXd T(doc.anchors.size(), 3);
-    for (size_t i = 0; i < doc.anchors.size(); ++i)
-        T.row(i) = doc.anchors[i].target.transpose();
+MatrixXd anchor_targets(const Document& doc, const MatrixXd& rest) {
+    const std::vector<Anchor> all = constraint_anchors(doc, rest);
+    MatrixXd T(all.size(), 3);
+    for (size_t i = 0; i < all.size(); ++i)
+        T.row(i) = all[i].target.transpose();
     return T;
 }
 

@@ -34,11 +34,13 @@ private:
 std::string rest_pose_id(const MatrixXd& positions);
 
 //! The structure of `doc`'s deformation: what the precompute of its method reads
-//! (make_structure_key), plus the rest pose's id if a shape was applied as rest.
+//! (make_structure_key) over the constrained ids (single anchors, then the groups' vertices),
+//! plus the rest pose's id if a shape was applied as rest.
 StructureKey structure_key(const Document& doc);
 
-//! #anchors by 3 targets of `doc`, in anchor order.
-MatrixXd anchor_targets(const Document& doc);
+//! #constrained by 3 targets of `doc` in structure_key's order: the anchors' targets, then
+//! each group's A p_j + c of the rest positions `rest` (#V by 3).
+MatrixXd anchor_targets(const Document& doc, const MatrixXd& rest);
 
 //! Prepares solvers for structure keys over one rest mesh (its positions replaced by
 //! `poses`' entry when the key names a rest pose): prepare_editing, plus the residual of every

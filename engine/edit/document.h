@@ -32,6 +32,22 @@ struct Anchor {
     AnchorKind kind = AnchorKind::Handle;
 };
 
+//! A 3 by 4 affine map [A | c] of rest positions: x -> A x + c.
+using Affine34d = Eigen::Matrix<double, 3, 4>;
+
+//! A region of vertices constrained as one (a handle region or a fixed region): vertex j's
+//! target is A p_j + c, p_j its rest position, for every method. Groups are numbered in the
+//! order they were added; an id is never reused after a remove_group.
+struct Group {
+    int id = -1;
+    std::string name;
+    AnchorKind kind = AnchorKind::Handle;
+    std::vector<int> vertices;  //!< as given, no duplicates
+    Affine34d affine = Affine34d::Identity();
+    Eigen::Vector3f colour = Eigen::Vector3f(1, 0.5f, 0);  //!< display only (RGB in [0, 1])
+    bool shown = true;                                     //!< display only
+};
+
 //! The method the person picks (the session's "method", `lap -method`). "laplacian" runs least
 //! squares, hard or ROI editing depending on `hard` and the ROI: engine/edit/editing_methods.h
 //! resolves it and defines each method once.
@@ -96,6 +112,11 @@ struct CameraState {
 //! Everything a Command changes. Copied for undo (the heavy arrays are shared).
 struct Document {
     std::vector<Anchor> anchors;
+    //! Region constraints (engine/edit/groups.h expands them into per-vertex anchors).
+    std::vector<Group> groups;
+    int next_group_id = 0;
+    //! The selected vertices (ascending): what a new group, the ROI tools and the gizmo act on.
+    std::vector<int> selection;
     std::vector<int> roi;  //!< ascending; empty = the whole mesh is free
     DeformSettings deform;
     FieldSettings field;
@@ -124,6 +145,12 @@ struct Document {
 
     //! Index into anchors of the anchor on `vertex`, or -1.
     int find_anchor(int vertex) const;
+    //! Index into groups of the group numbered `id`, or -1.
+    int find_group(int id) const;
+    //! Index into groups of the group holding `vertex`, or -1.
+    int group_of(int vertex) const;
+    //! Whether anything constrains the solve (a single anchor or a group).
+    bool has_constraints() const { return !anchors.empty() || !groups.empty(); }
 };
 
 }  // namespace lapedit

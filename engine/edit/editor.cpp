@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "engine/edit/deformers.h"
+#include "engine/edit/groups.h"
 #include "engine/edit/jobs.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/normals.h"
@@ -264,7 +265,7 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
     if (effects.rest_changed && doc.rest_positions)
         rest_poses_->add(doc.rest_id, doc.rest_positions);
     bool moves = false;
-    if (effects.solve && !doc.anchors.empty()) {
+    if (effects.solve && doc.has_constraints()) {
         post_solve();
         moves = true;
     }
@@ -306,7 +307,7 @@ void Editor::post_solve() {
     work->pose = std::make_shared<PoseFuture>(before);
     SolveRequest request;
     request.structure_key = structure_key(doc);
-    request.targets = anchor_targets(doc);
+    request.targets = anchor_targets(doc, document_rest(doc, *rest_));
     request.values = make_solve_values(doc.deform);
     // An iterative method starts where the state before this command is once its own work
     // has landed, as in a replay, which waits for every command.
@@ -384,8 +385,24 @@ void Editor::preview_move(int vertex, const Vector3d& target) {
     if (i < 0)
         return;
     doc.anchors[i].target = target;
-    preview_seq_ =
-        solver_.post(structure_key(doc), anchor_targets(doc), make_solve_values(doc.deform));
+    preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc, document_rest(doc, *rest_)),
+                                make_solve_values(doc.deform));
+}
+
+void Editor::preview_group(int group, const Affine34d& affine) {
+    Document doc = present_.doc;
+    const int i = doc.find_group(group);
+    if (i < 0 || !affine.allFinite())
+        return;
+    doc.groups[i].affine = affine;
+    preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc, document_rest(doc, *rest_)),
+                                make_solve_values(doc.deform));
+}
+
+void Editor::cancel_preview() {
+    preview_.reset();
+    preview_normals_.reset();
+    preview_floor_ = std::max(preview_floor_, preview_seq_);
 }
 
 Editor::Entry& Editor::at(size_t i) {

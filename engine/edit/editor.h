@@ -61,6 +61,11 @@ public:
 
     //! Solves for `vertex`'s anchor at `target` without committing (a drag in progress).
     void preview_move(int vertex, const Vector3d& target);
+    //! Solves with group `group` (its id) mapped by `affine` without committing (a gizmo drag).
+    void preview_group(int group, const Affine34d& affine);
+    //! Drops the drag preview (a cancelled gizmo transform): the document's positions show
+    //! again and previews posted before are ignored when they arrive.
+    void cancel_preview();
 
     //! Takes finished background results; returns true if something visible changed.
     bool poll();

@@ -1,6 +1,7 @@
 #include "engine/edit/jobs.h"
 
 #include "engine/edit/deformers.h"
+#include "engine/edit/groups.h"
 #include "engine/geometry/normals.h"
 
 namespace lapedit {
@@ -15,15 +16,15 @@ Mesh with_positions(const Mesh& rest, const Document& doc) {
 
 }  // namespace
 
-MembraneRequest membrane_request(const Document& doc, const Command& c) {
+MembraneRequest membrane_request(const Document& doc, const Command& c, const MatrixXd& rest) {
     MembraneRequest r;
     r.weights = doc.deform.weights;
     if (c.contains("center")) {
         r.region = std::pair{c["center"].get<int>(), c["radius"].get<double>()};
-    } else if (!doc.anchors.empty()) {
-        for (const Anchor& a : doc.anchors)
+    } else if (doc.has_constraints()) {
+        for (const Anchor& a : constraint_anchors(doc, rest))
             r.anchors.push_back(a.vertex);
-        r.targets = anchor_targets(doc);
+        r.targets = anchor_targets(doc, rest);
     }
     r.count = c.value("count", kDefaultMembraneSamples);
     r.random_seed = c.value("seed", 1u);
@@ -57,7 +58,8 @@ FieldRequest field_request(const Document& doc) {
 }
 
 JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) {
-    const MembraneResult r = run_membrane(with_positions(rest, doc), membrane_request(doc, c));
+    const MembraneResult r =
+        run_membrane(with_positions(rest, doc), membrane_request(doc, c, document_rest(doc, rest)));
     JobOutput out;
     out.kind = JobOutput::Kind::Positions;
     out.positions = std::make_shared<MatrixXd>(r.positions);

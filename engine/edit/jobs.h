@@ -29,8 +29,9 @@ struct JobOutput {
     std::shared_ptr<PendingWork> work;
 };
 
-//! The request a `membrane` / `parameterize` command asks for on `doc` (validated commands).
-MembraneRequest membrane_request(const Document& doc, const Command& command);
+//! The request a `membrane` / `parameterize` command asks for on `doc` (validated commands);
+//! `rest` is the document's rest pose, which its groups map (engine/edit/groups.h).
+MembraneRequest membrane_request(const Document& doc, const Command& command, const MatrixXd& rest);
 ParameterizeRequest parameterize_request(const Document& doc, const Command& command);
 //! The field `doc` shows (pointers into `doc`).
 FieldRequest field_request(const Document& doc);

@@ -16,10 +16,12 @@
 
 #include "engine/edit/editor.h"
 #include "engine/edit/scene/document_scene.h"
+#include "engine/edit/groups.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/picking.h"
 #include "tests/unit/imgui_support.h"
+#include "ui/tools/gizmo.h"
 #include "ui/tools/viewport_tools.h"
 
 namespace lapedit::ui {
@@ -998,6 +1000,450 @@ TEST_F(ToolsTest, the_uv_view_zooms_about_the_cursor_pans_with_any_button_and_r_
     // R: the whole chart again (the app frames it anew at the next frame).
     key('R');
     EXPECT_FALSE(ui_.uv_camera_initialized);
+}
+
+// ---- vertex selection (Region tool) -------------------------------------------------------------
+
+// Brute-force reference for box and lasso: vertices whose projection passes `inside` and that
+// no face (other than their own) hides, unless `through`.
+std::vector<int> reference_select(const MatrixXd& V, const MatrixXi& F, const Camera& camera,
+                                  const std::function<bool(const Vector2d&)>& inside,
+                                  double tolerance, bool through) {
+    std::vector<int> ids;
+    for (int v = 0; v < V.rows(); ++v) {
+        const Vector3d q = camera.project(row3(V, v));
+        if (q.z() < 0 || q.z() > 1 || !inside(q.head<2>()))
+            continue;
+        const Ray ray{camera.eye(), (row3(V, v) - camera.eye()).normalized()};
+        const double t_v = (row3(V, v) - camera.eye()).norm();
+        const auto hit = through ? std::nullopt : first_hit_excluding(V, F, ray, v);
+        if (!hit || *hit >= t_v - tolerance)
+            ids.push_back(v);
+    }
+    return ids;
+}
+
+bool reference_inside(const std::vector<Vector2d>& poly, const Vector2d& q) {
+    // Winding number (a second rule; the tool uses even-odd): the same for a simple polygon.
+    double winding = 0;
+    for (size_t i = 0; i < poly.size(); ++i) {
+        const Vector2d a = poly[i] - q, b = poly[(i + 1) % poly.size()] - q;
+        winding += std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+    }
+    return std::abs(winding) > std::numbers::pi;
+}
+
+class SelectionTest : public BrushTest {
+protected:
+    SelectionTest() { ui_.tools.tool = Tool::Region; }
+    // Press at the first point, pass through every other one (one frame each), release.
+    UiActions gesture(const std::vector<Vector2d>& points, bool shift = false, bool ctrl = false) {
+        Input in;
+        in.shift = shift;
+        in.ctrl = ctrl;
+        in.mouse = points[0];
+        frame(in);
+        in.left = true;
+        UiActions all = frame(in);
+        for (size_t i = 1; i < points.size(); ++i) {
+            in.mouse = points[i];
+            const UiActions o = frame(in);
+            EXPECT_TRUE(o.commands.empty()) << "one command, on release";
+        }
+        in.left = false;
+        const UiActions up = frame(in);
+        all.commands.insert(all.commands.end(), up.commands.begin(), up.commands.end());
+        return all;
+    }
+    double tolerance() const { return 1e-4 * view_.bbox_diagonal; }
+    std::vector<int> box_reference(const Vector2d& a, const Vector2d& b, bool through) {
+        const Vector2d lo = seen(a).cwiseMin(seen(b)), hi = seen(a).cwiseMax(seen(b));
+        return reference_select(
+            positions(), editor_.rest().faces(), ui_.camera,
+            [&](const Vector2d& q) {
+                return q.x() >= lo.x() && q.y() >= lo.y() && q.x() <= hi.x() && q.y() <= hi.y();
+            },
+            tolerance(), through);
+    }
+};
+
+TEST_F(SelectionTest, a_box_selects_exactly_the_visible_vertices_inside_it) {
+    // Over the sphere's right edge: front, silhouette and hidden back vertices in the box.
+    const Vector2d o = window_of(pixel_of(Vector3d::Zero()));
+    const Vector2d a = o + Vector2d(60, -150), b = o + Vector2d(400, 120);
+    const UiActions out = gesture({a, a + Vector2d(100, 100), b});
+    ASSERT_EQ(out.commands.size(), 1u);
+    EXPECT_EQ(out.commands[0]["type"], "select");
+    const std::vector<int> expected = box_reference(a, b, false);
+    EXPECT_EQ(vertices_of(out.commands[0]), expected);
+    const std::vector<int> all = box_reference(a, b, true);
+    EXPECT_GT(expected.size(), 20u);
+    EXPECT_GT(all.size(), expected.size() + 20) << "the box must cover hidden vertices";
+    EXPECT_EQ(box_select_vertices(view_, ui_.camera, seen(a), seen(b), false), expected);
+    run(out.commands[0]);
+    EXPECT_EQ(editor_.document().selection, expected);
+
+    // Through the mesh: the hidden ones too.
+    ui_.tools.through = true;
+    const UiActions through = gesture({a, b});
+    ASSERT_EQ(through.commands.size(), 1u);
+    EXPECT_EQ(vertices_of(through.commands[0]), all);
+}
+
+TEST_F(SelectionTest, shift_adds_and_ctrl_removes_a_box) {
+    const Vector2d o = window_of(pixel_of(Vector3d::Zero()));
+    const Vector2d a = o + Vector2d(-200, -200), b = o + Vector2d(0, 0);
+    const Vector2d c = o + Vector2d(-100, -100), d = o + Vector2d(150, 50);
+    run(gesture({a, b}).commands.at(0));
+    const std::vector<int> first = box_reference(a, b, false);
+    ASSERT_EQ(editor_.document().selection, first);
+    const std::vector<int> second = box_reference(c, d, false);
+    run(gesture({c, d}, /*shift=*/true).commands.at(0));
+    std::vector<int> uni;
+    std::set_union(first.begin(), first.end(), second.begin(), second.end(),
+                   std::back_inserter(uni));
+    EXPECT_EQ(editor_.document().selection, uni);
+    run(gesture({c, d}, false, /*ctrl=*/true).commands.at(0));
+    std::vector<int> diff;
+    std::set_difference(uni.begin(), uni.end(), second.begin(), second.end(),
+                        std::back_inserter(diff));
+    EXPECT_EQ(editor_.document().selection, diff);
+    EXPECT_LT(diff.size(), first.size());
+}
+
+TEST_F(SelectionTest, a_lasso_selects_the_visible_vertices_inside_the_path) {
+    ui_.tools.select_shape = SelectShape::Lasso;
+    const Vector2d o = window_of(pixel_of(Vector3d::Zero()));
+    // A concave path (an L shape) over the front and the left edge.
+    const std::vector<Vector2d> corners = {o + Vector2d(-420, -200), o + Vector2d(50, -200),
+                                           o + Vector2d(50, -40),    o + Vector2d(-200, -40),
+                                           o + Vector2d(-200, 220),  o + Vector2d(-420, 220)};
+    std::vector<Vector2d> path;
+    for (size_t i = 0; i < corners.size(); ++i) {
+        const Vector2d a = corners[i], b = corners[(i + 1) % corners.size()];
+        for (int k = 0; k < 8; ++k)
+            path.push_back(a + (b - a) * (k / 8.0));
+    }
+    const UiActions out = gesture(path);
+    ASSERT_EQ(out.commands.size(), 1u);
+    std::vector<Vector2d> seen_path;
+    for (const Vector2d& p : path)
+        seen_path.push_back(seen(p));
+    const std::vector<int> expected = reference_select(
+        positions(), editor_.rest().faces(), ui_.camera,
+        [&](const Vector2d& q) { return reference_inside(seen_path, q); }, tolerance(), false);
+    EXPECT_GT(expected.size(), 20u);
+    EXPECT_EQ(vertices_of(out.commands[0]), expected);
+    EXPECT_EQ(lasso_select_vertices(view_, ui_.camera, seen_path, false), expected);
+}
+
+TEST_F(SelectionTest, clicks_set_add_and_remove_and_an_empty_click_clears) {
+    const int a = vertex_toward({0.3, 0.2, 1.0}), b = vertex_toward({-0.3, 0.1, 1.0});
+    const auto click_with = [&](const Vector2d& at, bool shift, bool ctrl) {
+        const UiActions out = gesture({at}, shift, ctrl);
+        for (const Command& c : out.commands)
+            run(c);
+        return out.commands.size();
+    };
+    click_with(window_of_vertex(a), false, false);
+    EXPECT_EQ(editor_.document().selection, std::vector<int>{a});
+    click_with(window_of_vertex(b), true, false);
+    EXPECT_EQ(editor_.document().selection, (std::vector<int>{std::min(a, b), std::max(a, b)}));
+    click_with(window_of_vertex(a), false, true);
+    EXPECT_EQ(editor_.document().selection, std::vector<int>{b});
+    EXPECT_EQ(click_with(window_of_vertex(a), false, true), 0u) << "no change, no command";
+    click_with(window_of({5, 5}), false, false);
+    EXPECT_TRUE(editor_.document().selection.empty());
+}
+
+TEST_F(SelectionTest, the_selection_brush_adds_and_right_drag_removes) {
+    ui_.tools.select_shape = SelectShape::Brush;
+    ui_.tools.select_brush.radius_pixels = 60;
+    const Vector2d a = window_of(pixel_of(Vector3d::Zero())) + Vector2d(-100, 0);
+    const Vector2d b = a + Vector2d(200, 30);
+    const UiActions out = stroke(a, b, 10);
+    ASSERT_EQ(out.commands.size(), 1u);
+    EXPECT_EQ(out.commands[0]["type"], "select");
+    const std::vector<int> expected = reference_brush(
+        positions(), editor_.rest().faces(), ui_.camera, seen(a), seen(b), 60, tolerance());
+    EXPECT_EQ(vertices_of(out.commands[0]), expected);
+    run(out.commands[0]);
+    const UiActions erase = stroke(a, a, 0, 1);
+    ASSERT_EQ(erase.commands.size(), 1u);
+    run(erase.commands[0]);
+    const std::vector<int> disk = reference_brush(positions(), editor_.rest().faces(), ui_.camera,
+                                                  seen(a), seen(a), 60, tolerance());
+    std::vector<int> rest;
+    std::set_difference(expected.begin(), expected.end(), disk.begin(), disk.end(),
+                        std::back_inserter(rest));
+    EXPECT_EQ(editor_.document().selection, rest);
+}
+
+TEST_F(SelectionTest, keys_select_all_none_invert_grow_shrink_and_the_connected_part) {
+    const int n = editor_.rest().num_vertices();
+    const int k = vertex_toward({0.1, 0.1, 1.0});
+    run({{"type", "select"}, {"vertices", {k}}});
+    const auto press = [&](int key, bool ctrl, bool shift = false, bool alt = false) {
+        Input in;
+        in.keys = {key};
+        in.ctrl = ctrl;
+        in.shift = shift;
+        in.alt = alt;
+        const UiActions out = frame(in);
+        frame({});
+        for (const Command& c : out.commands)
+            run(c);
+    };
+    press(GLFW_KEY_EQUAL, true);
+    const Topology& t = editor_.rest().topology();
+    std::vector<int> ring(t.neighbors(k).begin(), t.neighbors(k).end());
+    ring.push_back(k);
+    std::sort(ring.begin(), ring.end());
+    EXPECT_EQ(editor_.document().selection, ring);
+    press(GLFW_KEY_MINUS, true);
+    EXPECT_EQ(editor_.document().selection, std::vector<int>{k});
+    press('I', true);
+    EXPECT_EQ(static_cast<int>(editor_.document().selection.size()), n - 1);
+    press('A', false, false, true);
+    EXPECT_TRUE(editor_.document().selection.empty());
+    press('A', true);
+    EXPECT_EQ(static_cast<int>(editor_.document().selection.size()), n);
+    // L over a vertex outside an empty selection: its connected part (the whole sphere).
+    press('A', false, false, true);
+    Input hover;
+    hover.mouse = window_of_vertex(k);
+    frame(hover);
+    hover.keys = {'L'};
+    for (const Command& c : frame(hover).commands)
+        run(c);
+    EXPECT_EQ(static_cast<int>(editor_.document().selection.size()), n);
+}
+
+// ---- the group gizmo ---------------------------------------------------------------------------
+
+class GizmoTest : public ToolsTest {
+protected:
+    GizmoTest() {
+        // A cap of the sphere facing the camera (which looks down -z) as handle group 0.
+        std::vector<int> cap;
+        for (int v = 0; v < positions().rows(); ++v) {
+            if (positions()(v, 2) > 0.85)
+                cap.push_back(v);
+        }
+        run({{"type", "add_group"}, {"vertices", cap}, {"kind", "handle"}});
+        ui_.active_group = 0;
+        pivot_ = group_pivot(view_, editor_.document().groups[0], Vector3d::Zero());
+    }
+    // The pivot's window position, and a key press with the mouse at `at`.
+    Vector2d pivot_window() const { return window_of(pixel_of(pivot_)); }
+    UiActions press_key(int key, const Vector2d& at, bool shift = false) {
+        Input in;
+        in.mouse = at;
+        in.keys = {key};
+        in.shift = shift;
+        UiActions out = frame(in);
+        in.keys = {};
+        const UiActions after = frame(in);
+        out.commands.insert(out.commands.end(), after.commands.begin(), after.commands.end());
+        return out;
+    }
+    UiActions move_to(const Vector2d& at) {
+        Input in;
+        in.mouse = at;
+        return frame(in);
+    }
+    static Affine34d matrix_of(const Command& c) {
+        Affine34d m;
+        for (int r = 0; r < 3; ++r) {
+            for (int k = 0; k < 4; ++k)
+                m(r, k) = c["matrix"][r][k].get<double>();
+        }
+        return m;
+    }
+    Vector3d pivot_;
+};
+
+TEST_F(GizmoTest, g_moves_the_group_with_the_cursor_in_the_view_plane_and_enter_confirms) {
+    const Vector2d start = pivot_window();
+    EXPECT_TRUE(press_key('G', start).commands.empty());
+    ASSERT_EQ(ui_.tools.gizmo.mode, GizmoMode::Translate);
+    for (int i = 1; i <= 5; ++i) {
+        const UiActions out = move_to(start + Vector2d(17 * i, -9 * i));
+        ASSERT_TRUE(out.preview_group) << "a preview on every motion";
+        EXPECT_EQ(out.preview_group->group, 0);
+        const Vector3d p = apply_affine(out.preview_group->affine, pivot_);
+        EXPECT_LT((pixel_of(p) - seen(start + Vector2d(17 * i, -9 * i))).norm(), 1e-6);
+        EXPECT_NEAR(depth_of(ui_.camera, p), depth_of(ui_.camera, pivot_), 1e-9);
+    }
+    const UiActions done = press_key(GLFW_KEY_ENTER, start + Vector2d(85, -45));
+    ASSERT_EQ(done.commands.size(), 1u);
+    EXPECT_EQ(done.commands[0]["type"], "transform_group");
+    EXPECT_EQ(ui_.tools.gizmo.mode, GizmoMode::None);
+    run(done.commands[0]);
+    const Vector3d moved = apply_affine(editor_.document().groups[0].affine, pivot_);
+    EXPECT_LT((pixel_of(moved) - seen(start + Vector2d(85, -45))).norm(), 1e-6);
+}
+
+// The point of the line through `p` along `a` nearest the ray through viewport pixel `q`, by
+// minimizing |p + t a - o - s u|² over t and s (a 2 by 2 system).
+Vector3d nearest_on_line(const Camera& camera, const Vector3d& p, const Vector3d& a,
+                         const Vector2d& q) {
+    const Ray ray = camera.ray_through_pixel(q.x(), q.y());
+    Eigen::Matrix2d M;
+    M << a.dot(a), -a.dot(ray.direction), -a.dot(ray.direction), ray.direction.dot(ray.direction);
+    const Eigen::Vector2d rhs(-a.dot(p - ray.origin), ray.direction.dot(p - ray.origin));
+    const Eigen::Vector2d ts = M.fullPivLu().solve(rhs);
+    return p + ts[0] * a;
+}
+
+TEST_F(GizmoTest, an_axis_lock_moves_the_pivot_along_the_axis_as_the_cursor_ray_does) {
+    ui_.camera.orbit(40, 25);  // an oblique view: no axis is seen end on
+    pivot_ = group_pivot(view_, editor_.document().groups[0], Vector3d::Zero());
+    const Vector2d start = pivot_window();
+    press_key('G', start);
+    for (int k = 0; k < 3; ++k) {
+        press_key('X' + k, start);
+        ASSERT_EQ(ui_.tools.gizmo.axis, k);
+        const Vector2d at = start + Vector2d(40, 25);
+        const UiActions out = move_to(at);
+        ASSERT_TRUE(out.preview_group);
+        const Vector3d p = apply_affine(out.preview_group->affine, pivot_);
+        // The grab point (nearest the press's ray) goes to the point nearest the cursor's ray.
+        const Vector3d a = Vector3d::Unit(k);
+        const Vector3d expected = pivot_ + nearest_on_line(ui_.camera, pivot_, a, seen(at)) -
+                                  nearest_on_line(ui_.camera, pivot_, a, seen(start));
+        EXPECT_LT((p - expected).norm(), 1e-9 * view_.bbox_diagonal) << "axis " << k;
+        EXPECT_LT((p - pivot_).cross(a).norm(), 1e-9) << "on the axis";
+        EXPECT_GT((p - pivot_).norm(), 1e-3);
+        move_to(start);
+    }
+    // Shift+Z: in the plane normal to z; the grab point stays under the cursor.
+    press_key('Z', start, /*shift=*/true);
+    const Vector2d at = start + Vector2d(-30, 50);
+    const UiActions out = move_to(at);
+    ASSERT_TRUE(out.preview_group);
+    const Vector3d p = apply_affine(out.preview_group->affine, pivot_);
+    EXPECT_NEAR(p.z(), pivot_.z(), 1e-9);
+    const auto on_plane = [&](const Vector2d& q) {
+        const Ray ray = ui_.camera.ray_through_pixel(q.x(), q.y());
+        return ray.at((pivot_.z() - ray.origin.z()) / ray.direction.z());
+    };
+    const Vector3d grab = on_plane(seen(start));
+    EXPECT_LT((pixel_of(grab + (p - pivot_)) - seen(at)).norm(), 1e-6);
+    EXPECT_LT((pixel_of(p) - seen(at)).norm(), 2.0) << "pressed within a pixel of the pivot";
+    // Esc cancels: no command, the preview is dropped.
+    const UiActions esc = press_key(GLFW_KEY_ESCAPE, at);
+    EXPECT_TRUE(esc.commands.empty());
+    EXPECT_TRUE(esc.cancel_preview);
+    EXPECT_EQ(ui_.tools.gizmo.mode, GizmoMode::None);
+}
+
+TEST_F(GizmoTest, r_rotates_by_the_swept_screen_angle_and_typed_degrees_are_exact) {
+    // Free rotation: about the view axis, by the angle the cursor sweeps about the pivot.
+    const Vector2d c = pivot_window();
+    press_key('R', c + Vector2d(100, 0));
+    ASSERT_EQ(ui_.tools.gizmo.mode, GizmoMode::Rotate);
+    const UiActions out = move_to(c + Vector2d(0, -100));  // a quarter turn counter-clockwise
+    ASSERT_TRUE(out.preview_group);
+    // The point of the view plane right of the pivot follows the cursor's direction.
+    const Vector3d right = pivot_ + 0.3 * ui_.camera.right();
+    const Vector2d q = pixel_of(apply_affine(out.preview_group->affine, right)) - seen(c);
+    const Vector2d cursor_dir = seen(c + Vector2d(0, -100)) - seen(c);
+    EXPECT_LT(std::abs(q.normalized().x() * cursor_dir.normalized().y() -
+                       q.normalized().y() * cursor_dir.normalized().x()),
+              1e-9);
+    EXPECT_GT(q.dot(cursor_dir), 0);
+    press_key(GLFW_KEY_ESCAPE, c);
+
+    // R, Z, 4, 5, Enter: exactly 45 degrees about z through the pivot.
+    press_key('R', c + Vector2d(50, 20));
+    press_key('Z', c + Vector2d(50, 20));
+    press_key('4', c + Vector2d(70, 90));
+    const UiActions typed = press_key('5', c + Vector2d(10, 90));
+    ASSERT_TRUE(typed.preview_group);
+    const UiActions done = press_key(GLFW_KEY_ENTER, c);
+    ASSERT_EQ(done.commands.size(), 1u);
+    const Affine34d expected =
+        compose_affine(Vector3d::Zero(), Vector3d::UnitZ(), 45, Vector3d::Ones(), pivot_);
+    EXPECT_LT((matrix_of(done.commands[0]) - expected).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((typed.preview_group->affine - expected).cwiseAbs().maxCoeff(), 1e-12);
+    run(done.commands[0]);
+}
+
+TEST_F(GizmoTest, s_scales_by_the_cursor_distance_ratio_and_typed_values_move_and_scale) {
+    const Vector2d c = pivot_window();
+    press_key('S', c + Vector2d(40, 0));
+    const UiActions out = move_to(c + Vector2d(0, 80));
+    ASSERT_TRUE(out.preview_group);
+    const double ratio = (seen(c + Vector2d(0, 80)) - pixel_of(pivot_)).norm() /
+                         (seen(c + Vector2d(40, 0)) - pixel_of(pivot_)).norm();
+    EXPECT_LT((out.preview_group->affine.leftCols<3>() - ratio * Eigen::Matrix3d::Identity())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-12);
+    EXPECT_LT((apply_affine(out.preview_group->affine, pivot_) - pivot_).norm(), 1e-12);
+    // Typed: 0.5 along y only.
+    press_key('Y', c);
+    press_key('0', c);
+    press_key(GLFW_KEY_PERIOD, c);
+    press_key('5', c);
+    const UiActions done = press_key(GLFW_KEY_ENTER, c);
+    ASSERT_EQ(done.commands.size(), 1u);
+    const Affine34d m = matrix_of(done.commands[0]);
+    EXPECT_LT((m.leftCols<3>() - Eigen::Vector3d(1, 0.5, 1).asDiagonal().toDenseMatrix())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-12);
+    run(done.commands[0]);
+
+    // G, X, minus, 2, Backspace, 3, Enter: -3 along x, after the scale.
+    const Affine34d before = editor_.document().groups[0].affine;
+    press_key('G', c);
+    for (const int k : {int('X'), GLFW_KEY_MINUS, int('2'), GLFW_KEY_BACKSPACE, int('3')})
+        press_key(k, c);
+    const UiActions moved = press_key(GLFW_KEY_ENTER, c);
+    ASSERT_EQ(moved.commands.size(), 1u);
+    Affine34d expected = before;
+    expected.col(3) += Vector3d(-3, 0, 0);
+    EXPECT_LT((matrix_of(moved.commands[0]) - expected).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST_F(GizmoTest, dragging_an_axis_of_the_gizmo_moves_along_it_and_release_commits) {
+    ui_.camera.orbit(30, 20);
+    pivot_ = group_pivot(view_, editor_.document().groups[0], Vector3d::Zero());
+    // The end of the x axis as drawn: kGizmoAxisLength window units long on screen.
+    const Vector2d c = pixel_of(pivot_);
+    const double per_pixel =
+        (point_on_view_plane(ui_.camera, pivot_, c.x() + 1, c.y()) - pivot_).norm();
+    const Vector2d end = pixel_of(pivot_ + kGizmoAxisLength * per_pixel * Vector3d::UnitX());
+    const Vector2d grab = window_of(c + 0.8 * (end - c));
+    Input in;
+    in.mouse = grab;
+    frame(in);
+    in.left = true;
+    frame(in);
+    ASSERT_EQ(ui_.tools.gizmo.mode, GizmoMode::Translate);
+    EXPECT_EQ(ui_.tools.gizmo.axis, 0);
+    in.mouse = grab + Vector2d(30, 4);
+    const UiActions drag = frame(in);
+    ASSERT_TRUE(drag.preview_group);
+    const Vector3d p = apply_affine(drag.preview_group->affine, pivot_);
+    EXPECT_LT((p - pivot_).cross(Vector3d::UnitX()).norm(), 1e-9);
+    EXPECT_GT((p - pivot_).x(), 0) << "the cursor went right, along +x on screen";
+    in.left = false;
+    const UiActions up = frame(in);
+    ASSERT_EQ(up.commands.size(), 1u);
+    EXPECT_EQ(up.commands[0]["type"], "transform_group");
+    EXPECT_NO_THROW(run(up.commands[0]));
+}
+
+TEST_F(GizmoTest, without_an_active_group_r_resets_the_view) {
+    ui_.active_group = -1;
+    const Eigen::Quaterniond home = ui_.camera.pose().orientation;
+    ui_.camera.orbit(40, 10);
+    press_key('R', pivot_window());
+    EXPECT_EQ(ui_.tools.gizmo.mode, GizmoMode::None);
+    EXPECT_LT((ui_.camera.pose().orientation.coeffs() - home.coeffs()).norm(), 1e-12);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <imgui.h>
 
 #include "engine/edit/editing_methods.h"
+#include "engine/edit/selection.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -58,7 +59,7 @@ void solve_controls(const Document& doc, UiActions& out) {
         handles += a.kind == AnchorKind::Handle;
     ImGui::Text("%d anchors (%d handles, %d fixed)", static_cast<int>(doc.anchors.size()), handles,
                 static_cast<int>(doc.anchors.size()) - handles);
-    ImGui::BeginDisabled(doc.anchors.empty());
+    ImGui::BeginDisabled(!doc.has_constraints());
     if (ImGui::Button(doc.deform.live ? "Update" : "Update (SPACE)"))
         out.emit(update_command());
     ImGui::SameLine();
@@ -66,7 +67,7 @@ void solve_controls(const Document& doc, UiActions& out) {
         out.emit(clear_anchors_command());
     ImGui::EndDisabled();
     ImGui::SameLine();
-    ImGui::BeginDisabled(doc.anchors.empty() && !doc.positions);
+    ImGui::BeginDisabled(!doc.has_constraints() && !doc.positions);
     if (ImGui::Button("Reset"))
         out.emit(reset_command());
     ImGui::EndDisabled();
@@ -78,6 +79,35 @@ void solve_controls(const Document& doc, UiActions& out) {
     item_tooltip(
         "Make the current shape the rest pose: later edits deform it, clearing the "
         "anchors returns to it (undoable)");
+}
+
+//! Grow or shrink the ROI by a ring, keep its part connected to the selected vertex, or take the
+//! selection as the ROI.
+void roi_region_tools(const EditorView& view, const UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    const Mesh& mesh = view.editor.rest();
+    ImGui::BeginDisabled(doc.roi.empty());
+    if (ImGui::SmallButton("Grow ROI"))
+        out.emit(roi_set_command(grow_selection(mesh, doc.roi)));
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Shrink ROI")) {
+        const std::vector<int> less = shrink_selection(mesh, doc.roi);
+        out.emit(less.empty() ? clear_roi_command() : roi_set_command(less));
+    }
+    ImGui::SameLine();
+    const int v = ui.selected_vertex;
+    const bool inside = v >= 0 && std::binary_search(doc.roi.begin(), doc.roi.end(), v);
+    ImGui::BeginDisabled(!inside);
+    if (ImGui::SmallButton("Connected part"))
+        out.emit(roi_set_command(connected_part(mesh, doc.roi, {v})));
+    ImGui::EndDisabled();
+    item_tooltip("Keep the part of the ROI connected to the selected vertex");
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(doc.selection.empty());
+    if (ImGui::SmallButton("ROI = selection"))
+        out.emit(roi_set_command(doc.selection));
+    ImGui::EndDisabled();
 }
 
 void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
@@ -109,8 +139,11 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
     ImGui::PushID("roi_brush");
     brush_radius_settings(ui.tools.roi_brush);
     ImGui::Checkbox("Erase (or the right button)", &ui.tools.brush_erase);
+    ImGui::Checkbox("Through the mesh", &ui.tools.through);
+    item_tooltip("The brush takes hidden vertices too");
     ImGui::PopID();
     ImGui::EndDisabled();
+    roi_region_tools(view, ui, out);
 
     // Dijkstra ROI: the geodesic disk around a centre, re-applied when the radius is let go.
     PanelState& p = ui.panels;

@@ -21,12 +21,12 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
         p.membrane_region = true;
 
     if (!p.membrane_region) {
-        // Count and seed are always drawn (greyed out with anchors), so the button keeps its
-        // place whatever the anchors.
-        const bool anchors = !doc.anchors.empty();
+        // Count and seed are always drawn (greyed out with constraints), so the button keeps
+        // its place whatever the anchors.
+        const bool anchors = doc.has_constraints();
         if (anchors) {
-            ImGui::Text("Over the %d anchors (at their targets)",
-                        static_cast<int>(doc.anchors.size()));
+            ImGui::Text("Over the %d anchors and %d groups (at their targets)",
+                        static_cast<int>(doc.anchors.size()), static_cast<int>(doc.groups.size()));
         } else {
             ImGui::TextUnformatted("No anchors: over random vertices");
         }

@@ -15,6 +15,9 @@ namespace lapedit::ui {
 void main_menu(const EditorView& view, UiState& ui, UiActions& out);
 //! The file browser popup (opened by the menu) and the recovery offer.
 void file_dialogs(const EditorView& view, UiState& ui, UiActions& out);
+//! The selection (tools, all / none / invert / grow / shrink) and the groups made from it: list,
+//! rename, delete, select, recolour, show, switch kind, and the active group's transform.
+void groups_panel(const EditorView& view, UiState& ui, UiActions& out);
 //! Umbrella / cotangent, anchor weight.
 void weights_panel(const EditorView& view, UiState& ui, UiActions& out);
 //! Method, iterations, constraints, ROI (brush, Dijkstra), live or SPACE, figures, ARAP energy.

@@ -21,12 +21,8 @@
 
 namespace lapedit::ui {
 
-namespace {
+namespace detail {
 
-constexpr std::uint8_t kUntested = 0, kCollected = 1, kHidden = 2;
-
-//! x, y in viewport pixels of every row of V (NaN outside the clip depth range), as
-//! Camera::project computes them, with the matrices formed once.
 void project_all(const Camera& camera, const MatrixXd& V, std::vector<double>& xy) {
     const Eigen::Matrix4d M = camera.projection_matrix() * camera.view_matrix();
     const double w = camera.width(), h = camera.height();
@@ -71,9 +67,20 @@ bool visible_through(const EditorView& view, const Camera& camera, int v,
     return t_hit >= t_vertex - 1e-4 * view.bbox_diagonal;
 }
 
-//! Collects into `stroke` the untested vertices under the brush swept from a to b.
+}  // namespace detail
+
+namespace {
+
+using detail::project_all;
+using detail::segment_distance2;
+using detail::visible_through;
+
+constexpr std::uint8_t kUntested = 0, kCollected = 1, kHidden = 2;
+
+//! Collects into `stroke` the untested vertices under the brush swept from a to b (hidden ones
+//! too when `through`).
 void collect_screen(const EditorView& view, const Camera& camera, const std::vector<double>& xy,
-                    const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius,
+                    const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius, bool through,
                     std::vector<std::uint8_t>& state, std::vector<int>& stroke) {
     const double r2 = radius * radius;
     const Eigen::Vector2d lo = a.cwiseMin(b).array() - radius;
@@ -88,7 +95,7 @@ void collect_screen(const EditorView& view, const Camera& camera, const std::vec
             continue;
         if (segment_distance2(q, a, b) > r2)
             continue;
-        if (visible_through(view, camera, i, q)) {
+        if (through || visible_through(view, camera, i, q)) {
             state[i] = kCollected;
             stroke.push_back(i);
         } else {
@@ -117,7 +124,7 @@ std::vector<int> screen_brush_vertices(const EditorView& view, const Camera& cam
     project_all(camera, view.positions(), xy);
     std::vector<std::uint8_t> state(view.positions().rows(), kUntested);
     std::vector<int> ids;
-    collect_screen(view, camera, xy, from, to, radius, state, ids);
+    collect_screen(view, camera, xy, from, to, radius, false, state, ids);
     std::sort(ids.begin(), ids.end());
     return ids;
 }
@@ -125,11 +132,15 @@ std::vector<int> screen_brush_vertices(const EditorView& view, const Camera& cam
 namespace detail {
 
 BrushSettings& brush_settings(ToolState& tools, Tool tool) {
-    return tool == Tool::FunctionBrush ? tools.function_brush : tools.roi_brush;
+    return tool == Tool::FunctionBrush ? tools.function_brush
+           : tool == Tool::Region      ? tools.select_brush
+                                       : tools.roi_brush;
 }
 
 const BrushSettings& brush_settings(const ToolState& tools, Tool tool) {
-    return tool == Tool::FunctionBrush ? tools.function_brush : tools.roi_brush;
+    return tool == Tool::FunctionBrush ? tools.function_brush
+           : tool == Tool::Region      ? tools.select_brush
+                                       : tools.roi_brush;
 }
 
 namespace {
@@ -156,7 +167,7 @@ void stamp(const EditorView& view, UiState& ui, const Eigen::Vector2d& to) {
             s.positions_key = V.data();
         }
         collect_screen(view, ui.camera, s.projected, from, to, b.radius_pixels * view.pixel_scale,
-                       s.state, t.stroke);
+                       t.through, s.state, t.stroke);
         return;
     }
     if (!view.geodesic_disk)
@@ -219,6 +230,9 @@ void continue_stroke(const EditorView& view, UiState& ui, UiActions& out, const 
         if (s.tool == Tool::FunctionBrush) {
             out.emit(
                 {{"type", "paint_function"}, {"vertices", ids}, {"value", t.function_brush.value}});
+        } else if (s.tool == Tool::Region) {
+            // The selection brush adds (erases with Ctrl or the right button).
+            emit_selection(view, out, ids, s.erase ? SelectOp::Remove : SelectOp::Add);
         } else {
             out.emit({{"type", "roi_paint"}, {"vertices", ids}, {"erase", s.erase}});
         }

@@ -10,7 +10,9 @@
 
 #include "ui/file_browser.h"
 #include "ui/panels/file_menu.h"
+#include "ui/panels/group_commands.h"
 #include "ui/panels/panel_commands.h"
+#include "ui/tools/gizmo.h"
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -32,6 +34,54 @@ void resize_brush(UiState& ui, double factor) {
         b.radius_pixels = static_cast<float>(std::clamp(b.radius_pixels * factor, 1.0, 1000.0));
 }
 
+void emit_if(UiActions& out, std::optional<Command> c) {
+    if (c)
+        out.emit(std::move(*c));
+}
+
+//! Ctrl+A all, Ctrl+I invert, Ctrl+= grow, Ctrl+- shrink, Ctrl+G (Ctrl+Shift+G) the selection
+//! as a handle (fixed) group.
+void selection_keys_ctrl(const EditorView& view, UiState& ui, UiActions& out, bool shift) {
+    const Document& doc = view.doc();
+    const Mesh& mesh = view.editor.rest();
+    const auto act = [&](SelectionAction a) {
+        emit_if(out, select_command(doc, apply_selection_action(mesh, doc, a)));
+    };
+    if (pressed('A'))
+        act(SelectionAction::All);
+    if (pressed('I'))
+        act(SelectionAction::Invert);
+    if (pressed(GLFW_KEY_EQUAL, true) || pressed(GLFW_KEY_KP_ADD, true))
+        act(SelectionAction::Grow);
+    if (pressed(GLFW_KEY_MINUS, true) || pressed(GLFW_KEY_KP_SUBTRACT, true))
+        act(SelectionAction::Shrink);
+    if (pressed('G')) {
+        if (auto c =
+                group_from_selection_command(doc, shift ? AnchorKind::Fixed : AnchorKind::Handle)) {
+            ui.active_group = doc.next_group_id;
+            out.emit(std::move(*c));
+        } else if (!doc.selection.empty()) {
+            ui.status = "The selection holds an anchored or grouped vertex";
+        }
+    }
+}
+
+//! L over a selected vertex: keep the part of the selection connected to it (drop what a
+//! selection through the mesh took on the far side); over an unselected one: add the connected
+//! part of the mesh under the cursor.
+void select_connected(const EditorView& view, const UiState& ui, UiActions& out) {
+    const int v = ui.tools.hovered_vertex;
+    if (v < 0)
+        return;
+    const Document& doc = view.doc();
+    const Mesh& mesh = view.editor.rest();
+    const bool inside = std::binary_search(doc.selection.begin(), doc.selection.end(), v);
+    std::vector<int> next =
+        inside ? connected_part(mesh, doc.selection, {v})
+               : combine_selection(doc.selection, connected_part(mesh, {}, {v}), SelectOp::Add);
+    emit_if(out, select_command(doc, std::move(next)));
+}
+
 }  // namespace
 
 void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
@@ -45,6 +95,9 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
     // A menu open: Esc closed it (main_menu); the Ctrl chords still work (they are what the
     // menus offer: undo, redo, save, quit), plain keys wait until the menu is closed.
     const bool menu_open = ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopup);
+    // A group transform (G, R, S with an active group) takes every key until it ends.
+    if (!menu_open && gizmo_keys(view, ui, out))
+        return;
 
     if (io.KeyCtrl) {
         // Held Ctrl+Z steps through the history, as editors do.
@@ -60,10 +113,16 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
             save_session_or_ask(view, ui, out);
         if (pressed('Q'))
             request_quit(view, ui, out);
+        selection_keys_ctrl(view, ui, out, io.KeyShift);
         return;  // Ctrl+letter never falls through to the plain binding
     }
-    if (io.KeyAlt || menu_open)
+    if (menu_open)
         return;
+    if (io.KeyAlt) {
+        if (pressed('A'))
+            emit_if(out, select_command(view.doc(), {}));
+        return;
+    }
 
     const Document& doc = view.doc();
     if (pressed(GLFW_KEY_SPACE))
@@ -82,13 +141,15 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
         if (const std::string refusal = membrane_refusal(doc); !refusal.empty())
             ui.status = "membrane not built: " + refusal;
         else
-            out.emit(membrane_command(ui.panels, !doc.anchors.empty()));
+            out.emit(membrane_command(ui.panels, doc.has_constraints()));
     }
 
     // Camera.
     if (pressed('F') && view.positions().rows() > 0)
         ui.camera.fit_to_points(view.positions());
-    if (pressed('R'))
+    // R resets the view unless a group is active (then it rotates the group, gizmo_keys);
+    // Home always does.
+    if (pressed('R') || pressed(GLFW_KEY_HOME))
         reset_view(view, ui);
     const ViewPreset presets[] = {ViewPreset::Front, ViewPreset::Back, ViewPreset::Left,
                                   ViewPreset::Right, ViewPreset::Top,  ViewPreset::Bottom};
@@ -97,13 +158,20 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
             ui.camera.set_preset(presets[k]);
     }
 
+    if (pressed('L'))
+        select_connected(view, ui, out);
+
     // Tools.
+    if (pressed('V'))
+        ui.tools.tool = Tool::Region;
     if (pressed('B'))
         ui.tools.tool = Tool::RoiBrush;
     if (pressed('G'))
         ui.tools.tool = Tool::FunctionBrush;
     if (pressed('S') || (pressed(GLFW_KEY_ESCAPE) && !escape_used))
         ui.tools.tool = Tool::Select;
+    if (pressed(GLFW_KEY_ESCAPE))
+        ui.active_group = -1;  // and R is the view reset again
     if (pressed(GLFW_KEY_LEFT_BRACKET, true))
         resize_brush(ui, 1.0 / 1.2);
     if (pressed(GLFW_KEY_RIGHT_BRACKET, true))

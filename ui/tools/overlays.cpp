@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "ui/tools/gizmo.h"
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -30,6 +31,52 @@ bool project_to_window(const EditorView& view, const Camera& camera, const Vecto
     return true;
 }
 
+//! Dots on `ids` (displayed positions); past kMaxStrokeDots only every k-th, so a huge set
+//! still shows where it is without costing a frame.
+void draw_vertex_dots(const EditorView& view, const Camera& camera, const std::vector<int>& ids,
+                      ImU32 colour, float radius) {
+    ImDrawList* draw = ImGui::GetBackgroundDrawList();
+    const MatrixXd& V = view.positions();
+    const size_t step = 1 + ids.size() / kMaxStrokeDots;
+    for (size_t i = 0; i < ids.size(); i += step) {
+        ImVec2 w;
+        if (ids[i] >= 0 && ids[i] < V.rows() && project_to_window(view, camera, row3(V, ids[i]), w))
+            draw->AddCircleFilled(w, radius, colour, 6);
+    }
+}
+
+void group_and_selection_overlays(const EditorView& view, const UiState& ui) {
+    const Document& doc = view.doc();
+    for (const Group& g : doc.groups) {
+        if (!g.shown)
+            continue;
+        const ImU32 c = IM_COL32(int(255 * g.colour.x()), int(255 * g.colour.y()),
+                                 int(255 * g.colour.z()), 230);
+        draw_vertex_dots(view, ui.camera, g.vertices, c, g.id == ui.active_group ? 3.0f : 2.0f);
+    }
+    draw_vertex_dots(view, ui.camera, doc.selection, IM_COL32(120, 200, 255, 240), 2.5f);
+
+    // Box or lasso in progress.
+    const SelectionDrag& d = ui.tools.select_drag;
+    if (d.active && d.dragging && !d.path.empty()) {
+        ImDrawList* draw = ImGui::GetBackgroundDrawList();
+        const ImU32 c =
+            d.op == SelectOp::Remove ? IM_COL32(235, 90, 80, 230) : IM_COL32(120, 200, 255, 230);
+        if (ui.tools.select_shape == SelectShape::Lasso) {
+            std::vector<ImVec2> pts;
+            for (const Eigen::Vector2d& q : d.path)
+                pts.push_back(to_window(view, q.x(), q.y()));
+            draw->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, ImDrawFlags_Closed,
+                              1.5f);
+        } else {
+            const ImVec2 a = to_window(view, d.path.front().x(), d.path.front().y());
+            const ImVec2 b = to_window(view, d.path.back().x(), d.path.back().y());
+            draw->AddRect(ImVec2(std::min(a.x, b.x), std::min(a.y, b.y)),
+                          ImVec2(std::max(a.x, b.x), std::max(a.y, b.y)), c, 0.0f, 0, 1.5f);
+        }
+    }
+}
+
 }  // namespace
 
 void tool_overlays(const EditorView& view, const UiState& ui) {
@@ -41,9 +88,12 @@ void tool_overlays(const EditorView& view, const UiState& ui) {
     const bool mouse_valid = ImGui::IsMousePosValid(&io.MousePos);
     const bool over_view =
         mouse_valid && view.in_viewport(io.MousePos.x, io.MousePos.y) && !io.WantCaptureMouse;
+    group_and_selection_overlays(view, ui);
+    gizmo_overlay(view, ui);
 
     // Brush: the circle at the cursor and the vertices the stroke has collected so far.
-    const bool brush_tool = t.tool != Tool::Select;
+    const bool brush_tool =
+        t.tool != Tool::Select && (t.tool != Tool::Region || t.select_shape == SelectShape::Brush);
     if (t.brush.active || (brush_tool && over_view)) {
         const Tool tool = t.brush.active ? t.brush.tool : t.tool;
         const BrushSettings& b = detail::brush_settings(t, tool);
@@ -51,6 +101,7 @@ void tool_overlays(const EditorView& view, const UiState& ui) {
             t.brush.active ? t.brush.erase : (tool == Tool::RoiBrush && t.brush_erase);
         const ImU32 color = erase                         ? IM_COL32(235, 70, 60, 230)
                             : tool == Tool::FunctionBrush ? IM_COL32(250, 170, 40, 230)
+                            : tool == Tool::Region        ? IM_COL32(120, 200, 255, 230)
                                                           : IM_COL32(90, 220, 120, 230);
         if (t.brush.active && t.stroke.size() <= kMaxStrokeDots) {
             for (const int v : t.stroke) {

@@ -4,7 +4,9 @@
 //! viewport_tools() dispatches to (camera drags, the select tool, brushes).
 
 #include <optional>
+#include <vector>
 
+#include "engine/edit/selection.h"
 #include "ui/actions.h"
 #include "ui/editor_view.h"
 #include "ui/ui_state.h"
@@ -27,6 +29,28 @@ struct Pointer {
 };
 
 Pointer read_pointer(const EditorView& view);
+
+// ---- screen-space collection (brush.cpp) ----------------------------------------------------
+
+//! x, y in viewport pixels of every row of V (NaN outside the clip depth range), as
+//! Camera::project computes them, with the matrices formed once.
+void project_all(const Camera& camera, const MatrixXd& V, std::vector<double>& xy);
+//! Squared distance from q to the segment [a, b].
+double segment_distance2(const Eigen::Vector2d& q, const Eigen::Vector2d& a,
+                         const Eigen::Vector2d& b);
+//! Whether displayed vertex `v`, projected at `pixel`, is seen there (see vertex_visible).
+bool visible_through(const EditorView& view, const Camera& camera, int v,
+                     const Eigen::Vector2d& pixel);
+
+// ---- vertex selection (selection_tools.cpp) -------------------------------------------------
+
+//! A `select` command for `ids` combined with the current selection by `op`, unless that
+//! changes nothing.
+void emit_selection(const EditorView& view, UiActions& out, const std::vector<int>& ids,
+                    SelectOp op);
+//! A left (or right) press in the Region tool: a click, a box or lasso, or a selection brush.
+void begin_region_press(const EditorView& view, UiState& ui, int button, const Pointer& p);
+void continue_region_drag(const EditorView& view, UiState& ui, UiActions& out, const Pointer& p);
 
 //! view.pick at viewport pixel `p`, or nothing when the view has no picker.
 std::optional<PickHit> pick_at(const EditorView& view, const Eigen::Vector2d& p);

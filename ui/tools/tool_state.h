@@ -4,8 +4,10 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
+#include "engine/edit/selection.h"
 #include "engine/geometry/types.h"
 #include "engine/render/camera.h"
 
@@ -15,6 +17,21 @@ enum class Tool {
     Select,         //!< click: handle; shift-click: fixed anchor; drag a handle: live edit
     RoiBrush,       //!< paint (erase with the right button) the region of interest
     FunctionBrush,  //!< paint function values, then interpolate harmonically
+    Region,         //!< select vertices: click, box, lasso or brush (the groups' selection)
+};
+
+//! What a left-drag does in the Region tool.
+enum class SelectShape { Box, Lasso, Brush };
+
+//! A press in the Region tool: a click until the cursor leaves the slop, then a box or lasso.
+struct SelectionDrag {
+    bool active = false;
+    bool dragging = false;        //!< left the click slop: a box or lasso, not a click
+    SelectOp op = SelectOp::Set;  //!< set; add with shift; remove with ctrl
+    int button = 0;
+    //! Viewport pixels: the press, then (lasso) every cursor position; a box uses the first
+    //! and the last.
+    std::vector<Eigen::Vector2d> path;
 };
 
 struct BrushSettings {
@@ -77,10 +94,37 @@ struct BrushStroke {
     Vector3d last_stamp = Vector3d::Zero();
 };
 
+//! What a gizmo transform does: move, rotate or scale.
+enum class GizmoMode { None, Translate, Rotate, Scale };
+
+//! A group transform in progress, from the keys (G, R, S: the cursor drives it until a click or
+//! Enter) or from a drag on the gizmo's handles. The result is start·delta, delta a world-space
+//! map about `pivot` (ui/tools/gizmo.h).
+struct GizmoDrag {
+    GizmoMode mode = GizmoMode::None;
+    int group = -1;          //!< the group's id
+    bool from_keys = false;  //!< modal (keys): no button is held
+    int axis = -1;           //!< -1: free (screen / view axis / uniform), 0..2 locked
+    bool plane = false;      //!< translate or scale in the plane normal to `axis` (Shift+axis)
+    bool local = false;      //!< the group's own axes (its map's rotation) instead of world ones
+    bool trackball = false;  //!< rotate freely (R twice) instead of about the view axis
+    Eigen::Matrix<double, 3, 4> start = Eigen::Matrix<double, 3, 4>::Identity();
+    Vector3d pivot = Vector3d::Zero();                       //!< world
+    Eigen::Vector2d start_cursor = Eigen::Vector2d::Zero();  //!< viewport pixels
+    Eigen::Vector2d cursor = Eigen::Vector2d::Zero();        //!< the last one seen
+    std::string typed;                                       //!< digits typed for an exact value
+    int button = 0;                                          //!< the button of a mouse drag
+};
+
 struct ToolState {
     Tool tool = Tool::Select;
     BrushSettings roi_brush;
     BrushSettings function_brush;
+    BrushSettings select_brush;
+    SelectShape select_shape = SelectShape::Box;
+    //! Box, lasso and brushes take hidden vertices too (select through the mesh).
+    bool through = false;
+    SelectionDrag select_drag;
     //! ROI brush: left-drag erases instead of painting (a panel checkbox); right-drag always
     //! erases.
     bool brush_erase = false;
@@ -92,6 +136,12 @@ struct ToolState {
     bool hover_hit = false;
     Vector3d hover_point = Vector3d::Zero();
     DragState drag;
+    GizmoDrag gizmo;
+    //! What a drag on the gizmo's handles does, and whether its axes are the group's own.
+    GizmoMode gizmo_kind = GizmoMode::Translate;
+    bool gizmo_local = false;
+    //! Added to the pivot (the group's centroid where it is now): the gizmo's pivot is movable.
+    Vector3d pivot_offset = Vector3d::Zero();
     CameraDrag camera_drag;
     PendingClick click;
     bool trackball = false;  //!< trackball orbit instead of turntable

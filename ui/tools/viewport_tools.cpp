@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "ui/tools/gizmo.h"
 #include "ui/tools/tool_detail.h"
 
 namespace lapedit::ui {
@@ -123,6 +124,14 @@ void viewport_tools(const EditorView& view, UiState& ui, UiActions& out) {
         return;
     }
 
+    // A group transform (keys or a drag on the gizmo) takes the mouse first.
+    if (t.camera_drag.mode == CameraDrag::Mode::None && !t.drag.active && !t.click.active &&
+        !t.brush.active && !t.select_drag.active && gizmo_mouse(view, ui, out)) {
+        if (p.free && p.wheel != 0.0)
+            wheel_zoom(view, ui, p);
+        return;
+    }
+
     // Gestures in progress follow the mouse wherever it is (a drag may cross a panel) and end
     // when their button is up, so a release over a panel still finishes them.
     if (t.camera_drag.mode != CameraDrag::Mode::None)
@@ -133,9 +142,11 @@ void viewport_tools(const EditorView& view, UiState& ui, UiActions& out) {
         continue_click(view, ui, out, p);
     else if (t.brush.active)
         continue_stroke(view, ui, out, p);
+    else if (t.select_drag.active)
+        continue_region_drag(view, ui, out, p);
 
     const bool busy = t.camera_drag.mode != CameraDrag::Mode::None || t.drag.active ||
-                      t.click.active || t.brush.active;
+                      t.click.active || t.brush.active || t.select_drag.active;
 
     // Hover: the vertex under the cursor (picks cost microseconds, so every frame is fine).
     t.hovered_vertex = -1;
@@ -161,10 +172,14 @@ void viewport_tools(const EditorView& view, UiState& ui, UiActions& out) {
             begin_camera_drag(ui, CameraDrag::Mode::Orbit, 0, p.cursor);
         else if (t.tool == Tool::Select)
             begin_select_press(view, ui, p);
+        else if (t.tool == Tool::Region)
+            begin_region_press(view, ui, 0, p);
         else
             begin_stroke(view, ui, 0, t.tool == Tool::RoiBrush && t.brush_erase, p);
     } else if (p.pressed[1]) {
-        if (t.tool == Tool::Select)
+        if (t.tool == Tool::Region && t.select_shape == SelectShape::Brush)
+            begin_region_press(view, ui, 1, p);  // the selection brush erases
+        else if (t.tool == Tool::Select || t.tool == Tool::Region)
             begin_camera_drag(ui, CameraDrag::Mode::Pan, 1, p.cursor);
         else if (t.tool == Tool::RoiBrush)
             begin_stroke(view, ui, 1, true, p);

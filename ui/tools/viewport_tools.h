@@ -24,6 +24,11 @@ namespace lapedit::ui {
 //! after the panels (so io.WantCaptureMouse is up to date).
 void viewport_tools(const EditorView& view, UiState& ui, UiActions& out);
 
+//! Region tool (V): click a vertex to select it, shift-click adds, ctrl-click removes, a click
+//! on empty space selects nothing; left-drag draws a box or a lasso (shift adds, ctrl removes);
+//! as a brush, left-drag adds and right-drag (or ctrl) removes. Hidden vertices are left out
+//! unless ToolState::through.
+//!
 //! Keyboard shortcuts that work anywhere unless a text field has focus or a dialog is open
 //! (while a menu is open only the Ctrl chords work; Esc closes the menu):
 //! SPACE update, p parameterize, m membrane, Ctrl+Z undo, Ctrl+Shift+Z / Ctrl+Y redo,
@@ -67,6 +72,17 @@ bool vertex_visible(const EditorView& view, const Camera& camera, int v);
 
 //! The screen-space brush: the visible vertices whose projection lies within `radius` pixels of
 //! the segment from `from` to `to` (viewport pixels; from == to is a single stamp), ascending.
+//! The vertices whose projection lies in the rectangle with corners `a` and `b` (viewport
+//! pixels), visible unless `through`, ascending.
+std::vector<int> box_select_vertices(const EditorView& view, const Camera& camera,
+                                     const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                     bool through);
+
+//! The vertices whose projection lies inside `polygon` (viewport pixels, closed, even-odd),
+//! visible unless `through`, ascending.
+std::vector<int> lasso_select_vertices(const EditorView& view, const Camera& camera,
+                                       const std::vector<Eigen::Vector2d>& polygon, bool through);
+
 std::vector<int> screen_brush_vertices(const EditorView& view, const Camera& camera,
                                        const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                                        double radius);

@@ -1,0 +1,186 @@
+// The Groups panel: the selection (its tools and actions) and the region constraints made from
+// it — list, rename, delete, select, recolour, show or hide, switch kind — with the active
+// group's translation, rotation and scale as fields. Every change is one command.
+#include <algorithm>
+#include <cstring>
+
+#include <imgui.h>
+
+#include "ui/panels/group_commands.h"
+#include "ui/panels/panels.h"
+#include "ui/panels/plots.h"
+
+namespace lapedit::ui {
+
+namespace {
+
+void emit_if(UiActions& out, std::optional<Command> c) {
+    if (c)
+        out.emit(std::move(*c));
+}
+
+void selection_controls(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    const Mesh& mesh = view.editor.rest();
+    ImGui::Text("Selection: %d vertices", static_cast<int>(doc.selection.size()));
+    if (ImGui::RadioButton("Select vertices (V)", ui.tools.tool == Tool::Region))
+        ui.tools.tool = Tool::Region;
+    const char* shapes[] = {"Box", "Lasso", "Brush"};
+    for (int k = 0; k < 3; ++k) {
+        ImGui::SameLine();
+        if (ImGui::RadioButton(shapes[k], static_cast<int>(ui.tools.select_shape) == k)) {
+            ui.tools.select_shape = static_cast<SelectShape>(k);
+            ui.tools.tool = Tool::Region;
+        }
+    }
+    ImGui::Checkbox("Through the mesh", &ui.tools.through);
+    item_tooltip("Box, lasso and brushes take hidden vertices too");
+    if (ui.tools.select_shape == SelectShape::Brush) {
+        ImGui::PushID("select_brush");
+        brush_radius_settings(ui.tools.select_brush);
+        ImGui::PopID();
+    }
+    struct Action {
+        const char* label;
+        SelectionAction action;
+        const char* tip;
+    };
+    static const Action actions[] = {
+        {"All", SelectionAction::All, "Ctrl+A"},       {"None", SelectionAction::None, "Alt+A"},
+        {"Invert", SelectionAction::Invert, "Ctrl+I"}, {"Grow", SelectionAction::Grow, "Ctrl+="},
+        {"Shrink", SelectionAction::Shrink, "Ctrl+-"},
+    };
+    for (const Action& a : actions) {
+        if (&a != actions)
+            ImGui::SameLine();
+        if (ImGui::SmallButton(a.label))
+            emit_if(out, select_command(doc, apply_selection_action(mesh, doc, a.action)));
+        item_tooltip(a.tip);
+    }
+    const int conflict = selection_conflict(doc);
+    ImGui::BeginDisabled(doc.selection.empty() || conflict >= 0);
+    if (ImGui::Button("Selection -> handle group (Ctrl+G)")) {
+        ui.active_group = doc.next_group_id;
+        emit_if(out, group_from_selection_command(doc, AnchorKind::Handle));
+    }
+    if (ImGui::Button("Selection -> fixed group (Ctrl+Shift+G)")) {
+        ui.active_group = doc.next_group_id;
+        emit_if(out, group_from_selection_command(doc, AnchorKind::Fixed));
+    }
+    ImGui::EndDisabled();
+    if (conflict >= 0) {
+        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "vertex %d is anchored or grouped",
+                           conflict);
+    }
+}
+
+void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group& g) {
+    ImGui::PushID(g.id);
+    bool shown = g.shown;
+    if (ImGui::Checkbox("##shown", &shown))
+        out.emit(set_group_command(g.id, "shown", shown));
+    item_tooltip("Shown");
+    ImGui::SameLine();
+    float colour[3] = {g.colour.x(), g.colour.y(), g.colour.z()};
+    ImGui::ColorEdit3("##colour", colour, ImGuiColorEditFlags_NoInputs);
+    if (ImGui::IsItemDeactivatedAfterEdit())
+        out.emit(set_group_command(g.id, "colour", {colour[0], colour[1], colour[2]}));
+    ImGui::SameLine();
+    char label[160];
+    std::snprintf(label, sizeof label, "%d %s (%s, %d)", g.id, g.name.c_str(),
+                  g.kind == AnchorKind::Handle ? "handle" : "fixed",
+                  static_cast<int>(g.vertices.size()));
+    if (ImGui::Selectable(label, ui.active_group == g.id, 0, ImVec2(150, 0)))
+        ui.active_group = g.id;
+    ImGui::SameLine();
+    if (ImGui::SmallButton(g.kind == AnchorKind::Handle ? "fix" : "free"))
+        out.emit(
+            set_group_command(g.id, "kind", g.kind == AnchorKind::Handle ? "fixed" : "handle"));
+    item_tooltip("Switch between handle and fixed");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("sel"))
+        emit_if(out, select_command(view.doc(), g.vertices));
+    item_tooltip("Select its vertices");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("x")) {
+        out.emit(remove_group_command(g.id));
+        if (ui.active_group == g.id)
+            ui.active_group = -1;
+    }
+    item_tooltip("Delete");
+    ImGui::PopID();
+}
+
+//! The active group's name and transform fields (about its rest centroid).
+void active_group_fields(const EditorView& view, UiState& ui, UiActions& out, const Group& g) {
+    ImGui::PushID("active");
+    char name[128];
+    std::snprintf(name, sizeof name, "%s", g.name.c_str());
+    ImGui::InputText("Name", name, sizeof name);
+    if (ImGui::IsItemDeactivatedAfterEdit() && g.name != name)
+        out.emit(set_group_command(g.id, "name", std::string(name)));
+
+    const Vector3d pivot = group_rest_centroid(g, view.editor.rest().positions());
+    AffineParts parts = decompose_affine(g.affine, pivot);
+    bool edited = false;
+    ImGui::InputScalarN("Translate", ImGuiDataType_Double, parts.translate.data(), 3, nullptr,
+                        nullptr, "%.4g");
+    edited |= ImGui::IsItemDeactivatedAfterEdit();
+    ImGui::InputScalarN("Axis", ImGuiDataType_Double, parts.axis.data(), 3, nullptr, nullptr,
+                        "%.3g");
+    edited |= ImGui::IsItemDeactivatedAfterEdit();
+    ImGui::InputDouble("Degrees", &parts.degrees, 0, 0, "%.3f");
+    edited |= ImGui::IsItemDeactivatedAfterEdit();
+    ImGui::InputScalarN("Scale", ImGuiDataType_Double, parts.scale.data(), 3, nullptr, nullptr,
+                        "%.4g");
+    edited |= ImGui::IsItemDeactivatedAfterEdit();
+    item_tooltip("Scale, then rotate, about the rest centroid, then translate");
+    const bool valid = parts.axis.norm() > 1e-12 && (parts.scale.array() != 0).all() &&
+                       parts.translate.allFinite() && std::isfinite(parts.degrees);
+    if (edited && valid)
+        out.emit(transform_group_command(g.id, parts, pivot));
+    if (ImGui::SmallButton("Reset transform"))
+        out.emit(transform_group_command(g.id, Affine34d::Identity()));
+    ImGui::SameLine();
+    ImGui::TextDisabled("G / R / S in the view");
+
+    // The gizmo: what a drag on its axes does, its axes, and where its pivot sits.
+    const char* kinds[] = {"Move", "Rotate", "Scale"};
+    ImGui::TextUnformatted("Gizmo drag:");
+    for (int k = 0; k < 3; ++k) {
+        ImGui::SameLine();
+        const GizmoMode mode = static_cast<GizmoMode>(k + 1);
+        if (ImGui::RadioButton(kinds[k], ui.tools.gizmo_kind == mode))
+            ui.tools.gizmo_kind = mode;
+    }
+    ImGui::Checkbox("Local axes", &ui.tools.gizmo_local);
+    item_tooltip("The group's own axes (its rotation) instead of the world's");
+    ImGui::InputScalarN("Pivot offset", ImGuiDataType_Double, ui.tools.pivot_offset.data(), 3,
+                        nullptr, nullptr, "%.4g");
+    item_tooltip("Added to the group's centroid: where the gizmo rotates and scales about");
+    if (!ui.tools.pivot_offset.allFinite())
+        ui.tools.pivot_offset.setZero();
+    ImGui::PopID();
+}
+
+}  // namespace
+
+void groups_panel(const EditorView& view, UiState& ui, UiActions& out) {
+    const Document& doc = view.doc();
+    selection_controls(view, ui, out);
+    ImGui::Separator();
+    if (doc.groups.empty()) {
+        ImGui::TextDisabled("No groups: select vertices, then make a group");
+        return;
+    }
+    if (doc.find_group(ui.active_group) < 0)
+        ui.active_group = -1;
+    for (const Group& g : doc.groups)
+        group_row(view, ui, out, g);
+    if (ui.active_group >= 0) {
+        ImGui::Separator();
+        active_group_fields(view, ui, out, doc.groups[doc.find_group(ui.active_group)]);
+    }
+}
+
+}  // namespace lapedit::ui
