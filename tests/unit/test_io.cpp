@@ -719,8 +719,8 @@ TEST(IoObj, malformed_files_name_file_and_line) {
         {"groups.obj",
          three + "g a\nf 1 2 3\ng b\nusemtl m\nf 1 2 3\no c\nf 3 2 7\n",
          {"groups.obj:10: face refers to vertex 7 but the file has 3 vertices"}},
-        // tinyobjloader's own error (index 0 is not valid OBJ), with its line number.
-        {"zero.obj", three + "f 0 1 2\n", {"read_obj: ", "zero.obj: tinyobjloader: ", "line 4"}},
+        // Index 0 is not valid OBJ: refused with its line, before any narrowing.
+        {"zero.obj", three + "f 0 1 2\n", {"read_obj: ", "zero.obj:4: ", "not a vertex index"}},
     };
     for (const auto& c : cases) {
         SCOPED_TRACE(c.name);

@@ -490,11 +490,11 @@ TEST(MethodRegistry, roi_editing_reads_the_anchor_weight_in_every_front_end) {
     ASSERT_EQ(k2.method, EditingMethod::Roi);
     EXPECT_EQ(k1000.anchor_weight, 1000.0);
     EXPECT_EQ(k2.anchor_weight, 2.0);
-    const MatrixXd a = run_editing(f.mesh, k1000, anchor_targets(doc), {});
-    const MatrixXd b = run_editing(f.mesh, k2, anchor_targets(doc), {});
+    const MatrixXd a = run_editing(f.mesh, k1000, anchor_targets(doc, f.mesh.positions()), {});
+    const MatrixXd b = run_editing(f.mesh, k2, anchor_targets(doc, f.mesh.positions()), {});
     // A soft handle of weight 2 lags behind its target much more than one of weight 1000.
-    const double lag1000 = (a.row(f.center) - anchor_targets(doc).row(0)).norm();
-    const double lag2 = (b.row(f.center) - anchor_targets(doc).row(0)).norm();
+    const double lag1000 = (a.row(f.center) - anchor_targets(doc, f.mesh.positions()).row(0)).norm();
+    const double lag2 = (b.row(f.center) - anchor_targets(doc, f.mesh.positions()).row(0)).norm();
     EXPECT_GT(lag2, 10 * lag1000);
 }
 
@@ -607,7 +607,7 @@ TEST(MethodRegistry, arap_iterations_are_bounded_and_the_tolerance_stops_early) 
     d.deform.method = DeformationMethod::Arap;
     const StructureKey key = structure_key(d);
     std::vector<double> energies;
-    const MatrixXd early = run_editing(f.mesh, key, anchor_targets(d),
+    const MatrixXd early = run_editing(f.mesh, key, anchor_targets(d, f.mesh.positions()),
                                        {.iterations = 5000, .tolerance = 1e-4}, &energies);
     ASSERT_GT(energies.size(), 1u);
     EXPECT_LT(energies.size(), 5000u);
@@ -615,7 +615,7 @@ TEST(MethodRegistry, arap_iterations_are_bounded_and_the_tolerance_stops_early) 
     EXPECT_LE(energies[n - 2] - energies[n - 1], 1e-4 * energies[n - 2]);
     std::vector<double> exact_energies;
     const MatrixXd exact =
-        run_editing(f.mesh, key, anchor_targets(d),
+        run_editing(f.mesh, key, anchor_targets(d, f.mesh.positions()),
                     {.iterations = static_cast<int>(n), .tolerance = 0}, &exact_energies);
     EXPECT_TRUE(early == exact);
     EXPECT_EQ(exact_energies.size(), n);

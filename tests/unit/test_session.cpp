@@ -91,7 +91,7 @@ TEST(Commands, bad_commands_are_named_and_change_nothing) {
         error_of(mesh, {{"type", "move_anchor"}, {"vertex", 3}, {"positon", {0, 0, 0}}}, doc),
         "missing argument \"position\""));
     EXPECT_TRUE(contains(error_of(mesh, {{"type", "set_weights"}, {"weights", "cotan"}}, doc),
-                         "must be one of cotangent, uniform"));
+                         "\"weights\" must be one of"));
     EXPECT_TRUE(contains(error_of(mesh, {{"type", "clear_roi"}, {"everything", true}}, doc),
                          "unknown argument \"everything\""));
     EXPECT_TRUE(
@@ -154,7 +154,8 @@ TEST(Session, bad_sessions_get_clear_errors) {
     EXPECT_TRUE(contains(load_error(j.dump()), "recorded on a mesh of 10 vertices"));
     j = good;
     j["settings"]["method"] = "magic";
-    EXPECT_TRUE(contains(load_error(j.dump()), "unknown method 'magic'"));
+    EXPECT_TRUE(contains(load_error(j.dump()), "\"method\" must be one of") &&
+                contains(load_error(j.dump()), "got \"magic\""));
 }
 
 TEST(Session, saving_never_truncates_an_existing_file_on_failure) {

@@ -243,25 +243,25 @@ TEST(SolveService, structures_are_cached_and_reused) {
 TEST(SolveService, the_cache_is_bounded_in_bytes_not_entries) {
     // Room for two 100 MB structures: preparing a third first evicts the least recent.
     Fixture f(0ms, 4, std::int64_t(250) << 20);
-    f.service->wait(f.service->post("mb100:a", target(1)));
-    f.service->wait(f.service->post("mb100:b", target(1)));
-    f.service->wait(f.service->post("mb100:c", target(1)));
+    f.service->wait(f.service->post(K("mb100:a"), target(1)));
+    f.service->wait(f.service->post(K("mb100:b"), target(1)));
+    f.service->wait(f.service->post(K("mb100:c"), target(1)));
     EXPECT_EQ(f.service->prepare_count(), 3);
-    f.service->wait(f.service->post("mb100:b", target(2)));
+    f.service->wait(f.service->post(K("mb100:b"), target(2)));
     EXPECT_EQ(f.service->prepare_count(), 3) << "b is still cached";
-    f.service->wait(f.service->post("mb100:a", target(2)));
+    f.service->wait(f.service->post(K("mb100:a"), target(2)));
     EXPECT_EQ(f.service->prepare_count(), 4) << "a was evicted for c";
     // A structure larger than the whole bound is kept while it is the one in use.
-    f.service->wait(f.service->post("mb900:big", target(1)));
-    f.service->wait(f.service->post("mb900:big", target(2)));
+    f.service->wait(f.service->post(K("mb900:big"), target(1)));
+    f.service->wait(f.service->post(K("mb900:big"), target(2)));
     EXPECT_EQ(f.service->prepare_count(), 5);
     // Preparing another structure first makes room for one as large as the largest cached
     // (its size is unknown until built): the 900 MB one goes; the small ones then share the
     // cache up to the entry bound.
     for (const char* key : {"s1", "s2", "s3", "s1"})
-        f.service->wait(f.service->post(key, target(1)));
+        f.service->wait(f.service->post(K(key), target(1)));
     EXPECT_EQ(f.service->prepare_count(), 8) << "s1..s3 prepared once each";
-    f.service->wait(f.service->post("mb900:big", target(3)));
+    f.service->wait(f.service->post(K("mb900:big"), target(3)));
     EXPECT_EQ(f.service->prepare_count(), 9) << "big was evicted";
 }
 

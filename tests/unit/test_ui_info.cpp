@@ -303,7 +303,9 @@ TEST(InfoRows, editing_rows_count_anchors_and_show_the_solver) {
     editor.execute({{"type", "add_anchor"}, {"vertex", 10}, {"kind", "handle"}});
     editor.execute({{"type", "add_anchor"}, {"vertex", 11}, {"kind", "handle"}});
     editor.execute({{"type", "roi_set"}, {"vertices", {0, 1, 2, 10, 11}}});
-    editor.execute({{"type", "set_method"}, {"method", "arap"}, {"iterations", 3}});
+    // Tolerance 0: all three iterations run (the default tolerance stops this small ROI early).
+    editor.execute(
+        {{"type", "set_method"}, {"method", "arap"}, {"iterations", 3}, {"tolerance", 0}});
     editor.execute({{"type", "set_constraints"}, {"hard", true}});
     editor.execute({{"type", "move_anchor"}, {"vertex", 10}, {"position", {0.2, 0.1, 0.3}}});
     editor.finish();
