@@ -261,39 +261,46 @@ VectorXd face_areas(const Mesh& mesh) {
 
 namespace {
 
-// Vertex areas from the mollified lengths: the same shares as below, with the dot products and
-// the area from the law of cosines and Heron's formula.
+// One face's share of the vertex areas: a third each (barycentric), or the mixed Voronoi
+// regions of Meyer et al. from dot[k] (the dot product of the two edges at corner k, negative
+// exactly when that angle is obtuse) and sq[k] (the squared length of the edge opposite k).
+void add_face_areas(const MatrixXi& F, int f, double area, const Vector3d& dot, const Vector3d& sq,
+                    MassType type, VectorXd& A) {
+    if (type == MassType::Barycentric) {
+        for (int k = 0; k < 3; ++k)
+            A[F(f, k)] += area / 3.0;
+        return;
+    }
+    int obtuse = -1;
+    for (int k = 0; k < 3; ++k) {
+        if (dot[k] < 0.0)
+            obtuse = k;
+    }
+    if (obtuse >= 0) {
+        for (int k = 0; k < 3; ++k)
+            A[F(f, k)] += k == obtuse ? area / 2.0 : area / 4.0;
+        return;
+    }
+    // Voronoi region: the edge opposite corner k gives |e|² cot_k / 8 to each endpoint.
+    const double twice_area = 2.0 * area;
+    for (int k = 0; k < 3; ++k) {
+        const double share = sq[k] * (dot[k] / twice_area) / 8.0;
+        A[F(f, (k + 1) % 3)] += share;
+        A[F(f, (k + 2) % 3)] += share;
+    }
+}
+
+// Vertex areas from the mollified lengths: the dot products from the law of cosines and the
+// area from Heron's formula.
 VectorXd intrinsic_vertex_areas(const Mesh& mesh, MassType type, double epsilon) {
-    const MatrixXi& F = mesh.faces();
     VectorXd A = VectorXd::Zero(mesh.num_vertices());
     for (int f = 0; f < mesh.num_faces(); ++f) {
         const Vector3d l = mollified_lengths(mesh, f, epsilon);
-        const double area = intrinsic_area(l);
-        if (type == MassType::Barycentric) {
-            for (int k = 0; k < 3; ++k)
-                A[F(f, k)] += area / 3.0;
-            continue;
-        }
+        const Vector3d sq = l.cwiseProduct(l);
         Vector3d dot;
-        for (int k = 0; k < 3; ++k) {
-            const double i = l[(k + 1) % 3], j = l[(k + 2) % 3];
-            dot[k] = 0.5 * (i * i + j * j - l[k] * l[k]);
-        }
-        int obtuse = -1;
-        for (int k = 0; k < 3; ++k) {
-            if (dot[k] < 0.0)
-                obtuse = k;
-        }
-        if (obtuse >= 0) {
-            for (int k = 0; k < 3; ++k)
-                A[F(f, k)] += k == obtuse ? area / 2.0 : area / 4.0;
-            continue;
-        }
-        for (int k = 0; k < 3; ++k) {
-            const double share = l[k] * l[k] * (dot[k] / (2.0 * area)) / 8.0;
-            A[F(f, (k + 1) % 3)] += share;
-            A[F(f, (k + 2) % 3)] += share;
-        }
+        for (int k = 0; k < 3; ++k)
+            dot[k] = 0.5 * (sq[(k + 1) % 3] + sq[(k + 2) % 3] - sq[k]);
+        add_face_areas(mesh.faces(), f, intrinsic_area(l), dot, sq, type, A);
     }
     return A;
 }
@@ -303,43 +310,20 @@ VectorXd intrinsic_vertex_areas(const Mesh& mesh, MassType type, double epsilon)
 VectorXd vertex_areas(const Mesh& mesh, MassType type) {
     if (const Mollification m = mollification(mesh); m.applied())
         return intrinsic_vertex_areas(mesh, type, m.epsilon);
-    const MatrixXi& F = mesh.faces();
     VectorXd A = VectorXd::Zero(mesh.num_vertices());
     for (int f = 0; f < mesh.num_faces(); ++f) {
         const Corners c = corners(mesh, f);
         const double twice_area = (c.p[1] - c.p[0]).cross(c.p[2] - c.p[0]).norm();
-        const double area = 0.5 * twice_area;
-        if (type == MassType::Barycentric) {
-            for (int k = 0; k < 3; ++k)
-                A[F(f, k)] += area / 3.0;
-            continue;
-        }
         // Not reached for a degenerate face (the mesh is mollified above); kept as a guard.
-        if (has_zero_area(c, twice_area))
+        if (type != MassType::Barycentric && has_zero_area(c, twice_area))
             continue;
-        // dot[k] = (a·b) at corner k: negative exactly when the angle there is obtuse.
-        Vector3d dot;
-        for (int k = 0; k < 3; ++k) {
-            dot[k] = (c.p[(k + 1) % 3] - c.p[k]).dot(c.p[(k + 2) % 3] - c.p[k]);
-        }
-        int obtuse = -1;
-        for (int k = 0; k < 3; ++k) {
-            if (dot[k] < 0.0)
-                obtuse = k;
-        }
-        if (obtuse >= 0) {
-            for (int k = 0; k < 3; ++k)
-                A[F(f, k)] += k == obtuse ? area / 2.0 : area / 4.0;
-            continue;
-        }
-        // Voronoi region: the edge opposite corner k, of squared length |e|², gives
-        // |e|² cot_k / 8 to each of its two endpoints.
+        Vector3d dot, sq;
         for (int k = 0; k < 3; ++k) {
             const int i = (k + 1) % 3, j = (k + 2) % 3;
-            const double share = (c.p[j] - c.p[i]).squaredNorm() * (dot[k] / twice_area) / 8.0;
-            A[F(f, i)] += share;
-            A[F(f, j)] += share;
+            dot[k] = (c.p[i] - c.p[k]).dot(c.p[j] - c.p[k]);
+            sq[k] = (c.p[j] - c.p[i]).squaredNorm();
         }
+        add_face_areas(mesh.faces(), f, 0.5 * twice_area, dot, sq, type, A);
     }
     return A;
 }
