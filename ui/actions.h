@@ -12,10 +12,13 @@
 
 namespace lapedit::ui {
 
-//! A drag in progress: solve for this handle at this target without committing.
+//! A drag in progress: solve for this anchor at this target without committing, and for the
+//! selected anchors dragged with it (`others`, at `other_targets`; empty for a single anchor).
 struct PreviewMove {
     int vertex = -1;
     Vector3d target = Vector3d::Zero();
+    std::vector<int> others;
+    std::vector<Vector3d> other_targets;
 };
 
 //! A gizmo transform in progress: solve with the group (its id) mapped by `affine`.

@@ -358,8 +358,15 @@ void EditorApp::execute(const Command& command) {
 void EditorApp::apply(ui::UiActions& a) {
     for (const Command& c : a.commands)
         execute(c);
-    if (a.preview)
+    if (a.preview && a.preview->others.empty()) {
         editor_->preview_move(a.preview->vertex, a.preview->target);
+    } else if (a.preview) {
+        std::vector<int> vertices = a.preview->others;
+        std::vector<Vector3d> targets = a.preview->other_targets;
+        vertices.push_back(a.preview->vertex);
+        targets.push_back(a.preview->target);
+        editor_->preview_moves(vertices, targets);
+    }
     if (a.preview_group)
         editor_->preview_group(a.preview_group->group, a.preview_group->affine);
     if (a.cancel_preview)

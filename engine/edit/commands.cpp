@@ -8,8 +8,9 @@
 
 #include "engine/edit/deformers.h"
 #include "engine/edit/editing_methods.h"
-#include "engine/edit/json_read.h"
 #include "engine/edit/groups.h"
+#include "engine/edit/jobs.h"
+#include "engine/edit/json_read.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -26,6 +27,7 @@ public:
         type_ = c_.at("type").get<std::string>();
     }
 
+    const json& command() const { return c_; }
     [[noreturn]] void fail(const std::string& what) const {
         throw InvalidInputException(type_ + ": " + what);
     }
@@ -101,13 +103,16 @@ public:
         return ids;
     }
     Vector3d point(const char* key) const {
-        const json& v = raw(key);
+        return point(raw(key), std::string("\"") + key + "\"");
+    }
+    //! `v` as a point; `what` names it in the message ("\"positions\"[3]").
+    Vector3d point(const json& v, const std::string& what) const {
         if (!v.is_array() || v.size() != 3)
-            fail(std::string("\"") + key + "\" must be [x, y, z]");
+            fail(what + " must be [x, y, z]");
         Vector3d p;
         for (int k = 0; k < 3; ++k) {
             if (!v[k].is_number() || !std::isfinite(v[k].get<double>())) {
-                fail(std::string("\"") + key + "\" must hold three finite numbers");
+                fail(what + " must hold three finite numbers");
             }
             p[k] = v[k].get<double>();
         }
@@ -264,7 +269,7 @@ CommandEffects update(const Args& a, const Mesh&, Document& doc) {
 CommandEffects reset(const Args&, const Mesh&, Document& doc) {
     doc.anchors.clear();
     doc.groups.clear();
-    doc.membrane_fixed.clear();
+    doc.membrane_fixed.reset();
     return back_to_rest_pose(doc);
 }
 
@@ -319,16 +324,23 @@ CommandEffects clear_function(const Args&, const Mesh&, Document& doc) {
     return {.field = doc.field.kind == FieldKind::Function};
 }
 
-CommandEffects membrane(const Args& a, const Mesh&, Document&) {
+CommandEffects membrane(const Args& a, const Mesh& mesh, Document& doc) {
     const int count = a.integer("count", 100);
     if (count < 1)
         a.fail("\"count\" must be at least 1");
-    a.integer("seed", 1);
+    // The sampler takes an unsigned seed: a negative one would wrap to another seed.
+    if (a.integer("seed", 1) < 0)
+        a.fail("\"seed\" must not be negative");
     if (a.has("center")) {
         a.vertex("center");
         if (!(a.number("radius") > 0))
             a.fail("\"radius\" must be positive");
     }
+    // The engine's rule (a component with one fixed vertex would collapse onto it): refused
+    // here, so nothing is recorded and every door (editor, replay, lap) says the same.
+    if (const std::string refusal = membrane_command_refusal(mesh, doc, a.command());
+        !refusal.empty())
+        a.fail(refusal);
     return {.membrane = true};
 }
 
@@ -571,6 +583,24 @@ CommandEffects set_anchor(const Args& a, const Mesh&, Document& doc) {
     return {.solve = changed && doc.deform.live};
 }
 
+//! Move several anchors at once (one step, one solve): a drag of selected handles, where every
+//! one moves by the same offset, or any set of targets.
+CommandEffects move_anchors(const Args& a, const Mesh&, Document& doc) {
+    const std::vector<int> ids = distinct_vertices(a, "vertices", false);
+    const json& positions = a.raw("positions");
+    if (!positions.is_array() || positions.size() != ids.size()) {
+        a.fail("\"positions\" must hold one [x, y, z] per vertex (" + std::to_string(ids.size()) +
+               ")");
+    }
+    for (size_t k = 0; k < ids.size(); ++k) {
+        const int i = doc.find_anchor(ids[k]);
+        if (i < 0)
+            a.fail("vertex " + std::to_string(ids[k]) + " is not anchored");
+        doc.anchors[i].target = a.point(positions[k], "\"positions\"[" + std::to_string(k) + "]");
+    }
+    return {.solve = doc.deform.live};
+}
+
 CommandEffects select(const Args& a, const Mesh&, Document& doc) {
     std::vector<int> ids = distinct_vertices(a, "vertices", true);
     std::sort(ids.begin(), ids.end());
@@ -609,6 +639,7 @@ const std::vector<std::pair<std::string, Handler>>& handlers() {
         {"remove_group", remove_group},
         {"set_group", set_group},
         {"set_anchor", set_anchor},
+        {"move_anchors", move_anchors},
         {"select", select},
         {"apply_shape_as_rest", apply_shape_as_rest},
     };

@@ -134,8 +134,9 @@ struct Document {
     //! The last parameterization (#V by 2) and the faces it kept (the seed cut removes two).
     std::shared_ptr<const MatrixXd> uv;
     std::shared_ptr<const MatrixXi> uv_faces;
-    //! Vertices the last membrane held fixed (drawn red, the rest yellow).
-    std::vector<int> membrane_fixed;
+    //! Vertices the last membrane held fixed (ascending; drawn red, the rest yellow); null =
+    //! no membrane. Shared like the positions it came with: an undo step costs a pointer.
+    std::shared_ptr<const std::vector<int>> membrane_fixed;
     //! How much the last parameterization distorts (flips, angle and area distortion).
     std::shared_ptr<const DistortionReport> distortion;
     //! The field being shown, #V; null when none or not computed yet.

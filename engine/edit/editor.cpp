@@ -244,6 +244,11 @@ void Editor::execute(const Command& command) {
     for (Entry& e : redo_)
         account(e, -1);
     redo_.clear();
+    // The state before keeps only what this command changed of its lists.
+    account(present_, -1);
+    present_.edge = diff_lists(present_.doc, next.doc);
+    strip_lists(present_.doc);
+    account(present_, +1);
     undo_.push_back(std::move(present_));
     present_ = std::move(next);
     ++revision_;
@@ -356,6 +361,15 @@ void Editor::post_field() {
 bool Editor::undo() {
     if (undo_.empty())
         return false;
+    Entry& older = undo_.back();
+    account(present_, -1);
+    account(older, -1);
+    move_lists(present_.doc, older.doc);
+    apply_backward(older.edge, older.doc);
+    present_.edge = std::move(older.edge);
+    older.edge = {};
+    account(present_, +1);
+    account(older, +1);
     redo_.push_back(std::move(present_));
     present_ = std::move(undo_.back());
     undo_.pop_back();
@@ -369,6 +383,15 @@ bool Editor::undo() {
 bool Editor::redo() {
     if (redo_.empty())
         return false;
+    Entry& newer = redo_.back();
+    account(present_, -1);
+    account(newer, -1);
+    move_lists(present_.doc, newer.doc);
+    apply_forward(newer.edge, newer.doc);
+    present_.edge = std::move(newer.edge);
+    newer.edge = {};
+    account(present_, +1);
+    account(newer, +1);
     undo_.push_back(std::move(present_));
     present_ = std::move(redo_.back());
     redo_.pop_back();
@@ -385,6 +408,22 @@ void Editor::preview_move(int vertex, const Vector3d& target) {
     if (i < 0)
         return;
     doc.anchors[i].target = target;
+    preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc, document_rest(doc, *rest_)),
+                                make_solve_values(doc.deform));
+}
+
+void Editor::preview_moves(const std::vector<int>& vertices, const std::vector<Vector3d>& targets) {
+    Document doc = present_.doc;
+    bool any = false;
+    for (size_t k = 0; k < vertices.size() && k < targets.size(); ++k) {
+        const int i = doc.find_anchor(vertices[k]);
+        if (i < 0 || !targets[k].allFinite())
+            continue;
+        doc.anchors[i].target = targets[k];
+        any = true;
+    }
+    if (!any)
+        return;
     preview_seq_ = solver_.post(structure_key(doc), anchor_targets(doc, document_rest(doc, *rest_)),
                                 make_solve_values(doc.deform));
 }
@@ -513,7 +552,7 @@ bool Editor::poll() {
             if (out.kind == JobOutput::Kind::Positions) {
                 d.positions = out.positions;
                 d.normals = out.normals;
-                d.membrane_fixed = out.fixed;
+                d.membrane_fixed = out.fixed;  // shared: every waiting state holds the same
             } else if (out.kind == JobOutput::Kind::Parameterization) {
                 d.uv = out.uv;
                 d.uv_faces = out.uv_faces;
@@ -592,9 +631,13 @@ void Editor::set_history_budget(size_t bytes) {
 
 void Editor::account(const Entry& e, int sign) {
     const Document& d = e.doc;
-    const size_t own = sizeof(Entry) + e.command_bytes + vector_bytes(d.anchors) +
-                       vector_bytes(d.roi) + vector_bytes(d.membrane_fixed) + d.rest_id.size() +
-                       e.problem[0].size() + e.problem[1].size() + e.problem[2].size();
+    size_t group_bytes = vector_bytes(d.groups);
+    for (const Group& g : d.groups)
+        group_bytes += vector_bytes(g.vertices) + g.name.capacity();
+    const size_t own = sizeof(Entry) + e.command_bytes + vector_bytes(d.anchors) + group_bytes +
+                       vector_bytes(d.selection) + vector_bytes(d.roi) + e.edge.bytes() +
+                       d.rest_id.size() + e.problem[0].size() + e.problem[1].size() +
+                       e.problem[2].size();
     history_bytes_ = sign > 0 ? history_bytes_ + own : history_bytes_ - own;
     // Arrays shared between states (positions, fields, uvs) count once, however many states
     // hold them: an undo step that did not change them costs a pointer.
@@ -629,6 +672,8 @@ void Editor::account(const Entry& e, int sign) {
     matrix(d.function_values);
     matrix(d.field_values);
     matrix(d.eigenvalues);
+    if (d.membrane_fixed)
+        shared(d.membrane_fixed.get(), sizeof(*d.membrane_fixed) + vector_bytes(*d.membrane_fixed));
     if (d.distortion) {
         const DistortionReport& r = *d.distortion;
         // face ids, flipped faces and the per-face values: about five numbers per face

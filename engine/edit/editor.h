@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "engine/edit/commands.h"
+#include "engine/edit/history_delta.h"
 #include "engine/edit/session.h"
 #include "engine/edit/solve_service.h"
 
@@ -61,6 +62,9 @@ public:
 
     //! Solves for `vertex`'s anchor at `target` without committing (a drag in progress).
     void preview_move(int vertex, const Vector3d& target);
+    //! The same for several anchors at once (a drag of selected handles, `move_anchors`);
+    //! vertices without an anchor are ignored.
+    void preview_moves(const std::vector<int>& vertices, const std::vector<Vector3d>& targets);
     //! Solves with group `group` (its id) mapped by `affine` without committing (a gizmo drag).
     void preview_group(int group, const Affine34d& affine);
     //! Drops the drag preview (a cancelled gizmo transform): the document's positions show
@@ -126,9 +130,14 @@ private:
     //! What background work fills: positions (solves, membranes), uvs, the field.
     enum Slot { kPose = 0, kUv = 1, kField = 2, kSlots = 3 };
 
+    //! One state of the timeline. Only present_ holds its lists (anchors, groups, selection,
+    //! ROI); a step of undo_ or redo_ holds `edge` instead, the delta to its neighbour towards
+    //! the present (engine/edit/history_delta.h), so a step costs what its command changed.
     struct Entry {
         uint64_t id = 0;  // increases along the timeline (undo_, present_, redo_ reversed)
         Document doc;
+        //! undo_: from this state to the next newer one; redo_: from the next older one to this.
+        ListsDelta edge;
         Command command;
         size_t command_bytes = 0;
         //! Work this state waits for, per slot; shared with the states made while it ran.

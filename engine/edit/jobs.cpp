@@ -27,8 +27,13 @@ MembraneRequest membrane_request(const Document& doc, const Command& c, const Ma
         r.targets = anchor_targets(doc, rest);
     }
     r.count = c.value("count", kDefaultMembraneSamples);
-    r.random_seed = c.value("seed", 1u);
+    // apply_command checked the seed is in [0, INT_MAX]; read as signed, then widen.
+    r.random_seed = static_cast<unsigned>(c.value("seed", 1));
     return r;
+}
+
+std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& c) {
+    return membrane_refusal(rest, membrane_request(doc, c, document_rest(doc, rest)));
 }
 
 ParameterizeRequest parameterize_request(const Document& doc, const Command& c) {
@@ -66,7 +71,7 @@ JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) 
     Mesh moved = rest;
     moved.set_positions(r.positions);
     out.normals = std::make_shared<MatrixXd>(vertex_normals(moved));
-    out.fixed = r.fixed;
+    out.fixed = std::make_shared<const std::vector<int>>(r.fixed);
     return out;
 }
 

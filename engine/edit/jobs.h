@@ -21,7 +21,7 @@ struct JobOutput {
     enum class Kind { Positions, Parameterization, Field } kind = Kind::Field;
     std::shared_ptr<const MatrixXd> positions, normals, uv;
     std::shared_ptr<const MatrixXi> uv_faces;
-    std::vector<int> fixed;
+    std::shared_ptr<const std::vector<int>> fixed;
     std::shared_ptr<const VectorXd> field, eigenvalues;
     std::shared_ptr<const DistortionReport> distortion;
     std::string error;
@@ -33,6 +33,10 @@ struct JobOutput {
 //! `rest` is the document's rest pose, which its groups map (engine/edit/groups.h).
 MembraneRequest membrane_request(const Document& doc, const Command& command, const MatrixXd& rest);
 ParameterizeRequest parameterize_request(const Document& doc, const Command& command);
+//! Why the membrane `command` asks for cannot be built on `doc` ("" when it can): the engine's
+//! one rule, membrane_refusal (engine/edit/operations.h). apply_command refuses the command with
+//! it; the Membrane panel greys its button out with it. `command` must be a valid membrane.
+std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& command);
 //! The field `doc` shows (pointers into `doc`).
 FieldRequest field_request(const Document& doc);
 

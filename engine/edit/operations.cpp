@@ -10,7 +10,19 @@
 
 namespace lapedit {
 
+std::string membrane_refusal(const Mesh& mesh, const MembraneRequest& r) {
+    if (r.region)
+        return "";
+    if (!r.anchors.empty())
+        return membrane_fixed_refusal(mesh, r.anchors);
+    if (r.count < 1)
+        return "no fixed vertex given";
+    return membrane_fixed_refusal(mesh, sample_vertices(mesh, r.count, r.random_seed));
+}
+
 MembraneResult run_membrane(const Mesh& mesh, const MembraneRequest& r) {
+    if (const std::string refusal = membrane_refusal(mesh, r); !refusal.empty())
+        throw InvalidInputException("run_membrane: " + refusal);
     WeightOptions w;
     w.weights = r.weights;
     if (r.region)

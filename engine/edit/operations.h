@@ -27,7 +27,16 @@ struct MembraneRequest {
     unsigned random_seed = 1;
 };
 
-//! \throw as membrane_in_region / membrane / membrane_sampled.
+//! Why `request` builds no membrane on `mesh`, "" when it does: over the anchors, or over the
+//! samples drawn with its seed, a connected component holding a single fixed vertex would
+//! collapse onto it (membrane_fixed_refusal). One rule for every door: the editor refuses the
+//! `membrane` command with it (apply_command, so `lapedit replay` too), its Membrane panel greys
+//! the button out with it, and run_membrane (`lap -membrane`) throws it. A disk's membrane holds
+//! its boundary ring and beyond, never a single vertex: "" (membrane_in_region checks the rest).
+std::string membrane_refusal(const Mesh& mesh, const MembraneRequest& request);
+
+//! \throw as membrane_in_region / membrane / membrane_sampled; InvalidInputException
+//! "run_membrane: " + membrane_refusal for a membrane that would collapse.
 MembraneResult run_membrane(const Mesh& mesh, const MembraneRequest& request);
 
 //! A parameterization. `vertex` is the square cut's v1 (with `second` its v2) and the centre of

@@ -1,10 +1,12 @@
 #include "engine/geometry/membrane.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <set>
 #include <string>
 
+#include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/interpolation.h"
@@ -52,6 +54,8 @@ MembraneResult solve_membrane(const Mesh& mesh, const std::vector<int>& fixed,
         is_fixed[v] = 1;
     }
     require_anchor_per_component(mesh, fixed, who.c_str());
+    if (const std::string refusal = membrane_fixed_refusal(mesh, fixed); !refusal.empty())
+        throw InvalidInputException(who + ": " + refusal);
 
     std::vector<int> known = fixed;
     MatrixXd Y = fixed_positions;
@@ -78,6 +82,30 @@ MembraneResult solve_membrane(const Mesh& mesh, const std::vector<int>& fixed,
 }
 
 }  // namespace
+
+std::string membrane_fixed_refusal(const Mesh& mesh, std::span<const int> fixed) {
+    if (fixed.empty())
+        return "no fixed vertex given";
+    const Topology& t = mesh.topology();
+    // Per component: how many fixed vertices (capped at 2) and the first one.
+    std::vector<int> count(t.num_components, 0), first(t.num_components, -1);
+    for (const int v : fixed) {
+        if (v < 0 || v >= mesh.num_vertices())
+            continue;  // check_vertex_ids' error
+        const int c = t.component[v];
+        if (count[c] == 0)
+            first[c] = v;
+        count[c] = std::min(count[c] + 1, 2);
+    }
+    for (int c = 0; c < t.num_components; ++c) {
+        if (count[c] != 1 || t.valence(first[c]) == 0)
+            continue;  // none (another check's error), enough, or an isolated vertex: pinned
+        return "only one fixed vertex (vertex " + std::to_string(first[c]) + ") in " +
+               describe_component(mesh, c) +
+               ": the membrane would put every vertex of it at that vertex; fix at least two";
+    }
+    return "";
+}
 
 MatrixXd membrane(const Mesh& mesh, const std::vector<int>& fixed, const MatrixXd& fixed_positions,
                   const WeightOptions& weights) {

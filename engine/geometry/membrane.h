@@ -9,6 +9,8 @@
 //!
 //! Vertices referenced by no face have no neighbours to average: they keep their positions.
 
+#include <span>
+#include <string>
 #include <vector>
 
 #include "engine/geometry/laplacian.h"
@@ -26,10 +28,21 @@ struct MembraneResult {
 //! Number of vertices the seed's `-membrane` fixes when no anchor is given.
 inline constexpr int kDefaultMembraneSamples = 100;
 
+//! Why no membrane goes through `fixed` on `mesh`, "" when one does: "no fixed
+//! vertex given", or a connected component with faces holding exactly one fixed vertex. That
+//! one is refused rather than solved: every vertex of the component is the average of its
+//! neighbours and one of them is fixed, so the whole component collapses onto that vertex, a
+//! result nobody asks for (issue 13.14). A component holding none is require_anchor_per_component's
+//! error, and out-of-range ids check_vertex_ids', left to them. The message names the component and
+//! the vertex; it carries no function name (the callers prefix theirs: membrane, membrane_sampled,
+//! the editor's `membrane` command through engine/edit/operations.h, and so `lap -membrane`).
+std::string membrane_fixed_refusal(const Mesh& mesh, std::span<const int> fixed);
+
 //! Membrane through `fixed` (#f ids, any order) placed at `fixed_positions` (#f by 3). Rows
 //! fixed[i] of the result equal fixed_positions.row(i) exactly.
 //! \throw InvalidInputException for no fixed vertex, an out-of-range or repeated id, positions
-//! of the wrong shape or not finite, or a component without a fixed vertex (named).
+//! of the wrong shape or not finite, a component without a fixed vertex (named), or one with a
+//! single fixed vertex (membrane_fixed_refusal).
 MatrixXd membrane(const Mesh& mesh, const std::vector<int>& fixed, const MatrixXd& fixed_positions,
                   const WeightOptions& weights = {});
 
@@ -41,7 +54,7 @@ MatrixXd membrane(const Mesh& mesh, const std::vector<int>& fixed, const MatrixX
 std::vector<int> sample_vertices(const Mesh& mesh, int count, unsigned seed);
 
 //! The seed's `-membrane` without anchors: `count` random vertices fixed where they are.
-//! \throw InvalidInputException as membrane, e.g. when a component got no sample.
+//! \throw InvalidInputException as membrane, e.g. when a component got no sample or only one.
 MembraneResult membrane_sampled(const Mesh& mesh, int count, unsigned seed,
                                 const WeightOptions& weights = {});
 

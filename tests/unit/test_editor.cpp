@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/jobs.h"
 #include "engine/edit/session.h"
 #include "engine/geometry/curvature.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/membrane.h"
 #include "engine/geometry/shapes.h"
 
 using namespace lapedit;
@@ -95,7 +97,8 @@ TEST(Editor, membrane_parameterization_and_fields_run_in_the_background) {
     editor.execute({{"type", "membrane"}, {"seed", 3}});
     editor.execute({{"type", "show_field"}, {"field", "mean_curvature"}});
     editor.finish();
-    EXPECT_EQ(editor.document().membrane_fixed.size(), 100u);
+    ASSERT_TRUE(editor.document().membrane_fixed);
+    EXPECT_EQ(editor.document().membrane_fixed->size(), 100u);
     ASSERT_TRUE(editor.document().field_values);
     EXPECT_EQ(editor.document().field_values->size(), mesh.num_vertices());
     editor.execute({{"type", "reset"}});
@@ -108,6 +111,126 @@ TEST(Editor, membrane_parameterization_and_fields_run_in_the_background) {
     editor.finish();
     ASSERT_TRUE(editor.document().field_values);
     EXPECT_EQ(editor.take_error(), "");
+}
+
+TEST(Editor, refuses_a_membrane_over_one_fixed_vertex_and_records_nothing) {
+    // Issue 13.14: over one anchor the membrane would put every vertex at it. The engine's
+    // rule (membrane_refusal) refuses the command; lap and replay use the same rule
+    // (test_lap_cli, test_replay).
+    const Mesh mesh = icosphere(2);
+    Editor editor(mesh);
+    editor.execute({{"type", "set_constraints"}, {"live", false}});
+    editor.execute({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
+    const Command over_one = {{"type", "membrane"}};
+    EXPECT_NE(membrane_command_refusal(mesh, editor.document(), over_one), "");
+    try {
+        editor.execute(over_one);
+        ADD_FAILURE() << "accepted";
+    } catch (const InvalidInputException& e) {
+        EXPECT_NE(std::string(e.what()).find("membrane: only one fixed vertex (vertex 3) in "
+                                             "connected component 0"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(editor.commands().size(), 2u);
+    // A one-vertex group is one fixed vertex too; a second anchor makes it a membrane.
+    editor.execute({{"type", "remove_anchor"}, {"vertex", 3}});
+    editor.execute({{"type", "add_group"}, {"vertices", {5}}, {"kind", "fixed"}});
+    EXPECT_THROW(editor.execute(over_one), InvalidInputException);
+    editor.execute({{"type", "add_anchor"}, {"vertex", 9}, {"kind", "fixed"}});
+    EXPECT_EQ(membrane_command_refusal(mesh, editor.document(), over_one), "");
+    editor.execute(over_one);
+    editor.finish();
+    ASSERT_TRUE(editor.document().membrane_fixed);
+    EXPECT_EQ(editor.document().membrane_fixed->size(), 2u);
+    EXPECT_EQ(editor.take_error(), "");
+    // Without anchors a single sample is one fixed vertex as well.
+    Editor fresh(mesh);
+    EXPECT_THROW(fresh.execute({{"type", "membrane"}, {"count", 1}}), InvalidInputException);
+    EXPECT_TRUE(fresh.commands().empty());
+}
+
+TEST(Editor, membrane_seeds_are_range_checked_not_wrapped) {
+    const Mesh mesh = icosphere(2);
+    Editor editor(mesh);
+    // -1 would wrap to 4294967295 in the unsigned sampler: refused, as is anything past int.
+    for (const json seed : {json(-1), json(4294967295u), json(1.5)}) {
+        try {
+            editor.execute({{"type", "membrane"}, {"count", 10}, {"seed", seed}});
+            ADD_FAILURE() << "seed " << seed << " accepted";
+        } catch (const InvalidInputException& e) {
+            EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_TRUE(editor.commands().empty());
+    // The largest seed reaches the sampler unchanged: the same samples as asked for directly.
+    const int largest = 2147483647;
+    editor.execute({{"type", "membrane"}, {"count", 10}, {"seed", largest}});
+    editor.finish();
+    ASSERT_TRUE(editor.document().membrane_fixed);
+    EXPECT_EQ(*editor.document().membrane_fixed,
+              membrane_sampled(mesh, 10, static_cast<unsigned>(largest)).fixed);
+    EXPECT_EQ(
+        membrane_request(editor.document(), editor.commands().back(), mesh.positions()).random_seed,
+        2147483647u);
+}
+
+TEST(Editor, move_anchors_moves_several_anchors_in_one_step_as_single_moves_would) {
+    const Mesh mesh = icosphere(3);
+    const Vector3d p100 = mesh.positions().row(100).transpose();
+    const Vector3d p200 = mesh.positions().row(200).transpose();
+    const std::vector<json> base = {{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
+                                    {{"type", "add_anchor"}, {"vertex", 100}, {"kind", "handle"}},
+                                    {{"type", "add_anchor"}, {"vertex", 200}, {"kind", "handle"}}};
+    const Vector3d d(0.2, -0.1, 0.3);
+    Editor together(mesh), apart(mesh);
+    for (const json& c : base) {
+        together.execute(c);
+        apart.execute(c);
+    }
+    together.execute({{"type", "move_anchors"},
+                      {"vertices", {200, 100}},
+                      {"positions", {point(p200 + d), point(p100 + d)}}});
+    apart.execute({{"type", "move_anchor"}, {"vertex", 100}, {"position", point(p100 + d)}});
+    apart.execute({{"type", "move_anchor"}, {"vertex", 200}, {"position", point(p200 + d)}});
+    together.finish();
+    apart.finish();
+    EXPECT_EQ(together.commands().size(), 4u);
+    EXPECT_EQ(together.display_positions(), apart.display_positions());
+    EXPECT_EQ(together.document().anchors[2].target, p200 + d);
+    ASSERT_TRUE(together.undo());
+    EXPECT_EQ(together.document().anchors[1].target, p100);
+    EXPECT_EQ(together.document().anchors[2].target, p200);
+
+    // Bad input names what is wrong and changes nothing.
+    const auto message = [&](const json& c) {
+        try {
+            together.execute(c);
+        } catch (const InvalidInputException& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_NE(message({{"type", "move_anchors"},
+                       {"vertices", {100, 5}},
+                       {"positions", {point(p100), point(p100)}}})
+                  .find("move_anchors: vertex 5 is not anchored"),
+              std::string::npos);
+    EXPECT_NE(
+        message({{"type", "move_anchors"}, {"vertices", {100, 200}}, {"positions", {point(p100)}}})
+            .find("one [x, y, z] per vertex (2)"),
+        std::string::npos);
+    EXPECT_NE(message({{"type", "move_anchors"},
+                       {"vertices", {100, 100}},
+                       {"positions", {point(p100), point(p100)}}})
+                  .find("listed twice"),
+              std::string::npos);
+    EXPECT_NE(
+        message({{"type", "move_anchors"}, {"vertices", {100}}, {"positions", {{1.0, "x", 2.0}}}})
+            .find("\"positions\"[0] must hold three finite numbers"),
+        std::string::npos);
+    EXPECT_EQ(together.commands().size(), 3u);
+    EXPECT_EQ(together.document().anchors[1].target, p100);
 }
 
 TEST(Editor, a_bad_command_changes_nothing) {
@@ -315,7 +438,8 @@ TEST(Editor, membrane_then_parameterization_without_waiting_keeps_both_as_a_repl
         const Document& h = hurried.document();
         const Document& w = waiting.document();
         ASSERT_TRUE(h.positions && h.uv) << commands[0]["type"];
-        EXPECT_EQ(h.membrane_fixed.size(), 20u);
+        ASSERT_TRUE(h.membrane_fixed);
+        EXPECT_EQ(h.membrane_fixed->size(), 20u);
         EXPECT_EQ(*h.positions, *w.positions);
         EXPECT_EQ(*h.uv, *w.uv);
         EXPECT_GT((*h.positions - mesh.positions()).cwiseAbs().maxCoeff(), 1e-3);

@@ -145,6 +145,24 @@ TEST(LapBatch, membrane_over_sampled_anchors_writes_mesh_and_fixed_flags) {
     EXPECT_LT(m.positions().rowwise().norm().minCoeff(), 0.99);
 }
 
+TEST(LapBatch, refuses_a_membrane_over_one_anchor_as_the_editor_does) {
+    // The engine's rule (membrane_refusal): one fixed vertex would collapse the mesh onto it.
+    // The editor refuses its `membrane` command with the same words (test_editor, test_replay).
+    const std::string dir = test::temp_dir();
+    write_mesh(icosphere(2), dir + "/in.off");
+    const LapRun one = lap_cli({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh",
+                                dir + "/m.off", "-membrane", "-anchor", "3", "0", "0", "1"});
+    EXPECT_NE(one.code, 0);
+    EXPECT_NE(one.err.find("only one fixed vertex (vertex 3) in connected component 0"),
+              std::string::npos)
+        << one.err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/m.off"));
+    const LapRun two =
+        lap_cli({"-batch", "-input_mesh", dir + "/in.off", "-output_mesh", dir + "/m.off",
+                 "-membrane", "-anchor", "3", "0", "0", "1", "-anchor", "9", "0", "0", "-1"});
+    EXPECT_EQ(two.code, 0) << two.err;
+}
+
 TEST(LapBatch, interpolates_a_function_file_with_an_empty_value) {
     const std::string dir = test::temp_dir();
     const Mesh strip = grid(10, 1);

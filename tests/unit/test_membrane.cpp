@@ -263,3 +263,41 @@ TEST(Membrane, isolated_vertices_keep_their_positions) {
     EXPECT_EQ(r.positions.row(sphere.num_vertices()), Eigen::RowVector3d(5, 5, 5));
     EXPECT_TRUE(std::binary_search(r.fixed.begin(), r.fixed.end(), sphere.num_vertices()));
 }
+
+TEST(Membrane, refuses_a_component_with_a_single_fixed_vertex) {
+    // One fixed vertex: every free vertex is the average of its neighbours, so the whole
+    // component would sit at that vertex. Refused, naming the vertex and its component.
+    const Mesh sphere = icosphere(2);
+    const MatrixXd P1 = rows_of(sphere.positions(), {7});
+    const std::string one = error_of(sphere, {7}, P1);
+    EXPECT_NE(one.find("membrane: only one fixed vertex (vertex 7) in connected component 0"),
+              std::string::npos)
+        << one;
+    EXPECT_EQ(membrane_fixed_refusal(sphere, std::vector<int>{7, 8}), "");
+    EXPECT_NE(membrane_fixed_refusal(sphere, std::vector<int>{}), "");
+
+    // Two components: two fixed vertices on the first, one on the second.
+    const Mesh b = cube(2);
+    MatrixXd V(sphere.num_vertices() + b.num_vertices(), 3);
+    V << sphere.positions(), b.positions().rowwise() + Eigen::RowVector3d(3, 0, 0);
+    MatrixXi F(sphere.num_faces() + b.num_faces(), 3);
+    F << sphere.faces(), b.faces().array() + sphere.num_vertices();
+    const Mesh two(V, F);
+    const int on_cube = sphere.num_vertices() + 2;
+    const std::vector<int> fixed{0, 1, on_cube};
+    const std::string message = error_of(two, fixed, rows_of(two.positions(), fixed));
+    EXPECT_NE(message.find("only one fixed vertex (vertex " + std::to_string(on_cube) +
+                           ") in connected component 1"),
+              std::string::npos)
+        << message;
+    // The sampled membrane follows the same rule: one sample is one fixed vertex.
+    EXPECT_THROW(membrane_sampled(sphere, 1, 5), InvalidInputException);
+    EXPECT_NO_THROW(membrane_sampled(sphere, 2, 5));
+
+    // An isolated vertex is pinned, not collapsed onto: a lone fixed one is fine.
+    MatrixXd W(sphere.num_vertices() + 1, 3);
+    W << sphere.positions(), Eigen::RowVector3d(5, 5, 5);
+    const Mesh with_isolated(W, sphere.faces());
+    const std::vector<int> ok{0, 1, sphere.num_vertices()};
+    EXPECT_EQ(membrane_fixed_refusal(with_isolated, ok), "");
+}

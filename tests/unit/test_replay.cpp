@@ -102,3 +102,26 @@ TEST(Replay, a_recorded_failure_replays_and_an_unrecorded_one_fails_naming_the_c
     EXPECT_EQ(read_mesh(dir + "/out/final.off").positions(),
               read_mesh(dir + "/before/final.off").positions());
 }
+
+TEST(Replay, refuses_a_membrane_over_one_anchor_naming_the_command) {
+    // The engine's rule, as the editor and lap apply it (test_editor, test_lap_cli).
+    const std::string dir = test::temp_dir();
+    nlohmann::json session = {
+        {"format", "lapedit-session"},
+        {"version", 1},
+        {"mesh", {{"path", test::source_path("assets/meshes/bar.off")}}},
+        {"commands",
+         {{{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}}, {{"type", "membrane"}}}}};
+    const std::string path = dir + "/s.json";
+    std::ofstream(path) << session.dump();
+    const std::string log = dir + "/log.txt";
+    EXPECT_NE(std::system(("env -u DISPLAY " + kLapedit + " replay " + path +
+                           " --screenshots none --out " + dir + "/out > " + log + " 2>&1")
+                              .c_str()),
+              0);
+    std::ifstream in(log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("command 1: membrane: only one fixed vertex (vertex 3)"), std::string::npos)
+        << text;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}

@@ -15,6 +15,7 @@
 #include <imgui_internal.h>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/jobs.h"
 #include "engine/edit/scene/document_scene.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
@@ -126,6 +127,12 @@ TEST(PanelCommands, membrane_samples_without_anchors_and_fixes_the_anchors_other
     EXPECT_FALSE(over_anchors.contains("count"));
     EXPECT_FALSE(over_anchors.contains("center"));
     accept(add_anchor(5, "fixed"), doc);
+    // Over one anchor the engine refuses (the panel greys its button out with this reason).
+    EXPECT_NE(membrane_command_refusal(elephant(), doc, over_anchors).find("only one fixed vertex"),
+              std::string::npos);
+    EXPECT_THROW(apply_command(elephant(), over_anchors, doc), InvalidInputException);
+    accept(add_anchor(9, "fixed"), doc);
+    EXPECT_EQ(membrane_command_refusal(elephant(), doc, over_anchors), "");
     EXPECT_TRUE(accept(over_anchors, doc).membrane);
 
     const Command region = membrane_region_command(100, world_radius(0.1, 2.0));

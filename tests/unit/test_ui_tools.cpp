@@ -15,8 +15,8 @@
 #include <imgui.h>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/scene/document_scene.h"
 #include "engine/edit/groups.h"
+#include "engine/edit/scene/document_scene.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/shapes.h"
 #include "engine/render/picking.h"
@@ -354,6 +354,80 @@ TEST_F(HandleDragTest, a_press_and_release_on_a_handle_without_motion_commits_no
     EXPECT_EQ(ui_.selected_vertex, k);
 }
 
+TEST_F(HandleDragTest, a_fixed_anchor_drags_too) {
+    // The modeller's list (issue 13): fixed anchors are moved like handles; they only differ in
+    // what they are for.
+    const int k = vertex_toward({0.1, 0.3, 1.0});
+    run({{"type", "add_anchor"}, {"vertex", k}, {"kind", "fixed"}});
+    int previews = 0;
+    const UiActions up = drag(k, window_of_vertex(k), {4, 3}, 5, previews);
+    EXPECT_EQ(previews, 5);
+    ASSERT_EQ(up.commands.size(), 1u);
+    EXPECT_EQ(up.commands[0]["type"], "move_anchor");
+    EXPECT_EQ(up.commands[0]["vertex"], k);
+    EXPECT_NO_THROW(run(up.commands[0]));
+    EXPECT_EQ(editor_.document().anchors[0].kind, AnchorKind::Fixed);
+}
+
+TEST_F(HandleDragTest, a_selected_anchor_drags_the_other_selected_anchors_with_it) {
+    // Several handles at once: the selection's anchors move by the grabbed one's offset, as one
+    // move_anchors (one undo step, one solve); previews carry them all.
+    const int a = vertex_toward({0.2, 0.2, 1.0}), b = vertex_toward({-0.3, 0.1, 1.0}),
+              c = vertex_toward({0.0, -0.4, 1.0});
+    run({{"type", "add_anchor"}, {"vertex", a}, {"kind", "handle"}});
+    run({{"type", "add_anchor"}, {"vertex", b}, {"kind", "handle"}});
+    run({{"type", "add_anchor"}, {"vertex", c}, {"kind", "fixed"}});
+    std::vector<int> selected = {a, b, c + 1};  // c + 1 has no anchor: it stays out
+    std::sort(selected.begin(), selected.end());
+    run({{"type", "select"}, {"vertices", selected}});
+    const Vector3d ta = editor_.document().anchors[0].target;
+    const Vector3d tb = editor_.document().anchors[1].target;
+    const Vector3d tc = editor_.document().anchors[2].target;
+    Input in;
+    in.mouse = window_of_vertex(a);
+    frame(in);
+    in.left = true;
+    frame(in);
+    in.mouse += Vector2d(30, -10);
+    const UiActions moving = frame(in);
+    ASSERT_TRUE(moving.preview);
+    EXPECT_EQ(moving.preview->others, (std::vector<int>{b}));
+    ASSERT_EQ(moving.preview->other_targets.size(), 1u);
+    EXPECT_LT((moving.preview->other_targets[0] - tb - (moving.preview->target - ta)).norm(),
+              1e-12);
+    in.left = false;
+    const UiActions up = frame(in);
+    ASSERT_EQ(up.commands.size(), 1u);
+    const Command& m = up.commands[0];
+    EXPECT_EQ(m["type"], "move_anchors");
+    EXPECT_EQ(m["vertices"], (nlohmann::json{a, b}));
+    run(m);
+    const Document& doc = editor_.document();
+    const Vector3d offset = doc.anchors[0].target - ta;
+    EXPECT_GT(offset.norm(), 1e-3);
+    EXPECT_LT((doc.anchors[1].target - tb - offset).norm(), 1e-12);
+    EXPECT_EQ(doc.anchors[2].target, tc);  // not selected: stays
+    EXPECT_EQ(editor_.commands().size(), 5u);
+    // One undo step puts both back.
+    ASSERT_TRUE(editor_.undo());
+    EXPECT_EQ(editor_.document().anchors[0].target, ta);
+    EXPECT_EQ(editor_.document().anchors[1].target, tb);
+}
+
+TEST_F(ToolsTest, t_switches_the_selected_anchor_between_handle_and_fixed) {
+    run({{"type", "add_anchor"}, {"vertex", 5}, {"kind", "handle"}});
+    ui_.selected_vertex = 5;
+    UiActions out = key('T');
+    ASSERT_EQ(out.commands.size(), 1u);
+    EXPECT_EQ(out.commands[0], (Command{{"type", "set_anchor"}, {"vertex", 5}, {"kind", "fixed"}}));
+    run(out.commands[0]);
+    out = key('T');
+    ASSERT_EQ(out.commands.size(), 1u);
+    EXPECT_EQ(out.commands[0]["kind"], "handle");
+    ui_.selected_vertex = 6;  // no anchor there: nothing
+    EXPECT_TRUE(key('T').commands.empty());
+}
+
 // ---- CTRL placement ---------------------------------------------------------------------------
 
 TEST_F(ToolsTest, ctrl_drag_places_a_handle_at_the_release_point) {
@@ -601,11 +675,21 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);
     EXPECT_EQ(out.commands[0], (Command{{"type", "membrane"}, {"count", 40}, {"seed", 7}}));
-    // Over one anchor the membrane would collapse the mesh onto it: a warning, no command.
+    // Over one anchor the membrane would collapse the mesh onto it: `m` asks, the Editor
+    // refuses with the engine's reason and nothing is recorded (the rule is the engine's).
     run({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
     out = key('M');
-    EXPECT_TRUE(out.commands.empty());
-    EXPECT_NE(ui_.status.find("membrane not built: one anchor"), std::string::npos) << ui_.status;
+    ASSERT_EQ(out.commands.size(), 1u);
+    const size_t recorded = editor_.commands().size();
+    try {
+        editor_.execute(out.commands[0]);
+        ADD_FAILURE() << "a membrane over one anchor was accepted";
+    } catch (const InvalidInputException& e) {
+        EXPECT_NE(std::string(e.what()).find("membrane: only one fixed vertex (vertex 3)"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(editor_.commands().size(), recorded);
     run({{"type", "add_anchor"}, {"vertex", 9}, {"kind", "fixed"}});
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);

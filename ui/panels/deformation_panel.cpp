@@ -53,6 +53,23 @@ void constraint_controls(const DeformSettings& s, UiActions& out) {
         out.emit(set_constraints_command(next));
 }
 
+//! Switch the selected anchor between handle and fixed (`set_anchor`; T in the view). Always
+//! drawn, greyed out without a selected anchor, so the lines below keep their place.
+void anchor_kind_controls(const Document& doc, int selected, UiActions& out) {
+    const int i = selected >= 0 ? doc.find_anchor(selected) : -1;
+    const bool handle = i >= 0 && doc.anchors[i].kind == AnchorKind::Handle;
+    ImGui::BeginDisabled(i < 0);
+    if (ImGui::Button(i < 0 ? "Make fixed / handle" : handle ? "Make fixed" : "Make handle"))
+        out.emit(
+            set_anchor_kind_command(selected, handle ? AnchorKind::Fixed : AnchorKind::Handle));
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (i < 0)
+        ImGui::TextDisabled("(select an anchor; T)");
+    else
+        ImGui::Text("anchor on vertex %d: %s", selected, handle ? "handle" : "fixed");
+}
+
 void solve_controls(const Document& doc, UiActions& out) {
     int handles = 0;
     for (const Anchor& a : doc.anchors)
@@ -263,6 +280,7 @@ void deformation_panel(const EditorView& view, UiState& ui, UiActions& out) {
     method_controls(doc.deform, !doc.roi.empty(), ui.panels, out);
     constraint_controls(doc.deform, out);
     solve_controls(doc, out);
+    anchor_kind_controls(doc, ui.selected_vertex, out);
     ImGui::Separator();
     roi_controls(view, ui, out);
     ImGui::Separator();

@@ -3,6 +3,7 @@
 
 #include <imgui.h>
 
+#include "engine/edit/jobs.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -38,15 +39,17 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
         if (ImGui::InputInt("Seed", &p.membrane_seed))
             p.membrane_seed = std::max(p.membrane_seed, 0);
         ImGui::EndDisabled();
-        const std::string refusal = membrane_refusal(doc);
+        // The engine's rule, the one apply_command refuses the command with.
+        const Command command = membrane_command(p, anchors);
+        const std::string refusal = membrane_command_refusal(view.editor.rest(), doc, command);
         ImGui::BeginDisabled(!refusal.empty());
         if (ImGui::Button("Build membrane (m)"))
-            out.emit(membrane_command(p, anchors));
+            out.emit(command);
         ImGui::EndDisabled();
         if (!refusal.empty())
             ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%s", refusal.c_str());
         else
-            ImGui::TextDisabled("(at least two anchors, or none)");
+            ImGui::TextDisabled("(at least two fixed points per part)");
     } else {
         const int center = pick_vertex(-1, ui.selected_vertex, nv);
         const double lo = 0.002, hi = 1.0;
@@ -65,9 +68,9 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
         else
             ImGui::TextDisabled("centre: vertex %d", center);
     }
-    if (!doc.membrane_fixed.empty()) {
+    if (doc.membrane_fixed && !doc.membrane_fixed->empty()) {
         ImGui::Text("Last membrane: %d fixed points (red)",
-                    static_cast<int>(doc.membrane_fixed.size()));
+                    static_cast<int>(doc.membrane_fixed->size()));
     }
 }
 

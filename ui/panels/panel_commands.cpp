@@ -63,11 +63,10 @@ int pick_vertex(int preferred, int selected, int num_vertices, int fallback) {
     return fallback;
 }
 
-std::string membrane_refusal(const Document& doc) {
-    if (doc.anchors.size() != 1)
-        return "";
-    return "one anchor: the membrane would put every vertex at vertex " +
-           std::to_string(doc.anchors.front().vertex) + " (add a second anchor)";
+Command set_anchor_kind_command(int vertex, AnchorKind kind) {
+    return {{"type", "set_anchor"},
+            {"vertex", vertex},
+            {"kind", kind == AnchorKind::Fixed ? "fixed" : "handle"}};
 }
 
 Command membrane_command(const PanelState& panels, bool has_anchors) {

@@ -37,10 +37,8 @@ double world_radius(double relative, double bbox_diagonal);
 //! one, else `fallback` (-1: none).
 int pick_vertex(int preferred, int selected, int num_vertices, int fallback = -1);
 
-//! Why a membrane over the anchors would be no use, or "": over one anchor the membrane is
-//! that anchor's position at every vertex (the mesh collapses to a point). The panel greys its
-//! button out with this line and `m` puts it in the status bar instead of building.
-std::string membrane_refusal(const Document& doc);
+//! `set_anchor`: the anchor on `vertex` becomes a handle or a fixed anchor.
+Command set_anchor_kind_command(int vertex, AnchorKind kind);
 
 //! `membrane` as the membrane panel (and the `m` key) asks for it: over the anchors when there
 //! are any (the Editor fixes them), else over `panels.membrane_count` random vertices drawn

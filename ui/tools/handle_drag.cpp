@@ -1,5 +1,7 @@
 // The Select tool: clicks add and select anchors, a drag on a handle edits live, a CTRL-drag
 // places a handle where the cursor is released.
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "ui/tools/tool_detail.h"
@@ -20,6 +22,20 @@ void click_vertex(const EditorView& view, UiState& ui, UiActions& out, int verte
     if (vertex < 0 || view.doc().find_anchor(vertex) >= 0)
         return;
     out.emit({{"type", "add_anchor"}, {"vertex", vertex}, {"kind", shift ? "fixed" : "handle"}});
+}
+
+//! The anchors of `doc`'s selection other than `vertex`, if `vertex` is selected: they move
+//! with it (several handles at once, the modeller's "move these together").
+void drag_along(const Document& doc, int vertex, DragState& d) {
+    if (!std::binary_search(doc.selection.begin(), doc.selection.end(), vertex))
+        return;
+    for (const int v : doc.selection) {
+        const int i = doc.find_anchor(v);
+        if (v == vertex || i < 0)
+            continue;
+        d.others.push_back(v);
+        d.others_start.push_back(doc.anchors[i].target);
+    }
 }
 
 void begin_drag(UiState& ui, int vertex, const Vector3d& start, bool placing, const Pointer& p) {
@@ -49,16 +65,17 @@ void begin_select_press(const EditorView& view, UiState& ui, const Pointer& p) {
         return;
     }
     if (!p.shift) {
-        // The marker the person aims at first (markers sit at the targets and are drawn on top),
-        // then a handle on the picked vertex.
-        int handle = handle_near_cursor(doc, ui.camera, p.cursor, p.grab_radius);
-        if (handle < 0 && hit) {
-            const int i = doc.find_anchor(hit->vertex);
-            if (i >= 0 && doc.anchors[i].kind == AnchorKind::Handle)
-                handle = hit->vertex;
-        }
-        if (handle >= 0) {
-            begin_drag(ui, handle, doc.anchors[doc.find_anchor(handle)].target, false, p);
+        // The marker the person aims at first (markers sit at the targets and are drawn on top:
+        // a handle's, then a fixed anchor's, which drags too), then an anchor on the picked
+        // vertex. A press without motion stays a click (it selects the anchor).
+        int anchor = handle_near_cursor(doc, ui.camera, p.cursor, p.grab_radius);
+        if (anchor < 0)
+            anchor = handle_near_cursor(doc, ui.camera, p.cursor, p.grab_radius, AnchorKind::Fixed);
+        if (anchor < 0 && hit && doc.find_anchor(hit->vertex) >= 0)
+            anchor = hit->vertex;
+        if (anchor >= 0) {
+            begin_drag(ui, anchor, doc.anchors[doc.find_anchor(anchor)].target, false, p);
+            drag_along(doc, anchor, ui.tools.drag);
             return;
         }
     }
@@ -85,8 +102,11 @@ void continue_handle_drag(const EditorView& view, UiState& ui, UiActions& out, c
 
     if (p.down[0]) {
         // Live edit: a preview for every frame the cursor moved (CTRL placement only draws).
-        if (d.moved && motion && !d.placing)
-            out.preview = PreviewMove{d.vertex, d.target};
+        if (d.moved && motion && !d.placing) {
+            out.preview = PreviewMove{d.vertex, d.target, d.others, {}};
+            for (const Vector3d& s : d.others_start)
+                out.preview->other_targets.push_back(s + (d.target - d.start));
+        }
         return;
     }
 
@@ -99,10 +119,18 @@ void continue_handle_drag(const EditorView& view, UiState& ui, UiActions& out, c
                       {"vertex", d.vertex},
                       {"kind", "handle"},
                       {"position", position_json(d.target)}});
-        } else if (anchored) {
+        } else if (anchored && d.others.empty()) {
             out.emit({{"type", "move_anchor"},
                       {"vertex", d.vertex},
                       {"position", position_json(d.target)}});
+        } else if (anchored) {
+            // Several anchors: one step, one solve, every one moved by the same offset.
+            nlohmann::json vertices = {d.vertex}, positions = {position_json(d.target)};
+            for (size_t k = 0; k < d.others.size(); ++k) {
+                vertices.push_back(d.others[k]);
+                positions.push_back(position_json(d.others_start[k] + (d.target - d.start)));
+            }
+            out.emit({{"type", "move_anchors"}, {"vertices", vertices}, {"positions", positions}});
         }
     } else if (d.placing) {
         // A CTRL-click without motion is a plain click.

@@ -127,6 +127,15 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
     if (pressed(GLFW_KEY_SPACE))
         out.emit({{"type", "update"}});
+    // T switches the selected anchor between handle and fixed.
+    if (pressed('T') && ui.selected_vertex >= 0) {
+        if (const int i = doc.find_anchor(ui.selected_vertex); i >= 0) {
+            out.emit(set_anchor_kind_command(ui.selected_vertex,
+                                             doc.anchors[i].kind == AnchorKind::Handle
+                                                 ? AnchorKind::Fixed
+                                                 : AnchorKind::Handle));
+        }
+    }
     if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) {
         if (ui.selected_vertex >= 0 && doc.find_anchor(ui.selected_vertex) >= 0)
             out.emit({{"type", "remove_anchor"}, {"vertex", ui.selected_vertex}});
@@ -137,12 +146,10 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
         const int n = view.editor.rest().num_vertices();
         out.emit(parameterize_command(ui.panels, pick_vertex(ui.selected_vertex, -1, n, 0)));
     }
-    if (pressed('M')) {
-        if (const std::string refusal = membrane_refusal(doc); !refusal.empty())
-            ui.status = "membrane not built: " + refusal;
-        else
-            out.emit(membrane_command(ui.panels, doc.has_constraints()));
-    }
+    // A membrane the engine refuses (one fixed vertex) is refused by the Editor with its
+    // reason, which the status bar shows.
+    if (pressed('M'))
+        out.emit(membrane_command(ui.panels, doc.has_constraints()));
 
     // Camera.
     if (pressed('F') && view.positions().rows() > 0)

@@ -54,6 +54,10 @@ struct DragState {
     double last_x = 0, last_y = 0;       //!< cursor at the last frame (previews only on motion)
     //! The cursor went farther than the click slop: on release this is a move, not a click.
     bool moved = false;
+    //! The other selected anchors, dragged along by the same offset, and their targets at the
+    //! start (empty unless the grabbed anchor is selected with others).
+    std::vector<int> others;
+    std::vector<Vector3d> others_start;
 };
 
 //! A camera drag (orbit, pan) in progress.

@@ -53,11 +53,11 @@ Vector3d point_on_view_plane(const Camera& camera, const Vector3d& through, doub
 }
 
 int handle_near_cursor(const Document& doc, const Camera& camera, const Eigen::Vector2d& cursor,
-                       double radius) {
+                       double radius, AnchorKind kind) {
     int best = -1;
     double best_d2 = radius * radius;
     for (const Anchor& a : doc.anchors) {
-        if (a.kind != AnchorKind::Handle)
+        if (a.kind != kind)
             continue;
         const Vector3d q = camera.project(a.target);
         if (!q.allFinite() || q.z() < 0.0 || q.z() > 1.0)

@@ -59,11 +59,11 @@ inline constexpr double kWheelZoom = 0.85;
 //! plane: it projects to (x, y) and keeps the depth of `through`.
 Vector3d point_on_view_plane(const Camera& camera, const Vector3d& through, double x, double y);
 
-//! The vertex of the handle anchor whose marker (drawn at its target) projects nearest to
+//! The vertex of the anchor of `kind` whose marker (drawn at its target) projects nearest to
 //! `cursor` (viewport pixels) and within `radius` pixels, or -1. Markers off the depth range
 //! do not count.
 int handle_near_cursor(const Document& doc, const Camera& camera, const Eigen::Vector2d& cursor,
-                       double radius);
+                       double radius, AnchorKind kind = AnchorKind::Handle);
 
 //! Whether displayed vertex `v` is seen through its own pixel: the pick there misses, or hits a
 //! face around `v`, or hits no nearer than `v` less a depth tolerance of 1e-4 bounding-box

@@ -98,9 +98,9 @@ ViewState document_view_state(const Document& doc, const SceneOverlay& overlay,
             m.selected = a.vertex == overlay.selected_vertex;
             v.anchors.push_back(m);
         }
-        if (!doc.membrane_fixed.empty()) {
+        if (doc.membrane_fixed && !doc.membrane_fixed->empty()) {
             VertexPointSet fixed;
-            fixed.vertices = doc.membrane_fixed;
+            fixed.vertices = *doc.membrane_fixed;
             fixed.color = {0.9f, 0.1f, 0.1f, 1.0f};
             fixed.size = 7.0f;
             v.point_sets.push_back(std::move(fixed));
@@ -222,9 +222,9 @@ std::vector<int> fixed_rim(const Topology& t, const std::vector<int>& fixed, int
 ViewState DocumentScene::view_state(const SceneOverlay& overlay) const {
     ViewState v = field_view_state(overlay);
     const Document& doc = editor_.document();
-    if (!v.point_sets.empty() && !doc.membrane_fixed.empty()) {
-        v.point_sets.front().vertices =
-            fixed_rim(editor_.rest().topology(), doc.membrane_fixed, editor_.rest().num_vertices());
+    if (!v.point_sets.empty() && doc.membrane_fixed && !doc.membrane_fixed->empty()) {
+        v.point_sets.front().vertices = fixed_rim(editor_.rest().topology(), *doc.membrane_fixed,
+                                                  editor_.rest().num_vertices());
     }
     return v;
 }
