@@ -1,6 +1,7 @@
 // lapedit: the editor executable (docs/cli.md). Without a subcommand it opens the editor window
 // on a mesh or a session; `replay` runs sessions headlessly; `generate` writes the meshes the
 // project ships in assets/.
+#include <charconv>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ constexpr const char* kUsage =
     "       --save-as is where Ctrl+S saves; --dump-on-exit writes final.off, scene.png and\n"
     "       window.png when the window closes)\n"
     "       lapedit --version | --help\n"
-    "       lapedit generate sphere|cube|torus|bar|grid OUT.{off,obj,ply} [resolution]\n"
+    "       lapedit generate sphere|cube|torus|bar|grid|bumpy OUT.{off,obj,ply} [resolution]\n"
     "       lapedit replay session.json [more.json ...] --out DIR [--force]\n"
     "       lapedit bench [--quick] [--sizes 1|2|3] [--json[=FILE]] [--plot FILE.png]\n"
     "       (deformation timings against CGAL, Eigen and the bandwidth limit;\n"
@@ -39,7 +40,19 @@ int generate(const std::vector<std::string>& args) {
         return 2;
     }
     const std::string& shape = args[0];
-    const int res = args.size() == 3 ? std::stoi(args[2]) : -1;
+    int res = -1;
+    if (args.size() == 3) {
+        // Bounded so a typo cannot ask for billions of triangles (the sphere grows as 4^res).
+        const int most = shape == "sphere" ? 8 : 2048;
+        const char* first = args[2].data();
+        const char* last = first + args[2].size();
+        const auto [end, ec] = std::from_chars(first, last, res);
+        if (ec != std::errc() || end != last || res < 1 || res > most) {
+            std::cerr << "lapedit generate: the resolution must be an integer in [1, " << most
+                      << "], got '" << args[2] << "'\n";
+            return 2;
+        }
+    }
     lapedit::Mesh mesh;
     if (shape == "sphere") {
         mesh = lapedit::icosphere(res < 0 ? 3 : res);
@@ -51,6 +64,8 @@ int generate(const std::vector<std::string>& args) {
         mesh = lapedit::bar(res < 0 ? 24 : res);
     } else if (shape == "grid") {
         mesh = lapedit::grid(res < 0 ? 20 : res, res < 0 ? 20 : res);
+    } else if (shape == "bumpy") {
+        mesh = lapedit::bumpy_strip(res < 0 ? 80 : res, res < 0 ? 20 : std::max(1, res / 4));
     } else {
         std::cerr << "lapedit generate: unknown shape '" << shape << "'\n" << kUsage;
         return 2;

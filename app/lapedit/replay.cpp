@@ -4,6 +4,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <set>
@@ -265,9 +266,11 @@ private:
 };
 
 //! Checks the names of the session's screenshots before anything runs: a duplicate would
-//! overwrite an earlier image, a reserved name one of replay's own files.
-void check_screenshot_names(const Session& session) {
-    std::set<std::string> seen;
+//! overwrite an earlier image, a reserved name one of replay's own files; a `beside` must name an
+//! earlier screenshot of the same height. \return the names some later `beside` needs kept.
+std::set<std::string> check_screenshot_names(const Session& session, const ReplayOptions& options) {
+    std::map<std::string, int> heights;  // earlier screenshots
+    std::set<std::string> kept;
     for (size_t i = 0; i < session.commands.size(); ++i) {
         const Command& c = session.commands[i];
         if (c["type"] != "screenshot")
@@ -276,11 +279,27 @@ void check_screenshot_names(const Session& session) {
         const std::string where = "replay: command " + std::to_string(i) + " (screenshot): ";
         if (kReservedNames.count(name))
             throw InvalidInputException(where + "\"" + name + "\" is a name replay writes itself");
-        if (!seen.insert(name).second) {
+        const int height = c.value("height", options.height);
+        if (c.contains("beside")) {
+            const std::string beside = c["beside"].get<std::string>();
+            const auto it = heights.find(beside);
+            if (it == heights.end()) {
+                throw InvalidInputException(where + "\"beside\": \"" + beside +
+                                            "\" is not an earlier screenshot of the session");
+            }
+            if (it->second != height) {
+                throw InvalidInputException(where + "\"beside\": \"" + beside + "\" is " +
+                                            std::to_string(it->second) + " pixels high, this one " +
+                                            std::to_string(height));
+            }
+            kept.insert(beside);
+        }
+        if (!heights.emplace(name, height).second) {
             throw InvalidInputException(where + "\"" + name +
                                         "\" is the name of an earlier screenshot");
         }
     }
+    return kept;
 }
 
 //! "shots/007_move_anchor.png": the index padded to the width of the last one (at least 3).
@@ -292,20 +311,24 @@ std::string every_shot_name(size_t index, size_t count, const std::string& type)
 }
 
 //! Renders the editor's document into the staged `name` and records it in the report.
-void write_shot(ShotRenderer& renderer, const Editor& editor, const StagedOutput& out,
-                const std::string& name, int width, int height, json command, json& report) {
+//! `left`, if given, is drawn to the image's left (a screenshot's `beside`).
+Image write_shot(ShotRenderer& renderer, const Editor& editor, const StagedOutput& out,
+                 const std::string& name, int width, int height, json command, json& report,
+                 const Image* left = nullptr) {
     renderer.prepare(width, height);
     const auto t = std::chrono::steady_clock::now();
-    const Image image = renderer.render(editor, width, height);
+    Image image = renderer.render(editor, width, height);
     const double render_ms = ms_since(t);
+    Image written = left ? side_by_side(*left, image) : Image();
     const auto w = std::chrono::steady_clock::now();
-    write_png(out.path(name), image);
+    write_png(out.path(name), left ? written : image);
     report["screenshots"].push_back({{"name", name},
                                      {"command", std::move(command)},
-                                     {"width", width},
+                                     {"width", left ? written.width : width},
                                      {"height", height},
                                      {"ms", render_ms},
                                      {"write_ms", ms_since(w)}});
+    return image;  // without `left`: what a later `beside` shows of this state
 }
 
 //! Replays one session into `dir`. Nothing appears in `dir` unless every command succeeded
@@ -318,8 +341,10 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
     check_session_mesh(session, mesh, mesh_path, options.force);
     validate_session_commands(session, mesh);
     const bool images = options.screenshots != ReplayScreenshots::None;
+    std::set<std::string> kept_names;  // screenshots a later `beside` shows
+    std::map<std::string, Image> kept;
     if (images) {
-        check_screenshot_names(session);
+        kept_names = check_screenshot_names(session, options);
         // Every image mode writes final.png: find out now, not after the replay, if GL works.
         renderer.prepare(options.width, options.height);
     }
@@ -362,9 +387,12 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         for (const Command& shot : editor.take_screenshot_requests()) {
             if (!images)
                 continue;
-            write_shot(renderer, editor, out, shot["name"].get<std::string>(),
-                       shot.value("width", options.width), shot.value("height", options.height), i,
-                       report);
+            const std::string name = shot["name"].get<std::string>();
+            const Image* left = shot.contains("beside") ? &kept.at(shot["beside"]) : nullptr;
+            Image image = write_shot(renderer, editor, out, name, shot.value("width", options.width),
+                                     shot.value("height", options.height), i, report, left);
+            if (kept_names.count(name))
+                kept.emplace(name, std::move(image));
         }
         if (options.screenshots == ReplayScreenshots::Every) {
             write_shot(renderer, editor, out, every_shot_name(i, n, type), options.width,

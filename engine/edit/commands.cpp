@@ -419,6 +419,15 @@ CommandEffects screenshot(const Args& a, const Mesh&, Document&) {
             "\"name\" must be a plain file name (no '/', '\\', \"..\" or NUL, not \".\", at "
             "most 255 bytes)");
     }
+    // An earlier screenshot of the session drawn to this one's left (replay checks it exists).
+    if (a.has("beside")) {
+        const std::string beside = a.text("beside");
+        if (beside.empty() || beside == "." || beside.find('/') != std::string::npos ||
+            beside.find("..") != std::string::npos || beside.find('\0') != std::string::npos ||
+            beside.find('\\') != std::string::npos || beside == name) {
+            a.fail("\"beside\" must name an earlier screenshot of the session");
+        }
+    }
     for (const char* key : {"width", "height"}) {
         if (a.has(key) && (a.integer(key) < 16 || a.integer(key) > 8192)) {
             a.fail(std::string("\"") + key + "\" must be in [16, 8192]");

@@ -107,6 +107,24 @@ Mesh grid(int nx, int ny, double sx, double sy) {
     return Mesh(to_matrix(P), to_matrix(T));
 }
 
+Mesh bumpy_strip(int nx, int ny, double length, double width, int bx, int by, double bump) {
+    require_positive(bx, "bumpy_strip", "bx");
+    require_positive(by, "bumpy_strip", "by");
+    Mesh strip = grid(nx, ny, length, width);
+    MatrixXd P = strip.positions();
+    for (Eigen::Index v = 0; v < P.rows(); ++v) {
+        const double sx = std::sin(std::numbers::pi * bx * P(v, 0) / length);
+        const double sy = std::sin(std::numbers::pi * by * P(v, 1) / width);
+        // Turned a quarter about x, so the strip lies in the xz plane and its bumps point up (+y,
+        // the camera's up): (x, y, 0) goes to (x, bump, -y), a rotation, so faces stay outwards.
+        const double y = P(v, 1);
+        P(v, 1) = bump * sx * sx * sy * sy;
+        P(v, 2) = -y;
+    }
+    strip.set_positions(P);
+    return strip;
+}
+
 Mesh cube(int n, double size) {
     require_positive(n, "cube", "n");
     Welder welder;

@@ -14,6 +14,12 @@ Mesh icosphere(int subdivisions, double radius = 1.0);
 //! each cell split into two triangles. Vertex (i, j) has id j·(nx+1) + i.
 Mesh grid(int nx, int ny, double sx = 1.0, double sy = 1.0);
 
+//! A grid strip over x in [0, length], z in [-width, 0] (nx by ny cells, vertex ids as grid())
+//! carrying bx by by round bumps of height `bump` along +y, its upper side: the surface detail of the rotation lesson
+//! (least squares keeps the bumps' orientation, ARAP turns them with the handle).
+Mesh bumpy_strip(int nx, int ny, double length = 4.0, double width = 1.0, int bx = 6, int by = 2,
+                 double bump = 0.25);
+
 //! Axis-aligned cube [-s/2, s/2]^3 with each face an n by n grid (welded seams).
 Mesh cube(int n, double size = 1.0);
 

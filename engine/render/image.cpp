@@ -31,6 +31,23 @@ Image::Image(int w, int h, std::uint32_t fill_rgba)
         put(&rgba[i], fill_rgba);
 }
 
+Image side_by_side(const Image& left, const Image& right) {
+    if (left.empty() || right.empty() || left.height != right.height) {
+        throw InvalidInputException("side_by_side: the images must have the same height (" +
+                                    std::to_string(left.width) + "x" +
+                                    std::to_string(left.height) + " and " +
+                                    std::to_string(right.width) + "x" +
+                                    std::to_string(right.height) + ")");
+    }
+    Image both(left.width + right.width, left.height);
+    const size_t lrow = 4 * size_t(left.width), rrow = 4 * size_t(right.width);
+    for (int y = 0; y < left.height; ++y) {
+        std::copy_n(left.pixel(0, y), lrow, both.pixel(0, y));
+        std::copy_n(right.pixel(0, y), rrow, both.pixel(left.width, y));
+    }
+    return both;
+}
+
 void write_png(const std::string& path, const Image& image) {
     if (image.empty() || image.rgba.size() != 4 * size_t(image.width) * size_t(image.height))
         throw IOException("write_png: " + path + ": image is empty or its size is inconsistent");

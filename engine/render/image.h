@@ -26,6 +26,10 @@ struct Image {
     }
 };
 
+//! `left` and `right` in one image, `left` first: before/after and method comparisons in one
+//! screenshot. \throw InvalidInputException if their heights differ or either is empty.
+Image side_by_side(const Image& left, const Image& right);
+
 //! Writes a PNG; the parent directory must exist.
 //! \throw IOException naming the path if the image is empty or the file cannot be written.
 void write_png(const std::string& path, const Image& image);

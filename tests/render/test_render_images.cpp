@@ -71,6 +71,23 @@ TEST(ImageDiff, uniform_and_colour_count) {
     EXPECT_EQ(count_colors(gradient(4, 4)), 16);
 }
 
+TEST(ImageFiles, side_by_side_puts_left_first_and_keeps_every_pixel) {
+    Image left(3, 2, 0xff0000ffu), right(2, 2, 0x00ff00ffu);
+    left.pixel(2, 1)[2] = 7;
+    right.pixel(0, 0)[0] = 9;
+    const Image both = side_by_side(left, right);
+    ASSERT_EQ(both.width, 5);
+    ASSERT_EQ(both.height, 2);
+    for (int y = 0; y < 2; ++y) {
+        for (int x = 0; x < 5; ++x) {
+            const std::uint8_t* want = x < 3 ? left.pixel(x, y) : right.pixel(x - 3, y);
+            EXPECT_TRUE(std::equal(want, want + 4, both.pixel(x, y))) << x << "," << y;
+        }
+    }
+    EXPECT_THROW(side_by_side(left, Image(2, 3)), InvalidInputException);
+    EXPECT_THROW(side_by_side(Image(), right), InvalidInputException);
+}
+
 TEST(ImageFiles, png_round_trip_is_exact) {
     const std::string path = test::temp_dir() + "/g.png";
     const Image a = gradient(33, 17);

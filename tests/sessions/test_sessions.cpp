@@ -264,6 +264,28 @@ const std::map<std::string, std::function<void(const Replayed&)>>& session_check
              }
              EXPECT_LT(sum / static_cast<double>(E.rows()), 0.05);
          }},
+        {"star_rotation",
+         [](const Replayed& r) {
+             // The ARAP state (right): the base is held, the end sits on its rotated targets.
+             const int row = 81;  // bumpy_strip(80, 20): vertex (i, j) is j·81 + i
+             for (int j = 0; j <= 20; ++j) {
+                 EXPECT_TRUE(r.final.positions().row(j * row) == r.rest.positions().row(j * row));
+                 const Vector3d p = r.rest.positions().row(j * row + 80).transpose();
+                 // x = 4 turned 90 degrees about z at the pivot (4, 0, -0.5), then lifted.
+                 const Vector3d target(4 - p.y() - 1.454, 2.546, p.z());
+                 EXPECT_LT((final_vertex(r, j * row + 80) - target).norm(), 1e-2) << j;
+             }
+             // The lesson: a bump three quarters along (x = 3, its apex at j = 5) turns with the
+             // bend, about 67.5 degrees at that point of a quarter circle, and keeps its height.
+             const Vector3d base =
+                 0.5 * (final_vertex(r, 0 * row + 60) + final_vertex(r, 10 * row + 60));
+             const Vector3d up = final_vertex(r, 5 * row + 60) - base;
+             const double degrees = std::acos(up.normalized().y()) * 180 / std::numbers::pi;
+             EXPECT_GT(degrees, 45) << "the detail did not turn with the handle";
+             EXPECT_LT(degrees, 90);
+             EXPECT_NEAR(up.norm(), 0.25, 0.05) << "the bump lost its height";
+             EXPECT_LT(up.x(), 0) << "turned the wrong way";
+         }},
         {"membrane",
          [](const Replayed& r) {
              // The unit sphere's cap within geodesic distance 1.2 of the pole is replaced by a
@@ -362,11 +384,16 @@ TEST_P(Sessions, replays_headlessly_and_matches_its_goldens) {
     }
     ASSERT_FALSE(marked.empty()) << "a session of the suite must mark a screenshot";
     EXPECT_EQ(marked_shots(r), marked);
+    std::set<std::string> beside;  // shots that show an earlier one to their left
+    for (const json& c : r.session["commands"]) {
+        if (c["type"] == "screenshot" && c.contains("beside"))
+            beside.insert(c["name"].get<std::string>());
+    }
     for (const json& s : r.report["screenshots"]) {
         if (s["name"] == "final.png")
             continue;
         const Image image = read_image((r.out / s["name"].get<std::string>()).string());
-        EXPECT_EQ(image.width, 320) << s["name"];
+        EXPECT_EQ(image.width, beside.count(s["name"]) ? 640 : 320) << s["name"];
         EXPECT_EQ(image.height, 240) << s["name"];
     }
     for (const std::string& name : marked)
@@ -495,6 +522,25 @@ TEST(ReplayScreenshots, a_failing_session_leaves_the_output_directory_as_it_was)
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.output.find("earlier screenshot"), std::string::npos) << r.output;
     EXPECT_EQ(read_text(out + "/report.json"), before);
+
+    // `beside` must name an earlier screenshot of the same height.
+    for (const auto& [shot, message] :
+         {std::pair{json{{"type", "screenshot"}, {"name", "b.png"}, {"beside", "later.png"}},
+                    "is not an earlier screenshot"},
+          std::pair{json{{"type", "screenshot"},
+                         {"name", "b.png"},
+                         {"height", 100},
+                         {"beside", "deformed.png"}},
+                    "pixels high"}}) {
+        json beside = read_json(good);
+        beside["commands"].push_back(shot);
+        beside["commands"].push_back({{"type", "screenshot"}, {"name", "later.png"}});
+        std::ofstream(bad) << beside.dump();
+        const RunResult b = run_lapedit("replay " + bad + " --out " + out, dir + "/log");
+        EXPECT_EQ(b.exit_code, 1) << b.output;
+        EXPECT_NE(b.output.find(message), std::string::npos) << b.output;
+        EXPECT_EQ(read_text(out + "/report.json"), before);
+    }
 
     // A solver failure in the middle of the replay (ROI editing without a handle inside the
     // region): nothing of the new run reaches DIR, and no staging directory is left.
