@@ -389,8 +389,9 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
                 continue;
             const std::string name = shot["name"].get<std::string>();
             const Image* left = shot.contains("beside") ? &kept.at(shot["beside"]) : nullptr;
-            Image image = write_shot(renderer, editor, out, name, shot.value("width", options.width),
-                                     shot.value("height", options.height), i, report, left);
+            Image image =
+                write_shot(renderer, editor, out, name, shot.value("width", options.width),
+                           shot.value("height", options.height), i, report, left);
             if (kept_names.count(name))
                 kept.emplace(name, std::move(image));
         }

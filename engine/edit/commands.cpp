@@ -8,8 +8,8 @@
 
 #include "engine/edit/deformers.h"
 #include "engine/edit/editing_methods.h"
-#include "engine/edit/json_read.h"
 #include "engine/edit/groups.h"
+#include "engine/edit/json_read.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {

@@ -34,9 +34,8 @@ Image::Image(int w, int h, std::uint32_t fill_rgba)
 Image side_by_side(const Image& left, const Image& right) {
     if (left.empty() || right.empty() || left.height != right.height) {
         throw InvalidInputException("side_by_side: the images must have the same height (" +
-                                    std::to_string(left.width) + "x" +
-                                    std::to_string(left.height) + " and " +
-                                    std::to_string(right.width) + "x" +
+                                    std::to_string(left.width) + "x" + std::to_string(left.height) +
+                                    " and " + std::to_string(right.width) + "x" +
                                     std::to_string(right.height) + ")");
     }
     Image both(left.width + right.width, left.height);

@@ -19,7 +19,7 @@ if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
   add_test(NAME gui_e2e
     COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_e2e>)
   set_tests_properties(gui_smoke gui_e2e PROPERTIES
-    LABELS "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 180 ENVIRONMENT "LAPEDIT_GUI_UNDER_XVFB=1")
+    LABELS "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 300 ENVIRONMENT "LAPEDIT_GUI_UNDER_XVFB=1")
 else()
   message(WARNING "xvfb-run or xdotool not found: the GUI tests (gui_smoke, gui_e2e) are not registered")
 endif()

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -627,6 +628,229 @@ TEST(GuiEndToEnd, fast_input_across_slow_frames_loses_nothing) {
     EXPECT_NEAR(cmds[3].at("pitch").get<double>(), cam.pitch, 1e-9);
     // Both undos happened: the drag is gone, the camera recorded again.
     EXPECT_EQ(session_types(), (std::vector<std::string>{"add_anchor", "add_anchor", "camera"}));
+}
+
+//! Viewport-pixel bounds of the projections of `ids`, widened by `margin` and then until no
+//! vertex of the mesh projects within 1.5 px of an edge, so the editor's box and this test agree
+//! on every vertex whatever the rounding.
+struct Box {
+    Eigen::Vector2d lo, hi;
+};
+Box box_around(const View& view, const Mesh& mesh, const std::vector<int>& ids, double margin) {
+    Box b{Eigen::Vector2d::Constant(1e300), Eigen::Vector2d::Constant(-1e300)};
+    for (const int v : ids) {
+        const Vector3d q = view.camera.project(mesh.positions().row(v).transpose());
+        b.lo = b.lo.cwiseMin(q.head<2>());
+        b.hi = b.hi.cwiseMax(q.head<2>());
+    }
+    b.lo = (b.lo.array() - margin).floor();
+    b.hi = (b.hi.array() + margin).ceil();
+    for (bool moved = true; moved;) {
+        moved = false;
+        for (int v = 0; v < mesh.num_vertices(); ++v) {
+            const Vector3d q = view.camera.project(mesh.positions().row(v).transpose());
+            for (int k = 0; k < 2; ++k) {
+                if (std::abs(q[k] - b.lo[k]) < 1.5) {
+                    b.lo[k] -= 2;
+                    moved = true;
+                }
+                if (std::abs(q[k] - b.hi[k]) < 1.5) {
+                    b.hi[k] += 2;
+                    moved = true;
+                }
+            }
+        }
+    }
+    return b;
+}
+
+//! What a box over `b` must select, by brute force: inside the box and visible (the first hit
+//! of the ray through the vertex's pixel is not clearly in front of it). `unsure` gets the
+//! vertices too close to call either way.
+std::set<int> visible_in_box(const View& view, const Picker& picker, const Mesh& mesh, const Box& b,
+                             double diag, std::set<int>& unsure) {
+    std::set<int> ids;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        const Vector3d p = mesh.positions().row(v).transpose();
+        const Vector3d q = view.camera.project(p);
+        if (q.x() < b.lo.x() || q.x() > b.hi.x() || q.y() < b.lo.y() || q.y() > b.hi.y())
+            continue;
+        const Ray ray = view.camera.ray_through_pixel(q.x(), q.y());
+        const auto hit = picker.pick(ray);
+        const double t_vertex = (p - ray.origin).dot(ray.direction);
+        const double t_hit = hit ? (hit->point - ray.origin).dot(ray.direction) : 1e300;
+        if (t_hit >= t_vertex - 1e-6 * diag)
+            ids.insert(v);
+        else if (t_hit >= t_vertex - 1e-2 * diag)
+            unsure.insert(v);
+    }
+    return ids;
+}
+
+// Region handles in the window (issue 11): box-select the bar's near end and make it a fixed
+// group (Ctrl+Shift+G), box-select the far end and make it a handle group (Ctrl+G), then R, Z,
+// 4, 5, Enter turns it 45 degrees about world z through its centroid. The saved session must
+// hold the visible vertices of each box and that rotation, and its headless replay must give
+// the mesh the window showed.
+TEST(GuiEndToEnd, box_selected_group_rotated_by_keys_replays_to_the_same_mesh) {
+    const std::string dir = test::temp_dir();
+    const std::string mesh_path = test::source_path("assets/meshes/bar.off");
+    const Mesh rest = read_mesh(mesh_path);
+    const double diag =
+        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
+    View view;
+    {
+        const Editor editor(rest);
+        view.camera = document_camera(editor.document(), rest.positions(),
+                                      view.layout.viewport_width(), view.layout.viewport_height());
+    }
+    const Picker picker(rest);
+    // The bar runs along z: its two ends, a little more than one ring of the 24 each.
+    const double z0 = rest.positions().col(2).minCoeff(), z1 = rest.positions().col(2).maxCoeff();
+    std::vector<int> near_end, far_end;
+    for (int v = 0; v < rest.num_vertices(); ++v) {
+        if (rest.positions()(v, 2) <= z0 + 0.1 * (z1 - z0))
+            near_end.push_back(v);
+        if (rest.positions()(v, 2) >= z1 - 0.1 * (z1 - z0))
+            far_end.push_back(v);
+    }
+    const Box fixed_box = box_around(view, rest, near_end, 4);
+    const Box handle_box = box_around(view, rest, far_end, 4);
+    std::set<int> unsure;
+    const std::set<int> want_fixed = visible_in_box(view, picker, rest, fixed_box, diag, unsure);
+    const std::set<int> want_handle = visible_in_box(view, picker, rest, handle_box, diag, unsure);
+    ASSERT_GE(want_fixed.size(), 4u);
+    ASSERT_GE(want_handle.size(), 4u);
+    for (const int v : want_fixed)
+        ASSERT_FALSE(want_handle.count(v)) << "the boxes overlap at vertex " << v;
+    const auto window_at = [&](const Eigen::Vector2d& q) {
+        return Eigen::Vector2i(int(q.x()) + view.layout.viewport_x(),
+                               int(q.y()) + view.layout.viewport_y());
+    };
+    const Eigen::Vector2i corner(view.layout.viewport_x() + 15, view.layout.viewport_y() + 15);
+
+    EditorWindow s(dir, mesh_path);
+    try {
+        s.open();
+        s.move_to(corner);
+        s.tap("v");  // the Region tool
+        const auto box_select = [&](const Box& b) {
+            s.move_to(window_at(b.lo));
+            s.press();
+            s.move_to(window_at(b.hi), 6);
+            s.release();
+        };
+        box_select(fixed_box);
+        s.require(s.wait_until([&] { return s.unsaved(); }, Millis(10000)),
+                  "the box selected nothing");
+        s.hold("ctrl");
+        s.hold("shift");
+        s.tap("g");
+        s.let_go("shift");
+        s.let_go("ctrl");
+        box_select(handle_box);
+        s.hold("ctrl");
+        s.tap("g");
+        s.let_go("ctrl");
+        // The cursor stays put from R to Enter: the typed angle decides.
+        s.tap("r");
+        s.tap("z");
+        s.tap("4");
+        s.tap("5");
+        s.tap("Return");
+        s.hold("ctrl");
+        s.tap("s");
+        s.let_go("ctrl");
+        s.require(s.wait_until([&] { return fs::exists(dir + "/e2e.json") && !s.unsaved(); },
+                               Millis(30000)),
+                  "Ctrl+S did not save " + dir + "/e2e.json");
+        s.hold("ctrl");
+        s.input().key_down("q");
+        std::this_thread::sleep_for(test::input_step());
+        s.input().key_up("q");
+        s.input().key_up("ctrl");
+    } catch (const std::exception& e) {
+        FAIL() << e.what() << "\n" << s.app().describe();
+    }
+    const std::optional<int> rc = s.app().wait_for_exit(Millis(30000));
+    ASSERT_TRUE(rc) << "Ctrl+Q did not close the editor\n" << s.app().describe();
+    ASSERT_EQ(*rc, 0) << s.app().describe();
+
+    // --- The session: two groups of the boxes' visible vertices, then the rotation.
+    const json session = json::parse(test::read_text(dir + "/e2e.json"));
+    std::vector<json> groups, transforms;
+    for (const json& c : session.at("commands")) {
+        if (c.at("type") == "add_group")
+            groups.push_back(c);
+        if (c.at("type") == "transform_group")
+            transforms.push_back(c);
+    }
+    ASSERT_EQ(groups.size(), 2u) << session.dump(1);
+    ASSERT_EQ(transforms.size(), 1u) << session.dump(1);
+    const auto expect_selected = [&](const json& group, const std::set<int>& want,
+                                     const char* which) {
+        const std::set<int> got = group.at("vertices").get<std::set<int>>();
+        for (const int v : want)
+            EXPECT_TRUE(got.count(v)) << which << ": visible vertex " << v << " not selected";
+        for (const int v : got) {
+            EXPECT_TRUE(want.count(v) || unsure.count(v))
+                << which << ": vertex " << v << " is hidden or outside the box";
+        }
+    };
+    EXPECT_EQ(groups[0].at("kind"), "fixed");
+    expect_selected(groups[0], want_fixed, "fixed group");
+    EXPECT_EQ(groups[1].at("kind"), "handle");
+    expect_selected(groups[1], want_handle, "handle group");
+    EXPECT_EQ(transforms[0].at("group"), 1);
+
+    // The map is a 45-degree turn about z through the handle's centroid: A p + c with A the
+    // rotation and the centroid fixed.
+    const std::vector<int> handle = groups[1].at("vertices").get<std::vector<int>>();
+    Vector3d pivot = Vector3d::Zero();
+    for (const int v : handle)
+        pivot += rest.positions().row(v).transpose() / double(handle.size());
+    const json& m = transforms[0].at("matrix");
+    Eigen::Matrix3d A;
+    Vector3d c;
+    for (int r = 0; r < 3; ++r) {
+        for (int k = 0; k < 3; ++k)
+            A(r, k) = m.at(r).at(k).get<double>();
+        c[r] = m.at(r).at(3).get<double>();
+    }
+    const double h = std::sqrt(0.5);
+    Eigen::Matrix3d turn;
+    turn << h, -h, 0, h, h, 0, 0, 0, 1;
+    Eigen::Matrix3d back = turn.transpose();  // the other sense, if the view axis points away
+    EXPECT_TRUE((A - turn).norm() < 1e-9 || (A - back).norm() < 1e-9) << m.dump();
+    EXPECT_LE((A * pivot + c - pivot).norm(), 1e-9 * diag) << "the pivot moved";
+
+    // --- The window's mesh and the replay's: the same, and the handle on its targets.
+    const Mesh shown = read_mesh(dir + "/dump/final.off");
+    const std::string out = dir + "/replay";
+    const test::RunResult r =
+        test::run_command({test::lapedit_binary(), "replay", dir + "/e2e.json", "--out", out,
+                           "--screenshots", "none"},
+                          {"DISPLAY", "WAYLAND_DISPLAY"}, dir + "/replay");
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    const Mesh replayed = read_mesh(out + "/final.off");
+    ASSERT_EQ(replayed.num_vertices(), shown.num_vertices());
+    EXPECT_LE((replayed.positions() - shown.positions()).cwiseAbs().maxCoeff(), 1e-12 * diag)
+        << "the replayed mesh differs from the window's";
+    double off_target = 0, moved = 0;
+    for (const int v : handle) {
+        const Vector3d p = rest.positions().row(v).transpose();
+        off_target =
+            std::max(off_target, (shown.positions().row(v).transpose() - (A * p + c)).norm());
+        moved = std::max(moved, (A * p + c - p).norm());
+    }
+    EXPECT_LE(off_target, 1e-9 * diag) << "the handle group is not on its targets";
+    EXPECT_GT(moved, 0.05 * diag) << "the rotation moved nothing";
+    std::cout << "  groups of " << groups[0]["vertices"].size() << " (fixed) and " << handle.size()
+              << " (handle) vertices, " << unsure.size() << " too close to call; turned "
+              << ((A - turn).norm() < 1e-9 ? "+45" : "-45") << " degrees, the handle moved up to "
+              << moved / diag << " of the diagonal, " << off_target / diag << " off its targets\n";
+    for (const int v : groups[0].at("vertices").get<std::vector<int>>())
+        EXPECT_LE((shown.positions().row(v) - rest.positions().row(v)).norm(), 1e-9 * diag);
 }
 
 }  // namespace
