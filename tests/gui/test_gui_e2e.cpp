@@ -104,6 +104,23 @@ std::optional<Eigen::Vector2i> aim_at(const View& view, const Picker& picker, co
     return w;
 }
 
+//! The bar as the editor opens it: its rest mesh, the camera the editor starts with (as
+//! EditorApp computes it) and a picker over the rest pose.
+struct BarScene {
+    std::string mesh_path = test::source_path("assets/meshes/bar.off");
+    Mesh rest = read_mesh(mesh_path);
+    double diag =
+        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
+    View view = [this] {
+        View v;
+        const Editor editor(rest);
+        v.camera = document_camera(editor.document(), rest.positions(), v.layout.viewport_width(),
+                                   v.layout.viewport_height());
+        return v;
+    }();
+    Picker picker{rest};
+};
+
 //! The editor window and the input it gets; every step logs what it does.
 class EditorWindow {
 public:
@@ -209,6 +226,23 @@ public:
         input_.xdotool(args);
     }
 
+    //! Ctrl+S, then waits until the session file exists and the title shows no change.
+    void save(const std::string& session_path) {
+        hold("ctrl");
+        tap("s");
+        let_go("ctrl");
+        require(wait_until([&] { return fs::exists(session_path) && !unsaved(); }, Millis(30000)),
+                "Ctrl+S did not save " + session_path);
+    }
+    //! Ctrl+Q (no pause after it: the window may be gone).
+    void quit() {
+        hold("ctrl");
+        input_.key_down("q");
+        std::this_thread::sleep_for(test::input_step());
+        input_.key_up("q");
+        input_.key_up("ctrl");
+    }
+
     //! F12: the editor writes lapedit-window-N.png into its working directory.
     Image window_shot() {
         const std::string path = dir_ + "/lapedit-window-" + std::to_string(++shots_) + ".png";
@@ -254,19 +288,8 @@ void write_failure_images(const std::string& dir, const std::string& name,
 TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     const auto start = Clock::now();
     const std::string dir = test::temp_dir();
-    const std::string mesh_path = test::source_path("assets/meshes/bar.off");
-    const Mesh rest = read_mesh(mesh_path);
-    const double diag =
-        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
-
-    // The camera the editor starts with, as EditorApp computes it.
-    View view;
-    {
-        const Editor editor(rest);
-        view.camera = document_camera(editor.document(), rest.positions(),
-                                      view.layout.viewport_width(), view.layout.viewport_height());
-    }
-    const Picker picker(rest);
+    const BarScene bar;
+    const auto& [mesh_path, rest, diag, view, picker] = bar;
 
     // B, a fixed anchor, at the far left of the picture; A, the handle, at the far right.
     int a = -1, b = -1;
@@ -356,18 +379,8 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
         s.press();
         s.release();
 
-        s.hold("ctrl");
-        s.tap("s");
-        s.let_go("ctrl");
-        s.require(s.wait_until([&] { return fs::exists(dir + "/e2e.json") && !s.unsaved(); },
-                               Millis(20000)),
-                  "Ctrl+S did not save " + dir + "/e2e.json");
-
-        s.hold("ctrl");
-        s.input().key_down("q");
-        std::this_thread::sleep_for(test::input_step());
-        s.input().key_up("q");
-        s.input().key_up("ctrl");
+        s.save(dir + "/e2e.json");
+        s.quit();
     } catch (const std::exception& e) {
         FAIL() << e.what() << "\n" << s.app().describe();
     }
@@ -495,17 +508,8 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
 //  - Ctrl+S, Ctrl+Z twice, Ctrl+S, Ctrl+Q, each with 12 ms between its events.
 TEST(GuiEndToEnd, fast_input_across_slow_frames_loses_nothing) {
     const std::string dir = test::temp_dir();
-    const std::string mesh_path = test::source_path("assets/meshes/bar.off");
-    const Mesh rest = read_mesh(mesh_path);
-    const double diag =
-        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
-    View view;
-    {
-        const Editor editor(rest);
-        view.camera = document_camera(editor.document(), rest.positions(),
-                                      view.layout.viewport_width(), view.layout.viewport_height());
-    }
-    const Picker picker(rest);
+    const BarScene bar;
+    const auto& [mesh_path, rest, diag, view, picker] = bar;
     int a = -1, b = -1;
     Eigen::Vector2i at_a, at_b;
     for (int v = 0; v < rest.num_vertices(); ++v) {
@@ -694,17 +698,8 @@ std::set<int> visible_in_box(const View& view, const Picker& picker, const Mesh&
 // the mesh the window showed.
 TEST(GuiEndToEnd, box_selected_group_rotated_by_keys_replays_to_the_same_mesh) {
     const std::string dir = test::temp_dir();
-    const std::string mesh_path = test::source_path("assets/meshes/bar.off");
-    const Mesh rest = read_mesh(mesh_path);
-    const double diag =
-        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
-    View view;
-    {
-        const Editor editor(rest);
-        view.camera = document_camera(editor.document(), rest.positions(),
-                                      view.layout.viewport_width(), view.layout.viewport_height());
-    }
-    const Picker picker(rest);
+    const BarScene bar;
+    const auto& [mesh_path, rest, diag, view, picker] = bar;
     // The bar runs along z: its two ends, a little more than one ring of the 24 each.
     const double z0 = rest.positions().col(2).minCoeff(), z1 = rest.positions().col(2).maxCoeff();
     std::vector<int> near_end, far_end;
@@ -758,17 +753,8 @@ TEST(GuiEndToEnd, box_selected_group_rotated_by_keys_replays_to_the_same_mesh) {
         s.tap("4");
         s.tap("5");
         s.tap("Return");
-        s.hold("ctrl");
-        s.tap("s");
-        s.let_go("ctrl");
-        s.require(s.wait_until([&] { return fs::exists(dir + "/e2e.json") && !s.unsaved(); },
-                               Millis(30000)),
-                  "Ctrl+S did not save " + dir + "/e2e.json");
-        s.hold("ctrl");
-        s.input().key_down("q");
-        std::this_thread::sleep_for(test::input_step());
-        s.input().key_up("q");
-        s.input().key_up("ctrl");
+        s.save(dir + "/e2e.json");
+        s.quit();
     } catch (const std::exception& e) {
         FAIL() << e.what() << "\n" << s.app().describe();
     }
