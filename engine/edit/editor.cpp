@@ -85,6 +85,10 @@ struct PendingWork {
     int slot = 0;
     uint64_t origin = 0;               //!< id of the state whose command posted it
     std::shared_ptr<PoseFuture> pose;  //!< positions slot: what later work reads
+    //! uv slot: the uvs it made, set on the job thread when it succeeded. Later jobs run on
+    //! that thread after it (JobRunner is in order), so a field posted meanwhile reads them.
+    std::shared_ptr<const MatrixXd> uv;
+    std::shared_ptr<const MatrixXi> uv_faces;
 };
 
 //! One worker thread running jobs in order (membranes, parameterizations, fields).
@@ -157,6 +161,10 @@ private:
                 out.error = "unknown error";
             }
             out.work = item.work;
+            if (out.error.empty() && out.kind == JobOutput::Kind::Parameterization) {
+                item.work->uv = out.uv;
+                item.work->uv_faces = out.uv_faces;
+            }
             if (item.work->pose) {
                 if (out.error.empty())
                     item.work->pose->finish(Pose{out.positions, out.normals});
@@ -286,8 +294,11 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
     }
     // Every field depends on the positions (curvature, eigenvectors, the cotangent weights of
     // interpolation, distortion): new positions recompute it, after them.
-    if (effects.field || (moves && doc.field.kind != FieldKind::None))
+    // The distortion field also depends on the uvs.
+    if (effects.field || (moves && doc.field.kind != FieldKind::None) ||
+        (effects.parameterize && doc.field.kind == FieldKind::Distortion)) {
         post_field();
+    }
     if (effects.screenshot)
         screenshots_.push_back(command);
 }
@@ -344,13 +355,19 @@ void Editor::post_job(Slot slot, std::function<JobOutput(const Pose&)> job) {
 }
 
 void Editor::post_field() {
-    post_job(kField,
-             [rest = rest_, doc = present_.doc, count = &field_computations_](const Pose& pose) {
-                 Document d = doc;
-                 d.positions = pose.positions;
-                 ++*count;
-                 return field_job(*rest, d);
-             });
+    // Uvs still being computed: the field reads them when it runs (after that job).
+    std::shared_ptr<const PendingWork> uv_work = present_.work[kUv];
+    post_job(kField, [rest = rest_, doc = present_.doc, uv_work = std::move(uv_work),
+                      count = &field_computations_](const Pose& pose) {
+        Document d = doc;
+        d.positions = pose.positions;
+        if (uv_work && uv_work->uv) {
+            d.uv = uv_work->uv;
+            d.uv_faces = uv_work->uv_faces;
+        }
+        ++*count;
+        return field_job(*rest, d);
+    });
 }
 
 bool Editor::undo() {

@@ -322,6 +322,34 @@ TEST(Editor, membrane_then_parameterization_without_waiting_keeps_both_as_a_repl
     }
 }
 
+TEST(Editor, a_distortion_field_asked_for_while_the_uvs_are_computed_shows_the_new_uvs) {
+    const Mesh mesh = grid(8, 8);
+    const Command param = {{"type", "parameterize"}, {"method", "harmonic"}};
+    const Command field = {{"type", "show_field"}, {"field", "distortion"}};
+    const Command circle = {
+        {"type", "parameterize"}, {"method", "harmonic"}, {"boundary", "circle"}};
+    // Asked for right after the uvs, asked for first, and the uvs changed under a shown field.
+    const std::vector<std::vector<Command>> orders = {
+        {param, field}, {field, param}, {param, field, circle}};
+    for (const auto& commands : orders) {
+        Editor hurried(mesh), waiting(mesh);
+        for (const Command& c : commands)
+            hurried.execute(c);
+        hurried.finish();
+        EXPECT_EQ(replay_into(waiting, commands), "");
+        EXPECT_EQ(hurried.take_error(), "");
+        const Document& h = hurried.document();
+        const Document& w = waiting.document();
+        ASSERT_TRUE(h.uv && w.uv);
+        EXPECT_EQ(*h.uv, *w.uv);
+        ASSERT_TRUE(w.field_values) << commands.size() << " commands, " << commands[0]["type"];
+        ASSERT_TRUE(h.field_values) << commands.size() << " commands, " << commands[0]["type"]
+                                    << ": the field was computed without the uvs";
+        EXPECT_EQ(*h.field_values, *w.field_values);
+        EXPECT_GT(h.field_values->maxCoeff(), 0.0) << "a square boundary distorts the corners";
+    }
+}
+
 TEST(Editor, a_job_posted_right_after_a_move_uses_the_moved_positions) {
     const Mesh mesh = icosphere(3);
     std::vector<Command> commands = drag_session(mesh);
