@@ -15,6 +15,7 @@ option(LAPEDIT_BUILD_TESTS "Build the tests" ON)
 option(LAPEDIT_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(LAPEDIT_BUILD_GUI "Build the render engine, the editor UI and GLFW/EGL code" ON)
 option(LAPEDIT_TSAN "Build with ThreadSanitizer" OFF)
+option(LAPEDIT_BENCH_CGAL "Compile CGAL's ARAP into `lapedit bench` as its reference" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)

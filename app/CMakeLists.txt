@@ -21,8 +21,11 @@ target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit lapedit::s
 target_compile_definitions(lapedit PRIVATE
   LAPEDIT_BENCH_MESH="${PROJECT_BINARY_DIR}/cgal-data/data/meshes/armadillo.off")
 # CGAL (Debian's libcgal-dev, header-only) is the bench's ARAP reference and compiled into
-# bench_cgal.cpp only; without it the bench runs without that column.
-find_package(CGAL QUIET CONFIG)
+# bench_cgal.cpp only; without it the bench runs without that column. The sanitizer builds turn
+# it off (-DLAPEDIT_BENCH_CGAL=OFF): CGAL's headers are a large share of their compile time.
+if(LAPEDIT_BENCH_CGAL)
+  find_package(CGAL QUIET CONFIG)
+endif()
 if(CGAL_FOUND)
   target_sources(lapedit PRIVATE lapedit/bench_cgal.cpp)
   target_link_libraries(lapedit PRIVATE CGAL::CGAL)

@@ -25,8 +25,8 @@ configure() {  # dir, extra cmake args...
   shift
   [ -f "$dir/CMakeCache.txt" ] && return 0
   cmake -S . -B "$dir" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DLAPEDIT_BUILD_BENCHMARKS=OFF \
-    -DLAPEDIT_TSAN_TESTS=OFF "$@" >/dev/null
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+    -DLAPEDIT_BUILD_BENCHMARKS=OFF -DLAPEDIT_BENCH_CGAL=OFF -DLAPEDIT_TSAN_TESTS=OFF "$@" >/dev/null
 }
 
 run_asan() {

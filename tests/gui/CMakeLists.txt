@@ -5,7 +5,7 @@
 find_program(LAPEDIT_XVFB_RUN xvfb-run)
 find_program(LAPEDIT_XDOTOOL xdotool)
 
-foreach(name test_gui_smoke test_gui_e2e)
+foreach(name test_gui_smoke test_gui_e2e test_gui_recovery)
   add_executable(${name} ${name}.cpp gui_driver.cpp ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
   target_link_libraries(${name} PRIVATE lapedit_app GTest::gtest)
   lapedit_test_paths(${name})
@@ -18,8 +18,10 @@ if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
     COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_smoke>)
   add_test(NAME gui_e2e
     COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_e2e>)
-  set_tests_properties(gui_smoke gui_e2e PROPERTIES
+  add_test(NAME gui_recovery
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_recovery>)
+  set_tests_properties(gui_smoke gui_e2e gui_recovery PROPERTIES
     LABELS "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 180 ENVIRONMENT "LAPEDIT_GUI_UNDER_XVFB=1")
 else()
-  message(WARNING "xvfb-run or xdotool not found: the GUI tests (gui_smoke, gui_e2e) are not registered")
+  message(WARNING "xvfb-run or xdotool not found: the GUI tests (gui_smoke, gui_e2e, gui_recovery) are not registered")
 endif()
