@@ -21,6 +21,7 @@
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/factorization.h"
 #include "engine/geometry/handle_basis.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/laplacian_editing.h"
@@ -171,10 +172,31 @@ struct ArapFigures {
     double prepare() const { return assemble + analyze + factor; }
 };
 
+// CHOLMOD's two factor layouts on the least-squares matrix (OpenBLAS under the supernodal
+// one), and what Auto picks.
+struct LayoutFigures {
+    double analyze = kNaN, factor = kNaN, sweep = kNaN, backend_solve = kNaN;
+};
+struct CholmodFigures {
+    LayoutFigures supernodal, simplicial;
+    bool auto_supernodal = false;
+};
+
+// A handle group dragged through the least-squares basis: the region (every vertex in the top
+// 4 % along the longest axis) as one affine block, 4 columns, against one column per vertex.
+struct RegionFigures {
+    int vertices = 0;
+    double basis = kNaN, frame = kNaN;  // precompute of the 4 columns; one frame (median)
+    double per_vertex_bytes = kNaN;     // G with one column per region vertex
+    double difference = kNaN;           // vs the method's solve, relative
+};
+
 struct SizeFigures {
     int vertices = 0;
     std::string label;
     LinearFigures ls, hard, bilap;
+    CholmodFigures cholmod;
+    RegionFigures region;
     ArapFigures arap;
     double session_peak_gb = kNaN;
 };
@@ -339,6 +361,82 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, const BenchContext
     return r;
 }
 
+// The least-squares matrix LᵀL + w² SᵀS of the 26 anchors, factored in both layouts.
+CholmodFigures measure_cholmod_layouts(const LeastSquaresEditingData& d) {
+    SparseMatrix A = d.L.transpose() * d.L;
+    const double w2 = d.options.anchor_weight * d.options.anchor_weight;
+    for (const int a : d.anchors)
+        A.coeffRef(a, a) += w2;
+    A.makeCompressed();
+    CholmodFigures r;
+    const MatrixXd B = d.Lt_delta;
+    auto measure = [&](CholmodLayout layout, LayoutFigures& f) {
+        Factorization F(SolverBackend::Cholmod, layout);
+        F.compute(A);
+        f.analyze = F.analyze_seconds();
+        f.factor = F.factor_seconds();
+        f.sweep = time_best(3, [&] { F.solve(B); });
+        f.backend_solve = time_best(3, [&] { F.solve(B, SolveKernel::Backend); });
+    };
+    measure(CholmodLayout::Supernodal, r.supernodal);
+    measure(CholmodLayout::Simplicial, r.simplicial);
+    r.auto_supernodal = d.solver.supernodal();
+    return r;
+}
+
+RegionFigures measure_region(const Mesh& mesh, const Controls& c, const BenchContext& ctx) {
+    const MatrixXd& V = mesh.positions();
+    const double lo = V.col(c.axis).minCoeff(), hi = V.col(c.axis).maxCoeff();
+    std::vector<int> anchors = c.fixed;
+    std::vector<int> region;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        if (V(v, c.axis) > hi - 0.04 * (hi - lo) &&
+            std::find(anchors.begin(), anchors.end(), v) == anchors.end()) {
+            region.push_back(static_cast<int>(anchors.size()));
+            anchors.push_back(v);
+        }
+    }
+    RegionFigures r;
+    r.vertices = static_cast<int>(region.size());
+    r.per_vertex_bytes = 8.0 * mesh.num_vertices() * region.size();
+    LeastSquaresEditingData d;
+    least_squares_editing_precompute(mesh, anchors, {}, d);
+    MatrixXd P = rows_of(V, std::vector<int>(anchors.begin() + c.fixed.size(), anchors.end()));
+    P.rowwise() -= P.colwise().mean().eval();
+    const MatrixXd rest = rows_of(V, anchors);
+    HandleBasis basis;
+    r.basis = time_once([&] {
+        handle_basis_precompute(d, {affine_region_block(region, P)}, basis);
+        handle_basis_set_offset(
+            basis, least_squares_editing_solve(d, handle_basis_masked_targets(basis, rest)), rest);
+    });
+    // The region rotated about the axis through its centroid and lifted, a little more each
+    // frame.
+    const Eigen::RowVector3d centroid =
+        rows_of(V, std::vector<int>(anchors.begin() + c.fixed.size(), anchors.end()))
+            .colwise()
+            .mean();
+    std::vector<double> frames;
+    MatrixXd X, T = rest;
+    for (int f = 0; f < ctx.frames; ++f) {
+        Eigen::Vector3d axis = Eigen::Vector3d::Zero();
+        axis[(c.axis + 1) % 3] = 1;
+        const Eigen::Matrix3d R = Eigen::AngleAxisd(0.5 * (f + 1) / ctx.frames, axis).matrix();
+        for (const int j : region) {
+            const Eigen::RowVector3d p = V.row(anchors[j]) - centroid;
+            T.row(j) = centroid + p * R.transpose();
+        }
+        frames.push_back(time_once([&] {
+            if (!handle_basis_frame(basis, T, X))
+                throw SolverException("lapedit bench: the region's frame was refused");
+        }));
+    }
+    r.frame = median(frames);
+    const MatrixXd direct = least_squares_editing_solve(d, T);
+    r.difference = (X - direct).norm() / direct.norm();
+    return r;
+}
+
 // The bench's editing session for the peak memory: 26 anchors, least squares (prepare, basis,
 // frames), then ARAP (prepare, frames), both kept as the SolveService's cache keeps them.
 double session_peak_gb(const Mesh& mesh, const Controls& c, const BenchContext& ctx) {
@@ -396,7 +494,11 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
         m.add_anchor = [&](int v) { least_squares_editing_add_anchor(d, v); };
         m.remove_anchor = [&](int i) { least_squares_editing_remove_anchor(mesh, d, i); };
         s.ls = measure_linear(mesh, c, m, ctx);
+        std::cerr << "lapedit bench: " << label << ": CHOLMOD layouts, a region drag\n";
+        m.prepare(c.anchors(), SolverBackend::Cholmod);
+        s.cholmod = measure_cholmod_layouts(d);
     }
+    s.region = measure_region(mesh, c, ctx);
     {
         std::cerr << "lapedit bench: " << label << ": hard\n";
         HardEditingData d;
@@ -528,6 +630,13 @@ json linear_json(const LinearFigures& f) {
             {"basis_vs_solve_relative_difference", number(f.basis_difference)}};
 }
 
+json layout_json(const LayoutFigures& f) {
+    return {{"analyze_s", number(f.analyze)},
+            {"factor_s", number(f.factor)},
+            {"sweep_solve_3_columns_s", number(f.sweep)},
+            {"cholmod_solve2_3_columns_s", number(f.backend_solve)}};
+}
+
 json to_json(const std::vector<SizeFigures>& sizes, const BenchContext& ctx,
              const std::string& mesh_path) {
     json j;
@@ -560,6 +669,16 @@ json to_json(const std::vector<SizeFigures>& sizes, const BenchContext& ctx,
                                 {"limit_12_byte_s", number(a.limit)},
                                 {"cgal_preprocess_s", number(a.cgal_preprocess)},
                                 {"cgal_deform1_s", number(a.cgal_deform)}}},
+                              {"cholmod_layouts",
+                               {{"auto_picks_supernodal", s.cholmod.auto_supernodal},
+                                {"supernodal", layout_json(s.cholmod.supernodal)},
+                                {"simplicial", layout_json(s.cholmod.simplicial)}}},
+                              {"region_drag",
+                               {{"region_vertices", s.region.vertices},
+                                {"basis_4_columns_s", number(s.region.basis)},
+                                {"frame_s", number(s.region.frame)},
+                                {"one_column_per_vertex_bytes", number(s.region.per_vertex_bytes)},
+                                {"vs_solve_relative_difference", number(s.region.difference)}}},
                               {"session_peak_memory_GB", number(s.session_peak_gb)}});
         for (const Target& t : targets_of(s)) {
             j["targets"].push_back({{"name", t.name},
@@ -620,6 +739,25 @@ void print_table(std::ostream& out, const std::vector<SizeFigures>& sizes,
             return ms(f.eigen_factor) + " / " + ms(f.eigen_solve);
         });
     }
+    const std::pair<const char*, LayoutFigures CholmodFigures::*> layouts[] = {
+        {"supernodal", &CholmodFigures::supernodal}, {"simplicial", &CholmodFigures::simplicial}};
+    for (const auto& [name, member] : layouts) {
+        row(std::string("LS matrix, CHOLMOD ") + name +
+                ": analyze / factor / sweep solve / cholmod_solve2 (3 columns)",
+            [&](const SizeFigures& s) {
+                const LayoutFigures& f = s.cholmod.*member;
+                return ms(f.analyze) + " / " + ms(f.factor) + " / " + ms(f.sweep) + " / " +
+                       ms(f.backend_solve);
+            });
+    }
+    row("LS matrix: CHOLMOD's automatic choice", [](const SizeFigures& s) {
+        return std::string(s.cholmod.auto_supernodal ? "supernodal" : "simplicial");
+    });
+    row("LS region drag: vertices / 4-column basis / frame (per-vertex G would be)",
+        [](const SizeFigures& s) {
+            return std::to_string(s.region.vertices) + " / " + ms(s.region.basis) + " / " +
+                   ms(s.region.frame) + " (" + fixed(s.region.per_vertex_bytes / 1e9, 2) + " GB)";
+        });
     row("ARAP: prepare assemble / analyze / factor", [](const SizeFigures& s) {
         return ms(s.arap.assemble) + " / " + ms(s.arap.analyze) + " / " + ms(s.arap.factor);
     });

@@ -11,9 +11,16 @@
 
 namespace lapedit {
 
-//! One single-handle block per anchor with `moving[i]` (the document's handle anchors); the
-//! others (fixed anchors) fold into the offset.
-std::vector<BasisBlock> moving_anchor_blocks(const std::vector<bool>& moving);
+//! The basis blocks of a structure key's `anchor_blocks` (StructureKey, editing_methods.h):
+//! one entry per anchor, -1 fixed (no block: it folds into the offset), an id used by one
+//! anchor a single handle (1 column), an id shared by several anchors an affine region (4
+//! columns) over their rest positions (rows of `anchor_rest`, #a by 3, taken about the region's
+//! centroid so the columns stay well conditioned). Empty `anchor_blocks`: every anchor a single
+//! handle (`lap`, which has no kinds).
+//! \throw InvalidInputException if anchor_blocks is neither empty nor #a long, or anchor_rest
+//! is not #a by 3.
+std::vector<BasisBlock> basis_blocks(const std::vector<int>& anchor_blocks,
+                                     const MatrixXd& anchor_rest);
 
 //! The basis of one prepared structure and how to fall back to the method's own solve.
 struct BasisFrames {
@@ -24,6 +31,8 @@ struct BasisFrames {
     //! #V by 3 positions for the targets T (#a by 3): X_0 + G·C, no sweep, when the fixed
     //! anchors are where the offset was solved for; else one solve refreshes the offset first
     //! (a moved fixed anchor), so the result is a function of T alone, whatever ran before.
+    //! A region whose targets are not an affine image of its rest positions (not a group's
+    //! map) is solved by the method.
     MatrixXd frame(const MatrixXd& T);
 
     std::int64_t bytes() const { return handle_basis_bytes(basis); }

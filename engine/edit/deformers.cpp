@@ -32,6 +32,7 @@ struct WithResidual : PreparedSolver {
     }
     std::vector<double> last_energies() const override { return inner->last_energies(); }
     double last_residual() const override { return residual; }
+    bool adopt(const StructureKey& key) override { return inner->adopt(key); }
     std::int64_t bytes() const override {
         return inner->bytes() + static_cast<std::int64_t>(L.nonZeros()) * 12 +
                static_cast<std::int64_t>(delta.size()) * 8;
@@ -106,13 +107,24 @@ std::string rest_pose_id(const MatrixXd& positions) {
 }
 
 StructureKey structure_key(const Document& doc) {
-    std::vector<int> ids;
+    std::vector<int> ids, blocks;
     // Groups are expanded into their vertices after the single anchors (constraint_anchors).
-    for (const Anchor& a : doc.anchors)
+    // The basis blocks: a fixed anchor or group folds into the offset; a handle is a column
+    // of its own; a handle group moves by one affine map, 4 columns (a group of at most 4
+    // vertices takes no more as single handles, whose frame needs no fit).
+    int next_block = 0;
+    for (const Anchor& a : doc.anchors) {
         ids.push_back(a.vertex);
-    for (const Group& g : doc.groups)
+        blocks.push_back(a.kind == AnchorKind::Fixed ? -1 : next_block++);
+    }
+    for (const Group& g : doc.groups) {
         ids.insert(ids.end(), g.vertices.begin(), g.vertices.end());
-    StructureKey key = make_structure_key(doc.deform, std::move(ids), doc.roi);
+        const bool region = g.kind == AnchorKind::Handle && g.vertices.size() > 4;
+        for (size_t j = 0; j < g.vertices.size(); ++j)
+            blocks.push_back(g.kind == AnchorKind::Fixed ? -1 : region ? next_block : next_block++);
+        next_block += region ? 1 : 0;
+    }
+    StructureKey key = make_structure_key(doc.deform, std::move(ids), doc.roi, std::move(blocks));
     key.rest = doc.rest_id;
     return key;
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "engine/edit/basis_frames.h"
@@ -20,22 +21,51 @@ namespace {
 // ---- the methods' adapters: a PreparedSolver over each algorithm's precompute/solve ----------
 
 // The linear methods answer every solve from their handle basis (engine/edit/basis_frames.h):
-// one column per anchor (the key does not say which anchors the person drags), so a frame is
-// X_0 + G·T, no triangular sweep; over the basis's byte cap they solve by the sweep.
+// the key's anchor_blocks say which anchors a drag moves (a handle: 1 column, a handle group: 4)
+// and which are fixed (in the offset), so a frame is X_0 + G·C, no triangular sweep; over the
+// basis's byte cap they solve by the sweep. `anchor_rest` (#a by 3) is kept so that adopt()
+// can rebuild the basis for other blocks over the same factorization.
 template <class Data>
-void build_frames(BasisFrames& frames, const Data& data, size_t anchors,
-                  std::function<MatrixXd(const MatrixXd&)> solve) {
-    frames.solve = std::move(solve);
-    const std::vector<BasisBlock> blocks = moving_anchor_blocks(std::vector<bool>(anchors, true));
-    frames.have_basis = !blocks.empty() && handle_basis_precompute(data, blocks, frames.basis);
+void build_frames(BasisFrames& frames, const Data& data, const MatrixXd& anchor_rest,
+                  const std::vector<int>& anchor_blocks) {
+    HandleBasis basis;
+    const bool fits =
+        handle_basis_precompute(data, basis_blocks(anchor_blocks, anchor_rest), basis);
+    frames.basis = std::move(basis);
+    frames.have_basis = fits;
 }
 
-struct LeastSquaresSolver : PreparedSolver {
-    LeastSquaresEditingData data;
+MatrixXd rest_rows(const Mesh& mesh, const std::vector<int>& ids) {
+    MatrixXd R(ids.size(), 3);
+    for (size_t i = 0; i < ids.size(); ++i)
+        R.row(i) = mesh.positions().row(ids[i]);
+    return R;
+}
+
+// What the linear solvers share: the frames, the anchors' rest rows, and adopt().
+template <class Data>
+struct LinearSolver : PreparedSolver {
+    Data data;
     BasisFrames frames;
+    MatrixXd anchor_rest;
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
         return frames.frame(T);
     }
+    bool adopt(const StructureKey& key) override {
+        if (key.anchors.size() != static_cast<size_t>(anchor_rest.rows()))
+            return false;
+        build_frames(frames, data, anchor_rest, key.anchor_blocks);
+        return true;
+    }
+    void init(const Mesh& mesh, const StructureKey& key,
+              std::function<MatrixXd(const Data&, const MatrixXd&)> method_solve) {
+        frames.solve = [this, method_solve](const MatrixXd& T) { return method_solve(data, T); };
+        anchor_rest = rest_rows(mesh, key.anchors);
+        build_frames(frames, data, anchor_rest, key.anchor_blocks);
+    }
+};
+
+struct LeastSquaresSolver : LinearSolver<LeastSquaresEditingData> {
     std::int64_t bytes() const override { return data.solver.memory_bytes() + frames.bytes(); }
 };
 
@@ -45,17 +75,13 @@ std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const St
     o.weights.weights = k.weights;
     o.anchor_weight = k.anchor_weight;
     least_squares_editing_precompute(mesh, k.anchors, o, s->data);
-    build_frames(s->frames, s->data, k.anchors.size(),
-                 [d = &s->data](const MatrixXd& T) { return least_squares_editing_solve(*d, T); });
+    s->init(mesh, k, [](const LeastSquaresEditingData& d, const MatrixXd& T) {
+        return least_squares_editing_solve(d, T);
+    });
     return s;
 }
 
-struct HardSolver : PreparedSolver {
-    HardEditingData data;
-    BasisFrames frames;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
-        return frames.frame(T);
-    }
+struct HardSolver : LinearSolver<HardEditingData> {
     std::int64_t bytes() const override {
         return data.system.solver.memory_bytes() + frames.bytes();
     }
@@ -66,18 +92,13 @@ std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKe
     EditingOptions o;
     o.weights.weights = k.weights;
     hard_editing_precompute(mesh, k.anchors, o, s->data);
-    build_frames(s->frames, s->data, k.anchors.size(),
-                 [d = &s->data](const MatrixXd& T) { return hard_editing_solve(*d, T); });
+    s->init(mesh, k,
+            [](const HardEditingData& d, const MatrixXd& T) { return hard_editing_solve(d, T); });
     return s;
 }
 
 // Every anchor is a handle of the region (prepare_editing refused anchors outside it).
-struct RoiSolver : PreparedSolver {
-    RoiEditingData data;
-    BasisFrames frames;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
-        return frames.frame(T);
-    }
+struct RoiSolver : LinearSolver<RoiEditingData> {
     std::int64_t bytes() const override {
         return data.system.solver.memory_bytes() + frames.bytes();
     }
@@ -91,17 +112,12 @@ std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey
         k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
     o.handle_weight = k.anchor_weight;
     roi_editing_precompute(mesh, k.roi, k.anchors, o, s->data);
-    build_frames(s->frames, s->data, k.anchors.size(),
-                 [d = &s->data](const MatrixXd& T) { return roi_editing_solve(*d, T); });
+    s->init(mesh, k,
+            [](const RoiEditingData& d, const MatrixXd& T) { return roi_editing_solve(d, T); });
     return s;
 }
 
-struct BilaplacianSolver : PreparedSolver {
-    BilaplacianData data;
-    BasisFrames frames;
-    MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
-        return frames.frame(T);
-    }
+struct BilaplacianSolver : LinearSolver<BilaplacianData> {
     std::int64_t bytes() const override {
         return data.system.solver.memory_bytes() + frames.bytes();
     }
@@ -112,8 +128,8 @@ std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const Stru
     BilaplacianOptions o;
     o.weights.weights = k.weights;
     bilaplacian_precompute(mesh, k.anchors, k.roi, o, s->data);
-    build_frames(s->frames, s->data, k.anchors.size(),
-                 [d = &s->data](const MatrixXd& T) { return bilaplacian_solve(*d, T); });
+    s->init(mesh, k,
+            [](const BilaplacianData& d, const MatrixXd& T) { return bilaplacian_solve(d, T); });
     return s;
 }
 
@@ -287,8 +303,19 @@ EditingMethod resolve_editing_method(const DeformSettings& s, bool has_roi) {
                                 std::to_string(static_cast<int>(s.method)));
 }
 
+bool same_factorization(const StructureKey& a, const StructureKey& b) {
+    return a.method == b.method && a.weights == b.weights && a.anchor_weight == b.anchor_weight &&
+           a.handle_as_boundary == b.handle_as_boundary && a.anchors == b.anchors &&
+           a.roi == b.roi && a.rest == b.rest;
+}
+
 StructureKey make_structure_key(const DeformSettings& s, std::vector<int> anchors,
-                                std::vector<int> roi) {
+                                std::vector<int> roi, std::vector<int> anchor_blocks) {
+    if (!anchor_blocks.empty() && anchor_blocks.size() != anchors.size()) {
+        throw InvalidInputException("make_structure_key: " + std::to_string(anchor_blocks.size()) +
+                                    " block ids for " + std::to_string(anchors.size()) +
+                                    " anchors");
+    }
     std::sort(roi.begin(), roi.end());
     roi.erase(std::unique(roi.begin(), roi.end()), roi.end());
     StructureKey key;
@@ -304,6 +331,28 @@ StructureKey make_structure_key(const DeformSettings& s, std::vector<int> anchor
     key.anchors = std::move(anchors);
     if (reads_roi(key.method))
         key.roi = std::move(roi);
+    // The basis blocks, for the methods with a basis; canonical, so equal structures compare
+    // equal: ids in order of appearance, and all-single-handles as no list at all.
+    if (key.method != EditingMethod::Arap && !anchor_blocks.empty()) {
+        std::map<int, int> renumber;
+        std::map<int, int> count;
+        for (const int b : anchor_blocks) {
+            if (b >= 0)
+                count[b] += 1;
+        }
+        bool all_single = true;
+        for (int& b : anchor_blocks) {
+            if (b < 0) {
+                b = -1;
+                all_single = false;
+                continue;
+            }
+            all_single = all_single && count[b] == 1;
+            b = renumber.emplace(b, static_cast<int>(renumber.size())).first->second;
+        }
+        if (!all_single)
+            key.anchor_blocks = std::move(anchor_blocks);
+    }
     return key;
 }
 
@@ -392,6 +441,9 @@ size_t StructureKeyHash::operator()(const StructureKey& k) const {
     for (const int v : k.roi)
         mix(std::hash<int>()(v));
     mix(std::hash<std::string>()(k.rest));
+    mix(0xb10c);
+    for (const int b : k.anchor_blocks)
+        mix(std::hash<int>()(b));
     return h;
 }
 

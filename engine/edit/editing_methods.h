@@ -39,7 +39,7 @@ struct SolveValues {
 
 //! Exactly what a method's precompute reads: equal keys share a factorization. Fields the
 //! method does not read keep their defaults (make_structure_key), so changing them (anchor
-//! kinds, ARAP iterations, the anchor weight under ARAP) prepares nothing.
+//! kinds under ARAP, ARAP iterations, the anchor weight under ARAP) prepares nothing.
 struct StructureKey {
     EditingMethod method = EditingMethod::LeastSquares;
     Weights weights = Weights::Cotangent;
@@ -50,9 +50,21 @@ struct StructureKey {
     //! The id of a shape applied as the rest pose (deformers.h, RestPoses); empty = the mesh's
     //! own positions. Every method reads the rest positions.
     std::string rest;
+    //! The linear methods' handle basis (engine/edit/basis_frames.h, basis_blocks): one entry
+    //! per anchor, -1 a fixed anchor (folded into the basis's offset), else the id of the block
+    //! that moves it: an id of its own is a single handle (1 column), an id shared by a handle
+    //! group's vertices an affine region (4 columns, however many vertices). Empty: every anchor
+    //! a single handle (`lap`, and every key whose anchors are all single handles, so both give
+    //! the same bits). Not read by the factorization: keys that differ only here share it
+    //! (same_factorization), and the SolveService rebuilds only the basis (PreparedSolver::adopt).
+    std::vector<int> anchor_blocks;
 
     bool operator==(const StructureKey& other) const = default;
 };
+
+//! True when `a` and `b` differ at most in what a prepared structure can change without a new
+//! factorization (anchor_blocks).
+bool same_factorization(const StructureKey& a, const StructureKey& b);
 
 struct StructureKeyHash {
     size_t operator()(const StructureKey& key) const;
@@ -79,6 +91,10 @@ public:
     //! Memory this prepared structure holds (factors, basis functions), in bytes: what the
     //! SolveService's cache is bounded by.
     virtual std::int64_t bytes() const { return 0; }
+    //! Makes this structure serve `key`, which same_factorization() says shares its
+    //! factorization (the linear methods rebuild their handle basis for key.anchor_blocks: one
+    //! multi-column solve, no factorization). False if it cannot; it is unchanged then.
+    virtual bool adopt(const StructureKey& key) { return false; }
 };
 
 //! One option a method reads.
@@ -127,9 +143,12 @@ const std::vector<MethodFamily>& method_families();
 EditingMethod resolve_editing_method(const DeformSettings& settings, bool has_roi);
 
 //! The structure key of a deformation: `anchors` in anchor order, `roi` any order (sorted and
-//! deduplicated here; empty = whole mesh).
+//! deduplicated here; empty = whole mesh), `anchor_blocks` as StructureKey's (kept for the
+//! linear methods only, and made canonical: ids renumbered in order of appearance, empty when
+//! every anchor is a single handle).
+//! \throw InvalidInputException if anchor_blocks is neither empty nor one per anchor.
 StructureKey make_structure_key(const DeformSettings& settings, std::vector<int> anchors,
-                                std::vector<int> roi);
+                                std::vector<int> roi, std::vector<int> anchor_blocks = {});
 //! The anchor weight the method of `settings` uses: the setting, else that method's default
 //! (least squares 1, ROI 1000); for methods without one, the least-squares default.
 double anchor_weight_in_effect(const DeformSettings& settings, bool has_roi);

@@ -54,9 +54,8 @@ uint64_t SolveService::post(StructureKey structure_key, MatrixXd targets, SolveV
     return seq;
 }
 
-uint64_t SolveService::post_commit(StructureKey structure_key, MatrixXd targets,
-                                   SolveValues values, std::shared_ptr<const MatrixXd> initial,
-                                   uint64_t initial_from) {
+uint64_t SolveService::post_commit(StructureKey structure_key, MatrixXd targets, SolveValues values,
+                                   std::shared_ptr<const MatrixXd> initial, uint64_t initial_from) {
     SolveRequest request;
     request.structure_key = std::move(structure_key);
     request.targets = std::move(targets);
@@ -115,6 +114,11 @@ SolveStatus SolveService::status() const {
 int SolveService::prepare_count() const {
     std::lock_guard lock(mutex_);
     return prepare_count_;
+}
+
+int SolveService::adopt_count() const {
+    std::lock_guard lock(mutex_);
+    return adopt_count_;
 }
 
 void SolveService::evict(std::int64_t room) {
@@ -205,6 +209,23 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
         source = request.initial_source();
     auto it = std::find_if(cache_.begin(), cache_.end(),
                            [&](const auto& e) { return e.key == request.structure_key; });
+    if (it == cache_.end()) {
+        // A structure that shares a cached one's factorization (other anchor kinds or groups
+        // over the same anchors) is derived from it: only the handle basis is rebuilt.
+        const auto start = std::chrono::steady_clock::now();
+        for (auto e = cache_.begin(); e != cache_.end(); ++e) {
+            if (same_factorization(e->key, request.structure_key) &&
+                e->solver->adopt(request.structure_key)) {
+                e->key = request.structure_key;
+                std::rotate(cache_.begin(), e, e + 1);
+                it = cache_.begin();
+                result.prepare_ms = ms_since(start);
+                std::lock_guard lock(mutex_);
+                ++adopt_count_;
+                break;
+            }
+        }
+    }
     if (it == cache_.end()) {
         {
             std::lock_guard lock(mutex_);

@@ -9,8 +9,10 @@
 //!   queued preview.
 //! - Each result carries the sequence number of the request that made it.
 //! - Prepared solvers are cached by their constraint structure (its key); moving a handle only
-//!   solves. A structure change prepares in the background; if yet another request arrives
-//!   while preparing, the stale preparation's result is not solved or published.
+//!   solves. A key that differs from a cached one only in its basis blocks (anchor kinds,
+//!   groups) is derived from it (PreparedSolver::adopt), without a factorization. A structure
+//!   change prepares in the background; if yet another request arrives while preparing, the stale
+//!   preparation's result is not solved or published.
 //! - Replay uses wait() to run each request to completion, through the same code.
 //! - No exception leaves the worker: std::bad_alloc and anything else thrown while preparing or
 //!   solving becomes the request's error.
@@ -130,6 +132,9 @@ public:
 
     //! Number of preparations actually run (cache misses), for tests and the Info panel.
     int prepare_count() const;
+    //! Number of structures derived from a cached one that shares their factorization
+    //! (same_factorization, PreparedSolver::adopt) instead of prepared.
+    int adopt_count() const;
 
 private:
     void run();
@@ -165,6 +170,7 @@ private:
     bool preparing_commit_ = false;
     uint64_t next_seq_ = 1;
     int prepare_count_ = 0;
+    int adopt_count_ = 0;
     bool stop_ = false;
     std::atomic<bool> newer_structure_{false};
     std::thread worker_;

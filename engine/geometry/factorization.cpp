@@ -84,8 +84,20 @@ SolverBackend default_solver_backend() {
     return SolverBackend::Cholmod;
 }
 
+const char* to_string(CholmodLayout layout) {
+    switch (layout) {
+        case CholmodLayout::Auto:
+            return "auto";
+        case CholmodLayout::Supernodal:
+            return "supernodal";
+        case CholmodLayout::Simplicial:
+            return "simplicial";
+    }
+    return "unknown";
+}
+
 struct Factorization::Impl {
-    explicit Impl(SolverBackend b) : backend(b) {
+    Impl(SolverBackend b, CholmodLayout l) : backend(b), layout(l) {
         if (backend == SolverBackend::Cholmod) {
             cholmod_start(&common);
             common.print = 0;  // failures are reported by exceptions, not on stdout
@@ -158,6 +170,9 @@ struct Factorization::Impl {
             common.nmethods = 1;
             common.method[0].ordering = n >= metis_min_rows ? CHOLMOD_METIS : CHOLMOD_AMD;
             common.postorder = 1;
+            common.supernodal = layout == CholmodLayout::Supernodal   ? CHOLMOD_SUPERNODAL
+                                : layout == CholmodLayout::Simplicial ? CHOLMOD_SIMPLICIAL
+                                                                      : CHOLMOD_AUTO;
             cholmod_sparse view = cholmod_view(A);
             L = cholmod_analyze(&view, &common);
             if (!L || common.status < CHOLMOD_OK) {
@@ -287,6 +302,7 @@ struct Factorization::Impl {
     }
 
     SolverBackend backend;
+    CholmodLayout layout;
     int n = 0;
     bool analyzed = false;
     bool ready = false;
@@ -309,7 +325,8 @@ struct Factorization::Impl {
     mutable cholmod_dense* E = nullptr;
 };
 
-Factorization::Factorization(SolverBackend backend) : impl_(std::make_unique<Impl>(backend)) {}
+Factorization::Factorization(SolverBackend backend, CholmodLayout layout)
+    : impl_(std::make_unique<Impl>(backend, layout)) {}
 Factorization::~Factorization() = default;
 Factorization::Factorization(Factorization&&) noexcept = default;
 Factorization& Factorization::operator=(Factorization&&) noexcept = default;
@@ -482,6 +499,11 @@ bool Factorization::ready() const {
 }
 int Factorization::rows() const {
     return impl_ ? impl_->n : 0;
+}
+bool Factorization::supernodal() const {
+    if (!ready() || impl_->backend != SolverBackend::Cholmod || impl_->L_updated)
+        return false;
+    return impl_->L && impl_->L->is_super;
 }
 SolverBackend Factorization::backend() const {
     return impl_->backend;

@@ -23,6 +23,15 @@ const char* to_string(SolverBackend backend);
 //! The backend used when none is named (chosen by measurement, docs/solvers.md).
 SolverBackend default_solver_backend();
 
+//! The layout of CHOLMOD's factor. Supernodal stores columns with the same pattern as dense
+//! blocks (row ids once per block) and factors them with BLAS (Debian's OpenBLAS, see
+//! docs/solvers.md); simplicial factors column by column. Auto lets CHOLMOD choose (supernodal
+//! when the flops per factor entry pay for BLAS, which on the editing systems from about 10K
+//! vertices on they do). The sweeps read either layout in place.
+enum class CholmodLayout { Auto, Supernodal, Simplicial };
+
+const char* to_string(CholmodLayout layout);
+
 //! How solve() runs its triangular sweeps. The default is right for every use; the others are
 //! there for tests and benchmarks (docs/solvers.md has the figures).
 enum class SolveKernel {
@@ -42,7 +51,8 @@ const char* to_string(SolveKernel kernel);
 //! Factorization reports ready() false and may only be assigned to or destroyed.
 class Factorization {
 public:
-    explicit Factorization(SolverBackend backend = default_solver_backend());
+    explicit Factorization(SolverBackend backend = default_solver_backend(),
+                           CholmodLayout layout = CholmodLayout::Auto);
     ~Factorization();
     Factorization(Factorization&&) noexcept;
     Factorization& operator=(Factorization&&) noexcept;
@@ -99,6 +109,10 @@ public:
     //! the serial top part; {0, 0, n} when the parallel sweep would run serially. For tests
     //! and benchmarks.
     std::array<int, 3> sweep_partition() const;
+
+    //! True when the current factor is CHOLMOD's supernodal one (false for simplicial, for
+    //! SimplicialLLT and after update_diagonal(), which works on a simplicial copy).
+    bool supernodal() const;
 
     bool ready() const;
     int rows() const;

@@ -1,7 +1,11 @@
 #include "engine/geometry/handle_basis.h"
 
+#include <algorithm>
+#include <limits>
 #include <string>
 #include <utility>
+
+#include <Eigen/Eigenvalues>
 
 #include "engine/geometry/exceptions.h"
 
@@ -79,14 +83,32 @@ bool fits(std::int64_t rows, std::int64_t columns, const HandleBasisOptions& opt
     return rows * columns * static_cast<std::int64_t>(sizeof(double)) <= options.max_bytes;
 }
 
-void store(HandleBasis& basis, const std::vector<BasisBlock>& blocks, Layout layout, MatrixXd G) {
+// `exact_vertex[i]` is the vertex of anchor i if the method places it exactly on its target,
+// else -1.
+void store(HandleBasis& basis, const std::vector<BasisBlock>& blocks, Layout layout, MatrixXd G,
+           const std::vector<int>& exact_vertex) {
     HandleBasis next;
     next.num_anchors = static_cast<int>(layout.moving.size());
     next.blocks = blocks;
     next.first_column = std::move(layout.first_column);
+    for (int i = 0; i < next.num_anchors; ++i) {
+        if (layout.moving[i] && i < static_cast<int>(exact_vertex.size()) && exact_vertex[i] >= 0) {
+            next.exact_vertices.push_back(exact_vertex[i]);
+            next.exact_anchors.push_back(i);
+        }
+    }
     next.moving = std::move(layout.moving);
     next.G = std::move(G);
     basis = std::move(next);
+}
+
+void check_targets(const HandleBasis& basis, const MatrixXd& targets, const char* who) {
+    if (targets.rows() != basis.num_anchors || targets.cols() != 3) {
+        throw InvalidInputException(std::string(who) + ": expected " +
+                                    std::to_string(basis.num_anchors) + " by 3 targets, got " +
+                                    std::to_string(targets.rows()) + " by " +
+                                    std::to_string(targets.cols()));
+    }
 }
 
 }  // namespace
@@ -119,7 +141,8 @@ bool handle_basis_precompute(const LeastSquaresEditingData& data,
         for (int i = 0; i < a; ++i)
             G.row(data.anchors[i]) = layout.W.row(i);
     }
-    store(basis, blocks, std::move(layout), std::move(G));
+    store(basis, blocks, std::move(layout), std::move(G),
+          data.options.restore_anchors ? data.anchors : std::vector<int>());
     return true;
 }
 
@@ -135,7 +158,7 @@ bool handle_basis_precompute(const HardEditingData& data, const std::vector<Basi
     MatrixXd Y = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), c);
     Y.topRows(a) = layout.W;
     MatrixXd G = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
-    store(basis, blocks, std::move(layout), std::move(G));
+    store(basis, blocks, std::move(layout), std::move(G), data.anchors);
     return true;
 }
 
@@ -159,7 +182,7 @@ bool handle_basis_precompute(const BilaplacianData& data, const std::vector<Basi
     }
     for (int i = 0; i < h; ++i)
         G.row(data.handles[i]) = layout.W.row(i);
-    store(basis, blocks, std::move(layout), std::move(G));
+    store(basis, blocks, std::move(layout), std::move(G), data.handles);
     return true;
 }
 
@@ -189,9 +212,12 @@ bool handle_basis_precompute(const RoiEditingData& data, const std::vector<Basis
         for (int i = 0; i < data.num_solved; ++i)
             G.row(data.local_to_global[i]) = D.row(i);
     }
-    for (const int k : data.hard_handles)
+    std::vector<int> exact(h, -1);
+    for (const int k : data.hard_handles) {
         G.row(data.handles[k]) = layout.W.row(k);
-    store(basis, blocks, std::move(layout), std::move(G));
+        exact[k] = data.handles[k];
+    }
+    store(basis, blocks, std::move(layout), std::move(G), exact);
     return true;
 }
 
@@ -270,6 +296,60 @@ MatrixXd handle_basis_solve(const HandleBasis& basis, const MatrixXd& coefficien
     if (basis.columns() > 0)
         X.noalias() += basis.G * coefficients;
     return X;
+}
+
+bool handle_basis_fit_maps(const HandleBasis& basis, const MatrixXd& targets,
+                           std::vector<Matrix34d>& maps) {
+    check_targets(basis, targets, "handle_basis_fit_maps");
+    maps.assign(basis.blocks.size(), Matrix34d::Zero());
+    for (size_t b = 0; b < basis.blocks.size(); ++b) {
+        const BasisBlock& block = basis.blocks[b];
+        if (!block.affine())
+            continue;
+        const Eigen::Index g = block.rest.rows();
+        MatrixXd T(g, 3);
+        for (Eigen::Index j = 0; j < g; ++j)
+            T.row(j) = targets.row(block.anchors[j]);
+        // About the centroids the fit is t_j - t̄ = A (p_j - p̄): A = Tcᵀ Q (QᵀQ)⁺, the
+        // pseudo-inverse dropping directions the region does not span.
+        const Eigen::RowVector3d p_mean = block.rest.colwise().mean();
+        const Eigen::RowVector3d t_mean = T.colwise().mean();
+        const MatrixXd Q = block.rest.rowwise() - p_mean;
+        const MatrixXd Tc = T.rowwise() - t_mean;
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Q.transpose() * Q);
+        const Eigen::Vector3d lambda = eig.eigenvalues();
+        const double cutoff = 1e-20 * std::max(lambda.maxCoeff(), 0.0);
+        Eigen::Vector3d inverse = Eigen::Vector3d::Zero();
+        for (int k = 0; k < 3; ++k) {
+            if (lambda[k] > cutoff && lambda[k] > 0)
+                inverse[k] = 1.0 / lambda[k];
+        }
+        const Eigen::Matrix3d pinv =
+            eig.eigenvectors() * inverse.asDiagonal() * eig.eigenvectors().transpose();
+        const Eigen::Matrix3d A = Tc.transpose() * Q * pinv;
+        // The misfit of the fitted map, against the coordinates' magnitude.
+        const double misfit = (Q * A.transpose() - Tc).cwiseAbs().maxCoeff();
+        const double scale = std::max({T.cwiseAbs().maxCoeff(), block.rest.cwiseAbs().maxCoeff(),
+                                       std::numeric_limits<double>::min()});
+        if (!(misfit <= 1e-12 * scale))
+            return false;
+        maps[b].leftCols<3>() = A;
+        maps[b].col(3) = (t_mean - p_mean * A.transpose()).transpose();
+    }
+    return true;
+}
+
+bool handle_basis_frame(const HandleBasis& basis, const MatrixXd& targets, MatrixXd& X) {
+    check_targets(basis, targets, "handle_basis_frame");
+    if (!handle_basis_offset_current(basis, targets))
+        return false;
+    std::vector<Matrix34d> maps;
+    if (!handle_basis_fit_maps(basis, targets, maps))
+        return false;
+    X = handle_basis_solve(basis, handle_basis_coefficients(basis, targets, maps));
+    for (size_t k = 0; k < basis.exact_vertices.size(); ++k)
+        X.row(basis.exact_vertices[k]) = targets.row(basis.exact_anchors[k]);
+    return true;
 }
 
 std::int64_t handle_basis_bytes(const HandleBasis& basis) {

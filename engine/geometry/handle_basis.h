@@ -84,6 +84,10 @@ struct HandleBasis {
     MatrixXd G;                      //!< #V by #columns basis functions
     MatrixXd offset;                 //!< #V by 3 X_0 (empty until handle_basis_set_offset)
     MatrixXd offset_targets;         //!< #a by 3 masked targets X_0 was solved for
+    //! The block anchors the method places exactly on their targets (restored soft anchors,
+    //! hard anchors, bi-Laplacian handles): their vertex rows and anchor indices, so that
+    //! handle_basis_frame puts them on the targets bit for bit, as the method's solve does.
+    std::vector<int> exact_vertices, exact_anchors;
 
     int columns() const { return static_cast<int>(G.cols()); }
 };
@@ -126,6 +130,24 @@ MatrixXd handle_basis_coefficients(const HandleBasis& basis, const MatrixXd& tar
 //! X = X_0 + G · C (#V by 3), C #columns by 3: one dense product, no triangular sweep.
 //! \throw InvalidInputException if C has the wrong shape; SolverException without an offset.
 MatrixXd handle_basis_solve(const HandleBasis& basis, const MatrixXd& coefficients);
+
+//! The 3×4 map of every affine block that takes its rest positions p_j to its anchors' rows
+//! t_j of `targets` (#a by 3), fitted by least squares about the rest centroid (a flat or
+//! straight region's map is not unique; the fit takes the smallest, which moves the same).
+//! Single-handle blocks get no map (their entry is left zero). Returns false if some block's
+//! targets are not an affine image of its rest positions (a misfit above 1e-12 of the
+//! coordinates' magnitude): that frame needs the method's solve.
+//! \throw InvalidInputException if targets is not #a by 3.
+bool handle_basis_fit_maps(const HandleBasis& basis, const MatrixXd& targets,
+                           std::vector<Matrix34d>& maps);
+
+//! One drag frame from the targets alone (#a by 3): the maps fitted (handle_basis_fit_maps),
+//! X = X_0 + G·C, and the exactly placed anchors (exact_vertices) set to their targets.
+//! Returns false, leaving X unchanged, if the offset is not current for `targets`
+//! (handle_basis_offset_current) or a block's targets are not affine in its rest positions;
+//! the caller then solves by the method.
+//! \throw InvalidInputException if targets is not #a by 3.
+bool handle_basis_frame(const HandleBasis& basis, const MatrixXd& targets, MatrixXd& X);
 
 //! Bytes of G and the offset.
 std::int64_t handle_basis_bytes(const HandleBasis& basis);

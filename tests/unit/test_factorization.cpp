@@ -282,6 +282,34 @@ TEST(Factorization, rejects_bad_input_with_clear_messages) {
     }
 }
 
+TEST(Factorization, supernodal_and_simplicial_cholmod_layouts_agree) {
+    for (const System& sys : systems()) {
+        SCOPED_TRACE(sys.name);
+        const MatrixXd B = random_matrix(static_cast<int>(sys.A.rows()), 3, 5);
+        Factorization super(SolverBackend::Cholmod, CholmodLayout::Supernodal);
+        Factorization simplicial(SolverBackend::Cholmod, CholmodLayout::Simplicial);
+        super.compute(sys.A);
+        simplicial.compute(sys.A);
+        EXPECT_TRUE(super.supernodal());
+        EXPECT_FALSE(simplicial.supernodal());
+        // The same ordering; the supernodes also store the explicit zeros of their relaxed
+        // amalgamation, so at least as many entries. Solves agree with each other and with the
+        // system, by the sweeps and by CHOLMOD's own solve.
+        EXPECT_GE(super.factor_nonzeros(), simplicial.factor_nonzeros());
+        for (SolveKernel kernel : kernels) {
+            SCOPED_TRACE(to_string(kernel));
+            const MatrixXd x = super.solve(B, kernel);
+            EXPECT_LT((sys.A * x - B).norm() / B.norm(), 1e-10);
+            EXPECT_LT(relative(x, simplicial.solve(B, kernel)), 1e-9);
+        }
+        // A rank-1 update works from either layout.
+        super.update_diagonal(17, 2.0);
+        simplicial.update_diagonal(17, 2.0);
+        EXPECT_FALSE(super.supernodal());
+        EXPECT_LT(relative(super.solve(B), simplicial.solve(B)), 1e-9);
+    }
+}
+
 TEST(Factorization, update_diagonal_equals_a_fresh_factorization) {
     const Mesh m = icosphere(4);
     const int n = m.num_vertices();

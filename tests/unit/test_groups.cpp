@@ -8,10 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/edit/deformers.h"
 #include "engine/edit/editor.h"
 #include "engine/edit/groups.h"
 #include "engine/edit/selection.h"
 #include "engine/edit/session.h"
+#include "engine/edit/solve_service.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/geodesic.h"
 #include "engine/geometry/io.h"
@@ -111,7 +113,9 @@ INSTANTIATE_TEST_SUITE_P(EveryMethod, GroupsAgainstLap,
                                            Case{"arap_roi", "arap", false, true}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-TEST(Groups, a_group_and_single_anchors_at_its_targets_give_the_same_bits) {
+// The same shape, not the same bits: the handle group moves by its 4 affine basis columns
+// (the map fitted from its targets), the single anchors by one column each (issue 10).
+TEST(Groups, a_group_and_single_anchors_at_its_targets_give_the_same_shape) {
     const Mesh mesh = bar(6);
     const std::vector<int> top = cap(mesh, true), bottom = cap(mesh, false);
     Editor grouped(mesh), single(mesh);
@@ -129,7 +133,67 @@ TEST(Groups, a_group_and_single_anchors_at_its_targets_give_the_same_bits) {
                         {"position", {a.target.x(), a.target.y(), a.target.z()}}});
     }
     single.finish();
-    EXPECT_EQ(grouped.display_positions(), single.display_positions());
+    EXPECT_NE(structure_key(grouped.document()).anchor_blocks,
+              structure_key(single.document()).anchor_blocks);
+    const MatrixXd& a = grouped.display_positions();
+    const MatrixXd& b = single.display_positions();
+    EXPECT_LE((a - b).norm(), 1e-10 * b.norm());
+    EXPECT_GT((b - mesh.positions()).norm(), 0.1) << "no motion";
+}
+
+// Issue 10: a handle group drags through its 4 affine basis columns (however many vertices it
+// has), a fixed group folds into the offset, and the result is the method's direct solve of
+// the expanded anchors; changing which anchors move rebuilds only the basis (no factorization).
+TEST(Groups, a_handle_group_drags_through_four_basis_columns_equal_to_the_direct_solve) {
+    const Mesh mesh = bar(8);
+    const std::vector<int> top = cap(mesh, true), bottom = cap(mesh, false);
+    ASSERT_GT(top.size(), 4u);
+    for (const bool hard : {false, true}) {
+        Document doc;
+        apply_command(mesh, {{"type", "set_constraints"}, {"hard", hard}}, doc);
+        apply_command(mesh, {{"type", "add_group"}, {"vertices", bottom}, {"kind", "fixed"}}, doc);
+        apply_command(mesh, {{"type", "add_group"}, {"vertices", top}, {"kind", "handle"}}, doc);
+        const StructureKey key = structure_key(doc);
+        ASSERT_EQ(key.anchor_blocks.size(), bottom.size() + top.size());
+        for (size_t i = 0; i < key.anchor_blocks.size(); ++i)  // fixed, then one region
+            EXPECT_EQ(key.anchor_blocks[i], i < bottom.size() ? -1 : 0) << i;
+
+        auto rest = std::make_shared<const Mesh>(mesh);
+        SolveService service(make_deformer_factory(rest), nullptr);
+        // The direct solve: the same anchors, no basis blocks, through the method's own solve
+        // (anchor targets that are no group's map make every frame solve).
+        StructureKey direct_key = key;
+        direct_key.anchor_blocks.clear();
+        const std::unique_ptr<PreparedSolver> direct = prepare_editing(mesh, direct_key);
+        const double diagonal = mesh.bounding_box_diagonal();
+        for (int frame = 1; frame <= 3; ++frame) {
+            apply_command(mesh,
+                          {{"type", "transform_group"},
+                           {"group", doc.groups.back().id},
+                           {"translate", {0.1 * frame, -0.05 * frame, 0.2}},
+                           {"rotate", {{"axis", {1, 0.5, 0}}, {"degrees", 20 * frame}}},
+                           {"scale", 1.0 - 0.05 * frame}},
+                          doc);
+            const MatrixXd T = anchor_targets(doc, mesh.positions());
+            const auto result = service.wait(service.post(key, T));
+            ASSERT_TRUE(result && result->error.empty()) << (result ? result->error : "");
+            const MatrixXd expected = direct->solve(T, nullptr, {});
+            EXPECT_LE((result->positions - expected).norm(), 1e-10 * expected.norm())
+                << "frame " << frame << (hard ? " hard" : " soft");
+            EXPECT_GT((expected - mesh.positions()).norm(), 0.1 * diagonal) << "no motion";
+        }
+        EXPECT_EQ(service.prepare_count(), 1);
+        // The handle group turned fixed: the same factorization, only the basis rebuilt.
+        StructureKey all_fixed = key;
+        std::fill(all_fixed.anchor_blocks.begin(), all_fixed.anchor_blocks.end(), -1);
+        const MatrixXd T = anchor_targets(doc, mesh.positions());
+        const auto fixed = service.wait(service.post(all_fixed, T));
+        ASSERT_TRUE(fixed && fixed->error.empty());
+        EXPECT_EQ(service.prepare_count(), 1);
+        EXPECT_EQ(service.adopt_count(), 1);
+        const MatrixXd expected = direct->solve(T, nullptr, {});
+        EXPECT_LE((fixed->positions - expected).norm(), 1e-10 * expected.norm());
+    }
 }
 
 TEST(Groups, the_convenience_form_scales_then_rotates_about_the_pivot_then_translates) {

@@ -236,6 +236,72 @@ TEST(HandleBasis, refuses_above_the_byte_cap_and_bad_blocks) {
     EXPECT_THROW(handle_basis_solve(basis, MatrixXd::Zero(6, 3)), SolverException) << "no offset";
 }
 
+// A region of many anchors moved by one map: its 4 columns, the map fitted from the targets
+// alone (handle_basis_frame), give the direct solve; targets that are no affine image are
+// refused (the caller solves), and a flat region (a map not unique) still matches.
+TEST(HandleBasis, a_region_frame_from_targets_alone_matches_the_solve) {
+    for (const bool flat : {false, true}) {
+        const Mesh mesh = flat ? grid(12, 12) : jittered_sphere(3);
+        const MatrixXd& V = mesh.positions();
+        // Fixed: 3 vertices with the smallest x; the region: every vertex with x in the top
+        // fifth (a cap of the sphere, a strip of the grid, whose z is 0: flat).
+        const double lo = V.col(0).minCoeff(), hi = V.col(0).maxCoeff();
+        std::vector<int> ids, region;
+        for (int v = 0; v < mesh.num_vertices() && ids.size() < 3; ++v) {
+            if (V(v, 0) < lo + 0.05 * (hi - lo))
+                ids.push_back(v);
+        }
+        for (int v = 0; v < mesh.num_vertices(); ++v) {
+            if (V(v, 0) > hi - 0.2 * (hi - lo)) {
+                region.push_back(static_cast<int>(ids.size()) + static_cast<int>(region.size()));
+            }
+        }
+        for (int v = 0; v < mesh.num_vertices(); ++v) {
+            if (V(v, 0) > hi - 0.2 * (hi - lo))
+                ids.push_back(v);
+        }
+        ASSERT_GT(region.size(), 10u);
+        LeastSquaresEditingData data;
+        least_squares_editing_precompute(mesh, ids, {}, data);
+        // The rest frame about the centroid, as the SolveService's blocks are.
+        MatrixXd P = rows_of(V, std::vector<int>(ids.begin() + 3, ids.end()));
+        const Eigen::RowVector3d centroid = P.colwise().mean();
+        P.rowwise() -= centroid;
+        HandleBasis basis;
+        ASSERT_TRUE(handle_basis_precompute(data, {affine_region_block(region, P)}, basis));
+        EXPECT_EQ(basis.columns(), 4);
+        const MatrixXd rest = rows_of(V, ids);
+        handle_basis_set_offset(
+            basis, least_squares_editing_solve(data, handle_basis_masked_targets(basis, rest)),
+            rest);
+        const Matrix34d M = some_affine_map();
+        MatrixXd T = rest;
+        for (size_t j = 0; j < region.size(); ++j) {
+            const Eigen::Vector3d p = V.row(ids[region[j]]).transpose();
+            T.row(region[j]) = (M * p.homogeneous()).transpose();
+        }
+        MatrixXd X;
+        ASSERT_TRUE(handle_basis_frame(basis, T, X)) << (flat ? "flat" : "curved");
+        const MatrixXd direct = least_squares_editing_solve(data, T);
+        EXPECT_LE(relative_difference(X, direct), 1e-10) << (flat ? "flat" : "curved");
+        EXPECT_GT((direct - V).norm(), 1e-2) << "the frame moved nothing";
+        for (const int a : region)  // restored anchors land on their targets, bit for bit
+            EXPECT_EQ(X.row(ids[a]), T.row(a));
+        // One region vertex off the map: not an affine image, the frame is refused.
+        MatrixXd bent = T;
+        bent(region[region.size() / 2], 1) += 1e-3;
+        MatrixXd untouched = X;
+        EXPECT_FALSE(handle_basis_frame(basis, bent, untouched));
+        EXPECT_EQ(untouched, X);
+        // A moved fixed anchor: the offset is stale, the frame refused.
+        MatrixXd moved = T;
+        moved(0, 2) += 0.1;
+        EXPECT_FALSE(handle_basis_frame(basis, moved, untouched));
+        EXPECT_THROW(handle_basis_frame(basis, MatrixXd::Zero(2, 3), untouched),
+                     InvalidInputException);
+    }
+}
+
 TEST(LeastSquaresAnchors, adding_and_removing_by_rank_1_updates_match_a_fresh_precompute) {
     const Mesh mesh = jittered_sphere(3);
     std::vector<int> ids = {0, 40, 100, 250};
