@@ -225,6 +225,27 @@ TEST(MethodRegistry, every_method_has_one_entry_and_every_family_resolves) {
     EXPECT_THROW(editing_method(static_cast<EditingMethod>(42)), InvalidInputException);
 }
 
+// The basis blocks (issue 10): canonical, so equal structures compare equal; all single
+// handles is no list (the key `lap` makes); ARAP has no basis; only they differ, the
+// factorization is shared.
+TEST(MethodRegistry, the_keys_basis_blocks_are_canonical) {
+    DeformSettings l;
+    EXPECT_TRUE(make_structure_key(l, {1, 2, 3}, {}, {7, 3, 9}).anchor_blocks.empty());
+    const StructureKey a = make_structure_key(l, {1, 2, 3, 4}, {}, {-5, 8, 8, 2});
+    EXPECT_EQ(a.anchor_blocks, std::vector<int>({-1, 0, 0, 1}));
+    const StructureKey b = make_structure_key(l, {1, 2, 3, 4}, {}, {-1, 0, 0, 1});
+    EXPECT_EQ(a, b);
+    EXPECT_EQ(StructureKeyHash()(a), StructureKeyHash()(b));
+    const StructureKey singles = make_structure_key(l, {1, 2, 3, 4}, {});
+    EXPECT_FALSE(singles == a);
+    EXPECT_TRUE(same_factorization(singles, a));
+    EXPECT_FALSE(same_factorization(make_structure_key(l, {1, 2, 3, 5}, {}), a));
+    DeformSettings arap;
+    arap.method = DeformationMethod::Arap;
+    EXPECT_TRUE(make_structure_key(arap, {1, 2}, {}, {-1, 0}).anchor_blocks.empty());
+    EXPECT_THROW(make_structure_key(l, {1, 2}, {}, {0}), InvalidInputException);
+}
+
 TEST(MethodRegistry, the_key_holds_only_what_the_precompute_reads) {
     DeformSettings s;
     s.method = DeformationMethod::Arap;
@@ -493,7 +514,8 @@ TEST(MethodRegistry, roi_editing_reads_the_anchor_weight_in_every_front_end) {
     const MatrixXd a = run_editing(f.mesh, k1000, anchor_targets(doc, f.mesh.positions()), {});
     const MatrixXd b = run_editing(f.mesh, k2, anchor_targets(doc, f.mesh.positions()), {});
     // A soft handle of weight 2 lags behind its target much more than one of weight 1000.
-    const double lag1000 = (a.row(f.center) - anchor_targets(doc, f.mesh.positions()).row(0)).norm();
+    const double lag1000 =
+        (a.row(f.center) - anchor_targets(doc, f.mesh.positions()).row(0)).norm();
     const double lag2 = (b.row(f.center) - anchor_targets(doc, f.mesh.positions()).row(0)).norm();
     EXPECT_GT(lag2, 10 * lag1000);
 }
