@@ -303,11 +303,7 @@ EditingMethod resolve_editing_method(const DeformSettings& s, bool has_roi) {
                                 std::to_string(static_cast<int>(s.method)));
 }
 
-bool same_factorization(const StructureKey& a, const StructureKey& b) {
-    return a.method == b.method && a.weights == b.weights && a.anchor_weight == b.anchor_weight &&
-           a.handle_as_boundary == b.handle_as_boundary && a.anchors == b.anchors &&
-           a.roi == b.roi && a.rest == b.rest;
-}
+// same_factorization() is defined in solve_service.cpp, its one user.
 
 StructureKey make_structure_key(const DeformSettings& s, std::vector<int> anchors,
                                 std::vector<int> roi, std::vector<int> anchor_blocks) {

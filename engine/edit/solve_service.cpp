@@ -111,6 +111,14 @@ SolveStatus SolveService::status() const {
     return status_;
 }
 
+// Declared in editing_methods.h with the key; defined here, next to its one user, so the
+// SolveService's TSan test (tests/tsan, this file alone with a fake factory) links.
+bool same_factorization(const StructureKey& a, const StructureKey& b) {
+    return a.method == b.method && a.weights == b.weights && a.anchor_weight == b.anchor_weight &&
+           a.handle_as_boundary == b.handle_as_boundary && a.anchors == b.anchors &&
+           a.roi == b.roi && a.rest == b.rest;
+}
+
 int SolveService::prepare_count() const {
     std::lock_guard lock(mutex_);
     return prepare_count_;
