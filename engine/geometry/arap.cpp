@@ -1,13 +1,13 @@
 #include "engine/geometry/arap.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <thread>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
-
+#include "engine/geometry/arap_rotation.h"
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
@@ -29,77 +29,80 @@ int rotation_count(const DeformationPatch& patch) {
     return patch.whole_mesh ? patch.size() : patch.layer_end[1];
 }
 
-// f(begin, end) over [0, n) as two halves, the first on a second thread when `parallel`. The
-// halves are the same either way and their sums are added in the same order, so the result
-// does not depend on the thread count.
+// Work is cut into chunks of this many vertices at fixed places; a chunk's energy is summed in
+// vertex order and the chunks' sums in chunk order, so the result is the same bits whichever
+// thread ran which chunk, and with one thread or two.
+constexpr int kChunk = 256;
+// Below this many vertices a step takes well under a millisecond and starting a thread
+// (~50 µs, more on a loaded machine) would eat the gain: one thread.
+constexpr int kParallelMinVertices = 8192;
+
+// f(begin, end) for every chunk of [0, n); returns the Σ of f in chunk order. With `parallel`,
+// a second thread takes chunks from the same counter, so a thread that gets no core (a shared
+// machine) costs little more than its start: the other runs the remaining chunks.
 template <class F>
-double for_two_halves(int n, bool parallel, F&& f) {
-    const int mid = n / 2;
-    if (!parallel)
-        return f(0, mid) + f(mid, n);
-    double first = 0;
-    std::thread worker([&] { first = f(0, mid); });
-    const double second = f(mid, n);
-    worker.join();
-    return first + second;
-}
-
-// The rotation R maximizing tr(R S), i.e. minimizing Σ w ‖e′ − R e‖² for S = Σ w e e′ᵀ:
-// R = V Uᵀ from S = U Σ Vᵀ, with the smallest singular pair's sign flipped when det(V Uᵀ) < 0.
-// Fast path: V's first two columns from the eigenvectors of SᵀS, u_k = S v_k / σ_k, and the
-// third pair as the cross products of the first two: that pair has det +1 on both sides, which
-// is exactly the reflection fix, and σ_3 (0 on a flat one-ring) is never divided by. Half the
-// cost of a 3 by 3 JacobiSVD. When σ_2 is small against σ_1 that path loses accuracy (it
-// squares the condition number), so it falls back to the SVD.
-Eigen::Matrix3d best_rotation(const Eigen::Matrix3d& S) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(S.transpose() * S);
-    const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
-    if (lambda[2] > 0 && lambda[1] > 1e-4 * lambda[2]) {
-        const Eigen::Vector3d v1 = eig.eigenvectors().col(2), v2 = eig.eigenvectors().col(1);
-        const Eigen::Vector3d u1 = (S * v1).normalized();
-        Eigen::Vector3d u2 = S * v2;
-        u2 = (u2 - u1.dot(u2) * u1).normalized();
-        return v1 * u1.transpose() + v2 * u2.transpose() + v1.cross(v2) * u1.cross(u2).transpose();
+double for_chunks(int n, bool parallel, std::vector<double>& sums, F&& f) {
+    const int chunks = (n + kChunk - 1) / kChunk;
+    sums.assign(chunks, 0.0);
+    std::atomic<int> next{0};
+    auto run = [&] {
+        for (int c = next++; c < chunks; c = next++)
+            sums[c] = f(c * kChunk, std::min(n, (c + 1) * kChunk));
+    };
+    if (parallel && n >= kParallelMinVertices) {
+        std::thread worker(run);
+        run();
+        worker.join();
+    } else {
+        run();
     }
-    if (!(lambda[2] > 0))
-        return Eigen::Matrix3d::Identity();  // no deformed edge: every rotation is as good
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d U = svd.matrixU();
-    if ((svd.matrixV() * U.transpose()).determinant() < 0)
-        U.col(2) = -U.col(2);  // singular values are sorted: the last is the smallest
-    return svd.matrixV() * U.transpose();
+    double total = 0;
+    for (const double s : sums)
+        total += s;
+    return total;
 }
 
-// Local step on vertices [begin, end): best rotations for the current positions, and their
-// part of E with those rotations.
+// Local step on rotation vertices [begin, end): best rotations for the
+// current positions, and their part of E with those rotations.
 double local_step(ArapData& d, int begin, int end) {
+    for (int a = begin; a < end; ++a) {
+        const Eigen::Vector3d pa = d.positions.col(a);
+        Eigen::Matrix3d& Sa = d.covariances[a];
+        Sa.setZero();
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+            const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
+            Sa.noalias() += d.weights[h] * d.rest_edges.col(h) * e_new.transpose();
+        }
+    }
+    best_rotations(d.covariances.data() + begin, end - begin, d.rotations.data() + begin);
     double energy = 0;
     for (int a = begin; a < end; ++a) {
         const Eigen::Vector3d pa = d.positions.col(a);
-        Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
+        const Eigen::Matrix3d& R = d.rotations[a];
+        double ea = 0;
         for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
             const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
-            S.noalias() += d.weights[h] * d.rest_edges.col(h) * e_new.transpose();
+            const Eigen::Vector3d r = R * d.rest_edges.col(h);
+            d.rotated_edges.col(h) = r;  // kept for the right-hand side
+            ea += d.weights[h] * (e_new - r).squaredNorm();
         }
-        const Eigen::Matrix3d R = best_rotation(S);
-        d.rotations[a] = R;
-        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
-            const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
-            energy += d.weights[h] * (e_new - R * d.rest_edges.col(h)).squaredNorm();
-        }
+        energy += ea;
     }
     return energy;
 }
 
-// b_a = Σ_b (w_ab / 2)(R_a + R_b) e_ab on the ROI rows [begin, end).
+// The global step's right-hand side on the unknown rows [begin, end), straight into the
+// factor's row order: b_a − (Q_uk Y)_a with b_a = Σ_b (w_ab / 2)(R_a + R_b) e_ab. As e_ba =
+// −e_ab, R_b e_ab is minus the rotated edge the local step kept for the twin half-edge b → a,
+// so b_a = Σ_h (w_h / 2)(r_h − r_twin(h)): no matrix product here.
 double build_rhs(ArapData& d, int begin, int end) {
-    for (int a = begin; a < end; ++a) {
+    for (int i = begin; i < end; ++i) {
+        const int a = d.system.unknown[i];
         Eigen::Vector3d b = Eigen::Vector3d::Zero();
-        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
-            b.noalias() += (0.5 * d.weights[h]) *
-                           ((d.rotations[a] + d.rotations[d.neighbors[h]]) * d.rest_edges.col(h));
-        }
-        d.rhs.row(a) = b.transpose();
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h)
+            b.noalias() +=
+                d.weights[h] * (d.rotated_edges.col(h) - d.rotated_edges.col(d.twins[h]));
+        d.rhs.row(i) = 0.5 * b.transpose() - d.known_term.row(i);
     }
     return 0;
 }
@@ -151,6 +154,19 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
         }
     }
 
+    // The twin of half-edge a → b is b → a. Every neighbour of an unknown (ROI) vertex is a
+    // rotation vertex, so only the ROI's half-edges need one (the rest get -1, never read).
+    next.twins.assign(next.neighbors.size(), -1);
+    for (int a = 0; a < patch.roi_size(); ++a) {
+        for (int h = next.offsets[a]; h < next.offsets[a + 1]; ++h) {
+            const int b = next.neighbors[h];
+            for (int g = next.offsets[b]; g < next.offsets[b + 1]; ++g) {
+                if (next.neighbors[g] == a)
+                    next.twins[h] = g;
+            }
+        }
+    }
+
     std::vector<char> is_known(nrot, 0);
     std::vector<int> known;
     for (const int h : handles) {
@@ -189,8 +205,10 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     }
 
     next.rotations.assign(nrot, Eigen::Matrix3d::Identity());
+    next.covariances.assign(nrot, Eigen::Matrix3d::Zero());
+    next.rotated_edges = next.rest_edges;
     next.positions.resize(3, patch.size());
-    next.rhs = MatrixXd::Zero(nrot, 3);
+    next.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(next.system.unknown.size()), 3);
     data = std::move(next);
 }
 
@@ -226,19 +244,22 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
 
     auto local = [&](int b, int e) { return local_step(data, b, e); };
     auto rhs = [&](int b, int e) { return build_rhs(data, b, e); };
+    const int u = static_cast<int>(data.system.unknown.size());
+    if (has_unknowns)  // the known rows' part of the right-hand side: fixed during a solve
+        data.known_term.noalias() = data.system.Q_uk * data.known_values;
     ArapResult result;
-    result.initial_energy = for_two_halves(nrot, parallel, local);
+    result.initial_energy = for_chunks(nrot, parallel, data.chunk_sums, local);
     double previous = result.initial_energy;
     for (int it = 0; it < iterations; ++it) {
         const auto start = Clock::now();
         if (has_unknowns) {
-            for_two_halves(patch.roi_size(), parallel, rhs);
-            const MatrixXd X = min_quad_with_fixed_solve(data.system, data.rhs, data.known_values);
-            for (const int k : data.system.unknown)
-                data.positions.col(k) = X.row(k).transpose();
+            for_chunks(u, parallel, data.chunk_sums, rhs);
+            const MatrixXd X = data.system.solver.solve(data.rhs);
+            for (int i = 0; i < u; ++i)
+                data.positions.col(data.system.unknown[i]) = X.row(i).transpose();
         }
         const auto solved = Clock::now();
-        result.energy.push_back(for_two_halves(nrot, parallel, local));
+        result.energy.push_back(for_chunks(nrot, parallel, data.chunk_sums, local));
         const auto end = Clock::now();
         result.iteration_seconds.push_back(std::chrono::duration<double>(end - start).count());
         result.global_seconds.push_back(std::chrono::duration<double>(solved - start).count());

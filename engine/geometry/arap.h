@@ -9,11 +9,13 @@
 //! - local: R_i = argmin over SO(3) = V Uᵀ from the SVD U Σ Vᵀ of the covariance
 //!   S_i = Σ_j w_ij e_ij e′_ijᵀ (e rest edges, e′ deformed ones); if det < 0 the column of U of
 //!   the smallest singular value changes sign (the best rotation, not a reflection). Computed
-//!   from the eigenvectors of SᵀS (half the cost of a 3 by 3 SVD), with the SVD itself as the
-//!   fallback when S is ill-conditioned;
+//!   by best_rotations (arap_rotation.h), a 3 by 3 one-sided Jacobi SVD four vertices at a
+//!   time;
 //! - global: L V′ = b with L = D − W and b_i = Σ_j (w_ij/2)(R_i + R_j)(v_i − v_j), the handles
 //!   and the ROI's boundary ring known. L is factored once in precompute
-//!   (min_quad_with_fixed); an iteration only rebuilds b and back-substitutes.
+//!   (min_quad_with_fixed); an iteration only rebuilds b (straight into the factor's row
+//!   order, the known rows' part Q_uk·Y computed once per solve) and back-substitutes the three
+//!   columns in one sweep.
 //!
 //! Weights: cotangent, clamped at 0 by default. Both steps minimize E exactly only when every
 //! w_ij ≥ 0: with a negative weight L can be indefinite, the global step is then a saddle
@@ -49,12 +51,12 @@ struct ArapOptions {
     //! Stop early once an iteration lowers the energy by no more than `tolerance` times the
     //! energy before it: E_{k-1} − E_k <= tolerance · E_{k-1}. 0 runs every iteration.
     double tolerance = 0;
-    //! Threads of the local step and the right-hand side: 1, or 2 (two halves of the ROI on two
-    //! threads; the result is bitwise the same). Serial by default: on the 2-core build machine,
-    //! shared with other jobs, two threads made an iteration slower in every run (icosphere(5):
-    //! 7.7 ms against 6.6 ms, homer 3.1 against 2.8), a thread started per step waiting for a
-    //! core. tests/bench/bench_deformation measures it again.
-    int threads = 1;
+    //! Threads of the local step and the right-hand side: 1, or 2. Two threads take fixed
+    //! chunks of 256 vertices from one counter and the chunks' energies are added in chunk
+    //! order, so the result is bitwise the same with 1 or 2; a second thread that gets no core
+    //! on a shared machine costs little more than its start. Below 8192 rotation vertices one
+    //! thread runs either way (a step is then well under a millisecond).
+    int threads = 2;
     SolverBackend backend = default_solver_backend();
 };
 
@@ -73,6 +75,7 @@ struct ArapData {
     std::vector<int> neighbors;
     std::vector<double> weights;
     Eigen::Matrix3Xd rest_edges;
+    std::vector<int> twins;  //!< the half-edge b → a of each ROI half-edge a → b (-1 elsewhere)
 
     //! Global step over the ROI and ring 1 (local ids): Q = L; known = the handles (in order),
     //! then ring 1 and any isolated vertex of the ROI, at their rest positions.
@@ -80,9 +83,13 @@ struct ArapData {
     MatrixXd known_values;  //!< #known by 3; the handles' rows are the targets of each solve
 
     // Workspaces of the solve, sized once in precompute.
-    std::vector<Eigen::Matrix3d> rotations;  //!< #ROI + #ring1
-    Eigen::Matrix3Xd positions;              //!< 3 by #patch, local
-    MatrixXd rhs;                            //!< #ROI + #ring1 by 3
+    std::vector<Eigen::Matrix3d> rotations;    //!< #ROI + #ring1
+    std::vector<Eigen::Matrix3d> covariances;  //!< #ROI + #ring1: S_i of the last local step
+    Eigen::Matrix3Xd rotated_edges;  //!< 3 by #half-edges: R_i e_ij of the last local step
+    Eigen::Matrix3Xd positions;      //!< 3 by #patch, local
+    MatrixXd rhs;                    //!< #unknown by 3, in system.unknown's order
+    MatrixXd known_term;             //!< #unknown by 3: Q_uk · known_values
+    std::vector<double> chunk_sums;  //!< energy of each chunk of the local step
 };
 
 struct ArapResult {

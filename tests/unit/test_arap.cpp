@@ -277,6 +277,7 @@ TEST(Arap, roi_solve_equals_the_whole_mesh_solve_with_the_outside_pinned) {
 }
 
 TEST(Arap, thread_count_does_not_change_the_result) {
+    // The bar is below the size where a second thread starts: this checks the option only.
     const BentBar b;
     ArapOptions one, two;
     one.threads = 1;
@@ -286,6 +287,34 @@ TEST(Arap, thread_count_does_not_change_the_result) {
     const ArapResult r2 = arap_deform(b.mesh, b.handles, {}, b.targets, two);
     EXPECT_EQ(r1.positions, r2.positions);
     EXPECT_EQ(r1.energy, r2.energy);
+}
+
+TEST(Arap, two_threads_on_a_large_mesh_give_the_bits_of_one) {
+    // 10242 vertices: above the size where the second thread runs, so the chunks really are
+    // split between two threads (in whatever order the scheduler picks).
+    const Mesh mesh = icosphere(5);
+    ASSERT_GE(mesh.num_vertices(), 8192);
+    std::vector<int> handles;
+    for (int v = 0; v < mesh.num_vertices(); v += 997)
+        handles.push_back(v);
+    MatrixXd T = rest_rows(mesh, handles);
+    T.row(0) *= 1.3;
+    T.row(1) *= 0.8;
+    ArapOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    one.iterations = two.iterations = 3;
+    ArapData d1, d2;
+    arap_precompute(mesh, handles, {}, one, d1);
+    arap_precompute(mesh, handles, {}, two, d2);
+    for (int frame = 0; frame < 3; ++frame) {  // warm starts included
+        const ArapResult r1 = arap_solve(d1, T);
+        const ArapResult r2 = arap_solve(d2, T);
+        ASSERT_EQ(r1.positions, r2.positions) << "frame " << frame;
+        ASSERT_EQ(r1.energy, r2.energy) << "frame " << frame;
+        ASSERT_EQ(r1.initial_energy, r2.initial_energy) << "frame " << frame;
+        T.row(0) *= 1.05;
+    }
 }
 
 TEST(Arap, real_mesh_energy_is_monotone_with_clamped_weights) {
