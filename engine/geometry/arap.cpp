@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <thread>
 
@@ -62,32 +63,56 @@ double for_chunks(int n, bool parallel, std::vector<double>& sums, F&& f) {
     return total;
 }
 
-// Local step on rotation vertices [begin, end): best rotations for the
-// current positions, and their part of E with those rotations.
-double local_step(ArapData& d, int begin, int end) {
-    for (int a = begin; a < end; ++a) {
-        const Eigen::Vector3d pa = d.positions.col(a);
-        Eigen::Matrix3d& Sa = d.covariances[a];
-        Sa.setZero();
-        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
-            const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
-            Sa.noalias() += d.weights[h] * d.rest_edges.col(h) * e_new.transpose();
+// Best rotation, rotated edges and energy of rotation vertex a for the current positions.
+void local_vertex(ArapData& d, int a) {
+    const Eigen::Vector3d pa = d.positions.col(a);
+    Eigen::Matrix3d& S = d.covariances[a];
+    S.setZero();
+    for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+        const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
+        S.noalias() += d.weights[h] * d.rest_edges.col(h) * e_new.transpose();
+    }
+}
+
+double vertex_energy(ArapData& d, int a) {
+    const Eigen::Vector3d pa = d.positions.col(a);
+    const Eigen::Matrix3d& R = d.rotations[a];
+    double ea = 0;
+    for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+        const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
+        const Eigen::Vector3d r = R * d.rest_edges.col(h);
+        d.rotated_edges.col(h) = r;  // kept for the right-hand side
+        ea += d.weights[h] * (e_new - r).squaredNorm();
+    }
+    return ea;
+}
+
+// Local step on rotation vertices [begin, end): best rotations for the current positions, and
+// their part of E with those rotations. With `reuse`, only the vertices whose one-ring moved
+// (d.moved) since the last local step are recomputed: the others' covariances are the same
+// bits, so their rotations and energies are too (best_rotations depends on S alone).
+double local_step(ArapData& d, int begin, int end, bool reuse) {
+    if (!reuse) {
+        for (int a = begin; a < end; ++a)
+            local_vertex(d, a);
+        best_rotations(d.covariances.data() + begin, end - begin, d.rotations.data() + begin);
+        for (int a = begin; a < end; ++a)
+            d.vertex_energy[a] = vertex_energy(d, a);
+    } else {
+        for (int a = begin; a < end; ++a) {
+            bool moved = d.moved[a];
+            for (int h = d.offsets[a]; h < d.offsets[a + 1] && !moved; ++h)
+                moved = d.moved[d.neighbors[h]];
+            if (!moved)
+                continue;
+            local_vertex(d, a);
+            best_rotations(d.covariances.data() + a, 1, d.rotations.data() + a);
+            d.vertex_energy[a] = vertex_energy(d, a);
         }
     }
-    best_rotations(d.covariances.data() + begin, end - begin, d.rotations.data() + begin);
     double energy = 0;
-    for (int a = begin; a < end; ++a) {
-        const Eigen::Vector3d pa = d.positions.col(a);
-        const Eigen::Matrix3d& R = d.rotations[a];
-        double ea = 0;
-        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
-            const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
-            const Eigen::Vector3d r = R * d.rest_edges.col(h);
-            d.rotated_edges.col(h) = r;  // kept for the right-hand side
-            ea += d.weights[h] * (e_new - r).squaredNorm();
-        }
-        energy += ea;
-    }
+    for (int a = begin; a < end; ++a)
+        energy += d.vertex_energy[a];
     return energy;
 }
 
@@ -207,6 +232,8 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     next.rotations.assign(nrot, Eigen::Matrix3d::Identity());
     next.covariances.assign(nrot, Eigen::Matrix3d::Zero());
     next.rotated_edges = next.rest_edges;
+    next.vertex_energy.assign(nrot, 0.0);
+    next.moved.assign(patch.size(), 1);
     next.positions.resize(3, patch.size());
     next.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(next.system.unknown.size()), 3);
     data = std::move(next);
@@ -232,23 +259,36 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
     const bool parallel = data.options.threads == 2;
     const bool has_unknowns = !data.system.unknown.empty();
 
-    // The guess inside the ROI, the rest pose on the rings, the handles on their targets.
-    for (int k = 0; k < patch.size(); ++k) {
-        const MatrixXd& from = k < patch.roi_size() ? data.guess : data.rest;
-        data.positions.col(k) = from.row(patch.vertices[k]).transpose();
-    }
+    // The guess inside the ROI, the rest pose on the rings, the handles on their targets;
+    // `moved` marks what differs (in any bit) from the positions of the last local step.
+    auto place = [&](int k, const Eigen::Vector3d& p) {
+        data.moved[k] =
+            !data.local_valid || std::memcmp(p.data(), data.positions.col(k).data(), sizeof p) != 0;
+        data.positions.col(k) = p;
+    };
+    std::vector<char> is_handle(patch.size(), 0);
     for (int i = 0; i < h; ++i) {
-        data.positions.col(patch.local[data.handles[i]]) = targets.row(i).transpose();
+        const int k = patch.local[data.handles[i]];
+        is_handle[k] = 1;
+        place(k, targets.row(i).transpose());
         data.known_values.row(i) = targets.row(i);
     }
+    for (int k = 0; k < patch.size(); ++k) {
+        if (is_handle[k])
+            continue;
+        const MatrixXd& from = k < patch.roi_size() ? data.guess : data.rest;
+        place(k, from.row(patch.vertices[k]).transpose());
+    }
 
-    auto local = [&](int b, int e) { return local_step(data, b, e); };
+    bool reuse = data.local_valid;  // the first local step of a drag frame: the moved part
+    auto local = [&](int b, int e) { return local_step(data, b, e, reuse); };
     auto rhs = [&](int b, int e) { return build_rhs(data, b, e); };
     const int u = static_cast<int>(data.system.unknown.size());
     if (has_unknowns)  // the known rows' part of the right-hand side: fixed during a solve
         data.known_term.noalias() = data.system.Q_uk * data.known_values;
     ArapResult result;
     result.initial_energy = for_chunks(nrot, parallel, data.chunk_sums, local);
+    reuse = false;
     double previous = result.initial_energy;
     for (int it = 0; it < iterations; ++it) {
         const auto start = Clock::now();
@@ -278,6 +318,7 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
     for (int i = 0; i < h; ++i)
         result.positions.row(data.handles[i]) = targets.row(i);
     data.guess = result.positions;
+    data.local_valid = true;
     return result;
 }
 

@@ -85,7 +85,14 @@ struct ArapData {
     // Workspaces of the solve, sized once in precompute.
     std::vector<Eigen::Matrix3d> rotations;    //!< #ROI + #ring1
     std::vector<Eigen::Matrix3d> covariances;  //!< #ROI + #ring1: S_i of the last local step
-    Eigen::Matrix3Xd rotated_edges;  //!< 3 by #half-edges: R_i e_ij of the last local step
+    Eigen::Matrix3Xd rotated_edges;     //!< 3 by #half-edges: R_i e_ij of the last local step
+    std::vector<double> vertex_energy;  //!< #ROI + #ring1: each one's E of the last local step
+    std::vector<char> moved;            //!< #patch: moved since the last solve's local step
+    //! The rotations, energies and `positions` are those of the last solve's final local step
+    //! (false after precompute). The next solve's first local step then recomputes only the
+    //! vertices next to one that moved (in an interactive drag, those around the handles),
+    //! with the same bits as a full local step.
+    bool local_valid = false;
     Eigen::Matrix3Xd positions;      //!< 3 by #patch, local
     MatrixXd rhs;                    //!< #unknown by 3, in system.unknown's order
     MatrixXd known_term;             //!< #unknown by 3: Q_uk · known_values

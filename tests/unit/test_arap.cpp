@@ -317,6 +317,33 @@ TEST(Arap, two_threads_on_a_large_mesh_give_the_bits_of_one) {
     }
 }
 
+TEST(Arap, the_partial_first_local_step_of_a_frame_gives_the_bits_of_a_full_one) {
+    // A drag frame's first local step recomputes only the rotations around what moved; a fresh
+    // ArapData started from the same guess recomputes all of them. Same bits either way.
+    const BentBar b(40);
+    ArapOptions options;
+    options.iterations = 2;
+    ArapData warm;
+    arap_precompute(b.mesh, b.handles, {}, options, warm);
+    MatrixXd T = b.targets;
+    for (int frame = 0; frame < 4; ++frame) {
+        ArapData cold;
+        arap_precompute(b.mesh, b.handles, {}, options, cold);
+        cold.guess = warm.guess;
+        const ArapResult rw = arap_solve(warm, T);
+        const ArapResult rc = arap_solve(cold, T);
+        ASSERT_EQ(rw.positions, rc.positions) << "frame " << frame;
+        ASSERT_EQ(rw.initial_energy, rc.initial_energy) << "frame " << frame;
+        ASSERT_EQ(rw.energy, rc.energy) << "frame " << frame;
+        T.bottomRows(4).array() += 0.05;  // drag the last handles a little further
+    }
+    // An assigned guess (here: the rest pose) is seen as moved, not served from the cache.
+    ArapData cold;
+    arap_precompute(b.mesh, b.handles, {}, options, cold);
+    warm.guess = warm.rest;
+    EXPECT_EQ(arap_solve(warm, T).positions, arap_solve(cold, T).positions);
+}
+
 TEST(Arap, real_mesh_energy_is_monotone_with_clamped_weights) {
     // homer has obtuse triangles (negative cotangent weights); clamped at 0 the guarantee holds.
     const Mesh mesh = read_mesh(test::cgal_mesh_path("homer.off"));
