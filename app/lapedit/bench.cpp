@@ -166,6 +166,7 @@ struct ArapFigures {
     double assemble = kNaN, analyze = kNaN, factor = kNaN;
     double add = kNaN, add_full = kNaN, remove = kNaN, remove_full = kNaN;
     double local = kNaN, global = kNaN, sweep = kNaN, normals = kNaN;
+    double frame = kNaN;  // the whole arap_solve of a drag frame (1 iteration), median
     double nnz = kNaN, limit = kNaN;
     double cgal_preprocess = kNaN, cgal_deform = kNaN;
     double prepare() const { return assemble + analyze + factor; }
@@ -305,11 +306,13 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, const BenchContext
     r.assemble = total - r.analyze - r.factor;
     r.nnz = static_cast<double>(data.system.solver.factor_nonzeros());
     r.limit = limit_seconds(r.nnz, ctx);
-    std::vector<double> local, global, normals;
+    std::vector<double> local, global, normals, frame;
     MatrixXd N;
     for (int f = 0; f < ctx.frames; ++f) {
         const MatrixXd T = frame_targets(mesh, c, anchors, f, ctx.frames);
-        const ArapResult a = arap_solve(data, T, 1);
+        ArapResult a;
+        // The frame includes the first local step, warm from the previous frame's rotations.
+        frame.push_back(time_once([&] { a = arap_solve(data, T, 1); }));
         local.push_back(a.local_seconds[0]);
         global.push_back(a.global_seconds[0]);
         normals.push_back(normals_time(mesh, a.positions, N));
@@ -317,6 +320,7 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, const BenchContext
     r.local = median(local);
     r.global = median(global);
     r.normals = median(normals);
+    r.frame = median(frame);
     const MatrixXd rhs = MatrixXd::Random(static_cast<Eigen::Index>(data.system.unknown.size()), 3);
     r.sweep = time_best(5, [&] { data.system.solver.solve(rhs); });
 
@@ -555,6 +559,7 @@ json to_json(const std::vector<SizeFigures>& sizes, const BenchContext& ctx,
                                 {"local_step_s", number(a.local)},
                                 {"global_step_s", number(a.global)},
                                 {"global_sweep_s", number(a.sweep)},
+                                {"frame_solve_s", number(a.frame)},
                                 {"frame_normals_s", number(a.normals)},
                                 {"factor_nonzeros", number(a.nnz)},
                                 {"limit_12_byte_s", number(a.limit)},
@@ -628,6 +633,8 @@ void print_table(std::ostream& out, const std::vector<SizeFigures>& sizes,
     row("ARAP: local / global step (normals)", [](const SizeFigures& s) {
         return ms(s.arap.local) + " / " + ms(s.arap.global) + " (" + ms(s.arap.normals) + ")";
     });
+    row("ARAP: drag frame, arap_solve of 1 iteration",
+        [](const SizeFigures& s) { return ms(s.arap.frame); });
     row("ARAP: global sweep / 12-byte limit (nnz(L))", [](const SizeFigures& s) {
         return ms(s.arap.sweep) + " / " + ms(s.arap.limit) + " (" + fixed(s.arap.nnz / 1e6, 2) +
                "M)";
