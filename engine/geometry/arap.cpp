@@ -50,7 +50,7 @@ double for_chunks(int n, bool parallel, std::vector<double>& sums, F&& f) {
         for (int c = next++; c < chunks; c = next++)
             sums[c] = f(c * kChunk, std::min(n, (c + 1) * kChunk));
     };
-    if (parallel && n >= kParallelMinVertices) {
+    if (parallel && n >= kParallelMinVertices && std::thread::hardware_concurrency() >= 2) {
         std::thread worker(run);
         run();
         worker.join();

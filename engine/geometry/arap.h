@@ -55,7 +55,8 @@ struct ArapOptions {
     //! chunks of 256 vertices from one counter and the chunks' energies are added in chunk
     //! order, so the result is bitwise the same with 1 or 2; a second thread that gets no core
     //! on a shared machine costs little more than its start. Below 8192 rotation vertices one
-    //! thread runs either way (a step is then well under a millisecond).
+    //! thread runs either way (a step is then well under a millisecond), and on a one-core
+    //! machine.
     int threads = 2;
     SolverBackend backend = default_solver_backend();
 };
