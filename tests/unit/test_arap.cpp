@@ -277,6 +277,7 @@ TEST(Arap, roi_solve_equals_the_whole_mesh_solve_with_the_outside_pinned) {
 }
 
 TEST(Arap, thread_count_does_not_change_the_result) {
+    // The bar is below the size where a second thread starts: this checks the option only.
     const BentBar b;
     ArapOptions one, two;
     one.threads = 1;
@@ -286,6 +287,61 @@ TEST(Arap, thread_count_does_not_change_the_result) {
     const ArapResult r2 = arap_deform(b.mesh, b.handles, {}, b.targets, two);
     EXPECT_EQ(r1.positions, r2.positions);
     EXPECT_EQ(r1.energy, r2.energy);
+}
+
+TEST(Arap, two_threads_on_a_large_mesh_give_the_bits_of_one) {
+    // 10242 vertices: above the size where the second thread runs, so the chunks really are
+    // split between two threads (in whatever order the scheduler picks).
+    const Mesh mesh = icosphere(5);
+    ASSERT_GE(mesh.num_vertices(), 8192);
+    std::vector<int> handles;
+    for (int v = 0; v < mesh.num_vertices(); v += 997)
+        handles.push_back(v);
+    MatrixXd T = rest_rows(mesh, handles);
+    T.row(0) *= 1.3;
+    T.row(1) *= 0.8;
+    ArapOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    one.iterations = two.iterations = 3;
+    ArapData d1, d2;
+    arap_precompute(mesh, handles, {}, one, d1);
+    arap_precompute(mesh, handles, {}, two, d2);
+    for (int frame = 0; frame < 3; ++frame) {  // warm starts included
+        const ArapResult r1 = arap_solve(d1, T);
+        const ArapResult r2 = arap_solve(d2, T);
+        ASSERT_EQ(r1.positions, r2.positions) << "frame " << frame;
+        ASSERT_EQ(r1.energy, r2.energy) << "frame " << frame;
+        ASSERT_EQ(r1.initial_energy, r2.initial_energy) << "frame " << frame;
+        T.row(0) *= 1.05;
+    }
+}
+
+TEST(Arap, the_partial_first_local_step_of_a_frame_gives_the_bits_of_a_full_one) {
+    // A drag frame's first local step recomputes only the rotations around what moved; a fresh
+    // ArapData started from the same guess recomputes all of them. Same bits either way.
+    const BentBar b(40);
+    ArapOptions options;
+    options.iterations = 2;
+    ArapData warm;
+    arap_precompute(b.mesh, b.handles, {}, options, warm);
+    MatrixXd T = b.targets;
+    for (int frame = 0; frame < 4; ++frame) {
+        ArapData cold;
+        arap_precompute(b.mesh, b.handles, {}, options, cold);
+        cold.guess = warm.guess;
+        const ArapResult rw = arap_solve(warm, T);
+        const ArapResult rc = arap_solve(cold, T);
+        ASSERT_EQ(rw.positions, rc.positions) << "frame " << frame;
+        ASSERT_EQ(rw.initial_energy, rc.initial_energy) << "frame " << frame;
+        ASSERT_EQ(rw.energy, rc.energy) << "frame " << frame;
+        T.bottomRows(4).array() += 0.05;  // drag the last handles a little further
+    }
+    // An assigned guess (here: the rest pose) is seen as moved, not served from the cache.
+    ArapData cold;
+    arap_precompute(b.mesh, b.handles, {}, options, cold);
+    warm.guess = warm.rest;
+    EXPECT_EQ(arap_solve(warm, T).positions, arap_solve(cold, T).positions);
 }
 
 TEST(Arap, real_mesh_energy_is_monotone_with_clamped_weights) {
