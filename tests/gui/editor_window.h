@@ -18,11 +18,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/edit/editor.h"
+#include "engine/edit/scene/document_scene.h"
+#include "engine/geometry/io.h"
 #include "engine/render/camera.h"
 #include "engine/render/image.h"
 #include "engine/render/picking.h"
 #include "tests/gui/gui_driver.h"
 #include "tests/gui/gui_layout.h"
+#include "tests/unit/support.h"
 
 namespace lapedit::test {
 
@@ -92,6 +96,23 @@ inline std::optional<Eigen::Vector2i> aim_at(const View& view, const Picker& pic
     }
     return w;
 }
+
+//! The bar as the editor opens it: its rest mesh, the camera the editor starts with (as
+//! EditorApp computes it) and a picker over the rest pose.
+struct BarScene {
+    std::string mesh_path = source_path("assets/meshes/bar.off");
+    Mesh rest = read_mesh(mesh_path);
+    double diag =
+        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
+    View view = [this] {
+        View v;
+        const Editor editor(rest);
+        v.camera = document_camera(editor.document(), rest.positions(), v.layout.viewport_width(),
+                                   v.layout.viewport_height());
+        return v;
+    }();
+    Picker picker{rest};
+};
 
 //! The editor window and the input it gets; every step logs what it does.
 class EditorWindow {
@@ -199,6 +220,24 @@ public:
             }
         }
         input_.xdotool(args);
+    }
+
+    //! Ctrl+S, then waits until the session file exists and the title shows no change.
+    void save(const std::string& session_path) {
+        hold("ctrl");
+        tap("s");
+        let_go("ctrl");
+        require(wait_until([&] { return std::filesystem::exists(session_path) && !unsaved(); },
+                           Millis(30000)),
+                "Ctrl+S did not save " + session_path);
+    }
+    //! Ctrl+Q (no pause after it: the window may be gone).
+    void quit() {
+        hold("ctrl");
+        input_.key_down("q");
+        std::this_thread::sleep_for(input_step());
+        input_.key_up("q");
+        input_.key_up("ctrl");
     }
 
     //! F12: the editor writes lapedit-window-N.png into its working directory, N the first
