@@ -137,9 +137,11 @@ public:
 
     //! Waits for the window and its first frames; gives it the keyboard focus.
     void open() {
-        window_ = input_.wait_for_window("^lapedit", Millis(30000));
+        // Polls: generous limits cost nothing on an idle machine and ride out a loaded one
+        // (a CI machine building in parallel took more than 30 s to map the second window).
+        window_ = input_.wait_for_window("^lapedit", Millis(120000));
         // The main loop names the window after the mesh before its first frame.
-        require(wait_until([&] { return title().rfind("lapedit - ", 0) == 0; }, Millis(30000)),
+        require(wait_until([&] { return title().rfind("lapedit - ", 0) == 0; }, Millis(120000)),
                 "the window title never named the mesh");
         geometry_ = input_.window_geometry(window_);
         if (geometry_.width != kWidth || geometry_.height != kHeight) {
