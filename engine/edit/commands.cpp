@@ -709,10 +709,12 @@ DeformSettings settings_from_json(const json& j) {
     json c = j;
     c["type"] = "settings";
     const Args a(c, none);
-    for (const auto& [key, _] : j.items()) {
+    for (const auto& item : j.items()) {
         static const char* known[] = {
             "weights", "anchor_weight",      "method", "iterations", "tolerance",
             "hard",    "handle_as_boundary", "live"};
+        // A named copy, not a structured binding: clang 14 cannot capture those.
+        const std::string& key = item.key();
         if (std::find_if(std::begin(known), std::end(known),
                          [&](const char* k) { return key == k; }) == std::end(known)) {
             a.fail("unknown setting \"" + key + "\"");

@@ -25,6 +25,8 @@ add_executable(fuzz_session fuzz_session.cpp)
 target_link_libraries(fuzz_session PRIVATE lapedit::edit)
 add_executable(fuzz_lap_options fuzz_lap_options.cpp ${PROJECT_SOURCE_DIR}/app/lap/lap_options.cpp)
 target_include_directories(fuzz_lap_options PRIVATE ${PROJECT_SOURCE_DIR})
+# lap_options reads the method table and the parameterization options (engine/edit, Eigen).
+target_link_libraries(fuzz_lap_options PRIVATE lapedit::edit)
 foreach(target fuzz_off fuzz_obj fuzz_ply fuzz_stl fuzz_session fuzz_lap_options)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
