@@ -114,6 +114,26 @@ struct BarScene {
     Picker picker{rest};
 };
 
+//! The vertices the GUI tests click: the rightmost and the leftmost one of the picture that
+//! aim_at can hit (vertex -1 if none can), with their window positions.
+struct AimedEnds {
+    int right = -1, left = -1;
+    Eigen::Vector2i at_right, at_left;
+};
+inline AimedEnds aimed_ends(const BarScene& bar) {
+    AimedEnds e;
+    for (int v = 0; v < bar.rest.num_vertices(); ++v) {
+        const auto w = aim_at(bar.view, bar.picker, bar.rest, v);
+        if (!w)
+            continue;
+        if (e.right < 0 || w->x() > e.at_right.x())
+            e.right = v, e.at_right = *w;
+        if (e.left < 0 || w->x() < e.at_left.x())
+            e.left = v, e.at_left = *w;
+    }
+    return e;
+}
+
 //! The editor window and the input it gets; every step logs what it does.
 class EditorWindow {
 public:
@@ -230,7 +250,7 @@ public:
         tap("s");
         let_go("ctrl");
         require(wait_until([&] { return std::filesystem::exists(session_path) && !unsaved(); },
-                           Millis(30000)),
+                           Millis(60000)),
                 "Ctrl+S did not save " + session_path);
     }
     //! Ctrl+Q (no pause after it: the window may be gone).

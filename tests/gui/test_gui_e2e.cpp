@@ -70,17 +70,9 @@ TEST(GuiEndToEnd, edits_by_x_input_replay_to_the_same_mesh_and_picture) {
     const auto& [mesh_path, rest, diag, view, picker] = bar;
 
     // B, a fixed anchor, at the far left of the picture; A, the handle, at the far right.
-    int a = -1, b = -1;
-    Eigen::Vector2i at_a, at_b;
-    for (int v = 0; v < rest.num_vertices(); ++v) {
-        const auto w = aim_at(view, picker, rest, v);
-        if (!w)
-            continue;
-        if (a < 0 || w->x() > at_a.x())
-            a = v, at_a = *w;
-        if (b < 0 || w->x() < at_b.x())
-            b = v, at_b = *w;
-    }
+    const test::AimedEnds ends = test::aimed_ends(bar);
+    const int a = ends.right, b = ends.left;
+    const Eigen::Vector2i at_a = ends.at_right, at_b = ends.at_left;
     ASSERT_GE(a, 0) << "no vertex can be aimed at";
     ASSERT_GT(at_a.x() - at_b.x(), view.layout.viewport_width() / 4) << "A and B too close";
     // Empty background: a click there selects nothing (and the cursor there hovers nothing).
@@ -288,17 +280,9 @@ TEST(GuiEndToEnd, fast_input_across_slow_frames_loses_nothing) {
     const std::string dir = test::temp_dir();
     const BarScene bar;
     const auto& [mesh_path, rest, diag, view, picker] = bar;
-    int a = -1, b = -1;
-    Eigen::Vector2i at_a, at_b;
-    for (int v = 0; v < rest.num_vertices(); ++v) {
-        const auto w = aim_at(view, picker, rest, v);
-        if (!w)
-            continue;
-        if (a < 0 || w->x() > at_a.x())
-            a = v, at_a = *w;
-        if (b < 0 || w->x() < at_b.x())
-            b = v, at_b = *w;
-    }
+    const test::AimedEnds ends = test::aimed_ends(bar);
+    const int a = ends.right, b = ends.left;
+    const Eigen::Vector2i at_a = ends.at_right, at_b = ends.at_left;
     ASSERT_GE(a, 0);
     const Eigen::Vector2i release = at_a + Eigen::Vector2i(-20, -90);
     const Vector3d target =

@@ -105,28 +105,11 @@ std::optional<Eigen::Vector2i> find_left_of_two_buttons(const Image& window, int
 TEST(GuiRecovery, edits_killed_with_sigkill_are_restored_after_a_restart) {
     const std::string dir = test::temp_dir();
     const std::string state = dir + "/state";
-    const std::string mesh_path = test::source_path("assets/meshes/bar.off");
-    const Mesh rest = read_mesh(mesh_path);
-    const double diag =
-        (rest.positions().colwise().maxCoeff() - rest.positions().colwise().minCoeff()).norm();
-    View view;
-    {
-        const Editor editor(rest);
-        view.camera = document_camera(editor.document(), rest.positions(),
-                                      view.layout.viewport_width(), view.layout.viewport_height());
-    }
-    const Picker picker(rest);
-    int a = -1, b = -1;
-    Eigen::Vector2i at_a, at_b;
-    for (int v = 0; v < rest.num_vertices(); ++v) {
-        const auto w = test::aim_at(view, picker, rest, v);
-        if (!w)
-            continue;
-        if (a < 0 || w->x() > at_a.x())
-            a = v, at_a = *w;
-        if (b < 0 || w->x() < at_b.x())
-            b = v, at_b = *w;
-    }
+    const test::BarScene bar;
+    const auto& [mesh_path, rest, diag, view, picker] = bar;
+    const test::AimedEnds ends = test::aimed_ends(bar);
+    const int a = ends.right, b = ends.left;
+    const Eigen::Vector2i at_a = ends.at_right, at_b = ends.at_left;
     ASSERT_GE(a, 0) << "no vertex can be aimed at";
     const Eigen::Vector2i corner(view.layout.viewport_x() + 15, view.layout.viewport_y() + 15);
     const Eigen::Vector2i release = at_a + Eigen::Vector2i(-10, -110);
@@ -217,17 +200,8 @@ TEST(GuiRecovery, edits_killed_with_sigkill_are_restored_after_a_restart) {
         s.require(s.wait_until([&] { return find_recoverable(state).empty(); }, Millis(60000)),
                   "the killed editor's recovery file is still offered after Restore");
         s.move_to(corner);
-        s.hold("ctrl");
-        s.tap("s");
-        s.let_go("ctrl");
-        s.require(s.wait_until([&] { return fs::exists(dir + "/e2e.json") && !s.unsaved(); },
-                               Millis(60000)),
-                  "Ctrl+S did not save the restored document to " + dir + "/e2e.json");
-        s.hold("ctrl");
-        s.input().key_down("q");
-        std::this_thread::sleep_for(test::input_step());
-        s.input().key_up("q");
-        s.input().key_up("ctrl");
+        s.save(dir + "/e2e.json");
+        s.quit();
     } catch (const std::exception& e) {
         FAIL() << e.what() << "\n" << s.app().describe();
     }
