@@ -375,47 +375,43 @@ void Editor::post_field() {
     });
 }
 
-bool Editor::undo() {
-    if (undo_.empty())
-        return false;
-    Entry& older = undo_.back();
+void Editor::step_to(Entry& next, bool forward) {
+    // Only the present state holds the lists: hand them to `next` and apply the delta between
+    // the two (engine/edit/history_delta.h); the delta moves to the state left behind.
     account(present_, -1);
-    account(older, -1);
-    move_lists(present_.doc, older.doc);
-    apply_backward(older.edge, older.doc);
-    present_.edge = std::move(older.edge);
-    older.edge = {};
+    account(next, -1);
+    move_lists(present_.doc, next.doc);
+    if (forward)
+        apply_forward(next.edge, next.doc);
+    else
+        apply_backward(next.edge, next.doc);
+    present_.edge = std::move(next.edge);
+    next.edge = {};
     account(present_, +1);
-    account(older, +1);
-    redo_.push_back(std::move(present_));
-    present_ = std::move(undo_.back());
-    undo_.pop_back();
+    account(next, +1);
     preview_.reset();
     preview_normals_.reset();
     preview_floor_ = std::max(preview_seq_, last_posted_);
     ++revision_;
+}
+
+bool Editor::undo() {
+    if (undo_.empty())
+        return false;
+    step_to(undo_.back(), false);
+    redo_.push_back(std::move(present_));
+    present_ = std::move(undo_.back());
+    undo_.pop_back();
     return true;
 }
 
 bool Editor::redo() {
     if (redo_.empty())
         return false;
-    Entry& newer = redo_.back();
-    account(present_, -1);
-    account(newer, -1);
-    move_lists(present_.doc, newer.doc);
-    apply_forward(newer.edge, newer.doc);
-    present_.edge = std::move(newer.edge);
-    newer.edge = {};
-    account(present_, +1);
-    account(newer, +1);
+    step_to(redo_.back(), true);
     undo_.push_back(std::move(present_));
     present_ = std::move(redo_.back());
     redo_.pop_back();
-    preview_.reset();
-    preview_normals_.reset();
-    preview_floor_ = std::max(preview_seq_, last_posted_);
-    ++revision_;
     return true;
 }
 

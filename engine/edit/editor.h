@@ -158,6 +158,9 @@ private:
     Entry& at(size_t i);
     bool find_index(uint64_t id, size_t& index);
     void account(const Entry& e, int sign);
+    //! Makes `next` (the newest undo or redo step) hold the document's lists and drops the
+    //! preview; the caller then swaps it with the present.
+    void step_to(Entry& next, bool forward);
     void enforce_budget();
 
     std::shared_ptr<const Mesh> rest_;
