@@ -9,6 +9,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <new>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -18,6 +19,7 @@
 #include "app/lapedit/bench_cgal.h"
 #include "app/lapedit/bench_machine.h"
 #include "app/lapedit/bench_plot.h"
+#include "app/lapedit/bench_ui.h"
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/exceptions.h"
@@ -133,9 +135,10 @@ MatrixXd frame_targets(const Mesh& mesh, const Controls& c, const std::vector<in
 }
 
 // What the SolveService does to a solve's result before the UI uploads it: the vertex normals
-// (as the editor's normals callback) and the float copies the GPU buffers take.
-double normals_time(const Mesh& mesh, const MatrixXd& X, MatrixXd& N) {
-    return time_once([&] { N = vertex_normals(mesh, X); });
+// (as the editor's normals callback, from the incidence the Editor builds once per mesh) and
+// the float copies the GPU buffers take.
+double normals_time(VertexNormalsData& normals, const MatrixXd& X, MatrixXd& N) {
+    return time_once([&] { N = vertex_normals(normals, X); });
 }
 
 double buffer_time(const MatrixXd& X, const MatrixXd& N, std::vector<float>& buffer) {
@@ -192,9 +195,19 @@ struct RegionFigures {
     double difference = kNaN;           // vs the method's solve, relative
 };
 
+// The vertex normals of a frame: the incidence built once per mesh, the one-off serial pass
+// over the faces (what every frame ran before), and the gather on 1 and 2 threads.
+struct NormalsFigures {
+    double precompute = kNaN, serial = kNaN, gather1 = kNaN, gather2 = kNaN;
+};
+
 struct SizeFigures {
     int vertices = 0;
     std::string label;
+    NormalsFigures normals;
+    UiFrameFigures ui;  // measured at the run's largest size only
+    bool ui_measured = false;
+    std::vector<std::string> skipped;  // the parts that could not be measured, and why
     LinearFigures ls, hard, bilap;
     CholmodFigures cholmod;
     RegionFigures region;
@@ -235,7 +248,7 @@ struct LinearMethod {
 
 // Prepare (split), basis, drag frames, sweep frame, add/remove one anchor, the references.
 LinearFigures measure_linear(const Mesh& mesh, const Controls& c, LinearMethod& m,
-                             const BenchContext& ctx) {
+                             VertexNormalsData& nd, const BenchContext& ctx) {
     LinearFigures r;
     const std::vector<int> anchors = c.anchors();
     const double total = time_once([&] { m.prepare(anchors, SolverBackend::Cholmod); });
@@ -259,7 +272,7 @@ LinearFigures measure_linear(const Mesh& mesh, const Controls& c, LinearMethod& 
         const MatrixXd T = frame_targets(mesh, c, anchors, f, ctx.frames);
         product.push_back(
             time_once([&] { X = handle_basis_solve(basis, handle_basis_coefficients(basis, T)); }));
-        normals.push_back(normals_time(mesh, X, N));
+        normals.push_back(normals_time(nd, X, N));
         buffer.push_back(buffer_time(X, N, floats));
     }
     r.product = median(product);
@@ -316,7 +329,8 @@ LinearFigures measure_linear(const Mesh& mesh, const Controls& c, LinearMethod& 
     return r;
 }
 
-ArapFigures measure_arap(const Mesh& mesh, const Controls& c, const BenchContext& ctx) {
+ArapFigures measure_arap(const Mesh& mesh, const Controls& c, VertexNormalsData& nd,
+                         const BenchContext& ctx) {
     ArapFigures r;
     const std::vector<int> anchors = c.anchors();
     ArapOptions o;
@@ -337,7 +351,7 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, const BenchContext
         frame.push_back(time_once([&] { a = arap_solve(data, T, 1); }));
         local.push_back(a.local_seconds[0]);
         global.push_back(a.global_seconds[0]);
-        normals.push_back(normals_time(mesh, a.positions, N));
+        normals.push_back(normals_time(nd, a.positions, N));
     }
     r.local = median(local);
     r.global = median(global);
@@ -443,7 +457,8 @@ RegionFigures measure_region(const Mesh& mesh, const Controls& c, const BenchCon
 
 // The bench's editing session for the peak memory: 26 anchors, least squares (prepare, basis,
 // frames), then ARAP (prepare, frames), both kept as the SolveService's cache keeps them.
-double session_peak_gb(const Mesh& mesh, const Controls& c, const BenchContext& ctx) {
+double session_peak_gb(const Mesh& mesh, const Controls& c, VertexNormalsData& nd,
+                       const BenchContext& ctx) {
     reset_peak_memory();
     const std::vector<int> anchors = c.anchors();
     LeastSquaresEditingData ls;
@@ -459,7 +474,7 @@ double session_peak_gb(const Mesh& mesh, const Controls& c, const BenchContext& 
         const MatrixXd X = handle_basis_solve(
             basis,
             handle_basis_coefficients(basis, frame_targets(mesh, c, anchors, f, ctx.frames)));
-        normals_time(mesh, X, N);
+        normals_time(nd, X, N);
     }
     ArapOptions o;
     o.iterations = 1;
@@ -467,21 +482,58 @@ double session_peak_gb(const Mesh& mesh, const Controls& c, const BenchContext& 
     arap_precompute(mesh, anchors, {}, o, arap);
     for (int f = 0; f < ctx.frames; ++f) {
         const ArapResult a = arap_solve(arap, frame_targets(mesh, c, anchors, f, ctx.frames), 1);
-        normals_time(mesh, a.positions, N);
+        normals_time(nd, a.positions, N);
     }
     return static_cast<double>(peak_memory_bytes()) / 1e9;
 }
 
-SizeFigures measure_size(const Mesh& mesh, const std::string& label, const BenchContext& ctx) {
+NormalsFigures measure_normals(const Mesh& mesh, VertexNormalsData& nd) {
+    NormalsFigures r;
+    r.precompute = time_once([&] { vertex_normals_precompute(mesh, nd); });
+    MatrixXd X = mesh.positions(), N;
+    X.col(0) += 1e-3 * X.col(1);
+    auto med = [&](auto&& f) {
+        std::vector<double> t;
+        for (int k = 0; k < 11; ++k)
+            t.push_back(time_once(f));
+        return median(t);
+    };
+    r.serial = med([&] { N = vertex_normals(mesh, X); });
+    r.gather1 = med([&] { N = vertex_normals(nd, X, 1); });
+    r.gather2 = med([&] { N = vertex_normals(nd, X, 2); });
+    return r;
+}
+
+// Runs one part of a size's measurements; a part that fails (out of memory, a solver error)
+// leaves its figures unmeasured and says why instead of ending the run.
+template <class F>
+void guarded(SizeFigures& s, const std::string& part, F&& f) {
+    const size_t before = s.skipped.size();
+    try {
+        f();
+    } catch (const std::bad_alloc&) {
+        s.skipped.push_back(part + ": out of memory");
+    } catch (const std::exception& e) {
+        s.skipped.push_back(part + ": " + e.what());
+    }
+    if (s.skipped.size() > before)
+        std::cerr << "lapedit bench: " << s.label << ": skipped " << s.skipped.back() << "\n";
+}
+
+SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool largest,
+                         const BenchContext& ctx) {
     SizeFigures s;
     s.vertices = mesh.num_vertices();
     s.label = label;
     const Controls c = make_controls(mesh);
+    VertexNormalsData nd;
+    s.normals = measure_normals(mesh, nd);
     std::cerr << "lapedit bench: " << label << " (" << s.vertices << " vertices): session\n";
-    s.session_peak_gb = session_peak_gb(mesh, c, ctx);
+    guarded(s, "session peak memory",
+            [&] { s.session_peak_gb = session_peak_gb(mesh, c, nd, ctx); });
 
     EditingOptions eo;
-    {
+    guarded(s, "least squares", [&] {
         std::cerr << "lapedit bench: " << label << ": least squares\n";
         LeastSquaresEditingData d;
         LinearMethod m;
@@ -497,13 +549,13 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
         m.rhs = [&] { return MatrixXd(d.Lt_delta); };
         m.add_anchor = [&](int v) { least_squares_editing_add_anchor(d, v); };
         m.remove_anchor = [&](int i) { least_squares_editing_remove_anchor(mesh, d, i); };
-        s.ls = measure_linear(mesh, c, m, ctx);
+        s.ls = measure_linear(mesh, c, m, nd, ctx);
         std::cerr << "lapedit bench: " << label << ": CHOLMOD layouts, a region drag\n";
         m.prepare(c.anchors(), SolverBackend::Cholmod);
         s.cholmod = measure_cholmod_layouts(d);
-    }
-    s.region = measure_region(mesh, c, ctx);
-    {
+    });
+    guarded(s, "region drag", [&] { s.region = measure_region(mesh, c, ctx); });
+    guarded(s, "hard", [&] {
         std::cerr << "lapedit bench: " << label << ": hard\n";
         HardEditingData d;
         LinearMethod m;
@@ -520,9 +572,9 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
             return MatrixXd(
                 MatrixXd::Random(static_cast<Eigen::Index>(d.system.unknown.size()), 3));
         };
-        s.hard = measure_linear(mesh, c, m, ctx);
-    }
-    {
+        s.hard = measure_linear(mesh, c, m, nd, ctx);
+    });
+    guarded(s, "bi-Laplacian", [&] {
         std::cerr << "lapedit bench: " << label << ": bi-Laplacian\n";
         BilaplacianData d;
         BilaplacianOptions bo;
@@ -540,10 +592,17 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
             return MatrixXd(
                 MatrixXd::Random(static_cast<Eigen::Index>(d.system.unknown.size()), 3));
         };
-        s.bilap = measure_linear(mesh, c, m, ctx);
-    }
+        s.bilap = measure_linear(mesh, c, m, nd, ctx);
+    });
     std::cerr << "lapedit bench: " << label << ": ARAP and CGAL\n";
-    s.arap = measure_arap(mesh, c, ctx);
+    guarded(s, "ARAP", [&] { s.arap = measure_arap(mesh, c, nd, ctx); });
+    if (largest) {
+        std::cerr << "lapedit bench: " << label << ": UI frames, idle and while preparing\n";
+        s.ui = ui_frame_figures(mesh, c.fixed, c.handles, 20);
+        s.ui_measured = s.ui.skipped.empty();
+        if (!s.ui_measured)
+            s.skipped.push_back("UI frame: " + s.ui.skipped);
+    }
     return s;
 }
 
@@ -607,6 +666,10 @@ std::vector<Target> targets_of(const SizeFigures& s) {
         {"peak memory of the bench's editing session (26 anchors, least squares then "
          "ARAP)",
          z, s.session_peak_gb, s.vertices > 200000 ? 2.0 : 0.6, "GB"});
+    if (s.ui_measured) {
+        t.push_back({"UI frame (headless editor loop) while a factorization runs vs the idle frame",
+                     z, ratio(s.ui.preparing_ms, s.ui.idle_ms), 1.5, "ratio"});
+    }
     return t;
 }
 
@@ -654,37 +717,50 @@ json to_json(const std::vector<SizeFigures>& sizes, const BenchContext& ctx,
     j["targets"] = json::array();
     for (const SizeFigures& s : sizes) {
         const ArapFigures& a = s.arap;
-        j["sizes"].push_back({{"label", s.label},
-                              {"vertices", s.vertices},
-                              {"least_squares", linear_json(s.ls)},
-                              {"hard", linear_json(s.hard)},
-                              {"bilaplacian", linear_json(s.bilap)},
-                              {"arap",
-                               {{"assemble_s", number(a.assemble)},
-                                {"analyze_s", number(a.analyze)},
-                                {"factor_s", number(a.factor)},
-                                {"add_anchor_s", number(a.add)},
-                                {"remove_anchor_s", number(a.remove)},
-                                {"local_step_s", number(a.local)},
-                                {"global_step_s", number(a.global)},
-                                {"global_sweep_s", number(a.sweep)},
-                                {"frame_solve_s", number(a.frame)},
-                                {"frame_normals_s", number(a.normals)},
-                                {"factor_nonzeros", number(a.nnz)},
-                                {"limit_12_byte_s", number(a.limit)},
-                                {"cgal_preprocess_s", number(a.cgal_preprocess)},
-                                {"cgal_deform1_s", number(a.cgal_deform)}}},
-                              {"cholmod_layouts",
-                               {{"auto_picks_supernodal", s.cholmod.auto_supernodal},
-                                {"supernodal", layout_json(s.cholmod.supernodal)},
-                                {"simplicial", layout_json(s.cholmod.simplicial)}}},
-                              {"region_drag",
-                               {{"region_vertices", s.region.vertices},
-                                {"basis_4_columns_s", number(s.region.basis)},
-                                {"frame_s", number(s.region.frame)},
-                                {"one_column_per_vertex_bytes", number(s.region.per_vertex_bytes)},
-                                {"vs_solve_relative_difference", number(s.region.difference)}}},
-                              {"session_peak_memory_GB", number(s.session_peak_gb)}});
+        j["sizes"].push_back(
+            {{"label", s.label},
+             {"vertices", s.vertices},
+             {"least_squares", linear_json(s.ls)},
+             {"hard", linear_json(s.hard)},
+             {"bilaplacian", linear_json(s.bilap)},
+             {"arap",
+              {{"assemble_s", number(a.assemble)},
+               {"analyze_s", number(a.analyze)},
+               {"factor_s", number(a.factor)},
+               {"add_anchor_s", number(a.add)},
+               {"remove_anchor_s", number(a.remove)},
+               {"local_step_s", number(a.local)},
+               {"global_step_s", number(a.global)},
+               {"global_sweep_s", number(a.sweep)},
+               {"frame_solve_s", number(a.frame)},
+               {"frame_normals_s", number(a.normals)},
+               {"factor_nonzeros", number(a.nnz)},
+               {"limit_12_byte_s", number(a.limit)},
+               {"cgal_preprocess_s", number(a.cgal_preprocess)},
+               {"cgal_deform1_s", number(a.cgal_deform)}}},
+             {"cholmod_layouts",
+              {{"auto_picks_supernodal", s.cholmod.auto_supernodal},
+               {"supernodal", layout_json(s.cholmod.supernodal)},
+               {"simplicial", layout_json(s.cholmod.simplicial)}}},
+             {"region_drag",
+              {{"region_vertices", s.region.vertices},
+               {"basis_4_columns_s", number(s.region.basis)},
+               {"frame_s", number(s.region.frame)},
+               {"one_column_per_vertex_bytes", number(s.region.per_vertex_bytes)},
+               {"vs_solve_relative_difference", number(s.region.difference)}}},
+             {"vertex_normals",
+              {{"precompute_s", number(s.normals.precompute)},
+               {"serial_pass_s", number(s.normals.serial)},
+               {"gather_1_thread_s", number(s.normals.gather1)},
+               {"gather_2_threads_s", number(s.normals.gather2)}}},
+             {"ui_frame", s.ui_measured ? json{{"idle_ms", s.ui.idle_ms},
+                                               {"preparing_ms", s.ui.preparing_ms},
+                                               {"idle_frames", s.ui.idle_frames},
+                                               {"preparing_frames", s.ui.preparing_frames},
+                                               {"prepare_s", s.ui.prepare_s}}
+                                        : json(nullptr)},
+             {"skipped", s.skipped},
+             {"session_peak_memory_GB", number(s.session_peak_gb)}});
         for (const Target& t : targets_of(s)) {
             j["targets"].push_back({{"name", t.name},
                                     {"size", t.size},
@@ -780,6 +856,19 @@ void print_table(std::ostream& out, const std::vector<SizeFigures>& sizes,
     row("CGAL ORIGINAL_ARAP: preprocess / deform(1)", [](const SizeFigures& s) {
         return ms(s.arap.cgal_preprocess) + " / " + ms(s.arap.cgal_deform);
     });
+    row("vertex normals: incidence (once) / serial pass / gather 1 thread / 2 threads",
+        [](const SizeFigures& s) {
+            const NormalsFigures& n = s.normals;
+            return ms(n.precompute) + " / " + ms(n.serial) + " / " + ms(n.gather1) + " / " +
+                   ms(n.gather2);
+        });
+    row("UI frame: idle / while preparing (frames; preparation s)", [](const SizeFigures& s) {
+        if (!s.ui_measured)
+            return std::string("–");
+        return fixed(s.ui.idle_ms, 1) + " / " + fixed(s.ui.preparing_ms, 1) + " (" +
+               std::to_string(s.ui.idle_frames) + " / " + std::to_string(s.ui.preparing_frames) +
+               "; " + fixed(s.ui.prepare_s, 1) + ")";
+    });
     row("peak memory of the session (GB)",
         [](const SizeFigures& s) { return fixed(s.session_peak_gb, 2); });
     out << "\n| target | size | value | target | met |\n|---|---|---|---|---|\n";
@@ -790,6 +879,10 @@ void print_table(std::ostream& out, const std::vector<SizeFigures>& sizes,
                 << fixed(t.target, 2) << (t.unit == "GB" ? " GB" : "×") << " | "
                 << (met ? "yes" : "no") << " |\n";
         }
+    }
+    for (const SizeFigures& s : sizes) {
+        for (const std::string& why : s.skipped)
+            out << "\nnot measured at " << s.label << ": " << why << "\n";
     }
 }
 
@@ -878,7 +971,7 @@ int run_bench(const std::vector<std::string>& args) {
     for (int k = 0; k < sizes; ++k) {
         if (k > 0)
             mesh = midpoint_subdivision(mesh);
-        figures.push_back(measure_size(mesh, labels[k], ctx));
+        figures.push_back(measure_size(mesh, labels[k], k == sizes - 1, ctx));
     }
     const json j = to_json(figures, ctx, mesh_path);
     if (!json_path.empty()) {

@@ -198,6 +198,12 @@ std::shared_ptr<const MatrixXd> positions_of(const std::shared_ptr<const SolveRe
     return std::shared_ptr<const MatrixXd>(r, &r->positions);  // aliasing: no copy
 }
 
+std::shared_ptr<VertexNormalsData> vertex_normals_data(const Mesh& mesh) {
+    auto data = std::make_shared<VertexNormalsData>();
+    vertex_normals_precompute(mesh, *data);
+    return data;
+}
+
 std::shared_ptr<const MatrixXd> normals_of(const std::shared_ptr<const SolveResult>& r) {
     return std::shared_ptr<const MatrixXd>(r, &r->normals);
 }
@@ -230,10 +236,11 @@ Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> ca
     : rest_(std::make_shared<const Mesh>(std::move(rest))),
       rest_positions_(rest_, &rest_->positions()),
       rest_poses_(std::make_shared<RestPoses>()),
+      normals_data_(vertex_normals_data(*rest_)),
       initial_settings_(settings),
       initial_camera_(camera),
       solver_(factory ? std::move(factory) : make_deformer_factory(rest_, rest_poses_),
-              [rest = rest_](const MatrixXd& V) { return vertex_normals(*rest, V); }),
+              [data = normals_data_](const MatrixXd& V) { return vertex_normals(*data, V); }),
       jobs_(std::make_unique<JobRunner>()) {
     present_.doc.deform = settings;
     if (camera)

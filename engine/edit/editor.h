@@ -28,6 +28,7 @@ namespace lapedit {
 class JobRunner;
 class PoseFuture;
 class RestPoses;
+struct VertexNormalsData;
 struct JobOutput;
 struct PendingWork;
 struct Pose;
@@ -166,6 +167,10 @@ private:
     std::shared_ptr<const Mesh> rest_;
     std::shared_ptr<const MatrixXd> rest_positions_;  // rest_'s positions (aliasing)
     std::shared_ptr<RestPoses> rest_poses_;
+    //! rest_'s face incidence for the normals of every solve result, built once here (the
+    //! mesh's faces never change; another mesh is another Editor); used by the solve worker
+    //! only, which its scratch requires.
+    std::shared_ptr<VertexNormalsData> normals_data_;
     DeformSettings initial_settings_;
     std::optional<CameraState> initial_camera_;
     Entry present_;

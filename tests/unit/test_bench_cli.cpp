@@ -40,9 +40,26 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
         EXPECT_LE(size.at(method).at("basis_vs_solve_relative_difference").get<double>(), 1e-10)
             << method;
     }
+    const nlohmann::json& normals = size.at("vertex_normals");
+    for (const char* figure :
+         {"precompute_s", "serial_pass_s", "gather_1_thread_s", "gather_2_threads_s"}) {
+        EXPECT_GT(normals.at(figure).get<double>(), 0.0) << figure;
+    }
+    // The UI frame is measured at the largest size when the build has the editor and an EGL
+    // context opens; else "skipped" says why, and it is the only part skipped.
+    const nlohmann::json& ui = size.at("ui_frame");
+    const auto& skipped = size.at("skipped");
+    if (ui.is_null()) {
+        ASSERT_EQ(skipped.size(), 1u);
+        EXPECT_EQ(skipped[0].get<std::string>().rfind("UI frame: ", 0), 0u) << skipped[0];
+    } else {
+        EXPECT_TRUE(skipped.empty()) << skipped;
+        EXPECT_EQ(ui.at("idle_frames"), 20);
+        EXPECT_GT(ui.at("preparing_frames").get<int>(), 0);
+    }
     const bool cgal = j.at("cgal_available").get<bool>();
     const auto& targets = j.at("targets");
-    ASSERT_EQ(targets.size(), 16u);
+    ASSERT_EQ(targets.size(), ui.is_null() ? 16u : 17u);
     std::set<std::string> names;
     for (const auto& t : targets) {
         const std::string name = t.at("name");
