@@ -13,6 +13,8 @@
 namespace lapedit::ui {
 
 struct EditorView {
+    explicit EditorView(const Editor& shown) : editor(shown) {}
+
     const Editor& editor;
     std::string mesh_path;
     std::string session_path;    //!< "" until saved or opened

@@ -410,7 +410,7 @@ void EditorApp::answer_quit(ui::QuitAnswer answer) {
 }
 
 ui::EditorView EditorApp::quit_view() const {
-    ui::EditorView view{.editor = *editor_};
+    ui::EditorView view(*editor_);
     view.mesh_path = mesh_path_;
     view.session_path = session_path_;
     view.unsaved = unsaved();
@@ -519,7 +519,7 @@ void EditorApp::frame(const FrameSize& size) {
     }
     ui_.uv_camera.set_viewport(vw, vh);
 
-    ui::EditorView view{.editor = *editor_};
+    ui::EditorView view(*editor_);
     view.mesh_path = mesh_path_;
     view.session_path = session_path_;
     view.unsaved = unsaved();

@@ -218,7 +218,7 @@ protected:
 
     // Draws the panel (open) a few frames; returns the height it took.
     float draw(const Editor& editor, bool details = false) {
-        EditorView view{editor};
+        EditorView view(editor);
         view.mesh_path = "/m/shape.off";
         view.frame_ms = 16.7;
         UiState ui;
@@ -287,7 +287,7 @@ TEST(InfoRows, bounds_rows) {
 
 TEST(InfoRows, editing_rows_count_anchors_and_show_the_solver) {
     Editor editor(bar(8));
-    EditorView view{editor};
+    EditorView view(editor);
     view.frame_ms = 20.0;
     const auto now = std::chrono::steady_clock::now();
     std::vector<InfoRow> rows = editing_rows(view, now);

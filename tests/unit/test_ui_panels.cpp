@@ -431,7 +431,7 @@ const NamedPanel kPanels[] = {
 };
 
 EditorView view_of(const Editor& editor) {
-    EditorView view{.editor = editor};
+    EditorView view(editor);
     view.bbox_diagonal = 2.0;
     const Mesh* mesh = &editor.rest();
     view.geodesic_disk = [mesh](int v, double r) { return geodesic_region(*mesh, v, r).inside; };

@@ -177,7 +177,7 @@ protected:
     Picker picker_;
     const double* picked_positions_ = nullptr;
     UiState ui_;
-    EditorView view_{.editor = editor_};
+    EditorView view_{editor_};
 };
 
 double depth_of(const Camera& camera, const Vector3d& p) {
