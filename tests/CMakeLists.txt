@@ -16,13 +16,23 @@ function(lapedit_test_paths target)
     LAPEDIT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
 endfunction()
 
+# The helpers every test executable shares (tests/unit/support.h, lap_runner.h), compiled once
+# rather than once per executable: with ~45 test programs and three build trees (Release, ASan,
+# TSan) that was ~270 compiles of the same two files on a cold CI machine.
+add_library(lapedit_test_support STATIC unit/support.cpp)
+target_link_libraries(lapedit_test_support PUBLIC lapedit::geometry GTest::gtest)
+lapedit_test_paths(lapedit_test_support)
+add_library(lapedit_test_lap_runner STATIC unit/lap_runner.cpp)
+target_link_libraries(lapedit_test_lap_runner PUBLIC lapedit_cli)
+target_include_directories(lapedit_test_lap_runner PRIVATE ${PROJECT_SOURCE_DIR})
+
 # One executable per tests/unit/test_<area>.cpp, so an area builds and runs on its own.
 file(GLOB LAPEDIT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 foreach(src ${LAPEDIT_UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/unit/support.cpp
-                         ${CMAKE_CURRENT_SOURCE_DIR}/unit/lap_runner.cpp)
-  target_link_libraries(${name} PRIVATE lapedit::geometry lapedit::edit lapedit_cli GTest::gtest_main)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE lapedit::geometry lapedit::edit lapedit_cli
+                        lapedit_test_support lapedit_test_lap_runner GTest::gtest_main)
   if(name MATCHES "^test_ui_" AND TARGET lapedit_ui)
     target_link_libraries(${name} PRIVATE lapedit::ui)
   endif()

@@ -3,8 +3,8 @@
 file(GLOB LAPEDIT_APP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${LAPEDIT_APP_TESTS})
   get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src} ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
-  target_link_libraries(${name} PRIVATE lapedit_app GTest::gtest_main)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE lapedit_app lapedit_test_support GTest::gtest_main)
   lapedit_test_paths(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 600 ENVIRONMENT "DISPLAY=;LAPEDIT_STATE_DIR=${CMAKE_CURRENT_BINARY_DIR}/state")

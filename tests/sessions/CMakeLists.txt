@@ -2,9 +2,10 @@
 # with DISPLAY unset and its screenshots compared with tests/golden/sessions/<session>/.
 # Regenerate the goldens (then look at each one before committing), docs/testing.md:
 #   LAPEDIT_UPDATE_GOLDENS=1 ctest --test-dir build -R sessions
-add_executable(test_sessions test_sessions.cpp ${PROJECT_SOURCE_DIR}/tests/unit/support.cpp)
+add_executable(test_sessions test_sessions.cpp)
 target_link_libraries(test_sessions PRIVATE
-  lapedit::geometry lapedit::render_core nlohmann_json::nlohmann_json GTest::gtest_main)
+  lapedit::geometry lapedit::render_core nlohmann_json::nlohmann_json lapedit_test_support
+  GTest::gtest_main)
 lapedit_test_paths(test_sessions)
 target_compile_options(test_sessions PRIVATE ${LAPEDIT_WARNINGS})
 target_compile_definitions(test_sessions PRIVATE

@@ -7,9 +7,18 @@
 
 #include <gtest/gtest.h>
 
-#include "app/lap/lap_batch.h"
-
 namespace lapedit::test {
+namespace {
+
+// This library is compiled once for every test program, so each program's scratch files go
+// into a folder of its own name: two programs running at once never share one.
+std::filesystem::path scratch_root() {
+    std::error_code error;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+    return std::filesystem::path(LAPEDIT_TEST_TMP) / (error ? "test" : exe.filename().string());
+}
+
+}  // namespace
 
 std::string temp_dir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -18,14 +27,14 @@ std::string temp_dir() {
         if (c == '/')
             c = '_';
     }
-    const std::filesystem::path dir = std::filesystem::path(LAPEDIT_TEST_TMP) / name;
+    const std::filesystem::path dir = scratch_root() / name;
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     return dir.string();
 }
 
 std::string write_temp_file(const std::string& name, const std::string& contents) {
-    const std::filesystem::path dir = std::filesystem::path(LAPEDIT_TEST_TMP) / "files";
+    const std::filesystem::path dir = scratch_root() / "files";
     std::filesystem::create_directories(dir);
     const std::string path = (dir / name).string();
     std::ofstream(path, std::ios::binary) << contents;
