@@ -40,6 +40,17 @@ asan_environment() {
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 }
 
+# The environment of every TSan process. Thread pools of uninstrumented libraries (OpenMP,
+# OpenBLAS) synchronise where TSan cannot see it: one thread each, so every thread TSan watches
+# is lapedit's. OMP_NUM_THREADS is not enough: CHOLMOD's supernodal factorization asks for 4
+# OpenMP threads explicitly (a num_threads clause), which only OMP_THREAD_LIMIT caps. Without
+# it test_editor never ended: every copy CHOLMOD's OpenMP threads made into a factor was a
+# race report (their barrier is invisible to TSan) against SweepFactor::build's read of it.
+tsan_environment() {
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+  export OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1 OPENBLAS_NUM_THREADS=1
+}
+
 run_asan() {
   local quick=$1
   configure build-asan -DLAPEDIT_SANITIZE=address,undefined
@@ -76,10 +87,7 @@ run_tsan() {
   # GCC 12's TSan needs ASLR off on kernels with vm.mmap_rnd_bits > 28 (see tests/tsan).
   local launch=()
   if setarch "$(uname -m)" -R true 2>/dev/null; then launch=(setarch "$(uname -m)" -R); fi
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
-  # Thread pools of uninstrumented libraries (OpenMP, OpenBLAS) synchronise where TSan cannot
-  # see it: one thread each, so every thread TSan watches is lapedit's.
-  export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+  tsan_environment
   "${launch[@]}" build-tsan/tests/test_solve_service --gtest_brief=1
   local out
   out=$(mktemp -d)
@@ -100,8 +108,7 @@ run_tsan_editor() {
   cmake --build build-tsan -j"$jobs" --target test_editor
   local launch=()
   if setarch "$(uname -m)" -R true 2>/dev/null; then launch=(setarch "$(uname -m)" -R); fi
-  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
-  export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+  tsan_environment
   "${launch[@]}" build-tsan/tests/test_editor --gtest_brief=1
 }
 
