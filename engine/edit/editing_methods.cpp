@@ -35,6 +35,20 @@ void build_frames(BasisFrames& frames, const Data& data, const MatrixXd& anchor_
     frames.have_basis = fits;
 }
 
+// Beyond this many anchors changed since a structure's factorization, a change prepares anew
+// (the correction's dense part would near the cost of a sweep).
+constexpr int kMaxChangedAnchors = 32;
+
+std::int64_t sparse_bytes(const SparseMatrix& A) {
+    return static_cast<std::int64_t>(A.nonZeros()) * 12 + (A.cols() + 1) * 4;
+}
+
+// The factor, the kept Q and the correction of a min_quad_with_fixed system.
+std::int64_t system_bytes(const MinQuadWithFixedData& system) {
+    return system.solver.memory_bytes() + sparse_bytes(system.Q) +
+           system_correction_bytes(system.correction);
+}
+
 MatrixXd rest_rows(const Mesh& mesh, const std::vector<int>& ids) {
     MatrixXd R(ids.size(), 3);
     for (size_t i = 0; i < ids.size(); ++i)
@@ -42,93 +56,126 @@ MatrixXd rest_rows(const Mesh& mesh, const std::vector<int>& ids) {
     return R;
 }
 
+// Whether a PreparedSolver can serve a key with other anchors through its factorization:
+// `change` turns the method's data into that of the new anchors (a low-rank correction, no
+// factorization; false when the method needs a precompute). Any failure of a change leaves the
+// data as it was and falls back to a precompute, which reports bad anchors in its own words.
+template <class Data>
+using ChangeAnchors = bool (*)(const Mesh&, Data&, const std::vector<int>&, int);
+
+template <class Data>
+bool try_change(ChangeAnchors<Data> change, const Mesh& mesh, Data& data,
+                const std::vector<int>& anchors) {
+    if (!change)
+        return false;
+    try {
+        return change(mesh, data, anchors, kMaxChangedAnchors);
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
 // What the linear solvers share: the frames, the anchors' rest rows, and adopt().
 template <class Data>
 struct LinearSolver : PreparedSolver {
     Data data;
     BasisFrames frames;
+    Mesh mesh;  // the rest mesh, for a change of the anchors
+    std::vector<int> anchors;
     MatrixXd anchor_rest;
+    ChangeAnchors<Data> change = nullptr;
+    explicit LinearSolver(const Mesh& rest) : mesh(rest) {}
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
         return frames.frame(T);
     }
     bool adopt(const StructureKey& key) override {
-        if (key.anchors.size() != static_cast<size_t>(anchor_rest.rows()))
-            return false;
+        if (key.anchors != anchors) {
+            if (!try_change(change, mesh, data, key.anchors))
+                return false;
+            anchors = key.anchors;
+            anchor_rest = rest_rows(mesh, anchors);
+        }
         build_frames(frames, data, anchor_rest, key.anchor_blocks);
         return true;
     }
-    void init(const Mesh& mesh, const StructureKey& key,
+    void init(const StructureKey& key,
               std::function<MatrixXd(const Data&, const MatrixXd&)> method_solve) {
         frames.solve = [this, method_solve](const MatrixXd& T) { return method_solve(data, T); };
+        anchors = key.anchors;
         anchor_rest = rest_rows(mesh, key.anchors);
         build_frames(frames, data, anchor_rest, key.anchor_blocks);
     }
 };
 
 struct LeastSquaresSolver : LinearSolver<LeastSquaresEditingData> {
-    std::int64_t bytes() const override { return data.solver.memory_bytes() + frames.bytes(); }
+    using LinearSolver::LinearSolver;
+    std::int64_t bytes() const override {
+        return data.solver.memory_bytes() + frames.bytes() + sparse_bytes(data.A) +
+               system_correction_bytes(data.correction);
+    }
 };
 
 std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<LeastSquaresSolver>();
+    auto s = std::make_unique<LeastSquaresSolver>(mesh);
+    s->change = least_squares_editing_change_anchors;
     EditingOptions o;
     o.weights.weights = k.weights;
     o.anchor_weight = k.anchor_weight;
     least_squares_editing_precompute(mesh, k.anchors, o, s->data);
-    s->init(mesh, k, [](const LeastSquaresEditingData& d, const MatrixXd& T) {
+    s->init(k, [](const LeastSquaresEditingData& d, const MatrixXd& T) {
         return least_squares_editing_solve(d, T);
     });
     return s;
 }
 
 struct HardSolver : LinearSolver<HardEditingData> {
-    std::int64_t bytes() const override {
-        return data.system.solver.memory_bytes() + frames.bytes();
-    }
+    using LinearSolver::LinearSolver;
+    std::int64_t bytes() const override { return system_bytes(data.system) + frames.bytes(); }
 };
 
 std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<HardSolver>();
+    auto s = std::make_unique<HardSolver>(mesh);
+    s->change = hard_editing_change_anchors;
     EditingOptions o;
     o.weights.weights = k.weights;
     hard_editing_precompute(mesh, k.anchors, o, s->data);
-    s->init(mesh, k,
+    s->init(k,
             [](const HardEditingData& d, const MatrixXd& T) { return hard_editing_solve(d, T); });
     return s;
 }
 
 // Every anchor is a handle of the region (prepare_editing refused anchors outside it).
+// No change of the anchors: ROI editing prepares anew when they change.
 struct RoiSolver : LinearSolver<RoiEditingData> {
-    std::int64_t bytes() const override {
-        return data.system.solver.memory_bytes() + frames.bytes();
-    }
+    using LinearSolver::LinearSolver;
+    std::int64_t bytes() const override { return system_bytes(data.system) + frames.bytes(); }
 };
 
 std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<RoiSolver>();
+    auto s = std::make_unique<RoiSolver>(mesh);
     RoiEditingOptions o;
     o.weights.weights = k.weights;
     o.handle_mode =
         k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
     o.handle_weight = k.anchor_weight;
     roi_editing_precompute(mesh, k.roi, k.anchors, o, s->data);
-    s->init(mesh, k,
+    s->init(k,
             [](const RoiEditingData& d, const MatrixXd& T) { return roi_editing_solve(d, T); });
     return s;
 }
 
 struct BilaplacianSolver : LinearSolver<BilaplacianData> {
-    std::int64_t bytes() const override {
-        return data.system.solver.memory_bytes() + frames.bytes();
-    }
+    using LinearSolver::LinearSolver;
+    std::int64_t bytes() const override { return system_bytes(data.system) + frames.bytes(); }
 };
 
 std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<BilaplacianSolver>();
+    auto s = std::make_unique<BilaplacianSolver>(mesh);
+    s->change = bilaplacian_change_handles;
     BilaplacianOptions o;
     o.weights.weights = k.weights;
     bilaplacian_precompute(mesh, k.anchors, k.roi, o, s->data);
-    s->init(mesh, k,
+    s->init(k,
             [](const BilaplacianData& d, const MatrixXd& T) { return bilaplacian_solve(d, T); });
     return s;
 }
@@ -139,6 +186,13 @@ constexpr double kPreviewBudgetSeconds = 0.030;
 
 struct ArapSolver : PreparedSolver {
     ArapData data;
+    Mesh mesh;  // the rest mesh, for a change of the handles
+    explicit ArapSolver(const Mesh& rest) : mesh(rest) {}
+    // Other handles over the same factorization: the global step solves through a correction;
+    // the warm start (the last shape) stays.
+    bool adopt(const StructureKey& key) override {
+        return key.anchors == data.handles || try_change(arap_change_handles, mesh, data, key.anchors);
+    }
     std::vector<double> energies;
     double seconds_per_iteration = 0;  // measured by the last solve (0 = unknown)
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
@@ -166,11 +220,11 @@ struct ArapSolver : PreparedSolver {
         return r.positions;
     }
     std::vector<double> last_energies() const override { return energies; }
-    std::int64_t bytes() const override { return data.system.solver.memory_bytes(); }
+    std::int64_t bytes() const override { return system_bytes(data.system); }
 };
 
 std::unique_ptr<PreparedSolver> prepare_arap(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<ArapSolver>();
+    auto s = std::make_unique<ArapSolver>(mesh);
     ArapOptions o;  // cotangent weights clamped at 0 (arap.h), the kind from the key
     o.weights.weights = k.weights;
     arap_precompute(mesh, k.anchors, k.roi, o, s->data);

@@ -66,6 +66,10 @@ struct StructureKey {
 //! factorization (anchor_blocks).
 bool same_factorization(const StructureKey& a, const StructureKey& b);
 
+//! True when `a` and `b` differ at most in their anchors and basis blocks: a prepared
+//! structure may serve the other by a correction of its factorization (PreparedSolver::adopt).
+bool same_system(const StructureKey& a, const StructureKey& b);
+
 struct StructureKeyHash {
     size_t operator()(const StructureKey& key) const;
 };
@@ -91,9 +95,13 @@ public:
     //! Memory this prepared structure holds (factors, basis functions), in bytes: what the
     //! SolveService's cache is bounded by.
     virtual std::int64_t bytes() const { return 0; }
-    //! Makes this structure serve `key`, which same_factorization() says shares its
-    //! factorization (the linear methods rebuild their handle basis for key.anchor_blocks: one
-    //! multi-column solve, no factorization). False if it cannot; it is unchanged then.
+    //! Makes this structure serve `key`, which same_system() says differs at most in its
+    //! anchors and basis blocks. Same anchors (same_factorization): the linear methods rebuild
+    //! their handle basis for key.anchor_blocks (one multi-column solve). Other anchors: least
+    //! squares, hard, bi-Laplacian and ARAP change them by a low-rank correction of the
+    //! factorization (min_quad_with_fixed_change_known, least_squares_editing_change_anchors;
+    //! one solve per changed anchor, no factorization), up to 32 anchors changed since
+    //! the factorization. False if it cannot; it is unchanged then (a precompute follows).
     virtual bool adopt(const StructureKey& key) { return false; }
 };
 

@@ -119,6 +119,11 @@ bool same_factorization(const StructureKey& a, const StructureKey& b) {
            a.roi == b.roi && a.rest == b.rest;
 }
 
+bool same_system(const StructureKey& a, const StructureKey& b) {
+    return a.method == b.method && a.weights == b.weights && a.anchor_weight == b.anchor_weight &&
+           a.handle_as_boundary == b.handle_as_boundary && a.roi == b.roi && a.rest == b.rest;
+}
+
 int SolveService::prepare_count() const {
     std::lock_guard lock(mutex_);
     return prepare_count_;
@@ -219,10 +224,12 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
                            [&](const auto& e) { return e.key == request.structure_key; });
     if (it == cache_.end()) {
         // A structure that shares a cached one's factorization (other anchor kinds or groups
-        // over the same anchors) is derived from it: only the handle basis is rebuilt.
+        // over the same anchors) is derived from it: only the handle basis is rebuilt. One
+        // whose anchors differ (added, removed) is derived by a low-rank correction of the
+        // factorization, if the solver can (PreparedSolver::adopt), else prepared below.
         const auto start = std::chrono::steady_clock::now();
         for (auto e = cache_.begin(); e != cache_.end(); ++e) {
-            if (same_factorization(e->key, request.structure_key) &&
+            if (same_system(e->key, request.structure_key) &&
                 e->solver->adopt(request.structure_key)) {
                 e->key = request.structure_key;
                 std::rotate(cache_.begin(), e, e + 1);

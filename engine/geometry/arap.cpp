@@ -132,6 +132,45 @@ double build_rhs(ArapData& d, int begin, int end) {
     return 0;
 }
 
+// The global step's known rows: the handles (in order), then ring 1, then the ROI's isolated
+// vertices (they stay where they are). A free vertex without a positive weight is an error.
+std::vector<int> known_rows(const Mesh& rest, const DeformationPatch& patch,
+                            const std::vector<int>& handles, const std::vector<double>& weight_sum,
+                            const char* who) {
+    const int nrot = rotation_count(patch);
+    std::vector<char> is_known(nrot, 0);
+    std::vector<int> known;
+    for (const int h : handles) {
+        known.push_back(patch.local[h]);
+        is_known[known.back()] = 1;
+    }
+    for (int k = patch.roi_size(); k < nrot; ++k) {
+        known.push_back(k);
+        is_known[k] = 1;
+    }
+    for (int k = 0; k < patch.roi_size(); ++k) {
+        if (is_known[k])
+            continue;
+        const int v = patch.vertices[k];
+        if (rest.topology().valence(v) == 0) {
+            known.push_back(k);
+            is_known[k] = 1;
+        } else if (!(weight_sum[k] > 0)) {
+            throw InvalidInputException(
+                std::string(who) + ": vertex " + std::to_string(v) +
+                " has no positive edge weight (its cotangent weights are all clamped to zero); "
+                "use uniform weights or a positive clamp_min");
+        }
+    }
+    return known;
+}
+
+void fill_known_values(ArapData& d, const MatrixXd& V) {
+    d.known_values.resize(static_cast<Eigen::Index>(d.system.known.size()), 3);
+    for (size_t i = 0; i < d.system.known.size(); ++i)
+        d.known_values.row(i) = V.row(d.patch.vertices[d.system.known[i]]);
+}
+
 }  // namespace
 
 void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,
@@ -192,33 +231,7 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
         }
     }
 
-    std::vector<char> is_known(nrot, 0);
-    std::vector<int> known;
-    for (const int h : handles) {
-        known.push_back(patch.local[h]);
-        is_known[known.back()] = 1;
-    }
-    for (int k = patch.roi_size(); k < nrot; ++k) {
-        known.push_back(k);
-        is_known[k] = 1;
-    }
-    for (int k = 0; k < patch.roi_size(); ++k) {
-        if (is_known[k])
-            continue;
-        const int v = patch.vertices[k];
-        if (rest.topology().valence(v) == 0) {
-            known.push_back(k);  // isolated: stays where it is
-            is_known[k] = 1;
-        } else if (!(weight_sum[k] > 0)) {
-            throw InvalidInputException(
-                std::string(who) + ": vertex " + std::to_string(v) +
-                " has no positive edge weight (its cotangent weights are all clamped to zero); "
-                "use uniform weights or a positive clamp_min");
-        }
-    }
-    next.known_values.resize(static_cast<Eigen::Index>(known.size()), 3);
-    for (size_t i = 0; i < known.size(); ++i)
-        next.known_values.row(i) = V.row(patch.vertices[known[i]]);
+    const std::vector<int> known = known_rows(rest, patch, handles, weight_sum, who);
     if (static_cast<int>(known.size()) < nrot) {
         SparseMatrix Q(nrot, nrot);
         Q.setFromTriplets(entries.begin(), entries.end());
@@ -226,8 +239,9 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     } else {
         // Nothing is free (every ROI vertex is a handle): no system to factor.
         next.system.n = nrot;
-        next.system.known = std::move(known);
+        next.system.known = known;
     }
+    fill_known_values(next, V);
 
     next.rotations.assign(nrot, Eigen::Matrix3d::Identity());
     next.covariances.assign(nrot, Eigen::Matrix3d::Zero());
@@ -237,6 +251,38 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     next.positions.resize(3, patch.size());
     next.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(next.system.unknown.size()), 3);
     data = std::move(next);
+}
+
+bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int>& handles,
+                         int max_touched) {
+    constexpr const char* who = "arap_change_handles";
+    if (data.patch.layer_end.empty())
+        throw InvalidInputException(std::string(who) + ": arap_precompute was not run");
+    if (rest.num_vertices() != data.rest.rows() || data.system.slot.empty())
+        return false;
+    const DeformationPatch& patch = data.patch;
+    std::vector<int> roi;
+    if (!patch.whole_mesh)
+        roi.assign(patch.vertices.begin(), patch.vertices.begin() + patch.roi_size());
+    // The same checks as precompute; the patch depends on the ROI only, which must not change.
+    if (make_deformation_patch(rest, handles, roi, 2, who).vertices != patch.vertices)
+        return false;
+    const int nrot = rotation_count(patch);
+    std::vector<double> weight_sum(nrot, 0.0);
+    for (int a = 0; a < nrot; ++a) {
+        for (int h = data.offsets[a]; h < data.offsets[a + 1]; ++h)
+            weight_sum[a] += data.weights[h];
+    }
+    const std::vector<int> known = known_rows(rest, patch, handles, weight_sum, who);
+    if (static_cast<int>(known.size()) >= nrot)
+        return false;  // nothing free: precompute handles it
+    if (!min_quad_with_fixed_change_known(data.system, known, max_touched))
+        return false;
+    // The warm start (guess, rotations, positions) stays: the last shape goes on from here.
+    data.handles = handles;
+    fill_known_values(data, data.rest);
+    data.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.unknown.size()), 3);
+    return true;
 }
 
 ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, double tolerance) {
@@ -294,7 +340,7 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
         const auto start = Clock::now();
         if (has_unknowns) {
             for_chunks(u, parallel, data.chunk_sums, rhs);
-            const MatrixXd X = data.system.solver.solve(data.rhs);
+            const MatrixXd X = min_quad_with_fixed_solve_unknowns(data.system, data.rhs);
             for (int i = 0; i < u; ++i)
                 data.positions.col(data.system.unknown[i]) = X.row(i).transpose();
         }

@@ -122,6 +122,18 @@ struct ArapResult {
 void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,
                      const ArapOptions& options, ArapData& data);
 
+//! Makes `handles` the handles of `data` without a new factorization: the global step then
+//! solves through the factor of the prepared handles and a low-rank correction for the handles
+//! added and released (min_quad_with_fixed_change_known; one solve with a column per newly
+//! changed handle). Equal to a precompute with these handles up to rounding; the warm start
+//! (data.guess, the rotations) is kept. Returns false, leaving `data` as it was, if the change
+//! needs a precompute: more than `max_touched` handles changed since it, or no vertex would be
+//! free.
+//! 	hrow InvalidInputException as arap_precompute for bad handles; SolverException if the
+//! changed system is singular. `data` is unchanged then.
+bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int>& handles,
+                         int max_touched = 32);
+
 //! Up to `iterations` local/global iterations (stopping early by `tolerance`, see ArapOptions)
 //! from data.guess with the handles at `targets` (#h by
 //! 3, in the order of `handles`); data.guess becomes the result. Per iteration: the rotations,

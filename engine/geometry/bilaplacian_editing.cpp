@@ -5,6 +5,32 @@
 #include "engine/geometry/exceptions.h"
 
 namespace lapedit {
+namespace {
+
+// The known rows over the patch: the handles (in order), then the two rings, then the ROI's
+// isolated vertices (displacement 0).
+std::vector<int> known_rows(const Topology& topology, const DeformationPatch& patch,
+                            const std::vector<int>& handles) {
+    std::vector<char> is_known(patch.size(), 0);
+    std::vector<int> known;
+    for (const int h : handles) {
+        known.push_back(patch.local[h]);
+        is_known[known.back()] = 1;
+    }
+    for (int k = patch.roi_size(); k < patch.size(); ++k) {
+        known.push_back(k);
+        is_known[k] = 1;
+    }
+    for (int k = 0; k < patch.roi_size(); ++k) {
+        if (!is_known[k] && topology.valence(patch.vertices[k]) == 0) {
+            known.push_back(k);
+            is_known[k] = 1;
+        }
+    }
+    return known;
+}
+
+}  // namespace
 
 void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
                             const std::vector<int>& roi, const BilaplacianOptions& options,
@@ -43,22 +69,7 @@ void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
     // Exactly symmetric, whatever order the product summed in.
     Q = 0.5 * (Q + SparseMatrix(Q.transpose()));
 
-    std::vector<char> is_known(patch.size(), 0);
-    std::vector<int> known;
-    for (const int h : handles) {
-        known.push_back(patch.local[h]);
-        is_known[known.back()] = 1;
-    }
-    for (int k = patch.roi_size(); k < patch.size(); ++k) {
-        known.push_back(k);
-        is_known[k] = 1;
-    }
-    for (int k = 0; k < patch.roi_size(); ++k) {
-        if (!is_known[k] && topology.valence(patch.vertices[k]) == 0) {
-            known.push_back(k);
-            is_known[k] = 1;
-        }
-    }
+    std::vector<int> known = known_rows(topology, patch, handles);
     if (static_cast<int>(known.size()) < patch.size()) {
         min_quad_with_fixed_precompute(Q, known, next.system, options.backend);
     } else {
@@ -67,6 +78,27 @@ void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
         next.system.known = std::move(known);
     }
     data = std::move(next);
+}
+
+bool bilaplacian_change_handles(const Mesh& rest, BilaplacianData& data,
+                                const std::vector<int>& handles, int max_touched) {
+    constexpr const char* who = "bilaplacian_change_handles";
+    if (rest.num_vertices() != data.rest.rows() || data.system.slot.empty())
+        return false;
+    const DeformationPatch& patch = data.patch;
+    std::vector<int> roi;
+    if (!patch.whole_mesh)
+        roi.assign(patch.vertices.begin(), patch.vertices.begin() + patch.roi_size());
+    // The same checks as precompute; the patch depends on the ROI only, which must not change.
+    if (make_deformation_patch(rest, handles, roi, 2, who).vertices != patch.vertices)
+        return false;
+    const std::vector<int> known = known_rows(rest.topology(), patch, handles);
+    if (static_cast<int>(known.size()) >= patch.size())
+        return false;  // nothing free: precompute handles it
+    if (!min_quad_with_fixed_change_known(data.system, known, max_touched))
+        return false;
+    data.handles = handles;
+    return true;
 }
 
 MatrixXd bilaplacian_solve(const BilaplacianData& data, const MatrixXd& handle_targets) {

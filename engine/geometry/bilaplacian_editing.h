@@ -59,6 +59,16 @@ void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
                             const std::vector<int>& roi, const BilaplacianOptions& options,
                             BilaplacianData& data);
 
+//! Makes `handles` the handles of `data` without a new factorization (the same ROI): solves
+//! then go through the prepared factor and a low-rank correction for the added and released
+//! handles (min_quad_with_fixed_change_known), equal to a precompute with these handles up to
+//! rounding. Returns false, leaving `data` as it was, if more than `max_touched` handles changed
+//! since the precompute or nothing would be free (precompute instead).
+//! 	hrow InvalidInputException as bilaplacian_precompute for bad handles; SolverException if
+//! the changed system is singular. `data` is unchanged then.
+bool bilaplacian_change_handles(const Mesh& rest, BilaplacianData& data,
+                                const std::vector<int>& handles, int max_touched = 32);
+
 //! Deformed positions (#V by 3) for `handle_targets` (#h by 3, in the order of `handles`):
 //! one back-substitution. Handles land exactly on their targets; vertices outside the ROI keep
 //! their rest positions bit for bit.

@@ -136,7 +136,7 @@ bool handle_basis_precompute(const LeastSquaresEditingData& data,
     MatrixXd B = MatrixXd::Zero(n, c);
     for (int i = 0; i < a; ++i)
         B.row(data.anchors[i]) += w2 * layout.W.row(i);
-    MatrixXd G = c > 0 ? data.solver.solve(B) : MatrixXd::Zero(n, 0);
+    MatrixXd G = c > 0 ? least_squares_editing_system_solve(data, B) : MatrixXd::Zero(n, 0);
     if (data.options.restore_anchors) {
         for (int i = 0; i < a; ++i)
             G.row(data.anchors[i]) = layout.W.row(i);

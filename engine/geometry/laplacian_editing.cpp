@@ -79,7 +79,11 @@ void least_squares_editing_precompute(const Mesh& rest, const std::vector<int>& 
         diagonal.emplace_back(v, v, 1.0);
     SparseMatrix D(rest.num_vertices(), rest.num_vertices());
     D.setFromTriplets(diagonal.begin(), diagonal.end());
-    next.solver.compute(A + D);
+    next.A = A + D;
+    next.solver.compute(next.A);
+    next.factored_anchor.assign(rest.num_vertices(), 0);
+    for (const int a : anchors)
+        next.factored_anchor[a] = 1;
     data = std::move(next);
 }
 
@@ -92,12 +96,64 @@ MatrixXd least_squares_editing_solve(const LeastSquaresEditingData& data, const 
     // Isolated vertices: zero Laplacian row and column, a pin of weight 1.
     for (const int v : data.isolated)
         B.row(v) = data.rest.row(v);
-    MatrixXd X = data.solver.solve(B);
+    MatrixXd X = least_squares_editing_system_solve(data, B);
     if (data.options.restore_anchors) {
         for (size_t i = 0; i < data.anchors.size(); ++i)
             X.row(data.anchors[i]) = T.row(i);
     }
     return X;
+}
+
+MatrixXd least_squares_editing_system_solve(const LeastSquaresEditingData& data,
+                                            const MatrixXd& B) {
+    MatrixXd X = data.solver.solve(B);
+    const SystemCorrection& c = data.correction;
+    if (c.empty())
+        return X;
+    // The touched rows are all free: their condition is the row of the changed matrix.
+    MatrixXd values(c.size(), B.cols());
+    for (int i = 0; i < c.size(); ++i)
+        values.row(i) = B.row(c.rows[i]);
+    system_correction_apply(CorrectionBase{data.A, nullptr, data.solver}, c, values, X);
+    return X;
+}
+
+bool least_squares_editing_change_anchors(const Mesh& rest, LeastSquaresEditingData& data,
+                                          const std::vector<int>& anchors, int max_touched) {
+    constexpr const char* who = "least_squares_editing_change_anchors";
+    const int n = static_cast<int>(data.rest.rows());
+    if (rest.num_vertices() != n || static_cast<int>(data.factored_anchor.size()) != n ||
+        !data.solver.ready())
+        return false;
+    validate_anchors(rest, anchors, who);
+    if (unanchored_isolated(rest, anchors) != data.isolated)
+        return false;
+    std::vector<char> anchored(n, 0);
+    for (const int a : anchors)
+        anchored[a] = 1;
+    // Touched: every vertex touched before, and those whose anchor differs from the factor's.
+    std::vector<int> rows = data.correction.rows;
+    std::vector<char> touched(n, 0);
+    for (const int r : rows)
+        touched[r] = 1;
+    for (int v = 0; v < n; ++v) {
+        if (!touched[v] && anchored[v] != data.factored_anchor[v]) {
+            rows.push_back(v);
+            touched[v] = 1;
+        }
+    }
+    if (static_cast<int>(rows.size()) > max_touched)
+        return false;
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    std::vector<double> shift(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i)
+        shift[i] = w2 * (double(anchored[rows[i]]) - double(data.factored_anchor[rows[i]]));
+    SystemCorrection c =
+        system_correction_build(CorrectionBase{data.A, nullptr, data.solver}, rows,
+                                std::vector<char>(rows.size(), 0), shift, &data.correction);
+    data.anchors = anchors;
+    data.correction = std::move(c);
+    return true;
 }
 
 void least_squares_editing_add_anchor(LeastSquaresEditingData& data, int vertex) {
@@ -115,9 +171,15 @@ void least_squares_editing_add_anchor(LeastSquaresEditingData& data, int vertex)
         throw SolverException(who + ": the " + to_string(data.solver.backend()) +
                               " backend has no rank-1 update; precompute instead");
     }
+    if (!data.correction.empty()) {
+        throw SolverException(who + ": the anchors were changed by a correction " +
+                              "(least_squares_editing_change_anchors); change them that way");
+    }
     // An update (delta > 0) of a positive definite matrix cannot fail numerically.
     const double w2 = data.options.anchor_weight * data.options.anchor_weight;
     data.solver.update_diagonal(vertex, w2);
+    data.A.coeffRef(vertex, vertex) += w2;
+    data.factored_anchor[vertex] = 1;
     data.anchors.push_back(vertex);
 }
 
@@ -145,9 +207,16 @@ void least_squares_editing_remove_anchor(const Mesh& rest, LeastSquaresEditingDa
                                     " is the last one; at least one is needed");
     }
     require_anchor_per_component(rest, remaining, who.c_str());
+    if (!data.correction.empty()) {
+        throw SolverException(who + ": the anchors were changed by a correction " +
+                              "(least_squares_editing_change_anchors); change them that way");
+    }
     // Every component keeps an anchor, so the downdated matrix stays positive definite.
     const double w2 = data.options.anchor_weight * data.options.anchor_weight;
-    data.solver.update_diagonal(data.anchors[index], -w2);
+    const int vertex = data.anchors[index];
+    data.solver.update_diagonal(vertex, -w2);
+    data.A.coeffRef(vertex, vertex) -= w2;
+    data.factored_anchor[vertex] = 0;
     data.anchors = std::move(remaining);
 }
 
@@ -173,6 +242,22 @@ void hard_editing_precompute(const Mesh& rest, const std::vector<int>& anchors,
     known.insert(known.end(), next.isolated.begin(), next.isolated.end());
     min_quad_with_fixed_precompute(Lt * L, known, next.system, options.backend);
     data = std::move(next);
+}
+
+bool hard_editing_change_anchors(const Mesh& rest, HardEditingData& data,
+                                 const std::vector<int>& anchors, int max_touched) {
+    constexpr const char* who = "hard_editing_change_anchors";
+    if (rest.num_vertices() != data.rest.rows() || data.system.slot.empty())
+        return false;
+    validate_anchors(rest, anchors, who);
+    if (unanchored_isolated(rest, anchors) != data.isolated)
+        return false;
+    std::vector<int> known = anchors;
+    known.insert(known.end(), data.isolated.begin(), data.isolated.end());
+    if (!min_quad_with_fixed_change_known(data.system, known, max_touched))
+        return false;
+    data.anchors = anchors;
+    return true;
 }
 
 MatrixXd hard_editing_solve(const HardEditingData& data, const MatrixXd& T) {

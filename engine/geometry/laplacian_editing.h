@@ -18,6 +18,7 @@
 
 #include "engine/geometry/laplacian.h"
 #include "engine/geometry/min_quad_with_fixed.h"
+#include "engine/geometry/system_correction.h"
 
 namespace lapedit {
 
@@ -37,6 +38,12 @@ struct LeastSquaresEditingData {
     MatrixXd Lt_delta;          //!< #V by 3, Lᵀ·L·V_rest
     std::vector<int> isolated;  //!< vertices without faces, pinned at their rest positions
     Factorization solver;       //!< of LᵀL + w² SᵀS (+ pins of isolated vertices)
+    SparseMatrix A;             //!< the matrix `solver` factors
+    //! #V: the vertex had an anchor (a w² on the diagonal) when `solver` was factored.
+    std::vector<char> factored_anchor;
+    //! After least_squares_editing_change_anchors: the correction from the factored anchors to
+    //! `anchors` (system_correction.h); empty while they are the factored ones.
+    SystemCorrection correction;
 };
 
 //! \throw InvalidInputException for an out-of-range or repeated anchor id, a non-positive or
@@ -47,6 +54,22 @@ void least_squares_editing_precompute(const Mesh& rest, const std::vector<int>& 
 //! New positions (#V by 3) for the anchor targets T (#a by 3, in the order of `anchors`).
 //! \throw InvalidInputException if T has the wrong shape or a non-finite entry.
 MatrixXd least_squares_editing_solve(const LeastSquaresEditingData& data, const MatrixXd& T);
+
+//! X = (LᵀL + w² SᵀS)⁻¹ B (#V by d) for the current anchors: the factor's solve, plus the
+//! correction after least_squares_editing_change_anchors.
+MatrixXd least_squares_editing_system_solve(const LeastSquaresEditingData& data, const MatrixXd& B);
+
+//! Makes `anchors` the anchors of `data` without touching the factor: the anchors added and
+//! removed since the factorization change the diagonal by ±w², which solves apply by a
+//! Sherman–Morrison–Woodbury correction (system_correction.h; one solve with a column per newly
+//! changed anchor, no factor update and no simplicial copy). Equal to a precompute with
+//! `anchors` up to rounding. Returns false, leaving `data` as it was, if more than `max_touched`
+//! vertices changed since the factorization or the isolated vertices' pins would change
+//! (precompute instead).
+//! 	hrow InvalidInputException as precompute for bad anchors; SolverException if the changed
+//! system is singular. `data` is unchanged then.
+bool least_squares_editing_change_anchors(const Mesh& rest, LeastSquaresEditingData& data,
+                                          const std::vector<int>& anchors, int max_touched = 32);
 
 //! Adds a soft anchor at `vertex` without refactoring: a rank-1 update of the factor
 //! (A(v,v) += w², Factorization::update_diagonal), milliseconds where a precompute takes
@@ -81,6 +104,16 @@ struct HardEditingData {
 void hard_editing_precompute(const Mesh& rest, const std::vector<int>& anchors,
                              const EditingOptions& options, HardEditingData& data);
 MatrixXd hard_editing_solve(const HardEditingData& data, const MatrixXd& T);
+
+//! Makes `anchors` the anchors of `data` without a new factorization: solves go through the
+//! prepared factor and a low-rank correction for the anchors added and released
+//! (min_quad_with_fixed_change_known), equal to a precompute with `anchors` up to rounding.
+//! Returns false, leaving `data` as it was, if more than `max_touched` vertices changed since
+//! the precompute or the isolated vertices' pins would change (precompute instead).
+//! 	hrow InvalidInputException as precompute for bad anchors; SolverException if the changed
+//! system is singular. `data` is unchanged then.
+bool hard_editing_change_anchors(const Mesh& rest, HardEditingData& data,
+                                 const std::vector<int>& anchors, int max_touched = 32);
 
 //! Checks that every connected component with a face holds at least one of `vertices`.
 //! \throw InvalidInputException naming `who`, the component and one vertex of it.

@@ -68,7 +68,10 @@ void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int
     }
 
     // Built aside and moved in at the end, so a failure leaves `data` as it was.
-    MinQuadWithFixedData result{n, known, {}, {}, Factorization(backend)};
+    MinQuadWithFixedData result;
+    result.n = n;
+    result.known = known;
+    result.solver = Factorization(backend);
     std::vector<int> unknown_row(n, -1);
     for (int r = 0; r < n; ++r) {
         if (slot[r] < 0) {
@@ -96,6 +99,8 @@ void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int
                 e.what());
         }
     }
+    result.Q = *Qp;
+    result.slot = std::move(unknown_row);
     data = std::move(result);
 }
 
@@ -135,10 +140,113 @@ MatrixXd min_quad_with_fixed_solve(const MinQuadWithFixedData& data, const Matri
         for (int i = 0; i < u; ++i)
             rhs.row(i) += B.row(data.unknown[i]);
     }
-    const MatrixXd X_u = data.solver.solve(rhs);
+    const MatrixXd X_u = min_quad_with_fixed_solve_unknowns(data, rhs);
     for (int i = 0; i < u; ++i)
         X.row(data.unknown[i]) = X_u.row(i);
     return X;
+}
+
+MatrixXd min_quad_with_fixed_solve_unknowns(const MinQuadWithFixedData& data, const MatrixXd& R) {
+    const std::string who = __func__;
+    const int u = static_cast<int>(data.unknown.size());
+    if (R.rows() != u) {
+        throw InvalidInputException(who + ": R has " + std::to_string(R.rows()) + " rows for " +
+                                    std::to_string(u) + " unknown rows");
+    }
+    if (!data.solver.ready())
+        throw SolverException(who + ": not precomputed (call min_quad_with_fixed_precompute)");
+    if (data.correction.empty())
+        return data.solver.solve(R);
+    // The homogeneous problem Q_uu Z = R of the current unknown rows, in the factored rows'
+    // terms: known rows at 0, R on the rows free in both, the touched rows' conditions
+    // (0 on the added known rows, R on the released ones) imposed by the correction.
+    const CorrectionBase base{data.Q, &data.slot, data.solver};
+    MatrixXd Rb = MatrixXd::Zero(data.solver.rows(), R.cols());
+    for (int i = 0; i < u; ++i) {
+        const int s = data.slot[data.unknown[i]];
+        if (s >= 0)
+            Rb.row(s) = R.row(i);
+    }
+    const MatrixXd Xb = data.solver.solve(Rb);
+    MatrixXd X = MatrixXd::Zero(data.n, R.cols());
+    for (int r = 0; r < data.n; ++r) {
+        if (data.slot[r] >= 0)
+            X.row(r) = Xb.row(data.slot[r]);
+    }
+    const SystemCorrection& c = data.correction;
+    MatrixXd values = MatrixXd::Zero(c.size(), R.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        if (!c.known[i])
+            values.row(i) = R.row(data.position[c.rows[i]]);
+    }
+    system_correction_apply(base, c, values, X);
+    MatrixXd Z(u, R.cols());
+    for (int i = 0; i < u; ++i)
+        Z.row(i) = X.row(data.unknown[i]);
+    return Z;
+}
+
+bool min_quad_with_fixed_change_known(MinQuadWithFixedData& data, const std::vector<int>& known,
+                                      int max_touched) {
+    const std::string who = __func__;
+    const int n = data.n;
+    if (!data.solver.ready() || static_cast<int>(data.slot.size()) != n)
+        return false;
+    std::vector<int> position(n, 0);  // 1 + index in `known` for the known rows, 0 else
+    for (int c = 0; c < static_cast<int>(known.size()); ++c) {
+        const int id = known[c];
+        if (id < 0 || id >= n) {
+            throw InvalidInputException(who + ": known id " + std::to_string(id) +
+                                        " is out of range [0, " + std::to_string(n) + ")");
+        }
+        if (position[id] > 0) {
+            throw InvalidInputException(who + ": known id " + std::to_string(id) +
+                                        " is given twice (positions " +
+                                        std::to_string(position[id] - 1) + " and " +
+                                        std::to_string(c) + ")");
+        }
+        position[id] = c + 1;
+    }
+    // Touched: every row touched before, and the rows whose state now differs from the
+    // factored one.
+    std::vector<int> rows = data.correction.rows;
+    std::vector<char> touched(n, 0);
+    for (const int r : rows)
+        touched[r] = 1;
+    for (int r = 0; r < n; ++r) {
+        const bool factored_known = data.slot[r] < 0;
+        if (!touched[r] && factored_known != (position[r] > 0)) {
+            rows.push_back(r);
+            touched[r] = 1;
+        }
+    }
+    if (static_cast<int>(rows.size()) > max_touched)
+        return false;
+    MinQuadWithFixedData next;
+    next.n = n;
+    next.known = known;
+    next.position.assign(n, -1);
+    for (int r = 0; r < n; ++r) {
+        if (position[r] == 0) {
+            next.position[r] = static_cast<int>(next.unknown.size());
+            next.unknown.push_back(r);
+        }
+    }
+    next.Q_uk = select_block(data.Q, next.position, static_cast<int>(next.unknown.size()), known);
+    std::vector<char> now_known(rows.size());
+    for (size_t i = 0; i < rows.size(); ++i)
+        now_known[i] = position[rows[i]] > 0;
+    const CorrectionBase base{data.Q, &data.slot, data.solver};
+    next.correction = system_correction_build(base, rows, now_known,
+                                              std::vector<double>(rows.size(), 0.0),
+                                              &data.correction);
+    // Nothing can throw below: move the new parts in, keep the factor and Q.
+    data.known = std::move(next.known);
+    data.unknown = std::move(next.unknown);
+    data.Q_uk = std::move(next.Q_uk);
+    data.position = std::move(next.position);
+    data.correction = std::move(next.correction);
+    return true;
 }
 
 }  // namespace lapedit
