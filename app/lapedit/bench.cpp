@@ -348,12 +348,17 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, const BenchContext
 
     std::vector<int> added = anchors;
     added.push_back(c.extra);
-    // No rank-1 path for ARAP's hard handles yet: both are full prepares (the removal's is the
-    // 26-anchor prepare measured above).
+    // The handle added and removed again by a correction of the global step's factor
+    // (arap_change_handles), against full prepares (the removal's is the 26-anchor prepare
+    // measured above).
+    auto change = [&](const std::vector<int>& handles) {
+        if (!arap_change_handles(mesh, data, handles))
+            throw SolverException("lapedit bench: the ARAP handle change needs a precompute");
+    };
+    r.add = time_once([&] { change(added); });
+    r.remove = time_once([&] { change(anchors); });
     r.add_full = time_once([&] { arap_precompute(mesh, added, {}, o, data); });
-    r.add = r.add_full;
     r.remove_full = r.prepare();
-    r.remove = r.remove_full;
 
     if (ctx.cgal) {
         const MatrixXd T = frame_targets(mesh, c, anchors, ctx.frames - 1, ctx.frames);
@@ -481,6 +486,16 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
     s.session_peak_gb = session_peak_gb(mesh, c, ctx);
 
     EditingOptions eo;
+    // An anchor added (v >= 0) or removed (index -1 - v) by the method's low-rank correction
+    // of the prepared factor (no factorization).
+    auto change_anchors = [&](auto change, auto& d, std::vector<int> a, int v) {
+        if (v >= 0)
+            a.push_back(v);
+        else
+            a.erase(a.begin() + (-1 - v));
+        if (!change(mesh, d, a, 32))
+            throw SolverException("lapedit bench: the anchor change needs a precompute");
+    };
     {
         std::cerr << "lapedit bench: " << label << ": least squares\n";
         LeastSquaresEditingData d;
@@ -495,8 +510,12 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
             return handle_basis_precompute(d, b, h);
         };
         m.rhs = [&] { return MatrixXd(d.Lt_delta); };
-        m.add_anchor = [&](int v) { least_squares_editing_add_anchor(d, v); };
-        m.remove_anchor = [&](int i) { least_squares_editing_remove_anchor(mesh, d, i); };
+        m.add_anchor = [&](int v) {
+            change_anchors(least_squares_editing_change_anchors, d, d.anchors, v);
+        };
+        m.remove_anchor = [&](int i) {
+            change_anchors(least_squares_editing_change_anchors, d, d.anchors, -1 - i);
+        };
         s.ls = measure_linear(mesh, c, m, ctx);
         std::cerr << "lapedit bench: " << label << ": CHOLMOD layouts, a region drag\n";
         m.prepare(c.anchors(), SolverBackend::Cholmod);
@@ -520,6 +539,10 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
             return MatrixXd(
                 MatrixXd::Random(static_cast<Eigen::Index>(d.system.unknown.size()), 3));
         };
+        m.add_anchor = [&](int v) { change_anchors(hard_editing_change_anchors, d, d.anchors, v); };
+        m.remove_anchor = [&](int i) {
+            change_anchors(hard_editing_change_anchors, d, d.anchors, -1 - i);
+        };
         s.hard = measure_linear(mesh, c, m, ctx);
     }
     {
@@ -539,6 +562,10 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
         m.rhs = [&] {
             return MatrixXd(
                 MatrixXd::Random(static_cast<Eigen::Index>(d.system.unknown.size()), 3));
+        };
+        m.add_anchor = [&](int v) { change_anchors(bilaplacian_change_handles, d, d.handles, v); };
+        m.remove_anchor = [&](int i) {
+            change_anchors(bilaplacian_change_handles, d, d.handles, -1 - i);
         };
         s.bilap = measure_linear(mesh, c, m, ctx);
     }

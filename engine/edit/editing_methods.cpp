@@ -159,8 +159,7 @@ std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey
         k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
     o.handle_weight = k.anchor_weight;
     roi_editing_precompute(mesh, k.roi, k.anchors, o, s->data);
-    s->init(k,
-            [](const RoiEditingData& d, const MatrixXd& T) { return roi_editing_solve(d, T); });
+    s->init(k, [](const RoiEditingData& d, const MatrixXd& T) { return roi_editing_solve(d, T); });
     return s;
 }
 
@@ -175,8 +174,7 @@ std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const Stru
     BilaplacianOptions o;
     o.weights.weights = k.weights;
     bilaplacian_precompute(mesh, k.anchors, k.roi, o, s->data);
-    s->init(k,
-            [](const BilaplacianData& d, const MatrixXd& T) { return bilaplacian_solve(d, T); });
+    s->init(k, [](const BilaplacianData& d, const MatrixXd& T) { return bilaplacian_solve(d, T); });
     return s;
 }
 
@@ -191,7 +189,8 @@ struct ArapSolver : PreparedSolver {
     // Other handles over the same factorization: the global step solves through a correction;
     // the warm start (the last shape) stays.
     bool adopt(const StructureKey& key) override {
-        return key.anchors == data.handles || try_change(arap_change_handles, mesh, data, key.anchors);
+        return key.anchors == data.handles ||
+               try_change(arap_change_handles, mesh, data, key.anchors);
     }
     std::vector<double> energies;
     double seconds_per_iteration = 0;  // measured by the last solve (0 = unknown)

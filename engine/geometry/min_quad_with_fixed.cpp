@@ -200,10 +200,9 @@ bool min_quad_with_fixed_change_known(MinQuadWithFixedData& data, const std::vec
                                         " is out of range [0, " + std::to_string(n) + ")");
         }
         if (position[id] > 0) {
-            throw InvalidInputException(who + ": known id " + std::to_string(id) +
-                                        " is given twice (positions " +
-                                        std::to_string(position[id] - 1) + " and " +
-                                        std::to_string(c) + ")");
+            throw InvalidInputException(
+                who + ": known id " + std::to_string(id) + " is given twice (positions " +
+                std::to_string(position[id] - 1) + " and " + std::to_string(c) + ")");
         }
         position[id] = c + 1;
     }
@@ -237,9 +236,8 @@ bool min_quad_with_fixed_change_known(MinQuadWithFixedData& data, const std::vec
     for (size_t i = 0; i < rows.size(); ++i)
         now_known[i] = position[rows[i]] > 0;
     const CorrectionBase base{data.Q, &data.slot, data.solver};
-    next.correction = system_correction_build(base, rows, now_known,
-                                              std::vector<double>(rows.size(), 0.0),
-                                              &data.correction);
+    next.correction = system_correction_build(
+        base, rows, now_known, std::vector<double>(rows.size(), 0.0), &data.correction);
     // Nothing can throw below: move the new parts in, keep the factor and Q.
     data.known = std::move(next.known);
     data.unknown = std::move(next.unknown);

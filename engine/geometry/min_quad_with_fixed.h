@@ -27,10 +27,10 @@ struct MinQuadWithFixedData {
     //! Of Q_uu for the known rows of precompute (the *factored* ones). After a change of the
     //! known rows, solves go through it and `correction` (system_correction.h).
     Factorization solver;
-    SparseMatrix Q;                //!< #n by #n, kept to change the known rows
-    std::vector<int> slot;         //!< #n: row's index among the factored unknown rows, or -1
-    std::vector<int> position;     //!< #n: row's index in `unknown`, or -1 (after a change)
-    SystemCorrection correction;   //!< empty while `known` is the factored set
+    SparseMatrix Q;               //!< #n by #n, kept to change the known rows
+    std::vector<int> slot;        //!< #n: row's index among the factored unknown rows, or -1
+    std::vector<int> position;    //!< #n: row's index in `unknown`, or -1 (after a change)
+    SystemCorrection correction;  //!< empty while `known` is the factored set
 };
 
 //! Factors Q_uu for the given known rows (any order, duplicates rejected).

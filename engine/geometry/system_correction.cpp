@@ -144,12 +144,11 @@ void system_correction_apply(const CorrectionBase& base, const SystemCorrection&
                              const MatrixXd& values, MatrixXd& X) {
     const std::string who = __func__;
     if (X.rows() != base.Q.rows() || values.rows() != c.size() || values.cols() != X.cols()) {
-        throw InvalidInputException(who + ": X is " + std::to_string(X.rows()) + " by " +
-                                    std::to_string(X.cols()) + " and the values " +
-                                    std::to_string(values.rows()) + " by " +
-                                    std::to_string(values.cols()) + " for " +
-                                    std::to_string(base.Q.rows()) + " rows and " +
-                                    std::to_string(c.size()) + " touched rows");
+        throw InvalidInputException(
+            who + ": X is " + std::to_string(X.rows()) + " by " + std::to_string(X.cols()) +
+            " and the values " + std::to_string(values.rows()) + " by " +
+            std::to_string(values.cols()) + " for " + std::to_string(base.Q.rows()) + " rows and " +
+            std::to_string(c.size()) + " touched rows");
     }
     if (c.empty())
         return;

@@ -140,8 +140,8 @@ TEST_P(AnchorChange, add_remove_and_several_in_a_row_equal_a_fresh_precompute) {
     std::vector<int> removed = base;
     removed.erase(removed.begin() + 3);
     // Added twice, one of the original anchors removed, another moved to the front.
-    std::vector<int> several = {base[5], extra[1], base[0], base[1], extra[2],
-                                base[2], base[4], extra[3], base[6]};
+    std::vector<int> several = {base[5], extra[1], base[0],  base[1], extra[2],
+                                base[2], base[4],  extra[3], base[6]};
     struct Step {
         const char* name;
         std::vector<int> anchors;
@@ -151,7 +151,8 @@ TEST_P(AnchorChange, add_remove_and_several_in_a_row_equal_a_fresh_precompute) {
         {"then remove it (back to the prepared anchors)", base},
         {"remove one", removed},
         {"several in a row", several},
-        {"add one more to those", [&] {
+        {"add one more to those",
+         [&] {
              std::vector<int> a = several;
              a.push_back(extra[4]);
              return a;
@@ -180,8 +181,7 @@ TEST(AnchorChange, bilaplacian_and_arap_inside_a_region_of_interest) {
     const std::vector<int> base = {10, 200, 900, 1500, 2100};
     std::vector<int> changed = {200, 900, 1500, 2100, 333, 1234};
     for (const EditingMethod method : {EditingMethod::Bilaplacian, EditingMethod::Arap}) {
-        std::unique_ptr<PreparedSolver> solver =
-            prepare_editing(mesh, key_for(method, base, roi));
+        std::unique_ptr<PreparedSolver> solver = prepare_editing(mesh, key_for(method, base, roi));
         const StructureKey key = key_for(method, changed, roi);
         ASSERT_TRUE(solver->adopt(key)) << to_string(method);
         expect_equal_to_precompute(*solver, key, 77, "ROI: one removed, two added");
