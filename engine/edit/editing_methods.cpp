@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 
 #include "engine/edit/basis_frames.h"
 #include "engine/geometry/arap.h"
@@ -64,6 +65,10 @@ template <class Data>
 using ChangeAnchors = bool (*)(const Mesh&, Data&, const std::vector<int>&, int);
 
 template <class Data>
+using UpdateBasis = bool (*)(const Data&, const std::vector<int>&, const std::vector<BasisBlock>&,
+                             HandleBasis&);
+
+template <class Data>
 bool try_change(ChangeAnchors<Data> change, const Mesh& mesh, Data& data,
                 const std::vector<int>& anchors) {
     if (!change)
@@ -84,6 +89,7 @@ struct LinearSolver : PreparedSolver {
     std::vector<int> anchors;
     MatrixXd anchor_rest;
     ChangeAnchors<Data> change = nullptr;
+    UpdateBasis<Data> update = nullptr;  // the basis corrected after a change, no solve
     explicit LinearSolver(const Mesh& rest) : mesh(rest) {}
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
         return frames.frame(T);
@@ -92,8 +98,19 @@ struct LinearSolver : PreparedSolver {
         if (key.anchors != anchors) {
             if (!try_change(change, mesh, data, key.anchors))
                 return false;
-            anchors = key.anchors;
+            const std::vector<int> old = std::exchange(anchors, key.anchors);
             anchor_rest = rest_rows(mesh, anchors);
+            // The basis columns and offset corrected (dense products), else solved again.
+            bool updated = false;
+            try {
+                updated =
+                    update && frames.have_basis &&
+                    update(data, old, basis_blocks(key.anchor_blocks, anchor_rest), frames.basis);
+            } catch (const std::exception&) {
+                updated = false;
+            }
+            if (updated)
+                return true;
         }
         build_frames(frames, data, anchor_rest, key.anchor_blocks);
         return true;
@@ -118,6 +135,7 @@ struct LeastSquaresSolver : LinearSolver<LeastSquaresEditingData> {
 std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
     auto s = std::make_unique<LeastSquaresSolver>(mesh);
     s->change = least_squares_editing_change_anchors;
+    s->update = handle_basis_update;
     EditingOptions o;
     o.weights.weights = k.weights;
     o.anchor_weight = k.anchor_weight;
@@ -136,6 +154,7 @@ struct HardSolver : LinearSolver<HardEditingData> {
 std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKey& k) {
     auto s = std::make_unique<HardSolver>(mesh);
     s->change = hard_editing_change_anchors;
+    s->update = handle_basis_update;
     EditingOptions o;
     o.weights.weights = k.weights;
     hard_editing_precompute(mesh, k.anchors, o, s->data);
@@ -171,6 +190,7 @@ struct BilaplacianSolver : LinearSolver<BilaplacianData> {
 std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const StructureKey& k) {
     auto s = std::make_unique<BilaplacianSolver>(mesh);
     s->change = bilaplacian_change_handles;
+    s->update = handle_basis_update;
     BilaplacianOptions o;
     o.weights.weights = k.weights;
     bilaplacian_precompute(mesh, k.anchors, k.roi, o, s->data);

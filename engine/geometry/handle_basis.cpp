@@ -6,6 +6,7 @@
 #include <utility>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
 
 #include "engine/geometry/exceptions.h"
 
@@ -109,6 +110,119 @@ void check_targets(const HandleBasis& basis, const MatrixXd& targets, const char
                                     std::to_string(targets.rows()) + " by " +
                                     std::to_string(targets.cols()));
     }
+}
+
+// ---- updates after a change of the anchors (handle_basis_update) ----------------------------
+
+// The index of each vertex in `anchors`, -1 elsewhere.
+std::vector<int> anchor_index(int n, const std::vector<int>& anchors) {
+    std::vector<int> index(n, -1);
+    for (size_t i = 0; i < anchors.size(); ++i)
+        index[anchors[i]] = static_cast<int>(i);
+    return index;
+}
+
+// `blocks` plus a single-handle block for every anchor on a touched vertex that no block moves:
+// the offset then does not depend on the targets of the changed anchors.
+std::vector<BasisBlock> with_touched_singles(std::vector<BasisBlock> blocks,
+                                             const std::vector<int>& anchors,
+                                             const std::vector<char>& touched_vertex) {
+    std::vector<char> in_block(anchors.size(), 0);
+    for (const BasisBlock& b : blocks) {
+        for (const int a : b.anchors) {
+            if (a >= 0 && a < static_cast<int>(anchors.size()))
+                in_block[a] = 1;
+        }
+    }
+    for (size_t i = 0; i < anchors.size(); ++i) {
+        if (!in_block[i] && touched_vertex[anchors[i]])
+            blocks.push_back(single_handle_block(static_cast<int>(i)));
+    }
+    return blocks;
+}
+
+// The columns the new blocks start from (#V by #columns): an old block's (`old` built for
+// `old_anchors`, its columns `old_G`) with the same vertices in order and the same rest rows,
+// or 0 for a single handle on a touched vertex (the correction makes its column). False if a
+// block is neither.
+bool carried_columns(const HandleBasis& old, const MatrixXd& old_G,
+                     const std::vector<int>& old_anchors, const std::vector<int>& anchors,
+                     const std::vector<BasisBlock>& blocks, const Layout& layout,
+                     const std::vector<char>& touched_vertex, MatrixXd& G) {
+    G = MatrixXd::Zero(old_G.rows(), layout.W.cols());
+    for (size_t b = 0; b < blocks.size(); ++b) {
+        const BasisBlock& block = blocks[b];
+        bool found = false;
+        for (size_t o = 0; o < old.blocks.size() && !found; ++o) {
+            const BasisBlock& ob = old.blocks[o];
+            if (ob.anchors.size() != block.anchors.size() || ob.affine() != block.affine())
+                continue;
+            bool same = true;
+            for (size_t j = 0; j < block.anchors.size() && same; ++j)
+                same = old_anchors[ob.anchors[j]] == anchors[block.anchors[j]];
+            if (!same || (block.affine() && ob.rest != block.rest))
+                continue;
+            G.middleCols(layout.first_column[b], block.columns()) =
+                old_G.middleCols(old.first_column[o], block.columns());
+            found = true;
+        }
+        if (!found && (block.affine() || !touched_vertex[anchors[block.anchors[0]]]))
+            return false;
+    }
+    return true;
+}
+
+// The offset's masked targets for the new anchors (#a by 3, 0 on the moving ones): every
+// anchor no block moves must have been a fixed anchor of the old offset, whose target it keeps.
+// False if not (or there is no offset): the next frame solves the offset.
+bool carried_offset_targets(const HandleBasis& old, const std::vector<int>& old_anchors,
+                            const std::vector<int>& anchors, const std::vector<char>& moving, int n,
+                            MatrixXd& targets) {
+    if (old.offset.rows() == 0 || old.offset_targets.rows() != old.num_anchors)
+        return false;
+    const std::vector<int> old_index = anchor_index(n, old_anchors);
+    targets = MatrixXd::Zero(static_cast<Eigen::Index>(anchors.size()), 3);
+    for (size_t i = 0; i < anchors.size(); ++i) {
+        if (moving[i])
+            continue;
+        const int o = old_index[anchors[i]];
+        if (o < 0 || old.moving[o])
+            return false;
+        targets.row(i) = old.offset_targets.row(o);
+    }
+    return true;
+}
+
+// X (#V by d) solved for the soft anchors `anchors` with their rows then replaced by targets
+// (restore_anchors): the solve's own rows there again, from the anchors' equations
+// A_SS x_S = B_S − A_SN x_N (A with those anchors' w², B_S their right-hand side rows).
+MatrixXd unrestored(const LeastSquaresEditingData& data, const std::vector<int>& anchors,
+                    const MatrixXd& X, MatrixXd B_S) {
+    const int n = static_cast<int>(data.rest.rows());
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    const std::vector<int> index = anchor_index(n, anchors);
+    std::vector<Triplet> entries;
+    for (size_t i = 0; i < anchors.size(); ++i) {
+        const int v = anchors[i];
+        for (SparseMatrix::InnerIterator it(data.A, v); it; ++it) {
+            const int k = static_cast<int>(it.row());
+            if (k == v)
+                entries.emplace_back(i, i, it.value() + w2 * (1.0 - data.factored_anchor[v]));
+            else if (index[k] >= 0)
+                entries.emplace_back(index[k], i, it.value());
+            else
+                B_S.row(i) -= it.value() * X.row(k);
+        }
+    }
+    const int a = static_cast<int>(anchors.size());
+    SparseMatrix M(a, a);
+    M.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::SimplicialLDLT<SparseMatrix> ldlt(M);
+    const MatrixXd x_S = ldlt.solve(B_S);
+    MatrixXd Y = X;
+    for (int i = 0; i < a; ++i)
+        Y.row(anchors[i]) = x_S.row(i);
+    return Y;
 }
 
 }  // namespace
@@ -218,6 +332,192 @@ bool handle_basis_precompute(const RoiEditingData& data, const std::vector<Basis
         exact[k] = data.handles[k];
     }
     store(basis, blocks, std::move(layout), std::move(G), exact);
+    return true;
+}
+
+bool handle_basis_update(const LeastSquaresEditingData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+    const int n = static_cast<int>(data.rest.rows());
+    const int a = static_cast<int>(data.anchors.size());
+    if (static_cast<int>(data.factored_anchor.size()) != n || basis.G.rows() != n ||
+        basis.num_anchors != static_cast<int>(old_anchors.size()))
+        return false;
+    const SystemCorrection& c = data.correction;
+    std::vector<char> touched(n, 0);
+    for (const int r : c.rows)
+        touched[r] = 1;
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    const bool restore = data.options.restore_anchors;
+    // The correction reads the solve's rows at the old anchors, which restore replaced.
+    MatrixXd old_G = basis.G, old_offset = basis.offset;
+    if (restore) {
+        const MatrixXd old_W = make_layout(basis.blocks, basis.num_anchors).W;
+        old_G = unrestored(data, old_anchors, basis.G, w2 * old_W);
+        if (basis.offset.rows() == n && basis.offset_targets.rows() == basis.num_anchors) {
+            MatrixXd B_S(old_anchors.size(), 3);
+            for (size_t i = 0; i < old_anchors.size(); ++i)
+                B_S.row(i) = data.Lt_delta.row(old_anchors[i]) + w2 * basis.offset_targets.row(i);
+            old_offset = unrestored(data, old_anchors, basis.offset, B_S);
+        }
+    }
+    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.anchors, touched);
+    Layout layout = make_layout(blocks, a);
+    MatrixXd G;
+    if (!carried_columns(basis, old_G, old_anchors, data.anchors, blocks, layout, touched, G))
+        return false;
+    const CorrectionBase base{data.A, nullptr, data.solver};
+    const std::vector<int> index = anchor_index(n, data.anchors);
+    // Every touched row is free: its value is the right-hand side, w² W on the anchors.
+    MatrixXd values = MatrixXd::Zero(c.size(), G.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        if (index[c.rows[i]] >= 0)
+            values.row(i) = w2 * layout.W.row(index[c.rows[i]]);
+    }
+    system_correction_apply(base, c, values, G);
+    MatrixXd T0;
+    const bool offset =
+        carried_offset_targets(basis, old_anchors, data.anchors, layout.moving, n, T0);
+    if (offset) {
+        // The touched anchors all move (with_touched_singles): their masked targets are 0.
+        MatrixXd v0(c.size(), 3);
+        for (int i = 0; i < c.size(); ++i)
+            v0.row(i) = data.Lt_delta.row(c.rows[i]);
+        system_correction_apply(base, c, v0, old_offset);
+    }
+    if (restore) {
+        for (int i = 0; i < a; ++i) {
+            G.row(data.anchors[i]) = layout.W.row(i);
+            if (offset)
+                old_offset.row(data.anchors[i]) = T0.row(i);
+        }
+    }
+    store(basis, blocks, std::move(layout), std::move(G),
+          restore ? data.anchors : std::vector<int>());
+    if (offset) {
+        basis.offset = std::move(old_offset);
+        basis.offset_targets = std::move(T0);
+    }
+    return true;
+}
+
+bool handle_basis_update(const HardEditingData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+    const MinQuadWithFixedData& sys = data.system;
+    const int n = static_cast<int>(data.rest.rows());
+    const int a = static_cast<int>(data.anchors.size());
+    if (sys.slot.empty() || sys.n != n || basis.G.rows() != n ||
+        basis.num_anchors != static_cast<int>(old_anchors.size()))
+        return false;
+    const SystemCorrection& c = sys.correction;
+    std::vector<char> touched(n, 0);
+    for (const int r : c.rows)
+        touched[r] = 1;
+    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.anchors, touched);
+    Layout layout = make_layout(blocks, a);
+    MatrixXd G;
+    if (!carried_columns(basis, basis.G, old_anchors, data.anchors, blocks, layout, touched, G))
+        return false;
+    const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
+    const std::vector<int> index = anchor_index(n, data.anchors);
+    // Known touched rows (anchors) take W's rows; free ones (released anchors) B = 0.
+    MatrixXd values = MatrixXd::Zero(c.size(), G.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        if (c.known[i] && index[c.rows[i]] >= 0)
+            values.row(i) = layout.W.row(index[c.rows[i]]);
+    }
+    system_correction_apply(base, c, values, G);
+    for (int i = 0; i < a; ++i)
+        G.row(data.anchors[i]) = layout.W.row(i);
+    for (const int v : data.isolated)
+        G.row(v).setZero();
+    MatrixXd T0, X0;
+    const bool offset =
+        carried_offset_targets(basis, old_anchors, data.anchors, layout.moving, n, T0);
+    if (offset) {
+        // Touched anchors move (masked 0); released ones are free with B = Lᵀδ.
+        X0 = basis.offset;
+        MatrixXd v0 = MatrixXd::Zero(c.size(), 3);
+        for (int i = 0; i < c.size(); ++i) {
+            if (!c.known[i])
+                v0.row(i) = data.Lt_delta.row(c.rows[i]);
+        }
+        system_correction_apply(base, c, v0, X0);
+        for (int i = 0; i < a; ++i)
+            X0.row(data.anchors[i]) = T0.row(i);
+        for (const int v : data.isolated)
+            X0.row(v) = data.rest.row(v);
+    }
+    store(basis, blocks, std::move(layout), std::move(G), data.anchors);
+    if (offset) {
+        basis.offset = std::move(X0);
+        basis.offset_targets = std::move(T0);
+    }
+    return true;
+}
+
+bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+    const MinQuadWithFixedData& sys = data.system;
+    const DeformationPatch& patch = data.patch;
+    const int n = static_cast<int>(data.rest.rows());
+    const int h = static_cast<int>(data.handles.size());
+    const int m = patch.size();
+    if (sys.slot.empty() || sys.n != m || basis.G.rows() != n ||
+        basis.num_anchors != static_cast<int>(old_anchors.size()))
+        return false;
+    const SystemCorrection& c = sys.correction;
+    std::vector<char> touched(n, 0);
+    for (const int r : c.rows)
+        touched[patch.vertices[r]] = 1;
+    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.handles, touched);
+    Layout layout = make_layout(blocks, h);
+    MatrixXd G_in;
+    if (!carried_columns(basis, basis.G, old_anchors, data.handles, blocks, layout, touched, G_in))
+        return false;
+    const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
+    const std::vector<int> index = anchor_index(n, data.handles);
+    // Over the patch: the displacement's response; handles take W's rows, rings 0.
+    MatrixXd X(m, G_in.cols());
+    for (int k = 0; k < m; ++k)
+        X.row(k) = G_in.row(patch.vertices[k]);
+    MatrixXd values = MatrixXd::Zero(c.size(), G_in.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        const int v = patch.vertices[c.rows[i]];
+        if (c.known[i] && index[v] >= 0)
+            values.row(i) = layout.W.row(index[v]);
+    }
+    system_correction_apply(base, c, values, X);
+    MatrixXd G = MatrixXd::Zero(n, G_in.cols());
+    for (const int k : sys.unknown)
+        G.row(patch.vertices[k]) = X.row(k);
+    for (int i = 0; i < h; ++i)
+        G.row(data.handles[i]) = layout.W.row(i);
+    MatrixXd T0, X0;
+    const bool offset =
+        carried_offset_targets(basis, old_anchors, data.handles, layout.moving, n, T0);
+    if (offset) {
+        // The offset's displacement D = X_0 − rest; touched handles move (target 0: D = −rest).
+        MatrixXd D(m, 3);
+        for (int k = 0; k < m; ++k)
+            D.row(k) = basis.offset.row(patch.vertices[k]) - data.rest.row(patch.vertices[k]);
+        MatrixXd v0 = MatrixXd::Zero(c.size(), 3);
+        for (int i = 0; i < c.size(); ++i) {
+            const int v = patch.vertices[c.rows[i]];
+            if (c.known[i] && index[v] >= 0)
+                v0.row(i) = T0.row(index[v]) - data.rest.row(v);
+        }
+        system_correction_apply(base, c, v0, D);
+        X0 = data.rest;
+        for (const int k : sys.unknown)
+            X0.row(patch.vertices[k]) += D.row(k);
+        for (int i = 0; i < h; ++i)
+            X0.row(data.handles[i]) = T0.row(i);
+    }
+    store(basis, blocks, std::move(layout), std::move(G), data.handles);
+    if (offset) {
+        basis.offset = std::move(X0);
+        basis.offset_targets = std::move(T0);
+    }
     return true;
 }
 

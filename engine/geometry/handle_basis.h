@@ -108,6 +108,23 @@ bool handle_basis_precompute(const BilaplacianData& data, const std::vector<Basi
 bool handle_basis_precompute(const RoiEditingData& data, const std::vector<BasisBlock>& blocks,
                              HandleBasis& basis, const HandleBasisOptions& options = {});
 
+//! After the method's anchors were changed by a correction of its factor
+//! (least_squares_editing_change_anchors, hard_editing_change_anchors,
+//! bilaplacian_change_handles; `old_anchors` the anchors `basis` was built for), makes `basis`
+//! serve `blocks` of the new anchors without a solve: its columns and its offset are corrected
+//! (system_correction_apply, dense products), not recomputed. A block must be one of the old
+//! basis (the same anchor vertices in order, the same rest rows) or a single handle on a changed
+//! anchor; the changed anchors that no block moves get a single-handle column of their own, so
+//! the offset does not depend on their targets. Returns false if a block is neither (the
+//! caller then precomputes the basis; `basis` may have been changed). Equal to a precompute up
+//! to rounding.
+bool handle_basis_update(const LeastSquaresEditingData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks, HandleBasis& basis);
+bool handle_basis_update(const HardEditingData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks, HandleBasis& basis);
+bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks, HandleBasis& basis);
+
 //! `targets` (#a by 3) with the rows of the block anchors set to 0: the targets for which the
 //! method's own solve gives the offset X_0.
 //! \throw InvalidInputException if targets is not #a by 3.

@@ -16,6 +16,7 @@
 #include "engine/geometry/arap.h"
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/handle_basis.h"
 #include "engine/geometry/io.h"
 #include "engine/geometry/laplacian_editing.h"
 #include "tests/unit/support.h"
@@ -249,6 +250,102 @@ TEST(AnchorChange, the_solve_service_derives_an_added_anchor_without_a_preparati
     }
     EXPECT_EQ(service.prepare_count(), 2);  // one per method
     EXPECT_EQ(service.adopt_count(), 4);
+}
+
+}  // namespace
+
+namespace {
+
+// The basis of a linear method corrected after an anchor change (handle_basis_update, no
+// solve): its frames equal the direct solve of the new anchors, and its offset needs no solve.
+template <class Data, class Change, class Solve>
+void expect_updated_basis_equals_the_solve(Data& data, std::vector<int> anchors, Change change,
+                                           Solve solve, const char* name) {
+    const Mesh& mesh = homer();
+    const MatrixXd& V = mesh.positions();
+    // Anchors 0, 2, 4 and the added ones fixed; 1, 3 single handles; 5 to 8 one affine region
+    // (four points: random targets are an affine image of them).
+    auto blocks_for = [&](const std::vector<int>& a) {
+        std::vector<BasisBlock> blocks = {single_handle_block(1), single_handle_block(3)};
+        MatrixXd P(4, 3);
+        for (int j = 0; j < 4; ++j)
+            P.row(j) = V.row(a[5 + j]);
+        blocks.push_back(affine_region_block({5, 6, 7, 8}, P));
+        return blocks;
+    };
+    HandleBasis basis;
+    ASSERT_TRUE(handle_basis_precompute(data, blocks_for(anchors), basis));
+    MatrixXd T = targets_for(mesh, anchors, 3);
+    handle_basis_set_offset(basis, solve(data, handle_basis_masked_targets(basis, T)), T);
+    // Add a fixed anchor at the end, then remove fixed anchor 2, then add another.
+    const std::vector<std::vector<int>> steps = {
+        [&] {
+            std::vector<int> a = anchors;
+            a.push_back(2222);
+            return a;
+        }(),
+        [&] {
+            std::vector<int> a = anchors;
+            a.push_back(2222);
+            a.erase(a.begin() + 2);
+            a.insert(a.begin() + 2, 77);  // keeps the blocks' indices
+            return a;
+        }(),
+    };
+    for (const std::vector<int>& next : steps) {
+        const std::vector<int> old = anchors;
+        ASSERT_TRUE(change(mesh, data, next, 32)) << name;
+        ASSERT_TRUE(handle_basis_update(data, old, blocks_for(next), basis)) << name;
+        // The kept fixed anchors keep their targets; the others move.
+        MatrixXd Tn = targets_for(mesh, next, 9);
+        for (size_t i = 0; i < next.size(); ++i) {
+            for (size_t j = 0; j < old.size(); ++j) {
+                const bool in_block = i == 1 || i == 3 || (i >= 5 && i <= 8);
+                if (old[j] == next[i] && !in_block)
+                    Tn.row(i) = T.row(j);
+            }
+        }
+        EXPECT_TRUE(handle_basis_offset_current(basis, Tn)) << name;
+        MatrixXd X;
+        ASSERT_TRUE(handle_basis_frame(basis, Tn, X)) << name;
+        const MatrixXd want = solve(data, Tn);
+        const double rms = (X - want).norm() / std::sqrt(double(X.rows()));
+        EXPECT_LE(rms, 1e-10 * diagonal(mesh)) << name;
+        EXPECT_LE((X - want).cwiseAbs().maxCoeff(), 1e-9 * diagonal(mesh)) << name;
+        anchors = next;
+        T = Tn;
+    }
+}
+
+TEST(AnchorChange, the_basis_is_corrected_not_solved_again) {
+    const Mesh& mesh = homer();
+    const std::vector<int> anchors = spread(mesh, 9, 5);
+    {
+        LeastSquaresEditingData d;
+        least_squares_editing_precompute(mesh, anchors, {}, d);
+        expect_updated_basis_equals_the_solve(
+            d, anchors, least_squares_editing_change_anchors,
+            [](const LeastSquaresEditingData& d, const MatrixXd& T) {
+                return least_squares_editing_solve(d, T);
+            },
+            "least squares");
+    }
+    {
+        HardEditingData d;
+        hard_editing_precompute(mesh, anchors, {}, d);
+        expect_updated_basis_equals_the_solve(
+            d, anchors, hard_editing_change_anchors,
+            [](const HardEditingData& d, const MatrixXd& T) { return hard_editing_solve(d, T); },
+            "hard");
+    }
+    {
+        BilaplacianData d;
+        bilaplacian_precompute(mesh, anchors, {}, {}, d);
+        expect_updated_basis_equals_the_solve(
+            d, anchors, bilaplacian_change_handles,
+            [](const BilaplacianData& d, const MatrixXd& T) { return bilaplacian_solve(d, T); },
+            "bi-Laplacian");
+    }
 }
 
 }  // namespace
