@@ -231,6 +231,9 @@ struct LinearMethod {
     // Rank-1 anchor changes of the prepared structure, where the method has them (else empty).
     std::function<void(int vertex)> add_anchor;
     std::function<void(int index)> remove_anchor;
+    // The basis corrected after such a change (handle_basis_update), from the anchors before.
+    std::function<bool(const std::vector<int>& old, const std::vector<BasisBlock>&, HandleBasis&)>
+        update_basis;
 };
 
 // Prepare (split), basis, drag frames, sweep frame, add/remove one anchor, the references.
@@ -283,7 +286,19 @@ LinearFigures measure_linear(const Mesh& mesh, const Controls& c, LinearMethod& 
     std::vector<int> added = anchors;
     added.push_back(c.extra);
     r.remove_full = r.prepare();
-    if (m.add_anchor) {
+    if (m.add_anchor && m.update_basis) {
+        // The basis of the frames above corrected, no solve: drag frames run right after.
+        r.add = time_once([&] {
+            m.add_anchor(c.extra);
+            if (!m.update_basis(anchors, handle_blocks(c), basis))
+                throw SolverException("lapedit bench: the basis update needs a precompute");
+        });
+        r.remove = time_once([&] {
+            m.remove_anchor(static_cast<int>(anchors.size()));
+            if (!m.update_basis(added, handle_blocks(c), basis))
+                throw SolverException("lapedit bench: the basis update needs a precompute");
+        });
+    } else if (m.add_anchor) {
         r.add = time_once([&] {
             m.add_anchor(c.extra);
             HandleBasis b;
@@ -516,6 +531,8 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
         m.remove_anchor = [&](int i) {
             change_anchors(least_squares_editing_change_anchors, d, d.anchors, -1 - i);
         };
+        m.update_basis = [&](const std::vector<int>& old, const std::vector<BasisBlock>& b,
+                             HandleBasis& h) { return handle_basis_update(d, old, b, h); };
         s.ls = measure_linear(mesh, c, m, ctx);
         std::cerr << "lapedit bench: " << label << ": CHOLMOD layouts, a region drag\n";
         m.prepare(c.anchors(), SolverBackend::Cholmod);
@@ -543,6 +560,8 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
         m.remove_anchor = [&](int i) {
             change_anchors(hard_editing_change_anchors, d, d.anchors, -1 - i);
         };
+        m.update_basis = [&](const std::vector<int>& old, const std::vector<BasisBlock>& b,
+                             HandleBasis& h) { return handle_basis_update(d, old, b, h); };
         s.hard = measure_linear(mesh, c, m, ctx);
     }
     {
@@ -567,6 +586,8 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, const Bench
         m.remove_anchor = [&](int i) {
             change_anchors(bilaplacian_change_handles, d, d.handles, -1 - i);
         };
+        m.update_basis = [&](const std::vector<int>& old, const std::vector<BasisBlock>& b,
+                             HandleBasis& h) { return handle_basis_update(d, old, b, h); };
         s.bilap = measure_linear(mesh, c, m, ctx);
     }
     std::cerr << "lapedit bench: " << label << ": ARAP and CGAL\n";
