@@ -387,11 +387,7 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, const BenchContext
 
 // The least-squares matrix LᵀL + w² SᵀS of the 26 anchors, factored in both layouts.
 CholmodFigures measure_cholmod_layouts(const LeastSquaresEditingData& d) {
-    SparseMatrix A = d.L.transpose() * d.L;
-    const double w2 = d.options.anchor_weight * d.options.anchor_weight;
-    for (const int a : d.anchors)
-        A.coeffRef(a, a) += w2;
-    A.makeCompressed();
+    const SparseMatrix& A = d.A;  // the factored matrix (no isolated vertex pins here)
     CholmodFigures r;
     const MatrixXd B = d.Lt_delta;
     auto measure = [&](CholmodLayout layout, LayoutFigures& f) {

@@ -66,10 +66,10 @@ void least_squares_editing_precompute(const Mesh& rest, const std::vector<int>& 
     next.rest = rest.positions();
     next.isolated = unanchored_isolated(rest, anchors);
     next.solver = Factorization(options.backend);
-    next.L = normalized_laplacian(rest, options.weights);
-    const SparseMatrix Lt = next.L.transpose();
-    next.Lt_delta = Lt * (next.L * next.rest);
-    SparseMatrix A = Lt * next.L;
+    const SparseMatrix L = normalized_laplacian(rest, options.weights);
+    const SparseMatrix Lt = L.transpose();
+    next.Lt_delta = Lt * (L * next.rest);
+    SparseMatrix A = Lt * L;
     const double w2 = options.anchor_weight * options.anchor_weight;
     std::vector<Triplet> diagonal;
     for (const int a : anchors)

@@ -33,12 +33,13 @@ struct EditingOptions {
 struct LeastSquaresEditingData {
     std::vector<int> anchors;  //!< #a anchored vertex ids, as given
     EditingOptions options;
-    SparseMatrix L;             //!< #V by #V normalized Laplacian of the rest pose
     MatrixXd rest;              //!< #V by 3 rest positions
     MatrixXd Lt_delta;          //!< #V by 3, Lᵀ·L·V_rest
     std::vector<int> isolated;  //!< vertices without faces, pinned at their rest positions
     Factorization solver;       //!< of LᵀL + w² SᵀS (+ pins of isolated vertices)
-    SparseMatrix A;             //!< the matrix `solver` factors
+    //! The matrix `solver` factors, LᵀL + w² SᵀS (+ pins), L the normalized Laplacian of the
+    //! rest pose: kept for the corrections of least_squares_editing_change_anchors.
+    SparseMatrix A;
     //! #V: the vertex had an anchor (a w² on the diagonal) when `solver` was factored.
     std::vector<char> factored_anchor;
     //! After least_squares_editing_change_anchors: the correction from the factored anchors to
