@@ -205,6 +205,20 @@ TEST(AnchorChange, more_changes_than_the_bound_need_a_precompute) {
     std::vector<int> one_more = many;
     one_more.push_back(4000);
     EXPECT_FALSE(hard_editing_change_anchors(mesh, data, one_more, 6));
+
+    // The SolveService's solvers allow 32 changed anchors since their factorization.
+    std::unique_ptr<PreparedSolver> solver =
+        prepare_editing(mesh, key_for(EditingMethod::Hard, base));
+    std::vector<int> grown = base;
+    for (const int v : spread(mesh, 32, 1001))
+        grown.push_back(v);
+    EXPECT_TRUE(solver->adopt(key_for(EditingMethod::Hard, grown)));
+    grown.push_back(4321);
+    EXPECT_FALSE(solver->adopt(key_for(EditingMethod::Hard, grown)));
+    // Refused: still the 36 anchors, and what it solves is that structure's.
+    grown.pop_back();
+    ASSERT_TRUE(solver->adopt(key_for(EditingMethod::Hard, grown)));
+    expect_equal_to_precompute(*solver, key_for(EditingMethod::Hard, grown), 5, "32 changed");
 }
 
 TEST(AnchorChange, bad_anchors_are_refused_and_leave_the_data_as_it_was) {
