@@ -10,7 +10,8 @@
 //! - Each result carries the sequence number of the request that made it.
 //! - Prepared solvers are cached by their constraint structure (its key); moving a handle only
 //!   solves. A key that differs from a cached one only in its basis blocks (anchor kinds,
-//!   groups) is derived from it (PreparedSolver::adopt), without a factorization. A structure
+//!   groups) or its anchors (added, removed: a low-rank correction of the factor) is derived
+//!   from it (PreparedSolver::adopt), without a factorization. A structure
 //!   change prepares in the background; if yet another request arrives while preparing, the stale
 //!   preparation's result is not solved or published.
 //! - Replay uses wait() to run each request to completion, through the same code.
