@@ -244,6 +244,9 @@ struct LinearMethod {
     // Rank-1 anchor changes of the prepared structure, where the method has them (else empty).
     std::function<void(int vertex)> add_anchor;
     std::function<void(int index)> remove_anchor;
+    // The basis corrected after such a change (handle_basis_update), from the anchors before.
+    std::function<bool(const std::vector<int>& old, const std::vector<BasisBlock>&, HandleBasis&)>
+        update_basis;
 };
 
 // Prepare (split), basis, drag frames, sweep frame, add/remove one anchor, the references.
@@ -296,7 +299,19 @@ LinearFigures measure_linear(const Mesh& mesh, const Controls& c, LinearMethod& 
     std::vector<int> added = anchors;
     added.push_back(c.extra);
     r.remove_full = r.prepare();
-    if (m.add_anchor) {
+    if (m.add_anchor && m.update_basis) {
+        // The basis of the frames above corrected, no solve: drag frames run right after.
+        r.add = time_once([&] {
+            m.add_anchor(c.extra);
+            if (!m.update_basis(anchors, handle_blocks(c), basis))
+                throw SolverException("lapedit bench: the basis update needs a precompute");
+        });
+        r.remove = time_once([&] {
+            m.remove_anchor(static_cast<int>(anchors.size()));
+            if (!m.update_basis(added, handle_blocks(c), basis))
+                throw SolverException("lapedit bench: the basis update needs a precompute");
+        });
+    } else if (m.add_anchor) {
         r.add = time_once([&] {
             m.add_anchor(c.extra);
             HandleBasis b;
@@ -362,12 +377,17 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, VertexNormalsData&
 
     std::vector<int> added = anchors;
     added.push_back(c.extra);
-    // No rank-1 path for ARAP's hard handles yet: both are full prepares (the removal's is the
-    // 26-anchor prepare measured above).
+    // The handle added and removed again by a correction of the global step's factor
+    // (arap_change_handles), against full prepares (the removal's is the 26-anchor prepare
+    // measured above).
+    auto change = [&](const std::vector<int>& handles) {
+        if (!arap_change_handles(mesh, data, handles))
+            throw SolverException("lapedit bench: the ARAP handle change needs a precompute");
+    };
+    r.add = time_once([&] { change(added); });
+    r.remove = time_once([&] { change(anchors); });
     r.add_full = time_once([&] { arap_precompute(mesh, added, {}, o, data); });
-    r.add = r.add_full;
     r.remove_full = r.prepare();
-    r.remove = r.remove_full;
 
     if (ctx.cgal) {
         const MatrixXd T = frame_targets(mesh, c, anchors, ctx.frames - 1, ctx.frames);
@@ -381,11 +401,7 @@ ArapFigures measure_arap(const Mesh& mesh, const Controls& c, VertexNormalsData&
 
 // The least-squares matrix LᵀL + w² SᵀS of the 26 anchors, factored in both layouts.
 CholmodFigures measure_cholmod_layouts(const LeastSquaresEditingData& d) {
-    SparseMatrix A = d.L.transpose() * d.L;
-    const double w2 = d.options.anchor_weight * d.options.anchor_weight;
-    for (const int a : d.anchors)
-        A.coeffRef(a, a) += w2;
-    A.makeCompressed();
+    const SparseMatrix& A = d.A;  // the factored matrix (no isolated vertex pins here)
     CholmodFigures r;
     const MatrixXd B = d.Lt_delta;
     auto measure = [&](CholmodLayout layout, LayoutFigures& f) {
@@ -533,6 +549,16 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool larges
             [&] { s.session_peak_gb = session_peak_gb(mesh, c, nd, ctx); });
 
     EditingOptions eo;
+    // An anchor added (v >= 0) or removed (index -1 - v) by the method's low-rank correction
+    // of the prepared factor (no factorization).
+    auto change_anchors = [&](auto change, auto& d, std::vector<int> a, int v) {
+        if (v >= 0)
+            a.push_back(v);
+        else
+            a.erase(a.begin() + (-1 - v));
+        if (!change(mesh, d, a, 32))
+            throw SolverException("lapedit bench: the anchor change needs a precompute");
+    };
     guarded(s, "least squares", [&] {
         std::cerr << "lapedit bench: " << label << ": least squares\n";
         LeastSquaresEditingData d;
@@ -547,8 +573,14 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool larges
             return handle_basis_precompute(d, b, h);
         };
         m.rhs = [&] { return MatrixXd(d.Lt_delta); };
-        m.add_anchor = [&](int v) { least_squares_editing_add_anchor(d, v); };
-        m.remove_anchor = [&](int i) { least_squares_editing_remove_anchor(mesh, d, i); };
+        m.add_anchor = [&](int v) {
+            change_anchors(least_squares_editing_change_anchors, d, d.anchors, v);
+        };
+        m.remove_anchor = [&](int i) {
+            change_anchors(least_squares_editing_change_anchors, d, d.anchors, -1 - i);
+        };
+        m.update_basis = [&](const std::vector<int>& old, const std::vector<BasisBlock>& b,
+                             HandleBasis& h) { return handle_basis_update(d, old, b, h); };
         s.ls = measure_linear(mesh, c, m, nd, ctx);
         std::cerr << "lapedit bench: " << label << ": CHOLMOD layouts, a region drag\n";
         m.prepare(c.anchors(), SolverBackend::Cholmod);
@@ -572,6 +604,12 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool larges
             return MatrixXd(
                 MatrixXd::Random(static_cast<Eigen::Index>(d.system.unknown.size()), 3));
         };
+        m.add_anchor = [&](int v) { change_anchors(hard_editing_change_anchors, d, d.anchors, v); };
+        m.remove_anchor = [&](int i) {
+            change_anchors(hard_editing_change_anchors, d, d.anchors, -1 - i);
+        };
+        m.update_basis = [&](const std::vector<int>& old, const std::vector<BasisBlock>& b,
+                             HandleBasis& h) { return handle_basis_update(d, old, b, h); };
         s.hard = measure_linear(mesh, c, m, nd, ctx);
     });
     guarded(s, "bi-Laplacian", [&] {
@@ -592,6 +630,12 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool larges
             return MatrixXd(
                 MatrixXd::Random(static_cast<Eigen::Index>(d.system.unknown.size()), 3));
         };
+        m.add_anchor = [&](int v) { change_anchors(bilaplacian_change_handles, d, d.handles, v); };
+        m.remove_anchor = [&](int i) {
+            change_anchors(bilaplacian_change_handles, d, d.handles, -1 - i);
+        };
+        m.update_basis = [&](const std::vector<int>& old, const std::vector<BasisBlock>& b,
+                             HandleBasis& h) { return handle_basis_update(d, old, b, h); };
         s.bilap = measure_linear(mesh, c, m, nd, ctx);
     });
     std::cerr << "lapedit bench: " << label << ": ARAP and CGAL\n";
