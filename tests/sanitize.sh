@@ -2,15 +2,16 @@
 # tests/sanitize.sh MODE — the sanitizer builds (docs/robustness.md, docs/testing.md). Each tree
 # is RelWithDebInfo at -O1 -g1, without the benchmarks and CGAL's bench reference, with ccache.
 #
-#   ci          what ./test.sh runs by default (LAPEDIT_SANITIZERS=0 skips it): tsan.
+#   ci          what ./test.sh runs by default (LAPEDIT_SANITIZERS=0 skips it): tsan,
+#               tsan-editor and asan.
 #   tsan        build-tsan/ (-DLAPEDIT_TSAN=ON, no GUI): test_solve_service, and `lapedit replay`
 #               over tests/sessions and assets/sessions/demo.json (an Editor: the SolveService
 #               worker and the job thread).
-#   tsan-editor test_editor under TSan (not in ci: it did not finish in 500 s here).
+#   tsan-editor test_editor under TSan (the Editor's job threads driven directly).
 #   asan        build-asan/ (-fsanitize=address,undefined, UBSan fatal, LSan on with
 #               tests/sanitize/lsan.supp): the whole ctest suite, GL and GUI included.
 #   asan-quick  the same tree: the unit test programs and the session replays only.
-#   all         tsan, then asan.
+#   all         the same as ci.
 #
 # Each exits non-zero on the first sanitizer report.
 set -euo pipefail
@@ -38,6 +39,9 @@ asan_environment() {
   export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=0
   export LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  # llvmpipe renders in the calling thread (its images are the same at any thread count): once
+  # LeakSanitizer's stop-the-world tracer crashed at exit among llvmpipe's rasterizer threads.
+  export LP_NUM_THREADS=0
 }
 
 # The environment of every TSan process. Thread pools of uninstrumented libraries (OpenMP,
@@ -60,8 +64,15 @@ run_asan() {
     # Every test of the suite: unit, render (headless EGL on llvmpipe), sessions, the GUI under
     # Xvfb; the label asan_skip marks tests that only repeat work without new code paths.
     cmake --build build-asan -j"$jobs"
-    (cd build-asan && ctest --output-on-failure --timeout 1800 -j"$jobs" -LE asan_skip)
-    echo "asan: the whole ctest suite passed with ASan + UBSan + LSan, no report"
+    (cd build-asan && ctest --output-on-failure --timeout 1800 -j"$jobs" -LE "asan_skip|xvfb")
+    # The tests under Xvfb open a GLX context through GLFW: at exit glvnd unloads Mesa's GLX
+    # driver before LeakSanitizer runs, so the driver's own allocations (its strdup'ed option
+    # names) show `<unknown module>` frames that no suppression can name. They run with ASan and
+    # UBSan but without the leak check; the same frame, panel and session code is leak-checked
+    # above through EGL by tests/app's headless editor.
+    (cd build-asan && ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \
+      ctest --output-on-failure --timeout 1800 -L xvfb -LE asan_skip)
+    echo "asan: the whole ctest suite passed with ASan + UBSan (+ LSan but under Xvfb), no report"
     return
   fi
   # asan-quick: every unit test executable and the session replays.
@@ -101,8 +112,8 @@ run_tsan() {
   echo "tsan: test_solve_service and the replay of ${#sessions[@]} sessions, no race reported"
 }
 
-# test_editor under TSan (the Editor's job threads driven directly): not in `ci` yet, it did
-# not finish within 500 s on the shared machine (docs/robustness.md).
+# test_editor under TSan: the Editor's job threads and its SolveService driven directly (40 s
+# here once CHOLMOD's OpenMP threads were capped, see tsan_environment).
 run_tsan_editor() {
   configure build-tsan -DLAPEDIT_TSAN=ON -DLAPEDIT_BUILD_GUI=OFF
   cmake --build build-tsan -j"$jobs" --target test_editor
@@ -123,8 +134,7 @@ case $mode in
   asan) timed asan run_asan 0 ;;
   asan-quick) timed asan-quick run_asan 1 ;;
   tsan) timed tsan run_tsan ;;
-  all) timed tsan run_tsan && timed asan run_asan 0 ;;
+  all | ci) timed tsan run_tsan && timed tsan-editor run_tsan_editor && timed asan run_asan 0 ;;
   tsan-editor) timed tsan-editor run_tsan_editor ;;
-  ci) timed tsan run_tsan ;;
   *) echo "usage: tests/sanitize.sh asan|asan-quick|tsan|tsan-editor|all|ci" >&2; exit 2 ;;
 esac
