@@ -38,7 +38,13 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
   endif()
   lapedit_test_paths(${name})
   add_dependencies(${name} lap lapedit)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(name STREQUAL "test_cgal_meshes")
+    # All 143 libcgal-demo meshes through four solvers: ~30 s here, several minutes under ASan,
+    # where the same readers and solvers already run in the other tests and the fuzzers.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS asan_skip)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endforeach()
 add_subdirectory(tsan)
 

@@ -129,7 +129,7 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
 //! (data.guess, the rotations) is kept. Returns false, leaving `data` as it was, if the change
 //! needs a precompute: more than `max_touched` handles changed since it, or no vertex would be
 //! free.
-//! 	hrow InvalidInputException as arap_precompute for bad handles; SolverException if the
+//! \throw InvalidInputException as arap_precompute for bad handles; SolverException if the
 //! changed system is singular. `data` is unchanged then.
 bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int>& handles,
                          int max_touched = 32);

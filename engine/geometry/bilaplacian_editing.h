@@ -64,7 +64,7 @@ void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
 //! handles (min_quad_with_fixed_change_known), equal to a precompute with these handles up to
 //! rounding. Returns false, leaving `data` as it was, if more than `max_touched` handles changed
 //! since the precompute or nothing would be free (precompute instead).
-//! 	hrow InvalidInputException as bilaplacian_precompute for bad handles; SolverException if
+//! \throw InvalidInputException as bilaplacian_precompute for bad handles; SolverException if
 //! the changed system is singular. `data` is unchanged then.
 bool bilaplacian_change_handles(const Mesh& rest, BilaplacianData& data,
                                 const std::vector<int>& handles, int max_touched = 32);

@@ -86,7 +86,7 @@ public:
     //! the factor instead of refactoring: adding or removing a soft anchor of weight w is
     //! delta = ±w². Cost is proportional to the path from the row to the root of the
     //! elimination tree (plus one copy of the factor for the sweeps), not to a factorization.
-    //! 	hrow SolverException if the backend is not Cholmod, not ready(), row is out of
+    //! \throw SolverException if the backend is not Cholmod, not ready(), row is out of
     //! range, or a downdate leaves the matrix not positive definite (then ready() is false
     //! and refactor() is needed).
     void update_diagonal(int row, double delta);

@@ -67,7 +67,7 @@ MatrixXd least_squares_editing_system_solve(const LeastSquaresEditingData& data,
 //! `anchors` up to rounding. Returns false, leaving `data` as it was, if more than `max_touched`
 //! vertices changed since the factorization or the isolated vertices' pins would change
 //! (precompute instead).
-//! 	hrow InvalidInputException as precompute for bad anchors; SolverException if the changed
+//! \throw InvalidInputException as precompute for bad anchors; SolverException if the changed
 //! system is singular. `data` is unchanged then.
 bool least_squares_editing_change_anchors(const Mesh& rest, LeastSquaresEditingData& data,
                                           const std::vector<int>& anchors, int max_touched = 32);
@@ -111,7 +111,7 @@ MatrixXd hard_editing_solve(const HardEditingData& data, const MatrixXd& T);
 //! (min_quad_with_fixed_change_known), equal to a precompute with `anchors` up to rounding.
 //! Returns false, leaving `data` as it was, if more than `max_touched` vertices changed since
 //! the precompute or the isolated vertices' pins would change (precompute instead).
-//! 	hrow InvalidInputException as precompute for bad anchors; SolverException if the changed
+//! \throw InvalidInputException as precompute for bad anchors; SolverException if the changed
 //! system is singular. `data` is unchanged then.
 bool hard_editing_change_anchors(const Mesh& rest, HardEditingData& data,
                                  const std::vector<int>& anchors, int max_touched = 32);

@@ -48,7 +48,7 @@ MatrixXd min_quad_with_fixed_solve(const MinQuadWithFixedData& data, const Matri
 
 //! Z (#u by d) solving Q_uu Z = R for R #u by d in the order of data.unknown: the factor's
 //! solve, plus the correction after a change of the known rows.
-//! 	hrow SolverException if not precomputed; InvalidInputException if R has the wrong rows.
+//! \throw SolverException if not precomputed; InvalidInputException if R has the wrong rows.
 MatrixXd min_quad_with_fixed_solve_unknowns(const MinQuadWithFixedData& data, const MatrixXd& R);
 
 //! Makes `known` (any order, distinct, in range) the known rows without a new factorization:
@@ -57,7 +57,7 @@ MatrixXd min_quad_with_fixed_solve_unknowns(const MinQuadWithFixedData& data, co
 //! Solves then equal those of a precompute with these known rows up to rounding. Returns false,
 //! leaving `data` as it was, if more than `max_touched` rows would be touched (precompute
 //! again) or nothing was factored.
-//! 	hrow InvalidInputException for a bad id; SolverException if the changed system is
+//! \throw InvalidInputException for a bad id; SolverException if the changed system is
 //! singular. `data` is unchanged then.
 bool min_quad_with_fixed_change_known(MinQuadWithFixedData& data, const std::vector<int>& known,
                                       int max_touched = 32);
