@@ -13,13 +13,16 @@ foreach(name test_gui_smoke test_gui_e2e test_gui_recovery)
   add_dependencies(${name} lapedit)
 endforeach()
 
+# -noreset: without it the X server resets when its last client leaves, and a client that
+# connects during the reset is refused ("Failed to open display"): gui_recovery kills the
+# editor (the only client) and starts it again at once, which failed now and then.
 if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
   add_test(NAME gui_smoke
-    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_smoke>)
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:test_gui_smoke>)
   add_test(NAME gui_e2e
-    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_e2e>)
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:test_gui_e2e>)
   add_test(NAME gui_recovery
-    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:test_gui_recovery>)
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:test_gui_recovery>)
   set_tests_properties(gui_smoke gui_e2e gui_recovery PROPERTIES
     LABELS "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 300 ENVIRONMENT "LAPEDIT_GUI_UNDER_XVFB=1")
 else()

@@ -29,7 +29,7 @@ lapedit_render_test(test_render_window lapedit::render OpenGL::OpenGL glfw)
 find_program(LAPEDIT_XVFB_RUN xvfb-run)
 if(LAPEDIT_XVFB_RUN)
   add_test(NAME render_window_under_xvfb
-    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:test_render_window>)
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1024x768x24 -noreset" $<TARGET_FILE:test_render_window>)
   set_tests_properties(render_window_under_xvfb PROPERTIES LABELS "xvfb;gl" TIMEOUT 300)
 else()
   message(WARNING "xvfb-run not found: the GLFW window test (render_window_under_xvfb) is not registered")
