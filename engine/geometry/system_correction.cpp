@@ -150,7 +150,9 @@ void system_correction_apply(const CorrectionBase& base, const SystemCorrection&
             std::to_string(values.cols()) + " for " + std::to_string(base.Q.rows()) + " rows and " +
             std::to_string(c.size()) + " touched rows");
     }
-    if (c.empty())
+    // Nothing to correct; and Eigen's LU solve of a 0-column right-hand side binds a reference
+    // to its null data (UBSan reports it).
+    if (c.empty() || X.cols() == 0)
         return;
     const MatrixXd R = c.row_scale.asDiagonal() * (values - conditions(base, c, X));
     const MatrixXd coefficients = c.lu.solve(R);
