@@ -261,11 +261,8 @@ bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int
     if (rest.num_vertices() != data.rest.rows() || data.system.slot.empty())
         return false;
     const DeformationPatch& patch = data.patch;
-    std::vector<int> roi;
-    if (!patch.whole_mesh)
-        roi.assign(patch.vertices.begin(), patch.vertices.begin() + patch.roi_size());
     // The same checks as precompute; the patch depends on the ROI only, which must not change.
-    if (make_deformation_patch(rest, handles, roi, 2, who).vertices != patch.vertices)
+    if (!deformation_patch_unchanged(rest, patch, handles, 2, who))
         return false;
     const int nrot = rotation_count(patch);
     std::vector<double> weight_sum(nrot, 0.0);

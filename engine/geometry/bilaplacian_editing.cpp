@@ -86,11 +86,8 @@ bool bilaplacian_change_handles(const Mesh& rest, BilaplacianData& data,
     if (rest.num_vertices() != data.rest.rows() || data.system.slot.empty())
         return false;
     const DeformationPatch& patch = data.patch;
-    std::vector<int> roi;
-    if (!patch.whole_mesh)
-        roi.assign(patch.vertices.begin(), patch.vertices.begin() + patch.roi_size());
     // The same checks as precompute; the patch depends on the ROI only, which must not change.
-    if (make_deformation_patch(rest, handles, roi, 2, who).vertices != patch.vertices)
+    if (!deformation_patch_unchanged(rest, patch, handles, 2, who))
         return false;
     const std::vector<int> known = known_rows(rest.topology(), patch, handles);
     if (static_cast<int>(known.size()) >= patch.size())

@@ -82,6 +82,14 @@ DeformationPatch make_deformation_patch(const Mesh& mesh, const std::vector<int>
     return patch;
 }
 
+bool deformation_patch_unchanged(const Mesh& mesh, const DeformationPatch& patch,
+                                 const std::vector<int>& handles, int rings, const char* who) {
+    std::vector<int> roi;
+    if (!patch.whole_mesh)
+        roi.assign(patch.vertices.begin(), patch.vertices.begin() + patch.roi_size());
+    return make_deformation_patch(mesh, handles, roi, rings, who).vertices == patch.vertices;
+}
+
 void check_deformation_targets(const MatrixXd& targets, size_t num_handles, const char* who) {
     check_targets(targets, num_handles, who, "handle");
 }

@@ -41,6 +41,13 @@ struct DeformationPatch {
 DeformationPatch make_deformation_patch(const Mesh& mesh, const std::vector<int>& handles,
                                         const std::vector<int>& roi, int rings, const char* who);
 
+//! Whether `handles` keep `patch` (built with `rings` rings): checks them as
+//! make_deformation_patch does (and throws as it does), then compares the vertices. A handle
+//! change that keeps the patch can be a correction of the prepared system; one that does not
+//! needs a precompute.
+bool deformation_patch_unchanged(const Mesh& mesh, const DeformationPatch& patch,
+                                 const std::vector<int>& handles, int rings, const char* who);
+
 //! Checks a solve's targets: #h by 3 and finite.
 //! \throw InvalidInputException naming `who` and the shape found.
 void check_deformation_targets(const MatrixXd& targets, size_t num_handles, const char* who);
