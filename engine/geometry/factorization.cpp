@@ -13,6 +13,7 @@
 #include <cholmod.h>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/factorization_supernodal.h"
 #include "engine/geometry/factorization_sweep.h"
 
 namespace lapedit {
@@ -24,9 +25,6 @@ using EigenLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrde
 // Below this many factor entries a 3-column solve takes about 0.3 ms, and the ~50 µs of
 // starting and joining the worker thread would eat the gain (docs/solvers.md).
 constexpr long long parallel_min_nonzeros = 150000;
-
-// Below this size AMD orders as well as METIS and analyses faster.
-constexpr int metis_min_rows = 2000;
 
 std::string size_text(const SparseMatrix& A) {
     return std::to_string(A.rows()) + " by " + std::to_string(A.cols());
@@ -164,11 +162,10 @@ struct Factorization::Impl {
                 throw SolverException(std::string(who) + ": symbolic analysis failed");
             }
         } else {
-            // METIS nested dissection: on the editing systems it leaves 25-35% fewer entries
-            // in L than AMD (fewer bytes per solve) and halves the factorization flops, for a
-            // slower analysis that runs once per constraint structure (docs/solvers.md).
-            common.nmethods = 1;
-            common.method[0].ordering = n >= metis_min_rows ? CHOLMOD_METIS : CHOLMOD_AMD;
+            // CHOLMOD's default choice: AMD, and METIS only when AMD's fill is poor. On the
+            // editing systems METIS leaves 4-17% fewer entries in L but its analysis costs
+            // 5-6x AMD's, more than the factorization it saves (docs/solvers.md).
+            common.nmethods = 0;
             common.postorder = 1;
             common.supernodal = layout == CholmodLayout::Supernodal   ? CHOLMOD_SUPERNODAL
                                 : layout == CholmodLayout::Simplicial ? CHOLMOD_SIMPLICIAL
@@ -185,7 +182,7 @@ struct Factorization::Impl {
 
     void factorize(const SparseMatrix& A, const char* who) {
         ready = false;
-        sweep.clear();
+        clear_sweeps();
         if (backend == SolverBackend::Cholmod)
             cholmod_free_factor(&L_updated, &common);
         if (n == 0) {
@@ -237,19 +234,51 @@ struct Factorization::Impl {
         ready = true;
     }
 
-    // The sweeps read the columns of L in place, simplicial or supernodal, so the factor is
-    // never converted or copied twice.
+    void clear_sweeps() {
+        sweep.clear();
+        supernodal_sweep.clear();
+        use_supernodal = false;
+    }
+
+    // A supernodal factor is swept in place (one numeric copy); a simplicial one is copied
+    // into the SweepFactor layout, which reorders it for the two threads.
     void build_sweep_from_cholmod(const cholmod_factor* F, const char* who) {
+        clear_sweeps();
         try {
-            sweep.build(cholmod_columns(F), static_cast<const int*>(F->Perm), !F->is_ll,
-                        a_diag.data());
+            if (F->is_super) {
+                detail::SupernodalView view;
+                view.n = static_cast<int>(F->n);
+                view.nsuper = static_cast<int>(F->nsuper);
+                view.super = static_cast<const int*>(F->super);
+                view.pi = static_cast<const int*>(F->pi);
+                view.px = static_cast<const int*>(F->px);
+                view.s_rows = static_cast<const int*>(F->s);
+                view.x = static_cast<const double*>(F->x);
+                view.perm = static_cast<const int*>(F->Perm);
+                supernodal_sweep.build(view, a_diag.data(), detail::SweepFactor::pivot_tolerance);
+                use_supernodal = true;
+            } else {
+                sweep.build(cholmod_columns(F), static_cast<const int*>(F->Perm), !F->is_ll,
+                            a_diag.data());
+            }
         } catch (const SolverException& e) {
+            clear_sweeps();
             throw SolverException(std::string(who) + ": " + e.what());
         }
         const int* perm = static_cast<const int*>(F->Perm);
         inverse_perm.resize(n);
         for (int i = 0; i < n; ++i)
             inverse_perm[perm[i]] = i;
+    }
+
+    MatrixXd sweep_solve(const MatrixXd& B, bool parallel) const {
+        return use_supernodal ? supernodal_sweep.solve(B, parallel) : sweep.solve(B, parallel);
+    }
+    long long sweep_nonzeros() const {
+        return use_supernodal ? supernodal_sweep.nonzeros() : sweep.nonzeros();
+    }
+    long long sweep_bytes() const {
+        return use_supernodal ? supernodal_sweep.factor_bytes() : sweep.factor_bytes();
     }
 
     // A supernode holds columns super[s] .. super[s+1] as a dense column-major block of
@@ -310,7 +339,9 @@ struct Factorization::Impl {
     double factor_seconds = 0;
     std::vector<int> pattern_outer, pattern_inner;  // of the analysed A, to check refactor()
     std::vector<double> a_diag;                     // diagonal of the factored A
-    detail::SweepFactor sweep;
+    detail::SweepFactor sweep;                      // simplicial factors (copied and reordered)
+    detail::SupernodalSweep supernodal_sweep;       // CHOLMOD's supernodal factor, in place
+    bool use_supernodal = false;
 
     std::unique_ptr<EigenLLT> llt;
 
@@ -407,15 +438,15 @@ MatrixXd Factorization::solve(const MatrixXd& B, SolveKernel kernel) const {
                 return impl_->llt->solve(B);
             return impl_->cholmod_solve(B);
         case SolveKernel::Serial:
-            return impl_->sweep.solve(B, false);
+            return impl_->sweep_solve(B, false);
         case SolveKernel::Parallel:
-            return impl_->sweep.solve(B, true);
+            return impl_->sweep_solve(B, true);
         case SolveKernel::Auto:
             break;
     }
     const bool parallel = std::thread::hardware_concurrency() >= 2 &&
-                          impl_->sweep.nonzeros() >= parallel_min_nonzeros;
-    return impl_->sweep.solve(B, parallel);
+                          impl_->sweep_nonzeros() >= parallel_min_nonzeros;
+    return impl_->sweep_solve(B, parallel);
 }
 
 void Factorization::update_diagonal(int row, double delta) {
@@ -509,21 +540,25 @@ SolverBackend Factorization::backend() const {
     return impl_->backend;
 }
 long long Factorization::factor_nonzeros() const {
-    return impl_->ready ? impl_->sweep.nonzeros() : 0;
+    return impl_->ready ? impl_->sweep_nonzeros() : 0;
 }
 std::array<int, 3> Factorization::sweep_partition() const {
     if (!ready())
         return {0, 0, 0};
-    const detail::SweepFactor& s = impl_->sweep;
-    if (!s.independent())
-        return {0, 0, s.rows()};
-    return {s.part1(), s.part2(), s.top()};
+    auto partition = [](const auto& s) -> std::array<int, 3> {
+        if (!s.independent())
+            return {0, 0, s.rows()};
+        return {s.part1(), s.part2(), s.top()};
+    };
+    return impl_->use_supernodal ? partition(impl_->supernodal_sweep) : partition(impl_->sweep);
 }
 
 long long Factorization::memory_bytes() const {
     if (!impl_)
         return 0;
-    long long bytes = impl_->sweep.factor_bytes();
+    // The supernodal sweep reads CHOLMOD's factor in place: its bytes are counted there.
+    long long bytes = impl_->use_supernodal ? 0 : impl_->sweep.factor_bytes();
+    bytes += static_cast<long long>(impl_->n) * static_cast<long long>(sizeof(double));  // a_diag
     auto cholmod_bytes = [](const cholmod_factor* F) -> long long {
         if (!F)
             return 0;
@@ -547,7 +582,7 @@ long long Factorization::memory_bytes() const {
 }
 
 long long Factorization::factor_bytes() const {
-    return impl_->ready ? impl_->sweep.factor_bytes() : 0;
+    return impl_->ready ? impl_->sweep_bytes() : 0;
 }
 
 }  // namespace lapedit

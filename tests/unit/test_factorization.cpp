@@ -310,6 +310,34 @@ TEST(Factorization, supernodal_and_simplicial_cholmod_layouts_agree) {
     }
 }
 
+TEST(Factorization, supernodal_factor_is_swept_in_place) {
+    // The sweeps read CHOLMOD's supernodal blocks where they are: one numeric copy (8 bytes an
+    // entry plus row ids per supernode), not a second 12-byte copy in another layout.
+    for (const System& sys : systems()) {
+        SCOPED_TRACE(sys.name);
+        Factorization f(SolverBackend::Cholmod, CholmodLayout::Supernodal);
+        f.compute(sys.A);
+        ASSERT_TRUE(f.supernodal());
+        const long long nnz = f.factor_nonzeros();
+        const long long n = sys.A.rows();
+        EXPECT_LT(f.memory_bytes(), 12 * nnz + 64 * n) << nnz << " entries";
+        EXPECT_LT(f.factor_bytes(), 10 * nnz) << nnz << " entries";
+
+        // Two threads on two large subtrees, bitwise the serial sweep, and a column's result
+        // does not depend on the columns solved beside it.
+        const auto [part1, part2, top] = f.sweep_partition();
+        EXPECT_EQ(part1 + part2 + top, n);
+        EXPECT_GT(std::min(part1, part2), n / 4);
+        const MatrixXd B = random_matrix(static_cast<int>(n), 6, 11);
+        const MatrixXd serial = f.solve(B, SolveKernel::Serial);
+        EXPECT_TRUE(serial == f.solve(B, SolveKernel::Parallel));
+        for (int j : {0, 4, 5}) {
+            EXPECT_TRUE(serial.col(j) == f.solve(B.col(j), SolveKernel::Serial)) << j;
+        }
+        EXPECT_LT((sys.A * serial - B).norm() / B.norm(), 1e-10);
+    }
+}
+
 TEST(Factorization, update_diagonal_equals_a_fresh_factorization) {
     const Mesh m = icosphere(4);
     const int n = m.num_vertices();

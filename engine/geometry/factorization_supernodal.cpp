@@ -1,0 +1,410 @@
+#include "engine/geometry/factorization_supernodal.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <string>
+#include <thread>
+
+#include "engine/geometry/exceptions.h"
+
+namespace lapedit::detail {
+
+namespace {
+
+struct Partition {
+    int a = 0, m = 0, b = 0;
+};
+
+// The node of the supernodal tree whose children split best into two consecutive groups
+// (the sweep's time is about all entries minus the lighter group, which runs beside the
+// heavier one), searched along the heavy path from the root. `first[s]` is the first
+// supernode of s's subtree (postorder: the subtree is first[s] .. s).
+Partition best_partition(int ns, const std::vector<int>& parent, const std::vector<int>& first,
+                         const std::vector<std::int64_t>& subtree) {
+    // Children in ascending order (their subtrees are consecutive ranges); the virtual root ns
+    // has the roots as children.
+    std::vector<int> offsets(ns + 2, 0), children(ns);
+    for (int s = 0; s < ns; ++s)
+        ++offsets[(parent[s] < 0 ? ns : parent[s]) + 1];
+    for (int v = 0; v <= ns; ++v)
+        offsets[v + 1] += offsets[v];
+    {
+        std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+        for (int s = 0; s < ns; ++s)
+            children[fill[parent[s] < 0 ? ns : parent[s]]++] = s;
+    }
+    std::int64_t total = 0;
+    for (int s = 0; s < ns; ++s) {
+        if (parent[s] < 0)
+            total += subtree[s];
+    }
+
+    Partition best;
+    std::int64_t best_cost = total;
+    for (int v = ns;;) {
+        const int c0 = offsets[v], c1 = offsets[v + 1];
+        if (c1 - c0 == 0)
+            break;
+        if (c1 - c0 >= 2) {
+            std::int64_t all = 0;
+            for (int c = c0; c < c1; ++c)
+                all += subtree[children[c]];
+            std::int64_t left = 0;
+            for (int c = c0; c + 1 < c1; ++c) {
+                left += subtree[children[c]];
+                const std::int64_t cost = total - std::min(left, all - left);
+                if (cost < best_cost) {
+                    best_cost = cost;
+                    best = {first[children[c0]], first[children[c + 1]], v};
+                }
+            }
+        }
+        int heavy = children[c0];
+        for (int c = c0 + 1; c < c1; ++c) {
+            if (subtree[children[c]] > subtree[heavy])
+                heavy = children[c];
+        }
+        v = heavy;
+    }
+    return best;
+}
+
+}  // namespace
+
+void SupernodalSweep::clear() {
+    *this = SupernodalSweep();
+}
+
+std::int64_t SupernodalSweep::factor_bytes() const {
+    if (f_.n == 0)
+        return 0;
+    return nonzeros_ * static_cast<std::int64_t>(sizeof(double)) +
+           static_cast<std::int64_t>(f_.pi[f_.nsuper]) * static_cast<std::int64_t>(sizeof(int)) +
+           static_cast<std::int64_t>(f_.nsuper) * 4 * static_cast<std::int64_t>(sizeof(int));
+}
+
+void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, double pivot_tolerance) {
+    clear();
+    const int n = f.n, ns = f.nsuper;
+    if (f.super[0] != 0 || f.super[ns] != n)
+        throw SolverException("the supernodes do not cover the factor's columns");
+    std::vector<int> parent(ns, -1), first(ns);
+    std::vector<std::int64_t> subtree(ns);
+    std::int64_t entries = 0;
+    for (int s = 0; s < ns; ++s) {
+        const int k0 = f.super[s], ncol = f.super[s + 1] - k0;
+        const int nrow = f.pi[s + 1] - f.pi[s];
+        const int* rows = f.s_rows + f.pi[s];
+        const double* x = f.x + f.px[s];
+        if (ncol <= 0 || nrow < ncol) {
+            throw SolverException("supernode " + std::to_string(s) + " of the factor has " +
+                                  std::to_string(nrow) + " rows for " + std::to_string(ncol) +
+                                  " columns");
+        }
+        for (int r = 0; r < nrow; ++r) {
+            if ((r < ncol && rows[r] != k0 + r) || (r > 0 && rows[r] <= rows[r - 1]) ||
+                rows[r] >= n) {
+                throw SolverException("supernode " + std::to_string(s) +
+                                      " of the factor has its rows out of order");
+            }
+        }
+        for (int c = 0; c < ncol; ++c) {
+            const int j = k0 + c;
+            const double d = x[static_cast<std::ptrdiff_t>(c) * nrow + c];
+            const double pivot = d * d;
+            const double a = a_diag[f.perm ? f.perm[j] : j];
+            if (!(pivot > pivot_tolerance * a) || !std::isfinite(pivot)) {
+                throw SolverException("matrix is not positive definite (pivot " +
+                                      std::to_string(j) + " of " + std::to_string(n) + " is " +
+                                      std::to_string(pivot) + " for a diagonal entry " +
+                                      std::to_string(a) + ": numerically singular)");
+            }
+        }
+        if (nrow > ncol) {
+            // The supernode holding the first row below the block is the parent.
+            parent[s] = static_cast<int>(std::upper_bound(f.super, f.super + ns + 1, rows[ncol]) -
+                                         f.super) -
+                        1;
+        }
+        const std::int64_t own = static_cast<std::int64_t>(ncol) * nrow -
+                                 static_cast<std::int64_t>(ncol) * (ncol - 1) / 2;
+        subtree[s] = own;
+        entries += own;
+        first[s] = s;
+    }
+    f_ = f;
+    nonzeros_ = entries;
+    perm_.resize(n);
+    for (int i = 0; i < n; ++i)
+        perm_[i] = f.perm ? f.perm[i] : i;
+
+    // Subtree sizes and first descendants; the ranges are contiguous only when the supernodes
+    // are postordered (CHOLMOD's analysis with postorder, as factorization.cpp asks).
+    std::vector<int> count(ns, 1);
+    bool postordered = true;
+    for (int s = 0; s < ns; ++s) {
+        const int p = parent[s];
+        if (p < 0)
+            continue;
+        if (p <= s) {
+            postordered = false;
+            break;
+        }
+        subtree[p] += subtree[s];
+        first[p] = std::min(first[p], first[s]);
+        count[p] += count[s];
+    }
+    for (int s = 0; postordered && s < ns; ++s)
+        postordered = count[s] == s - first[s] + 1;
+    if (!postordered || ns < 3)
+        return;  // serial sweeps only
+
+    const Partition part = best_partition(ns, parent, first, subtree);
+    if (part.b == part.a)
+        return;
+    a_ = part.a;
+    m_ = part.m;
+    b_ = part.b;
+    const int late_row = f.super[b_];
+    split_.resize(static_cast<std::size_t>(b_ - a_));
+    for (int s = a_; s < b_; ++s) {
+        const int* rows = f.s_rows + f.pi[s];
+        const int nrow = f.pi[s + 1] - f.pi[s];
+        split_[s - a_] = static_cast<int>(std::lower_bound(rows, rows + nrow, late_row) - rows);
+    }
+    part_columns_[0] = f.super[m_] - f.super[a_];
+    part_columns_[1] = f.super[b_] - f.super[m_];
+}
+
+namespace {
+
+// The sweeps work on 4 right-hand sides at once, rows of y 4 doubles apart (unused lanes are
+// zero), so a column's result does not depend on the block it was solved in.
+constexpr int lanes = 4;
+
+// Columns are taken in groups of up to 4: every row below a supernode's block is then read
+// and written once per group instead of once per column, and the group's 4 columns are 4
+// contiguous streams of values.
+constexpr int group_size = 4;
+
+struct Group {
+    const double* col[group_size];
+    double t[group_size][lanes];
+};
+
+// y[rows[r]] -= Σ_g col_g[r] · t_g for r in [r0, r1), the group's columns in ascending order
+// (the order every caller keeps, so split passes give the serial bits).
+template <int G>
+inline void subtract_rows(double* y, const int* rows, const Group& grp, int r0, int r1) {
+    for (int r = r0; r < r1; ++r) {
+        double* yr = y + static_cast<std::ptrdiff_t>(rows[r]) * lanes;
+        double acc[lanes];
+        for (int k = 0; k < lanes; ++k)
+            acc[k] = yr[k];
+        for (int g = 0; g < G; ++g) {
+            const double v = grp.col[g][r];
+            for (int k = 0; k < lanes; ++k)
+                acc[k] -= v * grp.t[g][k];
+        }
+        for (int k = 0; k < lanes; ++k)
+            yr[k] = acc[k];
+    }
+}
+
+inline void subtract_rows(int g, double* y, const int* rows, const Group& grp, int r0, int r1) {
+    switch (g) {
+        case 1:
+            subtract_rows<1>(y, rows, grp, r0, r1);
+            break;
+        case 2:
+            subtract_rows<2>(y, rows, grp, r0, r1);
+            break;
+        case 3:
+            subtract_rows<3>(y, rows, grp, r0, r1);
+            break;
+        default:
+            subtract_rows<4>(y, rows, grp, r0, r1);
+            break;
+    }
+}
+
+// t_g -= Σ_r col_g[r] · y[rows[r]] for r from r1 - 1 down to r0.
+template <int G>
+inline void gather_rows(const double* y, const int* rows, Group& grp, int r0, int r1) {
+    for (int r = r1 - 1; r >= r0; --r) {
+        const double* yr = y + static_cast<std::ptrdiff_t>(rows[r]) * lanes;
+        for (int g = 0; g < G; ++g) {
+            const double v = grp.col[g][r];
+            for (int k = 0; k < lanes; ++k)
+                grp.t[g][k] -= v * yr[k];
+        }
+    }
+}
+
+inline void gather_rows(int g, const double* y, const int* rows, Group& grp, int r0, int r1) {
+    switch (g) {
+        case 1:
+            gather_rows<1>(y, rows, grp, r0, r1);
+            break;
+        case 2:
+            gather_rows<2>(y, rows, grp, r0, r1);
+            break;
+        case 3:
+            gather_rows<3>(y, rows, grp, r0, r1);
+            break;
+        default:
+            gather_rows<4>(y, rows, grp, r0, r1);
+            break;
+    }
+}
+
+// Forward sweep over supernodes [s0, s1); with `split`, only the rows before split[s - a] of
+// each supernode (its own part), else all.
+void forward_sweep(const SupernodalView& f, const int* split, int a, double* y, int s0, int s1) {
+    for (int s = s0; s < s1; ++s) {
+        const int k0 = f.super[s], ncol = f.super[s + 1] - k0;
+        const int nrow = f.pi[s + 1] - f.pi[s];
+        const int end = split ? split[s - a] : nrow;
+        const int* rows = f.s_rows + f.pi[s];
+        const double* block = f.x + f.px[s];
+        for (int c0 = 0; c0 < ncol; c0 += group_size) {
+            const int g = std::min(group_size, ncol - c0);
+            Group grp;
+            // The group's columns of the diagonal block, one by one; its own rows are its
+            // columns, contiguous in y.
+            for (int i = 0; i < g; ++i) {
+                const int c = c0 + i;
+                grp.col[i] = block + static_cast<std::ptrdiff_t>(c) * nrow;
+                double* yc = y + static_cast<std::ptrdiff_t>(k0 + c) * lanes;
+                const double d = grp.col[i][c];
+                for (int k = 0; k < lanes; ++k)
+                    yc[k] = grp.t[i][k] = yc[k] / d;
+                for (int r = c + 1; r < c0 + g; ++r) {
+                    double* yr = y + static_cast<std::ptrdiff_t>(k0 + r) * lanes;
+                    const double v = grp.col[i][r];
+                    for (int k = 0; k < lanes; ++k)
+                        yr[k] -= v * grp.t[i][k];
+                }
+            }
+            subtract_rows(g, y, rows, grp, c0 + g, end);
+        }
+    }
+}
+
+// The rows from split[s - a] on of supernodes [s0, s1), whose columns are already solved.
+void forward_late_rows(const SupernodalView& f, const int* split, int a, double* y, int s0,
+                       int s1) {
+    for (int s = s0; s < s1; ++s) {
+        const int k0 = f.super[s], ncol = f.super[s + 1] - k0;
+        const int nrow = f.pi[s + 1] - f.pi[s];
+        const int* rows = f.s_rows + f.pi[s];
+        const double* block = f.x + f.px[s];
+        for (int c0 = 0; c0 < ncol; c0 += group_size) {
+            const int g = std::min(group_size, ncol - c0);
+            Group grp;
+            for (int i = 0; i < g; ++i) {
+                grp.col[i] = block + static_cast<std::ptrdiff_t>(c0 + i) * nrow;
+                const double* yc = y + static_cast<std::ptrdiff_t>(k0 + c0 + i) * lanes;
+                for (int k = 0; k < lanes; ++k)
+                    grp.t[i][k] = yc[k];
+            }
+            subtract_rows(g, y, rows, grp, split[s - a], nrow);
+        }
+    }
+}
+
+// Supernodes, groups and rows in descending address order, so the prefetcher streams the
+// factor backwards as well as forwards.
+void backward_sweep(const SupernodalView& f, double* y, int s0, int s1) {
+    for (int s = s1 - 1; s >= s0; --s) {
+        const int k0 = f.super[s], ncol = f.super[s + 1] - k0;
+        const int nrow = f.pi[s + 1] - f.pi[s];
+        const int* rows = f.s_rows + f.pi[s];
+        const double* block = f.x + f.px[s];
+        const int last_group = (ncol - 1) / group_size * group_size;
+        for (int c0 = last_group; c0 >= 0; c0 -= group_size) {
+            const int g = std::min(group_size, ncol - c0);
+            Group grp;
+            for (int i = 0; i < g; ++i) {
+                grp.col[i] = block + static_cast<std::ptrdiff_t>(c0 + i) * nrow;
+                const double* yc = y + static_cast<std::ptrdiff_t>(k0 + c0 + i) * lanes;
+                for (int k = 0; k < lanes; ++k)
+                    grp.t[i][k] = yc[k];
+            }
+            // Every row after the group is final: those below the block, then the block's.
+            gather_rows(g, y, rows, grp, c0 + g, nrow);
+            for (int i = g - 1; i >= 0; --i) {
+                const int c = c0 + i;
+                for (int r = c0 + g - 1; r > c; --r) {
+                    const double* yr = y + static_cast<std::ptrdiff_t>(k0 + r) * lanes;
+                    const double v = grp.col[i][r];
+                    for (int k = 0; k < lanes; ++k)
+                        grp.t[i][k] -= v * yr[k];
+                }
+                double* yc = y + static_cast<std::ptrdiff_t>(k0 + c) * lanes;
+                const double d = grp.col[i][c];
+                for (int k = 0; k < lanes; ++k)
+                    yc[k] = grp.t[i][k] / d;
+            }
+        }
+    }
+}
+
+}  // namespace
+
+void SupernodalSweep::solve_block(double* y, bool parallel) const {
+    const int ns = f_.nsuper;
+    if (!parallel || !independent()) {
+        forward_sweep(f_, nullptr, 0, y, 0, ns);
+        backward_sweep(f_, y, 0, ns);
+        return;
+    }
+    // The supernodes before part 1 touch neither part: swept first. Then part 2 on the
+    // worker, part 1 (all its rows) here, part 2's late rows, the rest. Every row receives its
+    // updates in the serial order, hence bitwise equality.
+    const int* split = split_.data();
+    forward_sweep(f_, nullptr, 0, y, 0, a_);
+    std::atomic<int> forward_done{0}, late_done{0};
+    std::thread worker([&] {
+        forward_sweep(f_, split, a_, y, m_, b_);
+        forward_done.store(1, std::memory_order_release);
+        forward_done.notify_one();
+        late_done.wait(0, std::memory_order_acquire);
+        backward_sweep(f_, y, m_, b_);
+    });
+    forward_sweep(f_, nullptr, 0, y, a_, m_);
+    forward_done.wait(0, std::memory_order_acquire);
+    forward_late_rows(f_, split, a_, y, m_, b_);
+    forward_sweep(f_, nullptr, 0, y, b_, ns);
+    backward_sweep(f_, y, b_, ns);
+    late_done.store(1, std::memory_order_release);
+    late_done.notify_one();
+    backward_sweep(f_, y, a_, m_);
+    worker.join();
+    backward_sweep(f_, y, 0, a_);
+}
+
+MatrixXd SupernodalSweep::solve(const MatrixXd& B, bool parallel) const {
+    const int n = f_.n;
+    const int k = static_cast<int>(B.cols());
+    MatrixXd X(n, k);
+    std::vector<double> y(static_cast<std::size_t>(n) * lanes);
+    // One pass over the factor per block of 4 columns.
+    for (int c0 = 0; c0 < k; c0 += lanes) {
+        const int K = std::min(lanes, k - c0);
+        std::fill(y.begin(), y.end(), 0.0);
+        for (int i = 0; i < n; ++i) {
+            for (int c = 0; c < K; ++c)
+                y[static_cast<std::size_t>(i) * lanes + c] = B(perm_[i], c0 + c);
+        }
+        solve_block(y.data(), parallel);
+        for (int i = 0; i < n; ++i) {
+            for (int c = 0; c < K; ++c)
+                X(perm_[i], c0 + c) = y[static_cast<std::size_t>(i) * lanes + c];
+        }
+    }
+    return X;
+}
+
+}  // namespace lapedit::detail
