@@ -82,6 +82,18 @@ SolverBackend default_solver_backend() {
     return SolverBackend::Cholmod;
 }
 
+const char* to_string(SweepLayout layout) {
+    switch (layout) {
+        case SweepLayout::Auto:
+            return "auto";
+        case SweepLayout::InPlace:
+            return "in_place";
+        case SweepLayout::Copy:
+            return "copy";
+    }
+    return "unknown";
+}
+
 const char* to_string(CholmodLayout layout) {
     switch (layout) {
         case CholmodLayout::Auto:
@@ -95,7 +107,8 @@ const char* to_string(CholmodLayout layout) {
 }
 
 struct Factorization::Impl {
-    Impl(SolverBackend b, CholmodLayout l) : backend(b), layout(l) {
+    Impl(SolverBackend b, CholmodLayout l, SweepLayout sl)
+        : backend(b), layout(l), sweep_layout(sl) {
         if (backend == SolverBackend::Cholmod) {
             cholmod_start(&common);
             common.print = 0;  // failures are reported by exceptions, not on stdout
@@ -240,12 +253,23 @@ struct Factorization::Impl {
         use_supernodal = false;
     }
 
-    // A supernodal factor is swept in place (one numeric copy); a simplicial one is copied
-    // into the SweepFactor layout, which reorders it for the two threads.
+    // A simplicial factor is copied into the SweepFactor layout, which reorders it for the two
+    // threads; a supernodal one too while the copy is small (it sweeps faster), else it is
+    // swept in place.
+    bool sweep_in_place(const cholmod_factor* F) const {
+        if (!F->is_super || sweep_layout == SweepLayout::Copy)
+            return false;
+        if (sweep_layout == SweepLayout::InPlace)
+            return true;
+        const long long entries = static_cast<long long>(F->xsize);
+        return entries * static_cast<long long>(sizeof(double) + sizeof(int)) >
+               sweep_copy_max_bytes;
+    }
+
     void build_sweep_from_cholmod(const cholmod_factor* F, const char* who) {
         clear_sweeps();
         try {
-            if (F->is_super) {
+            if (sweep_in_place(F)) {
                 detail::SupernodalView view;
                 view.n = static_cast<int>(F->n);
                 view.nsuper = static_cast<int>(F->nsuper);
@@ -332,6 +356,7 @@ struct Factorization::Impl {
 
     SolverBackend backend;
     CholmodLayout layout;
+    SweepLayout sweep_layout;
     int n = 0;
     bool analyzed = false;
     bool ready = false;
@@ -356,8 +381,8 @@ struct Factorization::Impl {
     mutable cholmod_dense* E = nullptr;
 };
 
-Factorization::Factorization(SolverBackend backend, CholmodLayout layout)
-    : impl_(std::make_unique<Impl>(backend, layout)) {}
+Factorization::Factorization(SolverBackend backend, CholmodLayout layout, SweepLayout sweep_layout)
+    : impl_(std::make_unique<Impl>(backend, layout, sweep_layout)) {}
 Factorization::~Factorization() = default;
 Factorization::Factorization(Factorization&&) noexcept = default;
 Factorization& Factorization::operator=(Factorization&&) noexcept = default;
@@ -535,6 +560,9 @@ bool Factorization::supernodal() const {
     if (!ready() || impl_->backend != SolverBackend::Cholmod || impl_->L_updated)
         return false;
     return impl_->L && impl_->L->is_super;
+}
+bool Factorization::swept_in_place() const {
+    return ready() && impl_->use_supernodal;
 }
 SolverBackend Factorization::backend() const {
     return impl_->backend;

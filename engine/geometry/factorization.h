@@ -32,6 +32,17 @@ enum class CholmodLayout { Auto, Supernodal, Simplicial };
 
 const char* to_string(CholmodLayout layout);
 
+//! Where the sweeps read a CHOLMOD supernodal factor. A copy in lapedit's column layout
+//! (12 bytes an entry, reordered for two threads) sweeps faster here than the supernodal
+//! blocks in place (docs/solvers.md), so it is made while it is small; past
+//! sweep_copy_max_bytes the factor is swept in place, one numeric copy in memory.
+enum class SweepLayout { Auto, InPlace, Copy };
+
+const char* to_string(SweepLayout layout);
+
+//! Auto's limit for the copy: 256 MB (a factor of about 22M entries, 416K vertices' ARAP).
+constexpr long long sweep_copy_max_bytes = 256LL << 20;
+
 //! How solve() runs its triangular sweeps. The default is right for every use; the others are
 //! there for tests and benchmarks (docs/solvers.md has the figures).
 enum class SolveKernel {
@@ -52,7 +63,8 @@ const char* to_string(SolveKernel kernel);
 class Factorization {
 public:
     explicit Factorization(SolverBackend backend = default_solver_backend(),
-                           CholmodLayout layout = CholmodLayout::Auto);
+                           CholmodLayout layout = CholmodLayout::Auto,
+                           SweepLayout sweep_layout = SweepLayout::Auto);
     ~Factorization();
     Factorization(Factorization&&) noexcept;
     Factorization& operator=(Factorization&&) noexcept;
@@ -113,6 +125,8 @@ public:
     //! True when the current factor is CHOLMOD's supernodal one (false for simplicial, for
     //! SimplicialLLT and after update_diagonal(), which works on a simplicial copy).
     bool supernodal() const;
+    //! True when the sweeps read that supernodal factor in place (no copy).
+    bool swept_in_place() const;
 
     bool ready() const;
     int rows() const;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <queue>
 #include <string>
 #include <thread>
 
@@ -16,56 +17,30 @@ struct Partition {
     int a = 0, m = 0, b = 0;
 };
 
-// The node of the supernodal tree whose children split best into two consecutive groups
-// (the sweep's time is about all entries minus the lighter group, which runs beside the
-// heavier one), searched along the heavy path from the root. `first[s]` is the first
-// supernode of s's subtree (postorder: the subtree is first[s] .. s).
-Partition best_partition(int ns, const std::vector<int>& parent, const std::vector<int>& first,
-                         const std::vector<std::int64_t>& subtree) {
-    // Children in ascending order (their subtrees are consecutive ranges); the virtual root ns
-    // has the roots as children.
-    std::vector<int> offsets(ns + 2, 0), children(ns);
+// Part 1 = [0, m), part 2 = [m, b). The parts are independent when no supernode of part 1
+// has its parent in part 2 (a parent has a larger id than its children, so part 2 never
+// reaches into part 1): b is at most the smallest parent at or after m of a supernode before
+// m. The sweep's time is about all entries minus the lighter part (which runs beside the
+// heavier one): the m that minimizes it, with the largest b it allows.
+Partition best_partition(int ns, const std::vector<int>& parent,
+                         const std::vector<std::int64_t>& work) {
+    std::vector<std::int64_t> prefix(ns + 1, 0);
     for (int s = 0; s < ns; ++s)
-        ++offsets[(parent[s] < 0 ? ns : parent[s]) + 1];
-    for (int v = 0; v <= ns; ++v)
-        offsets[v + 1] += offsets[v];
-    {
-        std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-        for (int s = 0; s < ns; ++s)
-            children[fill[parent[s] < 0 ? ns : parent[s]]++] = s;
-    }
-    std::int64_t total = 0;
-    for (int s = 0; s < ns; ++s) {
-        if (parent[s] < 0)
-            total += subtree[s];
-    }
-
+        prefix[s + 1] = prefix[s] + work[s];
     Partition best;
-    std::int64_t best_cost = total;
-    for (int v = ns;;) {
-        const int c0 = offsets[v], c1 = offsets[v + 1];
-        if (c1 - c0 == 0)
-            break;
-        if (c1 - c0 >= 2) {
-            std::int64_t all = 0;
-            for (int c = c0; c < c1; ++c)
-                all += subtree[children[c]];
-            std::int64_t left = 0;
-            for (int c = c0; c + 1 < c1; ++c) {
-                left += subtree[children[c]];
-                const std::int64_t cost = total - std::min(left, all - left);
-                if (cost < best_cost) {
-                    best_cost = cost;
-                    best = {first[children[c0]], first[children[c + 1]], v};
-                }
-            }
+    std::int64_t best_cost = prefix[ns];
+    std::priority_queue<int, std::vector<int>, std::greater<>> escapes;
+    for (int m = 1; m < ns; ++m) {
+        escapes.push(parent[m - 1] < 0 ? ns : parent[m - 1]);
+        while (escapes.top() < m)
+            escapes.pop();
+        const int b = escapes.top();
+        const std::int64_t w1 = prefix[m], w2 = prefix[b] - prefix[m];
+        const std::int64_t cost = prefix[ns] - std::min(w1, w2);
+        if (cost < best_cost) {
+            best_cost = cost;
+            best = {0, m, b};
         }
-        int heavy = children[c0];
-        for (int c = c0 + 1; c < c1; ++c) {
-            if (subtree[children[c]] > subtree[heavy])
-                heavy = children[c];
-        }
-        v = heavy;
     }
     return best;
 }
@@ -89,8 +64,8 @@ void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, doubl
     const int n = f.n, ns = f.nsuper;
     if (f.super[0] != 0 || f.super[ns] != n)
         throw SolverException("the supernodes do not cover the factor's columns");
-    std::vector<int> parent(ns, -1), first(ns);
-    std::vector<std::int64_t> subtree(ns);
+    std::vector<int> parent(ns, -1);
+    std::vector<std::int64_t> work(ns);
     std::int64_t entries = 0;
     for (int s = 0; s < ns; ++s) {
         const int k0 = f.super[s], ncol = f.super[s + 1] - k0;
@@ -129,9 +104,8 @@ void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, doubl
         }
         const std::int64_t own = static_cast<std::int64_t>(ncol) * nrow -
                                  static_cast<std::int64_t>(ncol) * (ncol - 1) / 2;
-        subtree[s] = own;
+        work[s] = own;
         entries += own;
-        first[s] = s;
     }
     f_ = f;
     nonzeros_ = entries;
@@ -139,28 +113,16 @@ void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, doubl
     for (int i = 0; i < n; ++i)
         perm_[i] = f.perm ? f.perm[i] : i;
 
-    // Subtree sizes and first descendants; the ranges are contiguous only when the supernodes
-    // are postordered (CHOLMOD's analysis with postorder, as factorization.cpp asks).
-    std::vector<int> count(ns, 1);
-    bool postordered = true;
+    // Parents after their children (CHOLMOD's postordered analysis; any topological order
+    // would do): otherwise the sweeps stay serial.
     for (int s = 0; s < ns; ++s) {
-        const int p = parent[s];
-        if (p < 0)
-            continue;
-        if (p <= s) {
-            postordered = false;
-            break;
-        }
-        subtree[p] += subtree[s];
-        first[p] = std::min(first[p], first[s]);
-        count[p] += count[s];
+        if (parent[s] >= 0 && parent[s] <= s)
+            return;
     }
-    for (int s = 0; postordered && s < ns; ++s)
-        postordered = count[s] == s - first[s] + 1;
-    if (!postordered || ns < 3)
-        return;  // serial sweeps only
+    if (ns < 3)
+        return;
 
-    const Partition part = best_partition(ns, parent, first, subtree);
+    const Partition part = best_partition(ns, parent, work);
     if (part.b == part.a)
         return;
     a_ = part.a;
@@ -197,15 +159,23 @@ struct Group {
 // (the order every caller keeps, so split passes give the serial bits).
 template <int G>
 inline void subtract_rows(double* y, const int* rows, const Group& grp, int r0, int r1) {
+    // Local copies the compiler keeps in registers (y might alias grp, not these).
+    const double* col[G];
+    double t[G][lanes];
+    for (int g = 0; g < G; ++g) {
+        col[g] = grp.col[g];
+        for (int k = 0; k < lanes; ++k)
+            t[g][k] = grp.t[g][k];
+    }
     for (int r = r0; r < r1; ++r) {
         double* yr = y + static_cast<std::ptrdiff_t>(rows[r]) * lanes;
         double acc[lanes];
         for (int k = 0; k < lanes; ++k)
             acc[k] = yr[k];
         for (int g = 0; g < G; ++g) {
-            const double v = grp.col[g][r];
+            const double v = col[g][r];
             for (int k = 0; k < lanes; ++k)
-                acc[k] -= v * grp.t[g][k];
+                acc[k] -= v * t[g][k];
         }
         for (int k = 0; k < lanes; ++k)
             yr[k] = acc[k];
@@ -232,13 +202,24 @@ inline void subtract_rows(int g, double* y, const int* rows, const Group& grp, i
 // t_g -= Σ_r col_g[r] · y[rows[r]] for r from r1 - 1 down to r0.
 template <int G>
 inline void gather_rows(const double* y, const int* rows, Group& grp, int r0, int r1) {
+    const double* col[G];
+    double t[G][lanes];
+    for (int g = 0; g < G; ++g) {
+        col[g] = grp.col[g];
+        for (int k = 0; k < lanes; ++k)
+            t[g][k] = grp.t[g][k];
+    }
     for (int r = r1 - 1; r >= r0; --r) {
         const double* yr = y + static_cast<std::ptrdiff_t>(rows[r]) * lanes;
         for (int g = 0; g < G; ++g) {
-            const double v = grp.col[g][r];
+            const double v = col[g][r];
             for (int k = 0; k < lanes; ++k)
-                grp.t[g][k] -= v * yr[k];
+                t[g][k] -= v * yr[k];
         }
+    }
+    for (int g = 0; g < G; ++g) {
+        for (int k = 0; k < lanes; ++k)
+            grp.t[g][k] = t[g][k];
     }
 }
 

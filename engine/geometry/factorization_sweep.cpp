@@ -81,6 +81,10 @@ std::vector<char> partition_tree(int n, const std::vector<int>& parent,
             frontier.push_back({subtree[children[c]], children[c]});
             std::push_heap(frontier.begin(), frontier.end());
         }
+        // Cutting a root with one child moves its work from a bin to the top: the cost cannot
+        // fall, so the packing (a sort of the frontier) is only redone after a branching.
+        if (child_offsets[root + 1] - child_offsets[root] == 1)
+            continue;
         const std::int64_t cost = top_work + heavier_bin(nullptr);
         if (cost < best_cost) {
             best_cost = cost;

@@ -315,9 +315,10 @@ TEST(Factorization, supernodal_factor_is_swept_in_place) {
     // entry plus row ids per supernode), not a second 12-byte copy in another layout.
     for (const System& sys : systems()) {
         SCOPED_TRACE(sys.name);
-        Factorization f(SolverBackend::Cholmod, CholmodLayout::Supernodal);
+        Factorization f(SolverBackend::Cholmod, CholmodLayout::Supernodal, SweepLayout::InPlace);
         f.compute(sys.A);
         ASSERT_TRUE(f.supernodal());
+        ASSERT_TRUE(f.swept_in_place());
         const long long nnz = f.factor_nonzeros();
         const long long n = sys.A.rows();
         EXPECT_LT(f.memory_bytes(), 12 * nnz + 64 * n) << nnz << " entries";
@@ -335,6 +336,16 @@ TEST(Factorization, supernodal_factor_is_swept_in_place) {
             EXPECT_TRUE(serial.col(j) == f.solve(B.col(j), SolveKernel::Serial)) << j;
         }
         EXPECT_LT((sys.A * serial - B).norm() / B.norm(), 1e-10);
+
+        // The copy solves the same system; by default a factor this small is copied.
+        Factorization copy(SolverBackend::Cholmod, CholmodLayout::Supernodal, SweepLayout::Copy);
+        copy.compute(sys.A);
+        EXPECT_FALSE(copy.swept_in_place());
+        EXPECT_GT(copy.memory_bytes(), 12 * nnz);
+        EXPECT_LT(relative(copy.solve(B), serial), 1e-10);
+        Factorization automatic(SolverBackend::Cholmod, CholmodLayout::Supernodal);
+        automatic.compute(sys.A);
+        EXPECT_FALSE(automatic.swept_in_place());
     }
 }
 
