@@ -11,6 +11,7 @@
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <cholmod.h>
+#include <dlfcn.h>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/factorization_supernodal.h"
@@ -25,6 +26,24 @@ using EigenLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrde
 // Below this many factor entries a 3-column solve takes about 0.3 ms, and the ~50 µs of
 // starting and joining the worker thread would eat the gain (docs/solvers.md).
 constexpr long long parallel_min_nonzeros = 150000;
+
+// CHOLMOD's supernodal factorization asks OpenMP for 4 threads (a num_threads clause compiled
+// into Debian's libcholmod) and OpenBLAS starts its own pool; on 2 cores the 6 threads spin and
+// yield against each other and against the UI thread. One thread each made the 104K
+// factorizations twice as fast (Laplacian 540 -> 270 ms, least squares 1250 -> 600 ms,
+// docs/solvers.md). Both libraries are looked up at run time, as CHOLMOD loaded them, so a
+// build with another BLAS or OpenMP runtime simply skips what it does not have. Once per
+// process: max-active-levels 0 makes every OpenMP region run on the thread that meets it.
+void limit_library_threads() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        using SetInt = void (*)(int);
+        if (auto f = reinterpret_cast<SetInt>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels")))
+            f(0);
+        if (auto f = reinterpret_cast<SetInt>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads")))
+            f(1);
+    });
+}
 
 std::string size_text(const SparseMatrix& A) {
     return std::to_string(A.rows()) + " by " + std::to_string(A.cols());
@@ -110,6 +129,7 @@ struct Factorization::Impl {
     Impl(SolverBackend b, CholmodLayout l, SweepLayout sl)
         : backend(b), layout(l), sweep_layout(sl) {
         if (backend == SolverBackend::Cholmod) {
+            limit_library_threads();
             cholmod_start(&common);
             common.print = 0;  // failures are reported by exceptions, not on stdout
         }

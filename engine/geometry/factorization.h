@@ -40,8 +40,9 @@ enum class SweepLayout { Auto, InPlace, Copy };
 
 const char* to_string(SweepLayout layout);
 
-//! Auto's limit for the copy: 256 MB (a factor of about 22M entries, 416K vertices' ARAP).
-constexpr long long sweep_copy_max_bytes = 256LL << 20;
+//! Auto's limit for the copy: 128 MB, a factor of about 11M entries (the 104K least-squares
+//! factor is swept in place, its ARAP factor copied).
+constexpr long long sweep_copy_max_bytes = 128LL << 20;
 
 //! How solve() runs its triangular sweeps. The default is right for every use; the others are
 //! there for tests and benchmarks (docs/solvers.md has the figures).

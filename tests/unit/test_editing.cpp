@@ -177,5 +177,8 @@ TEST(LeastSquaresEditing, reconstructs_homer_from_libcgal_demo_translated) {
     const MatrixXd T = homer.positions().row(0) + shift.transpose();
     const MatrixXd X = least_squares_editing(homer, {0}, T);
     const MatrixXd expected = homer.positions().rowwise() + shift.transpose();
-    EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 1e-9 * homer.bounding_box_diagonal());
+    // One anchor leaves LᵀL + eeᵀ badly conditioned, so the error is rounding times that
+    // condition and depends on the fill-reducing ordering: 1.2e-9 of the diagonal with AMD,
+    // just under 1e-9 with METIS. A wrong solve is off by the shift itself.
+    EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), 5e-9 * homer.bounding_box_diagonal());
 }
