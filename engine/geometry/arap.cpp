@@ -235,7 +235,9 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     if (static_cast<int>(known.size()) < nrot) {
         SparseMatrix Q(nrot, nrot);
         Q.setFromTriplets(entries.begin(), entries.end());
-        min_quad_with_fixed_precompute(Q, known, next.system, options.backend);
+        // The global step sweeps this factor on every iteration.
+        min_quad_with_fixed_precompute(Q, known, next.system, options.backend,
+                                       SweepLayout::AutoFrames);
     } else {
         // Nothing is free (every ROI vertex is a handle): no system to factor.
         next.system.n = nrot;

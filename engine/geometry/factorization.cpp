@@ -105,12 +105,29 @@ const char* to_string(SweepLayout layout) {
     switch (layout) {
         case SweepLayout::Auto:
             return "auto";
+        case SweepLayout::AutoFrames:
+            return "auto_frames";
         case SweepLayout::InPlace:
             return "in_place";
         case SweepLayout::Copy:
             return "copy";
     }
     return "unknown";
+}
+
+bool sweep_layout_copies(SweepLayout layout, long long entries) {
+    const long long bytes = entries * static_cast<long long>(sizeof(double) + sizeof(int));
+    switch (layout) {
+        case SweepLayout::Auto:
+            return bytes <= sweep_copy_max_bytes;
+        case SweepLayout::AutoFrames:
+            return bytes <= sweep_copy_max_bytes_frames;
+        case SweepLayout::InPlace:
+            return false;
+        case SweepLayout::Copy:
+            return true;
+    }
+    return true;
 }
 
 const char* to_string(CholmodLayout layout) {
@@ -277,13 +294,7 @@ struct Factorization::Impl {
     // threads; a supernodal one too while the copy is small (it sweeps faster), else it is
     // swept in place.
     bool sweep_in_place(const cholmod_factor* F) const {
-        if (!F->is_super || sweep_layout == SweepLayout::Copy)
-            return false;
-        if (sweep_layout == SweepLayout::InPlace)
-            return true;
-        const long long entries = static_cast<long long>(F->xsize);
-        return entries * static_cast<long long>(sizeof(double) + sizeof(int)) >
-               sweep_copy_max_bytes;
+        return F->is_super && !sweep_layout_copies(sweep_layout, static_cast<long long>(F->xsize));
     }
 
     void build_sweep_from_cholmod(const cholmod_factor* F, const char* who) {

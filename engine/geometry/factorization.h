@@ -34,15 +34,26 @@ const char* to_string(CholmodLayout layout);
 
 //! Where the sweeps read a CHOLMOD supernodal factor. A copy in lapedit's column layout
 //! (12 bytes an entry, reordered for two threads) sweeps faster here than the supernodal
-//! blocks in place (docs/solvers.md), so it is made while it is small; past
-//! sweep_copy_max_bytes the factor is swept in place, one numeric copy in memory.
-enum class SweepLayout { Auto, InPlace, Copy };
+//! blocks in place (docs/solvers.md), so Auto makes it while it is small; past its limit the
+//! factor is swept in place, one numeric copy in memory.
+enum class SweepLayout {
+    Auto,        //!< copy while 12 B × entries ≤ sweep_copy_max_bytes
+    AutoFrames,  //!< a factor swept on every frame (ARAP's global step): copy while
+                 //!< ≤ sweep_copy_max_bytes_frames
+    InPlace,
+    Copy,
+};
 
 const char* to_string(SweepLayout layout);
 
-//! Auto's limit for the copy: 128 MB, a factor of about 11M entries (the 104K least-squares
-//! factor is swept in place, its ARAP factor copied).
+//! Auto's limit for the copy: 128 MB, a factor of about 11M entries (the least-squares factor
+//! of 104K vertices, whose drags run on basis functions, is swept in place).
 constexpr long long sweep_copy_max_bytes = 128LL << 20;
+//! AutoFrames' limit: 512 MB (ARAP's 416K factor, 22M entries, is copied).
+constexpr long long sweep_copy_max_bytes_frames = 512LL << 20;
+
+//! Whether `layout` copies a supernodal factor of `entries` stored values (CHOLMOD's xsize).
+bool sweep_layout_copies(SweepLayout layout, long long entries);
 
 //! How solve() runs its triangular sweeps. The default is right for every use; the others are
 //! there for tests and benchmarks (docs/solvers.md has the figures).

@@ -44,7 +44,8 @@ SparseMatrix select_block(const SparseMatrix& Q, const std::vector<int>& new_row
 }  // namespace
 
 void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int>& known,
-                                    MinQuadWithFixedData& data, SolverBackend backend) {
+                                    MinQuadWithFixedData& data, SolverBackend backend,
+                                    SweepLayout sweep_layout) {
     const std::string who = __func__;
     if (Q.rows() != Q.cols()) {
         throw InvalidInputException(who + ": Q is " + std::to_string(Q.rows()) + " by " +
@@ -71,7 +72,7 @@ void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int
     MinQuadWithFixedData result;
     result.n = n;
     result.known = known;
-    result.solver = Factorization(backend);
+    result.solver = Factorization(backend, CholmodLayout::Auto, sweep_layout);
     std::vector<int> unknown_row(n, -1);
     for (int r = 0; r < n; ++r) {
         if (slot[r] < 0) {

@@ -33,13 +33,15 @@ struct MinQuadWithFixedData {
     SystemCorrection correction;  //!< empty while `known` is the factored set
 };
 
-//! Factors Q_uu for the given known rows (any order, duplicates rejected).
+//! Factors Q_uu for the given known rows (any order, duplicates rejected); `sweep_layout` as
+//! Factorization's (AutoFrames for a system solved on every frame).
 //! \throw InvalidInputException if Q is not square, a known id is out of range or repeated;
 //! SolverException if Q_uu is not positive definite (for a Laplacian: a component without a
 //! known vertex).
 void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int>& known,
                                     MinQuadWithFixedData& data,
-                                    SolverBackend backend = default_solver_backend());
+                                    SolverBackend backend = default_solver_backend(),
+                                    SweepLayout sweep_layout = SweepLayout::Auto);
 
 //! x (#n by d) for the linear term B (#n by d, or empty for zero) and the known values Y
 //! (#k by d, rows in the order `known` was given to precompute).

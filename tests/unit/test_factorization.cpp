@@ -343,10 +343,24 @@ TEST(Factorization, supernodal_factor_is_swept_in_place) {
         EXPECT_FALSE(copy.swept_in_place());
         EXPECT_GT(copy.memory_bytes(), 12 * nnz);
         EXPECT_LT(relative(copy.solve(B), serial), 1e-10);
-        Factorization automatic(SolverBackend::Cholmod, CholmodLayout::Supernodal);
-        automatic.compute(sys.A);
-        EXPECT_FALSE(automatic.swept_in_place());
+        for (SweepLayout layout : {SweepLayout::Auto, SweepLayout::AutoFrames}) {
+            Factorization automatic(SolverBackend::Cholmod, CholmodLayout::Supernodal, layout);
+            automatic.compute(sys.A);
+            EXPECT_FALSE(automatic.swept_in_place()) << to_string(layout);
+        }
     }
+}
+
+TEST(Factorization, sweep_layout_copies_small_factors_and_sweeps_large_ones_in_place) {
+    // 12 bytes an entry: Auto copies up to 128 MB, AutoFrames (ARAP) up to 512 MB.
+    const long long mb = 1LL << 20;
+    EXPECT_TRUE(sweep_layout_copies(SweepLayout::Auto, 128 * mb / 12));
+    EXPECT_FALSE(sweep_layout_copies(SweepLayout::Auto, 128 * mb / 12 + 1));
+    EXPECT_TRUE(sweep_layout_copies(SweepLayout::AutoFrames, 13'510'000));  // 104K LS
+    EXPECT_TRUE(sweep_layout_copies(SweepLayout::AutoFrames, 512 * mb / 12));
+    EXPECT_FALSE(sweep_layout_copies(SweepLayout::AutoFrames, 512 * mb / 12 + 1));
+    EXPECT_FALSE(sweep_layout_copies(SweepLayout::InPlace, 1));
+    EXPECT_TRUE(sweep_layout_copies(SweepLayout::Copy, 1LL << 40));
 }
 
 TEST(Factorization, update_diagonal_equals_a_fresh_factorization) {
