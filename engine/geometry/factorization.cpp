@@ -310,7 +310,7 @@ struct Factorization::Impl {
                 view.s_rows = static_cast<const int*>(F->s);
                 view.x = static_cast<const double*>(F->x);
                 view.perm = static_cast<const int*>(F->Perm);
-                supernodal_sweep.build(view, a_diag.data(), detail::SweepFactor::pivot_tolerance);
+                supernodal_sweep.build(view, a_diag.data());
                 use_supernodal = true;
             } else {
                 sweep.build(cholmod_columns(F), static_cast<const int*>(F->Perm), !F->is_ll,

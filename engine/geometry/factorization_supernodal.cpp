@@ -6,15 +6,17 @@
 #include <queue>
 #include <string>
 #include <thread>
+#include <type_traits>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/factorization_sweep.h"
 
 namespace lapedit::detail {
 
 namespace {
 
 struct Partition {
-    int a = 0, m = 0, b = 0;
+    int m = 0, b = 0;  // part 1 = [0, m), part 2 = [m, b); b = 0: no split
 };
 
 // Part 1 = [0, m), part 2 = [m, b). The parts are independent when no supernode of part 1
@@ -39,7 +41,7 @@ Partition best_partition(int ns, const std::vector<int>& parent,
         const std::int64_t cost = prefix[ns] - std::min(w1, w2);
         if (cost < best_cost) {
             best_cost = cost;
-            best = {0, m, b};
+            best = {m, b};
         }
     }
     return best;
@@ -59,7 +61,7 @@ std::int64_t SupernodalSweep::factor_bytes() const {
            static_cast<std::int64_t>(f_.nsuper) * 4 * static_cast<std::int64_t>(sizeof(int));
 }
 
-void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, double pivot_tolerance) {
+void SupernodalSweep::build(const SupernodalView& f, const double* a_diag) {
     clear();
     const int n = f.n, ns = f.nsuper;
     if (f.super[0] != 0 || f.super[ns] != n)
@@ -87,14 +89,7 @@ void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, doubl
         for (int c = 0; c < ncol; ++c) {
             const int j = k0 + c;
             const double d = x[static_cast<std::ptrdiff_t>(c) * nrow + c];
-            const double pivot = d * d;
-            const double a = a_diag[f.perm ? f.perm[j] : j];
-            if (!(pivot > pivot_tolerance * a) || !std::isfinite(pivot)) {
-                throw SolverException("matrix is not positive definite (pivot " +
-                                      std::to_string(j) + " of " + std::to_string(n) + " is " +
-                                      std::to_string(pivot) + " for a diagonal entry " +
-                                      std::to_string(a) + ": numerically singular)");
-            }
+            check_pivot(j, n, d * d, a_diag[f.perm ? f.perm[j] : j]);
         }
         if (nrow > ncol) {
             // The supernode holding the first row below the block is the parent.
@@ -109,9 +104,6 @@ void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, doubl
     }
     f_ = f;
     nonzeros_ = entries;
-    perm_.resize(n);
-    for (int i = 0; i < n; ++i)
-        perm_[i] = f.perm ? f.perm[i] : i;
 
     // Parents after their children (CHOLMOD's postordered analysis; any topological order
     // would do): otherwise the sweeps stay serial.
@@ -123,19 +115,18 @@ void SupernodalSweep::build(const SupernodalView& f, const double* a_diag, doubl
         return;
 
     const Partition part = best_partition(ns, parent, work);
-    if (part.b == part.a)
+    if (part.b == 0)
         return;
-    a_ = part.a;
     m_ = part.m;
     b_ = part.b;
     const int late_row = f.super[b_];
-    split_.resize(static_cast<std::size_t>(b_ - a_));
-    for (int s = a_; s < b_; ++s) {
+    split_.resize(static_cast<std::size_t>(b_));
+    for (int s = 0; s < b_; ++s) {
         const int* rows = f.s_rows + f.pi[s];
         const int nrow = f.pi[s + 1] - f.pi[s];
-        split_[s - a_] = static_cast<int>(std::lower_bound(rows, rows + nrow, late_row) - rows);
+        split_[s] = static_cast<int>(std::lower_bound(rows, rows + nrow, late_row) - rows);
     }
-    part_columns_[0] = f.super[m_] - f.super[a_];
+    part_columns_[0] = f.super[m_];
     part_columns_[1] = f.super[b_] - f.super[m_];
 }
 
@@ -182,23 +173,6 @@ inline void subtract_rows(double* y, const int* rows, const Group& grp, int r0, 
     }
 }
 
-inline void subtract_rows(int g, double* y, const int* rows, const Group& grp, int r0, int r1) {
-    switch (g) {
-        case 1:
-            subtract_rows<1>(y, rows, grp, r0, r1);
-            break;
-        case 2:
-            subtract_rows<2>(y, rows, grp, r0, r1);
-            break;
-        case 3:
-            subtract_rows<3>(y, rows, grp, r0, r1);
-            break;
-        default:
-            subtract_rows<4>(y, rows, grp, r0, r1);
-            break;
-    }
-}
-
 // t_g -= Σ_r col_g[r] · y[rows[r]] for r from r1 - 1 down to r0.
 template <int G>
 inline void gather_rows(const double* y, const int* rows, Group& grp, int r0, int r1) {
@@ -223,30 +197,45 @@ inline void gather_rows(const double* y, const int* rows, Group& grp, int r0, in
     }
 }
 
-inline void gather_rows(int g, const double* y, const int* rows, Group& grp, int r0, int r1) {
+// f(std::integral_constant<int, g>) for a group of g = 1 .. 4 columns, so the kernels above
+// are unrolled for it.
+template <class F>
+inline void with_group_size(int g, F&& f) {
     switch (g) {
         case 1:
-            gather_rows<1>(y, rows, grp, r0, r1);
+            f(std::integral_constant<int, 1>());
             break;
         case 2:
-            gather_rows<2>(y, rows, grp, r0, r1);
+            f(std::integral_constant<int, 2>());
             break;
         case 3:
-            gather_rows<3>(y, rows, grp, r0, r1);
+            f(std::integral_constant<int, 3>());
             break;
         default:
-            gather_rows<4>(y, rows, grp, r0, r1);
+            f(std::integral_constant<int, 4>());
             break;
     }
 }
 
-// Forward sweep over supernodes [s0, s1); with `split`, only the rows before split[s - a] of
-// each supernode (its own part), else all.
-void forward_sweep(const SupernodalView& f, const int* split, int a, double* y, int s0, int s1) {
+// The g columns of a supernode's block from column c0 on, and their (solved) values in y.
+inline Group solved_group(const double* block, int nrow, const double* y, int k0, int c0, int g) {
+    Group grp;
+    for (int i = 0; i < g; ++i) {
+        grp.col[i] = block + static_cast<std::ptrdiff_t>(c0 + i) * nrow;
+        const double* yc = y + static_cast<std::ptrdiff_t>(k0 + c0 + i) * lanes;
+        for (int k = 0; k < lanes; ++k)
+            grp.t[i][k] = yc[k];
+    }
+    return grp;
+}
+
+// Forward sweep over supernodes [s0, s1); with `split`, only the rows before split[s] of each
+// supernode (its own part), else all.
+void forward_sweep(const SupernodalView& f, const int* split, double* y, int s0, int s1) {
     for (int s = s0; s < s1; ++s) {
         const int k0 = f.super[s], ncol = f.super[s + 1] - k0;
         const int nrow = f.pi[s + 1] - f.pi[s];
-        const int end = split ? split[s - a] : nrow;
+        const int end = split ? split[s] : nrow;
         const int* rows = f.s_rows + f.pi[s];
         const double* block = f.x + f.px[s];
         for (int c0 = 0; c0 < ncol; c0 += group_size) {
@@ -268,14 +257,14 @@ void forward_sweep(const SupernodalView& f, const int* split, int a, double* y, 
                         yr[k] -= v * grp.t[i][k];
                 }
             }
-            subtract_rows(g, y, rows, grp, c0 + g, end);
+            with_group_size(
+                g, [&](auto G) { subtract_rows<decltype(G)::value>(y, rows, grp, c0 + g, end); });
         }
     }
 }
 
-// The rows from split[s - a] on of supernodes [s0, s1), whose columns are already solved.
-void forward_late_rows(const SupernodalView& f, const int* split, int a, double* y, int s0,
-                       int s1) {
+// The rows from split[s] on of supernodes [s0, s1), whose columns are already solved.
+void forward_late_rows(const SupernodalView& f, const int* split, double* y, int s0, int s1) {
     for (int s = s0; s < s1; ++s) {
         const int k0 = f.super[s], ncol = f.super[s + 1] - k0;
         const int nrow = f.pi[s + 1] - f.pi[s];
@@ -283,14 +272,10 @@ void forward_late_rows(const SupernodalView& f, const int* split, int a, double*
         const double* block = f.x + f.px[s];
         for (int c0 = 0; c0 < ncol; c0 += group_size) {
             const int g = std::min(group_size, ncol - c0);
-            Group grp;
-            for (int i = 0; i < g; ++i) {
-                grp.col[i] = block + static_cast<std::ptrdiff_t>(c0 + i) * nrow;
-                const double* yc = y + static_cast<std::ptrdiff_t>(k0 + c0 + i) * lanes;
-                for (int k = 0; k < lanes; ++k)
-                    grp.t[i][k] = yc[k];
-            }
-            subtract_rows(g, y, rows, grp, split[s - a], nrow);
+            const Group grp = solved_group(block, nrow, y, k0, c0, g);
+            with_group_size(g, [&](auto G) {
+                subtract_rows<decltype(G)::value>(y, rows, grp, split[s], nrow);
+            });
         }
     }
 }
@@ -306,15 +291,10 @@ void backward_sweep(const SupernodalView& f, double* y, int s0, int s1) {
         const int last_group = (ncol - 1) / group_size * group_size;
         for (int c0 = last_group; c0 >= 0; c0 -= group_size) {
             const int g = std::min(group_size, ncol - c0);
-            Group grp;
-            for (int i = 0; i < g; ++i) {
-                grp.col[i] = block + static_cast<std::ptrdiff_t>(c0 + i) * nrow;
-                const double* yc = y + static_cast<std::ptrdiff_t>(k0 + c0 + i) * lanes;
-                for (int k = 0; k < lanes; ++k)
-                    grp.t[i][k] = yc[k];
-            }
+            Group grp = solved_group(block, nrow, y, k0, c0, g);
             // Every row after the group is final: those below the block, then the block's.
-            gather_rows(g, y, rows, grp, c0 + g, nrow);
+            with_group_size(
+                g, [&](auto G) { gather_rows<decltype(G)::value>(y, rows, grp, c0 + g, nrow); });
             for (int i = g - 1; i >= 0; --i) {
                 const int c = c0 + i;
                 for (int r = c0 + g - 1; r > c; --r) {
@@ -337,33 +317,30 @@ void backward_sweep(const SupernodalView& f, double* y, int s0, int s1) {
 void SupernodalSweep::solve_block(double* y, bool parallel) const {
     const int ns = f_.nsuper;
     if (!parallel || !independent()) {
-        forward_sweep(f_, nullptr, 0, y, 0, ns);
+        forward_sweep(f_, nullptr, y, 0, ns);
         backward_sweep(f_, y, 0, ns);
         return;
     }
-    // The supernodes before part 1 touch neither part: swept first. Then part 2 on the
-    // worker, part 1 (all its rows) here, part 2's late rows, the rest. Every row receives its
-    // updates in the serial order, hence bitwise equality.
+    // Part 2 on the worker, part 1 (all its rows) here, part 2's late rows, the rest. Every
+    // row receives its updates in the serial order, hence bitwise equality.
     const int* split = split_.data();
-    forward_sweep(f_, nullptr, 0, y, 0, a_);
     std::atomic<int> forward_done{0}, late_done{0};
     std::thread worker([&] {
-        forward_sweep(f_, split, a_, y, m_, b_);
+        forward_sweep(f_, split, y, m_, b_);
         forward_done.store(1, std::memory_order_release);
         forward_done.notify_one();
         late_done.wait(0, std::memory_order_acquire);
         backward_sweep(f_, y, m_, b_);
     });
-    forward_sweep(f_, nullptr, 0, y, a_, m_);
+    forward_sweep(f_, nullptr, y, 0, m_);
     forward_done.wait(0, std::memory_order_acquire);
-    forward_late_rows(f_, split, a_, y, m_, b_);
-    forward_sweep(f_, nullptr, 0, y, b_, ns);
+    forward_late_rows(f_, split, y, m_, b_);
+    forward_sweep(f_, nullptr, y, b_, ns);
     backward_sweep(f_, y, b_, ns);
     late_done.store(1, std::memory_order_release);
     late_done.notify_one();
-    backward_sweep(f_, y, a_, m_);
+    backward_sweep(f_, y, 0, m_);
     worker.join();
-    backward_sweep(f_, y, 0, a_);
 }
 
 MatrixXd SupernodalSweep::solve(const MatrixXd& B, bool parallel) const {
@@ -371,18 +348,19 @@ MatrixXd SupernodalSweep::solve(const MatrixXd& B, bool parallel) const {
     const int k = static_cast<int>(B.cols());
     MatrixXd X(n, k);
     std::vector<double> y(static_cast<std::size_t>(n) * lanes);
+    auto row_of = [&](int i) { return f_.perm ? f_.perm[i] : i; };
     // One pass over the factor per block of 4 columns.
     for (int c0 = 0; c0 < k; c0 += lanes) {
         const int K = std::min(lanes, k - c0);
         std::fill(y.begin(), y.end(), 0.0);
         for (int i = 0; i < n; ++i) {
             for (int c = 0; c < K; ++c)
-                y[static_cast<std::size_t>(i) * lanes + c] = B(perm_[i], c0 + c);
+                y[static_cast<std::size_t>(i) * lanes + c] = B(row_of(i), c0 + c);
         }
         solve_block(y.data(), parallel);
         for (int i = 0; i < n; ++i) {
             for (int c = 0; c < K; ++c)
-                X(perm_[i], c0 + c) = y[static_cast<std::size_t>(i) * lanes + c];
+                X(row_of(i), c0 + c) = y[static_cast<std::size_t>(i) * lanes + c];
         }
     }
     return X;

@@ -30,22 +30,20 @@ struct SupernodalView {
 //! Forward and backward sweeps over a SupernodalView. The factor must outlive the sweep (or
 //! the sweep be cleared or rebuilt first).
 //!
-//! Parallel layout: the supernodes are postordered, so every subtree of the supernodal
-//! elimination tree is a contiguous range. build() picks a node v and splits the subtrees of
-//! its children into two consecutive groups, part 1 = [a, m) and part 2 = [m, b) (ranges of
-//! supernodes), balanced by entries; the supernodes before a (other subtrees) and from b on
-//! (v and its ancestors) are swept serially. Columns of part 1 only touch rows in part 1 and
-//! from b on, those of part 2 rows in part 2 and from b on, so the parts run on two threads and
-//! their updates of rows from b on are applied afterwards in the serial order: bitwise the
-//! serial result.
+//! Parallel layout: the supernodes are postordered (parents after their children). build()
+//! splits them into part 1 = [0, m) and part 2 = [m, b), ranges of supernodes balanced by
+//! entries, such that no supernode of part 1 has its parent in part 2; the supernodes from b
+//! on are swept serially. Columns of part 1 then only touch rows in part 1 and from b on, those
+//! of part 2 rows in part 2 and from b on, so the parts run on two threads and part 2's
+//! updates of rows from b on are applied afterwards in the serial order: bitwise the serial
+//! result.
 class SupernodalSweep {
 public:
     //! Checks the factor's structure and pivots and partitions its tree.
     //! \throw SolverException (message without a function name, the caller adds its own) if a
-    //! supernode's rows do not start with its own columns in order, or a pivot L(j,j)² is not
-    //! finite or not above pivot_tolerance · A(j,j) (a_diag[r] = A(r, r)): numerically
-    //! singular.
-    void build(const SupernodalView& factor, const double* a_diag, double pivot_tolerance);
+    //! supernode's rows do not start with its own columns in order, or as check_pivot() for a
+    //! pivot (a_diag[r] = A(r, r)).
+    void build(const SupernodalView& factor, const double* a_diag);
 
     void clear();
     bool empty() const { return f_.n == 0; }
@@ -69,11 +67,10 @@ private:
     void solve_block(double* y, bool parallel) const;  // y: #n by 4, row-major
 
     SupernodalView f_;
-    std::vector<int> perm_;   // copy of f_.perm (identity if null)
-    std::vector<int> split_;  // per supernode of [a_, b_): first row offset (from pi[s]) >= b's
+    std::vector<int> split_;  // per supernode of [0, b_): first row offset (from pi[s]) >= b's
                               // first column
     std::int64_t nonzeros_ = 0;
-    int a_ = 0, m_ = 0, b_ = 0;  // supernode ranges of the partition
+    int m_ = 0, b_ = 0;  // supernode ranges of the partition
     int part_columns_[2] = {0, 0};
 };
 

@@ -143,10 +143,10 @@ SweepFactor::Columns SweepFactor::csc_columns(int n, const int* p, const int* nz
     return c;
 }
 
-void SweepFactor::check_pivot(int j, double pivot, double a) const {
-    if (!(pivot > pivot_tolerance * a) || !std::isfinite(pivot)) {
+void check_pivot(int j, int n, double pivot, double a) {
+    if (!(pivot > SweepFactor::pivot_tolerance * a) || !std::isfinite(pivot)) {
         throw SolverException("matrix is not positive definite (pivot " + std::to_string(j) +
-                              " of " + std::to_string(n_) + " is " + std::to_string(pivot) +
+                              " of " + std::to_string(n) + " is " + std::to_string(pivot) +
                               " for a diagonal entry " + std::to_string(a) +
                               ": numerically singular)");
     }
@@ -171,7 +171,7 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
             throw SolverException("column " + std::to_string(j) +
                                   " of the factor does not start with its diagonal");
         }
-        check_pivot(j, ldl ? values[b] : values[b] * values[b], a_diag[perm ? perm[j] : j]);
+        check_pivot(j, n, ldl ? values[b] : values[b] * values[b], a_diag[perm ? perm[j] : j]);
         int smallest = n;
         for (int q = b + 1; q < e; ++q) {
             smallest = std::min(smallest, rows[q]);
@@ -297,7 +297,7 @@ bool SweepFactor::update_columns(const Columns& in, const std::vector<int>& colu
         const int e = in.count[j];
         if (e - 1 != colptr_[c + 1] - colptr_[c] || rows[0] != j)
             return false;
-        check_pivot(j, ldl ? values[0] : values[0] * values[0], a_diag[perm_[c]]);
+        check_pivot(j, n_, ldl ? values[0] : values[0] * values[0], a_diag[perm_[c]]);
         const double scale = ldl ? std::sqrt(values[0]) : 1.0;
         diag_[c] = ldl ? scale : values[0];
         // Same two passes as build(), so the entries land where build() put them.

@@ -10,6 +10,12 @@
 
 namespace lapedit::detail {
 
+//! \throw SolverException if pivot L(j,j)² of an n-column factor is not finite or not above
+//! SweepFactor::pivot_tolerance · a, a = A(j,j) of the permuted matrix: numerically singular.
+//! The message names the pivot and has no function name (the caller adds its own). Every
+//! sweep layout checks its factor with it.
+void check_pivot(int j, int n, double pivot, double a);
+
 //! A lower-triangular Cholesky factor L of P A Pᵀ in lapedit's own layout, ready for
 //! multi-column forward and backward sweeps.
 //!
@@ -87,8 +93,6 @@ private:
     void forward_top_rows(double* y, int c0, int c1) const;
     template <int K>
     void backward(double* y, int c0, int c1) const;
-
-    void check_pivot(int j, double pivot, double a) const;
 
     int n_ = 0;
     int n1_ = 0;
