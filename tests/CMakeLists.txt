@@ -38,9 +38,10 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
   endif()
   lapedit_test_paths(${name})
   add_dependencies(${name} lap lapedit)
-  if(name STREQUAL "test_cgal_meshes")
+  if(name STREQUAL "test_cgal_meshes" OR name STREQUAL "test_session_budget")
     # All 143 libcgal-demo meshes through four solvers: ~30 s here, several minutes under ASan,
-    # where the same readers and solvers already run in the other tests and the fuzzers.
+    # where the same readers and solvers already run in the other tests and the fuzzers. The
+    # session budget measures peak memory, which ASan's shadow memory multiplies.
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS asan_skip)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -3,12 +3,14 @@
 #include <cerrno>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <set>
 
+#include <fcntl.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -37,8 +39,8 @@ constexpr int kMinSize = 16;
 constexpr int kMaxSize = 8192;
 constexpr const char* kSizeExpected = "expected WxH with W and H in [16, 8192], e.g. 800x600";
 // Files replay itself writes into DIR: a screenshot may not take their names.
-const std::set<std::string> kReservedNames = {"final.off", "final.png",   "field.txt",
-                                              "uv.txt",    "report.json", "shots"};
+const std::set<std::string> kReservedNames = {
+    "final.off", "final.png", "field.txt", "uv.txt", "report.json", "shots", ".report-commands"};
 
 #ifdef LAPEDIT_HAVE_SCENE
 constexpr bool kHaveRenderer = true;
@@ -265,6 +267,57 @@ private:
     bool committed_ = false;
 };
 
+//! Flushes `path` to the disk (the staged files are renamed into DIR later).
+bool fsync_file(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return false;
+    const bool ok = ::fsync(fd) == 0;
+    ::close(fd);
+    return ok;
+}
+
+//! The staged file that collects report.json's "commands" entries during a replay.
+constexpr const char* kCommandLogName = ".report-commands";
+
+//! report.json's "commands" array, written entry by entry into a staged file while the session
+//! runs and spliced into the report at the end, so the report costs no memory per command.
+class CommandLog {
+public:
+    explicit CommandLog(std::string path) : path_(std::move(path)), file_(path_) {
+        if (!file_)
+            throw IOException("replay: cannot write " + path_);
+    }
+    void add(const json& entry) {
+        file_ << (count_++ ? ",\n    " : "\n    ") << entry.dump();
+    }
+    //! Writes `report` (without "commands") with the logged entries as its "commands" array
+    //! into `report_path` (in the staging folder) and removes the log.
+    void write_report(json report, const std::string& report_path) {
+        file_.close();
+        report["commands"] = json::array();
+        const std::string text = report.dump(2) + "\n";
+        const std::string placeholder = "\"commands\": []";
+        const size_t at = text.find(placeholder);  // unique: a string would hold \"commands\"
+        std::ofstream out(report_path, std::ios::binary);
+        out << text.substr(0, at + placeholder.size() - 1);
+        std::ifstream log(path_, std::ios::binary);
+        if (count_)
+            out << log.rdbuf() << "\n  ";
+        out << text.substr(at + placeholder.size() - 1);
+        out.close();
+        if (!out || (count_ && !log) || !fsync_file(report_path))
+            throw IOException("replay: cannot write " + report_path);
+        log.close();
+        fs::remove(path_);
+    }
+
+private:
+    std::string path_;
+    std::ofstream file_;
+    size_t count_ = 0;
+};
+
 //! Checks the names of the session's screenshots before anything runs: a duplicate would
 //! overwrite an earlier image, a reserved name one of replay's own files; a `beside` must name an
 //! earlier screenshot of the same height. \return the names some later `beside` needs kept.
@@ -354,13 +407,17 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
     if (session.has_camera)
         camera = session.camera;
     Editor editor(mesh, session.settings, camera);
+    // Replay never undoes: an undo history would only hold memory (up to its budget).
+    editor.set_history_budget(0);
     const SessionScope scope{renderer};
     StagedOutput out(dir);
+    // The report's per-command entries go to a staged file as they happen, not into a tree
+    // that a session of millions of commands would make larger than the session itself.
+    CommandLog command_log(out.path(kCommandLogName));
     json report = {{"session", session_path},
                    {"mesh", mesh_path},
                    {"screenshot_mode", to_string(options.screenshots)},
                    {"size", {options.width, options.height}},
-                   {"commands", json::array()},
                    {"screenshots", json::array()}};
     if (const std::string note = mollification_note(mesh); !note.empty()) {
         report["notes"].push_back(note);
@@ -378,11 +435,11 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         if (!error.empty())
             throw SolverException("replay: command " + std::to_string(i) + " (" + type +
                                   "): " + error);
-        report["commands"].push_back({{"index", i},
-                                      {"type", type},
-                                      {"ms", ms_since(t)},
-                                      {"prepare_ms", editor.last_prepare_ms()},
-                                      {"solve_ms", editor.last_solve_ms()}});
+        command_log.add({{"index", i},
+                         {"type", type},
+                         {"ms", ms_since(t)},
+                         {"prepare_ms", editor.last_prepare_ms()},
+                         {"solve_ms", editor.last_solve_ms()}});
         // The state right after this command: later commands must not show in its image.
         for (const Command& shot : editor.take_screenshot_requests()) {
             if (!images)
@@ -415,7 +472,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         write_vertex_function(out.path("field.txt"), *doc.field_values);
     if (doc.uv)
         write_uv(out.path("uv.txt"), *doc.uv);
-    write_file_atomically(out.path("report.json"), report.dump(2) + "\n");
+    command_log.write_report(report, out.path("report.json"));
     out.commit();
     return static_cast<int>(report["screenshots"].size());
 }

@@ -614,7 +614,7 @@ std::shared_ptr<const MatrixXd> Editor::display_normals_shared() const {
 }
 
 std::vector<Command> Editor::commands() const {
-    std::vector<Command> list = dropped_commands_;
+    std::vector<Command> list = dropped_commands_.to_vector();
     for (const Entry& e : undo_) {
         if (!e.command.is_null())
             list.push_back(e.command);
@@ -713,7 +713,7 @@ void Editor::enforce_budget() {
             break;
         account(oldest, -1);
         if (!oldest.command.is_null())
-            dropped_commands_.push_back(std::move(oldest.command));
+            dropped_commands_.push_back(oldest.command);
         undo_.pop_front();
         ++dropped;
     }

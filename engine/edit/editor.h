@@ -20,6 +20,7 @@
 
 #include "engine/edit/commands.h"
 #include "engine/edit/history_delta.h"
+#include "engine/edit/packed_commands.h"
 #include "engine/edit/session.h"
 #include "engine/edit/solve_service.h"
 
@@ -176,7 +177,8 @@ private:
     Entry present_;
     std::deque<Entry> undo_;
     std::vector<Entry> redo_;
-    std::vector<Command> dropped_commands_;
+    //! Commands of the steps dropped for the budget, packed: a long session stays small.
+    PackedCommands dropped_commands_;
     uint64_t next_id_ = 0;
     std::unordered_map<uint64_t, std::shared_ptr<PendingWork>> commit_work_;
     size_t outstanding_ = 0;

@@ -63,13 +63,13 @@ int json_nesting_depth(std::string_view text, int stop_above) {
 }
 
 json parse_json_bounded(std::string_view text, const std::string& who, const std::string& name,
-                        int max_depth) {
+                        int max_depth, const json::parser_callback_t& callback) {
     if (json_nesting_depth(text, max_depth) > max_depth) {
         throw IOException(who + ": " + name + " nests arrays and objects more than " +
                           std::to_string(max_depth) + " deep (the limit for these files)");
     }
     try {
-        return json::parse(text);
+        return json::parse(text, callback);
     } catch (const json::parse_error& e) {
         throw IOException(who + ": " + name + " is not valid JSON: " + e.what());
     } catch (const json::exception& e) {

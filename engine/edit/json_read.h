@@ -31,8 +31,10 @@ int json_int(const nlohmann::json& value, const std::string& field, int lo, int 
 //! deep (a scan of the text that skips strings, so nothing recursive ever sees a deeper one).
 //! \throw IOException "<who>: <name> ..." for a depth beyond the limit, a syntax error (with the
 //! parser's position) or a number out of range (1e999, a 400-digit integer).
+//! `callback`, if given, is nlohmann's parser callback (it may drop values as they are parsed).
 nlohmann::json parse_json_bounded(std::string_view text, const std::string& who,
-                                  const std::string& name, int max_depth = kMaxJsonDepth);
+                                  const std::string& name, int max_depth = kMaxJsonDepth,
+                                  const nlohmann::json::parser_callback_t& callback = nullptr);
 
 //! The deepest nesting of `[` and `{` in `text`, strings skipped; stops counting (and returns
 //! a value above `stop_above`) as soon as the depth exceeds it.

@@ -2,6 +2,7 @@
 
 #include <climits>
 #include <filesystem>
+#include <initializer_list>
 
 #include "engine/edit/editor.h"
 #include "engine/edit/json_read.h"
@@ -12,6 +13,27 @@
 namespace lapedit {
 
 using nlohmann::json;
+
+namespace {
+
+//! Calls `fail` naming the first key of `object` that is not in `known`.
+template <class Fail>
+void refuse_unknown_keys(const json& object, std::initializer_list<const char*> known,
+                         const char* what, const Fail& fail) {
+    for (const auto& item : object.items()) {
+        bool found = false;
+        for (const char* k : known)
+            found = found || item.key() == k;
+        if (!found) {
+            std::string list;
+            for (const char* k : known)
+                list += std::string(list.empty() ? "" : ", ") + k;
+            fail(std::string("unknown ") + what + " \"" + item.key() + "\" (known: " + list + ")");
+        }
+    }
+}
+
+}  // namespace
 
 json session_to_json(const Session& s) {
     json j;
@@ -24,11 +46,15 @@ json session_to_json(const Session& s) {
     j["settings"] = settings_to_json(s.settings);
     if (s.has_camera)
         j["camera"] = camera_to_json(s.camera);
-    j["commands"] = s.commands;
+    j["commands"] = to_json_array(s.commands);
     return j;
 }
 
-Session session_from_json(const json& j) {
+namespace {
+
+//! The session in `j`; its commands are `j["commands"]`, or `packed` when the loader took them
+//! out while parsing (then `j["commands"]` is an empty array).
+Session session_from_parts(const json& j, PackedCommands* packed) {
     auto fail = [](const std::string& what) { throw InvalidInputException("session: " + what); };
     if (!j.is_object())
         fail("the top level must be a JSON object");
@@ -49,10 +75,15 @@ Session session_from_json(const json& j) {
     }
     if (version < 1)
         fail("version " + std::to_string(version) + " is not a valid version");
+    // A misspelt key ("setings") would otherwise be ignored and the session run with defaults.
+    refuse_unknown_keys(
+        j, {"format", "version", "mesh", "settings", "camera", "commands", "description"},
+        "top-level key", fail);
     Session s;
     if (!j.contains("mesh") || !j["mesh"].is_object())
         fail("\"mesh\" must be an object");
     const json& m = j["mesh"];
+    refuse_unknown_keys(m, {"path", "vertices", "faces", "sha256"}, "key of \"mesh\"", fail);
     if (!m.contains("path") || !m["path"].is_string() || m["path"].get<std::string>().empty()) {
         fail("\"mesh.path\" must be a non-empty string");
     }
@@ -82,18 +113,32 @@ Session session_from_json(const json& j) {
     if (!j.contains("commands") || !j["commands"].is_array())
         fail("\"commands\" must be an array");
     const auto& types = command_types();
-    for (size_t i = 0; i < j["commands"].size(); ++i) {
-        const json& c = j["commands"][i];
+    const auto check = [&](size_t i, const json& c) {
         if (!c.is_object() || !c.contains("type") || !c["type"].is_string()) {
             fail("command " + std::to_string(i) + " must be an object with a \"type\"");
         }
-        const std::string type = c["type"].get<std::string>();
+        const std::string& type = c["type"].get_ref<const std::string&>();
         if (std::find(types.begin(), types.end(), type) == types.end()) {
             fail("command " + std::to_string(i) + " has unknown type \"" + type + "\"");
         }
-        s.commands.push_back(c);
+    };
+    if (packed) {
+        for (size_t i = 0; i < packed->size(); ++i)
+            check(i, (*packed)[i]);
+        s.commands = std::move(*packed);
+    } else {
+        for (size_t i = 0; i < j["commands"].size(); ++i) {
+            check(i, j["commands"][i]);
+            s.commands.push_back(j["commands"][i]);
+        }
     }
     return s;
+}
+
+}  // namespace
+
+Session session_from_json(const json& j) {
+    return session_from_parts(j, nullptr);
 }
 
 void save_session(const Session& session, const std::string& path) {
@@ -101,11 +146,38 @@ void save_session(const Session& session, const std::string& path) {
 }
 
 Session load_session(const std::string& path, std::uint64_t max_bytes) {
+    // Each element of the top-level "commands" array is packed when its parse ends and dropped
+    // from the tree: parsing costs one command's tree at a time, not one per command.
+    PackedCommands packed;
+    bool in_commands = false, commands_seen = false;
+    std::string key;  // the last top-level key
+    const json::parser_callback_t pack = [&](int depth, json::parse_event_t event, json& parsed) {
+        using E = json::parse_event_t;
+        if (depth == 1 && event == E::key) {
+            key = parsed.get<std::string>();
+            if (key == "commands" && commands_seen) {
+                throw InvalidInputException(path + ": session: \"commands\" appears twice");
+            }
+            commands_seen = commands_seen || key == "commands";
+        } else if (depth == 1 && event == E::array_start) {
+            in_commands = key == "commands";
+        } else if (depth == 1 && event == E::array_end) {
+            in_commands = false;
+        } else if (in_commands && depth == 2 &&
+                   (event == E::object_end || event == E::array_end || event == E::value)) {
+            packed.push_back(parsed);
+            return false;
+        }
+        return true;
+    };
     // Regular files of a bounded size and depth only: nothing recursive sees a deeper tree.
-    const json j =
-        parse_json_bounded(read_input_file(path, "load_session", max_bytes), "load_session", path);
+    json j;
+    {
+        const std::string text = read_input_file(path, "load_session", max_bytes);
+        j = parse_json_bounded(text, "load_session", path, kMaxJsonDepth, pack);
+    }
     try {
-        return session_from_json(j);
+        return session_from_parts(j, j.is_object() ? &packed : nullptr);
     } catch (const InvalidInputException& e) {
         throw InvalidInputException(path + ": " + e.what());
     }

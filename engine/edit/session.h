@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/edit/commands.h"
+#include "engine/edit/packed_commands.h"
 #include "engine/geometry/io.h"
 
 namespace lapedit {
@@ -31,7 +32,8 @@ struct Session {
     DeformSettings settings;
     CameraState camera;
     bool has_camera = false;  //!< false: frame the mesh
-    std::vector<Command> commands;
+    //! Packed: a session of millions of commands costs about its text, not a tree each.
+    PackedCommands commands;
 };
 
 nlohmann::json session_to_json(const Session& session);
@@ -50,7 +52,8 @@ Session record_session(const Editor& editor, const MeshReference& mesh);
 void save_session(const Session& session, const std::string& path);
 
 //! Reads the file with read_input_file() (a regular file of at most `max_bytes`) and
-//! parse_json_bounded() (nesting at most kMaxJsonDepth deep).
+//! parse_json_bounded() (nesting at most kMaxJsonDepth deep); each command is packed as soon as
+//! it is parsed, so no tree of the whole command list is ever built.
 //! \throw IOException if the file cannot be read, is not a regular file, is too large, nests too
 //! deep, is not JSON (with the parser's position) or holds a number beyond a double (1e999);
 //! InvalidInputException as session_from_json (prefixed with the file name).

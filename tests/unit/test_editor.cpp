@@ -389,7 +389,7 @@ TEST(Editor, a_failed_solve_is_recorded_on_its_command_and_the_session_replays_t
         session_from_json(nlohmann::json::parse(session_to_json(session).dump()));
     EXPECT_NO_THROW(validate_session_commands(loaded, mesh));
     Editor replayed(mesh);
-    EXPECT_EQ(replay_into(replayed, loaded.commands), "");
+    EXPECT_EQ(replay_into(replayed, loaded.commands.to_vector()), "");
     EXPECT_EQ(*replayed.document().positions, shown);
     EXPECT_EQ(*replayed.document().field_values, *editor.document().field_values);
     EXPECT_EQ(replayed.problem(), editor.problem());

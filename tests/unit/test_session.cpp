@@ -158,6 +158,29 @@ TEST(Session, bad_sessions_get_clear_errors) {
                 contains(load_error(j.dump()), "got \"magic\""));
 }
 
+TEST(Session, a_misspelt_top_level_key_is_refused_by_name) {
+    const std::string dir = test::temp_dir();
+    const Mesh mesh = icosphere(1);
+    write_mesh(mesh, dir + "/m.off");
+    json j = session_to_json(example_session(dir + "/m.off", mesh));
+    auto error_of = [](const json& session) -> std::string {
+        try {
+            session_from_json(session);
+        } catch (const InvalidInputException& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    j["setings"] = {{"method", "arap"}};
+    EXPECT_TRUE(contains(error_of(j), "unknown top-level key \"setings\"")) << error_of(j);
+    j.erase("setings");
+    j["mesh"]["sha"] = "x";
+    EXPECT_TRUE(contains(error_of(j), "unknown key of \"mesh\" \"sha\"")) << error_of(j);
+    j["mesh"].erase("sha");
+    j["description"] = "free text for people";
+    EXPECT_NO_THROW(session_from_json(j));
+}
+
 TEST(Session, saving_never_truncates_an_existing_file_on_failure) {
     const std::string dir = test::temp_dir();
     const Mesh mesh = icosphere(0);
