@@ -5,6 +5,10 @@
 #include <functional>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
 
 #include "app/lap/lap_steps.h"
 #include "engine/geometry/exceptions.h"
@@ -15,25 +19,82 @@ namespace lapedit::lap {
 
 namespace {
 
-// An output that is the input mesh would replace it: refused, so a typo cannot destroy the
-// input (write elsewhere, then move the file).
-void check_outputs_spare_the_input(const LapOptions& o) {
+// One file lap reads or writes, with the flag that names it.
+struct FileArg {
+    std::string flag;  // "-curvature", "-spectral (values)", ...
+    std::string what;  // for inputs: "the input mesh", ...
+    std::string path;
+};
+
+// The same file for both paths: the same device and inode when it exists (so symbolic and
+// hard links count), else the same normalized absolute path (an output not written yet).
+std::string file_identity(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0)
+        return "inode " + std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
     std::error_code ec;
-    for (const auto& [flag, path] :
-         {std::pair<const char*, const std::string&>{"-output_mesh", o.output_mesh},
-          {"-spectral_filter", o.spectral_filter_out},
-          {"-curvature", o.curvature},
-          {"-curvature_naive", o.curvature_naive},
-          {"-output_function", o.output_function},
-          {"-parameterize", o.parameterize}}) {
-        if (path.empty())
-            continue;
-        const bool same =
-            path == o.input_mesh || std::filesystem::equivalent(path, o.input_mesh, ec);
-        if (same) {
-            throw InvalidInputException(std::string("lap: ") + flag + " \"" + path +
-                                        "\" is the input mesh: it would be replaced; write "
-                                        "to another file");
+    const std::filesystem::path absolute = std::filesystem::absolute(path, ec);
+    const std::filesystem::path normal = std::filesystem::weakly_canonical(absolute, ec);
+    return "path " + (ec ? absolute.lexically_normal() : normal).string();
+}
+
+std::vector<FileArg> input_files(const LapOptions& o) {
+    std::vector<FileArg> in = {{"-input_mesh", "the input mesh", o.input_mesh},
+                               {"-input_function", "the input function", o.input_function},
+                               {"-textureMapping", "the texture image", o.texture_image},
+                               {"-textureMapping", "the texture coordinates", o.texture_coords}};
+    std::erase_if(in, [](const FileArg& f) { return f.path.empty(); });
+    return in;
+}
+
+// Every file a run may write (the folder of -dump_matrices is made, its four files written).
+std::vector<FileArg> output_files(const LapOptions& o) {
+    std::vector<FileArg> out = {{"-output_mesh", "", o.output_mesh},
+                                {"-output_function", "", o.output_function},
+                                {"-output_image", "", o.output_image},
+                                {"-curvature", "", o.curvature},
+                                {"-curvature_naive", "", o.curvature_naive},
+                                {"-parameterize", "", o.parameterize},
+                                {"-distortion", "", o.distortion},
+                                {"-spectral_filter", "", o.spectral_filter_out}};
+    if (!o.spectral.empty()) {
+        out.push_back({"-spectral", "", o.spectral + "values.txt"});
+        out.push_back({"-spectral", "", o.spectral + "vectors.txt"});
+    }
+    if (!o.dump_matrices.empty()) {
+        for (const char* name : {"L.mtx", "AtA.mtx", "delta.mtx", "solution.mtx"})
+            out.push_back({"-dump_matrices", "", o.dump_matrices + "/" + name});
+    }
+    std::erase_if(out, [](const FileArg& f) { return f.path.empty(); });
+    return out;
+}
+
+// Before anything is computed: an output that is one of the inputs would replace it, and two
+// outputs to one file would lose one of them. Refused, naming both flags and the path.
+void check_output_files(const LapOptions& o) {
+    const std::vector<FileArg> inputs = input_files(o);
+    const std::vector<FileArg> outputs = output_files(o);
+    std::vector<std::string> input_ids, output_ids;
+    for (const FileArg& f : inputs)
+        input_ids.push_back(file_identity(f.path));
+    for (const FileArg& f : outputs)
+        output_ids.push_back(file_identity(f.path));
+    for (size_t i = 0; i < outputs.size(); ++i) {
+        for (size_t j = 0; j < inputs.size(); ++j) {
+            if (output_ids[i] == input_ids[j]) {
+                throw InvalidInputException("lap: " + outputs[i].flag + " \"" + outputs[i].path +
+                                            "\" is " + inputs[j].what + " (" + inputs[j].flag +
+                                            " \"" + inputs[j].path +
+                                            "\"): it would be replaced; write to another file");
+            }
+        }
+        for (size_t j = 0; j < i; ++j) {
+            if (output_ids[i] == output_ids[j]) {
+                throw InvalidInputException(
+                    "lap: " + outputs[j].flag + " \"" + outputs[j].path + "\" and " +
+                    outputs[i].flag + " \"" + outputs[i].path +
+                    "\" are one file: one would replace the other; give each its own file");
+            }
         }
     }
 }
@@ -51,6 +112,7 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
             err << "lap: no input mesh (give it first, or with -input_mesh)\n" << lap_usage();
             return 2;
         }
+        check_output_files(o);
         check_option_combinations(o);
         if (!o.batch && o.output_image.empty()) {
             if (editor)
@@ -60,7 +122,6 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
                 "add -batch");
         }
         Timer time(o.verbose, out);
-        check_outputs_spare_the_input(o);
         BatchRun run{o,
                      time,
                      out,

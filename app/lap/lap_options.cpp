@@ -209,7 +209,7 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
           }}},
         {"-eigs",
          {{"K|all"},
-          "how many eigenpairs -spectral computes (default 100)",
+          "how many eigenpairs -spectral computes (default 100, or #V when fewer)",
           [](LapOptions& o, const V& v, const std::string& f) {
               o.eigs = v[0] == "all" ? -1 : to_int(f, v[0]);
               if (*o.eigs == 0 || *o.eigs < -1)
@@ -273,9 +273,9 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
 
 LapOptions parse_lap_options(const std::vector<std::string>& args) {
     LapOptions options;
-    std::map<std::string, const Flag*> flags;
-    for (const auto& [name, flag] : flag_table())
-        flags[name] = &flag;
+    std::map<std::string, const std::pair<std::string, Flag>*> flags;
+    for (const auto& row : flag_table())
+        flags[row.first] = &row;
     flags["parameterize"] =
         flags["-parameterize"];  // the first write-up's spelling, without a dash
     flags["--help"] = flags["-h"] = flags["-help"];
@@ -294,7 +294,17 @@ LapOptions parse_lap_options(const std::vector<std::string>& args) {
             options.input_mesh = arg;
             continue;
         }
-        const Flag& flag = *it->second;
+        const std::string& name = it->second->first;
+        const Flag& flag = it->second->second;
+        // A second value would silently replace the first (-anchor adds one more anchor).
+        if (name == "-input_mesh" && !options.input_mesh.empty()) {
+            fail(arg + ": the input mesh is already " + options.input_mesh +
+                 " (one input mesh per run)");
+        }
+        if (!flag.values.empty() && name != "-anchor" && options.given.count(name)) {
+            fail(arg + " is given twice: the second would replace the first (give it once)");
+        }
+        options.given.insert(name);
         const size_t count = flag.values.size();
         // A value that is itself a flag means the value was left out ("-output_mesh -v").
         size_t given = 0;

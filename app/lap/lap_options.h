@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -60,14 +61,18 @@ struct LapOptions {
     bool hard = false;  //!< -hard: anchors as hard constraints
     //! -param_method square_cut|harmonic|lscm ("seed" is the square cut's old name)
     ParameterizationMethod param_method = ParameterizationMethod::SquareCut;
-    std::optional<std::pair<int, int>> param_edge;         //!< -param_edge v1 v2 (square cut)
-    BoundaryShape param_boundary = BoundaryShape::Square;  //!< -param_boundary square|circle
+    std::optional<std::pair<int, int>> param_edge;           //!< -param_edge v1 v2 (square cut)
+    BoundaryShape param_boundary = BoundaryShape::Square;    //!< -param_boundary square|circle
     std::uint64_t max_input_bytes = std::uint64_t{1} << 30;  //!< -max_input_mb n
+    //! Every flag given, in its table spelling ("parameterize" is "-parameterize"), so that a
+    //! flag given with its default value is still known to be given.
+    std::set<std::string> given;
 };
 
 //! Parses argv (without argv[0]). The first argument that is not a flag is the input mesh.
 //! \throw InvalidInputException naming the flag and what it expects, for an unknown flag, a
-//! missing or non-numeric value, or a value out of its range.
+//! missing or non-numeric value, a value out of its range, or a flag with values given twice
+//! (except -anchor; a second input mesh included): the second would silently replace the first.
 LapOptions parse_lap_options(const std::vector<std::string>& args);
 
 //! The usage text (every flag, one line each).

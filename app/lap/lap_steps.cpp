@@ -164,9 +164,12 @@ void interpolation_step(BatchRun& run) {
     }
 }
 
-SpectralOptions spectral_options(const LapOptions& o) {
+// -eigs when it is not given: the seed's 100, or every pair of a mesh with fewer vertices.
+constexpr int kDefaultEigs = 100;
+
+SpectralOptions spectral_options(const LapOptions& o, int num_vertices) {
     SpectralOptions s;
-    s.count = o.eigs.value_or(100);
+    s.count = o.eigs.value_or(std::min(kDefaultEigs, num_vertices));
     s.weights.weights = weights_of(o);
     s.generalized = o.mass;
     return s;
@@ -174,7 +177,7 @@ SpectralOptions spectral_options(const LapOptions& o) {
 
 void spectral(BatchRun& run) {
     const LapOptions& o = run.options;
-    SpectralOptions options = spectral_options(o);
+    SpectralOptions options = spectral_options(o, run.mesh.num_vertices());
     if (options.count > run.mesh.num_vertices()) {
         fail("-eigs " + std::to_string(options.count) + " is more than the mesh's " +
              std::to_string(run.mesh.num_vertices()) + " vertices (use -eigs all)");
@@ -262,6 +265,123 @@ ParameterizeRequest parameterize_request(const LapOptions& o) {
     return r;
 }
 
+namespace {
+
+bool given(const LapOptions& o, const char* flag) {
+    return o.given.count(flag) > 0;
+}
+
+// The words that select `method` on the command line.
+std::string method_flags(EditingMethod method) {
+    switch (method) {
+        case EditingMethod::LeastSquares:
+            return "-method laplacian";
+        case EditingMethod::Hard:
+            return "-method laplacian -hard";
+        case EditingMethod::Roi:
+            return "-method laplacian -roi";
+        case EditingMethod::Bilaplacian:
+            return "-method bilaplacian";
+        case EditingMethod::Arap:
+            return "-method arap";
+    }
+    return to_string(method);
+}
+
+// A deformation option the resolved method does not read (editing_methods' table) does nothing.
+void check_method_reads(const LapOptions& o, const char* flag, const char* option) {
+    if (!given(o, flag))
+        return;
+    const EditingMethod method = resolve_editing_method(editor_settings(o), o.roi.has_value());
+    if (editing_method(method).option(option))
+        return;
+    std::string readers;
+    for (const EditingMethodDef& def : editing_methods()) {
+        if (def.option(option))
+            readers += (readers.empty() ? "" : " or ") + method_flags(def.method);
+    }
+    fail(std::string(flag) + " needs " + readers + ": " + method_flags(method) +
+         " does not read it");
+}
+
+// What `lap` runs without a display (lap_batch): one of membrane, interpolation,
+// parameterization or deformation, in this order of precedence (run_steps).
+const char* batch_step(const LapOptions& o) {
+    if (o.membrane)
+        return "-membrane";
+    if (!o.input_function.empty())
+        return "-input_function";
+    if (!o.parameterize.empty())
+        return "-parameterize";
+    if (!o.anchors.empty())
+        return "deformation";
+    return nullptr;
+}
+
+// Without a display, the flags of a step that does not run do nothing. (In the editor they are
+// the settings of the edits that follow, so only the batch refuses them.)
+void check_batch_combinations(const LapOptions& o) {
+    const char* step = batch_step(o);
+    const bool deforms = step && std::string(step) == "deformation";
+    if (!deforms) {
+        const std::string why =
+            step ? std::string("it does nothing with ") + step : std::string("none is asked for");
+        for (const char* flag : {"-method", "-hard", "-anchor_weight", "-iterations", "-tolerance",
+                                 "-roi_handle_boundary", "-dump_matrices"}) {
+            if (given(o, flag)) {
+                fail(std::string(flag) +
+                     " is an option of the deformation (-anchor, without -membrane, "
+                     "-input_function or -parameterize): " +
+                     why);
+            }
+        }
+        if (o.roi && !o.membrane)
+            fail(std::string("-roi is the region of the deformation or of -membrane: ") + why);
+    }
+    if (!o.anchors.empty() && !o.input_function.empty()) {
+        fail(
+            "-anchor does nothing with -input_function without a display: the function is "
+            "interpolated on the mesh as read (anchors go with a deformation, -membrane or "
+            "-parameterize)");
+    }
+    if (!o.input_function.empty() && o.output_function.empty() && o.output_image.empty())
+        fail("-input_function needs -output_function or -output_image to show the result");
+    if (o.draw_reds && (o.output_image.empty() || o.input_function.empty()))
+        fail("-drawReds colours the -input_function of -output_image: give both");
+    if (!o.texture_image.empty() && o.output_image.empty() &&
+        (o.output_mesh.empty() || !ends_with_obj(o.output_mesh) || !o.parameterize.empty())) {
+        fail(
+            "-textureMapping needs -output_image (or an .obj -output_mesh, which carries its "
+            "uvs when there is no -parameterize)");
+    }
+}
+
+// Without -batch or -output_image `lap` opens the editor with the options as its starting state
+// (lap_editor.h): flags the editor does not take do nothing there.
+void check_editor_combinations(const LapOptions& o) {
+    for (const auto& [flag, set] :
+         {std::pair<const char*, bool>{"-output_mesh", !o.output_mesh.empty()},
+          {"-output_function", !o.output_function.empty()},
+          {"-distortion", !o.distortion.empty()},
+          {"-spectral", !o.spectral.empty()},
+          {"-spectral_filter", o.spectral_filter_k.has_value()},
+          {"-dump_matrices", !o.dump_matrices.empty()}}) {
+        if (set) {
+            fail(std::string(flag) +
+                 " writes its file with -batch (or -output_image) only: without them lap opens "
+                 "the editor, which does not write it");
+        }
+    }
+    if (!o.texture_image.empty())
+        fail("-textureMapping needs -output_image (the editor does not take it from lap)");
+    if (o.draw_reds && o.input_function.empty() && o.curvature.empty() &&
+        o.curvature_naive.empty()) {
+        fail("-drawReds colours -input_function or -curvature: give one of them");
+    }
+}
+
+}  // namespace
+
 void check_option_combinations(const LapOptions& o) {
     if (!o.dump_matrices.empty() &&
         (o.anchors.empty() || o.hard || o.roi || o.method != DeformationMethod::Laplacian)) {
@@ -305,6 +425,38 @@ void check_option_combinations(const LapOptions& o) {
     if (o.handle_as_boundary && !o.roi) {
         fail("-roi_handle_boundary needs -roi");
     }
+    if (given(o, "-umbrella") && given(o, "-cotangent"))
+        fail("-umbrella and -cotangent exclude each other");
+    if (given(o, "-seed") && (!o.membrane || !o.anchors.empty() || o.roi)) {
+        fail(
+            "-seed picks the fixed vertices of -membrane without -anchor or -roi: it needs "
+            "-membrane alone");
+    }
+    if (given(o, "-param_method") && o.parameterize.empty())
+        fail("-param_method needs -parameterize file");
+    if (given(o, "-param_boundary") && o.parameterize.empty())
+        fail("-param_boundary needs -parameterize file");
+    if (given(o, "-param_boundary") && o.param_method != ParameterizationMethod::Harmonic) {
+        fail("-param_boundary is the harmonic map's: it needs -param_method harmonic (" +
+             std::string(to_string(o.param_method)) + " does not read it)");
+    }
+    if (given(o, "-hard")) {
+        DeformSettings soft = editor_settings(o);
+        soft.hard = false;
+        const EditingMethod method = resolve_editing_method(editor_settings(o), o.roi.has_value());
+        if (method == resolve_editing_method(soft, o.roi.has_value())) {
+            fail("-hard needs -method laplacian without -roi: " + method_flags(method) +
+                 " does not read it");
+        }
+    }
+    check_method_reads(o, "-anchor_weight", "anchor_weight");
+    check_method_reads(o, "-iterations", "iterations");
+    check_method_reads(o, "-tolerance", "tolerance");
+    check_method_reads(o, "-roi_handle_boundary", "handle_as_boundary");
+    if (o.batch || !o.output_image.empty())
+        check_batch_combinations(o);
+    else
+        check_editor_combinations(o);
     const bool writes_something = !o.output_mesh.empty() || !o.parameterize.empty() ||
                                   !o.curvature.empty() || !o.distortion.empty() ||
                                   !o.curvature_naive.empty() || !o.dump_matrices.empty() ||

@@ -402,9 +402,10 @@ TEST(MethodRegistry, lap_and_a_session_give_the_same_parameterizations_and_disto
                     if (!harmonic && shape != BoundaryShape::Square)
                         continue;
                     std::vector<std::string> args = {
-                        "-batch",          path,      "-parameterize", g.dir + "/uv.txt",
-                        "-param_method",   name,      "-distortion",   g.dir + "/d.txt",
-                        "-param_boundary", shape_name};
+                        "-batch",        path, "-parameterize", g.dir + "/uv.txt",
+                        "-param_method", name, "-distortion",   g.dir + "/d.txt"};
+                    if (harmonic)  // the other methods do not read it: lap refuses it there
+                        args.insert(args.end(), {"-param_boundary", shape_name});
                     if (umbrella)
                         args.push_back("-umbrella");
                     json p = {{"type", "parameterize"}, {"method", name}, {"vertex", 0}};
