@@ -66,7 +66,9 @@ struct BatchRun {
 MembraneRequest membrane_request(const LapOptions& options);
 ParameterizeRequest parameterize_request(const LapOptions& options);
 
-//! Refuses contradictory or not-yet-available options with a message naming them.
+//! Refuses contradictory or not-yet-available options, and flags that would do nothing in their
+//! combination (docs/cli.md, "Which flags need which"), with a message naming them and what
+//! they need.
 void check_option_combinations(const LapOptions& options);
 
 //! Runs every step the options ask for, in a fixed order: membrane / interpolation /
