@@ -197,9 +197,7 @@ void spectral(BatchRun& run) {
         const int K = *o.spectral_filter_k;
         if (K > run.mesh.num_vertices())
             fail("-spectral_filter: K is more than #V");
-        options.count = std::max(options.count, K);
-        if (options.count > run.mesh.num_vertices() / 2)
-            options.count = -1;
+        // (It computes K pairs: -eigs is -spectral's alone.)
         const MatrixXd X = run.time("spectral filter",
                                     [&] { return spectral_reconstruction(run.mesh, K, options); });
         Mesh filtered = run.mesh;
@@ -401,6 +399,8 @@ void check_option_combinations(const LapOptions& o) {
     if ((o.eigs || o.mass) && o.spectral.empty() && !o.spectral_filter_k) {
         fail("-eigs and -mass go with -spectral or -spectral_filter");
     }
+    if (o.eigs && o.spectral.empty())
+        fail("-eigs needs -spectral (-spectral_filter K computes its K pairs)");
     if (o.membrane && !o.input_function.empty()) {
         fail("-membrane and -input_function exclude each other");
     }

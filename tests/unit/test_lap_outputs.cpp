@@ -338,4 +338,10 @@ TEST(LapFlags, spectral_on_a_small_mesh_computes_every_pair_unless_eigs_asks_for
     EXPECT_EQ(more.code, 1);
     EXPECT_TRUE(contains(more.err, "-eigs 13 is more than the mesh's 12 vertices")) << more.err;
     EXPECT_FALSE(fs::exists(dir + "/xvalues.txt"));
+    // -spectral_filter computes its K pairs: an -eigs beside it alone would do nothing.
+    const LapRun filter_eigs =
+        lap_cli({dir + "/s.off", "-batch", "-spectral_filter", "3", dir + "/g.off", "-eigs", "5"});
+    EXPECT_EQ(filter_eigs.code, 1);
+    EXPECT_TRUE(contains(filter_eigs.err, "-eigs needs -spectral")) << filter_eigs.err;
+    EXPECT_FALSE(fs::exists(dir + "/g.off"));
 }
