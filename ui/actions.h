@@ -37,17 +37,22 @@ struct UiActions {
     bool undo = false;
     bool redo = false;
 
-    std::optional<std::string> open_mesh;     //!< replace the mesh (a new, empty session)
-    std::optional<std::string> save_mesh;     //!< write the displayed positions
-    std::optional<std::string> open_session;  //!< load and replay a session (undo intact)
-    std::optional<std::string> save_session;  //!< write the session atomically
+    //! Replace the mesh (a new, empty session). With unsaved edits the app opens it only as an
+    //! answer to the replace question (discard_edits, or after save_session succeeded).
+    std::optional<std::string> open_mesh;
+    std::optional<std::string> save_mesh;  //!< write the displayed positions
+    //! Load and replay a session (undo intact); with unsaved edits as open_mesh.
+    std::optional<std::string> open_session;
+    //! Write the session atomically (before any open or quit of the same frame).
+    std::optional<std::string> save_session;
     //! Write a screenshot of the scene (no panels) to this PNG path, and mark it in the
     //! session with a `screenshot` command.
     std::optional<std::string> screenshot;
     bool restore_recovery = false;  //!< accept the offered recovery file
     bool discard_recovery = false;  //!< decline it (the file is removed)
     bool quit = false;
-    //! With quit: the unsaved edits are thrown away (no recovery file is left for them).
+    //! With quit, open_mesh or open_session: the unsaved edits are thrown away (no recovery
+    //! file is left for them).
     bool discard_edits = false;
 
     //! Shorthand for commands.push_back.

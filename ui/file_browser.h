@@ -53,6 +53,19 @@ struct FileBrowserState {
     //! The quit question's Save opened the "Save session as" browser: quit once it saved
     //! (cleared when the browser is cancelled).
     bool quit_after_save = false;
+
+    //! A file to open in place of the document (OpenMesh or OpenSession; None: nothing).
+    struct PendingOpen {
+        Purpose purpose = Purpose::None;
+        std::string path;
+        bool pending() const { return purpose != Purpose::None; }
+    };
+    //! An open asked with unsaved edits (any door: the browser, Recent files, a drop): it
+    //! waits for the replace question's Save / Discard / Cancel (file_dialogs asks).
+    PendingOpen replace_requested;
+    //! The replace question's Save opened the "Save session as" browser: open this once the
+    //! session saved (cleared when the browser is cancelled).
+    PendingOpen open_after_save;
 };
 
 //! Extensions accepted for a purpose, the first being the default for new files: meshes

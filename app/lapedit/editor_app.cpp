@@ -69,7 +69,7 @@ EditorApp::EditorApp(AppOptions options)
             // No file at all: a generated bar, so the editor always starts on something.
             auto opened = std::make_unique<Opened>();
             opened->editor = std::make_unique<Editor>(bar(24), options_.settings);
-            install(std::move(opened), "", "");
+            install(std::move(opened), "", "", UnsavedEdits::Keep);
         } else if (!open_mesh(path)) {
             throw InvalidInputException(ui_.status);
         }
@@ -182,19 +182,49 @@ MeshReference EditorApp::mesh_reference(const std::string& session_path) const {
     return ref;
 }
 
-void EditorApp::install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
-                        const std::string& session_path) {
-    // The scene refers to the editor: drop it first.
-    scene_.reset();
+std::string EditorApp::install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
+                               const std::string& session_path, UnsavedEdits edits) {
+    // Whatever can fail comes before anything is replaced: a failed open leaves the document,
+    // its unsaved edits and their recovery file as they were.
+    Picker picker(opened->editor->rest());
+    const double diagonal = bounding_box_diagonal(opened->editor->rest().positions());
+    std::unique_ptr<RecoveryStore> next_store;
+    if (recovery_ && unsaved() && edits == UnsavedEdits::Keep && !mesh_path_.empty()) {
+        // Edits replaced without a Discard (a caller of this API, a restore) stay on disk for
+        // the next start, as after a crash; a store of its own serves the new document.
+        next_store = std::make_unique<RecoveryStore>(state_dir_);
+        recovery_->note_change(revision());
+        if (const std::string error = save_recovery(RecoveryStore::Clock::now()); !error.empty())
+            throw IOException("the unsaved edits could not be kept: " + error);
+    }
+    std::unique_ptr<DocumentScene> scene;
+    try {
+        scene = std::make_unique<DocumentScene>(*opened->editor, *renderer_);
+    } catch (...) {
+        // The renderer may be bound to the new mesh already: bind it back.
+        if (editor_)
+            scene_ = std::make_unique<DocumentScene>(*editor_, *renderer_);
+        throw;
+    }
+
+    // Nothing below throws.
+    std::string problem;
+    if (next_store) {
+        recovery_ = std::move(next_store);  // the old store releases its lock, keeps its file
+    } else if (recovery_) {
+        // Nothing unsaved, or the person discarded it: no offer of the old document is left.
+        problem = recovery_->discard();
+    }
+    // The old scene refers to the old editor: it goes first.
+    scene_ = std::move(scene);
     editor_ = std::move(opened->editor);
     mesh_sha256_ = opened->sha256;
     mesh_path_ = mesh_path;
     session_path_ = session_path;
-    scene_ = std::make_unique<DocumentScene>(*editor_, *renderer_);
-    picker_ = Picker(editor_->rest());
+    picker_ = std::move(picker);
     picker_positions_.reset();
     picker_fresh_ = true;
-    bbox_diagonal_ = bounding_box_diagonal(editor_->rest().positions());
+    bbox_diagonal_ = diagonal;
     ui_.camera_initialized = false;
     ui_.uv_camera_initialized = false;
     ui_.selected_vertex = -1;
@@ -203,19 +233,21 @@ void EditorApp::install(std::unique_ptr<Opened> opened, const std::string& mesh_
     saved_revision_ = revision();
     if (!mesh_path.empty())
         add_recent(session_path.empty() ? mesh_path : session_path);
+    return problem;
 }
 
-bool EditorApp::open_mesh(const std::string& path) {
+bool EditorApp::open_mesh(const std::string& path, UnsavedEdits edits) {
     try {
         auto opened = std::make_unique<Opened>();
         Mesh mesh = read_mesh(path);
         opened->sha256 = sha256_file(path);
         opened->editor = std::make_unique<Editor>(std::move(mesh), options_.settings);
         const int nv = opened->editor->rest().num_vertices();
-        install(std::move(opened), path, "");
+        const std::string problem = install(std::move(opened), path, "", edits);
         const std::string note = mollification_note(editor_->rest());
         ui_.status = "opened " + path + " (" + std::to_string(nv) + " vertices" +
-                     (note.empty() ? "" : "; " + note) + ")";
+                     (note.empty() ? "" : "; " + note) + ")" +
+                     (problem.empty() ? "" : "; " + problem);
         return true;
     } catch (const std::exception& e) {
         ui_.status = std::string("could not open mesh: ") + e.what();
@@ -223,7 +255,7 @@ bool EditorApp::open_mesh(const std::string& path) {
     }
 }
 
-bool EditorApp::open_session(const std::string& path, bool force) {
+bool EditorApp::open_session(const std::string& path, bool force, UnsavedEdits edits) {
     try {
         const Session session = load_session(path);
         const std::string mesh_path = resolve_mesh_path(session, path);
@@ -246,9 +278,9 @@ bool EditorApp::open_session(const std::string& path, bool force) {
             }
         }
         opened->editor->take_screenshot_requests();  // the session's marks are not re-shot
-        install(std::move(opened), mesh_path, path);
+        const std::string problem = install(std::move(opened), mesh_path, path, edits);
         ui_.status = "opened session " + path + " (" + std::to_string(session.commands.size()) +
-                     " commands)";
+                     " commands)" + (problem.empty() ? "" : "; " + problem);
         return true;
     } catch (const std::exception& e) {
         ui_.status = std::string("could not open session: ") + e.what();
@@ -375,12 +407,17 @@ void EditorApp::apply(ui::UiActions& a) {
         ui_.status = "nothing to undo";
     if (a.redo && !editor_->redo())
         ui_.status = "nothing to redo";
-    if (a.open_mesh)
-        open_mesh(*a.open_mesh);
-    if (a.open_session)
-        open_session(*a.open_session);
-    // "Save and quit" stays open when the save fails: the person sees why.
+    // Every door that replaces the document comes through here: with unsaved edits the open
+    // waits for the replace question's answer.
+    if (ui::ask_before_replacing(document_view(), ui_, a))
+        redraw_frames_ = kSettleFrames;
+    // "Save and quit" and "save and open" stay when the save fails: the person sees why.
     const bool saved = !a.save_session || save_session(*a.save_session);
+    const UnsavedEdits edits = a.discard_edits ? UnsavedEdits::Discard : UnsavedEdits::Keep;
+    if (a.open_mesh && saved)
+        open_mesh(*a.open_mesh, edits);
+    if (a.open_session && saved)
+        open_session(*a.open_session, false, edits);
     if (a.save_mesh)
         save_mesh(*a.save_mesh);
     if (a.screenshot)
@@ -397,19 +434,26 @@ void EditorApp::apply(ui::UiActions& a) {
 
 void EditorApp::request_quit() {
     ui::UiActions actions;
-    ui::request_quit(quit_view(), ui_, actions);
+    ui::request_quit(document_view(), ui_, actions);
     apply(actions);
     redraw_frames_ = kSettleFrames;
 }
 
 void EditorApp::answer_quit(ui::QuitAnswer answer) {
     ui::UiActions actions;
-    ui::answer_quit(answer, quit_view(), ui_, actions);
+    ui::answer_quit(answer, document_view(), ui_, actions);
     apply(actions);
     redraw_frames_ = kSettleFrames;
 }
 
-ui::EditorView EditorApp::quit_view() const {
+void EditorApp::answer_replace(ui::UnsavedAnswer answer) {
+    ui::UiActions actions;
+    ui::answer_replace(answer, document_view(), ui_, actions);
+    apply(actions);
+    redraw_frames_ = kSettleFrames;
+}
+
+ui::EditorView EditorApp::document_view() const {
     ui::EditorView view(*editor_);
     view.mesh_path = mesh_path_;
     view.session_path = session_path_;

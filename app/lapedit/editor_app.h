@@ -59,6 +59,14 @@ struct FrameSize {
     unsigned int framebuffer = 0;
 };
 
+//! What becomes of unsaved edits when another document replaces theirs.
+enum class UnsavedEdits {
+    //! They stay in a recovery file that the next start offers back (as after a crash).
+    Keep,
+    //! They go with their recovery file (the person answered Discard).
+    Discard,
+};
+
 class EditorApp {
 public:
     //! Needs a current GL context and an ImGui context with its OpenGL3 backend initialized.
@@ -73,12 +81,16 @@ public:
     //! the default framebuffer. The caller presents.
     void frame(const FrameSize& size);
 
-    //! Replaces the mesh (a new session); on failure nothing changes and the error is the
-    //! status line. Returns whether it opened.
-    bool open_mesh(const std::string& path);
+    //! Replaces the mesh (a new session) without asking (the UI's doors ask first: see
+    //! ui::ask_before_replacing); on failure nothing changes, the document's unsaved edits and
+    //! their recovery file included, and the error is the status line. Returns whether it
+    //! opened.
+    bool open_mesh(const std::string& path, UnsavedEdits edits = UnsavedEdits::Keep);
     //! Opens a session: validated completely, then replayed command by command (waiting for
-    //! each, as `lapedit replay` does) so the undo history is the session's.
-    bool open_session(const std::string& path, bool force = false);
+    //! each, as `lapedit replay` does) so the undo history is the session's. Replaces the
+    //! document as open_mesh does.
+    bool open_session(const std::string& path, bool force = false,
+                      UnsavedEdits edits = UnsavedEdits::Keep);
     //! Records the camera and writes the session atomically.
     bool save_session(const std::string& path);
     //! File > Save mesh as: the displayed positions, by extension (OFF, OBJ with normals, PLY
@@ -87,7 +99,8 @@ public:
     //! Writes a PNG of the scene at the viewport's size and marks it in the session.
     bool screenshot(const std::string& path);
 
-    //! A mesh dropped on the window (opened at the next frame).
+    //! A mesh or session dropped on the window (opened at the next frame; with unsaved edits
+    //! after the replace question).
     void request_open(const std::string& path) {
         dropped_.push_back(path);
         redraw_frames_ = kSettleFrames;
@@ -98,6 +111,9 @@ public:
     //! The answer to the quit question, as its buttons give it (tests call it directly).
     void answer_quit(ui::QuitAnswer answer);
     bool quit_requested() const { return quit_; }
+    //! The answer to the replace question (an open asked with unsaved edits), as its buttons
+    //! give it (tests call it directly).
+    void answer_replace(ui::UnsavedAnswer answer);
     //! Something is moving (a drag, background work): keep drawing frames.
     bool animating() const;
 
@@ -148,14 +164,17 @@ private:
     //! redrawn this often (seconds).
     static constexpr double kBusyFrameInterval = 0.1;
 
-    //! The view the quit question needs (outside a frame: the close button).
-    ui::EditorView quit_view() const;
+    //! The view the quit and replace questions need (outside a frame: the close button).
+    ui::EditorView document_view() const;
     //! Background work whose result or progress line is still to be shown.
     bool working() const;
     //! Takes the editor's finished results and messages (asks for a frame when any came).
     void take_results();
-    void install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
-                 const std::string& session_path);
+    //! Puts an opened document in place of the current one; `edits` says what becomes of
+    //! the current one's unsaved edits. Throws (changing nothing) only before the swap.
+    //! Returns "" or a problem for the status line (a recovery file that could not be removed).
+    std::string install(std::unique_ptr<Opened> opened, const std::string& mesh_path,
+                        const std::string& session_path, UnsavedEdits edits);
     void apply(ui::UiActions& actions);
     void execute(const Command& command);
     void record_camera();

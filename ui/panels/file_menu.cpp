@@ -1,6 +1,7 @@
 #include "ui/panels/file_menu.h"
 
 #include <filesystem>
+#include <utility>
 
 namespace lapedit::ui {
 
@@ -60,7 +61,7 @@ void request_quit(const EditorView& view, UiState& ui, UiActions& out) {
 bool dialog_open(const EditorView& view, const UiState& ui) {
     const FileBrowserState& b = ui.file_browser;
     return b.purpose != FileBrowserState::Purpose::None || b.open_requested || b.quit_requested ||
-           !view.recovery_offer.empty();
+           b.replace_requested.pending() || !view.recovery_offer.empty();
 }
 
 void answer_quit(QuitAnswer answer, const EditorView& view, UiState& ui, UiActions& out) {
@@ -81,6 +82,46 @@ void answer_quit(QuitAnswer answer, const EditorView& view, UiState& ui, UiActio
             out.discard_edits = true;
             break;
         case QuitAnswer::Cancel:
+            break;
+    }
+}
+
+bool ask_before_replacing(const EditorView& view, UiState& ui, UiActions& out) {
+    using P = FileBrowserState::Purpose;
+    if (!out.open_mesh && !out.open_session)
+        return false;
+    if (!view.unsaved || out.discard_edits || out.save_session)
+        return false;
+    // A later request replaces one still waiting: the question names the file it is about.
+    FileBrowserState::PendingOpen& pending = ui.file_browser.replace_requested;
+    pending.purpose = out.open_session ? P::OpenSession : P::OpenMesh;
+    pending.path = out.open_session ? *out.open_session : *out.open_mesh;
+    out.open_mesh.reset();
+    out.open_session.reset();
+    return true;
+}
+
+void answer_replace(UnsavedAnswer answer, const EditorView& view, UiState& ui, UiActions& out) {
+    const FileBrowserState::PendingOpen pending =
+        std::exchange(ui.file_browser.replace_requested, {});
+    if (!pending.pending())
+        return;
+    switch (answer) {
+        case UnsavedAnswer::Save:
+            if (!view.session_path.empty()) {
+                // The app saves first and opens only when the save succeeded.
+                out.save_session = view.session_path;
+                apply_browser_choice(pending.purpose, pending.path, out);
+            } else {
+                ask_for_file(view, ui, FileBrowserState::Purpose::SaveSession);
+                ui.file_browser.open_after_save = pending;
+            }
+            break;
+        case UnsavedAnswer::Discard:
+            apply_browser_choice(pending.purpose, pending.path, out);
+            out.discard_edits = true;
+            break;
+        case UnsavedAnswer::Cancel:
             break;
     }
 }

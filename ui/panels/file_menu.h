@@ -33,18 +33,33 @@ void save_session_or_ask(const EditorView& view, UiState& ui, UiActions& out);
 //! nothing is unsaved, else ask Save / Discard / Cancel (file_dialogs asks).
 void request_quit(const EditorView& view, UiState& ui, UiActions& out);
 
-//! A dialog is open or about to open (the quit question, the recovery offer, the file
-//! browser): keys are theirs, shortcuts wait.
+//! A dialog is open or about to open (the quit or replace question, the recovery offer, the
+//! file browser): keys are theirs, shortcuts wait.
 bool dialog_open(const EditorView& view, const UiState& ui);
 
-//! The answers to the quit question.
-enum class QuitAnswer {
-    Save,     //!< save the session (asking for a file the first time), quit once it saved
-    Discard,  //!< quit, and remove the recovery file: the next start offers nothing back
-    Cancel,   //!< stay
+//! The answers to the questions asked with unsaved edits (quitting, replacing the document).
+enum class UnsavedAnswer {
+    Save,     //!< save the session (asking for a file the first time), go on once it saved
+    Discard,  //!< go on, and remove the recovery file: the next start offers nothing back
+    Cancel,   //!< stay: nothing changes
 };
-//! What an answer does; the question closes either way.
+using QuitAnswer = UnsavedAnswer;
+
+//! What an answer to the quit question does; the question closes either way.
 void answer_quit(QuitAnswer answer, const EditorView& view, UiState& ui, UiActions& out);
+
+//! The one gate of every door that replaces the document (File > Open mesh and Open session,
+//! Recent files, a drop): with unsaved edits, an open in `out` that is not already an answer
+//! (out.discard_edits, or out.save_session first) is taken out of `out` and waits in
+//! ui.file_browser.replace_requested for Save / Discard / Cancel (file_dialogs asks). The app
+//! runs it on every UiActions before executing them. Returns whether it asked.
+bool ask_before_replacing(const EditorView& view, UiState& ui, UiActions& out);
+
+//! What an answer to the replace question does; the question closes either way. Save: the
+//! session is saved (the "Save session as" browser first when it has no file) and the file
+//! opens once that save succeeded; Discard: it opens, and the edits and their recovery file
+//! go; Cancel: nothing opens.
+void answer_replace(UnsavedAnswer answer, const EditorView& view, UiState& ui, UiActions& out);
 
 //! The browser confirmed `path` for `purpose`: the matching request in `out`.
 void apply_browser_choice(FileBrowserState::Purpose purpose, const std::string& path,

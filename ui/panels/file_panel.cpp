@@ -1,5 +1,6 @@
 #include <filesystem>
 #include <optional>
+#include <string>
 
 #include <imgui.h>
 
@@ -24,7 +25,7 @@ void close_menu_on_escape(UiState& ui) {
 
 // The default font covers Latin-1 only, so menus say "..." rather than an ellipsis.
 void file_menu(const EditorView& view, UiState& ui, UiActions& out) {
-    if (ImGui::MenuItem("Open mesh..."))
+    if (ImGui::MenuItem("Open mesh...", "Ctrl+O"))
         ask_for_file(view, ui, Purpose::OpenMesh);
     if (ImGui::MenuItem("Save mesh as..."))
         ask_for_file(view, ui, Purpose::SaveMesh);
@@ -115,6 +116,7 @@ void center_next_window() {
 
 constexpr const char* kRecoveryPopup = "Restore unsaved session?";
 constexpr const char* kQuitPopup = "Quit with unsaved edits?";
+constexpr const char* kReplacePopup = "Open with unsaved edits?";
 
 void recovery_dialog(const EditorView& view, UiActions& out) {
     // Never on top of another popup (opening one at the same level would close the other).
@@ -141,39 +143,59 @@ void recovery_dialog(const EditorView& view, UiActions& out) {
     ImGui::EndPopup();
 }
 
-void quit_dialog(const EditorView& view, UiState& ui, UiActions& out) {
-    if (ui.file_browser.quit_requested && !ImGui::IsPopupOpen(kQuitPopup) &&
+// The Save / Discard / Cancel question `popup` while `asked` holds; `consequence` says what
+// going on does besides. One modal at a time: it opens only when no other popup is open.
+// Returns this frame's answer, if any (the popup then closes).
+std::optional<UnsavedAnswer> unsaved_question(const char* popup, bool asked, const EditorView& view,
+                                              const std::string& consequence) {
+    if (asked && !ImGui::IsPopupOpen(popup) &&
         !ImGui::IsPopupOpen(nullptr, ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel))
-        ImGui::OpenPopup(kQuitPopup);
+        ImGui::OpenPopup(popup);
     center_next_window();
-    if (!ImGui::BeginPopupModal(kQuitPopup, nullptr, ImGuiWindowFlags_AlwaysAutoResize))
-        return;
-    if (!ui.file_browser.quit_requested) {
-        // Answered elsewhere (EditorApp::answer_quit): the question goes.
+    if (!ImGui::BeginPopupModal(popup, nullptr, ImGuiWindowFlags_AlwaysAutoResize))
+        return std::nullopt;
+    if (!asked) {
+        // Answered elsewhere (EditorApp::answer_quit, answer_replace): the question goes.
         ImGui::CloseCurrentPopup();
         ImGui::EndPopup();
-        return;
+        return std::nullopt;
     }
     ImGui::TextUnformatted("The session has edits that are not saved.");
+    if (!consequence.empty())
+        ImGui::TextUnformatted(consequence.c_str());
     ImGui::TextDisabled("Discard removes them for good: the next start will not offer them.");
     ImGui::Spacing();
-    std::optional<QuitAnswer> answer;
+    std::optional<UnsavedAnswer> answer;
     // "Save" names where it goes; without a session file it asks for one first.
     if (modal_button(view.session_path.empty() ? "Save as..." : "Save"))
-        answer = QuitAnswer::Save;
+        answer = UnsavedAnswer::Save;
     if (!view.session_path.empty() && ImGui::IsItemHovered())
         ImGui::SetTooltip("%s", view.session_path.c_str());
     ImGui::SameLine();
     if (modal_button("Discard"))
-        answer = QuitAnswer::Discard;
+        answer = UnsavedAnswer::Discard;
     ImGui::SameLine();
     if (modal_button("Cancel") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape), false))
-        answer = QuitAnswer::Cancel;
-    if (answer) {
-        answer_quit(*answer, view, ui, out);
+        answer = UnsavedAnswer::Cancel;
+    if (answer)
         ImGui::CloseCurrentPopup();
-    }
     ImGui::EndPopup();
+    return answer;
+}
+
+void quit_dialog(const EditorView& view, UiState& ui, UiActions& out) {
+    if (const auto answer = unsaved_question(kQuitPopup, ui.file_browser.quit_requested, view, ""))
+        answer_quit(*answer, view, ui, out);
+}
+
+void replace_dialog(const EditorView& view, UiState& ui, UiActions& out) {
+    const FileBrowserState::PendingOpen& pending = ui.file_browser.replace_requested;
+    const std::string consequence =
+        pending.pending() ? "Opening " + std::filesystem::path(pending.path).filename().string() +
+                                " replaces the document."
+                          : std::string();
+    if (const auto answer = unsaved_question(kReplacePopup, pending.pending(), view, consequence))
+        answer_replace(*answer, view, ui, out);
 }
 
 }  // namespace
@@ -208,11 +230,18 @@ void file_dialogs(const EditorView& view, UiState& ui, UiActions& out) {
         // The quit question's "Save as...": the app quits once this save succeeded.
         if (purpose == Purpose::SaveSession && ui.file_browser.quit_after_save)
             out.quit = true;
+        // The replace question's "Save as...": the app opens the file once this save succeeded.
+        const FileBrowserState::PendingOpen& next = ui.file_browser.open_after_save;
+        if (purpose == Purpose::SaveSession && next.pending())
+            apply_browser_choice(next.purpose, next.path, out);
     }
-    if (ui.file_browser.purpose == Purpose::None && !ui.file_browser.open_requested)
+    if (ui.file_browser.purpose == Purpose::None && !ui.file_browser.open_requested) {
         ui.file_browser.quit_after_save = false;  // cancelled, or done
+        ui.file_browser.open_after_save = {};
+    }
     recovery_dialog(view, out);
     quit_dialog(view, ui, out);
+    replace_dialog(view, ui, out);
 }
 
 }  // namespace lapedit::ui

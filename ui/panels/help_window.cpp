@@ -50,11 +50,13 @@ const ControlGroup kControls[] = {
     {"Commands",
      {{"Ctrl+Z", "undo"},
       {"Ctrl+Shift+Z / Ctrl+Y", "redo"},
+      {"Ctrl+O", "open a mesh"},
       {"Ctrl+S", "save the session"},
       {"H", "show or hide this help"},
       {"F12", "save a PNG of the whole window (lapedit-window-N.png)"},
       {"Ctrl+Q", "quit"},
-      {"Drop a file on the window", "open a mesh (.off .obj .ply .stl) or a session (.json)"}}},
+      {"Drop a file on the window", "open a mesh (.off .obj .ply .stl) or a session (.json)"},
+      {"Open with unsaved edits", "asks first: Save / Discard / Cancel (Esc)"}}},
 };
 
 // Must match the height editor_ui leaves under the side panel.

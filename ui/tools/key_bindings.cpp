@@ -111,6 +111,8 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
             out.redo = true;
         if (pressed('S'))
             save_session_or_ask(view, ui, out);
+        if (pressed('O'))
+            ask_for_file(view, ui, FileBrowserState::Purpose::OpenMesh);
         if (pressed('Q'))
             request_quit(view, ui, out);
         selection_keys_ctrl(view, ui, out, io.KeyShift);
