@@ -1,6 +1,6 @@
-// The File menu, the ImGui file browser, the recovery and quit dialogs, the help window and the
-// status bar: pure helpers on a temporary directory, and the widgets driven through a headless
-// ImGui context (no backend, no GL) with simulated mouse and keys.
+// The File menu, the ImGui file browser, the recovery, quit and replace dialogs, the help window
+// and the status bar: pure helpers on a temporary directory, and the widgets driven through a
+// headless ImGui context (no backend, no GL) with simulated mouse and keys.
 #include <algorithm>
 #include <chrono>
 #include <cstdarg>
@@ -822,6 +822,205 @@ TEST_F(ImGuiTest, help_window_draws_and_closes) {
     EXPECT_GT(help->Size.y, 200.0f);  // the table is there
     ASSERT_TRUE(click("Help", "#CLOSE"));
     EXPECT_FALSE(ui_.show_help);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The replace question: every door that replaces the document asks it with unsaved edits
+
+TEST(FileMenu, an_open_waits_for_the_replace_question_only_with_unsaved_edits) {
+    EditorFixture f;
+    EditorView view = f.view();
+    UiState ui;
+    UiActions out;
+    out.open_mesh = "/m/b.off";
+    EXPECT_FALSE(ask_before_replacing(view, ui, out));  // nothing unsaved: it opens
+    EXPECT_EQ(out.open_mesh, "/m/b.off");
+    EXPECT_FALSE(ui.file_browser.replace_requested.pending());
+
+    view.unsaved = true;
+    EXPECT_TRUE(ask_before_replacing(view, ui, out));
+    EXPECT_FALSE(out.open_mesh || out.open_session);
+    EXPECT_EQ(ui.file_browser.replace_requested.purpose, Purpose::OpenMesh);
+    EXPECT_EQ(ui.file_browser.replace_requested.path, "/m/b.off");
+    EXPECT_TRUE(dialog_open(view, ui));  // the keys wait for the question
+
+    // A session dropped while the question waits: the question is about it now.
+    UiActions drop;
+    std::string status;
+    ASSERT_TRUE(open_dropped_files({"/s/edit.json"}, drop, status));
+    EXPECT_TRUE(ask_before_replacing(view, ui, drop));
+    EXPECT_FALSE(drop.open_session);
+    EXPECT_EQ(ui.file_browser.replace_requested.purpose, Purpose::OpenSession);
+    EXPECT_EQ(ui.file_browser.replace_requested.path, "/s/edit.json");
+
+    // Answers pass: a Discard, and an open after a save of the same frame.
+    UiActions discard;
+    discard.open_mesh = "/m/c.off";
+    discard.discard_edits = true;
+    EXPECT_FALSE(ask_before_replacing(view, ui, discard));
+    EXPECT_EQ(discard.open_mesh, "/m/c.off");
+    UiActions save;
+    save.open_mesh = "/m/c.off";
+    save.save_session = "/s/edit.json";
+    EXPECT_FALSE(ask_before_replacing(view, ui, save));
+    EXPECT_EQ(save.open_mesh, "/m/c.off");
+    // No open, no question.
+    UiActions other;
+    other.save_mesh = "/m/out.off";
+    EXPECT_FALSE(ask_before_replacing(view, ui, other));
+}
+
+TEST(FileMenu, replace_answers_save_discard_cancel) {
+    EditorFixture f;
+    EditorView view = f.view();
+    view.unsaved = true;
+    const FileBrowserState::PendingOpen pending{Purpose::OpenSession, "/s/other.json"};
+
+    UiState ui;
+    UiActions cancel;
+    ui.file_browser.replace_requested = pending;
+    answer_replace(UnsavedAnswer::Cancel, view, ui, cancel);
+    EXPECT_FALSE(ui.file_browser.replace_requested.pending());
+    EXPECT_FALSE(cancel.open_mesh || cancel.open_session || cancel.save_session);
+
+    UiActions discard;
+    ui.file_browser.replace_requested = pending;
+    answer_replace(UnsavedAnswer::Discard, view, ui, discard);
+    EXPECT_EQ(discard.open_session, "/s/other.json");
+    EXPECT_TRUE(discard.discard_edits);
+    EXPECT_FALSE(discard.save_session);
+
+    // Save without a session file: the browser first; the open waits for that save.
+    UiActions save_as;
+    ui.file_browser.replace_requested = pending;
+    answer_replace(UnsavedAnswer::Save, view, ui, save_as);
+    EXPECT_FALSE(save_as.open_session || save_as.save_session);
+    EXPECT_EQ(ui.file_browser.purpose, Purpose::SaveSession);
+    EXPECT_EQ(ui.file_browser.open_after_save.path, "/s/other.json");
+
+    // Save with one: saved there, then opened (the app opens only if the save succeeded).
+    UiState ui2;
+    view.session_path = "/s/edit.json";
+    UiActions save;
+    ui2.file_browser.replace_requested = pending;
+    answer_replace(UnsavedAnswer::Save, view, ui2, save);
+    EXPECT_EQ(save.save_session, "/s/edit.json");
+    EXPECT_EQ(save.open_session, "/s/other.json");
+    EXPECT_FALSE(save.discard_edits);
+}
+
+TEST_F(ImGuiTest, replace_question_asks_save_discard_or_cancel) {
+    view_->unsaved = true;
+    ui_.recent_files = {"/r/b.off"};
+    frames(2);
+    // Recent files with unsaved edits: the question, not an open.
+    ASSERT_TRUE(open_menu("File"));
+    ASSERT_TRUE(click_in_menu("Recent files"));
+    ASSERT_TRUE(click_in_menu("b.off##/r/b.off"));
+    ASSERT_TRUE(ask_before_replacing(*view_, ui_, out_));  // what the app does with out_
+    frames(3);
+    ASSERT_NE(top_popup(), nullptr);
+    EXPECT_STREQ(top_popup()->Name, "Open with unsaved edits?");
+    ASSERT_TRUE(click_button("Cancel"));
+    EXPECT_FALSE(out_.open_mesh);
+    EXPECT_FALSE(ui_.file_browser.replace_requested.pending());
+    frames(2);
+    EXPECT_EQ(top_popup(), nullptr);
+
+    // Esc is Cancel.
+    ui_.file_browser.replace_requested = {Purpose::OpenMesh, "/r/b.off"};
+    frames(3);
+    ASSERT_NE(top_popup(), nullptr);
+    press(kKeyEscape);
+    frames(1);
+    EXPECT_EQ(top_popup(), nullptr);
+    EXPECT_FALSE(out_.open_mesh);
+    EXPECT_FALSE(ui_.file_browser.replace_requested.pending());
+
+    ui_.file_browser.replace_requested = {Purpose::OpenMesh, "/r/b.off"};
+    frames(3);
+    ASSERT_TRUE(click_button("Discard"));
+    EXPECT_EQ(out_.open_mesh, "/r/b.off");
+    EXPECT_TRUE(out_.discard_edits);
+    EXPECT_FALSE(out_.save_session);
+}
+
+TEST_F(ImGuiTest, replace_save_as_opens_once_the_session_is_saved_and_its_cancel_opens_nothing) {
+    const fs::path dir = test::temp_dir();
+    ui_.file_browser.directory = dir.string();
+    view_->unsaved = true;
+    ui_.file_browser.replace_requested = {Purpose::OpenMesh, "/m/b.off"};
+    frames(3);
+    ASSERT_TRUE(click_button("Save as..."));
+    EXPECT_FALSE(out_.open_mesh);
+    frames(3);
+    ASSERT_NE(top_popup(), nullptr);
+    EXPECT_EQ(std::string(top_popup()->Name).find("Save session"), 0u);
+    type("edit");
+    press(kKeyEnter);
+    EXPECT_EQ(out_.save_session, (dir / "edit.json").string());
+    EXPECT_EQ(out_.open_mesh, "/m/b.off");
+    EXPECT_FALSE(out_.discard_edits);
+    EXPECT_FALSE(ui_.file_browser.open_after_save.pending());
+
+    // Cancelling the browser cancels the open too.
+    out_ = {};
+    ui_.file_browser.replace_requested = {Purpose::OpenMesh, "/m/b.off"};
+    frames(3);
+    ASSERT_TRUE(click_button("Save as..."));
+    frames(3);
+    press(kKeyEscape);
+    frames(2);
+    EXPECT_FALSE(ui_.file_browser.open_after_save.pending());
+    EXPECT_FALSE(out_.open_mesh || out_.save_session);
+    // A later save of its own opens nothing.
+    open_file_browser(ui_.file_browser, Purpose::SaveSession);
+    frames(3);
+    type("other");
+    press(kKeyEnter);
+    EXPECT_EQ(out_.save_session, (dir / "other.json").string());
+    EXPECT_FALSE(out_.open_mesh);
+}
+
+TEST_F(ImGuiTest, one_question_at_a_time) {
+    view_->unsaved = true;
+    ui_.file_browser.quit_requested = true;
+    ui_.file_browser.replace_requested = {Purpose::OpenMesh, "/m/b.off"};
+    frames(3);
+    ASSERT_EQ(ImGui::GetCurrentContext()->OpenPopupStack.Size, 1);
+    EXPECT_STREQ(top_popup()->Name, "Quit with unsaved edits?");
+    ASSERT_TRUE(click_button("Cancel"));
+    frames(3);
+    // The other question comes once the first is answered.
+    ASSERT_EQ(ImGui::GetCurrentContext()->OpenPopupStack.Size, 1);
+    EXPECT_STREQ(top_popup()->Name, "Open with unsaved edits?");
+    EXPECT_FALSE(out_.quit);
+}
+
+TEST_F(ImGuiTest, ctrl_o_opens_the_mesh_browser_unless_a_question_waits) {
+    auto with_keys = [this] {
+        main_menu(*view_, ui_, out_);
+        file_dialogs(*view_, ui_, out_);
+        key_bindings(*view_, ui_, out_);
+    };
+    auto ctrl_o = [&] {
+        ImGuiIO& io = ImGui::GetIO();
+        io.KeyCtrl = true;
+        io.KeysDown['O'] = true;
+        frame(with_keys);
+        io.KeysDown['O'] = false;
+        frame(with_keys);
+        io.KeyCtrl = false;
+    };
+    view_->unsaved = true;
+    ui_.file_browser.replace_requested = {Purpose::OpenMesh, "/m/b.off"};
+    frame(with_keys);
+    ctrl_o();
+    EXPECT_EQ(ui_.file_browser.purpose, Purpose::None);
+    ui_.file_browser.replace_requested = {};
+    frames(2);
+    ctrl_o();
+    EXPECT_EQ(ui_.file_browser.purpose, Purpose::OpenMesh);
 }
 
 }  // namespace
