@@ -9,6 +9,7 @@
 // must end up is computed here from the cursor positions (a ray onto the screen-parallel plane
 // through the dragged point), not taken from the editor.
 
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -599,6 +600,130 @@ TEST(GuiEndToEnd, box_selected_group_rotated_by_keys_replays_to_the_same_mesh) {
               << moved / diag << " of the diagonal, " << off_target / diag << " off its targets\n";
     for (const int v : groups[0].at("vertices").get<std::vector<int>>())
         EXPECT_LE((shown.positions().row(v) - rest.positions().row(v)).norm(), 1e-9 * diag);
+}
+
+//! ImGui's dark style draws a button blue over the dark popup; the title bar is blue too but
+//! spans the whole dialog, so buttons are told apart by their width.
+bool is_button_blue(const std::uint8_t* p) {
+    return p[2] >= 90 && p[2] >= p[0] + 50 && p[1] > p[0];
+}
+
+//! The centres of the three side-by-side buttons `button_width` wide of a Save / Discard /
+//! Cancel question, searched right of the side panel; empty if no such row is drawn.
+std::vector<Eigen::Vector2i> find_three_buttons(const Image& window, int button_width) {
+    int rows = 0;
+    std::array<long, 3> sum_x{};
+    long sum_y = 0;
+    for (int y = 0; y < window.height; ++y) {
+        std::vector<std::pair<int, int>> runs;  // [begin, end) of button-blue runs
+        int begin = -1;
+        for (int x = WindowLayout::kLeft; x <= window.width; ++x) {
+            const bool blue = x < window.width && is_button_blue(window.pixel(x, y));
+            if (blue && begin < 0)
+                begin = x;
+            if (!blue && begin >= 0) {
+                if (std::abs((x - begin) - button_width) <= 6)
+                    runs.emplace_back(begin, x);
+                begin = -1;
+            }
+        }
+        if (runs.size() != 3 || runs[1].first - runs[0].second > 24 ||
+            runs[2].first - runs[1].second > 24)
+            continue;
+        ++rows;
+        for (int i = 0; i < 3; ++i)
+            sum_x[i] += (runs[i].first + runs[i].second) / 2;
+        sum_y += y;
+    }
+    if (rows < 3)
+        return {};
+    std::vector<Eigen::Vector2i> centres;
+    for (int i = 0; i < 3; ++i)
+        centres.emplace_back(int(sum_x[i] / rows), int(sum_y / rows));
+    return centres;
+}
+
+// Opening a second mesh over unsaved edits: Ctrl+O, its name typed into the browser, Enter. The
+// replace question comes instead of the mesh; Esc (Cancel) keeps the bar and its edits, and the
+// second time Discard (the middle of the question's three buttons) opens the cube, after which
+// Ctrl+Q quits at once and nothing is left to recover.
+TEST(GuiEndToEnd, opening_a_second_mesh_over_unsaved_edits_asks_cancel_then_discard) {
+    const std::string dir = test::temp_dir();
+    const BarScene bar;
+    const auto& [mesh_path, rest, diag, view, picker] = bar;
+    const test::AimedEnds ends = test::aimed_ends(bar);
+    ASSERT_GE(ends.left, 0) << "no vertex can be aimed at";
+    const std::string second = dir + "/cube.off";
+    fs::copy_file(test::source_path("assets/meshes/cube.off"), second);
+    const Eigen::Vector2i corner(view.layout.viewport_x() + 15, view.layout.viewport_y() + 15);
+
+    EditorWindow s(dir, mesh_path);
+    const std::string bar_title = "lapedit - " + mesh_path + " *";
+    const auto ask_to_open_the_cube = [&] {
+        s.hold("ctrl");
+        s.tap("o");
+        s.let_go("ctrl");
+        test::pause_step(3);  // the browser opens with the keyboard in its name field
+        s.input().xdotool({"type", "--delay", "60", "cube.off"});
+        test::pause_step(2);
+        s.tap("Return");
+    };
+    std::vector<Eigen::Vector2i> buttons;
+    const auto question_shown = [&] {
+        buttons = find_three_buttons(s.window_shot(), 150);
+        return buttons.size() == 3;
+    };
+    try {
+        s.open();
+        s.move_to(corner);
+        s.move_to(ends.at_left);  // shift-click: a fixed anchor, unsaved
+        s.hold("shift");
+        s.press();
+        s.release();
+        s.let_go("shift");
+        s.move_to(corner);
+        s.require(s.wait_until([&] { return s.unsaved(); }, Millis(10000)),
+                  "shift-click on the bar did not change the document");
+
+        ask_to_open_the_cube();
+        s.require(s.wait_until(question_shown, Millis(30000)),
+                  "no Save / Discard / Cancel question after opening a mesh over unsaved edits "
+                  "(see the lapedit-window-*.png shots in " +
+                      dir + ")");
+        s.require(s.title() == bar_title,
+                  "the bar was replaced before the answer: \"" + s.title() + "\"");
+        s.tap("Escape");  // Cancel
+        s.require(s.wait_until([&] { return !question_shown(); }, Millis(30000)),
+                  "Esc did not close the question");
+        test::pause_step(3);
+        s.require(s.title() == bar_title,
+                  "Cancel did not keep the bar and its edits: \"" + s.title() + "\"");
+
+        ask_to_open_the_cube();
+        s.require(s.wait_until(question_shown, Millis(30000)), "the question did not come again");
+        s.move_to(buttons[1]);  // Discard
+        s.press();
+        s.release();
+        s.move_to(corner);
+        s.require(s.wait_until(
+                      [&] {
+                          const std::string t = s.title();
+                          return t.size() > 9 && t.substr(t.size() - 9) == "/cube.off";
+                      },
+                      Millis(30000)),
+                  "Discard did not open the cube: \"" + s.title() + "\"");
+        s.quit();  // nothing unsaved: no question
+    } catch (const std::exception& e) {
+        FAIL() << e.what() << "\n" << s.app().describe();
+    }
+    const std::optional<int> rc = s.app().wait_for_exit(Millis(30000));
+    ASSERT_TRUE(rc) << "Ctrl+Q did not close the editor\n" << s.app().describe();
+    ASSERT_EQ(*rc, 0) << s.app().describe();
+    EXPECT_EQ(s.app().stderr_text(), "") << "the editor reported errors";
+    // The window showed the cube at exit, and the bar's discarded edits are not offered.
+    EXPECT_EQ(read_mesh(dir + "/dump/final.off").num_vertices(), read_mesh(second).num_vertices());
+    EXPECT_TRUE(find_recoverable(dir + "/state").empty());
+    EXPECT_FALSE(fs::exists(dir + "/e2e.json")) << "nothing was to be saved";
 }
 
 }  // namespace
