@@ -2,18 +2,26 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <set>
 
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/json_read.h"
 #include "engine/edit/session.h"
+#include "engine/edit/sha256.h"
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/field_io.h"
 #include "engine/geometry/io.h"
@@ -39,6 +47,17 @@ constexpr const char* kSizeExpected = "expected WxH with W and H in [16, 8192], 
 // Files replay itself writes into DIR: a screenshot may not take their names.
 const std::set<std::string> kReservedNames = {"final.off", "final.png",   "field.txt",
                                               "uv.txt",    "report.json", "shots"};
+// What the last replay into DIR wrote there (names, sizes, SHA-256): the files it may replace.
+constexpr const char* kManifestName = ".lapedit-replay-manifest.json";
+constexpr const char* kManifestFormat = "lapedit-replay-manifest";
+// The file that makes a staging folder replay's: only folders holding it are ever removed.
+constexpr const char* kStagingMarker = ".lapedit-replay-staging";
+// Inside a staging folder: what DIR held under the names being replaced, during the commit.
+constexpr const char* kPreviousName = ".lapedit-previous";
+// Pixels of one image (a `beside` image is as wide as both), and of the images kept at once
+// for a later `beside`: one image of the largest --size each.
+constexpr std::int64_t kMaxImagePixels = std::int64_t{kMaxSize} * kMaxSize;
+constexpr std::int64_t kMaxKeptPixels = std::int64_t{kMaxSize} * kMaxSize;
 
 #ifdef LAPEDIT_HAVE_SCENE
 constexpr bool kHaveRenderer = true;
@@ -154,24 +173,263 @@ struct SessionScope {
     ~SessionScope() { renderer.end_session(); }
 };
 
+//! A random 128-bit token, in hex.
+std::string random_token() {
+    std::random_device entropy;
+    std::string hex;
+    for (int k = 0; k < 4; ++k) {
+        char part[9];
+        std::snprintf(part, sizeof part, "%08x", static_cast<unsigned>(entropy()));
+        hex += part;
+    }
+    return hex;
+}
+
+//! DIR as an absolute path without a trailing separator ("out/" -> "/abs/out").
+fs::path output_dir(const fs::path& dir) {
+    fs::path d = fs::absolute(dir).lexically_normal();
+    if (!d.has_filename())
+        d = d.parent_path();
+    return d;
+}
+
+//! A file a session reads: replay never writes over one.
+struct ReplayInput {
+    std::string what;  //!< "the session file", "the session's mesh", ...
+    fs::path path;
+};
+
+//! What the last replay into a folder wrote there: size and SHA-256 per file ("shots/001.png").
+struct ManifestEntry {
+    std::uint64_t bytes = 0;
+    std::string sha256;
+};
+
+//! What replay may replace in DIR: the files the last replay into DIR wrote (its manifest lists
+//! them) while they are byte for byte what it wrote; anything else only with --overwrite; an
+//! input of the session never.
+class OutputOwnership {
+public:
+    OutputOwnership(const fs::path& dir, std::vector<ReplayInput> inputs, bool overwrite)
+        : dir_(dir), inputs_(std::move(inputs)), overwrite_(overwrite) {
+        read_manifest();
+    }
+
+    //! Checks that replay may put `name` (a file or folder directly in DIR) there; `where`
+    //! starts the message ("command 3 (screenshot): "). A name DIR does not hold is free.
+    //! \throw InvalidInputException naming the file: an input of the session (always); a file
+    //! replay did not write or that changed since (unless --overwrite, then it is replaced()).
+    void check(const std::string& name, const std::string& where = "") {
+        if (checked_.count(name))
+            return;
+        const fs::path target = dir_ / name;
+        std::error_code ec;
+        const fs::file_status st = fs::symlink_status(target, ec);
+        if (st.type() == fs::file_type::not_found) {
+            checked_.insert(name);
+            return;
+        }
+        if (ec)
+            throw IOException("replay: " + where + "cannot examine " + target.string() + ": " +
+                              ec.message());
+        if (const std::string input = input_at(target, st); !input.empty()) {
+            throw InvalidInputException("replay: " + where + target.string() + " " + input +
+                                        ": replay never writes over its inputs (choose another "
+                                        "--out)");
+        }
+        const std::string why = not_ours(name, st);
+        if (!why.empty()) {
+            if (!overwrite_) {
+                throw InvalidInputException("replay: " + where + target.string() + " " + why +
+                                            "; --overwrite replaces it");
+            }
+            replaced_.push_back(name);
+        }
+        checked_.insert(name);
+    }
+
+    //! The names check() let --overwrite replace although replay did not write them.
+    const std::vector<std::string>& replaced() const { return replaced_; }
+
+    //! The manifest of this replay: every file staged in `staging` under `names` (their sizes
+    //! and SHA-256), and the last manifest's entries under the names this replay does not write.
+    std::string manifest_text(const fs::path& staging, const std::vector<fs::path>& names) const {
+        std::set<std::string> written;
+        std::map<std::string, ManifestEntry> files;
+        for (const fs::path& name : names) {
+            written.insert(name.string());
+            const fs::path p = staging / name;
+            if (fs::is_directory(p)) {
+                for (const fs::directory_entry& e : fs::recursive_directory_iterator(p)) {
+                    if (e.is_regular_file())
+                        files[relative_name(e.path(), staging)] = entry_of(e.path());
+                }
+            } else {
+                files[name.string()] = entry_of(p);
+            }
+        }
+        for (const auto& [name, entry] : files_) {
+            if (!written.count(name.substr(0, name.find('/'))))
+                files.emplace(name, entry);
+        }
+        json list = json::object();
+        for (const auto& [name, entry] : files)
+            list[name] = {{"bytes", entry.bytes}, {"sha256", entry.sha256}};
+        const json manifest = {{"format", kManifestFormat},
+                               {"version", 1},
+                               {"about",
+                                "the files lapedit replay wrote into this folder; replay replaces "
+                                "them (while unchanged) and nothing else without --overwrite"},
+                               {"files", std::move(list)}};
+        return manifest.dump(1) + "\n";
+    }
+
+private:
+    static std::string relative_name(const fs::path& path, const fs::path& root) {
+        return path.lexically_relative(root).generic_string();
+    }
+    static ManifestEntry entry_of(const fs::path& file) {
+        return {static_cast<std::uint64_t>(fs::file_size(file)), sha256_file(file.string())};
+    }
+
+    void read_manifest() {
+        const fs::path path = dir_ / kManifestName;
+        std::error_code ec;
+        const fs::file_status st = fs::symlink_status(path, ec);
+        if (st.type() == fs::file_type::not_found)
+            return;
+        manifest_error_ = "is not a replay manifest";
+        if (st.type() != fs::file_type::regular)
+            return;
+        try {
+            const json j = parse_json_bounded(
+                read_input_file(path.string(), "replay", std::uint64_t{64} << 20), "replay",
+                path.string());
+            if (!j.is_object() || j.value("format", "") != kManifestFormat ||
+                j.value("version", 0) != 1 || !j.contains("files") || !j["files"].is_object())
+                return;
+            std::map<std::string, ManifestEntry> files;
+            for (const auto& [name, e] : j["files"].items()) {
+                if (!e.is_object() || !e.contains("bytes") || !e["bytes"].is_number_unsigned() ||
+                    !e.contains("sha256") || !e["sha256"].is_string())
+                    return;
+                files[name] = {e["bytes"].get<std::uint64_t>(), e["sha256"].get<std::string>()};
+            }
+            files_ = std::move(files);
+            manifest_error_.clear();
+        } catch (const Exception&) {
+            // Unreadable or not JSON: not a manifest replay wrote.
+        }
+    }
+
+    //! "is the session's mesh" / "holds the session file (shots/s.json)" when `target` is (or
+    //! holds) an input, compared by device and inode so that links count; else "".
+    std::string input_at(const fs::path& target, const fs::file_status& st) const {
+        const auto same = [&](const fs::path& p) -> const ReplayInput* {
+            for (const ReplayInput& input : inputs_) {
+                std::error_code ec;
+                if (fs::equivalent(p, input.path, ec) && !ec)
+                    return &input;
+            }
+            return nullptr;
+        };
+        if (const ReplayInput* input = same(target))
+            return "is " + input->what;
+        if (st.type() == fs::file_type::directory) {
+            std::error_code ec;
+            for (fs::recursive_directory_iterator it(target, ec), end; !ec && it != end;
+                 it.increment(ec)) {
+                if (const ReplayInput* input = same(it->path()))
+                    return "holds " + input->what + " (" + relative_name(it->path(), dir_) + ")";
+            }
+        }
+        return "";
+    }
+
+    //! Why `name` in DIR is not replay's to replace ("" when it is), to follow its path.
+    std::string not_ours(const std::string& name, const fs::file_status& st) const {
+        if (name == kManifestName)
+            return st.type() == fs::file_type::regular ? manifest_error_
+                                                       : "is not a replay manifest";
+        if (st.type() == fs::file_type::regular) {
+            switch (file_state(name)) {
+                case FileState::Ours:
+                    return "";
+                case FileState::Changed:
+                    return "changed since replay wrote it";
+                case FileState::NotWritten:
+                    break;
+            }
+            return std::string("was not written by replay") +
+                   (files_.empty() ? " (the folder has no replay manifest)" : "");
+        }
+        if (st.type() == fs::file_type::directory) {
+            // A folder (shots/) is replaced whole: only if replay wrote everything in it.
+            std::error_code ec;
+            for (fs::recursive_directory_iterator it(dir_ / name, ec), end; !ec && it != end;
+                 it.increment(ec)) {
+                const std::string rel = relative_name(it->path(), dir_);
+                const FileState state = it->symlink_status().type() == fs::file_type::regular
+                                            ? file_state(rel)
+                                            : FileState::NotWritten;
+                if (state == FileState::NotWritten)
+                    return "holds " + rel + ", which replay did not write";
+                if (state == FileState::Changed)
+                    return "holds " + rel + ", which changed since replay wrote it";
+            }
+            if (ec)
+                return "cannot be read through (" + ec.message() + ")";
+            return "";
+        }
+        return st.type() == fs::file_type::symlink ? "is a symbolic link replay did not make"
+                                                   : "is not a file replay wrote";
+    }
+
+    enum class FileState { Ours, NotWritten, Changed };
+    //! Whether the regular file `rel` is what the manifest says replay wrote there.
+    FileState file_state(const std::string& rel) const {
+        const auto it = files_.find(rel);
+        if (it == files_.end())
+            return FileState::NotWritten;
+        const fs::path p = dir_ / rel;
+        std::error_code ec;
+        const std::uintmax_t size = fs::file_size(p, ec);
+        if (ec || size != it->second.bytes)
+            return FileState::Changed;
+        try {
+            return sha256_file(p.string()) == it->second.sha256 ? FileState::Ours
+                                                                : FileState::Changed;
+        } catch (const Exception&) {
+            return FileState::Changed;
+        }
+    }
+
+    fs::path dir_;
+    std::vector<ReplayInput> inputs_;
+    bool overwrite_ = false;
+    std::map<std::string, ManifestEntry> files_;  // the last replay's manifest
+    std::string manifest_error_;                  // why DIR's manifest is not one, "" if it is
+    std::set<std::string> checked_;
+    std::vector<std::string> replaced_;
+};
+
 //! One session's output files, written into a hidden staging directory and moved into DIR
 //! only by commit(): a session that fails leaves DIR as it was (the staging directory is
 //! removed). Staging sits inside DIR when DIR exists, else next to it, so that every move is
-//! a rename within one file system. Staging folders that a killed replay left behind (their
-//! pid is gone) are removed on the way.
+//! a rename within one file system. The staging directory is made anew (a name already taken
+//! gets a random suffix) and carries a marker file (kStagingMarker: the pid and a random
+//! token), so replay tells its own staging folders from anything else: only a folder holding
+//! that marker, whose pid is gone, is removed as one a killed replay left behind.
 class StagedOutput {
 public:
-    explicit StagedOutput(const fs::path& dir) {
-        dir_ = fs::absolute(dir).lexically_normal();
-        if (!dir_.has_filename())
-            dir_ = dir_.parent_path();  // "out/" -> "out"
+    explicit StagedOutput(const fs::path& dir) : dir_(output_dir(dir)) {
         const std::string tag = ".replay-" + std::to_string(::getpid());
         if (fs::is_directory(dir_)) {
             remove_stale(dir_, "");
-            staging_ = dir_ / tag;
+            staging_ = make_staging(dir_, tag);
             into_existing_ = true;
         } else {
-            if (fs::exists(dir_)) {
+            if (fs::symlink_status(dir_).type() != fs::file_type::not_found) {
                 throw IOException("replay: --out " + dir_.string() +
                                   " exists and is not a directory");
             }
@@ -180,13 +438,12 @@ public:
             hidden += dir_.filename().string();
             remove_stale(dir_.parent_path(), hidden);
             hidden += tag;
-            staging_ = dir_.parent_path() / hidden;
+            staging_ = make_staging(dir_.parent_path(), hidden);
         }
-        fs::remove_all(staging_);
-        fs::create_directories(staging_);
     }
     ~StagedOutput() {
-        if (!committed_) {
+        // Only a folder still holding this replay's marker is removed: never another's.
+        if (!committed_ && (marker_removed_ || marker_token(staging_ / kStagingMarker) == token_)) {
             std::error_code ignored;
             fs::remove_all(staging_, ignored);
         }
@@ -201,24 +458,42 @@ public:
         return p.string();
     }
 
+    //! The staging folder (the marker and the commit's folder aside are in it too).
+    const fs::path& staging() const { return staging_; }
+
+    //! The files and folders staged so far, each to appear under its name in DIR.
+    std::vector<fs::path> names() const {
+        std::vector<fs::path> list;
+        for (const fs::directory_entry& e : fs::directory_iterator(staging_)) {
+            const fs::path name = e.path().filename();
+            if (name != kStagingMarker && name != kPreviousName)
+                list.push_back(name);
+        }
+        return list;
+    }
+
     //! Moves every staged file into DIR; a staged folder (shots/) replaces DIR's. All or
     //! nothing: what DIR held under those names is first moved aside into the staging folder,
-    //! and put back if a move fails.
+    //! and put back if a move fails. The caller has checked that DIR's entries under these
+    //! names are replay's to replace (OutputOwnership).
     void commit() {
         if (!into_existing_) {
+            if (fs::symlink_status(dir_).type() != fs::file_type::not_found) {
+                throw IOException("replay: --out " + dir_.string() +
+                                  " was made by someone else during the replay");
+            }
+            fs::remove(staging_ / kStagingMarker);
+            marker_removed_ = true;
             fs::rename(staging_, dir_);
             committed_ = true;
             return;
         }
-        const fs::path old = staging_ / ".previous";
+        const std::vector<fs::path> staged = names();
+        const fs::path old = staging_ / kPreviousName;
         fs::create_directories(old);
-        std::vector<fs::path> names, moved_aside, moved_in;
-        for (const fs::directory_entry& e : fs::directory_iterator(staging_)) {
-            if (e.path() != old)
-                names.push_back(e.path().filename());
-        }
+        std::vector<fs::path> moved_aside, moved_in;
         try {
-            for (const fs::path& name : names) {
+            for (const fs::path& name : staged) {
                 if (fs::symlink_status(dir_ / name).type() != fs::file_type::not_found) {
                     fs::rename(dir_ / name, old / name);
                     moved_aside.push_back(name);
@@ -240,37 +515,121 @@ public:
     }
 
 private:
-    // Removes `<prefix>.replay-<pid>` folders in `parent` whose replay is no longer running.
+    // Makes `parent`/`name` (or, if that name is taken, `name`-<random>) and its marker.
+    fs::path make_staging(const fs::path& parent, const std::string& name) {
+        token_ = random_token();
+        for (int attempt = 0; attempt < 16; ++attempt) {
+            const fs::path p = parent / (attempt ? name + "-" + random_token().substr(0, 8) : name);
+            if (::mkdir(p.c_str(), 0777) != 0) {
+                if (errno == EEXIST)
+                    continue;  // not ours: another name, never the taken one removed
+                throw IOException("replay: cannot make the staging folder " + p.string() + ": " +
+                                  std::strerror(errno));
+            }
+            const std::string marker = std::string("lapedit replay staging folder\npid ") +
+                                       std::to_string(::getpid()) + "\ntoken " + token_ + "\n";
+            const fs::path m = p / kStagingMarker;
+            const int fd = ::open(m.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+            const bool written = fd >= 0 && ::write(fd, marker.data(), marker.size()) ==
+                                                static_cast<ssize_t>(marker.size());
+            if (fd >= 0)
+                ::close(fd);
+            if (!written) {
+                const std::string reason = std::strerror(errno);
+                std::error_code ignored;
+                fs::remove(m, ignored);
+                fs::remove(p, ignored);
+                throw IOException("replay: cannot write " + m.string() + ": " + reason);
+            }
+            return p;
+        }
+        throw IOException("replay: cannot make a staging folder in " + parent.string() +
+                          ": 16 names were taken");
+    }
+
+    // The marker file's "pid" and "token" lines ({0, ""} if `marker` is not one).
+    static std::pair<long, std::string> read_marker(const fs::path& marker) {
+        std::error_code ec;
+        if (fs::symlink_status(marker, ec).type() != fs::file_type::regular ||
+            fs::file_size(marker, ec) > 4096 || ec)
+            return {0, ""};
+        std::ifstream in(marker);
+        std::string title, pid_key, token_key, token;
+        long pid = 0;
+        if (!std::getline(in, title) || title != "lapedit replay staging folder" ||
+            !(in >> pid_key >> pid >> token_key >> token) || pid_key != "pid" ||
+            token_key != "token" || token.size() != 32 ||
+            token.find_first_not_of("0123456789abcdef") != std::string::npos)
+            return {0, ""};
+        return {pid, token};
+    }
+    static std::string marker_token(const fs::path& marker) { return read_marker(marker).second; }
+
+    // Removes the staging folders in `parent` named `<prefix>.replay-<pid>[-<suffix>]` that a
+    // replay no longer running left: only a folder holding a marker with that pid, and no
+    // file it had moved aside during a commit (those are put nowhere else).
     static void remove_stale(const fs::path& parent, const std::string& prefix) {
-        const std::string marker = prefix + ".replay-";
+        const std::string tag = prefix + ".replay-";
         std::error_code ec;
         for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
             const std::string name = it->path().filename().string();
-            if (name.rfind(marker, 0) != 0)
+            if (name.rfind(tag, 0) != 0)
                 continue;
-            const std::string digits = name.substr(marker.size());
+            std::string digits = name.substr(tag.size());
+            digits = digits.substr(0, digits.find('-'));
             if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
                 digits.size() > 9)
                 continue;
-            const int pid = std::stoi(digits);
-            if (pid > 0 && pid != ::getpid() && ::kill(pid, 0) != 0 && errno == ESRCH) {
-                std::error_code ignored;
-                fs::remove_all(it->path(), ignored);
-            }
+            const long pid = std::stol(digits);
+            std::error_code e2;
+            if (it->symlink_status(e2).type() != fs::file_type::directory)
+                continue;
+            if (pid <= 0 || pid == ::getpid() || ::kill(static_cast<pid_t>(pid), 0) == 0 ||
+                errno != ESRCH)
+                continue;
+            if (read_marker(it->path() / kStagingMarker).first != pid)
+                continue;  // not a staging folder of replay's
+            const fs::path previous = it->path() / kPreviousName;
+            if (fs::exists(previous, e2) && !fs::is_empty(previous, e2))
+                continue;
+            std::error_code ignored;
+            fs::remove_all(it->path(), ignored);
         }
     }
 
     fs::path dir_, staging_;
+    std::string token_;
     bool into_existing_ = false;
     bool committed_ = false;
+    bool marker_removed_ = false;
 };
 
-//! Checks the names of the session's screenshots before anything runs: a duplicate would
-//! overwrite an earlier image, a reserved name one of replay's own files; a `beside` must name an
-//! earlier screenshot of the same height. \return the names some later `beside` needs kept.
-std::set<std::string> check_screenshot_names(const Session& session, const ReplayOptions& options) {
-    std::map<std::string, int> heights;  // earlier screenshots
-    std::set<std::string> kept;
+//! What check_screenshot_names() found out about a session's screenshots.
+struct ScreenshotPlan {
+    //! Screenshots some later `beside` shows, each with the index of the last command that does.
+    std::map<std::string, size_t> kept;
+    //! "command i (screenshot): " per screenshot name, to start messages about it.
+    std::map<std::string, std::string> where;
+};
+
+//! Checks the names and sizes of the session's screenshots before anything runs: a duplicate
+//! would overwrite an earlier image, a reserved name one of replay's own files (or its staging
+//! folders, manifest and marker: `.replay-…`, `.lapedit…`); a `beside` must name an earlier
+//! screenshot of the same height; one image (a `beside` one as wide as both) and the images kept
+//! at once for later `beside`s stay within their pixel budgets.
+ScreenshotPlan check_screenshot_names(const Session& session, const ReplayOptions& options) {
+    ScreenshotPlan plan;
+    for (size_t i = 0; i < session.commands.size(); ++i) {
+        const Command& c = session.commands[i];
+        if (c["type"] == "screenshot" && c.contains("beside"))
+            plan.kept[c["beside"].get<std::string>()] = i;
+    }
+    std::map<std::string, std::pair<int, int>> sizes;  // earlier screenshots: width, height
+    std::int64_t held = 0;  // pixels of the images kept for a later `beside`
+    const auto budget = [](std::int64_t pixels) {
+        return std::to_string(pixels) + " pixels (" + std::to_string(kMaxSize) + "x" +
+               std::to_string(kMaxSize) + ")";
+    };
     for (size_t i = 0; i < session.commands.size(); ++i) {
         const Command& c = session.commands[i];
         if (c["type"] != "screenshot")
@@ -279,27 +638,54 @@ std::set<std::string> check_screenshot_names(const Session& session, const Repla
         const std::string where = "replay: command " + std::to_string(i) + " (screenshot): ";
         if (kReservedNames.count(name))
             throw InvalidInputException(where + "\"" + name + "\" is a name replay writes itself");
+        if (name.rfind(".replay-", 0) == 0 || name.rfind(".lapedit", 0) == 0) {
+            throw InvalidInputException(where + "\"" + name +
+                                        "\": names starting with \".replay-\" or \".lapedit\" are "
+                                        "replay's own (its staging folders and manifest)");
+        }
+        const int width = c.value("width", options.width);
         const int height = c.value("height", options.height);
+        std::int64_t pixels = std::int64_t{width} * height;
         if (c.contains("beside")) {
             const std::string beside = c["beside"].get<std::string>();
-            const auto it = heights.find(beside);
-            if (it == heights.end()) {
+            const auto it = sizes.find(beside);
+            if (it == sizes.end()) {
                 throw InvalidInputException(where + "\"beside\": \"" + beside +
                                             "\" is not an earlier screenshot of the session");
             }
-            if (it->second != height) {
+            if (it->second.second != height) {
                 throw InvalidInputException(where + "\"beside\": \"" + beside + "\" is " +
-                                            std::to_string(it->second) + " pixels high, this one " +
-                                            std::to_string(height));
+                                            std::to_string(it->second.second) +
+                                            " pixels high, this one " + std::to_string(height));
             }
-            kept.insert(beside);
+            const int total = it->second.first + width;
+            pixels = std::int64_t{total} * height;
+            if (pixels > kMaxImagePixels) {
+                throw InvalidInputException(
+                    where + "\"" + name + "\" beside \"" + beside + "\" is a " +
+                    std::to_string(total) + "x" + std::to_string(height) + " image, " +
+                    std::to_string(pixels) + " pixels, over the budget of one image, " +
+                    budget(kMaxImagePixels));
+            }
+            if (plan.kept.at(beside) == i)
+                held -= std::int64_t{it->second.first} * it->second.second;
         }
-        if (!heights.emplace(name, height).second) {
+        if (!sizes.emplace(name, std::pair{width, height}).second) {
             throw InvalidInputException(where + "\"" + name +
                                         "\" is the name of an earlier screenshot");
         }
+        if (plan.kept.count(name)) {
+            held += std::int64_t{width} * height;
+            if (held > kMaxKeptPixels) {
+                throw InvalidInputException(
+                    where + "keeping \"" + name + "\" for a later \"beside\" holds " +
+                    std::to_string(held) + " pixels of images at once, over the budget of " +
+                    budget(kMaxKeptPixels));
+            }
+        }
+        plan.where[name] = "command " + std::to_string(i) + " (screenshot): ";
     }
-    return kept;
+    return plan;
 }
 
 //! "shots/007_move_anchor.png": the index padded to the width of the last one (at least 3).
@@ -332,22 +718,43 @@ Image write_shot(ShotRenderer& renderer, const Editor& editor, const StagedOutpu
 }
 
 //! Replays one session into `dir`. Nothing appears in `dir` unless every command succeeded
-//! and every file was written. \return the number of images written.
+//! and every file was written, and nothing there is replaced that replay does not own
+//! (OutputOwnership); `batch` are the session files of the whole run (inputs too).
+//! \return the number of images written.
 int replay_one(const std::string& session_path, const fs::path& dir, const ReplayOptions& options,
-               ShotRenderer& renderer) {
+               ShotRenderer& renderer, const std::vector<std::string>& batch) {
     const Session session = load_session(session_path, options.max_session_bytes);
     const std::string mesh_path = resolve_mesh_path(session, session_path);
     Mesh mesh = read_mesh(mesh_path, options.max_mesh_bytes);
     check_session_mesh(session, mesh, mesh_path, options.force);
     validate_session_commands(session, mesh);
     const bool images = options.screenshots != ReplayScreenshots::None;
-    std::set<std::string> kept_names;  // screenshots a later `beside` shows
-    std::map<std::string, Image> kept;
+    ScreenshotPlan plan;
+    if (images)
+        plan = check_screenshot_names(session, options);
+
+    // What DIR holds under the names this replay surely writes is checked now, before anything
+    // is computed; field.txt and uv.txt (written if the session ends with them) before commit.
+    std::vector<ReplayInput> inputs = {{"the session file", session_path},
+                                       {"the session's mesh", mesh_path}};
+    for (const std::string& other : batch) {
+        if (other != session_path)
+            inputs.push_back({"the session file " + other + " of this batch", other});
+    }
+    const fs::path out_dir = output_dir(dir);
+    OutputOwnership ownership(out_dir, std::move(inputs), options.overwrite);
+    for (const char* name : {"final.off", "report.json", kManifestName})
+        ownership.check(name);
     if (images) {
-        kept_names = check_screenshot_names(session, options);
+        ownership.check("final.png");
+        for (const auto& [name, where] : plan.where)
+            ownership.check(name, where);
+        if (options.screenshots == ReplayScreenshots::Every)
+            ownership.check("shots");
         // Every image mode writes final.png: find out now, not after the replay, if GL works.
         renderer.prepare(options.width, options.height);
     }
+    std::map<std::string, Image> kept;  // screenshots a later `beside` shows
 
     // The session's starting settings and camera, as the editor takes them when it opens it.
     std::optional<CameraState> camera;
@@ -355,17 +762,19 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         camera = session.camera;
     Editor editor(mesh, session.settings, camera);
     const SessionScope scope{renderer};
-    StagedOutput out(dir);
+    StagedOutput out(out_dir);
     json report = {{"session", session_path},
                    {"mesh", mesh_path},
                    {"screenshot_mode", to_string(options.screenshots)},
                    {"size", {options.width, options.height}},
                    {"commands", json::array()},
                    {"screenshots", json::array()}};
-    if (const std::string note = mollification_note(mesh); !note.empty()) {
-        report["notes"].push_back(note);
-        std::cout << "lapedit replay: " << session_path << ": note: " << note << "\n";
-    }
+    const auto note = [&](const std::string& text) {
+        report["notes"].push_back(text);
+        std::cout << "lapedit replay: " << session_path << ": note: " << text << "\n";
+    };
+    if (const std::string text = mollification_note(mesh); !text.empty())
+        note(text);
     const auto start = std::chrono::steady_clock::now();
     const size_t n = session.commands.size();
     for (size_t i = 0; i < n; ++i) {
@@ -388,11 +797,14 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
             if (!images)
                 continue;
             const std::string name = shot["name"].get<std::string>();
-            const Image* left = shot.contains("beside") ? &kept.at(shot["beside"]) : nullptr;
+            const std::string beside = shot.value("beside", "");
+            const Image* left = beside.empty() ? nullptr : &kept.at(beside);
             Image image =
                 write_shot(renderer, editor, out, name, shot.value("width", options.width),
                            shot.value("height", options.height), i, report, left);
-            if (kept_names.count(name))
+            if (!beside.empty() && plan.kept.at(beside) == i)
+                kept.erase(beside);  // its last `beside`
+            if (plan.kept.count(name))
                 kept.emplace(name, std::move(image));
         }
         if (options.screenshots == ReplayScreenshots::Every) {
@@ -415,18 +827,30 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         write_vertex_function(out.path("field.txt"), *doc.field_values);
     if (doc.uv)
         write_uv(out.path("uv.txt"), *doc.uv);
+    // Every name once more (the ones checked up front are remembered): DIR is still as it was.
+    for (const fs::path& name : out.names())
+        ownership.check(name.string());
+    for (const std::string& name : ownership.replaced()) {
+        note("replaced " + (out_dir / name).string() +
+             ", which replay did not write (--overwrite)");
+    }
     write_file_atomically(out.path("report.json"), report.dump(2) + "\n");
+    write_file_atomically(out.path(kManifestName),
+                          ownership.manifest_text(out.staging(), out.names()));
     out.commit();
     return static_cast<int>(report["screenshots"].size());
 }
 
 constexpr const char* kReplayUsage =
     "usage: lapedit replay session.json [more.json ...] --out DIR [--size WxH]\n"
-    "                      [--screenshots none|marked|every] [--force] [--max-input-mb N]\n"
+    "                      [--screenshots none|marked|every] [--force] [--overwrite]\n"
+    "                      [--max-input-mb N]\n"
     "  --size WxH       final.png, shots/ and screenshots without their own size (800x600)\n"
     "  --screenshots    none: no images (no GL); marked: the session's screenshots and\n"
     "                   final.png (default); every: also shots/NNN_<type>.png per command\n"
     "  --force          replay even if the mesh file's SHA-256 differs from the session's\n"
+    "  --overwrite      replace files in DIR that replay did not write (or that changed since);\n"
+    "                   without it they are refused, by name. Never the session's own inputs\n"
     "  --max-input-mb N the largest session and mesh file read (default 256 and 1024)\n";
 
 }  // namespace
@@ -480,7 +904,7 @@ int replay_sessions(const std::vector<std::string>& sessions, const ReplayOption
         const fs::path dir = dirs[i];
         // Every failure is this session's: it is named, and the batch goes on.
         try {
-            const int written = replay_one(s, dir, options, renderer);
+            const int written = replay_one(s, dir, options, renderer, sessions);
             std::cout << "lapedit replay: " << s << " -> " << dir.string() << "\n";
             if (options.screenshots != ReplayScreenshots::None)
                 std::cout << "wrote " << written << " screenshots to " << dir.string() << "\n";
@@ -549,6 +973,8 @@ int replay_main(const std::vector<std::string>& args) {
             }
         } else if (a == "--force") {
             options.force = true;
+        } else if (a == "--overwrite") {
+            options.overwrite = true;
         } else if (!a.empty() && a[0] == '-') {
             return usage_error("unknown option " + a);
         } else {

@@ -26,6 +26,8 @@ struct ReplayOptions {
     int height = 600;
     ReplayScreenshots screenshots = ReplayScreenshots::Marked;
     bool force = false;  //!< replay on a mesh file whose SHA-256 differs
+    //! --overwrite: replace files in DIR that the last replay there did not write (its manifest).
+    bool overwrite = false;
     //! --max-input-mb: the largest session and mesh file read (docs/robustness.md).
     std::uint64_t max_session_bytes = kDefaultMaxSessionBytes;
     std::uint64_t max_mesh_bytes = kDefaultMaxMeshBytes;
@@ -48,11 +50,14 @@ void parse_image_size(const std::string& text, int& width, int& height);
 int replay_sessions(const std::vector<std::string>& sessions, const ReplayOptions& options);
 
 //! `lapedit replay a.json [b.json ...] --out DIR [--size WxH] [--screenshots none|marked|every]
-//! [--force] [--max-input-mb N]`. Writes per session DIR/ (one session) or DIR/<session name>/ (several):
+//! [--force] [--overwrite] [--max-input-mb N]`. Writes per session DIR/ (one session) or
+//! DIR/<session name>/ (several):
 //! final.off (the final positions), field.txt (the shown field, if any), uv.txt (the last
 //! parameterization, if any), the marked screenshots, final.png, shots/ (`every`) and
-//! report.json (per-command timings and results, per-image sizes and timings). A session's
-//! files appear only once it replayed completely.
+//! report.json (per-command timings and results, per-image sizes and timings), and
+//! .lapedit-replay-manifest.json (what it wrote: the only files a later replay there replaces
+//! without --overwrite). A session's files appear only once it replayed completely; a file it
+//! did not write, or an input of the session, is never replaced (refused by name).
 //! \return the exit code: 0 when every session replayed, 1 if one failed, 2 for a usage error.
 int replay_main(const std::vector<std::string>& args);
 

@@ -368,14 +368,22 @@ TEST(Robustness, replay_removes_the_staging_folders_a_killed_replay_left) {
     ASSERT_GT(dead, 0);
     int status = 0;
     ::waitpid(dead, &status, 0);
+    // Replay's own: the marker it puts in each staging folder names the pid.
+    const auto mark = [&](const std::string& folder) {
+        std::ofstream(folder + "/.lapedit-replay-staging")
+            << "lapedit replay staging folder\npid " << dead << "\ntoken "
+            << std::string(32, 'f') << "\n";
+    };
     const std::string stale_beside = dir + "/.out.replay-" + std::to_string(dead);
     fs::create_directories(stale_beside + "/shots");
+    mark(stale_beside);
     ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + dir +
                   "/s.json --screenshots none --out " + dir + "/out"),
               0);
     EXPECT_FALSE(fs::exists(stale_beside));
     const std::string stale_inside = dir + "/out/.replay-" + std::to_string(dead);
     fs::create_directories(stale_inside);
+    mark(stale_inside);
     ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + dir +
                   "/s.json --screenshots none --out " + dir + "/out"),
               0);
