@@ -1,5 +1,6 @@
 #include "app/lapedit/replay.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -777,6 +778,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         note(text);
     const auto start = std::chrono::steady_clock::now();
     const size_t n = session.commands.size();
+    std::vector<std::string> unshown;  // what the state asks to show and cannot, so far
     for (size_t i = 0; i < n; ++i) {
         const Command& command = session.commands[i];
         const std::string type = command["type"].get<std::string>();
@@ -792,6 +794,13 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
                                       {"ms", ms_since(t)},
                                       {"prepare_ms", editor.last_prepare_ms()},
                                       {"solve_ms", editor.last_solve_ms()}});
+        // Said once, by the command that asked for it (a later command may provide it).
+        const std::vector<std::string> now = unshown_requests(editor.document());
+        for (const std::string& what : now) {
+            if (std::find(unshown.begin(), unshown.end(), what) == unshown.end())
+                note("command " + std::to_string(i) + " (" + type + "): " + what);
+        }
+        unshown = now;
         // The state right after this command: later commands must not show in its image.
         for (const Command& shot : editor.take_screenshot_requests()) {
             if (!images)

@@ -688,6 +688,23 @@ CommandEffects apply_command(const Mesh& mesh, const Command& command, Document&
     return effects;
 }
 
+std::vector<std::string> unshown_requests(const Document& doc) {
+    std::vector<std::string> out;
+    if (doc.field.kind == FieldKind::Distortion && !doc.uv)
+        out.push_back(
+            "the distortion field has no values until a parameterization runs "
+            "(parameterize first)");
+    if (doc.field.kind == FieldKind::Function && !doc.function_values)
+        out.push_back(
+            "the function field has no values until some are painted "
+            "(paint_function first)");
+    if (doc.view.uv_view && !doc.uv)
+        out.push_back(
+            "the uv view shows the 3D view until a parameterization runs "
+            "(parameterize first)");
+    return out;
+}
+
 json settings_to_json(const DeformSettings& s) {
     json j = {{"weights", to_string(s.weights)},
               {"method", to_string(s.method)},

@@ -41,6 +41,11 @@ const std::vector<std::string>& command_types();
 //! type, missing or mistyped argument, vertex id out of range, NaN); `doc` is then unchanged.
 CommandEffects apply_command(const Mesh& mesh, const Command& command, Document& doc);
 
+//! What `doc` is set to show but has nothing for yet, one sentence each: the distortion field or
+//! the uv view without uvs, the painted-function field with nothing painted. Valid states (a
+//! later parameterize or paint_function fills them), so not errors: front ends say them as notes.
+std::vector<std::string> unshown_requests(const Document& doc);
+
 //! Settings as JSON (the session's "settings" object) and back; unknown keys are an error.
 nlohmann::json settings_to_json(const DeformSettings& settings);
 DeformSettings settings_from_json(const nlohmann::json& json);

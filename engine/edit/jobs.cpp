@@ -33,7 +33,17 @@ MembraneRequest membrane_request(const Document& doc, const Command& c, const Ma
 }
 
 std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& c) {
-    return membrane_refusal(rest, membrane_request(doc, c, document_rest(doc, rest)));
+    const MembraneRequest r = membrane_request(doc, c, document_rest(doc, rest));
+    // Every vertex fixed: the membrane would move nothing. (Only a count the command gives: the
+    // default's 100 samples on a smaller mesh are `lap -membrane`'s, which has no count.)
+    const int n = rest.num_vertices();
+    if (!r.region && static_cast<int>(r.anchors.size()) >= n && n > 0)
+        return "every vertex is anchored, so the membrane would move nothing";
+    if (!r.region && r.anchors.empty() && c.contains("count") && r.count >= n) {
+        return "\"count\" " + std::to_string(r.count) + " fixes every one of the mesh's " +
+               std::to_string(n) + " vertices, so the membrane would move nothing (give fewer)";
+    }
+    return membrane_refusal(rest, r);
 }
 
 ParameterizeRequest parameterize_request(const Document& doc, const Command& c) {

@@ -35,7 +35,9 @@ MembraneRequest membrane_request(const Document& doc, const Command& command, co
 ParameterizeRequest parameterize_request(const Document& doc, const Command& command);
 //! Why the membrane `command` asks for cannot be built on `doc` ("" when it can): the engine's
 //! one rule, membrane_refusal (engine/edit/operations.h). apply_command refuses the command with
-//! it; the Membrane panel greys its button out with it. `command` must be a valid membrane.
+//! it; the Membrane panel greys its button out with it. Also refused: a membrane that fixes every
+//! vertex (every vertex anchored, or a given `count` of at least #V), which would move nothing.
+//! `command` must be a valid membrane.
 std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& command);
 //! The field `doc` shows (pointers into `doc`).
 FieldRequest field_request(const Document& doc);

@@ -358,3 +358,62 @@ TEST(ReplayOwnership, screenshot_pixels_are_refused_over_their_budget_before_any
     EXPECT_TRUE(contains(out, "command 4 (roi_set)")) << out;
     EXPECT_FALSE(contains(out, "over the budget")) << out;
 }
+
+// ---- states that show nothing, and a membrane that would move nothing ----------------------
+
+TEST(ReplaySilentAcceptance, a_field_or_view_without_its_input_is_a_note_naming_the_command) {
+    const UserFolder f = user_folder();
+    f.write_session({{{"type", "show_field"}, {"field", "function"}},
+                     {{"type", "paint_function"}, {"vertices", {0, 201}}, {"value", 1.0}},
+                     {{"type", "set_view"}, {"mode", "uv"}},
+                     {{"type", "parameterize"}, {"method", "harmonic"}},
+                     {{"type", "show_field"}, {"field", "distortion"}},
+                     {{"type", "set_view"}, {"mode", "3d"}}});
+    std::string out;
+    ASSERT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 0)
+        << out;
+    EXPECT_TRUE(contains(out,
+                         "note: command 3 (show_field): the function field has no values "
+                         "until some are painted (paint_function first)"))
+        << out;
+    EXPECT_TRUE(contains(out,
+                         "note: command 5 (set_view): the uv view shows the 3D view until a "
+                         "parameterization runs"))
+        << out;
+    // Once the uvs exist, the distortion field shows: no note for command 7.
+    EXPECT_FALSE(contains(out, "command 7")) << out;
+    const json report = json::parse(read_text(f.dir / "r/report.json"));
+    ASSERT_EQ(report["notes"].size(), 2u) << report["notes"].dump();
+    EXPECT_TRUE(contains(report["notes"][0], "command 3 (show_field)"));
+
+    f.write_session({{{"type", "show_field"}, {"field", "distortion"}}});
+    ASSERT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 0)
+        << out;
+    EXPECT_TRUE(contains(out,
+                         "note: command 3 (show_field): the distortion field has no values "
+                         "until a parameterization runs (parameterize first)"))
+        << out;
+}
+
+TEST(ReplaySilentAcceptance, a_membrane_that_fixes_every_vertex_is_refused) {
+    const UserFolder f = user_folder();
+    std::string out;
+    // Without anchors: the bend's three commands are not in this session.
+    std::ofstream(f.dir / "s.json") << json{{"format", "lapedit-session"},
+                                            {"version", 1},
+                                            {"mesh", {{"path", "m.off"}}},
+                                            {"commands", {{{"type", "membrane"}, {"count", 202}}}}}
+                                           .dump();
+    EXPECT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 1);
+    EXPECT_TRUE(contains(out, "command 0: membrane:") &&
+                contains(out, "\"count\" 202 fixes every one of the mesh's 202 vertices"))
+        << out;
+    EXPECT_FALSE(fs::exists(f.dir / "r"));
+    std::ofstream(f.dir / "s.json") << json{{"format", "lapedit-session"},
+                                            {"version", 1},
+                                            {"mesh", {{"path", "m.off"}}},
+                                            {"commands", {{{"type", "membrane"}, {"count", 201}}}}}
+                                           .dump();
+    EXPECT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 0)
+        << out;
+}
