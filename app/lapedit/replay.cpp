@@ -244,10 +244,15 @@ public:
                 throw InvalidInputException("replay: " + where + target.string() + " " + why +
                                             "; --overwrite replaces it");
             }
-            replaced_.push_back(name);
+            if (std::find(replaced_.begin(), replaced_.end(), name) == replaced_.end())
+                replaced_.push_back(name);
         }
         checked_.insert(name);
     }
+
+    //! Forgets what check() found, so that the next checks look at DIR again (before a commit:
+    //! the user may have changed a file while the session replayed).
+    void recheck() { checked_.clear(); }
 
     //! The names check() let --overwrite replace although replay did not write them.
     const std::vector<std::string>& replaced() const { return replaced_; }
@@ -836,9 +841,14 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         write_vertex_function(out.path("field.txt"), *doc.field_values);
     if (doc.uv)
         write_uv(out.path("uv.txt"), *doc.uv);
-    // Every name once more (the ones checked up front are remembered): DIR is still as it was.
-    for (const fs::path& name : out.names())
-        ownership.check(name.string());
+    // Every name once more, as DIR is now: nothing in it has changed yet.
+    ownership.recheck();
+    for (const char* name : {"report.json", kManifestName})
+        ownership.check(name);
+    for (const fs::path& name : out.names()) {
+        const auto where = plan.where.find(name.string());
+        ownership.check(name.string(), where == plan.where.end() ? "" : where->second);
+    }
     for (const std::string& name : ownership.replaced()) {
         note("replaced " + (out_dir / name).string() +
              ", which replay did not write (--overwrite)");
