@@ -417,3 +417,40 @@ TEST(ReplaySilentAcceptance, a_membrane_that_fixes_every_vertex_is_refused) {
     EXPECT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 0)
         << out;
 }
+
+// ---- the session corpus (the fuzzer's seeds) into folders that already hold files ----------
+
+TEST(ReplayOwnership, every_test_session_leaves_the_files_in_its_folder_as_they_were) {
+    const fs::path dir = fs::path(lapedit::test::temp_dir()) / "out";
+    std::vector<std::string> sessions;
+    for (const auto& e : fs::directory_iterator(lapedit::test::source_path("tests/sessions"))) {
+        if (e.path().extension() == ".json")
+            sessions.push_back(e.path().string());
+    }
+    ASSERT_GE(sessions.size(), 10u);
+    std::string list;
+    for (const std::string& s : sessions) {
+        list += s + " ";
+        const fs::path folder = dir / fs::path(s).stem();
+        fs::create_directories(folder / (".replay-" + std::to_string(dead_pid())));
+        std::ofstream(folder / (".replay-" + std::to_string(dead_pid())) / "data.txt") << "x\n";
+        std::ofstream(folder / "notes.txt") << "notes of " << s << "\n";
+        std::ofstream(folder / ".bashrc") << "# mine\n";
+    }
+    auto before = snapshot(dir);
+    std::string out;
+    ASSERT_EQ(replay(list + "--screenshots none --out " + dir.string(), &out), 0) << out;
+    expect_kept(before, dir);
+    // A file of the user's under an output name: every session refuses, nothing changes.
+    for (const std::string& s : sessions)
+        std::ofstream(dir / fs::path(s).stem() / "report.json") << "{}\n";
+    before = snapshot(dir);
+    EXPECT_EQ(replay(list + "--screenshots none --out " + dir.string(), &out), 1);
+    for (const std::string& s : sessions) {
+        EXPECT_TRUE(contains(out, (dir / fs::path(s).stem() / "report.json").string() +
+                                      " changed since replay wrote it"))
+            << s << "\n"
+            << out;
+    }
+    EXPECT_EQ(snapshot(dir), before);
+}
