@@ -7,6 +7,7 @@ source third_party/bootstrap.sh
 lapedit_install_dependencies
 lapedit_build
 tests/fetch_cgal_meshes.sh build/cgal-data
+tests/fetch_assimp_models.sh build/assimp-data
 (cd build && ctest --output-on-failure --timeout 900 -j"$(nproc)" "$@")
 # The sanitizer builds (docs/testing.md, docs/robustness.md) run by default after the suite:
 # tests/sanitize.sh ci (ThreadSanitizer over the SolveService, test_editor and the replayed test

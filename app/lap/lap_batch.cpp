@@ -71,7 +71,7 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
                 << run.mesh.num_faces() << " faces, " << run.mesh.topology().num_components
                 << " component(s)\n";
         }
-        if (const std::string note = mollification_note(run.mesh); !note.empty())
+        for (const std::string& note : mesh_notes(run.mesh))
             out << "lap: note: " << o.input_mesh << ": " << note << "\n";
         std::vector<int> ids;
         for (const auto& a : o.anchors)

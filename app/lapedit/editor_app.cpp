@@ -213,7 +213,9 @@ bool EditorApp::open_mesh(const std::string& path) {
         opened->editor = std::make_unique<Editor>(std::move(mesh), options_.settings);
         const int nv = opened->editor->rest().num_vertices();
         install(std::move(opened), path, "");
-        const std::string note = mollification_note(editor_->rest());
+        std::string note;
+        for (const std::string& n : mesh_notes(editor_->rest()))
+            note += (note.empty() ? "" : "; ") + n;
         ui_.status = "opened " + path + " (" + std::to_string(nv) + " vertices" +
                      (note.empty() ? "" : "; " + note) + ")";
         return true;

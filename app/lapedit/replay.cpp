@@ -362,7 +362,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
                    {"size", {options.width, options.height}},
                    {"commands", json::array()},
                    {"screenshots", json::array()}};
-    if (const std::string note = mollification_note(mesh); !note.empty()) {
+    for (const std::string& note : mesh_notes(mesh)) {
         report["notes"].push_back(note);
         std::cout << "lapedit replay: " << session_path << ": note: " << note << "\n";
     }

@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/io.h"
 
 namespace lapedit {
 
@@ -64,6 +65,7 @@ int json_nesting_depth(std::string_view text, int stop_above) {
 
 json parse_json_bounded(std::string_view text, const std::string& who, const std::string& name,
                         int max_depth) {
+    text = skip_byte_order_mark(text, who.c_str(), name);
     if (json_nesting_depth(text, max_depth) > max_depth) {
         throw IOException(who + ": " + name + " nests arrays and objects more than " +
                           std::to_string(max_depth) + " deep (the limit for these files)");

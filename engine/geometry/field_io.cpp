@@ -23,7 +23,8 @@ struct Line {
 
 std::vector<Line> read_lines(const std::string& path, const char* who) {
     // A regular file of bounded size only (no FIFO, no /dev/zero).
-    std::istringstream in(read_input_file(path, who));
+    std::istringstream in(
+        std::string(skip_byte_order_mark(read_input_file(path, who), who, path)));
     std::vector<Line> lines;
     std::string text;
     int number = 0;
@@ -50,6 +51,10 @@ double parse_value(const std::string& token, const std::string& path, int line, 
     if (!io_detail::parse_double(token, value) || std::isinf(value)) {
         throw IOException(std::string(who) + ": " + path + ":" + std::to_string(line) +
                           ": expected a number, got \"" + token + "\"");
+    }
+    if (std::abs(value) > kMaxInputMagnitude) {
+        throw IOException(std::string(who) + ": " + path + ":" + std::to_string(line) +
+                          ": value \"" + token + "\" outside ±1e300");
     }
     return value;
 }

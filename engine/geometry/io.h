@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/geometry/mesh.h"
@@ -33,8 +34,21 @@ inline constexpr std::uint64_t kDefaultMaxSessionBytes = std::uint64_t{256} << 2
 std::string read_input_file(const std::string& path, const char* who,
                             std::uint64_t max_bytes = kDefaultMaxSessionBytes);
 
+//! The largest magnitude of a value read from a file (mesh coordinates, vertex functions, uvs):
+//! beyond it squares and sums of the operators overflow. Larger values are refused by name.
+inline constexpr double kMaxInputMagnitude = 1e300;
+
+//! `text` without a leading UTF-8 byte-order mark (which editors on Windows write).
+//! \throw IOException "who: name is UTF-16 encoded; save it as UTF-8 or ASCII" (UTF-32 alike)
+//! when `text` starts with a UTF-16 or UTF-32 byte-order mark.
+std::string_view skip_byte_order_mark(std::string_view text, const char* who,
+                                      const std::string& name);
+
 //! Reads OFF, OBJ, PLY or STL, chosen by the file extension (case-insensitive), through
-//! read_input_file() with the size limit `max_bytes`.
+//! read_input_file() with the size limit `max_bytes`. Every reader accepts a UTF-8 byte-order
+//! mark, refuses coordinates that are not finite or beyond ±kMaxInputMagnitude, and removes a
+//! face whose vertex set repeats an earlier face's (either orientation), saying so in
+//! Mesh::read_notes(), as it does for what else it dropped or ignored.
 //! \throw IOException if the file cannot be opened, is not a regular file, is larger than
 //! `max_bytes`, its extension is unknown, or it is malformed; InvalidInputException (rethrown
 //! as IOException naming the file) if the mesh is.
@@ -56,7 +70,7 @@ Mesh read_obj(const std::string& path, std::uint64_t max_bytes = kDefaultMaxMesh
 Mesh read_ply(std::istream& in, const std::string& name);
 //! STL, ascii and binary (told apart by the size a binary file must have, not by "solid");
 //! corners at exactly the same position welded, in order of first appearance. A triangle whose
-//! corners weld together is degenerate and an error.
+//! corners weld together (a zero-area facet exporters often write) is dropped, with a note.
 Mesh read_stl(std::istream& in, const std::string& name);
 
 //! Per-vertex data a writer stores beside positions and faces; each is optional (null: not

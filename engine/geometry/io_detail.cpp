@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <istream>
@@ -145,6 +146,32 @@ std::string read_file(const std::string& path, const char* who, std::uint64_t ma
     return read_input_file(path, who, max_bytes);
 }
 
+}  // namespace lapedit::io_detail
+
+namespace lapedit {
+
+std::string_view skip_byte_order_mark(std::string_view text, const char* who,
+                                      const std::string& name) {
+    if (text.starts_with("\xEF\xBB\xBF"))
+        return text.substr(3);
+    const char* encoding = nullptr;
+    if (text.starts_with(std::string_view("\xFF\xFE\0\0", 4)) ||
+        text.starts_with(std::string_view("\0\0\xFE\xFF", 4))) {
+        encoding = "UTF-32";
+    } else if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+        encoding = "UTF-16";
+    }
+    if (encoding) {
+        throw IOException(std::string(who) + ": " + name + " is " + encoding +
+                          " encoded; save it as UTF-8 or ASCII");
+    }
+    return text;
+}
+
+}  // namespace lapedit
+
+namespace lapedit::io_detail {
+
 std::size_t bounded_count(std::uint64_t count, std::size_t available_bytes, std::size_t min_bytes) {
     const std::uint64_t fit = available_bytes / std::max<std::size_t>(min_bytes, 1);
     return static_cast<std::size_t>(std::min(count, fit));
@@ -158,16 +185,56 @@ void fan_triangulate(const int* polygon, int n, std::vector<int>& triangles) {
     }
 }
 
+std::string coordinate_problem(double x, std::string_view token) {
+    std::string spelled;
+    if (token.empty()) {
+        append_number(spelled, x);
+    } else {
+        spelled = quote(token);
+    }
+    if (!std::isfinite(x))
+        return "non-finite coordinate " + spelled;
+    if (std::abs(x) > kMaxInputMagnitude)
+        return "coordinate " + spelled + " outside ±1e300";
+    return "";
+}
+
+std::string count_of(std::size_t count, const char* noun) {
+    return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+}
+
 Mesh make_mesh(const char* who, const std::string& name, const std::vector<double>& positions,
-               const std::vector<int>& triangles) {
+               const std::vector<int>& triangles, std::vector<std::string> notes) {
     using RowMajorXd = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
     using RowMajorXi = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
     const auto nv = static_cast<Eigen::Index>(positions.size() / 3);
     const auto nf = static_cast<Eigen::Index>(triangles.size() / 3);
     MatrixXd V = Eigen::Map<const RowMajorXd>(positions.data(), nv, 3);
     MatrixXi F = Eigen::Map<const RowMajorXi>(triangles.data(), nf, 3);
+    // A face listed twice doubles the weights of its edges and makes them non-manifold: the
+    // later copies are removed (vertex ids, the user's handles, are kept).
+    if (const std::vector<int> duplicates = duplicate_faces(F); !duplicates.empty()) {
+        MatrixXi kept(F.rows() - static_cast<Eigen::Index>(duplicates.size()), 3);
+        Eigen::Index row = 0;
+        std::size_t next = 0;
+        for (Eigen::Index f = 0; f < F.rows(); ++f) {
+            if (next < duplicates.size() && duplicates[next] == f) {
+                ++next;
+                continue;
+            }
+            kept.row(row++) = F.row(f);
+        }
+        notes.push_back(count_of(duplicates.size(), "duplicate face") +
+                        " removed (the vertices of an earlier face, in either orientation; "
+                        "first: face " +
+                        std::to_string(duplicates.front()) + " of the triangulated file)");
+        F = std::move(kept);
+    }
     try {
-        return Mesh(std::move(V), std::move(F));
+        Mesh mesh(std::move(V), std::move(F));
+        for (std::string& note : notes)
+            mesh.add_read_note(std::move(note));
+        return mesh;
     } catch (const InvalidInputException& e) {
         throw IOException(message(who, name, e.what()));
     }

@@ -97,10 +97,20 @@ inline int repeated_vertex(int a, int b, int c) {
     return -1;
 }
 
-//! Builds a Mesh from row-major positions (3 per vertex) and triangles (3 per face).
+//! What is wrong with coordinate `x`, spelled `token` in the file (empty for binary formats):
+//! "" when it is finite and within ±kMaxInputMagnitude, else "non-finite coordinate \"nan\""
+//! or "coordinate \"1e301\" outside ±1e300".
+std::string coordinate_problem(double x, std::string_view token = {});
+
+//! "3 faces" / "1 face": a count and a noun, plural when the count is not 1.
+std::string count_of(std::size_t count, const char* noun);
+
+//! Builds a Mesh from row-major positions (3 per vertex) and triangles (3 per face). Triangles
+//! repeating an earlier triangle's vertex set are removed, with a note; `notes` (what the reader
+//! itself dropped or ignored) become the Mesh's read_notes() before it.
 //! \throw IOException "who: name: <reason>" if the Mesh constructor rejects them.
 Mesh make_mesh(const char* who, const std::string& name, const std::vector<double>& positions,
-               const std::vector<int>& triangles);
+               const std::vector<int>& triangles, std::vector<std::string> notes = {});
 
 //! Appends the shortest decimal text that reads back as exactly `value` (std::to_chars).
 void append_number(std::string& out, double value);

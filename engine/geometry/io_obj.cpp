@@ -58,11 +58,12 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
                                                   quote(values)));
                 }
                 if (count < 3) {
-                    if (!std::isfinite(x)) {
+                    if (const std::string problem = coordinate_problem(x, token);
+                        !problem.empty()) {
                         throw IOException(
                             message(kWho, name, lines.line_number(),
                                     "vertex " + std::to_string(scan.positions.size() / 3) +
-                                        " has a non-finite coordinate " + quote(token)));
+                                        " has a " + problem));
                     }
                     scan.positions.push_back(x);
                 }
@@ -120,6 +121,7 @@ std::string one_line(const std::string& text) {
 }  // namespace
 
 Mesh parse_obj(std::string_view text, const std::string& name) {
+    text = skip_byte_order_mark(text, kWho, name);
     const ObjScan scan = scan_obj(text, name);
 
     tinyobj::attrib_t attrib;

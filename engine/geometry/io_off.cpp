@@ -68,7 +68,7 @@ std::int64_t parse_count(std::string_view token, const char* what, OffLines& lin
 }  // namespace
 
 Mesh parse_off(std::string_view text, const std::string& name) {
-    OffLines lines(text, name);
+    OffLines lines(skip_byte_order_mark(text, kWho, name), name);
     std::vector<std::string_view> tokens;
     std::string_view line;
 
@@ -119,10 +119,8 @@ Mesh parse_off(std::string_view text, const std::string& name) {
             if (!next_token(rest, token) || !parse_double(token, x)) {
                 lines.fail("expected 3 vertex coordinates, got " + quote(line));
             }
-            if (!std::isfinite(x)) {
-                lines.fail("vertex " + std::to_string(v) + " has a non-finite coordinate " +
-                           quote(token));
-            }
+            if (const std::string problem = coordinate_problem(x, token); !problem.empty())
+                lines.fail("vertex " + std::to_string(v) + " has a " + problem);
             positions.push_back(x);
         }
     }

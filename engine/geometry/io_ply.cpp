@@ -82,7 +82,19 @@ struct PlyHeader {
     std::vector<PlyElement> elements;
     std::size_t body_offset = 0;  // first byte after end_header's line
     int body_line = 0;            // number of end_header's line
+    std::vector<std::string> notes;
 };
+
+// Printable text (tabs and UTF-8 allowed): a header line without a keyword that some exporters
+// write as a comment ("Created by Blender3D 247 ..."), as opposed to binary garbage.
+bool is_text(std::string_view line) {
+    for (const char c : line) {
+        const auto u = static_cast<unsigned char>(c);
+        if ((u < 0x20 && c != '\t') || u == 0x7f)
+            return false;
+    }
+    return true;
+}
 
 PlyHeader parse_header(std::string_view data, const std::string& name) {
     LineReader lines(data);
@@ -95,6 +107,8 @@ PlyHeader parse_header(std::string_view data, const std::string& name) {
     }
     PlyHeader header;
     bool have_format = false;
+    int unknown_lines = 0;
+    std::string first_unknown;
     std::vector<std::string_view> tokens;
     for (;;) {
         if (!lines.next(line))
@@ -154,12 +168,23 @@ PlyHeader parse_header(std::string_view data, const std::string& name) {
                     quote(trim(line)));
             }
             header.elements.back().properties.push_back(std::move(property));
+        } else if (is_text(line)) {
+            if (unknown_lines++ == 0) {
+                first_unknown =
+                    "line " + std::to_string(lines.line_number()) + " " + quote(trim(line));
+            }
         } else {
             fail("unexpected header line " + quote(trim(line)));
         }
     }
     if (!have_format)
         fail("the header has no format line");
+    if (unknown_lines > 0) {
+        header.notes.push_back(count_of(unknown_lines, "header line") +
+                               " without a PLY keyword read as " +
+                               (unknown_lines == 1 ? "a comment" : "comments") +
+                               " (first: " + first_unknown + ")");
+    }
     header.body_offset = lines.offset();
     header.body_line = lines.line_number();
     return header;
@@ -428,8 +453,10 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
                     for (int k = 0; k < 3; ++k) {
                         if (layout.xyz[k] != static_cast<int>(p))
                             continue;
-                        if (!std::isfinite(value))
-                            source.fail("non-finite coordinate");
+                        if (const std::string problem = coordinate_problem(value);
+                            !problem.empty()) {
+                            source.fail(problem);
+                        }
                         xyz[k] = value;
                     }
                     continue;
@@ -470,21 +497,29 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
                 positions.insert(positions.end(), xyz, xyz + 3);
         }
     }
-    return make_mesh(kWho, name, positions, triangles);
+    return make_mesh(kWho, name, positions, triangles, header.notes);
 }
 
 }  // namespace
 
 Mesh parse_ply(std::string_view data, const std::string& name) {
+    data = skip_byte_order_mark(data, kWho, name);
     const PlyHeader header = parse_header(data, name);
-    const PlyLayout layout = find_layout(header, name);
-    const std::string_view body = data.substr(header.body_offset);
-    if (header.format == PlyFormat::Ascii) {
-        AsciiSource source(body, header.body_line, name);
+    try {
+        const PlyLayout layout = find_layout(header, name);
+        const std::string_view body = data.substr(header.body_offset);
+        if (header.format == PlyFormat::Ascii) {
+            AsciiSource source(body, header.body_line, name);
+            return read_body(source, header, layout, name);
+        }
+        BinarySource source(body, header.format == PlyFormat::BinaryBigEndian, name);
         return read_body(source, header, layout, name);
+    } catch (const IOException& e) {
+        // A misspelt keyword read as a comment is the likely cause: say so.
+        if (header.notes.empty())
+            throw;
+        throw IOException(std::string(e.what()) + "; note: " + header.notes.front());
     }
-    BinarySource source(body, header.format == PlyFormat::BinaryBigEndian, name);
-    return read_body(source, header, layout, name);
 }
 
 }  // namespace io_detail

@@ -45,21 +45,60 @@ private:
     std::vector<double> positions_;
 };
 
-// Adds one triangle of welded corners; returns what is wrong with it, or nullptr.
-const char* add_triangle(const double corners[9], Welder& welder, std::vector<int>& triangles) {
+// Facets dropped because two of their corners are at the same position.
+struct Dropped {
+    std::size_t count = 0;
+    std::size_t first = 0;
+
+    void add(std::size_t facet) {
+        if (count++ == 0)
+            first = facet;
+    }
+    // The note for Mesh::read_notes(), or none.
+    std::vector<std::string> notes() const {
+        if (count == 0)
+            return {};
+        return {count_of(count, "degenerate facet") +
+                " dropped (two corners at the same position; first: facet " +
+                std::to_string(first) + ")"};
+    }
+};
+
+// Adds one triangle of welded corners; one whose corners weld into fewer than three vertices
+// is counted in `dropped` instead (its corners are not added: they would be isolated vertices).
+// Returns what is wrong with a coordinate, or "".
+std::string add_triangle(const double corners[9], Welder& welder, std::vector<int>& triangles,
+                         Dropped& dropped, std::size_t facet) {
     for (int k = 0; k < 9; ++k) {
-        if (!std::isfinite(corners[k]))
-            return "non-finite coordinate";
+        if (std::string problem = coordinate_problem(corners[k]); !problem.empty())
+            return problem;
+    }
+    const auto same = [&](int a, int b) {
+        return corners[3 * a] == corners[3 * b] && corners[3 * a + 1] == corners[3 * b + 1] &&
+               corners[3 * a + 2] == corners[3 * b + 2];
+    };
+    if (same(0, 1) || same(0, 2) || same(1, 2)) {
+        dropped.add(facet);
+        return "";
     }
     int ids[3];
     for (int c = 0; c < 3; ++c) {
         ids[c] = welder.add(corners[3 * c], corners[3 * c + 1], corners[3 * c + 2]);
     }
-    if (repeated_vertex(ids[0], ids[1], ids[2]) >= 0) {
-        return "degenerate (two corners at the same position)";
-    }
     triangles.insert(triangles.end(), ids, ids + 3);
-    return nullptr;
+    return "";
+}
+
+// The mesh of the facets kept; refused when every facet was dropped (nothing is left to edit).
+Mesh finish(const std::string& name, const Welder& welder, const std::vector<int>& triangles,
+            const Dropped& dropped) {
+    if (triangles.empty() && dropped.count > 0) {
+        throw IOException(message(kWho, name,
+                                  "every facet is degenerate (" +
+                                      count_of(dropped.count, "facet") +
+                                      ", each with two corners at the same position)"));
+    }
+    return make_mesh(kWho, name, welder.positions(), triangles, dropped.notes());
 }
 
 std::uint32_t little_endian_u32(const char* p) {
@@ -72,17 +111,19 @@ Mesh parse_binary(std::string_view data, std::uint32_t count, const std::string&
     Welder welder(count / 2 + 3);  // closed meshes have about half as many vertices as faces
     std::vector<int> triangles;
     triangles.reserve(3 * static_cast<std::size_t>(count));
+    Dropped dropped;
     for (std::uint32_t t = 0; t < count; ++t) {
         const char* p = data.data() + kHeaderBytes + kTriangleBytes * std::size_t(t) + 12;
         double corners[9];
         for (int k = 0; k < 9; ++k) {
             corners[k] = std::bit_cast<float>(little_endian_u32(p + 4 * k));
         }
-        if (const char* error = add_triangle(corners, welder, triangles)) {
+        if (const std::string error = add_triangle(corners, welder, triangles, dropped, t);
+            !error.empty()) {
             throw IOException(message(kWho, name, "triangle " + std::to_string(t) + ": " + error));
         }
     }
-    return make_mesh(kWho, name, welder.positions(), triangles);
+    return finish(name, welder, triangles, dropped);
 }
 
 // Tokens of the ascii format with the line each is on.
@@ -136,6 +177,7 @@ Mesh parse_ascii(std::string_view text, const std::string& name) {
     std::vector<int> triangles;
     std::vector<double> corners;
     std::string_view token;
+    Dropped dropped;
     tokens.expect("solid");
     tokens.skip_line();  // the solid's name
     int facet = 0;
@@ -180,14 +222,16 @@ Mesh parse_ascii(std::string_view text, const std::string& name) {
             const double triangle[9] = {corners[0],     corners[1],     corners[2],
                                         corners[c],     corners[c + 1], corners[c + 2],
                                         corners[c + 3], corners[c + 4], corners[c + 5]};
-            if (const char* error = add_triangle(triangle, welder, triangles)) {
+            if (const std::string error = add_triangle(triangle, welder, triangles, dropped,
+                                                       static_cast<std::size_t>(facet));
+                !error.empty()) {
                 tokens.fail("facet " + std::to_string(facet) + ": " + error);
             }
         }
         tokens.expect("endfacet");
         ++facet;
     }
-    return make_mesh(kWho, name, welder.positions(), triangles);
+    return finish(name, welder, triangles, dropped);
 }
 
 // Ascii STL is printable text; binary triangles almost always contain control bytes.
@@ -212,6 +256,7 @@ Mesh parse_stl(std::string_view data, const std::string& name) {
             return parse_binary(data, count, name);
         }
     }
+    data = skip_byte_order_mark(data, kWho, name);
     if (looks_like_ascii_stl(data))
         return parse_ascii(data, name);
     if (data.size() >= kHeaderBytes) {

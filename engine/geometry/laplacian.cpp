@@ -237,6 +237,13 @@ std::string mollification_note(const Mesh& mesh) {
            " (Sharp & Crane 2020)";
 }
 
+std::vector<std::string> mesh_notes(const Mesh& mesh) {
+    std::vector<std::string> notes = mesh.read_notes();
+    if (std::string note = mollification_note(mesh); !note.empty())
+        notes.push_back(std::move(note));
+    return notes;
+}
+
 MatrixXd face_cotangents(const Mesh& mesh) {
     const Mollification m = mollification(mesh);
     MatrixXd C(mesh.num_faces(), 3);

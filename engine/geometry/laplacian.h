@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 //! \file Laplacian operators over a triangle mesh, as free functions returning sparse matrices.
 //!
@@ -62,6 +63,10 @@ Mollification mollification(const Mesh& mesh);
 //! "3 degenerate faces: cotangent weights and areas from edge lengths mollified by 1.2e-05
 //! (Sharp & Crane 2020)", or "" when the mesh has none. For front ends to show as a note.
 std::string mollification_note(const Mesh& mesh);
+
+//! Every note for front ends to show about `mesh`: what its reader dropped or ignored
+//! (Mesh::read_notes()), then the mollification note, if any.
+std::vector<std::string> mesh_notes(const Mesh& mesh);
 
 //! Human-readable name: "uniform" / "cotangent".
 const char* to_string(Weights weights);

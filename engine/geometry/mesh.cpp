@@ -1,6 +1,7 @@
 #include "engine/geometry/mesh.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -263,6 +264,31 @@ int Mesh::euler_characteristic() const {
     const Topology& t = topology();
     const int referenced = num_vertices() - static_cast<int>(t.isolated_vertices.size());
     return referenced - t.num_edges() + num_faces();
+}
+
+std::vector<int> duplicate_faces(const MatrixXi& F) {
+    // Sort (sorted corners, face id) once; within a run of equal corners, all but the first
+    // face (the lowest id) repeat it.
+    struct Key {
+        std::array<int, 3> corners;
+        int face;
+    };
+    std::vector<Key> keys(static_cast<std::size_t>(F.rows()));
+    for (int f = 0; f < F.rows(); ++f) {
+        std::array<int, 3> c = {F(f, 0), F(f, 1), F(f, 2)};
+        std::sort(c.begin(), c.end());
+        keys[f] = {c, f};
+    }
+    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) {
+        return a.corners != b.corners ? a.corners < b.corners : a.face < b.face;
+    });
+    std::vector<int> duplicates;
+    for (std::size_t i = 1; i < keys.size(); ++i) {
+        if (keys[i].corners == keys[i - 1].corners)
+            duplicates.push_back(keys[i].face);
+    }
+    std::sort(duplicates.begin(), duplicates.end());
+    return duplicates;
 }
 
 void check_vertex_ids(const Mesh& mesh, std::span<const int> ids, const char* who) {

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "engine/geometry/types.h"
@@ -78,14 +79,24 @@ public:
     //! Euler characteristic V - E + F, counting only referenced vertices.
     int euler_characteristic() const;
 
+    //! What the file reader dropped or ignored to build this mesh ("1 duplicate face removed
+    //! ..."), one sentence each, for front ends to show as notes; empty for a mesh built in code.
+    const std::vector<std::string>& read_notes() const { return read_notes_; }
+    void add_read_note(std::string note) { read_notes_.push_back(std::move(note)); }
+
 private:
     MatrixXd V_;
     MatrixXi F_;
     std::shared_ptr<const Topology> topology_ = std::make_shared<Topology>();
+    std::vector<std::string> read_notes_;
 };
 
 //! Builds the topology of #V vertices and the faces F. Exposed for tests.
 Topology compute_topology(int num_vertices, const MatrixXi& F);
+
+//! Faces whose vertex set is that of an earlier face (in the same or the opposite orientation),
+//! ascending; O(F log F).
+std::vector<int> duplicate_faces(const MatrixXi& F);
 
 //! Checks that each of the given vertex ids is in [0, #V).
 //! \throw InvalidInputException naming `who`, the offending id and the valid range.

@@ -89,6 +89,7 @@ MeshStatistics mesh_statistics(const Mesh& mesh) {
     s.non_manifold_edges = static_cast<int>(t.non_manifold_edges.size());
     s.non_manifold_vertices = static_cast<int>(t.non_manifold_vertices.size());
     s.euler_characteristic = mesh.euler_characteristic();
+    s.duplicate_faces = static_cast<int>(duplicate_faces(mesh.faces()).size());
     bounding_box(mesh.positions(), s.bbox_min, s.bbox_max);
 
     // Components that have faces, in order of first face.

@@ -34,6 +34,9 @@ struct MeshStatistics {
     int boundary_loops = 0;
     int non_manifold_edges = 0, non_manifold_vertices = 0;
     int euler_characteristic = 0;  //!< V - E + F over referenced vertices (sum over components)
+    //! Faces with the vertices of an earlier face, either orientation (duplicate_faces(); the
+    //! readers remove them, so only a mesh built in code has any). mesh_statistics only.
+    int duplicate_faces = 0;
     //! Whether orientation, per-component figures and the bounds below were computed
     //! (mesh_statistics); quick_statistics leaves them at their defaults.
     bool detailed = false;

@@ -844,7 +844,8 @@ TEST(IoPly, malformed_files_name_file_element_and_index) {
          {"orphan.ply:3: property before the first element"}},
         {"keyword.ply",
          "ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n",
-         {"keyword.ply:3: unexpected header line \"elemnt vertex 1\""}},
+         {"keyword.ply: no vertex element; note: 1 header line without a PLY keyword read as a "
+          "comment (first: line 3 \"elemnt vertex 1\")"}},
     };
     for (const auto& c : cases) {
         SCOPED_TRACE(c.name);
@@ -917,7 +918,10 @@ TEST(IoStl, malformed_files_name_file_and_line_or_triangle) {
           "says 4 triangles, which take 284 bytes, but "
           "the file has 274 bytes"}},
         {"nan.stl", nan_binary, {"read_stl: ", "nan.stl: triangle 2: non-finite coordinate"}},
-        {"degenerate.stl", degenerate_binary, {"degenerate.stl: triangle 1: degenerate"}},
+        {"degenerate.stl",
+         degenerate_binary.substr(0, 80) + std::string("\x01\0\0\0", 4) +
+             degenerate_binary.substr(84 + 50, 50),
+         {"degenerate.stl: every facet is degenerate (1 facet"}},
         {"tiny.stl", "abc", {"tiny.stl: not ascii STL", "too short for binary STL (3 bytes"}},
         {"coordinate.stl",
          "solid s\n" + facet + "vertex 0 abc 0\nendloop\nendfacet\nendsolid s\n",
@@ -936,7 +940,7 @@ TEST(IoStl, malformed_files_name_file_and_line_or_triangle) {
          {"keyword.stl:3: expected \"loop\", got \"lop\""}},
         {"degenerate_ascii.stl",
          "solid s\n" + facet + "vertex 1 0 0\nendloop\nendfacet\nendsolid s\n",
-         {"degenerate_ascii.stl:7: facet 0: degenerate"}},
+         {"degenerate_ascii.stl: every facet is degenerate (1 facet"}},
     };
     for (const auto& c : cases) {
         SCOPED_TRACE(c.name);

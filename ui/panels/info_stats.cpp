@@ -91,7 +91,8 @@ std::vector<InfoRow> detail_rows(const MeshStatistics& s) {
                                                         : "orientable, faces flipped";
     return {{"Orientation", orientation},
             {"Boundary loops", std::to_string(s.boundary_loops)},
-            {"Genus", genus_text(s)}};
+            {"Genus", genus_text(s)},
+            {"Duplicate faces", std::to_string(s.duplicate_faces)}};
 }
 
 std::vector<InfoRow> bounds_rows(const MatrixXd& V, double rest_diagonal) {
