@@ -23,8 +23,7 @@ struct Line {
 
 std::vector<Line> read_lines(const std::string& path, const char* who) {
     // A regular file of bounded size only (no FIFO, no /dev/zero).
-    std::istringstream in(
-        std::string(skip_byte_order_mark(read_input_file(path, who), who, path)));
+    std::istringstream in(std::string(skip_byte_order_mark(read_input_file(path, who), who, path)));
     std::vector<Line> lines;
     std::string text;
     int number = 0;

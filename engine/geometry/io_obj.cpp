@@ -60,10 +60,10 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
                 if (count < 3) {
                     if (const std::string problem = coordinate_problem(x, token);
                         !problem.empty()) {
-                        throw IOException(
-                            message(kWho, name, lines.line_number(),
-                                    "vertex " + std::to_string(scan.positions.size() / 3) +
-                                        " has a " + problem));
+                        throw IOException(message(kWho, name, lines.line_number(),
+                                                  "vertex " +
+                                                      std::to_string(scan.positions.size() / 3) +
+                                                      " has a " + problem));
                     }
                     scan.positions.push_back(x);
                 }

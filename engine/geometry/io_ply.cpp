@@ -180,10 +180,9 @@ PlyHeader parse_header(std::string_view data, const std::string& name) {
     if (!have_format)
         fail("the header has no format line");
     if (unknown_lines > 0) {
-        header.notes.push_back(count_of(unknown_lines, "header line") +
-                               " without a PLY keyword read as " +
-                               (unknown_lines == 1 ? "a comment" : "comments") +
-                               " (first: " + first_unknown + ")");
+        header.notes.push_back(
+            count_of(unknown_lines, "header line") + " without a PLY keyword read as " +
+            (unknown_lines == 1 ? "a comment" : "comments") + " (first: " + first_unknown + ")");
     }
     header.body_offset = lines.offset();
     header.body_line = lines.line_number();

@@ -94,8 +94,7 @@ Mesh finish(const std::string& name, const Welder& welder, const std::vector<int
             const Dropped& dropped) {
     if (triangles.empty() && dropped.count > 0) {
         throw IOException(message(kWho, name,
-                                  "every facet is degenerate (" +
-                                      count_of(dropped.count, "facet") +
+                                  "every facet is degenerate (" + count_of(dropped.count, "facet") +
                                       ", each with two corners at the same position)"));
     }
     return make_mesh(kWho, name, welder.positions(), triangles, dropped.notes());

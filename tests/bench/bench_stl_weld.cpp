@@ -35,7 +35,8 @@ bool colliding_corner(std::mt19937_64& rng, std::uint64_t target, double c[3]) {
     // h ^ (b + K + (h << 6) + (h >> 2)) == target  <=>  b = (h ^ target) - K - (h << 6) - (h >> 2)
     const std::uint64_t b = (h ^ target) - 0x9e3779b97f4a7c15ull - (h << 6) - (h >> 2);
     c[2] = std::bit_cast<double>(b);
-    return std::isfinite(c[2]) && c[2] != 0 && old_hash(c) == target;
+    // Within the ±1e300 the readers accept, so that the whole file is read and welded.
+    return std::isfinite(c[2]) && std::abs(c[2]) <= 1e300 && c[2] != 0 && old_hash(c) == target;
 }
 
 std::string stl(int triangles, bool crafted) {

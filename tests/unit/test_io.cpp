@@ -61,14 +61,14 @@ MatrixXi faces(std::initializer_list<std::array<int, 3>> rows) {
 }
 
 // Two triangles, an isolated vertex between them (id 3) and values that are hard to print:
-// thirds, -0.0, a subnormal, huge and tiny magnitudes.
+// thirds, -0.0, a subnormal, huge (up to the ±1e300 the readers accept) and tiny magnitudes.
 Mesh awkward_mesh() {
     MatrixXd V(6, 3);
     V << 0.1, 1.0 / 3.0, -0.0,                                     //
         1e-300, std::numeric_limits<double>::denorm_min(), 1e300,  //
         -123456.789, M_PI, 2.0 / 3.0,                              //
         42.0, -7.25, std::nextafter(1.0, 2.0),                     //
-        std::numeric_limits<double>::max(), -1e-17, 0.0,           //
+        -kMaxInputMagnitude, -1e-17, 0.0,                          //
         std::numeric_limits<double>::min(), 5.5, -std::exp(1.0);
     return Mesh(V, faces({{0, 1, 2}, {2, 4, 5}}));
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -178,9 +179,8 @@ TEST(IoHostile, function_uv_and_session_files_accept_a_bom_and_name_utf16) {
 TEST(IoHostile, stl_facets_with_two_corners_at_one_position_are_dropped_with_a_note) {
     // Facet 1 has three equal corners (as Spider's facet 924), at a position no other facet
     // uses: dropping it must not leave an isolated vertex behind.
-    const std::string binary = binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0},
-                                           {5, 5, 5, 5, 5, 5, 5, 5, 5},
-                                           {1, 0, 0, 1, 1, 0, 0, 1, 0}});
+    const std::string binary = binary_stl(
+        {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {5, 5, 5, 5, 5, 5, 5, 5, 5}, {1, 0, 0, 1, 1, 0, 0, 1, 0}});
     const Mesh m = read_text("spider.stl", binary);
     EXPECT_EQ(m.num_faces(), 2);
     EXPECT_EQ(m.num_vertices(), 4);
@@ -215,8 +215,8 @@ TEST(IoHostile, index_formats_still_refuse_a_face_that_repeats_a_vertex) {
 }
 
 TEST(IoHostile, mesh_notes_lists_the_readers_notes_then_mollification) {
-    const Mesh m = read_text("n.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0},
-                                                   {0, 0, 0, 0, 0, 0, 0, 0, 0}}));
+    const Mesh m =
+        read_text("n.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 0}}));
     EXPECT_EQ(mesh_notes(m), m.read_notes());
     EXPECT_EQ(mesh_notes(m).size(), 1u);
     EXPECT_TRUE(mesh_notes(icosphere(1)).empty());
@@ -232,9 +232,8 @@ TEST(IoHostile, mesh_notes_lists_the_readers_notes_then_mollification) {
 TEST(IoHostile, lap_prints_every_note_of_the_mesh) {
     const std::string dir = test::temp_dir();
     const std::string path = dir + "/spider.stl";
-    std::ofstream(path, std::ios::binary) << binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0},
-                                                        {1, 0, 0, 1, 1, 0, 0, 1, 0},
-                                                        {7, 7, 7, 7, 7, 7, 7, 7, 7}});
+    std::ofstream(path, std::ios::binary) << binary_stl(
+        {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {1, 0, 0, 1, 1, 0, 0, 1, 0}, {7, 7, 7, 7, 7, 7, 7, 7, 7}});
     const test::LapRun run =
         test::lap_cli({"-batch", "-input_mesh", path, "-curvature", dir + "/c.txt"});
     ASSERT_EQ(run.code, 0) << run.err;
@@ -243,6 +242,24 @@ TEST(IoHostile, lap_prints_every_note_of_the_mesh) {
                              ": 1 degenerate facet dropped (two corners at the same position; "
                              "first: facet 2)"))
         << run.out << run.err;
+}
+
+TEST(IoHostile, replay_reports_every_note_of_the_mesh) {
+    const std::string dir = test::temp_dir();
+    std::ofstream(dir + "/spider.stl", std::ios::binary) << binary_stl(
+        {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {1, 0, 0, 1, 1, 0, 0, 1, 0}, {7, 7, 7, 7, 7, 7, 7, 7, 7}});
+    std::ofstream(dir + "/s.json")
+        << R"({"format": "lapedit-session", "version": 1, "mesh": {"path": "spider.stl"},
+              "commands": []})";
+    const std::string command = "env -u DISPLAY " + std::string(LAPEDIT_BIN_DIR) +
+                                "/lapedit replay " + dir + "/s.json --screenshots none --out " +
+                                dir + "/out > /dev/null 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    const auto report = nlohmann::json::parse(std::ifstream(dir + "/out/report.json"));
+    ASSERT_TRUE(report.contains("notes")) << report.dump();
+    EXPECT_EQ(report["notes"],
+              nlohmann::json::array({"1 degenerate facet dropped (two corners at the same "
+                                     "position; first: facet 2)"}));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -262,9 +279,10 @@ TEST(IoHostile, a_ply_header_line_without_a_keyword_is_a_comment_with_a_note) {
     // A misspelt keyword is read as a comment too, and the refusal that follows says so.
     const std::string message =
         read_error("keyword.ply", "ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n");
-    EXPECT_TRUE(contains(message, "keyword.ply: no vertex element; note: 1 header line without a "
-                                  "PLY keyword read as a comment (first: line 3 \"elemnt vertex "
-                                  "1\")"))
+    EXPECT_TRUE(contains(message,
+                         "keyword.ply: no vertex element; note: 1 header line without a "
+                         "PLY keyword read as a comment (first: line 3 \"elemnt vertex "
+                         "1\")"))
         << message;
     // Binary garbage in the header is still refused.
     const std::string garbage =
@@ -341,9 +359,8 @@ TEST(IoHostile, two_million_copies_of_one_triangle_read_as_one_face) {
 // Values beyond ±1e300
 
 TEST(IoHostile, coordinates_beyond_1e300_are_refused_naming_file_line_and_value) {
-    EXPECT_TRUE(contains(
-        read_error("big.off", "OFF\n3 1 0\n0 0 0\n1e301 0 0\n0 1 0\n3 0 1 2\n"),
-        "big.off:4: vertex 1 has a coordinate \"1e301\" outside ±1e300"));
+    EXPECT_TRUE(contains(read_error("big.off", "OFF\n3 1 0\n0 0 0\n1e301 0 0\n0 1 0\n3 0 1 2\n"),
+                         "big.off:4: vertex 1 has a coordinate \"1e301\" outside ±1e300"));
     EXPECT_TRUE(contains(read_error("big.obj", "v 0 0 0\nv 1 0 0\nv 0 -2e300 0\nf 1 2 3\n"),
                          "big.obj:3: vertex 2 has a coordinate \"-2e300\" outside ±1e300"));
     std::string ply = kPly;
@@ -355,9 +372,9 @@ TEST(IoHostile, coordinates_beyond_1e300_are_refused_naming_file_line_and_value)
     EXPECT_TRUE(contains(read_error("big.stl", stl),
                          "big.stl:7: facet 0: coordinate 1e+301 outside ±1e300"));
     // ±1e300 itself is inside.
-    EXPECT_EQ(read_text("edge.off", "OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 -1e300 0\n3 0 1 2\n")
-                  .num_faces(),
-              1);
+    EXPECT_EQ(
+        read_text("edge.off", "OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 -1e300 0\n3 0 1 2\n").num_faces(),
+        1);
 }
 
 TEST(IoHostile, function_and_uv_values_beyond_1e300_are_refused) {

@@ -275,6 +275,14 @@ TEST(InfoRows, mesh_rows_state_the_genus_assumption_until_orientation_is_checked
     EXPECT_EQ(value_of(detail_rows(moebius), "Boundary loops"), "1");
 }
 
+TEST(InfoRows, detail_rows_count_duplicate_faces) {
+    MatrixXi F(3, 3);
+    F << 0, 1, 2, 1, 3, 2, 2, 1, 0;  // the last is the first reversed
+    const Mesh twice(MatrixXd::Random(4, 3), F);
+    EXPECT_EQ(value_of(detail_rows(mesh_statistics(twice)), "Duplicate faces"), "1");
+    EXPECT_EQ(value_of(detail_rows(mesh_statistics(torus(12, 6))), "Duplicate faces"), "0");
+}
+
 TEST(InfoRows, bounds_rows) {
     MatrixXd V(2, 3);
     V << -1, 0, 2, 3, 0.5, 2;
