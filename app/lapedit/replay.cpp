@@ -833,7 +833,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         report["notes"].push_back(text);
         std::cout << "lapedit replay: " << session_path << ": note: " << text << "\n";
     };
-    if (const std::string text = mollification_note(mesh); !text.empty())
+    for (const std::string& text : mesh_notes(mesh))
         note(text);
     const auto start = std::chrono::steady_clock::now();
     const size_t n = session.commands.size();
