@@ -26,7 +26,13 @@ fi
 out=out/demo
 mkdir -p "$out"
 echo "lapedit: no display, replaying $demo headlessly"
-"$bin/lapedit" replay "$demo" --out "$out/session"
+replay_args=()
+# A folder an older lapedit wrote has no manifest of what replay owns: this script made it, so
+# its files may be replaced once (replay itself refuses files it did not write).
+if [[ -d "$out/session" && ! -f "$out/session/.lapedit-replay-manifest.json" ]]; then
+    replay_args=(--overwrite)
+fi
+"$bin/lapedit" replay "$demo" --out "$out/session" "${replay_args[@]}"
 echo
 echo "lapedit demo: the replayed session is in $(pwd)/$out/session"
 echo "  (final.off, field.txt, report.json with per-command timings, and the screenshots)"
