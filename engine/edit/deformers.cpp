@@ -6,6 +6,7 @@
 
 #include "engine/edit/groups.h"
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 #include "engine/geometry/laplacian.h"
 
 namespace lapedit {
@@ -13,21 +14,27 @@ namespace {
 
 // Every method's solution measured the same way: the relative residual of the Laplacian
 // coordinates, ‖L·V′ − δ‖ / ‖δ‖ with δ = L·V of the rest pose (L normalized, the structure's
-// weights). One sparse product per solve, on the worker thread.
+// weights). One sparse product per solve, on the worker thread. In the rest mesh's frame
+// (frame.h), where L·V has no cancellation.
 struct WithResidual : PreparedSolver {
     std::unique_ptr<PreparedSolver> inner;
+    GeometryFrame frame;
     SparseMatrix L;
     MatrixXd delta;
     double delta_norm = 1;
     double residual = std::numeric_limits<double>::quiet_NaN();
+    void measure(const MatrixXd& x) {
+        residual = frame.identity() ? (L * x - delta).norm() / delta_norm
+                                    : (L * frame.to_local(x) - delta).norm() / delta_norm;
+    }
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
         MatrixXd x = inner->solve(T, initial, v);
-        residual = (L * x - delta).norm() / delta_norm;
+        measure(x);
         return x;
     }
     MatrixXd solve_preview(const MatrixXd& T, const SolveValues& v) override {
         MatrixXd x = inner->solve_preview(T, v);
-        residual = (L * x - delta).norm() / delta_norm;
+        measure(x);
         return x;
     }
     std::vector<double> last_energies() const override { return inner->last_energies(); }
@@ -46,8 +53,10 @@ std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> so
     auto s = std::make_unique<WithResidual>();
     WeightOptions w;
     w.weights = weights;
+    s->frame = frame_of(mesh);
     s->L = normalized_laplacian(mesh, w);
-    s->delta = s->L * mesh.positions();
+    s->delta = s->frame.identity() ? MatrixXd(s->L * mesh.positions())
+                                   : MatrixXd(s->L * s->frame.to_local(mesh.positions()));
     s->delta_norm = std::max(s->delta.norm(), std::numeric_limits<double>::min());
     s->inner = std::move(solver);
     return s;

@@ -13,6 +13,7 @@
 #include "engine/geometry/bilaplacian_editing.h"
 #include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 #include "engine/geometry/laplacian_editing.h"
 #include "engine/geometry/roi_editing.h"
 
@@ -250,6 +251,52 @@ std::unique_ptr<PreparedSolver> prepare_arap(const Mesh& mesh, const StructureKe
     return s;
 }
 
+// A mesh far from the origin or of extreme scale is deformed in its frame (frame.h): the
+// method prepares over the rest mesh in frame coordinates, targets and initial shapes go in by
+// (p − c) / s, the positions come back by s·q + c (exact for every vertex the solve leaves at
+// its rest position or puts on its target), the ARAP energies by s².
+// An anchor the method put exactly on its (local) target gets the world target itself, also when
+// the target is too far from the mesh for (t − c) / s to be exact.
+struct FramedSolver : PreparedSolver {
+    GeometryFrame frame;
+    std::unique_ptr<PreparedSolver> inner;
+    std::vector<int> anchors;
+    MatrixXd back(const MatrixXd& Q, const MatrixXd& T, const MatrixXd& T_local) const {
+        MatrixXd X = frame.to_world(Q);
+        for (size_t i = 0; i < anchors.size() && i < size_t(T.rows()); ++i) {
+            if (Q.row(anchors[i]) == T_local.row(i))
+                X.row(anchors[i]) = T.row(i);
+        }
+        require_finite_result(X, "deformation", "a deformed position");
+        return X;
+    }
+    MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
+        const MatrixXd T_local = frame.to_local(T);
+        if (!initial)
+            return back(inner->solve(T_local, nullptr, v), T, T_local);
+        const MatrixXd local = frame.to_local(*initial);
+        return back(inner->solve(T_local, &local, v), T, T_local);
+    }
+    MatrixXd solve_preview(const MatrixXd& T, const SolveValues& v) override {
+        const MatrixXd T_local = frame.to_local(T);
+        return back(inner->solve_preview(T_local, v), T, T_local);
+    }
+    std::vector<double> last_energies() const override {
+        std::vector<double> e = inner->last_energies();
+        for (double& x : e)
+            x = frame.to_world_units(x, 2);
+        return e;
+    }
+    double last_residual() const override { return inner->last_residual(); }
+    std::int64_t bytes() const override { return inner->bytes(); }
+    bool adopt(const StructureKey& key) override {
+        if (!inner->adopt(key))
+            return false;
+        anchors = key.anchors;
+        return true;
+    }
+};
+
 // ---- options ----------------------------------------------------------------------------------
 
 const MethodOption kWeights{"weights", true};
@@ -485,7 +532,14 @@ std::unique_ptr<PreparedSolver> prepare_editing(const Mesh& rest, const Structur
                                         " anchors are); every anchor must lie inside it");
         }
     }
-    return editing_method(key.method).prepare(rest, key);
+    const GeometryFrame frame = frame_of(rest);
+    if (frame.identity())
+        return editing_method(key.method).prepare(rest, key);
+    auto framed = std::make_unique<FramedSolver>();
+    framed->frame = frame;
+    framed->anchors = key.anchors;
+    framed->inner = editing_method(key.method).prepare(frame.local(rest), key);
+    return framed;
 }
 
 MatrixXd run_editing(const Mesh& rest, const StructureKey& key, const MatrixXd& targets,

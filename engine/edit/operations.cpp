@@ -5,6 +5,7 @@
 
 #include "engine/geometry/curvature.h"
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 #include "engine/geometry/interpolation.h"
 #include "engine/geometry/spectral.h"
 
@@ -23,6 +24,24 @@ std::string membrane_refusal(const Mesh& mesh, const MembraneRequest& r) {
 MembraneResult run_membrane(const Mesh& mesh, const MembraneRequest& r) {
     if (const std::string refusal = membrane_refusal(mesh, r); !refusal.empty())
         throw InvalidInputException("run_membrane: " + refusal);
+    // In the mesh's frame (frame.h): the radius and the targets in, the positions out (the
+    // fixed vertices exactly where they were or were put).
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity()) {
+        MembraneRequest local = r;
+        if (local.region)
+            local.region->second = frame.to_world_units(r.region->second, -1);
+        if (local.targets.size() > 0)
+            local.targets = frame.to_local(r.targets);
+        MembraneResult out = run_membrane(frame.local(mesh), local);
+        const MatrixXd q = out.positions;
+        out.positions = frame.to_world(q);
+        for (size_t i = 0; i < r.anchors.size(); ++i) {
+            if (q.row(r.anchors[i]) == local.targets.row(i))
+                out.positions.row(r.anchors[i]) = r.targets.row(i);
+        }
+        require_finite_result(out.positions, "run_membrane", "a membrane position");
+        return out;
+    }
     WeightOptions w;
     w.weights = r.weights;
     if (r.region)
@@ -43,6 +62,9 @@ ParameterizationResult run_parameterization(const Mesh& mesh, const Parameterize
                                                 "square cut, not ") +
                                     to_string(r.method));
     }
+    // uv does not depend on the mesh's position or size: computed in its frame (frame.h).
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return run_parameterization(frame.local(mesh), r);
     switch (r.method) {
         case ParameterizationMethod::SquareCut:
             return square_cut_parameterization(mesh, r.vertex, r.second);

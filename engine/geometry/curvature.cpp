@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 #include "engine/geometry/normals.h"
 
 namespace lapedit {
@@ -55,22 +56,52 @@ VectorXd delta_norm(const Mesh& mesh, Weights weights, double scale) {
     return scale * delta.rowwise().norm();
 }
 
+// `field` computed in the mesh's frame (differences of positions near the origin, lengths
+// near 1) and mapped back by its units, length^power; refused when a value is not
+// representable in doubles (the message names the vertex).
+template <class Fn>
+VectorXd in_frame(const Mesh& mesh, int power, Fn&& field) {
+    const GeometryFrame frame = frame_of(mesh);
+    if (frame.identity())
+        return field(mesh);
+    const VectorXd local = field(frame.local(mesh));
+    VectorXd H(local.size());
+    for (Eigen::Index i = 0; i < local.size(); ++i) {
+        H[i] = frame.to_world_units(local[i], power);
+        if (!std::isfinite(H[i]) || (local[i] != 0.0 && H[i] == 0.0)) {
+            throw InvalidInputException("the value at vertex " + std::to_string(i) +
+                                        " is beyond the range of a double at this mesh's scale");
+        }
+    }
+    return H;
+}
+
 }  // namespace
 
 VectorXd mean_curvature(const Mesh& mesh) {
-    return rethrow_as(__func__, [&] { return cotangent_mean_curvature(mesh, false); });
+    return rethrow_as(__func__, [&] {
+        return in_frame(mesh, -1, [](const Mesh& m) { return cotangent_mean_curvature(m, false); });
+    });
 }
 
 VectorXd signed_mean_curvature(const Mesh& mesh) {
-    return rethrow_as(__func__, [&] { return cotangent_mean_curvature(mesh, true); });
+    return rethrow_as(__func__, [&] {
+        return in_frame(mesh, -1, [](const Mesh& m) { return cotangent_mean_curvature(m, true); });
+    });
 }
 
 VectorXd naive_mean_curvature(const Mesh& mesh) {
-    return delta_norm(mesh, Weights::Uniform, 1.0);  // uniform weights cannot throw
+    // |δ| with uniform weights: a length.
+    return rethrow_as(__func__, [&] {
+        return in_frame(mesh, 1,
+                        [](const Mesh& m) { return delta_norm(m, Weights::Uniform, 1.0); });
+    });
 }
 
 VectorXd laplacian_curvature(const Mesh& mesh, Weights weights) {
-    return rethrow_as(__func__, [&] { return delta_norm(mesh, weights, 0.5); });
+    return rethrow_as(__func__, [&] {
+        return in_frame(mesh, 1, [&](const Mesh& m) { return delta_norm(m, weights, 0.5); });
+    });
 }
 
 }  // namespace lapedit

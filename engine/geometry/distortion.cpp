@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 
 namespace lapedit {
 namespace {
@@ -38,6 +39,14 @@ DistortionStats summarize(std::vector<double> values) {
 
 DistortionReport parameterization_distortion(const Mesh& mesh, const MatrixXd& uv,
                                              std::optional<std::vector<int>> face_ids) {
+    // Angles and area ratios do not depend on the mesh's position or size: measured in its
+    // frame (frame.h), the 3D area mapped back.
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity()) {
+        DistortionReport r =
+            parameterization_distortion(frame.local(mesh), uv, std::move(face_ids));
+        r.surface_area = frame.to_world_units(r.surface_area, 2);
+        return r;
+    }
     constexpr const char* who = "parameterization_distortion";
     if (uv.rows() != mesh.num_vertices() || uv.cols() != 2) {
         throw InvalidInputException(std::string(who) + ": uv must be " +

@@ -92,7 +92,14 @@ VectorXd read_vertex_function(const std::string& path, int num_vertices,
     return values;
 }
 
-void write_vertex_function(const std::string& path, const VectorXd& values) {
+void write_vertex_function(const std::string& path, const VectorXd& values, bool unknown_allowed) {
+    for (Eigen::Index i = 0; i < values.size(); ++i) {
+        if (std::isinf(values[i]) || (std::isnan(values[i]) && !unknown_allowed)) {
+            throw InvalidInputException(
+                "write_vertex_function: " + path + ": the value of vertex " + std::to_string(i) +
+                " is not finite (" + std::to_string(values[i]) + "); nothing written");
+        }
+    }
     write_text(path, [&](std::ostream& out) {
         for (int i = 0; i < values.size(); ++i)
             out << values[i] << "\n";
@@ -123,6 +130,12 @@ MatrixXd read_uv(const std::string& path, int num_vertices) {
 }
 
 void write_uv(const std::string& path, const MatrixXd& uv) {
+    for (Eigen::Index i = 0; i < uv.rows(); ++i) {
+        if (!uv.row(i).allFinite()) {
+            throw InvalidInputException("write_uv: " + path + ": the uv of vertex " +
+                                        std::to_string(i) + " is not finite; nothing written");
+        }
+    }
     write_matrix(path, uv);
 }
 

@@ -16,14 +16,20 @@ namespace lapedit {
 VectorXd read_vertex_function(const std::string& path, int num_vertices,
                               std::optional<double> empty_value = std::nullopt);
 
-//! Writes one value per line with full precision (atomically).
-void write_vertex_function(const std::string& path, const VectorXd& values);
+//! Writes one value per line with full precision (atomically). A NaN is written as `nan`, an
+//! unknown value as read_vertex_function reads it back, when `unknown_allowed`; a computed
+//! field (curvature, an interpolation, eigenvalues) passes false.
+//! \throw InvalidInputException naming the file and the vertex for an infinite value, or a NaN
+//! when unknowns are not allowed (a result that is not finite is never written).
+void write_vertex_function(const std::string& path, const VectorXd& values,
+                           bool unknown_allowed = true);
 
 //! Reads #V lines of "u v".
 //! \throw IOException naming the file and line as read_vertex_function.
 MatrixXd read_uv(const std::string& path, int num_vertices);
 
 //! Writes #V lines of "u v" (atomically).
+//! \throw InvalidInputException naming the file and the row for a non-finite coordinate.
 void write_uv(const std::string& path, const MatrixXd& uv);
 
 //! Writes a dense matrix with one row per line, columns separated by spaces (atomically).

@@ -1,6 +1,7 @@
 #include "engine/geometry/geodesic.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 #include <string>
@@ -10,6 +11,14 @@
 namespace lapedit {
 
 namespace {
+
+// |a − b| without overflow or underflow of the squares (meshes of any scale); the plain norm
+// wherever its squares are representable, so ordinary meshes keep their bits.
+double edge_length(const MatrixXd& V, int a, int b) {
+    const Vector3d d = (V.row(a) - V.row(b)).transpose();
+    const double l = d.norm();
+    return std::isfinite(l) && l > 1e-150 ? l : d.stableNorm();
+}
 
 // Dijkstra from `sources`, stopping once the nearest unsettled vertex is farther than `cutoff`:
 // every vertex within the cutoff is settled by then with its exact distance, so a small region
@@ -33,7 +42,7 @@ VectorXd dijkstra(const Mesh& mesh, const std::vector<int>& sources, double cuto
         if (d > dist[v])
             continue;  // stale entry: a shorter path was found after it was queued
         for (const int u : t.neighbors(v)) {
-            const double du = d + (V.row(v) - V.row(u)).norm();
+            const double du = d + edge_length(V, v, u);
             if (du < dist[u]) {
                 dist[u] = du;
                 queue.emplace(du, u);

@@ -7,6 +7,7 @@
 
 #include "engine/geometry/checks.h"
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 
 namespace lapedit {
 namespace {
@@ -48,6 +49,26 @@ std::vector<int> ids_of(const std::vector<char>& mask) {
     return ids;
 }
 
+// Values whose largest magnitude is within 2^±kValueScaleBits are solved as they are (0);
+// others by the power of two that brings the largest near 1.
+constexpr int kValueScaleBits = 256;
+
+int value_exponent(const MatrixXd& Y) {
+    const double m = Y.size() ? Y.cwiseAbs().maxCoeff() : 0.0;
+    if (!(m > 0.0))
+        return 0;
+    int e = 0;
+    std::frexp(m, &e);
+    return std::abs(e) > kValueScaleBits ? e : 0;
+}
+
+MatrixXd ldexp_all(const MatrixXd& Y, int k) {
+    MatrixXd X(Y.rows(), Y.cols());
+    for (Eigen::Index i = 0; i < Y.size(); ++i)
+        X.data()[i] = std::ldexp(Y.data()[i], k);
+    return X;
+}
+
 }  // namespace
 
 void harmonic_interpolation_precompute(const Mesh& mesh, const std::vector<int>& known,
@@ -86,12 +107,18 @@ MatrixXd harmonic_interpolation_solve(const HarmonicInterpolationData& data, con
     MatrixXd X;
     if (data.known.size() == static_cast<size_t>(data.num_vertices)) {
         X.resize(data.num_vertices, Y.cols());
+    } else if (const int k = value_exponent(Y); k != 0) {
+        // Interpolation is linear: solved for Y / 2^k (values near 1, no overflow in the
+        // right-hand side or the sweeps) and scaled back exactly.
+        X = min_quad_with_fixed_solve(data.system, MatrixXd(), ldexp_all(Y, -k));
+        X = ldexp_all(X, k);
     } else {
         X = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
     }
     // The known rows are the given values exactly, whatever the solver wrote there.
     for (size_t i = 0; i < data.known.size(); ++i)
         X.row(data.known[i]) = Y.row(i);
+    require_finite_result(X, who.c_str(), "an interpolated value");
     return X;
 }
 

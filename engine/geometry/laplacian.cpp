@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 #include "engine/geometry/weights_names.h"
 
 namespace lapedit {
@@ -95,6 +96,11 @@ enum class Form { Weights, Symmetric, Normalized };
 // (i, j) and (j, i). setFromTriplets sums the up-to-two contributions of each edge. The forms
 // with a diagonal reserve one zero slot per non-isolated vertex, filled after the clamp.
 SparseMatrix assemble(const Mesh& mesh, const WeightOptions& options, Form form, const char* who) {
+    // Cotangent weights are dimensionless: computed in the mesh's frame, used as they are.
+    if (options.weights == Weights::Cotangent) {
+        if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+            return assemble(frame.local(mesh), options, form, who);
+    }
     const int n = mesh.num_vertices();
     const Topology& topo = mesh.topology();
     const MatrixXi& F = mesh.faces();
@@ -171,6 +177,24 @@ SparseMatrix assemble(const Mesh& mesh, const WeightOptions& options, Form form,
     return M;
 }
 
+// Areas computed in a frame, in world units (×s²): refused when one is not representable
+// there (it would overflow to infinity or underflow to 0).
+VectorXd areas_to_world(const VectorXd& local, const GeometryFrame& frame, const char* who) {
+    VectorXd A(local.size());
+    for (Eigen::Index i = 0; i < local.size(); ++i) {
+        A[i] = frame.to_world_units(local[i], 2);
+        if (!std::isfinite(A[i]) || (local[i] != 0.0 && A[i] == 0.0)) {
+            char text[160];
+            std::snprintf(text, sizeof text,
+                          "%s: area %lld is %.3g * 2^%d, beyond the range of a double (the mesh's "
+                          "scale squared)",
+                          who, static_cast<long long>(i), local[i], 2 * frame.exponent);
+            throw InvalidInputException(text);
+        }
+    }
+    return A;
+}
+
 }  // namespace
 
 const NameTable<Weights>& weights_names() {
@@ -200,6 +224,12 @@ SparseMatrix normalized_laplacian(const Mesh& mesh, const WeightOptions& options
 }
 
 Mollification mollification(const Mesh& mesh) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity()) {
+        Mollification m = mollification(frame.local(mesh));
+        m.epsilon = frame.to_world_units(m.epsilon, 1);
+        m.delta = frame.to_world_units(m.delta, 1);
+        return m;
+    }
     Mollification m;
     for (int f = 0; f < mesh.num_faces(); ++f) {
         if (face_is_degenerate(mesh, f))
@@ -238,6 +268,8 @@ std::string mollification_note(const Mesh& mesh) {
 }
 
 MatrixXd face_cotangents(const Mesh& mesh) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return face_cotangents(frame.local(mesh));
     const Mollification m = mollification(mesh);
     MatrixXd C(mesh.num_faces(), 3);
     for (int f = 0; f < mesh.num_faces(); ++f)
@@ -246,6 +278,8 @@ MatrixXd face_cotangents(const Mesh& mesh) {
 }
 
 VectorXd face_areas(const Mesh& mesh) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return areas_to_world(face_areas(frame.local(mesh)), frame, __func__);
     const Mollification m = mollification(mesh);
     VectorXd A(mesh.num_faces());
     for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -308,6 +342,8 @@ VectorXd intrinsic_vertex_areas(const Mesh& mesh, MassType type, double epsilon)
 }  // namespace
 
 VectorXd vertex_areas(const Mesh& mesh, MassType type) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return areas_to_world(vertex_areas(frame.local(mesh), type), frame, __func__);
     if (const Mollification m = mollification(mesh); m.applied())
         return intrinsic_vertex_areas(mesh, type, m.epsilon);
     VectorXd A = VectorXd::Zero(mesh.num_vertices());

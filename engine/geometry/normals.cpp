@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 
 namespace lapedit {
 namespace {
@@ -111,7 +112,11 @@ std::vector<int> morton_order(const MatrixXd& V) {
 
 }  // namespace
 
+// Unit normals need no units: a mesh with a frame (frame.h) is measured in it, where the cross
+// products neither overflow nor underflow.
 MatrixXd face_normals(const Mesh& mesh) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return face_normals(frame.local(mesh));
     MatrixXd N(mesh.num_faces(), 3);
     for (int f = 0; f < mesh.num_faces(); ++f)
         N.row(f) = twice_area_normal(mesh, f).transpose();
@@ -120,6 +125,8 @@ MatrixXd face_normals(const Mesh& mesh) {
 }
 
 MatrixXd vertex_normals(const Mesh& mesh) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return vertex_normals(frame.local(mesh));
     const MatrixXi& F = mesh.faces();
     MatrixXd N = MatrixXd::Zero(mesh.num_vertices(), 3);
     for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -139,6 +146,8 @@ MatrixXd vertex_normals(const Mesh& mesh, const MatrixXd& positions) {
                                     " by 3 positions, got " + std::to_string(positions.rows()) +
                                     " by " + std::to_string(positions.cols()));
     }
+    if (const GeometryFrame frame = frame_of(positions); !frame.identity())
+        return vertex_normals(mesh, frame.to_local(positions));
     // Accumulated interleaved (one cache line per vertex, not three column strides), in the
     // same face order as above, so every sum is the same.
     const MatrixXi& F = mesh.faces();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <string>
 
@@ -11,6 +12,7 @@
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/field_io.h"
+#include "engine/geometry/frame.h"
 
 namespace lapedit {
 namespace {
@@ -315,7 +317,45 @@ const char* to_string(SpectralMethod method) {
     return "unknown";
 }
 
+// The generalized problem of a mesh with a frame (frame.h) is solved in frame coordinates, its
+// masses near 1, and mapped back: λ ÷ s², masses × s², eigenvectors ÷ s (M-orthonormal). The
+// standard problem needs nothing: cotangent and uniform weights do not depend on the scale.
+namespace {
+SpectralResult spectrum_to_world(SpectralResult r, const GeometryFrame& frame) {
+    for (Eigen::Index k = 0; k < r.values.size(); ++k) {
+        const double local = r.values[k];
+        r.values[k] = frame.to_world_units(local, -2);
+        if (!std::isfinite(r.values[k])) {
+            char text[200];
+            std::snprintf(text, sizeof text,
+                          "%s: eigenvalue %lld is %.6g * 2^%d, beyond the largest double (the "
+                          "eigenvalues scale as 1 / size^2 of the mesh)",
+                          kEigenpairs, static_cast<long long>(k), local, -2 * frame.exponent);
+            throw InvalidInputException(text);
+        }
+    }
+    for (Eigen::Index v = 0; v < r.mass.size(); ++v) {
+        const double local = r.mass[v];
+        r.mass[v] = frame.to_world_units(local, 2);
+        if (!std::isfinite(r.mass[v]) || !(r.mass[v] > 0.0)) {
+            throw InvalidInputException(std::string(kEigenpairs) + ": the mass of vertex " +
+                                        std::to_string(v) +
+                                        " (its area) is beyond the range of a double at this "
+                                        "mesh's scale");
+        }
+    }
+    for (Eigen::Index i = 0; i < r.vectors.size(); ++i)
+        r.vectors.data()[i] = frame.to_world_units(r.vectors.data()[i], -1);
+    require_finite_result(r.vectors, kEigenpairs, "an eigenvector entry");
+    return r;
+}
+}  // namespace
+
 SpectralResult laplacian_eigenpairs(const Mesh& mesh, const SpectralOptions& options) {
+    if (options.generalized) {
+        if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+            return spectrum_to_world(laplacian_eigenpairs(frame.local(mesh), options), frame);
+    }
     const std::string who = kEigenpairs;
     const int n = mesh.num_vertices();
     if (mesh.empty())
@@ -387,8 +427,13 @@ MatrixXd spectral_reconstruction(const Mesh& mesh, int K, const SpectralOptions&
     SpectralOptions with_count = options;
     with_count.count = K;
     const SpectralResult result = laplacian_eigenpairs(mesh, with_count);
-    return spectral_reconstruction(mesh.positions(), result,
-                                   static_cast<int>(result.vectors.cols()));
+    const int K_all = static_cast<int>(result.vectors.cols());
+    // In the mesh's frame: the projection keeps the constants (the first eigenvectors), so it
+    // commutes with the translation, and the positions near the origin carry no cancellation.
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return frame.to_world(
+            spectral_reconstruction(frame.to_local(mesh.positions()), result, K_all));
+    return spectral_reconstruction(mesh.positions(), result, K_all);
 }
 
 VectorXd spectral_reconstruction_errors(const MatrixXd& V, const SpectralResult& result) {
@@ -406,7 +451,7 @@ VectorXd spectral_reconstruction_errors(const MatrixXd& V, const SpectralResult&
 }
 
 void write_spectrum(const std::string& name, const SpectralResult& result) {
-    write_vertex_function(name + "values.txt", result.values);
+    write_vertex_function(name + "values.txt", result.values, false);
     write_matrix(name + "vectors.txt", result.vectors);
 }
 
