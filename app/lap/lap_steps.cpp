@@ -74,7 +74,7 @@ void parameterize(BatchRun& run) {
         field.uv_faces = &result.faces;
         const VectorXd d = compute_field(run.mesh, field).values;
         run.writes.emplace_back(o.distortion,
-                                [p = o.distortion, d] { write_vertex_function(p, d); });
+                                [p = o.distortion, d] { write_vertex_function(p, d, false); });
     }
     const std::string path = o.parameterize;
     run.writes.emplace_back(path, [path, uv = result.uv] { write_uv(path, uv); });
@@ -158,9 +158,11 @@ void interpolation_step(BatchRun& run) {
         return interpolate_function(run.mesh, raw, weights);
     });
     if (!o.output_function.empty()) {
-        run.writes.emplace_back(o.output_function, [p = o.output_function, f = run.function] {
-            write_vertex_function(p, f);
-        });
+        // Without interpolation the unknown values stay unknown (written as nan).
+        run.writes.emplace_back(o.output_function,
+                                [p = o.output_function, f = run.function, raw = o.no_interp] {
+                                    write_vertex_function(p, f, raw);
+                                });
     }
 }
 
@@ -212,14 +214,15 @@ void curvature(BatchRun& run) {
         const VectorXd H = run.time("mean curvature", [&] {
             return compute_field(run.mesh, {.kind = FieldKind::MeanCurvature}).values;
         });
-        run.writes.emplace_back(o.curvature, [p = o.curvature, H] { write_vertex_function(p, H); });
+        run.writes.emplace_back(o.curvature,
+                                [p = o.curvature, H] { write_vertex_function(p, H, false); });
     }
     if (!o.curvature_naive.empty()) {
         const VectorXd H = run.time("naive curvature", [&] {
             return compute_field(run.mesh, {.kind = FieldKind::NaiveCurvature}).values;
         });
         run.writes.emplace_back(o.curvature_naive,
-                                [p = o.curvature_naive, H] { write_vertex_function(p, H); });
+                                [p = o.curvature_naive, H] { write_vertex_function(p, H, false); });
     }
 }
 

@@ -412,7 +412,8 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
     write_mesh(mesh, out.path("final.off"));
     const Document& doc = editor.document();
     if (doc.field_values)
-        write_vertex_function(out.path("field.txt"), *doc.field_values);
+        write_vertex_function(out.path("field.txt"), *doc.field_values,
+                              doc.field.kind == FieldKind::Function && !doc.field.interpolate);
     if (doc.uv)
         write_uv(out.path("uv.txt"), *doc.uv);
     write_file_atomically(out.path("report.json"), report.dump(2) + "\n");

@@ -1,7 +1,12 @@
 #include "engine/edit/jobs.h"
 
+#include <cmath>
+#include <string>
+
 #include "engine/edit/deformers.h"
 #include "engine/edit/groups.h"
+#include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 #include "engine/geometry/normals.h"
 
 namespace lapedit {
@@ -78,6 +83,7 @@ JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) 
 JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& c) {
     const Mesh mesh = with_positions(rest, doc);
     const ParameterizationResult r = run_parameterization(mesh, parameterize_request(doc, c));
+    require_finite_result(r.uv, "parameterize", "a uv coordinate");
     JobOutput out;
     out.kind = JobOutput::Kind::Parameterization;
     out.uv = std::make_shared<MatrixXd>(r.uv);
@@ -88,6 +94,15 @@ JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command&
 
 JobOutput field_job(const Mesh& rest, const Document& doc) {
     FieldResult r = compute_field(with_positions(rest, doc), field_request(doc));
+    // Unknown values (NaN) only in a painted function shown without interpolation.
+    const bool unknowns = doc.field.kind == FieldKind::Function && !doc.field.interpolate;
+    for (Eigen::Index i = 0; i < r.values.size(); ++i) {
+        if (std::isinf(r.values[i]) || (std::isnan(r.values[i]) && !unknowns)) {
+            throw InvalidInputException(std::string("field (") + to_string(doc.field.kind) +
+                                        "): the value at vertex " + std::to_string(i) +
+                                        " is not finite");
+        }
+    }
     JobOutput out;
     out.kind = JobOutput::Kind::Field;
     if (r.values.size())

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 
 namespace lapedit {
 namespace {
@@ -302,6 +303,8 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
     } else {
         result.positions = it->solver->solve_preview(request.targets, request.values);
     }
+    // A result that is not finite never reaches the document (nor a file written from it).
+    require_finite_result(result.positions, "SolveService", "a deformed position");
     result.energies = it->solver->last_energies();
     result.residual = it->solver->last_residual();
     result.normals = normals_ ? normals_(result.positions) : MatrixXd();

@@ -180,14 +180,27 @@ std::string stl_binary(const Mesh& mesh) {
     append_le32(out, static_cast<std::uint32_t>(F.rows()));
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
         const Vector3d a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
-        const Vector3d n = (b - a).cross(c - a);
+        Vector3d n = (b - a).cross(c - a);
+        if (const double e = std::max((b - a).cwiseAbs().maxCoeff(), (c - a).cwiseAbs().maxCoeff());
+            e > 0 && (e < 1e-100 || e > 1e100)) {
+            n = ((b - a) / e).cross((c - a) / e);  // the direction without over- or underflow
+        }
         const double len = n.norm();
         const Vector3d unit = len > 0 ? Vector3d(n / len) : Vector3d::Zero();
         for (int k = 0; k < 3; ++k)
             append_float(out, unit(k));
-        for (const Vector3d* p : {&a, &b, &c}) {
-            for (int k = 0; k < 3; ++k)
-                append_float(out, (*p)(k));
+        for (int corner = 0; corner < 3; ++corner) {
+            for (int k = 0; k < 3; ++k) {
+                const double v = V(F(f, corner), k);
+                const float x = static_cast<float>(v);
+                if (!std::isfinite(x) || (v != 0.0 && x == 0.0f)) {
+                    throw InvalidInputException(
+                        "write_stl: vertex " + std::to_string(F(f, corner)) +
+                        " has a coordinate beyond the range of binary STL's 32-bit floats; "
+                        "write .off, .obj or .ply instead");
+                }
+                append_float(out, v);
+            }
         }
         out += '\0';  // attribute byte count: 0
         out += '\0';
