@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/edit/editing_methods.h"
+#include "engine/edit/editor.h"
 #include "engine/edit/operations.h"
 #include "engine/geometry/curvature.h"
 #include "engine/geometry/exceptions.h"
@@ -395,6 +396,51 @@ TEST(Invariance, lap_gives_the_transformed_answer_for_a_tiny_and_a_huge_sphere) 
         const MatrixXd got = deformed(huge, 0x1p500, method);
         EXPECT_LT((got * 0x1p-500 - want).cwiseAbs().maxCoeff(), kRelative);
         EXPECT_GT((want - sphere.positions()).cwiseAbs().maxCoeff(), 0.01);
+    }
+}
+
+// The Editor (and so replay) goes through the same doors: a drag on a sphere of radius 2^400
+// (exact) or moved by 1e12 is the drag on the unit sphere, transformed, for least squares and
+// ARAP; its mean-curvature field is the unit sphere's in units (an all-zero field before).
+TEST(Invariance, the_editor_gives_the_transformed_answer_at_any_scale_and_offset) {
+    const Mesh sphere = icosphere(3);
+    const int top = sphere.num_vertices() - 1;
+    const auto session = [&](const Mesh& mesh, const std::string& method, double s) {
+        Editor editor(mesh);
+        editor.execute({{"type", "set_method"}, {"method", method}, {"iterations", 4}});
+        editor.execute({{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}});
+        editor.execute({{"type", "add_anchor"}, {"vertex", top}, {"kind", "handle"}});
+        const Vector3d p = mesh.positions().row(top).transpose();
+        const Vector3d q = p + Vector3d(0.4 * s, 0.1 * s, 0);
+        editor.execute(
+            {{"type", "move_anchor"}, {"vertex", top}, {"position", {q.x(), q.y(), q.z()}}});
+        editor.execute({{"type", "show_field"}, {"field", "mean_curvature"}});
+        editor.finish();
+        EXPECT_TRUE(editor.document().field_values);
+        return std::make_pair(MatrixXd(*editor.document().positions),
+                              VectorXd(*editor.document().field_values));
+    };
+    for (const std::string method : {"laplacian", "arap"}) {
+        SCOPED_TRACE(method);
+        const auto [X, H] = session(sphere, method, 1.0);
+        EXPECT_GT((X - sphere.positions()).cwiseAbs().maxCoeff(), 0.05);
+        // ×2^400: the input is exact, so the answer is the unit one's, scaled.
+        const Mesh big = with_positions(sphere, sphere.positions() * 0x1p400);
+        const auto [Xb, Hb] = session(big, method, 0x1p400);
+        EXPECT_LT((Xb * 0x1p-400 - X).cwiseAbs().maxCoeff(), kRelative);
+        ASSERT_TRUE(Hb.allFinite());
+        EXPECT_LT(field_error(Hb, H, 0x1p400), kRelative);  // of the deformed shape
+        // +1e12: against the same rounded sphere at the origin.
+        const Mesh moved = with_positions(sphere, MatrixXd(sphere.positions().array() + 1e12));
+        const Mesh back = with_positions(sphere, MatrixXd(moved.positions().array() - 1e12));
+        const auto [Xm, Hm] = session(moved, method, 1.0);
+        const MatrixXd Xo = session(back, method, 1.0).first;
+        const Transform t{"+1e12", 1, 1e12};
+        EXPECT_LT(position_error(Xm, Xo, t, 2.0), kRelative);
+        // The deformed positions near T are rounded at ulp(T): the field is that of the
+        // rounded shape, which is the same shape moved back to the origin exactly.
+        const Mesh shape_back = with_positions(sphere, MatrixXd(Xm.array() - 1e12));
+        EXPECT_LT(field_error(Hm, mean_curvature(shape_back), 1.0), kRelative);
     }
 }
 
