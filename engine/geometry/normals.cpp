@@ -1,6 +1,7 @@
 #include "engine/geometry/normals.h"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -285,6 +286,17 @@ MatrixXd vertex_normals(VertexNormalsData& data, const MatrixXd& positions, int 
     };
     run_phases(phases, threads == 2 && n >= kParallelMinVertices &&
                            std::thread::hardware_concurrency() >= 2);
+    // Products beyond the double range (a mesh of size beyond ~1e75 or below ~1e-75) leave
+    // normals that are not unit (NaN, zero, unnormalized): measured again in the positions'
+    // frame, where the unit normals are the same. Otherwise only an isolated vertex or a fan of
+    // zero area has no unit normal.
+    bool suspect = false;
+    for (int i = 0; i < n && !suspect; ++i)
+        suspect = !(std::abs(N.row(i).squaredNorm() - 1.0) < 1e-6);
+    if (suspect) {
+        if (const GeometryFrame frame = frame_of(positions); !frame.identity())
+            return vertex_normals(data, frame.to_local(positions), threads);
+    }
     return N;
 }
 

@@ -231,6 +231,8 @@ TEST(Invariance, armadillo_curvature_at_every_scale_and_offset) {
             kRelative);
         const MatrixXd N = vertex_normals(c.moved), N_ref = vertex_normals(c.reference);
         EXPECT_LT((N - N_ref).cwiseAbs().maxCoeff(), kRelative);
+        EXPECT_LT((face_normals(c.moved) - face_normals(c.reference)).cwiseAbs().maxCoeff(),
+                  kRelative);
     }
 }
 
@@ -293,6 +295,11 @@ TEST(Invariance, sphere_curvature_at_the_ends_of_the_double_range) {
         EXPECT_LT(field_error(H, mean_curvature(sphere), s), kRelative);
         // Normalized Laplacian rows sum to zero and need a positive weight sum: no refusal.
         EXPECT_NO_THROW(normalized_laplacian(m));
+        // The display normals (the Editor's per-frame path) are the unit sphere's.
+        VertexNormalsData data;
+        vertex_normals_precompute(m, data);
+        const MatrixXd N = vertex_normals(data, m.positions(), 1);
+        EXPECT_LT((N - vertex_normals(sphere)).cwiseAbs().maxCoeff(), 1e-12);
     }
 }
 
