@@ -245,7 +245,10 @@ void Mesh::set_positions(const MatrixXd& V) {
 double Mesh::bounding_box_diagonal() const {
     if (V_.rows() == 0)
         return 0.0;
-    return (V_.colwise().maxCoeff() - V_.colwise().minCoeff()).norm();
+    const Eigen::RowVector3d extent = V_.colwise().maxCoeff() - V_.colwise().minCoeff();
+    const double d = extent.norm();
+    // The squares overflow beyond ~1e154 and underflow below ~1e-154: a norm that cannot.
+    return std::isfinite(d) && d > 1e-150 ? d : extent.stableNorm();
 }
 
 double Mesh::mean_edge_length() const {
@@ -254,7 +257,9 @@ double Mesh::mean_edge_length() const {
         return 0.0;
     double sum = 0.0;
     for (int e = 0; e < t.num_edges(); ++e) {
-        sum += (V_.row(t.edges(e, 0)) - V_.row(t.edges(e, 1))).norm();
+        const Eigen::RowVector3d edge = V_.row(t.edges(e, 0)) - V_.row(t.edges(e, 1));
+        const double l = edge.norm();
+        sum += std::isfinite(l) && l > 1e-150 ? l : edge.stableNorm();
     }
     return sum / t.num_edges();
 }

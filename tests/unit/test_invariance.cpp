@@ -293,6 +293,9 @@ TEST(Invariance, sphere_curvature_at_the_ends_of_the_double_range) {
         const VectorXd H = mean_curvature(m);
         ASSERT_TRUE(H.allFinite());
         EXPECT_LT(field_error(H, mean_curvature(sphere), s), kRelative);
+        // Lengths in world units, without overflow or underflow of their squares.
+        EXPECT_NEAR(m.bounding_box_diagonal() / s, sphere.bounding_box_diagonal(), 1e-12);
+        EXPECT_NEAR(m.mean_edge_length() / s, sphere.mean_edge_length(), 1e-12);
         // Normalized Laplacian rows sum to zero and need a positive weight sum: no refusal.
         EXPECT_NO_THROW(normalized_laplacian(m));
         // The display normals (the Editor's per-frame path) are the unit sphere's.
