@@ -1,8 +1,8 @@
 #include "engine/geometry/normals.h"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
