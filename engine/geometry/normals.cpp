@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 
 namespace lapedit {
 namespace {
@@ -111,7 +113,11 @@ std::vector<int> morton_order(const MatrixXd& V) {
 
 }  // namespace
 
+// Unit normals need no units: a mesh with a frame (frame.h) is measured in it, where the cross
+// products neither overflow nor underflow.
 MatrixXd face_normals(const Mesh& mesh) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return face_normals(frame.local(mesh));
     MatrixXd N(mesh.num_faces(), 3);
     for (int f = 0; f < mesh.num_faces(); ++f)
         N.row(f) = twice_area_normal(mesh, f).transpose();
@@ -120,6 +126,8 @@ MatrixXd face_normals(const Mesh& mesh) {
 }
 
 MatrixXd vertex_normals(const Mesh& mesh) {
+    if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
+        return vertex_normals(frame.local(mesh));
     const MatrixXi& F = mesh.faces();
     MatrixXd N = MatrixXd::Zero(mesh.num_vertices(), 3);
     for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -139,6 +147,8 @@ MatrixXd vertex_normals(const Mesh& mesh, const MatrixXd& positions) {
                                     " by 3 positions, got " + std::to_string(positions.rows()) +
                                     " by " + std::to_string(positions.cols()));
     }
+    if (const GeometryFrame frame = frame_of(positions); !frame.identity())
+        return vertex_normals(mesh, frame.to_local(positions));
     // Accumulated interleaved (one cache line per vertex, not three column strides), in the
     // same face order as above, so every sum is the same.
     const MatrixXi& F = mesh.faces();
@@ -276,6 +286,17 @@ MatrixXd vertex_normals(VertexNormalsData& data, const MatrixXd& positions, int 
     };
     run_phases(phases, threads == 2 && n >= kParallelMinVertices &&
                            std::thread::hardware_concurrency() >= 2);
+    // Products beyond the double range (a mesh of size beyond ~1e75 or below ~1e-75) leave
+    // normals that are not unit (NaN, zero, unnormalized): measured again in the positions'
+    // frame, where the unit normals are the same. Otherwise only an isolated vertex or a fan of
+    // zero area has no unit normal.
+    bool suspect = false;
+    for (int i = 0; i < n && !suspect; ++i)
+        suspect = !(std::abs(N.row(i).squaredNorm() - 1.0) < 1e-6);
+    if (suspect) {
+        if (const GeometryFrame frame = frame_of(positions); !frame.identity())
+            return vertex_normals(data, frame.to_local(positions), threads);
+    }
     return N;
 }
 
