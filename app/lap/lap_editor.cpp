@@ -35,9 +35,13 @@ std::vector<Command> editor_commands(const LapOptions& o, const Mesh& mesh) {
     }
     const char* map = colormap_name(o.draw_reds ? Colormap::Reds : Colormap::ThreeChannel).data();
     if (o.membrane) {
-        Command m = {{"type", "membrane"}, {"seed", o.random_seed}};
+        // The seed picks the random fixed vertices, which only a membrane without a region
+        // and without anchors has.
+        Command m = {{"type", "membrane"}};
         if (o.roi)
             m.update({{"center", o.roi->first}, {"radius", o.roi->second}});
+        else if (o.anchors.empty())
+            m["seed"] = o.random_seed;
         out.push_back(m);
     }
     if (!o.parameterize.empty()) {

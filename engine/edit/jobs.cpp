@@ -44,6 +44,14 @@ std::string membrane_command_refusal(const Mesh& rest, const Document& doc, cons
     const int n = rest.num_vertices();
     if (!r.region && static_cast<int>(r.anchors.size()) >= n && n > 0)
         return "every vertex is anchored, so the membrane would move nothing";
+    // count and seed choose random fixed vertices; over a region or with anchors those are
+    // fixed instead, so the numbers would be recorded without meaning anything.
+    if ((r.region || !r.anchors.empty()) && (c.contains("count") || c.contains("seed"))) {
+        return std::string("\"count\" and \"seed\" pick random fixed vertices, but this ") +
+               "membrane fixes " + (r.region ? "the border of its region (\"center\")" :
+                                               "the anchors") +
+               ": leave them out";
+    }
     if (!r.region && r.anchors.empty() && c.contains("count") && r.count >= n) {
         return "\"count\" " + std::to_string(r.count) + " fixes every one of the mesh's " +
                std::to_string(n) + " vertices, so the membrane would move nothing (give fewer)";

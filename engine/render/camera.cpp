@@ -183,6 +183,17 @@ Eigen::Matrix4d Camera::view_matrix() const {
     return m;
 }
 
+Camera Camera::in_frame(const Eigen::Vector3d& centre, double scale) const {
+    Camera c = *this;
+    for (CameraPose* pose : {&c.pose_, &c.home_}) {
+        pose->target = (pose->target - centre) / scale;
+        pose->distance /= scale;
+    }
+    c.scene_center_ = (scene_center_ - centre) / scale;
+    c.scene_radius_ = scene_radius_ / scale;
+    return c;
+}
+
 double Camera::near_plane() const {
     const double d = (eye() - scene_center_).norm();
     const double room = kDepthRoom * scene_radius_;

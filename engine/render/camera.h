@@ -107,6 +107,12 @@ public:
     //! World units per pixel at the target's depth.
     double pixel_size_at_target() const;
 
+    //! The same view of points given in a frame's coordinates q = (p − centre) / scale
+    //! (engine/geometry/frame.h): its matrices take q where this camera's take p, so a mesh far
+    //! from the origin or of an extreme size is drawn from frame coordinates, which fit in
+    //! 32-bit floats. The identity frame gives this camera itself.
+    Camera in_frame(const Eigen::Vector3d& centre, double scale) const;
+
 private:
     double half_height_at(double depth) const;
 

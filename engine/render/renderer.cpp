@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/geometry/exceptions.h"
+#include "engine/geometry/frame.h"
 #include "engine/render/colormap.h"
 #include "engine/render/font.h"
 #include "engine/render/gl.h"
@@ -47,7 +48,8 @@ struct Renderer::Impl {
     ShaderProgram overlay_program = make_overlay_program();
     MeshBuffers buffers;
     MatrixXi faces;
-    MatrixXd normals;  // scratch for update_positions(V)
+    GeometryFrame frame;  // of the mesh: the buffers hold its frame coordinates
+    MatrixXd normals;     // scratch for update_positions(V)
     MatrixXd uv;       // host copy: point sets are drawn at their uvs in the uv view
     GLuint colormaps[4] = {};
     GLuint texture = 0;
@@ -212,9 +214,13 @@ void Renderer::Impl::draw_markers(const ViewState& view, const Camera& camera,
             const Rgba& c =
                 a.role == AnchorRole::Handle ? view.handle_color : view.fixed_anchor_color;
             const float size = view.anchor_size * view.pixel_scale * (a.selected ? 1.4f : 1.0f);
+            // Anchors are world points; the buffers and the camera are in the mesh's frame.
+            const Vector3d q = frame.identity() ? a.position
+                                                : Vector3d((a.position - frame.centre) /
+                                                           frame.scale());
             stream.insert(stream.end(),
-                          {static_cast<float>(a.position.x()), static_cast<float>(a.position.y()),
-                           static_cast<float>(a.position.z()), c.r, c.g, c.b, c.a, size,
+                          {static_cast<float>(q.x()), static_cast<float>(q.y()),
+                           static_cast<float>(q.z()), c.r, c.g, c.b, c.a, size,
                            a.selected ? 1.0f : 0.0f});
         }
     if (stream.empty())
@@ -319,9 +325,18 @@ Renderer::Renderer() {
 Renderer::~Renderer() = default;
 
 void Renderer::set_mesh(const Mesh& mesh) {
+    // Far from the origin or of an extreme size, positions are uploaded in the mesh's frame
+    // (32-bit floats hold them there) and draw() views them through Camera::in_frame.
+    impl_->frame = frame_of(mesh);
     MatrixXd N;
-    compute_vertex_normals(mesh.positions(), mesh.faces(), N);
-    impl_->buffers.build(mesh.positions(), N, mesh.faces());
+    if (impl_->frame.identity()) {
+        compute_vertex_normals(mesh.positions(), mesh.faces(), N);
+        impl_->buffers.build(mesh.positions(), N, mesh.faces());
+    } else {
+        const MatrixXd local = impl_->frame.to_local(mesh.positions());
+        compute_vertex_normals(local, mesh.faces(), N);
+        impl_->buffers.build(local, N, mesh.faces());
+    }
     impl_->faces = mesh.faces();
     impl_->uv.resize(0, 2);
 }
@@ -336,7 +351,10 @@ void Renderer::update_positions(const MatrixXd& V, const MatrixXd& N) {
     if (!V.allFinite() || !N.allFinite())
         throw InvalidInputException(
             "Renderer::update_positions: a position or normal is not finite");
-    impl_->buffers.update_positions(V, N);
+    if (impl_->frame.identity())
+        impl_->buffers.update_positions(V, N);
+    else
+        impl_->buffers.update_positions(impl_->frame.to_local(V), N);
 }
 
 void Renderer::update_positions(const MatrixXd& V) {
@@ -344,7 +362,10 @@ void Renderer::update_positions(const MatrixXd& V) {
         throw InvalidInputException("Renderer::update_positions: V must be " +
                                     std::to_string(impl_->buffers.num_vertices()) + " by 3, got " +
                                     std::to_string(V.rows()) + " by " + std::to_string(V.cols()));
-    compute_vertex_normals(V, impl_->faces, impl_->normals);
+    if (impl_->frame.identity())
+        compute_vertex_normals(V, impl_->faces, impl_->normals);
+    else  // unit normals are the same in the frame, where cross products cannot overflow
+        compute_vertex_normals(impl_->frame.to_local(V), impl_->faces, impl_->normals);
     update_positions(V, impl_->normals);
 }
 
@@ -417,7 +438,10 @@ void Renderer::draw(const ViewState& view, const Camera& camera, RenderTarget& t
                                             std::to_string(n) + ")");
     const bool uv_points = view.uv_view && impl_->uv.rows() == n;
 
-    Camera cam = camera;
+    // The uv view draws uvs, which are not in the mesh's frame.
+    Camera cam = view.uv_view || impl_->frame.identity()
+                     ? camera
+                     : camera.in_frame(impl_->frame.centre, impl_->frame.scale());
     cam.set_viewport(target.width(), target.height());
     const Eigen::Matrix4f V = to_float(cam.view_matrix());
     const Eigen::Matrix4f P = to_float(cam.projection_matrix());

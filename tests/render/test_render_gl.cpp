@@ -284,6 +284,42 @@ TEST_F(RenderGl, golden_markers_and_roi) {
     expect_golden(renderer_->render_image(markers_view(mesh), camera, kW, kH), "markers_roi");
 }
 
+TEST_F(RenderGl, a_mesh_far_away_or_of_an_extreme_size_renders_as_at_the_origin) {
+    const Mesh base = icosphere(3);
+    const auto render = [&](const Mesh& mesh, const ViewState& view) {
+        renderer_->set_mesh(mesh);
+        renderer_->set_roi_mask(roi_mask(base));
+        Camera camera = fitted(mesh);
+        camera.set_preset(ViewPreset::Front);
+        return renderer_->render_image(view, camera, kW, kH);
+    };
+    const Image expected = render(base, markers_view(base));
+    ASSERT_FALSE(is_uniform(expected));
+    struct Transform {
+        const char* name;
+        double scale;
+        Vector3d offset;
+    };
+    for (const Transform& t : {Transform{"x2^300", std::ldexp(1.0, 300), Vector3d::Zero()},
+                               Transform{"x2^-300", std::ldexp(1.0, -300), Vector3d::Zero()},
+                               Transform{"x1e100", 1e100, Vector3d::Zero()},
+                               Transform{"+1e12", 1.0, Vector3d(1e12, -1e12, 1e12)}}) {
+        Mesh mesh = base;
+        MatrixXd P = base.positions() * t.scale;
+        P.rowwise() += t.offset.transpose();
+        mesh.set_positions(P);
+        ViewState view = markers_view(base);
+        for (AnchorMarker& a : view.anchors)
+            a.position = a.position * t.scale + t.offset;
+        const Image actual = render(mesh, view);
+        ImageDiffOptions options;
+        options.channel_threshold = 16;
+        options.max_differing_fraction = 0.005;
+        const ImageDiffResult r = compare_images(expected, actual, options);
+        EXPECT_TRUE(r.match) << t.name << ": " << r.summary();
+    }
+}
+
 TEST_F(RenderGl, golden_cgal_homer) {
     // A real mesh from Debian's libcgal-demo, as the seed's examples use.
     const Mesh mesh = read_mesh(test::cgal_mesh_path("homer.off"));

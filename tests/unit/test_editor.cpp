@@ -91,6 +91,31 @@ TEST(Editor, arap_commits_do_not_depend_on_the_previews_before_them) {
     EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12 * mesh.bounding_box_diagonal());
 }
 
+TEST(Editor, a_membrane_refuses_count_and_seed_it_would_not_use) {
+    const Mesh mesh = icosphere(2);
+    Editor editor(mesh);
+    const auto error_of = [&](const Command& c) -> std::string {
+        try {
+            editor.execute(c);
+        } catch (const InvalidInputException& e) {
+            return e.what();
+        }
+        return "no error";
+    };
+    const Command region = {{"type", "membrane"}, {"center", 0}, {"radius", 0.5}};
+    Command with_count = region;
+    with_count["count"] = 10;
+    EXPECT_NE(error_of(with_count).find("\"count\" and \"seed\" pick random fixed vertices"),
+              std::string::npos)
+        << error_of(with_count);
+    editor.execute({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
+    const std::string anchored = error_of({{"type", "membrane"}, {"seed", 2}});
+    EXPECT_NE(anchored.find("fixes the anchors"), std::string::npos) << anchored;
+    EXPECT_EQ(editor.commands().size(), 1u) << "a refused command is not recorded";
+    EXPECT_EQ(error_of({{"type", "membrane"}}), "no error");
+    EXPECT_EQ(error_of(region), "no error");
+}
+
 TEST(Editor, membrane_parameterization_and_fields_run_in_the_background) {
     const Mesh mesh = icosphere(3);
     Editor editor(mesh);
