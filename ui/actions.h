@@ -36,6 +36,8 @@ struct UiActions {
     bool cancel_preview = false;
     bool undo = false;
     bool redo = false;
+    //! Cancel the background work in flight (the progress line's Cancel button).
+    bool cancel_work = false;
 
     std::optional<std::string> open_mesh;     //!< replace the mesh (a new, empty session)
     std::optional<std::string> save_mesh;     //!< write the displayed positions

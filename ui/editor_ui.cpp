@@ -44,7 +44,7 @@ void draw_editor_ui(const EditorView& view, UiState& ui, UiActions& out) {
     file_dialogs(view, ui, out);
     if (ui.show_help)
         help_window(view, ui);
-    status_bar(view, ui);
+    status_bar(view, ui, out);
     key_bindings(view, ui, out);
     viewport_tools(view, ui, out);
     tool_overlays(view, ui);

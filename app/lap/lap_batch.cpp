@@ -66,6 +66,8 @@ int run_lap(const LapOptions& o, std::ostream& out, std::ostream& err,
                      out,
                      time("read mesh", [&] { return read_mesh(o.input_mesh, o.max_input_bytes); }),
                      {}};
+        LapProgress progress(o.verbose, out);
+        run.progress = &progress;
         if (o.verbose) {
             out << "lap: " << o.input_mesh << ": " << run.mesh.num_vertices() << " vertices, "
                 << run.mesh.num_faces() << " faces, " << run.mesh.topology().num_components

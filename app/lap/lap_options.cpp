@@ -198,6 +198,22 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
                   fail(f + ": must be in [1, 9999999]");
               o.max_input_bytes = static_cast<std::uint64_t>(mb) << 20;
           }}},
+        {"-max_spectral_mb",
+         {{"n"},
+          "the most memory a spectral request may need, in MiB (default half the memory)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.max_spectral_mb = to_int(f, v[0]);
+              if (*o.max_spectral_mb < 1)
+                  fail(f + ": must be at least 1");
+          }}},
+        {"-max_spectral_minutes",
+         {{"n"},
+          "the longest a spectral request may take by its estimate (default 10)",
+          [](LapOptions& o, const V& v, const std::string& f) {
+              o.max_spectral_minutes = to_int(f, v[0]);
+              if (*o.max_spectral_minutes < 1)
+                  fail(f + ": must be at least 1");
+          }}},
         {"-seed",
          {{"n"},
           "random seed of the membrane's sampled fixed vertices (default 1)",

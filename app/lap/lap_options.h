@@ -60,9 +60,11 @@ struct LapOptions {
     bool hard = false;  //!< -hard: anchors as hard constraints
     //! -param_method square_cut|harmonic|lscm ("seed" is the square cut's old name)
     ParameterizationMethod param_method = ParameterizationMethod::SquareCut;
-    std::optional<std::pair<int, int>> param_edge;         //!< -param_edge v1 v2 (square cut)
-    BoundaryShape param_boundary = BoundaryShape::Square;  //!< -param_boundary square|circle
+    std::optional<std::pair<int, int>> param_edge;           //!< -param_edge v1 v2 (square cut)
+    BoundaryShape param_boundary = BoundaryShape::Square;    //!< -param_boundary square|circle
     std::uint64_t max_input_bytes = std::uint64_t{1} << 30;  //!< -max_input_mb n
+    std::optional<int> max_spectral_mb;       //!< -max_spectral_mb n (default: half the memory)
+    std::optional<int> max_spectral_minutes;  //!< -max_spectral_minutes n (default 10)
 };
 
 //! Parses argv (without argv[0]). The first argument that is not a flag is the input mesh.

@@ -96,11 +96,14 @@ void deform(BatchRun& run) {
     const MatrixXd T = anchor_targets(o);
     if (o.verbose)
         run.out << "lap: method " << to_string(key.method) << "\n";
+    // A factorization cannot report from inside CHOLMOD: its start is said before it.
+    report_progress(run.progress, "build and factorization", -1);
     std::unique_ptr<PreparedSolver> solver =
         run.time("build and factorization", [&] { return prepare_editing(run.mesh, key); });
     const MatrixXd& rest = run.mesh.positions();
-    const MatrixXd X =
-        run.time("solve", [&] { return solver->solve(T, &rest, make_solve_values(settings)); });
+    SolveValues values = make_solve_values(settings);
+    values.progress = run.progress;
+    const MatrixXd X = run.time("solve", [&] { return solver->solve(T, &rest, values); });
     if (o.verbose && !solver->last_energies().empty()) {
         // One energy per iteration run (fewer than -iterations once -tolerance is met).
         const std::vector<double> energies = solver->last_energies();
@@ -169,12 +172,17 @@ SpectralOptions spectral_options(const LapOptions& o) {
     s.count = o.eigs.value_or(100);
     s.weights.weights = weights_of(o);
     s.generalized = o.mass;
+    if (o.max_spectral_mb)
+        s.budget.max_bytes = std::int64_t{*o.max_spectral_mb} << 20;
+    if (o.max_spectral_minutes)
+        s.budget.max_seconds = 60.0 * *o.max_spectral_minutes;
     return s;
 }
 
 void spectral(BatchRun& run) {
     const LapOptions& o = run.options;
     SpectralOptions options = spectral_options(o);
+    options.progress = run.progress;
     if (options.count > run.mesh.num_vertices()) {
         fail("-eigs " + std::to_string(options.count) + " is more than the mesh's " +
              std::to_string(run.mesh.num_vertices()) + " vertices (use -eigs all)");
@@ -238,6 +246,30 @@ void texture_mapping(BatchRun& run) {
 
 }  // namespace
 
+void LapProgress::report(std::string_view stage, double fraction, std::string_view detail) {
+    if (!verbose_ || fraction >= 1.0)
+        return;  // the step's Timer line says when it is done
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard lock(mutex_);
+    const bool new_stage = stage != stage_;
+    if (new_stage) {
+        stage_ = stage;
+        stage_start_ = now;
+    } else if (now - printed_ < std::chrono::seconds(1)) {
+        return;
+    }
+    printed_ = now;
+    const double seconds = std::chrono::duration<double>(now - stage_start_).count();
+    out_ << "lap: " << stage;
+    if (!detail.empty())
+        out_ << ": " << detail;
+    if (new_stage && detail.empty())
+        out_ << "...";
+    else
+        out_ << ", " << std::fixed << std::setprecision(1) << seconds << " s" << std::defaultfloat;
+    out_ << std::endl;  // flushed: the person is watching a long step
+}
+
 MembraneRequest membrane_request(const LapOptions& o) {
     MembraneRequest r;
     r.weights = weights_of(o);
@@ -280,6 +312,10 @@ void check_option_combinations(const LapOptions& o) {
         fail("-param_edge is for -param_method square_cut");
     if ((o.eigs || o.mass) && o.spectral.empty() && !o.spectral_filter_k) {
         fail("-eigs and -mass go with -spectral or -spectral_filter");
+    }
+    if ((o.max_spectral_mb || o.max_spectral_minutes) && o.spectral.empty() &&
+        !o.spectral_filter_k) {
+        fail("-max_spectral_mb and -max_spectral_minutes go with -spectral or -spectral_filter");
     }
     if (o.membrane && !o.input_function.empty()) {
         fail("-membrane and -input_function exclude each other");

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 #include <iosfwd>
+#include <mutex>
 #include <ostream>
 #include <string>
 #include <type_traits>
@@ -16,6 +17,7 @@
 #include "app/lap/lap_options.h"
 #include "engine/edit/operations.h"
 #include "engine/geometry/mesh.h"
+#include "engine/geometry/progress.h"
 
 namespace lapedit::lap {
 
@@ -48,6 +50,22 @@ private:
     std::ostream& out_;
 };
 
+//! Progress of the long steps under -v: a line when a stage starts ("lap: eigenpairs:
+//! factoring...") and then at most one a second ("lap: arap: iteration 120 of 10000, 12.3 s").
+//! Silent without -v.
+class LapProgress : public Progress {
+public:
+    LapProgress(bool verbose, std::ostream& out) : verbose_(verbose), out_(out) {}
+    void report(std::string_view stage, double fraction, std::string_view detail) override;
+
+private:
+    bool verbose_;
+    std::ostream& out_;
+    std::mutex mutex_;
+    std::string stage_;
+    std::chrono::steady_clock::time_point stage_start_{}, printed_{};
+};
+
 //! The state of one `lap -batch` run.
 struct BatchRun {
     const LapOptions& options;
@@ -58,6 +76,7 @@ struct BatchRun {
     MatrixXd uv;           //!< #V by 2 once parameterized (written as vt into an .obj output)
     VectorXd function;     //!< #V, the (interpolated) input function
     VectorXd point_flags;  //!< #V, 1 at the membrane's fixed vertices
+    Progress* progress = nullptr;  //!< the long steps report here (LapProgress)
 };
 
 //! The requests of engine/edit/operations.h the options ask for (the editor's jobs build the

@@ -371,6 +371,8 @@ void EditorApp::apply(ui::UiActions& a) {
         editor_->preview_group(a.preview_group->group, a.preview_group->affine);
     if (a.cancel_preview)
         editor_->cancel_preview();
+    if (a.cancel_work)
+        editor_->cancel_work();
     if (a.undo && !editor_->undo())
         ui_.status = "nothing to undo";
     if (a.redo && !editor_->redo())
@@ -541,7 +543,8 @@ void EditorApp::frame(const FrameSize& size) {
     const bool acted = !actions.commands.empty() || actions.preview || actions.undo ||
                        actions.redo || actions.open_mesh || actions.open_session ||
                        actions.save_session || actions.save_mesh || actions.screenshot ||
-                       actions.restore_recovery || actions.discard_recovery || actions.quit;
+                       actions.restore_recovery || actions.discard_recovery || actions.quit ||
+                       actions.cancel_work;
     apply(actions);
 
     scene_->sync();

@@ -2,12 +2,14 @@
 
 #include <cerrno>
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
 #include <set>
+#include <thread>
 
 #include <signal.h>
 #include <unistd.h>
@@ -331,6 +333,66 @@ Image write_shot(ShotRenderer& renderer, const Editor& editor, const StagedOutpu
     return image;  // without `left`: what a later `beside` shows of this state
 }
 
+//! Prints what a long command is doing, once a second from its first second on:
+//! "lapedit replay: s.json: command 3 (move_anchor): solving 12.0 s (arap: iteration 120 of
+//! 10000)". One thread for the whole session; a short command prints nothing.
+class CommandTicker {
+public:
+    CommandTicker(const Editor& editor, std::string session)
+        : editor_(editor), session_(std::move(session)), thread_([this] { run(); }) {}
+    ~CommandTicker() {
+        {
+            std::lock_guard lock(mutex_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        thread_.join();
+    }
+    void start(size_t index, const std::string& type) {
+        std::lock_guard lock(mutex_);
+        index_ = index;
+        type_ = type;
+        since_ = std::chrono::steady_clock::now();
+        running_ = true;
+    }
+    void stop() {
+        std::lock_guard lock(mutex_);
+        running_ = false;
+    }
+
+private:
+    void run() {
+        std::unique_lock lock(mutex_);
+        while (!stop_) {
+            wake_.wait_for(lock, std::chrono::seconds(1));
+            const double seconds = ms_since(since_) / 1000;
+            if (stop_ || !running_ || seconds < 1)
+                continue;
+            const SolveStatus status = editor_.solve_status();
+            const char* phase = status.phase == SolveStatus::Phase::Preparing ? "factoring"
+                                : status.phase == SolveStatus::Phase::Solving ? "solving"
+                                                                              : "running";
+            char elapsed[32];
+            std::snprintf(elapsed, sizeof elapsed, " %.1f s", seconds);
+            std::string line = "lapedit replay: " + session_ + ": command " +
+                               std::to_string(index_) + " (" + type_ + "): " + phase + elapsed;
+            if (const std::string work = editor_.work_progress(); !work.empty())
+                line += " (" + work + ")";
+            std::cout << line << std::endl;
+        }
+    }
+
+    const Editor& editor_;
+    const std::string session_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool stop_ = false, running_ = false;
+    size_t index_ = 0;
+    std::string type_;
+    std::chrono::steady_clock::time_point since_{};
+    std::thread thread_;  // last: starts once the rest is built
+};
+
 //! Replays one session into `dir`. Nothing appears in `dir` unless every command succeeded
 //! and every file was written. \return the number of images written.
 int replay_one(const std::string& session_path, const fs::path& dir, const ReplayOptions& options,
@@ -354,6 +416,8 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
     if (session.has_camera)
         camera = session.camera;
     Editor editor(mesh, session.settings, camera);
+    editor.set_spectral_budget(options.spectral_budget);
+    CommandTicker ticker(editor, session_path);
     const SessionScope scope{renderer};
     StagedOutput out(dir);
     json report = {{"session", session_path},
@@ -372,6 +436,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         const Command& command = session.commands[i];
         const std::string type = command["type"].get<std::string>();
         const auto t = std::chrono::steady_clock::now();
+        ticker.start(i, type);
         editor.execute(command);
         editor.finish();
         const std::string error = editor.take_error();
@@ -399,6 +464,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
             write_shot(renderer, editor, out, every_shot_name(i, n, type), options.width,
                        options.height, i, report);
         }
+        ticker.stop();  // (a large screenshot is part of its command's time)
     }
     if (images) {
         write_shot(renderer, editor, out, "final.png", options.width, options.height, nullptr,
@@ -427,7 +493,10 @@ constexpr const char* kReplayUsage =
     "  --screenshots    none: no images (no GL); marked: the session's screenshots and\n"
     "                   final.png (default); every: also shots/NNN_<type>.png per command\n"
     "  --force          replay even if the mesh file's SHA-256 differs from the session's\n"
-    "  --max-input-mb N the largest session and mesh file read (default 256 and 1024)\n";
+    "  --max-input-mb N the largest session and mesh file read (default 256 and 1024)\n"
+    "  --max-spectral-mb N, --max-spectral-minutes N\n"
+    "                   the most an eigenvector field's eigensolve may need by its estimate\n"
+    "                   (default half the memory and 10 minutes)\n";
 
 }  // namespace
 
@@ -547,6 +616,18 @@ int replay_main(const std::vector<std::string>& args) {
                 return usage_error("--screenshots \"" + value +
                                    "\": expected none, marked or every");
             }
+        } else if (a == "--max-spectral-mb" || a == "--max-spectral-minutes") {
+            const std::string value = has_value ? args[++i] : "";
+            if (value.empty() || value.size() > 7 ||
+                value.find_first_not_of("0123456789") != std::string::npos ||
+                std::stoul(value) == 0) {
+                return usage_error(a + " \"" + value +
+                                   "\": expected a whole number in [1, 9999999]");
+            }
+            if (a == "--max-spectral-mb")
+                options.spectral_budget.max_bytes = std::int64_t(std::stoul(value)) << 20;
+            else
+                options.spectral_budget.max_seconds = 60.0 * std::stoul(value);
         } else if (a == "--force") {
             options.force = true;
         } else if (!a.empty() && a[0] == '-') {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/geometry/io.h"
+#include "engine/geometry/spectral.h"
 
 namespace lapedit {
 
@@ -29,6 +30,8 @@ struct ReplayOptions {
     //! --max-input-mb: the largest session and mesh file read (docs/robustness.md).
     std::uint64_t max_session_bytes = kDefaultMaxSessionBytes;
     std::uint64_t max_mesh_bytes = kDefaultMaxMeshBytes;
+    //! --max-spectral-mb, --max-spectral-minutes: the eigenvector field's budget.
+    SpectralBudget spectral_budget = default_spectral_budget();
 };
 
 //! The output folder of each session of a batch: DIR/<file name without .json>, where a name

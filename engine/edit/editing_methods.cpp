@@ -217,7 +217,7 @@ struct ArapSolver : PreparedSolver {
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
         if (initial)
             data.guess = *initial;
-        return run(T, v.iterations, v.tolerance);
+        return run(T, v.iterations, v.tolerance, v.progress);
     }
     MatrixXd solve_preview(const MatrixXd& T, const SolveValues& v) override {
         int budget = v.iterations;
@@ -225,10 +225,10 @@ struct ArapSolver : PreparedSolver {
             const double fit = kPreviewBudgetSeconds / seconds_per_iteration;
             budget = static_cast<int>(std::clamp(fit, 1.0, double(budget)));
         }
-        return run(T, budget, v.tolerance);
+        return run(T, budget, v.tolerance, v.progress);
     }
-    MatrixXd run(const MatrixXd& T, int iterations, double tolerance) {
-        ArapResult r = arap_solve(data, T, iterations, tolerance);
+    MatrixXd run(const MatrixXd& T, int iterations, double tolerance, Progress* progress) {
+        ArapResult r = arap_solve(data, T, iterations, tolerance, progress);
         energies = std::move(r.energy);
         if (!r.iteration_seconds.empty()) {
             double total = 0;

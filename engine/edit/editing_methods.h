@@ -22,6 +22,7 @@
 
 #include "engine/edit/document.h"
 #include "engine/geometry/mesh.h"
+#include "engine/geometry/progress.h"
 
 namespace lapedit {
 
@@ -35,6 +36,9 @@ const char* to_string(EditingMethod method);
 struct SolveValues {
     int iterations = DeformSettings{}.iterations;   //!< ARAP: at most this many
     double tolerance = DeformSettings{}.tolerance;  //!< ARAP: relative energy decrease to stop
+    //! Hears the iterations of an iterative method and cancels it (null: none); not a value
+    //! of the problem, so it never changes a result.
+    Progress* progress = nullptr;
 };
 
 //! Exactly what a method's precompute reads: equal keys share a factorization. Fields the

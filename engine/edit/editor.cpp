@@ -80,6 +80,47 @@ struct PoseGuard {
     }
 };
 
+//! The last progress report of the Editor's background work, for the progress line.
+class ProgressBoard {
+public:
+    void set(std::string text) {
+        std::lock_guard lock(mutex_);
+        text_ = std::move(text);
+    }
+    std::string get() const {
+        std::lock_guard lock(mutex_);
+        return text_;
+    }
+
+private:
+    mutable std::mutex mutex_;
+    std::string text_;
+};
+
+namespace {
+
+//! One work's Progress: its reports go to the board (the newest report wins, a finished stage
+//! clears it); cancel_work() cancels it.
+class WorkProgress : public Progress {
+public:
+    explicit WorkProgress(std::shared_ptr<ProgressBoard> board) : board_(std::move(board)) {}
+    void report(std::string_view stage, double fraction, std::string_view detail) override {
+        if (fraction >= 1.0) {
+            board_->set({});
+            return;
+        }
+        std::string text(stage);
+        if (!detail.empty())
+            text.append(": ").append(detail);
+        board_->set(std::move(text));
+    }
+
+private:
+    std::shared_ptr<ProgressBoard> board_;
+};
+
+}  // namespace
+
 //! One piece of posted background work: the states waiting for it hold it in their slot.
 struct PendingWork {
     int slot = 0;
@@ -233,7 +274,8 @@ size_t vector_bytes(const std::vector<T>& v) {
 
 Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> camera,
                std::unique_ptr<SolverFactory> factory)
-    : rest_(std::make_shared<const Mesh>(std::move(rest))),
+    : board_(std::make_shared<ProgressBoard>()),
+      rest_(std::make_shared<const Mesh>(std::move(rest))),
       rest_positions_(rest_, &rest_->positions()),
       rest_poses_(std::make_shared<RestPoses>()),
       normals_data_(vertex_normals_data(*rest_)),
@@ -290,7 +332,7 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
         moves = true;
     }
     if (effects.membrane) {
-        post_job(kPose, [rest = rest_, doc, command](const Pose& pose) {
+        post_job(kPose, [rest = rest_, doc, command](const Pose& pose, Progress*) {
             Document d = doc;
             d.positions = pose.positions;
             return membrane_job(*rest, d, command);
@@ -298,7 +340,7 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
         moves = true;
     }
     if (effects.parameterize) {
-        post_job(kUv, [rest = rest_, doc, command](const Pose& pose) {
+        post_job(kUv, [rest = rest_, doc, command](const Pose& pose, Progress*) {
             Document d = doc;
             d.positions = pose.positions;
             return parameterize_job(*rest, d, command);
@@ -321,6 +363,31 @@ std::shared_ptr<PoseFuture> Editor::pose_now() const {
     return std::make_shared<PoseFuture>(Pose{present_.doc.positions, present_.doc.normals});
 }
 
+std::shared_ptr<Progress> Editor::work_progress_for_present() {
+    auto progress = std::make_shared<WorkProgress>(board_);
+    const Command& c = present_.command;
+    if (c.is_object() && c.contains(kFailedMember) && c[kFailedMember].is_string() &&
+        c[kFailedMember].get_ref<const std::string&>() == kCancelled) {
+        progress->cancel();  // recorded cancelled: it is again, before it starts
+    }
+    // Forget the work that has ended (its Progress is gone) before holding another.
+    std::erase_if(cancellable_, [](const std::weak_ptr<Progress>& p) { return p.expired(); });
+    cancellable_.push_back(progress);
+    return progress;
+}
+
+void Editor::cancel_work() {
+    for (const std::weak_ptr<Progress>& p : cancellable_) {
+        if (const std::shared_ptr<Progress> progress = p.lock())
+            progress->cancel();
+    }
+    cancellable_.clear();
+}
+
+std::string Editor::work_progress() const {
+    return board_->get();
+}
+
 void Editor::post_solve() {
     const Document& doc = present_.doc;
     auto work = std::make_shared<PendingWork>();
@@ -332,6 +399,7 @@ void Editor::post_solve() {
     request.structure_key = structure_key(doc);
     request.targets = anchor_targets(doc, document_rest(doc, *rest_));
     request.values = make_solve_values(doc.deform);
+    request.progress = work_progress_for_present();
     // An iterative method starts where the state before this command is once its own work
     // has landed, as in a replay, which waits for every command.
     request.initial_source = [before, rest = rest_positions_] {
@@ -353,14 +421,18 @@ void Editor::post_solve() {
     ++outstanding_;
 }
 
-void Editor::post_job(Slot slot, std::function<JobOutput(const Pose&)> job) {
+void Editor::post_job(Slot slot, std::function<JobOutput(const Pose&, Progress*)> job) {
     auto work = std::make_shared<PendingWork>();
     work->slot = slot;
     work->origin = present_.id;
     const std::shared_ptr<PoseFuture> before = pose_now();
     if (slot == kPose)
         work->pose = std::make_shared<PoseFuture>(before);
-    jobs_->post(work, [before, job = std::move(job)] { return job(before->get()); });
+    jobs_->post(work, [before, job = std::move(job), progress = work_progress_for_present()] {
+        const Pose pose = before->get();
+        check_cancelled(progress.get());  // cancelled while it waited
+        return job(pose, progress.get());
+    });
     present_.work[slot] = std::move(work);
     present_.problem[slot].clear();
     ++outstanding_;
@@ -370,7 +442,8 @@ void Editor::post_field() {
     // Uvs still being computed: the field reads them when it runs (after that job).
     std::shared_ptr<const PendingWork> uv_work = present_.work[kUv];
     post_job(kField, [rest = rest_, doc = present_.doc, uv_work = std::move(uv_work),
-                      count = &field_computations_](const Pose& pose) {
+                      count = &field_computations_,
+                      budget = spectral_budget_](const Pose& pose, Progress* progress) {
         Document d = doc;
         d.positions = pose.positions;
         if (uv_work && uv_work->uv) {
@@ -378,7 +451,7 @@ void Editor::post_field() {
             d.uv_faces = uv_work->uv_faces;
         }
         ++*count;
-        return field_job(*rest, d);
+        return field_job(*rest, d, budget, progress);
     });
 }
 
@@ -585,6 +658,8 @@ bool Editor::poll() {
         });
     }
     enforce_budget();
+    if (!busy())
+        board_->set({});  // nothing runs: no report of it stays on the progress line
     return changed;
 }
 

@@ -22,10 +22,13 @@
 #include "engine/edit/history_delta.h"
 #include "engine/edit/session.h"
 #include "engine/edit/solve_service.h"
+#include "engine/geometry/progress.h"
+#include "engine/geometry/spectral.h"
 
 namespace lapedit {
 
 class JobRunner;
+class ProgressBoard;
 class PoseFuture;
 class RestPoses;
 struct VertexNormalsData;
@@ -71,6 +74,19 @@ public:
     //! Drops the drag preview (a cancelled gizmo transform): the document's positions show
     //! again and previews posted before are ignored when they arrive.
     void cancel_preview();
+
+    //! Cancels the background work posted so far that has not finished (solves, membranes,
+    //! parameterizations, fields): each stops at its next check (an ARAP iteration, a Lanczos
+    //! step; a factorization only after it) and fails with "cancelled" (kCancelled), like any
+    //! failed work: the document keeps what it had before, and the command is recorded with
+    //! `failed: "cancelled"`. A command recorded so (a replayed session) has its work cancelled
+    //! again before it starts, so the session reopens to the same state.
+    void cancel_work();
+    //! What the long work in flight last reported, e.g. "arap: iteration 120 of 10000"
+    //! ("" when nothing reports). Any thread may read it.
+    std::string work_progress() const;
+    //! The budget of the eigenvector field's eigensolve (default: default_spectral_budget()).
+    void set_spectral_budget(const SpectralBudget& budget) { spectral_budget_ = budget; }
 
     //! Takes finished background results; returns true if something visible changed.
     bool poll();
@@ -149,7 +165,10 @@ private:
     void start_work(const Command& command, const CommandEffects& effects);
     std::shared_ptr<PoseFuture> pose_now() const;
     void post_solve();
-    void post_job(Slot slot, std::function<JobOutput(const Pose&)> job);
+    void post_job(Slot slot, std::function<JobOutput(const Pose&, Progress*)> job);
+    //! The progress of one piece of work of the present command: reports to the board, held
+    //! for cancel_work(), cancelled at once when the command was recorded cancelled.
+    std::shared_ptr<Progress> work_progress_for_present();
     void post_field();
     //! Hands a finished work's result to the states waiting for it; true if present_ changed.
     bool land(const PendingWork& work, const std::string& error,
@@ -164,6 +183,9 @@ private:
     void step_to(Entry& next, bool forward);
     void enforce_budget();
 
+    std::shared_ptr<ProgressBoard> board_;
+    std::vector<std::weak_ptr<Progress>> cancellable_;
+    SpectralBudget spectral_budget_ = default_spectral_budget();
     std::shared_ptr<const Mesh> rest_;
     std::shared_ptr<const MatrixXd> rest_positions_;  // rest_'s positions (aliasing)
     std::shared_ptr<RestPoses> rest_poses_;

@@ -86,8 +86,12 @@ JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command&
     return out;
 }
 
-JobOutput field_job(const Mesh& rest, const Document& doc) {
-    FieldResult r = compute_field(with_positions(rest, doc), field_request(doc));
+JobOutput field_job(const Mesh& rest, const Document& doc, const SpectralBudget& budget,
+                    Progress* progress) {
+    FieldRequest request = field_request(doc);
+    request.spectral_budget = budget;
+    request.progress = progress;
+    FieldResult r = compute_field(with_positions(rest, doc), request);
     JobOutput out;
     out.kind = JobOutput::Kind::Field;
     if (r.values.size())

@@ -42,6 +42,9 @@ FieldRequest field_request(const Document& doc);
 
 JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& command);
 JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& command);
-JobOutput field_job(const Mesh& rest, const Document& doc);
+//! `budget` bounds the eigenvector field's eigensolve; `progress` hears it and cancels it.
+JobOutput field_job(const Mesh& rest, const Document& doc,
+                    const SpectralBudget& budget = default_spectral_budget(),
+                    Progress* progress = nullptr);
 
 }  // namespace lapedit

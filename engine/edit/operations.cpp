@@ -98,6 +98,8 @@ FieldResult compute_field(const Mesh& mesh, const FieldRequest& r) {
             s.weights.weights = r.weights;
             s.generalized = true;
             s.count = eigenvector_field_count(r.eigen_index, mesh.num_vertices());
+            s.budget = r.spectral_budget;
+            s.progress = r.progress;
             const SpectralResult spectrum = laplacian_eigenpairs(mesh, s);
             if (r.eigen_index >= spectrum.vectors.cols()) {
                 throw SolverException("compute_field: the eigensolver returned " +

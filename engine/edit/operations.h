@@ -13,6 +13,8 @@
 #include "engine/geometry/distortion.h"
 #include "engine/geometry/membrane.h"
 #include "engine/geometry/parameterization.h"
+#include "engine/geometry/progress.h"
+#include "engine/geometry/spectral.h"
 
 namespace lapedit {
 
@@ -64,6 +66,10 @@ struct FieldRequest {
     const MatrixXd* uv = nullptr;               //!< Distortion: #V by 2; null = none
     //! Distortion: the faces the parameterization kept (#kept by 3); null = every face.
     const MatrixXi* uv_faces = nullptr;
+    //! Eigenvector: the most the eigensolve may cost (SpectralOptions::budget).
+    SpectralBudget spectral_budget = default_spectral_budget();
+    //! Hears the long steps (the eigensolve) and cancels them; null: none.
+    Progress* progress = nullptr;
 };
 
 struct FieldResult {

@@ -220,6 +220,9 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
     std::shared_ptr<const MatrixXd> source;
     if (request.initial_source)
         source = request.initial_source();
+    Progress* progress = request.progress.get();
+    request.values.progress = progress;
+    check_cancelled(progress);
     auto it = std::find_if(cache_.begin(), cache_.end(),
                            [&](const auto& e) { return e.key == request.structure_key; });
     if (it == cache_.end()) {
@@ -273,6 +276,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
         cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
         evict(0);
         it = cache_.begin();
+        check_cancelled(progress);  // the factorization is kept for the next request
         {
             std::lock_guard lock(mutex_);
             // A stale preview: a request of another structure is queued. Keep the

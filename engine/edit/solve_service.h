@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "engine/edit/editing_methods.h"
+#include "engine/geometry/progress.h"
 #include "engine/geometry/types.h"
 
 namespace lapedit {
@@ -65,6 +66,10 @@ struct SolveRequest {
     //! iterative method starts, instead of `initial` and `initial_from`. It may block until
     //! earlier background work has finished (the Editor's order rule: a membrane posted before).
     std::function<std::shared_ptr<const MatrixXd>()> initial_source;
+    //! Commits: hears the solve's iterations and cancels the request (checked before the
+    //! preparation, after it, and by an iterative method between iterations; a preparation
+    //! runs to its end and stays cached). Null: none.
+    std::shared_ptr<Progress> progress;
     //! Called on the worker once the result is published (also when it failed).
     std::function<void(const std::shared_ptr<const SolveResult>&)> on_done;
 };

@@ -284,7 +284,8 @@ bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int
     return true;
 }
 
-ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, double tolerance) {
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, double tolerance,
+                      Progress* progress) {
     constexpr const char* who = "arap_solve";
     if (data.patch.layer_end.empty())
         throw InvalidInputException(std::string(who) + ": arap_precompute was not run");
@@ -336,6 +337,13 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
     reuse = false;
     double previous = result.initial_energy;
     for (int it = 0; it < iterations; ++it) {
+        // Here the rotations are those of the current positions, so a cancellation leaves the
+        // warm-start workspaces consistent (data.guess is not touched).
+        if (progress) {
+            report_progress(
+                progress, "arap", double(it) / iterations,
+                "iteration " + std::to_string(it + 1) + " of " + std::to_string(iterations));
+        }
         const auto start = Clock::now();
         if (has_unknowns) {
             for_chunks(u, parallel, data.chunk_sums, rhs);
@@ -364,6 +372,8 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
         result.positions.row(data.handles[i]) = targets.row(i);
     data.guess = result.positions;
     data.local_valid = true;
+    if (progress)  // done: a cancellation now changes nothing
+        progress->report("arap", 1.0, std::to_string(result.energy.size()) + " iterations");
     return result;
 }
 

@@ -36,6 +36,7 @@
 #include "engine/geometry/deformation_patch.h"
 #include "engine/geometry/laplacian.h"
 #include "engine/geometry/min_quad_with_fixed.h"
+#include "engine/geometry/progress.h"
 
 namespace lapedit {
 
@@ -143,8 +144,12 @@ bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int
 //! \throw InvalidInputException if the targets have the wrong shape or a non-finite entry,
 //! iterations outside [1, kArapMaxIterations], a negative or non-finite tolerance, or
 //! data.guess is not #V by 3 and finite. `data.guess` is unchanged then.
-ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations,
-                      double tolerance = 0);
+//! `progress` (null: none) hears "arap" before each iteration ("iteration k of n", fraction
+//! k / n) and 1 at the end.
+//! \throw CancelledException at the next iteration once `progress` is cancelled; data.guess is
+//! unchanged then (the warm-start workspaces stay consistent).
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, double tolerance = 0,
+                      Progress* progress = nullptr);
 
 //! As above with data.options.iterations and data.options.tolerance.
 ArapResult arap_solve(ArapData& data, const MatrixXd& targets);

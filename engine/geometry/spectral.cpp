@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <Spectra/SymEigsShiftSolver.h>
+#include <unistd.h>
 
 #include "engine/geometry/exceptions.h"
 #include "engine/geometry/field_io.h"
@@ -34,8 +37,13 @@ class ShiftInvertOp {
 public:
     using Scalar = double;
 
-    ShiftInvertOp(const SparseMatrix& L, const VectorXd& mass, SolverBackend backend)
-        : L_(L), mass_(mass), sqrt_mass_(mass.cwiseSqrt()), factorization_(backend) {}
+    ShiftInvertOp(const SparseMatrix& L, const VectorXd& mass, SolverBackend backend,
+                  Progress* progress)
+        : L_(L),
+          mass_(mass),
+          sqrt_mass_(mass.cwiseSqrt()),
+          factorization_(backend),
+          progress_(progress) {}
 
     Eigen::Index rows() const { return L_.rows(); }
     Eigen::Index cols() const { return L_.cols(); }
@@ -46,6 +54,8 @@ public:
         for (int i = 0; i < A.rows(); ++i)
             A.coeffRef(i, i) -= sigma * mass_(i);
         A.makeCompressed();
+        // CHOLMOD cannot be interrupted inside: say so before, check after.
+        report_progress(progress_, "eigenpairs: factoring", -1);
         try {
             factorization_.compute(A);
         } catch (const SolverException& e) {
@@ -53,10 +63,16 @@ public:
                                   ": cannot factor L - sigma*M at sigma = " +
                                   std::to_string(sigma) + " (" + e.what() + ")");
         }
+        check_cancelled(progress_);
     }
 
     // y = S (L − σM)⁻¹ S x.
     void perform_op(const double* x_in, double* y_out) const {
+        if (progress_) {
+            ++operations_;
+            report_progress(progress_, "eigenpairs: Lanczos", -1,
+                            std::to_string(operations_) + " operator applications");
+        }
         const Eigen::Map<const VectorXd> x(x_in, rows());
         const MatrixXd z = factorization_.solve(sqrt_mass_.cwiseProduct(x));
         Eigen::Map<VectorXd>(y_out, rows()) = sqrt_mass_.cwiseProduct(z.col(0));
@@ -67,6 +83,8 @@ private:
     const VectorXd& mass_;
     VectorXd sqrt_mass_;
     Factorization factorization_;
+    Progress* progress_;
+    mutable long operations_ = 0;  // reported only
 };
 
 // Masses of the generalized problem: the mesh's vertex areas with each isolated vertex given the
@@ -187,6 +205,8 @@ void run_lanczos(Op& op, int nev, double sigma, const VectorXd& start,
         vectors = solver.eigenvectors();
     } catch (const Exception&) {
         throw;
+    } catch (const std::bad_alloc&) {
+        throw;  // named with the step by laplacian_eigenpairs
     } catch (const std::exception& e) {
         // Spectra reports internal failures as standard exceptions.
         throw SolverException(std::string(kEigenpairs) + ": Lanczos failed: " + e.what());
@@ -214,8 +234,9 @@ void sort_pairs(VectorXd& values, MatrixXd& vectors) {
     vectors.swap(X);
 }
 
+// `step` names what runs, for the out-of-memory message of laplacian_eigenpairs.
 void lanczos_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
-                        const SpectralOptions& options, SpectralResult& result) {
+                        const SpectralOptions& options, SpectralResult& result, const char*& step) {
     const int n = static_cast<int>(L.rows());
     // Scale of the spectrum: the mean of diag(L) / m, positive since L ≠ 0 is PSD.
     double scale = L.diagonal().mean() / mass.mean();
@@ -225,10 +246,12 @@ void lanczos_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
     // Spectra's own seeded start vector would do; ours is fixed too, so runs are reproducible.
     const VectorXd start = VectorXd::LinSpaced(n, 1.0, 2.0).array().sin() + 0.5;
 
-    ShiftInvertOp op(L, mass, options.backend);
+    step = "the factorization of L - sigma*M and Lanczos";
+    ShiftInvertOp op(L, mass, options.backend, options.progress);
     VectorXd values;
     MatrixXd psi;
     run_lanczos(op, count, sigma, start, options, values, psi, result);
+    step = "the deflation passes after Lanczos";
 
     // A Krylov space holds one direction per distinct eigenvalue: on symmetric meshes (grids,
     // tori, spheres) copies of a repeated eigenvalue can be missed silently. Look again in the
@@ -274,6 +297,8 @@ void lanczos_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
         values = merged_values.head(count);
         psi = merged.leftCols(count);
     }
+    step = "the Rayleigh-Ritz step after Lanczos";
+    report_progress(options.progress, "eigenpairs: Rayleigh-Ritz", -1);
     // Rayleigh–Ritz with L itself on the span found: the huge ν of the kernel costs Lanczos some
     // orthogonality (about 1e-9 measured on icosphere(3)); this restores it to rounding and takes
     // the eigenvalues from L rather than through the shift-inverse. O(#V·count²).
@@ -301,7 +326,87 @@ void check_positions(const MatrixXd& V, const SpectralResult& result, const char
     }
 }
 
+// The Krylov dimension run_lanczos uses for `nev` pairs.
+int krylov_dimension(int n, int nev) {
+    return std::min(n, std::max(2 * nev + 1, nev + 20));
+}
+
+// Conservative flop rates (one core of a slow machine): Eigen's dense tridiagonalization is
+// bound by memory bandwidth, Lanczos by the back-substitutions and the Gram-Schmidt products.
+constexpr double kDenseFlopsPerSecond = 1e9;
+constexpr double kLanczosFlopsPerSecond = 2e9;
+
+// "100,000".
+std::string with_commas(long long value) {
+    std::string digits = std::to_string(value);
+    for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3)
+        digits.insert(static_cast<size_t>(i), ",");
+    return digits;
+}
+
 }  // namespace
+
+SpectralBudget default_spectral_budget() {
+    SpectralBudget budget;
+    const long pages = sysconf(_SC_PHYS_PAGES);
+    const long page_size = sysconf(_SC_PAGE_SIZE);
+    budget.max_bytes = pages > 0 && page_size > 0 ? static_cast<std::int64_t>(pages) * page_size / 2
+                                                  : std::int64_t(8) << 30;
+    return budget;
+}
+
+SpectralCost estimate_spectral_cost(int vertices, int count, SpectralMethod method) {
+    SpectralCost cost;
+    const double n = std::max(vertices, 1);
+    const int pairs = count == -1 ? vertices : count;
+    const double c = std::max(pairs, 1);
+    if (method == SpectralMethod::Auto) {
+        const bool dense = count == -1 || 2.0 * c > n || vertices <= kSmallMesh;
+        method = dense ? SpectralMethod::Dense : SpectralMethod::Lanczos;
+    }
+    cost.method = method;
+    cost.count = pairs;
+    // The mesh, L (about 7 entries a row), the masses and the result's values: ~30 doubles.
+    double bytes = 240.0 * n;
+    double seconds = 0;
+    if (method == SpectralMethod::Dense) {
+        bytes += 8.0 * (3.0 * n * n + n * c);
+        seconds = 9.0 * n * n * n / kDenseFlopsPerSecond;
+    } else {
+        const double ncv = krylov_dimension(vertices, pairs);
+        // Fill of a nested-dissection Cholesky factor of a surface mesh: O(n log n) entries.
+        const double factor = n * (10.0 + 4.0 * std::log2(n));
+        bytes += 8.0 * n * std::max(ncv + 2.0 * c, 6.0 * c) + 16.0 * factor;
+        const double flops = 50.0 * std::pow(n, 1.5)           // the factorization
+                             + 12.0 * n * (ncv * ncv + c * c)  // Lanczos, Rayleigh-Ritz
+                             + 3.0 * ncv * 4.0 * factor        // back-substitutions
+                             + 800.0 * n * c;                  // deflation passes
+        seconds = flops / kLanczosFlopsPerSecond;
+    }
+    cost.bytes = static_cast<std::int64_t>(std::min(bytes, 9e18));
+    cost.seconds = seconds;
+    return cost;
+}
+
+std::string describe_bytes(std::int64_t bytes) {
+    char text[64];
+    if (bytes >= 1000000000)
+        std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+    else
+        std::snprintf(text, sizeof text, "%.0f MB", std::max(1.0, bytes / 1e6));
+    return text;
+}
+
+std::string describe_seconds(double seconds) {
+    char text[64];
+    if (seconds < 90)
+        std::snprintf(text, sizeof text, "%.0f s", std::max(1.0, seconds));
+    else if (seconds < 90 * 60)
+        std::snprintf(text, sizeof text, "%.0f min", seconds / 60);
+    else
+        std::snprintf(text, sizeof text, "%.1f h", std::min(seconds, 1e12) / 3600);
+    return text;
+}
 
 const char* to_string(SpectralMethod method) {
     switch (method) {
@@ -355,15 +460,43 @@ SpectralResult laplacian_eigenpairs(const Mesh& mesh, const SpectralOptions& opt
             " vertices (max_dense_vertices); ask for at most half of the vertices");
     }
 
-    const SparseMatrix L = symmetric_laplacian(mesh, options.weights);
-    SpectralResult result;
-    result.mass = options.generalized ? generalized_mass(mesh, options.mass) : VectorXd::Ones(n);
-    if (method == SpectralMethod::Dense)
-        dense_eigenpairs(L, result.mass, count, result);
-    else
-        lanczos_eigenpairs(L, result.mass, count, options, result);
-    fix_signs(result.vectors);
-    return result;
+    // What the machine can take is decided before anything is built.
+    const SpectralCost cost = estimate_spectral_cost(n, count, method);
+    if (cost.bytes > options.budget.max_bytes || cost.seconds > options.budget.max_seconds) {
+        throw InvalidInputException(
+            who + ": " + (options.count == -1 ? "all " : "") + with_commas(count) +
+            " eigenpairs of a " + with_commas(n) + "-vertex mesh (" + to_string(method) +
+            ") need about " + describe_bytes(cost.bytes) + " and " +
+            describe_seconds(cost.seconds) + "; the limit is " +
+            describe_bytes(options.budget.max_bytes) + " and " +
+            describe_seconds(options.budget.max_seconds) +
+            " (ask for fewer pairs, or raise it: lap -max_spectral_mb / -max_spectral_minutes, "
+            "lapedit replay --max-spectral-mb / --max-spectral-minutes)");
+    }
+
+    const char* step = "the Laplacian";
+    try {
+        report_progress(options.progress, "eigenpairs: Laplacian", -1);
+        const SparseMatrix L = symmetric_laplacian(mesh, options.weights);
+        SpectralResult result;
+        result.mass =
+            options.generalized ? generalized_mass(mesh, options.mass) : VectorXd::Ones(n);
+        if (method == SpectralMethod::Dense) {
+            step = "the dense eigensolver";
+            report_progress(options.progress, "eigenpairs: dense", -1);
+            dense_eigenpairs(L, result.mass, count, result);
+        } else {
+            lanczos_eigenpairs(L, result.mass, count, options, result, step);
+        }
+        fix_signs(result.vectors);
+        if (options.progress)
+            options.progress->report("eigenpairs", 1.0, {});
+        return result;
+    } catch (const std::bad_alloc&) {
+        throw SolverException(who + ": out of memory in " + step + " (" + with_commas(count) +
+                              " eigenpairs of a " + with_commas(n) + "-vertex mesh, estimated " +
+                              describe_bytes(cost.bytes) + ")");
+    }
 }
 
 MatrixXd spectral_coefficients(const MatrixXd& V, const SpectralResult& result) {

@@ -30,12 +30,18 @@
 //! - dense (Eigen's SelfAdjointEigenSolver on M^{-1/2} L M^{-1/2}, O(#V³) time, 8·#V² bytes):
 //!   used for count = -1 (all pairs: Lanczos cannot return all of them), 2·count > #V, or
 //!   #V ≤ 256. Refused above `max_dense_vertices`.
+//!
+//! Budget: before anything is built, the request's memory and time are estimated
+//! (estimate_spectral_cost) and a request beyond `SpectralOptions::budget` is refused with the
+//! estimate in the message; an out-of-memory inside is a SolverException naming the step.
 
+#include <cstdint>
 #include <string>
 
 #include "engine/geometry/factorization.h"
 #include "engine/geometry/laplacian.h"
 #include "engine/geometry/mesh.h"
+#include "engine/geometry/progress.h"
 
 namespace lapedit {
 
@@ -47,6 +53,37 @@ enum class SpectralMethod {
 
 //! Human-readable name: "auto" / "lanczos" / "dense".
 const char* to_string(SpectralMethod method);
+
+//! What one spectral request may cost; a request estimated above either is refused.
+struct SpectralBudget {
+    //! Default: half the physical memory (sysconf), 8 GiB if it cannot be read.
+    std::int64_t max_bytes = 0;
+    //! Default: 10 minutes.
+    double max_seconds = 600;
+};
+
+//! The default budget: half the physical memory and 10 minutes.
+SpectralBudget default_spectral_budget();
+
+//! Estimated peak memory and time of one spectral request, before it starts.
+struct SpectralCost {
+    SpectralMethod method = SpectralMethod::Dense;  //!< the solver the request runs (never Auto)
+    int count = 0;                                  //!< pairs asked for (all = #V)
+    std::int64_t bytes = 0;                         //!< peak memory of the solve
+    double seconds = 0;                             //!< wall time at a conservative flop rate
+};
+
+//! The cost of `count` pairs (-1: all) of a #V = `vertices` mesh by `method` (Auto resolved by
+//! the rule in the file comment). Dense: three #V² matrices at once (the Laplacian made dense,
+//! the scaled copy, the eigenvectors) and ≈ 9 #V³ flops. Lanczos: the Krylov basis of ncv
+//! vectors and the Rayleigh–Ritz step's six #V × count blocks, the Cholesky factor, and
+//! ≈ 12 #V (ncv² + count²) flops plus the factorization's. Rates: 1 GFLOP/s dense, 2 GFLOP/s
+//! Lanczos (one core of a slow machine; measured rates are 2-4 times higher).
+SpectralCost estimate_spectral_cost(int vertices, int count, SpectralMethod method);
+
+//! "12.3 GB and 85 min": how a cost or a limit is said in messages.
+std::string describe_bytes(std::int64_t bytes);
+std::string describe_seconds(double seconds);
 
 //! Options of laplacian_eigenpairs.
 struct SpectralOptions {
@@ -68,6 +105,11 @@ struct SpectralOptions {
     int max_dense_vertices = 20000;
     //! Lanczos: the Cholesky that factors L − σM.
     SolverBackend backend = default_solver_backend();
+    //! The most this request may cost (estimate_spectral_cost); refused before it starts above.
+    SpectralBudget budget = default_spectral_budget();
+    //! Hears "eigenpairs: ..." stages (the Lanczos operator applications as they run) and
+    //! cancels between them; null: none. The dense solver cannot be cancelled inside.
+    Progress* progress = nullptr;
 };
 
 //! Eigenpairs of the symmetric Laplacian, ascending.
@@ -93,9 +135,12 @@ struct SpectralResult {
 //! The first `options.count` eigenpairs of L (or of the pencil (L, M)), smallest first.
 //! \throw InvalidInputException for an empty mesh, a mesh without faces, a count of 0, below -1
 //! or above #V, a count of #V with SpectralMethod::Lanczos, a non-positive mass at a vertex
-//! that has faces (generalized problem), or a dense solve above max_dense_vertices.
-//! \throw SolverException if L − σM cannot be factored or Lanczos does not converge (the
-//! message says how many of the pairs converged after how many restarts).
+//! that has faces (generalized problem), a dense solve above max_dense_vertices, or a request
+//! whose estimated cost exceeds options.budget (the message gives the estimate and the limit).
+//! \throw SolverException if L − σM cannot be factored, Lanczos does not converge (the
+//! message says how many of the pairs converged after how many restarts), or memory runs out
+//! (the message names the step).
+//! \throw CancelledException once options.progress is cancelled.
 SpectralResult laplacian_eigenpairs(const Mesh& mesh, const SpectralOptions& options = {});
 
 //! Spectral coefficients C = ΦᵀMV (#K by 3) of positions V (#V by 3), M = diag(result.mass).

@@ -93,7 +93,7 @@ void help_window(const EditorView&, UiState& ui) {
     ImGui::End();
 }
 
-void status_bar(const EditorView& view, UiState& ui) {
+void status_bar(const EditorView& view, UiState& ui, UiActions& out) {
     const ImGuiViewport* viewport = ImGui::GetMainViewport();
     ImGui::SetNextWindowPos(
         ImVec2(viewport->WorkPos.x, viewport->WorkPos.y + viewport->WorkSize.y - kStatusBarHeight));
@@ -131,6 +131,12 @@ void status_bar(const EditorView& view, UiState& ui) {
         const int frame = static_cast<int>(ImGui::GetTime() * 8.0) % 4;
         ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "%c %s", spinner[frame],
                            line.progress.c_str());
+        ImGui::SameLine();
+        // Stops the work in flight; its command fails with "cancelled", the document stays.
+        if (ImGui::SmallButton("Cancel"))
+            out.cancel_work = true;
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("Stop the background work (a factorization finishes first)");
         ImGui::SameLine(0.0f, 24.0f);
     }
     ImGui::TextUnformatted(line.file.c_str());

@@ -151,6 +151,10 @@ StatusLine status_line(const EditorView& view, const UiState& ui,
     StatusLine line;
     line.progress =
         progress_text(view.editor.solve_status(), view.editor.busy(), now, busy_seconds);
+    // What the long work last reported ("arap: iteration 120 of 10000"), while it runs.
+    if (const std::string work = view.editor.work_progress();
+        !work.empty() && !line.progress.empty())
+        line.progress += " (" + work + ")";
     line.file = view.mesh_path.empty() ? std::string("(generated mesh)")
                                        : std::filesystem::path(view.mesh_path).filename().string();
     if (view.unsaved)
