@@ -1,6 +1,7 @@
 #include "app/lap/lap_steps.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <iomanip>
 
@@ -263,10 +264,13 @@ void LapProgress::report(std::string_view stage, double fraction, std::string_vi
     out_ << "lap: " << stage;
     if (!detail.empty())
         out_ << ": " << detail;
-    if (new_stage && detail.empty())
+    if (new_stage && detail.empty()) {
         out_ << "...";
-    else
-        out_ << ", " << std::fixed << std::setprecision(1) << seconds << " s" << std::defaultfloat;
+    } else {
+        char elapsed[32];  // (no stream manipulators: the Timer's lines keep their format)
+        std::snprintf(elapsed, sizeof elapsed, ", %.1f s", seconds);
+        out_ << elapsed;
+    }
     out_ << std::endl;  // flushed: the person is watching a long step
 }
 

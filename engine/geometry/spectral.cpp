@@ -331,9 +331,10 @@ int krylov_dimension(int n, int nev) {
     return std::min(n, std::max(2 * nev + 1, nev + 20));
 }
 
-// Conservative flop rates (one core of a slow machine): Eigen's dense tridiagonalization is
-// bound by memory bandwidth, Lanczos by the back-substitutions and the Gram-Schmidt products.
-constexpr double kDenseFlopsPerSecond = 1e9;
+// Conservative flop rates (one core of a slow machine; one core here gives about 4 and 5 times
+// these): Eigen's dense tridiagonalization is bound by memory bandwidth, Lanczos by the
+// back-substitutions and the Gram-Schmidt products.
+constexpr double kDenseFlopsPerSecond = 3e9;
 constexpr double kLanczosFlopsPerSecond = 2e9;
 
 // "100,000".
@@ -346,13 +347,12 @@ std::string with_commas(long long value) {
 
 }  // namespace
 
-SpectralBudget default_spectral_budget() {
-    SpectralBudget budget;
+std::int64_t physical_memory_bytes() {
     const long pages = sysconf(_SC_PHYS_PAGES);
     const long page_size = sysconf(_SC_PAGE_SIZE);
-    budget.max_bytes = pages > 0 && page_size > 0 ? static_cast<std::int64_t>(pages) * page_size / 2
-                                                  : std::int64_t(8) << 30;
-    return budget;
+    if (pages <= 0 || page_size <= 0)
+        return std::int64_t(16) << 30;
+    return static_cast<std::int64_t>(pages) * page_size;
 }
 
 SpectralCost estimate_spectral_cost(int vertices, int count, SpectralMethod method) {

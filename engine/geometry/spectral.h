@@ -54,16 +54,19 @@ enum class SpectralMethod {
 //! Human-readable name: "auto" / "lanczos" / "dense".
 const char* to_string(SpectralMethod method);
 
+//! The machine's physical memory in bytes (sysconf), 16 GiB if it cannot be read.
+std::int64_t physical_memory_bytes();
+
 //! What one spectral request may cost; a request estimated above either is refused.
 struct SpectralBudget {
-    //! Default: half the physical memory (sysconf), 8 GiB if it cannot be read.
-    std::int64_t max_bytes = 0;
-    //! Default: 10 minutes.
+    std::int64_t max_bytes = physical_memory_bytes() / 2;
     double max_seconds = 600;
 };
 
 //! The default budget: half the physical memory and 10 minutes.
-SpectralBudget default_spectral_budget();
+inline SpectralBudget default_spectral_budget() {
+    return {};
+}
 
 //! Estimated peak memory and time of one spectral request, before it starts.
 struct SpectralCost {
@@ -77,8 +80,8 @@ struct SpectralCost {
 //! the rule in the file comment). Dense: three #V² matrices at once (the Laplacian made dense,
 //! the scaled copy, the eigenvectors) and ≈ 9 #V³ flops. Lanczos: the Krylov basis of ncv
 //! vectors and the Rayleigh–Ritz step's six #V × count blocks, the Cholesky factor, and
-//! ≈ 12 #V (ncv² + count²) flops plus the factorization's. Rates: 1 GFLOP/s dense, 2 GFLOP/s
-//! Lanczos (one core of a slow machine; measured rates are 2-4 times higher).
+//! ≈ 12 #V (ncv² + count²) flops plus the factorization's. Rates: 3 GFLOP/s dense, 2 GFLOP/s
+//! Lanczos (one core of a slow machine; one core of the 2-core CI machine is 4-5 times faster).
 SpectralCost estimate_spectral_cost(int vertices, int count, SpectralMethod method);
 
 //! "12.3 GB and 85 min": how a cost or a limit is said in messages.

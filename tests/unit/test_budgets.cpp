@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -87,6 +90,22 @@ TEST(SpectralBudget, the_issue_s_requests_are_refused_by_their_estimate) {
     const SpectralCost ten = estimate_spectral_cost(100000, 10, SpectralMethod::Auto);
     EXPECT_LT(ten.bytes, std::int64_t(1) << 30);
     EXPECT_LT(ten.seconds, 60);
+}
+
+TEST(SpectralBudget, index_2500_on_a_100k_mesh_is_refused_at_once_with_the_default_budget) {
+    const Mesh mesh = grid(315, 316);  // 316 * 317 = 100,172 vertices
+    SpectralOptions options;
+    options.count = 2501;  // what the eigenvector field asks for index 2,500
+    options.generalized = true;
+    const auto start = std::chrono::steady_clock::now();
+    const std::string message = refusal(mesh, options);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+    EXPECT_NE(message.find("laplacian_eigenpairs: 2,501 eigenpairs of a 100,172-vertex mesh "
+                           "(lanczos) need about "),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find(" h; the limit is "), std::string::npos) << message;  // hours
+    EXPECT_NE(message.find(" and 10 min ("), std::string::npos) << message;
 }
 
 TEST(SpectralBudget, a_request_over_the_budget_is_refused_with_its_estimate) {
@@ -294,4 +313,29 @@ TEST(SpectralBudget, lap_refuses_a_spectral_request_over_its_flag_s_budget) {
         {"-batch", "-input_mesh", mesh, "-curvature", dir + "/c.txt", "-max_spectral_mb", "1"});
     EXPECT_EQ(alone.code, 1);
     EXPECT_NE(alone.err.find("go with -spectral"), std::string::npos) << alone.err;
+}
+
+TEST(Progress, replay_prints_what_a_long_command_is_doing) {
+    const std::string dir = test::temp_dir();
+    const std::string mesh = test::source_path("assets/meshes/bumpy_strip.off");
+    const json session = {
+        {"format", "lapedit-session"},
+        {"version", 1},
+        {"mesh", {{"path", mesh}}},
+        {"commands",
+         {{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
+          {{"type", "add_anchor"}, {"vertex", 1700}, {"kind", "handle"}},
+          {{"type", "move_anchor"}, {"vertex", 1700}, {"position", {1.0, 2.0, 3.0}}},
+          // Seconds of ARAP: long enough for the once-a-second line.
+          {{"type", "set_method"}, {"method", "arap"}, {"iterations", 3000}, {"tolerance", 0}}}}};
+    const std::string path = test::write_temp_file("long.json", session.dump());
+    const std::string command = "env -u DISPLAY " + std::string(LAPEDIT_BIN_DIR) +
+                                "/lapedit replay " + path + " --out " + dir +
+                                "/out --screenshots none > " + dir + "/log.txt 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    std::ifstream in(dir + "/log.txt");
+    const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(log.find(": command 3 (set_method): solving "), std::string::npos) << log;
+    EXPECT_NE(log.find(" of 3000)"), std::string::npos) << log;
+    EXPECT_EQ(log.find("command 0 "), std::string::npos) << log;  // short commands: nothing
 }

@@ -367,7 +367,7 @@ protected:
             file_dialogs(*view_, ui_, out_);
             if (ui_.show_help)
                 help_window(*view_, ui_);
-            status_bar(*view_, ui_);
+            status_bar(*view_, ui_, out_);
         }
         std::vector<std::string> errors;
         ImGui::ErrorCheckEndFrameRecover(test::collect_imgui_error, &errors);

@@ -131,12 +131,15 @@ void status_bar(const EditorView& view, UiState& ui, UiActions& out) {
         const int frame = static_cast<int>(ImGui::GetTime() * 8.0) % 4;
         ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "%c %s", spinner[frame],
                            line.progress.c_str());
-        ImGui::SameLine();
-        // Stops the work in flight; its command fails with "cancelled", the document stays.
-        if (ImGui::SmallButton("Cancel"))
-            out.cancel_work = true;
-        if (ImGui::IsItemHovered())
-            ImGui::SetTooltip("Stop the background work (a factorization finishes first)");
+        // Long work (half a second on) can be stopped: its command fails with "cancelled" and
+        // the document stays as it was.
+        if (busy_seconds >= 0.5) {
+            ImGui::SameLine();
+            if (ImGui::SmallButton("Cancel"))
+                out.cancel_work = true;
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("Stop the background work (a factorization finishes first)");
+        }
         ImGui::SameLine(0.0f, 24.0f);
     }
     ImGui::TextUnformatted(line.file.c_str());
