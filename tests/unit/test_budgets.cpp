@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -326,8 +327,8 @@ TEST(Progress, replay_prints_what_a_long_command_is_doing) {
          {{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
           {{"type", "add_anchor"}, {"vertex", 1700}, {"kind", "handle"}},
           {{"type", "move_anchor"}, {"vertex", 1700}, {"position", {1.0, 2.0, 3.0}}},
-          // Seconds of ARAP: long enough for the once-a-second line.
-          {{"type", "set_method"}, {"method", "arap"}, {"iterations", 3000}, {"tolerance", 0}}}}};
+          // 3 to 10 s of ARAP here: long enough for the once-a-second line on a fast machine.
+          {{"type", "set_method"}, {"method", "arap"}, {"iterations", 10000}, {"tolerance", 0}}}}};
     const std::string path = test::write_temp_file("long.json", session.dump());
     const std::string command = "env -u DISPLAY " + std::string(LAPEDIT_BIN_DIR) +
                                 "/lapedit replay " + path + " --out " + dir +
@@ -336,6 +337,30 @@ TEST(Progress, replay_prints_what_a_long_command_is_doing) {
     std::ifstream in(dir + "/log.txt");
     const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(log.find(": command 3 (set_method): solving "), std::string::npos) << log;
-    EXPECT_NE(log.find(" of 3000)"), std::string::npos) << log;
+    EXPECT_NE(log.find(" of 10000)"), std::string::npos) << log;
     EXPECT_EQ(log.find("command 0 "), std::string::npos) << log;  // short commands: nothing
+}
+
+TEST(SpectralBudget, out_of_memory_in_the_spectral_path_is_a_named_solver_error) {
+    // Budget and dense limit raised out of the way: the dense matrix of 501,264 vertices is
+    // 2 TB, an allocation the kernel refuses at once (nothing is touched).
+    if (physical_memory_bytes() > (std::int64_t(1) << 40))
+        GTEST_SKIP() << "a machine with more than 1 TiB of memory could allocate it";
+    const Mesh mesh = grid(707, 707);
+    SpectralOptions options;
+    options.count = -1;
+    options.method = SpectralMethod::Dense;
+    options.max_dense_vertices = 1000000;
+    options.budget.max_bytes = std::numeric_limits<std::int64_t>::max();
+    options.budget.max_seconds = 1e30;
+    try {
+        laplacian_eigenpairs(mesh, options);
+        FAIL() << "a 2 TB matrix was allocated";
+    } catch (const SolverException& e) {
+        EXPECT_NE(std::string(e.what()).find("laplacian_eigenpairs: out of memory in the dense "
+                                             "eigensolver (501,264 eigenpairs of a "
+                                             "501,264-vertex mesh, estimated 8040.6 GB)"),
+                  std::string::npos)
+            << e.what();
+    }
 }
