@@ -36,6 +36,8 @@ struct UiActions {
     bool cancel_preview = false;
     bool undo = false;
     bool redo = false;
+    //! Cancel the background work in flight (the progress line's Cancel button).
+    bool cancel_work = false;
 
     //! Replace the mesh (a new, empty session). With unsaved edits the app opens it only as an
     //! answer to the replace question (discard_edits, or after save_session succeeded).

@@ -67,6 +67,8 @@ struct LapOptions {
     //! Every flag given, in its table spelling ("parameterize" is "-parameterize"), so that a
     //! flag given with its default value is still known to be given.
     std::set<std::string> given;
+    std::optional<int> max_spectral_mb;       //!< -max_spectral_mb n (default: half the memory)
+    std::optional<int> max_spectral_minutes;  //!< -max_spectral_minutes n (default 10)
 };
 
 //! Parses argv (without argv[0]). The first argument that is not a flag is the input mesh.

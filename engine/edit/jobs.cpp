@@ -48,8 +48,8 @@ std::string membrane_command_refusal(const Mesh& rest, const Document& doc, cons
     // fixed instead, so the numbers would be recorded without meaning anything.
     if ((r.region || !r.anchors.empty()) && (c.contains("count") || c.contains("seed"))) {
         return std::string("\"count\" and \"seed\" pick random fixed vertices, but this ") +
-               "membrane fixes " + (r.region ? "the border of its region (\"center\")" :
-                                               "the anchors") +
+               "membrane fixes " +
+               (r.region ? "the border of its region (\"center\")" : "the anchors") +
                ": leave them out";
     }
     if (!r.region && r.anchors.empty() && c.contains("count") && r.count >= n) {
@@ -110,8 +110,12 @@ JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command&
     return out;
 }
 
-JobOutput field_job(const Mesh& rest, const Document& doc) {
-    FieldResult r = compute_field(with_positions(rest, doc), field_request(doc));
+JobOutput field_job(const Mesh& rest, const Document& doc, const SpectralBudget& budget,
+                    Progress* progress) {
+    FieldRequest request = field_request(doc);
+    request.spectral_budget = budget;
+    request.progress = progress;
+    FieldResult r = compute_field(with_positions(rest, doc), request);
     // Unknown values (NaN) only in a painted function shown without interpolation.
     const bool unknowns = doc.field.kind == FieldKind::Function && !doc.field.interpolate;
     for (Eigen::Index i = 0; i < r.values.size(); ++i) {

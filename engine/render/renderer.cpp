@@ -50,7 +50,7 @@ struct Renderer::Impl {
     MatrixXi faces;
     GeometryFrame frame;  // of the mesh: the buffers hold its frame coordinates
     MatrixXd normals;     // scratch for update_positions(V)
-    MatrixXd uv;       // host copy: point sets are drawn at their uvs in the uv view
+    MatrixXd uv;          // host copy: point sets are drawn at their uvs in the uv view
     GLuint colormaps[4] = {};
     GLuint texture = 0;
     bool has_texture = false;
@@ -215,13 +215,12 @@ void Renderer::Impl::draw_markers(const ViewState& view, const Camera& camera,
                 a.role == AnchorRole::Handle ? view.handle_color : view.fixed_anchor_color;
             const float size = view.anchor_size * view.pixel_scale * (a.selected ? 1.4f : 1.0f);
             // Anchors are world points; the buffers and the camera are in the mesh's frame.
-            const Vector3d q = frame.identity() ? a.position
-                                                : Vector3d((a.position - frame.centre) /
-                                                           frame.scale());
-            stream.insert(stream.end(),
-                          {static_cast<float>(q.x()), static_cast<float>(q.y()),
-                           static_cast<float>(q.z()), c.r, c.g, c.b, c.a, size,
-                           a.selected ? 1.0f : 0.0f});
+            const Vector3d q = frame.identity()
+                                   ? a.position
+                                   : Vector3d((a.position - frame.centre) / frame.scale());
+            stream.insert(stream.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()),
+                                         static_cast<float>(q.z()), c.r, c.g, c.b, c.a, size,
+                                         a.selected ? 1.0f : 0.0f});
         }
     if (stream.empty())
         return;

@@ -95,7 +95,7 @@ void help_window(const EditorView&, UiState& ui) {
     ImGui::End();
 }
 
-void status_bar(const EditorView& view, UiState& ui) {
+void status_bar(const EditorView& view, UiState& ui, UiActions& out) {
     const ImGuiViewport* viewport = ImGui::GetMainViewport();
     ImGui::SetNextWindowPos(
         ImVec2(viewport->WorkPos.x, viewport->WorkPos.y + viewport->WorkSize.y - kStatusBarHeight));
@@ -133,6 +133,15 @@ void status_bar(const EditorView& view, UiState& ui) {
         const int frame = static_cast<int>(ImGui::GetTime() * 8.0) % 4;
         ImGui::TextColored(ImVec4(1.0f, 0.85f, 0.4f, 1.0f), "%c %s", spinner[frame],
                            line.progress.c_str());
+        // Long work (half a second on) can be stopped: its command fails with "cancelled" and
+        // the document stays as it was.
+        if (busy_seconds >= 0.5) {
+            ImGui::SameLine();
+            if (ImGui::SmallButton("Cancel"))
+                out.cancel_work = true;
+            if (ImGui::IsItemHovered())
+                ImGui::SetTooltip("Stop the background work (a factorization finishes first)");
+        }
         ImGui::SameLine(0.0f, 24.0f);
     }
     ImGui::TextUnformatted(line.file.c_str());
