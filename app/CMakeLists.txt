@@ -14,7 +14,14 @@ add_executable(lap lap/main.cpp)
 target_link_libraries(lap PRIVATE lapedit_cli)
 target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
 
+# `lapedit bench`: bench.cpp the command line and the run order; the rest one part each (the
+# controls, the methods of the method table, the least-squares extras, the session, the
+# outputs). bench_cgal and bench_ui are chosen below by what the build has.
 add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp lapedit/bench.cpp
+                       lapedit/bench_controls.cpp lapedit/bench_figures.cpp
+                       lapedit/bench_methods.cpp lapedit/bench_linear.cpp lapedit/bench_arap.cpp
+                       lapedit/bench_least_squares.cpp lapedit/bench_session.cpp
+                       lapedit/bench_targets.cpp lapedit/bench_json.cpp lapedit/bench_table.cpp
                        lapedit/bench_machine.cpp lapedit/bench_plot.cpp)
 target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit lapedit::stb)
 # `lapedit bench` measures the mesh of libcgal-demo that tests/fetch_cgal_meshes.sh unpacks.
