@@ -147,14 +147,17 @@ std::string decade_label(int e) {
     return "1E" + std::to_string(e);
 }
 
-}  // namespace
+// The plot area in pixels and the whole decades around the data, log-log.
+struct Axes {
+    static constexpr int W = 1100, H = 700;
+    static constexpr int left = 90, right = 360, top = 50, bottom = 70;
+    static constexpr int pw = W - left - right, ph = H - top - bottom;
+    int ex0 = 0, ex1 = 1, ey0 = 0, ey1 = 1;
+    double px(double x) const { return left + (std::log10(x) - ex0) / (ex1 - ex0) * pw; }
+    double py(double y) const { return top + ph - (std::log10(y) - ey0) / (ey1 - ey0) * ph; }
+};
 
-void write_log_log_plot(const std::string& path, const std::string& title,
-                        const std::string& x_label, const std::string& y_label,
-                        const std::vector<PlotSeries>& series) {
-    const int W = 1100, H = 700;
-    const int left = 90, right = 360, top = 50, bottom = 70;
-    Canvas canvas(W, H);
+Axes axes_of(const std::vector<PlotSeries>& series) {
     double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
     for (const PlotSeries& s : series) {
         for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
@@ -172,69 +175,96 @@ void write_log_log_plot(const std::string& path, const std::string& title,
         ymin = 1;
         ymax = 100;
     }
-    // Whole decades around the data.
-    const int ex0 = static_cast<int>(std::floor(std::log10(xmin)));
-    const int ex1 = std::max(ex0 + 1, static_cast<int>(std::ceil(std::log10(xmax))));
-    const int ey0 = static_cast<int>(std::floor(std::log10(ymin)));
-    const int ey1 = std::max(ey0 + 1, static_cast<int>(std::ceil(std::log10(ymax))));
-    const int pw = W - left - right, ph = H - top - bottom;
-    auto px = [&](double x) { return left + (std::log10(x) - ex0) / (ex1 - ex0) * pw; };
-    auto py = [&](double y) { return top + ph - (std::log10(y) - ey0) / (ey1 - ey0) * ph; };
-    const std::array<std::uint8_t, 3> black{0, 0, 0}, grid{220, 220, 220}, minor{240, 240, 240};
-    double phase = 0;
-    for (int e = ex0; e < ex1; ++e) {
+    Axes a;
+    a.ex0 = static_cast<int>(std::floor(std::log10(xmin)));
+    a.ex1 = std::max(a.ex0 + 1, static_cast<int>(std::ceil(std::log10(xmax))));
+    a.ey0 = static_cast<int>(std::floor(std::log10(ymin)));
+    a.ey1 = std::max(a.ey0 + 1, static_cast<int>(std::ceil(std::log10(ymax))));
+    return a;
+}
+
+constexpr std::array<std::uint8_t, 3> kBlack{0, 0, 0};
+
+// The minor lines (2..9 of each decade), then the decades with their labels.
+void draw_grid(Canvas& canvas, const Axes& a) {
+    const std::array<std::uint8_t, 3> grid{220, 220, 220}, minor{240, 240, 240};
+    const int left = Axes::left, top = Axes::top, pw = Axes::pw, ph = Axes::ph;
+    for (int e = a.ex0; e < a.ex1; ++e) {
         for (int m = 2; m < 10; ++m) {
-            const int x = static_cast<int>(px(m * std::pow(10.0, e)));
+            const int x = static_cast<int>(a.px(m * std::pow(10.0, e)));
             canvas.rect(x, top, x, top + ph, minor);
         }
     }
-    for (int e = ey0; e < ey1; ++e) {
+    for (int e = a.ey0; e < a.ey1; ++e) {
         for (int m = 2; m < 10; ++m) {
-            const int y = static_cast<int>(py(m * std::pow(10.0, e)));
+            const int y = static_cast<int>(a.py(m * std::pow(10.0, e)));
             canvas.rect(left, y, left + pw, y, minor);
         }
     }
-    for (int e = ex0; e <= ex1; ++e) {
-        const int x = static_cast<int>(px(std::pow(10.0, e)));
+    for (int e = a.ex0; e <= a.ex1; ++e) {
+        const int x = static_cast<int>(a.px(std::pow(10.0, e)));
         canvas.rect(x, top, x, top + ph, grid);
         const std::string label = decade_label(e);
-        canvas.text(x - static_cast<int>(label.size()) * 6, top + ph + 10, label, 2, black);
+        canvas.text(x - static_cast<int>(label.size()) * 6, top + ph + 10, label, 2, kBlack);
     }
-    for (int e = ey0; e <= ey1; ++e) {
-        const int y = static_cast<int>(py(std::pow(10.0, e)));
+    for (int e = a.ey0; e <= a.ey1; ++e) {
+        const int y = static_cast<int>(a.py(std::pow(10.0, e)));
         canvas.rect(left, y, left + pw, y, grid);
         const std::string label = decade_label(e);
-        canvas.text(left - 10 - static_cast<int>(label.size()) * 12, y - 7, label, 2, black);
+        canvas.text(left - 10 - static_cast<int>(label.size()) * 12, y - 7, label, 2, kBlack);
     }
-    canvas.line(left, top, left + pw, top, black, 1, false, phase);
-    canvas.line(left, top + ph, left + pw, top + ph, black, 1, false, phase);
-    canvas.line(left, top, left, top + ph, black, 1, false, phase);
-    canvas.line(left + pw, top, left + pw, top + ph, black, 1, false, phase);
-    canvas.text(left, 15, title, 3, black);
-    canvas.text(left + pw / 2 - static_cast<int>(x_label.size()) * 6, H - 30, x_label, 2, black);
-    canvas.text(10, top - 25, y_label, 2, black);
+}
 
-    int legend_y = top + 10;
+// The frame round the plot area, the title and the axis labels.
+void draw_frame(Canvas& canvas, const std::string& title, const std::string& x_label,
+                const std::string& y_label) {
+    const int left = Axes::left, top = Axes::top, pw = Axes::pw, ph = Axes::ph;
+    double phase = 0;
+    canvas.line(left, top, left + pw, top, kBlack, 1, false, phase);
+    canvas.line(left, top + ph, left + pw, top + ph, kBlack, 1, false, phase);
+    canvas.line(left, top, left, top + ph, kBlack, 1, false, phase);
+    canvas.line(left + pw, top, left + pw, top + ph, kBlack, 1, false, phase);
+    canvas.text(left, 15, title, 3, kBlack);
+    canvas.text(left + pw / 2 - static_cast<int>(x_label.size()) * 6, Axes::H - 30, x_label, 2,
+                kBlack);
+    canvas.text(10, top - 25, y_label, 2, kBlack);
+}
+
+// One series (its points joined, a square at each) and its legend entry at `legend_y`.
+void draw_series(Canvas& canvas, const Axes& a, const PlotSeries& s, int legend_y) {
+    double x_prev = 0, y_prev = 0, phase = 0;
+    bool have_prev = false;
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (!usable(s.x[i], s.y[i]))
+            continue;
+        const double x = a.px(s.x[i]), y = a.py(s.y[i]);
+        if (have_prev)
+            canvas.line(x_prev, y_prev, x, y, s.rgb, 3, s.dashed, phase);
+        canvas.rect(static_cast<int>(x) - 4, static_cast<int>(y) - 4, static_cast<int>(x) + 4,
+                    static_cast<int>(y) + 4, s.rgb);
+        x_prev = x;
+        y_prev = y;
+        have_prev = true;
+    }
+    const int legend_x = Axes::left + Axes::pw;
+    double legend_phase = 0;
+    canvas.line(legend_x + 15, legend_y + 7, legend_x + 55, legend_y + 7, s.rgb, 3, s.dashed,
+                legend_phase);
+    canvas.text(legend_x + 62, legend_y, s.label, 2, kBlack);
+}
+
+}  // namespace
+
+void write_log_log_plot(const std::string& path, const std::string& title,
+                        const std::string& x_label, const std::string& y_label,
+                        const std::vector<PlotSeries>& series) {
+    Canvas canvas(Axes::W, Axes::H);
+    const Axes axes = axes_of(series);
+    draw_grid(canvas, axes);
+    draw_frame(canvas, title, x_label, y_label);
+    int legend_y = Axes::top + 10;
     for (const PlotSeries& s : series) {
-        double x_prev = 0, y_prev = 0;
-        bool have_prev = false;
-        phase = 0;
-        for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-            if (!usable(s.x[i], s.y[i]))
-                continue;
-            const double x = px(s.x[i]), y = py(s.y[i]);
-            if (have_prev)
-                canvas.line(x_prev, y_prev, x, y, s.rgb, 3, s.dashed, phase);
-            canvas.rect(static_cast<int>(x) - 4, static_cast<int>(y) - 4, static_cast<int>(x) + 4,
-                        static_cast<int>(y) + 4, s.rgb);
-            x_prev = x;
-            y_prev = y;
-            have_prev = true;
-        }
-        double legend_phase = 0;
-        canvas.line(left + pw + 15, legend_y + 7, left + pw + 55, legend_y + 7, s.rgb, 3, s.dashed,
-                    legend_phase);
-        canvas.text(left + pw + 62, legend_y, s.label, 2, black);
+        draw_series(canvas, axes, s, legend_y);
         legend_y += 26;
     }
     canvas.save(path);
