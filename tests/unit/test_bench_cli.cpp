@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/edit/editing_methods.h"
 #include "tests/unit/support.h"
 
 namespace {
@@ -35,6 +36,17 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     const nlohmann::json& size = j.at("sizes")[0];
     EXPECT_EQ(size.at("label"), "26K");
     EXPECT_EQ(size.at("vertices"), 26002);
+    // Every method a person can pick without a region of interest is benchmarked, by the
+    // method table's name: a method added to the table needs no change in the bench.
+    for (const lapedit::MethodFamily& family : lapedit::method_families()) {
+        for (const bool hard : {false, true}) {
+            lapedit::DeformSettings settings;
+            settings.method = family.family;
+            settings.hard = hard;
+            const char* name = lapedit::to_string(lapedit::resolve_editing_method(settings, false));
+            EXPECT_TRUE(size.contains(name)) << name << " is not benchmarked";
+        }
+    }
     for (const char* method : {"least_squares", "hard", "bilaplacian"}) {
         // The basis frames are the same solution as the sweep (docs/performance.md).
         EXPECT_LE(size.at(method).at("basis_vs_solve_relative_difference").get<double>(), 1e-10)
