@@ -71,17 +71,4 @@ GeometryFrame frame_of(const Mesh& mesh) {
     return frame_of(mesh.positions());
 }
 
-void require_finite_result(const MatrixXd& values, const char* who, const char* what) {
-    for (Eigen::Index j = 0; j < values.cols(); ++j) {
-        for (Eigen::Index i = 0; i < values.rows(); ++i) {
-            if (!std::isfinite(values(i, j))) {
-                throw InvalidInputException(
-                    std::string(who) + ": " + what + " is not finite at row " + std::to_string(i) +
-                    " (" + std::to_string(values(i, j)) +
-                    "): the result is not representable in doubles at this mesh's scale");
-            }
-        }
-    }
-}
-
 }  // namespace lapedit

@@ -16,6 +16,10 @@
 //! it runs exactly as it would without frames, bit for bit. Only far-away or extreme-scale
 //! meshes take the framed path.
 
+#include <cmath>
+#include <string>
+
+#include "engine/geometry/exceptions.h"
 #include "engine/geometry/mesh.h"
 
 namespace lapedit {
@@ -52,7 +56,19 @@ GeometryFrame frame_of(const Mesh& mesh);
 GeometryFrame frame_of(const MatrixXd& positions);
 
 //! Throws InvalidInputException "<who>: <what> is not finite (...)" if `values` holds a NaN
-//! or an infinity: a result the frame maps back must be representable.
-void require_finite_result(const MatrixXd& values, const char* who, const char* what);
+//! or an infinity: a result the frame maps back must be representable. (Inline: the SolveService
+//! checks its results with it and is also built alone, without the geometry library.)
+inline void require_finite_result(const MatrixXd& values, const char* who, const char* what) {
+    for (Eigen::Index j = 0; j < values.cols(); ++j) {
+        for (Eigen::Index i = 0; i < values.rows(); ++i) {
+            if (!std::isfinite(values(i, j))) {
+                throw InvalidInputException(
+                    std::string(who) + ": " + what + " is not finite at row " + std::to_string(i) +
+                    " (" + std::to_string(values(i, j)) +
+                    "): the result is not representable in doubles at this mesh's scale");
+            }
+        }
+    }
+}
 
 }  // namespace lapedit
