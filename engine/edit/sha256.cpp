@@ -1,9 +1,10 @@
 #include "engine/edit/sha256.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <fstream>
-#include <sstream>
+#include <vector>
 
 #include "engine/geometry/exceptions.h"
 
@@ -53,42 +54,76 @@ void compress(std::array<uint32_t, 8>& h, const unsigned char* block) {
     h[0] += a, h[1] += b, h[2] += c, h[3] += d, h[4] += e, h[5] += f, h[6] += g, h[7] += k;
 }
 
+//! The hash state over bytes fed in pieces of any size (a file is read in chunks, never whole).
+class Sha256 {
+public:
+    void update(const unsigned char* data, size_t size) {
+        length_ += size;
+        if (pending_) {
+            const size_t take = std::min(size, 64 - pending_);
+            std::copy(data, data + take, block_ + pending_);
+            pending_ += take, data += take, size -= take;
+            if (pending_ < 64)
+                return;
+            compress(h_, block_);
+            pending_ = 0;
+        }
+        for (; size >= 64; data += 64, size -= 64)
+            compress(h_, data);
+        std::copy(data, data + size, block_);
+        pending_ = size;
+    }
+
+    std::string hex() {
+        // Padding: 0x80, zeros, then the bit length as a 64-bit big-endian number.
+        unsigned char tail[128] = {};
+        std::copy(block_, block_ + pending_, tail);
+        tail[pending_] = 0x80;
+        const size_t tail_size = pending_ < 56 ? 64 : 128;
+        const uint64_t bits = uint64_t(length_) * 8;
+        for (int i = 0; i < 8; ++i)
+            tail[tail_size - 1 - i] = static_cast<unsigned char>(bits >> (8 * i));
+        for (size_t i = 0; i < tail_size; i += 64)
+            compress(h_, tail + i);
+        static const char* hex = "0123456789abcdef";
+        std::string out;
+        for (const uint32_t word : h_) {
+            for (int shift = 28; shift >= 0; shift -= 4)
+                out += hex[(word >> shift) & 0xf];
+        }
+        return out;
+    }
+
+private:
+    std::array<uint32_t, 8> h_ = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                                  0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+    unsigned char block_[64] = {};
+    size_t pending_ = 0;
+    uint64_t length_ = 0;
+};
+
 }  // namespace
 
 std::string sha256_hex(const std::string& data) {
-    std::array<uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                 0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-    const auto* bytes = reinterpret_cast<const unsigned char*>(data.data());
-    const size_t full = data.size() / 64 * 64;
-    for (size_t i = 0; i < full; i += 64)
-        compress(h, bytes + i);
-    // Padding: 0x80, zeros, then the bit length as a 64-bit big-endian number.
-    unsigned char tail[128] = {};
-    const size_t rest = data.size() - full;
-    std::copy(bytes + full, bytes + data.size(), tail);
-    tail[rest] = 0x80;
-    const size_t tail_size = rest < 56 ? 64 : 128;
-    const uint64_t bits = uint64_t(data.size()) * 8;
-    for (int i = 0; i < 8; ++i)
-        tail[tail_size - 1 - i] = static_cast<unsigned char>(bits >> (8 * i));
-    for (size_t i = 0; i < tail_size; i += 64)
-        compress(h, tail + i);
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    for (const uint32_t word : h) {
-        for (int shift = 28; shift >= 0; shift -= 4)
-            out += hex[(word >> shift) & 0xf];
-    }
-    return out;
+    Sha256 hash;
+    hash.update(reinterpret_cast<const unsigned char*>(data.data()), data.size());
+    return hash.hex();
 }
 
 std::string sha256_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw IOException("sha256_file: cannot open \"" + path + "\"");
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    return sha256_hex(bytes.str());
+    Sha256 hash;
+    std::vector<char> chunk(size_t(1) << 16);
+    while (in) {
+        in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+        hash.update(reinterpret_cast<const unsigned char*>(chunk.data()),
+                    static_cast<size_t>(in.gcount()));
+    }
+    if (in.bad())
+        throw IOException("sha256_file: cannot read \"" + path + "\"");
+    return hash.hex();
 }
 
 }  // namespace lapedit

@@ -109,9 +109,10 @@ TEST(Editor, a_membrane_refuses_count_and_seed_it_would_not_use) {
               std::string::npos)
         << error_of(with_count);
     editor.execute({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
+    editor.execute({{"type", "add_anchor"}, {"vertex", 40}, {"kind", "fixed"}});
     const std::string anchored = error_of({{"type", "membrane"}, {"seed", 2}});
     EXPECT_NE(anchored.find("fixes the anchors"), std::string::npos) << anchored;
-    EXPECT_EQ(editor.commands().size(), 1u) << "a refused command is not recorded";
+    EXPECT_EQ(editor.commands().size(), 2u) << "a refused command is not recorded";
     EXPECT_EQ(error_of({{"type", "membrane"}}), "no error");
     EXPECT_EQ(error_of(region), "no error");
 }

@@ -376,7 +376,14 @@ TEST(Invariance, lap_gives_the_transformed_answer_for_a_tiny_and_a_huge_sphere) 
         test::lap_cli({"-batch", "-input_mesh", tiny, "-curvature", dir + "/H.txt"});
     ASSERT_EQ(c.code, 0) << c.err;
     EXPECT_EQ(c.err.find("degenerate"), std::string::npos) << c.err;
-    const VectorXd H = read_vertex_function(dir + "/H.txt", sphere.num_vertices());
+    // Read as plain numbers: curvature 1e300 is a valid output beyond what lapedit accepts
+    // as input (values outside ±1e300 are refused by read_vertex_function).
+    VectorXd H(sphere.num_vertices());
+    {
+        std::ifstream in(dir + "/H.txt");
+        for (Eigen::Index i = 0; i < H.size(); ++i)
+            ASSERT_TRUE(in >> H[i]) << "value " << i;
+    }
     EXPECT_LT(field_error(H, mean_curvature(read_mesh(tiny)), 1.0), 1e-15);
     EXPECT_NEAR(H.mean() * 1e-300, 1.0, 0.05);
 

@@ -39,7 +39,10 @@ std::string read_text(const fs::path& path) {
 
 //! `lapedit replay ARGS` with DISPLAY unset; its exit code, and its output in `output`.
 int replay(const std::string& args, std::string* output = nullptr) {
-    const std::string log = std::string(LAPEDIT_TEST_TMP) + "/replay-ownership.log";
+    // One log per test: ctest runs this program's tests in parallel processes.
+    const std::string log = std::string(LAPEDIT_TEST_TMP) + "/replay-ownership-" +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                            ".log";
     const int status = std::system(
         ("env -u DISPLAY " + kLapedit + " replay " + args + " > " + log + " 2>&1").c_str());
     if (output)

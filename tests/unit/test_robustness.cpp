@@ -62,7 +62,10 @@ json session_json(const json& commands) {
 const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
 
 int run(const std::string& command, std::string* output = nullptr) {
-    const std::string log = std::string(LAPEDIT_TEST_TMP) + "/robustness-run.log";
+    // One log per test: ctest runs this program's tests in parallel processes.
+    const std::string log = std::string(LAPEDIT_TEST_TMP) + "/robustness-run-" +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                            ".log";
     const int code = std::system((command + " > " + log + " 2>&1").c_str());
     if (output)
         *output = read_text(log);
