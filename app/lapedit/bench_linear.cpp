@@ -32,7 +32,7 @@ void change_anchor(const Mesh& mesh, const LinearAlgorithm<Data>& a, Data& d, in
         anchors.push_back(v);
     else
         anchors.erase(anchors.begin() + (-1 - v));
-    if (!a.change(mesh, d, anchors, 32))
+    if (!a.change(mesh, d, anchors, kMaxChangedAnchors))
         throw SolverException("lapedit bench: the anchor change needs a precompute");
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 
-//! \file The bench's outputs: the targets of issue 10 and after, the JSON (docs/bench.json is
+//! \file The bench's outputs: the targets, the JSON (docs/bench.json is
 //! one), the markdown table and the log-log plot.
 
 #include <ostream>

@@ -448,7 +448,7 @@ CommandEffects screenshot(const Args& a, const Mesh&, Document&) {
     return {.screenshot = true};
 }
 
-// ---- groups and the selection (region handles, issue 11) -----------------------------------
+// ---- groups and the selection (region handles) ---------------------------------------------
 // Kept in one block: the rest of this file is shared with the settings and method parsing.
 
 //! `key`'s vertex ids, checked in range and without duplicates; `allow_empty` for selections.

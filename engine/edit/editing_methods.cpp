@@ -37,10 +37,6 @@ void build_frames(BasisFrames& frames, const Data& data, const MatrixXd& anchor_
     frames.have_basis = fits;
 }
 
-// Beyond this many anchors changed since a structure's factorization, a change prepares anew
-// (the correction's dense part would near the cost of a sweep).
-constexpr int kMaxChangedAnchors = 32;
-
 std::int64_t sparse_bytes(const SparseMatrix& A) {
     return static_cast<std::int64_t>(A.nonZeros()) * 12 + (A.cols() + 1) * 4;
 }

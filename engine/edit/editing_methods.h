@@ -104,8 +104,8 @@ public:
     //! their handle basis for key.anchor_blocks (one multi-column solve). Other anchors: least
     //! squares, hard, bi-Laplacian and ARAP change them by a low-rank correction of the
     //! factorization (min_quad_with_fixed_change_known, least_squares_editing_change_anchors;
-    //! one solve per changed anchor, no factorization), up to 32 anchors changed since
-    //! the factorization. False if it cannot; it is unchanged then (a precompute follows).
+    //! one solve per changed anchor, no factorization), up to kMaxChangedAnchors anchors changed
+    //! since the factorization. False if it cannot; it is unchanged then (a precompute follows).
     virtual bool adopt(const StructureKey& key) { return false; }
 };
 

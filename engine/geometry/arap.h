@@ -133,7 +133,7 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
 //! \throw InvalidInputException as arap_precompute for bad handles; SolverException if the
 //! changed system is singular. `data` is unchanged then.
 bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int>& handles,
-                         int max_touched = 32);
+                         int max_touched = kMaxChangedAnchors);
 
 //! Up to `iterations` local/global iterations (stopping early by `tolerance`, see ArapOptions)
 //! from data.guess with the handles at `targets` (#h by

@@ -67,7 +67,8 @@ void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
 //! \throw InvalidInputException as bilaplacian_precompute for bad handles; SolverException if
 //! the changed system is singular. `data` is unchanged then.
 bool bilaplacian_change_handles(const Mesh& rest, BilaplacianData& data,
-                                const std::vector<int>& handles, int max_touched = 32);
+                                const std::vector<int>& handles,
+                                int max_touched = kMaxChangedAnchors);
 
 //! Deformed positions (#V by 3) for `handle_targets` (#h by 3, in the order of `handles`):
 //! one back-substitution. Handles land exactly on their targets; vertices outside the ROI keep

@@ -70,7 +70,8 @@ MatrixXd least_squares_editing_system_solve(const LeastSquaresEditingData& data,
 //! \throw InvalidInputException as precompute for bad anchors; SolverException if the changed
 //! system is singular. `data` is unchanged then.
 bool least_squares_editing_change_anchors(const Mesh& rest, LeastSquaresEditingData& data,
-                                          const std::vector<int>& anchors, int max_touched = 32);
+                                          const std::vector<int>& anchors,
+                                          int max_touched = kMaxChangedAnchors);
 
 //! Adds a soft anchor at `vertex` without refactoring: a rank-1 update of the factor
 //! (A(v,v) += w², Factorization::update_diagonal), milliseconds where a precompute takes
@@ -114,7 +115,8 @@ MatrixXd hard_editing_solve(const HardEditingData& data, const MatrixXd& T);
 //! \throw InvalidInputException as precompute for bad anchors; SolverException if the changed
 //! system is singular. `data` is unchanged then.
 bool hard_editing_change_anchors(const Mesh& rest, HardEditingData& data,
-                                 const std::vector<int>& anchors, int max_touched = 32);
+                                 const std::vector<int>& anchors,
+                                 int max_touched = kMaxChangedAnchors);
 
 //! Checks that every connected component with a face holds at least one of `vertices`.
 //! \throw InvalidInputException naming `who`, the component and one vertex of it.

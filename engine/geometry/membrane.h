@@ -32,7 +32,7 @@ inline constexpr int kDefaultMembraneSamples = 100;
 //! vertex given", or a connected component with faces holding exactly one fixed vertex. That
 //! one is refused rather than solved: every vertex of the component is the average of its
 //! neighbours and one of them is fixed, so the whole component collapses onto that vertex, a
-//! result nobody asks for (issue 13.14). A component holding none is require_anchor_per_component's
+//! result nobody asks for. A component holding none is require_anchor_per_component's
 //! error, and out-of-range ids check_vertex_ids', left to them. The message names the component and
 //! the vertex; it carries no function name (the callers prefix theirs: membrane, membrane_sampled,
 //! the editor's `membrane` command through engine/edit/operations.h, and so `lap -membrane`).

@@ -62,6 +62,6 @@ MatrixXd min_quad_with_fixed_solve_unknowns(const MinQuadWithFixedData& data, co
 //! \throw InvalidInputException for a bad id; SolverException if the changed system is
 //! singular. `data` is unchanged then.
 bool min_quad_with_fixed_change_known(MinQuadWithFixedData& data, const std::vector<int>& known,
-                                      int max_touched = 32);
+                                      int max_touched = kMaxChangedAnchors);
 
 }  // namespace lapedit

@@ -33,6 +33,12 @@
 
 namespace lapedit {
 
+//! The most anchors that may change since a structure's factorization before a change
+//! prepares anew: beyond it the correction's dense part nears the cost of a sweep. The
+//! `*_change_anchors` functions take it as their default bound; the SolveService and the bench
+//! use it.
+inline constexpr int kMaxChangedAnchors = 32;
+
 //! The factored base system (see the file comment); the references must outlive the use.
 struct CorrectionBase {
     const SparseMatrix& Q;  //!< #n by #n, both triangles

@@ -3,7 +3,7 @@
 //! \file The GPU copy of a mesh: one buffer per vertex attribute, an index buffer, and a host
 //! copy of what was uploaded (polyscope-style). Built once per mesh topology; positions,
 //! normals and per-vertex data are then updated in place with glBufferSubData, never
-//! reallocated (a rebuild per drag frame is what made polyscope #149 cost 260 ms).
+//! reallocated (a rebuild per drag frame would cost more than the solve).
 
 #include <vector>
 
