@@ -36,7 +36,9 @@ configure() {  # dir, extra cmake args...
 # The environment of every sanitized process (the tests' children, bin/lapedit and bin/lap, inherit
 # it). LeakSanitizer: tests/sanitize/lsan.supp names only Mesa, LLVM and X library frames.
 asan_environment() {
-  export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=0
+  # allocator_may_return_null: an allocation too large to serve fails as it does without ASan
+  # (std::bad_alloc, which lapedit names), instead of aborting the process.
+  export ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=0:allocator_may_return_null=1
   export LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   # llvmpipe renders in the calling thread (its images are the same at any thread count): once
@@ -59,6 +61,7 @@ run_asan() {
   local quick=$1
   configure build-asan -DLAPEDIT_SANITIZE=address,undefined
   [ -e build-asan/cgal-data ] || ln -s "$root/build/cgal-data" build-asan/cgal-data
+  [ -e build-asan/assimp-data ] || ln -s "$root/build/assimp-data" build-asan/assimp-data
   asan_environment
   if [ "$quick" = 0 ]; then
     # Every test of the suite: unit, render (headless EGL on llvmpipe), sessions, the GUI under
