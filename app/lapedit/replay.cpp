@@ -995,6 +995,15 @@ constexpr const char* kReplayUsage =
     "                   the most an eigenvector field's eigensolve may need by its estimate\n"
     "                   (default half the memory and 10 minutes)\n";
 
+//! `text` as a whole number in [1, 9999999] (seven digits at most, so it cannot overflow), or
+//! 0 when it is not one.
+unsigned long whole_number(const std::string& text) {
+    if (text.empty() || text.size() > 7 ||
+        text.find_first_not_of("0123456789") != std::string::npos)
+        return 0;
+    return std::stoul(text);
+}
+
 }  // namespace
 
 void parse_image_size(const std::string& text, int& width, int& height) {
@@ -1089,14 +1098,12 @@ int replay_main(const std::vector<std::string>& args) {
             if (a == "--out") {
                 options.out = value;
             } else if (a == "--max-input-mb") {
-                if (value.empty() || value.size() > 7 ||
-                    value.find_first_not_of("0123456789") != std::string::npos ||
-                    std::stoul(value) == 0) {
+                const unsigned long mb = whole_number(value);
+                if (mb == 0) {
                     return usage_error("--max-input-mb \"" + value +
                                        "\": expected a whole number of MiB in [1, 9999999]");
                 }
-                options.max_session_bytes = options.max_mesh_bytes =
-                    std::uint64_t{std::stoul(value)} << 20;
+                options.max_session_bytes = options.max_mesh_bytes = std::uint64_t{mb} << 20;
             } else if (a == "--size") {
                 try {
                     parse_image_size(value, options.width, options.height);
@@ -1115,16 +1122,15 @@ int replay_main(const std::vector<std::string>& args) {
             }
         } else if (a == "--max-spectral-mb" || a == "--max-spectral-minutes") {
             const std::string value = has_value ? args[++i] : "";
-            if (value.empty() || value.size() > 7 ||
-                value.find_first_not_of("0123456789") != std::string::npos ||
-                std::stoul(value) == 0) {
+            const unsigned long number = whole_number(value);
+            if (number == 0) {
                 return usage_error(a + " \"" + value +
                                    "\": expected a whole number in [1, 9999999]");
             }
             if (a == "--max-spectral-mb")
-                options.spectral_budget.max_bytes = std::int64_t(std::stoul(value)) << 20;
+                options.spectral_budget.max_bytes = std::int64_t(number) << 20;
             else
-                options.spectral_budget.max_seconds = 60.0 * std::stoul(value);
+                options.spectral_budget.max_seconds = 60.0 * number;
         } else if (a == "--force") {
             options.force = true;
         } else if (a == "--overwrite") {

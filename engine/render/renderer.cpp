@@ -40,6 +40,14 @@ void push_rect(std::vector<float>& out, const PixelRect& r, const Rgba& c, float
         out.insert(out.end(), {v[0], v[1], c.r, c.g, c.b, c.a, v[2]});
 }
 
+//! `V` in `frame`'s coordinates: `V` itself for the identity frame, else a copy in `scratch`.
+const MatrixXd& in_frame(const GeometryFrame& frame, const MatrixXd& V, MatrixXd& scratch) {
+    if (frame.identity())
+        return V;
+    scratch = frame.to_local(V);
+    return scratch;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -327,15 +335,10 @@ void Renderer::set_mesh(const Mesh& mesh) {
     // Far from the origin or of an extreme size, positions are uploaded in the mesh's frame
     // (32-bit floats hold them there) and draw() views them through Camera::in_frame.
     impl_->frame = frame_of(mesh);
-    MatrixXd N;
-    if (impl_->frame.identity()) {
-        compute_vertex_normals(mesh.positions(), mesh.faces(), N);
-        impl_->buffers.build(mesh.positions(), N, mesh.faces());
-    } else {
-        const MatrixXd local = impl_->frame.to_local(mesh.positions());
-        compute_vertex_normals(local, mesh.faces(), N);
-        impl_->buffers.build(local, N, mesh.faces());
-    }
+    MatrixXd N, scratch;
+    const MatrixXd& P = in_frame(impl_->frame, mesh.positions(), scratch);
+    compute_vertex_normals(P, mesh.faces(), N);
+    impl_->buffers.build(P, N, mesh.faces());
     impl_->faces = mesh.faces();
     impl_->uv.resize(0, 2);
 }
@@ -350,10 +353,8 @@ void Renderer::update_positions(const MatrixXd& V, const MatrixXd& N) {
     if (!V.allFinite() || !N.allFinite())
         throw InvalidInputException(
             "Renderer::update_positions: a position or normal is not finite");
-    if (impl_->frame.identity())
-        impl_->buffers.update_positions(V, N);
-    else
-        impl_->buffers.update_positions(impl_->frame.to_local(V), N);
+    MatrixXd scratch;
+    impl_->buffers.update_positions(in_frame(impl_->frame, V, scratch), N);
 }
 
 void Renderer::update_positions(const MatrixXd& V) {
@@ -361,10 +362,9 @@ void Renderer::update_positions(const MatrixXd& V) {
         throw InvalidInputException("Renderer::update_positions: V must be " +
                                     std::to_string(impl_->buffers.num_vertices()) + " by 3, got " +
                                     std::to_string(V.rows()) + " by " + std::to_string(V.cols()));
-    if (impl_->frame.identity())
-        compute_vertex_normals(V, impl_->faces, impl_->normals);
-    else  // unit normals are the same in the frame, where cross products cannot overflow
-        compute_vertex_normals(impl_->frame.to_local(V), impl_->faces, impl_->normals);
+    // Unit normals are the same in the frame, where cross products cannot overflow.
+    MatrixXd scratch;
+    compute_vertex_normals(in_frame(impl_->frame, V, scratch), impl_->faces, impl_->normals);
     update_positions(V, impl_->normals);
 }
 
