@@ -11,9 +11,9 @@
 #include <sys/stat.h>
 
 #include "app/lap/lap_steps.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/operators/laplacian.h"
 
 namespace lapedit::lap {
 

@@ -4,8 +4,8 @@
 #include <map>
 
 #include "app/lap/lap_steps.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/geodesic.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/operators/geodesic.h"
 
 namespace lapedit::lap {
 

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "engine/edit/editing_methods.h"
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit::lap {
 namespace {

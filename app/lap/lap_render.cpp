@@ -6,9 +6,9 @@
 #include <limits>
 #include <vector>
 
-#include "engine/geometry/curvature.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/texture.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/operators/curvature.h"
+#include "engine/geometry/param/texture.h"
 
 #ifdef LAPEDIT_HAVE_RENDER
 #include "engine/render/camera.h"

@@ -16,8 +16,8 @@
 
 #include "app/lap/lap_options.h"
 #include "engine/edit/operations.h"
-#include "engine/geometry/mesh.h"
-#include "engine/geometry/progress.h"
+#include "engine/geometry/core/progress.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit::lap {
 

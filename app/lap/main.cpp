@@ -8,8 +8,8 @@
 #ifdef LAPEDIT_HAVE_GUI
 #include "app/lap/lap_editor.h"
 #include "app/lapedit/gui_main.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
 #endif
 
 namespace {

@@ -12,9 +12,9 @@
 #include "app/lapedit/bench_methods.h"
 #include "app/lapedit/bench_report.h"
 #include "app/lapedit/bench_session.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/subdivision.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/subdivision.h"
 
 namespace lapedit {
 

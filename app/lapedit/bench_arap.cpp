@@ -2,8 +2,8 @@
 
 #include "app/lapedit/bench_cgal.h"
 #include "app/lapedit/bench_timing.h"
-#include "engine/geometry/arap.h"
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/arap.h"
 
 namespace lapedit {
 

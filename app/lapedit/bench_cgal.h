@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "engine/geometry/mesh.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit {
 

@@ -3,7 +3,7 @@
 #include <limits>
 
 #include "app/lapedit/bench_timing.h"
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
 

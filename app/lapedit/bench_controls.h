@@ -7,9 +7,9 @@
 #include <functional>
 #include <vector>
 
-#include "engine/geometry/handle_basis.h"
-#include "engine/geometry/mesh.h"
-#include "engine/geometry/normals.h"
+#include "engine/geometry/deform/handle_basis.h"
+#include "engine/geometry/mesh/mesh.h"
+#include "engine/geometry/mesh/normals.h"
 
 namespace lapedit {
 

@@ -10,7 +10,7 @@
 #include "app/lapedit/bench_timing.h"
 #include "app/lapedit/bench_ui.h"
 #include "engine/edit/editing_methods.h"
-#include "engine/geometry/factorization.h"
+#include "engine/geometry/linalg/factorization.h"
 
 namespace lapedit {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "app/lapedit/bench_timing.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/laplacian_editing.h"
 
 namespace lapedit {
 

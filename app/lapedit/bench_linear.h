@@ -9,7 +9,7 @@
 
 #include "app/lapedit/bench_controls.h"
 #include "app/lapedit/bench_figures.h"
-#include "engine/geometry/factorization.h"
+#include "engine/geometry/linalg/factorization.h"
 
 namespace lapedit {
 

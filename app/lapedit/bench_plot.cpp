@@ -8,7 +8,7 @@
 // Debian's libstb holds the implementation (lapedit::stb links it).
 #include <stb_image_write.h>
 
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
 

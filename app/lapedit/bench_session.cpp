@@ -2,8 +2,8 @@
 
 #include "app/lapedit/bench_machine.h"
 #include "app/lapedit/bench_timing.h"
-#include "engine/geometry/arap.h"
-#include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/deform/arap.h"
+#include "engine/geometry/deform/laplacian_editing.h"
 
 namespace lapedit {
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/lapedit/editor_app.h"
-#include "engine/geometry/io.h"
+#include "engine/geometry/io/io.h"
 #include "engine/render/context.h"
 #include "engine/render/render_target.h"
 

@@ -9,13 +9,13 @@
 #include <imgui_impl_opengl3.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/edit/sha256.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/normals.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/sha256.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/normals.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/geodesic.h"
+#include "engine/geometry/operators/laplacian.h"
 #include "engine/render/image.h"
 #include "ui/editor_ui.h"
 #include "ui/file_browser.h"

@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/recovery.h"
-#include "engine/edit/scene/document_scene.h"
-#include "engine/edit/session.h"
+#include "engine/edit/persistence/recovery.h"
+#include "engine/edit/persistence/session.h"
 #include "engine/render/picking.h"
 #include "engine/render/render_target.h"
 #include "engine/render/renderer.h"
+#include "engine/scene/document_scene.h"
 #include "ui/actions.h"
 #include "ui/panels/file_menu.h"
 #include "ui/ui_state.h"
@@ -32,7 +32,8 @@ struct AppOptions {
     DeformSettings settings;   //!< the settings a new mesh starts with
     //! Executed after the mesh is open (e.g. `lap`'s anchors and display options).
     std::vector<Command> initial_commands;
-    //! Recent files, recovery files. Empty: default_recovery_dir() (engine/edit/recovery.h).
+    //! Recent files, recovery files. Empty: default_recovery_dir()
+    //! (engine/edit/persistence/recovery.h).
     std::filesystem::path state_dir;
     bool autosave = true;
     //! While dragging, draw at half resolution without multisampling (llvmpipe needs it).

@@ -11,9 +11,9 @@
 #ifdef LAPEDIT_HAVE_GUI
 #include "app/lapedit/gui_main.h"
 #endif
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 
 namespace {
 

@@ -23,20 +23,20 @@
 #include <unistd.h>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/json_read.h"
-#include "engine/edit/session.h"
-#include "engine/edit/sha256.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian.h"
+#include "engine/edit/persistence/json_read.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/edit/persistence/sha256.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/operators/laplacian.h"
 #include "engine/render/image.h"
 
 #ifdef LAPEDIT_HAVE_SCENE
-#include "engine/edit/scene/document_scene.h"
 #include "engine/render/context.h"
 #include "engine/render/render_error.h"
 #include "engine/render/renderer.h"
+#include "engine/scene/document_scene.h"
 #endif
 
 namespace lapedit {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/geometry/io.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/operators/spectral.h"
 
 namespace lapedit {
 

@@ -1,6 +1,7 @@
 # engine/edit: the editor model (EditorState, Commands, sessions) and the SolveService thread.
 # GL-free: it depends on engine/geometry only, so it is tested without a display.
-file(GLOB LAPEDIT_EDIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB LAPEDIT_EDIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/persistence/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/jobs/*.cpp)
 add_library(lapedit_edit STATIC ${LAPEDIT_EDIT_SOURCES})
 add_library(lapedit::edit ALIAS lapedit_edit)
 target_include_directories(lapedit_edit PUBLIC ${PROJECT_SOURCE_DIR})

@@ -3,7 +3,7 @@
 #include <map>
 #include <string>
 
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
 

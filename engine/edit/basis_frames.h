@@ -1,13 +1,13 @@
 #pragma once
 
 //! \file Drag frames of a linear method's PreparedSolver by its handle basis
-//! (engine/geometry/handle_basis.h): the SolveService's least-squares, hard, bi-Laplacian and
-//! ROI solvers keep one BasisFrames next to the method's data and answer each solve with it.
+//! (engine/geometry/deform/handle_basis.h): the SolveService's least-squares, hard, bi-Laplacian
+//! and ROI solvers keep one BasisFrames next to the method's data and answer each solve with it.
 
 #include <functional>
 #include <vector>
 
-#include "engine/geometry/handle_basis.h"
+#include "engine/geometry/deform/handle_basis.h"
 
 namespace lapedit {
 

@@ -9,9 +9,9 @@
 #include "engine/edit/deformers.h"
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/groups.h"
-#include "engine/edit/jobs.h"
-#include "engine/edit/json_read.h"
-#include "engine/geometry/exceptions.h"
+#include "engine/edit/jobs/jobs.h"
+#include "engine/edit/persistence/json_read.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
 

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/edit/document.h"
-#include "engine/geometry/mesh.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit {
 

@@ -5,9 +5,9 @@
 #include <limits>
 
 #include "engine/edit/groups.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/frame.h"
-#include "engine/geometry/laplacian.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/frame.h"
+#include "engine/geometry/operators/laplacian.h"
 
 namespace lapedit {
 namespace {

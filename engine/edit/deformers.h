@@ -12,7 +12,7 @@
 #include "engine/edit/document.h"
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/solve_service.h"
-#include "engine/geometry/mesh.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit {
 

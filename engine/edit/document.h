@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "engine/geometry/distortion.h"
-#include "engine/geometry/enum_names.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/weights_names.h"
+#include "engine/geometry/core/enum_names.h"
+#include "engine/geometry/operators/laplacian.h"
+#include "engine/geometry/operators/weights_names.h"
+#include "engine/geometry/param/distortion.h"
 #include "engine/render/colormap.h"
 
 namespace lapedit {

@@ -9,13 +9,13 @@
 #include <utility>
 
 #include "engine/edit/basis_frames.h"
-#include "engine/geometry/arap.h"
-#include "engine/geometry/bilaplacian_editing.h"
-#include "engine/geometry/checks.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/frame.h"
-#include "engine/geometry/laplacian_editing.h"
-#include "engine/geometry/roi_editing.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/arap.h"
+#include "engine/geometry/deform/bilaplacian_editing.h"
+#include "engine/geometry/deform/laplacian_editing.h"
+#include "engine/geometry/deform/roi_editing.h"
+#include "engine/geometry/mesh/checks.h"
+#include "engine/geometry/mesh/frame.h"
 
 namespace lapedit {
 namespace {

@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "engine/edit/document.h"
-#include "engine/geometry/mesh.h"
-#include "engine/geometry/progress.h"
+#include "engine/geometry/core/progress.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit {
 

@@ -20,11 +20,11 @@
 
 #include "engine/edit/commands.h"
 #include "engine/edit/history_delta.h"
-#include "engine/edit/packed_commands.h"
-#include "engine/edit/session.h"
+#include "engine/edit/persistence/packed_commands.h"
+#include "engine/edit/persistence/session.h"
 #include "engine/edit/solve_service.h"
-#include "engine/geometry/progress.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/core/progress.h"
+#include "engine/geometry/operators/spectral.h"
 
 namespace lapedit {
 

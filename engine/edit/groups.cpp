@@ -5,7 +5,7 @@
 
 #include <Eigen/SVD>
 
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
 

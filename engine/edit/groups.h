@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "engine/edit/document.h"
-#include "engine/geometry/mesh.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit {
 

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <string>
 
-#include "engine/geometry/curvature.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/frame.h"
-#include "engine/geometry/interpolation.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/frame.h"
+#include "engine/geometry/operators/curvature.h"
+#include "engine/geometry/operators/interpolation.h"
+#include "engine/geometry/operators/spectral.h"
 
 namespace lapedit {
 

@@ -3,18 +3,18 @@
 //! \file One definition of each operation besides deformation that `lap` and the editor both
 //! run: the membrane, the parameterizations (square cut, harmonic, LSCM) and the fields
 //! (curvatures, the painted function, eigenvectors, distortion). `lap`'s steps and the editor's
-//! background jobs (engine/edit/jobs.cpp) only translate their inputs into these requests, so
+//! background jobs (engine/edit/jobs/jobs.cpp) only translate their inputs into these requests, so
 //! the same request gives the same bits in both.
 
 #include <optional>
 #include <vector>
 
 #include "engine/edit/document.h"
-#include "engine/geometry/distortion.h"
-#include "engine/geometry/membrane.h"
-#include "engine/geometry/parameterization.h"
-#include "engine/geometry/progress.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/core/progress.h"
+#include "engine/geometry/deform/membrane.h"
+#include "engine/geometry/operators/spectral.h"
+#include "engine/geometry/param/distortion.h"
+#include "engine/geometry/param/parameterization.h"
 
 namespace lapedit {
 

@@ -4,8 +4,8 @@
 #include <new>
 #include <utility>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/frame.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/frame.h"
 
 namespace lapedit {
 namespace {

@@ -33,8 +33,8 @@
 #include <vector>
 
 #include "engine/edit/editing_methods.h"
-#include "engine/geometry/progress.h"
-#include "engine/geometry/types.h"
+#include "engine/geometry/core/progress.h"
+#include "engine/geometry/core/types.h"
 
 namespace lapedit {
 

@@ -1,6 +1,6 @@
 # engine/geometry: pure C++ and Eigen (plus CHOLMOD, Spectra, tinyobjloader behind .cpp files).
 # No GL, GLFW, ImGui or GLM here: tests/unit/test_layering.cpp checks it.
-file(GLOB LAPEDIT_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE LAPEDIT_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(lapedit_geometry STATIC ${LAPEDIT_GEOMETRY_SOURCES})
 add_library(lapedit::geometry ALIAS lapedit_geometry)
 target_include_directories(lapedit_geometry PUBLIC ${PROJECT_SOURCE_DIR})

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <string>
 
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
 

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "engine/geometry/types.h"
+#include "engine/geometry/core/types.h"
 #include "engine/render/ray.h"
 
 namespace lapedit {
@@ -108,8 +108,8 @@ public:
     double pixel_size_at_target() const;
 
     //! The same view of points given in a frame's coordinates q = (p − centre) / scale
-    //! (engine/geometry/frame.h): its matrices take q where this camera's take p, so a mesh far
-    //! from the origin or of an extreme size is drawn from frame coordinates, which fit in
+    //! (engine/geometry/mesh/frame.h): its matrices take q where this camera's take p, so a mesh
+    //! far from the origin or of an extreme size is drawn from frame coordinates, which fit in
     //! 32-bit floats. The identity frame gives this camera itself.
     Camera in_frame(const Eigen::Vector3d& centre, double scale) const;
 

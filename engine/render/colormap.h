@@ -8,7 +8,7 @@
 #include <optional>
 #include <string_view>
 
-#include "engine/geometry/enum_names.h"
+#include "engine/geometry/core/enum_names.h"
 
 namespace lapedit {
 

@@ -8,9 +8,9 @@
 #include <stb_image.h>
 #include <stb_image_write.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/texture.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/param/texture.h"
 
 namespace lapedit {
 

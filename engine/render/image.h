@@ -34,7 +34,7 @@ Image side_by_side(const Image& left, const Image& right);
 //! \throw IOException naming the path if the image is empty or the file cannot be written.
 void write_png(const std::string& path, const Image& image);
 
-//! Reads an image file as RGBA (through load_texture of engine/geometry/texture.h).
+//! Reads an image file as RGBA (through load_texture of engine/geometry/param/texture.h).
 //! \throw IOException naming the path and stb's reason if it cannot.
 Image read_image(const std::string& path);
 

@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "engine/geometry/types.h"
+#include "engine/geometry/core/types.h"
 
 namespace lapedit {
 

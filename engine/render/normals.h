@@ -2,7 +2,7 @@
 
 //! \file Per-vertex normals for shading, cheap enough to recompute every frame of a drag.
 
-#include "engine/geometry/types.h"
+#include "engine/geometry/core/types.h"
 
 namespace lapedit {
 

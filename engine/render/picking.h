@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "engine/geometry/mesh.h"
+#include "engine/geometry/mesh/mesh.h"
 #include "engine/render/ray.h"
 
 namespace lapedit {

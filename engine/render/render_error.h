@@ -1,8 +1,8 @@
 #pragma once
 
-//! \file The render engine's error type, in the family of engine/geometry/exceptions.h.
+//! \file The render engine's error type, in the family of engine/geometry/core/exceptions.h.
 
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/frame.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/frame.h"
 #include "engine/render/colormap.h"
 #include "engine/render/font.h"
 #include "engine/render/gl.h"

@@ -16,8 +16,8 @@
 
 #include <memory>
 
-#include "engine/geometry/mesh.h"
-#include "engine/geometry/texture.h"
+#include "engine/geometry/mesh/mesh.h"
+#include "engine/geometry/param/texture.h"
 #include "engine/render/camera.h"
 #include "engine/render/image.h"
 #include "engine/render/mesh_buffers.h"
@@ -59,7 +59,7 @@ public:
     //! Region-of-interest weights in [0, 1] per vertex (#V; 1 = inside); empty clears.
     void set_roi_mask(const VectorXd& mask);
     //! The texture looked up through the uvs (linear, mipmapped), repeated outside [0, 1],
-    //! with engine/geometry/texture.h's convention: v = 0 is the bottom row of the image. An
+    //! with engine/geometry/param/texture.h's convention: v = 0 is the bottom row of the image. An
     //! empty texture clears it.
     void set_texture(const Texture& texture);
 

@@ -11,9 +11,9 @@
 #include <gtest/gtest.h>
 #include <imgui_internal.h>
 
-#include "engine/edit/recovery.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/recovery.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/app/headless_editor.h"
 #include "tests/unit/support.h"
 

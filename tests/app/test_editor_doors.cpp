@@ -12,10 +12,10 @@
 #include <gtest/gtest.h>
 #include <imgui_internal.h>
 
-#include "engine/edit/recovery.h"
-#include "engine/edit/session.h"
-#include "engine/edit/sha256.h"
-#include "engine/geometry/io.h"
+#include "engine/edit/persistence/recovery.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/edit/persistence/sha256.h"
+#include "engine/geometry/io/io.h"
 #include "tests/app/headless_editor.h"
 #include "tests/unit/support.h"
 

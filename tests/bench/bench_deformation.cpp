@@ -8,11 +8,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/geometry/arap.h"
-#include "engine/geometry/bilaplacian_editing.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/deform/arap.h"
+#include "engine/geometry/deform/bilaplacian_editing.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/geodesic.h"
 
 using namespace lapedit;
 

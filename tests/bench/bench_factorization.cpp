@@ -18,8 +18,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/geometry/factorization.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/linalg/factorization.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/spd_systems.h"
 
 using namespace lapedit;

@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "engine/render/picking.h"
 
 namespace {

@@ -5,9 +5,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/spectral.h"
 
 using namespace lapedit;
 

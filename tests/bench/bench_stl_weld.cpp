@@ -12,8 +12,8 @@
 #include <random>
 #include <string>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io_detail.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io_detail.h"
 
 namespace {
 

@@ -2,15 +2,15 @@
 # (the whole engine then carries coverage and ASan + UBSan). See docs/robustness.md.
 # The reader targets link only the mesh IO sources, so they build (and start) first.
 add_library(lapedit_fuzz_io STATIC
-  ${PROJECT_SOURCE_DIR}/engine/geometry/mesh.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io_detail.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io_file.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io_off.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io_obj.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io_ply.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io_stl.cpp
-  ${PROJECT_SOURCE_DIR}/engine/geometry/io_write.cpp)
+  ${PROJECT_SOURCE_DIR}/engine/geometry/mesh/mesh.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io_detail.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io_file.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io_off.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io_obj.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io_ply.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io_stl.cpp
+  ${PROJECT_SOURCE_DIR}/engine/geometry/io/io_write.cpp)
 target_include_directories(lapedit_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lapedit_fuzz_io PUBLIC Eigen3::Eigen
                                       PRIVATE tinyobjloader::tinyobjloader_double)

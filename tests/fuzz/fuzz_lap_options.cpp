@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "app/lap/lap_options.h"
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     std::vector<std::string> args(1);

@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io_detail.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io_detail.h"
 
 namespace {
 

@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <string_view>
 
-#include "engine/edit/json_read.h"
-#include "engine/edit/session.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/json_read.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/shapes.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     static const lapedit::Mesh mesh = lapedit::bar(4);

@@ -19,11 +19,11 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/scene/document_scene.h"
-#include "engine/geometry/io.h"
+#include "engine/geometry/io/io.h"
 #include "engine/render/camera.h"
 #include "engine/render/image.h"
 #include "engine/render/picking.h"
+#include "engine/scene/document_scene.h"
 #include "tests/gui/gui_driver.h"
 #include "tests/gui/gui_layout.h"
 #include "tests/unit/support.h"

@@ -7,7 +7,7 @@
 
 #include <sys/resource.h>
 
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "engine/render/context.h"
 #include "engine/render/gl.h"
 #include "engine/render/normals.h"

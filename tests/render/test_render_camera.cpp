@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 #include "engine/render/camera.h"
 
 namespace lapedit {

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "engine/render/colormap.h"
 #include "engine/render/context.h"
 #include "engine/render/gl.h"
@@ -459,7 +459,7 @@ TEST_F(RenderGl, texture_is_upright_through_the_uvs) {
     for (double u : {0.25, 0.75})
         for (double v : {0.25, 0.75}) {
             const Vector3d q = camera.project(Vector3d(u, v, 0.0));
-            // The CPU reference of engine/geometry/texture.h: v = 0 is the bottom row.
+            // The CPU reference of engine/geometry/param/texture.h: v = 0 is the bottom row.
             const auto want = sample_nearest(texture, u, v);
             expect_near_rgb(rgb_at(image, q.x(), q.y()), {want[0], want[1], want[2]}, 2,
                             "uv " + std::to_string(u) + "," + std::to_string(v));

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "engine/render/colormap.h"
 #include "engine/render/font.h"
 #include "engine/render/image_diff.h"

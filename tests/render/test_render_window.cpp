@@ -10,7 +10,7 @@
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "engine/render/context.h"
 #include "engine/render/gl.h"
 #include "engine/render/image_diff.h"

@@ -22,8 +22,8 @@
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/io.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
 #include "engine/render/image_diff.h"
 #include "tests/unit/support.h"
 

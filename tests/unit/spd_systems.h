@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "engine/geometry/mesh.h"
-#include "engine/geometry/types.h"
+#include "engine/geometry/core/types.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit::test {
 

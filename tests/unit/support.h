@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "engine/geometry/mesh.h"
+#include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit::test {
 

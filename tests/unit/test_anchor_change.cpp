@@ -1,6 +1,6 @@
 // Adding and removing anchors without a new factorization (a low-rank correction of the
-// prepared one, engine/geometry/system_correction.h): every method that supports it must give
-// what a fresh precompute of the new anchors gives, to 1e-10 of the bounding box's diagonal,
+// prepared one, engine/geometry/linalg/system_correction.h): every method that supports it must
+// give what a fresh precompute of the new anchors gives, to 1e-10 of the bounding box's diagonal,
 // on a real mesh, through the PreparedSolver the SolveService uses.
 
 #include <cmath>
@@ -13,12 +13,12 @@
 #include "engine/edit/deformers.h"
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/solve_service.h"
-#include "engine/geometry/arap.h"
-#include "engine/geometry/bilaplacian_editing.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/handle_basis.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/arap.h"
+#include "engine/geometry/deform/bilaplacian_editing.h"
+#include "engine/geometry/deform/handle_basis.h"
+#include "engine/geometry/deform/laplacian_editing.h"
+#include "engine/geometry/io/io.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

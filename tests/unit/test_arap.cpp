@@ -4,11 +4,11 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/arap.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/arap.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/geodesic.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

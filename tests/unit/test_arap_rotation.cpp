@@ -5,7 +5,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/arap_rotation.h"
+#include "engine/geometry/deform/arap_rotation.h"
 
 using namespace lapedit;
 

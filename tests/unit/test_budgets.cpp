@@ -15,11 +15,11 @@
 #include <gtest/gtest.h>
 
 #include "engine/edit/editor.h"
-#include "engine/geometry/arap.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/progress.h"
-#include "engine/geometry/shapes.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/core/progress.h"
+#include "engine/geometry/deform/arap.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/spectral.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/arap.h"
-#include "engine/geometry/bilaplacian_editing.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian_editing.h"
+#include "engine/geometry/deform/arap.h"
+#include "engine/geometry/deform/bilaplacian_editing.h"
+#include "engine/geometry/deform/laplacian_editing.h"
+#include "engine/geometry/io/io.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

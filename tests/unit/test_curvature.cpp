@@ -6,10 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/curvature.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/normals.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/normals.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/curvature.h"
 
 using namespace lapedit;
 

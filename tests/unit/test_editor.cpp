@@ -5,13 +5,13 @@
 #include <gtest/gtest.h>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/jobs.h"
-#include "engine/edit/session.h"
-#include "engine/geometry/curvature.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/laplacian_editing.h"
-#include "engine/geometry/membrane.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/jobs/jobs.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/laplacian_editing.h"
+#include "engine/geometry/deform/membrane.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/curvature.h"
 
 using namespace lapedit;
 using nlohmann::json;

@@ -4,11 +4,11 @@
 #include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/factorization.h"
-#include "engine/geometry/factorization_sweep.h"
-#include "engine/geometry/min_quad_with_fixed.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/linalg/factorization.h"
+#include "engine/geometry/linalg/factorization_sweep.h"
+#include "engine/geometry/linalg/min_quad_with_fixed.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/spd_systems.h"
 
 using namespace lapedit;

@@ -3,9 +3,9 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/handle_basis.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/handle_basis.h"
+#include "engine/geometry/mesh/shapes.h"
 
 using namespace lapedit;
 

@@ -12,7 +12,7 @@
 
 #include "engine/edit/editor.h"
 #include "engine/edit/history_delta.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/mesh/shapes.h"
 
 using namespace lapedit;
 using nlohmann::json;

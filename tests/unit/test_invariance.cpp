@@ -1,4 +1,4 @@
-// The same answer at any scale and any offset (engine/geometry/frame.h): every operator, solve
+// The same answer at any scale and any offset (engine/geometry/mesh/frame.h): every operator, solve
 // and field of a mesh moved far from the origin or scaled to the ends of the double range is
 // the unit mesh's, transformed. The reference of a moved mesh is the same quantized geometry
 // moved back to the origin (x' = (x + T) − T is exact), since the moved input is rounded at
@@ -18,17 +18,17 @@
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/editor.h"
 #include "engine/edit/operations.h"
-#include "engine/geometry/curvature.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/frame.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/interpolation.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/normals.h"
-#include "engine/geometry/shapes.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/frame.h"
+#include "engine/geometry/mesh/normals.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/curvature.h"
+#include "engine/geometry/operators/geodesic.h"
+#include "engine/geometry/operators/interpolation.h"
+#include "engine/geometry/operators/laplacian.h"
+#include "engine/geometry/operators/spectral.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 

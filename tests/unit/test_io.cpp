@@ -14,9 +14,9 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

@@ -14,14 +14,14 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/edit/session.h"
-#include "engine/geometry/curvature.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/mesh_statistics.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/mesh_statistics.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/curvature.h"
+#include "engine/geometry/operators/laplacian.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 

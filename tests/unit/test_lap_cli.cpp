@@ -6,9 +6,9 @@
 
 #include "app/lap/lap_batch.h"
 #include "app/lap/lap_options.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 

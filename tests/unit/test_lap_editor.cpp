@@ -6,12 +6,12 @@
 #include "app/lap/lap_editor.h"
 #include "app/lap/lap_options.h"
 #include "engine/edit/editor.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian_editing.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/laplacian_editing.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/geodesic.h"
 #include "tests/unit/support.h"
 
 namespace lapedit::lap {

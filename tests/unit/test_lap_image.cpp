@@ -13,9 +13,9 @@
 #include "app/lap/lap_batch.h"
 #include "app/lap/lap_options.h"
 #include "app/lap/lap_render.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 

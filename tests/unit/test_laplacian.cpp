@@ -9,9 +9,9 @@
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/laplacian.h"
 
 using namespace lapedit;
 

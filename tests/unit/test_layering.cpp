@@ -1,32 +1,109 @@
-// engine/geometry is pure C++ + Eigen: no GL, GLFW, ImGui, EGL or GLM include may appear in it
-// (DESIGN.md). This test reads the sources, so it fails the moment one is added.
+// The engine's layers, read from the sources: engine/geometry is pure C++ + Eigen (no GL, GLFW,
+// ImGui, EGL or GLM), split into floor folders that include only the floors below them, and
+// engine/edit is GL-free. The test reads every file, so it fails the moment a wrong include,
+// an unknown folder or a file outside the floors appears.
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
+#include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 
 namespace fs = std::filesystem;
 
-TEST(Layering, geometry_includes_no_gl_or_ui_header) {
+namespace {
+
+//! Each floor of engine/geometry and the floors it may include (besides itself).
+const std::map<std::string, std::set<std::string>>& floors() {
+    static const std::map<std::string, std::set<std::string>> table = {
+        {"core", {}},
+        {"linalg", {"core"}},
+        {"mesh", {"core"}},
+        {"io", {"core", "mesh"}},
+        {"operators", {"core", "mesh", "io", "linalg"}},
+        {"deform", {"core", "mesh", "linalg", "operators"}},
+        {"param", {"core", "mesh", "io", "linalg", "operators"}},
+    };
+    return table;
+}
+
+bool is_source(const fs::path& p) {
+    return p.extension() == ".h" || p.extension() == ".cpp";
+}
+
+//! Calls f(line number, line) for every line of a file.
+template <class F>
+void for_each_line(const fs::path& p, F f) {
+    std::ifstream in(p);
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line))
+        f(++number, line);
+}
+
+}  // namespace
+
+TEST(Layering, geometry_includes_no_gl_ui_or_upper_layer) {
     const std::regex forbidden(
-        R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render|engine/edit|ui/))");
+        R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render|engine/edit|engine/scene|ui/|app/))");
     const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "geometry";
     int files = 0;
-    for (const auto& entry : fs::directory_iterator(dir)) {
-        const auto ext = entry.path().extension();
-        if (ext != ".h" && ext != ".cpp")
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+        if (!entry.is_regular_file() || !is_source(entry.path()))
             continue;
         ++files;
-        std::ifstream in(entry.path());
-        std::string line;
-        int number = 0;
-        while (std::getline(in, line)) {
-            ++number;
+        for_each_line(entry.path(), [&](int number, const std::string& line) {
             EXPECT_FALSE(std::regex_search(line, forbidden))
                 << entry.path() << ":" << number << ": " << line;
-        }
+        });
     }
-    EXPECT_GT(files, 3) << "engine/geometry sources not found in " << dir;
+    EXPECT_GT(files, 40) << "engine/geometry sources not found in " << dir;
+}
+
+TEST(Layering, geometry_floors_include_only_the_floors_below) {
+    const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "geometry";
+    const std::regex include(R"re(#\s*include\s*"engine/geometry/([^"]*)")re");
+    std::map<std::string, int> files_per_floor;
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+        if (!entry.is_regular_file() || !is_source(entry.path()))
+            continue;
+        const fs::path rel = fs::relative(entry.path(), dir);
+        ASSERT_EQ(std::distance(rel.begin(), rel.end()), 2)
+            << rel << ": every geometry source sits in one floor folder";
+        const std::string floor = rel.begin()->string();
+        ASSERT_TRUE(floors().count(floor)) << rel << ": unknown floor folder " << floor;
+        ++files_per_floor[floor];
+        const auto& below = floors().at(floor);
+        for_each_line(entry.path(), [&](int number, const std::string& line) {
+            std::smatch m;
+            if (!std::regex_search(line, m, include))
+                return;
+            const fs::path target(m[1].str());
+            const std::string to = target.begin()->string();
+            EXPECT_TRUE(fs::exists(dir / target)) << rel << ":" << number << ": " << line;
+            EXPECT_TRUE(to == floor || below.count(to))
+                << rel << ":" << number << ": floor " << floor << " may not include " << to;
+        });
+    }
+    for (const auto& [floor, below] : floors())
+        EXPECT_GT(files_per_floor[floor], 0) << "floor folder " << floor << " is empty";
+}
+
+TEST(Layering, edit_is_gl_free_and_below_scene_ui_and_app) {
+    const std::regex forbidden(
+        R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render/renderer|engine/scene|ui/|app/))");
+    const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "edit";
+    int files = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+        if (!entry.is_regular_file() || !is_source(entry.path()))
+            continue;
+        ++files;
+        for_each_line(entry.path(), [&](int number, const std::string& line) {
+            EXPECT_FALSE(std::regex_search(line, forbidden))
+                << entry.path() << ":" << number << ": " << line;
+        });
+    }
+    EXPECT_GT(files, 20) << "engine/edit sources not found in " << dir;
 }

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/mesh.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/mesh.h"
+#include "engine/geometry/mesh/shapes.h"
 
 using namespace lapedit;
 

@@ -5,9 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/laplacian.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 

@@ -5,11 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/normals.h"
-#include "engine/geometry/shapes.h"
-#include "engine/geometry/subdivision.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/normals.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/mesh/subdivision.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

@@ -9,11 +9,11 @@
 #include <Eigen/SparseLU>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/distortion.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/parameterization.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/param/distortion.h"
+#include "engine/geometry/param/parameterization.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

@@ -15,12 +15,12 @@
 #include <unistd.h>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/recovery.h"
-#include "engine/edit/session.h"
-#include "engine/edit/sha256.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian_editing.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/recovery.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/edit/persistence/sha256.h"
+#include "engine/geometry/deform/laplacian_editing.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

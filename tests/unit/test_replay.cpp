@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/session.h"
-#include "engine/geometry/io.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/geometry/io/io.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

@@ -14,13 +14,13 @@
 #include <unistd.h>
 
 #include "engine/edit/commands.h"
-#include "engine/edit/json_read.h"
-#include "engine/edit/session.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/io_detail.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/json_read.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/io/io_detail.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/lap_runner.h"
 #include "tests/unit/support.h"
 
@@ -374,8 +374,8 @@ TEST(Robustness, replay_removes_the_staging_folders_a_killed_replay_left) {
     // Replay's own: the marker it puts in each staging folder names the pid.
     const auto mark = [&](const std::string& folder) {
         std::ofstream(folder + "/.lapedit-replay-staging")
-            << "lapedit replay staging folder\npid " << dead << "\ntoken "
-            << std::string(32, 'f') << "\n";
+            << "lapedit replay staging folder\npid " << dead << "\ntoken " << std::string(32, 'f')
+            << "\n";
     };
     const std::string stale_beside = dir + "/.out.replay-" + std::to_string(dead);
     fs::create_directories(stale_beside + "/shots");

@@ -5,12 +5,12 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian_editing.h"
-#include "engine/geometry/roi_editing.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/laplacian_editing.h"
+#include "engine/geometry/deform/roi_editing.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/geodesic.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

@@ -5,11 +5,11 @@
 #include <unistd.h>
 
 #include "engine/edit/commands.h"
-#include "engine/edit/session.h"
-#include "engine/edit/sha256.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/edit/persistence/sha256.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

@@ -11,10 +11,10 @@
 #include <unistd.h>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/packed_commands.h"
-#include "engine/edit/session.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/persistence/packed_commands.h"
+#include "engine/edit/persistence/session.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

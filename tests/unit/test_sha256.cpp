@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "engine/edit/sha256.h"
+#include "engine/edit/persistence/sha256.h"
 #include "tests/unit/support.h"
 
 // FIPS 180-4 / NIST test vectors.

@@ -14,7 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/edit/solve_service.h"
-#include "engine/geometry/exceptions.h"
+#include "engine/geometry/core/exceptions.h"
 
 using namespace lapedit;
 using namespace std::chrono_literals;

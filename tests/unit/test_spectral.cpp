@@ -8,12 +8,12 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/shapes.h"
-#include "engine/geometry/spectral.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/laplacian.h"
+#include "engine/geometry/operators/spectral.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

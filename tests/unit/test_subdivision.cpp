@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/laplacian.h"
-#include "engine/geometry/shapes.h"
-#include "engine/geometry/subdivision.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/mesh/subdivision.h"
+#include "engine/geometry/operators/laplacian.h"
 
 using namespace lapedit;
 

@@ -11,11 +11,11 @@
 // there), but shares no code with stb_image's decoder: an independent encoder of the test data.
 #include <stb/stb_image_write.h>
 
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/field_io.h"
-#include "engine/geometry/parameterization.h"
-#include "engine/geometry/shapes.h"
-#include "engine/geometry/texture.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/field_io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/param/parameterization.h"
+#include "engine/geometry/param/texture.h"
 #include "tests/unit/support.h"
 
 using namespace lapedit;

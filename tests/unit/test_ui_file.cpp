@@ -13,7 +13,7 @@
 #include <imgui.h>
 #include <imgui_internal.h>
 
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/imgui_support.h"
 #include "tests/unit/support.h"
 #include "ui/file_browser.h"

@@ -10,7 +10,7 @@
 #include <imgui_internal.h>
 
 #include "engine/edit/editor.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/imgui_support.h"
 #include "ui/panels/info_stats.h"
 #include "ui/panels/panels.h"

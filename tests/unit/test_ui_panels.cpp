@@ -15,12 +15,12 @@
 #include <imgui_internal.h>
 
 #include "engine/edit/editor.h"
-#include "engine/edit/jobs.h"
-#include "engine/edit/scene/document_scene.h"
-#include "engine/geometry/exceptions.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/io.h"
-#include "engine/geometry/shapes.h"
+#include "engine/edit/jobs/jobs.h"
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/io/io.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/geodesic.h"
+#include "engine/scene/document_scene.h"
 #include "tests/unit/imgui_support.h"
 #include "tests/unit/support.h"
 #include "ui/panels/panel_commands.h"

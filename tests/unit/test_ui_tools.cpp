@@ -16,10 +16,10 @@
 
 #include "engine/edit/editor.h"
 #include "engine/edit/groups.h"
-#include "engine/edit/scene/document_scene.h"
-#include "engine/geometry/geodesic.h"
-#include "engine/geometry/shapes.h"
+#include "engine/geometry/mesh/shapes.h"
+#include "engine/geometry/operators/geodesic.h"
 #include "engine/render/picking.h"
+#include "engine/scene/document_scene.h"
 #include "tests/unit/imgui_support.h"
 #include "ui/tools/gizmo.h"
 #include "ui/tools/viewport_tools.h"

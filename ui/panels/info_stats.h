@@ -1,7 +1,7 @@
 #pragma once
 
 //! \file What the Info panel and the status bar show, as rows of text: the mesh statistics of
-//! engine/geometry/mesh_statistics.h, bounds, the editing state and the solver's progress.
+//! engine/geometry/mesh/mesh_statistics.h, bounds, the editing state and the solver's progress.
 //! Pure functions (no ImGui).
 
 #include <chrono>
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "engine/edit/solve_service.h"
-#include "engine/geometry/mesh.h"
-#include "engine/geometry/mesh_statistics.h"
+#include "engine/geometry/mesh/mesh.h"
+#include "engine/geometry/mesh/mesh_statistics.h"
 #include "ui/editor_view.h"
 #include "ui/ui_state.h"
 

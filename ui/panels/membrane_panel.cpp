@@ -3,7 +3,7 @@
 
 #include <imgui.h>
 
-#include "engine/edit/jobs.h"
+#include "engine/edit/jobs/jobs.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"

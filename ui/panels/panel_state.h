@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "engine/edit/document.h"
-#include "engine/geometry/parameterization.h"
+#include "engine/geometry/param/parameterization.h"
 
 namespace lapedit::ui {
 

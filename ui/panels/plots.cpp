@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "engine/edit/scene/document_scene.h"
+#include "engine/scene/document_scene.h"
 
 namespace lapedit::ui {
 

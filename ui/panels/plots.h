@@ -9,7 +9,7 @@
 
 #include <imgui.h>
 
-#include "engine/geometry/distortion.h"
+#include "engine/geometry/param/distortion.h"
 #include "ui/panels/panel_state.h"
 #include "ui/tools/tool_state.h"
 

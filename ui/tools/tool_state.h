@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "engine/edit/selection.h"
-#include "engine/geometry/types.h"
+#include "engine/geometry/core/types.h"
 #include "engine/render/camera.h"
 
 namespace lapedit::ui {

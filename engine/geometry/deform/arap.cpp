@@ -1,0 +1,392 @@
+#include "engine/geometry/deform/arap.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/deform/arap_rotation.h"
+
+namespace lapedit {
+namespace {
+
+void check_iterations(int iterations, double tolerance, const char* who) {
+    if (iterations < 1 || iterations > kArapMaxIterations) {
+        throw InvalidInputException(std::string(who) + ": iterations must be in [1, " +
+                                    std::to_string(kArapMaxIterations) + "], got " +
+                                    std::to_string(iterations));
+    }
+    if (!(tolerance >= 0) || !std::isfinite(tolerance)) {
+        throw InvalidInputException(std::string(who) + ": tolerance must be >= 0 and finite, got " +
+                                    std::to_string(tolerance));
+    }
+}
+
+int rotation_count(const DeformationPatch& patch) {
+    return patch.whole_mesh ? patch.size() : patch.layer_end[1];
+}
+
+// Work is cut into chunks of this many vertices at fixed places; a chunk's energy is summed in
+// vertex order and the chunks' sums in chunk order, so the result is the same bits whichever
+// thread ran which chunk, and with one thread or two.
+constexpr int kChunk = 256;
+// Below this many vertices a step takes well under a millisecond and starting a thread
+// (~50 µs, more on a loaded machine) would eat the gain: one thread.
+constexpr int kParallelMinVertices = 8192;
+
+// f(begin, end) for every chunk of [0, n); returns the Σ of f in chunk order. With `parallel`,
+// a second thread takes chunks from the same counter, so a thread that gets no core (a shared
+// machine) costs little more than its start: the other runs the remaining chunks.
+template <class F>
+double for_chunks(int n, bool parallel, std::vector<double>& sums, F&& f) {
+    const int chunks = (n + kChunk - 1) / kChunk;
+    sums.assign(chunks, 0.0);
+    std::atomic<int> next{0};
+    auto run = [&] {
+        for (int c = next++; c < chunks; c = next++)
+            sums[c] = f(c * kChunk, std::min(n, (c + 1) * kChunk));
+    };
+    if (parallel && n >= kParallelMinVertices && std::thread::hardware_concurrency() >= 2) {
+        std::thread worker(run);
+        run();
+        worker.join();
+    } else {
+        run();
+    }
+    double total = 0;
+    for (const double s : sums)
+        total += s;
+    return total;
+}
+
+// Best rotation, rotated edges and energy of rotation vertex a for the current positions.
+void local_vertex(ArapData& d, int a) {
+    const Eigen::Vector3d pa = d.positions.col(a);
+    Eigen::Matrix3d& S = d.covariances[a];
+    S.setZero();
+    for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+        const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
+        S.noalias() += d.weights[h] * d.rest_edges.col(h) * e_new.transpose();
+    }
+}
+
+double vertex_energy(ArapData& d, int a) {
+    const Eigen::Vector3d pa = d.positions.col(a);
+    const Eigen::Matrix3d& R = d.rotations[a];
+    double ea = 0;
+    for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+        const Eigen::Vector3d e_new = pa - d.positions.col(d.neighbors[h]);
+        const Eigen::Vector3d r = R * d.rest_edges.col(h);
+        d.rotated_edges.col(h) = r;  // kept for the right-hand side
+        ea += d.weights[h] * (e_new - r).squaredNorm();
+    }
+    return ea;
+}
+
+// Local step on rotation vertices [begin, end): best rotations for the current positions, and
+// their part of E with those rotations. With `reuse`, only the vertices whose one-ring moved
+// (d.moved) since the last local step are recomputed: the others' covariances are the same
+// bits, so their rotations and energies are too (best_rotations depends on S alone).
+double local_step(ArapData& d, int begin, int end, bool reuse) {
+    if (!reuse) {
+        for (int a = begin; a < end; ++a)
+            local_vertex(d, a);
+        best_rotations(d.covariances.data() + begin, end - begin, d.rotations.data() + begin);
+        for (int a = begin; a < end; ++a)
+            d.vertex_energy[a] = vertex_energy(d, a);
+    } else {
+        for (int a = begin; a < end; ++a) {
+            bool moved = d.moved[a];
+            for (int h = d.offsets[a]; h < d.offsets[a + 1] && !moved; ++h)
+                moved = d.moved[d.neighbors[h]];
+            if (!moved)
+                continue;
+            local_vertex(d, a);
+            best_rotations(d.covariances.data() + a, 1, d.rotations.data() + a);
+            d.vertex_energy[a] = vertex_energy(d, a);
+        }
+    }
+    double energy = 0;
+    for (int a = begin; a < end; ++a)
+        energy += d.vertex_energy[a];
+    return energy;
+}
+
+// The global step's right-hand side on the unknown rows [begin, end), straight into the
+// factor's row order: b_a − (Q_uk Y)_a with b_a = Σ_b (w_ab / 2)(R_a + R_b) e_ab. As e_ba =
+// −e_ab, R_b e_ab is minus the rotated edge the local step kept for the twin half-edge b → a,
+// so b_a = Σ_h (w_h / 2)(r_h − r_twin(h)): no matrix product here.
+double build_rhs(ArapData& d, int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+        const int a = d.system.unknown[i];
+        Eigen::Vector3d b = Eigen::Vector3d::Zero();
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h)
+            b.noalias() +=
+                d.weights[h] * (d.rotated_edges.col(h) - d.rotated_edges.col(d.twins[h]));
+        d.rhs.row(i) = 0.5 * b.transpose() - d.known_term.row(i);
+    }
+    return 0;
+}
+
+// The global step's known rows: the handles (in order), then ring 1, then the ROI's isolated
+// vertices (they stay where they are). A free vertex without a positive weight is an error.
+std::vector<int> known_rows(const Mesh& rest, const DeformationPatch& patch,
+                            const std::vector<int>& handles, const std::vector<double>& weight_sum,
+                            const char* who) {
+    const int nrot = rotation_count(patch);
+    std::vector<char> is_known(nrot, 0);
+    std::vector<int> known;
+    for (const int h : handles) {
+        known.push_back(patch.local[h]);
+        is_known[known.back()] = 1;
+    }
+    for (int k = patch.roi_size(); k < nrot; ++k) {
+        known.push_back(k);
+        is_known[k] = 1;
+    }
+    for (int k = 0; k < patch.roi_size(); ++k) {
+        if (is_known[k])
+            continue;
+        const int v = patch.vertices[k];
+        if (rest.topology().valence(v) == 0) {
+            known.push_back(k);
+            is_known[k] = 1;
+        } else if (!(weight_sum[k] > 0)) {
+            throw InvalidInputException(
+                std::string(who) + ": vertex " + std::to_string(v) +
+                " has no positive edge weight (its cotangent weights are all clamped to zero); "
+                "use uniform weights or a positive clamp_min");
+        }
+    }
+    return known;
+}
+
+void fill_known_values(ArapData& d, const MatrixXd& V) {
+    d.known_values.resize(static_cast<Eigen::Index>(d.system.known.size()), 3);
+    for (size_t i = 0; i < d.system.known.size(); ++i)
+        d.known_values.row(i) = V.row(d.patch.vertices[d.system.known[i]]);
+}
+
+}  // namespace
+
+void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const std::vector<int>& roi,
+                     const ArapOptions& options, ArapData& data) {
+    constexpr const char* who = "arap_precompute";
+    if (options.threads != 1 && options.threads != 2) {
+        throw InvalidInputException(std::string(who) + ": threads must be 1 or 2, got " +
+                                    std::to_string(options.threads));
+    }
+    check_iterations(options.iterations, options.tolerance, who);
+    ArapData next;
+    next.options = options;
+    next.handles = handles;
+    next.patch = make_deformation_patch(rest, handles, roi, 2, who);
+    next.rest = rest.positions();
+    next.guess = next.rest;
+    const DeformationPatch& patch = next.patch;
+    const MatrixXd& V = rest.positions();
+    const int nrot = rotation_count(patch);
+
+    const SparseMatrix W = weight_matrix(rest, options.weights);
+    next.offsets.assign(1, 0);
+    std::vector<Triplet> entries;
+    std::vector<double> weight_sum(nrot, 0.0);
+    for (int a = 0; a < nrot; ++a) {
+        const int v = patch.vertices[a];
+        for (SparseMatrix::InnerIterator it(W, v); it; ++it) {  // column v = row v: W symmetric
+            if (it.value() == 0)
+                continue;  // clamped away: adds nothing to E
+            const int b = patch.local[it.row()];
+            next.neighbors.push_back(b);
+            next.weights.push_back(it.value());
+            weight_sum[a] += it.value();
+            entries.emplace_back(a, a, it.value());
+            if (b < nrot)
+                entries.emplace_back(a, b, -it.value());
+        }
+        next.offsets.push_back(static_cast<int>(next.neighbors.size()));
+    }
+    next.rest_edges.resize(3, static_cast<Eigen::Index>(next.neighbors.size()));
+    for (int a = 0; a < nrot; ++a) {
+        for (int h = next.offsets[a]; h < next.offsets[a + 1]; ++h) {
+            next.rest_edges.col(h) =
+                (V.row(patch.vertices[a]) - V.row(patch.vertices[next.neighbors[h]])).transpose();
+        }
+    }
+
+    // The twin of half-edge a → b is b → a. Every neighbour of an unknown (ROI) vertex is a
+    // rotation vertex, so only the ROI's half-edges need one (the rest get -1, never read).
+    next.twins.assign(next.neighbors.size(), -1);
+    for (int a = 0; a < patch.roi_size(); ++a) {
+        for (int h = next.offsets[a]; h < next.offsets[a + 1]; ++h) {
+            const int b = next.neighbors[h];
+            for (int g = next.offsets[b]; g < next.offsets[b + 1]; ++g) {
+                if (next.neighbors[g] == a)
+                    next.twins[h] = g;
+            }
+        }
+    }
+
+    const std::vector<int> known = known_rows(rest, patch, handles, weight_sum, who);
+    if (static_cast<int>(known.size()) < nrot) {
+        SparseMatrix Q(nrot, nrot);
+        Q.setFromTriplets(entries.begin(), entries.end());
+        // The global step sweeps this factor on every iteration.
+        min_quad_with_fixed_precompute(Q, known, next.system, options.backend,
+                                       SweepLayout::AutoFrames);
+    } else {
+        // Nothing is free (every ROI vertex is a handle): no system to factor.
+        next.system.n = nrot;
+        next.system.known = known;
+    }
+    fill_known_values(next, V);
+
+    next.rotations.assign(nrot, Eigen::Matrix3d::Identity());
+    next.covariances.assign(nrot, Eigen::Matrix3d::Zero());
+    next.rotated_edges = next.rest_edges;
+    next.vertex_energy.assign(nrot, 0.0);
+    next.moved.assign(patch.size(), 1);
+    next.positions.resize(3, patch.size());
+    next.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(next.system.unknown.size()), 3);
+    data = std::move(next);
+}
+
+bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int>& handles,
+                         int max_touched) {
+    constexpr const char* who = "arap_change_handles";
+    if (data.patch.layer_end.empty())
+        throw InvalidInputException(std::string(who) + ": arap_precompute was not run");
+    if (rest.num_vertices() != data.rest.rows() || data.system.slot.empty())
+        return false;
+    const DeformationPatch& patch = data.patch;
+    // The same checks as precompute; the patch depends on the ROI only, which must not change.
+    if (!deformation_patch_unchanged(rest, patch, handles, 2, who))
+        return false;
+    const int nrot = rotation_count(patch);
+    std::vector<double> weight_sum(nrot, 0.0);
+    for (int a = 0; a < nrot; ++a) {
+        for (int h = data.offsets[a]; h < data.offsets[a + 1]; ++h)
+            weight_sum[a] += data.weights[h];
+    }
+    const std::vector<int> known = known_rows(rest, patch, handles, weight_sum, who);
+    if (static_cast<int>(known.size()) >= nrot)
+        return false;  // nothing free: precompute handles it
+    if (!min_quad_with_fixed_change_known(data.system, known, max_touched))
+        return false;
+    // The warm start (guess, rotations, positions) stays: the last shape goes on from here.
+    data.handles = handles;
+    fill_known_values(data, data.rest);
+    data.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.unknown.size()), 3);
+    return true;
+}
+
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, double tolerance,
+                      Progress* progress) {
+    constexpr const char* who = "arap_solve";
+    if (data.patch.layer_end.empty())
+        throw InvalidInputException(std::string(who) + ": arap_precompute was not run");
+    check_deformation_targets(targets, data.handles.size(), who);
+    check_iterations(iterations, tolerance, who);
+    if (data.guess.rows() != data.rest.rows() || data.guess.cols() != 3 ||
+        !data.guess.allFinite()) {
+        throw InvalidInputException(std::string(who) + ": the initial guess must be " +
+                                    std::to_string(data.rest.rows()) + " by 3 and finite, got " +
+                                    std::to_string(data.guess.rows()) + " by " +
+                                    std::to_string(data.guess.cols()));
+    }
+    using Clock = std::chrono::steady_clock;
+    const DeformationPatch& patch = data.patch;
+    const int nrot = rotation_count(patch);
+    const int h = static_cast<int>(data.handles.size());
+    const bool parallel = data.options.threads == 2;
+    const bool has_unknowns = !data.system.unknown.empty();
+
+    // The guess inside the ROI, the rest pose on the rings, the handles on their targets;
+    // `moved` marks what differs (in any bit) from the positions of the last local step.
+    auto place = [&](int k, const Eigen::Vector3d& p) {
+        data.moved[k] =
+            !data.local_valid || std::memcmp(p.data(), data.positions.col(k).data(), sizeof p) != 0;
+        data.positions.col(k) = p;
+    };
+    std::vector<char> is_handle(patch.size(), 0);
+    for (int i = 0; i < h; ++i) {
+        const int k = patch.local[data.handles[i]];
+        is_handle[k] = 1;
+        place(k, targets.row(i).transpose());
+        data.known_values.row(i) = targets.row(i);
+    }
+    for (int k = 0; k < patch.size(); ++k) {
+        if (is_handle[k])
+            continue;
+        const MatrixXd& from = k < patch.roi_size() ? data.guess : data.rest;
+        place(k, from.row(patch.vertices[k]).transpose());
+    }
+
+    bool reuse = data.local_valid;  // the first local step of a drag frame: the moved part
+    auto local = [&](int b, int e) { return local_step(data, b, e, reuse); };
+    auto rhs = [&](int b, int e) { return build_rhs(data, b, e); };
+    const int u = static_cast<int>(data.system.unknown.size());
+    if (has_unknowns)  // the known rows' part of the right-hand side: fixed during a solve
+        data.known_term.noalias() = data.system.Q_uk * data.known_values;
+    ArapResult result;
+    result.initial_energy = for_chunks(nrot, parallel, data.chunk_sums, local);
+    reuse = false;
+    double previous = result.initial_energy;
+    for (int it = 0; it < iterations; ++it) {
+        // Here the rotations are those of the current positions, so a cancellation leaves the
+        // warm-start workspaces consistent (data.guess is not touched).
+        if (progress) {
+            report_progress(
+                progress, "arap", double(it) / iterations,
+                "iteration " + std::to_string(it + 1) + " of " + std::to_string(iterations));
+        }
+        const auto start = Clock::now();
+        if (has_unknowns) {
+            for_chunks(u, parallel, data.chunk_sums, rhs);
+            const MatrixXd X = min_quad_with_fixed_solve_unknowns(data.system, data.rhs);
+            for (int i = 0; i < u; ++i)
+                data.positions.col(data.system.unknown[i]) = X.row(i).transpose();
+        }
+        const auto solved = Clock::now();
+        result.energy.push_back(for_chunks(nrot, parallel, data.chunk_sums, local));
+        const auto end = Clock::now();
+        result.iteration_seconds.push_back(std::chrono::duration<double>(end - start).count());
+        result.global_seconds.push_back(std::chrono::duration<double>(solved - start).count());
+        result.local_seconds.push_back(std::chrono::duration<double>(end - solved).count());
+        // Converged: the energy no longer falls by a relative `tolerance` (also when it is 0).
+        const double energy = result.energy.back();
+        if (tolerance > 0 && previous - energy <= tolerance * previous)
+            break;
+        previous = energy;
+    }
+
+    // Only the ROI's free vertices change, so everything else stays bit for bit.
+    result.positions = data.rest;
+    for (const int k : data.system.unknown)
+        result.positions.row(patch.vertices[k]) = data.positions.col(k).transpose();
+    for (int i = 0; i < h; ++i)
+        result.positions.row(data.handles[i]) = targets.row(i);
+    data.guess = result.positions;
+    data.local_valid = true;
+    if (progress)  // done: a cancellation now changes nothing
+        progress->report("arap", 1.0, std::to_string(result.energy.size()) + " iterations");
+    return result;
+}
+
+ArapResult arap_solve(ArapData& data, const MatrixXd& targets) {
+    return arap_solve(data, targets, data.options.iterations, data.options.tolerance);
+}
+
+ArapResult arap_deform(const Mesh& rest, const std::vector<int>& handles,
+                       const std::vector<int>& roi, const MatrixXd& targets,
+                       const ArapOptions& options) {
+    ArapData data;
+    arap_precompute(rest, handles, roi, options, data);
+    return arap_solve(data, targets, options.iterations, options.tolerance);
+}
+
+}  // namespace lapedit

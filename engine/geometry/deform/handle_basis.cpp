@@ -1,0 +1,661 @@
+#include "engine/geometry/deform/handle_basis.h"
+
+#include <algorithm>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SparseCholesky>
+
+#include "engine/geometry/core/exceptions.h"
+
+namespace lapedit {
+namespace {
+
+constexpr const char* kPrecompute = "handle_basis_precompute";
+
+// The layout of the blocks' columns and the anchor weights W (#a by #columns) whose response
+// is G: a single handle's column is its unit vector, an affine block's four are [p_j 1] on its
+// anchors' rows. Validates the blocks.
+struct Layout {
+    std::vector<int> first_column;
+    std::vector<char> moving;
+    MatrixXd W;
+};
+
+Layout make_layout(const std::vector<BasisBlock>& blocks, int num_anchors) {
+    Layout layout;
+    layout.moving.assign(num_anchors, 0);
+    layout.first_column.push_back(0);
+    for (size_t b = 0; b < blocks.size(); ++b) {
+        const BasisBlock& block = blocks[b];
+        const std::string name = "block " + std::to_string(b);
+        if (!block.affine() && block.anchors.size() != 1) {
+            throw InvalidInputException(std::string(kPrecompute) + ": " + name + " is a single " +
+                                        "handle but has " + std::to_string(block.anchors.size()) +
+                                        " anchors (give rest positions for an affine region)");
+        }
+        if (block.affine() &&
+            (block.rest.rows() != static_cast<Eigen::Index>(block.anchors.size()) ||
+             block.rest.cols() != 3)) {
+            throw InvalidInputException(
+                std::string(kPrecompute) + ": " + name + " has " +
+                std::to_string(block.anchors.size()) + " anchors but rest positions " +
+                std::to_string(block.rest.rows()) + " by " + std::to_string(block.rest.cols()));
+        }
+        if (block.affine() && !block.rest.allFinite()) {
+            throw InvalidInputException(std::string(kPrecompute) + ": " + name +
+                                        " has a rest position that is not finite");
+        }
+        for (const int a : block.anchors) {
+            if (a < 0 || a >= num_anchors) {
+                throw InvalidInputException(
+                    std::string(kPrecompute) + ": " + name + " names anchor " + std::to_string(a) +
+                    ", out of range [0, " + std::to_string(num_anchors) + ")");
+            }
+            if (layout.moving[a]) {
+                throw InvalidInputException(std::string(kPrecompute) + ": anchor " +
+                                            std::to_string(a) + " is in two blocks (again in " +
+                                            name + ")");
+            }
+            layout.moving[a] = 1;
+        }
+        layout.first_column.push_back(layout.first_column.back() + block.columns());
+    }
+    layout.W = MatrixXd::Zero(num_anchors, layout.first_column.back());
+    for (size_t b = 0; b < blocks.size(); ++b) {
+        const BasisBlock& block = blocks[b];
+        const int c = layout.first_column[b];
+        if (!block.affine()) {
+            layout.W(block.anchors[0], c) = 1.0;
+            continue;
+        }
+        for (size_t j = 0; j < block.anchors.size(); ++j) {
+            layout.W.block(block.anchors[j], c, 1, 3) =
+                block.rest.row(static_cast<Eigen::Index>(j));
+            layout.W(block.anchors[j], c + 3) = 1.0;
+        }
+    }
+    return layout;
+}
+
+bool fits(std::int64_t rows, std::int64_t columns, const HandleBasisOptions& options) {
+    return rows * columns * static_cast<std::int64_t>(sizeof(double)) <= options.max_bytes;
+}
+
+// `exact_vertex[i]` is the vertex of anchor i if the method places it exactly on its target,
+// else -1.
+void store(HandleBasis& basis, const std::vector<BasisBlock>& blocks, Layout layout, MatrixXd G,
+           const std::vector<int>& exact_vertex) {
+    HandleBasis next;
+    next.num_anchors = static_cast<int>(layout.moving.size());
+    next.blocks = blocks;
+    next.first_column = std::move(layout.first_column);
+    for (int i = 0; i < next.num_anchors; ++i) {
+        if (layout.moving[i] && i < static_cast<int>(exact_vertex.size()) && exact_vertex[i] >= 0) {
+            next.exact_vertices.push_back(exact_vertex[i]);
+            next.exact_anchors.push_back(i);
+        }
+    }
+    next.moving = std::move(layout.moving);
+    next.G = std::move(G);
+    basis = std::move(next);
+}
+
+void check_targets(const HandleBasis& basis, const MatrixXd& targets, const char* who) {
+    if (targets.rows() != basis.num_anchors || targets.cols() != 3) {
+        throw InvalidInputException(std::string(who) + ": expected " +
+                                    std::to_string(basis.num_anchors) + " by 3 targets, got " +
+                                    std::to_string(targets.rows()) + " by " +
+                                    std::to_string(targets.cols()));
+    }
+}
+
+// ---- updates after a change of the anchors (handle_basis_update) ----------------------------
+
+// The index of each vertex in `anchors`, -1 elsewhere.
+std::vector<int> anchor_index(int n, const std::vector<int>& anchors) {
+    std::vector<int> index(n, -1);
+    for (size_t i = 0; i < anchors.size(); ++i)
+        index[anchors[i]] = static_cast<int>(i);
+    return index;
+}
+
+// `blocks` plus a single-handle block for every anchor on a touched vertex that no block moves:
+// the offset then does not depend on the targets of the changed anchors.
+std::vector<BasisBlock> with_touched_singles(std::vector<BasisBlock> blocks,
+                                             const std::vector<int>& anchors,
+                                             const std::vector<char>& touched_vertex) {
+    std::vector<char> in_block(anchors.size(), 0);
+    for (const BasisBlock& b : blocks) {
+        for (const int a : b.anchors) {
+            if (a >= 0 && a < static_cast<int>(anchors.size()))
+                in_block[a] = 1;
+        }
+    }
+    for (size_t i = 0; i < anchors.size(); ++i) {
+        if (!in_block[i] && touched_vertex[anchors[i]])
+            blocks.push_back(single_handle_block(static_cast<int>(i)));
+    }
+    return blocks;
+}
+
+// The columns the new blocks start from (#V by #columns): an old block's (`old` built for
+// `old_anchors`, its columns `old_G`) with the same vertices in order and the same rest rows,
+// or 0 for a single handle on a touched vertex (the correction makes its column). False if a
+// block is neither.
+bool carried_columns(const HandleBasis& old, const MatrixXd& old_G,
+                     const std::vector<int>& old_anchors, const std::vector<int>& anchors,
+                     const std::vector<BasisBlock>& blocks, const Layout& layout,
+                     const std::vector<char>& touched_vertex, MatrixXd& G) {
+    G = MatrixXd::Zero(old_G.rows(), layout.W.cols());
+    for (size_t b = 0; b < blocks.size(); ++b) {
+        const BasisBlock& block = blocks[b];
+        bool found = false;
+        for (size_t o = 0; o < old.blocks.size() && !found; ++o) {
+            const BasisBlock& ob = old.blocks[o];
+            if (ob.anchors.size() != block.anchors.size() || ob.affine() != block.affine())
+                continue;
+            bool same = true;
+            for (size_t j = 0; j < block.anchors.size() && same; ++j)
+                same = old_anchors[ob.anchors[j]] == anchors[block.anchors[j]];
+            if (!same || (block.affine() && ob.rest != block.rest))
+                continue;
+            G.middleCols(layout.first_column[b], block.columns()) =
+                old_G.middleCols(old.first_column[o], block.columns());
+            found = true;
+        }
+        if (!found && (block.affine() || !touched_vertex[anchors[block.anchors[0]]]))
+            return false;
+    }
+    return true;
+}
+
+// The offset's masked targets for the new anchors (#a by 3, 0 on the moving ones): every
+// anchor no block moves must have been a fixed anchor of the old offset, whose target it keeps.
+// False if not (or there is no offset): the next frame solves the offset.
+bool carried_offset_targets(const HandleBasis& old, const std::vector<int>& old_anchors,
+                            const std::vector<int>& anchors, const std::vector<char>& moving, int n,
+                            MatrixXd& targets) {
+    if (old.offset.rows() == 0 || old.offset_targets.rows() != old.num_anchors)
+        return false;
+    const std::vector<int> old_index = anchor_index(n, old_anchors);
+    targets = MatrixXd::Zero(static_cast<Eigen::Index>(anchors.size()), 3);
+    for (size_t i = 0; i < anchors.size(); ++i) {
+        if (moving[i])
+            continue;
+        const int o = old_index[anchors[i]];
+        if (o < 0 || old.moving[o])
+            return false;
+        targets.row(i) = old.offset_targets.row(o);
+    }
+    return true;
+}
+
+// X (#V by d) solved for the soft anchors `anchors` with their rows then replaced by targets
+// (restore_anchors): the solve's own rows there again, from the anchors' equations
+// A_SS x_S = B_S − A_SN x_N (A with those anchors' w², B_S their right-hand side rows).
+MatrixXd unrestored(const LeastSquaresEditingData& data, const std::vector<int>& anchors,
+                    const MatrixXd& X, MatrixXd B_S) {
+    const int n = static_cast<int>(data.rest.rows());
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    const std::vector<int> index = anchor_index(n, anchors);
+    std::vector<Triplet> entries;
+    for (size_t i = 0; i < anchors.size(); ++i) {
+        const int v = anchors[i];
+        for (SparseMatrix::InnerIterator it(data.A, v); it; ++it) {
+            const int k = static_cast<int>(it.row());
+            if (k == v)
+                entries.emplace_back(i, i, it.value() + w2 * (1.0 - data.factored_anchor[v]));
+            else if (index[k] >= 0)
+                entries.emplace_back(index[k], i, it.value());
+            else
+                B_S.row(i) -= it.value() * X.row(k);
+        }
+    }
+    const int a = static_cast<int>(anchors.size());
+    SparseMatrix M(a, a);
+    M.setFromTriplets(entries.begin(), entries.end());
+    const Eigen::SimplicialLDLT<SparseMatrix> ldlt(M);
+    const MatrixXd x_S = ldlt.solve(B_S);
+    MatrixXd Y = X;
+    for (int i = 0; i < a; ++i)
+        Y.row(anchors[i]) = x_S.row(i);
+    return Y;
+}
+
+}  // namespace
+
+BasisBlock single_handle_block(int anchor) {
+    return BasisBlock{{anchor}, MatrixXd()};
+}
+
+BasisBlock affine_region_block(std::vector<int> anchors, MatrixXd rest) {
+    return BasisBlock{std::move(anchors), std::move(rest)};
+}
+
+bool handle_basis_precompute(const LeastSquaresEditingData& data,
+                             const std::vector<BasisBlock>& blocks, HandleBasis& basis,
+                             const HandleBasisOptions& options) {
+    const int a = static_cast<int>(data.anchors.size());
+    Layout layout = make_layout(blocks, a);
+    const int n = static_cast<int>(data.rest.rows());
+    const int c = static_cast<int>(layout.W.cols());
+    if (!fits(n, c, options))
+        return false;
+    // B = w² Sᵀ W: the anchor terms of the right-hand side; Lᵀδ and the isolated pins are the
+    // offset's. Restored anchors take their targets exactly, so their rows of G are W's.
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    MatrixXd B = MatrixXd::Zero(n, c);
+    for (int i = 0; i < a; ++i)
+        B.row(data.anchors[i]) += w2 * layout.W.row(i);
+    MatrixXd G = c > 0 ? least_squares_editing_system_solve(data, B) : MatrixXd::Zero(n, 0);
+    if (data.options.restore_anchors) {
+        for (int i = 0; i < a; ++i)
+            G.row(data.anchors[i]) = layout.W.row(i);
+    }
+    store(basis, blocks, std::move(layout), std::move(G),
+          data.options.restore_anchors ? data.anchors : std::vector<int>());
+    return true;
+}
+
+bool handle_basis_precompute(const HardEditingData& data, const std::vector<BasisBlock>& blocks,
+                             HandleBasis& basis, const HandleBasisOptions& options) {
+    const int a = static_cast<int>(data.anchors.size());
+    Layout layout = make_layout(blocks, a);
+    const int n = static_cast<int>(data.rest.rows());
+    const int c = static_cast<int>(layout.W.cols());
+    if (!fits(n, c, options))
+        return false;
+    // Known rows: the anchors (in order), then the isolated vertices (not moved by any target).
+    MatrixXd Y = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), c);
+    Y.topRows(a) = layout.W;
+    MatrixXd G = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
+    store(basis, blocks, std::move(layout), std::move(G), data.anchors);
+    return true;
+}
+
+bool handle_basis_precompute(const BilaplacianData& data, const std::vector<BasisBlock>& blocks,
+                             HandleBasis& basis, const HandleBasisOptions& options) {
+    const int h = static_cast<int>(data.handles.size());
+    Layout layout = make_layout(blocks, h);
+    const int n = static_cast<int>(data.rest.rows());
+    const int c = static_cast<int>(layout.W.cols());
+    if (!fits(n, c, options))
+        return false;
+    // The displacement d = t − v_rest is linear in t with the same response; X = rest + d on
+    // the free vertices and t on the handles (the offset carries rest and −v_rest).
+    MatrixXd G = MatrixXd::Zero(n, c);
+    if (!data.system.unknown.empty() && c > 0) {
+        MatrixXd Y = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), c);
+        Y.topRows(h) = layout.W;
+        const MatrixXd D = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
+        for (const int k : data.system.unknown)
+            G.row(data.patch.vertices[k]) = D.row(k);
+    }
+    for (int i = 0; i < h; ++i)
+        G.row(data.handles[i]) = layout.W.row(i);
+    store(basis, blocks, std::move(layout), std::move(G), data.handles);
+    return true;
+}
+
+bool handle_basis_precompute(const RoiEditingData& data, const std::vector<BasisBlock>& blocks,
+                             HandleBasis& basis, const HandleBasisOptions& options) {
+    const int h = static_cast<int>(data.handles.size());
+    Layout layout = make_layout(blocks, h);
+    const int n = static_cast<int>(data.rest.rows());
+    const int c = static_cast<int>(layout.W.cols());
+    if (!fits(n, c, options))
+        return false;
+    MatrixXd G = MatrixXd::Zero(n, c);
+    if (data.num_solved > 0 && c > 0) {
+        // As roi_editing_solve with the handles' shifts replaced by W's rows.
+        const int num_local = static_cast<int>(data.local_to_global.size());
+        MatrixXd B;
+        if (!data.soft_rows.empty()) {
+            const double w2 = data.options.handle_weight * data.options.handle_weight;
+            B = MatrixXd::Zero(num_local, c);
+            for (const RoiHandleRow& r : data.soft_rows)
+                B.row(r.row) = w2 * layout.W.row(r.handle);
+        }
+        MatrixXd Y = MatrixXd::Zero(num_local - data.num_solved, c);
+        for (const RoiHandleRow& r : data.held_rows)
+            Y.row(r.row) = layout.W.row(r.handle);
+        const MatrixXd D = min_quad_with_fixed_solve(data.system, B, Y);
+        for (int i = 0; i < data.num_solved; ++i)
+            G.row(data.local_to_global[i]) = D.row(i);
+    }
+    std::vector<int> exact(h, -1);
+    for (const int k : data.hard_handles) {
+        G.row(data.handles[k]) = layout.W.row(k);
+        exact[k] = data.handles[k];
+    }
+    store(basis, blocks, std::move(layout), std::move(G), exact);
+    return true;
+}
+
+bool handle_basis_update(const LeastSquaresEditingData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+    const int n = static_cast<int>(data.rest.rows());
+    const int a = static_cast<int>(data.anchors.size());
+    if (static_cast<int>(data.factored_anchor.size()) != n || basis.G.rows() != n ||
+        basis.num_anchors != static_cast<int>(old_anchors.size()))
+        return false;
+    const SystemCorrection& c = data.correction;
+    std::vector<char> touched(n, 0);
+    for (const int r : c.rows)
+        touched[r] = 1;
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    const bool restore = data.options.restore_anchors;
+    // The correction reads the solve's rows at the old anchors, which restore replaced.
+    MatrixXd old_G = basis.G, old_offset = basis.offset;
+    if (restore) {
+        const MatrixXd old_W = make_layout(basis.blocks, basis.num_anchors).W;
+        old_G = unrestored(data, old_anchors, basis.G, w2 * old_W);
+        if (basis.offset.rows() == n && basis.offset_targets.rows() == basis.num_anchors) {
+            MatrixXd B_S(old_anchors.size(), 3);
+            for (size_t i = 0; i < old_anchors.size(); ++i)
+                B_S.row(i) = data.Lt_delta.row(old_anchors[i]) + w2 * basis.offset_targets.row(i);
+            old_offset = unrestored(data, old_anchors, basis.offset, B_S);
+        }
+    }
+    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.anchors, touched);
+    Layout layout = make_layout(blocks, a);
+    MatrixXd G;
+    if (!carried_columns(basis, old_G, old_anchors, data.anchors, blocks, layout, touched, G))
+        return false;
+    const CorrectionBase base{data.A, nullptr, data.solver};
+    const std::vector<int> index = anchor_index(n, data.anchors);
+    // Every touched row is free: its value is the right-hand side, w² W on the anchors.
+    MatrixXd values = MatrixXd::Zero(c.size(), G.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        if (index[c.rows[i]] >= 0)
+            values.row(i) = w2 * layout.W.row(index[c.rows[i]]);
+    }
+    system_correction_apply(base, c, values, G);
+    MatrixXd T0;
+    const bool offset =
+        carried_offset_targets(basis, old_anchors, data.anchors, layout.moving, n, T0);
+    if (offset) {
+        // The touched anchors all move (with_touched_singles): their masked targets are 0.
+        MatrixXd v0(c.size(), 3);
+        for (int i = 0; i < c.size(); ++i)
+            v0.row(i) = data.Lt_delta.row(c.rows[i]);
+        system_correction_apply(base, c, v0, old_offset);
+    }
+    if (restore) {
+        for (int i = 0; i < a; ++i) {
+            G.row(data.anchors[i]) = layout.W.row(i);
+            if (offset)
+                old_offset.row(data.anchors[i]) = T0.row(i);
+        }
+    }
+    store(basis, blocks, std::move(layout), std::move(G),
+          restore ? data.anchors : std::vector<int>());
+    if (offset) {
+        basis.offset = std::move(old_offset);
+        basis.offset_targets = std::move(T0);
+    }
+    return true;
+}
+
+bool handle_basis_update(const HardEditingData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+    const MinQuadWithFixedData& sys = data.system;
+    const int n = static_cast<int>(data.rest.rows());
+    const int a = static_cast<int>(data.anchors.size());
+    if (sys.slot.empty() || sys.n != n || basis.G.rows() != n ||
+        basis.num_anchors != static_cast<int>(old_anchors.size()))
+        return false;
+    const SystemCorrection& c = sys.correction;
+    std::vector<char> touched(n, 0);
+    for (const int r : c.rows)
+        touched[r] = 1;
+    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.anchors, touched);
+    Layout layout = make_layout(blocks, a);
+    MatrixXd G;
+    if (!carried_columns(basis, basis.G, old_anchors, data.anchors, blocks, layout, touched, G))
+        return false;
+    const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
+    const std::vector<int> index = anchor_index(n, data.anchors);
+    // Known touched rows (anchors) take W's rows; free ones (released anchors) B = 0.
+    MatrixXd values = MatrixXd::Zero(c.size(), G.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        if (c.known[i] && index[c.rows[i]] >= 0)
+            values.row(i) = layout.W.row(index[c.rows[i]]);
+    }
+    system_correction_apply(base, c, values, G);
+    for (int i = 0; i < a; ++i)
+        G.row(data.anchors[i]) = layout.W.row(i);
+    for (const int v : data.isolated)
+        G.row(v).setZero();
+    MatrixXd T0, X0;
+    const bool offset =
+        carried_offset_targets(basis, old_anchors, data.anchors, layout.moving, n, T0);
+    if (offset) {
+        // Touched anchors move (masked 0); released ones are free with B = Lᵀδ.
+        X0 = basis.offset;
+        MatrixXd v0 = MatrixXd::Zero(c.size(), 3);
+        for (int i = 0; i < c.size(); ++i) {
+            if (!c.known[i])
+                v0.row(i) = data.Lt_delta.row(c.rows[i]);
+        }
+        system_correction_apply(base, c, v0, X0);
+        for (int i = 0; i < a; ++i)
+            X0.row(data.anchors[i]) = T0.row(i);
+        for (const int v : data.isolated)
+            X0.row(v) = data.rest.row(v);
+    }
+    store(basis, blocks, std::move(layout), std::move(G), data.anchors);
+    if (offset) {
+        basis.offset = std::move(X0);
+        basis.offset_targets = std::move(T0);
+    }
+    return true;
+}
+
+bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& old_anchors,
+                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+    const MinQuadWithFixedData& sys = data.system;
+    const DeformationPatch& patch = data.patch;
+    const int n = static_cast<int>(data.rest.rows());
+    const int h = static_cast<int>(data.handles.size());
+    const int m = patch.size();
+    if (sys.slot.empty() || sys.n != m || basis.G.rows() != n ||
+        basis.num_anchors != static_cast<int>(old_anchors.size()))
+        return false;
+    const SystemCorrection& c = sys.correction;
+    std::vector<char> touched(n, 0);
+    for (const int r : c.rows)
+        touched[patch.vertices[r]] = 1;
+    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.handles, touched);
+    Layout layout = make_layout(blocks, h);
+    MatrixXd G_in;
+    if (!carried_columns(basis, basis.G, old_anchors, data.handles, blocks, layout, touched, G_in))
+        return false;
+    const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
+    const std::vector<int> index = anchor_index(n, data.handles);
+    // Over the patch: the displacement's response; handles take W's rows, rings 0.
+    MatrixXd X(m, G_in.cols());
+    for (int k = 0; k < m; ++k)
+        X.row(k) = G_in.row(patch.vertices[k]);
+    MatrixXd values = MatrixXd::Zero(c.size(), G_in.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        const int v = patch.vertices[c.rows[i]];
+        if (c.known[i] && index[v] >= 0)
+            values.row(i) = layout.W.row(index[v]);
+    }
+    system_correction_apply(base, c, values, X);
+    MatrixXd G = MatrixXd::Zero(n, G_in.cols());
+    for (const int k : sys.unknown)
+        G.row(patch.vertices[k]) = X.row(k);
+    for (int i = 0; i < h; ++i)
+        G.row(data.handles[i]) = layout.W.row(i);
+    MatrixXd T0, X0;
+    const bool offset =
+        carried_offset_targets(basis, old_anchors, data.handles, layout.moving, n, T0);
+    if (offset) {
+        // The offset's displacement D = X_0 − rest; touched handles move (target 0: D = −rest).
+        MatrixXd D(m, 3);
+        for (int k = 0; k < m; ++k)
+            D.row(k) = basis.offset.row(patch.vertices[k]) - data.rest.row(patch.vertices[k]);
+        MatrixXd v0 = MatrixXd::Zero(c.size(), 3);
+        for (int i = 0; i < c.size(); ++i) {
+            const int v = patch.vertices[c.rows[i]];
+            if (c.known[i] && index[v] >= 0)
+                v0.row(i) = T0.row(index[v]) - data.rest.row(v);
+        }
+        system_correction_apply(base, c, v0, D);
+        X0 = data.rest;
+        for (const int k : sys.unknown)
+            X0.row(patch.vertices[k]) += D.row(k);
+        for (int i = 0; i < h; ++i)
+            X0.row(data.handles[i]) = T0.row(i);
+    }
+    store(basis, blocks, std::move(layout), std::move(G), data.handles);
+    if (offset) {
+        basis.offset = std::move(X0);
+        basis.offset_targets = std::move(T0);
+    }
+    return true;
+}
+
+MatrixXd handle_basis_masked_targets(const HandleBasis& basis, const MatrixXd& targets) {
+    if (targets.rows() != basis.num_anchors || targets.cols() != 3) {
+        throw InvalidInputException("handle_basis_masked_targets: expected " +
+                                    std::to_string(basis.num_anchors) + " by 3 targets, got " +
+                                    std::to_string(targets.rows()) + " by " +
+                                    std::to_string(targets.cols()));
+    }
+    MatrixXd masked = targets;
+    for (int a = 0; a < basis.num_anchors; ++a) {
+        if (basis.moving[a])
+            masked.row(a).setZero();
+    }
+    return masked;
+}
+
+void handle_basis_set_offset(HandleBasis& basis, MatrixXd offset, const MatrixXd& targets) {
+    if (offset.rows() != basis.G.rows() || offset.cols() != 3) {
+        throw InvalidInputException("handle_basis_set_offset: expected a " +
+                                    std::to_string(basis.G.rows()) + " by 3 offset, got " +
+                                    std::to_string(offset.rows()) + " by " +
+                                    std::to_string(offset.cols()));
+    }
+    basis.offset_targets = handle_basis_masked_targets(basis, targets);
+    basis.offset = std::move(offset);
+}
+
+bool handle_basis_offset_current(const HandleBasis& basis, const MatrixXd& targets) {
+    if (basis.offset.rows() == 0 || targets.rows() != basis.num_anchors || targets.cols() != 3)
+        return false;
+    for (int a = 0; a < basis.num_anchors; ++a) {
+        if (!basis.moving[a] && targets.row(a) != basis.offset_targets.row(a))
+            return false;
+    }
+    return true;
+}
+
+MatrixXd handle_basis_coefficients(const HandleBasis& basis, const MatrixXd& targets,
+                                   const std::vector<Matrix34d>& maps) {
+    const std::string who = "handle_basis_coefficients";
+    if (targets.rows() != basis.num_anchors || targets.cols() != 3) {
+        throw InvalidInputException(who + ": expected " + std::to_string(basis.num_anchors) +
+                                    " by 3 targets, got " + std::to_string(targets.rows()) +
+                                    " by " + std::to_string(targets.cols()));
+    }
+    MatrixXd C(basis.columns(), 3);
+    for (size_t b = 0; b < basis.blocks.size(); ++b) {
+        const BasisBlock& block = basis.blocks[b];
+        const int c = basis.first_column[b];
+        if (!block.affine()) {
+            C.row(c) = targets.row(block.anchors[0]);
+            continue;
+        }
+        if (b >= maps.size()) {
+            throw InvalidInputException(who + ": block " + std::to_string(b) +
+                                        " is an affine region but no map was given for it");
+        }
+        C.middleRows(c, 4) = maps[b].transpose();
+    }
+    return C;
+}
+
+MatrixXd handle_basis_solve(const HandleBasis& basis, const MatrixXd& coefficients) {
+    const std::string who = "handle_basis_solve";
+    if (coefficients.rows() != basis.columns() || coefficients.cols() != 3) {
+        throw InvalidInputException(
+            who + ": expected " + std::to_string(basis.columns()) + " by 3 coefficients, got " +
+            std::to_string(coefficients.rows()) + " by " + std::to_string(coefficients.cols()));
+    }
+    if (basis.offset.rows() != basis.G.rows()) {
+        throw SolverException(who + ": no offset (call handle_basis_set_offset)");
+    }
+    MatrixXd X = basis.offset;
+    if (basis.columns() > 0)
+        X.noalias() += basis.G * coefficients;
+    return X;
+}
+
+bool handle_basis_fit_maps(const HandleBasis& basis, const MatrixXd& targets,
+                           std::vector<Matrix34d>& maps) {
+    check_targets(basis, targets, "handle_basis_fit_maps");
+    maps.assign(basis.blocks.size(), Matrix34d::Zero());
+    for (size_t b = 0; b < basis.blocks.size(); ++b) {
+        const BasisBlock& block = basis.blocks[b];
+        if (!block.affine())
+            continue;
+        const Eigen::Index g = block.rest.rows();
+        MatrixXd T(g, 3);
+        for (Eigen::Index j = 0; j < g; ++j)
+            T.row(j) = targets.row(block.anchors[j]);
+        // About the centroids the fit is t_j - t̄ = A (p_j - p̄): A = Tcᵀ Q (QᵀQ)⁺, the
+        // pseudo-inverse dropping directions the region does not span.
+        const Eigen::RowVector3d p_mean = block.rest.colwise().mean();
+        const Eigen::RowVector3d t_mean = T.colwise().mean();
+        const MatrixXd Q = block.rest.rowwise() - p_mean;
+        const MatrixXd Tc = T.rowwise() - t_mean;
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(Q.transpose() * Q);
+        const Eigen::Vector3d lambda = eig.eigenvalues();
+        const double cutoff = 1e-20 * std::max(lambda.maxCoeff(), 0.0);
+        Eigen::Vector3d inverse = Eigen::Vector3d::Zero();
+        for (int k = 0; k < 3; ++k) {
+            if (lambda[k] > cutoff && lambda[k] > 0)
+                inverse[k] = 1.0 / lambda[k];
+        }
+        const Eigen::Matrix3d pinv =
+            eig.eigenvectors() * inverse.asDiagonal() * eig.eigenvectors().transpose();
+        const Eigen::Matrix3d A = Tc.transpose() * Q * pinv;
+        // The misfit of the fitted map, against the coordinates' magnitude.
+        const double misfit = (Q * A.transpose() - Tc).cwiseAbs().maxCoeff();
+        const double scale = std::max({T.cwiseAbs().maxCoeff(), block.rest.cwiseAbs().maxCoeff(),
+                                       std::numeric_limits<double>::min()});
+        if (!(misfit <= 1e-12 * scale))
+            return false;
+        maps[b].leftCols<3>() = A;
+        maps[b].col(3) = (t_mean - p_mean * A.transpose()).transpose();
+    }
+    return true;
+}
+
+bool handle_basis_frame(const HandleBasis& basis, const MatrixXd& targets, MatrixXd& X) {
+    check_targets(basis, targets, "handle_basis_frame");
+    if (!handle_basis_offset_current(basis, targets))
+        return false;
+    std::vector<Matrix34d> maps;
+    if (!handle_basis_fit_maps(basis, targets, maps))
+        return false;
+    X = handle_basis_solve(basis, handle_basis_coefficients(basis, targets, maps));
+    for (size_t k = 0; k < basis.exact_vertices.size(); ++k)
+        X.row(basis.exact_vertices[k]) = targets.row(basis.exact_anchors[k]);
+    return true;
+}
+
+std::int64_t handle_basis_bytes(const HandleBasis& basis) {
+    return static_cast<std::int64_t>(basis.G.size() + basis.offset.size() +
+                                     basis.offset_targets.size()) *
+           static_cast<std::int64_t>(sizeof(double));
+}
+
+}  // namespace lapedit
