@@ -5,7 +5,7 @@
 //! 20 fixed anchors and 6 handles along the longest axis), against references measured in the
 //! same run: the machine's read bandwidth (the 12-byte limit of each factor), Eigen's stock
 //! SimplicialLLT and CGAL's Surface_mesh_deformation. Prints one table (markdown), or JSON with
-//! the targets. docs/performance.md explains every figure.
+//! each figure and its target. docs/performance.md explains every figure.
 
 #include <string>
 #include <vector>

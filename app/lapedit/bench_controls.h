@@ -13,7 +13,7 @@
 
 namespace lapedit {
 
-//! Issue 10's controls: 26 points evenly spaced on the bounding box's centre line along the
+//! The bench's fixed controls: 26 points evenly spaced on the bounding box's centre line along the
 //! longest axis, each taken by its nearest vertex; the lower 20 fixed, the upper 6 handles.
 //! `extra` is a 27th, between the last two handles, for the add/remove-one-anchor figures.
 struct Controls {

@@ -425,8 +425,8 @@ TEST(EditorAppIdle, an_edit_a_result_and_input_each_draw_then_it_is_idle_again) 
 }
 
 TEST(EditorApp, a_session_saved_after_a_failed_solve_reopens_and_restores) {
-    // Issue 13.1: bi-Laplacian, a handle and a fixed anchor, an ROI containing neither. The
-    // solve fails; the editor goes on; the saved session and the recovery file must reopen.
+    // A failing solve: bi-Laplacian, a handle and a fixed anchor, an ROI containing neither.
+    // The solve fails; the editor goes on; the saved session and the recovery file must reopen.
     const std::string dir = test::temp_dir();
     const std::string session = dir + "/failed.json";
     const std::string mesh = test::source_path("assets/meshes/bar.off");
@@ -471,9 +471,8 @@ TEST(EditorApp, a_session_saved_after_a_failed_solve_reopens_and_restores) {
 namespace lapedit {
 namespace {
 
-// Issue 13 item 10: a document opened from a session, edited, then lost in a crash, comes back
-// bound to its session file (Save writes there, no "Save as" needed); and issue 12: restoring
-// checks the mesh's SHA-256.
+// A document opened from a session, edited, then lost in a crash, comes back bound to its
+// session file (Save writes there, no "Save as" needed); and restoring checks the mesh's SHA-256.
 TEST(EditorApp, a_restored_document_keeps_its_session_file) {
     const std::string dir = test::temp_dir();
     const std::string mesh = dir + "/bar.off";

@@ -1,7 +1,7 @@
 // Ascii STL loading: an ordinary file against one crafted so that every corner has the same
-// hash under the weld hash lapedit used before (h ^= bits + golden + (h << 6) + (h >> 2) per
-// coordinate). With a hash table that file was quadratic (13 MB in 76 s against 0.5 s); with
-// the ordered weld both take about the same time. Prints the ratio crafted / ordinary.
+// hash under a typical hash-combine (h ^= bits + golden + (h << 6) + (h >> 2) per coordinate),
+// which makes hash-table welding quadratic (docs/robustness.md, "Cases tried"); with the
+// ordered weld both take about the same time. Prints the ratio crafted / ordinary.
 // Run: build/tests/bench/bench_stl_weld [triangles] (default 40000, about 5 MB each).
 #include <bit>
 #include <chrono>

@@ -15,7 +15,7 @@ endforeach()
 
 # -noreset: without it the X server resets when its last client leaves, and a client that
 # connects during the reset is refused ("Failed to open display"): gui_recovery kills the
-# editor (the only client) and starts it again at once, which failed now and then.
+# editor (the only client) and starts it again at once, so a reset would refuse it.
 if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
   add_test(NAME gui_smoke
     COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:test_gui_smoke>)

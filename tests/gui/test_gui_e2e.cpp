@@ -454,9 +454,9 @@ std::set<int> visible_in_box(const View& view, const Picker& picker, const Mesh&
     return ids;
 }
 
-// Region handles in the window (issue 11): box-select the bar's near end and make it a fixed
-// group (Ctrl+Shift+G), box-select the far end and make it a handle group (Ctrl+G), then R, Z,
-// 4, 5, Enter turns it 45 degrees about world z through its centroid. The saved session must
+// Region handles in the window: box-select the bar's near end and make it a fixed group
+// (Ctrl+Shift+G), box-select the far end and make it a handle group (Ctrl+G), then R, Z, 4, 5,
+// Enter turns it 45 degrees about world z through its centroid. The saved session must
 // hold the visible vertices of each box and that rotation, and its headless replay must give
 // the mesh the window showed.
 TEST(GuiEndToEnd, box_selected_group_rotated_by_keys_replays_to_the_same_mesh) {

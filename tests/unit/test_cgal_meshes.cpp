@@ -1,7 +1,7 @@
-// Every mesh libcgal-demo ships (issue 12: "every libcgal-demo mesh opens and deforms, the
-// multi-component ones with an anchor per component"): holes, several components, isolated
-// vertices, degenerate faces, non-manifold ones. Each is read and deformed by least squares; the
-// smaller ones by hard constraints, the bi-Laplacian and ARAP as well.
+// Every mesh libcgal-demo ships opens and deforms, the multi-component ones with an anchor per
+// component: holes, several components, isolated vertices, degenerate faces, non-manifold ones.
+// Each is read and deformed by least squares; the smaller ones by hard constraints, the
+// bi-Laplacian and ARAP as well.
 #include <algorithm>
 #include <filesystem>
 #include <string>
@@ -124,7 +124,7 @@ TEST(CgalMeshes, every_mesh_opens_and_deforms_with_an_anchor_per_component) {
         expect_deformed("ARAP", mesh, c,
                         arap_deform(mesh, c.anchors, {}, c.targets, arap).positions, 1e-9);
     }
-    // The set is the one issue 12 names: some meshes have several components.
+    // The set has meshes of several components (the case an anchor per component is for).
     EXPECT_GT(several_components, 0);
     EXPECT_GT(all_methods, 100);
     EXPECT_LE(point_sets.size(), 2u) << point_sets.front();

@@ -140,9 +140,9 @@ TEST(Editor, membrane_parameterization_and_fields_run_in_the_background) {
 }
 
 TEST(Editor, refuses_a_membrane_over_one_fixed_vertex_and_records_nothing) {
-    // Issue 13.14: over one anchor the membrane would put every vertex at it. The engine's
-    // rule (membrane_refusal) refuses the command; lap and replay use the same rule
-    // (test_lap_cli, test_replay).
+    // Over one anchor the membrane would put every vertex at it. The engine's rule
+    // (membrane_refusal) refuses the command; lap and replay use the same rule (test_lap_cli,
+    // test_replay).
     const Mesh mesh = icosphere(2);
     Editor editor(mesh);
     editor.execute({{"type", "set_constraints"}, {"live", false}});
@@ -357,7 +357,7 @@ std::string replay_into(Editor& editor, const std::vector<Command>& commands) {
     return "";
 }
 
-// The issue's case: bi-Laplacian, a handle and a fixed anchor, then an ROI with neither.
+// A solve that fails: bi-Laplacian, a handle and a fixed anchor, then an ROI with neither.
 std::vector<Command> roi_without_anchors(const Mesh& mesh) {
     std::vector<int> roi;
     for (int v = 200; v < 230; ++v)

@@ -114,7 +114,7 @@ INSTANTIATE_TEST_SUITE_P(EveryMethod, GroupsAgainstLap,
                          [](const auto& info) { return std::string(info.param.name); });
 
 // The same shape, not the same bits: the handle group moves by its 4 affine basis columns
-// (the map fitted from its targets), the single anchors by one column each (issue 10).
+// (the map fitted from its targets), the single anchors by one column each.
 TEST(Groups, a_group_and_single_anchors_at_its_targets_give_the_same_shape) {
     const Mesh mesh = bar(6);
     const std::vector<int> top = cap(mesh, true), bottom = cap(mesh, false);
@@ -141,9 +141,9 @@ TEST(Groups, a_group_and_single_anchors_at_its_targets_give_the_same_shape) {
     EXPECT_GT((b - mesh.positions()).norm(), 0.1) << "no motion";
 }
 
-// Issue 10: a handle group drags through its 4 affine basis columns (however many vertices it
-// has), a fixed group folds into the offset, and the result is the method's direct solve of
-// the expanded anchors; changing which anchors move rebuilds only the basis (no factorization).
+// A handle group drags through its 4 affine basis columns (however many vertices it has), a
+// fixed group folds into the offset, and the result is the method's direct solve of the
+// expanded anchors; changing which anchors move rebuilds only the basis (no factorization).
 TEST(Groups, a_handle_group_drags_through_four_basis_columns_equal_to_the_direct_solve) {
     const Mesh mesh = bar(8);
     const std::vector<int> top = cap(mesh, true), bottom = cap(mesh, false);

@@ -329,7 +329,8 @@ TEST(Invariance, sphere_moved_by_1e15_has_the_curvature_of_the_same_geometry_at_
     EXPECT_LT(field_error(H, H_back, 1.0), kRelative);
     std::vector<double> sorted(H.data(), H.data() + H.size());
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    EXPECT_GT(sorted[sorted.size() / 2], 0.5);  // 2e-15 before: cancellation in L·X
+    // Not ~1e-15: L·X is computed in the frame, without cancellation.
+    EXPECT_GT(sorted[sorted.size() / 2], 0.5);
 }
 
 TEST(Invariance, membrane_at_an_offset_is_the_membrane_at_the_origin_moved) {
@@ -354,7 +355,8 @@ TEST(Invariance, interpolation_of_huge_values_is_the_interpolation_of_their_scal
         values[7] = 0.75 * big;
         VectorXd unit = values / big;
         const VectorXd got = interpolate_function(bar, values, {});
-        ASSERT_TRUE(got.allFinite());  // 200 of 202 values were -nan for 1e308
+        // Values near 1e308 are solved scaled by a power of two, never overflowing to NaN.
+        ASSERT_TRUE(got.allFinite());
         const VectorXd want = interpolate_function(bar, unit, {});
         EXPECT_LT(field_error(got, want, 1 / big), 1e-12);
         EXPECT_EQ(got[0], big);
@@ -362,9 +364,9 @@ TEST(Invariance, interpolation_of_huge_values_is_the_interpolation_of_their_scal
     }
 }
 
-// `lap` goes through the same doors: a sphere of radius 1e-300 has curvature 1e300 (it was 0
-// with "1280 degenerate faces"), one of radius 1e150 is deformed (it was refused with "vertex 0
-// has weight sum 0"), the same as the unit sphere scaled.
+// `lap` goes through the same doors: a sphere of radius 1e-300 has curvature 1e300 (not 0: its
+// faces are not degenerate in its frame), one of radius 1e150 is deformed (its weights do not
+// overflow), the same as the unit sphere scaled.
 TEST(Invariance, lap_gives_the_transformed_answer_for_a_tiny_and_a_huge_sphere) {
     const std::string dir = test::temp_dir();
     const Mesh sphere = icosphere(3);

@@ -310,7 +310,8 @@ TEST(IoHostile, duplicate_faces_are_found_in_either_orientation) {
 }
 
 TEST(IoHostile, a_face_listed_twice_is_removed_with_a_note_and_curvature_stays_flat) {
-    // A flat 2x2 grid; face 3 is listed again reversed: curvature was 1.414 at a vertex.
+    // A flat 2x2 grid; face 3 is listed again reversed: kept, it would give a vertex
+    // curvature 1.414.
     const Mesh flat = grid(2, 2);
     for (const bool reversed : {false, true}) {
         SCOPED_TRACE(reversed);

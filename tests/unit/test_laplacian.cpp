@@ -447,9 +447,9 @@ TEST(Laplacian, clamp_raises_negative_cotangent_weights_only) {
 }
 
 TEST(Laplacian, a_zero_area_face_is_mollified_not_rejected) {
-    // grid(4, 4): face 17 is (10, 16, 15); put vertex 15 on the segment 10-16. This was an
-    // error ("face 17 has zero area"); now the lengths are mollified (Sharp & Crane 2020,
-    // test_mollification.cpp) and every operator is finite.
+    // grid(4, 4): face 17 is (10, 16, 15); put vertex 15 on the segment 10-16. The lengths are
+    // mollified (Sharp & Crane 2020, test_mollification.cpp): no error, and every operator is
+    // finite.
     Mesh m = grid(4, 4);
     ASSERT_EQ(m.faces().row(17), (Eigen::RowVector3i(10, 16, 15)));
     MatrixXd V = m.positions();

@@ -225,9 +225,8 @@ TEST(MethodRegistry, every_method_has_one_entry_and_every_family_resolves) {
     EXPECT_THROW(editing_method(static_cast<EditingMethod>(42)), InvalidInputException);
 }
 
-// The basis blocks (issue 10): canonical, so equal structures compare equal; all single
-// handles is no list (the key `lap` makes); ARAP has no basis; only they differ, the
-// factorization is shared.
+// The basis blocks: canonical, so equal structures compare equal; all single handles is no list
+// (the key `lap` makes); ARAP has no basis; only they differ, the factorization is shared.
 TEST(MethodRegistry, the_keys_basis_blocks_are_canonical) {
     DeformSettings l;
     EXPECT_TRUE(make_structure_key(l, {1, 2, 3}, {}, {7, 3, 9}).anchor_blocks.empty());
@@ -574,7 +573,7 @@ TEST(MethodRegistry, square_cut_keeps_its_old_name_seed) {
     EXPECT_EQ(name_list(parameterization_method_names()), "square_cut, harmonic, lscm");
 }
 
-// ---- reliability (issue 12)
+// ---- reliability: aliases, bounds, isolated vertices
 // ----------------------------------------------------------------------
 
 TEST(MethodRegistry, an_eigenvector_index_beyond_the_mesh_is_refused_where_it_is_read) {

@@ -1,5 +1,5 @@
 // Degenerate faces are edited, not refused: intrinsic mollification (Sharp & Crane 2020, §4.5)
-// when a mesh has a zero-area face, and bitwise the old results when it has none.
+// when a mesh has a zero-area face, and bitwise the unmollified results when it has none.
 #include <bit>
 #include <cstdint>
 

@@ -66,7 +66,7 @@ TEST(Replay, a_bad_session_fails_and_writes_nothing) {
 }
 
 TEST(Replay, a_recorded_failure_replays_and_an_unrecorded_one_fails_naming_the_command) {
-    // The issue 13.1 session: bi-Laplacian, a handle and a fixed anchor, an ROI with neither.
+    // A session whose solve fails: bi-Laplacian, a handle and a fixed anchor, an ROI with neither.
     const std::string dir = test::temp_dir();
     nlohmann::json session = {
         {"format", "lapedit-session"},

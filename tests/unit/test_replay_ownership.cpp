@@ -128,7 +128,8 @@ void expect_kept(const std::map<std::string, std::string>& before, const fs::pat
 }  // namespace
 
 TEST(ReplayOwnership, a_stale_looking_folder_replay_did_not_make_is_left_alone) {
-    // The case: a `.replay-<pid>` folder of the user's, whose pid is not running.
+    // A `.replay-<pid>` folder of the user's, whose pid is not running: it looks stale but
+    // replay did not make it.
     const UserFolder f = user_folder();
     const auto before = snapshot(f.dir);
     std::string out;

@@ -1,7 +1,6 @@
-// Hostile input (issue 12, docs/robustness.md): deeply nested JSON, integers beyond 32 and 64
-// bits, numbers beyond a double, special files as inputs and outputs, outputs that must appear
+// Hostile input (docs/robustness.md, "Cases tried"): deeply nested JSON, integers beyond 32 and
+// 64 bits, numbers beyond a double, special files as inputs and outputs, outputs that must appear
 // all together or not at all, batches whose session names could escape --out, crafted STL.
-// Each test failed before its fix.
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -296,7 +295,7 @@ TEST(Robustness, staged_writes_appear_together_or_not_at_all) {
 
 TEST(Robustness, a_failed_lap_run_writes_no_file) {
     // -output_mesh fails (a folder is in the way) after -curvature and -parameterize were
-    // computed: before, those two were already written.
+    // computed: none of the three may be written.
     const std::string dir = test::temp_dir();
     fs::create_directory(dir + "/out.off");
     const auto r = test::lap_cli({test::source_path("assets/meshes/grid.off"), "-batch",
@@ -412,9 +411,9 @@ TEST(Robustness, screenshot_names_dot_and_nul_are_refused) {
 // ---- item 13: crafted STL -----------------------------------------------------------------
 
 TEST(Robustness, stl_welding_by_a_tree_keeps_the_order_of_first_appearance) {
-    // The weld is an ordered map now (a crafted file made every corner collide in the hash
-    // table: 13 MB in 76 s). Its time is measured by bench_stl_weld, not here; this checks
-    // that the result did not change: 3 corners per facet, distinct, in file order.
+    // The weld is an ordered map, so a crafted file whose corners share one hash is not
+    // quadratic (its time is measured by bench_stl_weld, not here); this checks that welding
+    // keeps the order of first appearance: 3 corners per facet, distinct, in file order.
     std::string text = "solid s\n";
     const int n = 200;
     for (int i = 0; i < n; ++i) {

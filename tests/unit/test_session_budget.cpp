@@ -91,7 +91,7 @@ TEST(PackedCommands, a_loaded_session_holds_about_its_text_not_a_tree_per_comman
     const Session s = load_session(dir + "/s.json");
     ASSERT_EQ(s.commands.size(), n);
     EXPECT_EQ(s.commands[n - 1], json({{"type", "clear_roi"}}));
-    // 21 bytes of text a command; nlohmann's tree took ~220 bytes for each.
+    // 21 bytes of text a command, far less than a JSON tree per command would take.
     EXPECT_LT(s.commands.bytes(), 40 * n);
 }
 

@@ -277,8 +277,8 @@ TEST(SolveService, errors_are_reported_not_thrown) {
 }
 
 TEST(SolveService, out_of_memory_and_any_other_exception_become_the_requests_error) {
-    // Before: std::bad_alloc on the worker aborted the process (issue 12); anything thrown
-    // must become an error of the request that caused it.
+    // An exception that left the worker thread would end the process: std::bad_alloc and
+    // anything else thrown must become an error of the request that caused it.
     Fixture f;
     std::atomic<bool> called{false};
     SolveRequest request;

@@ -172,7 +172,8 @@ TEST(FileBrowserHelpers, extensions) {
     EXPECT_TRUE(is_save_purpose(Purpose::Screenshot));
     EXPECT_FALSE(is_save_purpose(Purpose::OpenSession));
     const std::vector<std::string> save = purpose_extensions(Purpose::SaveMesh);
-    EXPECT_EQ(std::count(save.begin(), save.end(), ".stl"), 1);  // binary STL since issue 13
+    // Binary STL (docs/editor.md, "Saving the mesh").
+    EXPECT_EQ(std::count(save.begin(), save.end(), ".stl"), 1);
 }
 
 TEST(FileBrowserHelpers, recent_files_are_most_recent_first_without_duplicates) {

@@ -328,7 +328,7 @@ TEST(InfoRows, editing_rows_count_anchors_and_show_the_solver) {
         << prepare;
     EXPECT_TRUE(value_of(rows, "Last solve").ends_with(" ms"));
     EXPECT_EQ(value_of(rows, "Problem"), "none");
-    // An ROI without the handles: the solve fails and the row says why (issue 13.6).
+    // An ROI without the handles: the solve fails and the row says why.
     editor.execute({{"type", "roi_set"}, {"vertices", {3, 4, 5}}});
     editor.finish();
     rows = editing_rows(view, now);

@@ -191,8 +191,8 @@ TEST(PanelCommands, show_field_round_trips_every_kind_range_and_colormap) {
                 f.interpolate = false;
                 ASSERT_TRUE(valid_field_settings(f));
                 Document doc;
-                // Only a change of what the values depend on recomputes (issue 13.8): from
-                // the default (no field) every other kind does.
+                // Only a change of what the values depend on recomputes: from the default (no
+                // field) every other kind does.
                 EXPECT_EQ(accept(show_field_command(f), doc).field, kind != FieldKind::None);
                 EXPECT_EQ(doc.field.kind, kind);
                 EXPECT_EQ(doc.field.range, range);

@@ -355,8 +355,7 @@ TEST_F(HandleDragTest, a_press_and_release_on_a_handle_without_motion_commits_no
 }
 
 TEST_F(HandleDragTest, a_fixed_anchor_drags_too) {
-    // The modeller's list (issue 13): fixed anchors are moved like handles; they only differ in
-    // what they are for.
+    // Fixed anchors are moved like handles; they only differ in what they are for.
     const int k = vertex_toward({0.1, 0.3, 1.0});
     run({{"type", "add_anchor"}, {"vertex", k}, {"kind", "fixed"}});
     int previews = 0;

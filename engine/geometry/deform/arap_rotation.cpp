@@ -40,7 +40,9 @@ Eigen::Matrix3d rotation_from(const Eigen::Vector3d b[3], const Eigen::Vector3d 
 // angle of rounding size), so the compiler emits packed SSE2/AVX for it.
 using Lanes = Eigen::Array4d;
 constexpr int kLanes = 4;
-constexpr int kBatchSweeps = 4;  // enough for ~97% of ARAP's covariances; the rest go scalar
+// Fixed sweeps per batch: enough for nearly every ARAP covariance; a lane that has not converged
+// reruns the scalar iteration.
+constexpr int kBatchSweeps = 4;
 
 void rotate_lanes(Lanes bp[3], Lanes bq[3], Lanes vp[3], Lanes vq[3]) {
     const Lanes alpha = bp[0] * bp[0] + bp[1] * bp[1] + bp[2] * bp[2];

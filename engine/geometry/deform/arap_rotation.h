@@ -2,7 +2,7 @@
 
 //! \file The local step's kernel: the rotation nearest to a 3 by 3 covariance, ARAP's
 //! Procrustes problem, computed by a one-sided Jacobi SVD written out for the fixed 3 by 3 case
-//! (about 3 to 5 times faster than the Eigen decompositions it replaces, and as accurate as
+//! (faster than Eigen's general decompositions, docs/performance.md "Rotations"; as accurate as
 //! JacobiSVD: tests/unit/test_arap_rotation.cpp).
 
 #include <Eigen/Core>

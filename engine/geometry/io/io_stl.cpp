@@ -21,9 +21,9 @@ constexpr std::size_t kHeaderBytes = 84;  // 80-byte header and a uint32 triangl
 constexpr std::size_t kTriangleBytes = 50;
 
 // Welds corners by exact position. -0.0 and 0.0 compare equal, and are stored as 0.0.
-// An ordered map, not a hash table: a file crafted so that every corner has the same hash made
-// a hash table's welding quadratic (13 MB in 76 s); the tree is O(log n) per corner whatever
-// the coordinates are (docs/robustness.md).
+// An ordered map, not a hash table: a file can be crafted so that every corner has the same
+// hash, which makes welding through a hash table quadratic; the tree is O(log n) per corner
+// whatever the coordinates are (docs/robustness.md, "Cases tried").
 class Welder {
 public:
     explicit Welder(std::size_t expected_vertices) { positions_.reserve(3 * expected_vertices); }

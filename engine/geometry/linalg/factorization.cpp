@@ -30,8 +30,8 @@ constexpr long long parallel_min_nonzeros = 150000;
 // CHOLMOD's supernodal factorization asks OpenMP for 4 threads (a num_threads clause compiled
 // into Debian's libcholmod) and OpenBLAS starts its own pool; on 2 cores the 6 threads spin and
 // yield against each other and against the UI thread; one thread each is faster there
-// (docs/solvers.md has the figures). Both libraries are looked up at run time, as CHOLMOD loaded them, so a
-// build with another BLAS or OpenMP runtime simply skips what it does not have. Once per
+// (docs/solvers.md has the figures). Both libraries are looked up at run time, as CHOLMOD loaded
+// them, so a build with another BLAS or OpenMP runtime simply skips what it does not have. Once per
 // process: max-active-levels 0 makes every OpenMP region run on the thread that meets it.
 void limit_library_threads() {
     static std::once_flag once;
@@ -212,8 +212,9 @@ struct Factorization::Impl {
             }
         } else {
             // CHOLMOD's default choice: AMD, and METIS only when AMD's fill is poor. On the
-            // editing systems METIS leaves 4-17% fewer entries in L but its analysis costs
-            // 5-6x AMD's, more than the factorization it saves (docs/solvers.md).
+            // editing systems METIS saves little fill and its analysis costs more than the
+            // factorization it saves, and the analysis runs once per new structure
+            // (docs/solvers.md, "Ordering", has the figures).
             common.nmethods = 0;
             common.postorder = 1;
             common.supernodal = layout == CholmodLayout::Supernodal   ? CHOLMOD_SUPERNODAL

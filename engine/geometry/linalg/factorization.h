@@ -46,10 +46,12 @@ enum class SweepLayout {
 
 const char* to_string(SweepLayout layout);
 
-//! Auto's limit for the copy: 128 MB, a factor of about 11M entries (the least-squares factor
-//! of 104K vertices, whose drags run on basis functions, is swept in place).
+//! Auto's limit for the copy (12 bytes an entry): a linear method's drags run on basis
+//! functions, not sweeps, so a larger factor is not held twice.
 constexpr long long sweep_copy_max_bytes = 128LL << 20;
-//! AutoFrames' limit: 512 MB (ARAP's 416K factor, 22M entries, is copied).
+//! AutoFrames' limit: a factor swept on every frame (ARAP's global step) is worth a larger copy.
+//! docs/solvers.md, "Supernodal factors: a copy, or in place", says which of the bench's factors
+//! fall on which side.
 constexpr long long sweep_copy_max_bytes_frames = 512LL << 20;
 
 //! Whether `layout` copies a supernodal factor of `entries` stored values (CHOLMOD's xsize).

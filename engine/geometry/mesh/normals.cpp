@@ -31,8 +31,8 @@ void normalize_rows(MatrixXd& N) {
     }
 }
 
-// Two threads only from this many vertices: below, a frame takes well under a millisecond and
-// starting a thread (~50 µs, more on a loaded machine) would eat the gain.
+// Two threads only from this many vertices: below, a frame takes well under a millisecond, and
+// starting a thread (more on a loaded machine) would eat the gain.
 constexpr int kParallelMinVertices = 8192;
 // Work items (vertices or faces) a thread takes at a time.
 constexpr int kChunk = 4096;

@@ -81,7 +81,8 @@ struct SpectralCost {
 //! the scaled copy, the eigenvectors) and ≈ 9 #V³ flops. Lanczos: the Krylov basis of ncv
 //! vectors and the Rayleigh–Ritz step's six #V × count blocks, the Cholesky factor, and
 //! ≈ 12 #V (ncv² + count²) flops plus the factorization's. Rates: 3 GFLOP/s dense, 2 GFLOP/s
-//! Lanczos (one core of a slow machine; one core of the 2-core CI machine is 4-5 times faster).
+//! Lanczos, those of one core of a slow machine, so that the estimate errs towards refusing
+//! (docs/robustness.md, "Budgets and progress").
 SpectralCost estimate_spectral_cost(int vertices, int count, SpectralMethod method);
 
 //! "12.3 GB and 85 min": how a cost or a limit is said in messages.
