@@ -14,10 +14,14 @@ add_executable(lap lap/main.cpp)
 target_link_libraries(lap PRIVATE lapedit_cli)
 target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
 
+# `lapedit replay`: replay.cpp the run, replay_options its command line, replay_output the
+# staging and ownership of DIR, replay_shots the images, replay_report report.json.
 # `lapedit bench`: bench.cpp the command line and the run order; the rest one part each (the
 # controls, the methods of the method table, the least-squares extras, the session, the
 # outputs). bench_cgal and bench_ui are chosen below by what the build has.
-add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp lapedit/bench.cpp
+add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp lapedit/replay_options.cpp
+                       lapedit/replay_output.cpp lapedit/replay_report.cpp
+                       lapedit/replay_shots.cpp lapedit/bench.cpp
                        lapedit/bench_controls.cpp lapedit/bench_figures.cpp
                        lapedit/bench_methods.cpp lapedit/bench_linear.cpp lapedit/bench_arap.cpp
                        lapedit/bench_least_squares.cpp lapedit/bench_session.cpp
