@@ -225,6 +225,78 @@ MatrixXd unrestored(const LeastSquaresEditingData& data, const std::vector<int>&
     return Y;
 }
 
+// ---- the skeletons every method's overload fills in -----------------------------------------
+
+// The precompute of `blocks` for a method with `num_anchors` anchors on `n` vertices:
+// `response(W, exact)` returns G (#V by #columns), the method's response to the anchor weights
+// W, and sets `exact` (as store() takes it).
+template <class Response>
+bool precompute_basis(const std::vector<BasisBlock>& blocks, int num_anchors, int n,
+                      HandleBasis& basis, const HandleBasisOptions& options, Response response) {
+    Layout layout = make_layout(blocks, num_anchors);
+    if (!fits(n, layout.W.cols(), options))
+        return false;
+    std::vector<int> exact;
+    MatrixXd G = response(layout.W, exact);
+    store(basis, blocks, std::move(layout), std::move(G), exact);
+    return true;
+}
+
+// The vertices a correction touches: `rows` are vertices, or through `to_vertex` (a patch's
+// vertices) patch rows.
+std::vector<char> touched_vertices(int n, const std::vector<int>& rows,
+                                   const std::vector<int>* to_vertex = nullptr) {
+    std::vector<char> touched(n, 0);
+    for (const int r : rows)
+        touched[to_vertex ? (*to_vertex)[r] : r] = 1;
+    return touched;
+}
+
+// The update of `basis` (built for `old_anchors`, its columns read as `old_G`) to `blocks_in`
+// of the new `anchors`: the blocks carried over (with_touched_singles, carried_columns), then
+// the method's corrections. `columns(W, index, G)` corrects the carried columns G in place,
+// `offset(index, T0)` returns the corrected offset for the carried masked targets T0 (`index`:
+// anchor_index of the new anchors); `exact` as store() takes it.
+template <class Columns, class Offset>
+bool update_basis(const std::vector<int>& old_anchors, const std::vector<int>& anchors,
+                  const std::vector<BasisBlock>& blocks_in, const std::vector<char>& touched,
+                  const MatrixXd& old_G, const std::vector<int>& exact, HandleBasis& basis,
+                  Columns columns, Offset offset) {
+    const int n = static_cast<int>(touched.size());
+    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, anchors, touched);
+    Layout layout = make_layout(blocks, static_cast<int>(anchors.size()));
+    MatrixXd G;
+    if (!carried_columns(basis, old_G, old_anchors, anchors, blocks, layout, touched, G))
+        return false;
+    const std::vector<int> index = anchor_index(n, anchors);
+    columns(layout.W, index, G);
+    MatrixXd T0, X0;
+    const bool carried = carried_offset_targets(basis, old_anchors, anchors, layout.moving, n, T0);
+    if (carried)
+        X0 = offset(index, T0);
+    store(basis, blocks, std::move(layout), std::move(G), exact);
+    if (carried) {
+        basis.offset = std::move(X0);
+        basis.offset_targets = std::move(T0);
+    }
+    return true;
+}
+
+// The values a correction gives its touched rows (#t by W's columns): on a known row
+// (`known_only`) or any row that is an anchor, `scale` times that anchor's row of W, else 0.
+// `to_vertex` as for touched_vertices.
+MatrixXd touched_values(const SystemCorrection& c, const std::vector<int>& index, const MatrixXd& W,
+                        double scale, bool known_only,
+                        const std::vector<int>* to_vertex = nullptr) {
+    MatrixXd values = MatrixXd::Zero(c.size(), W.cols());
+    for (int i = 0; i < c.size(); ++i) {
+        const int v = to_vertex ? (*to_vertex)[c.rows[i]] : c.rows[i];
+        if ((c.known[i] || !known_only) && index[v] >= 0)
+            values.row(i) = scale * W.row(index[v]);
+    }
+    return values;
+}
+
 }  // namespace
 
 BasisBlock single_handle_block(int anchor) {
@@ -239,113 +311,109 @@ bool handle_basis_precompute(const LeastSquaresEditingData& data,
                              const std::vector<BasisBlock>& blocks, HandleBasis& basis,
                              const HandleBasisOptions& options) {
     const int a = static_cast<int>(data.anchors.size());
-    Layout layout = make_layout(blocks, a);
     const int n = static_cast<int>(data.rest.rows());
-    const int c = static_cast<int>(layout.W.cols());
-    if (!fits(n, c, options))
-        return false;
-    // B = w² Sᵀ W: the anchor terms of the right-hand side; Lᵀδ and the isolated pins are the
-    // offset's. Restored anchors take their targets exactly, so their rows of G are W's.
-    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
-    MatrixXd B = MatrixXd::Zero(n, c);
-    for (int i = 0; i < a; ++i)
-        B.row(data.anchors[i]) += w2 * layout.W.row(i);
-    MatrixXd G = c > 0 ? least_squares_editing_system_solve(data, B) : MatrixXd::Zero(n, 0);
-    if (data.options.restore_anchors) {
-        for (int i = 0; i < a; ++i)
-            G.row(data.anchors[i]) = layout.W.row(i);
-    }
-    store(basis, blocks, std::move(layout), std::move(G),
-          data.options.restore_anchors ? data.anchors : std::vector<int>());
-    return true;
+    return precompute_basis(
+        blocks, a, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
+            const int c = static_cast<int>(W.cols());
+            // B = w² Sᵀ W: the anchor terms of the right-hand side; Lᵀδ and the isolated pins are
+            // the offset's. Restored anchors take their targets exactly, so their rows of G are
+            // W's.
+            const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+            MatrixXd B = MatrixXd::Zero(n, c);
+            for (int i = 0; i < a; ++i)
+                B.row(data.anchors[i]) += w2 * W.row(i);
+            MatrixXd G = c > 0 ? least_squares_editing_system_solve(data, B) : MatrixXd::Zero(n, 0);
+            if (data.options.restore_anchors) {
+                for (int i = 0; i < a; ++i)
+                    G.row(data.anchors[i]) = W.row(i);
+                exact = data.anchors;
+            }
+            return G;
+        });
 }
 
 bool handle_basis_precompute(const HardEditingData& data, const std::vector<BasisBlock>& blocks,
                              HandleBasis& basis, const HandleBasisOptions& options) {
     const int a = static_cast<int>(data.anchors.size());
-    Layout layout = make_layout(blocks, a);
     const int n = static_cast<int>(data.rest.rows());
-    const int c = static_cast<int>(layout.W.cols());
-    if (!fits(n, c, options))
-        return false;
-    // Known rows: the anchors (in order), then the isolated vertices (not moved by any target).
-    MatrixXd Y = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), c);
-    Y.topRows(a) = layout.W;
-    MatrixXd G = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
-    store(basis, blocks, std::move(layout), std::move(G), data.anchors);
-    return true;
+    return precompute_basis(
+        blocks, a, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
+            // Known rows: the anchors (in order), then the isolated vertices (not moved by any
+            // target).
+            MatrixXd Y =
+                MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), W.cols());
+            Y.topRows(a) = W;
+            exact = data.anchors;
+            return min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
+        });
 }
 
 bool handle_basis_precompute(const BilaplacianData& data, const std::vector<BasisBlock>& blocks,
                              HandleBasis& basis, const HandleBasisOptions& options) {
     const int h = static_cast<int>(data.handles.size());
-    Layout layout = make_layout(blocks, h);
     const int n = static_cast<int>(data.rest.rows());
-    const int c = static_cast<int>(layout.W.cols());
-    if (!fits(n, c, options))
-        return false;
-    // The displacement d = t − v_rest is linear in t with the same response; X = rest + d on
-    // the free vertices and t on the handles (the offset carries rest and −v_rest).
-    MatrixXd G = MatrixXd::Zero(n, c);
-    if (!data.system.unknown.empty() && c > 0) {
-        MatrixXd Y = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), c);
-        Y.topRows(h) = layout.W;
-        const MatrixXd D = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
-        for (const int k : data.system.unknown)
-            G.row(data.patch.vertices[k]) = D.row(k);
-    }
-    for (int i = 0; i < h; ++i)
-        G.row(data.handles[i]) = layout.W.row(i);
-    store(basis, blocks, std::move(layout), std::move(G), data.handles);
-    return true;
+    return precompute_basis(
+        blocks, h, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
+            // The displacement d = t − v_rest is linear in t with the same response; X = rest + d
+            // on the free vertices and t on the handles (the offset carries rest and −v_rest).
+            MatrixXd G = MatrixXd::Zero(n, W.cols());
+            if (!data.system.unknown.empty() && W.cols() > 0) {
+                MatrixXd Y =
+                    MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), W.cols());
+                Y.topRows(h) = W;
+                const MatrixXd D = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
+                for (const int k : data.system.unknown)
+                    G.row(data.patch.vertices[k]) = D.row(k);
+            }
+            for (int i = 0; i < h; ++i)
+                G.row(data.handles[i]) = W.row(i);
+            exact = data.handles;
+            return G;
+        });
 }
 
 bool handle_basis_precompute(const RoiEditingData& data, const std::vector<BasisBlock>& blocks,
                              HandleBasis& basis, const HandleBasisOptions& options) {
     const int h = static_cast<int>(data.handles.size());
-    Layout layout = make_layout(blocks, h);
     const int n = static_cast<int>(data.rest.rows());
-    const int c = static_cast<int>(layout.W.cols());
-    if (!fits(n, c, options))
-        return false;
-    MatrixXd G = MatrixXd::Zero(n, c);
-    if (data.num_solved > 0 && c > 0) {
-        // As roi_editing_solve with the handles' shifts replaced by W's rows.
-        const int num_local = static_cast<int>(data.local_to_global.size());
-        MatrixXd B;
-        if (!data.soft_rows.empty()) {
-            const double w2 = data.options.handle_weight * data.options.handle_weight;
-            B = MatrixXd::Zero(num_local, c);
-            for (const RoiHandleRow& r : data.soft_rows)
-                B.row(r.row) = w2 * layout.W.row(r.handle);
-        }
-        MatrixXd Y = MatrixXd::Zero(num_local - data.num_solved, c);
-        for (const RoiHandleRow& r : data.held_rows)
-            Y.row(r.row) = layout.W.row(r.handle);
-        const MatrixXd D = min_quad_with_fixed_solve(data.system, B, Y);
-        for (int i = 0; i < data.num_solved; ++i)
-            G.row(data.local_to_global[i]) = D.row(i);
-    }
-    std::vector<int> exact(h, -1);
-    for (const int k : data.hard_handles) {
-        G.row(data.handles[k]) = layout.W.row(k);
-        exact[k] = data.handles[k];
-    }
-    store(basis, blocks, std::move(layout), std::move(G), exact);
-    return true;
+    return precompute_basis(
+        blocks, h, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
+            const Eigen::Index c = W.cols();
+            MatrixXd G = MatrixXd::Zero(n, c);
+            if (data.num_solved > 0 && c > 0) {
+                // As roi_editing_solve with the handles' shifts replaced by W's rows.
+                const int num_local = static_cast<int>(data.local_to_global.size());
+                MatrixXd B;
+                if (!data.soft_rows.empty()) {
+                    const double w2 = data.options.handle_weight * data.options.handle_weight;
+                    B = MatrixXd::Zero(num_local, c);
+                    for (const RoiHandleRow& r : data.soft_rows)
+                        B.row(r.row) = w2 * W.row(r.handle);
+                }
+                MatrixXd Y = MatrixXd::Zero(num_local - data.num_solved, c);
+                for (const RoiHandleRow& r : data.held_rows)
+                    Y.row(r.row) = W.row(r.handle);
+                const MatrixXd D = min_quad_with_fixed_solve(data.system, B, Y);
+                for (int i = 0; i < data.num_solved; ++i)
+                    G.row(data.local_to_global[i]) = D.row(i);
+            }
+            exact.assign(h, -1);
+            for (const int k : data.hard_handles) {
+                G.row(data.handles[k]) = W.row(k);
+                exact[k] = data.handles[k];
+            }
+            return G;
+        });
 }
 
 bool handle_basis_update(const LeastSquaresEditingData& data, const std::vector<int>& old_anchors,
-                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+                         const std::vector<BasisBlock>& blocks, HandleBasis& basis) {
     const int n = static_cast<int>(data.rest.rows());
     const int a = static_cast<int>(data.anchors.size());
     if (static_cast<int>(data.factored_anchor.size()) != n || basis.G.rows() != n ||
         basis.num_anchors != static_cast<int>(old_anchors.size()))
         return false;
     const SystemCorrection& c = data.correction;
-    std::vector<char> touched(n, 0);
-    for (const int r : c.rows)
-        touched[r] = 1;
     const double w2 = data.options.anchor_weight * data.options.anchor_weight;
     const bool restore = data.options.restore_anchors;
     // The correction reads the solve's rows at the old anchors, which restore replaced.
@@ -360,48 +428,33 @@ bool handle_basis_update(const LeastSquaresEditingData& data, const std::vector<
             old_offset = unrestored(data, old_anchors, basis.offset, B_S);
         }
     }
-    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.anchors, touched);
-    Layout layout = make_layout(blocks, a);
-    MatrixXd G;
-    if (!carried_columns(basis, old_G, old_anchors, data.anchors, blocks, layout, touched, G))
-        return false;
     const CorrectionBase base{data.A, nullptr, data.solver};
-    const std::vector<int> index = anchor_index(n, data.anchors);
-    // Every touched row is free: its value is the right-hand side, w² W on the anchors.
-    MatrixXd values = MatrixXd::Zero(c.size(), G.cols());
-    for (int i = 0; i < c.size(); ++i) {
-        if (index[c.rows[i]] >= 0)
-            values.row(i) = w2 * layout.W.row(index[c.rows[i]]);
-    }
-    system_correction_apply(base, c, values, G);
-    MatrixXd T0;
-    const bool offset =
-        carried_offset_targets(basis, old_anchors, data.anchors, layout.moving, n, T0);
-    if (offset) {
+    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index, MatrixXd& G) {
+        // Every touched row is free: its value is the right-hand side, w² W on the anchors.
+        system_correction_apply(base, c, touched_values(c, index, W, w2, false), G);
+        if (restore) {
+            for (int i = 0; i < a; ++i)
+                G.row(data.anchors[i]) = W.row(i);
+        }
+    };
+    const auto offset = [&](const std::vector<int>&, const MatrixXd& T0) {
         // The touched anchors all move (with_touched_singles): their masked targets are 0.
         MatrixXd v0(c.size(), 3);
         for (int i = 0; i < c.size(); ++i)
             v0.row(i) = data.Lt_delta.row(c.rows[i]);
         system_correction_apply(base, c, v0, old_offset);
-    }
-    if (restore) {
-        for (int i = 0; i < a; ++i) {
-            G.row(data.anchors[i]) = layout.W.row(i);
-            if (offset)
+        if (restore) {
+            for (int i = 0; i < a; ++i)
                 old_offset.row(data.anchors[i]) = T0.row(i);
         }
-    }
-    store(basis, blocks, std::move(layout), std::move(G),
-          restore ? data.anchors : std::vector<int>());
-    if (offset) {
-        basis.offset = std::move(old_offset);
-        basis.offset_targets = std::move(T0);
-    }
-    return true;
+        return std::move(old_offset);
+    };
+    return update_basis(old_anchors, data.anchors, blocks, touched_vertices(n, c.rows), old_G,
+                        restore ? data.anchors : std::vector<int>(), basis, columns, offset);
 }
 
 bool handle_basis_update(const HardEditingData& data, const std::vector<int>& old_anchors,
-                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+                         const std::vector<BasisBlock>& blocks, HandleBasis& basis) {
     const MinQuadWithFixedData& sys = data.system;
     const int n = static_cast<int>(data.rest.rows());
     const int a = static_cast<int>(data.anchors.size());
@@ -409,33 +462,18 @@ bool handle_basis_update(const HardEditingData& data, const std::vector<int>& ol
         basis.num_anchors != static_cast<int>(old_anchors.size()))
         return false;
     const SystemCorrection& c = sys.correction;
-    std::vector<char> touched(n, 0);
-    for (const int r : c.rows)
-        touched[r] = 1;
-    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.anchors, touched);
-    Layout layout = make_layout(blocks, a);
-    MatrixXd G;
-    if (!carried_columns(basis, basis.G, old_anchors, data.anchors, blocks, layout, touched, G))
-        return false;
     const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
-    const std::vector<int> index = anchor_index(n, data.anchors);
-    // Known touched rows (anchors) take W's rows; free ones (released anchors) B = 0.
-    MatrixXd values = MatrixXd::Zero(c.size(), G.cols());
-    for (int i = 0; i < c.size(); ++i) {
-        if (c.known[i] && index[c.rows[i]] >= 0)
-            values.row(i) = layout.W.row(index[c.rows[i]]);
-    }
-    system_correction_apply(base, c, values, G);
-    for (int i = 0; i < a; ++i)
-        G.row(data.anchors[i]) = layout.W.row(i);
-    for (const int v : data.isolated)
-        G.row(v).setZero();
-    MatrixXd T0, X0;
-    const bool offset =
-        carried_offset_targets(basis, old_anchors, data.anchors, layout.moving, n, T0);
-    if (offset) {
+    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index, MatrixXd& G) {
+        // Known touched rows (anchors) take W's rows; free ones (released anchors) B = 0.
+        system_correction_apply(base, c, touched_values(c, index, W, 1.0, true), G);
+        for (int i = 0; i < a; ++i)
+            G.row(data.anchors[i]) = W.row(i);
+        for (const int v : data.isolated)
+            G.row(v).setZero();
+    };
+    const auto offset = [&](const std::vector<int>&, const MatrixXd& T0) {
         // Touched anchors move (masked 0); released ones are free with B = Lᵀδ.
-        X0 = basis.offset;
+        MatrixXd X0 = basis.offset;
         MatrixXd v0 = MatrixXd::Zero(c.size(), 3);
         for (int i = 0; i < c.size(); ++i) {
             if (!c.known[i])
@@ -446,17 +484,14 @@ bool handle_basis_update(const HardEditingData& data, const std::vector<int>& ol
             X0.row(data.anchors[i]) = T0.row(i);
         for (const int v : data.isolated)
             X0.row(v) = data.rest.row(v);
-    }
-    store(basis, blocks, std::move(layout), std::move(G), data.anchors);
-    if (offset) {
-        basis.offset = std::move(X0);
-        basis.offset_targets = std::move(T0);
-    }
-    return true;
+        return X0;
+    };
+    return update_basis(old_anchors, data.anchors, blocks, touched_vertices(n, c.rows), basis.G,
+                        data.anchors, basis, columns, offset);
 }
 
 bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& old_anchors,
-                         const std::vector<BasisBlock>& blocks_in, HandleBasis& basis) {
+                         const std::vector<BasisBlock>& blocks, HandleBasis& basis) {
     const MinQuadWithFixedData& sys = data.system;
     const DeformationPatch& patch = data.patch;
     const int n = static_cast<int>(data.rest.rows());
@@ -466,36 +501,21 @@ bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& ol
         basis.num_anchors != static_cast<int>(old_anchors.size()))
         return false;
     const SystemCorrection& c = sys.correction;
-    std::vector<char> touched(n, 0);
-    for (const int r : c.rows)
-        touched[patch.vertices[r]] = 1;
-    const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, data.handles, touched);
-    Layout layout = make_layout(blocks, h);
-    MatrixXd G_in;
-    if (!carried_columns(basis, basis.G, old_anchors, data.handles, blocks, layout, touched, G_in))
-        return false;
     const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
-    const std::vector<int> index = anchor_index(n, data.handles);
-    // Over the patch: the displacement's response; handles take W's rows, rings 0.
-    MatrixXd X(m, G_in.cols());
-    for (int k = 0; k < m; ++k)
-        X.row(k) = G_in.row(patch.vertices[k]);
-    MatrixXd values = MatrixXd::Zero(c.size(), G_in.cols());
-    for (int i = 0; i < c.size(); ++i) {
-        const int v = patch.vertices[c.rows[i]];
-        if (c.known[i] && index[v] >= 0)
-            values.row(i) = layout.W.row(index[v]);
-    }
-    system_correction_apply(base, c, values, X);
-    MatrixXd G = MatrixXd::Zero(n, G_in.cols());
-    for (const int k : sys.unknown)
-        G.row(patch.vertices[k]) = X.row(k);
-    for (int i = 0; i < h; ++i)
-        G.row(data.handles[i]) = layout.W.row(i);
-    MatrixXd T0, X0;
-    const bool offset =
-        carried_offset_targets(basis, old_anchors, data.handles, layout.moving, n, T0);
-    if (offset) {
+    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index, MatrixXd& G) {
+        // Over the patch: the displacement's response; handles take W's rows, rings 0.
+        MatrixXd X(m, G.cols());
+        for (int k = 0; k < m; ++k)
+            X.row(k) = G.row(patch.vertices[k]);
+        system_correction_apply(base, c, touched_values(c, index, W, 1.0, true, &patch.vertices),
+                                X);
+        G = MatrixXd::Zero(n, G.cols());
+        for (const int k : sys.unknown)
+            G.row(patch.vertices[k]) = X.row(k);
+        for (int i = 0; i < h; ++i)
+            G.row(data.handles[i]) = W.row(i);
+    };
+    const auto offset = [&](const std::vector<int>& index, const MatrixXd& T0) {
         // The offset's displacement D = X_0 − rest; touched handles move (target 0: D = −rest).
         MatrixXd D(m, 3);
         for (int k = 0; k < m; ++k)
@@ -507,18 +527,16 @@ bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& ol
                 v0.row(i) = T0.row(index[v]) - data.rest.row(v);
         }
         system_correction_apply(base, c, v0, D);
-        X0 = data.rest;
+        MatrixXd X0 = data.rest;
         for (const int k : sys.unknown)
             X0.row(patch.vertices[k]) += D.row(k);
         for (int i = 0; i < h; ++i)
             X0.row(data.handles[i]) = T0.row(i);
-    }
-    store(basis, blocks, std::move(layout), std::move(G), data.handles);
-    if (offset) {
-        basis.offset = std::move(X0);
-        basis.offset_targets = std::move(T0);
-    }
-    return true;
+        return X0;
+    };
+    return update_basis(old_anchors, data.handles, blocks,
+                        touched_vertices(n, c.rows, &patch.vertices), basis.G, data.handles, basis,
+                        columns, offset);
 }
 
 MatrixXd handle_basis_masked_targets(const HandleBasis& basis, const MatrixXd& targets) {
