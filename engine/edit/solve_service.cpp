@@ -4,6 +4,7 @@
 #include <new>
 #include <utility>
 
+#include "engine/edit/jobs/error_text.h"
 #include "engine/geometry/core/exceptions.h"
 #include "engine/geometry/mesh/frame.h"
 
@@ -186,16 +187,8 @@ void SolveService::run() {
             result->commit = request.commit;
             result->structure_key = request.structure_key;
             keep = process(request, *result);
-        } catch (const std::bad_alloc&) {
-            error = "out of memory";
-        } catch (const std::exception& e) {
-            try {
-                error = e.what();
-            } catch (...) {
-                error = "out of memory";
-            }
         } catch (...) {
-            error = "unknown error";
+            error = current_error_text();
         }
         if (!keep) {
             std::lock_guard lock(mutex_);

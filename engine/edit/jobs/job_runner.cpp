@@ -1,6 +1,6 @@
 #include "engine/edit/jobs/job_runner.h"
 
-#include <new>
+#include "engine/edit/jobs/error_text.h"
 
 namespace lapedit {
 
@@ -22,19 +22,9 @@ void JobRunner::run() {
         JobOutput out;
         try {
             out = item.job();
-        } catch (const std::bad_alloc&) {
-            out = JobOutput{};
-            out.error = "out of memory";
-        } catch (const std::exception& e) {
-            out = JobOutput{};
-            try {
-                out.error = e.what();
-            } catch (...) {
-                out.error = "out of memory";
-            }
         } catch (...) {
             out = JobOutput{};
-            out.error = "unknown error";
+            out.error = current_error_text();
         }
         out.work = item.work;
         if (out.error.empty() && out.kind == JobOutput::Kind::Parameterization) {
