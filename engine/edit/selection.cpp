@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "engine/geometry/mesh/vertex_mask.h"
+
 namespace lapedit {
 
 namespace {
@@ -13,15 +15,6 @@ std::vector<char> mask_of(int n, const std::vector<int>& ids) {
             mask[v] = 1;
     }
     return mask;
-}
-
-std::vector<int> ids_of(const std::vector<char>& mask) {
-    std::vector<int> ids;
-    for (size_t v = 0; v < mask.size(); ++v) {
-        if (mask[v])
-            ids.push_back(static_cast<int>(v));
-    }
-    return ids;
 }
 
 void sort_unique(std::vector<int>& ids) {

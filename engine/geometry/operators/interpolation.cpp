@@ -8,6 +8,7 @@
 #include "engine/geometry/core/exceptions.h"
 #include "engine/geometry/mesh/checks.h"
 #include "engine/geometry/mesh/frame.h"
+#include "engine/geometry/mesh/vertex_mask.h"
 
 namespace lapedit {
 namespace {
@@ -38,15 +39,6 @@ std::vector<char> known_mask(const VectorXd& values, const std::string& who) {
         known[v] = !std::isnan(values[v]);
     }
     return known;
-}
-
-std::vector<int> ids_of(const std::vector<char>& mask) {
-    std::vector<int> ids;
-    for (size_t v = 0; v < mask.size(); ++v) {
-        if (mask[v])
-            ids.push_back(static_cast<int>(v));
-    }
-    return ids;
 }
 
 // Values whose largest magnitude is within 2^±kValueScaleBits are solved as they are (0);
