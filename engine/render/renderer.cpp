@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,10 +27,30 @@ void set_color(int location, const Rgba& c) {
     glUniform4f(location, c.r, c.g, c.b, c.a);
 }
 
-// Floats per marker vertex: position 3, colour 4, size 1, ring 1.
+// Floats per marker vertex: position 3, colour 4, size 1, ring 1 (attributes 0 to 3).
 constexpr int kPointStride = 9;
-// Floats per overlay vertex: pixel 2, colour 4, colormap coordinate 1.
+constexpr int kPointAttributes[] = {3, 4, 1, 1};
+// Floats per overlay vertex: pixel 2, colour 4, colormap coordinate 1 (attributes 0 to 2).
 constexpr int kOverlayStride = 7;
+constexpr int kOverlayAttributes[] = {2, 4, 1};
+
+// Makes `vao` and its `vbo` of interleaved float vertices, `stride` floats each, whose
+// attribute i is `sizes[i]` floats following those before it. Leaves both bound.
+void make_float_stream(GLuint& vao, GLuint& vbo, int stride, std::span<const int> sizes) {
+    glGenVertexArrays(1, &vao);
+    glGenBuffers(1, &vbo);
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    const GLsizei bytes = stride * sizeof(float);
+    size_t offset = 0;
+    for (GLuint i = 0; i < sizes.size(); ++i) {
+        glVertexAttribPointer(i, sizes[i], GL_FLOAT, GL_FALSE, bytes,
+                              reinterpret_cast<void*>(offset * sizeof(float)));
+        offset += sizes[i];
+    }
+    for (GLuint i = 0; i < sizes.size(); ++i)
+        glEnableVertexAttribArray(i);
+}
 
 void push_rect(std::vector<float>& out, const PixelRect& r, const Rgba& c, float t0 = -1.0f,
                float t1 = -1.0f) {
@@ -83,33 +104,8 @@ struct Renderer::Impl {
         glBindTexture(GL_TEXTURE_1D, 0);
         glGenTextures(1, &texture);
 
-        glGenVertexArrays(1, &point_vao);
-        glGenBuffers(1, &point_vbo);
-        glBindVertexArray(point_vao);
-        glBindBuffer(GL_ARRAY_BUFFER, point_vbo);
-        const GLsizei ps = kPointStride * sizeof(float);
-        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, ps, nullptr);
-        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, ps,
-                              reinterpret_cast<void*>(3 * sizeof(float)));
-        glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, ps,
-                              reinterpret_cast<void*>(7 * sizeof(float)));
-        glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, ps,
-                              reinterpret_cast<void*>(8 * sizeof(float)));
-        for (GLuint i = 0; i < 4; ++i)
-            glEnableVertexAttribArray(i);
-
-        glGenVertexArrays(1, &overlay_vao);
-        glGenBuffers(1, &overlay_vbo);
-        glBindVertexArray(overlay_vao);
-        glBindBuffer(GL_ARRAY_BUFFER, overlay_vbo);
-        const GLsizei os = kOverlayStride * sizeof(float);
-        glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, os, nullptr);
-        glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, os,
-                              reinterpret_cast<void*>(2 * sizeof(float)));
-        glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, os,
-                              reinterpret_cast<void*>(6 * sizeof(float)));
-        for (GLuint i = 0; i < 3; ++i)
-            glEnableVertexAttribArray(i);
+        make_float_stream(point_vao, point_vbo, kPointStride, kPointAttributes);
+        make_float_stream(overlay_vao, overlay_vbo, kOverlayStride, kOverlayAttributes);
         glBindVertexArray(0);
         glBindBuffer(GL_ARRAY_BUFFER, 0);
     }

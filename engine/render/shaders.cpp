@@ -245,6 +245,17 @@ void main() {
 }
 )";
 
+// The info log of a shader or a program: `get` is glGetShaderiv or glGetProgramiv, `get_log`
+// the matching glGet*InfoLog.
+template <class Get, class GetLog>
+std::string info_log(GLuint id, Get get, GetLog get_log) {
+    GLint length = 0;
+    get(id, GL_INFO_LOG_LENGTH, &length);
+    std::vector<char> log(std::max(length, 1));
+    get_log(id, length, nullptr, log.data());
+    return log.data();
+}
+
 GLuint compile(const std::string& name, GLenum stage, const char* source) {
     const GLuint shader = glCreateShader(stage);
     glShaderSource(shader, 1, &source, nullptr);
@@ -252,16 +263,13 @@ GLuint compile(const std::string& name, GLenum stage, const char* source) {
     GLint ok = 0;
     glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
     if (!ok) {
-        GLint length = 0;
-        glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-        std::vector<char> log(std::max(length, 1));
-        glGetShaderInfoLog(shader, length, nullptr, log.data());
+        const std::string log = info_log(shader, glGetShaderiv, glGetShaderInfoLog);
         glDeleteShader(shader);
         const char* what = stage == GL_VERTEX_SHADER     ? "vertex"
                            : stage == GL_GEOMETRY_SHADER ? "geometry"
                                                          : "fragment";
         throw RenderException("ShaderProgram: " + name + " " + what +
-                              " shader does not compile: " + log.data());
+                              " shader does not compile: " + log);
     }
     return shader;
 }
@@ -290,13 +298,10 @@ ShaderProgram::ShaderProgram(const std::string& name, const char* vertex, const 
     GLint ok = 0;
     glGetProgramiv(id_, GL_LINK_STATUS, &ok);
     if (!ok) {
-        GLint length = 0;
-        glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &length);
-        std::vector<char> log(std::max(length, 1));
-        glGetProgramInfoLog(id_, length, nullptr, log.data());
+        const std::string log = info_log(id_, glGetProgramiv, glGetProgramInfoLog);
         glDeleteProgram(id_);
         id_ = 0;
-        throw RenderException("ShaderProgram: " + name + " does not link: " + log.data());
+        throw RenderException("ShaderProgram: " + name + " does not link: " + log);
     }
 }
 

@@ -89,25 +89,26 @@ std::string_view without_plus(std::string_view token) {
     return token;
 }
 
-}  // namespace
-
-bool parse_double(std::string_view token, double& value) {
+// The whole token as a number; out-of-range values (1e999) are errors rather than a silent
+// infinity or a wrapped integer.
+template <class Number>
+bool parse_number(std::string_view token, Number& value) {
     token = without_plus(token);
     if (token.empty())
         return false;
     const char* end = token.data() + token.size();
     const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-    // Out-of-range values (1e999) are errors rather than a silent infinity.
     return ec == std::errc() && ptr == end;
 }
 
+}  // namespace
+
+bool parse_double(std::string_view token, double& value) {
+    return parse_number(token, value);
+}
+
 bool parse_int(std::string_view token, std::int64_t& value) {
-    token = without_plus(token);
-    if (token.empty())
-        return false;
-    const char* end = token.data() + token.size();
-    const auto [ptr, ec] = std::from_chars(token.data(), end, value);
-    return ec == std::errc() && ptr == end;
+    return parse_number(token, value);
 }
 
 std::string quote(std::string_view s, std::size_t max_length) {

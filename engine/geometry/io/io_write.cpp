@@ -87,6 +87,21 @@ void append_counted_faces(std::string& out, const MatrixXi& F) {
     }
 }
 
+// The ASCII PLY header: the vertex element with the properties `attributes` has, the faces.
+std::string ply_header(const Mesh& mesh, const MeshAttributes& attributes) {
+    std::string out = "ply\nformat ascii 1.0\ncomment lapedit\nelement vertex ";
+    append_number(out, std::int64_t{mesh.num_vertices()});
+    out += "\nproperty double x\nproperty double y\nproperty double z\n";
+    if (attributes.normals)
+        out += "property double nx\nproperty double ny\nproperty double nz\n";
+    if (attributes.colors)
+        out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+    out += "element face ";
+    append_number(out, std::int64_t{mesh.num_faces()});
+    out += "\nproperty list uchar int vertex_indices\nend_header\n";
+    return out;
+}
+
 }  // namespace
 
 std::string off_text(const Mesh& mesh) {
@@ -135,18 +150,9 @@ std::string obj_text(const Mesh& mesh, const MeshAttributes& attributes) {
 
 std::string ply_text(const Mesh& mesh, const MeshAttributes& attributes) {
     check_attributes(mesh, attributes, "write_ply");
+    std::string out = ply_header(mesh, attributes);
     const MatrixXd* normals = attributes.normals;
     const MatrixXd* colors = attributes.colors;
-    std::string out = "ply\nformat ascii 1.0\ncomment lapedit\nelement vertex ";
-    append_number(out, std::int64_t{mesh.num_vertices()});
-    out += "\nproperty double x\nproperty double y\nproperty double z\n";
-    if (normals)
-        out += "property double nx\nproperty double ny\nproperty double nz\n";
-    if (colors)
-        out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
-    out += "element face ";
-    append_number(out, std::int64_t{mesh.num_faces()});
-    out += "\nproperty list uchar int vertex_indices\nend_header\n";
     const MatrixXd& V = mesh.positions();
     for (Eigen::Index i = 0; i < V.rows(); ++i) {
         for (int k = 0; k < 3; ++k) {

@@ -146,18 +146,24 @@ struct Group {
     double t[group_size][lanes];
 };
 
-// y[rows[r]] -= Σ_g col_g[r] · t_g for r in [r0, r1), the group's columns in ascending order
-// (the order every caller keeps, so split passes give the serial bits).
+// Local copies of the group's first G columns and their t, which the kernels below keep in
+// registers (y might alias grp, not these).
 template <int G>
-inline void subtract_rows(double* y, const int* rows, const Group& grp, int r0, int r1) {
-    // Local copies the compiler keeps in registers (y might alias grp, not these).
-    const double* col[G];
-    double t[G][lanes];
+inline void load_group(const Group& grp, const double* (&col)[G], double (&t)[G][lanes]) {
     for (int g = 0; g < G; ++g) {
         col[g] = grp.col[g];
         for (int k = 0; k < lanes; ++k)
             t[g][k] = grp.t[g][k];
     }
+}
+
+// y[rows[r]] -= Σ_g col_g[r] · t_g for r in [r0, r1), the group's columns in ascending order
+// (the order every caller keeps, so split passes give the serial bits).
+template <int G>
+inline void subtract_rows(double* y, const int* rows, const Group& grp, int r0, int r1) {
+    const double* col[G];
+    double t[G][lanes];
+    load_group<G>(grp, col, t);
     for (int r = r0; r < r1; ++r) {
         double* yr = y + static_cast<std::ptrdiff_t>(rows[r]) * lanes;
         double acc[lanes];
@@ -178,11 +184,7 @@ template <int G>
 inline void gather_rows(const double* y, const int* rows, Group& grp, int r0, int r1) {
     const double* col[G];
     double t[G][lanes];
-    for (int g = 0; g < G; ++g) {
-        col[g] = grp.col[g];
-        for (int k = 0; k < lanes; ++k)
-            t[g][k] = grp.t[g][k];
-    }
+    load_group<G>(grp, col, t);
     for (int r = r1 - 1; r >= r0; --r) {
         const double* yr = y + static_cast<std::ptrdiff_t>(rows[r]) * lanes;
         for (int g = 0; g < G; ++g) {
