@@ -23,8 +23,13 @@ if(CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
 
+# The sanitizer and fuzz trees need line tables for their reports: the build type's debug level
+# where it has one (tests/sanitize.sh and tests/fuzz/run.sh use RelWithDebInfo at -g1, which a
+# later plain -g would raise to full debug information, costly to compile), -g1 otherwise.
+set(LAPEDIT_REPORT_DEBUG_INFO $<$<NOT:$<CONFIG:Debug,RelWithDebInfo>>:-g1>)
+
 if(LAPEDIT_TSAN)
-  add_compile_options(-fsanitize=thread -g)
+  add_compile_options(-fsanitize=thread ${LAPEDIT_REPORT_DEBUG_INFO})
   add_link_options(-fsanitize=thread)
 endif()
 
@@ -32,8 +37,8 @@ endif()
 # reports are made fatal, so a test with undefined behaviour fails.
 set(LAPEDIT_SANITIZE "" CACHE STRING "Build with these -fsanitize= checks (e.g. address,undefined)")
 if(LAPEDIT_SANITIZE)
-  add_compile_options(-fsanitize=${LAPEDIT_SANITIZE} -fno-omit-frame-pointer -g
-                      -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=${LAPEDIT_SANITIZE} -fno-omit-frame-pointer
+                      ${LAPEDIT_REPORT_DEBUG_INFO} -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=${LAPEDIT_SANITIZE})
 endif()
 
@@ -41,8 +46,8 @@ endif()
 # ASan + UBSan; only the fuzz targets are meant to be built in such a tree.
 option(LAPEDIT_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
 if(LAPEDIT_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g
-                      -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      ${LAPEDIT_REPORT_DEBUG_INFO} -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -31,7 +31,10 @@ export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=true
 if [ ! -f "$build/CMakeCache.txt" ]; then
   gen=()
   command -v ninja >/dev/null && gen=(-G Ninja)
+  # -O1 -g1: libFuzzer's usual level, and line tables for the reports (docs/testing.md: the
+  # compile time against RelWithDebInfo's -O2 -g).
   CC=clang CXX=clang++ cmake -S . -B "$build" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
     -DLAPEDIT_FUZZ=ON -DLAPEDIT_BUILD_GUI=OFF -DLAPEDIT_BUILD_TESTS=OFF \
     -DLAPEDIT_BUILD_BENCHMARKS=OFF >/dev/null
 fi
