@@ -319,6 +319,11 @@ TEST(SpectralBudget, lap_refuses_a_spectral_request_over_its_flag_s_budget) {
 TEST(Progress, replay_prints_what_a_long_command_is_doing) {
     const std::string dir = test::temp_dir();
     const std::string mesh = test::source_path("assets/meshes/bumpy_strip.off");
+#if defined(__SANITIZE_ADDRESS__)
+    const int iterations = 1000;  // ASan slows every iteration down: fewer still take seconds
+#else
+    const int iterations = 10000;
+#endif
     const json session = {
         {"format", "lapedit-session"},
         {"version", 1},
@@ -327,8 +332,11 @@ TEST(Progress, replay_prints_what_a_long_command_is_doing) {
          {{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
           {{"type", "add_anchor"}, {"vertex", 1700}, {"kind", "handle"}},
           {{"type", "move_anchor"}, {"vertex", 1700}, {"position", {1.0, 2.0, 3.0}}},
-          // 3 to 10 s of ARAP here: long enough for the once-a-second line on a fast machine.
-          {{"type", "set_method"}, {"method", "arap"}, {"iterations", 10000}, {"tolerance", 0}}}}};
+          // Several seconds of ARAP: long enough for the once-a-second line on a fast machine.
+          {{"type", "set_method"},
+           {"method", "arap"},
+           {"iterations", iterations},
+           {"tolerance", 0}}}}};
     const std::string path = test::write_temp_file("long.json", session.dump());
     const std::string command = "env -u DISPLAY " + std::string(LAPEDIT_BIN_DIR) +
                                 "/lapedit replay " + path + " --out " + dir +
@@ -337,7 +345,7 @@ TEST(Progress, replay_prints_what_a_long_command_is_doing) {
     std::ifstream in(dir + "/log.txt");
     const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_NE(log.find(": command 3 (set_method): solving "), std::string::npos) << log;
-    EXPECT_NE(log.find(" of 10000)"), std::string::npos) << log;
+    EXPECT_NE(log.find(" of " + std::to_string(iterations) + ")"), std::string::npos) << log;
     EXPECT_EQ(log.find("command 0 "), std::string::npos) << log;  // short commands: nothing
 }
 
