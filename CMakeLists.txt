@@ -71,6 +71,7 @@ if(LAPEDIT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(LAPEDIT_FUZZ)
+# The fuzz targets: with libFuzzer in the clang fuzz tree, as regression drivers in the ASan tree.
+if(LAPEDIT_FUZZ OR (LAPEDIT_SANITIZE MATCHES "address" AND LAPEDIT_BUILD_TESTS))
   add_subdirectory(tests/fuzz)
 endif()

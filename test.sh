@@ -47,10 +47,11 @@ step "Release ctest" bash -c 'cd build && exec ctest --output-on-failure --timeo
 # The sanitizer builds (docs/testing.md, docs/robustness.md) run by default after the suite:
 # tests/sanitize.sh ci (ThreadSanitizer over the SolveService, test_editor and the replayed test
 # sessions; ASan + UBSan + LSan over the whole ctest suite). LAPEDIT_SANITIZERS=0 skips them for
-# a quick local run. The fuzz regression check runs when clang is installed.
+# a quick local run. Fuzzing itself (tests/fuzz/run.sh SECONDS, a clang tree) is not part of it.
 if [ $# -eq 0 ] && [ "${LAPEDIT_SANITIZERS:-1}" != 0 ]; then
   step "TSan build+run" tests/sanitize.sh tsan
   step "TSan test_editor" tests/sanitize.sh tsan-editor
   step "ASan build+run" tests/sanitize.sh asan
-  if command -v clang++ >/dev/null; then step "fuzz build+regress" tests/fuzz/run.sh --regress; fi
+  # The fuzz targets' regression inputs, replayed by the ASan tree's builds of the targets.
+  step "fuzz regress" env FUZZ_BUILD_DIR="$PWD/build-asan" tests/fuzz/run.sh --regress
 fi

@@ -1,5 +1,28 @@
 # libFuzzer targets, built by tests/fuzz/run.sh in build-fuzz/ with clang and -DLAPEDIT_FUZZ=ON
 # (the whole engine then carries coverage and ASan + UBSan). See docs/robustness.md.
+# In the gcc ASan tree (tests/sanitize.sh) the same targets are built with regress_main.cpp
+# instead of libFuzzer, on the tree's engine libraries: `tests/fuzz/run.sh --regress` then
+# replays the seeds there (FUZZ_BUILD_DIR=build-asan), which is what ./test.sh runs.
+if(NOT LAPEDIT_FUZZ)
+  add_library(lapedit_fuzz_regress_main OBJECT regress_main.cpp)
+  set(formats off obj ply stl)
+  foreach(index RANGE 3)
+    list(GET formats ${index} format)
+    add_executable(fuzz_${format} fuzz_mesh_readers.cpp)
+    target_compile_definitions(fuzz_${format} PRIVATE LAPEDIT_FUZZ_FORMAT=${index})
+    target_link_libraries(fuzz_${format} PRIVATE lapedit::geometry)
+  endforeach()
+  add_executable(fuzz_session fuzz_session.cpp)
+  target_link_libraries(fuzz_session PRIVATE lapedit::edit)
+  add_executable(fuzz_lap_options fuzz_lap_options.cpp)
+  target_link_libraries(fuzz_lap_options PRIVATE lapedit_cli)
+  foreach(target fuzz_off fuzz_obj fuzz_ply fuzz_stl fuzz_session fuzz_lap_options)
+    target_link_libraries(${target} PRIVATE lapedit_fuzz_regress_main)
+    set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+  endforeach()
+  return()
+endif()
+
 # The reader targets link only the mesh IO sources, so they build (and start) first.
 add_library(lapedit_fuzz_io STATIC
   ${PROJECT_SOURCE_DIR}/engine/geometry/mesh/mesh.cpp

@@ -8,24 +8,33 @@
 # Prints one line per target: executions, executions per second, findings.
 #
 # tests/fuzz/run.sh --regress  — builds the targets and runs each once over its seeds and
-# tests/fuzz/regressions/<target>/ (every crash ever found): the quick check ./test.sh runs
-# when clang is installed. Exit status 1 if any input crashes.
+# tests/fuzz/regressions/<target>/ (every crash ever found). Exit status 1 if any input crashes.
+# With FUZZ_BUILD_DIR=build-asan it uses the gcc ASan + UBSan tree of tests/sanitize.sh, where
+# the same targets are built with tests/fuzz/regress_main.cpp instead of libFuzzer: the check
+# ./test.sh runs, without a clang tree of its own.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
 build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 all=(fuzz_off fuzz_obj fuzz_ply fuzz_stl fuzz_session fuzz_lap_options)
 
-if ! command -v clang++ >/dev/null; then
-  echo "tests/fuzz/run.sh: clang++ not found (apt-get install clang)" >&2
-  exit 2
-fi
 mode=fuzz
 seconds=${1:?usage: tests/fuzz/run.sh SECONDS [target ...] | --regress}
 shift
 [ "$seconds" = "--regress" ] && mode=regress
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=("${all[@]}")
+
+# A tree configured without LAPEDIT_FUZZ (the ASan tree) has regression drivers, no fuzzer.
+if [ -f "$build/CMakeCache.txt" ] && ! grep -q '^LAPEDIT_FUZZ:BOOL=ON' "$build/CMakeCache.txt"; then
+  if [ "$mode" != regress ]; then
+    echo "tests/fuzz/run.sh: $build is not a libFuzzer tree: only --regress runs there" >&2
+    exit 2
+  fi
+elif ! command -v clang++ >/dev/null; then
+  echo "tests/fuzz/run.sh: clang++ not found (apt-get install clang)" >&2
+  exit 2
+fi
 
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=true
 if [ ! -f "$build/CMakeCache.txt" ]; then
