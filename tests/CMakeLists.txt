@@ -1,6 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# In an ASan + UBSan tree, UBSan's checks of the test programs' own sources (their code and the
+# templates and inline functions instantiated there) cost a third of their compile time. OFF
+# leaves them to the engine, ui and app sources (tests/sanitize.sh, docs/testing.md).
+option(LAPEDIT_TEST_UBSAN "UBSan also in the test programs' sources of a sanitizer tree" ON)
+if(LAPEDIT_SANITIZE MATCHES "undefined" AND NOT LAPEDIT_TEST_UBSAN)
+  add_compile_options(-fno-sanitize=undefined)
+endif()
+
 # Real meshes from Debian's libcgal-demo, unpacked by tests/fetch_cgal_meshes.sh (./test.sh runs
 # it). Tests that need them fail, not skip, when they are missing.
 set(LAPEDIT_CGAL_MESHES ${PROJECT_BINARY_DIR}/cgal-data/data/meshes)
