@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # In an ASan + UBSan tree, UBSan's checks of the test programs' own sources (their code and the
-# templates and inline functions instantiated there) cost a third of their compile time. OFF
+# templates and inline functions instantiated there) cost a large share of their compile time. OFF
 # leaves them to the engine, ui and app sources (tests/sanitize.sh, docs/testing.md).
 option(LAPEDIT_TEST_UBSAN "UBSan also in the test programs' sources of a sanitizer tree" ON)
 if(LAPEDIT_SANITIZE MATCHES "undefined" AND NOT LAPEDIT_TEST_UBSAN)
