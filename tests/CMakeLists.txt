@@ -47,6 +47,13 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
   endif()
 endforeach()
+# The bench's editor-path rows are part of the lapedit executable; their test compiles them in.
+target_sources(test_bench_editor_path PRIVATE
+               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_editor_path.cpp
+               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_controls.cpp
+               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_figures.cpp
+               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_targets.cpp)
+target_include_directories(test_bench_editor_path PRIVATE ${PROJECT_SOURCE_DIR})
 add_subdirectory(tsan)
 
 if(LAPEDIT_BUILD_BENCHMARKS)

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/lapedit/bench_cgal.h"
+#include "app/lapedit/bench_editor_path.h"
 #include "app/lapedit/bench_least_squares.h"
 #include "app/lapedit/bench_machine.h"
 #include "app/lapedit/bench_methods.h"
@@ -128,6 +129,11 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool larges
     std::cerr << "lapedit bench: " << label << ": CHOLMOD layouts, a region drag\n";
     guarded(s, "CHOLMOD layouts", [&] { s.cholmod = measure_cholmod_layouts(mesh, c); });
     guarded(s, "region drag", [&] { s.region = measure_region(mesh, c, ctx); });
+    for (const EditingMethodDef* def : benchmarked_methods()) {
+        auto& f = s.editor_path.emplace_back(def->method, EditorPathFigures{}).second;
+        guarded(s, method_label(def->method) + " editor path",
+                [&] { f = measure_editor_path(*def, mesh, c); });
+    }
     if (largest) {
         std::cerr << "lapedit bench: " << label << ": UI frames, idle and while preparing\n";
         s.ui = ui_frame_figures(mesh, c.fixed, c.handles, 20);

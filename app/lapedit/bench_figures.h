@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/lapedit/bench_editor_path.h"
 #include "app/lapedit/bench_timing.h"
 #include "app/lapedit/bench_ui.h"
 #include "engine/edit/editing_methods.h"
@@ -88,6 +89,7 @@ struct SizeFigures {
     std::vector<std::pair<EditingMethod, IterativeFigures>> iterative;
     CholmodFigures cholmod;
     RegionFigures region;
+    std::vector<std::pair<EditingMethod, EditorPathFigures>> editor_path;
     double session_peak_gb = kNotMeasured;
 
     //! The figures of `method`; unmeasured figures if the run has none.

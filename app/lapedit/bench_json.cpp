@@ -95,6 +95,7 @@ json size_json(const SizeFigures& s) {
         j[to_string(method)] = linear_json(f);
     for (const auto& [method, f] : s.iterative)
         j[to_string(method)] = iterative_json(f);
+    j["editor_path"] = editor_path_json(s);
     return j;
 }
 

@@ -1,0 +1,268 @@
+#include "app/lapedit/bench_editor_path.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <thread>
+
+#include "app/lapedit/bench_figures.h"
+#include "app/lapedit/bench_report.h"
+#include "engine/edit/editor.h"
+#include "engine/edit/groups.h"
+#include "engine/geometry/core/exceptions.h"
+
+namespace lapedit {
+
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+// A preview that has not landed after this long has failed (previews carry no error).
+constexpr double kPreviewTimeoutSeconds = 600;
+
+json point(const Vector3d& p) {
+    return json::array({p.x(), p.y(), p.z()});
+}
+
+json matrix(const Affine34d& m) {
+    json rows = json::array();
+    for (int r = 0; r < 3; ++r)
+        rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2), m(r, 3)}));
+    return rows;
+}
+
+// Runs `command` to its end as replay does; its seconds.
+double run_command(Editor& editor, const Command& command) {
+    const double t = time_once([&] {
+        editor.execute(command);
+        editor.finish();
+    });
+    if (const std::string error = editor.take_error(); !error.empty()) {
+        throw SolverException("lapedit bench: editor path: " + command["type"].get<std::string>() +
+                              ": " + error);
+    }
+    return t;
+}
+
+// Posts a preview by `post` and waits for it to land in the Editor; its seconds.
+template <class Post>
+double preview_time(Editor& editor, Post&& post) {
+    const auto before = editor.display_positions_shared();
+    const auto start = Clock::now();
+    post();
+    for (;;) {
+        editor.poll();
+        const auto shown = editor.display_positions_shared();
+        if (editor.previewing() && shown && shown != before)
+            break;
+        if (std::chrono::duration<double>(Clock::now() - start).count() > kPreviewTimeoutSeconds)
+            throw SolverException("lapedit bench: editor path: a preview did not land");
+        std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+void drag_figures(const std::vector<double>& previews, double commit, EditorDragFigures& f) {
+    f.moves = static_cast<int>(previews.size());
+    f.preview = median(previews);
+    f.preview_max = *std::max_element(previews.begin(), previews.end());
+    f.commit = commit;
+}
+
+// The handle group: every vertex in the top 4 % along the longest axis that is not anchored.
+std::vector<int> group_vertices(const Mesh& mesh, const Controls& c) {
+    const MatrixXd& V = mesh.positions();
+    const double lo = V.col(c.axis).minCoeff(), hi = V.col(c.axis).maxCoeff();
+    const std::vector<int> anchors = c.anchors();
+    std::vector<int> group;
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        if (V(v, c.axis) >= lo + 0.96 * (hi - lo) &&
+            std::find(anchors.begin(), anchors.end(), v) == anchors.end())
+            group.push_back(v);
+    }
+    return group;
+}
+
+bool same_bits(const std::shared_ptr<const MatrixXd>& a, const std::shared_ptr<const MatrixXd>& b) {
+    return a && b && a->rows() == b->rows() && a->cols() == b->cols() &&
+           std::memcmp(a->data(), b->data(), sizeof(double) * a->size()) == 0;
+}
+
+// Runs `commands` in a fresh Editor; true if the positions after command i equal
+// `expected[i]` bitwise wherever `expected` has an entry.
+bool replay_matches(
+    const Mesh& mesh, const DeformSettings& settings, const std::vector<Command>& commands,
+    const std::vector<std::pair<size_t, std::shared_ptr<const MatrixXd>>>& expected) {
+    Editor fresh(mesh, settings);
+    fresh.set_history_budget(0);
+    bool equal = true;
+    for (size_t i = 0; i < commands.size(); ++i) {
+        run_command(fresh, commands[i]);
+        for (const auto& [index, positions] : expected) {
+            if (index == i)
+                equal = equal && same_bits(fresh.document().positions, positions);
+        }
+    }
+    return equal;
+}
+
+}  // namespace
+
+double EditorPathFigures::later_anchors_sum() const {
+    double sum = 0;
+    for (size_t k = 1; k < additions.size(); ++k)
+        sum += additions[k];
+    return additions.size() > 1 ? sum : kNotMeasured;
+}
+
+double EditorPathFigures::later_anchors_max() const {
+    return additions.size() > 1 ? *std::max_element(additions.begin() + 1, additions.end())
+                                : kNotMeasured;
+}
+
+DeformSettings editor_path_settings(const EditingMethodDef& def) {
+    for (const bool hard : {false, true}) {
+        DeformSettings settings;
+        settings.method = def.family;
+        settings.hard = hard;
+        if (resolve_editing_method(settings, false) == def.method)
+            return settings;
+    }
+    throw InvalidInputException("editor_path_settings: no settings select " +
+                                std::string(to_string(def.method)) +
+                                " without a region of interest");
+}
+
+EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& mesh,
+                                      const Controls& c, const EditorPathOptions& options) {
+    if (options.moves < 1)
+        throw InvalidInputException("measure_editor_path: moves must be positive");
+    const DeformSettings settings = editor_path_settings(def);
+    Editor editor(mesh, settings);
+    editor.set_history_budget(0);  // as replay: the bench never undoes
+    EditorPathFigures r;
+    const MatrixXd& V = mesh.positions();
+
+    // The anchors as the person clicks them.
+    for (const int v : c.fixed)
+        r.additions.push_back(
+            run_command(editor, {{"type", "add_anchor"}, {"vertex", v}, {"kind", "fixed"}}));
+    for (const int v : c.handles)
+        r.additions.push_back(
+            run_command(editor, {{"type", "add_anchor"}, {"vertex", v}, {"kind", "handle"}}));
+
+    // The first handle dragged sideways, as the kernel rows' frames move it.
+    Vector3d dir = Vector3d::Zero();
+    dir[(c.axis + 1) % 3] = 1;
+    const double reach = 0.05 * mesh.bounding_box_diagonal();
+    const int handle = c.handles.front();
+    const Vector3d start = V.row(handle).transpose();
+    std::vector<double> previews;
+    Vector3d target = start;
+    for (int f = 0; f < options.moves; ++f) {
+        target = start + (reach * (f + 1) / options.moves) * dir;
+        previews.push_back(preview_time(editor, [&] { editor.preview_move(handle, target); }));
+    }
+    std::vector<std::pair<size_t, std::shared_ptr<const MatrixXd>>> commits;
+    const double handle_commit = run_command(
+        editor, {{"type", "move_anchor"}, {"vertex", handle}, {"position", point(target)}});
+    commits.emplace_back(editor.commands().size() - 1, editor.document().positions);
+    drag_figures(previews, handle_commit, r.handle);
+
+    // The handle group: added, then rotated about the axis and lifted.
+    const std::vector<int> group = group_vertices(mesh, c);
+    r.group_vertices = static_cast<int>(group.size());
+    if (!group.empty()) {
+        r.group_add =
+            run_command(editor, {{"type", "add_group"}, {"vertices", group}, {"kind", "handle"}});
+        const int id = editor.document().groups.back().id;
+        const Vector3d pivot = group_rest_centroid(editor.document().groups.back(), V);
+        Vector3d axis = Vector3d::Zero();
+        axis[c.axis] = 1;
+        previews.clear();
+        Affine34d affine = Affine34d::Identity();
+        for (int f = 0; f < options.moves; ++f) {
+            const double s = double(f + 1) / options.moves;
+            affine = compose_affine(reach * s * dir, axis, 20.0 * s, Vector3d::Ones(), pivot);
+            previews.push_back(preview_time(editor, [&] { editor.preview_group(id, affine); }));
+        }
+        const double group_commit = run_command(
+            editor, {{"type", "transform_group"}, {"group", id}, {"matrix", matrix(affine)}});
+        commits.emplace_back(editor.commands().size() - 1, editor.document().positions);
+        drag_figures(previews, group_commit, r.group);
+    }
+    r.prepares = editor.prepare_count();
+    if (options.check_replay)
+        r.commits_equal_replay = replay_matches(mesh, settings, editor.commands(), commits) ? 1 : 0;
+    return r;
+}
+
+void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& sizes) {
+    std::vector<EditingMethod> methods;
+    for (const SizeFigures& s : sizes) {
+        for (const auto& [m, f] : s.editor_path) {
+            if (std::find(methods.begin(), methods.end(), m) == methods.end())
+                methods.push_back(m);
+        }
+    }
+    for (const EditingMethod m : methods) {
+        const std::string n = method_label(m) + ", editor path: ";
+        auto row = [&](const std::string& name, auto&& cell) {
+            out << "| " << n << name << " |";
+            for (const SizeFigures& s : sizes) {
+                const auto it = std::find_if(s.editor_path.begin(), s.editor_path.end(),
+                                             [&](const auto& p) { return p.first == m; });
+                out << " " << (it == s.editor_path.end() ? std::string("–") : cell(it->second))
+                    << " |";
+            }
+            out << "\n";
+        };
+        row("first anchor / anchors 2 … 26 sum (slowest)", [](const EditorPathFigures& f) {
+            return ms(f.first_anchor()) + " / " + ms(f.later_anchors_sum()) + " (" +
+                   ms(f.later_anchors_max()) + ")";
+        });
+        row("handle drag preview median (slowest) / per second / commit",
+            [](const EditorPathFigures& f) {
+                return ms(f.handle.preview) + " (" + ms(f.handle.preview_max) + ") / " +
+                       fixed(f.handle.previews_per_second(), 1) + " / " + ms(f.handle.commit);
+            });
+        row("group add (vertices) / drag preview median / per second / commit",
+            [](const EditorPathFigures& f) {
+                return ms(f.group_add) + " (" + std::to_string(f.group_vertices) + ") / " +
+                       ms(f.group.preview) + " / " + fixed(f.group.previews_per_second(), 1) +
+                       " / " + ms(f.group.commit);
+            });
+    }
+}
+
+json editor_path_json(const SizeFigures& s) {
+    auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    auto drag = [&](const EditorDragFigures& d) {
+        return json{{"moves", d.moves},
+                    {"preview_median_s", number(d.preview)},
+                    {"preview_max_s", number(d.preview_max)},
+                    {"previews_per_second", number(d.previews_per_second())},
+                    {"commit_s", number(d.commit)}};
+    };
+    json j = json::object();
+    for (const auto& [m, f] : s.editor_path) {
+        j[to_string(m)] = {
+            {"anchor_additions_s", f.additions},
+            {"first_anchor_s", number(f.first_anchor())},
+            {"later_anchors_sum_s", number(f.later_anchors_sum())},
+            {"later_anchors_max_s", number(f.later_anchors_max())},
+            {"handle_drag", drag(f.handle)},
+            {"group_add_s", number(f.group_add)},
+            {"group_vertices", f.group_vertices},
+            {"group_drag", drag(f.group)},
+            {"prepares", f.prepares},
+            {"commits_equal_replay",
+             f.commits_equal_replay < 0 ? json(nullptr) : json(f.commits_equal_replay == 1)}};
+    }
+    return j;
+}
+
+}  // namespace lapedit
