@@ -132,6 +132,48 @@ double build_rhs(ArapData& d, int begin, int end) {
     return 0;
 }
 
+// Q = Σ_ab w_ab (e_a − e_b)(e_a − e_b)ᵀ over the rotation vertices' half-edges, straight into
+// compressed columns: column a holds Σ_b w_ab on the diagonal and −w_ab for each neighbour
+// b < nrot (W symmetric, so column a is row a). The diagonal is `weight_sum[a]`, the same sum
+// in the same order as summing the half-edges' entries, so the matrix is the same bits as a
+// triplet assembly of them; a vertex without a weighted half-edge has no entry.
+SparseMatrix arap_system_matrix(const ArapData& d, const std::vector<double>& weight_sum,
+                                int nrot) {
+    SparseMatrix Q(nrot, nrot);
+    std::vector<int> outer(nrot + 1, 0);
+    for (int a = 0; a < nrot; ++a) {
+        int count = d.offsets[a + 1] > d.offsets[a] ? 1 : 0;
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h)
+            count += d.neighbors[h] < nrot ? 1 : 0;
+        outer[a + 1] = outer[a] + count;
+    }
+    Q.resizeNonZeros(outer[nrot]);
+    std::copy(outer.begin(), outer.end(), Q.outerIndexPtr());
+    int* rows = Q.innerIndexPtr();
+    double* values = Q.valuePtr();
+    for (int a = 0; a < nrot; ++a) {
+        if (d.offsets[a + 1] == d.offsets[a])
+            continue;
+        // Insertion into the column's ascending rows: a one-ring is a handful of entries.
+        int end = outer[a];
+        auto insert = [&](int row, double value) {
+            int k = end++;
+            for (; k > outer[a] && rows[k - 1] > row; --k) {
+                rows[k] = rows[k - 1];
+                values[k] = values[k - 1];
+            }
+            rows[k] = row;
+            values[k] = value;
+        };
+        insert(a, weight_sum[a]);
+        for (int h = d.offsets[a]; h < d.offsets[a + 1]; ++h) {
+            if (d.neighbors[h] < nrot)
+                insert(d.neighbors[h], -d.weights[h]);
+        }
+    }
+    return Q;
+}
+
 // The global step's known rows: the handles (in order), then ring 1, then the ROI's isolated
 // vertices (they stay where they are). A free vertex without a positive weight is an error.
 std::vector<int> known_rows(const Mesh& rest, const DeformationPatch& patch,
@@ -193,7 +235,8 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
 
     const SparseMatrix W = weight_matrix(rest, options.weights);
     next.offsets.assign(1, 0);
-    std::vector<Triplet> entries;
+    next.neighbors.reserve(static_cast<size_t>(W.nonZeros()));
+    next.weights.reserve(static_cast<size_t>(W.nonZeros()));
     std::vector<double> weight_sum(nrot, 0.0);
     for (int a = 0; a < nrot; ++a) {
         const int v = patch.vertices[a];
@@ -204,9 +247,6 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
             next.neighbors.push_back(b);
             next.weights.push_back(it.value());
             weight_sum[a] += it.value();
-            entries.emplace_back(a, a, it.value());
-            if (b < nrot)
-                entries.emplace_back(a, b, -it.value());
         }
         next.offsets.push_back(static_cast<int>(next.neighbors.size()));
     }
@@ -233,8 +273,7 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
 
     const std::vector<int> known = known_rows(rest, patch, handles, weight_sum, who);
     if (static_cast<int>(known.size()) < nrot) {
-        SparseMatrix Q(nrot, nrot);
-        Q.setFromTriplets(entries.begin(), entries.end());
+        const SparseMatrix Q = arap_system_matrix(next, weight_sum, nrot);
         // The global step sweeps this factor on every iteration.
         min_quad_with_fixed_precompute(Q, known, next.system, options.backend,
                                        SweepLayout::AutoFrames);
