@@ -235,8 +235,6 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
 
     const SparseMatrix W = weight_matrix(rest, options.weights);
     next.offsets.assign(1, 0);
-    next.neighbors.reserve(static_cast<size_t>(W.nonZeros()));
-    next.weights.reserve(static_cast<size_t>(W.nonZeros()));
     std::vector<double> weight_sum(nrot, 0.0);
     for (int a = 0; a < nrot; ++a) {
         const int v = patch.vertices[a];
