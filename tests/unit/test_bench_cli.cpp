@@ -45,6 +45,11 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
             settings.hard = hard;
             const char* name = lapedit::to_string(lapedit::resolve_editing_method(settings, false));
             EXPECT_TRUE(size.contains(name)) << name << " is not benchmarked";
+            // And driven through the Editor (bench_editor_path.h): its rows beside the kernels'.
+            const nlohmann::json& path = size.at("editor_path").at(name);
+            EXPECT_GT(path.at("first_anchor_s").get<double>(), 0.0) << name;
+            EXPECT_GT(path.at("handle_drag").at("previews_per_second").get<double>(), 0.0) << name;
+            EXPECT_GT(path.at("group_drag").at("commit_s").get<double>(), 0.0) << name;
         }
     }
     for (const char* method : {"least_squares", "hard", "bilaplacian"}) {
