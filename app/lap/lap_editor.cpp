@@ -10,15 +10,7 @@
 namespace lapedit::lap {
 
 DeformSettings editor_settings(const LapOptions& o) {
-    DeformSettings s;
-    s.weights = o.umbrella ? Weights::Uniform : Weights::Cotangent;
-    s.anchor_weight = o.anchor_weight;
-    s.method = o.method;
-    s.iterations = o.iterations;
-    s.tolerance = o.tolerance;
-    s.hard = o.hard;
-    s.handle_as_boundary = o.handle_as_boundary;
-    return s;
+    return o.deform;  // the option table's flags set it (lap_options.cpp)
 }
 
 std::vector<Command> editor_commands(const LapOptions& o, const Mesh& mesh) {

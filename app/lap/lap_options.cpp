@@ -1,11 +1,13 @@
 #include "app/lap/lap_options.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <sstream>
 
+#include "engine/edit/deform_options.h"
 #include "engine/edit/editing_methods.h"
 #include "engine/geometry/core/exceptions.h"
 
@@ -76,9 +78,89 @@ void check_method_option(const char* name, double value, const std::string& flag
     }
 }
 
+std::string flag_values(const DeformOption& row) {
+    std::string list;
+    for (const std::string& c : row.choices())
+        list += (list.empty() ? "" : "|") + c;
+    return list;
+}
+
+std::pair<std::string, Flag> option_flag(const char* name);
+
+// The table as written, with the flags of deformation options it does not place (a new
+// option's) after -tolerance, the last deformation flag.
+std::vector<std::pair<std::string, Flag>> with_option_flags(
+    std::vector<std::pair<std::string, Flag>> table);
+
+// The flags of the deformation options come from their rows (engine/edit/deform_options.h):
+// `-flag value` parsed by the option's kind and checked against its range, a flag without value
+// setting the value the row names.
+std::pair<std::string, Flag> flag_of(const DeformOption& row, const LapFlag& lap) {
+    Flag flag;
+    flag.help = lap.help;
+    if (lap.value_name) {
+        std::string value = lap.value_name;
+        if (value.empty()) {
+            for (const std::string& c : row.choices())
+                value += (value.empty() ? "" : "|") + c;
+        }
+        flag.values = {value};
+    }
+    flag.apply = [&row, &lap](LapOptions& o, const std::vector<std::string>& v,
+                              const std::string& f) {
+        if (!lap.value_name) {
+            const std::string sets = lap.sets;
+            if (row.kind == OptionKind::Bool)
+                row.set(o.deform, sets == "true");
+            else
+                row.set(o.deform, sets);
+            return;
+        }
+        switch (row.kind) {
+            case OptionKind::Bool:
+                if (v[0] != "true" && v[0] != "false")
+                    fail(f + ": expected true|false, got '" + v[0] + "'");
+                row.set(o.deform, v[0] == "true");
+                return;
+            case OptionKind::Int: {
+                const int i = to_int(f, v[0]);
+                check_method_option(row.name, i, f);
+                row.set(o.deform, i);
+                return;
+            }
+            case OptionKind::Double: {
+                const double d = to_double(f, v[0]);
+                check_method_option(row.name, d, f);
+                row.set(o.deform, d);
+                return;
+            }
+            case OptionKind::Choice: {
+                // Through the enum's name table: old spellings are accepted too.
+                try {
+                    row.set(o.deform, v[0]);
+                } catch (const InvalidInputException&) {
+                    fail(f + ": expected " + flag_values(row) + ", got '" + v[0] + "'");
+                }
+                return;
+            }
+        }
+    };
+    return {lap.flag, std::move(flag)};
+}
+
+std::pair<std::string, Flag> option_flag(const char* name) {
+    for (const DeformOption& row : deform_options()) {
+        for (const LapFlag& lap : row.lap) {
+            if (name == std::string(lap.flag))
+                return flag_of(row, lap);
+        }
+    }
+    throw InvalidInputException(std::string("lap: no deformation option has the flag ") + name);
+}
+
 const std::vector<std::pair<std::string, Flag>>& flag_table() {
     using V = std::vector<std::string>;
-    static const std::vector<std::pair<std::string, Flag>> table = {
+    static const std::vector<std::pair<std::string, Flag>> table = with_option_flags({
         {"-v",
          {{},
           "verbose printing: timings of build, factorization and solve",
@@ -163,20 +245,10 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
          {{"name"},
           "eigenpairs to namevalues.txt and namevectors.txt",
           set_string(&LapOptions::spectral)}},
-        {"-umbrella", {{}, "uniform (umbrella) weights", set_true(&LapOptions::umbrella)}},
-        {"-cotangent",
-         {{},
-          "cotangent weights (the default)",
-          [](LapOptions& o, const V&, const std::string&) { o.umbrella = false; }}},
-        {"-anchor_weight",
-         {{"w"},
-          "weight of the soft anchor rows (default 1; ROI handles 1000)",
-          [](LapOptions& o, const V& v, const std::string& f) {
-              o.anchor_weight = to_double(f, v[0]);
-              check_method_option("anchor_weight", *o.anchor_weight, f);
-          }}},
-        {"-hard",
-         {{}, "anchors as hard constraints instead of weighted rows", set_true(&LapOptions::hard)}},
+        option_flag("-umbrella"),
+        option_flag("-cotangent"),
+        option_flag("-anchor_weight"),
+        option_flag("-hard"),
         {"-roi",
          {{"centerID", "radius"},
           "edit only within geodesic radius of centerID",
@@ -185,10 +257,7 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
               if (o.roi->second <= 0)
                   fail(f + ": radius must be positive");
           }}},
-        {"-roi_handle_boundary",
-         {{},
-          "ROI: handles as pure boundary conditions (no L row)",
-          set_true(&LapOptions::handle_as_boundary)}},
+        option_flag("-roi_handle_boundary"),
         {"-max_input_mb",
          {{"n"},
           "the largest mesh or function file read, in MiB (default 1024)",
@@ -248,25 +317,10 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
          {{"dir"},
           "write L, AtA, delta, solution (Matrix Market)",
           set_string(&LapOptions::dump_matrices)}},
-        {"-method",
-         {{name_list(deformation_method_names(), "|")},
-          "deformation method (default laplacian)",
-          one_of(&LapOptions::method, deformation_method_names())}},
-        {"-iterations",
-         {{"k"},
-          "ARAP: at most k iterations (default 10, at most 10000)",
-          [](LapOptions& o, const V& v, const std::string& f) {
-              o.iterations = to_int(f, v[0]);
-              check_method_option("iterations", o.iterations, f);
-          }}},
-        {"-tolerance",
-         {{"t"},
-          "ARAP: stop once an iteration lowers the energy by less than t (relative; "
-          "default 1e-6, 0 = never)",
-          [](LapOptions& o, const V& v, const std::string& f) {
-              o.tolerance = to_double(f, v[0]);
-              check_method_option("tolerance", o.tolerance, f);
-          }}},
+        option_flag("-method"),
+        option_flag("-iterations"),
+        option_flag("-tolerance"),
+        // Any other deformation option's flags follow here (options_flags_not_placed).
         {"-param_method",
          {{name_list(parameterization_method_names(), "|")},
           "parameterization method (default square_cut; 'seed' is its old name)",
@@ -281,7 +335,24 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
          {{name_list(boundary_shape_names(), "|")},
           "harmonic map: boundary shape (default square)",
           one_of(&LapOptions::param_boundary, boundary_shape_names())}},
-    };
+    });
+    return table;
+}
+
+std::vector<std::pair<std::string, Flag>> with_option_flags(
+    std::vector<std::pair<std::string, Flag>> table) {
+    std::vector<std::pair<std::string, Flag>> missing;
+    for (const DeformOption& row : deform_options()) {
+        for (const LapFlag& lap : row.lap) {
+            const bool placed = std::any_of(table.begin(), table.end(),
+                                            [&](const auto& r) { return r.first == lap.flag; });
+            if (!placed)
+                missing.push_back(flag_of(row, lap));
+        }
+    }
+    const auto after = std::find_if(table.begin(), table.end(),
+                                    [](const auto& r) { return r.first == "-tolerance"; });
+    table.insert(after == table.end() ? table.end() : after + 1, missing.begin(), missing.end());
     return table;
 }
 
@@ -338,6 +409,7 @@ LapOptions parse_lap_options(const std::vector<std::string>& args) {
         flag.apply(options, values, arg);
         i += count;
     }
+    options.umbrella = options.deform.weights == Weights::Uniform;
     return options;
 }
 

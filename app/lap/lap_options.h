@@ -43,22 +43,20 @@ struct LapOptions {
     bool no_interp = false;
     bool draw_reds = false;
     std::string spectral;   //!< -spectral name → namevalues.txt, namevectors.txt
-    bool umbrella = false;  //!< -umbrella; the default is cotangent weights
-    std::optional<double>
-        anchor_weight;  //!< -anchor_weight w (default: the method's, editing_methods.h)
+    //! The deformation options' flags (-umbrella, -cotangent, -anchor_weight, -hard,
+    //! -roi_handle_boundary, -method, -iterations, -tolerance): their rows of
+    //! deform_options() (engine/edit/deform_options.h) set them here.
+    DeformSettings deform;
+    //! -umbrella: deform.weights is uniform (every step's weights, not only the deformation's).
+    bool umbrella = false;
     // Additions of the Laplacian toolkit.
     std::optional<std::pair<int, double>> roi;  //!< -roi centerID radius
-    bool handle_as_boundary = false;            //!< -roi_handle_boundary
     unsigned random_seed = 1;  //!< -seed n: random seed of the membrane's sampled fixed vertices
     std::optional<int> eigs;   //!< -eigs K; -1 means all
     bool mass = false;         //!< -mass: generalized eigenproblem
     std::optional<int> spectral_filter_k;  //!< -spectral_filter K out.off
     std::string spectral_filter_out;
-    std::string dump_matrices;                                //!< -dump_matrices dir
-    DeformationMethod method = DeformationMethod::Laplacian;  //!< -method (method_families())
-    int iterations = DeformSettings{}.iterations;             //!< -iterations k (ARAP)
-    double tolerance = DeformSettings{}.tolerance;            //!< -tolerance t (ARAP)
-    bool hard = false;  //!< -hard: anchors as hard constraints
+    std::string dump_matrices;  //!< -dump_matrices dir
     //! -param_method square_cut|harmonic|lscm ("seed" is the square cut's old name)
     ParameterizationMethod param_method = ParameterizationMethod::SquareCut;
     std::optional<std::pair<int, int>> param_edge;           //!< -param_edge v1 v2 (square cut)

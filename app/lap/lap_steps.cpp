@@ -38,7 +38,7 @@ bool ends_with_obj(const std::string& path) {
 }
 
 Weights weights_of(const LapOptions& o) {
-    return o.umbrella ? Weights::Uniform : Weights::Cotangent;
+    return o.deform.weights;
 }
 
 std::vector<int> anchor_ids(const LapOptions& o) {
@@ -326,7 +326,7 @@ std::string method_flags(EditingMethod method) {
 }
 
 // A deformation option the resolved method does not read (editing_methods' table) does nothing.
-void check_method_reads(const LapOptions& o, const char* flag, const char* option) {
+void check_method_reads(const LapOptions& o, const char* flag, DeformOptionId option) {
     if (!given(o, flag))
         return;
     const EditingMethod method = resolve_editing_method(editor_settings(o), o.roi.has_value());
@@ -339,6 +339,19 @@ void check_method_reads(const LapOptions& o, const char* flag, const char* optio
     }
     fail(std::string(flag) + " needs " + readers + ": " + method_flags(method) +
          " does not read it");
+}
+
+// Every flag of an option that some method reads (the others, -method and -hard, choose it).
+void check_methods_read(const LapOptions& o) {
+    for (const DeformOption& row : deform_options()) {
+        const bool method_option =
+            std::any_of(editing_methods().begin(), editing_methods().end(),
+                        [&](const EditingMethodDef& def) { return def.option(row.id); });
+        for (const LapFlag& lap : row.lap) {
+            if (method_option)
+                check_method_reads(o, lap.flag, row.id);
+        }
+    }
 }
 
 // What `lap` runs without a display (lap_batch): one of membrane, interpolation,
@@ -420,8 +433,8 @@ void check_editor_combinations(const LapOptions& o) {
 }  // namespace
 
 void check_option_combinations(const LapOptions& o) {
-    if (!o.dump_matrices.empty() &&
-        (o.anchors.empty() || o.hard || o.roi || o.method != DeformationMethod::Laplacian)) {
+    if (!o.dump_matrices.empty() && (o.anchors.empty() || o.deform.hard || o.roi ||
+                                     o.deform.method != DeformationMethod::Laplacian)) {
         fail(
             "-dump_matrices writes the least-squares deformation's matrices: give -anchor "
             "(without -hard, -roi or another -method)");
@@ -465,7 +478,7 @@ void check_option_combinations(const LapOptions& o) {
     if (o.roi && !o.membrane && o.anchors.empty()) {
         fail("-roi needs a handle: give -anchor (or -membrane for the region's membrane)");
     }
-    if (o.handle_as_boundary && !o.roi) {
+    if (o.deform.handle_as_boundary && !o.roi) {
         fail("-roi_handle_boundary needs -roi");
     }
     if (given(o, "-umbrella") && given(o, "-cotangent"))
@@ -492,10 +505,7 @@ void check_option_combinations(const LapOptions& o) {
                  " does not read it");
         }
     }
-    check_method_reads(o, "-anchor_weight", "anchor_weight");
-    check_method_reads(o, "-iterations", "iterations");
-    check_method_reads(o, "-tolerance", "tolerance");
-    check_method_reads(o, "-roi_handle_boundary", "handle_as_boundary");
+    check_methods_read(o);
     if (o.batch || !o.output_image.empty())
         check_batch_combinations(o);
     else

@@ -15,7 +15,7 @@ namespace {
 StructureKey bench_key(const EditingMethodDef& def, std::vector<int> anchors) {
     StructureKey key;
     key.method = def.method;
-    if (const MethodOption* w = def.option("anchor_weight"))
+    if (const MethodOption* w = def.option(DeformOptionId::AnchorWeight))
         key.anchor_weight = w->default_value;
     key.anchors = std::move(anchors);
     return key;
@@ -98,12 +98,12 @@ std::vector<const EditingMethodDef*> benchmarked_methods() {
 }
 
 int frame_iterations(const EditingMethodDef& def) {
-    const MethodOption* o = def.option("iterations");
+    const MethodOption* o = def.option(DeformOptionId::Iterations);
     return o ? static_cast<int>(o->min) : SolveValues{}.iterations;
 }
 
 bool is_iterative(const EditingMethodDef& def) {
-    return def.option("iterations") != nullptr;
+    return def.option(DeformOptionId::Iterations) != nullptr;
 }
 
 LinearFigures measure_linear_method(const EditingMethodDef& def, const Mesh& mesh,

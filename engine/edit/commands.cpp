@@ -705,53 +705,7 @@ std::vector<std::string> unshown_requests(const Document& doc) {
     return out;
 }
 
-json settings_to_json(const DeformSettings& s) {
-    json j = {{"weights", to_string(s.weights)},
-              {"method", to_string(s.method)},
-              {"iterations", s.iterations},
-              {"tolerance", s.tolerance},
-              {"hard", s.hard},
-              {"handle_as_boundary", s.handle_as_boundary},
-              {"live", s.live}};
-    if (s.anchor_weight)
-        j["anchor_weight"] = *s.anchor_weight;
-    return j;
-}
-
-DeformSettings settings_from_json(const json& j) {
-    if (!j.is_object())
-        throw InvalidInputException("settings: must be an object");
-    Document doc;
-    const Mesh none;
-    json c = j;
-    c["type"] = "settings";
-    const Args a(c, none);
-    for (const auto& item : j.items()) {
-        static const char* known[] = {
-            "weights", "anchor_weight",      "method", "iterations", "tolerance",
-            "hard",    "handle_as_boundary", "live"};
-        // A named copy, not a structured binding: clang 14 cannot capture those.
-        const std::string& key = item.key();
-        if (std::find_if(std::begin(known), std::end(known),
-                         [&](const char* k) { return key == k; }) == std::end(known)) {
-            a.fail("unknown setting \"" + key + "\"");
-        }
-    }
-    DeformSettings s;
-    if (a.has("weights"))
-        s.weights = a.choice("weights", weights_names());
-    if (a.has("anchor_weight"))
-        s.anchor_weight = a.setting("anchor_weight", 0);
-    if (a.has("method"))
-        s.method = a.choice("method", deformation_method_names());
-    s.iterations = a.integer("iterations", s.iterations);
-    check_setting("iterations", s.iterations, a.type());
-    s.tolerance = a.setting("tolerance", s.tolerance);
-    s.hard = a.boolean("hard", s.hard);
-    s.handle_as_boundary = a.boolean("handle_as_boundary", s.handle_as_boundary);
-    s.live = a.boolean("live", s.live);
-    return s;
-}
+// settings_to_json and settings_from_json: engine/edit/deform_options.cpp, from the table.
 
 json camera_to_json(const CameraState& c) {
     return {{"target", {c.target.x(), c.target.y(), c.target.z()}},

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/edit/deform_options.h"
 #include "engine/edit/document.h"
 #include "engine/geometry/mesh/mesh.h"
 
@@ -46,9 +47,7 @@ CommandEffects apply_command(const Mesh& mesh, const Command& command, Document&
 //! later parameterize or paint_function fills them), so not errors: front ends say them as notes.
 std::vector<std::string> unshown_requests(const Document& doc);
 
-//! Settings as JSON (the session's "settings" object) and back; unknown keys are an error.
-nlohmann::json settings_to_json(const DeformSettings& settings);
-DeformSettings settings_from_json(const nlohmann::json& json);
+// settings_to_json / settings_from_json: engine/edit/deform_options.h.
 nlohmann::json camera_to_json(const CameraState& camera);
 CameraState camera_from_json(const nlohmann::json& json);
 

@@ -129,70 +129,72 @@ struct LeastSquaresSolver : LinearSolver<LeastSquaresEditingData> {
     }
 };
 
-std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<LeastSquaresSolver>(mesh);
-    s->change = least_squares_editing_change_anchors;
-    s->update = handle_basis_update;
-    EditingOptions o;
-    o.weights.weights = k.weights;
-    o.anchor_weight = k.anchor_weight;
-    least_squares_editing_precompute(mesh, k.anchors, o, s->data);
-    s->init(k, [](const LeastSquaresEditingData& d, const MatrixXd& T) {
-        return least_squares_editing_solve(d, T);
-    });
+// Hard, ROI and bi-Laplacian editing: a min_quad_with_fixed system and the frames.
+template <class Data>
+struct SystemSolver : LinearSolver<Data> {
+    using LinearSolver<Data>::LinearSolver;
+    std::int64_t bytes() const override {
+        return system_bytes(this->data.system) + this->frames.bytes();
+    }
+};
+
+// The linear methods' one skeleton: the solver with its change of anchors and basis update
+// (null: none; a change of the anchors prepares anew), the method's precompute, its solve.
+template <class Solver>
+using DataOf = decltype(Solver::data);
+
+template <class Solver>
+std::unique_ptr<PreparedSolver> prepare_linear(
+    const Mesh& mesh, const StructureKey& k, const std::function<void(DataOf<Solver>&)>& precompute,
+    MatrixXd (*method_solve)(const DataOf<Solver>&, const MatrixXd&),
+    ChangeAnchors<DataOf<Solver>> change, UpdateBasis<DataOf<Solver>> update) {
+    auto s = std::make_unique<Solver>(mesh);
+    s->change = change;
+    s->update = update;
+    precompute(s->data);
+    s->init(k, method_solve);
     return s;
 }
 
-struct HardSolver : LinearSolver<HardEditingData> {
-    using LinearSolver::LinearSolver;
-    std::int64_t bytes() const override { return system_bytes(data.system) + frames.bytes(); }
-};
-
-std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<HardSolver>(mesh);
-    s->change = hard_editing_change_anchors;
-    s->update = handle_basis_update;
+std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
     EditingOptions o;
     o.weights.weights = k.weights;
-    hard_editing_precompute(mesh, k.anchors, o, s->data);
-    s->init(k,
-            [](const HardEditingData& d, const MatrixXd& T) { return hard_editing_solve(d, T); });
-    return s;
+    o.anchor_weight = k.anchor_weight;
+    return prepare_linear<LeastSquaresSolver>(
+        mesh, k,
+        [&](LeastSquaresEditingData& d) {
+            least_squares_editing_precompute(mesh, k.anchors, o, d);
+        },
+        least_squares_editing_solve, least_squares_editing_change_anchors, handle_basis_update);
+}
+
+std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKey& k) {
+    EditingOptions o;
+    o.weights.weights = k.weights;
+    return prepare_linear<SystemSolver<HardEditingData>>(
+        mesh, k, [&](HardEditingData& d) { hard_editing_precompute(mesh, k.anchors, o, d); },
+        hard_editing_solve, hard_editing_change_anchors, handle_basis_update);
 }
 
 // Every anchor is a handle of the region (prepare_editing refused anchors outside it).
 // No change of the anchors: ROI editing prepares anew when they change.
-struct RoiSolver : LinearSolver<RoiEditingData> {
-    using LinearSolver::LinearSolver;
-    std::int64_t bytes() const override { return system_bytes(data.system) + frames.bytes(); }
-};
-
 std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<RoiSolver>(mesh);
     RoiEditingOptions o;
     o.weights.weights = k.weights;
     o.handle_mode =
         k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
     o.handle_weight = k.anchor_weight;
-    roi_editing_precompute(mesh, k.roi, k.anchors, o, s->data);
-    s->init(k, [](const RoiEditingData& d, const MatrixXd& T) { return roi_editing_solve(d, T); });
-    return s;
+    return prepare_linear<SystemSolver<RoiEditingData>>(
+        mesh, k, [&](RoiEditingData& d) { roi_editing_precompute(mesh, k.roi, k.anchors, o, d); },
+        roi_editing_solve, nullptr, nullptr);
 }
 
-struct BilaplacianSolver : LinearSolver<BilaplacianData> {
-    using LinearSolver::LinearSolver;
-    std::int64_t bytes() const override { return system_bytes(data.system) + frames.bytes(); }
-};
-
 std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const StructureKey& k) {
-    auto s = std::make_unique<BilaplacianSolver>(mesh);
-    s->change = bilaplacian_change_handles;
-    s->update = handle_basis_update;
     BilaplacianOptions o;
     o.weights.weights = k.weights;
-    bilaplacian_precompute(mesh, k.anchors, k.roi, o, s->data);
-    s->init(k, [](const BilaplacianData& d, const MatrixXd& T) { return bilaplacian_solve(d, T); });
-    return s;
+    return prepare_linear<SystemSolver<BilaplacianData>>(
+        mesh, k, [&](BilaplacianData& d) { bilaplacian_precompute(mesh, k.anchors, k.roi, o, d); },
+        bilaplacian_solve, bilaplacian_change_handles, handle_basis_update);
 }
 
 // A drag preview gets about one frame of iterations, from the previous preview (data.guess);
@@ -295,15 +297,6 @@ struct FramedSolver : PreparedSolver {
 
 // ---- options ----------------------------------------------------------------------------------
 
-const MethodOption kWeights{"weights", true};
-const MethodOption kHandleAsBoundary{"handle_as_boundary", true};
-MethodOption anchor_weight(double default_value) {
-    return {"anchor_weight", true, default_value, 0.0, 1e12, true};
-}
-const MethodOption kIterations{"iterations", false, double(DeformSettings{}.iterations), 1.0,
-                               double(kArapMaxIterations)};
-const MethodOption kTolerance{"tolerance", false, DeformSettings{}.tolerance, 0.0, 1.0};
-
 bool reads_roi(EditingMethod m) {
     const EditingMethodDef& def = editing_method(m);
     return def.family != DeformationMethod::Laplacian || m == EditingMethod::Roi;
@@ -318,36 +311,55 @@ const std::vector<EditingMethodDef>& editing_methods() {
         {EditingMethod::LeastSquares,
          DeformationMethod::Laplacian,
          "Laplacian editing, soft anchors: min |L V' - delta|^2 + w^2 sum |v'_a - t_a|^2",
-         {kWeights, anchor_weight(1.0)},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::AnchorWeight, 1.0)},
          prepare_least_squares},
         {EditingMethod::Hard,
          DeformationMethod::Laplacian,
          "Laplacian editing, anchors exactly at their targets (-hard)",
-         {kWeights},
+         {reads(DeformOptionId::Weights)},
          prepare_hard},
         {EditingMethod::Roi,
          DeformationMethod::Laplacian,
          "Laplacian editing inside a region of interest, the outside held (-roi)",
          // w = 1000 for the handle rows, as the second write-up.
-         {kWeights, anchor_weight(1000.0), kHandleAsBoundary},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::AnchorWeight, 1000.0),
+          reads(DeformOptionId::HandleAsBoundary)},
          prepare_roi},
         {EditingMethod::Bilaplacian,
          DeformationMethod::Bilaplacian,
          "bi-Laplacian (thin plate) displacement, C1 at the region's boundary",
-         {kWeights},
+         {reads(DeformOptionId::Weights)},
          prepare_bilaplacian},
         {EditingMethod::Arap,
          DeformationMethod::Arap,
          "as-rigid-as-possible (local/global iterations from the current pose)",
-         {kWeights, kIterations, kTolerance},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::Iterations),
+          reads(DeformOptionId::Tolerance)},
          prepare_arap},
     };
     return table;
 }
 
-const MethodOption* EditingMethodDef::option(const char* name) const {
+MethodOption reads(DeformOptionId id, double method_default) {
+    const DeformOption& row = deform_option(id);
+    MethodOption o{id, row.name, row.effect == OptionEffect::Structure};
+    o.min = row.min;
+    o.max = row.max;
+    o.above_min = row.above_min;
+    o.default_value = method_default;
+    if (std::isnan(method_default)) {
+        const OptionValue v = row.default_value();
+        if (const int* i = std::get_if<int>(&v))
+            o.default_value = *i;
+        else if (const double* d = std::get_if<double>(&v))
+            o.default_value = *d;
+    }
+    return o;
+}
+
+const MethodOption* EditingMethodDef::option(DeformOptionId id) const {
     for (const MethodOption& o : options) {
-        if (std::string(o.name) == name)
+        if (o.id == id)
             return &o;
     }
     return nullptr;
@@ -433,13 +445,12 @@ StructureKey make_structure_key(const DeformSettings& s, std::vector<int> anchor
     StructureKey key;
     key.method = resolve_editing_method(s, !roi.empty());
     const EditingMethodDef& def = editing_method(key.method);
-    // Only what the method reads: the rest keeps the defaults of StructureKey.
-    if (def.option("weights"))
-        key.weights = s.weights;
-    if (const MethodOption* w = def.option("anchor_weight"))
-        key.anchor_weight = s.anchor_weight.value_or(w->default_value);
-    if (def.option("handle_as_boundary"))
-        key.handle_as_boundary = s.handle_as_boundary;
+    // Only what the method reads: the rest keeps the defaults of StructureOptions.
+    for (const MethodOption& o : def.options) {
+        const DeformOption& row = deform_option(o.id);
+        if (row.to_key)
+            row.to_key(s, o.default_value, key);
+    }
     key.anchors = std::move(anchors);
     if (reads_roi(key.method))
         key.roi = std::move(roi);
@@ -470,9 +481,9 @@ StructureKey make_structure_key(const DeformSettings& s, std::vector<int> anchor
 
 double anchor_weight_in_effect(const DeformSettings& s, bool has_roi) {
     const MethodOption* o =
-        editing_method(resolve_editing_method(s, has_roi)).option("anchor_weight");
+        editing_method(resolve_editing_method(s, has_roi)).option(DeformOptionId::AnchorWeight);
     if (!o)
-        o = editing_method(EditingMethod::LeastSquares).option("anchor_weight");
+        o = editing_method(EditingMethod::LeastSquares).option(DeformOptionId::AnchorWeight);
     return s.anchor_weight.value_or(o->default_value);
 }
 
@@ -484,23 +495,7 @@ SolveValues make_solve_values(const DeformSettings& s) {
 }
 
 void check_setting(const char* name, double value, const std::string& who) {
-    bool known = false;
-    for (const EditingMethodDef& def : editing_methods()) {
-        const MethodOption* o = def.option(name);
-        if (!o || std::isnan(o->min))
-            continue;
-        known = true;
-        const bool low = o->above_min ? !(value > o->min) : !(value >= o->min);
-        if (low || !(value <= o->max)) {
-            char range[96];
-            std::snprintf(range, sizeof range, "%s%g, %g]", o->above_min ? "(" : "[", o->min,
-                          o->max);
-            throw InvalidInputException(who + ": \"" + name + "\" must be in " + range + ", got " +
-                                        std::to_string(value));
-        }
-    }
-    if (!known)
-        throw InvalidInputException(who + ": no method has a numeric option \"" + name + "\"");
+    check_option_range(name, value, who);
 }
 
 std::unique_ptr<PreparedSolver> prepare_editing(const Mesh& rest, const StructureKey& key) {
@@ -551,9 +546,10 @@ MatrixXd run_editing(const Mesh& rest, const StructureKey& key, const MatrixXd& 
 size_t StructureKeyHash::operator()(const StructureKey& k) const {
     size_t h = std::hash<int>()(static_cast<int>(k.method));
     const auto mix = [&h](size_t v) { h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2); };
-    mix(std::hash<int>()(static_cast<int>(k.weights)));
-    mix(std::hash<double>()(k.anchor_weight));
-    mix(std::hash<bool>()(k.handle_as_boundary));
+    for (const DeformOption& o : deform_options()) {
+        if (o.key_hash)
+            mix(o.key_hash(k));
+    }
     for (const int v : k.anchors)
         mix(std::hash<int>()(v));
     mix(0x51ed);  // separates the anchors from the ROI

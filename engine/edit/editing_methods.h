@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/edit/deform_options.h"
 #include "engine/edit/document.h"
 #include "engine/geometry/core/progress.h"
 #include "engine/geometry/mesh/mesh.h"
@@ -44,11 +45,10 @@ struct SolveValues {
 //! Exactly what a method's precompute reads: equal keys share a factorization. Fields the
 //! method does not read keep their defaults (make_structure_key), so changing them (anchor
 //! kinds under ARAP, ARAP iterations, the anchor weight under ARAP) prepares nothing.
-struct StructureKey {
+//! The options' fields (weights, anchor_weight, handle_as_boundary) are StructureOptions'
+//! (deform_options.h), written by the option table's rows.
+struct StructureKey : StructureOptions {
     EditingMethod method = EditingMethod::LeastSquares;
-    Weights weights = Weights::Cotangent;
-    double anchor_weight = 0;         //!< LeastSquares, Roi: w of the anchor (handle) rows
-    bool handle_as_boundary = false;  //!< Roi
     std::vector<int> anchors;         //!< anchored vertex ids, in anchor order
     std::vector<int> roi;             //!< Roi, Bilaplacian, Arap: ascending; empty = whole mesh
     //! The id of a shape applied as the rest pose (deformers.h, RestPoses); empty = the mesh's
@@ -109,18 +109,24 @@ public:
     virtual bool adopt(const StructureKey& key) { return false; }
 };
 
-//! One option a method reads.
+//! One option a method reads: its row of deform_options() and the method's default.
 struct MethodOption {
-    const char* name;  //!< the session's settings key (and set_* argument), `lap -<name>`
+    DeformOptionId id;
+    const char* name;  //!< the row's: the session's settings key (and set_* argument)
     //! true: part of the StructureKey (changing it prepares again); false: a SolveValues value.
     bool structural;
-    //! Numbers: the method's default and the accepted range (min exclusive when `above_min`).
-    //! Choices and flags (weights, handle_as_boundary) have NaN here.
+    //! Numbers: the method's default and the accepted range (the row's; min exclusive when
+    //! `above_min`). Choices and flags (weights, handle_as_boundary) have NaN here.
     double default_value = std::numeric_limits<double>::quiet_NaN();
     double min = std::numeric_limits<double>::quiet_NaN();
     double max = std::numeric_limits<double>::quiet_NaN();
     bool above_min = false;
 };
+
+//! The method reads option `id` (default: the setting's default in DeformSettings{}, or NaN
+//! for an option without a number, or `method_default` when given).
+MethodOption reads(DeformOptionId id,
+                   double method_default = std::numeric_limits<double>::quiet_NaN());
 
 //! One editing method.
 struct EditingMethodDef {
@@ -132,8 +138,8 @@ struct EditingMethodDef {
     //! prepare_editing). \throw as the algorithm's precompute.
     std::unique_ptr<PreparedSolver> (*prepare)(const Mesh& rest, const StructureKey& key);
 
-    //! The option `name`, or null if the method does not read it.
-    const MethodOption* option(const char* name) const;
+    //! The option `id`, or null if the method does not read it.
+    const MethodOption* option(DeformOptionId id) const;
 };
 
 //! Every method, in EditingMethod order.
@@ -168,8 +174,8 @@ double anchor_weight_in_effect(const DeformSettings& settings, bool has_roi);
 //! The values a solve of `method` reads from `settings`.
 SolveValues make_solve_values(const DeformSettings& settings);
 
-//! Checks a numeric setting (anchor_weight, iterations, tolerance) against the range the
-//! methods that read it declare.
+//! Checks a numeric setting (anchor_weight, iterations, tolerance) against its range (its row
+//! of deform_options()).
 //! \throw InvalidInputException "<who>: "<name>" must be ...", naming the range.
 void check_setting(const char* name, double value, const std::string& who);
 

@@ -114,15 +114,18 @@ SolveStatus SolveService::status() const {
 
 // Declared in editing_methods.h with the key; defined here, next to its one user, so the
 // SolveService's TSan test (tests/tsan, this file alone with a fake factory) links.
-bool same_factorization(const StructureKey& a, const StructureKey& b) {
-    return a.method == b.method && a.weights == b.weights && a.anchor_weight == b.anchor_weight &&
-           a.handle_as_boundary == b.handle_as_boundary && a.anchors == b.anchors &&
+// Declared in editing_methods.h with the key; defined here, next to their one user, so the
+// SolveService's TSan test (tests/tsan, this file alone with a fake factory) links.
+// The options' fields compare as one (StructureOptions, deform_options.h): an option added to
+// the table and its key is compared here without a line of its own.
+bool same_system(const StructureKey& a, const StructureKey& b) {
+    return a.method == b.method &&
+           static_cast<const StructureOptions&>(a) == static_cast<const StructureOptions&>(b) &&
            a.roi == b.roi && a.rest == b.rest;
 }
 
-bool same_system(const StructureKey& a, const StructureKey& b) {
-    return a.method == b.method && a.weights == b.weights && a.anchor_weight == b.anchor_weight &&
-           a.handle_as_boundary == b.handle_as_boundary && a.roi == b.roi && a.rest == b.rest;
+bool same_factorization(const StructureKey& a, const StructureKey& b) {
+    return same_system(a, b) && a.anchors == b.anchors;
 }
 
 int SolveService::prepare_count() const {

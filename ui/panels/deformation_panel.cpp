@@ -7,6 +7,7 @@
 
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/selection.h"
+#include "ui/panels/option_controls.h"
 #include "ui/panels/panel_commands.h"
 #include "ui/panels/panels.h"
 #include "ui/panels/plots.h"
@@ -14,44 +15,6 @@
 namespace lapedit::ui {
 
 namespace {
-
-void method_controls(const DeformSettings& s, bool has_roi, PanelState& panels, UiActions& out) {
-    // The choices and their options come from the one table of methods.
-    const std::vector<MethodFamily>& families = method_families();
-    for (const MethodFamily& f : families) {
-        if (&f != families.data())
-            ImGui::SameLine();
-        if (ImGui::RadioButton(f.label, s.method == f.family) && s.method != f.family)
-            out.emit(set_method_command(f.family, s.iterations));
-    }
-    const EditingMethodDef& def = editing_method(resolve_editing_method(s, has_roi));
-    if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("%s", def.summary);
-    const MethodOption* iterations = def.option("iterations");
-    // Always there, greyed out for a method without iterations: a line that appears moves
-    // what is below it. The slider spans the useful range; sessions and `lap` accept up to
-    // iterations->max.
-    const int most = iterations ? std::min(100, static_cast<int>(iterations->max)) : 100;
-    ImGui::BeginDisabled(!iterations);
-    if (slider_int_on_release("Iterations", panels.iterations, s.iterations, 1, most) &&
-        iterations) {
-        out.emit(set_method_command(s.method, static_cast<int>(panels.iterations.value)));
-    }
-    ImGui::EndDisabled();
-}
-
-void constraint_controls(const DeformSettings& s, UiActions& out) {
-    DeformSettings next = s;
-    bool changed = ImGui::Checkbox("Hard constraints", &next.hard);
-    if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("Anchors exactly where they are put (no anchor weight)");
-    changed = ImGui::Checkbox("Handle as boundary", &next.handle_as_boundary) || changed;
-    if (ImGui::IsItemHovered())
-        ImGui::SetTooltip("ROI editing: the handle without its Laplacian row");
-    changed = ImGui::Checkbox("Live (solve on every move)", &next.live) || changed;
-    if (changed)
-        out.emit(set_constraints_command(next));
-}
 
 //! Switch the selected anchor between handle and fixed (`set_anchor`; T in the view). Always
 //! drawn, greyed out without a selected anchor, so the lines below keep their place.
@@ -277,8 +240,8 @@ void figures(const EditorView& view, PanelState& panels) {
 
 void deformation_panel(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
-    method_controls(doc.deform, !doc.roi.empty(), ui.panels, out);
-    constraint_controls(doc.deform, out);
+    // Method, iterations, tolerance, the constraints: from the option table.
+    option_controls(OptionPanel::Deformation, doc, ui.panels, out);
     solve_controls(doc, out);
     anchor_kind_controls(doc, ui.selected_vertex, out);
     ImGui::Separator();

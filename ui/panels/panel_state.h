@@ -5,10 +5,12 @@
 //! from the document's arrays (recomputed only when an array changes: a percentile range sorts
 //! every value, a histogram visits every face, neither belongs in every frame).
 
+#include <map>
 #include <memory>
 #include <utility>
 #include <vector>
 
+#include "engine/edit/deform_options.h"
 #include "engine/edit/document.h"
 #include "engine/geometry/param/parameterization.h"
 
@@ -66,7 +68,9 @@ struct PanelState {
     int histogram_bins = 30;
 
     //! Sliders over document values (see SliderDraft).
-    SliderDraft anchor_weight, iterations, eigen_index, percentile, range_min, range_max;
+    SliderDraft eigen_index, percentile, range_min, range_max;
+    //! The deformation options' sliders (option_controls), by option.
+    std::map<DeformOptionId, SliderDraft> option_drafts;
 
     double last_factor_ms = 0;  //!< the last factorization that took time (0 = reused)
     FieldRangeCache field_range;
