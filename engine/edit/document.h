@@ -57,8 +57,8 @@ const char* to_string(DeformationMethod method);
 //! \throw InvalidInputException naming the unknown name.
 DeformationMethod parse_deformation_method(const std::string& name);
 
-//! The deformation settings. Their defaults and ranges, and which of them change the constraint
-//! structure (a new factorization) for which method, are in engine/edit/editing_methods.h.
+//! The deformation settings: each member is one row of engine/edit/deform_options.h (name,
+//! range, structure or value, `lap` flag, widget); editing_methods.h says which method reads it.
 struct DeformSettings {
     Weights weights = Weights::Cotangent;
     //! w of the soft anchor rows (least squares) or handle rows (ROI); unset = the method's

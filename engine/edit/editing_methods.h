@@ -1,10 +1,10 @@
 #pragma once
 
-//! \file One definition per editing method: its name, the options it reads with their defaults
-//! and ranges, which of them change the constraint *structure* (a new precompute) and which only
-//! the values of a solve, and its precompute/solve. `lap`'s option parser and deformation step,
-//! the session's validation (commands.cpp), the Deformation panel and the SolveService's
-//! deformers all read this table, so the same settings run the same code in every front end.
+//! \file One definition per editing method: its name, the options it reads (by DeformOptionId,
+//! with the method's defaults; ranges, structure or value: engine/edit/deform_options.h) and its
+//! precompute/solve. `lap`'s deformation step, the session's validation, the panels and the
+//! SolveService's deformers all read this table, so the same settings run the same code in
+//! every front end.
 //!
 //! Adding a method: its algorithm file in engine/geometry (precompute/solve), one value of
 //! EditingMethod below and one entry in editing_methods.cpp (its options and its PreparedSolver
