@@ -240,7 +240,9 @@ const std::vector<DeformOption>& deform_options() {
                     .slider_min = 1e-9,
                     .slider_max = 1e-1,
                     .logarithmic = true,
-                    .format = "%.1e",
+                    // A precision ImGui reads (its logarithmic slider snaps to 0 below
+                    // 10^-precision), in significant digits: 1e-06, not 0.000001.
+                    .format = "%.9g",
                     .grey_unless_read = true}},
         {.id = DeformOptionId::Hard,
          .name = "hard",

@@ -67,8 +67,11 @@ void option_controls(OptionPanel panel, const Document& doc, PanelState& panels,
                                                (w.logarithmic ? ImGuiSliderFlags_Logarithmic : 0);
                 if (slider_on_release(w.label, draft, shown_number(*o, s, def), w.slider_min,
                                       w.slider_max, w.format, flags)) {
-                    o->set(next, draft.value);
-                    changed = true;
+                    // Inside the row's range whatever the slider gave (the command is refused
+                    // outside it).
+                    const double v = std::clamp(draft.value, o->min, o->max);
+                    o->set(next, v);
+                    changed = !(o->above_min && v <= o->min);
                 }
                 break;
             }
