@@ -925,15 +925,15 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         }
         unshown = now;
         // The state right after this command: later commands must not show in its image.
-        for (const Command& shot : editor.take_screenshot_requests()) {
+        for (const ScreenshotCommand& shot : editor.take_screenshot_requests()) {
             if (!images)
                 continue;
-            const std::string name = shot["name"].get<std::string>();
-            const std::string beside = shot.value("beside", "");
+            const std::string& name = shot.name;
+            const std::string beside = shot.beside.value_or("");
             const Image* left = beside.empty() ? nullptr : &kept.at(beside);
             Image image =
-                write_shot(renderer, editor, out, name, shot.value("width", options.width),
-                           shot.value("height", options.height), i, report, left);
+                write_shot(renderer, editor, out, name, shot.width.value_or(options.width),
+                           shot.height.value_or(options.height), i, report, left);
             if (!beside.empty() && plan.kept.at(beside) == i)
                 kept.erase(beside);  // its last `beside`
             if (plan.kept.count(name))

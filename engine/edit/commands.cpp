@@ -151,15 +151,43 @@ private:
     std::string type_;
 };
 
+// ---- applying a command: the checks that need the mesh or the document ---------------------
+
+//! Messages that name the command type, as command_from_json's do.
+class Context {
+public:
+    Context(const TypedCommand& command, const Mesh& mesh)
+        : type_(command_type(command)), mesh_(mesh) {}
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InvalidInputException(type_ + ": " + what);
+    }
+    int vertex(int v, const char* key) const {
+        if (v < 0 || v >= mesh_.num_vertices()) {
+            fail(std::string("\"") + key + "\": vertex " + std::to_string(v) +
+                 " is out of range (the mesh has " + std::to_string(mesh_.num_vertices()) +
+                 " vertices)");
+        }
+        return v;
+    }
+    const std::vector<int>& vertices(const std::vector<int>& ids, const char* key) const {
+        for (const int v : ids)
+            vertex(v, key);
+        return ids;
+    }
+    const std::string& type() const { return type_; }
+
+private:
+    const std::string& type_;
+    const Mesh& mesh_;
+};
+
 Vector3d rest_or_current(const Mesh& mesh, const Document& doc, int v) {
     const MatrixXd& V = doc.positions ? *doc.positions : mesh.positions();
     return V.row(v).transpose();
 }
 
-using Handler = CommandEffects (*)(const Args&, const Mesh&, Document&);
-
-CommandEffects add_anchor(const Args& a, const Mesh& mesh, Document& doc) {
-    const int v = a.vertex("vertex");
+CommandEffects run(const Context& a, const AddAnchorCommand& c, const Mesh& mesh, Document& doc) {
+    const int v = a.vertex(c.vertex, "vertex");
     if (doc.find_anchor(v) >= 0)
         a.fail("vertex " + std::to_string(v) + " is already anchored");
     if (doc.group_of(v) >= 0)
@@ -167,18 +195,23 @@ CommandEffects add_anchor(const Args& a, const Mesh& mesh, Document& doc) {
                std::to_string(doc.groups[doc.group_of(v)].id));
     Anchor anchor;
     anchor.vertex = v;
-    anchor.kind = a.choice("kind", anchor_kind_names());
-    anchor.target = a.has("position") ? a.point("position") : rest_or_current(mesh, doc, v);
+    anchor.kind = c.kind.value;
+    anchor.target = c.position ? to_vector(*c.position) : rest_or_current(mesh, doc, v);
     doc.anchors.push_back(anchor);
     return {.solve = doc.deform.live};
 }
 
-CommandEffects move_anchor(const Args& a, const Mesh&, Document& doc) {
-    const int v = a.vertex("vertex");
+//! The index into doc.anchors of the anchor on `vertex`.
+int anchor_index(const Context& a, int vertex, const Document& doc) {
+    const int v = a.vertex(vertex, "vertex");
     const int i = doc.find_anchor(v);
     if (i < 0)
         a.fail("vertex " + std::to_string(v) + " is not anchored");
-    doc.anchors[i].target = a.point("position");
+    return i;
+}
+
+CommandEffects run(const Context& a, const MoveAnchorCommand& c, const Mesh&, Document& doc) {
+    doc.anchors[anchor_index(a, c.vertex, doc)].target = to_vector(c.position);
     return {.solve = doc.deform.live};
 }
 
@@ -190,18 +223,14 @@ CommandEffects back_to_rest_pose(Document& doc) {
     return {.reset_positions = true, .field = doc.field.kind != FieldKind::None};
 }
 
-CommandEffects remove_anchor(const Args& a, const Mesh&, Document& doc) {
-    const int v = a.vertex("vertex");
-    const int i = doc.find_anchor(v);
-    if (i < 0)
-        a.fail("vertex " + std::to_string(v) + " is not anchored");
-    doc.anchors.erase(doc.anchors.begin() + i);
+CommandEffects run(const Context& a, const RemoveAnchorCommand& c, const Mesh&, Document& doc) {
+    doc.anchors.erase(doc.anchors.begin() + anchor_index(a, c.vertex, doc));
     if (!doc.has_constraints())
         return back_to_rest_pose(doc);
     return {.solve = doc.deform.live};
 }
 
-CommandEffects clear_anchors(const Args&, const Mesh&, Document& doc) {
+CommandEffects run(const Context&, const ClearAnchorsCommand&, const Mesh&, Document& doc) {
     doc.anchors.clear();
     // Groups still hold the shape: solve for them rather than jump back to the rest pose.
     if (!doc.groups.empty())
@@ -209,7 +238,8 @@ CommandEffects clear_anchors(const Args&, const Mesh&, Document& doc) {
     return back_to_rest_pose(doc);
 }
 
-CommandEffects apply_shape_as_rest(const Args&, const Mesh& mesh, Document& doc) {
+CommandEffects run(const Context&, const ApplyShapeAsRestCommand&, const Mesh& mesh,
+                   Document& doc) {
     // The anchors stay where they are, on the new rest pose: nothing moves.
     if (!doc.positions) {
         doc.rest_positions.reset();
@@ -232,41 +262,38 @@ CommandEffects apply_shape_as_rest(const Args&, const Mesh& mesh, Document& doc)
     return {.rest_changed = true};
 }
 
-CommandEffects set_weights(const Args& a, const Mesh&, Document& doc) {
-    doc.deform.weights = a.choice("weights", weights_names());
+CommandEffects run(const Context&, const SetWeightsCommand& c, const Mesh&, Document& doc) {
+    doc.deform.weights = c.weights.value;
     return {.solve = doc.deform.live && doc.has_constraints(), .field = true};
 }
 
-CommandEffects set_anchor_weight(const Args& a, const Mesh&, Document& doc) {
-    const double w = a.number("weight");
-    check_setting("anchor_weight", w, a.type());
-    doc.deform.anchor_weight = w;
+CommandEffects run(const Context&, const SetAnchorWeightCommand& c, const Mesh&, Document& doc) {
+    doc.deform.anchor_weight = c.weight.value;
     return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
-CommandEffects set_method(const Args& a, const Mesh&, Document& doc) {
-    doc.deform.method = a.choice("method", deformation_method_names());
-    const int iterations = a.integer("iterations", doc.deform.iterations);
-    check_setting("iterations", iterations, a.type());
-    doc.deform.iterations = iterations;
-    doc.deform.tolerance = a.setting("tolerance", doc.deform.tolerance);
+CommandEffects run(const Context&, const SetMethodCommand& c, const Mesh&, Document& doc) {
+    doc.deform.method = c.method.value;
+    doc.deform.iterations = c.iterations.value_or(doc.deform.iterations);
+    if (c.tolerance)
+        doc.deform.tolerance = c.tolerance->value;
     return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
-CommandEffects set_constraints(const Args& a, const Mesh&, Document& doc) {
-    doc.deform.hard = a.boolean("hard", doc.deform.hard);
-    doc.deform.handle_as_boundary = a.boolean("handle_as_boundary", doc.deform.handle_as_boundary);
-    doc.deform.live = a.boolean("live", doc.deform.live);
+CommandEffects run(const Context&, const SetConstraintsCommand& c, const Mesh&, Document& doc) {
+    doc.deform.hard = c.hard.value_or(doc.deform.hard);
+    doc.deform.handle_as_boundary = c.handle_as_boundary.value_or(doc.deform.handle_as_boundary);
+    doc.deform.live = c.live.value_or(doc.deform.live);
     return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
-CommandEffects update(const Args& a, const Mesh&, Document& doc) {
+CommandEffects run(const Context& a, const UpdateCommand&, const Mesh&, Document& doc) {
     if (!doc.has_constraints())
         a.fail("no anchor to solve for (add one first)");
     return {.solve = true};
 }
 
-CommandEffects reset(const Args&, const Mesh&, Document& doc) {
+CommandEffects run(const Context&, const ResetCommand&, const Mesh&, Document& doc) {
     doc.anchors.clear();
     doc.groups.clear();
     doc.membrane_fixed.reset();
@@ -280,9 +307,9 @@ std::vector<int> merged(std::vector<int> a, const std::vector<int>& b) {
     return a;
 }
 
-CommandEffects roi_paint(const Args& a, const Mesh&, Document& doc) {
-    const std::vector<int> ids = a.vertices("vertices");
-    if (a.boolean("erase", false)) {
+CommandEffects run(const Context& a, const RoiPaintCommand& c, const Mesh&, Document& doc) {
+    const std::vector<int>& ids = a.vertices(c.vertices, "vertices");
+    if (c.erase.value_or(false)) {
         std::vector<int> keep;
         std::vector<int> sorted = ids;
         std::sort(sorted.begin(), sorted.end());
@@ -297,91 +324,73 @@ CommandEffects roi_paint(const Args& a, const Mesh&, Document& doc) {
     return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
-CommandEffects roi_set(const Args& a, const Mesh&, Document& doc) {
-    doc.roi = merged({}, a.vertices("vertices"));
+CommandEffects run(const Context& a, const RoiSetCommand& c, const Mesh&, Document& doc) {
+    doc.roi = merged({}, a.vertices(c.vertices, "vertices"));
     return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
-CommandEffects clear_roi(const Args&, const Mesh&, Document& doc) {
+CommandEffects run(const Context&, const ClearRoiCommand&, const Mesh&, Document& doc) {
     doc.roi.clear();
     return {.solve = doc.deform.live && doc.has_constraints()};
 }
 
-CommandEffects paint_function(const Args& a, const Mesh& mesh, Document& doc) {
-    const std::vector<int> ids = a.vertices("vertices");
-    const double value = a.number("value");
+CommandEffects run(const Context& a, const PaintFunctionCommand& c, const Mesh& mesh,
+                   Document& doc) {
+    const std::vector<int>& ids = a.vertices(c.vertices, "vertices");
     auto values = std::make_shared<VectorXd>(
         doc.function_values ? *doc.function_values
                             : VectorXd::Constant(mesh.num_vertices(), std::nan("")));
     for (const int v : ids)
-        (*values)[v] = value;
+        (*values)[v] = c.value.value;
     doc.function_values = std::move(values);
     return {.field = doc.field.kind == FieldKind::Function};
 }
 
-CommandEffects clear_function(const Args&, const Mesh&, Document& doc) {
+CommandEffects run(const Context&, const ClearFunctionCommand&, const Mesh&, Document& doc) {
     doc.function_values.reset();
     return {.field = doc.field.kind == FieldKind::Function};
 }
 
-CommandEffects membrane(const Args& a, const Mesh& mesh, Document& doc) {
-    const int count = a.integer("count", 100);
-    if (count < 1)
-        a.fail("\"count\" must be at least 1");
-    // The sampler takes an unsigned seed: a negative one would wrap to another seed.
-    if (a.integer("seed", 1) < 0)
-        a.fail("\"seed\" must not be negative");
-    if (a.has("center")) {
-        a.vertex("center");
-        if (!(a.number("radius") > 0))
-            a.fail("\"radius\" must be positive");
-    }
+CommandEffects run(const Context& a, const MembraneCommand& c, const Mesh& mesh, Document& doc) {
+    if (c.center)
+        a.vertex(*c.center, "center");
     // The engine's rule (a component with one fixed vertex would collapse onto it): refused
     // here, so nothing is recorded and every door (editor, replay, lap) says the same.
-    if (const std::string refusal = membrane_command_refusal(mesh, doc, a.command());
-        !refusal.empty())
+    if (const std::string refusal = membrane_command_refusal(mesh, doc, c); !refusal.empty())
         a.fail(refusal);
     return {.membrane = true};
 }
 
-CommandEffects parameterize(const Args& a, const Mesh&, Document& doc) {
-    const ParameterizationMethod method = a.choice("method", parameterization_method_names());
-    if (a.has("vertex"))
-        a.vertex("vertex");
-    if (a.has("edge")) {
-        const std::vector<int> e = a.vertices("edge");
-        if (e.size() != 2)
-            a.fail("\"edge\" must be [v1, v2]");
-        // As `lap -param_edge`: the cut edge belongs to the square cut only.
-        if (method != ParameterizationMethod::SquareCut)
-            a.fail("\"edge\" is for the square_cut method");
-    }
-    if (a.has("boundary"))
-        a.choice("boundary", boundary_shape_names());
+CommandEffects run(const Context& a, const ParameterizeCommand& c, const Mesh&, Document& doc) {
+    if (c.vertex)
+        a.vertex(*c.vertex, "vertex");
+    if (c.edge)
+        a.vertices(*c.edge, "edge");
     return {.parameterize = true, .field = doc.field.kind == FieldKind::Distortion};
 }
 
-CommandEffects show_field(const Args& a, const Mesh& mesh, Document& doc) {
+CommandEffects run(const Context& a, const ShowFieldCommand& c, const Mesh& mesh, Document& doc) {
     FieldSettings& f = doc.field;
     const FieldSettings before = f;
-    f.kind = a.choice("field", field_kind_names());
-    f.eigen_index = a.integer("index", f.eigen_index);
+    f.kind = c.field.value;
+    f.eigen_index = c.index.value_or(f.eigen_index);
     if (f.eigen_index < 0 || f.eigen_index >= mesh.num_vertices()) {
         a.fail("\"index\" must be in [0, " + std::to_string(mesh.num_vertices()) +
                ") (the mesh's vertex count), got " + std::to_string(f.eigen_index));
     }
-    if (a.has("colormap"))
-        f.colormap = a.choice("colormap", colormap_names());
-    if (a.has("range"))
-        f.range = a.choice("range", range_mode_names());
-    f.percentile = a.number("percentile", f.percentile);
-    if (f.percentile < 0 || f.percentile >= 50)
-        a.fail("\"percentile\" must be in [0, 50)");
-    f.min = a.number("min", f.min);
-    f.max = a.number("max", f.max);
+    if (c.colormap)
+        f.colormap = c.colormap->value;
+    if (c.range)
+        f.range = c.range->value;
+    if (c.percentile)
+        f.percentile = c.percentile->value;
+    if (c.min)
+        f.min = c.min->value;
+    if (c.max)
+        f.max = c.max->value;
     if (f.range == RangeMode::Manual && !(f.min < f.max))
         a.fail("\"min\" must be below \"max\"");
-    f.interpolate = a.boolean("interpolate", f.interpolate);
+    f.interpolate = c.interpolate.value_or(f.interpolate);
     // Colormap and range are display settings: only what the values depend on recomputes them
     // (50 eigenpairs take seconds). A field still being computed lands on this state too.
     const bool data_changed =
@@ -391,91 +400,38 @@ CommandEffects show_field(const Args& a, const Mesh& mesh, Document& doc) {
     return {.field = data_changed};
 }
 
-CommandEffects set_view(const Args& a, const Mesh&, Document& doc) {
+CommandEffects run(const Context&, const SetViewCommand& c, const Mesh&, Document& doc) {
     ViewSettings& v = doc.view;
-    if (a.has("mode"))
-        v.uv_view = a.choice("mode", NameTable<bool>{{false, "3d"}, {true, "uv"}});
-    v.checker = a.boolean("checker", v.checker);
-    v.wireframe = a.boolean("wireframe", v.wireframe);
-    if (a.has("shading"))
-        v.flat = a.choice("shading", NameTable<bool>{{false, "smooth"}, {true, "flat"}});
+    if (c.mode)
+        v.uv_view = c.mode->value;
+    v.checker = c.checker.value_or(v.checker);
+    v.wireframe = c.wireframe.value_or(v.wireframe);
+    if (c.shading)
+        v.flat = c.shading->value;
     return {};
 }
 
-CommandEffects camera(const Args& a, const Mesh&, Document& doc) {
-    CameraState& c = doc.camera;
-    // Orientation alone keeps the automatic framing; a target or distance fixes the view.
-    if (a.has("target") || a.has("distance"))
-        c.fitted = true;
-    if (a.has("target"))
-        c.target = a.point("target");
-    c.distance = a.number("distance", c.distance);
-    if (!(c.distance > 0))
-        a.fail("\"distance\" must be positive");
-    c.yaw = a.number("yaw", c.yaw);
-    c.pitch = a.number("pitch", c.pitch);
-    c.roll = a.number("roll", c.roll);
-    c.fov = a.number("fov", c.fov);
-    if (!(c.fov > 1 && c.fov < 179))
-        a.fail("\"fov\" must be in (1, 179) degrees");
+CommandEffects run(const Context&, const CameraCommand& c, const Mesh&, Document& doc) {
+    apply_camera(c, doc.camera);
     return {};
 }
 
-CommandEffects screenshot(const Args& a, const Mesh&, Document&) {
-    const std::string name = a.text("name");
-    // "." names the folder itself; a NUL would cut the name short where the file is made.
-    if (name.empty() || name == "." || name.find('/') != std::string::npos ||
-        name.find("..") != std::string::npos || name.find('\0') != std::string::npos ||
-        name.find('\\') != std::string::npos || name.size() > 255) {
-        a.fail(
-            "\"name\" must be a plain file name (no '/', '\\', \"..\" or NUL, not \".\", at "
-            "most 255 bytes)");
-    }
-    // An earlier screenshot of the session drawn to this one's left (replay checks it exists).
-    if (a.has("beside")) {
-        const std::string beside = a.text("beside");
-        if (beside.empty() || beside == "." || beside.find('/') != std::string::npos ||
-            beside.find("..") != std::string::npos || beside.find('\0') != std::string::npos ||
-            beside.find('\\') != std::string::npos || beside == name) {
-            a.fail("\"beside\" must name an earlier screenshot of the session");
-        }
-    }
-    for (const char* key : {"width", "height"}) {
-        if (a.has(key) && (a.integer(key) < 16 || a.integer(key) > 8192)) {
-            a.fail(std::string("\"") + key + "\" must be in [16, 8192]");
-        }
-    }
+CommandEffects run(const Context&, const ScreenshotCommand&, const Mesh&, Document&) {
     return {.screenshot = true};
 }
 
 // ---- groups and the selection (region handles) ---------------------------------------------
-// Kept in one block: the rest of this file is shared with the settings and method parsing.
 
-//! `key`'s vertex ids, checked in range and without duplicates; `allow_empty` for selections.
-std::vector<int> distinct_vertices(const Args& a, const char* key, bool allow_empty) {
-    const std::vector<int> ids = a.vertices(key);
-    if (ids.empty() && !allow_empty)
-        a.fail(std::string("\"") + key + "\" must not be empty");
-    std::vector<int> sorted = ids;
-    std::sort(sorted.begin(), sorted.end());
-    const auto dup = std::adjacent_find(sorted.begin(), sorted.end());
-    if (dup != sorted.end())
-        a.fail(std::string("\"") + key + "\": vertex " + std::to_string(*dup) + " is listed twice");
-    return ids;
-}
-
-//! The index into doc.groups of the group named by the "group" argument.
-int group_index(const Args& a, const Document& doc) {
-    const int id = a.integer("group");
+//! The index into doc.groups of the group numbered `id`.
+int group_index(const Context& a, int id, const Document& doc) {
     const int i = doc.find_group(id);
     if (i < 0)
         a.fail("no group " + std::to_string(id));
     return i;
 }
 
-CommandEffects add_group(const Args& a, const Mesh&, Document& doc) {
-    const std::vector<int> ids = distinct_vertices(a, "vertices", false);
-    for (const int v : ids) {
+CommandEffects run(const Context& a, const AddGroupCommand& c, const Mesh&, Document& doc) {
+    for (const int v : a.vertices(c.vertices, "vertices")) {
         if (doc.find_anchor(v) >= 0)
             a.fail("vertex " + std::to_string(v) + " is already anchored");
         if (const int g = doc.group_of(v); g >= 0)
@@ -484,208 +440,105 @@ CommandEffects add_group(const Args& a, const Mesh&, Document& doc) {
     }
     Group g;
     g.id = doc.next_group_id;
-    g.kind = a.choice("kind", anchor_kind_names());
-    g.name = a.text("name",
-                    (g.kind == AnchorKind::Handle ? "handle " : "fixed ") + std::to_string(g.id));
-    g.vertices = ids;
+    g.kind = c.kind.value;
+    g.name = c.name.value_or((g.kind == AnchorKind::Handle ? "handle " : "fixed ") +
+                             std::to_string(g.id));
+    g.vertices = c.vertices;
     g.colour = default_group_colour(g.id, g.kind);
     doc.groups.push_back(std::move(g));
     ++doc.next_group_id;
     return {.solve = doc.deform.live};
 }
 
-//! A 3-vector argument, or a number for all three components (the uniform scale).
-Vector3d scale_argument(const Args& a) {
-    const json& s = a.raw("scale");
-    if (s.is_number()) {
-        const double k = a.number("scale");
-        return Vector3d::Constant(k);
-    }
-    if (!s.is_array())
-        a.fail("\"scale\" must be a number or [sx, sy, sz]");
-    return a.point("scale");
-}
-
-CommandEffects transform_group(const Args& a, const Mesh& mesh, Document& doc) {
-    const int i = group_index(a, doc);
-    Group& g = doc.groups[i];
-    const bool parts = a.has("translate") || a.has("rotate") || a.has("scale") || a.has("pivot");
-    if (a.has("matrix")) {
-        if (parts)
-            a.fail("give either \"matrix\" or translate/rotate/scale/pivot, not both");
-        const json& m = a.raw("matrix");
-        if (!m.is_array() || m.size() != 3)
-            a.fail("\"matrix\" must be three rows [a0, a1, a2, c]");
+CommandEffects run(const Context& a, const TransformGroupCommand& c, const Mesh& mesh,
+                   Document& doc) {
+    Group& g = doc.groups[group_index(a, c.group, doc)];
+    if (c.matrix) {
         Affine34d A;
         for (int r = 0; r < 3; ++r) {
-            if (!m[r].is_array() || m[r].size() != 4)
-                a.fail("\"matrix\" row " + std::to_string(r) + " must hold four numbers");
-            for (int c = 0; c < 4; ++c) {
-                if (!m[r][c].is_number() || !std::isfinite(m[r][c].get<double>()))
-                    a.fail("\"matrix\" must hold finite numbers");
-                A(r, c) = m[r][c].get<double>();
-            }
+            for (int k = 0; k < 4; ++k)
+                A(r, k) = (*c.matrix)[r][k].value;
         }
         g.affine = A;
         return {.solve = doc.deform.live};
     }
-    if (!parts)
-        a.fail("missing \"matrix\" or one of translate, rotate, scale");
-    const Vector3d translate = a.has("translate") ? a.point("translate") : Vector3d::Zero();
-    Vector3d axis = Vector3d::UnitZ();
-    double degrees = 0;
-    if (a.has("rotate")) {
-        const json& r = a.raw("rotate");
-        if (!r.is_object())
-            a.fail("\"rotate\" must be {\"axis\": [x, y, z], \"degrees\": d}");
-        json sub = r;
-        sub["type"] = a.type() + ": \"rotate\"";
-        const Args ra(sub, mesh);
-        axis = ra.point("axis");
-        degrees = ra.number("degrees");
-        ra.reject_unused();
-        if (!(axis.norm() > 1e-12))
-            a.fail("\"rotate\": the axis must not be zero");
+    const Vector3d translate = c.translate ? to_vector(*c.translate) : Vector3d::Zero();
+    const Vector3d axis = c.rotate ? to_vector(c.rotate->axis) : Vector3d::UnitZ();
+    const double degrees = c.rotate ? c.rotate->degrees.value : 0.0;
+    Vector3d scale = Vector3d::Ones();
+    if (c.scale) {
+        if (const Real* k = std::get_if<Real>(&*c.scale))
+            scale = Vector3d::Constant(k->value);
+        else
+            scale = to_vector(std::get<Point>(*c.scale));
     }
-    const Vector3d scale = a.has("scale") ? scale_argument(a) : Vector3d::Ones();
-    if ((scale.array() == 0).any())
-        a.fail("\"scale\" must not be zero");
     const Vector3d pivot =
-        a.has("pivot") ? a.point("pivot") : group_rest_centroid(g, document_rest(doc, mesh));
+        c.pivot ? to_vector(*c.pivot) : group_rest_centroid(g, document_rest(doc, mesh));
     g.affine = compose_affine(translate, axis, degrees, scale, pivot);
     return {.solve = doc.deform.live};
 }
 
-CommandEffects remove_group(const Args& a, const Mesh&, Document& doc) {
-    doc.groups.erase(doc.groups.begin() + group_index(a, doc));
+CommandEffects run(const Context& a, const RemoveGroupCommand& c, const Mesh&, Document& doc) {
+    doc.groups.erase(doc.groups.begin() + group_index(a, c.group, doc));
     if (!doc.has_constraints())
         return back_to_rest_pose(doc);
     return {.solve = doc.deform.live};
 }
 
 //! Display attributes and the kind of a group (rename, recolour, show or hide, switch kind).
-CommandEffects set_group(const Args& a, const Mesh&, Document& doc) {
-    Group& g = doc.groups[group_index(a, doc)];
-    g.name = a.text("name", g.name);
-    if (a.has("colour")) {
-        const Vector3d c = a.point("colour");
-        if ((c.array() < 0).any() || (c.array() > 1).any())
-            a.fail("\"colour\" components must be in [0, 1]");
-        g.colour = c.cast<float>();
-    }
-    g.shown = a.boolean("shown", g.shown);
-    const AnchorKind kind = a.has("kind") ? a.choice("kind", anchor_kind_names()) : g.kind;
+CommandEffects run(const Context& a, const SetGroupCommand& c, const Mesh&, Document& doc) {
+    Group& g = doc.groups[group_index(a, c.group, doc)];
+    g.name = c.name.value_or(g.name);
+    if (c.colour)
+        g.colour = to_vector(*c.colour).cast<float>();
+    g.shown = c.shown.value_or(g.shown);
+    const AnchorKind kind = c.kind ? c.kind->value : g.kind;
     const bool changed = kind != g.kind;
     g.kind = kind;
     return {.solve = changed && doc.deform.live};
 }
 
 //! Switch a single anchor between handle and fixed.
-CommandEffects set_anchor(const Args& a, const Mesh&, Document& doc) {
-    const int v = a.vertex("vertex");
-    const int i = doc.find_anchor(v);
-    if (i < 0)
-        a.fail("vertex " + std::to_string(v) + " is not anchored");
-    const AnchorKind kind = a.choice("kind", anchor_kind_names());
-    const bool changed = kind != doc.anchors[i].kind;
-    doc.anchors[i].kind = kind;
+CommandEffects run(const Context& a, const SetAnchorCommand& c, const Mesh&, Document& doc) {
+    Anchor& anchor = doc.anchors[anchor_index(a, c.vertex, doc)];
+    const bool changed = c.kind.value != anchor.kind;
+    anchor.kind = c.kind.value;
     return {.solve = changed && doc.deform.live};
 }
 
 //! Move several anchors at once (one step, one solve): a drag of selected handles, where every
 //! one moves by the same offset, or any set of targets.
-CommandEffects move_anchors(const Args& a, const Mesh&, Document& doc) {
-    const std::vector<int> ids = distinct_vertices(a, "vertices", false);
-    const json& positions = a.raw("positions");
-    if (!positions.is_array() || positions.size() != ids.size()) {
-        a.fail("\"positions\" must hold one [x, y, z] per vertex (" + std::to_string(ids.size()) +
-               ")");
-    }
+CommandEffects run(const Context& a, const MoveAnchorsCommand& c, const Mesh&, Document& doc) {
+    const std::vector<int>& ids = a.vertices(c.vertices, "vertices");
     for (size_t k = 0; k < ids.size(); ++k) {
         const int i = doc.find_anchor(ids[k]);
         if (i < 0)
             a.fail("vertex " + std::to_string(ids[k]) + " is not anchored");
-        doc.anchors[i].target = a.point(positions[k], "\"positions\"[" + std::to_string(k) + "]");
+        doc.anchors[i].target = to_vector(c.positions[k]);
     }
     return {.solve = doc.deform.live};
 }
 
-CommandEffects select(const Args& a, const Mesh&, Document& doc) {
-    std::vector<int> ids = distinct_vertices(a, "vertices", true);
+CommandEffects run(const Context& a, const SelectCommand& c, const Mesh&, Document& doc) {
+    std::vector<int> ids = a.vertices(c.vertices, "vertices");
     std::sort(ids.begin(), ids.end());
     doc.selection = std::move(ids);
     return {};
 }
 
-// ---- end of the group block ------------------------------------------------------------------
-
-const std::vector<std::pair<std::string, Handler>>& handlers() {
-    static const std::vector<std::pair<std::string, Handler>> table = {
-        {"add_anchor", add_anchor},
-        {"move_anchor", move_anchor},
-        {"remove_anchor", remove_anchor},
-        {"clear_anchors", clear_anchors},
-        {"set_weights", set_weights},
-        {"set_anchor_weight", set_anchor_weight},
-        {"set_method", set_method},
-        {"set_constraints", set_constraints},
-        {"update", update},
-        {"reset", reset},
-        {"roi_set", roi_set},
-        {"roi_paint", roi_paint},
-        {"clear_roi", clear_roi},
-        {"paint_function", paint_function},
-        {"clear_function", clear_function},
-        {"membrane", membrane},
-        {"parameterize", parameterize},
-        {"show_field", show_field},
-        {"set_view", set_view},
-        {"camera", camera},
-        {"screenshot", screenshot},
-        // groups and the selection
-        {"add_group", add_group},
-        {"transform_group", transform_group},
-        {"remove_group", remove_group},
-        {"set_group", set_group},
-        {"set_anchor", set_anchor},
-        {"move_anchors", move_anchors},
-        {"select", select},
-        {"apply_shape_as_rest", apply_shape_as_rest},
-    };
-    return table;
-}
-
 }  // namespace
 
-const std::vector<std::string>& command_types() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> n;
-        for (const auto& [name, _] : handlers())
-            n.push_back(name);
-        return n;
-    }();
-    return names;
-}
-
-CommandEffects apply_command(const Mesh& mesh, const Command& command, Document& doc) {
-    if (!command.is_object() || !command.contains("type") || !command["type"].is_string()) {
-        throw InvalidInputException("apply_command: a command must be an object with a \"type\"");
-    }
-    const std::string type = command["type"].get<std::string>();
-    const auto& table = handlers();
-    const auto it =
-        std::find_if(table.begin(), table.end(), [&](const auto& h) { return h.first == type; });
-    if (it == table.end()) {
-        throw InvalidInputException("apply_command: unknown command type \"" + type + "\"");
-    }
+CommandEffects apply_command(const Mesh& mesh, const TypedCommand& command, Document& doc) {
     Document next = doc;  // applied to a copy: a bad argument leaves `doc` untouched
-    const Args args(command, mesh);
-    if (args.has("failed") && !command["failed"].is_string())
-        args.fail("\"failed\" must be a string (the reason the command's work failed)");
-    const CommandEffects effects = it->second(args, mesh, next);
-    args.reject_unused();
+    const Context context(command, mesh);
+    const CommandEffects effects =
+        std::visit([&](const auto& c) { return run(context, c, mesh, next); }, command);
     doc = std::move(next);
     return effects;
+}
+
+CommandEffects apply_command(const Mesh& mesh, const nlohmann::json& command, Document& doc) {
+    return apply_command(mesh, command_from_json(command), doc);
 }
 
 std::vector<std::string> unshown_requests(const Document& doc) {
@@ -762,15 +615,5 @@ json camera_to_json(const CameraState& c) {
             {"fov", c.fov}};
 }
 
-CameraState camera_from_json(const json& j) {
-    Document doc;
-    json c = j;
-    if (!c.is_object())
-        throw InvalidInputException("camera: must be an object");
-    c["type"] = "camera";
-    const Mesh none;
-    camera(Args(c, none), none, doc);
-    return doc.camera;
-}
 
 }  // namespace lapedit

@@ -1,21 +1,23 @@
 #pragma once
 
-//! \file Commands: the only way the Document changes. A command is a JSON object with a
-//! "type" and its arguments (docs/session-format.md lists every type). apply_command checks
-//! a command against the mesh and applies it to a Document; the work it implies (a solve, a
-//! membrane, a parameterization, a field) is returned as effects, for the Editor to run in
-//! the background.
+//! \file Commands: the only way the Document changes. A command is one of the structs of
+//! engine/edit/command_types.h (docs/session-format.md lists every type); JSON is its form in a
+//! session. apply_command checks a command against the mesh and the document and applies it to
+//! a Document; the work it implies (a solve, a membrane, a parameterization, a field) is
+//! returned as effects, for the Editor to run in the background.
 
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/edit/command_types.h"
 #include "engine/edit/document.h"
 #include "engine/geometry/mesh/mesh.h"
 
 namespace lapedit {
 
+//! A command in its session form (a JSON object with a "type"), read with command_from_json.
 using Command = nlohmann::json;
 
 //! What applying a command asks the Editor to compute next.
@@ -33,13 +35,14 @@ struct CommandEffects {
 //! (docs/session-format.md, "Failed commands").
 inline constexpr const char* kFailedMember = "failed";
 
-//! Every command type, in the order docs/session-format.md documents them.
-const std::vector<std::string>& command_types();
-
-//! Validates `command` against `mesh` and applies it to `doc`.
-//! \throw InvalidInputException naming the command type and the argument at fault (unknown
-//! type, missing or mistyped argument, vertex id out of range, NaN); `doc` is then unchanged.
-CommandEffects apply_command(const Mesh& mesh, const Command& command, Document& doc);
+//! Validates `command` against `mesh` and `doc` (vertex ids in range, anchors and groups that
+//! exist, the membrane's rule) and applies it to `doc`.
+//! \throw InvalidInputException naming the command type and the argument at fault; `doc` is
+//! then unchanged.
+CommandEffects apply_command(const Mesh& mesh, const TypedCommand& command, Document& doc);
+//! command_from_json, then the above: also refuses an unknown type, a missing, unknown or
+//! mistyped argument, a NaN or a value out of range.
+CommandEffects apply_command(const Mesh& mesh, const nlohmann::json& command, Document& doc);
 
 //! What `doc` is set to show but has nothing for yet, one sentence each: the distortion field or
 //! the uv view without uvs, the painted-function field with nothing painted. Valid states (a

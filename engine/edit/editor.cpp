@@ -31,20 +31,9 @@ std::shared_ptr<const MatrixXd> normals_of(const std::shared_ptr<const SolveResu
     return std::shared_ptr<const MatrixXd>(r, &r->normals);
 }
 
-//! Bytes a command takes in memory (nlohmann::json nodes), roughly; commands are shallow
-//! (apply_command refuses unknown arguments before this runs).
-size_t json_bytes(const nlohmann::json& j) {
-    size_t n = sizeof(nlohmann::json);
-    if (j.is_object()) {
-        for (const auto& [key, value] : j.items())
-            n += 48 + key.size() + json_bytes(value);
-    } else if (j.is_array()) {
-        for (const auto& value : j)
-            n += json_bytes(value);
-    } else if (j.is_string()) {
-        n += 32 + j.get_ref<const std::string&>().size();
-    }
-    return n;
+//! What a recorded command holds beyond its struct (which sizeof(Entry) counts).
+size_t heap_bytes(const TypedCommand& command) {
+    return command_bytes(command) - sizeof(TypedCommand);
 }
 
 template <class T>
@@ -74,12 +63,16 @@ Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> ca
 
 Editor::~Editor() = default;
 
-void Editor::execute(const Command& command) {
+void Editor::execute(const nlohmann::json& command) {
+    execute(command_from_json(command));
+}
+
+void Editor::execute(const TypedCommand& command) {
     Entry next = present_;
     const CommandEffects effects = apply_command(*rest_, command, next.doc);
     next.id = ++next_id_;
     next.command = command;
-    next.command_bytes = json_bytes(command);
+    next.command_bytes = heap_bytes(command);
     for (Entry& e : redo_)
         account(e, -1);
     redo_.clear();
@@ -96,7 +89,7 @@ void Editor::execute(const Command& command) {
     enforce_budget();
 }
 
-void Editor::start_work(const Command& command, const CommandEffects& effects) {
+void Editor::start_work(const TypedCommand& command, const CommandEffects& effects) {
     Document& doc = present_.doc;
     if (effects.reset_positions) {
         preview_.reset();
@@ -114,18 +107,20 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
         moves = true;
     }
     if (effects.membrane) {
-        post_job(kPose, [rest = rest_, doc, command](const Pose& pose, Progress*) {
+        post_job(kPose, [rest = rest_, doc, membrane = std::get<MembraneCommand>(command)](
+                            const Pose& pose, Progress*) {
             Document d = doc;
             d.positions = pose.positions;
-            return membrane_job(*rest, d, command);
+            return membrane_job(*rest, d, membrane);
         });
         moves = true;
     }
     if (effects.parameterize) {
-        post_job(kUv, [rest = rest_, doc, command](const Pose& pose, Progress*) {
+        post_job(kUv, [rest = rest_, doc, parameterize = std::get<ParameterizeCommand>(command)](
+                          const Pose& pose, Progress*) {
             Document d = doc;
             d.positions = pose.positions;
-            return parameterize_job(*rest, d, command);
+            return parameterize_job(*rest, d, parameterize);
         });
     }
     // Every field depends on the positions (curvature, eigenvectors, the cotangent weights of
@@ -136,7 +131,7 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
         post_field();
     }
     if (effects.screenshot)
-        screenshots_.push_back(command);
+        screenshots_.push_back(std::get<ScreenshotCommand>(command));
 }
 
 std::shared_ptr<PoseFuture> Editor::pose_now() const {
@@ -147,9 +142,7 @@ std::shared_ptr<PoseFuture> Editor::pose_now() const {
 
 std::shared_ptr<Progress> Editor::work_progress_for_present() {
     auto progress = std::make_shared<WorkProgress>(board_);
-    const Command& c = present_.command;
-    if (c.is_object() && c.contains(kFailedMember) && c[kFailedMember].is_string() &&
-        c[kFailedMember].get_ref<const std::string&>() == kCancelled) {
+    if (present_.command && failed_reason(*present_.command) == kCancelled) {
         progress->cancel();  // recorded cancelled: it is again, before it starts
     }
     // Forget the work that has ended (its Progress is gone) before holding another.
@@ -373,9 +366,9 @@ bool Editor::land(const PendingWork& work, const std::string& error,
             e.problem[work.slot] = error;
             // The command is recorded with its failure, so its session reopens to this state.
             // A failure it came with (a replayed session) was expected: not an error.
-            if (e.id == work.origin && !e.command.contains(kFailedMember)) {
-                e.command[kFailedMember] = error;
-                e.command_bytes = json_bytes(e.command);
+            if (e.id == work.origin && e.command && !failed_reason(*e.command)) {
+                failed_reason(*e.command) = error;
+                e.command_bytes = heap_bytes(*e.command);
                 error_ = error;
             }
         }
@@ -473,11 +466,11 @@ std::shared_ptr<const MatrixXd> Editor::display_normals_shared() const {
 std::vector<Command> Editor::commands() const {
     std::vector<Command> list = dropped_commands_.to_vector();
     for (const Entry& e : undo_) {
-        if (!e.command.is_null())
-            list.push_back(e.command);
+        if (e.command)
+            list.push_back(command_to_json(*e.command));
     }
-    if (!present_.command.is_null())
-        list.push_back(present_.command);
+    if (present_.command)
+        list.push_back(command_to_json(*present_.command));
     return list;
 }
 
@@ -497,7 +490,7 @@ std::string Editor::take_message() {
     return std::exchange(message_, {});
 }
 
-std::vector<Command> Editor::take_screenshot_requests() {
+std::vector<ScreenshotCommand> Editor::take_screenshot_requests() {
     return std::exchange(screenshots_, {});
 }
 
@@ -569,8 +562,8 @@ void Editor::enforce_budget() {
         if (oldest.work[kPose] || oldest.work[kUv] || oldest.work[kField])
             break;
         account(oldest, -1);
-        if (!oldest.command.is_null())
-            dropped_commands_.push_back(oldest.command);
+        if (oldest.command)
+            dropped_commands_.push_back(command_to_json(*oldest.command));
         undo_.pop_front();
         ++dropped;
     }

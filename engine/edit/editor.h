@@ -58,7 +58,9 @@ public:
     //! \throw InvalidInputException (from apply_command); nothing changes then.
     //! A command may carry a recorded failure (its "failed" member): the same failure when
     //! its work runs again is then expected, not an error (docs/session-format.md).
-    void execute(const Command& command);
+    void execute(const TypedCommand& command);
+    //! The same for a command in its session form (command_from_json's errors too).
+    void execute(const nlohmann::json& command);
 
     bool can_undo() const { return !undo_.empty(); }
     bool can_redo() const { return !redo_.empty(); }
@@ -123,7 +125,7 @@ public:
     //! Notices since the last call ("" when none): the oldest undo steps were dropped.
     std::string take_message();
     //! Screenshot commands executed since the last call, for the layer that owns GL.
-    std::vector<Command> take_screenshot_requests();
+    std::vector<ScreenshotCommand> take_screenshot_requests();
 
     //! Bytes the undo history holds (every state's own data, each shared array counted once).
     size_t history_bytes() const { return history_bytes_; }
@@ -156,14 +158,14 @@ private:
         Document doc;
         //! undo_: from this state to the next newer one; redo_: from the next older one to this.
         ListsDelta edge;
-        Command command;
+        std::optional<TypedCommand> command;  //!< none: the initial state
         size_t command_bytes = 0;
         //! Work this state waits for, per slot; shared with the states made while it ran.
         std::shared_ptr<PendingWork> work[kSlots];
         std::string problem[kSlots];
     };
 
-    void start_work(const Command& command, const CommandEffects& effects);
+    void start_work(const TypedCommand& command, const CommandEffects& effects);
     std::shared_ptr<PoseFuture> pose_now() const;
     void post_solve();
     void post_job(Slot slot, std::function<JobOutput(const Pose&, Progress*)> job);
@@ -212,7 +214,7 @@ private:
     uint64_t last_posted_ = 0;
     uint64_t revision_ = 0;
     std::string error_, message_;
-    std::vector<Command> screenshots_;
+    std::vector<ScreenshotCommand> screenshots_;
     size_t history_bytes_ = 0, history_budget_ = kDefaultHistoryBudget;
     struct SharedArray {
         size_t bytes = 0;

@@ -21,23 +21,25 @@ Mesh with_positions(const Mesh& rest, const Document& doc) {
 
 }  // namespace
 
-MembraneRequest membrane_request(const Document& doc, const Command& c, const MatrixXd& rest) {
+MembraneRequest membrane_request(const Document& doc, const MembraneCommand& c,
+                                 const MatrixXd& rest) {
     MembraneRequest r;
     r.weights = doc.deform.weights;
-    if (c.contains("center")) {
-        r.region = std::pair{c["center"].get<int>(), c["radius"].get<double>()};
+    if (c.center) {
+        r.region = std::pair{*c.center, c.radius->value};
     } else if (doc.has_constraints()) {
         for (const Anchor& a : constraint_anchors(doc, rest))
             r.anchors.push_back(a.vertex);
         r.targets = anchor_targets(doc, rest);
     }
-    r.count = c.value("count", kDefaultMembraneSamples);
-    // apply_command checked the seed is in [0, INT_MAX]; read as signed, then widen.
-    r.random_seed = static_cast<unsigned>(c.value("seed", 1));
+    r.count = c.count.value_or(kDefaultMembraneSamples);
+    // command_from_json checked the seed is in [0, INT_MAX]; read as signed, then widen.
+    r.random_seed = static_cast<unsigned>(c.seed.value_or(MembraneCommand::kDefaultSeed));
     return r;
 }
 
-std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& c) {
+std::string membrane_command_refusal(const Mesh& rest, const Document& doc,
+                                     const MembraneCommand& c) {
     const MembraneRequest r = membrane_request(doc, c, document_rest(doc, rest));
     // Every vertex fixed: the membrane would move nothing. (Only a count the command gives: the
     // default's 100 samples on a smaller mesh are `lap -membrane`'s, which has no count.)
@@ -46,31 +48,39 @@ std::string membrane_command_refusal(const Mesh& rest, const Document& doc, cons
         return "every vertex is anchored, so the membrane would move nothing";
     // count and seed choose random fixed vertices; over a region or with anchors those are
     // fixed instead, so the numbers would be recorded without meaning anything.
-    if ((r.region || !r.anchors.empty()) && (c.contains("count") || c.contains("seed"))) {
+    if ((r.region || !r.anchors.empty()) && (c.count || c.seed)) {
         return std::string("\"count\" and \"seed\" pick random fixed vertices, but this ") +
                "membrane fixes " +
                (r.region ? "the border of its region (\"center\")" : "the anchors") +
                ": leave them out";
     }
-    if (!r.region && r.anchors.empty() && c.contains("count") && r.count >= n) {
+    if (!r.region && r.anchors.empty() && c.count && r.count >= n) {
         return "\"count\" " + std::to_string(r.count) + " fixes every one of the mesh's " +
                std::to_string(n) + " vertices, so the membrane would move nothing (give fewer)";
     }
     return membrane_refusal(rest, r);
 }
 
-ParameterizeRequest parameterize_request(const Document& doc, const Command& c) {
+ParameterizeRequest parameterize_request(const Document& doc, const ParameterizeCommand& c) {
     ParameterizeRequest r;
-    r.method = parameterization_method_from_string(c["method"].get<std::string>());
+    r.method = c.method.value;
     r.weights = doc.deform.weights;
-    r.vertex = c.value("vertex", 0);
-    if (c.contains("edge")) {
-        r.vertex = c["edge"][0].get<int>();
-        r.second = c["edge"][1].get<int>();
+    r.vertex = c.vertex.value_or(0);
+    if (c.edge) {
+        r.vertex = (*c.edge)[0];
+        r.second = (*c.edge)[1];
     }
-    if (c.contains("boundary"))
-        r.boundary = boundary_shape_from_string(c["boundary"].get<std::string>());
+    if (c.boundary)
+        r.boundary = c.boundary->value;
     return r;
+}
+
+MembraneRequest membrane_request(const Document& doc, const Command& c, const MatrixXd& rest) {
+    return membrane_request(doc, std::get<MembraneCommand>(command_from_json(c)), rest);
+}
+
+std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& c) {
+    return membrane_command_refusal(rest, doc, std::get<MembraneCommand>(command_from_json(c)));
 }
 
 FieldRequest field_request(const Document& doc) {
@@ -85,7 +95,7 @@ FieldRequest field_request(const Document& doc) {
     return r;
 }
 
-JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) {
+JobOutput membrane_job(const Mesh& rest, const Document& doc, const MembraneCommand& c) {
     const MembraneResult r =
         run_membrane(with_positions(rest, doc), membrane_request(doc, c, document_rest(doc, rest)));
     JobOutput out;
@@ -98,7 +108,7 @@ JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& c) 
     return out;
 }
 
-JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& c) {
+JobOutput parameterize_job(const Mesh& rest, const Document& doc, const ParameterizeCommand& c) {
     const Mesh mesh = with_positions(rest, doc);
     const ParameterizationResult r = run_parameterization(mesh, parameterize_request(doc, c));
     require_finite_result(r.uv, "parameterize", "a uv coordinate");

@@ -31,19 +31,25 @@ struct JobOutput {
 
 //! The request a `membrane` / `parameterize` command asks for on `doc` (validated commands);
 //! `rest` is the document's rest pose, which its groups map (engine/edit/groups.h).
-MembraneRequest membrane_request(const Document& doc, const Command& command, const MatrixXd& rest);
-ParameterizeRequest parameterize_request(const Document& doc, const Command& command);
+MembraneRequest membrane_request(const Document& doc, const MembraneCommand& command,
+                                 const MatrixXd& rest);
+ParameterizeRequest parameterize_request(const Document& doc, const ParameterizeCommand& command);
 //! Why the membrane `command` asks for cannot be built on `doc` ("" when it can): the engine's
 //! one rule, membrane_refusal (engine/edit/operations.h). apply_command refuses the command with
 //! it; the Membrane panel greys its button out with it. Also refused: a membrane that fixes every
 //! vertex (every vertex anchored, or a given `count` of at least #V), which would move nothing.
-//! `command` must be a valid membrane.
+std::string membrane_command_refusal(const Mesh& rest, const Document& doc,
+                                     const MembraneCommand& command);
+//! The same for a command in its session form.
+//! \throw InvalidInputException if `command` is not a valid membrane command.
+MembraneRequest membrane_request(const Document& doc, const Command& command, const MatrixXd& rest);
 std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& command);
 //! The field `doc` shows (pointers into `doc`).
 FieldRequest field_request(const Document& doc);
 
-JobOutput membrane_job(const Mesh& rest, const Document& doc, const Command& command);
-JobOutput parameterize_job(const Mesh& rest, const Document& doc, const Command& command);
+JobOutput membrane_job(const Mesh& rest, const Document& doc, const MembraneCommand& command);
+JobOutput parameterize_job(const Mesh& rest, const Document& doc,
+                           const ParameterizeCommand& command);
 //! `budget` bounds the eigenvector field's eigensolve; `progress` hears it and cancels it.
 JobOutput field_job(const Mesh& rest, const Document& doc,
                     const SpectralBudget& budget = default_spectral_budget(),
