@@ -32,57 +32,81 @@ const NameTable<bool>& shading_names() {
     return t;
 }
 
-template <class F> void fields(F& f, AddAnchorCommand& c) {
+template <class F>
+void fields(F& f, AddAnchorCommand& c) {
     f("vertex", c.vertex);
     f("kind", c.kind, anchor_kind_names());
     f("position", c.position);
 }
-template <class F> void fields(F& f, MoveAnchorCommand& c) {
+template <class F>
+void fields(F& f, MoveAnchorCommand& c) {
     f("vertex", c.vertex);
     f("position", c.position);
 }
-template <class F> void fields(F& f, RemoveAnchorCommand& c) { f("vertex", c.vertex); }
-template <class F> void fields(F&, ClearAnchorsCommand&) {}
-template <class F> void fields(F& f, SetWeightsCommand& c) {
+template <class F>
+void fields(F& f, RemoveAnchorCommand& c) {
+    f("vertex", c.vertex);
+}
+template <class F>
+void fields(F&, ClearAnchorsCommand&) {}
+template <class F>
+void fields(F& f, SetWeightsCommand& c) {
     f("weights", c.weights, weights_names());
 }
-template <class F> void fields(F& f, SetAnchorWeightCommand& c) { f("weight", c.weight); }
-template <class F> void fields(F& f, SetMethodCommand& c) {
+template <class F>
+void fields(F& f, SetAnchorWeightCommand& c) {
+    f("weight", c.weight);
+}
+template <class F>
+void fields(F& f, SetMethodCommand& c) {
     f("method", c.method, deformation_method_names());
     f("iterations", c.iterations);
     f("tolerance", c.tolerance);
 }
-template <class F> void fields(F& f, SetConstraintsCommand& c) {
+template <class F>
+void fields(F& f, SetConstraintsCommand& c) {
     f("hard", c.hard);
     f("handle_as_boundary", c.handle_as_boundary);
     f("live", c.live);
 }
-template <class F> void fields(F&, UpdateCommand&) {}
-template <class F> void fields(F&, ResetCommand&) {}
-template <class F> void fields(F& f, RoiSetCommand& c) { f("vertices", c.vertices); }
-template <class F> void fields(F& f, RoiPaintCommand& c) {
+template <class F>
+void fields(F&, UpdateCommand&) {}
+template <class F>
+void fields(F&, ResetCommand&) {}
+template <class F>
+void fields(F& f, RoiSetCommand& c) {
+    f("vertices", c.vertices);
+}
+template <class F>
+void fields(F& f, RoiPaintCommand& c) {
     f("vertices", c.vertices);
     f("erase", c.erase);
 }
-template <class F> void fields(F&, ClearRoiCommand&) {}
-template <class F> void fields(F& f, PaintFunctionCommand& c) {
+template <class F>
+void fields(F&, ClearRoiCommand&) {}
+template <class F>
+void fields(F& f, PaintFunctionCommand& c) {
     f("vertices", c.vertices);
     f("value", c.value);
 }
-template <class F> void fields(F&, ClearFunctionCommand&) {}
-template <class F> void fields(F& f, MembraneCommand& c) {
+template <class F>
+void fields(F&, ClearFunctionCommand&) {}
+template <class F>
+void fields(F& f, MembraneCommand& c) {
     f("count", c.count);
     f("seed", c.seed);
     f("center", c.center);
     f("radius", c.radius);
 }
-template <class F> void fields(F& f, ParameterizeCommand& c) {
+template <class F>
+void fields(F& f, ParameterizeCommand& c) {
     f("method", c.method, parameterization_method_names());
     f("vertex", c.vertex);
     f("edge", c.edge);
     f("boundary", c.boundary, boundary_shape_names());
 }
-template <class F> void fields(F& f, ShowFieldCommand& c) {
+template <class F>
+void fields(F& f, ShowFieldCommand& c) {
     f("field", c.field, field_kind_names());
     f("index", c.index);
     f("colormap", c.colormap, colormap_names());
@@ -92,13 +116,15 @@ template <class F> void fields(F& f, ShowFieldCommand& c) {
     f("max", c.max);
     f("interpolate", c.interpolate);
 }
-template <class F> void fields(F& f, SetViewCommand& c) {
+template <class F>
+void fields(F& f, SetViewCommand& c) {
     f("mode", c.mode, view_mode_names());
     f("checker", c.checker);
     f("wireframe", c.wireframe);
     f("shading", c.shading, shading_names());
 }
-template <class F> void fields(F& f, CameraCommand& c) {
+template <class F>
+void fields(F& f, CameraCommand& c) {
     f("target", c.target);
     f("distance", c.distance);
     f("yaw", c.yaw);
@@ -106,18 +132,21 @@ template <class F> void fields(F& f, CameraCommand& c) {
     f("roll", c.roll);
     f("fov", c.fov);
 }
-template <class F> void fields(F& f, ScreenshotCommand& c) {
+template <class F>
+void fields(F& f, ScreenshotCommand& c) {
     f("name", c.name);
     f("beside", c.beside);
     f("width", c.width);
     f("height", c.height);
 }
-template <class F> void fields(F& f, AddGroupCommand& c) {
+template <class F>
+void fields(F& f, AddGroupCommand& c) {
     f("vertices", c.vertices);
     f("kind", c.kind, anchor_kind_names());
     f("name", c.name);
 }
-template <class F> void fields(F& f, TransformGroupCommand& c) {
+template <class F>
+void fields(F& f, TransformGroupCommand& c) {
     f("group", c.group);
     f("matrix", c.matrix);
     f("translate", c.translate);
@@ -125,33 +154,65 @@ template <class F> void fields(F& f, TransformGroupCommand& c) {
     f("scale", c.scale);
     f("pivot", c.pivot);
 }
-template <class F> void fields(F& f, RemoveGroupCommand& c) { f("group", c.group); }
-template <class F> void fields(F& f, SetGroupCommand& c) {
+template <class F>
+void fields(F& f, RemoveGroupCommand& c) {
+    f("group", c.group);
+}
+template <class F>
+void fields(F& f, SetGroupCommand& c) {
     f("group", c.group);
     f("name", c.name);
     f("colour", c.colour);
     f("shown", c.shown);
     f("kind", c.kind, anchor_kind_names());
 }
-template <class F> void fields(F& f, SetAnchorCommand& c) {
+template <class F>
+void fields(F& f, SetAnchorCommand& c) {
     f("vertex", c.vertex);
     f("kind", c.kind, anchor_kind_names());
 }
-template <class F> void fields(F& f, MoveAnchorsCommand& c) {
+template <class F>
+void fields(F& f, MoveAnchorsCommand& c) {
     f("vertices", c.vertices);
     f("positions", c.positions, c.vertices.size());
 }
-template <class F> void fields(F& f, SelectCommand& c) { f("vertices", c.vertices); }
-template <class F> void fields(F&, ApplyShapeAsRestCommand&) {}
+template <class F>
+void fields(F& f, SelectCommand& c) {
+    f("vertices", c.vertices);
+}
+template <class F>
+void fields(F&, ApplyShapeAsRestCommand&) {}
 
 //! The JSON names, in the variant's order.
-const char* const kTypeNames[] = {
-    "add_anchor",   "move_anchor",    "remove_anchor",   "clear_anchors",   "set_weights",
-    "set_anchor_weight", "set_method", "set_constraints", "update",         "reset",
-    "roi_set",      "roi_paint",      "clear_roi",       "paint_function",  "clear_function",
-    "membrane",     "parameterize",   "show_field",      "set_view",        "camera",
-    "screenshot",   "add_group",      "transform_group", "remove_group",    "set_group",
-    "set_anchor",   "move_anchors",   "select",          "apply_shape_as_rest"};
+const char* const kTypeNames[] = {"add_anchor",
+                                  "move_anchor",
+                                  "remove_anchor",
+                                  "clear_anchors",
+                                  "set_weights",
+                                  "set_anchor_weight",
+                                  "set_method",
+                                  "set_constraints",
+                                  "update",
+                                  "reset",
+                                  "roi_set",
+                                  "roi_paint",
+                                  "clear_roi",
+                                  "paint_function",
+                                  "clear_function",
+                                  "membrane",
+                                  "parameterize",
+                                  "show_field",
+                                  "set_view",
+                                  "camera",
+                                  "screenshot",
+                                  "add_group",
+                                  "transform_group",
+                                  "remove_group",
+                                  "set_group",
+                                  "set_anchor",
+                                  "move_anchors",
+                                  "select",
+                                  "apply_shape_as_rest"};
 static_assert(std::size(kTypeNames) == std::variant_size_v<TypedCommand>);
 
 // ---- reading ---------------------------------------------------------------------------------
@@ -188,7 +249,7 @@ public:
     //! A misspelt argument must not be silently ignored.
     void reject_unused() const {
         for (const auto& [key, _] : j_.items()) {
-            if (key != "type" && key != "failed" && !used_.count(key))
+            if (key != "type" && key != kFailedMember && !used_.count(key))
                 fail("unknown argument \"" + key + "\"");
         }
     }
@@ -390,7 +451,7 @@ void check(const Reader& r, const ScreenshotCommand& c) {
     if (c.beside && (!plain_file_name(*c.beside) || *c.beside == c.name))
         r.fail("\"beside\" must name an earlier screenshot of the session");
     const std::pair<const char*, const std::optional<int>*> sizes[] = {{"width", &c.width},
-                                                                        {"height", &c.height}};
+                                                                       {"height", &c.height}};
     for (const auto& [key, value] : sizes) {
         if (*value && (**value < 16 || **value > 8192))
             r.fail(std::string("\"") + key + "\" must be in [16, 8192]");
@@ -467,12 +528,12 @@ private:
     static json write(const std::string& v) { return v; }
     static json write(const Real& v) {
         switch (v.form) {
-        case Real::Form::Signed:
-            return static_cast<std::int64_t>(v.bits);
-        case Real::Form::Unsigned:
-            return v.bits;
-        case Real::Form::Float:
-            break;
+            case Real::Form::Signed:
+                return static_cast<std::int64_t>(v.bits);
+            case Real::Form::Unsigned:
+                return v.bits;
+            case Real::Form::Float:
+                break;
         }
         return v.value;
     }
@@ -534,14 +595,14 @@ private:
 template <class C>
 TypedCommand read_command(const json& j, const std::string& type) {
     Reader r(j, type);
-    if (j.contains("failed") && !j["failed"].is_string())
+    if (j.contains(kFailedMember) && !j[kFailedMember].is_string())
         r.fail("\"failed\" must be a string (the reason the command's work failed)");
     C c;
     fields(r, c);
     check(r, c);
     r.reject_unused();
-    if (j.contains("failed"))
-        c.failed = j["failed"].get<std::string>();
+    if (j.contains(kFailedMember))
+        c.failed = j[kFailedMember].get<std::string>();
     return c;
 }
 
@@ -549,7 +610,8 @@ template <size_t... I>
 TypedCommand read_indexed(size_t index, const json& j, const std::string& type,
                           std::index_sequence<I...>) {
     using Read = TypedCommand (*)(const json&, const std::string&);
-    static constexpr Read readers[] = {&read_command<std::variant_alternative_t<I, TypedCommand>>...};
+    static constexpr Read readers[] = {
+        &read_command<std::variant_alternative_t<I, TypedCommand>>...};
     return readers[index](j, type);
 }
 
@@ -602,7 +664,7 @@ json command_to_json(const TypedCommand& command) {
             // The table's fields take members by reference; writing only reads them.
             fields(w, const_cast<std::decay_t<decltype(c)>&>(c));
             if (c.failed)
-                j["failed"] = *c.failed;
+                j[kFailedMember] = *c.failed;
         },
         command);
     return j;
@@ -625,9 +687,11 @@ void apply_camera(const CameraCommand& c, CameraState& s) {
         s.fitted = true;
     if (c.target)
         s.target = to_vector(*c.target);
-    const std::pair<const std::optional<Real>*, double*> angles[] = {
-        {&c.distance, &s.distance}, {&c.yaw, &s.yaw},   {&c.pitch, &s.pitch},
-        {&c.roll, &s.roll},         {&c.fov, &s.fov}};
+    const std::pair<const std::optional<Real>*, double*> angles[] = {{&c.distance, &s.distance},
+                                                                     {&c.yaw, &s.yaw},
+                                                                     {&c.pitch, &s.pitch},
+                                                                     {&c.roll, &s.roll},
+                                                                     {&c.fov, &s.fov}};
     for (const auto& [given, member] : angles) {
         if (*given)
             *member = (*given)->value;

@@ -31,7 +31,7 @@ struct Real {
     std::uint64_t bits = 0;  //!< the integer as written (Signed: its two's complement)
 
     Real() = default;
-    Real(double v) : value(v) {}  // NOLINT: implicit, a number is a Real
+    Real(double v) : value(v) {}               // NOLINT: implicit, a number is a Real
     operator double() const { return value; }  // NOLINT: implicit, a Real is a number
 };
 
@@ -126,16 +126,16 @@ struct ClearFunctionCommand {
 };
 struct MembraneCommand {
     static constexpr int kDefaultSeed = 1;
-    std::optional<int> count;  //!< absent: kDefaultMembraneSamples
-    std::optional<int> seed;   //!< absent: kDefaultSeed
+    std::optional<int> count;   //!< absent: kDefaultMembraneSamples
+    std::optional<int> seed;    //!< absent: kDefaultSeed
     std::optional<int> center;  //!< a geodesic disk's centre vertex (with `radius`)
     std::optional<Real> radius;
     FailedReason failed;
 };
 struct ParameterizeCommand {
     Named<ParameterizationMethod> method;
-    std::optional<int> vertex;               //!< absent: 0
-    std::optional<std::vector<int>> edge;    //!< [v1, v2], square cut only
+    std::optional<int> vertex;             //!< absent: 0
+    std::optional<std::vector<int>> edge;  //!< [v1, v2], square cut only
     std::optional<Named<BoundaryShape>> boundary;
     FailedReason failed;
 };
@@ -183,7 +183,7 @@ struct TransformGroupCommand {
     std::optional<Point> translate;
     std::optional<GroupRotation> rotate;
     std::optional<std::variant<Real, Point>> scale;  //!< uniform, or per axis
-    std::optional<Point> pivot;  //!< absent: the group's rest centroid
+    std::optional<Point> pivot;                      //!< absent: the group's rest centroid
     FailedReason failed;
 };
 struct RemoveGroupCommand {
@@ -219,13 +219,12 @@ struct ApplyShapeAsRestCommand {
 //! Every command, in the order of command_types().
 using TypedCommand =
     std::variant<AddAnchorCommand, MoveAnchorCommand, RemoveAnchorCommand, ClearAnchorsCommand,
-                 SetWeightsCommand, SetAnchorWeightCommand, SetMethodCommand,
-                 SetConstraintsCommand, UpdateCommand, ResetCommand, RoiSetCommand,
-                 RoiPaintCommand, ClearRoiCommand, PaintFunctionCommand, ClearFunctionCommand,
-                 MembraneCommand, ParameterizeCommand, ShowFieldCommand, SetViewCommand,
-                 CameraCommand, ScreenshotCommand, AddGroupCommand, TransformGroupCommand,
-                 RemoveGroupCommand, SetGroupCommand, SetAnchorCommand, MoveAnchorsCommand,
-                 SelectCommand, ApplyShapeAsRestCommand>;
+                 SetWeightsCommand, SetAnchorWeightCommand, SetMethodCommand, SetConstraintsCommand,
+                 UpdateCommand, ResetCommand, RoiSetCommand, RoiPaintCommand, ClearRoiCommand,
+                 PaintFunctionCommand, ClearFunctionCommand, MembraneCommand, ParameterizeCommand,
+                 ShowFieldCommand, SetViewCommand, CameraCommand, ScreenshotCommand,
+                 AddGroupCommand, TransformGroupCommand, RemoveGroupCommand, SetGroupCommand,
+                 SetAnchorCommand, MoveAnchorsCommand, SelectCommand, ApplyShapeAsRestCommand>;
 
 //! Every command type's JSON name, in the order docs/session-format.md documents them (the
 //! variant's order).

@@ -615,5 +615,4 @@ json camera_to_json(const CameraState& c) {
             {"fov", c.fov}};
 }
 
-
 }  // namespace lapedit

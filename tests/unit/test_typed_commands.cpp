@@ -2,6 +2,7 @@
 // session JSON through one table, to the same bytes, and every refusal names the command type
 // and the argument.
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -36,7 +37,10 @@ const std::vector<json>& examples() {
         {{"type", "set_method"}, {"method", "arap"}},
         {{"type", "set_method"}, {"method", "arap"}, {"iterations", 5}, {"tolerance", 0.001}},
         {{"type", "set_constraints"}},
-        {{"type", "set_constraints"}, {"hard", true}, {"handle_as_boundary", false}, {"live", false}},
+        {{"type", "set_constraints"},
+         {"hard", true},
+         {"handle_as_boundary", false},
+         {"live", false}},
         {{"type", "update"}},
         {{"type", "reset"}},
         {{"type", "roi_set"}, {"vertices", {5, 1, 9}}},
@@ -79,7 +83,11 @@ const std::vector<json>& examples() {
          {"roll", 1e-3},
          {"fov", 45}},
         {{"type", "screenshot"}, {"name", "a.png"}},
-        {{"type", "screenshot"}, {"name", "b.png"}, {"width", 320}, {"height", 240}, {"beside", "a.png"}},
+        {{"type", "screenshot"},
+         {"name", "b.png"},
+         {"width", 320},
+         {"height", 240},
+         {"beside", "a.png"}},
         {{"type", "add_group"}, {"vertices", {5, 6, 7}}, {"kind", "handle"}},
         {{"type", "add_group"}, {"vertices", {8}}, {"kind", "fixed"}, {"name", "foot"}},
         {{"type", "transform_group"},
@@ -191,7 +199,8 @@ TEST(TypedCommands, numbers_and_names_keep_their_spelling) {
     built.vertex = 4;
     EXPECT_EQ(command_to_json(built).dump(),
               R"({"method":"square_cut","type":"parameterize","vertex":4})");
-    AddAnchorCommand anchor{.vertex = 2, .kind = AnchorKind::Fixed, .position = to_point({1, 0, 0})};
+    AddAnchorCommand anchor{
+        .vertex = 2, .kind = AnchorKind::Fixed, .position = to_point({1, 0, 0})};
     EXPECT_EQ(command_to_json(anchor).dump(),
               R"({"kind":"fixed","position":[1.0,0.0,0.0],"type":"add_anchor","vertex":2})");
 }
@@ -281,6 +290,7 @@ TEST(TypedCommands, the_membrane_count_defaults_to_the_named_constant) {
 }
 
 TEST(TypedCommands, bytes_count_what_the_command_holds) {
+    std::printf("sizeof(TypedCommand) = %zu bytes\n", sizeof(TypedCommand));
     RoiSetCommand small{.vertices = {1}};
     RoiSetCommand large;
     large.vertices.assign(10000, 1);
