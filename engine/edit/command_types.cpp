@@ -342,6 +342,7 @@ private:
     void read(const json& v, const char* key, TransformGroupCommand::Matrix& out) const {
         if (!v.is_array() || v.size() != 3)
             fail(quoted(key) + " must be three rows [a0, a1, a2, c]");
+        out.assign(3, {});
         for (int r = 0; r < 3; ++r) {
             if (!v[r].is_array() || v[r].size() != 4)
                 fail(quoted(key) + " row " + std::to_string(r) + " must hold four numbers");
@@ -549,6 +550,12 @@ private:
         return out;
     }
     static json write(const std::vector<int>& v) { return v; }
+    static json write(const TransformGroupCommand::Matrix& m) {
+        json out = json::array();
+        for (const auto& row : m)
+            out.push_back(write(row));
+        return out;
+    }
     static json write(const std::vector<Point>& v, size_t) {
         json out = json::array();
         for (const Point& p : v)

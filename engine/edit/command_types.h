@@ -177,7 +177,8 @@ struct GroupRotation {
     Real degrees;
 };
 struct TransformGroupCommand {
-    using Matrix = std::array<std::array<Real, 4>, 3>;
+    //! Three rows [a0, a1, a2, c]; out of line, so that every command's struct stays small.
+    using Matrix = std::vector<std::array<Real, 4>>;
     int group = 0;
     std::optional<Matrix> matrix;  //!< either this or the parts below
     std::optional<Point> translate;
