@@ -16,13 +16,17 @@ endforeach()
 # -noreset: without it the X server resets when its last client leaves, and a client that
 # connects during the reset is refused ("Failed to open display"): gui_recovery kills the
 # editor (the only client) and starts it again at once, so a reset would refuse it.
+# -ardelay/-arinterval: no autorepeat within a test. On a loaded machine xdotool's press and
+# release of a typed key can land further apart than the server's autorepeat delay, and the
+# key would type twice ("ccube.off"); no test holds a key to repeat it.
+set(LAPEDIT_XVFB_SERVER_ARGS "-screen 0 1600x1000x24 -noreset -ardelay 60000 -arinterval 60000")
 if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
   add_test(NAME gui_smoke
-    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:test_gui_smoke>)
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "${LAPEDIT_XVFB_SERVER_ARGS}" $<TARGET_FILE:test_gui_smoke>)
   add_test(NAME gui_e2e
-    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:test_gui_e2e>)
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "${LAPEDIT_XVFB_SERVER_ARGS}" $<TARGET_FILE:test_gui_e2e>)
   add_test(NAME gui_recovery
-    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "-screen 0 1600x1000x24 -noreset" $<TARGET_FILE:test_gui_recovery>)
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "${LAPEDIT_XVFB_SERVER_ARGS}" $<TARGET_FILE:test_gui_recovery>)
   set_tests_properties(gui_smoke gui_e2e gui_recovery PROPERTIES
     LABELS "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 300 ENVIRONMENT "LAPEDIT_GUI_UNDER_XVFB=1")
 else()

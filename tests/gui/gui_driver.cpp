@@ -263,7 +263,9 @@ int run_gui_tests(int argc, char** argv) {
     ::setenv("LAPEDIT_GUI_UNDER_XVFB", "1", 1);
     std::error_code ec;
     const std::string self = fs::canonical("/proc/self/exe", ec).string();
-    std::vector<std::string> args = {"xvfb-run", "-a", "-s", "-screen 0 1600x1000x24 -noreset",
+    std::vector<std::string> args = {"xvfb-run", "-a", "-s",
+                                     "-screen 0 1600x1000x24 -noreset -ardelay 60000 "
+                                     "-arinterval 60000",
                                      ec ? std::string(argv[0]) : self};
     for (int i = 1; i < argc; ++i)
         args.emplace_back(argv[i]);

@@ -104,7 +104,8 @@ void pause_step(int steps = 1);
 
 //! main() of a GUI test binary: under Xvfb already (LAPEDIT_GUI_UNDER_XVFB=1, set by the ctest
 //! command and by the re-exec), runs the GoogleTest suite; otherwise re-executes itself under
-//! `xvfb-run -a -s "-screen 0 1600x1000x24 -noreset"`.
+//! `xvfb-run -a -s "-screen 0 1600x1000x24 -noreset -ardelay 60000 -arinterval 60000"` (no
+//! autorepeat: see tests/gui/CMakeLists.txt).
 int run_gui_tests(int argc, char** argv);
 
 //! Where bin/lapedit is.
