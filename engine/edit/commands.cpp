@@ -1,16 +1,13 @@
 #include "engine/edit/commands.h"
 
 #include <algorithm>
-#include <climits>
 #include <cmath>
 #include <optional>
-#include <set>
 
 #include "engine/edit/deformers.h"
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/groups.h"
 #include "engine/edit/jobs/jobs.h"
-#include "engine/edit/persistence/json_read.h"
 #include "engine/geometry/core/exceptions.h"
 
 namespace lapedit {
@@ -18,138 +15,6 @@ namespace lapedit {
 using nlohmann::json;
 
 namespace {
-
-// ---- argument access with messages that name the command and the argument ------------------
-
-class Args {
-public:
-    Args(const json& command, const Mesh& mesh) : c_(command), mesh_(mesh) {
-        type_ = c_.at("type").get<std::string>();
-    }
-
-    const json& command() const { return c_; }
-    [[noreturn]] void fail(const std::string& what) const {
-        throw InvalidInputException(type_ + ": " + what);
-    }
-    bool has(const char* key) const {
-        used_.insert(key);
-        return c_.contains(key);
-    }
-    const json& raw(const char* key) const {
-        used_.insert(key);
-        if (!c_.contains(key))
-            fail(std::string("missing argument \"") + key + "\"");
-        return c_.at(key);
-    }
-    double number(const char* key) const {
-        const json& v = raw(key);
-        if (!v.is_number())
-            fail(std::string("\"") + key + "\" must be a number");
-        const double d = v.get<double>();
-        if (!std::isfinite(d))
-            fail(std::string("\"") + key + "\" must be finite");
-        return d;
-    }
-    double number(const char* key, double fallback) const {
-        return has(key) ? number(key) : fallback;
-    }
-    int integer(const char* key) const { return integer(raw(key), key); }
-    //! Range-checked before narrowing: 4294967296 is not vertex 0.
-    int integer(const json& v, const char* key) const {
-        try {
-            return json_int(v, key, INT_MIN, INT_MAX);
-        } catch (const InvalidInputException& e) {
-            fail(e.what());
-        }
-    }
-    int integer(const char* key, int fallback) const { return has(key) ? integer(key) : fallback; }
-    bool boolean(const char* key) const {
-        const json& v = raw(key);
-        if (!v.is_boolean())
-            fail(std::string("\"") + key + "\" must be true or false");
-        return v.get<bool>();
-    }
-    bool boolean(const char* key, bool fallback) const {
-        return has(key) ? boolean(key) : fallback;
-    }
-    std::string text(const char* key) const {
-        const json& v = raw(key);
-        if (!v.is_string())
-            fail(std::string("\"") + key + "\" must be a string");
-        return v.get<std::string>();
-    }
-    std::string text(const char* key, const std::string& fallback) const {
-        return has(key) ? text(key) : fallback;
-    }
-    int vertex(const char* key) const { return checked_vertex(integer(key), key); }
-    int checked_vertex(int v, const char* key) const {
-        if (v < 0 || v >= mesh_.num_vertices()) {
-            fail(std::string("\"") + key + "\": vertex " + std::to_string(v) +
-                 " is out of range (the mesh has " + std::to_string(mesh_.num_vertices()) +
-                 " vertices)");
-        }
-        return v;
-    }
-    std::vector<int> vertices(const char* key) const {
-        const json& v = raw(key);
-        if (!v.is_array())
-            fail(std::string("\"") + key + "\" must be an array of vertex ids");
-        std::vector<int> ids;
-        for (const json& e : v) {
-            if (!e.is_number_integer())
-                fail(std::string("\"") + key + "\" must hold integers");
-            ids.push_back(checked_vertex(integer(e, key), key));
-        }
-        return ids;
-    }
-    Vector3d point(const char* key) const {
-        return point(raw(key), std::string("\"") + key + "\"");
-    }
-    //! `v` as a point; `what` names it in the message ("\"positions\"[3]").
-    Vector3d point(const json& v, const std::string& what) const {
-        if (!v.is_array() || v.size() != 3)
-            fail(what + " must be [x, y, z]");
-        Vector3d p;
-        for (int k = 0; k < 3; ++k) {
-            if (!v[k].is_number() || !std::isfinite(v[k].get<double>())) {
-                fail(what + " must hold three finite numbers");
-            }
-            p[k] = v[k].get<double>();
-        }
-        return p;
-    }
-    template <class T>
-    T choice(const char* key, const NameTable<T>& names) const {
-        const std::string name = text(key);
-        const std::optional<T> value = find_name(names, name);
-        if (!value) {
-            fail(std::string("\"") + key + "\" must be one of " + name_list(names) + ", got \"" +
-                 name + "\"");
-        }
-        return *value;
-    }
-    //! A numeric setting, checked against the range the editing methods declare.
-    double setting(const char* key, double fallback) const {
-        const double value = has(key) ? number(key) : fallback;
-        check_setting(key, value, type_);
-        return value;
-    }
-    const std::string& type() const { return type_; }
-
-    //! A misspelt argument must not be silently ignored.
-    void reject_unused() const {
-        for (const auto& [key, _] : c_.items()) {
-            if (key != "type" && !used_.count(key))
-                fail("unknown argument \"" + key + "\"");
-        }
-    }
-
-private:
-    mutable std::set<std::string> used_;
-    const json& c_;
-    const Mesh& mesh_;
-    std::string type_;
-};
 
 // ---- applying a command: the checks that need the mesh or the document ---------------------
 

@@ -43,12 +43,9 @@ void for_each_line(const fs::path& p, F f) {
         f(++number, line);
 }
 
-}  // namespace
-
-TEST(Layering, geometry_includes_no_gl_ui_or_upper_layer) {
-    const std::regex forbidden(
-        R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render|engine/edit|engine/scene|ui/|app/))");
-    const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "geometry";
+//! Expects no line of a source file under `dir` to match `forbidden`; returns how many files
+//! were read.
+int count_sources_without(const fs::path& dir, const std::regex& forbidden) {
     int files = 0;
     for (const auto& entry : fs::recursive_directory_iterator(dir)) {
         if (!entry.is_regular_file() || !is_source(entry.path()))
@@ -59,7 +56,17 @@ TEST(Layering, geometry_includes_no_gl_ui_or_upper_layer) {
                 << entry.path() << ":" << number << ": " << line;
         });
     }
-    EXPECT_GT(files, 40) << "engine/geometry sources not found in " << dir;
+    return files;
+}
+
+}  // namespace
+
+TEST(Layering, geometry_includes_no_gl_ui_or_upper_layer) {
+    const std::regex forbidden(
+        R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render|engine/edit|engine/scene|ui/|app/))");
+    const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "geometry";
+    EXPECT_GT(count_sources_without(dir, forbidden), 40)
+        << "engine/geometry sources not found in " << dir;
 }
 
 TEST(Layering, geometry_floors_include_only_the_floors_below) {
@@ -95,15 +102,6 @@ TEST(Layering, edit_is_gl_free_and_below_scene_ui_and_app) {
     const std::regex forbidden(
         R"(#\s*include\s*[<"](GL/|GLFW/|imgui|glad|EGL/|glm/|engine/render/renderer|engine/scene|ui/|app/))");
     const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "edit";
-    int files = 0;
-    for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-        if (!entry.is_regular_file() || !is_source(entry.path()))
-            continue;
-        ++files;
-        for_each_line(entry.path(), [&](int number, const std::string& line) {
-            EXPECT_FALSE(std::regex_search(line, forbidden))
-                << entry.path() << ":" << number << ": " << line;
-        });
-    }
-    EXPECT_GT(files, 20) << "engine/edit sources not found in " << dir;
+    EXPECT_GT(count_sources_without(dir, forbidden), 20)
+        << "engine/edit sources not found in " << dir;
 }
