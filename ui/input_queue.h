@@ -55,7 +55,9 @@ public:
 
     //! Takes this frame's events: every event up to (not including) the one after the first
     //! transition that would be a second transition, a cursor motion or a scroll. Returns the
-    //! resulting state; the untaken events stay queued for the next frames.
+    //! resulting state; the untaken events stay queued for the next frames. With nothing
+    //! queued it is the held state without the last frame's characters and wheel steps (a
+    //! frame applies each of those once).
     InputFrame next_frame();
     //! The state after the last next_frame(), without taking anything.
     const InputFrame& state() const { return state_; }

@@ -194,12 +194,12 @@ int run_editor_window(AppOptions options) {
             }
             ImGui_ImplOpenGL3_NewFrame();
             ImGui_ImplGlfw_NewFrame();  // display size, time step, cursor shape
-            if (!hooks.input.empty()) {
-                ui::apply_input_frame(hooks.input.next_frame());
+            // Also with nothing queued: next_frame() then keeps the held keys and buttons but not
+            // the last frame's characters and wheel steps, which would otherwise count twice.
+            const bool input = !hooks.input.empty();
+            ui::apply_input_frame(hooks.input.next_frame());
+            if (input)
                 app.note_input();
-            } else {
-                ui::apply_input_frame(hooks.input.state());
-            }
             const Size2i win = window.window_size(), fb = window.framebuffer_size();
             app.frame({win.width, win.height, fb.width, fb.height});
             if (frame_delay.count() > 0)

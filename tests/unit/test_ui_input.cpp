@@ -112,6 +112,22 @@ TEST(InputQueue, typed_characters_come_with_their_key_and_focus_loss_lets_go) {
     EXPECT_FALSE(f[4].cursor_valid);
 }
 
+TEST(InputQueue, a_frame_with_nothing_queued_repeats_no_character_or_wheel_step) {
+    InputQueue q;
+    q.push(key('C', true));
+    q.push({.type = Type::Char, .code = 'c'});
+    q.push({.type = Type::Scroll, .y = 1});
+    const InputFrame typed = q.next_frame();
+    EXPECT_EQ(typed.chars, (std::vector<unsigned int>{'c'}));
+    ASSERT_TRUE(q.empty() || q.size() == 1u);
+    while (!q.empty())
+        q.next_frame();  // the scroll, after the transition
+    const InputFrame idle = q.next_frame();
+    EXPECT_TRUE(idle.chars.empty());
+    EXPECT_EQ(idle.wheel_y, 0);
+    EXPECT_TRUE(idle.keys['C']) << "held keys stay held";
+}
+
 // Through ImGui: what a frame loop that applies one InputFrame per frame makes of the events.
 class InputThroughImGui : public ::testing::Test {
 protected:
