@@ -17,8 +17,8 @@ endforeach()
 # connects during the reset is refused ("Failed to open display"): gui_recovery kills the
 # editor (the only client) and starts it again at once, so a reset would refuse it.
 # -ardelay/-arinterval: no autorepeat within a test. On a loaded machine xdotool's press and
-# release of a typed key can land further apart than the server's autorepeat delay, and the
-# key would type twice ("ccube.off"); no test holds a key to repeat it.
+# release of a key can land further apart than the server's autorepeat delay; no test holds a
+# key to repeat it, so a repeat could only add keys the test did not type.
 set(LAPEDIT_XVFB_SERVER_ARGS "-screen 0 1600x1000x24 -noreset -ardelay 60000 -arinterval 60000")
 if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
   add_test(NAME gui_smoke
