@@ -9,8 +9,13 @@
 
 namespace lapedit::ui {
 
-//! Width of the side panel in window units (the viewport is the rest of the window).
-inline constexpr float kSidePanelWidth = 330.0f;
+//! The side panel: the panels in collapsing sections, in a window along the left edge whose
+//! right edge the person drags (ui.panel_width follows it, kept within its bounds and two
+//! thirds of the window).
+void side_panel(const EditorView& view, UiState& ui, UiActions& out);
+
+//! The room the side panel leaves right of each field and slider for its label.
+float side_panel_label_width();
 
 void draw_editor_ui(const EditorView& view, UiState& ui, UiActions& out);
 

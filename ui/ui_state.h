@@ -17,6 +17,11 @@ namespace lapedit::ui {
 
 class MeshStatisticsCache;  // ui/panels/info_stats.h
 
+//! Default width of the side panel in window units (the viewport is the rest of the window).
+inline constexpr float kSidePanelWidth = 330.0f;
+//! The narrowest and widest the person can drag it.
+inline constexpr float kSidePanelMinWidth = 260.0f, kSidePanelMaxWidth = 900.0f;
+
 struct UiState {
     //! The window's camera, its viewport the 3D view in framebuffer pixels. The document's
     //! camera is written from it (a `camera` command) before a screenshot and when saving, so
@@ -46,6 +51,8 @@ struct UiState {
 
     bool show_help = false;
     bool show_panels = true;
+    //! The side panel's width (window units): dragged by its right edge, remembered by the app.
+    float panel_width = kSidePanelWidth;
     std::string status;  //!< one line shown in the status bar
 };
 

@@ -1,6 +1,7 @@
 #include "app/lapedit/editor_app.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <limits>
@@ -20,6 +21,7 @@
 #include "ui/editor_ui.h"
 #include "ui/file_browser.h"
 #include "ui/panels/file_menu.h"
+#include "ui/tools/viewport_tools.h"
 
 namespace lapedit {
 namespace {
@@ -53,6 +55,7 @@ EditorApp::EditorApp(AppOptions options)
       state_dir_(options_.state_dir.empty() ? default_recovery_dir() : options_.state_dir) {
     renderer_ = std::make_unique<Renderer>();
     load_recent();
+    load_preferences();
     if (!options_.session_path.empty()) {
         if (!open_session(options_.session_path, options_.force))
             throw InvalidInputException(ui_.status);
@@ -291,6 +294,7 @@ bool EditorApp::open_session(const std::string& path, bool force, UnsavedEdits e
 }
 
 void EditorApp::record_camera() {
+    ui::finish_wheel_zoom(ui_);  // the view the zoom is heading for
     if (editor_->document().view.uv_view)
         return;  // the uv view has its own camera
     const CameraState now = camera_state_from(ui_.camera);
@@ -528,6 +532,7 @@ std::optional<PickHit> EditorApp::pick(double x, double y) {
 
 bool EditorApp::animating() const {
     return editor_->busy() || editor_->previewing() || ui_.tools.drag.active ||
+           ui_.tools.wheel_zoom.active() ||
            ui_.tools.gizmo.mode != ui::GizmoMode::None ||
            ui_.tools.camera_drag.mode != ui::CameraDrag::Mode::None ||
            editor_->solve_status().phase != SolveStatus::Phase::Idle;
@@ -548,7 +553,7 @@ void EditorApp::frame(const FrameSize& size) {
     const float scale =
         size.window_width > 0 ? float(size.framebuffer_width) / size.window_width : 1.0f;
     const float top = ImGui::GetFrameHeight();  // the main menu bar
-    const float left = ui_.show_panels ? ui::kSidePanelWidth : 0.0f;
+    const float left = ui_.show_panels ? ui_.panel_width : 0.0f;
     const float width = std::max(1.0f, size.window_width - left);
     const float height = std::max(1.0f, size.window_height - top - kStatusBarHeight);
     const int vw = std::max(1, int(width * scale)), vh = std::max(1, int(height * scale));
@@ -586,6 +591,9 @@ void EditorApp::frame(const FrameSize& size) {
     ui::UiActions actions;
     ui::draw_editor_ui(view, ui_, actions);
     ImGui::Render();
+    // The panel's width is remembered once a drag of its edge has ended.
+    if (ui_.panel_width != saved_panel_width_ && !ImGui::IsMouseDown(ImGuiMouseButton_Left))
+        save_preferences();
     const bool acted = !actions.commands.empty() || actions.preview || actions.undo ||
                        actions.redo || actions.open_mesh || actions.open_session ||
                        actions.save_session || actions.save_mesh || actions.screenshot ||
@@ -606,7 +614,9 @@ void EditorApp::frame(const FrameSize& size) {
     // What this frame showed; anything else that changes asks for the next frame. ImGui's own
     // state (a popup opening, a menu, a camera moved by a key) changes only with input or with
     // the frame's actions, after which a few more frames are drawn.
-    if (acted || revision() != revision_before || ui_.status != status_before)
+    // A wheel zoom still gliding needs the frames that play it out.
+    if (acted || revision() != revision_before || ui_.status != status_before ||
+        ui_.tools.wheel_zoom.active())
         redraw_frames_ = kSettleFrames;
     else if (redraw_frames_ > 0)
         --redraw_frames_;
@@ -648,8 +658,9 @@ void EditorApp::draw_scene(int x, int y, int width, int height, unsigned int fra
 std::string EditorApp::dump(const std::string& dir) {
     try {
         fs::create_directories(dir);
-        // What the window settles on: every pending solve and job finished.
+        // What the window settles on: every pending solve and job finished, the zoom done.
         editor_->finish();
+        ui::finish_wheel_zoom(ui_);
         Mesh m = editor_->rest();
         m.set_positions(editor_->display_positions());
         write_mesh(m, (fs::path(dir) / "final.off").string());
@@ -688,6 +699,35 @@ void EditorApp::add_recent(const std::string& path) {
                               nlohmann::json{{"files", ui_.recent_files}}.dump(2) + "\n");
     } catch (const std::exception&) {
         // Not being able to remember recent files must not stop the editor.
+    }
+}
+
+void EditorApp::load_preferences() {
+    std::ifstream in(state_dir_ / "preferences.json");
+    if (!in)
+        return;
+    try {
+        const nlohmann::json j = nlohmann::json::parse(in);
+        if (j.contains("panel_width") && j["panel_width"].is_number()) {
+            const double w = j["panel_width"].get<double>();
+            if (std::isfinite(w))
+                ui_.panel_width = std::clamp(static_cast<float>(w), ui::kSidePanelMinWidth,
+                                             ui::kSidePanelMaxWidth);
+        }
+    } catch (const std::exception&) {
+        // Damaged preferences are not worth an error: the defaults serve.
+    }
+    saved_panel_width_ = ui_.panel_width;
+}
+
+void EditorApp::save_preferences() {
+    saved_panel_width_ = ui_.panel_width;
+    try {
+        fs::create_directories(state_dir_);
+        write_file_atomically((state_dir_ / "preferences.json").string(),
+                              nlohmann::json{{"panel_width", ui_.panel_width}}.dump(2) + "\n");
+    } catch (const std::exception&) {
+        // Not being able to remember the layout must not stop the editor.
     }
 }
 

@@ -32,7 +32,7 @@ struct AppOptions {
     DeformSettings settings;   //!< the settings a new mesh starts with
     //! Executed after the mesh is open (e.g. `lap`'s anchors and display options).
     std::vector<Command> initial_commands;
-    //! Recent files, recovery files. Empty: default_recovery_dir()
+    //! Recent files, preferences, recovery files. Empty: default_recovery_dir()
     //! (engine/edit/persistence/recovery.h).
     std::filesystem::path state_dir;
     bool autosave = true;
@@ -190,6 +190,9 @@ private:
     void autosave();
     void offer_recovery();
     void load_recent();
+    //! The layout the person chose (the side panel's width), in state_dir/preferences.json.
+    void load_preferences();
+    void save_preferences();
     std::optional<PickHit> pick(double x, double y);
 
     AppOptions options_;
@@ -207,6 +210,7 @@ private:
     uint64_t saved_revision_ = 0;
     double bbox_diagonal_ = 1;
     std::vector<std::string> dropped_;
+    float saved_panel_width_ = ui::kSidePanelWidth;
     //! Counts opened meshes/sessions, so the app revision changes when the editor does.
     uint64_t generation_ = 0;
     std::unique_ptr<RecoveryStore> recovery_;

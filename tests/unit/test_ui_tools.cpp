@@ -132,6 +132,13 @@ protected:
         return out;
     }
 
+    // Frames until a wheel zoom has glided to its end (a fraction of a second at 60 Hz).
+    void settle_zoom(const Input& in) {
+        for (int i = 0; i < 60 && ui_.tools.wheel_zoom.active(); ++i)
+            frame(in);
+        EXPECT_FALSE(ui_.tools.wheel_zoom.active());
+    }
+
     // Window position of viewport pixel p.
     Vector2d window_of(const Vector2d& p) const {
         return {kViewX + p.x() / view_.pixel_scale, kViewY + p.y() / view_.pixel_scale};
@@ -531,10 +538,14 @@ TEST_F(ToolsTest, wheel_zoom_keeps_the_surface_point_under_the_cursor) {
     const double before = ui_.camera.pose().distance;
     in.wheel = 2;
     frame(in);
+    in.wheel = 0;
+    settle_zoom(in);
     EXPECT_NEAR(ui_.camera.pose().distance, before * kWheelZoom * kWheelZoom, 1e-12 * before);
     EXPECT_LT((pixel_of(hit->point) - cursor).norm(), 1e-6);
     in.wheel = -1;
     frame(in);
+    in.wheel = 0;
+    settle_zoom(in);
     EXPECT_LT((pixel_of(hit->point) - cursor).norm(), 1e-6);
 }
 
@@ -549,6 +560,8 @@ TEST_F(ToolsTest, wheel_zoom_over_empty_space_keeps_the_target_plane_point) {
     const double before = ui_.camera.pose().distance;
     in.wheel = 1;
     frame(in);
+    in.wheel = 0;
+    settle_zoom(in);
     EXPECT_LT((pixel_of(p) - cursor).norm(), 1e-6);
     EXPECT_NEAR(ui_.camera.pose().distance, before * kWheelZoom, 1e-12 * before);
 }
@@ -628,7 +641,7 @@ TEST_F(ToolsTest, camera_keys_fit_reset_and_presets) {
 
     ui_.camera.pan(100, 50);
     ui_.camera.zoom(0.3);
-    key('R');
+    key(GLFW_KEY_HOME);
     const MatrixXd& V = positions();
     const Vector3d center = 0.5 * (V.colwise().minCoeff() + V.colwise().maxCoeff()).transpose();
     EXPECT_LT((ui_.camera.pose().target - center).norm(), 1e-12);
@@ -743,7 +756,7 @@ TEST_F(ToolsTest, save_help_and_tool_keys) {
     key('H');
     EXPECT_FALSE(ui_.show_help);
 
-    key('G');
+    key('B', false, /*shift=*/true);
     EXPECT_EQ(ui_.tools.tool, Tool::FunctionBrush);
     const float r = ui_.tools.function_brush.radius_pixels;
     key(GLFW_KEY_RIGHT_BRACKET);
@@ -759,9 +772,12 @@ TEST_F(ToolsTest, save_help_and_tool_keys) {
     EXPECT_GT(ui_.tools.roi_brush.radius_geodesic, g);
     key(GLFW_KEY_ESCAPE);
     EXPECT_EQ(ui_.tools.tool, Tool::Select);
+    // Without an active group S scales nothing: it says so and the tool stays.
     key('B');
     key('S');
-    EXPECT_EQ(ui_.tools.tool, Tool::Select);
+    EXPECT_EQ(ui_.tools.tool, Tool::RoiBrush);
+    EXPECT_NE(ui_.status.find("S scales the active group: none is active"), std::string::npos)
+        << ui_.status;
 }
 
 TEST_F(ToolsTest, keys_do_nothing_while_a_text_field_has_focus) {
@@ -1051,6 +1067,7 @@ TEST_F(ToolsTest, the_uv_view_zooms_about_the_cursor_pans_with_any_button_and_r_
     in.wheel = 2;
     frame(in);
     in.wheel = 0;
+    settle_zoom(in);
     EXPECT_LT(ui_.uv_camera.pose().distance, framed.distance);
     const Ray after = ui_.uv_camera.ray_through_pixel(seen(at).x(), seen(at).y());
     const auto on_chart = [](const Ray& r) {  // where the ray meets the uv plane z = 0
@@ -1080,8 +1097,8 @@ TEST_F(ToolsTest, the_uv_view_zooms_about_the_cursor_pans_with_any_button_and_r_
     EXPECT_TRUE(ui_.camera.pose().orientation.isApprox(camera3d.pose().orientation));
     EXPECT_EQ(ui_.camera.pose().distance, camera3d.pose().distance);
 
-    // R: the whole chart again (the app frames it anew at the next frame).
-    key('R');
+    // Home: the whole chart again (the app frames it anew at the next frame).
+    key(GLFW_KEY_HOME);
     EXPECT_FALSE(ui_.uv_camera_initialized);
 }
 
@@ -1520,12 +1537,17 @@ TEST_F(GizmoTest, dragging_an_axis_of_the_gizmo_moves_along_it_and_release_commi
     EXPECT_NO_THROW(run(up.commands[0]));
 }
 
-TEST_F(GizmoTest, without_an_active_group_r_resets_the_view) {
+TEST_F(GizmoTest, without_an_active_group_r_says_so_and_home_resets_the_view) {
     ui_.active_group = -1;
     const Eigen::Quaterniond home = ui_.camera.pose().orientation;
     ui_.camera.orbit(40, 10);
+    const Eigen::Quaterniond orbited = ui_.camera.pose().orientation;
     press_key('R', pivot_window());
     EXPECT_EQ(ui_.tools.gizmo.mode, GizmoMode::None);
+    EXPECT_EQ(ui_.camera.pose().orientation.coeffs(), orbited.coeffs());
+    EXPECT_NE(ui_.status.find("R rotates the active group: none is active"), std::string::npos)
+        << ui_.status;
+    press_key(GLFW_KEY_HOME, pivot_window());
     EXPECT_LT((ui_.camera.pose().orientation.coeffs() - home.coeffs()).norm(), 1e-12);
 }
 

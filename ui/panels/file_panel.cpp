@@ -34,7 +34,7 @@ void file_menu(const EditorView& view, UiState& ui, UiActions& out) {
         ask_for_file(view, ui, Purpose::OpenSession);
     if (ImGui::MenuItem("Save session", "Ctrl+S"))
         save_session_or_ask(view, ui, out);
-    if (ImGui::MenuItem("Save session as..."))
+    if (ImGui::MenuItem("Save session as...", "Ctrl+Shift+S"))
         ask_for_file(view, ui, Purpose::SaveSession);
     ImGui::Separator();
     if (ImGui::BeginMenu("Recent files", !ui.recent_files.empty())) {
@@ -77,13 +77,13 @@ void view_menu(const EditorView& view, UiState& ui, UiActions& out) {
     // The window's camera is UI state: the menu moves it directly, no command.
     if (ImGui::MenuItem("Fit view", "F") && view.positions().rows() > 0)
         ui.camera.fit_to_points(view.positions());
-    if (ImGui::MenuItem("Reset view", "R"))
+    if (ImGui::MenuItem("Reset view", "Home"))
         reset_view(view, ui);
     if (ImGui::BeginMenu("Preset views")) {
         for (int i = 0; i < 6; ++i) {
             const std::string key = std::to_string(i + 1);
             if (ImGui::MenuItem(preset_name(kViewPresets[i]), key.c_str()))
-                ui.camera.set_preset(kViewPresets[i]);
+                preset_view(ui, kViewPresets[i]);
         }
         close_menu_on_escape(ui);
         ImGui::EndMenu();
@@ -92,9 +92,9 @@ void view_menu(const EditorView& view, UiState& ui, UiActions& out) {
     ImGui::Separator();
     const ViewSettings& v = view.doc().view;
     const bool has_uv = view.doc().uv != nullptr;
-    if (ImGui::MenuItem("Wireframe", nullptr, v.wireframe))
+    if (ImGui::MenuItem("Wireframe", "Z", v.wireframe))
         out.emit(toggle_view_command(v, ViewToggle::Wireframe));
-    if (ImGui::MenuItem("Flat shading", nullptr, v.flat))
+    if (ImGui::MenuItem("Flat shading", "Shift+Z", v.flat))
         out.emit(toggle_view_command(v, ViewToggle::FlatShading));
     if (ImGui::MenuItem("UV view", nullptr, v.uv_view, has_uv || v.uv_view))
         out.emit(toggle_view_command(v, ViewToggle::UvView));

@@ -1,11 +1,15 @@
 #include <algorithm>
 #include <chrono>
+#include <string_view>
+#include <utility>
+#include <vector>
 
 #include <imgui.h>
 
 #include "ui/editor_ui.h"
 #include "ui/panels/info_stats.h"
 #include "ui/panels/panels.h"
+#include "ui/tools/key_bindings.h"
 
 namespace lapedit::ui {
 
@@ -16,48 +20,43 @@ struct Control {
     const char* action;
 };
 
-struct ControlGroup {
-    const char* title;
-    std::initializer_list<Control> controls;
+// The mouse; the keys come from the key table (ui/tools/key_bindings.h), which binds them.
+const Control kMouse[] = {
+    {"Left-drag on empty space", "orbit (turntable; trackball if enabled)"},
+    {"Alt+left-drag", "orbit, also over the mesh"},
+    {"Right-drag or middle-drag", "pan (in the brush tools middle-drag only)"},
+    {"Wheel", "zoom to the cursor (12 % a notch)"},
+    {"Click a vertex", "select it; without an anchor it becomes a handle"},
+    {"Shift+click a vertex", "make it a fixed anchor"},
+    {"Drag a handle", "live edit; the release commits the move"},
+    {"Ctrl+drag a vertex", "place an anchor at the release position"},
+    {"Left-drag (brush tools)", "paint"},
+    {"Right-drag (brush tools)", "erase"},
+    {"Region tool (V): click, drag", "select; box or lasso (Shift adds, Ctrl removes)"},
+    {"Drag the gizmo's axes or centre", "move, rotate or scale the active group"},
+    {"Drop a file on the window", "open a mesh (.off .obj .ply .stl) or a session (.json)"},
 };
 
-// The bindings viewport_tools and key_bindings implement; keep the two in step.
-const ControlGroup kControls[] = {
-    {"Camera",
-     {{"Left-drag on empty space", "orbit (turntable; trackball if enabled)"},
-      {"Alt+left-drag", "orbit, also over the mesh"},
-      {"Right-drag or middle-drag", "pan (in the brush tools middle-drag only)"},
-      {"Wheel", "zoom to the cursor"},
-      {"F", "fit the mesh to the view"},
-      {"R", "reset the view"},
-      {"1 - 6", "preset views: front, back, left, right, top, bottom"}}},
-    {"Editing",
-     {{"Click a vertex", "select it; without an anchor it becomes a handle"},
-      {"Shift+click a vertex", "make it a fixed anchor"},
-      {"Drag a handle", "live edit; the release commits the move"},
-      {"Ctrl+drag a vertex", "place an anchor at the release position"},
-      {"Delete / Backspace", "remove the selected anchor"},
-      {"Space", "update (solve now)"},
-      {"P", "parameterize from the selected vertex"},
-      {"M", "membrane"}}},
-    {"Tools",
-     {{"B", "ROI brush"},
-      {"G", "function brush"},
-      {"S / Esc", "select tool"},
-      {"Left-drag (brush tools)", "paint"},
-      {"Right-drag (brush tools)", "erase"},
-      {"[ and ]", "brush radius smaller / larger"}}},
-    {"Commands",
-     {{"Ctrl+Z", "undo"},
-      {"Ctrl+Shift+Z / Ctrl+Y", "redo"},
-      {"Ctrl+O", "open a mesh"},
-      {"Ctrl+S", "save the session"},
-      {"H", "show or hide this help"},
-      {"F12", "save a PNG of the whole window (lapedit-window-N.png)"},
-      {"Ctrl+Q", "quit"},
-      {"Drop a file on the window", "open a mesh (.off .obj .ply .stl) or a session (.json)"},
-      {"Open with unsaved edits", "asks first: Save / Discard / Cancel (Esc)"}}},
-};
+//! A titled two-column table of (input, action) rows.
+template <typename Rows>
+void control_table(const char* title, const Rows& rows) {
+    ImGui::TextDisabled("%s", title);
+    const ImGuiTableFlags flags =
+        ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
+    if (ImGui::BeginTable(title, 2, flags)) {
+        ImGui::TableSetupColumn("input", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+        ImGui::TableSetupColumn("action", ImGuiTableColumnFlags_WidthStretch, 1.6f);
+        for (const auto& [input, action] : rows) {
+            ImGui::TableNextRow();
+            ImGui::TableNextColumn();
+            ImGui::TextWrapped("%s", input);
+            ImGui::TableNextColumn();
+            ImGui::TextWrapped("%s", action);
+        }
+        ImGui::EndTable();
+    }
+    ImGui::Spacing();
+}
 
 // Must match the height editor_ui leaves under the side panel.
 constexpr float kStatusBarHeight = 24.0f;
@@ -67,31 +66,32 @@ constexpr float kStatusBarHeight = 24.0f;
 void help_window(const EditorView&, UiState& ui) {
     const ImGuiViewport* viewport = ImGui::GetMainViewport();
     ImGui::SetNextWindowPos(
-        ImVec2(viewport->WorkPos.x + kSidePanelWidth + 16.0f, viewport->WorkPos.y + 16.0f),
+        ImVec2(viewport->WorkPos.x + ui.panel_width + 16.0f, viewport->WorkPos.y + 16.0f),
         ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(560.0f, 0.0f), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSize(ImVec2(600.0f, viewport->WorkSize.y - 80.0f), ImGuiCond_FirstUseEver);
     if (!ImGui::Begin("Help", &ui.show_help)) {
         ImGui::End();
         return;
     }
-    const ImGuiTableFlags flags =
-        ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
-    for (const ControlGroup& group : kControls) {
-        ImGui::TextDisabled("%s", group.title);
-        if (ImGui::BeginTable(group.title, 2, flags)) {
-            ImGui::TableSetupColumn("input", ImGuiTableColumnFlags_WidthStretch, 1.0f);
-            ImGui::TableSetupColumn("action", ImGuiTableColumnFlags_WidthStretch, 1.3f);
-            for (const Control& c : group.controls) {
-                ImGui::TableNextRow();
-                ImGui::TableNextColumn();
-                ImGui::TextWrapped("%s", c.input);
-                ImGui::TableNextColumn();
-                ImGui::TextWrapped("%s", c.action);
-            }
-            ImGui::EndTable();
-        }
-        ImGui::Spacing();
+    control_table("Mouse", kMouse);
+    // Every key, by section, in the table's order.
+    const std::span<const KeyBinding> keys = key_table();
+    std::vector<const char*> sections;
+    for (const KeyBinding& b : keys) {
+        if (std::find_if(sections.begin(), sections.end(), [&](const char* s) {
+                return std::string_view(s) == b.section;
+            }) == sections.end())
+            sections.push_back(b.section);
     }
+    for (const char* section : sections) {
+        std::vector<std::pair<const char*, const char*>> rows;
+        for (const KeyBinding& b : keys) {
+            if (std::string_view(b.section) == section)
+                rows.emplace_back(b.keys, b.action);
+        }
+        control_table(section, rows);
+    }
+    ImGui::TextDisabled("With unsaved edits, opening or quitting asks Save / Discard / Cancel.");
     ImGui::End();
 }
 

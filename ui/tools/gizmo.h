@@ -56,9 +56,25 @@ Vector3d group_pivot(const EditorView& view, const Group& group, const Vector3d&
 bool begin_gizmo(const EditorView& view, UiState& ui, GizmoMode mode, bool from_keys,
                  const Eigen::Vector2d& cursor);
 
-//! Keys while a gizmo transform is active (X/Y/Z, digits, Backspace, Enter, Esc, R again).
-//! Returns true when it consumed the frame's keys (the other bindings must not run).
-bool gizmo_keys(const EditorView& view, UiState& ui, UiActions& out);
+//! begin_gizmo from the keys: the cursor drives it from where it is (the viewport's centre
+//! when it is outside).
+bool begin_gizmo_from_keys(const EditorView& view, UiState& ui, GizmoMode mode);
+
+// The keys of a transform in progress (the Transform scope of the key table).
+//! Previews the transform as it is now.
+void gizmo_preview(const UiState& ui, UiActions& out);
+//! Ends it with one transform_group.
+void gizmo_confirm(UiState& ui, UiActions& out);
+//! Ends it with nothing changed.
+void gizmo_cancel(UiState& ui, UiActions& out);
+//! X/Y/Z: locks axis k (0..2); the same axis again toggles world and local, a third time frees
+//! it. `plane`: the plane normal to it instead (Shift; not for rotations).
+void gizmo_lock_axis(UiState& ui, int k, bool plane);
+//! G, R, S during a transform: another mode; R while rotating toggles the trackball.
+void gizmo_switch_mode(UiState& ui, GizmoMode mode);
+//! A typed value's character: a digit, '.', '-' (toggles the sign) or '\b' (deletes the last
+//! one). Returns whether the value changed.
+bool gizmo_type(UiState& ui, char c);
 
 //! Mouse while a gizmo transform is active, or a press on the gizmo's handles. Returns true
 //! when the gizmo took the mouse this frame.

@@ -10,6 +10,7 @@
 
 #include "ui/panels/group_commands.h"
 #include "ui/tools/gizmo.h"
+#include "ui/tools/key_bindings.h"
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -36,10 +37,6 @@ void confirm(UiState& ui, UiActions& out) {
 void cancel(UiState& ui, UiActions& out) {
     out.cancel_preview = true;
     ui.tools.gizmo = GizmoDrag{};
-}
-
-bool key(int k) {
-    return ImGui::IsKeyPressed(k, false);
 }
 
 //! The screen ends of the gizmo's three axes (viewport pixels) and its centre.
@@ -96,92 +93,75 @@ bool begin_gizmo(const EditorView& view, UiState& ui, GizmoMode mode, bool from_
     return true;
 }
 
-bool gizmo_keys(const EditorView& view, UiState& ui, UiActions& out) {
+bool begin_gizmo_from_keys(const EditorView& view, UiState& ui, GizmoMode mode) {
     const ImGuiIO& io = ImGui::GetIO();
+    Eigen::Vector2d cursor = view.to_viewport(io.MousePos.x, io.MousePos.y);
+    if (!ImGui::IsMousePosValid(&io.MousePos) || !view.in_viewport(io.MousePos.x, io.MousePos.y))
+        cursor = Eigen::Vector2d(view.viewport_width / 2.0, view.viewport_height / 2.0);
+    return begin_gizmo(view, ui, mode, true, cursor);
+}
+
+void gizmo_preview(const UiState& ui, UiActions& out) {
+    preview(ui, out);
+}
+
+void gizmo_confirm(UiState& ui, UiActions& out) {
+    confirm(ui, out);
+}
+
+void gizmo_cancel(UiState& ui, UiActions& out) {
+    cancel(ui, out);
+}
+
+void gizmo_lock_axis(UiState& ui, int k, bool plane) {
     GizmoDrag& d = ui.tools.gizmo;
-    if (d.mode == GizmoMode::None) {
-        if (io.KeyCtrl || io.KeyAlt || !active_group(view, ui) || view.doc().view.uv_view)
-            return false;
-        const GizmoMode mode = key('G')   ? GizmoMode::Translate
-                               : key('R') ? GizmoMode::Rotate
-                               : key('S') ? GizmoMode::Scale
-                                          : GizmoMode::None;
-        if (mode == GizmoMode::None)
-            return false;
-        Eigen::Vector2d cursor = view.to_viewport(io.MousePos.x, io.MousePos.y);
-        if (!ImGui::IsMousePosValid(&io.MousePos) ||
-            !view.in_viewport(io.MousePos.x, io.MousePos.y)) {
-            cursor = Eigen::Vector2d(view.viewport_width / 2.0, view.viewport_height / 2.0);
-        }
-        begin_gizmo(view, ui, mode, true, cursor);
-        return true;
+    if (plane && d.mode != GizmoMode::Rotate) {
+        d.axis = k;
+        d.plane = true;
+        d.local = ui.tools.gizmo_local;
+    } else if (d.axis != k || d.plane) {
+        d.axis = k;
+        d.plane = false;
+        d.local = ui.tools.gizmo_local;
+    } else if (d.local == ui.tools.gizmo_local) {
+        d.local = !d.local;  // the same axis again: the other space
+    } else {
+        d.axis = -1;  // and a third time: free
+        d.local = ui.tools.gizmo_local;
     }
-    bool changed = false;
-    if (key(GLFW_KEY_ESCAPE)) {
-        cancel(ui, out);
-        return true;
-    }
-    if (key(GLFW_KEY_ENTER) || key(GLFW_KEY_KP_ENTER)) {
-        confirm(ui, out);
-        return true;
-    }
-    for (int k = 0; k < 3; ++k) {
-        if (!key('X' + k))
-            continue;
-        if (io.KeyShift && d.mode != GizmoMode::Rotate) {
-            d.axis = k;
-            d.plane = true;
-            d.local = ui.tools.gizmo_local;
-        } else if (d.axis != k || d.plane) {
-            d.axis = k;
-            d.plane = false;
-            d.local = ui.tools.gizmo_local;
-        } else if (d.local == ui.tools.gizmo_local) {
-            d.local = !d.local;  // the same axis again: the other space
-        } else {
-            d.axis = -1;  // and a third time: free
-            d.local = ui.tools.gizmo_local;
-        }
-        d.trackball = false;
-        changed = true;
-    }
-    const GizmoMode switch_to = key('G')   ? GizmoMode::Translate
-                                : key('R') ? GizmoMode::Rotate
-                                : key('S') ? GizmoMode::Scale
-                                           : GizmoMode::None;
-    if (switch_to == GizmoMode::Rotate && d.mode == GizmoMode::Rotate) {
+    d.trackball = false;
+}
+
+void gizmo_switch_mode(UiState& ui, GizmoMode mode) {
+    GizmoDrag& d = ui.tools.gizmo;
+    if (mode == GizmoMode::Rotate && d.mode == GizmoMode::Rotate) {
         d.trackball = !d.trackball;  // R twice: trackball
         d.axis = -1;
-        changed = true;
-    } else if (switch_to != GizmoMode::None && switch_to != d.mode) {
-        d.mode = switch_to;
+    } else if (mode != d.mode) {
+        d.mode = mode;
         d.trackball = false;
-        changed = true;
     }
-    // Typed value.
-    for (int k = 0; k < 10; ++k) {
-        if (key('0' + k) || key(GLFW_KEY_KP_0 + k)) {
-            d.typed += static_cast<char>('0' + k);
-            changed = true;
-        }
-    }
-    if ((key(GLFW_KEY_PERIOD) || key(GLFW_KEY_KP_DECIMAL)) &&
-        d.typed.find('.') == std::string::npos) {
-        d.typed += '.';
-        changed = true;
-    }
-    if (key(GLFW_KEY_MINUS) || key(GLFW_KEY_KP_SUBTRACT)) {
+}
+
+bool gizmo_type(UiState& ui, char c) {
+    std::string& typed = ui.tools.gizmo.typed;
+    if (c >= '0' && c <= '9') {
+        typed += c;
+    } else if (c == '.') {
+        if (typed.find('.') != std::string::npos)
+            return false;
+        typed += '.';
+    } else if (c == '-') {
         // Minus toggles the sign, wherever the cursor is in the number.
-        d.typed = !d.typed.empty() && d.typed[0] == '-' ? d.typed.substr(1) : "-" + d.typed;
-        changed = true;
+        typed = !typed.empty() && typed[0] == '-' ? typed.substr(1) : "-" + typed;
+    } else if (c == '\b') {
+        if (typed.empty())
+            return false;
+        typed.pop_back();
+    } else {
+        return false;
     }
-    if (ImGui::IsKeyPressed(GLFW_KEY_BACKSPACE, true) && !d.typed.empty()) {
-        d.typed.pop_back();
-        changed = true;
-    }
-    if (changed)
-        preview(ui, out);
-    return true;  // every other binding waits until the transform ends
+    return true;
 }
 
 bool gizmo_mouse(const EditorView& view, UiState& ui, UiActions& out) {
@@ -284,16 +264,11 @@ void gizmo_overlay(const EditorView& view, const UiState& ui) {
     draw->AddCircle(c, static_cast<float>(1.5 * kGizmoGrabRadius), IM_COL32(240, 240, 240, 220), 24,
                     1.5f);
     if (active) {
-        const char* names[] = {"", "Move", "Rotate", "Scale"};
-        const char* axes[] = {"X", "Y", "Z"};
-        char label[128];
-        std::snprintf(label, sizeof label, "%s%s%s%s%s %s", names[static_cast<int>(d.mode)],
-                      d.trackball ? " trackball" : "",
-                      d.axis >= 0 ? (d.plane ? " plane " : " ") : "",
-                      d.axis >= 0 ? axes[d.axis] : "", d.axis >= 0 && d.local ? " local" : "",
-                      d.typed.c_str());
+        // The transform and its typed value beside the cursor, over a box: readable on the
+        // light background past the mesh as on the mesh itself.
         const ImVec2 at = window(d.cursor);
-        draw->AddText(ImVec2(at.x + 14, at.y + 10), IM_COL32(255, 255, 255, 240), label);
+        detail::backed_text(draw, ImVec2(at.x + 14, at.y + 10), IM_COL32(255, 255, 255, 255),
+                            tool_mode_line(view, ui).c_str());
     }
 }
 

@@ -6,6 +6,7 @@
 #include <imgui.h>
 
 #include "ui/tools/gizmo.h"
+#include "ui/tools/key_bindings.h"
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -45,16 +46,44 @@ void draw_vertex_dots(const EditorView& view, const Camera& camera, const std::v
     }
 }
 
+//! Dots on `ids` at their uvs (z = 0) as the uv view's camera shows them; nothing when the uvs
+//! are not one per vertex.
+void draw_uv_dots(const EditorView& view, const Camera& camera, const std::vector<int>& ids,
+                  ImU32 colour, float radius) {
+    const std::shared_ptr<const MatrixXd>& uv = view.doc().uv;
+    if (!uv || uv->rows() != view.editor.rest().num_vertices() || uv->cols() < 2)
+        return;
+    ImDrawList* draw = ImGui::GetBackgroundDrawList();
+    const size_t step = 1 + ids.size() / kMaxStrokeDots;
+    for (size_t i = 0; i < ids.size(); i += step) {
+        ImVec2 w;
+        const int v = ids[i];
+        if (v >= 0 && v < uv->rows() &&
+            project_to_window(view, camera, Vector3d((*uv)(v, 0), (*uv)(v, 1), 0.0), w))
+            draw->AddCircleFilled(w, radius, colour, 6);
+    }
+}
+
 void group_and_selection_overlays(const EditorView& view, const UiState& ui) {
     const Document& doc = view.doc();
+    // The uv view shows the chart: markers sit at their uvs, under its own camera.
+    const bool uv = doc.view.uv_view;
+    const auto dots = [&](const std::vector<int>& ids, ImU32 colour, float radius) {
+        if (uv)
+            draw_uv_dots(view, ui.uv_camera, ids, colour, radius);
+        else
+            draw_vertex_dots(view, ui.camera, ids, colour, radius);
+    };
     for (const Group& g : doc.groups) {
         if (!g.shown)
             continue;
         const ImU32 c = IM_COL32(int(255 * g.colour.x()), int(255 * g.colour.y()),
                                  int(255 * g.colour.z()), 230);
-        draw_vertex_dots(view, ui.camera, g.vertices, c, g.id == ui.active_group ? 3.0f : 2.0f);
+        dots(g.vertices, c, g.id == ui.active_group ? 3.0f : 2.0f);
     }
-    draw_vertex_dots(view, ui.camera, doc.selection, IM_COL32(120, 200, 255, 240), 2.5f);
+    dots(doc.selection, IM_COL32(120, 200, 255, 240), 2.5f);
+    if (uv)
+        return;  // no box or lasso there
 
     // Box or lasso in progress.
     const SelectionDrag& d = ui.tools.select_drag;
@@ -77,7 +106,31 @@ void group_and_selection_overlays(const EditorView& view, const UiState& ui) {
     }
 }
 
+//! The tool and mode line at the viewport's top-left corner.
+void mode_line(const EditorView& view, const UiState& ui) {
+    std::string line = tool_mode_line(view, ui);
+    if (ui.tools.gizmo.mode != GizmoMode::None)
+        line += "  (type a value; Enter or a click confirms, Esc cancels)";
+    const ImVec2 at(static_cast<float>(view.viewport_x) + 10.0f,
+                    static_cast<float>(view.viewport_y) + 8.0f);
+    detail::backed_text(ImGui::GetBackgroundDrawList(), at, IM_COL32(235, 235, 235, 255),
+                        line.c_str());
+}
+
 }  // namespace
+
+namespace detail {
+
+void backed_text(ImDrawList* draw, ImVec2 at, ImU32 colour, const char* text) {
+    const ImVec2 size = ImGui::CalcTextSize(text);
+    const float pad = 4.0f;
+    draw->AddRectFilled(ImVec2(at.x - pad, at.y - pad / 2),
+                        ImVec2(at.x + size.x + pad, at.y + size.y + pad / 2),
+                        IM_COL32(20, 22, 26, 200), 3.0f);
+    draw->AddText(at, colour, text);
+}
+
+}  // namespace detail
 
 void tool_overlays(const EditorView& view, const UiState& ui) {
     const ImGuiIO& io = ImGui::GetIO();
@@ -90,6 +143,9 @@ void tool_overlays(const EditorView& view, const UiState& ui) {
         mouse_valid && view.in_viewport(io.MousePos.x, io.MousePos.y) && !io.WantCaptureMouse;
     group_and_selection_overlays(view, ui);
     gizmo_overlay(view, ui);
+    mode_line(view, ui);
+    if (view.doc().view.uv_view)
+        return;  // the tools below act in the 3D view only
 
     // Brush: the circle at the cursor and the vertices the stroke has collected so far.
     const bool brush_tool =

@@ -6,6 +6,8 @@
 #include <optional>
 #include <vector>
 
+#include <imgui.h>
+
 #include "engine/edit/selection.h"
 #include "ui/actions.h"
 #include "ui/editor_view.h"
@@ -29,6 +31,9 @@ struct Pointer {
 };
 
 Pointer read_pointer(const EditorView& view);
+
+//! `text` at `at` (window units) over a dark box, readable on any background (overlays.cpp).
+void backed_text(ImDrawList* draw, ImVec2 at, ImU32 colour, const char* text);
 
 // ---- screen-space collection (brush.cpp) ----------------------------------------------------
 
@@ -60,8 +65,14 @@ std::optional<PickHit> pick_at(const EditorView& view, const Eigen::Vector2d& p)
 void begin_camera_drag(UiState& ui, CameraDrag::Mode mode, int button, const Eigen::Vector2d& from);
 //! Follows the cursor while the drag's button is down; ends it on release.
 void continue_camera_drag(UiState& ui, const Pointer& p);
-//! Zoom about the surface point under the cursor (the target plane when there is none).
+//! Zoom about the surface point under the cursor (the target plane when there is none),
+//! gliding (start_wheel_zoom).
 void wheel_zoom(const EditorView& view, UiState& ui, const Pointer& p);
+//! Starts a zoom of `notches` wheel steps about `point` (of the uv camera's view when `uv`),
+//! first finishing one still gliding, and takes its first step.
+void start_wheel_zoom(UiState& ui, bool uv, const Vector3d& point, double notches);
+//! The next step of a gliding zoom, `seconds` after the last one.
+void advance_wheel_zoom(UiState& ui, double seconds);
 
 // ---- select tool (handle_drag.cpp) ---------------------------------------------------------
 

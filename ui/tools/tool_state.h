@@ -120,6 +120,15 @@ struct GizmoDrag {
     int button = 0;                                          //!< the button of a mouse drag
 };
 
+//! A wheel zoom still being played out: the rest of its factor (its logarithm), applied about
+//! a fixed world point over a few frames so the view glides instead of jumping.
+struct WheelZoom {
+    double remaining_log = 0;  //!< log of the factor still to apply; 0: none
+    Vector3d point = Vector3d::Zero();
+    bool uv = false;  //!< the uv view's camera instead of the 3D one
+    bool active() const { return remaining_log != 0; }
+};
+
 struct ToolState {
     Tool tool = Tool::Select;
     BrushSettings roi_brush;
@@ -147,6 +156,7 @@ struct ToolState {
     //! Added to the pivot (the group's centroid where it is now): the gizmo's pivot is movable.
     Vector3d pivot_offset = Vector3d::Zero();
     CameraDrag camera_drag;
+    WheelZoom wheel_zoom;
     PendingClick click;
     bool trackball = false;  //!< trackball orbit instead of turntable
 };

@@ -81,6 +81,26 @@ void reset_view(const EditorView& view, UiState& ui) {
     ui.camera.set_viewport(w, h);
 }
 
+void finish_wheel_zoom(UiState& ui) {
+    WheelZoom& z = ui.tools.wheel_zoom;
+    if (z.active())
+        (z.uv ? ui.uv_camera : ui.camera).zoom_about(z.point, std::exp(z.remaining_log));
+    z.remaining_log = 0;
+}
+
+void preset_view(UiState& ui, ViewPreset preset) {
+    // The opening view's direction in the ground plane, squared to a quarter turn.
+    const Vector3d f = ui.opening_camera.forward();
+    const double yaw = std::atan2(-f.x(), -f.z());
+    const double quarter = 0.5 * M_PI;
+    const double front = quarter * std::round(yaw / quarter);
+    ui.camera.set_preset(preset);
+    CameraPose pose = ui.camera.pose();
+    pose.orientation =
+        (Eigen::AngleAxisd(front, Vector3d::UnitY()) * pose.orientation).normalized();
+    ui.camera.set_pose(pose);
+}
+
 namespace {
 
 // The 2D uv view: any button drags the chart, the wheel zooms about the cursor. Nothing is
@@ -100,8 +120,11 @@ void uv_view_tools(UiState& ui, const detail::Pointer& p) {
     }
     if (!p.free)
         return;
-    if (p.wheel != 0.0)
-        ui.uv_camera.zoom_to_cursor(p.cursor.x(), p.cursor.y(), std::pow(kWheelZoom, p.wheel));
+    if (p.wheel != 0.0) {
+        const Vector3d point = point_on_view_plane(ui.uv_camera, ui.uv_camera.pose().target,
+                                                   p.cursor.x(), p.cursor.y());
+        start_wheel_zoom(ui, true, point, p.wheel);
+    }
     for (int b = 0; b < 3; ++b) {
         if (p.pressed[b]) {
             begin_camera_drag(ui, CameraDrag::Mode::Pan, b, p.cursor);
@@ -116,6 +139,9 @@ void viewport_tools(const EditorView& view, UiState& ui, UiActions& out) {
     using namespace detail;
     const Pointer p = read_pointer(view);
     ToolState& t = ui.tools;
+    if (t.wheel_zoom.active() && t.wheel_zoom.uv != view.doc().view.uv_view)
+        finish_wheel_zoom(ui);  // the view changed under it
+    advance_wheel_zoom(ui, ImGui::GetIO().DeltaTime);
     if (view.doc().view.uv_view) {
         t.hovered_vertex = -1;
         t.hover_hit = false;

@@ -29,15 +29,21 @@ void viewport_tools(const EditorView& view, UiState& ui, UiActions& out);
 //! as a brush, left-drag adds and right-drag (or ctrl) removes. Hidden vertices are left out
 //! unless ToolState::through.
 //!
-//! Keyboard shortcuts that work anywhere unless a text field has focus or a dialog is open
-//! (while a menu is open only the Ctrl chords work; Esc closes the menu):
-//! SPACE update, p parameterize, m membrane, Ctrl+Z undo, Ctrl+Shift+Z / Ctrl+Y redo,
-//! Delete/Backspace remove the selected anchor, Ctrl+S save the session, Ctrl+Q quit (asks
-//! first with unsaved edits), F fit, R the opening view,
-//! 1–6 view presets, B / G / S (Esc) tools, [ ] brush radius, H help.
+//! The keys of the key table (ui/tools/key_bindings.h) for this frame: none while a text field
+//! has focus or a dialog is open; while a menu is open only the chords (Ctrl+...); while a
+//! group transform runs only its own keys.
 void key_bindings(const EditorView& view, UiState& ui, UiActions& out);
 
-//! R and View > Reset view: the 3D camera back to the one the document opened with (not the
+//! Preset view `preset` (keys 1-6, View > Preset views), target and distance kept. Front looks
+//! at the side the document opened on, squared to the nearest horizontal axis: a bare mesh opens
+//! on a three-quarter view of its +Z side (the OpenGL / MeshLab convention, +Y up), so front
+//! looks down -Z at it; a session's camera gives its own front.
+void preset_view(UiState& ui, ViewPreset preset);
+
+//! Applies what is left of a gliding wheel zoom at once (before the camera is recorded).
+void finish_wheel_zoom(UiState& ui);
+
+//! Home and View > Reset view: the 3D camera back to the one the document opened with (not the
 //! last fit); in the uv view, the whole chart again. The one place that decides what "reset"
 //! means, for every binding that resets.
 void reset_view(const EditorView& view, UiState& ui);
@@ -52,8 +58,8 @@ void tool_overlays(const EditorView& view, const UiState& ui);
 inline constexpr double kClickSlop = 3.0;
 //! A press this close (window units) to a handle marker grabs the handle.
 inline constexpr double kHandleGrabRadius = 10.0;
-//! Zoom factor per wheel notch (< 1: wheel up moves closer).
-inline constexpr double kWheelZoom = 0.85;
+//! Zoom factor per wheel notch (< 1: wheel up moves closer): 12 %, spread over a few frames.
+inline constexpr double kWheelZoom = 0.88;
 
 //! The point under viewport pixel (x, y) on the plane through `through` parallel to the view
 //! plane: it projects to (x, y) and keeps the depth of `through`.
