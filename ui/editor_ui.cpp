@@ -33,8 +33,10 @@ void side_panel(const EditorView& view, UiState& ui, UiActions& out) {
     ImGui::SetNextWindowSize(ImVec2(ui.panel_width, height));
     // Only the width follows a drag of the right edge (or the corner grip).
     ImGui::SetNextWindowSizeConstraints(ImVec2(kSidePanelMinWidth, height), ImVec2(widest, height));
+    // The scroll bar's room is always kept, so the panels do not shift when it appears.
     const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoCollapse |
-                                   ImGuiWindowFlags_NoSavedSettings;
+                                   ImGuiWindowFlags_NoSavedSettings |
+                                   ImGuiWindowFlags_AlwaysVerticalScrollbar;
     if (ImGui::Begin("Panels", nullptr, flags)) {
         ui.panel_width = ImGui::GetWindowWidth();
         // Fields and sliders leave their label its room, whatever the width.

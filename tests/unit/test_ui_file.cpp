@@ -343,7 +343,7 @@ TEST(StatusBar, progress_text_says_phase_and_elapsed_seconds) {
 // ---------------------------------------------------------------------------------------------
 // Widgets in a headless ImGui context
 
-constexpr int kKeyEnter = 257, kKeyEscape = 256, kKeyBackspace = 259;
+constexpr int kKeyEnter = 257, kKeyEscape = 256, kKeyBackspace = 259, kKeyHome = 268;
 
 class ImGuiTest : public ::testing::Test {
 protected:
@@ -756,12 +756,12 @@ TEST_F(ImGuiTest, reset_view_returns_to_the_opening_camera_not_the_last_fit) {
     EXPECT_LE((ui_.camera.pose().target - opening.target).norm(), 1e-12);
     EXPECT_EQ(ui_.camera.width(), 950);
 
-    // R does the same.
+    // Home does the same.
     ui_.camera.orbit(100, 0);
     ImGuiIO& io = ImGui::GetIO();
-    io.KeysDown['R'] = true;
+    io.KeysDown[kKeyHome] = true;
     frame([this] { key_bindings(*view_, ui_, out_); });
-    io.KeysDown['R'] = false;
+    io.KeysDown[kKeyHome] = false;
     EXPECT_TRUE(ui_.camera.pose().orientation.isApprox(opening.orientation));
 }
 

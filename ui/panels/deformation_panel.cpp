@@ -69,12 +69,12 @@ void roi_region_tools(const EditorView& view, const UiState& ui, UiActions& out)
     ImGui::BeginDisabled(doc.roi.empty());
     if (ImGui::SmallButton("Grow ROI"))
         out.emit(roi_set_command(grow_selection(mesh, doc.roi)));
-    ImGui::SameLine();
+    same_line_if_fits(small_button_width("Shrink ROI"));
     if (ImGui::SmallButton("Shrink ROI")) {
         const std::vector<int> less = shrink_selection(mesh, doc.roi);
         out.emit(less.empty() ? clear_roi_command() : roi_set_command(less));
     }
-    ImGui::SameLine();
+    same_line_if_fits(small_button_width("Connected part"));
     const int v = ui.selected_vertex;
     const bool inside = v >= 0 && std::binary_search(doc.roi.begin(), doc.roi.end(), v);
     ImGui::BeginDisabled(!inside);
@@ -83,7 +83,7 @@ void roi_region_tools(const EditorView& view, const UiState& ui, UiActions& out)
     ImGui::EndDisabled();
     item_tooltip("Keep the part of the ROI connected to the selected vertex");
     ImGui::EndDisabled();
-    ImGui::SameLine();
+    same_line_if_fits(small_button_width("ROI = selection"));
     ImGui::BeginDisabled(doc.selection.empty());
     if (ImGui::SmallButton("ROI = selection"))
         out.emit(roi_set_command(doc.selection));

@@ -60,20 +60,26 @@ void eigen_controls(const Document& doc, UiState& ui, UiActions& out) {
         f.eigen_index = static_cast<int>(ui.panels.eigen_index.value);
         apply(f, ui, out);
     }
+    // The spectrum's box and its two lines are drawn before the eigen-solve finishes too, so
+    // the controls below keep their place when it does.
+    const ImVec2 size(ImGui::GetContentRegionAvail().x, 90);
     if (!doc.eigenvalues) {
+        series_plot("spectrum", {}, -1, size);
         ImGui::TextDisabled("spectrum: computed with the eigenvector");
+        ImGui::TextUnformatted("");
         return;
     }
     const VectorXd& lambda = *doc.eigenvalues;
     const std::vector<double> values(lambda.data(), lambda.data() + lambda.size());
-    const int clicked = series_plot("spectrum", values, f.eigen_index,
-                                    ImVec2(ImGui::GetContentRegionAvail().x, 90));
+    const int clicked = series_plot("spectrum", values, f.eigen_index, size);
     if (clicked >= 0 && clicked != f.eigen_index) {
         f.eigen_index = clicked;
         apply(f, ui, out);
     }
     if (f.eigen_index < lambda.size())
         ImGui::Text("lambda[%d] = %.6g", f.eigen_index, lambda[f.eigen_index]);
+    else
+        ImGui::TextDisabled("lambda[%d]: computed when shown", f.eigen_index);
     ImGui::TextDisabled("%d eigenvalues; click one to show it", static_cast<int>(lambda.size()));
 }
 

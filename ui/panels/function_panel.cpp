@@ -41,7 +41,7 @@ void function_panel(const EditorView& view, UiState& ui, UiActions& out) {
         f.interpolate = !raw;
         out.emit(show_field_command(f));
     }
-    ImGui::TextDisabled("unpainted vertices show magenta (in no colormap)");
+    ImGui::TextDisabled("unpainted: magenta (in no colormap)");
     ImGui::BeginDisabled(shown);
     if (ImGui::Button(raw ? "Show painted values" : "Show interpolated function"))
         out.emit(show_field_command(f));

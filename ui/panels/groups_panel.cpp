@@ -3,6 +3,7 @@
 // group's translation, rotation and scale as fields. Every change is one command.
 #include <algorithm>
 #include <cstring>
+#include <string>
 
 #include <imgui.h>
 
@@ -23,11 +24,12 @@ void selection_controls(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
     const Mesh& mesh = view.editor.rest();
     ImGui::Text("Selection: %d vertices", static_cast<int>(doc.selection.size()));
-    if (ImGui::RadioButton("Select vertices (V)", ui.tools.tool == Tool::Region))
+    if (ImGui::RadioButton("Select (V)", ui.tools.tool == Tool::Region))
         ui.tools.tool = Tool::Region;
+    item_tooltip("The Region tool: select vertices, to make groups of them");
     const char* shapes[] = {"Box", "Lasso", "Brush"};
     for (int k = 0; k < 3; ++k) {
-        ImGui::SameLine();
+        same_line_if_fits(radio_button_width(shapes[k]));
         if (ImGui::RadioButton(shapes[k], static_cast<int>(ui.tools.select_shape) == k)) {
             ui.tools.select_shape = static_cast<SelectShape>(k);
             ui.tools.tool = Tool::Region;
@@ -68,10 +70,22 @@ void selection_controls(const EditorView& view, UiState& ui, UiActions& out) {
         emit_if(out, group_from_selection_command(doc, AnchorKind::Fixed));
     }
     ImGui::EndDisabled();
+    // Always one line, so the group rows below never move with the selection.
     if (conflict >= 0) {
         ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "vertex %d is anchored or grouped",
                            conflict);
+    } else {
+        ImGui::TextDisabled("a group takes only free vertices");
     }
+}
+
+//! `text` cut to fit `width` with "..." at the end (whole when it fits).
+std::string fit_text(std::string text, float width) {
+    if (ImGui::CalcTextSize(text.c_str()).x <= width)
+        return text;
+    while (!text.empty() && ImGui::CalcTextSize((text + "...").c_str()).x > width)
+        text.pop_back();
+    return text + "...";
 }
 
 void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group& g) {
@@ -80,28 +94,40 @@ void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group&
     if (ImGui::Checkbox("##shown", &shown))
         out.emit(set_group_command(g.id, "shown", shown));
     item_tooltip("Shown");
-    ImGui::SameLine();
+    const float gap = ImGui::GetStyle().ItemInnerSpacing.x;
+    ImGui::SameLine(0.0f, gap);
     float colour[3] = {g.colour.x(), g.colour.y(), g.colour.z()};
     ImGui::ColorEdit3("##colour", colour, ImGuiColorEditFlags_NoInputs);
     if (ImGui::IsItemDeactivatedAfterEdit())
         out.emit(set_group_command(g.id, "colour", {colour[0], colour[1], colour[2]}));
-    ImGui::SameLine();
-    char label[160];
-    std::snprintf(label, sizeof label, "%d %s (%s, %d)", g.id, g.name.c_str(),
-                  g.kind == AnchorKind::Handle ? "handle" : "fixed",
+    ImGui::SameLine(0.0f, gap);
+    // The name takes what the three buttons leave; a name too long for it ends in "..." (the
+    // tooltip has it whole).
+    const char* kind_button = g.kind == AnchorKind::Handle ? "fix" : "free";
+    const float buttons = small_button_width(kind_button) + small_button_width("sel") +
+                          small_button_width("x") + 3.0f * gap;
+    const float width = std::max(40.0f, ImGui::GetContentRegionAvail().x - buttons);
+    const char* kind = g.kind == AnchorKind::Handle ? "handle" : "fixed";
+    char full[200];
+    std::snprintf(full, sizeof full, "%s (%s, %d)", g.name.c_str(), kind,
                   static_cast<int>(g.vertices.size()));
-    if (ImGui::Selectable(label, ui.active_group == g.id, 0, ImVec2(150, 0)))
+    const std::string label = fit_text(full, width - ImGui::GetStyle().FramePadding.x) + "##name";
+    if (ImGui::Selectable(label.c_str(), ui.active_group == g.id, 0, ImVec2(width, 0)))
         ui.active_group = g.id;
-    ImGui::SameLine();
-    if (ImGui::SmallButton(g.kind == AnchorKind::Handle ? "fix" : "free"))
+    if (ImGui::IsItemHovered()) {
+        ImGui::SetTooltip("group %d: %s, %s, %d vertices", g.id, g.name.c_str(), kind,
+                          static_cast<int>(g.vertices.size()));
+    }
+    ImGui::SameLine(0.0f, gap);
+    if (ImGui::SmallButton(kind_button))
         out.emit(
             set_group_command(g.id, "kind", g.kind == AnchorKind::Handle ? "fixed" : "handle"));
     item_tooltip("Switch between handle and fixed");
-    ImGui::SameLine();
+    ImGui::SameLine(0.0f, gap);
     if (ImGui::SmallButton("sel"))
         emit_if(out, select_command(view.doc(), g.vertices));
     item_tooltip("Select its vertices");
-    ImGui::SameLine();
+    ImGui::SameLine(0.0f, gap);
     if (ImGui::SmallButton("x")) {
         out.emit(remove_group_command(g.id));
         if (ui.active_group == g.id)
@@ -170,7 +196,7 @@ void groups_panel(const EditorView& view, UiState& ui, UiActions& out) {
     selection_controls(view, ui, out);
     ImGui::Separator();
     if (doc.groups.empty()) {
-        ImGui::TextDisabled("No groups: select vertices, then make a group");
+        ImGui::TextDisabled("No groups: select vertices, then Ctrl+G");
         return;
     }
     if (doc.find_group(ui.active_group) < 0)

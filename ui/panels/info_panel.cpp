@@ -15,19 +15,22 @@ constexpr const char* kGenusTooltip =
     "(2 - chi - boundary loops) / 2, for one connected, manifold,\n"
     "orientable surface. With several components, each has its own.";
 
-// Name / value rows in a two-column table; the longest name sets the first column.
+// Name / value rows in a two-column table; the longest name of these rows sets the first
+// column, and a value longer than the rest wraps.
 void draw_rows(const char* id, const std::vector<InfoRow>& rows) {
     if (!ImGui::BeginTable(id, 2, ImGuiTableFlags_SizingStretchProp))
         return;
-    ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthFixed,
-                            ImGui::CalcTextSize("Non-manifold vertices").x);
+    float name_width = 0;
+    for (const InfoRow& row : rows)
+        name_width = std::max(name_width, ImGui::CalcTextSize(row.name.c_str()).x);
+    ImGui::TableSetupColumn("name", ImGuiTableColumnFlags_WidthFixed, name_width);
     ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch);
     for (const InfoRow& row : rows) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         ImGui::TextUnformatted(row.name.c_str());
         ImGui::TableNextColumn();
-        ImGui::TextUnformatted(row.value.c_str());
+        ImGui::TextWrapped("%s", row.value.c_str());
         if (row.name == "Genus" && ImGui::IsItemHovered())
             ImGui::SetTooltip("%s", kGenusTooltip);
     }

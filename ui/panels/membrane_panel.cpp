@@ -26,8 +26,9 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
         // its place whatever the anchors.
         const bool anchors = doc.has_constraints();
         if (anchors) {
-            ImGui::Text("Over the %d anchors and %d groups (at their targets)",
-                        static_cast<int>(doc.anchors.size()), static_cast<int>(doc.groups.size()));
+            ImGui::Text("Over %d anchors and %d groups", static_cast<int>(doc.anchors.size()),
+                        static_cast<int>(doc.groups.size()));
+            item_tooltip("At their targets: the membrane spans the constrained shape");
         } else {
             ImGui::TextUnformatted("No anchors: over random vertices");
         }

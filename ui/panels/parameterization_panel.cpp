@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 
 #include <imgui.h>
 
@@ -62,6 +63,16 @@ void view_controls(const Document& doc, UiActions& out) {
     ImGui::EndDisabled();
 }
 
+//! A value in at most 7 characters (a column of five fits the default panel): 3 digits, or
+//! 2 and an exponent when it is large or tiny.
+void compact_value(double v) {
+    const double a = std::abs(v);
+    if (std::isfinite(v) && (a >= 1e4 || (a > 0 && a < 1e-3)))
+        ImGui::Text("%.1e", v);
+    else
+        ImGui::Text("%.3g", v);
+}
+
 void stats_table(const DistortionReport& d) {
     struct Row {
         const char* name;
@@ -75,7 +86,8 @@ void stats_table(const DistortionReport& d) {
     };
     if (!ImGui::BeginTable("distortion", 5, ImGuiTableFlags_SizingStretchSame))
         return;
-    for (const char* h : {"", "mean", "median", "p95", "max"})
+    ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, ImGui::CalcTextSize("area x").x);
+    for (const char* h : {"mean", "median", "p95", "max"})
         ImGui::TableSetupColumn(h);
     ImGui::TableHeadersRow();
     for (const Row& r : rows) {
@@ -85,7 +97,7 @@ void stats_table(const DistortionReport& d) {
         item_tooltip(r.tip);
         for (const double v : {r.stats.mean, r.stats.median, r.stats.p95, r.stats.max}) {
             ImGui::TableNextColumn();
-            ImGui::Text("%.3g", v);
+            compact_value(v);
         }
     }
     ImGui::EndTable();

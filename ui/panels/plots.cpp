@@ -295,6 +295,22 @@ void item_tooltip(const char* text) {
         ImGui::SetTooltip("%s", text);
 }
 
+void same_line_if_fits(float width) {
+    const float right = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    const float next = ImGui::GetItemRectMax().x + ImGui::GetStyle().ItemSpacing.x;
+    if (next + width <= right)
+        ImGui::SameLine();
+}
+
+float small_button_width(const char* label) {
+    return ImGui::CalcTextSize(label, nullptr, true).x + 2.0f * ImGui::GetStyle().FramePadding.x;
+}
+
+float radio_button_width(const char* label) {
+    return ImGui::GetFrameHeight() + ImGui::GetStyle().ItemInnerSpacing.x +
+           ImGui::CalcTextSize(label, nullptr, true).x;
+}
+
 void tool_selector(ToolState& tools) {
     struct Choice {
         const char* label;
@@ -307,7 +323,7 @@ void tool_selector(ToolState& tools) {
     };
     for (const Choice& c : choices) {
         if (&c != choices)
-            ImGui::SameLine();
+            same_line_if_fits(radio_button_width(c.label));
         if (ImGui::RadioButton(c.label, tools.tool == c.tool))
             tools.tool = c.tool;
     }

@@ -77,6 +77,14 @@ void histogram_plot(const char* label, const Histogram& histogram, ImVec2 size);
 //! A tooltip on the last item while it is hovered.
 void item_tooltip(const char* text);
 
+//! ImGui::SameLine() when an item `width` wide still fits right of the last one, else nothing
+//! (it starts the next line): a row of buttons wraps at a narrow panel instead of running past
+//! its edge.
+void same_line_if_fits(float width);
+//! The width of ImGui::SmallButton(label) and of ImGui::RadioButton(label, ...).
+float small_button_width(const char* label);
+float radio_button_width(const char* label);
+
 //! Radio buttons choosing the viewport tool: Select, ROI brush, Function brush.
 void tool_selector(ToolState& tools);
 //! A brush's radius: on the screen (pixels) or along the surface (units of the bounding-box
