@@ -532,8 +532,7 @@ std::optional<PickHit> EditorApp::pick(double x, double y) {
 
 bool EditorApp::animating() const {
     return editor_->busy() || editor_->previewing() || ui_.tools.drag.active ||
-           ui_.tools.wheel_zoom.active() ||
-           ui_.tools.gizmo.mode != ui::GizmoMode::None ||
+           ui_.tools.wheel_zoom.active() || ui_.tools.gizmo.mode != ui::GizmoMode::None ||
            ui_.tools.camera_drag.mode != ui::CameraDrag::Mode::None ||
            editor_->solve_status().phase != SolveStatus::Phase::Idle;
 }

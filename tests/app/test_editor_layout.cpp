@@ -49,8 +49,7 @@ TEST(EditorLayout, the_panel_width_follows_its_edge_and_the_next_editor_opens_wi
         h.frames(3);
         EXPECT_NEAR(h.app().ui().panel_width, ui::kSidePanelWidth + 100, 2.0);
         // The 3D view is the rest of the window, and the drag edited nothing.
-        EXPECT_EQ(h.app().ui().camera.width(),
-                  1280 - static_cast<int>(h.app().ui().panel_width));
+        EXPECT_EQ(h.app().ui().camera.width(), 1280 - static_cast<int>(h.app().ui().panel_width));
         EXPECT_FALSE(h.app().editor().can_undo());
         ASSERT_TRUE(std::filesystem::exists(prefs));
         std::ifstream in(prefs);

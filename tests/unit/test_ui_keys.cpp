@@ -120,8 +120,8 @@ std::string snapshot(const UiState& ui) {
     s << int(ui.tools.tool) << ' ' << int(ui.tools.select_shape) << ' ' << ui.active_group << ' '
       << ui.selected_vertex << ' ' << ui.show_help << ' ' << ui.show_panels << " [" << ui.status
       << "] " << c.orientation.coeffs().transpose() << ' ' << c.target.transpose() << ' '
-      << c.distance << ' ' << ui.uv_camera_initialized << ' ' << int(ui.file_browser.purpose)
-      << ' ' << ui.file_browser.open_requested << ' ' << ui.file_browser.quit_requested << ' '
+      << c.distance << ' ' << ui.uv_camera_initialized << ' ' << int(ui.file_browser.purpose) << ' '
+      << ui.file_browser.open_requested << ' ' << ui.file_browser.quit_requested << ' '
       << ui.tools.roi_brush.radius_pixels << ' ' << ui.tools.function_brush.radius_pixels << ' '
       << ui.tools.select_brush.radius_pixels << ' ' << int(ui.tools.gizmo.mode) << ' '
       << ui.tools.gizmo.axis << ' ' << ui.tools.gizmo.plane << ' ' << ui.tools.gizmo.local << ' '
@@ -151,8 +151,11 @@ bool in_table(int key, bool ctrl, bool shift, bool alt, KeyScope scope) {
 struct Mods {
     bool ctrl, shift, alt;
 };
-const Mods kMods[] = {{false, false, false}, {false, true, false}, {true, false, false},
-                      {true, true, false},   {false, false, true}};
+const Mods kMods[] = {{false, false, false},
+                      {false, true, false},
+                      {true, false, false},
+                      {true, true, false},
+                      {false, false, true}};
 
 TEST_F(KeysTest, every_key_that_does_something_is_in_the_key_table) {
     rich_document();
@@ -403,8 +406,7 @@ TEST_F(KeysTest, a_wheel_notch_zooms_twelve_percent_gliding_over_a_few_frames) {
     frame();
     io.MouseWheel = 0;
     finish_wheel_zoom(ui_);
-    EXPECT_NEAR(ui_.camera.pose().distance / before, kWheelZoom / (kWheelZoom * kWheelZoom),
-                1e-12);
+    EXPECT_NEAR(ui_.camera.pose().distance / before, kWheelZoom / (kWheelZoom * kWheelZoom), 1e-12);
 }
 
 //! A sphere with a nose toward +z: the mesh's front.
@@ -495,8 +497,9 @@ TEST_F(KeysTest, the_uv_view_draws_markers_at_their_uvs_not_where_the_3d_view_ha
         const Eigen::Vector2d at3d = window_of(ui_.camera, row3(editor_.rest().positions(), g));
         double nearest_uv = 1e9;
         for (const int h : group)
-            nearest_uv = std::min(
-                nearest_uv, (at3d - window_of(ui_.uv_camera, Vector3d(uv(h, 0), uv(h, 1), 0))).norm());
+            nearest_uv =
+                std::min(nearest_uv,
+                         (at3d - window_of(ui_.uv_camera, Vector3d(uv(h, 0), uv(h, 1), 0))).norm());
         if (nearest_uv < 12)
             continue;
         ++checked;

@@ -26,9 +26,8 @@
 namespace lapedit::ui {
 namespace {
 
-const char* const kSections[] = {"Deformation", "Weights",          "Groups",
-                                 "Fields",      "Function painting", "Membrane",
-                                 "Parameterization", "Info"};
+const char* const kSections[] = {"Deformation",       "Weights",  "Groups",           "Fields",
+                                 "Function painting", "Membrane", "Parameterization", "Info"};
 
 EditorView view_of(const Editor& editor) {
     EditorView view(editor);
@@ -147,8 +146,7 @@ Glyphs panel_glyphs() {
             continue;
         const ImVec2 lo = V[i].pos, hi = V[i + 2].pos;
         const ImVec4 c = clip[i];
-        if (lo.x >= c.x - 0.5f && lo.y >= c.y - 0.5f && hi.x <= c.z + 0.5f &&
-            hi.y <= c.w + 0.5f) {
+        if (lo.x >= c.x - 0.5f && lo.y >= c.y - 0.5f && hi.x <= c.z + 0.5f && hi.y <= c.w + 0.5f) {
             ++g.whole;
             g.glyph_lines[int(std::lround(lo.y - glyph.Y0))][lo.x] =
                 static_cast<char>(glyph.Codepoint < 128 ? glyph.Codepoint : '?');

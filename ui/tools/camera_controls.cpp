@@ -78,9 +78,9 @@ void wheel_zoom(const EditorView& view, UiState& ui, const Pointer& p) {
     // About the surface point under the cursor, so what the person points at stays put; over
     // empty space about the point of the target plane there.
     const auto hit = pick_at(view, p.cursor);
-    const Vector3d point = hit ? hit->point
-                               : point_on_view_plane(ui.camera, ui.camera.pose().target,
-                                                     p.cursor.x(), p.cursor.y());
+    const Vector3d point =
+        hit ? hit->point
+            : point_on_view_plane(ui.camera, ui.camera.pose().target, p.cursor.x(), p.cursor.y());
     start_wheel_zoom(ui, false, point, p.wheel);
 }
 

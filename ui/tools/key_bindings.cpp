@@ -85,7 +85,7 @@ void begin_transform(KeyCall& c, GizmoMode mode) {
         return;
     }
     if (c.view.doc().find_group(c.ui.active_group) < 0) {
-        const char* instead = mode == GizmoMode::Rotate ? "; Home resets the view"
+        const char* instead = mode == GizmoMode::Rotate  ? "; Home resets the view"
                               : mode == GizmoMode::Scale ? "; Esc is the select tool"
                                                          : "; Shift+B is the function brush";
         c.ui.status = std::string(what) +
@@ -183,8 +183,7 @@ std::vector<KeyChord> typed_value_keys() {
         out.push_back({.key = '0' + k, .any_shift = true});
         out.push_back({.key = GLFW_KEY_KP_0 + k, .any_shift = true});
     }
-    for (const int k :
-         {GLFW_KEY_PERIOD, GLFW_KEY_KP_DECIMAL, GLFW_KEY_MINUS, GLFW_KEY_KP_SUBTRACT})
+    for (const int k : {GLFW_KEY_PERIOD, GLFW_KEY_KP_DECIMAL, GLFW_KEY_MINUS, GLFW_KEY_KP_SUBTRACT})
         out.push_back({.key = k, .any_shift = true});
     return out;
 }
@@ -194,53 +193,111 @@ using S = KeyScope;
 const std::vector<KeyBinding>& table() {
     static const std::vector<KeyBinding> t = {
         // Camera.
-        {"Camera", "F", "fit the mesh to the view", S::View, {key('F')},
+        {"Camera",
+         "F",
+         "fit the mesh to the view",
+         S::View,
+         {key('F')},
          [](KeyCall& c) {
              if (c.view.positions().rows() > 0)
                  c.ui.camera.fit_to_points(c.view.positions());
          }},
-        {"Camera", "Home", "back to the view the document opened with (uv view: the whole chart)",
-         S::View, {key(GLFW_KEY_HOME)}, [](KeyCall& c) { reset_view(c.view, c.ui); }},
+        {"Camera",
+         "Home",
+         "back to the view the document opened with (uv view: the whole chart)",
+         S::View,
+         {key(GLFW_KEY_HOME)},
+         [](KeyCall& c) { reset_view(c.view, c.ui); }},
         {"Camera", "1 - 6",
          "preset views: front, back, left, right, top, bottom (front: the side the document "
          "opened on, squared to an axis; a bare mesh opens on +Z)",
          S::View, keys({'1', '2', '3', '4', '5', '6'}),
          [](KeyCall& c) { preset_view(c.ui, kViewPresets[c.key - '1']); }},
-        {"Camera", "Z", "wireframe on / off", S::View, {key('Z')},
+        {"Camera",
+         "Z",
+         "wireframe on / off",
+         S::View,
+         {key('Z')},
          [](KeyCall& c) { toggle_view(c, ViewToggle::Wireframe); }},
-        {"Camera", "Shift+Z", "flat / smooth shading", S::View, {shift('Z')},
+        {"Camera",
+         "Shift+Z",
+         "flat / smooth shading",
+         S::View,
+         {shift('Z')},
          [](KeyCall& c) { toggle_view(c, ViewToggle::FlatShading); }},
         // Editing.
         {"Editing", "Space", "update (solve now)", S::View, {key(GLFW_KEY_SPACE)}, update},
-        {"Editing", "T", "switch the selected anchor between handle and fixed", S::View,
-         {key('T')}, toggle_anchor_kind},
+        {"Editing",
+         "T",
+         "switch the selected anchor between handle and fixed",
+         S::View,
+         {key('T')},
+         toggle_anchor_kind},
         {"Editing", "Delete / Backspace", "remove the selected anchor", S::View,
          keys({GLFW_KEY_DELETE, GLFW_KEY_BACKSPACE}), remove_selected_anchor},
-        {"Editing", "P", "parameterize from the selected vertex", S::View, {key('P')},
+        {"Editing",
+         "P",
+         "parameterize from the selected vertex",
+         S::View,
+         {key('P')},
          parameterize},
-        {"Editing", "M", "membrane over the anchors (random vertices when there are none)",
-         S::View, {key('M')}, membrane},
+        {"Editing",
+         "M",
+         "membrane over the anchors (random vertices when there are none)",
+         S::View,
+         {key('M')},
+         membrane},
         // Tools.
-        {"Tools", "V", "the Region tool: select vertices (click, box, lasso or brush)", S::View,
-         {key('V')}, [](KeyCall& c) { c.ui.tools.tool = Tool::Region; }},
-        {"Tools", "B", "ROI brush", S::View, {key('B')},
+        {"Tools",
+         "V",
+         "the Region tool: select vertices (click, box, lasso or brush)",
+         S::View,
+         {key('V')},
+         [](KeyCall& c) { c.ui.tools.tool = Tool::Region; }},
+        {"Tools",
+         "B",
+         "ROI brush",
+         S::View,
+         {key('B')},
          [](KeyCall& c) { c.ui.tools.tool = Tool::RoiBrush; }},
-        {"Tools", "Shift+B", "function brush", S::View, {shift('B')},
+        {"Tools",
+         "Shift+B",
+         "function brush",
+         S::View,
+         {shift('B')},
          [](KeyCall& c) { c.ui.tools.tool = Tool::FunctionBrush; }},
-        {"Tools", "Esc", "the select tool, no group active (after closing a menu: nothing more)",
-         S::View, {key(GLFW_KEY_ESCAPE)}, escape},
+        {"Tools",
+         "Esc",
+         "the select tool, no group active (after closing a menu: nothing more)",
+         S::View,
+         {key(GLFW_KEY_ESCAPE)},
+         escape},
         {"Tools", "[ and ]", "brush radius smaller / larger", S::View,
          keys({GLFW_KEY_LEFT_BRACKET, GLFW_KEY_RIGHT_BRACKET}),
          [](KeyCall& c) { resize_brush(c.ui, c.key == GLFW_KEY_LEFT_BRACKET ? 1.0 / 1.2 : 1.2); },
          true},
         // Selection and groups.
-        {"Selection and groups", "Ctrl+A", "select all", S::Chord, {ctrl('A')},
+        {"Selection and groups",
+         "Ctrl+A",
+         "select all",
+         S::Chord,
+         {ctrl('A')},
          [](KeyCall& c) { selection_action(c, SelectionAction::All); }},
-        {"Selection and groups", "Alt+A", "select none", S::View, {{.key = 'A', .alt = true}},
+        {"Selection and groups",
+         "Alt+A",
+         "select none",
+         S::View,
+         {{.key = 'A', .alt = true}},
          [](KeyCall& c) { emit_if(c.out, select_command(c.view.doc(), {})); }},
-        {"Selection and groups", "Ctrl+I", "invert the selection", S::Chord, {ctrl('I')},
+        {"Selection and groups",
+         "Ctrl+I",
+         "invert the selection",
+         S::Chord,
+         {ctrl('I')},
          [](KeyCall& c) { selection_action(c, SelectionAction::Invert); }},
-        {"Selection and groups", "Ctrl+= / Ctrl+-", "grow / shrink the selection by one ring",
+        {"Selection and groups",
+         "Ctrl+= / Ctrl+-",
+         "grow / shrink the selection by one ring",
          S::Chord,
          {{.key = GLFW_KEY_EQUAL, .ctrl = true, .any_shift = true},
           {.key = GLFW_KEY_KP_ADD, .ctrl = true, .any_shift = true},
@@ -251,14 +308,24 @@ const std::vector<KeyBinding>& table() {
              selection_action(c, grow ? SelectionAction::Grow : SelectionAction::Shrink);
          },
          true},
-        {"Selection and groups", "L",
+        {"Selection and groups",
+         "L",
          "over a selected vertex: keep its connected part of the selection; over another: add "
          "its connected part",
-         S::View, {key('L')}, [](KeyCall& c) { select_connected(c.view, c.ui, c.out); }},
-        {"Selection and groups", "Ctrl+G", "the selection becomes a handle group (the active one)",
-         S::Chord, {ctrl('G')}, [](KeyCall& c) { group_from_selection(c, AnchorKind::Handle); }},
-        {"Selection and groups", "Ctrl+Shift+G",
-         "the selection becomes a fixed group (the active one)", S::Chord, {ctrl('G', true)},
+         S::View,
+         {key('L')},
+         [](KeyCall& c) { select_connected(c.view, c.ui, c.out); }},
+        {"Selection and groups",
+         "Ctrl+G",
+         "the selection becomes a handle group (the active one)",
+         S::Chord,
+         {ctrl('G')},
+         [](KeyCall& c) { group_from_selection(c, AnchorKind::Handle); }},
+        {"Selection and groups",
+         "Ctrl+Shift+G",
+         "the selection becomes a fixed group (the active one)",
+         S::Chord,
+         {ctrl('G', true)},
          [](KeyCall& c) { group_from_selection(c, AnchorKind::Fixed); }},
         {"Selection and groups", "G / R / S",
          "move / rotate / scale the active group with the cursor (without one: the status line "
@@ -271,14 +338,16 @@ const std::vector<KeyBinding>& table() {
          }},
         // A group transform in progress.
         {"While moving, rotating or scaling a group", "X / Y / Z",
-         "lock to that world axis; again: the group's own axis; a third time: free",
-         S::Transform, keys({'X', 'Y', 'Z'}),
+         "lock to that world axis; again: the group's own axis; a third time: free", S::Transform,
+         keys({'X', 'Y', 'Z'}),
          [](KeyCall& c) {
              gizmo_lock_axis(c.ui, c.key - 'X', false);
              c.changed = true;
          }},
-        {"While moving, rotating or scaling a group", "Shift+X / Y / Z",
-         "move or scale in the plane normal to that axis", S::Transform,
+        {"While moving, rotating or scaling a group",
+         "Shift+X / Y / Z",
+         "move or scale in the plane normal to that axis",
+         S::Transform,
          {shift('X'), shift('Y'), shift('Z')},
          [](KeyCall& c) {
              gizmo_lock_axis(c.ui, c.key - 'X', true);
@@ -298,40 +367,80 @@ const std::vector<KeyBinding>& table() {
          "flips the sign",
          S::Transform, typed_value_keys(),
          [](KeyCall& c) { c.changed |= gizmo_type(c.ui, typed_char(c.key)); }},
-        {"While moving, rotating or scaling a group", "Backspace",
-         "delete the last typed character", S::Transform, {key(GLFW_KEY_BACKSPACE)},
-         [](KeyCall& c) { c.changed |= gizmo_type(c.ui, '\b'); }, true},
+        {"While moving, rotating or scaling a group",
+         "Backspace",
+         "delete the last typed character",
+         S::Transform,
+         {key(GLFW_KEY_BACKSPACE)},
+         [](KeyCall& c) { c.changed |= gizmo_type(c.ui, '\b'); },
+         true},
         {"While moving, rotating or scaling a group", "Enter", "confirm (one transform_group)",
          S::Transform, keys({GLFW_KEY_ENTER, GLFW_KEY_KP_ENTER}),
          [](KeyCall& c) {
              gizmo_confirm(c.ui, c.out);
              c.done = true;
          }},
-        {"While moving, rotating or scaling a group", "Esc", "cancel: the group stays as it was",
-         S::Transform, {key(GLFW_KEY_ESCAPE)},
+        {"While moving, rotating or scaling a group",
+         "Esc",
+         "cancel: the group stays as it was",
+         S::Transform,
+         {key(GLFW_KEY_ESCAPE)},
          [](KeyCall& c) {
              gizmo_cancel(c.ui, c.out);
              c.done = true;
          }},
         // Commands.
-        {"Commands", "Ctrl+Z", "undo", S::Chord, {ctrl('Z')},
-         [](KeyCall& c) { c.out.undo = true; }, true},
-        {"Commands", "Ctrl+Shift+Z / Ctrl+Y", "redo", S::Chord, {ctrl('Z', true), ctrl('Y')},
-         [](KeyCall& c) { c.out.redo = true; }, true},
-        {"Commands", "Ctrl+O", "open a mesh", S::Chord, {ctrl('O')},
+        {"Commands",
+         "Ctrl+Z",
+         "undo",
+         S::Chord,
+         {ctrl('Z')},
+         [](KeyCall& c) { c.out.undo = true; },
+         true},
+        {"Commands",
+         "Ctrl+Shift+Z / Ctrl+Y",
+         "redo",
+         S::Chord,
+         {ctrl('Z', true), ctrl('Y')},
+         [](KeyCall& c) { c.out.redo = true; },
+         true},
+        {"Commands",
+         "Ctrl+O",
+         "open a mesh",
+         S::Chord,
+         {ctrl('O')},
          [](KeyCall& c) { ask_for_file(c.view, c.ui, FileBrowserState::Purpose::OpenMesh); }},
-        {"Commands", "Ctrl+S", "save the session (asks for a file the first time)", S::Chord,
-         {ctrl('S')}, [](KeyCall& c) { save_session_or_ask(c.view, c.ui, c.out); }},
-        {"Commands", "Ctrl+Shift+S", "save the session as a new file", S::Chord,
+        {"Commands",
+         "Ctrl+S",
+         "save the session (asks for a file the first time)",
+         S::Chord,
+         {ctrl('S')},
+         [](KeyCall& c) { save_session_or_ask(c.view, c.ui, c.out); }},
+        {"Commands",
+         "Ctrl+Shift+S",
+         "save the session as a new file",
+         S::Chord,
          {ctrl('S', true)},
          [](KeyCall& c) { ask_for_file(c.view, c.ui, FileBrowserState::Purpose::SaveSession); }},
-        {"Commands", "Ctrl+Q", "quit (asks first with unsaved edits)", S::Chord, {ctrl('Q')},
+        {"Commands",
+         "Ctrl+Q",
+         "quit (asks first with unsaved edits)",
+         S::Chord,
+         {ctrl('Q')},
          [](KeyCall& c) { request_quit(c.view, c.ui, c.out); }},
-        {"Commands", "H", "show or hide this help", S::View, {key('H')},
+        {"Commands",
+         "H",
+         "show or hide this help",
+         S::View,
+         {key('H')},
          [](KeyCall& c) { c.ui.show_help = !c.ui.show_help; }},
         // The window loop takes F12 itself (it reads the framebuffer the frame drew).
-        {"Commands", "F12", "save a PNG of the whole window (lapedit-window-N.png)", S::Chord,
-         {key(GLFW_KEY_F12)}, nullptr},
+        {"Commands",
+         "F12",
+         "save a PNG of the whole window (lapedit-window-N.png)",
+         S::Chord,
+         {key(GLFW_KEY_F12)},
+         nullptr},
     };
     return t;
 }
@@ -365,9 +474,9 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
     const bool transforming = ui.tools.gizmo.mode != GizmoMode::None && !menu_open;
     KeyCall call{.view = view, .ui = ui, .out = out, .shift = io.KeyShift};
     for (const KeyBinding& b : table()) {
-        const bool listens = transforming ? b.scope == KeyScope::Transform
-                                          : b.scope == KeyScope::Chord ||
-                                                (b.scope == KeyScope::View && !menu_open);
+        const bool listens =
+            transforming ? b.scope == KeyScope::Transform
+                         : b.scope == KeyScope::Chord || (b.scope == KeyScope::View && !menu_open);
         if (!listens || !b.run)
             continue;
         for (const KeyChord& chord : b.chords) {
