@@ -61,7 +61,8 @@ std::span<const KeyBinding> key_table();
 
 //! The tool and mode line the viewport shows at its top-left corner (UTF-8): the tool ("Box
 //! select") and the active group, or the transform running ("Rotate Z", "Rotate Z: 45°" once a
-//! value is typed; the gizmo shows this beside the cursor too).
+//! value is typed; the gizmo shows this beside the cursor too). The plain select tool with no
+//! group active is "Select", which the viewport leaves out.
 std::string tool_mode_line(const EditorView& view, const UiState& ui);
 
 }  // namespace lapedit::ui

@@ -106,9 +106,12 @@ void group_and_selection_overlays(const EditorView& view, const UiState& ui) {
     }
 }
 
-//! The tool and mode line at the viewport's top-left corner.
+//! The tool and mode line at the viewport's top-left corner; none for the plain select tool
+//! (the default: a click selects, a drag orbits), so the view is the scene alone then.
 void mode_line(const EditorView& view, const UiState& ui) {
     std::string line = tool_mode_line(view, ui);
+    if (line == "Select")
+        return;
     if (ui.tools.gizmo.mode != GizmoMode::None)
         line += "  (type a value; Enter or a click confirms, Esc cancels)";
     const ImVec2 at(static_cast<float>(view.viewport_x) + 10.0f,
