@@ -52,7 +52,7 @@ void make_busy(Editor& e) {
     };
     run(anchor(0, "fixed"));
     run(anchor(40, "handle"));
-    run(set_method_command(DeformationMethod::Arap, 5));
+    run(set_method_command(DeformationMethod::Arap, 20));
     run({{"type", "move_anchor"}, {"vertex", 40}, {"position", {0.2, 1.1, 0.3}}});
     run({{"type", "paint_function"}, {"vertices", {1, 2, 3}}, {"value", 1.0}});
     std::vector<int> a, b;
@@ -201,6 +201,14 @@ TEST(SidePanel, every_word_fits_at_the_default_width) {
         const Glyphs narrow = glyphs_at(kSidePanelWidth, *c.editor, c.setup);
         const Glyphs wide = glyphs_at(kSidePanelMaxWidth, *c.editor, c.setup);
         EXPECT_GT(wide.whole, 1500) << "the panels drew (nearly) nothing";
+        if (c.editor == &busy) {
+            std::string all;
+            for (const auto& [y, line] : wide.lines())
+                all += line + "\n";
+            // The busy document's longest lines are there to be measured.
+            for (const char* line : {"ARAPenergy:", "handle0(handle,60)", "lambda["})
+                EXPECT_NE(all.find(line), std::string::npos) << line << " not drawn:\n" << all;
+        }
         EXPECT_EQ(narrow.sticking_out, 0) << "glyphs cut by the panel's edge at" << narrow.where;
         EXPECT_EQ(wide.sticking_out, 0) << wide.where;
         std::string missing;

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <imgui.h>
@@ -229,9 +230,12 @@ void figures(const EditorView& view, PanelState& panels) {
     std::vector<float> plot;
     for (const double v : logs)
         plot.push_back(static_cast<float>(std::isfinite(v) ? v : lo));
-    ImGui::Text("ARAP energy: %.4g -> %.4g (%d iterations)", energies.front(), energies.back(),
-                static_cast<int>(energies.size()));
-    ImGui::PlotLines("##arap_energy", plot.data(), static_cast<int>(plot.size()), 0, "log10 energy",
+    // The count goes in the plot, so the line fits the panel whatever the numbers.
+    ImGui::Text("ARAP energy: %.4g -> %.4g", energies.front(), energies.back());
+    char overlay[64];
+    std::snprintf(overlay, sizeof overlay, "log10 energy, %d iterations",
+                  static_cast<int>(energies.size()));
+    ImGui::PlotLines("##arap_energy", plot.data(), static_cast<int>(plot.size()), 0, overlay,
                      static_cast<float>(lo), static_cast<float>(hi),
                      ImVec2(ImGui::GetContentRegionAvail().x, plot_height));
 }
