@@ -49,25 +49,11 @@ void fields(F& f, RemoveAnchorCommand& c) {
 }
 template <class F>
 void fields(F&, ClearAnchorsCommand&) {}
+//! Written and sized through its arguments' rows; read by read_command<SettingsCommand>.
 template <class F>
-void fields(F& f, SetWeightsCommand& c) {
-    f("weights", c.weights, weights_names());
-}
-template <class F>
-void fields(F& f, SetAnchorWeightCommand& c) {
-    f("weight", c.weight);
-}
-template <class F>
-void fields(F& f, SetMethodCommand& c) {
-    f("method", c.method, deformation_method_names());
-    f("iterations", c.iterations);
-    f("tolerance", c.tolerance);
-}
-template <class F>
-void fields(F& f, SetConstraintsCommand& c) {
-    f("hard", c.hard);
-    f("handle_as_boundary", c.handle_as_boundary);
-    f("live", c.live);
+void fields(F& f, SettingsCommand& c) {
+    for (SettingArgument& a : c.arguments)
+        f(deform_option(a.option).argument, a.value);
 }
 template <class F>
 void fields(F&, UpdateCommand&) {}
@@ -183,39 +169,42 @@ void fields(F& f, SelectCommand& c) {
 template <class F>
 void fields(F&, ApplyShapeAsRestCommand&) {}
 
-//! The JSON names, in the variant's order.
-const char* const kTypeNames[] = {"add_anchor",
-                                  "move_anchor",
-                                  "remove_anchor",
-                                  "clear_anchors",
-                                  "set_weights",
-                                  "set_anchor_weight",
-                                  "set_method",
-                                  "set_constraints",
-                                  "update",
-                                  "reset",
-                                  "roi_set",
-                                  "roi_paint",
-                                  "clear_roi",
-                                  "paint_function",
-                                  "clear_function",
-                                  "membrane",
-                                  "parameterize",
-                                  "show_field",
-                                  "set_view",
-                                  "camera",
-                                  "screenshot",
-                                  "add_group",
-                                  "transform_group",
-                                  "remove_group",
-                                  "set_group",
-                                  "set_anchor",
-                                  "move_anchors",
-                                  "select",
-                                  "apply_shape_as_rest"};
-static_assert(std::size(kTypeNames) == std::variant_size_v<TypedCommand>);
+//! The JSON names, in the variant's order; the settings commands' (null) are the option
+//! table's (settings_command_types()).
+const char* const kTypeNames[] = {"add_anchor",     "move_anchor",
+                                  "remove_anchor",  "clear_anchors",
+                                  nullptr,          "update",
+                                  "reset",          "roi_set",
+                                  "roi_paint",      "clear_roi",
+                                  "paint_function", "clear_function",
+                                  "membrane",       "parameterize",
+                                  "show_field",     "set_view",
+                                  "camera",         "screenshot",
+                                  "add_group",      "transform_group",
+                                  "remove_group",   "set_group",
+                                  "set_anchor",     "move_anchors",
+                                  "select",         "apply_shape_as_rest"};
+static_assert(std::size(kTypeNames) == std::variant_size_v<Command>);
+constexpr size_t kSettingsIndex = 4;
+static_assert(std::is_same_v<std::variant_alternative_t<kSettingsIndex, Command>, SettingsCommand>);
 
 // ---- reading ---------------------------------------------------------------------------------
+
+//! Why `name` is not a choice of option `o` ("" if it is one: a canonical name or an old
+//! spelling).
+std::string choice_error(const DeformOption& o, const std::string& name) {
+    DeformSettings probe;
+    try {
+        o.set(probe, name);
+        return "";
+    } catch (const InvalidInputException&) {
+        std::string list;
+        for (const std::string& n : o.choices())
+            list += (list.empty() ? "" : ", ") + n;
+        return std::string("\"") + o.argument + "\" must be one of " + list + ", got \"" + name +
+               "\"";
+    }
+}
 
 //! Reads the fields of one command from its JSON object, with messages that name the command
 //! type and the argument.
@@ -246,6 +235,28 @@ public:
         member = std::move(value);
     }
 
+    //! The argument of row `o` of a settings command, by the row's kind; absent: none.
+    std::optional<SettingValue> setting(const DeformOption& o) {
+        switch (o.kind) {
+            case OptionKind::Bool:
+                return argument<bool>(o);
+            case OptionKind::Int:
+                return argument<int>(o);
+            case OptionKind::Double:
+                return argument<Real>(o);
+            case OptionKind::Choice: {
+                std::optional<SettingValue> v = argument<std::string>(o);
+                if (v) {
+                    if (const std::string e = choice_error(o, std::get<std::string>(*v));
+                        !e.empty())
+                        fail(e);
+                }
+                return v;
+            }
+        }
+        fail(quoted(o.argument) + " has no kind");
+    }
+
     //! A misspelt argument must not be silently ignored.
     void reject_unused() const {
         for (const auto& [key, _] : j_.items()) {
@@ -256,6 +267,20 @@ public:
 
 private:
     static std::string quoted(const char* key) { return std::string("\"") + key + "\""; }
+
+    template <class T>
+    std::optional<SettingValue> argument(const DeformOption& o) {
+        std::optional<T> v;
+        if (o.required) {
+            v.emplace();
+            (*this)(o.argument, *v);
+        } else {
+            (*this)(o.argument, v);
+        }
+        if (!v)
+            return std::nullopt;
+        return SettingValue(std::move(*v));
+    }
 
     void read(const json& v, const char* key, int& out) const {
         // Range-checked before narrowing: 4294967296 is not vertex 0.
@@ -395,14 +420,16 @@ private:
 template <class C>
 void check(const Reader&, const C&) {}
 
-void check(const Reader& r, const SetAnchorWeightCommand& c) {
-    check_setting("anchor_weight", c.weight, r.type());
-}
-void check(const Reader& r, const SetMethodCommand& c) {
-    if (c.iterations)
-        check_setting("iterations", *c.iterations, r.type());
-    if (c.tolerance)
-        check_setting("tolerance", *c.tolerance, r.type());
+//! The numbers against their rows' ranges (after every argument is read, as the other
+//! commands' checks).
+void check(const Reader& r, const SettingsCommand& c) {
+    for (const SettingArgument& a : c.arguments) {
+        const DeformOption& o = deform_option(a.option);
+        if (const int* i = std::get_if<int>(&a.value))
+            check_setting(o.name, *i, r.type());
+        else if (const Real* x = std::get_if<Real>(&a.value))
+            check_setting(o.name, x->value, r.type());
+    }
 }
 void check(const Reader& r, const MembraneCommand& c) {
     if (c.count && *c.count < 1)
@@ -507,6 +534,125 @@ void check(const Reader& r, const SetGroupCommand& c) {
     }
 }
 
+// ---- a struct's checks (a command built by a front end, not read) ---------------------------
+
+//! What command_from_json's reading checks of a value that a struct can still get wrong: a
+//! number that is not finite, a list of the wrong length, a name the option does not know.
+class Validator {
+public:
+    explicit Validator(const Reader& r) : r_(r) {}
+
+    template <class T, class... Extra>
+    void operator()(const char* key, const T& member, const Extra&... extra) const {
+        check(key, member, extra...);
+    }
+
+private:
+    static std::string quoted(const char* key) { return std::string("\"") + key + "\""; }
+
+    template <class T, class... Extra>
+    void check(const char*, const T&, const Extra&...) const {}
+    template <class T, class... Extra>
+    void check(const char* key, const std::optional<T>& v, const Extra&... extra) const {
+        if (v)
+            check(key, *v, extra...);
+    }
+    void check(const char* key, const Real& v) const {
+        if (!std::isfinite(v.value))
+            r_.fail(quoted(key) + " must be finite");
+    }
+    void check(const char* key, const Point& p) const {
+        for (const Real& x : p) {
+            if (!std::isfinite(x.value))
+                r_.fail(quoted(key) + " must hold three finite numbers");
+        }
+    }
+    void check(const char* key, const std::vector<Point>& v, size_t count) const {
+        if (v.size() != count) {
+            r_.fail(quoted(key) + " must hold one [x, y, z] per vertex (" + std::to_string(count) +
+                    ")");
+        }
+        for (const Point& p : v)
+            check(key, p);
+    }
+    void check(const char* key, const TransformGroupCommand::Matrix& m) const {
+        if (m.size() != 3)
+            r_.fail(quoted(key) + " must be three rows [a0, a1, a2, c]");
+        for (const auto& row : m) {
+            for (const Real& x : row) {
+                if (!std::isfinite(x.value))
+                    r_.fail(quoted(key) + " must hold finite numbers");
+            }
+        }
+    }
+    void check(const char* key, const GroupRotation& g) const {
+        check(key, g.axis);
+        check(key, g.degrees);
+    }
+    void check(const char* key, const std::variant<Real, Point>& v) const {
+        std::visit([&](const auto& x) { check(key, x); }, v);
+    }
+    void check(const char* key, const SettingValue& v) const {
+        if (const Real* x = std::get_if<Real>(&v))
+            check(key, *x);
+    }
+    //! A value of the enum's table, under one of its spellings.
+    template <class E>
+    void check(const char* key, const Named<E>& v, const NameTable<E>& names) const {
+        const bool known = std::any_of(names.begin(), names.end(), [&](const auto& row) {
+            return row.first == v.value && (!v.name || std::string_view(v.name) == row.second);
+        });
+        if (!known) {
+            r_.fail(quoted(key) + " must be one of " + name_list(names) + ", got \"" +
+                    (v.name ? v.name : name_in(names, v.value)) + "\"");
+        }
+    }
+
+    const Reader& r_;
+};
+
+//! A settings command's arguments: each a row of its command, of the row's kind (a known name
+//! for a choice), every required one present.
+void check_arguments(const Reader& r, const SettingsCommand& c) {
+    const std::vector<const DeformOption*> rows = command_options(c.type ? c.type : "");
+    for (const SettingArgument& a : c.arguments) {
+        const DeformOption& o = deform_option(a.option);
+        if (std::find(rows.begin(), rows.end(), &o) == rows.end())
+            r.fail(std::string("unknown argument \"") + o.argument + "\"");
+        const std::string quoted = std::string("\"") + o.argument + "\"";
+        const bool is_real = std::holds_alternative<Real>(a.value) ||
+                             std::holds_alternative<int>(a.value);  // an int is a number too
+        switch (o.kind) {
+            case OptionKind::Bool:
+                if (!std::holds_alternative<bool>(a.value))
+                    r.fail(quoted + " must be true or false");
+                break;
+            case OptionKind::Int:
+                if (!std::holds_alternative<int>(a.value))
+                    r.fail(quoted + " must be an integer");
+                break;
+            case OptionKind::Double:
+                if (!is_real)
+                    r.fail(quoted + " must be a number");
+                break;
+            case OptionKind::Choice: {
+                const std::string* name = std::get_if<std::string>(&a.value);
+                if (!name)
+                    r.fail(quoted + " must be a string");
+                if (const std::string e = choice_error(o, *name); !e.empty())
+                    r.fail(e);
+                break;
+            }
+        }
+    }
+    for (const DeformOption* o : rows) {
+        const bool given = std::any_of(c.arguments.begin(), c.arguments.end(),
+                                       [&](const SettingArgument& a) { return a.option == o->id; });
+        if (o->required && !given)
+            r.fail(std::string("missing argument \"") + o->argument + "\"");
+    }
+}
+
 // ---- writing ---------------------------------------------------------------------------------
 
 class Writer {
@@ -568,6 +714,9 @@ private:
     static json write(const std::variant<Real, Point>& s) {
         return std::visit([](const auto& v) { return write(v); }, s);
     }
+    static json write(const SettingValue& v) {
+        return std::visit([](const auto& x) { return write(x); }, v);
+    }
 
     json& j_;
 };
@@ -597,10 +746,14 @@ private:
     static size_t heap(const std::vector<T>& v) {
         return v.capacity() * sizeof(T);
     }
+    static size_t heap(const SettingValue& v) {
+        const std::string* s = std::get_if<std::string>(&v);
+        return s ? s->capacity() : 0;
+    }
 };
 
 template <class C>
-TypedCommand read_command(const json& j, const std::string& type) {
+Command read_command(const json& j, const std::string& type) {
     Reader r(j, type);
     if (j.contains(kFailedMember) && !j[kFailedMember].is_string())
         r.fail("\"failed\" must be a string (the reason the command's work failed)");
@@ -613,12 +766,42 @@ TypedCommand read_command(const json& j, const std::string& type) {
     return c;
 }
 
+//! A settings command: its arguments are the rows that name it.
+template <>
+Command read_command<SettingsCommand>(const json& j, const std::string& type) {
+    Reader r(j, type);
+    if (j.contains(kFailedMember) && !j[kFailedMember].is_string())
+        r.fail("\"failed\" must be a string (the reason the command's work failed)");
+    SettingsCommand c;
+    for (const DeformOption* o : command_options(type)) {
+        c.type = o->command;
+        if (std::optional<SettingValue> v = r.setting(*o))
+            c.arguments.push_back({o->id, std::move(*v)});
+    }
+    check(r, c);
+    r.reject_unused();
+    if (j.contains(kFailedMember))
+        c.failed = j[kFailedMember].get<std::string>();
+    return c;
+}
+
+//! The variant index of the command named `type`, or none.
+std::optional<size_t> type_index(const std::string& type) {
+    for (size_t i = 0; i < std::size(kTypeNames); ++i) {
+        if (kTypeNames[i] && type == kTypeNames[i])
+            return i;
+    }
+    const auto& settings = settings_command_types();
+    if (std::find(settings.begin(), settings.end(), type) != settings.end())
+        return kSettingsIndex;
+    return std::nullopt;
+}
+
 template <size_t... I>
-TypedCommand read_indexed(size_t index, const json& j, const std::string& type,
-                          std::index_sequence<I...>) {
-    using Read = TypedCommand (*)(const json&, const std::string&);
-    static constexpr Read readers[] = {
-        &read_command<std::variant_alternative_t<I, TypedCommand>>...};
+Command read_indexed(size_t index, const json& j, const std::string& type,
+                     std::index_sequence<I...>) {
+    using Read = Command (*)(const json&, const std::string&);
+    static constexpr Read readers[] = {&read_command<std::variant_alternative_t<I, Command>>...};
     return readers[index](j, type);
 }
 
@@ -632,37 +815,66 @@ Point to_point(const Vector3d& v) {
     return {Real(v.x()), Real(v.y()), Real(v.z())};
 }
 
+std::vector<std::array<Real, 4>> to_rows(const Affine34d& m) {
+    std::vector<std::array<Real, 4>> rows(3);
+    for (int r = 0; r < 3; ++r)
+        rows[r] = {Real(m(r, 0)), Real(m(r, 1)), Real(m(r, 2)), Real(m(r, 3))};
+    return rows;
+}
+
 const std::vector<std::string>& command_types() {
-    static const std::vector<std::string> names(std::begin(kTypeNames), std::end(kTypeNames));
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> out;
+        for (const char* name : kTypeNames) {
+            if (name)
+                out.emplace_back(name);
+            else
+                out.insert(out.end(), settings_command_types().begin(),
+                           settings_command_types().end());
+        }
+        return out;
+    }();
     return names;
 }
 
-const std::string& command_type(const TypedCommand& command) {
-    return command_types()[command.index()];
+const std::string& command_type(const Command& command) {
+    static const std::vector<std::string> by_index(std::begin(kTypeNames),
+                                                   std::begin(kTypeNames) + kSettingsIndex);
+    static const std::vector<std::string> after(std::begin(kTypeNames) + kSettingsIndex + 1,
+                                                std::end(kTypeNames));
+    if (const SettingsCommand* s = std::get_if<SettingsCommand>(&command)) {
+        for (const std::string& name : settings_command_types()) {
+            if (s->type && name == s->type)
+                return name;
+        }
+        throw InvalidInputException(std::string("command_type: \"") +
+                                    (s->type ? s->type : "(null)") +
+                                    "\" is not a settings command");
+    }
+    const size_t i = command.index();
+    return i < kSettingsIndex ? by_index[i] : after[i - kSettingsIndex - 1];
 }
 
-const FailedReason& failed_reason(const TypedCommand& command) {
+const FailedReason& failed_reason(const Command& command) {
     return std::visit([](const auto& c) -> const FailedReason& { return c.failed; }, command);
 }
 
-FailedReason& failed_reason(TypedCommand& command) {
+FailedReason& failed_reason(Command& command) {
     return std::visit([](auto& c) -> FailedReason& { return c.failed; }, command);
 }
 
-TypedCommand command_from_json(const json& j) {
+Command command_from_json(const json& j) {
     if (!j.is_object() || !j.contains("type") || !j["type"].is_string()) {
         throw InvalidInputException("apply_command: a command must be an object with a \"type\"");
     }
     const std::string& type = j["type"].get_ref<const std::string&>();
-    const auto& types = command_types();
-    const auto it = std::find(types.begin(), types.end(), type);
-    if (it == types.end())
+    const std::optional<size_t> index = type_index(type);
+    if (!index)
         throw InvalidInputException("apply_command: unknown command type \"" + type + "\"");
-    return read_indexed(static_cast<size_t>(it - types.begin()), j, type,
-                        std::make_index_sequence<std::variant_size_v<TypedCommand>>());
+    return read_indexed(*index, j, type, std::make_index_sequence<std::variant_size_v<Command>>());
 }
 
-json command_to_json(const TypedCommand& command) {
+json command_to_json(const Command& command) {
     json j = json::object();
     j["type"] = command_type(command);
     std::visit(
@@ -677,16 +889,61 @@ json command_to_json(const TypedCommand& command) {
     return j;
 }
 
-size_t command_bytes(const TypedCommand& command) {
+size_t command_bytes(const Command& command) {
     return std::visit(
         [](const auto& c) {
             Sizer s;
             fields(s, const_cast<std::decay_t<decltype(c)>&>(c));
             if (c.failed)
                 s.bytes += c.failed->capacity();
-            return sizeof(TypedCommand) + s.bytes;
+            if constexpr (std::is_same_v<std::decay_t<decltype(c)>, SettingsCommand>)
+                s.bytes += c.arguments.capacity() * sizeof(SettingArgument);
+            return sizeof(Command) + s.bytes;
         },
         command);
+}
+
+SettingsCommand option_command(const DeformSettings& next, DeformOptionId id) {
+    SettingsCommand c;
+    c.type = deform_option(id).command;
+    for (const DeformOption* o : command_options(c.type)) {
+        if (std::optional<SettingValue> v = setting_value(o->get(next)))
+            c.arguments.push_back({o->id, std::move(*v)});
+    }
+    return c;
+}
+
+SettingsCommand setting_command(DeformOptionId id, const OptionValue& value) {
+    const DeformOption& o = deform_option(id);
+    SettingsCommand c{.type = o.command};
+    if (std::optional<SettingValue> v = setting_value(value))
+        c.arguments.push_back({id, std::move(*v)});
+    return c;
+}
+
+OptionValue option_value(const SettingValue& value) {
+    return std::visit(
+        [](const auto& v) -> OptionValue {
+            if constexpr (std::is_same_v<std::decay_t<decltype(v)>, Real>)
+                return v.value;
+            else
+                return v;
+        },
+        value);
+}
+
+std::optional<SettingValue> setting_value(const OptionValue& value) {
+    return std::visit(
+        [](const auto& v) -> std::optional<SettingValue> {
+            using T = std::decay_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, std::monostate>)
+                return std::nullopt;
+            else if constexpr (std::is_same_v<T, double>)
+                return SettingValue(Real(v));
+            else
+                return SettingValue(v);
+        },
+        value);
 }
 
 void apply_camera(const CameraCommand& c, CameraState& s) {
@@ -703,6 +960,30 @@ void apply_camera(const CameraCommand& c, CameraState& s) {
         if (*given)
             *member = (*given)->value;
     }
+}
+
+void check_command(const Command& command) {
+    static const json none = json::object();
+    const Reader r(none, command_type(command));
+    std::visit(
+        [&](const auto& c) {
+            using C = std::decay_t<decltype(c)>;
+            if constexpr (std::is_same_v<C, SettingsCommand>)
+                check_arguments(r, c);
+            const Validator v(r);
+            fields(v, const_cast<C&>(c));
+            check(r, c);
+        },
+        command);
+}
+
+CameraCommand camera_command(const CameraState& s) {
+    return {.target = to_point(s.target),
+            .distance = Real(s.distance),
+            .yaw = Real(s.yaw),
+            .pitch = Real(s.pitch),
+            .roll = Real(s.roll),
+            .fov = Real(s.fov)};
 }
 
 CameraState camera_from_json(const json& j) {

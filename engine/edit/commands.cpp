@@ -21,8 +21,7 @@ namespace {
 //! Messages that name the command type, as command_from_json's do.
 class Context {
 public:
-    Context(const TypedCommand& command, const Mesh& mesh)
-        : type_(command_type(command)), mesh_(mesh) {}
+    Context(const Command& command, const Mesh& mesh) : type_(command_type(command)), mesh_(mesh) {}
     [[noreturn]] void fail(const std::string& what) const {
         throw InvalidInputException(type_ + ": " + what);
     }
@@ -127,29 +126,17 @@ CommandEffects run(const Context&, const ApplyShapeAsRestCommand&, const Mesh& m
     return {.rest_changed = true};
 }
 
-CommandEffects run(const Context&, const SetWeightsCommand& c, const Mesh&, Document& doc) {
-    doc.deform.weights = c.weights.value;
-    return {.solve = doc.deform.live && doc.has_constraints(), .field = true};
-}
-
-CommandEffects run(const Context&, const SetAnchorWeightCommand& c, const Mesh&, Document& doc) {
-    doc.deform.anchor_weight = c.weight.value;
-    return {.solve = doc.deform.live && doc.has_constraints()};
-}
-
-CommandEffects run(const Context&, const SetMethodCommand& c, const Mesh&, Document& doc) {
-    doc.deform.method = c.method.value;
-    doc.deform.iterations = c.iterations.value_or(doc.deform.iterations);
-    if (c.tolerance)
-        doc.deform.tolerance = c.tolerance->value;
-    return {.solve = doc.deform.live && doc.has_constraints()};
-}
-
-CommandEffects run(const Context&, const SetConstraintsCommand& c, const Mesh&, Document& doc) {
-    doc.deform.hard = c.hard.value_or(doc.deform.hard);
-    doc.deform.handle_as_boundary = c.handle_as_boundary.value_or(doc.deform.handle_as_boundary);
-    doc.deform.live = c.live.value_or(doc.deform.live);
-    return {.solve = doc.deform.live && doc.has_constraints()};
+//! Every settings command: each argument sets its row's member of DeformSettings.
+CommandEffects run(const Context&, const SettingsCommand& c, const Mesh&, Document& doc) {
+    DeformSettings next = doc.deform;
+    bool field = false;
+    for (const SettingArgument& a : c.arguments) {
+        const DeformOption& o = deform_option(a.option);
+        o.set(next, option_value(a.value));
+        field = field || o.field_reads;
+    }
+    doc.deform = next;
+    return {.solve = doc.deform.live && doc.has_constraints(), .field = field};
 }
 
 CommandEffects run(const Context& a, const UpdateCommand&, const Mesh&, Document& doc) {
@@ -393,8 +380,9 @@ CommandEffects run(const Context& a, const SelectCommand& c, const Mesh&, Docume
 
 }  // namespace
 
-CommandEffects apply_command(const Mesh& mesh, const TypedCommand& command, Document& doc) {
-    Document next = doc;  // applied to a copy: a bad argument leaves `doc` untouched
+CommandEffects apply_command(const Mesh& mesh, const Command& command, Document& doc) {
+    check_command(command);  // what reading its JSON would have refused
+    Document next = doc;     // applied to a copy: a bad argument leaves `doc` untouched
     const Context context(command, mesh);
     const CommandEffects effects =
         std::visit([&](const auto& c) { return run(context, c, mesh, next); }, command);
@@ -426,12 +414,9 @@ std::vector<std::string> unshown_requests(const Document& doc) {
 // settings_to_json and settings_from_json: engine/edit/deform_options.cpp, from the table.
 
 json camera_to_json(const CameraState& c) {
-    return {{"target", {c.target.x(), c.target.y(), c.target.z()}},
-            {"distance", c.distance},
-            {"yaw", c.yaw},
-            {"pitch", c.pitch},
-            {"roll", c.roll},
-            {"fov", c.fov}};
+    json j = command_to_json(camera_command(c));
+    j.erase("type");
+    return j;
 }
 
 }  // namespace lapedit

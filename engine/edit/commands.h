@@ -18,9 +18,6 @@
 
 namespace lapedit {
 
-//! A command in its session form (a JSON object with a "type"), read with command_from_json.
-using Command = nlohmann::json;
-
 //! What applying a command asks the Editor to compute next.
 struct CommandEffects {
     bool solve = false;  //!< positions must be solved for the current anchors
@@ -40,7 +37,7 @@ inline constexpr const char* kFailedMember = "failed";
 //! exist, the membrane's rule) and applies it to `doc`.
 //! \throw InvalidInputException naming the command type and the argument at fault; `doc` is
 //! then unchanged.
-CommandEffects apply_command(const Mesh& mesh, const TypedCommand& command, Document& doc);
+CommandEffects apply_command(const Mesh& mesh, const Command& command, Document& doc);
 //! command_from_json, then the above: also refuses an unknown type, a missing, unknown or
 //! mistyped argument, a NaN or a value out of range.
 CommandEffects apply_command(const Mesh& mesh, const nlohmann::json& command, Document& doc);

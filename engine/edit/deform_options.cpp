@@ -158,6 +158,8 @@ const std::vector<DeformOption>& deform_options() {
          .key_hash = key_hash<&K::weights>,
          .command = "set_weights",
          .argument = "weights",
+         .required = true,
+         .field_reads = true,  // the fields' Laplacian (field_request)
          .lap = {{"-umbrella", nullptr, "uniform", "uniform (umbrella) weights"},
                  {"-cotangent", nullptr, "cotangent", "cotangent weights (the default)"}},
          .widget = {.panel = OptionPanel::Weights,
@@ -177,6 +179,7 @@ const std::vector<DeformOption>& deform_options() {
          .key_hash = key_hash<&K::anchor_weight>,
          .command = "set_anchor_weight",
          .argument = "weight",
+         .required = true,
          .lap = {{"-anchor_weight", "w", nullptr,
                   "weight of the soft anchor rows (default 1; ROI handles 1000)"}},
          // Useful values span orders of magnitude: a logarithmic slider.
@@ -196,6 +199,7 @@ const std::vector<DeformOption>& deform_options() {
          .set = set_choice<&S::method, method_table>,
          .command = "set_method",
          .argument = "method",
+         .required = true,
          .lap = {{"-method", "", nullptr, "deformation method (default laplacian)"}},
          .widget = {.panel = OptionPanel::Deformation,
                     .label = "Method",
@@ -340,14 +344,25 @@ void put(json& j, const char* key, const OptionValue& v) {
 
 }  // namespace
 
-json option_command(const DeformSettings& next, DeformOptionId id) {
-    const DeformOption& row = deform_option(id);
-    json c = {{"type", row.command}};
+const std::vector<std::string>& settings_command_types() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> out;
+        for (const DeformOption& o : deform_options()) {
+            if (std::find(out.begin(), out.end(), o.command) == out.end())
+                out.emplace_back(o.command);
+        }
+        return out;
+    }();
+    return names;
+}
+
+std::vector<const DeformOption*> command_options(const std::string& type) {
+    std::vector<const DeformOption*> out;
     for (const DeformOption& o : deform_options()) {
-        if (std::string(o.command) == row.command)
-            put(c, o.argument, o.get(next));
+        if (type == o.command)
+            out.push_back(&o);
     }
-    return c;
+    return out;
 }
 
 // ---- the session's "settings" object ------------------------------------------------------------

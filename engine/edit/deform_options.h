@@ -7,6 +7,10 @@
 //! (ui/panels/option_widgets.h) and the StructureKey's option fields (how a setting enters
 //! the key, its hash, and so same_factorization / same_system) all read deform_options().
 //!
+//! The settings commands (set_weights, set_method, ...) are read, written and applied through
+//! the rows that name them (SettingsCommand, command_types.h): a row is an argument of its
+//! command with nothing else to write.
+//!
 //! Adding an option: a member of DeformSettings (document.h), one row in deform_options.cpp,
 //! and the algorithm that reads it: a STRUCTURE option also gets its field in
 //! StructureOptions below and is listed by the methods that read it (editing_methods.cpp); a
@@ -111,6 +115,8 @@ struct DeformOption {
     //! The settings command that sets it, and its argument there.
     const char* command;
     const char* argument;
+    bool required = false;     //!< the command must carry it (else: absent leaves it unchanged)
+    bool field_reads = false;  //!< the shown fields read it: a change recomputes the field
     std::vector<LapFlag> lap = {};  //!< empty: `lap` has no flag for it
     OptionWidget widget;
 
@@ -134,10 +140,11 @@ void check_option_range(const char* name, double value, const std::string& who);
 //! order; every row has a widget on one panel.
 std::vector<const DeformOption*> option_widgets(OptionPanel panel);
 
-//! The settings command of option `id` (its row's `command`) with `next`'s values of every
-//! argument of that command: applying it makes the document's settings equal `next` in those
-//! options. What the panel widgets emit.
-nlohmann::json option_command(const DeformSettings& next, DeformOptionId id);
+//! The settings commands, each once, in the order of the rows that name them.
+const std::vector<std::string>& settings_command_types();
+//! The rows that are arguments of settings command `type` (the table's order); empty for a
+//! name that is not a settings command.
+std::vector<const DeformOption*> command_options(const std::string& type);
 
 //! Settings as JSON (the session's "settings" object) and back; unknown keys are an error.
 nlohmann::json settings_to_json(const DeformSettings& settings);

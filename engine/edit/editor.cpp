@@ -32,8 +32,8 @@ std::shared_ptr<const MatrixXd> normals_of(const std::shared_ptr<const SolveResu
 }
 
 //! What a recorded command holds beyond its struct (which sizeof(Entry) counts).
-size_t heap_bytes(const TypedCommand& command) {
-    return command_bytes(command) - sizeof(TypedCommand);
+size_t heap_bytes(const Command& command) {
+    return command_bytes(command) - sizeof(Command);
 }
 
 template <class T>
@@ -67,7 +67,7 @@ void Editor::execute(const nlohmann::json& command) {
     execute(command_from_json(command));
 }
 
-void Editor::execute(const TypedCommand& command) {
+void Editor::execute(const Command& command) {
     Entry next = present_;
     const CommandEffects effects = apply_command(*rest_, command, next.doc);
     next.id = ++next_id_;
@@ -89,7 +89,7 @@ void Editor::execute(const TypedCommand& command) {
     enforce_budget();
 }
 
-void Editor::start_work(const TypedCommand& command, const CommandEffects& effects) {
+void Editor::start_work(const Command& command, const CommandEffects& effects) {
     Document& doc = present_.doc;
     if (effects.reset_positions) {
         preview_.reset();
@@ -463,8 +463,8 @@ std::shared_ptr<const MatrixXd> Editor::display_normals_shared() const {
     return preview_ ? preview_normals_ : present_.doc.normals;
 }
 
-std::vector<Command> Editor::commands() const {
-    std::vector<Command> list = dropped_commands_.to_vector();
+std::vector<CommandJson> Editor::commands() const {
+    std::vector<CommandJson> list = dropped_commands_.to_vector();
     for (const Entry& e : undo_) {
         if (e.command)
             list.push_back(command_to_json(*e.command));

@@ -58,7 +58,7 @@ public:
     //! \throw InvalidInputException (from apply_command); nothing changes then.
     //! A command may carry a recorded failure (its "failed" member): the same failure when
     //! its work runs again is then expected, not an error (docs/session-format.md).
-    void execute(const TypedCommand& command);
+    void execute(const Command& command);
     //! The same for a command in its session form (command_from_json's errors too).
     void execute(const nlohmann::json& command);
 
@@ -111,7 +111,7 @@ public:
 
     //! The commands of the current timeline (what a saved session holds), each failed one
     //! with its "failed" reason; steps dropped from the undo history included.
-    std::vector<Command> commands() const;
+    std::vector<CommandJson> commands() const;
     const DeformSettings& initial_settings() const { return initial_settings_; }
     const std::optional<CameraState>& initial_camera() const { return initial_camera_; }
 
@@ -158,14 +158,14 @@ private:
         Document doc;
         //! undo_: from this state to the next newer one; redo_: from the next older one to this.
         ListsDelta edge;
-        std::optional<TypedCommand> command;  //!< none: the initial state
+        std::optional<Command> command;  //!< none: the initial state
         size_t command_bytes = 0;
         //! Work this state waits for, per slot; shared with the states made while it ran.
         std::shared_ptr<PendingWork> work[kSlots];
         std::string problem[kSlots];
     };
 
-    void start_work(const TypedCommand& command, const CommandEffects& effects);
+    void start_work(const Command& command, const CommandEffects& effects);
     std::shared_ptr<PoseFuture> pose_now() const;
     void post_solve();
     void post_job(Slot slot, std::function<JobOutput(const Pose&, Progress*)> job);

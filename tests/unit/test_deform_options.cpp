@@ -135,6 +135,97 @@ TEST(DeformOptions, the_settings_object_keeps_its_bytes_and_messages) {
               "settings: \"tolerance\" must be in [0, 1], got 2.000000");
 }
 
+// `v` as a settings command's JSON writes it.
+json json_of(const OptionValue& v) {
+    return std::visit(
+        [](const auto& x) -> json {
+            if constexpr (std::is_same_v<std::decay_t<decltype(x)>, std::monostate>)
+                return nullptr;
+            else
+                return x;
+        },
+        v);
+}
+
+std::string refusal(const json& j) {
+    try {
+        command_from_json(j);
+    } catch (const InvalidInputException& e) {
+        return e.what();
+    }
+    return "accepted";
+}
+
+// A row alone makes its option an argument of its settings command: read, checked, written to
+// the same bytes and applied, with no line of the command's own.
+TEST(DeformOptions, every_row_is_an_argument_of_its_settings_command) {
+    const Mesh none;
+    for (const DeformOption& o : deform_options()) {
+        SCOPED_TRACE(o.name);
+        const auto& settings = settings_command_types();
+        EXPECT_NE(std::find(settings.begin(), settings.end(), o.command), settings.end());
+        const auto& types = command_types();
+        EXPECT_NE(std::find(types.begin(), types.end(), o.command), types.end());
+
+        // The command with this argument set to another value, and the command's other
+        // required arguments at their defaults.
+        const OptionValue value = other_value(o);
+        json j = {{"type", o.command}, {o.argument, json_of(value)}};
+        for (const DeformOption* other : command_options(o.command)) {
+            if (other != &o && other->required)
+                j[other->argument] = json_of(other->default_value());
+        }
+        const Command c = command_from_json(j);
+        ASSERT_TRUE(std::holds_alternative<SettingsCommand>(c));
+        EXPECT_EQ(command_type(c), o.command);
+        const auto& arguments = std::get<SettingsCommand>(c).arguments;
+        const auto it = std::find_if(arguments.begin(), arguments.end(),
+                                     [&](const SettingArgument& a) { return a.option == o.id; });
+        ASSERT_NE(it, arguments.end());
+        EXPECT_EQ(option_value(it->value), value);
+        EXPECT_EQ(command_to_json(c).dump(), j.dump());
+        EXPECT_GT(command_bytes(c), sizeof(Command));
+
+        // Applied, it sets this option and no other (the required ones were defaults).
+        Document doc;
+        ASSERT_NO_THROW(apply_command(none, c, doc)) << j.dump();
+        EXPECT_EQ(o.get(doc.deform), value);
+        EXPECT_EQ(settings_to_json(doc.deform), settings_to_json(with(o, value)));
+
+        // The checks come from the row: a required argument is missing, a value of the wrong
+        // kind and a number out of range are refused, naming the command and the argument.
+        const std::string who = std::string(o.command) + ": ";
+        json missing = j;
+        missing.erase(o.argument);
+        if (o.required) {
+            EXPECT_EQ(refusal(missing), who + "missing argument \"" + o.argument + "\"");
+        } else {
+            EXPECT_EQ(refusal(missing), "accepted");
+        }
+        json wrong = j;
+        wrong[o.argument] = o.kind == OptionKind::Choice ? json(1) : json("x");
+        EXPECT_EQ(refusal(wrong).rfind(who + "\"" + o.argument + "\" must be", 0), 0u)
+            << refusal(wrong);
+        if (o.kind == OptionKind::Choice) {
+            wrong[o.argument] = "no such name";
+            EXPECT_NE(refusal(wrong).find("must be one of"), std::string::npos);
+        }
+        if (o.kind == OptionKind::Int || o.kind == OptionKind::Double) {
+            wrong[o.argument] =
+                o.kind == OptionKind::Int ? json(static_cast<int>(o.max) + 1) : json(o.max + 1);
+            EXPECT_EQ(refusal(wrong).rfind(who + "\"" + o.name + "\" must be in", 0), 0u)
+                << refusal(wrong);
+        }
+        json unknown = j;
+        unknown["bogus"] = 1;
+        EXPECT_EQ(refusal(unknown), who + "unknown argument \"bogus\"");
+
+        // What the panel emits for it re-reads to the same bytes.
+        const json emitted = command_to_json(option_command(with(o, value), o.id));
+        EXPECT_EQ(command_to_json(command_from_json(emitted)).dump(), emitted.dump());
+    }
+}
+
 TEST(DeformOptions, every_lap_flag_reaches_the_deform_settings) {
     int flags = 0;
     for (const DeformOption& o : deform_options()) {
@@ -197,10 +288,10 @@ TEST(DeformOptions, every_option_has_a_panel_widget_whose_command_the_session_ac
     for (const DeformOption& o : deform_options()) {
         SCOPED_TRACE(o.name);
         const DeformSettings next = with(o, other_value(o));
-        const Command c = option_command(next, o.id);
-        EXPECT_EQ(c["type"], o.command);
+        const SettingsCommand c = option_command(next, o.id);
+        EXPECT_EQ(command_type(c), o.command);
         Document doc;
-        ASSERT_NO_THROW(apply_command(none, c, doc)) << c.dump();
+        ASSERT_NO_THROW(apply_command(none, c, doc)) << command_to_json(c).dump();
         EXPECT_EQ(o.get(doc.deform), o.get(next));
         EXPECT_EQ(settings_to_json(doc.deform), settings_to_json(next));
     }

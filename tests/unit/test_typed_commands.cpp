@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -120,7 +121,7 @@ const std::vector<json>& examples() {
 }
 
 void expect_round_trip(const json& j, const std::string& where) {
-    const TypedCommand c = command_from_json(j);
+    const Command c = command_from_json(j);
     EXPECT_EQ(command_type(c), j["type"].get<std::string>()) << where;
     EXPECT_EQ(command_to_json(c).dump(), j.dump()) << where;
     // And again from what it wrote: the struct is all there is.
@@ -151,7 +152,13 @@ TEST(TypedCommands, every_type_round_trips_to_the_same_bytes) {
 }
 
 TEST(TypedCommands, the_variant_follows_command_types) {
-    ASSERT_EQ(command_types().size(), std::variant_size_v<TypedCommand>);
+    // One struct per type, but one for all the settings commands (the option table names them).
+    ASSERT_EQ(command_types().size(),
+              std::variant_size_v<Command> - 1 + settings_command_types().size());
+    EXPECT_EQ(settings_command_types(),
+              (std::vector<std::string>{"set_weights", "set_anchor_weight", "set_method",
+                                        "set_constraints"}));
+    EXPECT_EQ(command_type(SettingsCommand{.type = "set_method"}), "set_method");
     EXPECT_EQ(command_type(AddAnchorCommand{}), "add_anchor");
     EXPECT_EQ(command_type(ApplyShapeAsRestCommand{}), "apply_shape_as_rest");
     EXPECT_EQ(command_type(MembraneCommand{}), "membrane");
@@ -182,7 +189,7 @@ TEST(TypedCommands, every_session_under_tests_round_trips_byte_for_byte) {
 }
 
 TEST(TypedCommands, numbers_and_names_keep_their_spelling) {
-    const TypedCommand c = command_from_json(json::parse(
+    const Command c = command_from_json(json::parse(
         R"({"type": "move_anchor", "vertex": 1, "position": [0, 2.0, 18446744073709551615]})"));
     const Point& p = std::get<MoveAnchorCommand>(c).position;
     EXPECT_EQ(p[0].form, Real::Form::Unsigned);  // the parser reads 0 as unsigned
@@ -190,7 +197,7 @@ TEST(TypedCommands, numbers_and_names_keep_their_spelling) {
     EXPECT_EQ(p[2].value, 18446744073709551615.0);
     EXPECT_EQ(command_to_json(c).dump(),
               R"({"position":[0,2.0,18446744073709551615],"type":"move_anchor","vertex":1})");
-    const TypedCommand seed = command_from_json({{"type", "parameterize"}, {"method", "seed"}});
+    const Command seed = command_from_json({{"type", "parameterize"}, {"method", "seed"}});
     EXPECT_EQ(std::get<ParameterizeCommand>(seed).method.value, ParameterizationMethod::SquareCut);
     EXPECT_EQ(command_to_json(seed)["method"], "seed");
     // Built in code: the canonical name, numbers as doubles.
@@ -281,6 +288,54 @@ TEST(TypedCommands, the_mesh_and_document_checks_are_apply_commands) {
     EXPECT_EQ(doc.anchors[0].target, mesh.positions().row(4).transpose());
 }
 
+// A struct built in code (a panel's, `lap`'s) is refused as its JSON would be, with the same
+// message, and the document is left as it was.
+TEST(TypedCommands, the_typed_door_refuses_what_reading_would) {
+    const Mesh mesh = icosphere(1);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    SettingsCommand wrong_argument = setting_command(DeformOptionId::Iterations, 5);
+    wrong_argument.type = "set_weights";
+    const std::vector<std::pair<Command, std::string>> bad = {
+        {MembraneCommand{.count = 0}, "membrane: \"count\" must be at least 1"},
+        {MembraneCommand{.radius = Real(1.0)}, "membrane: unknown argument \"radius\""},
+        {MoveAnchorCommand{.vertex = 1, .position = to_point(Vector3d(0, nan, 0))},
+         "move_anchor: \"position\" must hold three finite numbers"},
+        {PaintFunctionCommand{.vertices = {1}, .value = Real(nan)},
+         "paint_function: \"value\" must be finite"},
+        {ShowFieldCommand{.field = FieldKind::None, .colormap = static_cast<Colormap>(99)},
+         "show_field: \"colormap\" must be one of viridis, coolwarm, reds, three_channel"},
+        {ShowFieldCommand{.field = FieldKind::None, .percentile = Real(50.0)},
+         "show_field: \"percentile\" must be in [0, 50)"},
+        {MoveAnchorsCommand{.vertices = {1, 2}, .positions = {to_point(Vector3d::Zero())}},
+         "move_anchors: \"positions\" must hold one [x, y, z] per vertex (2)"},
+        {setting_command(DeformOptionId::Iterations, 0), "set_method: missing argument \"method\""},
+        {setting_command(DeformOptionId::AnchorWeight, -1.0),
+         "set_anchor_weight: \"anchor_weight\" must be in (0, 1e+12]"},
+        {setting_command(DeformOptionId::Weights, std::string("cotan")),
+         "set_weights: \"weights\" must be one of uniform, cotangent, got \"cotan\""},
+        {wrong_argument, "set_weights: unknown argument \"iterations\""},
+        {setting_command(DeformOptionId::Hard, 1),
+         "set_constraints: \"hard\" must be true or false"},
+        {ScreenshotCommand{.name = "../x.png"}, "screenshot: \"name\" must be a plain file name"},
+    };
+    for (const auto& [command, message] : bad) {
+        Document doc;
+        std::string error = "accepted";
+        try {
+            apply_command(mesh, command, doc);
+        } catch (const InvalidInputException& e) {
+            error = e.what();
+        }
+        EXPECT_EQ(error.substr(0, message.size()), message) << command_to_json(command).dump();
+        EXPECT_TRUE(doc.anchors.empty());
+    }
+    // The same commands as their JSON: refused by reading, with the same words.
+    EXPECT_EQ(error_of(command_to_json(MembraneCommand{.count = 0})),
+              "membrane: \"count\" must be at least 1");
+    EXPECT_EQ(error_of(command_to_json(setting_command(DeformOptionId::Iterations, 0))),
+              "set_method: missing argument \"method\"");
+}
+
 TEST(TypedCommands, the_membrane_count_defaults_to_the_named_constant) {
     const Mesh mesh = icosphere(3);
     const Document doc;
@@ -290,14 +345,14 @@ TEST(TypedCommands, the_membrane_count_defaults_to_the_named_constant) {
 }
 
 TEST(TypedCommands, bytes_count_what_the_command_holds) {
-    std::printf("sizeof(TypedCommand) = %zu bytes\n", sizeof(TypedCommand));
+    std::printf("sizeof(Command) = %zu bytes\n", sizeof(Command));
     RoiSetCommand small{.vertices = {1}};
     RoiSetCommand large;
     large.vertices.assign(10000, 1);
-    EXPECT_GE(command_bytes(small), sizeof(TypedCommand));
-    EXPECT_GE(command_bytes(large), sizeof(TypedCommand) + 10000 * sizeof(int));
+    EXPECT_GE(command_bytes(small), sizeof(Command));
+    EXPECT_GE(command_bytes(large), sizeof(Command) + 10000 * sizeof(int));
     ScreenshotCommand shot{.name = std::string(300, 'x')};
-    EXPECT_GE(command_bytes(shot), sizeof(TypedCommand) + 300);
+    EXPECT_GE(command_bytes(shot), sizeof(Command) + 300);
     ClearRoiCommand failed{.failed = std::string(1000, 'e')};
-    EXPECT_GE(command_bytes(failed), sizeof(TypedCommand) + 1000);
+    EXPECT_GE(command_bytes(failed), sizeof(Command) + 1000);
 }

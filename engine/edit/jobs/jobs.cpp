@@ -75,26 +75,6 @@ ParameterizeRequest parameterize_request(const Document& doc, const Parameterize
     return r;
 }
 
-namespace {
-
-MembraneCommand membrane_from_json(const Command& c) {
-    TypedCommand typed = command_from_json(c);
-    if (MembraneCommand* m = std::get_if<MembraneCommand>(&typed))
-        return std::move(*m);
-    throw InvalidInputException("membrane_request: a " + command_type(typed) +
-                                " command is not a membrane");
-}
-
-}  // namespace
-
-MembraneRequest membrane_request(const Document& doc, const Command& c, const MatrixXd& rest) {
-    return membrane_request(doc, membrane_from_json(c), rest);
-}
-
-std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& c) {
-    return membrane_command_refusal(rest, doc, membrane_from_json(c));
-}
-
 FieldRequest field_request(const Document& doc) {
     FieldRequest r;
     r.kind = doc.field.kind;

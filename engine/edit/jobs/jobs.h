@@ -40,10 +40,6 @@ ParameterizeRequest parameterize_request(const Document& doc, const Parameterize
 //! vertex (every vertex anchored, or a given `count` of at least #V), which would move nothing.
 std::string membrane_command_refusal(const Mesh& rest, const Document& doc,
                                      const MembraneCommand& command);
-//! The same for a command in its session form.
-//! \throw InvalidInputException if `command` is not a valid membrane command.
-MembraneRequest membrane_request(const Document& doc, const Command& command, const MatrixXd& rest);
-std::string membrane_command_refusal(const Mesh& rest, const Document& doc, const Command& command);
 //! The field `doc` shows (pointers into `doc`).
 FieldRequest field_request(const Document& doc);
 

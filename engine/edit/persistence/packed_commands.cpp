@@ -4,17 +4,17 @@
 
 namespace lapedit {
 
-PackedCommands::PackedCommands(const std::vector<Command>& commands) {
-    for (const Command& c : commands)
+PackedCommands::PackedCommands(const std::vector<CommandJson>& commands) {
+    for (const CommandJson& c : commands)
         push_back(c);
 }
 
-PackedCommands::PackedCommands(std::initializer_list<Command> commands) {
-    for (const Command& c : commands)
+PackedCommands::PackedCommands(std::initializer_list<CommandJson> commands) {
+    for (const CommandJson& c : commands)
         push_back(c);
 }
 
-void PackedCommands::push_back(const Command& command) {
+void PackedCommands::push_back(const CommandJson& command) {
     nlohmann::json::to_cbor(command, bytes_);  // appends
     ends_.push_back(bytes_.size());
 }
@@ -24,13 +24,13 @@ void PackedCommands::clear() {
     ends_.clear();
 }
 
-Command PackedCommands::operator[](size_t i) const {
+CommandJson PackedCommands::operator[](size_t i) const {
     const std::uint64_t begin = i == 0 ? 0 : ends_[i - 1];
     return nlohmann::json::from_cbor(bytes_.begin() + static_cast<std::ptrdiff_t>(begin),
                                      bytes_.begin() + static_cast<std::ptrdiff_t>(ends_[i]));
 }
 
-Command PackedCommands::at(size_t i) const {
+CommandJson PackedCommands::at(size_t i) const {
     if (i >= size()) {
         throw std::out_of_range("PackedCommands::at: index " + std::to_string(i) + " of " +
                                 std::to_string(size()));
@@ -38,8 +38,8 @@ Command PackedCommands::at(size_t i) const {
     return (*this)[i];
 }
 
-std::vector<Command> PackedCommands::to_vector() const {
-    std::vector<Command> list;
+std::vector<CommandJson> PackedCommands::to_vector() const {
+    std::vector<CommandJson> list;
     list.reserve(size());
     for (size_t i = 0; i < size(); ++i)
         list.push_back((*this)[i]);

@@ -3,7 +3,8 @@
 //! \file A list of commands kept as one byte buffer (each command's CBOR encoding, end to end)
 //! instead of a tree of JSON nodes per command: a command held for a whole session costs about
 //! what its text costs on disk, so a session of millions of commands fits in memory
-//! (docs/robustness.md, "Budgets"). Reading an element decodes it into a Command.
+//! (docs/robustness.md, "Budgets"). Reading an element decodes it into a command's JSON object
+//! (CommandJson).
 
 #include <cstddef>
 #include <cstdint>
@@ -20,38 +21,38 @@ class PackedCommands {
 public:
     PackedCommands() = default;
     //! Packs every command of `commands` (the timeline an Editor records, a test's list).
-    PackedCommands(const std::vector<Command>& commands);  // NOLINT: implicit on purpose
-    PackedCommands(std::initializer_list<Command> commands);
+    PackedCommands(const std::vector<CommandJson>& commands);  // NOLINT: implicit on purpose
+    PackedCommands(std::initializer_list<CommandJson> commands);
 
     size_t size() const { return ends_.size(); }
     bool empty() const { return ends_.empty(); }
     //! Bytes held: the encodings and one offset per command.
     size_t bytes() const { return bytes_.capacity() + ends_.capacity() * sizeof(std::uint64_t); }
 
-    void push_back(const Command& command);
+    void push_back(const CommandJson& command);
     void clear();
     //! Command `i`, decoded (a new tree: changing it does not change the list).
-    Command operator[](size_t i) const;
-    Command at(size_t i) const;
-    Command back() const { return (*this)[size() - 1]; }
+    CommandJson operator[](size_t i) const;
+    CommandJson at(size_t i) const;
+    CommandJson back() const { return (*this)[size() - 1]; }
     //! Every command decoded, in order.
-    std::vector<Command> to_vector() const;
+    std::vector<CommandJson> to_vector() const;
 
     bool operator==(const PackedCommands& other) const {
         return ends_ == other.ends_ && bytes_ == other.bytes_;
     }
     bool operator!=(const PackedCommands& other) const { return !(*this == other); }
 
-    //! Decodes while iterating: `for (const Command& c : list)` sees one tree at a time.
+    //! Decodes while iterating: `for (const CommandJson& c : list)` sees one tree at a time.
     class const_iterator {
     public:
         using iterator_category = std::input_iterator_tag;
-        using value_type = Command;
+        using value_type = CommandJson;
         using difference_type = std::ptrdiff_t;
         using pointer = void;
-        using reference = Command;
+        using reference = CommandJson;
         const_iterator(const PackedCommands* list, size_t i) : list_(list), i_(i) {}
-        Command operator*() const { return (*list_)[i_]; }
+        CommandJson operator*() const { return (*list_)[i_]; }
         const_iterator& operator++() {
             ++i_;
             return *this;
