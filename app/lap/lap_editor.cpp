@@ -15,38 +15,38 @@ DeformSettings editor_settings(const LapOptions& o) {
 
 std::vector<Command> editor_commands(const LapOptions& o, const Mesh& mesh) {
     std::vector<Command> out;
-    if (o.roi) {
-        out.push_back({{"type", "roi_set"},
-                       {"vertices", vertices_within(mesh, o.roi->first, o.roi->second)}});
-    }
+    if (o.roi)
+        out.push_back(
+            RoiSetCommand{.vertices = vertices_within(mesh, o.roi->first, o.roi->second)});
     for (const AnchorArg& a : o.anchors) {
-        out.push_back({{"type", "add_anchor"},
-                       {"vertex", a.vertex},
-                       {"kind", "handle"},
-                       {"position", {a.x, a.y, a.z}}});
+        out.push_back(AddAnchorCommand{.vertex = a.vertex,
+                                       .kind = AnchorKind::Handle,
+                                       .position = Point{Real(a.x), Real(a.y), Real(a.z)}});
     }
-    const char* map = colormap_name(o.draw_reds ? Colormap::Reds : Colormap::ThreeChannel).data();
+    const Colormap map = o.draw_reds ? Colormap::Reds : Colormap::ThreeChannel;
     if (o.membrane) {
         // The seed picks the random fixed vertices, which only a membrane without a region
         // and without anchors has.
-        Command m = {{"type", "membrane"}};
-        if (o.roi)
-            m.update({{"center", o.roi->first}, {"radius", o.roi->second}});
-        else if (o.anchors.empty())
-            m["seed"] = o.random_seed;
+        MembraneCommand m;
+        if (o.roi) {
+            m.center = o.roi->first;
+            m.radius = Real(o.roi->second);
+        } else if (o.anchors.empty()) {
+            m.seed = static_cast<int>(o.random_seed);  // `-seed` is at most INT_MAX
+        }
         out.push_back(m);
     }
     if (!o.parameterize.empty()) {
-        Command p = {{"type", "parameterize"}, {"method", to_string(o.param_method)}};
+        ParameterizeCommand p{.method = o.param_method};
         const ParameterizeRequest r = parameterize_request(o);
         if (r.second)
-            p["edge"] = {r.vertex, *r.second};
+            p.edge = std::vector<int>{r.vertex, *r.second};
         else
-            p["vertex"] = r.vertex;
+            p.vertex = r.vertex;
         if (o.param_method == ParameterizationMethod::Harmonic)
-            p["boundary"] = to_string(o.param_boundary);
+            p.boundary = o.param_boundary;
         out.push_back(p);
-        out.push_back({{"type", "set_view"}, {"checker", true}});
+        out.push_back(SetViewCommand{.checker = true});
     }
     if (!o.input_function.empty()) {
         // One paint command per distinct value keeps the session readable.
@@ -58,18 +58,16 @@ std::vector<Command> editor_commands(const LapOptions& o, const Mesh& mesh) {
                 by_value[f[v]].push_back(v);
         }
         for (const auto& [value, vertices] : by_value)
-            out.push_back({{"type", "paint_function"}, {"vertices", vertices}, {"value", value}});
-        out.push_back({{"type", "show_field"},
-                       {"field", "function"},
-                       {"colormap", map},
-                       {"interpolate", !o.no_interp}});
+            out.push_back(PaintFunctionCommand{.vertices = vertices, .value = Real(value)});
+        out.push_back(ShowFieldCommand{
+            .field = FieldKind::Function, .colormap = map, .interpolate = !o.no_interp});
     } else if (!o.curvature.empty() || !o.curvature_naive.empty()) {
-        out.push_back({{"type", "show_field"},
-                       {"field", o.curvature.empty() ? "naive_curvature" : "mean_curvature"},
-                       {"colormap", map},
-                       // A few spiky vertices would otherwise take the whole colour range.
-                       {"range", "percentile"},
-                       {"percentile", 2.0}});
+        out.push_back(ShowFieldCommand{
+            .field = o.curvature.empty() ? FieldKind::NaiveCurvature : FieldKind::MeanCurvature,
+            .colormap = map,
+            // A few spiky vertices would otherwise take the whole colour range.
+            .range = RangeMode::Percentile,
+            .percentile = Real(2.0)});
     }
     return out;
 }

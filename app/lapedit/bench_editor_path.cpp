@@ -23,17 +23,6 @@ using Clock = std::chrono::steady_clock;
 // A preview that has not landed after this long has failed (previews carry no error).
 constexpr double kPreviewTimeoutSeconds = 600;
 
-json point(const Vector3d& p) {
-    return json::array({p.x(), p.y(), p.z()});
-}
-
-json matrix(const Affine34d& m) {
-    json rows = json::array();
-    for (int r = 0; r < 3; ++r)
-        rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2), m(r, 3)}));
-    return rows;
-}
-
 // Runs `command` to its end as replay does; its seconds.
 double run_command(Editor& editor, const Command& command) {
     const double t = time_once([&] {
@@ -41,8 +30,8 @@ double run_command(Editor& editor, const Command& command) {
         editor.finish();
     });
     if (const std::string error = editor.take_error(); !error.empty()) {
-        throw SolverException("lapedit bench: editor path: " + command["type"].get<std::string>() +
-                              ": " + error);
+        throw SolverException("lapedit bench: editor path: " + command_type(command) + ": " +
+                              error);
     }
     return t;
 }
@@ -91,16 +80,16 @@ bool same_bits(const std::shared_ptr<const MatrixXd>& a, const std::shared_ptr<c
            std::memcmp(a->data(), b->data(), sizeof(double) * a->size()) == 0;
 }
 
-// Runs `commands` in a fresh Editor; true if the positions after command i equal
-// `expected[i]` bitwise wherever `expected` has an entry.
+// Replays the recorded `commands` (their session form) in a fresh Editor; true if the positions
+// after command i equal `expected[i]` bitwise wherever `expected` has an entry.
 bool replay_matches(
-    const Mesh& mesh, const DeformSettings& settings, const std::vector<Command>& commands,
+    const Mesh& mesh, const DeformSettings& settings, const std::vector<CommandJson>& commands,
     const std::vector<std::pair<size_t, std::shared_ptr<const MatrixXd>>>& expected) {
     Editor fresh(mesh, settings);
     fresh.set_history_budget(0);
     bool equal = true;
     for (size_t i = 0; i < commands.size(); ++i) {
-        run_command(fresh, commands[i]);
+        run_command(fresh, command_from_json(commands[i]));
         for (const auto& [index, positions] : expected) {
             if (index == i)
                 equal = equal && same_bits(fresh.document().positions, positions);
@@ -149,10 +138,10 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
     // The anchors as the person clicks them.
     for (const int v : c.fixed)
         r.additions.push_back(
-            run_command(editor, {{"type", "add_anchor"}, {"vertex", v}, {"kind", "fixed"}}));
+            run_command(editor, AddAnchorCommand{.vertex = v, .kind = AnchorKind::Fixed}));
     for (const int v : c.handles)
         r.additions.push_back(
-            run_command(editor, {{"type", "add_anchor"}, {"vertex", v}, {"kind", "handle"}}));
+            run_command(editor, AddAnchorCommand{.vertex = v, .kind = AnchorKind::Handle}));
 
     // The first handle dragged sideways, as the kernel rows' frames move it.
     Vector3d dir = Vector3d::Zero();
@@ -167,8 +156,8 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
         previews.push_back(preview_time(editor, [&] { editor.preview_move(handle, target); }));
     }
     std::vector<std::pair<size_t, std::shared_ptr<const MatrixXd>>> commits;
-    const double handle_commit = run_command(
-        editor, {{"type", "move_anchor"}, {"vertex", handle}, {"position", point(target)}});
+    const double handle_commit =
+        run_command(editor, MoveAnchorCommand{.vertex = handle, .position = to_point(target)});
     commits.emplace_back(editor.commands().size() - 1, editor.document().positions);
     drag_figures(previews, handle_commit, r.handle);
 
@@ -177,7 +166,7 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
     r.group_vertices = static_cast<int>(group.size());
     if (!group.empty()) {
         r.group_add =
-            run_command(editor, {{"type", "add_group"}, {"vertices", group}, {"kind", "handle"}});
+            run_command(editor, AddGroupCommand{.vertices = group, .kind = AnchorKind::Handle});
         const int id = editor.document().groups.back().id;
         const Vector3d pivot = group_rest_centroid(editor.document().groups.back(), V);
         Vector3d axis = Vector3d::Zero();
@@ -189,8 +178,8 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
             affine = compose_affine(reach * s * dir, axis, 20.0 * s, Vector3d::Ones(), pivot);
             previews.push_back(preview_time(editor, [&] { editor.preview_group(id, affine); }));
         }
-        const double group_commit = run_command(
-            editor, {{"type", "transform_group"}, {"group", id}, {"matrix", matrix(affine)}});
+        const double group_commit =
+            run_command(editor, TransformGroupCommand{.group = id, .matrix = to_rows(affine)});
         commits.emplace_back(editor.commands().size() - 1, editor.document().positions);
         drag_figures(previews, group_commit, r.group);
     }

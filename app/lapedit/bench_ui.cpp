@@ -96,9 +96,8 @@ UiFrameFigures ui_frame_figures(const Mesh& mesh, const std::vector<int>& fixed,
         // is a commit, and commits are never dropped, so 26 of them would prepare 26.
         std::vector<int> anchors = fixed;
         anchors.insert(anchors.end(), handles.begin(), handles.end());
-        editor.execute(nlohmann::json{{"type", "set_method"}, {"method", "laplacian"}});
-        editor.execute(
-            nlohmann::json{{"type", "add_group"}, {"vertices", anchors}, {"kind", "handle"}});
+        editor.execute(setting_command(DeformOptionId::Method, std::string("laplacian")));
+        editor.execute(AddGroupCommand{.vertices = anchors, .kind = AnchorKind::Handle});
         std::vector<double> preparing;
         const auto start = Clock::now();
         while (editor.busy()) {

@@ -302,9 +302,7 @@ void EditorApp::record_camera() {
                       std::abs(doc.roll - now.roll) < 1e-9 && std::abs(doc.fov - now.fov) < 1e-9;
     if (same)
         return;
-    Command c = camera_to_json(now);
-    c["type"] = "camera";
-    execute(c);
+    execute(camera_command(now));
 }
 
 bool EditorApp::save_session(const std::string& path) {
@@ -354,8 +352,7 @@ bool EditorApp::screenshot(const std::string& path) {
         const std::string name = fs::path(path).filename().string();
         record_camera();
         const int w = std::max(16, ui_.camera.width()), h = std::max(16, ui_.camera.height());
-        Command c = {{"type", "screenshot"}, {"name", name}, {"width", w}, {"height", h}};
-        execute(c);
+        execute(ScreenshotCommand{.name = name, .width = w, .height = h});
         editor_->take_screenshot_requests();
         write_png(path, render_scene(w, h));
         ui_.status = "wrote " + path;

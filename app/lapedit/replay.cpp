@@ -160,7 +160,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
     const size_t n = session.commands.size();
     std::vector<std::string> unshown;  // what the state asks to show and cannot, so far
     for (size_t i = 0; i < n; ++i) {
-        const Command& command = session.commands[i];
+        const CommandJson& command = session.commands[i];
         const std::string type = command["type"].get<std::string>();
         const auto t = std::chrono::steady_clock::now();
         ticker.start(i, type);

@@ -96,7 +96,7 @@ void ShotRenderer::make_context(int width, int height) {
 ScreenshotPlan check_screenshot_names(const Session& session, const ReplayOptions& options) {
     ScreenshotPlan plan;
     for (size_t i = 0; i < session.commands.size(); ++i) {
-        const Command& c = session.commands[i];
+        const CommandJson& c = session.commands[i];
         if (c["type"] == "screenshot" && c.contains("beside"))
             plan.kept[c["beside"].get<std::string>()] = i;
     }
@@ -107,7 +107,7 @@ ScreenshotPlan check_screenshot_names(const Session& session, const ReplayOption
                std::to_string(kMaxImageSide) + ")";
     };
     for (size_t i = 0; i < session.commands.size(); ++i) {
-        const Command& c = session.commands[i];
+        const CommandJson& c = session.commands[i];
         if (c["type"] != "screenshot")
             continue;
         const std::string name = c["name"].get<std::string>();

@@ -30,7 +30,7 @@ AppOptions options_for(const std::string& mesh, const std::string& state_dir) {
     return o;
 }
 
-Command cmd(const std::string& json) {
+CommandJson cmd(const std::string& json) {
     return nlohmann::json::parse(json);
 }
 
@@ -111,7 +111,7 @@ TEST(EditorApp, a_saved_session_reopens_with_its_undo_history) {
     const std::string dir = test::temp_dir();
     const std::string session = dir + "/edit.json";
     MatrixXd saved_positions;
-    std::vector<Command> saved_commands;
+    std::vector<CommandJson> saved_commands;
     {
         HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/s1"));
         h.frames(2);
@@ -504,7 +504,7 @@ TEST(EditorApp, a_restored_document_keeps_its_session_file) {
             << h.app().recovery_offer();
         h.app().restore_recovery(true);
         h.settle();
-        const std::vector<Command>& commands = h.app().editor().commands();
+        const std::vector<CommandJson>& commands = h.app().editor().commands();
         ASSERT_GE(commands.size(), 2u) << h.app().status();
         EXPECT_EQ(commands.back().value("vertex", -1), 201);
         EXPECT_EQ(fs::absolute(h.app().session_path()), fs::absolute(session));

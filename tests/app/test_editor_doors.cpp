@@ -384,7 +384,7 @@ TEST(EditorDoors, a_save_that_fails_opens_nothing_and_says_why) {
     // The bar with its edits (and the camera command the save recorded first), unsaved.
     EXPECT_EQ(e.h.app().mesh_path(), files.bar);
     EXPECT_TRUE(e.h.app().unsaved());
-    const std::vector<Command>& commands = e.h.app().editor().commands();
+    const std::vector<CommandJson>& commands = e.h.app().editor().commands();
     ASSERT_EQ(commands.size(), 4u);
     EXPECT_EQ(commands[2].at("type"), "move_anchor");
     EXPECT_EQ(commands[3].at("type"), "camera");

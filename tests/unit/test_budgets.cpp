@@ -242,14 +242,14 @@ TEST(Progress, cancelling_in_the_editor_keeps_the_document_and_the_session_repla
     EXPECT_EQ(editor.problem(), kCancelled);
     EXPECT_EQ(editor.take_error(), kCancelled);
     EXPECT_EQ(editor.work_progress(), "");
-    const std::vector<Command> commands = editor.commands();
+    const std::vector<CommandJson> commands = editor.commands();
     ASSERT_EQ(commands.size(), 4u);
     EXPECT_EQ(commands.back().value(kFailedMember, ""), kCancelled);
 
     // The recorded session replays to the same state: the cancelled command is cancelled
     // again before it runs (not 10,000 iterations), and that failure is expected.
     Editor replayed(mesh);
-    for (const Command& c : commands)
+    for (const CommandJson& c : commands)
         replayed.execute(c);
     replayed.finish();
     EXPECT_EQ(replayed.take_error(), "");

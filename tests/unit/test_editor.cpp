@@ -94,7 +94,7 @@ TEST(Editor, arap_commits_do_not_depend_on_the_previews_before_them) {
 TEST(Editor, a_membrane_refuses_count_and_seed_it_would_not_use) {
     const Mesh mesh = icosphere(2);
     Editor editor(mesh);
-    const auto error_of = [&](const Command& c) -> std::string {
+    const auto error_of = [&](const CommandJson& c) -> std::string {
         try {
             editor.execute(c);
         } catch (const InvalidInputException& e) {
@@ -102,8 +102,8 @@ TEST(Editor, a_membrane_refuses_count_and_seed_it_would_not_use) {
         }
         return "no error";
     };
-    const Command region = {{"type", "membrane"}, {"center", 0}, {"radius", 0.5}};
-    Command with_count = region;
+    const CommandJson region = {{"type", "membrane"}, {"center", 0}, {"radius", 0.5}};
+    CommandJson with_count = region;
     with_count["count"] = 10;
     EXPECT_NE(error_of(with_count).find("\"count\" and \"seed\" pick random fixed vertices"),
               std::string::npos)
@@ -147,8 +147,8 @@ TEST(Editor, refuses_a_membrane_over_one_fixed_vertex_and_records_nothing) {
     Editor editor(mesh);
     editor.execute({{"type", "set_constraints"}, {"live", false}});
     editor.execute({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
-    const Command over_one = {{"type", "membrane"}};
-    EXPECT_NE(membrane_command_refusal(mesh, editor.document(), over_one), "");
+    const CommandJson over_one = {{"type", "membrane"}};
+    EXPECT_NE(membrane_command_refusal(mesh, editor.document(), MembraneCommand{}), "");
     try {
         editor.execute(over_one);
         ADD_FAILURE() << "accepted";
@@ -164,7 +164,7 @@ TEST(Editor, refuses_a_membrane_over_one_fixed_vertex_and_records_nothing) {
     editor.execute({{"type", "add_group"}, {"vertices", {5}}, {"kind", "fixed"}});
     EXPECT_THROW(editor.execute(over_one), InvalidInputException);
     editor.execute({{"type", "add_anchor"}, {"vertex", 9}, {"kind", "fixed"}});
-    EXPECT_EQ(membrane_command_refusal(mesh, editor.document(), over_one), "");
+    EXPECT_EQ(membrane_command_refusal(mesh, editor.document(), MembraneCommand{}), "");
     editor.execute(over_one);
     editor.finish();
     ASSERT_TRUE(editor.document().membrane_fixed);
@@ -197,7 +197,10 @@ TEST(Editor, membrane_seeds_are_range_checked_not_wrapped) {
     EXPECT_EQ(*editor.document().membrane_fixed,
               membrane_sampled(mesh, 10, static_cast<unsigned>(largest)).fixed);
     EXPECT_EQ(
-        membrane_request(editor.document(), editor.commands().back(), mesh.positions()).random_seed,
+        membrane_request(editor.document(),
+                         std::get<MembraneCommand>(command_from_json(editor.commands().back())),
+                         mesh.positions())
+            .random_seed,
         2147483647u);
 }
 
@@ -292,7 +295,7 @@ TEST(Editor, commands_issued_before_a_solve_lands_give_what_a_replay_gives) {
     DeformSettings s;
     s.method = DeformationMethod::Arap;
     s.iterations = 4;
-    const std::vector<Command> commands = {
+    const std::vector<CommandJson> commands = {
         {{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
         {{"type", "add_anchor"}, {"vertex", 1}, {"kind", "fixed"}},
         {{"type", "add_anchor"}, {"vertex", top}, {"kind", "handle"}},
@@ -302,7 +305,7 @@ TEST(Editor, commands_issued_before_a_solve_lands_give_what_a_replay_gives) {
         {{"type", "move_anchor"}, {"vertex", top}, {"position", {2.0, 0.5, 2.5}}},
     };
     Editor waiting(mesh, s), hurried(mesh, s);
-    for (const Command& c : commands) {
+    for (const CommandJson& c : commands) {
         waiting.execute(c);
         waiting.finish();
         hurried.execute(c);  // no wait: every solve is still queued when the next comes
@@ -347,7 +350,7 @@ namespace {
 
 // Replays `commands` as `lapedit replay`, File → Open and recovery do (each to completion)
 // and returns the first unrecorded failure as "command i: reason", or "".
-std::string replay_into(Editor& editor, const std::vector<Command>& commands) {
+std::string replay_into(Editor& editor, const std::vector<CommandJson>& commands) {
     for (size_t i = 0; i < commands.size(); ++i) {
         editor.execute(commands[i]);
         editor.finish();
@@ -358,7 +361,7 @@ std::string replay_into(Editor& editor, const std::vector<Command>& commands) {
 }
 
 // A solve that fails: bi-Laplacian, a handle and a fixed anchor, then an ROI with neither.
-std::vector<Command> roi_without_anchors(const Mesh& mesh) {
+std::vector<CommandJson> roi_without_anchors(const Mesh& mesh) {
     std::vector<int> roi;
     for (int v = 200; v < 230; ++v)
         roi.push_back(v);
@@ -389,15 +392,15 @@ Mesh two_spheres() {
 TEST(Editor, a_failed_solve_is_recorded_on_its_command_and_the_session_replays_to_that_state) {
     const Mesh mesh = icosphere(3);
     Editor editor(mesh);
-    const std::vector<Command> commands = roi_without_anchors(mesh);
-    for (const Command& c : commands)
+    const std::vector<CommandJson> commands = roi_without_anchors(mesh);
+    for (const CommandJson& c : commands)
         editor.execute(c);  // not waiting, as a person works
     editor.finish();
     EXPECT_FALSE(editor.busy());
     EXPECT_NE(editor.take_error(), "");
     EXPECT_NE(editor.problem().find("outside the region of interest"), std::string::npos)
         << editor.problem();
-    const std::vector<Command> recorded = editor.commands();
+    const std::vector<CommandJson> recorded = editor.commands();
     ASSERT_EQ(recorded.size(), commands.size());
     for (size_t i = 0; i < recorded.size(); ++i) {
         EXPECT_EQ(recorded[i].contains("failed"), i == 4 || i == 5) << i << ": " << recorded[i];
@@ -422,7 +425,7 @@ TEST(Editor, a_failed_solve_is_recorded_on_its_command_and_the_session_replays_t
     EXPECT_EQ(replayed.commands(), recorded);
 
     // A failure that was not recorded fails the replay, naming the command and the reason.
-    std::vector<Command> unrecorded = recorded;
+    std::vector<CommandJson> unrecorded = recorded;
     unrecorded[4].erase("failed");
     Editor strict(mesh);
     const std::string error = replay_into(strict, unrecorded);
@@ -433,7 +436,7 @@ TEST(Editor, a_failed_solve_is_recorded_on_its_command_and_the_session_replays_t
 TEST(Editor, the_problem_clears_with_the_next_command_that_succeeds) {
     const Mesh mesh = icosphere(3);
     Editor editor(mesh);
-    for (const Command& c : roi_without_anchors(mesh))
+    for (const CommandJson& c : roi_without_anchors(mesh))
         editor.execute(c);
     editor.finish();
     ASSERT_NE(editor.problem(), "");
@@ -449,14 +452,14 @@ TEST(Editor, the_problem_clears_with_the_next_command_that_succeeds) {
 
 TEST(Editor, membrane_then_parameterization_without_waiting_keeps_both_as_a_replay_does) {
     const Mesh mesh = icosphere(3);
-    const std::vector<std::vector<Command>> orders = {
+    const std::vector<std::vector<CommandJson>> orders = {
         {{{"type", "membrane"}, {"count", 20}, {"seed", 2}},
          {{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 7}}},
         {{{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 7}},
          {{"type", "membrane"}, {"count", 20}, {"seed", 2}}}};
     for (const auto& commands : orders) {
         Editor hurried(mesh), waiting(mesh);
-        for (const Command& c : commands)
+        for (const CommandJson& c : commands)
             hurried.execute(c);
         hurried.finish();
         EXPECT_EQ(replay_into(waiting, commands), "");
@@ -474,16 +477,16 @@ TEST(Editor, membrane_then_parameterization_without_waiting_keeps_both_as_a_repl
 
 TEST(Editor, a_distortion_field_asked_for_while_the_uvs_are_computed_shows_the_new_uvs) {
     const Mesh mesh = grid(8, 8);
-    const Command param = {{"type", "parameterize"}, {"method", "harmonic"}};
-    const Command field = {{"type", "show_field"}, {"field", "distortion"}};
-    const Command circle = {
+    const CommandJson param = {{"type", "parameterize"}, {"method", "harmonic"}};
+    const CommandJson field = {{"type", "show_field"}, {"field", "distortion"}};
+    const CommandJson circle = {
         {"type", "parameterize"}, {"method", "harmonic"}, {"boundary", "circle"}};
     // Asked for right after the uvs, asked for first, and the uvs changed under a shown field.
-    const std::vector<std::vector<Command>> orders = {
+    const std::vector<std::vector<CommandJson>> orders = {
         {param, field}, {field, param}, {param, field, circle}};
     for (const auto& commands : orders) {
         Editor hurried(mesh), waiting(mesh);
-        for (const Command& c : commands)
+        for (const CommandJson& c : commands)
             hurried.execute(c);
         hurried.finish();
         EXPECT_EQ(replay_into(waiting, commands), "");
@@ -502,11 +505,11 @@ TEST(Editor, a_distortion_field_asked_for_while_the_uvs_are_computed_shows_the_n
 
 TEST(Editor, a_job_posted_right_after_a_move_uses_the_moved_positions) {
     const Mesh mesh = icosphere(3);
-    std::vector<Command> commands = drag_session(mesh);
+    std::vector<CommandJson> commands = drag_session(mesh);
     commands.push_back({{"type", "show_field"}, {"field", "mean_curvature"}});
     commands.push_back({{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 3}});
     Editor hurried(mesh), waiting(mesh);
-    for (const Command& c : commands)
+    for (const CommandJson& c : commands)
         hurried.execute(c);
     hurried.finish();
     EXPECT_EQ(replay_into(waiting, commands), "");
@@ -525,7 +528,7 @@ TEST(Editor, a_job_posted_right_after_a_move_uses_the_moved_positions) {
 TEST(Editor, a_failing_job_is_reported_and_recorded_and_the_editor_is_not_busy_forever) {
     const Mesh mesh = two_spheres();
     Editor editor(mesh);
-    const Command p = {{"type", "parameterize"}, {"method", "lscm"}, {"vertex", 0}};
+    const CommandJson p = {{"type", "parameterize"}, {"method", "lscm"}, {"vertex", 0}};
     editor.execute(p);
     editor.finish();
     EXPECT_FALSE(editor.busy());
@@ -549,7 +552,7 @@ TEST(Editor, display_only_field_changes_do_not_recompute_the_field) {
     EXPECT_EQ(editor.field_computations(), 1);
     ASSERT_TRUE(editor.document().field_values);
     const auto values = editor.document().field_values;
-    for (const Command& c : std::vector<Command>{
+    for (const CommandJson& c : std::vector<CommandJson>{
              {{"type", "show_field"}, {"field", "eigenvector"}, {"colormap", "coolwarm"}},
              {{"type", "show_field"}, {"field", "eigenvector"}, {"range", "percentile"}},
              {{"type", "show_field"}, {"field", "eigenvector"}, {"percentile", 5.0}},
@@ -574,7 +577,7 @@ TEST(Editor, display_only_field_changes_do_not_recompute_the_field) {
 TEST(Editor, clearing_the_anchors_returns_to_the_rest_pose_so_the_next_one_does_not_jump) {
     const Mesh mesh = icosphere(3);
     Editor editor(mesh);
-    for (const Command& c : drag_session(mesh))
+    for (const CommandJson& c : drag_session(mesh))
         editor.execute(c);
     editor.finish();
     ASSERT_GT((editor.display_positions() - mesh.positions()).cwiseAbs().maxCoeff(), 0.05);
@@ -596,7 +599,7 @@ TEST(Editor, clearing_the_anchors_returns_to_the_rest_pose_so_the_next_one_does_
 TEST(Editor, apply_shape_as_rest_keeps_the_shape_and_deforms_from_it_undoably) {
     const Mesh mesh = icosphere(3);
     Editor editor(mesh);
-    std::vector<Command> commands = drag_session(mesh);
+    std::vector<CommandJson> commands = drag_session(mesh);
     commands.push_back({{"type", "apply_shape_as_rest"}});
     commands.push_back({{"type", "clear_anchors"}});
     commands.push_back({{"type", "add_anchor"}, {"vertex", 10}, {"kind", "fixed"}});

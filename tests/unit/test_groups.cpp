@@ -404,7 +404,7 @@ TEST(Groups, group_commands_round_trip_through_save_and_replay) {
     const Session loaded = load_session(dir + "/s.json");
     EXPECT_EQ(loaded.commands.size(), every_group_command(mesh).size() + 1);
     Editor replayed(read_mesh(resolve_mesh_path(loaded, dir + "/s.json")), loaded.settings);
-    for (const Command& c : loaded.commands)
+    for (const CommandJson& c : loaded.commands)
         replayed.execute(c);
     replayed.finish();
     expect_same_groups(replayed.document(), editor.document());
@@ -485,7 +485,7 @@ TEST(Groups, the_armadillo_demo_session_is_valid_for_its_mesh) {
     EXPECT_NO_THROW(check_session_mesh(session, mesh, mesh_path, false));
     EXPECT_NO_THROW(validate_session_commands(session, mesh));
     Document doc;
-    for (const Command& c : session.commands)
+    for (const CommandJson& c : session.commands)
         apply_command(mesh, c, doc);
     ASSERT_EQ(doc.groups.size(), 2u);
     EXPECT_EQ(doc.groups[0].kind, AnchorKind::Fixed);

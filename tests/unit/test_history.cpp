@@ -24,7 +24,7 @@ json point(const Vector3d& p) {
 }
 
 // Every command type at least once, on bar(6) (vertex 0 at one end, the last at the other).
-std::vector<Command> every_kind(const Mesh& mesh) {
+std::vector<CommandJson> every_kind(const Mesh& mesh) {
     const int top = mesh.num_vertices() - 1;
     const Vector3d p_top = mesh.positions().row(top).transpose();
     std::vector<int> lower, upper, middle;
@@ -146,7 +146,7 @@ void expect_same(const Document& a, const Document& b, const std::string& where)
 }
 
 // A replay of the first `k` commands, waiting for each as `lapedit replay` does.
-Document replay_prefix(const Mesh& mesh, const std::vector<Command>& commands, size_t k) {
+Document replay_prefix(const Mesh& mesh, const std::vector<CommandJson>& commands, size_t k) {
     Editor editor(mesh);
     for (size_t i = 0; i < k; ++i) {
         editor.execute(commands[i]);
@@ -159,9 +159,9 @@ Document replay_prefix(const Mesh& mesh, const std::vector<Command>& commands, s
 
 TEST(History, undo_and_redo_of_every_command_kind_give_the_bits_of_a_replayed_prefix) {
     const Mesh mesh = bar(6);
-    const std::vector<Command> commands = every_kind(mesh);
+    const std::vector<CommandJson> commands = every_kind(mesh);
     std::vector<std::string> kinds;
-    for (const Command& c : commands)
+    for (const CommandJson& c : commands)
         kinds.push_back(c["type"]);
     for (const std::string& t : command_types())
         EXPECT_NE(std::find(kinds.begin(), kinds.end(), t), kinds.end()) << t << " not covered";
@@ -171,7 +171,7 @@ TEST(History, undo_and_redo_of_every_command_kind_give_the_bits_of_a_replayed_pr
         replayed.push_back(replay_prefix(mesh, commands, k));
 
     Editor editor(mesh);
-    for (const Command& c : commands) {
+    for (const CommandJson& c : commands) {
         editor.execute(c);
         editor.finish();
     }

@@ -29,6 +29,9 @@ TEST(LapEditor, anchors_and_weights_become_settings_and_commands) {
     EXPECT_EQ(s.anchor_weight, 10.0);
     const std::vector<Command> commands = editor_commands(o, mesh);
     ASSERT_EQ(commands.size(), 2u);
+    // The session form of what `lap` asks for (a recorded session holds these bytes).
+    EXPECT_EQ(command_to_json(commands[1]).dump(),
+              R"({"kind":"handle","position":[1.0,2.0,3.0],"type":"add_anchor","vertex":5})");
     Editor editor(mesh, s);
     for (const Command& c : commands)
         editor.execute(c);
@@ -57,6 +60,11 @@ TEST(LapEditor, roi_function_and_display_options_become_commands_the_editor_acce
     const LapOptions o = parse_lap_options(
         {dir + "/grid.off", "-input_function", dir + "/f.txt", "-drawReds", "-roi", "14", "0.3"});
     const std::vector<Command> commands = editor_commands(o, mesh);
+    ASSERT_EQ(commands.size(), 4u);  // roi_set, paint_function -2 and 1, show_field
+    EXPECT_EQ(command_to_json(commands[2]).dump(),
+              R"({"type":"paint_function","value":1.0,"vertices":[0,7]})");
+    EXPECT_EQ(command_to_json(commands.back()).dump(),
+              R"({"colormap":"reds","field":"function","interpolate":true,"type":"show_field"})");
     Editor editor(mesh, editor_settings(o));
     for (const Command& c : commands)
         editor.execute(c);

@@ -153,7 +153,7 @@ std::unique_ptr<Editor> replay(const Fixture& f, const json& j) {
     const Session s = session_from_json(j);
     validate_session_commands(s, f.mesh);
     auto editor = std::make_unique<Editor>(f.mesh, s.settings);
-    for (const Command& c : s.commands) {
+    for (const CommandJson& c : s.commands) {
         editor->execute(c);
         editor->finish();  // replay waits for each command's work
     }
@@ -582,7 +582,7 @@ TEST(MethodRegistry, an_eigenvector_index_beyond_the_mesh_is_refused_where_it_is
     for (const long long index :
          {static_cast<long long>(nv), 1000000LL, 2147483646LL, 2147483647LL}) {
         Document doc;
-        const Command c = {{"type", "show_field"}, {"field", "eigenvector"}, {"index", index}};
+        const CommandJson c = {{"type", "show_field"}, {"field", "eigenvector"}, {"index", index}};
         try {
             apply_command(f.mesh, c, doc);
             ADD_FAILURE() << "index " << index << " accepted";

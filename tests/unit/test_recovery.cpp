@@ -453,7 +453,7 @@ TEST(Recovery, a_recovered_session_replays_to_the_crashed_editors_positions) {
     const Mesh reread = read_mesh(mesh_path);
     EXPECT_NO_THROW(check_session_mesh(session, reread, mesh_path, false));
     Editor restored(reread, session.settings);
-    for (const Command& c : session.commands)
+    for (const CommandJson& c : session.commands)
         restored.execute(c);
     restored.finish();
     ASSERT_EQ(restored.take_error(), "");

@@ -33,7 +33,7 @@ TEST(Replay, the_demo_session_replays_headlessly_to_the_editors_result) {
 
     const Session session = load_session(session_path);
     Editor editor(read_mesh(resolve_mesh_path(session, session_path)), session.settings);
-    for (const Command& c : session.commands) {
+    for (const CommandJson& c : session.commands) {
         editor.execute(c);
         editor.poll();  // interactive: no waiting between commands
     }

@@ -50,7 +50,7 @@ int run_lapedit(const std::vector<std::string>& args, long& peak_kb) {
 }  // namespace
 
 TEST(PackedCommands, keep_every_value_of_every_command_exactly) {
-    const std::vector<Command> commands = {
+    const std::vector<CommandJson> commands = {
         {{"type", "clear_roi"}},
         {{"type", "add_anchor"}, {"vertex", 7}, {"position", {0.1, -2.5e-300, 1e300}}},
         {{"type", "select"}, {"vertices", {0, 1, 2147483647}}, {"mode", "add"}},
@@ -71,7 +71,7 @@ TEST(PackedCommands, keep_every_value_of_every_command_exactly) {
     EXPECT_EQ(packed.to_vector(), commands);
     EXPECT_EQ(to_json_array(packed), json(commands));
     size_t n = 0;
-    for (const Command& c : packed)
+    for (const CommandJson& c : packed)
         EXPECT_EQ(c, commands[n++]);
     EXPECT_EQ(n, commands.size());
     EXPECT_THROW(packed.at(commands.size()), std::out_of_range);

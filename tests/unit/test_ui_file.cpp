@@ -504,7 +504,8 @@ TEST_F(ImGuiTest, view_menu_moves_the_camera_and_emits_view_commands) {
     ASSERT_TRUE(open_menu("View"));
     ASSERT_TRUE(click_in_menu("Wireframe"));
     ASSERT_EQ(out_.commands.size(), 1u);
-    EXPECT_EQ(out_.commands[0], (Command{{"type", "set_view"}, {"wireframe", true}}));
+    EXPECT_EQ(command_to_json(out_.commands[0]),
+              (CommandJson{{"type", "set_view"}, {"wireframe", true}}));
 
     ASSERT_TRUE(open_menu("View"));
     ASSERT_TRUE(click_in_menu("Fit view"));

@@ -29,6 +29,7 @@
 
 using namespace lapedit;
 using namespace lapedit::ui;
+using nlohmann::json;
 
 namespace {
 
@@ -37,15 +38,20 @@ const Mesh& elephant() {
     return mesh;
 }
 
+// A command as its session writes it: what the assertions below read.
+json json_of(const Command& c) {
+    return command_to_json(c);
+}
+
 // Applies `command` to `doc` (which must accept it) and returns the effects.
 CommandEffects accept(const Command& command, Document& doc, const Mesh& mesh = elephant()) {
     CommandEffects effects;
-    EXPECT_NO_THROW(effects = apply_command(mesh, command, doc)) << command.dump();
+    EXPECT_NO_THROW(effects = apply_command(mesh, command, doc)) << json_of(command).dump();
     return effects;
 }
 
-Command add_anchor(int vertex, const char* kind) {
-    return {{"type", "add_anchor"}, {"vertex", vertex}, {"kind", kind}};
+Command add_anchor(int vertex, AnchorKind kind) {
+    return AddAnchorCommand{.vertex = vertex, .kind = kind};
 }
 
 }  // namespace
@@ -54,11 +60,11 @@ Command add_anchor(int vertex, const char* kind) {
 
 TEST(PanelCommands, weights_and_anchor_weight_reach_the_document) {
     Document doc;
-    accept(set_weights_command(Weights::Uniform), doc);
+    accept(option_command({.weights = Weights::Uniform}, DeformOptionId::Weights), doc);
     EXPECT_EQ(doc.deform.weights, Weights::Uniform);
-    accept(set_weights_command(Weights::Cotangent), doc);
+    accept(option_command({.weights = Weights::Cotangent}, DeformOptionId::Weights), doc);
     EXPECT_EQ(doc.deform.weights, Weights::Cotangent);
-    accept(set_anchor_weight_command(12.5), doc);
+    accept(option_command({.anchor_weight = 12.5}, DeformOptionId::AnchorWeight), doc);
     EXPECT_EQ(doc.deform.anchor_weight, 12.5);
 }
 
@@ -66,7 +72,7 @@ TEST(PanelCommands, method_and_iterations_round_trip) {
     for (const auto m :
          {DeformationMethod::Laplacian, DeformationMethod::Bilaplacian, DeformationMethod::Arap}) {
         Document doc;
-        accept(set_method_command(m, 37), doc);
+        accept(option_command({.method = m, .iterations = 37}, DeformOptionId::Method), doc);
         EXPECT_EQ(doc.deform.method, m);
         EXPECT_EQ(doc.deform.iterations, 37);
     }
@@ -82,7 +88,7 @@ TEST(PanelCommands, every_combination_of_constraint_flags_round_trips) {
         doc.deform.hard = !s.hard;  // each flag must be set, not left as it was
         doc.deform.handle_as_boundary = !s.handle_as_boundary;
         doc.deform.live = !s.live;
-        accept(set_constraints_command(s), doc);
+        accept(option_command(s, DeformOptionId::Live), doc);
         EXPECT_EQ(doc.deform.hard, s.hard);
         EXPECT_EQ(doc.deform.handle_as_boundary, s.handle_as_boundary);
         EXPECT_EQ(doc.deform.live, s.live);
@@ -91,12 +97,12 @@ TEST(PanelCommands, every_combination_of_constraint_flags_round_trips) {
 
 TEST(PanelCommands, update_reset_and_clear_anchors) {
     Document doc;
-    accept(add_anchor(10, "fixed"), doc);
-    accept(add_anchor(20, "handle"), doc);
+    accept(add_anchor(10, AnchorKind::Fixed), doc);
+    accept(add_anchor(20, AnchorKind::Handle), doc);
     EXPECT_TRUE(accept(update_command(), doc).solve);
     accept(clear_anchors_command(), doc);
     EXPECT_TRUE(doc.anchors.empty());
-    accept(add_anchor(20, "handle"), doc);
+    accept(add_anchor(20, AnchorKind::Handle), doc);
     doc.positions = std::make_shared<MatrixXd>(elephant().positions());
     EXPECT_TRUE(accept(reset_command(), doc).reset_positions);
     EXPECT_TRUE(doc.anchors.empty());
@@ -117,28 +123,28 @@ TEST(PanelCommands, membrane_samples_without_anchors_and_fixes_the_anchors_other
     PanelState p;
     p.membrane_count = 37;
     p.membrane_seed = 4;
-    const Command sampled = membrane_command(p, false);
+    const json sampled = json_of(membrane_command(p, false));
     EXPECT_EQ(sampled["count"], 37);
     EXPECT_EQ(sampled["seed"], 4);
     Document doc;
-    EXPECT_TRUE(accept(sampled, doc).membrane);
+    EXPECT_TRUE(accept(command_from_json(sampled), doc).membrane);
 
-    const Command over_anchors = membrane_command(p, true);
-    EXPECT_FALSE(over_anchors.contains("count"));
-    EXPECT_FALSE(over_anchors.contains("center"));
-    accept(add_anchor(5, "fixed"), doc);
+    const MembraneCommand over_anchors = membrane_command(p, true);
+    EXPECT_EQ(json_of(over_anchors), (json{{"type", "membrane"}}));
+    accept(add_anchor(5, AnchorKind::Fixed), doc);
     // Over one anchor the engine refuses (the panel greys its button out with this reason).
     EXPECT_NE(membrane_command_refusal(elephant(), doc, over_anchors).find("only one fixed vertex"),
               std::string::npos);
     EXPECT_THROW(apply_command(elephant(), over_anchors, doc), InvalidInputException);
-    accept(add_anchor(9, "fixed"), doc);
+    accept(add_anchor(9, AnchorKind::Fixed), doc);
     EXPECT_EQ(membrane_command_refusal(elephant(), doc, over_anchors), "");
     EXPECT_TRUE(accept(over_anchors, doc).membrane);
 
-    const Command region = membrane_region_command(100, world_radius(0.1, 2.0));
+    const json region = json_of(membrane_region_command(100, world_radius(0.1, 2.0)));
     EXPECT_EQ(region["center"], 100);
     EXPECT_DOUBLE_EQ(region["radius"].get<double>(), 0.2);
-    EXPECT_TRUE(accept(region, doc).membrane);
+    EXPECT_EQ(region.size(), 3u);  // type, center, radius
+    EXPECT_TRUE(accept(command_from_json(region), doc).membrane);
 }
 
 TEST(PanelCommands, parameterize_names_method_vertex_and_the_harmonic_boundary) {
@@ -148,9 +154,9 @@ TEST(PanelCommands, parameterize_names_method_vertex_and_the_harmonic_boundary) 
             PanelState p;
             p.parameterize_method = static_cast<ParameterizationMethod>(m);
             p.parameterize_boundary = static_cast<BoundaryShape>(b);
-            const Command c = parameterize_command(p, 321);
+            const json c = json_of(parameterize_command(p, 321));
             Document doc;
-            EXPECT_TRUE(accept(c, doc).parameterize);
+            EXPECT_TRUE(accept(command_from_json(c), doc).parameterize);
             EXPECT_EQ(c["method"], methods[m]);
             EXPECT_EQ(c["vertex"], 321);
             if (m == 1)
@@ -438,29 +444,30 @@ EditorView view_of(const Editor& editor) {
     return view;
 }
 
-Command point_command(const char* type, int vertex, const Vector3d& p) {
-    return {{"type", type}, {"vertex", vertex}, {"position", {p.x(), p.y(), p.z()}}};
+Command move_anchor(int vertex, const Vector3d& p) {
+    return MoveAnchorCommand{.vertex = vertex, .position = to_point(p)};
 }
 
 // Documents in the states the panels must cope with, built by running commands on an Editor.
 std::vector<std::pair<std::string, std::vector<Command>>> document_states(const Mesh& mesh) {
     const Vector3d moved = mesh.positions().row(40).transpose() + Vector3d(0.2, 0.1, 0);
-    const std::vector<Command> drag = {add_anchor(0, "fixed"), add_anchor(40, "handle"),
-                                       point_command("move_anchor", 40, moved)};
+    const std::vector<Command> drag = {add_anchor(0, AnchorKind::Fixed),
+                                       add_anchor(40, AnchorKind::Handle), move_anchor(40, moved)};
     auto with = [&](std::vector<Command> extra) {
         std::vector<Command> c = drag;
         c.insert(c.end(), extra.begin(), extra.end());
         return c;
     };
-    const Command paint = {{"type", "paint_function"}, {"vertices", {1, 2, 3}}, {"value", 1.0}};
-    const Command paint0 = {{"type", "paint_function"}, {"vertices", {100}}, {"value", 0.0}};
+    const Command paint = PaintFunctionCommand{.vertices = {1, 2, 3}, .value = 1.0};
+    const Command paint0 = PaintFunctionCommand{.vertices = {100}, .value = 0.0};
     return {
         {"empty", {}},
         {"anchors", drag},
-        {"arap", with({set_method_command(DeformationMethod::Arap, 5),
-                       point_command("move_anchor", 40, moved * 1.1)})},
+        {"arap", with({option_command({.method = DeformationMethod::Arap, .iterations = 5},
+                                      DeformOptionId::Method),
+                       move_anchor(40, moved * 1.1)})},
         {"roi", with({roi_set_command({0, 1, 2, 3, 40})})},
-        {"not live", with({set_constraints_command({.live = false})})},
+        {"not live", with({option_command({.live = false}, DeformOptionId::Live)})},
         {"mean curvature", {show_field_command({.kind = FieldKind::MeanCurvature})}},
         {"eigenvector", {show_field_command({.kind = FieldKind::Eigenvector, .eigen_index = 3})}},
         {"function", {paint, paint0, show_field_command({.kind = FieldKind::Function})}},
@@ -551,7 +558,7 @@ TEST(UiPanels, panels_draw_every_document_state_without_emitting_on_their_own) {
             UiActions out;
             for (int f = 0; f < 3; ++f)
                 imgui.frame([&] { p.draw(view, ui, out); });
-            EXPECT_TRUE(out.commands.empty()) << out.commands.front().dump();
+            EXPECT_TRUE(out.commands.empty()) << json_of(out.commands.front()).dump();
         }
     }
 }
@@ -581,9 +588,9 @@ TEST(UiPanels, random_clicks_only_emit_commands_the_editor_accepts) {
                 UiActions out;
                 imgui.frame([&] { p.draw(view, ui, out); });
                 for (const Command& c : out.commands) {
-                    EXPECT_NO_THROW(editor.execute(c)) << c.dump();
+                    EXPECT_NO_THROW(editor.execute(c)) << json_of(c).dump();
                     ++emitted;
-                    types.insert(c["type"].get<std::string>());
+                    types.insert(command_type(c));
                 }
                 // Waiting (not polling) keeps the run the same on a loaded machine.
                 editor.finish();
@@ -643,7 +650,7 @@ TEST(UiPanels, the_dijkstra_roi_is_the_geodesic_disk_at_the_world_radius) {
     EXPECT_TRUE(asked.empty());  // hovering computes nothing
     imgui.click(*where, body);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], roi_set_command({12, 3, 5}));
+    EXPECT_EQ(json_of(out.commands[0]), json_of(roi_set_command({12, 3, 5})));
     ASSERT_EQ(asked.size(), 1u);
     EXPECT_EQ(asked[0].first, 12);
     EXPECT_DOUBLE_EQ(asked[0].second, 1.0);  // 0.25 of a diagonal of 4
@@ -694,16 +701,17 @@ TEST(UiPanels, clicking_the_spectrum_shows_that_eigenvector) {
         out.commands.clear();
         imgui.click(ImVec2(x, inside->y), body);
         ASSERT_EQ(out.commands.size(), 1u);
-        EXPECT_EQ(out.commands[0]["field"], "eigenvector");
-        EXPECT_EQ(out.commands[0]["index"], index);
+        EXPECT_EQ(json_of(out.commands[0])["field"], "eigenvector");
+        EXPECT_EQ(json_of(out.commands[0])["index"], index);
     }
     out.commands.clear();
     imgui.click(ImVec2(0.5f * (left + right), inside->y), body);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_NEAR(out.commands[0]["index"].get<int>(), 0.5 * (n - 1), 1.0);
+    const int index = json_of(out.commands[0])["index"].get<int>();
+    EXPECT_NEAR(index, 0.5 * (n - 1), 1.0);
     editor.execute(out.commands[0]);
     editor.finish();
-    EXPECT_EQ(editor.document().field.eigen_index, out.commands[0]["index"].get<int>());
+    EXPECT_EQ(editor.document().field.eigen_index, index);
 }
 
 // ---- stable layouts ---------------------------------------------------------------------------
@@ -738,12 +746,12 @@ TEST(UiPanels, lines_that_depend_on_the_state_keep_their_place) {
     const Vector3d moved = mesh.positions().row(40).transpose() + Vector3d(0.2, 0.1, 0);
     Editor plain(mesh), busy(mesh);
     for (Editor* e : {&plain, &busy}) {
-        e->execute(add_anchor(0, "fixed"));
-        e->execute(add_anchor(40, "handle"));
-        e->execute(point_command("move_anchor", 40, moved));
+        e->execute(add_anchor(0, AnchorKind::Fixed));
+        e->execute(add_anchor(40, AnchorKind::Handle));
+        e->execute(move_anchor(40, moved));
     }
     busy.execute(set_method_command(DeformationMethod::Arap, 5));
-    busy.execute(point_command("move_anchor", 40, moved * 1.05));
+    busy.execute(move_anchor(40, moved * 1.05));
     busy.finish();
     ASSERT_FALSE(busy.last_energies().empty());
     busy.execute(roi_set_command({0, 1, 2, 3, 12}));  // vertex 40 outside: the warning line

@@ -29,6 +29,11 @@ namespace {
 
 using Eigen::Vector2d;
 
+// A command as its session writes it: what the assertions below read.
+nlohmann::json json_of(const Command& c) {
+    return command_to_json(c);
+}
+
 // Window layout: a side panel on the left, the viewport the rest (window units).
 constexpr double kViewX = 330, kViewY = 20;
 constexpr int kViewW = 950, kViewH = 780;
@@ -171,6 +176,11 @@ protected:
         editor_.execute(c);
         editor_.finish();
     }
+    //! A command in its session form, through the Editor's JSON door.
+    void run(const CommandJson& c) {
+        editor_.execute(c);
+        editor_.finish();
+    }
 
     ImGuiContext* ctx_ = nullptr;
     Editor editor_;
@@ -190,8 +200,8 @@ TEST_F(ToolsTest, click_on_a_vertex_adds_a_handle_and_selects_it) {
     const int k = vertex_toward({0.3, 0.2, 1.0});
     const UiActions out = click(window_of_vertex(k));
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0],
-              (Command{{"type", "add_anchor"}, {"vertex", k}, {"kind", "handle"}}));
+    EXPECT_EQ(json_of(out.commands[0]),
+              (CommandJson{{"type", "add_anchor"}, {"vertex", k}, {"kind", "handle"}}));
     EXPECT_EQ(ui_.selected_vertex, k);
     EXPECT_NO_THROW(run(out.commands[0]));  // the command is valid for the editor
 }
@@ -200,7 +210,8 @@ TEST_F(ToolsTest, shift_click_adds_a_fixed_anchor) {
     const int k = vertex_toward({-0.4, 0.1, 1.0});
     const UiActions out = click(window_of_vertex(k), /*shift=*/true);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], (Command{{"type", "add_anchor"}, {"vertex", k}, {"kind", "fixed"}}));
+    EXPECT_EQ(json_of(out.commands[0]),
+              (CommandJson{{"type", "add_anchor"}, {"vertex", k}, {"kind", "fixed"}}));
 }
 
 TEST_F(ToolsTest, click_on_an_anchored_vertex_selects_it_without_a_command) {
@@ -287,7 +298,7 @@ TEST_F(HandleDragTest, previews_follow_the_cursor_in_the_screen_plane_and_releas
     const UiActions up = drag(k, press, {5, -2}, 8, previews);  // 40 px right, 16 up
     EXPECT_EQ(previews, 8);
     ASSERT_EQ(up.commands.size(), 1u);
-    const Command& c = up.commands[0];
+    const CommandJson c = json_of(up.commands[0]);
     EXPECT_EQ(c["type"], "move_anchor");
     EXPECT_EQ(c["vertex"], k);
     const Vector3d p(c["position"][0].get<double>(), c["position"][1].get<double>(),
@@ -298,7 +309,7 @@ TEST_F(HandleDragTest, previews_follow_the_cursor_in_the_screen_plane_and_releas
     EXPECT_FALSE(up.preview);
     EXPECT_FALSE(ui_.tools.drag.active);
     EXPECT_EQ(ui_.selected_vertex, k);
-    EXPECT_NO_THROW(run(c));
+    EXPECT_NO_THROW(run(up.commands[0]));
 }
 
 TEST_F(HandleDragTest, works_on_a_hidpi_viewport) {
@@ -309,7 +320,7 @@ TEST_F(HandleDragTest, works_on_a_hidpi_viewport) {
     const UiActions up = drag(k, window_of_vertex(k), {3, 3}, 6, previews);
     EXPECT_EQ(previews, 6);  // 3·√2 window units exceed the slop at once
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(up.commands[0]["type"], "move_anchor");
+    EXPECT_EQ(json_of(up.commands[0])["type"], "move_anchor");
 }
 
 TEST_F(HandleDragTest, a_marker_away_from_the_surface_is_grabbed_within_its_radius) {
@@ -327,7 +338,7 @@ TEST_F(HandleDragTest, a_marker_away_from_the_surface_is_grabbed_within_its_radi
     const UiActions up = drag(k, marker + Vector2d(6, 5), {0, 5}, 4, previews);
     EXPECT_EQ(previews, 4);
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(up.commands[0]["type"], "move_anchor");
+    EXPECT_EQ(json_of(up.commands[0])["type"], "move_anchor");
 
     // Farther than the grab radius from the marker (and over empty space): an orbit instead.
     const Eigen::Quaterniond before = ui_.camera.pose().orientation;
@@ -362,8 +373,8 @@ TEST_F(HandleDragTest, a_fixed_anchor_drags_too) {
     const UiActions up = drag(k, window_of_vertex(k), {4, 3}, 5, previews);
     EXPECT_EQ(previews, 5);
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(up.commands[0]["type"], "move_anchor");
-    EXPECT_EQ(up.commands[0]["vertex"], k);
+    EXPECT_EQ(json_of(up.commands[0])["type"], "move_anchor");
+    EXPECT_EQ(json_of(up.commands[0])["vertex"], k);
     EXPECT_NO_THROW(run(up.commands[0]));
     EXPECT_EQ(editor_.document().anchors[0].kind, AnchorKind::Fixed);
 }
@@ -397,10 +408,10 @@ TEST_F(HandleDragTest, a_selected_anchor_drags_the_other_selected_anchors_with_i
     in.left = false;
     const UiActions up = frame(in);
     ASSERT_EQ(up.commands.size(), 1u);
-    const Command& m = up.commands[0];
+    const CommandJson m = json_of(up.commands[0]);
     EXPECT_EQ(m["type"], "move_anchors");
     EXPECT_EQ(m["vertices"], (nlohmann::json{a, b}));
-    run(m);
+    run(up.commands[0]);
     const Document& doc = editor_.document();
     const Vector3d offset = doc.anchors[0].target - ta;
     EXPECT_GT(offset.norm(), 1e-3);
@@ -418,11 +429,12 @@ TEST_F(ToolsTest, t_switches_the_selected_anchor_between_handle_and_fixed) {
     ui_.selected_vertex = 5;
     UiActions out = key('T');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], (Command{{"type", "set_anchor"}, {"vertex", 5}, {"kind", "fixed"}}));
+    EXPECT_EQ(json_of(out.commands[0]),
+              (CommandJson{{"type", "set_anchor"}, {"vertex", 5}, {"kind", "fixed"}}));
     run(out.commands[0]);
     out = key('T');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0]["kind"], "handle");
+    EXPECT_EQ(json_of(out.commands[0])["kind"], "handle");
     ui_.selected_vertex = 6;  // no anchor there: nothing
     EXPECT_TRUE(key('T').commands.empty());
 }
@@ -448,7 +460,7 @@ TEST_F(ToolsTest, ctrl_drag_places_a_handle_at_the_release_point) {
     in.left = false;
     const UiActions up = frame(in);
     ASSERT_EQ(up.commands.size(), 1u);
-    const Command& c = up.commands[0];
+    const CommandJson c = json_of(up.commands[0]);
     EXPECT_EQ(c["type"], "add_anchor");
     EXPECT_EQ(c["vertex"], k);
     EXPECT_EQ(c["kind"], "handle");
@@ -457,7 +469,7 @@ TEST_F(ToolsTest, ctrl_drag_places_a_handle_at_the_release_point) {
     EXPECT_LT((pixel_of(p) - seen(in.mouse)).norm(), 1e-6);
     EXPECT_NEAR(depth_of(ui_.camera, p), depth_of(ui_.camera, vertex), 1e-9);
     EXPECT_GT((p - vertex).norm(), 0.05);
-    EXPECT_NO_THROW(run(c));
+    EXPECT_NO_THROW(run(up.commands[0]));
 
     // The same on the now anchored vertex moves its anchor.
     in.mouse = window_of_vertex(k);
@@ -469,8 +481,8 @@ TEST_F(ToolsTest, ctrl_drag_places_a_handle_at_the_release_point) {
     in.left = false;
     const UiActions again = frame(in);
     ASSERT_EQ(again.commands.size(), 1u);
-    EXPECT_EQ(again.commands[0]["type"], "move_anchor");
-    EXPECT_EQ(again.commands[0]["vertex"], k);
+    EXPECT_EQ(json_of(again.commands[0])["type"], "move_anchor");
+    EXPECT_EQ(json_of(again.commands[0])["vertex"], k);
 }
 
 // ---- ImGui owns the mouse over its windows ----------------------------------------------------
@@ -642,7 +654,7 @@ TEST_F(ToolsTest, camera_keys_fit_reset_and_presets) {
 TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     UiActions out = key(GLFW_KEY_SPACE);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], (Command{{"type", "update"}}));
+    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "update"}}));
 
     out = key('Z', /*ctrl=*/true);
     EXPECT_TRUE(out.undo);
@@ -657,23 +669,24 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     ui_.selected_vertex = 17;
     out = key('P');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0],
-              (Command{{"type", "parameterize"}, {"method", "square_cut"}, {"vertex", 17}}));
+    EXPECT_EQ(json_of(out.commands[0]),
+              (CommandJson{{"type", "parameterize"}, {"method", "square_cut"}, {"vertex", 17}}));
     ui_.panels.parameterize_method = ParameterizationMethod::Harmonic;
     ui_.panels.parameterize_boundary = BoundaryShape::Circle;
     ui_.selected_vertex = -1;
     out = key('P');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], (Command{{"type", "parameterize"},
-                                        {"method", "harmonic"},
-                                        {"vertex", 0},
-                                        {"boundary", "circle"}}));
+    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "parameterize"},
+                                                     {"method", "harmonic"},
+                                                     {"vertex", 0},
+                                                     {"boundary", "circle"}}));
 
     ui_.panels.membrane_count = 40;
     ui_.panels.membrane_seed = 7;
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], (Command{{"type", "membrane"}, {"count", 40}, {"seed", 7}}));
+    EXPECT_EQ(json_of(out.commands[0]),
+              (CommandJson{{"type", "membrane"}, {"count", 40}, {"seed", 7}}));
     // Over one anchor the membrane would collapse the mesh onto it: `m` asks, the Editor
     // refuses with the engine's reason and nothing is recorded (the rule is the engine's).
     run({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
@@ -692,7 +705,7 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     run({{"type", "add_anchor"}, {"vertex", 9}, {"kind", "fixed"}});
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], (Command{{"type", "membrane"}}));
+    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "membrane"}}));
     run({{"type", "remove_anchor"}, {"vertex", 9}});
 
     // Delete removes the selected anchor, and only an anchor.
@@ -701,11 +714,11 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     ui_.selected_vertex = 3;
     out = key(GLFW_KEY_BACKSPACE);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0], (Command{{"type", "remove_anchor"}, {"vertex", 3}}));
+    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "remove_anchor"}, {"vertex", 3}}));
 
     // Every emitted command is one the editor accepts.
-    for (const Command& c :
-         {Command{{"type", "update"}}, Command{{"type", "remove_anchor"}, {"vertex", 3}}})
+    for (const CommandJson& c :
+         {CommandJson{{"type", "update"}}, CommandJson{{"type", "remove_anchor"}, {"vertex", 3}}})
         EXPECT_NO_THROW(run(c));
 }
 
@@ -865,7 +878,9 @@ protected:
         all.commands.insert(all.commands.end(), up.commands.begin(), up.commands.end());
         return all;
     }
-    std::vector<int> vertices_of(const Command& c) { return c["vertices"].get<std::vector<int>>(); }
+    std::vector<int> vertices_of(const Command& c) {
+        return json_of(c)["vertices"].get<std::vector<int>>();
+    }
 };
 
 TEST_F(BrushTest, screen_brush_takes_exactly_the_visible_vertices_under_the_circle) {
@@ -874,8 +889,8 @@ TEST_F(BrushTest, screen_brush_takes_exactly_the_visible_vertices_under_the_circ
     ui_.tools.roi_brush.radius_pixels = 150;
     const UiActions out = stroke(window_of(centre), window_of(centre), 0);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0]["type"], "roi_paint");
-    EXPECT_EQ(out.commands[0]["erase"], false);
+    EXPECT_EQ(json_of(out.commands[0])["type"], "roi_paint");
+    EXPECT_EQ(json_of(out.commands[0])["erase"], false);
     const std::vector<int> got = vertices_of(out.commands[0]);
     const Vector2d c = seen(window_of(centre));
     const MatrixXd& V = positions();
@@ -924,13 +939,13 @@ TEST_F(BrushTest, a_stroke_collects_the_swept_capsule_and_right_drag_erases) {
     // Right-drag: the same path erases.
     const UiActions erase = stroke(window_of(a), window_of(b), 12, 1);
     ASSERT_EQ(erase.commands.size(), 1u);
-    EXPECT_EQ(erase.commands[0]["erase"], true);
+    EXPECT_EQ(json_of(erase.commands[0])["erase"], true);
     EXPECT_EQ(vertices_of(erase.commands[0]), expected);
     // The checkbox makes the left button erase too.
     ui_.tools.brush_erase = true;
     const UiActions left_erase = stroke(window_of(a), window_of(b), 3);
     ASSERT_EQ(left_erase.commands.size(), 1u);
-    EXPECT_EQ(left_erase.commands[0]["erase"], true);
+    EXPECT_EQ(json_of(left_erase.commands[0])["erase"], true);
 }
 
 TEST_F(BrushTest, middle_drag_pans_and_a_stroke_off_the_mesh_emits_nothing) {
@@ -949,8 +964,8 @@ TEST_F(BrushTest, function_brush_paints_its_value_and_ignores_the_right_button) 
     const Vector2d c = pixel_of(Vector3d::Zero());
     const UiActions out = stroke(window_of(c), window_of(c), 0);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0]["type"], "paint_function");
-    EXPECT_EQ(out.commands[0]["value"], 0.25);
+    EXPECT_EQ(json_of(out.commands[0])["type"], "paint_function");
+    EXPECT_EQ(json_of(out.commands[0])["value"], 0.25);
     EXPECT_EQ(vertices_of(out.commands[0]),
               reference_brush(positions(), editor_.rest().faces(), ui_.camera, seen(window_of(c)),
                               seen(window_of(c)), 40, 1e-4 * view_.bbox_diagonal));
@@ -1156,7 +1171,7 @@ TEST_F(SelectionTest, a_box_selects_exactly_the_visible_vertices_inside_it) {
     const Vector2d a = o + Vector2d(60, -150), b = o + Vector2d(400, 120);
     const UiActions out = gesture({a, a + Vector2d(100, 100), b});
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0]["type"], "select");
+    EXPECT_EQ(json_of(out.commands[0])["type"], "select");
     const std::vector<int> expected = box_reference(a, b, false);
     EXPECT_EQ(vertices_of(out.commands[0]), expected);
     const std::vector<int> all = box_reference(a, b, true);
@@ -1246,7 +1261,7 @@ TEST_F(SelectionTest, the_selection_brush_adds_and_right_drag_removes) {
     const Vector2d b = a + Vector2d(200, 30);
     const UiActions out = stroke(a, b, 10);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(out.commands[0]["type"], "select");
+    EXPECT_EQ(json_of(out.commands[0])["type"], "select");
     const std::vector<int> expected = reference_brush(
         positions(), editor_.rest().faces(), ui_.camera, seen(a), seen(b), 60, tolerance());
     EXPECT_EQ(vertices_of(out.commands[0]), expected);
@@ -1336,10 +1351,11 @@ protected:
         return frame(in);
     }
     static Affine34d matrix_of(const Command& c) {
+        const nlohmann::json j = json_of(c);
         Affine34d m;
         for (int r = 0; r < 3; ++r) {
             for (int k = 0; k < 4; ++k)
-                m(r, k) = c["matrix"][r][k].get<double>();
+                m(r, k) = j["matrix"][r][k].get<double>();
         }
         return m;
     }
@@ -1360,7 +1376,7 @@ TEST_F(GizmoTest, g_moves_the_group_with_the_cursor_in_the_view_plane_and_enter_
     }
     const UiActions done = press_key(GLFW_KEY_ENTER, start + Vector2d(85, -45));
     ASSERT_EQ(done.commands.size(), 1u);
-    EXPECT_EQ(done.commands[0]["type"], "transform_group");
+    EXPECT_EQ(json_of(done.commands[0])["type"], "transform_group");
     EXPECT_EQ(ui_.tools.gizmo.mode, GizmoMode::None);
     run(done.commands[0]);
     const Vector3d moved = apply_affine(editor_.document().groups[0].affine, pivot_);
@@ -1516,7 +1532,7 @@ TEST_F(GizmoTest, dragging_an_axis_of_the_gizmo_moves_along_it_and_release_commi
     in.left = false;
     const UiActions up = frame(in);
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(up.commands[0]["type"], "transform_group");
+    EXPECT_EQ(json_of(up.commands[0])["type"], "transform_group");
     EXPECT_NO_THROW(run(up.commands[0]));
 }
 

@@ -151,19 +151,19 @@ void apply_browser_choice(FileBrowserState::Purpose purpose, const std::string& 
 }
 
 Command toggle_view_command(const ViewSettings& current, ViewToggle which) {
-    Command c = {{"type", "set_view"}};
+    SetViewCommand c;
     switch (which) {
         case ViewToggle::Wireframe:
-            c["wireframe"] = !current.wireframe;
+            c.wireframe = !current.wireframe;
             break;
         case ViewToggle::FlatShading:
-            c["shading"] = current.flat ? "smooth" : "flat";
+            c.shading = Named<bool>(!current.flat);  // true: "flat"
             break;
         case ViewToggle::UvView:
-            c["mode"] = current.uv_view ? "3d" : "uv";
+            c.mode = Named<bool>(!current.uv_view);  // true: "uv"
             break;
         case ViewToggle::Checker:
-            c["checker"] = !current.checker;
+            c.checker = !current.checker;
             break;
     }
     return c;

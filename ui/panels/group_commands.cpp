@@ -4,14 +4,12 @@
 
 namespace lapedit::ui {
 
-using nlohmann::json;
-
 std::optional<Command> select_command(const Document& doc, std::vector<int> next) {
     std::sort(next.begin(), next.end());
     next.erase(std::unique(next.begin(), next.end()), next.end());
     if (next == doc.selection)
         return std::nullopt;
-    return Command{{"type", "select"}, {"vertices", next}};
+    return SelectCommand{.vertices = std::move(next)};
 }
 
 int selection_conflict(const Document& doc) {
@@ -25,46 +23,27 @@ int selection_conflict(const Document& doc) {
 std::optional<Command> group_from_selection_command(const Document& doc, AnchorKind kind) {
     if (doc.selection.empty() || selection_conflict(doc) >= 0)
         return std::nullopt;
-    return Command{{"type", "add_group"},
-                   {"vertices", doc.selection},
-                   {"kind", kind == AnchorKind::Handle ? "handle" : "fixed"}};
+    return AddGroupCommand{.vertices = doc.selection, .kind = kind};
 }
-
-namespace {
-
-json vec(const Vector3d& v) {
-    return json::array({v.x(), v.y(), v.z()});
-}
-
-}  // namespace
 
 Command transform_group_command(int group, const Affine34d& m) {
-    json rows = json::array();
-    for (int r = 0; r < 3; ++r)
-        rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
-    return {{"type", "transform_group"}, {"group", group}, {"matrix", rows}};
+    return TransformGroupCommand{.group = group, .matrix = to_rows(m)};
 }
 
 Command transform_group_command(int group, const AffineParts& p, const Vector3d& pivot) {
-    Command c{{"type", "transform_group"},
-              {"group", group},
-              {"translate", vec(p.translate)},
-              {"pivot", vec(pivot)}};
+    TransformGroupCommand c{
+        .group = group, .translate = to_point(p.translate), .pivot = to_point(pivot)};
     if (p.degrees != 0 && p.axis.norm() > 1e-12)
-        c["rotate"] = {{"axis", vec(p.axis)}, {"degrees", p.degrees}};
+        c.rotate = GroupRotation{.axis = to_point(p.axis), .degrees = Real(p.degrees)};
     if (p.scale.x() == p.scale.y() && p.scale.y() == p.scale.z())
-        c["scale"] = p.scale.x();
+        c.scale = Real(p.scale.x());
     else
-        c["scale"] = vec(p.scale);
+        c.scale = to_point(p.scale);
     return c;
 }
 
 Command remove_group_command(int group) {
-    return {{"type", "remove_group"}, {"group", group}};
-}
-
-Command set_group_command(int group, const char* key, json value) {
-    return {{"type", "set_group"}, {"group", group}, {key, std::move(value)}};
+    return RemoveGroupCommand{.group = group};
 }
 
 std::vector<int> apply_selection_action(const Mesh& mesh, const Document& doc,

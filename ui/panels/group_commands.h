@@ -28,8 +28,6 @@ Command transform_group_command(int group, const Affine34d& matrix);
 Command transform_group_command(int group, const AffineParts& parts, const Vector3d& pivot);
 
 Command remove_group_command(int group);
-//! `set_group` with one attribute: "name" (string), "kind", "colour" or "shown".
-Command set_group_command(int group, const char* key, nlohmann::json value);
 
 //! The selection actions of the panel and the keys, over the document's selection.
 enum class SelectionAction { All, None, Invert, Grow, Shrink };

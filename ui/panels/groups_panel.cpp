@@ -78,13 +78,14 @@ void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group&
     ImGui::PushID(g.id);
     bool shown = g.shown;
     if (ImGui::Checkbox("##shown", &shown))
-        out.emit(set_group_command(g.id, "shown", shown));
+        out.emit(SetGroupCommand{.group = g.id, .shown = shown});
     item_tooltip("Shown");
     ImGui::SameLine();
     float colour[3] = {g.colour.x(), g.colour.y(), g.colour.z()};
     ImGui::ColorEdit3("##colour", colour, ImGuiColorEditFlags_NoInputs);
     if (ImGui::IsItemDeactivatedAfterEdit())
-        out.emit(set_group_command(g.id, "colour", {colour[0], colour[1], colour[2]}));
+        out.emit(SetGroupCommand{.group = g.id,
+                                 .colour = to_point(Vector3d(colour[0], colour[1], colour[2]))});
     ImGui::SameLine();
     char label[160];
     std::snprintf(label, sizeof label, "%d %s (%s, %d)", g.id, g.name.c_str(),
@@ -94,8 +95,9 @@ void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group&
         ui.active_group = g.id;
     ImGui::SameLine();
     if (ImGui::SmallButton(g.kind == AnchorKind::Handle ? "fix" : "free"))
-        out.emit(
-            set_group_command(g.id, "kind", g.kind == AnchorKind::Handle ? "fixed" : "handle"));
+        out.emit(SetGroupCommand{
+            .group = g.id,
+            .kind = g.kind == AnchorKind::Handle ? AnchorKind::Fixed : AnchorKind::Handle});
     item_tooltip("Switch between handle and fixed");
     ImGui::SameLine();
     if (ImGui::SmallButton("sel"))
@@ -118,7 +120,7 @@ void active_group_fields(const EditorView& view, UiState& ui, UiActions& out, co
     std::snprintf(name, sizeof name, "%s", g.name.c_str());
     ImGui::InputText("Name", name, sizeof name);
     if (ImGui::IsItemDeactivatedAfterEdit() && g.name != name)
-        out.emit(set_group_command(g.id, "name", std::string(name)));
+        out.emit(SetGroupCommand{.group = g.id, .name = std::string(name)});
 
     const Vector3d pivot = group_rest_centroid(g, view.editor.rest().positions());
     AffineParts parts = decompose_affine(g.affine, pivot);

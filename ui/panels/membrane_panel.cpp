@@ -40,7 +40,7 @@ void membrane_panel(const EditorView& view, UiState& ui, UiActions& out) {
             p.membrane_seed = std::max(p.membrane_seed, 0);
         ImGui::EndDisabled();
         // The engine's rule, the one apply_command refuses the command with.
-        const Command command = membrane_command(p, anchors);
+        const MembraneCommand command = membrane_command(p, anchors);
         const std::string refusal = membrane_command_refusal(view.editor.rest(), doc, command);
         ImGui::BeginDisabled(!refusal.empty());
         if (ImGui::Button("Build membrane (m)"))

@@ -4,51 +4,32 @@
 
 namespace lapedit::ui {
 
-Command set_weights_command(Weights weights) {
-    return {{"type", "set_weights"}, {"weights", to_string(weights)}};
-}
-
-Command set_anchor_weight_command(double weight) {
-    return {{"type", "set_anchor_weight"}, {"weight", weight}};
-}
-
-Command set_method_command(DeformationMethod method, int iterations) {
-    return {{"type", "set_method"}, {"method", to_string(method)}, {"iterations", iterations}};
-}
-
-Command set_constraints_command(const DeformSettings& settings) {
-    return {{"type", "set_constraints"},
-            {"hard", settings.hard},
-            {"handle_as_boundary", settings.handle_as_boundary},
-            {"live", settings.live}};
-}
-
 Command update_command() {
-    return {{"type", "update"}};
+    return UpdateCommand{};
 }
 
 Command reset_command() {
-    return {{"type", "reset"}};
+    return ResetCommand{};
 }
 
 Command clear_anchors_command() {
-    return {{"type", "clear_anchors"}};
+    return ClearAnchorsCommand{};
 }
 
 Command apply_shape_as_rest_command() {
-    return {{"type", "apply_shape_as_rest"}};
+    return ApplyShapeAsRestCommand{};
 }
 
 Command roi_set_command(const std::vector<int>& vertices) {
-    return {{"type", "roi_set"}, {"vertices", vertices}};
+    return RoiSetCommand{.vertices = vertices};
 }
 
 Command clear_roi_command() {
-    return {{"type", "clear_roi"}};
+    return ClearRoiCommand{};
 }
 
 Command clear_function_command() {
-    return {{"type", "clear_function"}};
+    return ClearFunctionCommand{};
 }
 
 double world_radius(double relative, double bbox_diagonal) {
@@ -64,49 +45,45 @@ int pick_vertex(int preferred, int selected, int num_vertices, int fallback) {
 }
 
 Command set_anchor_kind_command(int vertex, AnchorKind kind) {
-    return {{"type", "set_anchor"},
-            {"vertex", vertex},
-            {"kind", kind == AnchorKind::Fixed ? "fixed" : "handle"}};
+    return SetAnchorCommand{.vertex = vertex, .kind = kind};
 }
 
-Command membrane_command(const PanelState& panels, bool has_anchors) {
+MembraneCommand membrane_command(const PanelState& panels, bool has_anchors) {
     // With anchors the Editor fixes them and ignores count and seed: leave those out so the
     // session does not claim a sampling that did not happen.
     if (has_anchors)
-        return {{"type", "membrane"}};
-    return {{"type", "membrane"}, {"count", panels.membrane_count}, {"seed", panels.membrane_seed}};
+        return MembraneCommand{};
+    return MembraneCommand{.count = panels.membrane_count, .seed = panels.membrane_seed};
 }
 
-Command membrane_region_command(int center, double radius) {
-    return {{"type", "membrane"}, {"center", center}, {"radius", radius}};
+MembraneCommand membrane_region_command(int center, double radius) {
+    return MembraneCommand{.center = center, .radius = Real(radius)};
 }
 
 Command parameterize_command(const PanelState& panels, int vertex) {
     const ParameterizationMethod m = panels.parameterize_method;
-    Command c = {{"type", "parameterize"}, {"method", to_string(m)}, {"vertex", vertex}};
+    ParameterizeCommand c{.method = m, .vertex = vertex};
     if (m == ParameterizationMethod::Harmonic)
-        c["boundary"] = to_string(panels.parameterize_boundary);
+        c.boundary = panels.parameterize_boundary;
     return c;
 }
 
 Command set_view_command(bool uv_view, bool checker) {
-    return {{"type", "set_view"}, {"mode", uv_view ? "uv" : "3d"}, {"checker", checker}};
+    return SetViewCommand{.mode = Named<bool>(uv_view), .checker = checker};
 }
 
 Command show_field_command(const FieldSettings& field) {
-    Command c = {{"type", "show_field"},
-                 {"field", to_string(field.kind)},
-                 {"colormap", std::string(colormap_name(field.colormap))},
-                 {"range", name_in(range_mode_names(), field.range)}};
+    ShowFieldCommand c{
+        .field = field.kind, .colormap = field.colormap, .range = Named<RangeMode>(field.range)};
     if (field.kind == FieldKind::Eigenvector)
-        c["index"] = field.eigen_index;
+        c.index = field.eigen_index;
     if (field.kind == FieldKind::Function)
-        c["interpolate"] = field.interpolate;
+        c.interpolate = field.interpolate;
     if (field.range == RangeMode::Percentile)
-        c["percentile"] = field.percentile;
+        c.percentile = Real(field.percentile);
     if (field.range == RangeMode::Manual) {
-        c["min"] = field.min;
-        c["max"] = field.max;
+        c.min = Real(field.min);
+        c.max = Real(field.max);
     }
     return c;
 }

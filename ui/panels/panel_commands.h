@@ -12,14 +12,7 @@
 
 namespace lapedit::ui {
 
-//! `set_weights`: umbrella (uniform) or cotangent.
-Command set_weights_command(Weights weights);
-//! `set_anchor_weight`: `weight` > 0.
-Command set_anchor_weight_command(double weight);
-//! `set_method` with its ARAP iteration count (>= 1).
-Command set_method_command(DeformationMethod method, int iterations);
-//! `set_constraints` with all three flags of `settings`.
-Command set_constraints_command(const DeformSettings& settings);
+// The settings commands are option_command's (engine/edit/command_types.h), one per option row.
 Command update_command();
 Command reset_command();
 Command clear_anchors_command();
@@ -43,9 +36,9 @@ Command set_anchor_kind_command(int vertex, AnchorKind kind);
 //! `membrane` as the membrane panel (and the `m` key) asks for it: over the anchors when there
 //! are any (the Editor fixes them), else over `panels.membrane_count` random vertices drawn
 //! with `panels.membrane_seed`.
-Command membrane_command(const PanelState& panels, bool has_anchors);
+MembraneCommand membrane_command(const PanelState& panels, bool has_anchors);
 //! `membrane` inside the geodesic disk of `radius` (world units) around `center`.
-Command membrane_region_command(int center, double radius);
+MembraneCommand membrane_region_command(int center, double radius);
 
 //! `parameterize` with `panels.parameterize_method` cut at `vertex`; harmonic maps add the
 //! boundary shape.

@@ -14,8 +14,6 @@
 #include <cmath>
 #include <limits>
 
-#include <nlohmann/json.hpp>
-
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -228,13 +226,12 @@ void continue_stroke(const EditorView& view, UiState& ui, UiActions& out, const 
     std::sort(ids.begin(), ids.end());
     if (!ids.empty()) {
         if (s.tool == Tool::FunctionBrush) {
-            out.emit(
-                {{"type", "paint_function"}, {"vertices", ids}, {"value", t.function_brush.value}});
+            out.emit(PaintFunctionCommand{.vertices = ids, .value = Real(t.function_brush.value)});
         } else if (s.tool == Tool::Region) {
             // The selection brush adds (erases with Ctrl or the right button).
             emit_selection(view, out, ids, s.erase ? SelectOp::Remove : SelectOp::Add);
         } else {
-            out.emit({{"type", "roi_paint"}, {"vertices", ids}, {"erase", s.erase}});
+            out.emit(RoiPaintCommand{.vertices = ids, .erase = s.erase});
         }
     }
     t.stroke.clear();

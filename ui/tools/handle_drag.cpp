@@ -2,8 +2,6 @@
 // places a handle where the cursor is released.
 #include <algorithm>
 
-#include <nlohmann/json.hpp>
-
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -11,17 +9,14 @@ namespace lapedit::ui::detail {
 
 namespace {
 
-nlohmann::json position_json(const Vector3d& p) {
-    return nlohmann::json::array({p.x(), p.y(), p.z()});
-}
-
 //! A click on `vertex` (-1: empty space): select it; add a handle (fixed anchor with shift)
 //! when it has no anchor yet.
 void click_vertex(const EditorView& view, UiState& ui, UiActions& out, int vertex, bool shift) {
     ui.selected_vertex = vertex;
     if (vertex < 0 || view.doc().find_anchor(vertex) >= 0)
         return;
-    out.emit({{"type", "add_anchor"}, {"vertex", vertex}, {"kind", shift ? "fixed" : "handle"}});
+    out.emit(
+        AddAnchorCommand{.vertex = vertex, .kind = shift ? AnchorKind::Fixed : AnchorKind::Handle});
 }
 
 //! The anchors of `doc`'s selection other than `vertex`, if `vertex` is selected: they move
@@ -115,22 +110,18 @@ void continue_handle_drag(const EditorView& view, UiState& ui, UiActions& out, c
     const bool anchored = doc.find_anchor(d.vertex) >= 0;
     if (d.moved) {
         if (d.placing && !anchored) {
-            out.emit({{"type", "add_anchor"},
-                      {"vertex", d.vertex},
-                      {"kind", "handle"},
-                      {"position", position_json(d.target)}});
+            out.emit(AddAnchorCommand{
+                .vertex = d.vertex, .kind = AnchorKind::Handle, .position = to_point(d.target)});
         } else if (anchored && d.others.empty()) {
-            out.emit({{"type", "move_anchor"},
-                      {"vertex", d.vertex},
-                      {"position", position_json(d.target)}});
+            out.emit(MoveAnchorCommand{.vertex = d.vertex, .position = to_point(d.target)});
         } else if (anchored) {
             // Several anchors: one step, one solve, every one moved by the same offset.
-            nlohmann::json vertices = {d.vertex}, positions = {position_json(d.target)};
+            MoveAnchorsCommand c{.vertices = {d.vertex}, .positions = {to_point(d.target)}};
             for (size_t k = 0; k < d.others.size(); ++k) {
-                vertices.push_back(d.others[k]);
-                positions.push_back(position_json(d.others_start[k] + (d.target - d.start)));
+                c.vertices.push_back(d.others[k]);
+                c.positions.push_back(to_point(d.others_start[k] + (d.target - d.start)));
             }
-            out.emit({{"type", "move_anchors"}, {"vertices", vertices}, {"positions", positions}});
+            out.emit(std::move(c));
         }
     } else if (d.placing) {
         // A CTRL-click without motion is a plain click.

@@ -6,7 +6,6 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
-#include <nlohmann/json.hpp>
 
 #include "ui/file_browser.h"
 #include "ui/panels/file_menu.h"
@@ -128,7 +127,7 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
 
     const Document& doc = view.doc();
     if (pressed(GLFW_KEY_SPACE))
-        out.emit({{"type", "update"}});
+        out.emit(update_command());
     // T switches the selected anchor between handle and fixed.
     if (pressed('T') && ui.selected_vertex >= 0) {
         if (const int i = doc.find_anchor(ui.selected_vertex); i >= 0) {
@@ -140,7 +139,7 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
     }
     if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) {
         if (ui.selected_vertex >= 0 && doc.find_anchor(ui.selected_vertex) >= 0)
-            out.emit({{"type", "remove_anchor"}, {"vertex", ui.selected_vertex}});
+            out.emit(RemoveAnchorCommand{.vertex = ui.selected_vertex});
     }
     // The same commands as the panels' buttons (ui/panels/panel_commands.h); `p` cuts at the
     // selected vertex, as the first document's binding does.

@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <functional>
 
-#include <nlohmann/json.hpp>
-
 #include "ui/tools/tool_detail.h"
 #include "ui/tools/viewport_tools.h"
 
@@ -81,7 +79,7 @@ void emit_selection(const EditorView& view, UiActions& out, const std::vector<in
                     SelectOp op) {
     std::vector<int> next = combine_selection(view.doc().selection, ids, op);
     if (next != view.doc().selection)
-        out.emit({{"type", "select"}, {"vertices", std::move(next)}});
+        out.emit(SelectCommand{.vertices = std::move(next)});
 }
 
 void begin_region_press(const EditorView& view, UiState& ui, int button, const Pointer& p) {
