@@ -750,7 +750,8 @@ TEST(UiPanels, lines_that_depend_on_the_state_keep_their_place) {
         e->execute(add_anchor(40, AnchorKind::Handle));
         e->execute(move_anchor(40, moved));
     }
-    busy.execute(set_method_command(DeformationMethod::Arap, 5));
+    busy.execute(option_command({.method = DeformationMethod::Arap, .iterations = 5},
+                                DeformOptionId::Method));
     busy.execute(move_anchor(40, moved * 1.05));
     busy.finish();
     ASSERT_FALSE(busy.last_energies().empty());
