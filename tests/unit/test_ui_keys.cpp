@@ -62,7 +62,7 @@ public:
     }
     ~KeysTest() override { ImGui::DestroyContext(ctx_); }
 
-    void run(const Command& c) {
+    void run(const CommandJson& c) {
         editor_.execute(c);
         editor_.finish();
     }

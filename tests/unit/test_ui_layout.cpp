@@ -38,7 +38,7 @@ EditorView view_of(const Editor& editor) {
     return view;
 }
 
-Command anchor(int vertex, const char* kind) {
+CommandJson anchor(int vertex, const char* kind) {
     return {{"type", "add_anchor"}, {"vertex", vertex}, {"kind", kind}};
 }
 
@@ -46,13 +46,13 @@ Command anchor(int vertex, const char* kind) {
 //! a painted function, two groups (the first active), a selection holding an anchored vertex
 //! (the conflict line), a parameterization (its histograms), an eigenvector with its spectrum.
 void make_busy(Editor& e) {
-    const auto run = [&](const Command& c) {
+    const auto run = [&](const CommandJson& c) {
         e.execute(c);
         e.finish();
     };
     run(anchor(0, "fixed"));
     run(anchor(40, "handle"));
-    run(set_method_command(DeformationMethod::Arap, 20));
+    run({{"type", "set_method"}, {"method", "arap"}, {"iterations", 20}});
     run({{"type", "move_anchor"}, {"vertex", 40}, {"position", {0.2, 1.1, 0.3}}});
     run({{"type", "paint_function"}, {"vertices", {1, 2, 3}}, {"value", 1.0}});
     std::vector<int> a, b;
@@ -64,7 +64,8 @@ void make_busy(Editor& e) {
     run({{"type", "add_group"}, {"vertices", b}, {"kind", "fixed"}});
     run({{"type", "select"}, {"vertices", {0, 300, 301}}});
     run({{"type", "parameterize"}, {"method", "harmonic"}, {"vertex", 0}});
-    run(show_field_command({.kind = FieldKind::Eigenvector, .eigen_index = 3}));
+    e.execute(show_field_command({.kind = FieldKind::Eigenvector, .eigen_index = 3}));
+    e.finish();
     e.take_error();
 }
 

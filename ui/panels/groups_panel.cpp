@@ -92,14 +92,15 @@ void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group&
     ImGui::PushID(g.id);
     bool shown = g.shown;
     if (ImGui::Checkbox("##shown", &shown))
-        out.emit(set_group_command(g.id, "shown", shown));
+        out.emit(SetGroupCommand{.group = g.id, .shown = shown});
     item_tooltip("Shown");
     const float gap = ImGui::GetStyle().ItemInnerSpacing.x;
     ImGui::SameLine(0.0f, gap);
     float colour[3] = {g.colour.x(), g.colour.y(), g.colour.z()};
     ImGui::ColorEdit3("##colour", colour, ImGuiColorEditFlags_NoInputs);
     if (ImGui::IsItemDeactivatedAfterEdit())
-        out.emit(set_group_command(g.id, "colour", {colour[0], colour[1], colour[2]}));
+        out.emit(SetGroupCommand{.group = g.id,
+                                 .colour = to_point(Vector3d(colour[0], colour[1], colour[2]))});
     ImGui::SameLine(0.0f, gap);
     // The name takes what the three buttons leave; a name too long for it ends in "..." (the
     // tooltip has it whole).
@@ -120,8 +121,9 @@ void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group&
     }
     ImGui::SameLine(0.0f, gap);
     if (ImGui::SmallButton(kind_button))
-        out.emit(
-            set_group_command(g.id, "kind", g.kind == AnchorKind::Handle ? "fixed" : "handle"));
+        out.emit(SetGroupCommand{
+            .group = g.id,
+            .kind = g.kind == AnchorKind::Handle ? AnchorKind::Fixed : AnchorKind::Handle});
     item_tooltip("Switch between handle and fixed");
     ImGui::SameLine(0.0f, gap);
     if (ImGui::SmallButton("sel"))
@@ -144,7 +146,7 @@ void active_group_fields(const EditorView& view, UiState& ui, UiActions& out, co
     std::snprintf(name, sizeof name, "%s", g.name.c_str());
     ImGui::InputText("Name", name, sizeof name);
     if (ImGui::IsItemDeactivatedAfterEdit() && g.name != name)
-        out.emit(set_group_command(g.id, "name", std::string(name)));
+        out.emit(SetGroupCommand{.group = g.id, .name = std::string(name)});
 
     const Vector3d pivot = group_rest_centroid(g, view.editor.rest().positions());
     AffineParts parts = decompose_affine(g.affine, pivot);

@@ -8,7 +8,6 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 #include <imgui.h>
-#include <nlohmann/json.hpp>
 
 #include "ui/file_browser.h"
 #include "ui/panels/file_menu.h"
@@ -117,12 +116,12 @@ void remove_selected_anchor(KeyCall& c) {
     UiActions& out = c.out;
     const Document& doc = c.view.doc();
     if (ui.selected_vertex >= 0 && doc.find_anchor(ui.selected_vertex) >= 0)
-        out.emit({{"type", "remove_anchor"}, {"vertex", ui.selected_vertex}});
+        out.emit(RemoveAnchorCommand{.vertex = ui.selected_vertex});
 }
 
 void update(KeyCall& c) {
     UiActions& out = c.out;
-    out.emit({{"type", "update"}});
+    out.emit(update_command());
 }
 
 // The same commands as the panels' buttons (ui/panels/panel_commands.h); `p` cuts at the
