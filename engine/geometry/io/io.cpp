@@ -70,6 +70,15 @@ Mesh read_mesh(const std::string& path, std::uint64_t max_bytes) {
     }
 }
 
+std::string write_mesh_note(const Mesh& mesh, const std::string& path) {
+    if (!mesh.has_polygons() || format_of(lowercase_extension(path)) != Format::Stl)
+        return "";
+    return path + ": STL holds triangles only; the " +
+           io_detail::count_of(static_cast<std::size_t>(mesh.num_polygons()), "polygon") +
+           " are written as their " +
+           io_detail::count_of(static_cast<std::size_t>(mesh.num_faces()), "fan triangle");
+}
+
 void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv) {
     write_mesh(mesh, path, MeshAttributes{.uv = uv});
 }

@@ -83,16 +83,22 @@ struct MeshAttributes {
 };
 
 //! Writes OFF, OBJ, PLY (ascii) or STL (binary, float32 corners, facet normals from the
-//! positions) by extension. When `uv` (#V by 2) is given and the format is OBJ, it is written
-//! as `vt` lines and faces refer to it as `f v/vt`.
-//! The file is written with write_file_atomically().
-//! \throw IOException if the extension is unknown or the file cannot be written;
-//! InvalidInputException if `uv` is given for OBJ but is not #V by 2 or not finite.
+//! positions) by extension. OFF, OBJ and PLY write a polygon mesh's polygons as they were
+//! (same faces, order and corner order); STL writes the fan triangulation (write_mesh_note()). When
+//! `uv` (#V by 2) is given and the format is OBJ, it is written as `vt` lines and faces refer to it
+//! as `f v/vt`. The file is written with write_file_atomically(). \throw IOException if the
+//! extension is unknown or the file cannot be written; InvalidInputException if `uv` is given for
+//! OBJ but is not #V by 2 or not finite.
 void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv = nullptr);
 //! The same with every attribute the format can hold: OBJ uv and normals (`f v/vt/vn`), PLY
 //! normals and colours; OFF and STL store none.
 //! \throw InvalidInputException if an attribute given is not #V rows of finite values.
 void write_mesh(const Mesh& mesh, const std::string& path, const MeshAttributes& attributes);
+
+//! What writing `mesh` to `path` changes about its faces, for front ends to show as a note:
+//! "out.stl: STL holds triangles only; the 6 polygons are written as their 12 fan triangles"
+//! for a polygon mesh written as STL, else "" (OFF, OBJ and PLY keep the polygons as read).
+std::string write_mesh_note(const Mesh& mesh, const std::string& path);
 
 //! Writes every double in the shortest form that reads back as exactly the same value
 //! (std::to_chars; never more than max_digits10 digits), so a round trip is bit-exact.

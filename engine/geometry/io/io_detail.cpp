@@ -8,6 +8,7 @@
 #include <cstring>
 #include <istream>
 #include <memory>
+#include <numeric>
 
 #include "engine/geometry/core/exceptions.h"
 
@@ -233,6 +234,107 @@ Mesh make_mesh(const char* who, const std::string& name, const std::vector<doubl
     }
     try {
         Mesh mesh(std::move(V), std::move(F));
+        for (std::string& note : notes)
+            mesh.add_read_note(std::move(note));
+        return mesh;
+    } catch (const InvalidInputException& e) {
+        throw IOException(message(who, name, e.what()));
+    }
+}
+
+Mesh make_polygon_mesh(const char* who, const std::string& name,
+                       const std::vector<double>& positions, std::vector<int> offsets,
+                       std::vector<int> corners, std::vector<std::string> notes) {
+    const auto np = static_cast<int>(offsets.size()) - 1;
+    bool all_triangles = true;
+    for (int p = 0; p < np && all_triangles; ++p)
+        all_triangles = offsets[p + 1] - offsets[p] == 3;
+    if (all_triangles)
+        return make_mesh(who, name, positions, corners, std::move(notes));
+
+    // Polygons listed twice (the same vertex set, in any order) are removed, as triangles are.
+    std::vector<std::pair<std::vector<int>, int>> keys(static_cast<std::size_t>(np));
+    for (int p = 0; p < np; ++p) {
+        keys[p].first.assign(corners.begin() + offsets[p], corners.begin() + offsets[p + 1]);
+        std::sort(keys[p].first.begin(), keys[p].first.end());
+        keys[p].second = p;
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<char> removed(static_cast<std::size_t>(np), 0);
+    std::size_t duplicates = 0;
+    int first_duplicate = np;
+    for (std::size_t i = 1; i < keys.size(); ++i) {
+        if (keys[i].first == keys[i - 1].first) {
+            removed[keys[i].second] = 1;
+            ++duplicates;
+            first_duplicate = std::min(first_duplicate, keys[i].second);
+        }
+    }
+    keys = {};
+    if (duplicates > 0) {
+        std::vector<int> kept_offsets{0}, kept_corners;
+        for (int p = 0; p < np; ++p) {
+            if (removed[p])
+                continue;
+            kept_corners.insert(kept_corners.end(), corners.begin() + offsets[p],
+                                corners.begin() + offsets[p + 1]);
+            kept_offsets.push_back(static_cast<int>(kept_corners.size()));
+        }
+        notes.push_back(count_of(duplicates, "duplicate face") +
+                        " removed (the vertices of an earlier face, in any order; first: face " +
+                        std::to_string(first_duplicate) + " of the file)");
+        offsets = std::move(kept_offsets);
+        corners = std::move(kept_corners);
+    }
+
+    PolygonFaces polygons;
+    polygons.offsets = std::move(offsets);
+    polygons.corners = std::move(corners);
+    std::vector<int> triangles, owner;
+    for (int p = 0; p < polygons.num_polygons(); ++p) {
+        const auto c = polygons.polygon(p);
+        for (std::size_t k = 1; k + 1 < c.size(); ++k) {
+            if (repeated_vertex(c[0], c[k], c[k + 1]) >= 0)
+                continue;  // a bridge's end meets corner 0 again: no area
+            triangles.insert(triangles.end(), {c[0], c[k], c[k + 1]});
+            owner.push_back(p);
+        }
+    }
+    using RowMajorXd = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+    using RowMajorXi = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+    MatrixXd V = Eigen::Map<const RowMajorXd>(positions.data(),
+                                              static_cast<Eigen::Index>(positions.size() / 3), 3);
+    MatrixXi F = Eigen::Map<const RowMajorXi>(triangles.data(),
+                                              static_cast<Eigen::Index>(triangles.size() / 3), 3);
+    // A fan triangle on an earlier triangle (a triangle and a quad over it) would double the
+    // weights of its edges: it leaves the triangles, its polygon stays.
+    if (const std::vector<int> again = duplicate_faces(F); !again.empty()) {
+        MatrixXi kept(F.rows() - static_cast<Eigen::Index>(again.size()), 3);
+        std::vector<int> kept_owner;
+        std::size_t next = 0;
+        for (Eigen::Index f = 0; f < F.rows(); ++f) {
+            if (next < again.size() && again[next] == f) {
+                ++next;
+                continue;
+            }
+            kept.row(static_cast<Eigen::Index>(kept_owner.size())) = F.row(f);
+            kept_owner.push_back(owner[f]);
+        }
+        notes.push_back(count_of(again.size(), "fan triangle") +
+                        " of the polygons left out of the triangles the operators use (the "
+                        "vertices of an earlier triangle; first: triangle " +
+                        std::to_string(again.front()) + " of the fan triangulation)");
+        F = std::move(kept);
+        owner = std::move(kept_owner);
+    }
+    polygons.triangle_offsets.assign(static_cast<std::size_t>(polygons.num_polygons()) + 1, 0);
+    for (const int p : owner)
+        ++polygons.triangle_offsets[p + 1];
+    std::partial_sum(polygons.triangle_offsets.begin(), polygons.triangle_offsets.end(),
+                     polygons.triangle_offsets.begin());
+    polygons.triangle_polygon = std::move(owner);
+    try {
+        Mesh mesh(std::move(V), std::move(F), std::move(polygons));
         for (std::string& note : notes)
             mesh.add_read_note(std::move(note));
         return mesh;

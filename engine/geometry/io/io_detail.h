@@ -112,6 +112,18 @@ std::string count_of(std::size_t count, const char* noun);
 Mesh make_mesh(const char* who, const std::string& name, const std::vector<double>& positions,
                const std::vector<int>& triangles, std::vector<std::string> notes = {});
 
+//! Builds a Mesh from row-major positions and polygons (CSR: `offsets`, #P+1, into `corners`),
+//! each checked by the reader (at least 3 corners, in range, no repeated_corner()). All
+//! triangles: make_mesh(), bit for bit. Otherwise the mesh keeps its polygons: a polygon whose
+//! vertex set repeats an earlier polygon's is removed, with a note; the others are
+//! fan-triangulated (corner 0 with each pair of consecutive corners, a triangle that would
+//! repeat a vertex at a bridge left out), and a fan triangle repeating an earlier triangle is
+//! removed from the triangles (the polygon stays), with a note.
+//! \throw IOException "who: name: <reason>" if the Mesh constructor rejects them.
+Mesh make_polygon_mesh(const char* who, const std::string& name,
+                       const std::vector<double>& positions, std::vector<int> offsets,
+                       std::vector<int> corners, std::vector<std::string> notes = {});
+
 //! Appends the shortest decimal text that reads back as exactly `value` (std::to_chars).
 void append_number(std::string& out, double value);
 //! Appends the decimal text of `value`.

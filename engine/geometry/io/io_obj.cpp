@@ -162,7 +162,7 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
         throw IOException(message(kWho, name, "face " + std::to_string(face) + ": " + what));
     };
 
-    std::vector<int> triangles, polygon;
+    std::vector<int> offsets{0}, corners;
     for (const tinyobj::shape_t& shape : shapes) {
         const tinyobj::mesh_t& mesh = shape.mesh;
         std::size_t corner = 0;
@@ -173,7 +173,6 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
                 fail("face " + std::to_string(face) + " has " + std::to_string(n) +
                      " vertices, expected at least 3");
             }
-            polygon.clear();
             for (unsigned int k = 0; k < n; ++k) {
                 const int index = mesh.indices[corner + k].vertex_index;
                 // tinyobjloader made the index 0-based and resolved relative (negative) ones.
@@ -183,24 +182,22 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
                     fail("face refers to vertex " + std::to_string(index + 1) +
                          " but the file has " + std::to_string(nv) + " vertices");
                 }
-                polygon.push_back(index);
+                corners.push_back(index);
             }
-            const std::size_t first = triangles.size();
-            fan_triangulate(polygon.data(), static_cast<int>(n), triangles);
-            for (std::size_t t = first; t < triangles.size(); t += 3) {
-                const int r = repeated_vertex(triangles[t], triangles[t + 1], triangles[t + 2]);
-                if (r >= 0) {
-                    fail("face " + std::to_string(face) + " is degenerate (repeats vertex " +
-                         std::to_string(r + 1) + ")");
-                }
+            const std::span<const int> polygon(corners.data() + offsets.back(),
+                                               corners.size() - offsets.back());
+            if (const int r = repeated_corner(polygon); r >= 0) {
+                fail("face " + std::to_string(face) + " is degenerate (repeats vertex " +
+                     std::to_string(r + 1) + ")");
             }
+            offsets.push_back(static_cast<int>(corners.size()));
             corner += n;
             ++face;
         }
     }
-    if (nv == 0 && triangles.empty())
+    if (nv == 0 && corners.empty())
         throw IOException(message(kWho, name, "no vertices"));
-    return make_mesh(kWho, name, scan.positions, triangles);
+    return make_polygon_mesh(kWho, name, scan.positions, std::move(offsets), std::move(corners));
 }
 
 }  // namespace io_detail

@@ -125,10 +125,10 @@ Mesh parse_off(std::string_view text, const std::string& name) {
         }
     }
 
-    // Faces: "n i_1 ... i_n", then optional colour values (ignored); fan-triangulated.
-    std::vector<int> triangles;
-    triangles.reserve(3 * bounded_count(nf, lines.remaining(), 8));
-    std::vector<int> polygon;
+    // Faces: "n i_1 ... i_n", then optional colour values (ignored); kept as polygons.
+    std::vector<int> offsets{0}, corners;
+    offsets.reserve(bounded_count(nf, lines.remaining(), 8) + 1);
+    corners.reserve(3 * bounded_count(nf, lines.remaining(), 8));
     for (std::int64_t f = 0; f < nf; ++f) {
         if (!lines.next(line)) {
             lines.fail("expected " + std::to_string(nf) + " faces, file ends after " +
@@ -148,7 +148,6 @@ Mesh parse_off(std::string_view text, const std::string& name) {
         if (n > static_cast<std::int64_t>(line.size())) {
             lines.fail("expected " + std::to_string(n) + " vertex indices, got " + quote(line));
         }
-        polygon.clear();
         for (std::int64_t k = 0; k < n; ++k) {
             std::int64_t index = 0;
             if (!next_token(rest, token) || !parse_int(token, index)) {
@@ -158,19 +157,17 @@ Mesh parse_off(std::string_view text, const std::string& name) {
                 lines.fail("face refers to vertex " + std::to_string(index) + " but the file has " +
                            std::to_string(nv) + " vertices");
             }
-            polygon.push_back(static_cast<int>(index));
+            corners.push_back(static_cast<int>(index));
         }
-        const std::size_t first = triangles.size();
-        fan_triangulate(polygon.data(), static_cast<int>(n), triangles);
-        for (std::size_t t = first; t < triangles.size(); t += 3) {
-            const int r = repeated_vertex(triangles[t], triangles[t + 1], triangles[t + 2]);
-            if (r >= 0) {
-                lines.fail("face " + std::to_string(f) + " is degenerate (repeats vertex " +
-                           std::to_string(r) + ")");
-            }
+        const std::span<const int> polygon(corners.data() + offsets.back(),
+                                           corners.size() - offsets.back());
+        if (const int r = repeated_corner(polygon); r >= 0) {
+            lines.fail("face " + std::to_string(f) + " is degenerate (repeats vertex " +
+                       std::to_string(r) + ")");
         }
+        offsets.push_back(static_cast<int>(corners.size()));
     }
-    return make_mesh(kWho, name, positions, triangles);
+    return make_polygon_mesh(kWho, name, positions, std::move(offsets), std::move(corners));
 }
 
 }  // namespace io_detail

@@ -426,7 +426,7 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
                const std::string& name) {
     const std::int64_t nv = header.elements[layout.vertex_element].count;
     std::vector<double> positions;
-    std::vector<int> triangles, polygon;
+    std::vector<int> offsets{0}, corners;
     for (std::size_t e = 0; e < header.elements.size(); ++e) {
         const PlyElement& element = header.elements[e];
         // Nothing to read (and a huge count must not spin through empty instances).
@@ -438,8 +438,10 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
             bounded_count(element.count, source.remaining(), source.min_bytes(element));
         if (is_vertex)
             positions.reserve(3 * fit);
-        if (is_face)
-            triangles.reserve(3 * fit);
+        if (is_face) {
+            offsets.reserve(fit + 1);
+            corners.reserve(3 * fit);
+        }
         for (std::int64_t i = 0; i < element.count; ++i) {
             source.begin(element.name, i);
             double xyz[3] = {0, 0, 0};
@@ -474,29 +476,27 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
                     source.fail("list of " + std::to_string(n) + " vertices: unexpected end of " +
                                 "file");
                 }
-                polygon.clear();
                 for (std::int64_t k = 0; k < n; ++k) {
                     const std::int64_t index = source.integer(property.type);
                     if (index < 0 || index >= nv) {
                         source.fail("refers to vertex " + std::to_string(index) +
                                     " but the file has " + std::to_string(nv) + " vertices");
                     }
-                    polygon.push_back(static_cast<int>(index));
+                    corners.push_back(static_cast<int>(index));
                 }
-                const std::size_t first = triangles.size();
-                fan_triangulate(polygon.data(), static_cast<int>(n), triangles);
-                for (std::size_t t = first; t < triangles.size(); t += 3) {
-                    const int r = repeated_vertex(triangles[t], triangles[t + 1], triangles[t + 2]);
-                    if (r >= 0)
-                        source.fail("is degenerate (repeats vertex " + std::to_string(r) + ")");
-                }
+                const std::span<const int> polygon(corners.data() + offsets.back(),
+                                                   corners.size() - offsets.back());
+                if (const int r = repeated_corner(polygon); r >= 0)
+                    source.fail("is degenerate (repeats vertex " + std::to_string(r) + ")");
+                offsets.push_back(static_cast<int>(corners.size()));
             }
             source.end();
             if (is_vertex)
                 positions.insert(positions.end(), xyz, xyz + 3);
         }
     }
-    return make_mesh(kWho, name, positions, triangles, header.notes);
+    return make_polygon_mesh(kWho, name, positions, std::move(offsets), std::move(corners),
+                             header.notes);
 }
 
 }  // namespace

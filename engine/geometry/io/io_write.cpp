@@ -75,8 +75,22 @@ void write_text(std::ostream& out, const std::string& text, const char* who) {
         throw IOException(std::string(who) + ": writing to the stream failed");
 }
 
-// "3 a b c" lines: the face format OFF and PLY share.
-void append_counted_faces(std::string& out, const MatrixXi& F) {
+// "3 a b c" lines: the face format OFF and PLY share. A polygon mesh writes its polygons as
+// they were read ("4 a b c d").
+void append_counted_faces(std::string& out, const Mesh& mesh) {
+    if (mesh.has_polygons()) {
+        const PolygonFaces& polygons = mesh.polygons();
+        for (int p = 0; p < polygons.num_polygons(); ++p) {
+            append_number(out, std::int64_t{polygons.degree(p)});
+            for (const int v : polygons.polygon(p)) {
+                out += ' ';
+                append_number(out, std::int64_t{v});
+            }
+            out += '\n';
+        }
+        return;
+    }
+    const MatrixXi& F = mesh.faces();
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
         out += '3';
         for (int k = 0; k < 3; ++k) {
@@ -97,7 +111,7 @@ std::string ply_header(const Mesh& mesh, const MeshAttributes& attributes) {
     if (attributes.colors)
         out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     out += "element face ";
-    append_number(out, std::int64_t{mesh.num_faces()});
+    append_number(out, std::int64_t{mesh.num_polygons()});
     out += "\nproperty list uchar int vertex_indices\nend_header\n";
     return out;
 }
@@ -108,10 +122,10 @@ std::string off_text(const Mesh& mesh) {
     std::string out = "OFF\n";
     append_number(out, std::int64_t{mesh.num_vertices()});
     out += ' ';
-    append_number(out, std::int64_t{mesh.num_faces()});
+    append_number(out, std::int64_t{mesh.num_polygons()});
     out += " 0\n";
     append_vertices(out, "", mesh.positions());
-    append_counted_faces(out, mesh.faces());
+    append_counted_faces(out, mesh);
     return out;
 }
 
@@ -125,24 +139,36 @@ std::string obj_text(const Mesh& mesh, const MeshAttributes& attributes) {
         append_vertices(out, "vt", *uv);
     if (normals)
         append_vertices(out, "vn", *normals);
+    const auto write_corner = [&](int v) {
+        out += ' ';
+        // Per-vertex attributes share the vertex's index: f v, v/vt, v//vn or v/vt/vn.
+        const std::int64_t index = std::int64_t{v} + 1;  // OBJ counts from 1
+        append_number(out, index);
+        if (uv || normals) {
+            out += '/';
+            if (uv)
+                append_number(out, index);
+        }
+        if (normals) {
+            out += '/';
+            append_number(out, index);
+        }
+    };
+    if (mesh.has_polygons()) {
+        const PolygonFaces& polygons = mesh.polygons();
+        for (int p = 0; p < polygons.num_polygons(); ++p) {
+            out += 'f';
+            for (const int v : polygons.polygon(p))
+                write_corner(v);
+            out += '\n';
+        }
+        return out;
+    }
     const MatrixXi& F = mesh.faces();
     for (Eigen::Index f = 0; f < F.rows(); ++f) {
         out += 'f';
-        for (int k = 0; k < 3; ++k) {
-            out += ' ';
-            // Per-vertex attributes share the vertex's index: f v, v/vt, v//vn or v/vt/vn.
-            const std::int64_t index = std::int64_t{F(f, k)} + 1;  // OBJ counts from 1
-            append_number(out, index);
-            if (uv || normals) {
-                out += '/';
-                if (uv)
-                    append_number(out, index);
-            }
-            if (normals) {
-                out += '/';
-                append_number(out, index);
-            }
-        }
+        for (int k = 0; k < 3; ++k)
+            write_corner(F(f, k));
         out += '\n';
     }
     return out;
@@ -170,7 +196,7 @@ std::string ply_text(const Mesh& mesh, const MeshAttributes& attributes) {
         }
         out += '\n';
     }
-    append_counted_faces(out, mesh.faces());
+    append_counted_faces(out, mesh);
     return out;
 }
 
@@ -180,7 +206,10 @@ std::string stl_binary(const Mesh& mesh) {
     if (F.rows() > 0xffffffffLL)
         throw InvalidInputException("write_stl: more faces than binary STL can count");
     std::string out(80, ' ');
-    const std::string header = "lapedit binary STL";  // never "solid": that marks ascii STL
+    // Never "solid": that marks ascii STL. STL holds triangles only: a polygon mesh is written
+    // as the fan triangulation the operators use, and the header says so.
+    const std::string header = mesh.has_polygons() ? "lapedit binary STL, polygons fan-triangulated"
+                                                   : "lapedit binary STL";
     std::copy(header.begin(), header.end(), out.begin());
     out.reserve(84 + 50 * static_cast<std::size_t>(F.rows()));
     append_le32(out, static_cast<std::uint32_t>(F.rows()));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -231,6 +232,222 @@ Mesh::Mesh(MatrixXd V, MatrixXi F) : V_(std::move(V)), F_(std::move(F)) {
         }
     }
     topology_ = std::make_shared<const Topology>(compute_topology(n, F_));
+}
+
+namespace {
+
+// The polygons' own checks, before the triangles' (which would name a fan triangle): offsets,
+// degrees, vertex ids, repeated corners, the triangle map's shape. Returns V for the
+// constructor.
+void check_polygons(const MatrixXd& V, const PolygonFaces& polygons, int num_triangles) {
+    const auto n = static_cast<int>(V.rows());
+    const auto& off = polygons.offsets;
+    const auto& tri = polygons.triangle_offsets;
+    const int np = static_cast<int>(off.size()) - 1;
+    if (np < 0 || off[0] != 0 || off.back() != static_cast<int>(polygons.corners.size()) ||
+        static_cast<int>(tri.size()) != np + 1 || tri[0] != 0 || tri.back() != num_triangles ||
+        static_cast<int>(polygons.triangle_polygon.size()) != num_triangles) {
+        throw InvalidInputException(
+            "Mesh: the polygon offsets do not match the corners and the triangles");
+    }
+    for (int p = 0; p < np; ++p) {
+        const int degree = off[p + 1] - off[p];
+        if (off[p + 1] > off.back() || degree < 3) {
+            throw InvalidInputException("Mesh: face " + std::to_string(p) + " has " +
+                                        std::to_string(degree) + " vertices, expected at least 3");
+        }
+        for (int k = off[p]; k < off[p + 1]; ++k) {
+            if (polygons.corners[k] < 0 || polygons.corners[k] >= n) {
+                throw InvalidInputException("Mesh: face " + std::to_string(p) +
+                                            " refers to vertex " +
+                                            std::to_string(polygons.corners[k]) +
+                                            ", valid ids are 0.." + std::to_string(n - 1));
+            }
+        }
+        if (const int r = repeated_corner(polygons.polygon(p)); r >= 0) {
+            throw InvalidInputException("Mesh: face " + std::to_string(p) +
+                                        " is degenerate (repeats vertex " + std::to_string(r) +
+                                        ")");
+        }
+        if (tri[p + 1] < tri[p] || tri[p + 1] - tri[p] > degree - 2) {
+            throw InvalidInputException("Mesh: face " + std::to_string(p) + " has " +
+                                        std::to_string(tri[p + 1] - tri[p]) +
+                                        " triangles, more than its fan");
+        }
+        for (int t = tri[p]; t < tri[p + 1]; ++t) {
+            if (polygons.triangle_polygon[t] != p) {
+                throw InvalidInputException("Mesh: triangle " + std::to_string(t) +
+                                            " is not listed as polygon " + std::to_string(p) +
+                                            "'s");
+            }
+        }
+    }
+}
+
+}  // namespace
+
+Mesh::Mesh(MatrixXd V, MatrixXi F, PolygonFaces polygons) {
+    check_polygons(V, polygons, static_cast<int>(F.rows()));
+    *this = Mesh(std::move(V), std::move(F));
+    const int np = polygons.num_polygons();
+    bool all_triangles = true;
+    for (int p = 0; p < np && all_triangles; ++p)
+        all_triangles = polygons.degree(p) == 3;
+    if (all_triangles)
+        return;  // a triangle mesh: its faces are F
+    // The polygon sides, unique and undirected (the wireframe's and the umbrella's edges).
+    std::vector<std::pair<int, int>> sides;
+    sides.reserve(polygons.corners.size());
+    for (int p = 0; p < np; ++p) {
+        const auto c = polygons.polygon(p);
+        for (std::size_t k = 0; k < c.size(); ++k) {
+            const int a = c[k], b = c[(k + 1) % c.size()];
+            sides.emplace_back(std::min(a, b), std::max(a, b));
+        }
+    }
+    std::sort(sides.begin(), sides.end());
+    sides.erase(std::unique(sides.begin(), sides.end()), sides.end());
+    polygons.edges.resize(static_cast<Eigen::Index>(sides.size()), 2);
+    for (std::size_t e = 0; e < sides.size(); ++e) {
+        polygons.edges(static_cast<Eigen::Index>(e), 0) = sides[e].first;
+        polygons.edges(static_cast<Eigen::Index>(e), 1) = sides[e].second;
+    }
+    // The polygons around each vertex (a bridge's end lists its polygon once).
+    const int n = num_vertices();
+    polygons.vertex_polygon_offsets.assign(n + 1, 0);
+    for (int p = 0; p < np; ++p) {
+        for (const int v : polygons.polygon(p))
+            ++polygons.vertex_polygon_offsets[v + 1];
+    }
+    std::partial_sum(polygons.vertex_polygon_offsets.begin(), polygons.vertex_polygon_offsets.end(),
+                     polygons.vertex_polygon_offsets.begin());
+    polygons.vertex_polygons.resize(polygons.corners.size());
+    std::vector<int> fill(polygons.vertex_polygon_offsets.begin(),
+                          polygons.vertex_polygon_offsets.end() - 1);
+    for (int p = 0; p < np; ++p) {
+        for (const int v : polygons.polygon(p)) {
+            const int at = fill[v];
+            if (at == polygons.vertex_polygon_offsets[v] || polygons.vertex_polygons[at - 1] != p)
+                polygons.vertex_polygons[fill[v]++] = p;
+        }
+    }
+    // Close the gaps a repeated corner left (compact the CSR in place).
+    int write = 0;
+    for (int v = 0; v < n; ++v) {
+        const int begin = polygons.vertex_polygon_offsets[v];
+        polygons.vertex_polygon_offsets[v] = write;
+        for (int k = begin; k < fill[v]; ++k)
+            polygons.vertex_polygons[write++] = polygons.vertex_polygons[k];
+    }
+    polygons.vertex_polygon_offsets[n] = write;
+    polygons.vertex_polygons.resize(write);
+    polygons_ = std::make_shared<const PolygonFaces>(std::move(polygons));
+}
+
+int repeated_corner(std::span<const int> c) {
+    const std::size_t n = c.size();
+    if (n == 3) {
+        if (c[0] == c[1] || c[0] == c[2])
+            return c[0];
+        return c[1] == c[2] ? c[1] : -1;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        if (c[k] == c[(k + 1) % n])
+            return c[k];
+    }
+    std::vector<int> sorted(c.begin(), c.end());
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end())
+        return -1;
+    // Repeats: each must be an end of a bridge (an edge run once each way).
+    std::vector<std::pair<int, int>> directed(n);
+    for (std::size_t k = 0; k < n; ++k)
+        directed[k] = {c[k], c[(k + 1) % n]};
+    std::sort(directed.begin(), directed.end());
+    const auto twice = [&](int v) {
+        const auto [lo, hi] = std::equal_range(sorted.begin(), sorted.end(), v);
+        return hi - lo == 2;
+    };
+    // A bridge is run once each way, and both its ends appear twice (a spike's tip once).
+    const auto has = [&](int a, int b) {
+        return std::binary_search(directed.begin(), directed.end(), std::pair{a, b}) &&
+               std::binary_search(directed.begin(), directed.end(), std::pair{b, a}) && twice(a) &&
+               twice(b);
+    };
+    std::size_t bridges = 0;
+    for (const auto& [a, b] : directed) {
+        if (a < b && has(a, b))
+            ++bridges;
+    }
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+        if (sorted[i] != sorted[i + 1])
+            continue;
+        const int r = sorted[i];
+        if (i + 2 < n && sorted[i + 2] == r)
+            return r;  // three times
+        bool on_bridge = false;
+        for (auto it = std::lower_bound(directed.begin(), directed.end(), std::pair{r, INT_MIN});
+             it != directed.end() && it->first == r; ++it) {
+            on_bridge = on_bridge || has(r, it->second);
+        }
+        if (!on_bridge)
+            return r;
+    }
+    return n >= 2 * bridges + 3
+               ? -1
+               : sorted[std::adjacent_find(sorted.begin(), sorted.end()) - sorted.begin()];
+}
+
+Mesh polygon_mesh(MatrixXd V, std::vector<int> offsets, std::vector<int> corners) {
+    PolygonFaces polygons;
+    polygons.offsets = std::move(offsets);
+    polygons.corners = std::move(corners);
+    if (polygons.offsets.empty() || polygons.offsets.front() != 0 ||
+        polygons.offsets.back() != static_cast<int>(polygons.corners.size())) {
+        throw InvalidInputException("polygon_mesh: the offsets do not match the corners");
+    }
+    const int np = polygons.num_polygons();
+    int triangles = 0;
+    for (int p = 0; p < np; ++p) {
+        if (polygons.degree(p) < 3 || polygons.offsets[p + 1] > polygons.offsets.back()) {
+            throw InvalidInputException("polygon_mesh: face " + std::to_string(p) + " has " +
+                                        std::to_string(polygons.degree(p)) +
+                                        " vertices, expected at least 3");
+        }
+        triangles += polygons.degree(p) - 2;
+    }
+    MatrixXi F(triangles, 3);
+    polygons.triangle_offsets.assign(1, 0);
+    int row = 0;
+    for (int p = 0; p < np; ++p) {
+        const auto c = polygons.polygon(p);
+        for (std::size_t k = 1; k + 1 < c.size(); ++k) {
+            // At a bridge's end the fan meets corner 0 again: that triangle has no area.
+            if (c[k] == c[0] || c[k + 1] == c[0] || c[k] == c[k + 1])
+                continue;
+            F.row(row++) << c[0], c[k], c[k + 1];
+            polygons.triangle_polygon.push_back(p);
+        }
+        polygons.triangle_offsets.push_back(row);
+    }
+    F.conservativeResize(row, 3);
+    return Mesh(std::move(V), std::move(F), std::move(polygons));
+}
+
+void face_lists(const Mesh& mesh, std::vector<int>& offsets, std::vector<int>& corners) {
+    if (mesh.has_polygons()) {
+        offsets = mesh.polygons().offsets;
+        corners = mesh.polygons().corners;
+        return;
+    }
+    offsets.resize(mesh.num_faces() + 1);
+    corners.resize(3 * static_cast<std::size_t>(mesh.num_faces()));
+    for (int f = 0; f <= mesh.num_faces(); ++f)
+        offsets[f] = 3 * f;
+    for (int f = 0; f < mesh.num_faces(); ++f) {
+        for (int k = 0; k < 3; ++k)
+            corners[3 * f + k] = mesh.faces()(f, k);
+    }
 }
 
 void Mesh::set_positions(const MatrixXd& V) {

@@ -1,6 +1,7 @@
 #pragma once
 
-//! \file The triangle mesh of lapedit: positions, faces and their cached topology.
+//! \file The mesh of lapedit: positions, triangles and their cached topology, and the polygon
+//! faces of a mesh read or made with faces of more than three corners.
 
 #include <memory>
 #include <span>
@@ -46,8 +47,52 @@ struct Topology {
     bool is_manifold() const { return non_manifold_edges.empty() && non_manifold_vertices.empty(); }
 };
 
-//! A triangle mesh: V (#V by 3 double) and F (#F by 3 int, counter-clockwise seen from outside).
-//! Vertex order and count are exactly those of the input; anchors refer to vertex ids.
+//! The faces of a polygon mesh as they were given (degree >= 3, mixed), with the triangles the
+//! operators use: polygon p's fan triangles (corner 0 with each pair of consecutive corners) are
+//! rows triangle_offsets[p] .. triangle_offsets[p+1] of Mesh::faces(), in order.
+struct PolygonFaces {
+    //! CSR of corner indices: polygon p is corners[offsets[p] .. offsets[p+1]). #P+1 offsets.
+    std::vector<int> offsets;
+    std::vector<int> corners;
+    //! #P+1 offsets into the rows of Mesh::faces(); a polygon has at most degree - 2 triangles
+    //! (fewer when a fan triangle repeated an earlier face and was removed).
+    std::vector<int> triangle_offsets;
+    //! #F: the polygon each triangle of Mesh::faces() belongs to.
+    std::vector<int> triangle_polygon;
+    //! #E by 2 unique undirected polygon edges (no fan diagonals), edges(e,0) < edges(e,1),
+    //! sorted lexicographically.
+    MatrixXi edges;
+    //! CSR: the polygons around vertex v, ascending (once each). #V+1 offsets. The corners of
+    //! these polygons are the vertices the polygon operators couple v with.
+    std::vector<int> vertex_polygon_offsets;
+    std::vector<int> vertex_polygons;
+
+    int num_polygons() const { return static_cast<int>(offsets.size()) - 1; }
+    int degree(int p) const { return offsets[p + 1] - offsets[p]; }
+    //! The polygons around vertex v, ascending.
+    std::span<const int> polygons_of(int v) const {
+        return {vertex_polygons.data() + vertex_polygon_offsets[v],
+                vertex_polygons.data() + vertex_polygon_offsets[v + 1]};
+    }
+    //! Corner ids of polygon p, in the order given.
+    std::span<const int> polygon(int p) const {
+        return {corners.data() + offsets[p], corners.data() + offsets[p + 1]};
+    }
+};
+
+//! The vertex that makes a polygon's corner list degenerate, or -1 when none does: two
+//! consecutive corners (cyclically) that are the same vertex, or a vertex that repeats other
+//! than at the ends of a bridge. A bridge is an edge the polygon runs along once in each
+//! direction whose two ends both appear twice, as a polygon with a hole cut open to its
+//! outline does (`... u v ... v u ...`); its ends are the only corners that may repeat (a
+//! spike `u v u` is refused), and at least three corners must be left off the bridges. For a
+//! triangle: the first corner of a repeated pair (a if a == b or a == c, else b).
+int repeated_corner(std::span<const int> corners);
+
+//! A triangle mesh: V (#V by 3 double) and F (#F by 3 int, counter-clockwise seen from outside),
+//! and for a mesh with faces of more than three corners also those faces (PolygonFaces), whose
+//! fan triangulation F is. Vertex order and count are exactly those of the input; anchors refer
+//! to vertex ids.
 class Mesh {
 public:
     Mesh() = default;
@@ -55,6 +100,13 @@ public:
     //! \throw InvalidInputException if V is not #V by 3 or has a non-finite entry, F is not #F
     //! by 3, a face index is out of range, or a face repeats a vertex (the message names it).
     Mesh(MatrixXd V, MatrixXi F);
+
+    //! A polygon mesh: F must be the fan triangulation `polygons` describes (triangle_offsets
+    //! and triangle_polygon filled; `edges` is computed here). Polygons that are all triangles
+    //! make a plain triangle mesh (has_polygons() false).
+    //! \throw InvalidInputException as above, or if a polygon has a problem (polygon_problem(),
+    //! the message names its face id), or F does not match the polygons.
+    Mesh(MatrixXd V, MatrixXi F, PolygonFaces polygons);
 
     int num_vertices() const { return static_cast<int>(V_.rows()); }
     int num_faces() const { return static_cast<int>(F_.rows()); }
@@ -66,6 +118,13 @@ public:
     const MatrixXi& faces() const { return F_; }
     //! Connectivity, computed once when the mesh is built.
     const Topology& topology() const { return *topology_; }
+
+    //! True when the mesh keeps polygon faces, at least one of more than three corners.
+    bool has_polygons() const { return polygons_ != nullptr; }
+    //! The polygon faces; only when has_polygons().
+    const PolygonFaces& polygons() const { return *polygons_; }
+    //! Number of faces as given: polygons, or triangles for a triangle mesh.
+    int num_polygons() const { return polygons_ ? polygons_->num_polygons() : num_faces(); }
 
     //! Replace the positions (same #V, all finite); topology is kept.
     //! \throw InvalidInputException on a size mismatch or a non-finite value.
@@ -88,8 +147,17 @@ private:
     MatrixXd V_;
     MatrixXi F_;
     std::shared_ptr<const Topology> topology_ = std::make_shared<Topology>();
+    std::shared_ptr<const PolygonFaces> polygons_;
     std::vector<std::string> read_notes_;
 };
+
+//! The polygon mesh of V and the polygons (CSR: offsets, #P+1, into corners), F their fan
+//! triangulation (no face is removed). For generators and tests.
+//! \throw InvalidInputException as the constructor.
+Mesh polygon_mesh(MatrixXd V, std::vector<int> offsets, std::vector<int> corners);
+
+//! The mesh's faces as given, as a CSR (offsets, corners): its polygons, or its triangles.
+void face_lists(const Mesh& mesh, std::vector<int>& offsets, std::vector<int>& corners);
 
 //! Builds the topology of #V vertices and the faces F. Exposed for tests.
 Topology compute_topology(int num_vertices, const MatrixXi& F);
