@@ -217,3 +217,47 @@ Mesh bar(int segments, double length, double width) {
 }
 
 }  // namespace lapedit
+
+namespace lapedit {
+namespace {
+
+// The quads of a mesh whose faces come in pairs (a b d) (a d c), one pair per cell.
+Mesh as_quads(const Mesh& paired) {
+    const MatrixXi& F = paired.faces();
+    std::vector<int> offsets{0}, corners;
+    corners.reserve(2 * static_cast<std::size_t>(F.rows()));
+    for (Eigen::Index f = 0; f + 1 < F.rows(); f += 2) {
+        corners.insert(corners.end(), {F(f, 0), F(f, 1), F(f, 2), F(f + 1, 2)});
+        offsets.push_back(static_cast<int>(corners.size()));
+    }
+    return polygon_mesh(paired.positions(), std::move(offsets), std::move(corners));
+}
+
+}  // namespace
+
+Mesh quad_grid(int nx, int ny, double sx, double sy) {
+    return as_quads(grid(nx, ny, sx, sy));
+}
+
+Mesh quad_cube(int n, double size) {
+    return as_quads(cube(n, size));
+}
+
+Mesh quad_torus(int nu, int nv, double R, double r) {
+    return as_quads(torus(nu, nv, R, r));
+}
+
+Mesh quad_bar(int segments, double length, double width) {
+    return as_quads(bar(segments, length, width));
+}
+
+Mesh quad_sphere(int n, double radius) {
+    Mesh sphere = quad_cube(n, 2.0);
+    MatrixXd V = sphere.positions();
+    for (Eigen::Index v = 0; v < V.rows(); ++v)
+        V.row(v) *= radius / V.row(v).norm();
+    sphere.set_positions(V);
+    return sphere;
+}
+
+}  // namespace lapedit

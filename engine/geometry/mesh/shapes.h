@@ -31,4 +31,15 @@ Mesh torus(int nu, int nv, double R = 1.0, double r = 0.35);
 //! classic bending benchmark.
 Mesh bar(int segments, double length = 4.0, double width = 1.0);
 
+//! The quad variants: the same vertices (ids and positions) as grid(), cube(), torus() and
+//! bar(), whose triangles come in pairs (a b d) (a d c) of one cell, kept as the quads
+//! (a b d c). Their fan triangulation is the triangle mesh's faces, in the same order.
+Mesh quad_grid(int nx, int ny, double sx = 1.0, double sy = 1.0);
+Mesh quad_cube(int n, double size = 1.0);
+Mesh quad_torus(int nu, int nv, double R = 1.0, double r = 0.35);
+Mesh quad_bar(int segments, double length = 4.0, double width = 1.0);
+//! The quad sphere: quad_cube(n)'s vertices projected onto the sphere of `radius` around the
+//! centre. 6n² quads.
+Mesh quad_sphere(int n, double radius = 1.0);
+
 }  // namespace lapedit

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,90 @@ Vector3d corner_cotangents(const Mesh& mesh, int f, const Mollification& m) {
     return cot;
 }
 
+// The corners of polygon p as rows.
+MatrixXd polygon_corners(const Mesh& mesh, std::span<const int> polygon) {
+    MatrixXd X(static_cast<Eigen::Index>(polygon.size()), 3);
+    for (std::size_t k = 0; k < polygon.size(); ++k)
+        X.row(static_cast<Eigen::Index>(k)) = mesh.positions().row(polygon[k]);
+    return X;
+}
+
+// Cotangents at the three corners of the triangle (a, b, c); false when it has zero area (it
+// then adds nothing: its cotangents are unbounded).
+bool triangle_cotangents(const Vector3d& a, const Vector3d& b, const Vector3d& c, Vector3d& cot) {
+    const Corners t{{a, b, c}};
+    const double twice_area = (b - a).cross(c - a).norm();
+    if (has_zero_area(t, twice_area))
+        return false;
+    for (int k = 0; k < 3; ++k) {
+        const Vector3d u = t.p[(k + 1) % 3] - t.p[k];
+        const Vector3d v = t.p[(k + 2) % 3] - t.p[k];
+        cot[k] = u.dot(v) / twice_area;
+    }
+    return true;
+}
+
+// The n by n symmetric Laplacian (D − W form) of a polygon of more than three corners:
+// Pᵀ L_fan P over its refined fan around the virtual vertex (local index n).
+MatrixXd polygon_element(const MatrixXd& X, const VectorXd& w) {
+    const auto n = static_cast<int>(X.rows());
+    const Vector3d x = X.transpose() * w;
+    MatrixXd L = MatrixXd::Zero(n + 1, n + 1);
+    for (int i = 0; i < n; ++i) {
+        const int j = (i + 1) % n;
+        const int id[3] = {i, j, n};
+        Vector3d cot;
+        if (!triangle_cotangents(X.row(i).transpose(), X.row(j).transpose(), x, cot))
+            continue;
+        for (int k = 0; k < 3; ++k) {
+            const int a = id[(k + 1) % 3], b = id[(k + 2) % 3];
+            const double weight = 0.5 * cot[k];
+            L(a, b) -= weight;
+            L(b, a) -= weight;
+            L(a, a) += weight;
+            L(b, b) += weight;
+        }
+    }
+    // Pᵀ L P with P = [I; wᵀ].
+    const MatrixXd Lcc = L.topLeftCorner(n, n);
+    const VectorXd Lcv = L.topRightCorner(n, 1);
+    return Lcc + Lcv * w.transpose() + w * Lcv.transpose() + L(n, n) * (w * w.transpose());
+}
+
+// The cotangent weight triplets of a polygon mesh's polygon operator (each corner pair of a
+// polygon; a pair that is one vertex twice, at a bridge, is left out: it only moves weight
+// within that vertex).
+void polygon_cotangent_triplets(const Mesh& mesh, std::vector<Triplet>& triplets) {
+    const PolygonFaces& polygons = mesh.polygons();
+    for (int p = 0; p < polygons.num_polygons(); ++p) {
+        const auto c = polygons.polygon(p);
+        const MatrixXd X = polygon_corners(mesh, c);
+        const auto n = static_cast<int>(c.size());
+        if (n == 3) {
+            Vector3d cot;
+            if (!triangle_cotangents(X.row(0).transpose(), X.row(1).transpose(),
+                                     X.row(2).transpose(), cot))
+                continue;
+            for (int k = 0; k < 3; ++k) {
+                const int i = c[(k + 1) % 3], j = c[(k + 2) % 3];
+                triplets.emplace_back(i, j, 0.5 * cot[k]);
+                triplets.emplace_back(j, i, 0.5 * cot[k]);
+            }
+            continue;
+        }
+        const MatrixXd L = polygon_element(X, virtual_vertex_weights(X));
+        // One value per pair, in both orders: W is exactly symmetric.
+        for (int a = 0; a < n; ++a) {
+            for (int b = a + 1; b < n; ++b) {
+                if (c[a] == c[b])
+                    continue;
+                triplets.emplace_back(c[a], c[b], -L(a, b));
+                triplets.emplace_back(c[b], c[a], -L(a, b));
+            }
+        }
+    }
+}
+
 // How the diagonal of the assembled matrix is filled from the weights.
 enum class Form { Weights, Symmetric, Normalized };
 
@@ -106,14 +191,19 @@ SparseMatrix assemble(const Mesh& mesh, const WeightOptions& options, Form form,
     const MatrixXi& F = mesh.faces();
     const bool diagonal = form != Form::Weights;
 
+    const bool polygonal = mesh.has_polygons() && options.polygons == PolygonOperator::Polygon;
     std::vector<Triplet> triplets;
     if (options.weights == Weights::Uniform) {
-        triplets.reserve(2 * static_cast<size_t>(topo.num_edges()) + (diagonal ? n : 0));
-        for (int e = 0; e < topo.num_edges(); ++e) {
-            const int i = topo.edges(e, 0), j = topo.edges(e, 1);
+        // A polygon mesh's umbrella: the polygon edges, no diagonal.
+        const MatrixXi& E = polygonal ? mesh.polygons().edges : topo.edges;
+        triplets.reserve(2 * static_cast<size_t>(E.rows()) + (diagonal ? n : 0));
+        for (int e = 0; e < E.rows(); ++e) {
+            const int i = E(e, 0), j = E(e, 1);
             triplets.emplace_back(i, j, 1.0);
             triplets.emplace_back(j, i, 1.0);
         }
+    } else if (polygonal) {
+        polygon_cotangent_triplets(mesh, triplets);
     } else {
         triplets.reserve(6 * static_cast<size_t>(mesh.num_faces()) + (diagonal ? n : 0));
         const Mollification m = mollification(mesh);
@@ -201,6 +291,52 @@ const NameTable<Weights>& weights_names() {
     static const NameTable<Weights> table = {{Weights::Uniform, "uniform"},
                                              {Weights::Cotangent, "cotangent"}};
     return table;
+}
+
+const NameTable<PolygonOperator>& polygon_operator_names() {
+    static const NameTable<PolygonOperator> table = {{PolygonOperator::Polygon, "polygon"},
+                                                     {PolygonOperator::Fan, "fan"}};
+    return table;
+}
+
+const char* to_string(PolygonOperator op) {
+    return name_in(polygon_operator_names(), op);
+}
+
+VectorXd virtual_vertex_weights(const MatrixXd& corners) {
+    const auto n = static_cast<int>(corners.rows());
+    if (n < 3 || corners.cols() != 3) {
+        throw InvalidInputException("virtual_vertex_weights: expected n >= 3 corners by 3, got " +
+                                    std::to_string(corners.rows()) + " by " +
+                                    std::to_string(corners.cols()));
+    }
+    // Relative to the centroid: the answer is affine-invariant, the rounding is not.
+    const Eigen::RowVector3d centroid = corners.colwise().mean();
+    const MatrixXd Y = corners.rowwise() - centroid;
+    // Σ_i |d_i × (x − y_i)|² with d_i = y_i+1 − y_i is (x − y_i)ᵀ (|d_i|² I − d_i d_iᵀ) (x − y_i)
+    // summed: its minimum solves K x = Σ_i K_i y_i.
+    Eigen::Matrix3d K = Eigen::Matrix3d::Zero();
+    Vector3d r = Vector3d::Zero();
+    for (int i = 0; i < n; ++i) {
+        const Vector3d y = Y.row(i).transpose();
+        const Vector3d d = Y.row((i + 1) % n).transpose() - y;
+        const Eigen::Matrix3d Ki =
+            d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose();
+        K += Ki;
+        r += Ki * y;
+    }
+    const Vector3d x = K.completeOrthogonalDecomposition().solve(r);
+    // The least-norm affine weights that give x.
+    MatrixXd A(4, n);
+    A.topRows(3) = Y.transpose();
+    A.row(3).setOnes();
+    Eigen::Vector4d b;
+    b << x, 1.0;
+    return A.completeOrthogonalDecomposition().solve(b);
+}
+
+MatrixXd polygon_laplacian_element(const MatrixXd& corners) {
+    return polygon_element(corners, virtual_vertex_weights(corners));
 }
 
 const char* to_string(Weights weights) {
@@ -346,11 +482,65 @@ VectorXd intrinsic_vertex_areas(const Mesh& mesh, MassType type, double epsilon)
     return A;
 }
 
+// One triangle's shares of the vertex areas, by corner: as add_face_areas, for a triangle given
+// by its corners (none for a triangle of zero area outside the barycentric type).
+Vector3d triangle_shares(const Vector3d& a, const Vector3d& b, const Vector3d& c, MassType type) {
+    const Corners t{{a, b, c}};
+    const double twice_area = (b - a).cross(c - a).norm();
+    Vector3d shares = Vector3d::Zero();
+    if (type != MassType::Barycentric && has_zero_area(t, twice_area))
+        return shares;
+    Vector3d dot, sq;
+    for (int k = 0; k < 3; ++k) {
+        const int i = (k + 1) % 3, j = (k + 2) % 3;
+        dot[k] = (t.p[i] - t.p[k]).dot(t.p[j] - t.p[k]);
+        sq[k] = (t.p[j] - t.p[i]).squaredNorm();
+    }
+    const MatrixXi F = (MatrixXi(1, 3) << 0, 1, 2).finished();
+    VectorXd A = VectorXd::Zero(3);
+    add_face_areas(F, 0, 0.5 * twice_area, dot, sq, type, A);
+    return A;
+}
+
+// Lumped Pᵀ M_fan P: a corner keeps its share of the refined fan and gets w_i of the virtual
+// vertex's (P's rows sum to one, so the row sums of Pᵀ M P are M_ii + w_i M_vv).
+VectorXd polygon_vertex_areas(const Mesh& mesh, MassType type) {
+    VectorXd A = VectorXd::Zero(mesh.num_vertices());
+    const PolygonFaces& polygons = mesh.polygons();
+    for (int p = 0; p < polygons.num_polygons(); ++p) {
+        const auto c = polygons.polygon(p);
+        const MatrixXd X = polygon_corners(mesh, c);
+        const auto n = static_cast<int>(c.size());
+        if (n == 3) {
+            const Vector3d s = triangle_shares(X.row(0).transpose(), X.row(1).transpose(),
+                                               X.row(2).transpose(), type);
+            for (int k = 0; k < 3; ++k)
+                A[c[k]] += s[k];
+            continue;
+        }
+        const VectorXd w = virtual_vertex_weights(X);
+        const Vector3d x = X.transpose() * w;
+        VectorXd local = VectorXd::Zero(n + 1);
+        for (int i = 0; i < n; ++i) {
+            const int j = (i + 1) % n;
+            const Vector3d s = triangle_shares(X.row(i).transpose(), X.row(j).transpose(), x, type);
+            local[i] += s[0];
+            local[j] += s[1];
+            local[n] += s[2];
+        }
+        for (int i = 0; i < n; ++i)
+            A[c[i]] += local[i] + w[i] * local[n];
+    }
+    return A;
+}
+
 }  // namespace
 
-VectorXd vertex_areas(const Mesh& mesh, MassType type) {
+VectorXd vertex_areas(const Mesh& mesh, MassType type, PolygonOperator polygons) {
     if (const GeometryFrame frame = frame_of(mesh); !frame.identity())
-        return areas_to_world(vertex_areas(frame.local(mesh), type), frame, __func__);
+        return areas_to_world(vertex_areas(frame.local(mesh), type, polygons), frame, __func__);
+    if (mesh.has_polygons() && polygons == PolygonOperator::Polygon)
+        return polygon_vertex_areas(mesh, type);
     if (const Mollification m = mollification(mesh); m.applied())
         return intrinsic_vertex_areas(mesh, type, m.epsilon);
     VectorXd A = VectorXd::Zero(mesh.num_vertices());
@@ -371,8 +561,8 @@ VectorXd vertex_areas(const Mesh& mesh, MassType type) {
     return A;
 }
 
-SparseMatrix mass_matrix(const Mesh& mesh, MassType type) {
-    const VectorXd A = vertex_areas(mesh, type);
+SparseMatrix mass_matrix(const Mesh& mesh, MassType type, PolygonOperator polygons) {
+    const VectorXd A = vertex_areas(mesh, type, polygons);
     std::vector<Triplet> triplets;
     triplets.reserve(A.size());
     for (int v = 0; v < A.size(); ++v)

@@ -31,6 +31,24 @@ namespace lapedit {
 
 enum class Weights { Uniform, Cotangent };
 
+//! How the operators treat the polygons of a polygon mesh (Mesh::has_polygons(); a triangle
+//! mesh ignores it and takes the triangle path, bit for bit).
+//! - Polygon: the polygon Laplacian of Bunge, Herholz, Kazhdan and Botsch, "Polygon Laplacian
+//!   Made Simple" (Eurographics 2020). Each polygon of more than three corners gets a virtual
+//!   vertex x = Σ w_i x_i (Σ w_i = 1), the point minimizing the sum of squared areas of the
+//!   triangles (x, x_i, x_i+1), with the least-norm weights w that give it; P prolongs corner
+//!   values to the corners and the virtual vertices (identity, plus the row w per polygon), and
+//!   the operators are L = Pᵀ L_fan P and M = lumped Pᵀ M_fan P over that refined fan. A
+//!   triangle is its own cotangent element. L couples every pair of corners of a polygon (its
+//!   diagonals too) and reproduces linear functions on planar polygons. Uniform (umbrella)
+//!   weights are 1 on the polygon edges, never on a diagonal. No mollification: a fan triangle
+//!   of zero area adds nothing.
+//! - Fan: the triangle operators of the mesh's fan triangulation (Mesh::faces()).
+enum class PolygonOperator { Polygon, Fan };
+
+//! Human-readable name: "polygon" / "fan".
+const char* to_string(PolygonOperator op);
+
 //! Options of the weight computation.
 struct WeightOptions {
     Weights weights = Weights::Cotangent;
@@ -38,7 +56,20 @@ struct WeightOptions {
     //! weight w_ij is clamped, not the two half-terms; uniform weights are never clamped.
     bool clamp = false;
     double clamp_min = 0.0;
+    //! A polygon mesh's operators (ignored for a triangle mesh).
+    PolygonOperator polygons = PolygonOperator::Polygon;
 };
+
+//! The virtual vertex of a polygon (Bunge et al. 2020): the affine weights w (n, Σ w = 1) of
+//! its corners (`corners`, n by 3, n >= 3) whose point x = Σ w_i x_i minimizes the sum of the
+//! squared areas of the fan triangles (x, x_i, x_i+1), the least-norm weights that give it. The
+//! corners are taken relative to their centroid; corners on one line give the centroid.
+VectorXd virtual_vertex_weights(const MatrixXd& corners);
+
+//! The polygon Laplacian of one polygon (corners n by 3, n >= 3), n by n in the D − W form:
+//! Pᵀ L_fan P over the fan around its virtual vertex, for triangles too (where it equals the
+//! triangle's cotangent matrix up to rounding; the operators above use the triangle's own).
+MatrixXd polygon_laplacian_element(const MatrixXd& corners);
 
 //! Intrinsic mollification (Sharp & Crane 2020, "A Laplacian for Nonmanifold Triangle
 //! Meshes", §4.5), used automatically when a mesh has a degenerate face (zero area up to
@@ -102,9 +133,14 @@ enum class MassType { Barycentric, MixedVoronoi };
 //! of the area at the obtuse / other corners of obtuse ones). Both sum to the total area.
 //! A mesh with a degenerate face is mollified (see Mollification), so every face has an area
 //! to share. Right triangles take the Voronoi branch (the circumcentre is on the hypotenuse).
-VectorXd vertex_areas(const Mesh& mesh, MassType type = MassType::MixedVoronoi);
+//! A polygon mesh with PolygonOperator::Polygon: the lumped Pᵀ M_fan P, i.e. each corner's share
+//! of its polygon's refined fan plus w_i times the virtual vertex's share (`type` gives the
+//! shares of each fan triangle); a triangle of a mixed mesh gives its shares as above.
+VectorXd vertex_areas(const Mesh& mesh, MassType type = MassType::MixedVoronoi,
+                      PolygonOperator polygons = PolygonOperator::Polygon);
 
 //! Diagonal mass matrix diag(vertex_areas). Isolated vertices get mass 0.
-SparseMatrix mass_matrix(const Mesh& mesh, MassType type = MassType::MixedVoronoi);
+SparseMatrix mass_matrix(const Mesh& mesh, MassType type = MassType::MixedVoronoi,
+                         PolygonOperator polygons = PolygonOperator::Polygon);
 
 }  // namespace lapedit

@@ -90,8 +90,8 @@ private:
 
 // Masses of the generalized problem: the mesh's vertex areas with each isolated vertex given the
 // mean mass of the others (a zero would make the pencil singular there).
-VectorXd generalized_mass(const Mesh& mesh, MassType type) {
-    VectorXd mass = vertex_areas(mesh, type);
+VectorXd generalized_mass(const Mesh& mesh, MassType type, PolygonOperator polygons) {
+    VectorXd mass = vertex_areas(mesh, type, polygons);
     const Topology& t = mesh.topology();
     std::vector<char> isolated(mesh.num_vertices(), 0);
     for (const int v : t.isolated_vertices)
@@ -518,8 +518,9 @@ SpectralResult laplacian_eigenpairs(const Mesh& mesh, const SpectralOptions& opt
         report_progress(options.progress, "eigenpairs: Laplacian", -1);
         const SparseMatrix L = symmetric_laplacian(mesh, options.weights);
         SpectralResult result;
-        result.mass =
-            options.generalized ? generalized_mass(mesh, options.mass) : VectorXd::Ones(n);
+        result.mass = options.generalized
+                          ? generalized_mass(mesh, options.mass, options.weights.polygons)
+                          : VectorXd::Ones(n);
         if (method == SpectralMethod::Dense) {
             step = "the dense eigensolver";
             report_progress(options.progress, "eigenpairs: dense", -1);

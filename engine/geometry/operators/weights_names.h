@@ -15,4 +15,7 @@ const NameTable<Weights>& weights_names();
 //! \throw InvalidInputException naming the text and the accepted names.
 Weights weights_from_string(const std::string& text);
 
+//! "polygon" / "fan": the name table of PolygonOperator.
+const NameTable<PolygonOperator>& polygon_operator_names();
+
 }  // namespace lapedit
