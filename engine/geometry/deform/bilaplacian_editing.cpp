@@ -44,7 +44,7 @@ void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
     const Topology& topology = rest.topology();
 
     const SparseMatrix L = symmetric_laplacian(rest, options.weights);
-    const VectorXd area = vertex_areas(rest, options.mass);
+    const VectorXd area = vertex_areas(rest, options.mass, options.weights.polygons);
     // With d = 0 outside the ROI, (L d)_i can be non-zero only on the ROI and ring 1: those are
     // the rows of the energy. Their stencils reach ring 2, the last column the patch needs.
     const int num_rows = patch.whole_mesh ? patch.size() : patch.layer_end[1];

@@ -65,11 +65,21 @@ DeformationPatch make_deformation_patch(const Mesh& mesh, const std::vector<int>
         const int begin = r == 1 ? 0 : patch.layer_end[r - 2];
         const int end = patch.layer_end[r - 1];
         std::vector<int> ring;
+        const auto visit = [&](int u) {
+            if (layer[u] < 0) {
+                layer[u] = r;
+                ring.push_back(u);
+            }
+        };
         for (int k = begin; k < end; ++k) {
-            for (const int u : t.neighbors(patch.vertices[k])) {
-                if (layer[u] < 0) {
-                    layer[u] = r;
-                    ring.push_back(u);
+            const int v = patch.vertices[k];
+            for (const int u : t.neighbors(v))
+                visit(u);
+            // The polygon operators couple every corner of a polygon (its diagonals too).
+            if (mesh.has_polygons()) {
+                for (const int p : mesh.polygons().polygons_of(v)) {
+                    for (const int u : mesh.polygons().polygon(p))
+                        visit(u);
                 }
             }
         }

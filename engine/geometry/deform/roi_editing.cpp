@@ -141,7 +141,34 @@ void roi_editing_precompute(const Mesh& rest, const std::vector<int>& roi,
         // the held one-ring.
         std::vector<int> touching;
         std::vector<int> held;
-        for (int f = 0; f < rest.num_faces(); ++f) {
+        // A polygon mesh's polygon operators: the polygons touching a solved vertex, whose
+        // corners are all coupled with it.
+        const bool polygonal =
+            rest.has_polygons() && options.weights.polygons == PolygonOperator::Polygon;
+        std::vector<int> touching_polygons;
+        if (polygonal) {
+            const PolygonFaces& polygons = rest.polygons();
+            for (int p = 0; p < polygons.num_polygons(); ++p) {
+                for (const int v : polygons.polygon(p)) {
+                    if (global_to_local[v] >= 0) {
+                        touching_polygons.push_back(p);
+                        break;
+                    }
+                }
+            }
+            for (const int p : touching_polygons) {
+                for (int t = polygons.triangle_offsets[p]; t < polygons.triangle_offsets[p + 1];
+                     ++t)
+                    touching.push_back(t);
+                for (const int v : polygons.polygon(p)) {
+                    if (global_to_local[v] == -1) {
+                        global_to_local[v] = -2;
+                        held.push_back(v);
+                    }
+                }
+            }
+        }
+        for (int f = 0; f < rest.num_faces() && !polygonal; ++f) {
             for (int k = 0; k < 3; ++k) {
                 if (global_to_local[rest.faces()(f, k)] >= 0) {
                     touching.push_back(f);
@@ -149,7 +176,7 @@ void roi_editing_precompute(const Mesh& rest, const std::vector<int>& roi,
                 }
             }
         }
-        for (const int f : touching) {
+        for (const int f : polygonal ? std::vector<int>{} : touching) {
             for (int k = 0; k < 3; ++k) {
                 const int v = rest.faces()(f, k);
                 if (global_to_local[v] == -1) {
@@ -167,12 +194,24 @@ void roi_editing_precompute(const Mesh& rest, const std::vector<int>& roi,
         MatrixXd local_V(num_local, 3);
         for (int i = 0; i < num_local; ++i)
             local_V.row(i) = rest.positions().row(next.local_to_global[i]);
-        MatrixXi local_F(touching.size(), 3);
-        for (size_t i = 0; i < touching.size(); ++i) {
-            for (int k = 0; k < 3; ++k)
-                local_F(i, k) = global_to_local[rest.faces()(touching[i], k)];
-        }
-        const Mesh local(std::move(local_V), std::move(local_F));
+        const auto local_mesh = [&] {
+            if (polygonal) {
+                std::vector<int> offsets{0}, corners;
+                for (const int p : touching_polygons) {
+                    for (const int v : rest.polygons().polygon(p))
+                        corners.push_back(global_to_local[v]);
+                    offsets.push_back(static_cast<int>(corners.size()));
+                }
+                return polygon_mesh(std::move(local_V), std::move(offsets), std::move(corners));
+            }
+            MatrixXi local_F(touching.size(), 3);
+            for (size_t i = 0; i < touching.size(); ++i) {
+                for (int k = 0; k < 3; ++k)
+                    local_F(i, k) = global_to_local[rest.faces()(touching[i], k)];
+            }
+            return Mesh(std::move(local_V), std::move(local_F));
+        };
+        const Mesh local = local_mesh();
         const SparseMatrix A = local_laplacian_rows(local, next.num_solved, touching,
                                                     next.local_to_global, options.weights, who);
 

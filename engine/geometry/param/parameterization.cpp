@@ -75,6 +75,25 @@ Mesh submesh(const Mesh& mesh, const std::vector<int>& face_ids) {
     MatrixXi F(static_cast<Eigen::Index>(face_ids.size()), 3);
     for (size_t i = 0; i < face_ids.size(); ++i)
         F.row(static_cast<Eigen::Index>(i)) = mesh.faces().row(face_ids[i]);
+    // A chart of whole polygons keeps them (its operators are the polygon mesh's), when their
+    // fans are exactly these triangles in this order; otherwise it is the triangles.
+    if (mesh.has_polygons() && !face_ids.empty()) {
+        const PolygonFaces& polygons = mesh.polygons();
+        std::vector<int> offsets{0}, corners;
+        int last = -1;
+        for (const int f : face_ids) {
+            const int p = polygons.triangle_polygon[f];
+            if (p == last)
+                continue;
+            last = p;
+            const auto c = polygons.polygon(p);
+            corners.insert(corners.end(), c.begin(), c.end());
+            offsets.push_back(static_cast<int>(corners.size()));
+        }
+        Mesh part = polygon_mesh(mesh.positions(), std::move(offsets), std::move(corners));
+        if (part.faces().rows() == F.rows() && part.faces() == F)
+            return part;
+    }
     return Mesh(mesh.positions(), std::move(F));
 }
 
