@@ -52,6 +52,7 @@ void fields(F&, ClearAnchorsCommand&) {}
 template <class F>
 void fields(F& f, SetWeightsCommand& c) {
     f("weights", c.weights, weights_names());
+    f("polygons", c.polygons, polygon_operator_names());
 }
 template <class F>
 void fields(F& f, SetAnchorWeightCommand& c) {

@@ -82,6 +82,7 @@ struct ClearAnchorsCommand {
 //! The four settings commands mirror their JSON; their ranges are check_setting's.
 struct SetWeightsCommand {
     Named<Weights> weights;
+    std::optional<Named<PolygonOperator>> polygons;  //!< absent: unchanged
     FailedReason failed;
 };
 struct SetAnchorWeightCommand {

@@ -129,6 +129,8 @@ CommandEffects run(const Context&, const ApplyShapeAsRestCommand&, const Mesh& m
 
 CommandEffects run(const Context&, const SetWeightsCommand& c, const Mesh&, Document& doc) {
     doc.deform.weights = c.weights.value;
+    if (c.polygons)
+        doc.deform.polygons = c.polygons->value;
     return {.solve = doc.deform.live && doc.has_constraints(), .field = true};
 }
 

@@ -126,6 +126,9 @@ std::size_t key_hash(const StructureOptions& key) {
 const NameTable<Weights>& weights_table() {
     return weights_names();
 }
+const NameTable<PolygonOperator>& polygons_table() {
+    return polygon_operator_names();
+}
 const NameTable<DeformationMethod>& method_table() {
     return deformation_method_names();
 }
@@ -164,6 +167,25 @@ const std::vector<DeformOption>& deform_options() {
                     .label = "Laplacian weights",
                     .tooltip = nullptr,
                     .choice_labels = {"Umbrella (uniform)", "Cotangent"}}},
+        {.id = DeformOptionId::Polygons,
+         .name = "polygons",
+         .kind = OptionKind::Choice,
+         .effect = OptionEffect::Structure,
+         .choices = choice_names<polygons_table>,
+         .get = get_choice<&S::polygons, polygons_table>,
+         .set = set_choice<&S::polygons, polygons_table>,
+         .to_key = to_key<&S::polygons, &K::polygons>,
+         .key_hash = key_hash<&K::polygons>,
+         .command = "set_weights",
+         .argument = "polygons",
+         .lap = {{"-polygons", "", nullptr,
+                  "a polygon mesh's operators: polygon (the polygon Laplacian, the default) or "
+                  "fan (its fan triangulation's)"}},
+         .widget = {.panel = OptionPanel::Weights,
+                    .label = "Polygon meshes",
+                    .tooltip = "Polygon Laplacian (Bunge et al. 2020) or the fan triangulation's "
+                               "triangle operators; a triangle mesh is the same either way",
+                    .choice_labels = {"Polygon Laplacian", "Fan triangulation"}}},
         {.id = DeformOptionId::AnchorWeight,
          .name = "anchor_weight",
          .kind = OptionKind::Double,

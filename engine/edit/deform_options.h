@@ -28,6 +28,7 @@ namespace lapedit {
 //! The options, in the order of DeformSettings (and of the rows of deform_options()).
 enum class DeformOptionId {
     Weights,
+    Polygons,
     AnchorWeight,
     Method,
     Iterations,
@@ -55,6 +56,7 @@ using OptionValue = std::variant<std::monostate, bool, int, double, std::string>
 //! (make_structure_key). Compared whole by same_factorization and same_system.
 struct StructureOptions {
     Weights weights = Weights::Cotangent;
+    PolygonOperator polygons = PolygonOperator::Polygon;  //!< every method, on a polygon mesh
     double anchor_weight = 0;         //!< LeastSquares, Roi: w of the anchor (handle) rows
     bool handle_as_boundary = false;  //!< Roi
 

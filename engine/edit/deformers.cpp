@@ -47,12 +47,14 @@ struct WithResidual : PreparedSolver {
 };
 
 std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> solver,
-                                              const Mesh& mesh, Weights weights) {
+                                              const Mesh& mesh, Weights weights,
+                                              PolygonOperator polygons) {
     if (!solver)
         return solver;
     auto s = std::make_unique<WithResidual>();
     WeightOptions w;
     w.weights = weights;
+    w.polygons = polygons;
     s->frame = frame_of(mesh);
     s->L = normalized_laplacian(mesh, w);
     s->delta = s->frame.identity() ? MatrixXd(s->L * mesh.positions())
@@ -79,7 +81,7 @@ public:
                 throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
             rest.set_positions(*positions);
         }
-        return with_residual(prepare_editing(rest, key), rest, key.weights);
+        return with_residual(prepare_editing(rest, key), rest, key.weights, key.polygons);
     }
 
 private:

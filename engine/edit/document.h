@@ -61,6 +61,8 @@ DeformationMethod parse_deformation_method(const std::string& name);
 //! range, structure or value, `lap` flag, widget); editing_methods.h says which method reads it.
 struct DeformSettings {
     Weights weights = Weights::Cotangent;
+    //! A polygon mesh's operators: the polygon Laplacian or its fan triangulation's.
+    PolygonOperator polygons = PolygonOperator::Polygon;
     //! w of the soft anchor rows (least squares) or handle rows (ROI); unset = the method's
     //! default (1 and 1000).
     std::optional<double> anchor_weight;

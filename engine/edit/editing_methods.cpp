@@ -159,6 +159,7 @@ std::unique_ptr<PreparedSolver> prepare_linear(
 std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
     EditingOptions o;
     o.weights.weights = k.weights;
+    o.weights.polygons = k.polygons;
     o.anchor_weight = k.anchor_weight;
     return prepare_linear<LeastSquaresSolver>(
         mesh, k,
@@ -171,6 +172,7 @@ std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const St
 std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKey& k) {
     EditingOptions o;
     o.weights.weights = k.weights;
+    o.weights.polygons = k.polygons;
     return prepare_linear<SystemSolver<HardEditingData>>(
         mesh, k, [&](HardEditingData& d) { hard_editing_precompute(mesh, k.anchors, o, d); },
         hard_editing_solve, hard_editing_change_anchors, handle_basis_update);
@@ -181,6 +183,7 @@ std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKe
 std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey& k) {
     RoiEditingOptions o;
     o.weights.weights = k.weights;
+    o.weights.polygons = k.polygons;
     o.handle_mode =
         k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
     o.handle_weight = k.anchor_weight;
@@ -192,6 +195,7 @@ std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey
 std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const StructureKey& k) {
     BilaplacianOptions o;
     o.weights.weights = k.weights;
+    o.weights.polygons = k.polygons;
     return prepare_linear<SystemSolver<BilaplacianData>>(
         mesh, k, [&](BilaplacianData& d) { bilaplacian_precompute(mesh, k.anchors, k.roi, o, d); },
         bilaplacian_solve, bilaplacian_change_handles, handle_basis_update);
@@ -245,6 +249,7 @@ std::unique_ptr<PreparedSolver> prepare_arap(const Mesh& mesh, const StructureKe
     auto s = std::make_unique<ArapSolver>(mesh);
     ArapOptions o;  // cotangent weights clamped at 0 (arap.h), the kind from the key
     o.weights.weights = k.weights;
+    o.weights.polygons = k.polygons;
     arap_precompute(mesh, k.anchors, k.roi, o, s->data);
     return s;
 }
@@ -311,30 +316,31 @@ const std::vector<EditingMethodDef>& editing_methods() {
         {EditingMethod::LeastSquares,
          DeformationMethod::Laplacian,
          "Laplacian editing, soft anchors: min |L V' - delta|^2 + w^2 sum |v'_a - t_a|^2",
-         {reads(DeformOptionId::Weights), reads(DeformOptionId::AnchorWeight, 1.0)},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::Polygons),
+          reads(DeformOptionId::AnchorWeight, 1.0)},
          prepare_least_squares},
         {EditingMethod::Hard,
          DeformationMethod::Laplacian,
          "Laplacian editing, anchors exactly at their targets (-hard)",
-         {reads(DeformOptionId::Weights)},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::Polygons)},
          prepare_hard},
         {EditingMethod::Roi,
          DeformationMethod::Laplacian,
          "Laplacian editing inside a region of interest, the outside held (-roi)",
          // w = 1000 for the handle rows, as the second write-up.
-         {reads(DeformOptionId::Weights), reads(DeformOptionId::AnchorWeight, 1000.0),
-          reads(DeformOptionId::HandleAsBoundary)},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::Polygons),
+          reads(DeformOptionId::AnchorWeight, 1000.0), reads(DeformOptionId::HandleAsBoundary)},
          prepare_roi},
         {EditingMethod::Bilaplacian,
          DeformationMethod::Bilaplacian,
          "bi-Laplacian (thin plate) displacement, C1 at the region's boundary",
-         {reads(DeformOptionId::Weights)},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::Polygons)},
          prepare_bilaplacian},
         {EditingMethod::Arap,
          DeformationMethod::Arap,
          "as-rigid-as-possible (local/global iterations from the current pose)",
-         {reads(DeformOptionId::Weights), reads(DeformOptionId::Iterations),
-          reads(DeformOptionId::Tolerance)},
+         {reads(DeformOptionId::Weights), reads(DeformOptionId::Polygons),
+          reads(DeformOptionId::Iterations), reads(DeformOptionId::Tolerance)},
          prepare_arap},
     };
     return table;
