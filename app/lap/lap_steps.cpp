@@ -117,7 +117,8 @@ void deform(BatchRun& run) {
         // The first write-up's Matlab dump: L, AᵀA, δ and the solution, in Matrix Market format
         // (least squares only, check_option_combinations).
         const std::string dir = o.dump_matrices;
-        const SparseMatrix L = normalized_laplacian(run.mesh, {key.weights});
+        const SparseMatrix L =
+            normalized_laplacian(run.mesh, {key.weights, false, 0.0, key.polygons});
         SparseMatrix AtA = L.transpose() * L;
         for (const int a : key.anchors)
             AtA.coeffRef(a, a) += key.anchor_weight * key.anchor_weight;
@@ -538,6 +539,8 @@ void run_steps(BatchRun& run) {
         spectral(run);
     if (!o.output_mesh.empty()) {
         const bool with_uv = run.uv.size() > 0 && ends_with_obj(o.output_mesh);
+        if (const std::string note = write_mesh_note(run.mesh, o.output_mesh); !note.empty())
+            run.out << "lap: note: " << note << "\n";
         run.writes.emplace_back(o.output_mesh, [&run, with_uv] {
             write_mesh(run.mesh, run.options.output_mesh, with_uv ? &run.uv : nullptr);
         });

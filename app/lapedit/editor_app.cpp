@@ -342,6 +342,8 @@ bool EditorApp::save_mesh(const std::string& path) {
             attributes.colors = &colors;
         write_mesh(m, path, attributes);
         ui_.status = "wrote " + path;
+        if (const std::string note = write_mesh_note(m, path); !note.empty())
+            ui_.status += " (" + note + ")";
         return true;
     } catch (const std::exception& e) {
         ui_.status = std::string("could not save mesh: ") + e.what();

@@ -26,6 +26,8 @@ constexpr const char* kUsage =
     "       window.png when the window closes)\n"
     "       lapedit --version | --help\n"
     "       lapedit generate sphere|cube|torus|bar|grid|bumpy OUT.{off,obj,ply} [resolution]\n"
+    "       lapedit generate quad_sphere|quad_cube|quad_torus|quad_bar|quad_grid OUT [resolution]\n"
+    "         (the quad variants keep their quads in OFF, OBJ and PLY)\n"
     "       lapedit replay session.json [more.json ...] --out DIR [--force]\n"
     "       lapedit bench [--quick] [--sizes 1|2|3] [--json[=FILE]] [--plot FILE.png]\n"
     "       (deformation timings against CGAL, Eigen and the bandwidth limit;\n"
@@ -64,6 +66,16 @@ int generate(const std::vector<std::string>& args) {
         mesh = lapedit::bar(res < 0 ? 24 : res);
     } else if (shape == "grid") {
         mesh = lapedit::grid(res < 0 ? 20 : res, res < 0 ? 20 : res);
+    } else if (shape == "quad_sphere") {
+        mesh = lapedit::quad_sphere(res < 0 ? 8 : res);
+    } else if (shape == "quad_cube") {
+        mesh = lapedit::quad_cube(res < 0 ? 8 : res);
+    } else if (shape == "quad_torus") {
+        mesh = lapedit::quad_torus(res < 0 ? 48 : res, res < 0 ? 24 : res / 2);
+    } else if (shape == "quad_bar") {
+        mesh = lapedit::quad_bar(res < 0 ? 24 : res);
+    } else if (shape == "quad_grid") {
+        mesh = lapedit::quad_grid(res < 0 ? 20 : res, res < 0 ? 20 : res);
     } else if (shape == "bumpy") {
         mesh = lapedit::bumpy_strip(res < 0 ? 80 : res, res < 0 ? 20 : std::max(1, res / 4));
     } else {
@@ -72,7 +84,9 @@ int generate(const std::vector<std::string>& args) {
     }
     lapedit::write_mesh(mesh, args[1]);
     std::cout << "lapedit: wrote " << args[1] << " (" << mesh.num_vertices() << " vertices, "
-              << mesh.num_faces() << " faces)\n";
+              << mesh.num_polygons() << " faces"
+              << (mesh.has_polygons() ? ", " + std::to_string(mesh.num_faces()) + " triangles" : "")
+              << ")\n";
     return 0;
 }
 

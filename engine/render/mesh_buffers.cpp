@@ -28,6 +28,10 @@ void MeshBuffers::release() {
     for (GLuint b : buffers)
         if (b)
             glDeleteBuffers(1, &b);
+    if (ids_.edge_mask)
+        glDeleteBuffers(1, &ids_.edge_mask);
+    if (ids_.edge_mask_texture)
+        glDeleteTextures(1, &ids_.edge_mask_texture);
     GLuint arrays[] = {ids_.surface_vao, ids_.uv_vao};
     for (GLuint a : arrays)
         if (a)
@@ -156,6 +160,28 @@ void MeshBuffers::set_roi(const VectorXd& mask) {
         upload(ids_.roi, scratch_);
     }
     attach(kAttribRoi, ids_.roi, 1, has_roi_);
+}
+
+void MeshBuffers::set_edge_mask(const std::vector<unsigned char>& mask) {
+    if (mask.empty()) {
+        if (ids_.edge_mask)
+            glDeleteBuffers(1, &ids_.edge_mask);
+        if (ids_.edge_mask_texture)
+            glDeleteTextures(1, &ids_.edge_mask_texture);
+        ids_.edge_mask = ids_.edge_mask_texture = 0;
+        return;
+    }
+    if (ids_.edge_mask == 0)
+        glGenBuffers(1, &ids_.edge_mask);
+    glBindBuffer(GL_TEXTURE_BUFFER, ids_.edge_mask);
+    glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(mask.size()), mask.data(),
+                 GL_STATIC_DRAW);
+    glBindBuffer(GL_TEXTURE_BUFFER, 0);
+    if (ids_.edge_mask_texture == 0)
+        glGenTextures(1, &ids_.edge_mask_texture);
+    glBindTexture(GL_TEXTURE_BUFFER, ids_.edge_mask_texture);
+    glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, ids_.edge_mask);
+    glBindTexture(GL_TEXTURE_BUFFER, 0);
 }
 
 void MeshBuffers::set_uv_faces(const MatrixXi& F) {

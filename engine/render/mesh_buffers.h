@@ -21,6 +21,8 @@ struct MeshBufferIds {
     unsigned int uv = 0;
     unsigned int uv_index = 0;  //!< the faces the parameterization kept (set_uv_faces)
     unsigned int roi = 0;
+    unsigned int edge_mask = 0;          //!< buffer of the per-triangle edge bits (a polygon mesh)
+    unsigned int edge_mask_texture = 0;  //!< its buffer texture
     unsigned int surface_vao = 0;
     unsigned int uv_vao = 0;
 };
@@ -56,6 +58,10 @@ public:
     //! The faces the uv view draws (#faces by 3); empty: all of them.
     void set_uv_faces(const MatrixXi& F);
     void set_roi(const VectorXd& mask);
+    //! Which edges of each triangle the wireframe draws (#F bytes, bit k: the edge opposite
+    //! corner k): a polygon mesh's sides, not its fan diagonals. Empty: every edge.
+    void set_edge_mask(const std::vector<unsigned char>& mask);
+    bool has_edge_mask() const { return ids_.edge_mask_texture != 0; }
 
     bool has_scalar() const { return has_scalar_; }
     bool has_colors() const { return has_colors_; }

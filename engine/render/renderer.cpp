@@ -169,11 +169,16 @@ void Renderer::Impl::draw_mesh(const ViewState& view, const Eigen::Matrix4f& V,
     set_color(p.uniform("u_roi_color"), view.roi_color);
     glUniform1i(p.uniform("u_colormap"), 0);
     glUniform1i(p.uniform("u_texture"), 1);
+    // Unit 2 is the edge mask's alone (a sampler type per unit).
+    glUniform1i(p.uniform("u_edge_mask"), 2);
+    glUniform1i(p.uniform("u_use_edge_mask"), buffers.has_edge_mask() && !view.uv_view);
 
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_1D, colormaps[static_cast<int>(view.colormap)]);
     glActiveTexture(GL_TEXTURE1);
     glBindTexture(GL_TEXTURE_2D, texture);
+    glActiveTexture(GL_TEXTURE2);
+    glBindTexture(GL_TEXTURE_BUFFER, buffers.ids().edge_mask_texture);
     glActiveTexture(GL_TEXTURE0);
 
     // Values of the attributes whose arrays are off (generic attribute state, not VAO state).
@@ -327,6 +332,44 @@ Renderer::Renderer() {
 
 Renderer::~Renderer() = default;
 
+namespace {
+
+// Bit k of triangle f: its edge opposite corner k is a side of its polygon (not a fan
+// diagonal). Empty for a triangle mesh: every edge is drawn.
+std::vector<unsigned char> polygon_edge_mask(const Mesh& mesh) {
+    std::vector<unsigned char> mask;
+    if (!mesh.has_polygons())
+        return mask;
+    const MatrixXi& E = mesh.polygons().edges;
+    const auto is_side = [&](int a, int b) {
+        const int lo = std::min(a, b), hi = std::max(a, b);
+        int first = 0, count = static_cast<int>(E.rows());
+        while (count > 0) {  // lower bound on the sorted rows
+            const int step = count / 2, mid = first + step;
+            if (E(mid, 0) < lo || (E(mid, 0) == lo && E(mid, 1) < hi)) {
+                first = mid + 1;
+                count -= step + 1;
+            } else {
+                count = step;
+            }
+        }
+        return first < E.rows() && E(first, 0) == lo && E(first, 1) == hi;
+    };
+    const MatrixXi& F = mesh.faces();
+    mask.resize(static_cast<std::size_t>(F.rows()));
+    for (Eigen::Index f = 0; f < F.rows(); ++f) {
+        unsigned char bits = 0;
+        for (int k = 0; k < 3; ++k) {
+            if (is_side(F(f, (k + 1) % 3), F(f, (k + 2) % 3)))
+                bits |= static_cast<unsigned char>(1u << k);
+        }
+        mask[static_cast<std::size_t>(f)] = bits;
+    }
+    return mask;
+}
+
+}  // namespace
+
 void Renderer::set_mesh(const Mesh& mesh) {
     // Far from the origin or of an extreme size, positions are uploaded in the mesh's frame
     // (32-bit floats hold them there) and draw() views them through Camera::in_frame.
@@ -335,6 +378,7 @@ void Renderer::set_mesh(const Mesh& mesh) {
     const MatrixXd& P = in_frame(impl_->frame, mesh.positions(), scratch);
     compute_vertex_normals(P, mesh.faces(), N);
     impl_->buffers.build(P, N, mesh.faces());
+    impl_->buffers.set_edge_mask(polygon_edge_mask(mesh));
     impl_->faces = mesh.faces();
     impl_->uv.resize(0, 2);
 }

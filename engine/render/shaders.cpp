@@ -56,6 +56,8 @@ in vec3 v_color[];
 in vec2 v_uv[];
 in float v_roi[];
 uniform vec2 u_viewport;
+uniform bool u_use_edge_mask;
+uniform usamplerBuffer u_edge_mask;
 out vec3 f_normal;
 flat out vec3 f_face_normal;
 noperspective out vec3 f_edge;
@@ -78,11 +80,15 @@ void main() {
     vec3 h = visible ? area2 / max(vec3(length(e0), length(e1), length(e2)), vec3(1e-12))
                      : vec3(1e9);
     vec3 fn = normalize(cross(v_view_pos[1] - v_view_pos[0], v_view_pos[2] - v_view_pos[0]));
+    // A polygon's fan diagonal is no edge of the mesh: its distance is "far" at every corner.
+    uint mask = u_use_edge_mask ? texelFetch(u_edge_mask, gl_PrimitiveIDIn).r : 7u;
+    vec3 hidden = vec3((mask & 1u) == 0u ? 1e9 : 0.0, (mask & 2u) == 0u ? 1e9 : 0.0,
+                       (mask & 4u) == 0u ? 1e9 : 0.0);
     for (int i = 0; i < 3; ++i) {
         gl_Position = gl_in[i].gl_Position;
         f_normal = v_normal[i];
         f_face_normal = fn;
-        f_edge = vec3(i == 0 ? h.x : 0.0, i == 1 ? h.y : 0.0, i == 2 ? h.z : 0.0);
+        f_edge = vec3(i == 0 ? h.x : 0.0, i == 1 ? h.y : 0.0, i == 2 ? h.z : 0.0) + hidden;
         f_scalar = v_scalar[i];
         f_color = v_color[i];
         f_uv = v_uv[i];

@@ -708,3 +708,34 @@ TEST_F(RenderGl, vertex_colours_are_drawn_as_given) {
 
 }  // namespace
 }  // namespace lapedit
+
+namespace lapedit {
+namespace {
+
+// A quad mesh's wireframe draws the quads' sides, not the diagonals of their fan triangles; the
+// same grid as triangles draws its diagonals.
+TEST_F(RenderGl, polygon_wireframe_has_no_diagonals) {
+    for (const bool quads : {true, false}) {
+        SCOPED_TRACE(quads ? "quads" : "triangles");
+        const Mesh mesh = quads ? quad_grid(2, 2) : grid(2, 2);
+        renderer_->set_mesh(mesh);
+        Camera camera = fitted(mesh);
+        ViewState view;
+        view.show_surface = false;
+        view.show_wireframe = true;
+        view.wireframe_width = 3.0f;
+        view.wireframe_color = {0.0f, 0.0f, 0.0f, 1.0f};
+        const Image image = renderer_->render_image(view, camera, kW, kH);
+        // Cell (0, 0) is [0, 0.5]²: its fan diagonal runs from (0, 0) to (0.5, 0.5).
+        const Vector3d diagonal = camera.project(Vector3d(0.25, 0.25, 0.0));
+        const Vector3d side = camera.project(Vector3d(0.25, 0.5, 0.0));
+        EXPECT_LT(rgb_at(image, side.x(), side.y())[0], 128) << "a side is drawn";
+        if (quads)
+            EXPECT_EQ(rgb_at(image, diagonal.x(), diagonal.y())[0], 255) << "no diagonal";
+        else
+            EXPECT_LT(rgb_at(image, diagonal.x(), diagonal.y())[0], 128) << "the diagonal";
+    }
+}
+
+}  // namespace
+}  // namespace lapedit

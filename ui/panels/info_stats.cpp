@@ -66,13 +66,24 @@ std::string progress_text(const SolveStatus& status, bool busy,
     return text;
 }
 
+namespace {
+
+// A polygon mesh's faces as given, and the triangles its operators' fan has.
+std::string faces_text(const MeshStatistics& s) {
+    if (s.polygons == 0 || s.polygons == s.faces)
+        return std::to_string(s.faces);
+    return std::to_string(s.polygons) + " (" + std::to_string(s.faces) + " triangles)";
+}
+
+}  // namespace
+
 std::vector<InfoRow> mesh_rows(const MeshStatistics& s, const std::string& mesh_path) {
     std::vector<InfoRow> rows;
     if (!mesh_path.empty())
         rows.push_back({"Mesh", std::filesystem::path(mesh_path).filename().string()});
     rows.insert(rows.end(), {
                                 {"Vertices", std::to_string(s.vertices)},
-                                {"Faces", std::to_string(s.faces)},
+                                {"Faces", faces_text(s)},
                                 {"Edges", std::to_string(s.edges)},
                                 {"Components", std::to_string(s.components)},
                                 {"Boundary loops", std::to_string(s.boundary_loops)},
@@ -89,10 +100,16 @@ std::vector<InfoRow> detail_rows(const MeshStatistics& s) {
     const char* orientation = !s.orientable             ? "non-orientable"
                               : s.consistently_oriented ? "consistent"
                                                         : "orientable, faces flipped";
-    return {{"Orientation", orientation},
-            {"Boundary loops", std::to_string(s.boundary_loops)},
-            {"Genus", genus_text(s)},
-            {"Duplicate faces", std::to_string(s.duplicate_faces)}};
+    std::vector<InfoRow> rows = {{"Orientation", orientation},
+                                 {"Boundary loops", std::to_string(s.boundary_loops)},
+                                 {"Genus", genus_text(s)},
+                                 {"Duplicate faces", std::to_string(s.duplicate_faces)}};
+    if (s.quads > 0 || s.larger_polygons > 0) {
+        rows.push_back({"Face degrees", std::to_string(s.triangles) + " triangles, " +
+                                            std::to_string(s.quads) + " quads, " +
+                                            std::to_string(s.larger_polygons) + " larger"});
+    }
+    return rows;
 }
 
 std::vector<InfoRow> bounds_rows(const MatrixXd& V, double rest_diagonal) {

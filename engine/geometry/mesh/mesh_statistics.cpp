@@ -60,6 +60,7 @@ MeshStatistics quick_statistics(const Mesh& mesh) {
     MeshStatistics s;
     s.vertices = mesh.num_vertices();
     s.faces = mesh.num_faces();
+    s.polygons = mesh.num_polygons();
     s.edges = t.num_edges();
     s.isolated_vertices = static_cast<int>(t.isolated_vertices.size());
     // Each isolated vertex is a component of its own in the Topology.
@@ -84,12 +85,22 @@ MeshStatistics mesh_statistics(const Mesh& mesh) {
     s.detailed = true;
     s.vertices = mesh.num_vertices();
     s.faces = nf;
+    s.polygons = mesh.num_polygons();
     s.edges = ne;
     s.isolated_vertices = static_cast<int>(t.isolated_vertices.size());
     s.non_manifold_edges = static_cast<int>(t.non_manifold_edges.size());
     s.non_manifold_vertices = static_cast<int>(t.non_manifold_vertices.size());
     s.euler_characteristic = mesh.euler_characteristic();
     s.duplicate_faces = static_cast<int>(duplicate_faces(mesh.faces()).size());
+    if (mesh.has_polygons()) {
+        const PolygonFaces& polygons = mesh.polygons();
+        for (int p = 0; p < polygons.num_polygons(); ++p) {
+            const int degree = polygons.degree(p);
+            (degree == 3 ? s.triangles : degree == 4 ? s.quads : s.larger_polygons) += 1;
+        }
+    } else {
+        s.triangles = mesh.num_faces();
+    }
     bounding_box(mesh.positions(), s.bbox_min, s.bbox_max);
 
     // Components that have faces, in order of first face.

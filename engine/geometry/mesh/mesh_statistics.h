@@ -37,6 +37,12 @@ struct MeshStatistics {
     //! Faces with the vertices of an earlier face, either orientation (duplicate_faces(); the
     //! readers remove them, so only a mesh built in code has any). mesh_statistics only.
     int duplicate_faces = 0;
+    //! Faces as given (Mesh::num_polygons(): a polygon mesh's polygons; `faces` counts the
+    //! triangles the operators use).
+    int polygons = 0;
+    //! The face-degree histogram of the faces as given: triangles, quads, more corners.
+    //! mesh_statistics only.
+    int triangles = 0, quads = 0, larger_polygons = 0;
     //! Whether orientation, per-component figures and the bounds below were computed
     //! (mesh_statistics); quick_statistics leaves them at their defaults.
     bool detailed = false;
