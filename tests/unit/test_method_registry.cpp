@@ -47,6 +47,9 @@ void apply_option(const Choice& c, std::vector<std::string>& args, json& setting
     if (c.option == "weights") {
         args.push_back(v == 0 ? "-umbrella" : "-cotangent");
         settings["weights"] = v == 0 ? "uniform" : "cotangent";
+    } else if (c.option == "polygons") {
+        args.insert(args.end(), {"-polygons", v == 0 ? "polygon" : "fan"});
+        settings["polygons"] = v == 0 ? "polygon" : "fan";
     } else if (c.option == "handle_as_boundary") {
         if (v != 0)
             args.push_back("-roi_handle_boundary");
