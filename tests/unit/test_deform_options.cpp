@@ -105,9 +105,10 @@ TEST(DeformOptions, every_option_round_trips_through_the_session_settings) {
 }
 
 TEST(DeformOptions, the_settings_object_keeps_its_bytes_and_messages) {
-    EXPECT_EQ(settings_to_json(DeformSettings{}).dump(),
-              R"({"handle_as_boundary":false,"hard":false,"iterations":10,"live":true,)"
-              R"("method":"laplacian","polygons":"polygon","tolerance":1e-06,"weights":"cotangent"})");
+    EXPECT_EQ(
+        settings_to_json(DeformSettings{}).dump(),
+        R"({"handle_as_boundary":false,"hard":false,"iterations":10,"live":true,)"
+        R"("method":"laplacian","polygons":"polygon","tolerance":1e-06,"weights":"cotangent"})");
     DeformSettings s;
     s.anchor_weight = 5;
     s.method = DeformationMethod::Arap;

@@ -47,9 +47,13 @@ TEST(PolygonLap, a_deformed_quad_patch_comes_back_with_its_quads) {
     for (const char* ext : {".off", ".obj", ".ply"}) {
         SCOPED_TRACE(ext);
         const std::string out = dir + "/out" + ext;
-        const LapRun r = lap_cli({"-batch", "-input_mesh", in, "-output_mesh", out, "-anchor", "0",
-                                  "0", "0", "0", "-anchor", "8", "2", "2", "1", "-anchor", "2",
-                                  "2", "0", "0", "-anchor", "6", "0", "2", "0"});
+        const LapRun r = lap_cli({"-batch",  "-input_mesh", in,        "-output_mesh",
+                                  out,       "-anchor",     "0",       "0",
+                                  "0",       "0",           "-anchor", "8",
+                                  "2",       "2",           "1",       "-anchor",
+                                  "2",       "2",           "0",       "0",
+                                  "-anchor", "6",           "0",       "2",
+                                  "0"});
         ASSERT_EQ(r.code, 0) << r.err;
         const Mesh back = read_mesh(out);
         ASSERT_TRUE(back.has_polygons());
@@ -73,8 +77,9 @@ TEST(PolygonLap, the_polygons_option_and_the_stl_note) {
 
     const LapRun s = run("polygon", dir + "/p.stl");
     ASSERT_EQ(s.code, 0) << s.err;
-    EXPECT_TRUE(contains(s.out, "STL holds triangles only; the 4 polygons are written as their 8 "
-                                "fan triangles"))
+    EXPECT_TRUE(contains(s.out,
+                         "STL holds triangles only; the 4 polygons are written as their 8 "
+                         "fan triangles"))
         << s.out;
 }
 
@@ -110,8 +115,7 @@ TEST(PolygonLap, the_quad_bar_demo_session_saves_its_quads) {
     EXPECT_EQ(faces_of(bent), faces_of(rest));
     EXPECT_EQ(faces_of(rest), faces_of(quad_bar(24)));
     // The handle went where the session put it.
-    EXPECT_NEAR((bent.positions().row(201) - Eigen::RowVector3d(1.5, 0.5, 3.5)).norm(), 0.0,
-                1e-9);
+    EXPECT_NEAR((bent.positions().row(201) - Eigen::RowVector3d(1.5, 0.5, 3.5)).norm(), 0.0, 1e-9);
 }
 
 }  // namespace
