@@ -21,6 +21,13 @@
 //! w_ij ≥ 0: with a negative weight L can be indefinite, the global step is then a saddle
 //! point rather than a minimum, and E may rise between iterations (or go negative).
 //!
+//! Polygon meshes (WeightOptions::polygons = Polygon): N(i) and w_ij are those of the polygon
+//! Laplacian's W, every corner pair of each polygon around i (its sides and its diagonals) with
+//! the polygon weights, clamped at 0 like the cotangent ones. Over the operator's pairs rather
+//! than the sides alone or the fan's edges: the global step then factors exactly the polygon
+//! Laplacian the other methods use, and the rotation fit of a quad sees both its diagonals, not
+//! the one its fan happens to have. Fan: the fan triangulation's edges and cotangent weights.
+//!
 //! ROI: ARAP is second order, so one fixed ring around the ROI bounds the global step; the
 //! second ring enters through the ring-1 rotations (their edges to ring 2 are in E). Vertices
 //! beyond keep their rest positions and rotation I and add nothing to E, so the work of an

@@ -17,7 +17,9 @@
 //! An isolated vertex (no incident face) gets an all-zero row and column in every form.
 //!
 //! Every form is assembled in one pass over the faces (cotangent) or the edges (uniform) into
-//! triplets, summed by setFromTriplets. The off-diagonal pattern is exactly the edge set: a
+//! triplets, summed by setFromTriplets. The off-diagonal pattern is exactly the edge set (for a
+//! polygon mesh's polygon operators: every corner pair of a polygon, or its sides for uniform
+//! weights; see PolygonOperator): a
 //! weight that sums to 0 (the diagonals of a right isosceles grid) stays as an explicit zero,
 //! so the pattern depends on the connectivity only. The forms with a diagonal store it for
 //! every vertex that has an edge.
