@@ -36,6 +36,8 @@ struct UiActions {
     bool cancel_preview = false;
     bool undo = false;
     bool redo = false;
+    //! Steps to walk the undo history (the Undo History window): < 0 undo, > 0 redo.
+    int history_steps = 0;
     //! Cancel the background work in flight (the progress line's Cancel button).
     bool cancel_work = false;
 

@@ -44,6 +44,8 @@ void draw_editor_ui(const EditorView& view, UiState& ui, UiActions& out) {
     file_dialogs(view, ui, out);
     if (ui.show_help)
         help_window(view, ui);
+    if (ui.show_history)
+        undo_history_window(view, ui, out);
     status_bar(view, ui, out);
     key_bindings(view, ui, out);
     viewport_tools(view, ui, out);

@@ -17,9 +17,10 @@ struct EditorView {
 
     const Editor& editor;
     std::string mesh_path;
-    std::string session_path;    //!< "" until saved or opened
-    bool unsaved = false;        //!< edits since the last save
-    std::string recovery_offer;  //!< non-empty: a recovery file to restore (its description)
+    std::string session_path;        //!< "" until saved or opened
+    bool unsaved = false;            //!< edits since the last save
+    bool has_vertex_colors = false;  //!< the mesh file came with vertex colours (PLY)
+    std::string recovery_offer;      //!< non-empty: a recovery file to restore (its description)
     double frame_ms = 0;
     //! The 3D view: its top-left corner in window units and its size in framebuffer pixels
     //! (the camera's viewport). The side panel covers the rest of the window.

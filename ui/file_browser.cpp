@@ -10,6 +10,8 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "engine/edit/persistence/recovery.h"
+
 namespace lapedit::ui {
 
 namespace fs = std::filesystem;
@@ -289,11 +291,24 @@ bool is_openable_path(const std::string& path) {
            has_extension(path, purpose_extensions(FileBrowserState::Purpose::OpenMesh));
 }
 
+bool is_recent_candidate(const std::string& path) {
+    return !path.empty() && !is_recovery_file(path);
+}
+
 void add_recent_file(std::vector<std::string>& recent, const std::string& path, size_t max_count) {
+    if (!is_recent_candidate(path))
+        return;
     recent.erase(std::remove(recent.begin(), recent.end(), path), recent.end());
     recent.insert(recent.begin(), path);
     if (recent.size() > max_count)
         recent.resize(max_count);
+}
+
+void prune_recent_files(std::vector<std::string>& recent) {
+    std::erase_if(recent, [](const std::string& path) {
+        std::error_code ec;
+        return !is_recent_candidate(path) || !std::filesystem::is_regular_file(path, ec);
+    });
 }
 
 void open_file_browser(FileBrowserState& state, FileBrowserState::Purpose purpose,

@@ -125,9 +125,16 @@ bool is_session_path(const std::string& path);
 //! Whether `path` has an extension the editor can open (a mesh format or .json).
 bool is_openable_path(const std::string& path);
 
-//! Puts `path` first in `recent` (removing an older copy) and keeps at most `max_count`.
+//! Whether `path` may be listed in Recent files: what a person opens or saves, never an
+//! internal file (a recovery file, engine/edit/persistence/recovery.h).
+bool is_recent_candidate(const std::string& path);
+//! Puts `path` first in `recent` (removing an older copy) and keeps at most `max_count`; an
+//! internal file is not added.
 void add_recent_file(std::vector<std::string>& recent, const std::string& path,
                      size_t max_count = 10);
+//! Drops the entries of `recent` that cannot be opened again: files that are gone, internal
+//! files (a list written before they were left out).
+void prune_recent_files(std::vector<std::string>& recent);
 
 //! Asks the browser to open for `purpose` next frame, with its extensions and, for saves,
 //! `suggested_name` in the name field (open modes clear it).

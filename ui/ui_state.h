@@ -4,6 +4,8 @@
 //! camera, the selection, the tools' and panels' state, the file browser. One plain struct
 //! owned by the app (no `static` locals anywhere in ui/).
 
+#include <chrono>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +18,33 @@
 namespace lapedit::ui {
 
 class MeshStatisticsCache;  // ui/panels/info_stats.h
+
+//! The status line after undoing (`undo`) or redoing `count` steps, the last named `what`:
+//! "Undo: Move anchor on vertex 12", "Redo 3 steps, the last: Membrane".
+std::string undo_message(bool undo, const std::string& what, int count = 1);
+
+//! How long a status message shows, from the first frame that draws it.
+inline constexpr double kStatusMessageSeconds = 6.0;
+
+//! What the status bar did with the messages: a message shows from the first frame that draws
+//! it for kStatusMessageSeconds and then ends; a problem that appears after it ends it too, so
+//! an old message never comes back when the problem clears. Advanced by status_line().
+struct StatusClock {
+    std::string text;  //!< the message it times
+    uint64_t serial = 0;
+    std::chrono::steady_clock::time_point since;
+    bool ended = true;
+    std::string problem;  //!< the problem the bar saw last
+};
+
+//! The message to show at `now` ("" when the bar is quiet): `text` (posted with `serial`) until
+//! it has shown for kStatusMessageSeconds or a newer `problem` covered it.
+std::string advance_status_clock(StatusClock& clock, const std::string& text, uint64_t serial,
+                                 const std::string& problem,
+                                 std::chrono::steady_clock::time_point now);
+//! Seconds until the shown message ends (so an idle window wakes to clear it); infinity when
+//! none shows.
+double status_seconds_left(const StatusClock& clock, std::chrono::steady_clock::time_point now);
 
 struct UiState {
     //! The window's camera, its viewport the 3D view in framebuffer pixels. The document's
@@ -45,8 +74,22 @@ struct UiState {
     bool escape_closed_menu = false;
 
     bool show_help = false;
+    //! Draw the mesh file's vertex colours when no field is shown (View -> Vertex colours).
+    bool show_vertex_colors = true;
+    bool show_history = false;  //!< the Undo History window (Edit menu)
     bool show_panels = true;
-    std::string status;  //!< one line shown in the status bar
+    //! The newest message for the status bar (post_status): it shows once, for a while
+    //! (status_line, StatusClock), then the bar is quiet.
+    std::string status;
+    uint64_t status_serial = 0;  //!< counts posts: the same text posted again shows again
+    StatusClock status_clock;
 };
+
+//! Posts `text` to the status bar (a direct `status = ...` works too; this also shows a text
+//! equal to the last one again).
+inline void post_status(UiState& ui, std::string text) {
+    ui.status = std::move(text);
+    ++ui.status_serial;
+}
 
 }  // namespace lapedit::ui

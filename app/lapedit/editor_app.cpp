@@ -46,6 +46,7 @@ double bounding_box_diagonal(const MatrixXd& V) {
 struct EditorApp::Opened {
     std::unique_ptr<Editor> editor;
     std::string sha256;
+    MatrixXd vertex_colors;  //!< the file's (PLY), #V by 3; 0 rows: none
 };
 
 EditorApp::EditorApp(AppOptions options)
@@ -131,6 +132,10 @@ void EditorApp::restore_recovery(bool accept) {
         // The restored edits are unsaved until the person saves them.
         session_path_ = c.document_path;
         saved_revision_ = ~0ull;
+        // The recovery file is internal (install leaves it out of Recent files); the session
+        // the person was editing is what they would open again.
+        if (!c.document_path.empty())
+            add_recent(c.document_path);
         ui_.status = "restored " + std::to_string(c.command_count) + " commands";
         if (recovery_) {
             // Written under this editor's name before the old file goes: a crash now loses
@@ -219,6 +224,9 @@ std::string EditorApp::install(std::unique_ptr<Opened> opened, const std::string
     scene_ = std::move(scene);
     editor_ = std::move(opened->editor);
     mesh_sha256_ = opened->sha256;
+    vertex_colors_ = std::move(opened->vertex_colors);
+    if (vertex_colors_.rows() == editor_->rest().num_vertices() && vertex_colors_.rows() > 0)
+        renderer_->set_vertex_colors(vertex_colors_);
     mesh_path_ = mesh_path;
     session_path_ = session_path;
     picker_ = std::move(picker);
@@ -239,8 +247,10 @@ std::string EditorApp::install(std::unique_ptr<Opened> opened, const std::string
 bool EditorApp::open_mesh(const std::string& path, UnsavedEdits edits) {
     try {
         auto opened = std::make_unique<Opened>();
-        Mesh mesh = read_mesh(path);
+        ReadAttributes attributes;
+        Mesh mesh = read_mesh(path, attributes);
         opened->sha256 = sha256_file(path);
+        opened->vertex_colors = std::move(attributes.colors);
         opened->editor = std::make_unique<Editor>(std::move(mesh), options_.settings);
         const int nv = opened->editor->rest().num_vertices();
         const std::string problem = install(std::move(opened), path, "", edits);
@@ -253,6 +263,8 @@ bool EditorApp::open_mesh(const std::string& path, UnsavedEdits edits) {
         return true;
     } catch (const std::exception& e) {
         ui_.status = std::string("could not open mesh: ") + e.what();
+        status_is_error_ = true;  // the next command that goes through clears it
+        forget_recent_if_gone(path);
         return false;
     }
 }
@@ -261,11 +273,13 @@ bool EditorApp::open_session(const std::string& path, bool force, UnsavedEdits e
     try {
         const Session session = load_session(path);
         const std::string mesh_path = resolve_mesh_path(session, path);
-        Mesh mesh = read_mesh(mesh_path);
+        ReadAttributes attributes;
+        Mesh mesh = read_mesh(mesh_path, attributes);
         check_session_mesh(session, mesh, mesh_path, force);
         validate_session_commands(session, mesh);
         auto opened = std::make_unique<Opened>();
         opened->sha256 = sha256_file(mesh_path);
+        opened->vertex_colors = std::move(attributes.colors);
         std::optional<CameraState> camera;
         if (session.has_camera)
             camera = session.camera;
@@ -286,6 +300,8 @@ bool EditorApp::open_session(const std::string& path, bool force, UnsavedEdits e
         return true;
     } catch (const std::exception& e) {
         ui_.status = std::string("could not open session: ") + e.what();
+        status_is_error_ = true;
+        forget_recent_if_gone(path);
         return false;
     }
 }
@@ -336,10 +352,13 @@ bool EditorApp::save_mesh(const std::string& path) {
         // normals, PLY the shown field's colours (STL and OFF only the surface).
         const auto shown_normals = editor_->display_normals_shared();
         const MatrixXd normals = shown_normals ? *shown_normals : vertex_normals(m);
+        // The shown field's colours, else the colours the mesh file came with (kept on export).
         const MatrixXd colors = shown_field_colors(editor_->document());
         MeshAttributes attributes{.normals = &normals};
         if (colors.rows() == m.num_vertices())
             attributes.colors = &colors;
+        else if (vertex_colors_.rows() == m.num_vertices())
+            attributes.colors = &vertex_colors_;
         write_mesh(m, path, attributes);
         ui_.status = "wrote " + path;
         return true;
@@ -373,7 +392,16 @@ Image EditorApp::render_scene(int width, int height) {
     overlay.selected_vertex = ui_.selected_vertex;
     const Camera camera =
         editor_->document().view.uv_view ? scene_->camera(width, height) : ui_.camera;
-    return renderer_->render_image(scene_->view_state(overlay), camera, width, height);
+    return renderer_->render_image(with_vertex_colors(scene_->view_state(overlay)), camera, width,
+                                   height);
+}
+
+ViewState EditorApp::with_vertex_colors(ViewState view) const {
+    // The file's colours where the surface would be one colour: a field or texture wins.
+    if (ui_.show_vertex_colors && view.color_source == SurfaceColor::Uniform &&
+        vertex_colors_.rows() == editor_->rest().num_vertices() && vertex_colors_.rows() > 0)
+        view.color_source = SurfaceColor::VertexColors;
+    return view;
 }
 
 void EditorApp::execute(const Command& command) {
@@ -384,7 +412,7 @@ void EditorApp::execute(const Command& command) {
             ui_.status.clear();
         status_is_error_ = false;
     } catch (const std::exception& e) {
-        ui_.status = e.what();
+        ui::post_status(ui_, e.what());  // the same refusal again shows again
         status_is_error_ = true;
     }
 }
@@ -407,10 +435,12 @@ void EditorApp::apply(ui::UiActions& a) {
         editor_->cancel_preview();
     if (a.cancel_work)
         editor_->cancel_work();
-    if (a.undo && !editor_->undo())
-        ui_.status = "nothing to undo";
-    if (a.redo && !editor_->redo())
-        ui_.status = "nothing to redo";
+    if (a.undo)
+        undo_steps(-1);
+    if (a.redo)
+        undo_steps(1);
+    if (a.history_steps != 0)
+        undo_steps(a.history_steps);
     // Every door that replaces the document comes through here: with unsaved edits the open
     // waits for the replace question's answer.
     if (ui::ask_before_replacing(document_view(), ui_, a))
@@ -434,6 +464,24 @@ void EditorApp::apply(ui::UiActions& a) {
         quit_ = true;
         discard_on_exit_ = a.discard_edits;
     }
+}
+
+void EditorApp::undo_steps(int steps) {
+    // The message names what was undone or redone (the last of several, with their count).
+    const bool back = steps < 0;
+    std::string what;
+    int done = 0;
+    for (int i = 0; i < std::abs(steps); ++i) {
+        const std::string name = back ? editor_->undo_name() : editor_->redo_name();
+        if (!(back ? editor_->undo() : editor_->redo()))
+            break;
+        what = name;
+        ++done;
+    }
+    if (done == 0)
+        ui::post_status(ui_, back ? "nothing to undo" : "nothing to redo");
+    else
+        ui::post_status(ui_, ui::undo_message(back, what, done));
 }
 
 void EditorApp::request_quit() {
@@ -470,7 +518,12 @@ bool EditorApp::frame_needed() const {
         return true;
     // A drag held still needs no frame: its motion is input, its previews are poll() results.
     // Changed outside a frame (a command executed by a test or a drop, a status line).
-    if (revision() != shown_revision_ || ui_.status != shown_status_)
+    if (revision() != shown_revision_ || ui_.status != shown_status_ ||
+        ui_.status_serial != shown_status_serial_)
+        return true;
+    // A message whose time is up is still on the bar until a frame draws it gone.
+    if (!ui_.status_clock.ended &&
+        ui::status_seconds_left(ui_.status_clock, std::chrono::steady_clock::now()) <= 0)
         return true;
     if (working()) {
         const double since =
@@ -486,9 +539,12 @@ double EditorApp::idle_timeout() const {
         return 0.0;
     if (working())
         return kBusyFrameInterval;
+    // A status message ends while idle: a frame then clears it from the bar.
+    double timeout =
+        ui::status_seconds_left(ui_.status_clock, std::chrono::steady_clock::now()) + 0.05;
     if (recovery_ && unsaved() && recovery_->dirty() && !mesh_path_.empty())
-        return 1.0;  // edits not yet in the recovery file: autosave within a second of due
-    return std::numeric_limits<double>::infinity();
+        timeout = std::min(timeout, 1.0);  // edits not yet in the recovery file: autosave soon
+    return timeout;
 }
 
 void EditorApp::idle() {
@@ -571,6 +627,7 @@ void EditorApp::frame(const FrameSize& size) {
     view.mesh_path = mesh_path_;
     view.session_path = session_path_;
     view.unsaved = unsaved();
+    view.has_vertex_colors = vertex_colors_.rows() == editor_->rest().num_vertices();
     view.recovery_offer = recovery_offer();
     view.frame_ms = last_frame_ms_;
     view.viewport_x = left;
@@ -587,10 +644,10 @@ void EditorApp::frame(const FrameSize& size) {
     ui::draw_editor_ui(view, ui_, actions);
     ImGui::Render();
     const bool acted = !actions.commands.empty() || actions.preview || actions.undo ||
-                       actions.redo || actions.open_mesh || actions.open_session ||
-                       actions.save_session || actions.save_mesh || actions.screenshot ||
-                       actions.restore_recovery || actions.discard_recovery || actions.quit ||
-                       actions.cancel_work;
+                       actions.redo || actions.history_steps != 0 || actions.open_mesh ||
+                       actions.open_session || actions.save_session || actions.save_mesh ||
+                       actions.screenshot || actions.restore_recovery || actions.discard_recovery ||
+                       actions.quit || actions.cancel_work;
     apply(actions);
 
     scene_->sync();
@@ -612,6 +669,7 @@ void EditorApp::frame(const FrameSize& size) {
         --redraw_frames_;
     shown_revision_ = revision();
     shown_status_ = ui_.status;
+    shown_status_serial_ = ui_.status_serial;
     ++frames_drawn_;
     last_frame_end_ = std::chrono::steady_clock::now();
     last_frame_ms_ = ms_since(start);
@@ -640,7 +698,7 @@ void EditorApp::draw_scene(int x, int y, int width, int height, unsigned int fra
     }
     Camera camera = editor_->document().view.uv_view ? ui_.uv_camera : ui_.camera;
     camera.set_viewport(w, h);
-    renderer_->draw(scene_->view_state(overlay), camera, *target);
+    renderer_->draw(with_vertex_colors(scene_->view_state(overlay)), camera, *target);
     target->blit_to_framebuffer(framebuffer, x, y, width, height);
     last_target_ = target.get();
 }
@@ -676,12 +734,28 @@ void EditorApp::load_recent() {
     } catch (const std::exception&) {
         ui_.recent_files.clear();  // a damaged list is not worth an error: start a new one
     }
+    ui::prune_recent_files(ui_.recent_files);
 }
 
 void EditorApp::add_recent(const std::string& path) {
     std::error_code ec;
     ui::add_recent_file(ui_.recent_files, fs::absolute(path, ec).lexically_normal().string(),
                         kMaxRecentFiles);
+    write_recent();
+}
+
+void EditorApp::forget_recent_if_gone(const std::string& path) {
+    std::error_code ec;
+    const std::string absolute = fs::absolute(path, ec).lexically_normal().string();
+    if (std::find(ui_.recent_files.begin(), ui_.recent_files.end(), absolute) ==
+            ui_.recent_files.end() ||
+        fs::is_regular_file(absolute, ec))
+        return;
+    std::erase(ui_.recent_files, absolute);
+    write_recent();
+}
+
+void EditorApp::write_recent() {
     try {
         fs::create_directories(state_dir_);
         write_file_atomically((state_dir_ / "recent.json").string(),

@@ -182,6 +182,8 @@ private:
     //! The scene (no panels) at width × height with the window's camera.
     Image render_scene(int width, int height);
     void draw_scene(int x, int y, int width, int height, unsigned int framebuffer);
+    //! `view` drawing the mesh file's vertex colours when shown and nothing else colours it.
+    ViewState with_vertex_colors(ViewState view) const;
     void add_recent(const std::string& path);
     MeshReference mesh_reference(const std::string& session_path) const;
     //! Writes the recovery file with the document's session path. Returns "" or the error.
@@ -190,6 +192,11 @@ private:
     void autosave();
     void offer_recovery();
     void load_recent();
+    //! Undoes (steps < 0) or redoes that many steps and says what in the status line.
+    void undo_steps(int steps);
+    //! Drops `path` from Recent files when it is gone (a failed open of it).
+    void forget_recent_if_gone(const std::string& path);
+    void write_recent();
     std::optional<PickHit> pick(double x, double y);
 
     AppOptions options_;
@@ -220,6 +227,8 @@ private:
     int redraw_frames_ = kSettleFrames;
     uint64_t shown_revision_ = ~0ull;
     std::string shown_status_;
+    MatrixXd vertex_colors_;  //!< the open mesh file's vertex colours (PLY); 0 rows: none
+    uint64_t shown_status_serial_ = 0;
     std::chrono::steady_clock::time_point last_frame_end_;
     uint64_t frames_drawn_ = 0;
 };

@@ -144,6 +144,7 @@ void fields(F& f, AddGroupCommand& c) {
     f("vertices", c.vertices);
     f("kind", c.kind, anchor_kind_names());
     f("name", c.name);
+    f("matrix", c.matrix);
 }
 template <class F>
 void fields(F& f, TransformGroupCommand& c) {

@@ -165,10 +165,15 @@ struct ScreenshotCommand {
     std::optional<std::string> beside;
     FailedReason failed;
 };
+//! An affine map's three rows [a0, a1, a2, c] (add_group's and transform_group's "matrix").
+using AffineRows = std::vector<std::array<Real, 4>>;
 struct AddGroupCommand {
     std::vector<int> vertices;
     Named<AnchorKind> kind;
     std::optional<std::string> name;  //!< absent: "handle N" / "fixed N"
+    //! The group's map at the start; absent: the map that best fits the vertices' current
+    //! positions (identity on the rest pose). The Editor records the one it used.
+    std::optional<AffineRows> matrix;
     FailedReason failed;
 };
 //! transform_group's "rotate" object.
@@ -178,7 +183,7 @@ struct GroupRotation {
 };
 struct TransformGroupCommand {
     //! Three rows [a0, a1, a2, c]; out of line, so that every command's struct stays small.
-    using Matrix = std::vector<std::array<Real, 4>>;
+    using Matrix = AffineRows;
     int group = 0;
     std::optional<Matrix> matrix;  //!< either this or the parts below
     std::optional<Point> translate;

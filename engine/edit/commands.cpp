@@ -237,7 +237,8 @@ CommandEffects run(const Context& a, const ParameterizeCommand& c, const Mesh&, 
 CommandEffects run(const Context& a, const ShowFieldCommand& c, const Mesh& mesh, Document& doc) {
     FieldSettings& f = doc.field;
     const FieldSettings before = f;
-    f.kind = c.field.value;
+    // A signed field starts with its diverging colormap unless the command names one.
+    f = with_field_kind(f, c.field.value);
     f.eigen_index = c.index.value_or(f.eigen_index);
     if (f.eigen_index < 0 || f.eigen_index >= mesh.num_vertices()) {
         a.fail("\"index\" must be in [0, " + std::to_string(mesh.num_vertices()) +
@@ -295,7 +296,7 @@ int group_index(const Context& a, int id, const Document& doc) {
     return i;
 }
 
-CommandEffects run(const Context& a, const AddGroupCommand& c, const Mesh&, Document& doc) {
+CommandEffects run(const Context& a, const AddGroupCommand& c, const Mesh& mesh, Document& doc) {
     for (const int v : a.vertices(c.vertices, "vertices")) {
         if (doc.find_anchor(v) >= 0)
             a.fail("vertex " + std::to_string(v) + " is already anchored");
@@ -310,9 +311,21 @@ CommandEffects run(const Context& a, const AddGroupCommand& c, const Mesh&, Docu
                              std::to_string(g.id));
     g.vertices = c.vertices;
     g.colour = default_group_colour(g.id, g.kind);
+    // The group's rest is the rest pose; on a deformed shape it starts where its vertices are
+    // (the best affine fit), so making it does not move the mesh.
+    std::optional<Affine34d> fitted;
+    if (c.matrix) {
+        for (int r = 0; r < 3; ++r) {
+            for (int k = 0; k < 4; ++k)
+                g.affine(r, k) = (*c.matrix)[r][k].value;
+        }
+    } else if (doc.positions && doc.positions != doc.rest_positions) {
+        fitted = fit_affine(document_rest(doc, mesh), *doc.positions, g.vertices);
+        g.affine = *fitted;
+    }
     doc.groups.push_back(std::move(g));
     ++doc.next_group_id;
-    return {.solve = doc.deform.live};
+    return {.solve = doc.deform.live, .group_start = fitted};
 }
 
 CommandEffects run(const Context& a, const TransformGroupCommand& c, const Mesh& mesh,

@@ -30,6 +30,9 @@ struct CommandEffects {
     bool field = false;         //!< the shown field must be recomputed
     bool screenshot = false;    //!< take the screenshot the command describes
     bool rest_changed = false;  //!< a new rest pose (the solver cache must see it)
+    //! add_group without a matrix on a deformed shape: the map it fitted to the current
+    //! positions (the Editor records it on the command, so a replay starts the same).
+    std::optional<Affine34d> group_start;
 };
 
 //! The member a recorded command carries when its background work failed: the reason

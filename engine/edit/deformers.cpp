@@ -138,6 +138,15 @@ StructureKey structure_key(const Document& doc) {
     return key;
 }
 
+AnchorsOutsideRoi anchors_outside_roi(const Document& doc) {
+    std::vector<int> ids;
+    for (const Anchor& a : doc.anchors)
+        ids.push_back(a.vertex);
+    for (const Group& g : doc.groups)
+        ids.insert(ids.end(), g.vertices.begin(), g.vertices.end());
+    return anchors_outside_roi(ids, doc.roi);
+}
+
 MatrixXd anchor_targets(const Document& doc, const MatrixXd& rest) {
     const std::vector<Anchor> all = constraint_anchors(doc, rest);
     MatrixXd T(all.size(), 3);

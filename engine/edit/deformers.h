@@ -38,6 +38,11 @@ std::string rest_pose_id(const MatrixXd& positions);
 //! plus the rest pose's id if a shape was applied as rest.
 StructureKey structure_key(const Document& doc);
 
+//! The constrained vertices of `doc` (single anchors and every group's vertices, as
+//! structure_key orders them) outside its region of interest: what the Deformation panel and
+//! the solve's error both count.
+AnchorsOutsideRoi anchors_outside_roi(const Document& doc);
+
 //! #constrained by 3 targets of `doc` in structure_key's order: the anchors' targets, then
 //! each group's A p_j + c of the rest positions `rest` (#V by 3).
 MatrixXd anchor_targets(const Document& doc, const MatrixXd& rest);

@@ -9,12 +9,14 @@ const NameTable<AnchorKind>& anchor_kind_names() {
 }
 
 const NameTable<FieldKind>& field_kind_names() {
-    static const NameTable<FieldKind> table = {{FieldKind::None, "none"},
-                                               {FieldKind::MeanCurvature, "mean_curvature"},
-                                               {FieldKind::NaiveCurvature, "naive_curvature"},
-                                               {FieldKind::Function, "function"},
-                                               {FieldKind::Eigenvector, "eigenvector"},
-                                               {FieldKind::Distortion, "distortion"}};
+    static const NameTable<FieldKind> table = {
+        {FieldKind::None, "none"},
+        {FieldKind::MeanCurvature, "mean_curvature"},
+        {FieldKind::NaiveCurvature, "naive_curvature"},
+        {FieldKind::Function, "function"},
+        {FieldKind::Eigenvector, "eigenvector"},
+        {FieldKind::Distortion, "distortion"},
+        {FieldKind::SignedMeanCurvature, "signed_mean_curvature"}};
     return table;
 }
 
@@ -31,6 +33,21 @@ const NameTable<RangeMode>& range_mode_names() {
                                                {RangeMode::Percentile, "percentile"},
                                                {RangeMode::Manual, "manual"}};
     return table;
+}
+
+std::optional<Colormap> default_colormap(FieldKind kind) {
+    if (kind == FieldKind::SignedMeanCurvature)
+        return Colormap::Coolwarm;
+    return std::nullopt;
+}
+
+FieldSettings with_field_kind(FieldSettings f, FieldKind kind) {
+    if (kind != f.kind) {
+        f.kind = kind;
+        if (const std::optional<Colormap> c = default_colormap(kind))
+            f.colormap = *c;
+    }
+    return f;
 }
 
 int Document::find_anchor(int vertex) const {

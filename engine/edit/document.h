@@ -72,7 +72,17 @@ struct DeformSettings {
     bool live = true;                 //!< solve on every move, or only on `update` (SPACE)
 };
 
-enum class FieldKind { None, MeanCurvature, NaiveCurvature, Function, Eigenvector, Distortion };
+//! SignedMeanCurvature: the mean curvature with its sign against the vertex normal
+//! (signed_mean_curvature: + where convex, − where concave), beside the unsigned one.
+enum class FieldKind {
+    None,
+    MeanCurvature,
+    NaiveCurvature,
+    Function,
+    Eigenvector,
+    Distortion,
+    SignedMeanCurvature
+};
 const NameTable<FieldKind>& field_kind_names();
 const char* to_string(FieldKind kind);
 FieldKind parse_field_kind(const std::string& name);
@@ -90,6 +100,14 @@ struct FieldSettings {
     double min = 0, max = 1;  //!< manual range
     bool interpolate = true;  //!< function painting: show the harmonic interpolation
 };
+
+//! The colormap a field of `kind` starts with when the kind is chosen and no colormap is named:
+//! a diverging one (Coolwarm, zero in its middle) for a signed field; none (the current one
+//! stays) for the others.
+std::optional<Colormap> default_colormap(FieldKind kind);
+//! `f` switched to show `kind`, with `kind`'s default colormap if it has one: what show_field
+//! does without a "colormap" and what the Fields panel sends.
+FieldSettings with_field_kind(FieldSettings f, FieldKind kind);
 
 //! How the mesh is drawn.
 struct ViewSettings {

@@ -498,6 +498,21 @@ void check_setting(const char* name, double value, const std::string& who) {
     check_option_range(name, value, who);
 }
 
+AnchorsOutsideRoi anchors_outside_roi(const std::vector<int>& anchors,
+                                      const std::vector<int>& roi) {
+    AnchorsOutsideRoi out;
+    out.total = static_cast<int>(anchors.size());
+    if (roi.empty())
+        return out;
+    for (const int v : anchors) {
+        if (!std::binary_search(roi.begin(), roi.end(), v)) {
+            out.outside += 1;
+            out.first = out.first < 0 ? v : out.first;
+        }
+    }
+    return out;
+}
+
 std::unique_ptr<PreparedSolver> prepare_editing(const Mesh& rest, const StructureKey& key) {
     const std::string who = std::string("prepare_editing (") + to_string(key.method) + ")";
     check_vertex_ids(rest, key.anchors, who.c_str());
@@ -507,21 +522,11 @@ std::unique_ptr<PreparedSolver> prepare_editing(const Mesh& rest, const Structur
         throw InvalidInputException(who + ": at least one anchor is needed");
     // The rule for anchors outside the region of interest, the same in `lap`, the editor and
     // replay: an error naming the first of them (not dropped, not held silently).
-    if (!key.roi.empty()) {
-        int outside = 0, first = -1;
-        for (const int v : key.anchors) {
-            if (!std::binary_search(key.roi.begin(), key.roi.end(), v)) {
-                outside += 1;
-                first = first < 0 ? v : first;
-            }
-        }
-        if (outside > 0) {
-            throw InvalidInputException(who + ": the anchor on vertex " + std::to_string(first) +
-                                        " is outside the " + "region of interest (" +
-                                        std::to_string(outside) + " of " +
-                                        std::to_string(key.anchors.size()) +
-                                        " anchors are); every anchor must lie inside it");
-        }
+    if (const AnchorsOutsideRoi out = anchors_outside_roi(key.anchors, key.roi); out.outside > 0) {
+        throw InvalidInputException(
+            who + ": the anchor on vertex " + std::to_string(out.first) + " is outside the " +
+            "region of interest (" + std::to_string(out.outside) + " of " +
+            std::to_string(out.total) + " anchors are); every anchor must lie inside it");
     }
     const GeometryFrame frame = frame_of(rest);
     if (frame.identity())

@@ -6,6 +6,7 @@
 #include <new>
 #include <thread>
 
+#include "engine/edit/command_names.h"
 #include "engine/edit/deformers.h"
 #include "engine/edit/groups.h"
 #include "engine/edit/jobs/job_runner.h"
@@ -72,7 +73,21 @@ void Editor::execute(const TypedCommand& command) {
     const CommandEffects effects = apply_command(*rest_, command, next.doc);
     next.id = ++next_id_;
     next.command = command;
-    next.command_bytes = heap_bytes(command);
+    if (effects.group_start) {
+        // Recorded, so a replay starts the group where this one started, whatever the
+        // positions are when it runs.
+        AffineRows rows(3);
+        for (int r = 0; r < 3; ++r) {
+            for (int k = 0; k < 4; ++k)
+                rows[r][k] = (*effects.group_start)(r, k);
+        }
+        std::get<AddGroupCommand>(*next.command).matrix = std::move(rows);
+        const Group& g = next.doc.groups.back();
+        message_ = "group " + std::to_string(g.id) + " (" + g.name +
+                   "): its rest is the rest pose; it starts at the affine map that fits the "
+                   "shape shown, so the mesh stays where it is";
+    }
+    next.command_bytes = heap_bytes(*next.command);
     for (Entry& e : redo_)
         account(e, -1);
     redo_.clear();
@@ -95,9 +110,10 @@ void Editor::start_work(const TypedCommand& command, const CommandEffects& effec
         preview_.reset();
         preview_normals_.reset();
         preview_floor_ = std::max(preview_seq_, last_posted_);
-        // Pending positions belong to the old pose; the rest pose has no problem.
+        // Pending positions belong to the old pose; the rest pose has no problem of its own.
         present_.work[kPose].reset();
-        present_.problem[kPose].clear();
+        present_.problem[int(ProblemKind::Deformation)].clear();
+        present_.problem[int(ProblemKind::Membrane)].clear();
     }
     if (effects.rest_changed && doc.rest_positions)
         rest_poses_->add(doc.rest_id, doc.rest_positions);
@@ -107,21 +123,23 @@ void Editor::start_work(const TypedCommand& command, const CommandEffects& effec
         moves = true;
     }
     if (effects.membrane) {
-        post_job(kPose, [rest = rest_, doc, membrane = std::get<MembraneCommand>(command)](
-                            const Pose& pose, Progress*) {
-            Document d = doc;
-            d.positions = pose.positions;
-            return membrane_job(*rest, d, membrane);
-        });
+        post_job(kPose, ProblemKind::Membrane,
+                 [rest = rest_, doc, membrane = std::get<MembraneCommand>(command)](
+                     const Pose& pose, Progress*) {
+                     Document d = doc;
+                     d.positions = pose.positions;
+                     return membrane_job(*rest, d, membrane);
+                 });
         moves = true;
     }
     if (effects.parameterize) {
-        post_job(kUv, [rest = rest_, doc, parameterize = std::get<ParameterizeCommand>(command)](
-                          const Pose& pose, Progress*) {
-            Document d = doc;
-            d.positions = pose.positions;
-            return parameterize_job(*rest, d, parameterize);
-        });
+        post_job(kUv, ProblemKind::Parameterization,
+                 [rest = rest_, doc, parameterize = std::get<ParameterizeCommand>(command)](
+                     const Pose& pose, Progress*) {
+                     Document d = doc;
+                     d.positions = pose.positions;
+                     return parameterize_job(*rest, d, parameterize);
+                 });
     }
     // Every field depends on the positions (curvature, eigenvectors, the cotangent weights of
     // interpolation, distortion): new positions recompute it, after them.
@@ -167,6 +185,7 @@ void Editor::post_solve() {
     const Document& doc = present_.doc;
     auto work = std::make_shared<PendingWork>();
     work->slot = kPose;
+    work->kind = int(ProblemKind::Deformation);
     work->origin = present_.id;
     const std::shared_ptr<PoseFuture> before = pose_now();
     work->pose = std::make_shared<PoseFuture>(before);
@@ -192,13 +211,14 @@ void Editor::post_solve() {
     last_posted_ = solver_.post_commit(std::move(request));
     commit_work_[last_posted_] = work;
     present_.work[kPose] = std::move(work);
-    present_.problem[kPose].clear();
     ++outstanding_;
 }
 
-void Editor::post_job(Slot slot, std::function<JobOutput(const Pose&, Progress*)> job) {
+void Editor::post_job(Slot slot, ProblemKind kind,
+                      std::function<JobOutput(const Pose&, Progress*)> job) {
     auto work = std::make_shared<PendingWork>();
     work->slot = slot;
+    work->kind = int(kind);
     work->origin = present_.id;
     const std::shared_ptr<PoseFuture> before = pose_now();
     if (slot == kPose)
@@ -209,25 +229,25 @@ void Editor::post_job(Slot slot, std::function<JobOutput(const Pose&, Progress*)
         return job(pose, progress.get());
     });
     present_.work[slot] = std::move(work);
-    present_.problem[slot].clear();
     ++outstanding_;
 }
 
 void Editor::post_field() {
     // Uvs still being computed: the field reads them when it runs (after that job).
     std::shared_ptr<const PendingWork> uv_work = present_.work[kUv];
-    post_job(kField, [rest = rest_, doc = present_.doc, uv_work = std::move(uv_work),
-                      count = &field_computations_,
-                      budget = spectral_budget_](const Pose& pose, Progress* progress) {
-        Document d = doc;
-        d.positions = pose.positions;
-        if (uv_work && uv_work->uv) {
-            d.uv = uv_work->uv;
-            d.uv_faces = uv_work->uv_faces;
-        }
-        ++*count;
-        return field_job(*rest, d, budget, progress);
-    });
+    post_job(kField, ProblemKind::Field,
+             [rest = rest_, doc = present_.doc, uv_work = std::move(uv_work),
+              count = &field_computations_,
+              budget = spectral_budget_](const Pose& pose, Progress* progress) {
+                 Document d = doc;
+                 d.positions = pose.positions;
+                 if (uv_work && uv_work->uv) {
+                     d.uv = uv_work->uv;
+                     d.uv_faces = uv_work->uv_faces;
+                 }
+                 ++*count;
+                 return field_job(*rest, d, budget, progress);
+             });
 }
 
 void Editor::step_to(Entry& next, bool forward) {
@@ -268,6 +288,28 @@ bool Editor::redo() {
     present_ = std::move(redo_.back());
     redo_.pop_back();
     return true;
+}
+
+std::vector<std::string> Editor::history() const {
+    const auto name = [](const Entry& e) {
+        return e.command ? describe_command(*e.command) : std::string("Initial state");
+    };
+    std::vector<std::string> lines;
+    lines.reserve(timeline_size());
+    for (const Entry& e : undo_)
+        lines.push_back(name(e));
+    lines.push_back(name(present_));
+    for (auto it = redo_.rbegin(); it != redo_.rend(); ++it)
+        lines.push_back(name(*it));
+    return lines;
+}
+
+std::string Editor::undo_name() const {
+    return !undo_.empty() && present_.command ? describe_command(*present_.command) : "";
+}
+
+std::string Editor::redo_name() const {
+    return !redo_.empty() && redo_.back().command ? describe_command(*redo_.back().command) : "";
 }
 
 void Editor::preview_move(int vertex, const Vector3d& target) {
@@ -348,12 +390,18 @@ bool Editor::land(const PendingWork& work, const std::string& error,
         const PendingWork* held = e.work[work.slot].get();
         if (held != &work) {
             // A later state waiting for later work of this slot was copied before this result
-            // arrived: it shows this one until its own lands (and keeps it if that fails).
+            // arrived: it shows this one until its own lands (and keeps it if that fails), and
+            // has its problem, as it would have had it when made after the result (a replay).
             // A state with nothing pending here has a newer result, or reset it: stop.
-            if (!held || !error.empty())
+            if (!held)
                 break;
             account(e, -1);
-            apply(e.doc);
+            if (error.empty()) {
+                apply(e.doc);
+                e.problem[work.kind].clear();
+            } else {
+                e.problem[work.kind] = error;
+            }
             account(e, +1);
             changed |= &e == &present_;
             continue;
@@ -362,8 +410,9 @@ bool Editor::land(const PendingWork& work, const std::string& error,
         e.work[work.slot].reset();
         if (error.empty()) {
             apply(e.doc);
+            e.problem[work.kind].clear();  // only this kind's success clears its problem
         } else {
-            e.problem[work.slot] = error;
+            e.problem[work.kind] = error;
             // The command is recorded with its failure, so its session reopens to this state.
             // A failure it came with (a replayed session) was expected: not an error.
             if (e.id == work.origin && e.command && !failed_reason(*e.command)) {
@@ -478,6 +527,10 @@ std::string Editor::take_error() {
     return std::exchange(error_, {});
 }
 
+std::string Editor::problem(ProblemKind kind) const {
+    return present_.problem[int(kind)];
+}
+
 std::string Editor::problem() const {
     for (const std::string& p : present_.problem) {
         if (!p.empty())
@@ -504,10 +557,12 @@ void Editor::account(const Entry& e, int sign) {
     size_t group_bytes = vector_bytes(d.groups);
     for (const Group& g : d.groups)
         group_bytes += vector_bytes(g.vertices) + g.name.capacity();
+    size_t problem_bytes = 0;
+    for (const std::string& p : e.problem)
+        problem_bytes += p.size();
     const size_t own = sizeof(Entry) + e.command_bytes + vector_bytes(d.anchors) + group_bytes +
                        vector_bytes(d.selection) + vector_bytes(d.roi) + e.edge.bytes() +
-                       d.rest_id.size() + e.problem[0].size() + e.problem[1].size() +
-                       e.problem[2].size();
+                       d.rest_id.size() + problem_bytes;
     history_bytes_ = sign > 0 ? history_bytes_ + own : history_bytes_ - own;
     // Arrays shared between states (positions, fields, uvs) count once, however many states
     // hold them: an undo step that did not change them costs a pointer.

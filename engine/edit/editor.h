@@ -41,6 +41,10 @@ struct Pose;
 //! it the oldest steps are dropped; their commands stay in the session.
 inline constexpr size_t kDefaultHistoryBudget = size_t(512) << 20;
 
+//! The kinds of background work, each with its own problem (Editor::problem).
+enum class ProblemKind { Deformation = 0, Membrane, Parameterization, Field };
+inline constexpr int kProblemKinds = 4;
+
 class Editor {
 public:
     //! \param settings the deformation settings at the start (a session's "settings").
@@ -66,6 +70,14 @@ public:
     bool can_redo() const { return !redo_.empty(); }
     bool undo();
     bool redo();
+    //! The undo history in words (Edit -> Undo History), oldest first: each state named by
+    //! the command that made it (describe_command), the first "Initial state" unless its steps
+    //! were dropped for the budget; the present at history_position(), redo steps after it.
+    std::vector<std::string> history() const;
+    size_t history_position() const { return undo_.size(); }
+    //! What undo() would undo and redo() would redo (describe_command); "" when nothing.
+    std::string undo_name() const;
+    std::string redo_name() const;
 
     //! Solves for `vertex`'s anchor at `target` without committing (a drag in progress).
     void preview_move(int vertex, const Vector3d& target);
@@ -118,9 +130,13 @@ public:
     //! Failures of background work since the last call that were not recorded on their
     //! command beforehand ("" when none): what replay treats as an error.
     std::string take_error();
-    //! The current state's problem ("" when none): the last failure of its solve, membrane,
-    //! parameterization or field that no later command of the same kind has replaced. What
-    //! the status bar, Info and Deformation panels show; it clears with the next such command.
+    //! The current state's problem of one kind of work ("" when none): the last failure of its
+    //! kind that no later work of the same kind has replaced. Only that kind's next success
+    //! clears it (a membrane that works leaves a failed deformation's problem standing);
+    //! taking the document back to its rest pose clears the deformation's and the membrane's.
+    std::string problem(ProblemKind kind) const;
+    //! The first problem of the current state in ProblemKind order ("" when none): what the
+    //! status bar, Info and Deformation panels show.
     std::string problem() const;
     //! Notices since the last call ("" when none): the oldest undo steps were dropped.
     std::string take_message();
@@ -162,13 +178,14 @@ private:
         size_t command_bytes = 0;
         //! Work this state waits for, per slot; shared with the states made while it ran.
         std::shared_ptr<PendingWork> work[kSlots];
-        std::string problem[kSlots];
+        std::string problem[kProblemKinds];  //!< by ProblemKind
     };
 
     void start_work(const TypedCommand& command, const CommandEffects& effects);
     std::shared_ptr<PoseFuture> pose_now() const;
     void post_solve();
-    void post_job(Slot slot, std::function<JobOutput(const Pose&, Progress*)> job);
+    void post_job(Slot slot, ProblemKind kind,
+                  std::function<JobOutput(const Pose&, Progress*)> job);
     //! The progress of one piece of work of the present command: reports to the board, held
     //! for cancel_work(), cancelled at once when the command was recorded cancelled.
     std::shared_ptr<Progress> work_progress_for_present();

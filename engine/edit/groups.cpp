@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "engine/geometry/core/exceptions.h"
@@ -33,6 +35,37 @@ Affine34d compose_affine(const Vector3d& translate, const Vector3d& axis, double
     Affine34d m;
     m.leftCols<3>() = A;
     m.col(3) = pivot - A * pivot + translate;
+    return m;
+}
+
+Affine34d fit_affine(const MatrixXd& rest, const MatrixXd& positions,
+                     const std::vector<int>& vertices) {
+    if (vertices.empty())
+        throw InvalidInputException("fit_affine: no vertices to fit");
+    for (const int v : vertices) {
+        if (v < 0 || v >= rest.rows() || v >= positions.rows())
+            throw InvalidInputException("fit_affine: vertex " + std::to_string(v) +
+                                        " is out of range");
+    }
+    const int k = static_cast<int>(vertices.size());
+    MatrixXd P(k, 3), X(k, 3);
+    for (int j = 0; j < k; ++j) {
+        P.row(j) = rest.row(vertices[j]);
+        X.row(j) = positions.row(vertices[j]);
+    }
+    // About the centroids (better conditioned; c follows from them). A = I + E with E the
+    // least-norm solution of Pc Eᵀ = Xc − Pc: directions the points do not span keep the
+    // identity.
+    const Eigen::RowVector3d p_mean = P.colwise().mean(), x_mean = X.colwise().mean();
+    const MatrixXd Pc = P.rowwise() - p_mean, Xc = X.rowwise() - x_mean;
+    const double scale = std::max(Pc.cwiseAbs().maxCoeff(), 1e-300);
+    Eigen::CompleteOrthogonalDecomposition<MatrixXd> cod(Pc / scale);
+    cod.setThreshold(1e-10);
+    const MatrixXd Et = cod.solve((Xc - Pc) / scale);
+    Affine34d m;
+    const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + Et.transpose();
+    m.leftCols<3>() = A;
+    m.col(3) = x_mean.transpose() - A * p_mean.transpose();
     return m;
 }
 

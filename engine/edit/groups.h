@@ -33,6 +33,14 @@ inline Vector3d apply_affine(const Affine34d& m, const Vector3d& p) {
     return m.leftCols<3>() * p + m.col(3);
 }
 
+//! The affine map [A | c] that best fits `vertices`' rest positions to their `positions`
+//! (least squares: Σ_j |A p_j + c − x_j|² least), #V by 3 each. Where the vertices do not fix
+//! A (fewer than four, or all in a plane or on a line) the A closest to the identity is taken,
+//! so a translated set fits as a translation. Exact for positions that are an affine image.
+//! \throw InvalidInputException when `vertices` is empty or an id is out of range.
+Affine34d fit_affine(const MatrixXd& rest, const MatrixXd& positions,
+                     const std::vector<int>& vertices);
+
 //! `m` (an affine map) followed by `then`: x -> then(m(x)).
 Affine34d chain_affine(const Affine34d& m, const Affine34d& then);
 

@@ -104,6 +104,9 @@ FieldResult compute_field(const Mesh& mesh, const FieldRequest& r) {
         case FieldKind::MeanCurvature:
             out.values = mean_curvature(mesh);
             break;
+        case FieldKind::SignedMeanCurvature:
+            out.values = signed_mean_curvature(mesh);
+            break;
         case FieldKind::NaiveCurvature:
             out.values = naive_mean_curvature(mesh);
             break;

@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "engine/edit/deformers.h"
 #include "engine/edit/editing_methods.h"
 #include "engine/edit/selection.h"
 #include "ui/panels/option_controls.h"
@@ -95,19 +96,16 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
     const int nv = view.editor.rest().num_vertices();
     // Two lines whatever the region: the warning's line is kept when there is nothing to warn
     // about, so the buttons below stay where they are.
-    int outside = 0;
-    if (doc.roi.empty()) {
+    // Said before the solve fails, counted as the solve counts (single anchors and the groups'
+    // vertices; anchors_outside_roi, the same rule in `lap` and replay).
+    const AnchorsOutsideRoi roi_check = anchors_outside_roi(doc);
+    if (doc.roi.empty())
         ImGui::TextUnformatted("Region of interest: the whole mesh");
-    } else {
+    else
         ImGui::Text("Region of interest: %d vertices", static_cast<int>(doc.roi.size()));
-        // Said before the solve fails: every method needs every anchor inside the region
-        // (prepare_editing, the same rule in `lap` and replay).
-        for (const Anchor& a : doc.anchors)
-            outside += !std::binary_search(doc.roi.begin(), doc.roi.end(), a.vertex);
-    }
-    if (outside > 0) {
-        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it", outside,
-                           static_cast<int>(doc.anchors.size()));
+    if (roi_check.outside > 0) {
+        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.2f, 1.0f), "%d of %d anchors outside it",
+                           roi_check.outside, roi_check.total);
     } else {
         ImGui::TextDisabled(doc.roi.empty() ? "(paint or set a region to limit the edit)"
                                             : "every anchor inside it");

@@ -32,6 +32,7 @@ void field_choice(const Document& doc, UiState& ui, UiActions& out) {
     static const Choice choices[] = {
         {"None", FieldKind::None},
         {"Mean curvature (cotangent)", FieldKind::MeanCurvature},
+        {"Signed mean curvature", FieldKind::SignedMeanCurvature},
         {"Mean curvature (naive)", FieldKind::NaiveCurvature},
         {"Painted function", FieldKind::Function},
         {"Laplacian eigenvector", FieldKind::Eigenvector},
@@ -45,9 +46,7 @@ void field_choice(const Document& doc, UiState& ui, UiActions& out) {
     if (ImGui::BeginCombo("Field", current)) {
         for (const Choice& c : choices) {
             if (ImGui::Selectable(c.label, c.kind == doc.field.kind) && c.kind != doc.field.kind) {
-                FieldSettings f = doc.field;
-                f.kind = c.kind;
-                apply(f, ui, out);
+                apply(with_field_kind(doc.field, c.kind), ui, out);
             }
         }
         ImGui::EndCombo();

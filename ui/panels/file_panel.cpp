@@ -63,16 +63,19 @@ void file_menu(const EditorView& view, UiState& ui, UiActions& out) {
         request_quit(view, ui, out);
 }
 
-void edit_menu(const EditorView& view, UiActions& out) {
+void edit_menu(const EditorView& view, UiState& ui, UiActions& out) {
     if (ImGui::MenuItem("Undo", "Ctrl+Z", false, view.editor.can_undo()))
         out.undo = true;
     if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, view.editor.can_redo()))
         out.redo = true;
+    ImGui::Separator();
+    ImGui::MenuItem("Undo History", nullptr, &ui.show_history);
 }
 
 void view_menu(const EditorView& view, UiState& ui, UiActions& out) {
     ImGui::MenuItem("Panels", nullptr, &ui.show_panels);
     ImGui::MenuItem("Help", "H", &ui.show_help);
+    ImGui::MenuItem("Vertex colours", nullptr, &ui.show_vertex_colors, view.has_vertex_colors);
     ImGui::Separator();
     // The window's camera is UI state: the menu moves it directly, no command.
     if (ImGui::MenuItem("Fit view", "F") && view.positions().rows() > 0)
@@ -210,7 +213,7 @@ void main_menu(const EditorView& view, UiState& ui, UiActions& out) {
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("Edit")) {
-        edit_menu(view, out);
+        edit_menu(view, ui, out);
         close_menu_on_escape(ui);
         ImGui::EndMenu();
     }

@@ -151,7 +151,7 @@ void status_bar(const EditorView& view, UiState& ui, UiActions& out) {
     }
     if (!line.status.empty()) {
         ImGui::SameLine(0.0f, 24.0f);
-        if (!line.problem.empty())
+        if (!line.problem.empty() && line.status == line.problem)
             ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", line.status.c_str());
         else
             ImGui::TextUnformatted(line.status.c_str());

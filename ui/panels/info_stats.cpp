@@ -4,6 +4,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 namespace lapedit::ui {
 
@@ -147,7 +148,41 @@ std::vector<InfoRow> editing_rows(const EditorView& view,
     return rows;
 }
 
-StatusLine status_line(const EditorView& view, const UiState& ui,
+std::string advance_status_clock(StatusClock& clock, const std::string& text, uint64_t serial,
+                                 const std::string& problem,
+                                 std::chrono::steady_clock::time_point now) {
+    if (text != clock.text || serial != clock.serial) {
+        clock.text = text;
+        clock.serial = serial;
+        clock.since = now;
+        clock.ended = text.empty();
+    }
+    // A problem newer than the message covers it for good.
+    if (!problem.empty() && problem != clock.problem)
+        clock.ended = true;
+    clock.problem = problem;
+    if (!clock.ended &&
+        std::chrono::duration<double>(now - clock.since).count() >= kStatusMessageSeconds) {
+        clock.ended = true;
+    }
+    return clock.ended ? std::string() : clock.text;
+}
+
+std::string undo_message(bool undo, const std::string& what, int count) {
+    const std::string verb = undo ? "Undo" : "Redo";
+    if (count == 1)
+        return verb + ": " + what;
+    return verb + " " + std::to_string(count) + " steps, the last: " + what;
+}
+
+double status_seconds_left(const StatusClock& clock, std::chrono::steady_clock::time_point now) {
+    if (clock.ended)
+        return std::numeric_limits<double>::infinity();
+    return std::max(
+        0.0, kStatusMessageSeconds - std::chrono::duration<double>(now - clock.since).count());
+}
+
+StatusLine status_line(const EditorView& view, UiState& ui,
                        std::chrono::steady_clock::time_point now, double busy_seconds) {
     StatusLine line;
     line.progress =
@@ -160,10 +195,12 @@ StatusLine status_line(const EditorView& view, const UiState& ui,
                                        : std::filesystem::path(view.mesh_path).filename().string();
     if (view.unsaved)
         line.file += "*";
-    // The document's current problem first: it stays while it holds and clears with the next
-    // command that succeeds; ui.status holds the app's own messages.
+    // A message shows once, for a while (over an older problem); the document's problem stays
+    // while it holds and clears with its kind's next success.
     line.problem = view.editor.problem();
-    line.status = line.problem.empty() ? ui.status : line.problem;
+    const std::string message =
+        advance_status_clock(ui.status_clock, ui.status, ui.status_serial, line.problem, now);
+    line.status = message.empty() ? line.problem : message;
     line.frame = format("%.1f ms", view.frame_ms);
     return line;
 }

@@ -49,11 +49,12 @@ std::vector<InfoRow> editing_rows(const EditorView& view,
 struct StatusLine {
     std::string progress;  //!< progress_text(); "" when idle
     std::string file;      //!< mesh file name, "*" appended with unsaved edits
-    std::string status;    //!< the editor's problem if any, else ui.status (messages, errors)
-    std::string problem;   //!< the editor's current problem ("" when none)
-    std::string frame;     //!< frame time
+    //! ui.status while it shows (StatusClock), else the editor's problem ("" when neither)
+    std::string status;
+    std::string problem;  //!< the editor's current problem ("" when none)
+    std::string frame;    //!< frame time
 };
-StatusLine status_line(const EditorView& view, const UiState& ui,
+StatusLine status_line(const EditorView& view, UiState& ui,
                        std::chrono::steady_clock::time_point now, double busy_seconds = -1);
 
 //! mesh_statistics computed once per mesh: recomputed only when the mesh passed differs from

@@ -34,6 +34,8 @@ void fields_panel(const EditorView& view, UiState& ui, UiActions& out);
 void info_panel(const EditorView& view, UiState& ui, UiActions& out);
 //! Controls reference (mouse, keys).
 void help_window(const EditorView& view, UiState& ui);
+//! Edit -> Undo History: the steps in words, the present marked; a click walks to that step.
+void undo_history_window(const EditorView& view, UiState& ui, UiActions& out);
 //! Solver progress with elapsed time and a Cancel button for the work in flight, status line,
 //! errors.
 void status_bar(const EditorView& view, UiState& ui, UiActions& out);

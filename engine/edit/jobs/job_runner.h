@@ -124,6 +124,7 @@ private:
 //! One piece of posted background work: the states waiting for it hold it in their slot.
 struct PendingWork {
     int slot = 0;
+    int kind = 0;  //!< the Editor's ProblemKind: whose problem its failure or success decides
     uint64_t origin = 0;               //!< id of the state whose command posted it
     std::shared_ptr<PoseFuture> pose;  //!< positions slot: what later work reads
     //! uv slot: the uvs it made, set on the job thread when it succeeded. Later jobs run on

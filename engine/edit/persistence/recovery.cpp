@@ -234,6 +234,14 @@ bool process_is_running(const ProcessIdentity& process) {
     return true;
 }
 
+bool is_recovery_file(const fs::path& path) {
+    const std::string name = path.filename().string();
+    if (name.rfind(kPrefix, 0) != 0)
+        return false;
+    const auto dot = name.find('.');
+    return dot != std::string::npos && pid_of_stem(name.substr(0, dot)) > 0;
+}
+
 std::vector<RecoveryCandidate> find_recoverable(const fs::path& dir, std::string* error) {
     if (error)
         error->clear();

@@ -70,6 +70,11 @@ struct RecoveryCandidate {
     bool damaged() const { return !error.empty(); }
 };
 
+//! Whether `path`'s name is one of a RecoveryStore's files (`recovery-<pid>-<token>.json`,
+//! its meta, lock or a temporary): internal files, never a document the person opened or saved
+//! (Recent files leaves them out).
+bool is_recovery_file(const std::filesystem::path& path);
+
 //! The recovery files in `dir` whose editors are not running, newest first; damaged ones are
 //! listed with the reason in `error`. A missing `dir` gives none. Leftovers of dead editors with
 //! nothing to restore (a lock or meta file without a session, a temporary from an interrupted

@@ -42,15 +42,15 @@ std::string unknown_extension(const char* who, const std::string& path, const st
            expected + ")";
 }
 
-}  // namespace
-
-Mesh read_mesh(const std::string& path, std::uint64_t max_bytes) {
+// The one reader behind both read_mesh overloads; `colors` null: PLY colours are read past.
+Mesh read_mesh_into(const std::string& path, MatrixXd* colors, std::uint64_t max_bytes) {
+    const char* const who = "read_mesh";
     const std::string ext = lowercase_extension(path);
     const Format format = format_of(ext);
     if (format == Format::Unknown) {
-        throw IOException(unknown_extension(__func__, path, ext, ".off, .obj, .ply or .stl"));
+        throw IOException(unknown_extension(who, path, ext, ".off, .obj, .ply or .stl"));
     }
-    const std::string data = io_detail::read_file(path, __func__, max_bytes);
+    const std::string data = io_detail::read_file(path, who, max_bytes);
     try {
         switch (format) {
             case Format::Off:
@@ -58,7 +58,7 @@ Mesh read_mesh(const std::string& path, std::uint64_t max_bytes) {
             case Format::Obj:
                 return io_detail::parse_obj(data, path);
             case Format::Ply:
-                return io_detail::parse_ply(data, path);
+                return io_detail::parse_ply(data, path, colors);
             case Format::Stl:
             case Format::Unknown:
                 break;
@@ -66,8 +66,19 @@ Mesh read_mesh(const std::string& path, std::uint64_t max_bytes) {
         return io_detail::parse_stl(data, path);
     } catch (const InvalidInputException& e) {
         // The parsers already report these as IOException; this keeps the promise regardless.
-        throw IOException(std::string(__func__) + ": " + path + ": " + e.what());
+        throw IOException(std::string(who) + ": " + path + ": " + e.what());
     }
+}
+
+}  // namespace
+
+Mesh read_mesh(const std::string& path, std::uint64_t max_bytes) {
+    return read_mesh_into(path, nullptr, max_bytes);
+}
+
+Mesh read_mesh(const std::string& path, ReadAttributes& attributes, std::uint64_t max_bytes) {
+    attributes.colors.resize(0, 3);
+    return read_mesh_into(path, &attributes.colors, max_bytes);
 }
 
 void write_mesh(const Mesh& mesh, const std::string& path, const MatrixXd* uv) {

@@ -54,6 +54,16 @@ std::string_view skip_byte_order_mark(std::string_view text, const char* who,
 //! as IOException naming the file) if the mesh is.
 Mesh read_mesh(const std::string& path, std::uint64_t max_bytes = kDefaultMaxMeshBytes);
 
+//! What a file holds beside positions and faces, as read_mesh(path, attributes) finds it.
+struct ReadAttributes {
+    //! #V by 3 vertex colours in [0, 1] (PLY red green blue: integers over their type's range,
+    //! uchar / 255; floats as written, clamped); 0 rows when the file has none.
+    MatrixXd colors;
+};
+//! read_mesh, also reading the vertex colours of a PLY file into `attributes`.
+Mesh read_mesh(const std::string& path, ReadAttributes& attributes,
+               std::uint64_t max_bytes = kDefaultMaxMeshBytes);
+
 //! OFF with `#` comments, the `[ST][C][N]OFF` headers (extra per-vertex values and face colours
 //! ignored), counts on the header line or the next, one vertex or polygon per line, polygons
 //! fan-triangulated. `name` is used in error messages.

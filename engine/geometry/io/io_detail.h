@@ -121,7 +121,8 @@ void append_number(std::string& out, std::int64_t value);
 //! (engine/geometry/io/io.h) read the file or stream and call these.
 Mesh parse_off(std::string_view text, const std::string& name);
 Mesh parse_obj(std::string_view text, const std::string& name);
-Mesh parse_ply(std::string_view data, const std::string& name);
+//! parse_ply: `colors`, if given, gets the vertex colours (#V by 3 in [0, 1]; 0 rows: none).
+Mesh parse_ply(std::string_view data, const std::string& name, MatrixXd* colors = nullptr);
 Mesh parse_stl(std::string_view data, const std::string& name);
 
 //! The file contents the public writers produce.

@@ -1,7 +1,9 @@
 // PLY reader: ascii, binary_little_endian and binary_big_endian. The header describes elements
-// and their properties; the body holds them in header order. Only vertex x/y/z and the face
-// index list are kept, everything else is read past.
+// and their properties; the body holds them in header order. Only vertex x/y/z, the vertex
+// colours (red/green/blue, when asked for) and the face index list are kept, everything else is
+// read past.
 
+#include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstring>
@@ -367,7 +369,39 @@ struct PlyLayout {
     int vertex_element = -1, face_element = -1;
     int xyz[3] = {-1, -1, -1};
     int face_list = -1;
+    int rgb[3] = {-1, -1, -1};  // vertex red, green, blue (all three or none)
+    PlyType rgb_type[3] = {PlyType::UInt8, PlyType::UInt8, PlyType::UInt8};
+    bool has_colors() const { return rgb[0] >= 0 && rgb[1] >= 0 && rgb[2] >= 0; }
 };
+
+// A colour channel in [0, 1]: integers over their type's range (uchar 255), floats as written.
+double color_channel(double value, PlyType type) {
+    double full = 1;
+    switch (type) {
+        case PlyType::Int8:
+            full = 127;
+            break;
+        case PlyType::UInt8:
+            full = 255;
+            break;
+        case PlyType::Int16:
+            full = 32767;
+            break;
+        case PlyType::UInt16:
+            full = 65535;
+            break;
+        case PlyType::Int32:
+            full = 2147483647.0;
+            break;
+        case PlyType::UInt32:
+            full = 4294967295.0;
+            break;
+        case PlyType::Float32:
+        case PlyType::Float64:
+            break;
+    }
+    return std::isfinite(value) ? std::clamp(value / full, 0.0, 1.0) : 0.0;
+}
 
 PlyLayout find_layout(const PlyHeader& header, const std::string& name) {
     PlyLayout layout;
@@ -380,6 +414,14 @@ PlyLayout find_layout(const PlyHeader& header, const std::string& name) {
             layout.vertex_element = static_cast<int>(e);
             for (std::size_t p = 0; p < element.properties.size(); ++p) {
                 const PlyProperty& property = element.properties[p];
+                const int channel = property.name == "red"     ? 0
+                                    : property.name == "green" ? 1
+                                    : property.name == "blue"  ? 2
+                                                               : -1;
+                if (channel >= 0 && !property.is_list) {
+                    layout.rgb[channel] = static_cast<int>(p);
+                    layout.rgb_type[channel] = property.type;
+                }
                 const int axis = property.name == "x"   ? 0
                                  : property.name == "y" ? 1
                                  : property.name == "z" ? 2
@@ -423,9 +465,10 @@ PlyLayout find_layout(const PlyHeader& header, const std::string& name) {
 
 template <class Source>
 Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
-               const std::string& name) {
+               const std::string& name, MatrixXd* colors) {
     const std::int64_t nv = header.elements[layout.vertex_element].count;
-    std::vector<double> positions;
+    const bool keep_colors = colors && layout.has_colors();
+    std::vector<double> positions, rgb_values;
     std::vector<int> triangles, polygon;
     for (std::size_t e = 0; e < header.elements.size(); ++e) {
         const PlyElement& element = header.elements[e];
@@ -438,17 +481,23 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
             bounded_count(element.count, source.remaining(), source.min_bytes(element));
         if (is_vertex)
             positions.reserve(3 * fit);
+        if (is_vertex && keep_colors)
+            rgb_values.reserve(3 * fit);
         if (is_face)
             triangles.reserve(3 * fit);
         for (std::int64_t i = 0; i < element.count; ++i) {
             source.begin(element.name, i);
-            double xyz[3] = {0, 0, 0};
+            double xyz[3] = {0, 0, 0}, rgb[3] = {0, 0, 0};
             for (std::size_t p = 0; p < element.properties.size(); ++p) {
                 const PlyProperty& property = element.properties[p];
                 if (!property.is_list) {
                     const double value = source.number(property.type);
                     if (!is_vertex)
                         continue;
+                    for (int k = 0; keep_colors && k < 3; ++k) {
+                        if (layout.rgb[k] == static_cast<int>(p))
+                            rgb[k] = color_channel(value, property.type);
+                    }
                     for (int k = 0; k < 3; ++k) {
                         if (layout.xyz[k] != static_cast<int>(p))
                             continue;
@@ -494,14 +543,25 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
             source.end();
             if (is_vertex)
                 positions.insert(positions.end(), xyz, xyz + 3);
+            if (is_vertex && keep_colors)
+                rgb_values.insert(rgb_values.end(), rgb, rgb + 3);
         }
     }
-    return make_mesh(kWho, name, positions, triangles, header.notes);
+    Mesh mesh = make_mesh(kWho, name, positions, triangles, header.notes);
+    if (colors) {
+        // Vertex order and count are kept by make_mesh, so row i is vertex i's colour.
+        colors->resize(keep_colors ? static_cast<Eigen::Index>(rgb_values.size() / 3) : 0, 3);
+        for (Eigen::Index i = 0; i < colors->rows(); ++i) {
+            for (int k = 0; k < 3; ++k)
+                (*colors)(i, k) = rgb_values[3 * i + k];
+        }
+    }
+    return mesh;
 }
 
 }  // namespace
 
-Mesh parse_ply(std::string_view data, const std::string& name) {
+Mesh parse_ply(std::string_view data, const std::string& name, MatrixXd* colors) {
     data = skip_byte_order_mark(data, kWho, name);
     const PlyHeader header = parse_header(data, name);
     try {
@@ -509,10 +569,10 @@ Mesh parse_ply(std::string_view data, const std::string& name) {
         const std::string_view body = data.substr(header.body_offset);
         if (header.format == PlyFormat::Ascii) {
             AsciiSource source(body, header.body_line, name);
-            return read_body(source, header, layout, name);
+            return read_body(source, header, layout, name, colors);
         }
         BinarySource source(body, header.format == PlyFormat::BinaryBigEndian, name);
-        return read_body(source, header, layout, name);
+        return read_body(source, header, layout, name, colors);
     } catch (const IOException& e) {
         // A misspelt keyword read as a comment is the likely cause: say so.
         if (header.notes.empty())
