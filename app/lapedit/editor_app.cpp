@@ -239,6 +239,7 @@ std::string EditorApp::install(std::unique_ptr<Opened> opened, const std::string
     ui_.tools.drag = {};
     ++generation_;
     saved_revision_ = revision();
+    status_is_error_ = false;  // an open that went through: an earlier failure is old
     if (!mesh_path.empty())
         add_recent(session_path.empty() ? mesh_path : session_path);
     return problem;

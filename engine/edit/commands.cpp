@@ -208,7 +208,14 @@ CommandEffects run(const Context& a, const PaintFunctionCommand& c, const Mesh& 
     for (const int v : ids)
         (*values)[v] = c.value.value;
     doc.function_values = std::move(values);
-    return {.field = doc.field.kind == FieldKind::Function};
+    // The strokes show as they are painted: another field (or none) gives way to the painted
+    // values, raw (the unpainted vertices in the unknown colour) until the person asks for
+    // the interpolation.
+    if (doc.field.kind != FieldKind::Function) {
+        doc.field.kind = FieldKind::Function;
+        doc.field.interpolate = false;
+    }
+    return {.field = true};
 }
 
 CommandEffects run(const Context&, const ClearFunctionCommand&, const Mesh&, Document& doc) {

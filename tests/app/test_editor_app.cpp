@@ -187,6 +187,40 @@ TEST(EditorApp, unsaved_edits_are_offered_back_by_the_next_editor) {
     EXPECT_TRUE(h.app().unsaved());
 }
 
+TEST(EditorApp, recent_files_never_list_a_recovery_file_and_drop_what_is_gone) {
+    const std::string dir = test::temp_dir();
+    const std::string state = dir + "/state";
+    const std::string mesh = dir + "/bar.off";
+    fs::copy_file(test::source_path("assets/meshes/bar.off"), mesh);
+    {
+        HeadlessEditor h(options_for(mesh, state));
+        h.frames(1);
+        h.app().editor().execute(cmd(R"({"type": "add_anchor", "vertex": 0, "kind": "fixed"})"));
+        h.settle();
+    }  // unsaved: the recovery file stays, as after a crash
+    HeadlessEditor h(options_for(mesh, state));
+    h.frames(1);
+    ASSERT_NE(h.app().recovery_offer(), "");
+    h.app().restore_recovery(true);
+    h.settle();
+    ASSERT_EQ(h.app().editor().commands().size(), 1u) << h.app().status();
+    const std::vector<std::string>& recent = h.app().ui().recent_files;
+    ASSERT_FALSE(recent.empty());
+    for (const std::string& path : recent)
+        EXPECT_FALSE(is_recovery_file(path)) << path;
+    EXPECT_EQ(recent.front(), fs::absolute(mesh).lexically_normal().string());
+
+    // A listed file that is gone: the failed open drops it from the list.
+    const std::string gone = dir + "/gone.off";
+    fs::copy_file(test::source_path("assets/meshes/bar.off"), gone);
+    ASSERT_TRUE(h.app().open_mesh(gone, UnsavedEdits::Discard)) << h.app().status();
+    ASSERT_EQ(h.app().ui().recent_files.front(), fs::absolute(gone).lexically_normal().string());
+    fs::remove(gone);
+    EXPECT_FALSE(h.app().open_mesh(gone));
+    for (const std::string& path : h.app().ui().recent_files)
+        EXPECT_NE(path, fs::absolute(gone).lexically_normal().string());
+}
+
 // ---- quitting: one path (File > Quit, Ctrl+Q, the close button), Save / Discard / Cancel ----
 
 //! Whether the quit question is on screen (the popup stack of the last frame).

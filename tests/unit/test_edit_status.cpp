@@ -2,6 +2,7 @@
 // kind of work, a group made on a deformed shape, the signed mean curvature field.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -284,6 +285,34 @@ TEST(SignedCurvatureField, a_named_colormap_wins_and_the_name_round_trips) {
     EXPECT_EQ(editor.document().field.colormap, Colormap::Viridis);
     EXPECT_EQ(parse_field_kind("signed_mean_curvature"), FieldKind::SignedMeanCurvature);
     EXPECT_STREQ(to_string(FieldKind::SignedMeanCurvature), "signed_mean_curvature");
+}
+
+// ---- function-brush strokes show as they are painted ----
+
+TEST(FunctionStrokes, a_stroke_shows_its_values_whatever_field_was_shown) {
+    const Mesh mesh = icosphere(2);
+    for (const char* before : {"none", "mean_curvature"}) {
+        Editor editor(mesh);
+        editor.execute({{"type", "show_field"}, {"field", before}});
+        editor.execute({{"type", "paint_function"}, {"vertices", {3, 4, 5}}, {"value", 0.75}});
+        editor.finish();
+        const Document& doc = editor.document();
+        EXPECT_EQ(doc.field.kind, FieldKind::Function) << before;
+        EXPECT_FALSE(doc.field.interpolate) << before;
+        ASSERT_TRUE(doc.field_values) << before;
+        EXPECT_EQ((*doc.field_values)[4], 0.75);
+        EXPECT_TRUE(std::isnan((*doc.field_values)[20]));  // not painted: shown as unknown
+    }
+    // The interpolation, once asked for, stays through the next strokes.
+    Editor editor(mesh);
+    editor.execute({{"type", "paint_function"}, {"vertices", {3}}, {"value", 1.0}});
+    editor.execute({{"type", "paint_function"}, {"vertices", {30}}, {"value", 0.0}});
+    editor.execute({{"type", "show_field"}, {"field", "function"}, {"interpolate", true}});
+    editor.execute({{"type", "paint_function"}, {"vertices", {60}}, {"value", 0.5}});
+    editor.finish();
+    EXPECT_TRUE(editor.document().field.interpolate);
+    ASSERT_TRUE(editor.document().field_values);
+    EXPECT_TRUE(editor.document().field_values->allFinite());
 }
 
 // ---- PLY vertex colours ----
