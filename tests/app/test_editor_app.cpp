@@ -411,6 +411,23 @@ int idle_loop(HeadlessEditor& h, int steps) {
     return frames;
 }
 
+//! The status bar's message, if one shows, reaches its end (its start moved back by its time,
+//! no sleep): the window wakes for it no later than then, draws one frame that clears it,
+//! and has nothing to wake for after.
+void end_status_message(HeadlessEditor& h) {
+    ui::StatusClock& clock = h.app().ui().status_clock;
+    if (clock.ended)
+        return;
+    EXPECT_LE(h.app().idle_timeout(), ui::kStatusMessageSeconds + 0.1);
+    EXPECT_FALSE(h.app().frame_needed());
+    clock.since -= std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(ui::kStatusMessageSeconds));
+    EXPECT_TRUE(h.app().frame_needed());
+    EXPECT_EQ(idle_loop(h, 1), 1);
+    EXPECT_TRUE(clock.ended);
+    EXPECT_EQ(idle_loop(h, 300), 0);
+}
+
 TEST(EditorAppIdle, an_idle_editor_draws_no_frame) {
     const std::string dir = test::temp_dir();
     HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
@@ -420,6 +437,8 @@ TEST(EditorAppIdle, an_idle_editor_draws_no_frame) {
     EXPECT_LE(opening, 10);
     EXPECT_FALSE(h.app().frame_needed());
     EXPECT_EQ(idle_loop(h, 300), 0);
+    // The "opened ..." message ends on its own: one wake-up then, no frame before.
+    end_status_message(h);
     EXPECT_EQ(h.app().idle_timeout(), std::numeric_limits<double>::infinity());
 }
 
@@ -445,8 +464,10 @@ TEST(EditorAppIdle, an_edit_a_result_and_input_each_draw_then_it_is_idle_again) 
     EXPECT_GT(max_abs_diff(h.app().editor().display_positions(), before), 0.1)
         << "the solve's result reached the display";
     EXPECT_FALSE(h.app().editor().busy());
-    // Unsaved edits already in the recovery file: nothing to draw and nothing to wake for.
+    // Unsaved edits already in the recovery file: nothing to draw and nothing to wake for
+    // once the status message has ended.
     EXPECT_EQ(idle_loop(h, 300), 0);
+    end_status_message(h);
     EXPECT_EQ(h.app().idle_timeout(), std::numeric_limits<double>::infinity());
 
     // Input: a frame for it and a few while ImGui settles, then none.

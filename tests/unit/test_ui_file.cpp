@@ -802,7 +802,7 @@ TEST(StatusBar, line_shows_progress_while_work_is_pending) {
     f.editor.execute({{"type", "move_anchor"}, {"vertex", 24}, {"position", {1.0, 1.0, 0.5}}});
     ASSERT_TRUE(f.editor.busy());
     const EditorView view = f.view();
-    const UiState ui;
+    UiState ui;
     const std::string progress =
         status_line(view, ui, std::chrono::steady_clock::now(), 2.0).progress;
     // Preparing or solving (with the solver's own start), or waiting to be taken.
