@@ -395,6 +395,41 @@ TEST(EditorAppSaveMesh, stl_ply_and_obj_hold_the_shown_mesh_and_read_back) {
     EXPECT_NE(otext.find("\nvn "), std::string::npos) << "normals";
 }
 
+TEST(EditorAppSaveMesh, a_ply_files_vertex_colours_are_shown_and_kept_on_export) {
+    const std::string dir = test::temp_dir();
+    const Mesh bar = read_mesh(test::source_path("assets/meshes/bar.off"));
+    MatrixXd red = MatrixXd::Zero(bar.num_vertices(), 3);
+    red.col(0).setOnes();
+    MeshAttributes attributes;
+    attributes.colors = &red;
+    const std::string path = dir + "/red_bar.ply";
+    write_mesh(bar, path, attributes);
+    HeadlessEditor h(options_for(path, dir + "/state"));
+    h.frames(3);
+    const auto red_pixels = [&h] {
+        const Image scene = h.app().read_viewport();
+        int n = 0;
+        for (int y = 0; y < scene.height; ++y) {
+            for (int x = 0; x < scene.width; ++x) {
+                const std::uint8_t* p = scene.pixel(x, y);
+                n += p[0] > 120 && p[1] < 60 && p[2] < 60;
+            }
+        }
+        return n;
+    };
+    const int shown = red_pixels();
+    EXPECT_GT(shown, 1000) << "the file's colours on the surface";
+    h.app().ui().show_vertex_colors = false;  // View -> Vertex colours off
+    h.app().note_input();
+    h.frames(3);
+    EXPECT_LT(red_pixels(), shown / 100);
+    // Written back with the mesh.
+    ASSERT_TRUE(h.app().save_mesh(dir + "/out.ply")) << h.app().status();
+    ReadAttributes back;
+    read_mesh(dir + "/out.ply", back);
+    EXPECT_EQ(back.colors, red);
+}
+
 // ---- drawing only on change ------------------------------------------------------------------
 
 //! A window loop over `steps` wake-ups with no input: idle() always, a frame only when the app
