@@ -9,15 +9,19 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <imgui.h>
+#include <imgui_internal.h>
 
 #include "engine/edit/command_names.h"
 #include "engine/edit/editor.h"
 #include "engine/edit/persistence/recovery.h"
 #include "engine/geometry/mesh/shapes.h"
+#include "tests/unit/imgui_support.h"
 #include "tests/unit/support.h"
 #include "ui/editor_view.h"
 #include "ui/file_browser.h"
 #include "ui/panels/info_stats.h"
+#include "ui/panels/panels.h"
 #include "ui/ui_state.h"
 
 namespace lapedit::ui {
@@ -38,6 +42,47 @@ struct Fixture {
         return v;
     }
 };
+
+// ---- the Deformation panel's ROI line ----
+
+// The text one headless frame of the Deformation panel shows (ImGui's text log).
+std::string deformation_panel_text(const Editor& editor) {
+    test::create_headless_imgui(1280, 900);
+    EditorView view(editor);
+    view.bbox_diagonal = 2.0;
+    UiState ui;
+    UiActions out;
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(330, 880));
+    ImGui::Begin("Panels");
+    ImGui::LogToBuffer();
+    deformation_panel(view, ui, out);
+    const std::string text = GImGui->LogBuffer.c_str();
+    ImGui::LogFinish();
+    ImGui::End();
+    ImGui::Render();
+    ImGui::DestroyContext();
+    return text;
+}
+
+TEST(RoiLine, a_group_outside_the_region_is_counted_as_the_solve_counts_it) {
+    const Mesh mesh = icosphere(3);
+    Editor editor(mesh);
+    std::vector<int> group, roi;
+    for (int v = 100; v < 106; ++v)
+        group.push_back(v);
+    for (int v = 0; v < 50; ++v)
+        roi.push_back(v);
+    editor.execute({{"type", "add_group"}, {"vertices", group}, {"kind", "handle"}});
+    editor.execute({{"type", "roi_set"}, {"vertices", roi}});
+    editor.finish();
+    const std::string text = deformation_panel_text(editor);
+    EXPECT_NE(text.find("6 of 6 anchors outside it"), std::string::npos) << text;
+    EXPECT_EQ(text.find("every anchor inside it"), std::string::npos) << text;
+    // The status bar's problem counts the same.
+    EXPECT_NE(editor.problem().find("(6 of 6 anchors are)"), std::string::npos) << editor.problem();
+}
 
 // ---- status messages ----
 
