@@ -458,5 +458,38 @@ TEST(EditorDoors, a_document_replaced_without_being_asked_stays_recoverable) {
     EXPECT_TRUE(fs::equivalent(offers[0].mesh_path, files.bar)) << offers[0].mesh_path;
 }
 
+// ---- undo and redo say what they did; the Undo History walks the timeline ----
+
+TEST(UndoHistoryWindow, undo_redo_name_the_step_and_a_click_walks_to_it) {
+    const std::string dir = test::temp_dir();
+    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"),
+                     kWindowWidth, kWindowHeight);
+    h.frames(2);
+    add_three_edits(h.app().editor());
+    h.settle();
+    h.io().KeyCtrl = true;
+    press(h, 'Z');
+    EXPECT_EQ(h.app().status(), "Undo: Move anchor on vertex 201");
+    h.io().KeyShift = true;
+    press(h, 'Z');
+    h.io().KeyShift = false;
+    h.io().KeyCtrl = false;
+    EXPECT_EQ(h.app().status(), "Redo: Move anchor on vertex 201");
+    EXPECT_EQ(h.app().editor().history_position(), 3u);
+
+    h.app().ui().show_history = true;
+    h.app().note_input();
+    h.frames(2);
+    ASSERT_TRUE(click(h, "Undo History", "Add fixed anchor on vertex 0##1"));
+    h.settle();
+    EXPECT_EQ(h.app().editor().history_position(), 1u);
+    EXPECT_EQ(h.app().editor().document().anchors.size(), 1u);
+    EXPECT_EQ(h.app().status(), "Undo 2 steps, the last: Add handle anchor on vertex 201");
+    ASSERT_TRUE(click(h, "Undo History", "Move anchor on vertex 201##3"));
+    h.settle();
+    EXPECT_EQ(h.app().editor().history_position(), 3u);
+    EXPECT_EQ(h.app().status(), "Redo 2 steps, the last: Move anchor on vertex 201");
+}
+
 }  // namespace
 }  // namespace lapedit

@@ -20,15 +20,15 @@ void undo_history_window(const EditorView& view, UiState& ui, UiActions& out) {
                             static_cast<int>(view.editor.dropped_steps()));
     }
     for (int i = 0; i < static_cast<int>(lines.size()); ++i) {
-        ImGui::PushID(i);
-        // Steps after the present (redo) are greyed, as in Blender's list.
+        // Steps after the present (redo) are greyed, as in Blender's list. The index keeps
+        // equal lines apart ("Move anchor on vertex 3" twice).
         if (i > present)
             ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-        if (ImGui::Selectable(lines[i].c_str(), i == present) && i != present)
+        const std::string label = lines[i] + "##" + std::to_string(i);
+        if (ImGui::Selectable(label.c_str(), i == present) && i != present)
             out.history_steps = i - present;
         if (i > present)
             ImGui::PopStyleColor();
-        ImGui::PopID();
     }
     ImGui::End();
 }
