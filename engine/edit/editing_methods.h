@@ -49,8 +49,8 @@ struct SolveValues {
 //! (deform_options.h), written by the option table's rows.
 struct StructureKey : StructureOptions {
     EditingMethod method = EditingMethod::LeastSquares;
-    std::vector<int> anchors;  //!< anchored vertex ids, in anchor order
-    std::vector<int> roi;      //!< Roi, Bilaplacian, Arap: ascending; empty = whole mesh
+    std::vector<int> anchors;         //!< anchored vertex ids, in anchor order
+    std::vector<int> roi;             //!< Roi, Bilaplacian, Arap: ascending; empty = whole mesh
     //! The id of a shape applied as the rest pose (deformers.h, RestPoses); empty = the mesh's
     //! own positions. Every method reads the rest positions.
     std::string rest;
@@ -160,11 +160,6 @@ const std::vector<MethodFamily>& method_families();
 //! \throw InvalidInputException for a family no method handles (never falls through).
 EditingMethod resolve_editing_method(const DeformSettings& settings, bool has_roi);
 
-//! The structure key of a deformation: `anchors` in anchor order, `roi` any order (sorted and
-//! deduplicated here; empty = whole mesh), `anchor_blocks` as StructureKey's (kept for the
-//! linear methods only, and made canonical: ids renumbered in order of appearance, empty when
-//! every anchor is a single handle).
-//! \throw InvalidInputException if anchor_blocks is neither empty nor one per anchor.
 //! The constrained vertices outside a region of interest: every method needs each of them
 //! inside it (prepare_editing refuses the others), so the panels and the solve's error read
 //! this one count.
@@ -176,6 +171,11 @@ struct AnchorsOutsideRoi {
 //! `anchors` the constrained vertex ids, `roi` ascending (empty = the whole mesh: none outside).
 AnchorsOutsideRoi anchors_outside_roi(const std::vector<int>& anchors, const std::vector<int>& roi);
 
+//! The structure key of a deformation: `anchors` in anchor order, `roi` any order (sorted and
+//! deduplicated here; empty = whole mesh), `anchor_blocks` as StructureKey's (kept for the
+//! linear methods only, and made canonical: ids renumbered in order of appearance, empty when
+//! every anchor is a single handle).
+//! \throw InvalidInputException if anchor_blocks is neither empty nor one per anchor.
 StructureKey make_structure_key(const DeformSettings& settings, std::vector<int> anchors,
                                 std::vector<int> roi, std::vector<int> anchor_blocks = {});
 //! The anchor weight the method of `settings` uses: the setting, else that method's default
