@@ -160,6 +160,17 @@ const std::vector<MethodFamily>& method_families();
 //! \throw InvalidInputException for a family no method handles (never falls through).
 EditingMethod resolve_editing_method(const DeformSettings& settings, bool has_roi);
 
+//! The constrained vertices outside a region of interest: every method needs each of them
+//! inside it (prepare_editing refuses the others), so the panels and the solve's error read
+//! this one count.
+struct AnchorsOutsideRoi {
+    int outside = 0;  //!< how many of the constrained vertices lie outside the region
+    int total = 0;    //!< how many vertices are constrained (single anchors and group vertices)
+    int first = -1;   //!< the first outside one in `anchors`' order, -1 when none
+};
+//! `anchors` the constrained vertex ids, `roi` ascending (empty = the whole mesh: none outside).
+AnchorsOutsideRoi anchors_outside_roi(const std::vector<int>& anchors, const std::vector<int>& roi);
+
 //! The structure key of a deformation: `anchors` in anchor order, `roi` any order (sorted and
 //! deduplicated here; empty = whole mesh), `anchor_blocks` as StructureKey's (kept for the
 //! linear methods only, and made canonical: ids renumbered in order of appearance, empty when

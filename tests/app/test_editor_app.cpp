@@ -187,6 +187,40 @@ TEST(EditorApp, unsaved_edits_are_offered_back_by_the_next_editor) {
     EXPECT_TRUE(h.app().unsaved());
 }
 
+TEST(EditorApp, recent_files_never_list_a_recovery_file_and_drop_what_is_gone) {
+    const std::string dir = test::temp_dir();
+    const std::string state = dir + "/state";
+    const std::string mesh = dir + "/bar.off";
+    fs::copy_file(test::source_path("assets/meshes/bar.off"), mesh);
+    {
+        HeadlessEditor h(options_for(mesh, state));
+        h.frames(1);
+        h.app().editor().execute(cmd(R"({"type": "add_anchor", "vertex": 0, "kind": "fixed"})"));
+        h.settle();
+    }  // unsaved: the recovery file stays, as after a crash
+    HeadlessEditor h(options_for(mesh, state));
+    h.frames(1);
+    ASSERT_NE(h.app().recovery_offer(), "");
+    h.app().restore_recovery(true);
+    h.settle();
+    ASSERT_EQ(h.app().editor().commands().size(), 1u) << h.app().status();
+    const std::vector<std::string>& recent = h.app().ui().recent_files;
+    ASSERT_FALSE(recent.empty());
+    for (const std::string& path : recent)
+        EXPECT_FALSE(is_recovery_file(path)) << path;
+    EXPECT_EQ(recent.front(), fs::absolute(mesh).lexically_normal().string());
+
+    // A listed file that is gone: the failed open drops it from the list.
+    const std::string gone = dir + "/gone.off";
+    fs::copy_file(test::source_path("assets/meshes/bar.off"), gone);
+    ASSERT_TRUE(h.app().open_mesh(gone, UnsavedEdits::Discard)) << h.app().status();
+    ASSERT_EQ(h.app().ui().recent_files.front(), fs::absolute(gone).lexically_normal().string());
+    fs::remove(gone);
+    EXPECT_FALSE(h.app().open_mesh(gone));
+    for (const std::string& path : h.app().ui().recent_files)
+        EXPECT_NE(path, fs::absolute(gone).lexically_normal().string());
+}
+
 // ---- quitting: one path (File > Quit, Ctrl+Q, the close button), Save / Discard / Cancel ----
 
 //! Whether the quit question is on screen (the popup stack of the last frame).
@@ -361,6 +395,41 @@ TEST(EditorAppSaveMesh, stl_ply_and_obj_hold_the_shown_mesh_and_read_back) {
     EXPECT_NE(otext.find("\nvn "), std::string::npos) << "normals";
 }
 
+TEST(EditorAppSaveMesh, a_ply_files_vertex_colours_are_shown_and_kept_on_export) {
+    const std::string dir = test::temp_dir();
+    const Mesh bar = read_mesh(test::source_path("assets/meshes/bar.off"));
+    MatrixXd red = MatrixXd::Zero(bar.num_vertices(), 3);
+    red.col(0).setOnes();
+    MeshAttributes attributes;
+    attributes.colors = &red;
+    const std::string path = dir + "/red_bar.ply";
+    write_mesh(bar, path, attributes);
+    HeadlessEditor h(options_for(path, dir + "/state"));
+    h.frames(3);
+    const auto red_pixels = [&h] {
+        const Image scene = h.app().read_viewport();
+        int n = 0;
+        for (int y = 0; y < scene.height; ++y) {
+            for (int x = 0; x < scene.width; ++x) {
+                const std::uint8_t* p = scene.pixel(x, y);
+                n += p[0] > 120 && p[1] < 60 && p[2] < 60;
+            }
+        }
+        return n;
+    };
+    const int shown = red_pixels();
+    EXPECT_GT(shown, 1000) << "the file's colours on the surface";
+    h.app().ui().show_vertex_colors = false;  // View -> Vertex colours off
+    h.app().note_input();
+    h.frames(3);
+    EXPECT_LT(red_pixels(), shown / 100);
+    // Written back with the mesh.
+    ASSERT_TRUE(h.app().save_mesh(dir + "/out.ply")) << h.app().status();
+    ReadAttributes back;
+    read_mesh(dir + "/out.ply", back);
+    EXPECT_EQ(back.colors, red);
+}
+
 // ---- drawing only on change ------------------------------------------------------------------
 
 //! A window loop over `steps` wake-ups with no input: idle() always, a frame only when the app
@@ -377,6 +446,23 @@ int idle_loop(HeadlessEditor& h, int steps) {
     return frames;
 }
 
+//! The status bar's message, if one shows, reaches its end (its start moved back by its time,
+//! no sleep): the window wakes for it no later than then, draws one frame that clears it,
+//! and has nothing to wake for after.
+void end_status_message(HeadlessEditor& h) {
+    ui::StatusClock& clock = h.app().ui().status_clock;
+    if (clock.ended)
+        return;
+    EXPECT_LE(h.app().idle_timeout(), ui::kStatusMessageSeconds + 0.1);
+    EXPECT_FALSE(h.app().frame_needed());
+    clock.since -= std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(ui::kStatusMessageSeconds));
+    EXPECT_TRUE(h.app().frame_needed());
+    EXPECT_EQ(idle_loop(h, 1), 1);
+    EXPECT_TRUE(clock.ended);
+    EXPECT_EQ(idle_loop(h, 300), 0);
+}
+
 TEST(EditorAppIdle, an_idle_editor_draws_no_frame) {
     const std::string dir = test::temp_dir();
     HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"));
@@ -386,6 +472,8 @@ TEST(EditorAppIdle, an_idle_editor_draws_no_frame) {
     EXPECT_LE(opening, 10);
     EXPECT_FALSE(h.app().frame_needed());
     EXPECT_EQ(idle_loop(h, 300), 0);
+    // The "opened ..." message ends on its own: one wake-up then, no frame before.
+    end_status_message(h);
     EXPECT_EQ(h.app().idle_timeout(), std::numeric_limits<double>::infinity());
 }
 
@@ -411,8 +499,10 @@ TEST(EditorAppIdle, an_edit_a_result_and_input_each_draw_then_it_is_idle_again) 
     EXPECT_GT(max_abs_diff(h.app().editor().display_positions(), before), 0.1)
         << "the solve's result reached the display";
     EXPECT_FALSE(h.app().editor().busy());
-    // Unsaved edits already in the recovery file: nothing to draw and nothing to wake for.
+    // Unsaved edits already in the recovery file: nothing to draw and nothing to wake for
+    // once the status message has ended.
     EXPECT_EQ(idle_loop(h, 300), 0);
+    end_status_message(h);
     EXPECT_EQ(h.app().idle_timeout(), std::numeric_limits<double>::infinity());
 
     // Input: a frame for it and a few while ImGui settles, then none.
