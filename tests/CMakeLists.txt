@@ -60,7 +60,8 @@ target_sources(test_bench_editor_path PRIVATE
                ${PROJECT_SOURCE_DIR}/app/lapedit/bench_editor_path.cpp
                ${PROJECT_SOURCE_DIR}/app/lapedit/bench_controls.cpp
                ${PROJECT_SOURCE_DIR}/app/lapedit/bench_figures.cpp
-               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_targets.cpp)
+               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_targets.cpp
+               ${PROJECT_SOURCE_DIR}/app/lapedit/replay_report.cpp)
 target_include_directories(test_bench_editor_path PRIVATE ${PROJECT_SOURCE_DIR})
 add_subdirectory(tsan)
 

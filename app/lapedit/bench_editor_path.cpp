@@ -6,9 +6,11 @@
 #include <cstring>
 #include <memory>
 #include <thread>
+#include <utility>
 
 #include "app/lapedit/bench_figures.h"
 #include "app/lapedit/bench_report.h"
+#include "app/lapedit/replay_report.h"
 #include "engine/edit/editor.h"
 #include "engine/edit/groups.h"
 #include "engine/geometry/core/exceptions.h"
@@ -86,6 +88,19 @@ std::vector<int> group_vertices(const Mesh& mesh, const Controls& c) {
     return group;
 }
 
+// "prepared 1 + corrected 25": the nonzero counts of `counts` (indexed by E) by name.
+template <class E>
+std::string counted_names(const int* counts, int n) {
+    std::string text;
+    for (int i = 0; i < n; ++i) {
+        if (counts[i] == 0)
+            continue;
+        text += (text.empty() ? "" : " + ") + std::string(to_string(static_cast<E>(i))) + " " +
+                std::to_string(counts[i]);
+    }
+    return text.empty() ? "–" : text;
+}
+
 bool same_bits(const std::shared_ptr<const MatrixXd>& a, const std::shared_ptr<const MatrixXd>& b) {
     return a && b && a->rows() == b->rows() && a->cols() == b->cols() &&
            std::memcmp(a->data(), b->data(), sizeof(double) * a->size()) == 0;
@@ -147,12 +162,18 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
     const MatrixXd& V = mesh.positions();
 
     // The anchors as the person clicks them.
+    SolvePathCounts counted = editor.solve_path_counts();
+    const auto since = [&] {
+        const SolvePathCounts now = editor.solve_path_counts();
+        return now - std::exchange(counted, now);
+    };
     for (const int v : c.fixed)
         r.additions.push_back(
             run_command(editor, {{"type", "add_anchor"}, {"vertex", v}, {"kind", "fixed"}}));
     for (const int v : c.handles)
         r.additions.push_back(
             run_command(editor, {{"type", "add_anchor"}, {"vertex", v}, {"kind", "handle"}}));
+    r.addition_paths = since();
 
     // The first handle dragged sideways, as the kernel rows' frames move it.
     Vector3d dir = Vector3d::Zero();
@@ -171,6 +192,7 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
         editor, {{"type", "move_anchor"}, {"vertex", handle}, {"position", point(target)}});
     commits.emplace_back(editor.commands().size() - 1, editor.document().positions);
     drag_figures(previews, handle_commit, r.handle);
+    r.handle.paths = since();
 
     // The handle group: added, then rotated about the axis and lifted.
     const std::vector<int> group = group_vertices(mesh, c);
@@ -178,6 +200,7 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
     if (!group.empty()) {
         r.group_add =
             run_command(editor, {{"type", "add_group"}, {"vertices", group}, {"kind", "handle"}});
+        since();  // the group's addition is neither the anchors' nor the drag's
         const int id = editor.document().groups.back().id;
         const Vector3d pivot = group_rest_centroid(editor.document().groups.back(), V);
         Vector3d axis = Vector3d::Zero();
@@ -193,6 +216,7 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
             editor, {{"type", "transform_group"}, {"group", id}, {"matrix", matrix(affine)}});
         commits.emplace_back(editor.commands().size() - 1, editor.document().positions);
         drag_figures(previews, group_commit, r.group);
+        r.group.paths = since();
     }
     r.prepares = editor.prepare_count();
     if (options.check_replay)
@@ -229,6 +253,13 @@ void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& s
                 return ms(f.handle.preview) + " (" + ms(f.handle.preview_max) + ") / " +
                        fixed(f.handle.previews_per_second(), 1) + " / " + ms(f.handle.commit);
             });
+        row("paths: additions' structures / handle previews / group previews",
+            [](const EditorPathFigures& f) {
+                return counted_names<StructurePath>(f.addition_paths.commit_structure,
+                                                    kStructurePaths) +
+                       " / " + counted_names<SolvePath>(f.handle.paths.preview, kSolvePaths) +
+                       " / " + counted_names<SolvePath>(f.group.paths.preview, kSolvePaths);
+            });
         row("group add (vertices) / drag preview median / per second / commit",
             [](const EditorPathFigures& f) {
                 return ms(f.group_add) + " (" + std::to_string(f.group_vertices) + ") / " +
@@ -245,12 +276,14 @@ json editor_path_json(const SizeFigures& s) {
                     {"preview_median_s", number(d.preview)},
                     {"preview_max_s", number(d.preview_max)},
                     {"previews_per_second", number(d.previews_per_second())},
-                    {"commit_s", number(d.commit)}};
+                    {"commit_s", number(d.commit)},
+                    {"paths", solve_path_json(d.paths)}};
     };
     json j = json::object();
     for (const auto& [m, f] : s.editor_path) {
         j[to_string(m)] = {
             {"anchor_additions_s", f.additions},
+            {"anchor_addition_paths", solve_path_json(f.addition_paths)},
             {"first_anchor_s", number(f.first_anchor())},
             {"later_anchors_sum_s", number(f.later_anchors_sum())},
             {"later_anchors_max_s", number(f.later_anchors_max())},

@@ -17,6 +17,7 @@
 #include "app/lapedit/bench_controls.h"
 #include "app/lapedit/bench_timing.h"
 #include "engine/edit/editing_methods.h"
+#include "engine/edit/solve_path.h"
 
 namespace lapedit {
 
@@ -25,6 +26,8 @@ struct SizeFigures;
 //! One drag through the Editor: its moves' latencies and the commit at release.
 struct EditorDragFigures {
     int moves = 0;
+    //! What answered the drag's previews and its commit (the SolveService's counts).
+    SolvePathCounts paths;
     double preview = kNotMeasured;      //!< median, move to landed preview
     double preview_max = kNotMeasured;  //!< the slowest preview
     double commit = kNotMeasured;       //!< the release's command to its committed result
@@ -33,7 +36,8 @@ struct EditorDragFigures {
 
 //! One method's editor-path figures at one size (seconds).
 struct EditorPathFigures {
-    std::vector<double> additions;  //!< each anchor addition, in order (fixed, then handles)
+    std::vector<double> additions;   //!< each anchor addition, in order (fixed, then handles)
+    SolvePathCounts addition_paths;  //!< what answered the additions (structures and solves)
     EditorDragFigures handle, group;
     double group_add = kNotMeasured;  //!< add_group of the region to its committed result
     int group_vertices = 0;

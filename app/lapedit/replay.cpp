@@ -163,6 +163,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         const Command& command = session.commands[i];
         const std::string type = command["type"].get<std::string>();
         const auto t = std::chrono::steady_clock::now();
+        const SolvePathCounts paths_before = editor.solve_path_counts();
         ticker.start(i, type);
         editor.execute(command);
         editor.finish();
@@ -170,11 +171,19 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         if (!error.empty())
             throw SolverException("replay: command " + std::to_string(i) + " (" + type +
                                   "): " + error);
-        command_log.add({{"index", i},
-                         {"type", type},
-                         {"ms", ms_since(t)},
-                         {"prepare_ms", editor.last_prepare_ms()},
-                         {"solve_ms", editor.last_solve_ms()}});
+        json entry = {{"index", i},
+                      {"type", type},
+                      {"ms", ms_since(t)},
+                      {"prepare_ms", editor.last_prepare_ms()},
+                      {"solve_ms", editor.last_solve_ms()}};
+        // What answered this command's solves (none: the command solved nothing).
+        const SolvePathCounts paths = editor.solve_path_counts() - paths_before;
+        const json solved = solve_path_json(paths);
+        if (!solved["commits"].empty()) {
+            entry["solve_path"] = solved["commits"];
+            entry["structure_path"] = solved["commit_structures"];
+        }
+        command_log.add(entry);
         // Said once, by the command that asked for it (a later command may provide it).
         const std::vector<std::string> now = unshown_requests(editor.document());
         for (const std::string& what : now) {
@@ -210,6 +219,7 @@ int replay_one(const std::string& session_path, const fs::path& dir, const Repla
         report["gl_setup_ms"] = renderer.setup_ms();
     }
     report["total_ms"] = ms_since(start);
+    report["solve_paths"] = solve_path_json(editor.solve_path_counts());
 
     mesh.set_positions(editor.display_positions());
     write_mesh(mesh, out.path("final.off"));

@@ -37,6 +37,29 @@ const char* to_string(ReplayScreenshots mode) {
     return "?";
 }
 
+json solve_path_json(const SolvePathCounts& c) {
+    auto paths = [](const int* counts) {
+        json j = json::object();
+        for (int i = 0; i < kSolvePaths; ++i) {
+            if (counts[i] != 0)
+                j[to_string(static_cast<SolvePath>(i))] = counts[i];
+        }
+        return j;
+    };
+    auto structures = [](const int* counts) {
+        json j = json::object();
+        for (int i = 0; i < kStructurePaths; ++i) {
+            if (counts[i] != 0)
+                j[to_string(static_cast<StructurePath>(i))] = counts[i];
+        }
+        return j;
+    };
+    return {{"previews", paths(c.preview)},
+            {"commits", paths(c.commit)},
+            {"preview_structures", structures(c.preview_structure)},
+            {"commit_structures", structures(c.commit_structure)}};
+}
+
 CommandLog::CommandLog(std::string path) : path_(std::move(path)), file_(path_) {
     if (!file_)
         throw IOException("replay: cannot write " + path_);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/lapedit/replay.h"
+#include "engine/edit/solve_path.h"
 
 namespace lapedit {
 
@@ -21,6 +22,10 @@ inline double ms_since(std::chrono::steady_clock::time_point t) {
 
 //! The report's name of a screenshot mode: "none", "marked", "every".
 const char* to_string(ReplayScreenshots mode);
+
+//! `counts` as report.json writes them: {"previews": {path: n}, "commits": {path: n},
+//! "preview_structures": {how: n}, "commit_structures": {how: n}}, zero counts left out.
+nlohmann::json solve_path_json(const SolvePathCounts& counts);
 
 //! report.json's "commands" array, written entry by entry into a staged file while the session
 //! runs and spliced into the report at the end, so the report costs no memory per command.

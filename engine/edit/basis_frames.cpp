@@ -50,16 +50,71 @@ std::vector<BasisBlock> basis_blocks(const std::vector<int>& anchor_blocks,
     return blocks;
 }
 
+namespace {
+
+// Incremental previews between two full products: the drift of the additions stays at a few
+// ulps of the columns' products.
+constexpr int kMaxIncrements = 1024;
+
+}  // namespace
+
+void BasisFrames::keep(const MatrixXd& X, MatrixXd C) {
+    last_X_ = X;
+    last_C_ = std::move(C);
+    have_last_ = true;
+}
+
 MatrixXd BasisFrames::frame(const MatrixXd& T) {
     // Bad targets go to the method's solve, which names what is wrong in its own terms.
-    if (!have_basis || T.rows() != basis.num_anchors || T.cols() != 3 || !T.allFinite())
+    have_last_ = false;
+    if (!have_basis || T.rows() != basis.num_anchors || T.cols() != 3 || !T.allFinite()) {
+        last_path = SolvePath::Sweep;
         return solve(T);
-    if (!handle_basis_offset_current(basis, T))
+    }
+    last_path = SolvePath::Basis;
+    if (!handle_basis_offset_current(basis, T)) {
         handle_basis_set_offset(basis, solve(handle_basis_masked_targets(basis, T)), T);
-    MatrixXd X;
-    if (handle_basis_frame(basis, T, X))
-        return X;
-    return solve(T);
+        last_path = SolvePath::OffsetSolve;
+    }
+    std::vector<Matrix34d> maps;
+    if (!handle_basis_fit_maps(basis, T, maps)) {
+        last_path = SolvePath::Sweep;
+        return solve(T);
+    }
+    MatrixXd C = handle_basis_coefficients(basis, T, maps);
+    MatrixXd X = handle_basis_solve(basis, C);
+    for (size_t k = 0; k < basis.exact_vertices.size(); ++k)
+        X.row(basis.exact_vertices[k]) = T.row(basis.exact_anchors[k]);
+    keep(X, std::move(C));
+    increments_ = 0;
+    return X;
+}
+
+MatrixXd BasisFrames::preview(const MatrixXd& T) {
+    if (!have_last_ || !have_basis || increments_ >= kMaxIncrements ||
+        T.rows() != basis.num_anchors || T.cols() != 3 || !T.allFinite() ||
+        !handle_basis_offset_current(basis, T))
+        return frame(T);
+    std::vector<Matrix34d> maps;
+    if (!handle_basis_fit_maps(basis, T, maps))
+        return frame(T);
+    MatrixXd C = handle_basis_coefficients(basis, T, maps);
+    const MatrixXd dC = C - last_C_;
+    // Start from the last frame; each block whose coefficients moved adds its columns' share.
+    MatrixXd X = last_X_;
+    for (size_t b = 0; b < basis.blocks.size(); ++b) {
+        const int c = basis.first_column[b];
+        const int k = basis.first_column[b + 1] - c;
+        if (dC.middleRows(c, k).isZero(0))
+            continue;
+        X.noalias() += basis.G.middleCols(c, k) * dC.middleRows(c, k);
+    }
+    for (size_t k = 0; k < basis.exact_vertices.size(); ++k)
+        X.row(basis.exact_vertices[k]) = T.row(basis.exact_anchors[k]);
+    keep(X, std::move(C));
+    ++increments_;
+    last_path = SolvePath::Incremental;
+    return X;
 }
 
 }  // namespace lapedit

@@ -7,6 +7,7 @@
 #include <functional>
 #include <vector>
 
+#include "engine/edit/solve_path.h"
 #include "engine/geometry/deform/handle_basis.h"
 
 namespace lapedit {
@@ -27,6 +28,7 @@ struct BasisFrames {
     std::function<MatrixXd(const MatrixXd&)> solve;  //!< the method's solve (#a by 3 → #V by 3)
     HandleBasis basis;
     bool have_basis = false;  //!< false: no handle, or over the byte cap; every frame solves
+    SolvePath last_path = SolvePath::None;  //!< what answered the last frame or preview
 
     //! #V by 3 positions for the targets T (#a by 3): X_0 + G·C, no sweep, when the fixed
     //! anchors are where the offset was solved for; else one solve refreshes the offset first
@@ -35,7 +37,27 @@ struct BasisFrames {
     //! map) is solved by the method.
     MatrixXd frame(const MatrixXd& T);
 
-    std::int64_t bytes() const { return handle_basis_bytes(basis); }
+    //! A drag preview for T: the last frame plus G's columns of the blocks whose coefficients
+    //! changed since, times the change (X + Σ_moved g_j Δc_jᵀ), O(#V) per moved block whatever
+    //! the number of anchors. Equal to frame(T) up to rounding; frame(T) when there is no last
+    //! frame of this basis or the offset is not current.
+    MatrixXd preview(const MatrixXd& T);
+
+    //! Forgets the last frame (the basis or its offset changed outside frame()).
+    void forget() { have_last_ = false; }
+
+    std::int64_t bytes() const {
+        return handle_basis_bytes(basis) +
+               static_cast<std::int64_t>(last_X_.size() + last_C_.size()) * 8;
+    }
+
+private:
+    //! Keeps X (a frame of coefficients C) as the base of the next preview.
+    void keep(const MatrixXd& X, MatrixXd C);
+
+    MatrixXd last_X_, last_C_;  //!< the last frame and its coefficients
+    bool have_last_ = false;
+    int increments_ = 0;  //!< previews since the last full product (bounds the rounding drift)
 };
 
 }  // namespace lapedit

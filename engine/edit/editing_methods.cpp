@@ -35,6 +35,7 @@ void build_frames(BasisFrames& frames, const Data& data, const MatrixXd& anchor_
         handle_basis_precompute(data, basis_blocks(anchor_blocks, anchor_rest), basis);
     frames.basis = std::move(basis);
     frames.have_basis = fits;
+    frames.forget();
 }
 
 std::int64_t sparse_bytes(const SparseMatrix& A) {
@@ -91,6 +92,7 @@ struct LinearSolver : PreparedSolver {
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
         return frames.frame(T);
     }
+    SolvePath last_path() const override { return frames.last_path; }
     bool adopt(const StructureKey& key) override {
         if (key.anchors != anchors) {
             if (!try_change(change, mesh, data, key.anchors))
@@ -106,8 +108,10 @@ struct LinearSolver : PreparedSolver {
             } catch (const std::exception&) {
                 updated = false;
             }
-            if (updated)
+            if (updated) {
+                frames.forget();
                 return true;
+            }
         }
         build_frames(frames, data, anchor_rest, key.anchor_blocks);
         return true;
@@ -228,6 +232,7 @@ struct ArapSolver : PreparedSolver {
     }
     MatrixXd run(const MatrixXd& T, int iterations, double tolerance, Progress* progress) {
         ArapResult r = arap_solve(data, T, iterations, tolerance, progress);
+        path = SolvePath::Iterations;
         energies = std::move(r.energy);
         if (!r.iteration_seconds.empty()) {
             double total = 0;
@@ -238,7 +243,9 @@ struct ArapSolver : PreparedSolver {
         return r.positions;
     }
     std::vector<double> last_energies() const override { return energies; }
+    SolvePath last_path() const override { return path; }
     std::int64_t bytes() const override { return system_bytes(data.system); }
+    SolvePath path = SolvePath::None;
 };
 
 std::unique_ptr<PreparedSolver> prepare_arap(const Mesh& mesh, const StructureKey& k) {
@@ -286,6 +293,7 @@ struct FramedSolver : PreparedSolver {
         return e;
     }
     double last_residual() const override { return inner->last_residual(); }
+    SolvePath last_path() const override { return inner->last_path(); }
     std::int64_t bytes() const override { return inner->bytes(); }
     bool adopt(const StructureKey& key) override {
         if (!inner->adopt(key))

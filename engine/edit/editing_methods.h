@@ -22,6 +22,7 @@
 
 #include "engine/edit/deform_options.h"
 #include "engine/edit/document.h"
+#include "engine/edit/solve_path.h"
 #include "engine/geometry/core/progress.h"
 #include "engine/geometry/mesh/mesh.h"
 
@@ -49,8 +50,8 @@ struct SolveValues {
 //! (deform_options.h), written by the option table's rows.
 struct StructureKey : StructureOptions {
     EditingMethod method = EditingMethod::LeastSquares;
-    std::vector<int> anchors;         //!< anchored vertex ids, in anchor order
-    std::vector<int> roi;             //!< Roi, Bilaplacian, Arap: ascending; empty = whole mesh
+    std::vector<int> anchors;  //!< anchored vertex ids, in anchor order
+    std::vector<int> roi;      //!< Roi, Bilaplacian, Arap: ascending; empty = whole mesh
     //! The id of a shape applied as the rest pose (deformers.h, RestPoses); empty = the mesh's
     //! own positions. Every method reads the rest positions.
     std::string rest;
@@ -96,6 +97,8 @@ public:
     virtual std::vector<double> last_energies() const { return {}; }
     //! A relative residual of the last solve (NaN when the method has none).
     virtual double last_residual() const { return std::numeric_limits<double>::quiet_NaN(); }
+    //! What answered the last solve or preview.
+    virtual SolvePath last_path() const { return SolvePath::None; }
     //! Memory this prepared structure holds (factors, basis functions), in bytes: what the
     //! SolveService's cache is bounded by.
     virtual std::int64_t bytes() const { return 0; }

@@ -385,6 +385,8 @@ bool Editor::poll() {
         last_solve_ms_ = r->solve_ms;
         last_energies_ = r->energies;
         last_residual_ = r->residual;
+        last_path_ = r->path;
+        last_structure_ = r->structure;
         const auto it = commit_work_.find(r->seq);
         if (it == commit_work_.end())
             continue;

@@ -145,6 +145,11 @@ public:
     //! ‖L·V′ − δ‖ / ‖δ‖ of the last committed solve: how far the solution's Laplacian
     //! coordinates are from the rest pose's (the least-squares objective's data term).
     double last_residual() const { return last_residual_; }
+    //! What answered the last committed solve, and how its structure was had.
+    SolvePath last_path() const { return last_path_; }
+    StructurePath last_structure() const { return last_structure_; }
+    //! What answered every solve so far (SolveService::path_counts), previews and commits apart.
+    SolvePathCounts solve_path_counts() const { return solver_.path_counts(); }
 
 private:
     //! What background work fills: positions (solves, membranes), uvs, the field.
@@ -224,6 +229,8 @@ private:
     double last_prepare_ms_ = 0, last_solve_ms_ = 0;
     std::vector<double> last_energies_;
     double last_residual_ = std::numeric_limits<double>::quiet_NaN();
+    SolvePath last_path_ = SolvePath::None;
+    StructurePath last_structure_ = StructurePath::Cached;
 };
 
 }  // namespace lapedit

@@ -139,6 +139,11 @@ int SolveService::adopt_count() const {
     return adopt_count_;
 }
 
+SolvePathCounts SolveService::path_counts() const {
+    std::lock_guard lock(mutex_);
+    return path_counts_;
+}
+
 void SolveService::evict(std::int64_t room) {
     auto total = [&] {
         std::int64_t sum = room;
@@ -222,6 +227,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
     check_cancelled(progress);
     auto it = std::find_if(cache_.begin(), cache_.end(),
                            [&](const auto& e) { return e.key == request.structure_key; });
+    result.structure = StructurePath::Cached;
     if (it == cache_.end()) {
         // A structure that shares a cached one's factorization (other anchor kinds or groups
         // over the same anchors) is derived from it: only the handle basis is rebuilt. One
@@ -229,8 +235,10 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
         // factorization, if the solver can (PreparedSolver::adopt), else prepared below.
         const auto start = std::chrono::steady_clock::now();
         for (auto e = cache_.begin(); e != cache_.end(); ++e) {
+            const bool rebase = same_factorization(e->key, request.structure_key);
             if (same_system(e->key, request.structure_key) &&
                 e->solver->adopt(request.structure_key)) {
+                result.structure = rebase ? StructurePath::Rebased : StructurePath::Corrected;
                 e->key = request.structure_key;
                 std::rotate(cache_.begin(), e, e + 1);
                 it = cache_.begin();
@@ -256,6 +264,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
             largest = std::max(largest, e.solver->bytes());
         evict(largest);
         const auto start = std::chrono::steady_clock::now();
+        result.structure = StructurePath::Prepared;
         auto solver = factory_->prepare(request.structure_key, newer_structure_);
         result.prepare_ms = ms_since(start);
         {
@@ -307,6 +316,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
     require_finite_result(result.positions, "SolveService", "a deformed position");
     result.energies = it->solver->last_energies();
     result.residual = it->solver->last_residual();
+    result.path = it->solver->last_path();
     result.normals = normals_ ? normals_(result.positions) : MatrixXd();
     result.solve_ms = ms_since(start);
     return true;
@@ -323,6 +333,12 @@ void SolveService::publish(const SolveRequest& request, std::shared_ptr<SolveRes
                 // Out of memory: the Editor misses this commit; the thread goes on.
             }
             last_commit_ = published;
+        }
+        if (published->error.empty()) {
+            SolvePathCounts& c = path_counts_;
+            (published->commit ? c.commit : c.preview)[static_cast<int>(published->path)] += 1;
+            (published->commit ? c.commit_structure
+                               : c.preview_structure)[static_cast<int>(published->structure)] += 1;
         }
         if (!latest_ || published->seq > latest_->seq) {
             latest_ = published;

@@ -85,6 +85,8 @@ struct SolveResult {
     double solve_ms = 0;
     std::vector<double> energies;
     double residual = std::numeric_limits<double>::quiet_NaN();  //!< PreparedSolver's
+    SolvePath path = SolvePath::None;  //!< what answered the solve (PreparedSolver::last_path)
+    StructurePath structure = StructurePath::Cached;  //!< how the structure was had
     std::string error;  //!< non-empty if preparing or solving failed; positions then empty
 };
 
@@ -141,6 +143,8 @@ public:
     //! Number of structures derived from a cached one that shares their factorization
     //! (same_factorization, PreparedSolver::adopt) instead of prepared.
     int adopt_count() const;
+    //! What answered the results published so far (failed ones not counted).
+    SolvePathCounts path_counts() const;
 
 private:
     void run();
@@ -177,6 +181,7 @@ private:
     uint64_t next_seq_ = 1;
     int prepare_count_ = 0;
     int adopt_count_ = 0;
+    SolvePathCounts path_counts_;
     bool stop_ = false;
     std::atomic<bool> newer_structure_{false};
     std::thread worker_;

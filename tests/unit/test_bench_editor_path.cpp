@@ -59,14 +59,27 @@ TEST(BenchEditorPath, every_method_gets_positive_figures_and_commits_equal_to_re
         }
         EXPECT_GE(f.prepares, 1);
         EXPECT_EQ(f.commits_equal_replay, 1);
+        // Every addition and every preview is counted by what answered it.
+        int structures = 0;
+        for (const int k : f.addition_paths.commit_structure)
+            structures += k;
+        EXPECT_EQ(structures, int(f.additions.size()));
+        EXPECT_EQ(f.addition_paths.commits(StructurePath::Prepared), 1);
+        for (const EditorDragFigures* d : {&f.handle, &f.group}) {
+            int previews = 0;
+            for (const int k : d->paths.preview)
+                previews += k;
+            EXPECT_EQ(previews, options.moves);
+            EXPECT_EQ(d->paths.previews(SolvePath::Sweep), 0);
+        }
         size.editor_path.emplace_back(def->method, f);
     }
 
-    // The table has the three rows of each method, every cell filled; the JSON an object each.
+    // The table has the four rows of each method, every cell filled; the JSON an object each.
     std::ostringstream table;
     print_editor_path_rows(table, {size});
     const std::string text = table.str();
-    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3 * long(size.editor_path.size()));
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4 * long(size.editor_path.size()));
     EXPECT_EQ(text.find("–"), std::string::npos) << text;
     const nlohmann::json j = editor_path_json(size);
     for (const auto& [method, f] : size.editor_path) {

@@ -46,6 +46,24 @@ TEST(Replay, the_demo_session_replays_headlessly_to_the_editors_result) {
     const auto json = nlohmann::json::parse(report);
     EXPECT_EQ(json["commands"].size(), session.commands.size());
     EXPECT_TRUE(std::filesystem::exists(dir + "/field.txt"));
+    // What answered each solve: the commands' counts add up to the report's, and the first
+    // solve prepared its structure.
+    int solves = 0;
+    std::string first_structure;
+    for (const auto& entry : json["commands"]) {
+        if (!entry.contains("solve_path"))
+            continue;
+        for (const auto& [path, count] : entry["solve_path"].items())
+            solves += count.get<int>();
+        if (first_structure.empty())
+            first_structure = entry["structure_path"].begin().key();
+    }
+    int total = 0;
+    for (const auto& [path, count] : json["solve_paths"]["commits"].items())
+        total += count.get<int>();
+    EXPECT_GT(solves, 0);
+    EXPECT_EQ(solves, total);
+    EXPECT_EQ(first_structure, "prepared");
 }
 
 TEST(Replay, a_bad_session_fails_and_writes_nothing) {
