@@ -23,9 +23,10 @@ namespace {
 
 constexpr const char* kBenchUsage =
     "usage: lapedit bench [--quick] [--sizes 1|2|3] [--frames N] [--mesh FILE.off]\n"
-    "                     [--json[=FILE]] [--plot FILE.png]\n"
+    "                     [--editor-path] [--json[=FILE]] [--plot FILE.png]\n"
     "  --quick      26K only, 20 frames (the ctest smoke test)\n"
     "  --sizes k    the first k of 26K, 104K, 416K (default 3)\n"
+    "  --editor-path  only the editor-path rows (and the bandwidth), each size\n"
     "  --json       JSON on stdout instead of the table; --json=FILE writes it to FILE\n"
     "  --plot FILE  drag frame time against vertex count, log-log, as PNG\n";
 
@@ -33,6 +34,7 @@ constexpr const char* kBenchUsage =
 struct BenchOptions {
     BenchContext ctx;
     int sizes = 3;
+    bool editor_path_only = false;
     bool json_out = false;
     std::string json_path, plot_path;
 #ifdef LAPEDIT_BENCH_MESH
@@ -58,6 +60,8 @@ int parse_options(const std::vector<std::string>& args, BenchOptions& o) {
             o.sizes = std::stoi(value());
         } else if (a == "--frames") {
             o.ctx.frames = std::stoi(value());
+        } else if (a == "--editor-path") {
+            o.editor_path_only = true;
         } else if (a == "--mesh") {
             o.mesh_path = value();
         } else if (a == "--json") {
@@ -114,11 +118,25 @@ void measure_methods(const Mesh& mesh, const Controls& c, VertexNormalsData& nd,
     }
 }
 
+void measure_editor_paths(const Mesh& mesh, const Controls& c, SizeFigures& s) {
+    for (const EditingMethodDef* def : benchmarked_methods()) {
+        std::cerr << "lapedit bench: " << s.label << ": " << method_label(def->method)
+                  << ", editor path\n";
+        auto& f = s.editor_path.emplace_back(def->method, EditorPathFigures{}).second;
+        guarded(s, method_label(def->method) + " editor path",
+                [&] { f = measure_editor_path(*def, mesh, c); });
+    }
+}
+
 SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool largest,
-                         const BenchContext& ctx) {
+                         const BenchContext& ctx, bool editor_path_only) {
     SizeFigures s;
     s.vertices = mesh.num_vertices();
     s.label = label;
+    if (editor_path_only) {
+        measure_editor_paths(mesh, make_controls(mesh), s);
+        return s;
+    }
     const Controls c = make_controls(mesh);
     VertexNormalsData nd;
     s.normals = measure_normals(mesh, nd);
@@ -129,11 +147,7 @@ SizeFigures measure_size(const Mesh& mesh, const std::string& label, bool larges
     std::cerr << "lapedit bench: " << label << ": CHOLMOD layouts, a region drag\n";
     guarded(s, "CHOLMOD layouts", [&] { s.cholmod = measure_cholmod_layouts(mesh, c); });
     guarded(s, "region drag", [&] { s.region = measure_region(mesh, c, ctx); });
-    for (const EditingMethodDef* def : benchmarked_methods()) {
-        auto& f = s.editor_path.emplace_back(def->method, EditorPathFigures{}).second;
-        guarded(s, method_label(def->method) + " editor path",
-                [&] { f = measure_editor_path(*def, mesh, c); });
-    }
+    measure_editor_paths(mesh, c, s);
     if (largest) {
         std::cerr << "lapedit bench: " << label << ": UI frames, idle and while preparing\n";
         s.ui = ui_frame_figures(mesh, c.fixed, c.handles, 20);
@@ -155,6 +169,16 @@ void write_outputs(const BenchOptions& o, const std::vector<SizeFigures>& figure
     }
     if (o.json_out) {
         std::cout << j.dump(2) << "\n";
+    } else if (o.editor_path_only) {
+        std::cout << "read bandwidth (2 threads, 512 MB): " << o.ctx.bandwidth_gbs
+                  << " GB/s; editor path only; times in ms\n\n| figure |";
+        for (const SizeFigures& s : figures)
+            std::cout << " " << s.label << " (" << s.vertices << ") |";
+        std::cout << "\n|---|";
+        for (size_t i = 0; i < figures.size(); ++i)
+            std::cout << "---|";
+        std::cout << "\n";
+        print_editor_path_rows(std::cout, figures, o.ctx);
     } else {
         print_table(std::cout, figures, o.ctx);
     }
@@ -178,7 +202,8 @@ int run_bench(const std::vector<std::string>& args) {
     for (int k = 0; k < o.sizes; ++k) {
         if (k > 0)
             mesh = midpoint_subdivision(mesh);
-        figures.push_back(measure_size(mesh, labels[k], k == o.sizes - 1, o.ctx));
+        figures.push_back(
+            measure_size(mesh, labels[k], k == o.sizes - 1, o.ctx, o.editor_path_only));
     }
     write_outputs(o, figures);
     return 0;

@@ -126,6 +126,10 @@ bool replay_matches(
 
 }  // namespace
 
+double editor_frame_limit_seconds(int vertices, int moved_columns, const BenchContext& ctx) {
+    return double(vertices) * (8.0 * moved_columns + 120.0) / (ctx.bandwidth_gbs * 1e9);
+}
+
 double EditorPathFigures::later_anchors_sum() const {
     double sum = 0;
     for (size_t k = 1; k < additions.size(); ++k)
@@ -159,6 +163,9 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
     Editor editor(mesh, settings);
     editor.set_history_budget(0);  // as replay: the bench never undoes
     EditorPathFigures r;
+    r.vertices = mesh.num_vertices();
+    r.handle.moved_columns = 1;
+    r.group.moved_columns = 4;
     const MatrixXd& V = mesh.positions();
 
     // The anchors as the person clicks them.
@@ -224,7 +231,8 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
     return r;
 }
 
-void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& sizes) {
+void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& sizes,
+                            const BenchContext& ctx) {
     std::vector<EditingMethod> methods;
     for (const SizeFigures& s : sizes) {
         for (const auto& [m, f] : s.editor_path) {
@@ -253,6 +261,21 @@ void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& s
                 return ms(f.handle.preview) + " (" + ms(f.handle.preview_max) + ") / " +
                        fixed(f.handle.previews_per_second(), 1) + " / " + ms(f.handle.commit);
             });
+        if (m != EditingMethod::Arap) {
+            row("handle / group preview against the frame limit (×) / the sweep limit",
+                [&](const EditorPathFigures& f) {
+                    const double hl = editor_frame_limit_seconds(f.vertices, 1, ctx);
+                    const double gl = editor_frame_limit_seconds(f.vertices, 4, ctx);
+                    const SizeFigures* s = nullptr;
+                    for (const SizeFigures& x : sizes) {
+                        if (x.vertices == f.vertices)
+                            s = &x;
+                    }
+                    const double sweep = s ? s->linear_of(m).limit : kNotMeasured;
+                    return ms(hl) + " (" + fixed(f.handle.preview / hl, 1) + "×) / " + ms(gl) +
+                           " (" + fixed(f.group.preview / gl, 1) + "×) / " + ms(sweep);
+                });
+        }
         row("paths: additions' structures / handle previews / group previews",
             [](const EditorPathFigures& f) {
                 return counted_names<StructurePath>(f.addition_paths.commit_structure,
@@ -269,15 +292,18 @@ void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& s
     }
 }
 
-json editor_path_json(const SizeFigures& s) {
+json editor_path_json(const SizeFigures& s, const BenchContext& ctx) {
     auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
     auto drag = [&](const EditorDragFigures& d) {
-        return json{{"moves", d.moves},
-                    {"preview_median_s", number(d.preview)},
-                    {"preview_max_s", number(d.preview_max)},
-                    {"previews_per_second", number(d.previews_per_second())},
-                    {"commit_s", number(d.commit)},
-                    {"paths", solve_path_json(d.paths)}};
+        return json{
+            {"moves", d.moves},
+            {"moved_columns", d.moved_columns},
+            {"frame_limit_s", number(editor_frame_limit_seconds(s.vertices, d.moved_columns, ctx))},
+            {"preview_median_s", number(d.preview)},
+            {"preview_max_s", number(d.preview_max)},
+            {"previews_per_second", number(d.previews_per_second())},
+            {"commit_s", number(d.commit)},
+            {"paths", solve_path_json(d.paths)}};
     };
     json j = json::object();
     for (const auto& [m, f] : s.editor_path) {

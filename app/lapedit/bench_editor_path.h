@@ -22,10 +22,19 @@
 namespace lapedit {
 
 struct SizeFigures;
+struct BenchContext;
+
+//! The byte limit of one incremental drag preview on `vertices` vertices moving
+//! `moved_columns` basis columns, at the machine's read bandwidth: the moved columns read
+//! (8 bytes a vertex each), the positions read and written (24 + 24), the normals (the
+//! positions read again, the normals written: 24 + 24) and the upload's float copies of both
+//! (12 + 12), 8·m + 120 bytes a vertex.
+double editor_frame_limit_seconds(int vertices, int moved_columns, const BenchContext& ctx);
 
 //! One drag through the Editor: its moves' latencies and the commit at release.
 struct EditorDragFigures {
     int moves = 0;
+    int moved_columns = 0;  //!< basis columns a preview moves: 1 a handle, 4 a group
     //! What answered the drag's previews and its commit (the SolveService's counts).
     SolvePathCounts paths;
     double preview = kNotMeasured;      //!< median, move to landed preview
@@ -36,6 +45,7 @@ struct EditorDragFigures {
 
 //! One method's editor-path figures at one size (seconds).
 struct EditorPathFigures {
+    int vertices = 0;
     std::vector<double> additions;   //!< each anchor addition, in order (fixed, then handles)
     SolvePathCounts addition_paths;  //!< what answered the additions (structures and solves)
     EditorDragFigures handle, group;
@@ -68,10 +78,13 @@ DeformSettings editor_path_settings(const EditingMethodDef& def);
 EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& mesh,
                                       const Controls& c, const EditorPathOptions& options = {});
 
-//! The editor-path rows of the table (markdown, a column per size), one block per method.
-void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& sizes);
+//! The editor-path rows of the table (markdown, a column per size), one block per method; the
+//! linear methods' previews beside their frame limit (editor_frame_limit_seconds) and the
+//! kernel rows' sweep limit where the run has it.
+void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& sizes,
+                            const BenchContext& ctx);
 
 //! One size's editor-path figures as JSON: an object per method, under the table's name.
-nlohmann::json editor_path_json(const SizeFigures& s);
+nlohmann::json editor_path_json(const SizeFigures& s, const BenchContext& ctx);
 
 }  // namespace lapedit

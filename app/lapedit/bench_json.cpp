@@ -87,7 +87,7 @@ json parts_json(const SizeFigures& s) {
 
 // One size: its label and vertex count, one object per method under the method table's name,
 // and the other parts.
-json size_json(const SizeFigures& s) {
+json size_json(const SizeFigures& s, const BenchContext& ctx) {
     json j = parts_json(s);
     j["label"] = s.label;
     j["vertices"] = s.vertices;
@@ -95,7 +95,7 @@ json size_json(const SizeFigures& s) {
         j[to_string(method)] = linear_json(f);
     for (const auto& [method, f] : s.iterative)
         j[to_string(method)] = iterative_json(f);
-    j["editor_path"] = editor_path_json(s);
+    j["editor_path"] = editor_path_json(s, ctx);
     return j;
 }
 
@@ -119,7 +119,7 @@ json to_json(const std::vector<SizeFigures>& sizes, const BenchContext& ctx,
     j["sizes"] = json::array();
     j["targets"] = json::array();
     for (const SizeFigures& s : sizes) {
-        j["sizes"].push_back(size_json(s));
+        j["sizes"].push_back(size_json(s, ctx));
         for (const Target& t : targets_of(s))
             j["targets"].push_back(target_json(t));
     }

@@ -160,7 +160,7 @@ void print_table(std::ostream& out, const std::vector<SizeFigures>& sizes,
     out << "\n";
     const Rows row(out, sizes);
     method_rows(row);
-    print_editor_path_rows(out, sizes);
+    print_editor_path_rows(out, sizes, ctx);
     session_rows(row);
     target_rows(out, sizes);
 }

@@ -32,10 +32,10 @@ struct WithResidual : PreparedSolver {
         measure(x);
         return x;
     }
+    // A preview's residual is not shown (the Editor keeps the commits'): no product per frame.
     MatrixXd solve_preview(const MatrixXd& T, const SolveValues& v) override {
-        MatrixXd x = inner->solve_preview(T, v);
-        measure(x);
-        return x;
+        residual = std::numeric_limits<double>::quiet_NaN();
+        return inner->solve_preview(T, v);
     }
     std::vector<double> last_energies() const override { return inner->last_energies(); }
     double last_residual() const override { return residual; }

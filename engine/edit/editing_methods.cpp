@@ -92,6 +92,11 @@ struct LinearSolver : PreparedSolver {
     MatrixXd solve(const MatrixXd& T, const MatrixXd*, const SolveValues&) override {
         return frames.frame(T);
     }
+    // A drag moves few anchors: the last frame plus their columns; the commit is solve()'s
+    // full product.
+    MatrixXd solve_preview(const MatrixXd& T, const SolveValues&) override {
+        return frames.preview(T);
+    }
     SolvePath last_path() const override { return frames.last_path; }
     bool adopt(const StructureKey& key) override {
         if (key.anchors != anchors) {

@@ -39,6 +39,7 @@ TEST(BenchEditorPath, every_method_gets_positive_figures_and_commits_equal_to_re
     options.check_replay = true;
     SizeFigures size;
     size.label = "bar";
+    size.vertices = mesh.num_vertices();
     for (const EditingMethodDef* def : methods_without_roi()) {
         SCOPED_TRACE(to_string(def->method));
         const EditorPathFigures f = measure_editor_path(*def, mesh, c, options);
@@ -71,17 +72,34 @@ TEST(BenchEditorPath, every_method_gets_positive_figures_and_commits_equal_to_re
                 previews += k;
             EXPECT_EQ(previews, options.moves);
             EXPECT_EQ(d->paths.previews(SolvePath::Sweep), 0);
+            // The linear methods' previews add the moved columns to the last frame; the
+            // commit is the full product.
+            if (def->method != EditingMethod::Arap) {
+                EXPECT_EQ(d->paths.previews(SolvePath::Incremental), options.moves);
+                EXPECT_EQ(d->paths.commits(SolvePath::Basis), 1);
+            }
         }
         size.editor_path.emplace_back(def->method, f);
     }
 
-    // The table has the four rows of each method, every cell filled; the JSON an object each.
+    // The table has the four rows of each method and the linear ones' limits, every cell
+    // filled; the JSON an object each.
     std::ostringstream table;
-    print_editor_path_rows(table, {size});
+    BenchContext ctx;
+    ctx.bandwidth_gbs = 10;
+    int linear = 0;
+    for (const auto& [method, f] : size.editor_path) {
+        if (method != EditingMethod::Arap) {
+            size.linear.emplace_back(method, LinearFigures{}).second.limit = 1e-3;
+            linear += 1;
+        }
+    }
+    print_editor_path_rows(table, {size}, ctx);
     const std::string text = table.str();
-    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 4 * long(size.editor_path.size()));
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'),
+              4 * long(size.editor_path.size()) + linear);
     EXPECT_EQ(text.find("–"), std::string::npos) << text;
-    const nlohmann::json j = editor_path_json(size);
+    const nlohmann::json j = editor_path_json(size, ctx);
     for (const auto& [method, f] : size.editor_path) {
         const nlohmann::json& m = j.at(to_string(method));
         EXPECT_GT(m.at("first_anchor_s").get<double>(), 0.0);

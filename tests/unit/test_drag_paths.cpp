@@ -1,6 +1,7 @@
 // What answers a drag through the Editor and its SolveService (engine/edit/solve_path.h): each
 // published result's path and how its structure was had, counted by the SolveService, as the
 // bench's editor-path rows and `lapedit replay`'s report.json show them.
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -68,7 +69,9 @@ TEST(DragPaths, a_least_squares_drag_is_counted_by_path_and_structure) {
     }
     run(editor, {{"type", "move_anchor"}, {"vertex", handle}, {"position", point(target)}});
     const SolvePathCounts dragged = editor.solve_path_counts() - added;
-    EXPECT_EQ(dragged.previews(SolvePath::Basis), moves);
+    // Each preview adds the handle's column to the last frame (the commit's, then the
+    // previous preview's); the release is the full product.
+    EXPECT_EQ(dragged.previews(SolvePath::Incremental), moves);
     EXPECT_EQ(dragged.previews(StructurePath::Cached), moves);
     EXPECT_EQ(dragged.commits(SolvePath::Basis), 1);
     EXPECT_EQ(dragged.commits(StructurePath::Cached), 1);
@@ -83,7 +86,7 @@ TEST(DragPaths, a_least_squares_drag_is_counted_by_path_and_structure) {
     const SolvePathCounts moved = editor.solve_path_counts() - before;
     // The second preview has the document's fixed anchors again: the offset once more.
     EXPECT_EQ(moved.previews(SolvePath::OffsetSolve), 2);
-    EXPECT_EQ(moved.previews(SolvePath::Basis), 0);
+    EXPECT_EQ(moved.previews(SolvePath::Incremental), 0);
 }
 
 TEST(DragPaths, arap_previews_and_commits_are_iterations) {
@@ -103,4 +106,70 @@ TEST(DragPaths, arap_previews_and_commits_are_iterations) {
     const SolvePathCounts dragged = editor.solve_path_counts() - added;
     EXPECT_EQ(dragged.previews(SolvePath::Iterations), 3);
     EXPECT_EQ(editor.last_path(), SolvePath::Iterations);
+}
+
+// Previews are the last frame plus the moved columns: close to the full product for the same
+// targets (a commit of them in another Editor), and the commit at the release is bitwise the
+// commit of an Editor that saw no previews (what replay gives).
+TEST(DragPaths, incremental_previews_match_the_full_product_and_the_commit_is_replays) {
+    const Mesh mesh = bar(30);
+    const int n = mesh.num_vertices();
+    const double diagonal = mesh.bounding_box_diagonal();
+    for (const bool hard : {false, true}) {
+        SCOPED_TRACE(hard ? "hard" : "least squares");
+        DeformSettings settings;
+        settings.hard = hard;
+        const std::vector<json> anchors = {
+            {{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
+            {{"type", "add_anchor"}, {"vertex", 1}, {"kind", "fixed"}},
+            {{"type", "add_anchor"}, {"vertex", n / 2}, {"kind", "handle"}},
+            {{"type", "add_anchor"}, {"vertex", n - 1}, {"kind", "handle"}},
+            {{"type", "add_group"},
+             {"vertices", {n - 2, n - 3, n - 4, n - 5, n - 6, n - 7}},
+             {"kind", "handle"}}};
+        Editor dragged(mesh, settings), full(mesh, settings), replayed(mesh, settings);
+        for (const json& c : anchors) {
+            run(dragged, c);
+            run(replayed, c);
+            run(full, c);
+        }
+        const Vector3d start = mesh.positions().row(n / 2).transpose();
+        double worst = 0;
+        Vector3d target = start;
+        for (int i = 1; i <= 30; ++i) {
+            target = start + Vector3d(0.01 * i, 0.03 * i, -0.02 * i);
+            preview_and_wait(dragged, [&] { dragged.preview_move(n / 2, target); });
+            run(full, {{"type", "move_anchor"}, {"vertex", n / 2}, {"position", point(target)}});
+            worst = std::max(
+                worst,
+                (dragged.display_positions() - *full.document().positions).cwiseAbs().maxCoeff());
+        }
+        EXPECT_LT(worst, 1e-13 * diagonal);
+        EXPECT_EQ(dragged.solve_path_counts().previews(SolvePath::Incremental), 30);
+        const json release = {
+            {"type", "move_anchor"}, {"vertex", n / 2}, {"position", point(target)}};
+        run(dragged, release);
+        run(replayed, release);
+        EXPECT_EQ(*dragged.document().positions, *replayed.document().positions);
+        EXPECT_EQ(*dragged.document().positions, *full.document().positions);
+        // The group's affine map moves its four columns.
+        const int id = dragged.document().groups.back().id;
+        Affine34d affine = Affine34d::Identity();
+        for (int i = 1; i <= 5; ++i) {
+            affine(1, 3) = 0.05 * i;
+            affine(0, 1) = 0.01 * i;
+            preview_and_wait(dragged, [&] { dragged.preview_group(id, affine); });
+        }
+        EXPECT_EQ(dragged.solve_path_counts().previews(SolvePath::Incremental), 35);
+        json rows = json::array();
+        for (int r = 0; r < 3; ++r)
+            rows.push_back({affine(r, 0), affine(r, 1), affine(r, 2), affine(r, 3)});
+        const json transform = {{"type", "transform_group"}, {"group", id}, {"matrix", rows}};
+        const MatrixXd preview = dragged.display_positions();
+        run(dragged, transform);
+        run(replayed, transform);
+        EXPECT_EQ(*dragged.document().positions, *replayed.document().positions);
+        EXPECT_LT((preview - *dragged.document().positions).cwiseAbs().maxCoeff(),
+                  1e-13 * diagonal);
+    }
 }
