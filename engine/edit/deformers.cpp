@@ -40,6 +40,7 @@ struct WithResidual : PreparedSolver {
     std::vector<double> last_energies() const override { return inner->last_energies(); }
     double last_residual() const override { return residual; }
     SolvePath last_path() const override { return inner->last_path(); }
+    int changed_anchors() const override { return inner->changed_anchors(); }
     bool adopt(const StructureKey& key) override { return inner->adopt(key); }
     std::int64_t bytes() const override {
         return inner->bytes() + static_cast<std::int64_t>(L.nonZeros()) * 12 +

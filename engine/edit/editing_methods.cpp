@@ -98,6 +98,14 @@ struct LinearSolver : PreparedSolver {
         return frames.preview(T);
     }
     SolvePath last_path() const override { return frames.last_path; }
+    int changed_anchors() const override {
+        if (!change)
+            return -1;
+        if constexpr (requires { data.correction; })
+            return data.correction.size();
+        else
+            return data.system.correction.size();
+    }
     bool adopt(const StructureKey& key) override {
         if (key.anchors != anchors) {
             if (!try_change(change, mesh, data, key.anchors))
@@ -249,6 +257,7 @@ struct ArapSolver : PreparedSolver {
     }
     std::vector<double> last_energies() const override { return energies; }
     SolvePath last_path() const override { return path; }
+    int changed_anchors() const override { return data.system.correction.size(); }
     std::int64_t bytes() const override { return system_bytes(data.system); }
     SolvePath path = SolvePath::None;
 };
@@ -299,6 +308,7 @@ struct FramedSolver : PreparedSolver {
     }
     double last_residual() const override { return inner->last_residual(); }
     SolvePath last_path() const override { return inner->last_path(); }
+    int changed_anchors() const override { return inner->changed_anchors(); }
     std::int64_t bytes() const override { return inner->bytes(); }
     bool adopt(const StructureKey& key) override {
         if (!inner->adopt(key))

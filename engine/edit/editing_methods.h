@@ -110,6 +110,9 @@ public:
     //! one solve per changed anchor, no factorization), up to kMaxChangedAnchors anchors changed
     //! since the factorization. False if it cannot; it is unchanged then (a precompute follows).
     virtual bool adopt(const StructureKey& key) { return false; }
+    //! Anchors changed since the factorization (the correction's touched rows), -1 for a
+    //! solver that changes none: how near adopt() is to kMaxChangedAnchors.
+    virtual int changed_anchors() const { return -1; }
 };
 
 //! One option a method reads: its row of deform_options() and the method's default.

@@ -1,6 +1,7 @@
 #include "engine/edit/solve_service.h"
 
 #include <algorithm>
+#include <iterator>
 #include <new>
 #include <utility>
 
@@ -37,6 +38,10 @@ SolveService::~SolveService() {
     wake_.notify_all();
     published_.notify_all();
     worker_.join();
+    if (background_) {
+        background_->cancelled = true;  // a factory may give up before it starts
+        background_->thread.join();
+    }
 }
 
 uint64_t SolveService::post(StructureKey structure_key, MatrixXd targets, SolveValues values) {
@@ -144,6 +149,87 @@ SolvePathCounts SolveService::path_counts() const {
     return path_counts_;
 }
 
+int SolveService::background_count() const {
+    std::lock_guard lock(mutex_);
+    return background_count_;
+}
+
+int SolveService::background_waits() const {
+    std::lock_guard lock(mutex_);
+    return background_waits_;
+}
+
+namespace {
+
+// Anchors in one key and not the other (their lists as sets).
+int anchor_changes(const StructureKey& a, const StructureKey& b) {
+    std::vector<int> x = a.anchors, y = b.anchors, d;
+    std::sort(x.begin(), x.end());
+    std::sort(y.begin(), y.end());
+    std::set_symmetric_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(d));
+    return static_cast<int>(d.size());
+}
+
+}  // namespace
+
+bool SolveService::background_serves(const StructureKey& key) const {
+    return background_ && same_system(background_->key, key) &&
+           anchor_changes(background_->key, key) <= kMaxChangedAnchors;
+}
+
+void SolveService::join_background() {
+    {
+        std::unique_lock lock(mutex_);
+        if (!background_->done) {
+            ++background_waits_;
+            background_done_.wait(lock, [&] { return background_->done; });
+        }
+    }
+    background_->thread.join();
+}
+
+void SolveService::start_background(const StructureKey& key) {
+    // One at a time. One that cannot serve this structure is replaced, waited for if it runs:
+    // whether a factorization is made must not depend on how fast the last one was.
+    if (background_serves(key))
+        return;
+    if (background_) {
+        join_background();
+        background_.reset();
+    }
+    auto job = std::make_unique<Background>();
+    job->key = key;
+    Background* b = job.get();
+    job->thread = std::thread([this, b] {
+        std::unique_ptr<PreparedSolver> solver;
+        try {
+            solver = factory_->prepare(b->key, b->cancelled);
+        } catch (...) {
+            solver.reset();  // the correction goes on; at its bound a preparation follows
+        }
+        {
+            std::lock_guard lock(mutex_);
+            b->solver = std::move(solver);
+            b->done = true;
+        }
+        background_done_.notify_all();
+    });
+    background_ = std::move(job);
+    std::lock_guard lock(mutex_);
+    ++background_count_;
+}
+
+std::unique_ptr<PreparedSolver> SolveService::take_background(const StructureKey& key) {
+    if (!background_serves(key))
+        return nullptr;
+    join_background();
+    std::unique_ptr<PreparedSolver> solver = std::move(background_->solver);
+    background_.reset();
+    if (solver && solver->adopt(key))
+        return solver;
+    return nullptr;
+}
+
 void SolveService::evict(std::int64_t room) {
     auto total = [&] {
         std::int64_t sum = room;
@@ -248,6 +334,29 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
                 break;
             }
         }
+        // Past its bound the correction hands over to the background factorization of the
+        // structure it had at half of it (waiting for it only if it is not done yet); it
+        // replaces the structures of the same system, whose corrections are as long.
+        if (it == cache_.end()) {
+            if (auto solver = take_background(request.structure_key)) {
+                cache_.erase(std::remove_if(cache_.begin(), cache_.end(),
+                                            [&](const CacheEntry& e) {
+                                                return same_system(e.key, request.structure_key);
+                                            }),
+                             cache_.end());
+                cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
+                evict(0);
+                it = cache_.begin();
+                result.structure = StructurePath::Swapped;
+                result.prepare_ms = ms_since(start);
+            }
+        }
+        // A correction at half its bound: its own structure is factored in the background.
+        if (it != cache_.end() &&
+            (result.structure == StructurePath::Corrected ||
+             result.structure == StructurePath::Swapped) &&
+            it->solver->changed_anchors() >= background_after)
+            start_background(request.structure_key);
     }
     if (it == cache_.end()) {
         {

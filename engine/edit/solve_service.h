@@ -14,6 +14,13 @@
 //!   from it (PreparedSolver::adopt), without a factorization. A structure
 //!   change prepares in the background; if yet another request arrives while preparing, the stale
 //!   preparation's result is not solved or published.
+//! - A structure whose correction reaches half its bound (kMaxChangedAnchors changed anchors
+//!   since its factorization) has its own structure factored on a background thread while the
+//!   correction keeps answering; when the correction would pass its bound, the background
+//!   factorization takes over (corrected to the anchors of that request), so no request waits
+//!   for a full preparation unless the bound is reached before the background one is done.
+//!   Where it takes over depends on the requests only, never on timing: the results are the
+//!   same in the editor and in a replay, bit for bit.
 //! - Replay uses wait() to run each request to completion, through the same code.
 //! - No exception leaves the worker: std::bad_alloc and anything else thrown while preparing or
 //!   solving becomes the request's error.
@@ -35,6 +42,7 @@
 #include "engine/edit/editing_methods.h"
 #include "engine/geometry/core/progress.h"
 #include "engine/geometry/core/types.h"
+#include "engine/geometry/linalg/system_correction.h"
 
 namespace lapedit {
 
@@ -145,6 +153,13 @@ public:
     int adopt_count() const;
     //! What answered the results published so far (failed ones not counted).
     SolvePathCounts path_counts() const;
+    //! Factorizations started in the background (a correction near its bound) and the times a
+    //! request had to wait for one (its bound reached before it was done).
+    int background_count() const;
+    int background_waits() const;
+
+    //! Changed anchors at which a corrected structure starts its background factorization.
+    static constexpr int background_after = kMaxChangedAnchors / 2;
 
 private:
     void run();
@@ -154,6 +169,22 @@ private:
     void publish(const SolveRequest& request, std::shared_ptr<SolveResult> result);
     void cancel_stale_preparation(const StructureKey& structure_key);  // mutex_ held
     void evict(std::int64_t room);                                     // worker thread
+    // The background factorization (worker thread only): whether it can be corrected to
+    // `key`; waiting for it to end; starting one for `key` unless the one there serves it;
+    // taking it, corrected to `key` (null if there is none, it failed or cannot serve `key`).
+    bool background_serves(const StructureKey& key) const;
+    void join_background();
+    void start_background(const StructureKey& key);
+    std::unique_ptr<PreparedSolver> take_background(const StructureKey& key);
+
+    //! One factorization on the background thread; `done` and `solver` under mutex_.
+    struct Background {
+        StructureKey key;
+        std::unique_ptr<PreparedSolver> solver;  // null when it failed
+        bool done = false;
+        std::atomic<bool> cancelled{false};
+        std::thread thread;
+    };
 
     struct CacheEntry {
         StructureKey key;
@@ -171,6 +202,7 @@ private:
     mutable std::mutex mutex_;
     std::condition_variable wake_;              // worker waits for requests
     std::condition_variable published_;         // wait() waits for results
+    std::condition_variable background_done_;   // the background factorization finished
     std::optional<SolveRequest> pending_;       // the latest preview
     std::deque<SolveRequest> pending_commits_;  // every commit, in order
     std::vector<std::shared_ptr<const SolveResult>> finished_commits_;
@@ -182,6 +214,9 @@ private:
     int prepare_count_ = 0;
     int adopt_count_ = 0;
     SolvePathCounts path_counts_;
+    int background_count_ = 0;
+    int background_waits_ = 0;
+    std::unique_ptr<Background> background_;  // the pointer: worker thread (and destructor)
     bool stop_ = false;
     std::atomic<bool> newer_structure_{false};
     std::thread worker_;

@@ -3,11 +3,14 @@
 // bench's editor-path rows and `lapedit replay`'s report.json show them.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include <gtest/gtest.h>
 
+#include "engine/edit/deformers.h"
 #include "engine/edit/editor.h"
+#include "engine/geometry/linalg/system_correction.h"
 #include "engine/geometry/mesh/shapes.h"
 
 using namespace lapedit;
@@ -171,5 +174,66 @@ TEST(DragPaths, incremental_previews_match_the_full_product_and_the_commit_is_re
         EXPECT_EQ(*dragged.document().positions, *replayed.document().positions);
         EXPECT_LT((preview - *dragged.document().positions).cwiseAbs().maxCoeff(),
                   1e-13 * diagonal);
+    }
+}
+
+// Anchors added one by one past the correction's bound (kMaxChangedAnchors) twice: the
+// structure's factorization is made in the background and swapped in, never prepared on the
+// worker's path after the first anchor; the result is a fresh preparation's within rounding,
+// the same bits in two replays (each command waited for, whenever the background work ends).
+// Commands that come at once (interactive) take over at the same anchors too (their fixed
+// anchors' targets differ: an anchor added before the last result landed holds the vertex
+// where it was then).
+TEST(DragPaths, anchors_past_the_correction_bound_swap_in_a_background_factorization) {
+    const Mesh mesh = bar(40);
+    const int n = mesh.num_vertices();
+    const int count = 2 * kMaxChangedAnchors + 6;
+    ASSERT_GT(n, 2 * count);
+    for (const bool hard : {false, true}) {
+        SCOPED_TRACE(hard ? "hard" : "least squares");
+        DeformSettings settings;
+        settings.hard = hard;
+        std::vector<json> commands;
+        for (int i = 0; i < count; ++i) {
+            const int v = (i * 2) % n;
+            const Vector3d p = mesh.positions().row(v).transpose();
+            // Every third anchor a handle moved off its rest position, so the shape bends.
+            const bool handle = i % 3 == 2;
+            json c = {{"type", "add_anchor"}, {"vertex", v}, {"kind", handle ? "handle" : "fixed"}};
+            if (handle)
+                c["position"] = point(p + Vector3d(0.05 * std::sin(i), 0.1, 0));
+            commands.push_back(c);
+        }
+        Editor interactive(mesh, settings), replayed(mesh, settings), again(mesh, settings);
+        for (const json& c : commands) {
+            interactive.execute(c);
+            interactive.poll();
+            run(replayed, c);
+        }
+        for (const json& c : commands) {
+            run(again, c);
+            std::this_thread::sleep_for(std::chrono::microseconds(200));  // other timings
+        }
+        interactive.finish();
+        ASSERT_EQ(interactive.take_error(), "");
+        for (Editor* e : {&interactive, &replayed, &again}) {
+            EXPECT_EQ(e->prepare_count(), 1);
+            const SolvePathCounts paths = e->solve_path_counts();
+            EXPECT_EQ(paths.commits(StructurePath::Prepared), 1);
+            EXPECT_GE(paths.commits(StructurePath::Swapped), 2);
+            EXPECT_EQ(paths.commits(StructurePath::Prepared) +
+                          paths.commits(StructurePath::Corrected) +
+                          paths.commits(StructurePath::Swapped),
+                      count);
+        }
+        EXPECT_EQ(*again.document().positions, *replayed.document().positions);
+        const Document& doc = replayed.document();
+        const MatrixXd fresh =
+            run_editing(mesh, structure_key(doc), anchor_targets(doc, mesh.positions()),
+                        make_solve_values(doc.deform));
+        const double moved = (fresh - mesh.positions()).cwiseAbs().maxCoeff();
+        EXPECT_GT(moved, 0.01);
+        EXPECT_LT((*doc.positions - fresh).cwiseAbs().maxCoeff(),
+                  1e-10 * mesh.bounding_box_diagonal());
     }
 }

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <functional>
+#include <iterator>
 #include <map>
 #include <set>
 #include <thread>
@@ -82,6 +83,35 @@ struct FakeSolver : PreparedSolver {
     Counters* counters_;
 };
 
+// A solver over anchors (keys named "grow", "slowgrow"): it changes them as a correction
+// would, up to kMaxChangedAnchors changed since its factorization. Its result says which
+// factorization answered: x of the first vertex is the anchor count, y the factored count.
+struct GrowSolver : PreparedSolver {
+    explicit GrowSolver(std::vector<int> anchors) : factored(anchors), anchors(anchors) {}
+    static int changes(std::vector<int> a, std::vector<int> b) {
+        std::sort(a.begin(), a.end());
+        std::sort(b.begin(), b.end());
+        std::vector<int> d;
+        std::set_symmetric_difference(a.begin(), a.end(), b.begin(), b.end(),
+                                      std::back_inserter(d));
+        return static_cast<int>(d.size());
+    }
+    MatrixXd solve(const MatrixXd&, const MatrixXd*, const SolveValues&) override {
+        MatrixXd X = MatrixXd::Zero(4, 3);
+        X(0, 0) = static_cast<double>(anchors.size());
+        X(0, 1) = static_cast<double>(factored.size());
+        return X;
+    }
+    bool adopt(const StructureKey& key) override {
+        if (changes(factored, key.anchors) > kMaxChangedAnchors)
+            return false;
+        anchors = key.anchors;
+        return true;
+    }
+    int changed_anchors() const override { return changes(factored, anchors); }
+    std::vector<int> factored, anchors;
+};
+
 // Keys starting with "slow" factor until the test releases them or a newer structure cancels
 // them (polling the flag like a real factory between its phases). Keys starting with "stubborn"
 // ignore cancellation until released (a factorization inside CHOLMOD). "broken" throws.
@@ -100,6 +130,11 @@ struct FakeFactory : SolverFactory {
                 ++c->finished_prepares;
             }
         } done{counters_};
+        if (key == "grow" || key == "slowgrow") {
+            if (key == "slowgrow")
+                std::this_thread::sleep_for(20ms);
+            return std::make_unique<GrowSolver>(structure.anchors);
+        }
         if (key.rfind("slow", 0) == 0) {
             const auto deadline = std::chrono::steady_clock::now() + kDeadline;
             while (!counters_->release && std::chrono::steady_clock::now() < deadline) {
@@ -592,5 +627,42 @@ TEST(SolveService, commits_are_taken_while_the_worker_publishes_them) {
         EXPECT_EQ(taken[i]->seq, seqs[i]);
         ASSERT_TRUE(taken[i]->error.empty()) << taken[i]->error;
         EXPECT_EQ(taken[i]->positions(0, 1), double(i));
+    }
+}
+
+// Anchors added one by one past the correction's bound: the structure at half the bound is
+// factored in the background and taken over where the bound is passed, corrected to that
+// request's anchors; never a preparation on the worker after the first. Where it takes over
+// depends on the requests alone: the same factorizations answer however fast the background
+// one is (grow: at once; slowgrow: 20 ms, so requests posted at once wait for it).
+TEST(SolveService, anchors_past_the_correction_bound_take_over_a_background_factorization) {
+    for (const char* name : {"grow", "slowgrow"}) {
+        SCOPED_TRACE(name);
+        Fixture f;
+        StructureKey key = K(name);
+        const int count = 2 * kMaxChangedAnchors + 6;
+        uint64_t last = 0;
+        for (int i = 0; i < count; ++i) {
+            key.anchors.push_back(i);
+            last = f.service->post_commit(key, target(i));
+            f.service->post(key, target(i));  // a drag between the clicks
+        }
+        const auto result = f.service->wait(last);
+        ASSERT_TRUE(result);
+        ASSERT_TRUE(result->error.empty()) << result->error;
+        // Factored at 1, then in the background at 17 (taken at 34), 34 (taken at 50), 50
+        // (taken at 67) and 67 (still running or unused): the last answer is 50's.
+        EXPECT_EQ(result->positions(0, 0), count);
+        EXPECT_EQ(result->positions(0, 1), 50);
+        EXPECT_EQ(f.service->prepare_count(), 1);
+        EXPECT_EQ(f.service->background_count(), 4);
+        const SolvePathCounts paths = f.service->path_counts();
+        EXPECT_EQ(paths.commits(StructurePath::Prepared), 1);
+        EXPECT_EQ(paths.commits(StructurePath::Swapped), 3);
+        EXPECT_EQ(paths.commits(StructurePath::Prepared) + paths.commits(StructurePath::Corrected) +
+                      paths.commits(StructurePath::Swapped),
+                  count);
+        f.service.reset();  // joins the last background factorization
+        EXPECT_EQ(f.counters.prepares, 5);
     }
 }
