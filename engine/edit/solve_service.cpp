@@ -5,6 +5,10 @@
 #include <new>
 #include <utility>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "engine/edit/jobs/error_text.h"
 #include "engine/geometry/core/exceptions.h"
 #include "engine/geometry/mesh/frame.h"
@@ -201,6 +205,8 @@ void SolveService::start_background(const StructureKey& key) {
     job->key = key;
     Background* b = job.get();
     job->thread = std::thread([this, b] {
+        // Below the drags in the scheduler: on two cores it shares one with the worker.
+        setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
         std::unique_ptr<PreparedSolver> solver;
         try {
             solver = factory_->prepare(b->key, b->cancelled);
