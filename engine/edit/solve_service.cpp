@@ -1,8 +1,13 @@
 #include "engine/edit/solve_service.h"
 
 #include <algorithm>
+#include <iterator>
 #include <new>
 #include <utility>
+
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 
 #include "engine/edit/jobs/error_text.h"
 #include "engine/geometry/core/exceptions.h"
@@ -37,6 +42,10 @@ SolveService::~SolveService() {
     wake_.notify_all();
     published_.notify_all();
     worker_.join();
+    if (background_) {
+        background_->cancelled = true;  // a factory may give up before it starts
+        background_->thread.join();
+    }
 }
 
 uint64_t SolveService::post(StructureKey structure_key, MatrixXd targets, SolveValues values) {
@@ -139,6 +148,94 @@ int SolveService::adopt_count() const {
     return adopt_count_;
 }
 
+SolvePathCounts SolveService::path_counts() const {
+    std::lock_guard lock(mutex_);
+    return path_counts_;
+}
+
+int SolveService::background_count() const {
+    std::lock_guard lock(mutex_);
+    return background_count_;
+}
+
+int SolveService::background_waits() const {
+    std::lock_guard lock(mutex_);
+    return background_waits_;
+}
+
+namespace {
+
+// Anchors in one key and not the other (their lists as sets).
+int anchor_changes(const StructureKey& a, const StructureKey& b) {
+    std::vector<int> x = a.anchors, y = b.anchors, d;
+    std::sort(x.begin(), x.end());
+    std::sort(y.begin(), y.end());
+    std::set_symmetric_difference(x.begin(), x.end(), y.begin(), y.end(), std::back_inserter(d));
+    return static_cast<int>(d.size());
+}
+
+}  // namespace
+
+bool SolveService::background_serves(const StructureKey& key) const {
+    return background_ && same_system(background_->key, key) &&
+           anchor_changes(background_->key, key) <= kMaxChangedAnchors;
+}
+
+void SolveService::join_background() {
+    {
+        std::unique_lock lock(mutex_);
+        if (!background_->done) {
+            ++background_waits_;
+            background_done_.wait(lock, [&] { return background_->done; });
+        }
+    }
+    background_->thread.join();
+}
+
+void SolveService::start_background(const StructureKey& key) {
+    // One at a time. One that cannot serve this structure is replaced, waited for if it runs:
+    // whether a factorization is made must not depend on how fast the last one was.
+    if (background_serves(key))
+        return;
+    if (background_) {
+        join_background();
+        background_.reset();
+    }
+    auto job = std::make_unique<Background>();
+    job->key = key;
+    Background* b = job.get();
+    job->thread = std::thread([this, b] {
+        // Below the drags in the scheduler: on two cores it shares one with the worker.
+        setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+        std::unique_ptr<PreparedSolver> solver;
+        try {
+            solver = factory_->prepare(b->key, b->cancelled);
+        } catch (...) {
+            solver.reset();  // the correction goes on; at its bound a preparation follows
+        }
+        {
+            std::lock_guard lock(mutex_);
+            b->solver = std::move(solver);
+            b->done = true;
+        }
+        background_done_.notify_all();
+    });
+    background_ = std::move(job);
+    std::lock_guard lock(mutex_);
+    ++background_count_;
+}
+
+std::unique_ptr<PreparedSolver> SolveService::take_background(const StructureKey& key) {
+    if (!background_serves(key))
+        return nullptr;
+    join_background();
+    std::unique_ptr<PreparedSolver> solver = std::move(background_->solver);
+    background_.reset();
+    if (solver && solver->adopt(key))
+        return solver;
+    return nullptr;
+}
+
 void SolveService::evict(std::int64_t room) {
     auto total = [&] {
         std::int64_t sum = room;
@@ -222,6 +319,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
     check_cancelled(progress);
     auto it = std::find_if(cache_.begin(), cache_.end(),
                            [&](const auto& e) { return e.key == request.structure_key; });
+    result.structure = StructurePath::Cached;
     if (it == cache_.end()) {
         // A structure that shares a cached one's factorization (other anchor kinds or groups
         // over the same anchors) is derived from it: only the handle basis is rebuilt. One
@@ -229,8 +327,10 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
         // factorization, if the solver can (PreparedSolver::adopt), else prepared below.
         const auto start = std::chrono::steady_clock::now();
         for (auto e = cache_.begin(); e != cache_.end(); ++e) {
+            const bool rebase = same_factorization(e->key, request.structure_key);
             if (same_system(e->key, request.structure_key) &&
                 e->solver->adopt(request.structure_key)) {
+                result.structure = rebase ? StructurePath::Rebased : StructurePath::Corrected;
                 e->key = request.structure_key;
                 std::rotate(cache_.begin(), e, e + 1);
                 it = cache_.begin();
@@ -240,6 +340,29 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
                 break;
             }
         }
+        // Past its bound the correction hands over to the background factorization of the
+        // structure it had at half of it (waiting for it only if it is not done yet); it
+        // replaces the structures of the same system, whose corrections are as long.
+        if (it == cache_.end()) {
+            if (auto solver = take_background(request.structure_key)) {
+                cache_.erase(std::remove_if(cache_.begin(), cache_.end(),
+                                            [&](const CacheEntry& e) {
+                                                return same_system(e.key, request.structure_key);
+                                            }),
+                             cache_.end());
+                cache_.insert(cache_.begin(), CacheEntry{request.structure_key, std::move(solver)});
+                evict(0);
+                it = cache_.begin();
+                result.structure = StructurePath::Swapped;
+                result.prepare_ms = ms_since(start);
+            }
+        }
+        // A correction at half its bound: its own structure is factored in the background.
+        if (it != cache_.end() &&
+            (result.structure == StructurePath::Corrected ||
+             result.structure == StructurePath::Swapped) &&
+            it->solver->changed_anchors() >= background_after)
+            start_background(request.structure_key);
     }
     if (it == cache_.end()) {
         {
@@ -256,6 +379,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
             largest = std::max(largest, e.solver->bytes());
         evict(largest);
         const auto start = std::chrono::steady_clock::now();
+        result.structure = StructurePath::Prepared;
         auto solver = factory_->prepare(request.structure_key, newer_structure_);
         result.prepare_ms = ms_since(start);
         {
@@ -307,6 +431,7 @@ bool SolveService::process(SolveRequest& request, SolveResult& result) {
     require_finite_result(result.positions, "SolveService", "a deformed position");
     result.energies = it->solver->last_energies();
     result.residual = it->solver->last_residual();
+    result.path = it->solver->last_path();
     result.normals = normals_ ? normals_(result.positions) : MatrixXd();
     result.solve_ms = ms_since(start);
     return true;
@@ -323,6 +448,12 @@ void SolveService::publish(const SolveRequest& request, std::shared_ptr<SolveRes
                 // Out of memory: the Editor misses this commit; the thread goes on.
             }
             last_commit_ = published;
+        }
+        if (published->error.empty()) {
+            SolvePathCounts& c = path_counts_;
+            (published->commit ? c.commit : c.preview)[static_cast<int>(published->path)] += 1;
+            (published->commit ? c.commit_structure
+                               : c.preview_structure)[static_cast<int>(published->structure)] += 1;
         }
         if (!latest_ || published->seq > latest_->seq) {
             latest_ = published;
