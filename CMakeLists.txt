@@ -17,8 +17,9 @@ option(LAPEDIT_BUILD_GUI "Build the render engine, the editor UI and GLFW/EGL co
 option(LAPEDIT_TSAN "Build with ThreadSanitizer" OFF)
 option(LAPEDIT_BENCH_CGAL "Compile CGAL's ARAP into `lapedit bench` as its reference" ON)
 
+# ccache unless the command line names another launcher.
 find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
   set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
 endif()
@@ -61,10 +62,17 @@ find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(third_party)
 
+# Unity builds of the engine and ui libraries (tests/sanitize.sh turns them on in the sanitizer
+# trees): a few .cpp files of one library compiled as one translation unit share the parsing and
+# instantiation of their common headers. File-scope names must then be unique per library;
+# tests/unit/test_unity_names.cpp checks it in every tree.
+option(LAPEDIT_UNITY_BUILD "Compile engine/ and ui/ libraries as unity sources" OFF)
+set(CMAKE_UNITY_BUILD ${LAPEDIT_UNITY_BUILD})
 add_subdirectory(engine)
 if(LAPEDIT_BUILD_GUI)
   add_subdirectory(ui)
 endif()
+set(CMAKE_UNITY_BUILD OFF)
 add_subdirectory(app)
 
 if(LAPEDIT_BUILD_TESTS)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # tests/sanitize.sh MODE — the sanitizer builds (docs/robustness.md, docs/testing.md). Each tree
-# is RelWithDebInfo at -O1 -g1, without the benchmarks and CGAL's bench reference, with ccache.
+# is RelWithDebInfo at -O1 -g1, without the benchmarks and CGAL's bench reference, with ccache,
+# and compiles the engine and ui libraries as unity sources (LAPEDIT_UNITY_BUILD).
 #
 #   ci          what ./test.sh runs by default (LAPEDIT_SANITIZERS=0 skips it): tsan,
 #               tsan-editor and asan.
@@ -30,7 +31,8 @@ configure() {  # dir, extra cmake args...
   [ -f "$dir/CMakeCache.txt" ] && return 0
   cmake -S . -B "$dir" "${gen[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
-    -DLAPEDIT_BUILD_BENCHMARKS=OFF -DLAPEDIT_BENCH_CGAL=OFF -DLAPEDIT_TSAN_TESTS=OFF "$@" >/dev/null
+    -DLAPEDIT_BUILD_BENCHMARKS=OFF -DLAPEDIT_BENCH_CGAL=OFF -DLAPEDIT_TSAN_TESTS=OFF \
+    -DLAPEDIT_UNITY_BUILD=ON "$@" >/dev/null
 }
 
 # The environment of every sanitized process (the tests' children, bin/lapedit and bin/lap, inherit

@@ -34,7 +34,7 @@ void resize_brush(UiState& ui, double factor) {
         b.radius_pixels = static_cast<float>(std::clamp(b.radius_pixels * factor, 1.0, 1000.0));
 }
 
-void emit_if(UiActions& out, std::optional<Command> c) {
+void emit_if_set(UiActions& out, std::optional<Command> c) {
     if (c)
         out.emit(std::move(*c));
 }
@@ -45,7 +45,7 @@ void selection_keys_ctrl(const EditorView& view, UiState& ui, UiActions& out, bo
     const Document& doc = view.doc();
     const Mesh& mesh = view.editor.rest();
     const auto act = [&](SelectionAction a) {
-        emit_if(out, select_command(doc, apply_selection_action(mesh, doc, a)));
+        emit_if_set(out, select_command(doc, apply_selection_action(mesh, doc, a)));
     };
     if (pressed('A'))
         act(SelectionAction::All);
@@ -79,7 +79,7 @@ void select_connected(const EditorView& view, const UiState& ui, UiActions& out)
     std::vector<int> next =
         inside ? connected_part(mesh, doc.selection, {v})
                : combine_selection(doc.selection, connected_part(mesh, {}, {v}), SelectOp::Add);
-    emit_if(out, select_command(doc, std::move(next)));
+    emit_if_set(out, select_command(doc, std::move(next)));
 }
 
 }  // namespace
@@ -122,7 +122,7 @@ void key_bindings(const EditorView& view, UiState& ui, UiActions& out) {
         return;
     if (io.KeyAlt) {
         if (pressed('A'))
-            emit_if(out, select_command(view.doc(), {}));
+            emit_if_set(out, select_command(view.doc(), {}));
         return;
     }
 

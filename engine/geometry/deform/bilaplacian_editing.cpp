@@ -9,8 +9,8 @@ namespace {
 
 // The known rows over the patch: the handles (in order), then the two rings, then the ROI's
 // isolated vertices (displacement 0).
-std::vector<int> known_rows(const Topology& topology, const DeformationPatch& patch,
-                            const std::vector<int>& handles) {
+std::vector<int> bilaplacian_known_rows(const Topology& topology, const DeformationPatch& patch,
+                                        const std::vector<int>& handles) {
     std::vector<char> is_known(patch.size(), 0);
     std::vector<int> known;
     for (const int h : handles) {
@@ -69,7 +69,7 @@ void bilaplacian_precompute(const Mesh& rest, const std::vector<int>& handles,
     // Exactly symmetric, whatever order the product summed in.
     Q = 0.5 * (Q + SparseMatrix(Q.transpose()));
 
-    std::vector<int> known = known_rows(topology, patch, handles);
+    std::vector<int> known = bilaplacian_known_rows(topology, patch, handles);
     if (static_cast<int>(known.size()) < patch.size()) {
         min_quad_with_fixed_precompute(Q, known, next.system, options.backend);
     } else {
@@ -89,7 +89,7 @@ bool bilaplacian_change_handles(const Mesh& rest, BilaplacianData& data,
     // The same checks as precompute; the patch depends on the ROI only, which must not change.
     if (!deformation_patch_unchanged(rest, patch, handles, 2, who))
         return false;
-    const std::vector<int> known = known_rows(rest.topology(), patch, handles);
+    const std::vector<int> known = bilaplacian_known_rows(rest.topology(), patch, handles);
     if (static_cast<int>(known.size()) >= patch.size())
         return false;  // nothing free: precompute handles it
     if (!min_quad_with_fixed_change_known(data.system, known, max_touched))

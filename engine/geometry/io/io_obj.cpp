@@ -16,7 +16,7 @@ namespace lapedit {
 namespace io_detail {
 namespace {
 
-constexpr const char* kWho = "read_obj";
+constexpr const char* kReadObj = "read_obj";
 
 // tinyobjloader's notion of a `v` or `f` line: the letter then a space or tab, after leading
 // spaces and tabs.
@@ -52,7 +52,7 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
                 if (!parse_double(token, x)) {
                     if (count < 3)
                         break;
-                    throw IOException(message(kWho, name, lines.line_number(),
+                    throw IOException(message(kReadObj, name, lines.line_number(),
                                               "unexpected " + quote(token) +
                                                   " after the vertex coordinates in " +
                                                   quote(values)));
@@ -60,7 +60,7 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
                 if (count < 3) {
                     if (const std::string problem = coordinate_problem(x, token);
                         !problem.empty()) {
-                        throw IOException(message(kWho, name, lines.line_number(),
+                        throw IOException(message(kReadObj, name, lines.line_number(),
                                                   "vertex " +
                                                       std::to_string(scan.positions.size() / 3) +
                                                       " has a " + problem));
@@ -70,7 +70,7 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
                 ++count;
             }
             if (count < 3) {
-                throw IOException(message(kWho, name, lines.line_number(),
+                throw IOException(message(kReadObj, name, lines.line_number(),
                                           "expected 3 vertex coordinates, got " + quote(values)));
             }
         } else if (starts_statement(line, 'f', rest)) {
@@ -84,14 +84,14 @@ ObjScan scan_obj(std::string_view text, const std::string& name) {
                 if (!parse_int(vertex, index) || index == 0 || index > INT_MAX ||
                     index < -std::int64_t{INT_MAX}) {
                     throw IOException(message(
-                        kWho, name, lines.line_number(),
+                        kReadObj, name, lines.line_number(),
                         "face " + std::to_string(scan.face_lines.size()) + ": " + quote(token) +
                             " is not a vertex index (a non-zero integer of at most 2147483647)"));
                 }
                 ++count;
             }
             if (count < 3) {
-                throw IOException(message(kWho, name, lines.line_number(),
+                throw IOException(message(kReadObj, name, lines.line_number(),
                                           "face " + std::to_string(scan.face_lines.size()) +
                                               " has " + std::to_string(count) +
                                               " vertices, expected at least 3"));
@@ -121,7 +121,7 @@ std::string one_line(const std::string& text) {
 }  // namespace
 
 Mesh parse_obj(std::string_view text, const std::string& name) {
-    text = skip_byte_order_mark(text, kWho, name);
+    text = skip_byte_order_mark(text, kReadObj, name);
     const ObjScan scan = scan_obj(text, name);
 
     tinyobj::attrib_t attrib;
@@ -135,18 +135,18 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
                                      /*readMatFn=*/nullptr, /*triangulate=*/false,
                                      /*default_vcols_fallback=*/false);
     if (!ok) {
-        throw IOException(message(kWho, name, "tinyobjloader: " + one_line(err)));
+        throw IOException(message(kReadObj, name, "tinyobjloader: " + one_line(err)));
     }
 
     const std::size_t nv = scan.positions.size() / 3;
     if (attrib.vertices.size() != scan.positions.size()) {
-        throw IOException(message(kWho, name,
+        throw IOException(message(kReadObj, name,
                                   "tinyobjloader read " +
                                       std::to_string(attrib.vertices.size() / 3) +
                                       " vertices where the text has " + std::to_string(nv)));
     }
     if (nv > static_cast<std::size_t>(INT_MAX)) {
-        throw IOException(message(kWho, name, "too many vertices"));
+        throw IOException(message(kReadObj, name, "too many vertices"));
     }
 
     std::size_t num_faces = 0;
@@ -158,8 +158,8 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
     std::size_t face = 0;
     const auto fail = [&](const std::string& what) {
         if (lines_known)
-            throw IOException(message(kWho, name, scan.face_lines[face], what));
-        throw IOException(message(kWho, name, "face " + std::to_string(face) + ": " + what));
+            throw IOException(message(kReadObj, name, scan.face_lines[face], what));
+        throw IOException(message(kReadObj, name, "face " + std::to_string(face) + ": " + what));
     };
 
     std::vector<int> triangles, polygon;
@@ -199,8 +199,8 @@ Mesh parse_obj(std::string_view text, const std::string& name) {
         }
     }
     if (nv == 0 && triangles.empty())
-        throw IOException(message(kWho, name, "no vertices"));
-    return make_mesh(kWho, name, scan.positions, triangles);
+        throw IOException(message(kReadObj, name, "no vertices"));
+    return make_mesh(kReadObj, name, scan.positions, triangles);
 }
 
 }  // namespace io_detail

@@ -13,7 +13,7 @@ namespace lapedit {
 namespace io_detail {
 namespace {
 
-constexpr const char* kWho = "read_off";
+constexpr const char* kReadOff = "read_off";
 
 // Non-blank lines with '#' comments removed, numbered as in the file.
 class OffLines {
@@ -32,7 +32,7 @@ public:
     std::size_t remaining() const { return lines_.remaining(); }
 
     [[noreturn]] void fail(const std::string& what) const {
-        throw IOException(message(kWho, name_, lines_.line_number(), what));
+        throw IOException(message(kReadOff, name_, lines_.line_number(), what));
     }
 
 private:
@@ -68,7 +68,7 @@ std::int64_t parse_count(std::string_view token, const char* what, OffLines& lin
 }  // namespace
 
 Mesh parse_off(std::string_view text, const std::string& name) {
-    OffLines lines(skip_byte_order_mark(text, kWho, name), name);
+    OffLines lines(skip_byte_order_mark(text, kReadOff, name), name);
     std::vector<std::string_view> tokens;
     std::string_view line;
 
@@ -170,7 +170,7 @@ Mesh parse_off(std::string_view text, const std::string& name) {
             }
         }
     }
-    return make_mesh(kWho, name, positions, triangles);
+    return make_mesh(kReadOff, name, positions, triangles);
 }
 
 }  // namespace io_detail

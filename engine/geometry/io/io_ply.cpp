@@ -15,7 +15,7 @@ namespace lapedit {
 namespace io_detail {
 namespace {
 
-constexpr const char* kWho = "read_ply";
+constexpr const char* kReadPly = "read_ply";
 
 enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
@@ -99,7 +99,7 @@ bool is_text(std::string_view line) {
 PlyHeader parse_header(std::string_view data, const std::string& name) {
     LineReader lines(data);
     const auto fail = [&](const std::string& what) {
-        throw IOException(message(kWho, name, lines.line_number(), what));
+        throw IOException(message(kReadPly, name, lines.line_number(), what));
     };
     std::string_view line;
     if (!lines.next(line) || trim(line) != "ply") {
@@ -236,7 +236,7 @@ public:
 
     [[noreturn]] void fail(const std::string& what) const {
         throw IOException(
-            message(kWho, name_, *element_ + " " + std::to_string(index_) + ": " + what));
+            message(kReadPly, name_, *element_ + " " + std::to_string(index_) + ": " + what));
     }
 
 private:
@@ -342,7 +342,7 @@ public:
     }
 
     [[noreturn]] void fail(const std::string& what) const {
-        throw IOException(message(kWho, name_, line_offset_ + lines_.line_number(),
+        throw IOException(message(kReadPly, name_, line_offset_ + lines_.line_number(),
                                   *element_ + " " + std::to_string(index_) + ": " + what));
     }
 
@@ -372,7 +372,7 @@ struct PlyLayout {
 PlyLayout find_layout(const PlyHeader& header, const std::string& name) {
     PlyLayout layout;
     const auto fail = [&](const std::string& what) {
-        throw IOException(message(kWho, name, what));
+        throw IOException(message(kReadPly, name, what));
     };
     for (std::size_t e = 0; e < header.elements.size(); ++e) {
         const PlyElement& element = header.elements[e];
@@ -496,13 +496,13 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
                 positions.insert(positions.end(), xyz, xyz + 3);
         }
     }
-    return make_mesh(kWho, name, positions, triangles, header.notes);
+    return make_mesh(kReadPly, name, positions, triangles, header.notes);
 }
 
 }  // namespace
 
 Mesh parse_ply(std::string_view data, const std::string& name) {
-    data = skip_byte_order_mark(data, kWho, name);
+    data = skip_byte_order_mark(data, kReadPly, name);
     const PlyHeader header = parse_header(data, name);
     try {
         const PlyLayout layout = find_layout(header, name);

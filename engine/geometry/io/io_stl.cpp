@@ -16,7 +16,7 @@ namespace lapedit {
 namespace io_detail {
 namespace {
 
-constexpr const char* kWho = "read_stl";
+constexpr const char* kReadStl = "read_stl";
 constexpr std::size_t kHeaderBytes = 84;  // 80-byte header and a uint32 triangle count
 constexpr std::size_t kTriangleBytes = 50;
 
@@ -24,9 +24,9 @@ constexpr std::size_t kTriangleBytes = 50;
 // An ordered map, not a hash table: a file can be crafted so that every corner has the same
 // hash, which makes welding through a hash table quadratic; the tree is O(log n) per corner
 // whatever the coordinates are (docs/robustness.md, "Cases tried").
-class Welder {
+class StlWelder {
 public:
-    explicit Welder(std::size_t expected_vertices) { positions_.reserve(3 * expected_vertices); }
+    explicit StlWelder(std::size_t expected_vertices) { positions_.reserve(3 * expected_vertices); }
 
     int add(double x, double y, double z) {
         const Key key{x + 0.0, y + 0.0, z + 0.0};
@@ -67,7 +67,7 @@ struct Dropped {
 // Adds one triangle of welded corners; one whose corners weld into fewer than three vertices
 // is counted in `dropped` instead (its corners are not added: they would be isolated vertices).
 // Returns what is wrong with a coordinate, or "".
-std::string add_triangle(const double corners[9], Welder& welder, std::vector<int>& triangles,
+std::string add_triangle(const double corners[9], StlWelder& welder, std::vector<int>& triangles,
                          Dropped& dropped, std::size_t facet) {
     for (int k = 0; k < 9; ++k) {
         if (std::string problem = coordinate_problem(corners[k]); !problem.empty())
@@ -90,14 +90,14 @@ std::string add_triangle(const double corners[9], Welder& welder, std::vector<in
 }
 
 // The mesh of the facets kept; refused when every facet was dropped (nothing is left to edit).
-Mesh finish(const std::string& name, const Welder& welder, const std::vector<int>& triangles,
+Mesh finish(const std::string& name, const StlWelder& welder, const std::vector<int>& triangles,
             const Dropped& dropped) {
     if (triangles.empty() && dropped.count > 0) {
-        throw IOException(message(kWho, name,
+        throw IOException(message(kReadStl, name,
                                   "every facet is degenerate (" + count_of(dropped.count, "facet") +
                                       ", each with two corners at the same position)"));
     }
-    return make_mesh(kWho, name, welder.positions(), triangles, dropped.notes());
+    return make_mesh(kReadStl, name, welder.positions(), triangles, dropped.notes());
 }
 
 std::uint32_t little_endian_u32(const char* p) {
@@ -107,7 +107,7 @@ std::uint32_t little_endian_u32(const char* p) {
 }
 
 Mesh parse_binary(std::string_view data, std::uint32_t count, const std::string& name) {
-    Welder welder(count / 2 + 3);  // closed meshes have about half as many vertices as faces
+    StlWelder welder(count / 2 + 3);  // closed meshes have about half as many vertices as faces
     std::vector<int> triangles;
     triangles.reserve(3 * static_cast<std::size_t>(count));
     Dropped dropped;
@@ -119,7 +119,8 @@ Mesh parse_binary(std::string_view data, std::uint32_t count, const std::string&
         }
         if (const std::string error = add_triangle(corners, welder, triangles, dropped, t);
             !error.empty()) {
-            throw IOException(message(kWho, name, "triangle " + std::to_string(t) + ": " + error));
+            throw IOException(
+                message(kReadStl, name, "triangle " + std::to_string(t) + ": " + error));
         }
     }
     return finish(name, welder, triangles, dropped);
@@ -161,7 +162,7 @@ public:
     }
 
     [[noreturn]] void fail(const std::string& what) const {
-        throw IOException(message(kWho, name_, lines_.line_number(), what));
+        throw IOException(message(kReadStl, name_, lines_.line_number(), what));
     }
 
 private:
@@ -172,7 +173,7 @@ private:
 
 Mesh parse_ascii(std::string_view text, const std::string& name) {
     StlTokens tokens(text, name);
-    Welder welder(text.size() / 400);
+    StlWelder welder(text.size() / 400);
     std::vector<int> triangles;
     std::vector<double> corners;
     std::string_view token;
@@ -255,19 +256,19 @@ Mesh parse_stl(std::string_view data, const std::string& name) {
             return parse_binary(data, count, name);
         }
     }
-    data = skip_byte_order_mark(data, kWho, name);
+    data = skip_byte_order_mark(data, kReadStl, name);
     if (looks_like_ascii_stl(data))
         return parse_ascii(data, name);
     if (data.size() >= kHeaderBytes) {
         const std::uint32_t count = little_endian_u32(data.data() + 80);
         throw IOException(message(
-            kWho, name,
+            kReadStl, name,
             "not ascii STL (which starts with \"solid\") and not binary STL: its header says " +
                 std::to_string(count) + " triangles, which take " +
                 std::to_string(kHeaderBytes + kTriangleBytes * std::uint64_t(count)) +
                 " bytes, but the file has " + std::to_string(data.size()) + " bytes"));
     }
-    throw IOException(message(kWho, name,
+    throw IOException(message(kReadStl, name,
                               "not ascii STL (which starts with \"solid\") and too short for "
                               "binary STL (" +
                                   std::to_string(data.size()) + " bytes, at least 84 needed)"));

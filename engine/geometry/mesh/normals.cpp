@@ -33,9 +33,9 @@ void normalize_rows(MatrixXd& N) {
 
 // Two threads only from this many vertices: below, a frame takes well under a millisecond, and
 // starting a thread (more on a loaded machine) would eat the gain.
-constexpr int kParallelMinVertices = 8192;
+constexpr int kNormalParallelMinVertices = 8192;
 // Work items (vertices or faces) a thread takes at a time.
-constexpr int kChunk = 4096;
+constexpr int kNormalChunk = 4096;
 
 struct Phase {
     int count = 0;
@@ -61,9 +61,9 @@ void run_phases(const std::vector<Phase>& phases, bool parallel) {
         for (size_t k = 0; k < phases.size(); ++k) {
             const Phase& p = phases[k];
             Counters& c = counters[k];
-            const int chunks = (p.count + kChunk - 1) / kChunk;
+            const int chunks = (p.count + kNormalChunk - 1) / kNormalChunk;
             for (int i = c.next.fetch_add(1); i < chunks; i = c.next.fetch_add(1)) {
-                p.run(i * kChunk, std::min(p.count, (i + 1) * kChunk));
+                p.run(i * kNormalChunk, std::min(p.count, (i + 1) * kNormalChunk));
                 c.done.fetch_add(1, std::memory_order_release);
             }
             while (c.done.load(std::memory_order_acquire) < chunks)
@@ -284,7 +284,7 @@ MatrixXd vertex_normals(VertexNormalsData& data, const MatrixXd& positions, int 
              }
          }},
     };
-    run_phases(phases, threads == 2 && n >= kParallelMinVertices &&
+    run_phases(phases, threads == 2 && n >= kNormalParallelMinVertices &&
                            std::thread::hardware_concurrency() >= 2);
     // Products beyond the double range (a mesh of size beyond ~1e75 or below ~1e-75) leave
     // normals that are not unit (NaN, zero, unnormalized): measured again in the positions'

@@ -1,0 +1,230 @@
+// The sanitizer trees (tests/sanitize.sh) compile each product library as unity sources: several
+// .cpp files of one library concatenated into one translation unit. There, two files that both
+// define the same name at file scope (in an anonymous namespace, or `static`) collide, or worse,
+// become overloads of each other. This test reads the sources of every library built that way
+// and fails when a file-scope name of one file is defined again in another file of the same
+// library, so a collision shows up in the Release suite, not only in a sanitizer build.
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/unit/support.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+//! The source folders whose .cpp files form one unity library each (CMakeLists.txt,
+//! LAPEDIT_UNITY_BUILD); engine/render holds three small libraries, read as one.
+const std::vector<std::string> kUnityLibraries = {"engine/geometry", "engine/edit", "engine/render",
+                                                  "engine/scene", "ui"};
+
+//! The compiled form of a pattern, compiled once.
+const std::regex& re(const char* pattern) {
+    static std::map<std::string, std::regex> cache;
+    auto it = cache.find(pattern);
+    if (it == cache.end())
+        it = cache.emplace(pattern, std::regex(pattern)).first;
+    return it->second;
+}
+
+//! The source without comments, string and character literals, and preprocessor lines.
+std::string strip(const std::string& text) {
+    std::string out;
+    out.reserve(text.size());
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        const char next = i + 1 < text.size() ? text[i + 1] : '\0';
+        if (c == '/' && next == '/') {
+            while (i < text.size() && text[i] != '\n')
+                ++i;
+            out += '\n';
+        } else if (c == '/' && next == '*') {
+            i += 2;
+            while (i + 1 < text.size() && !(text[i] == '*' && text[i + 1] == '/'))
+                ++i;
+            ++i;
+            out += ' ';
+        } else if (c == 'R' && next == '"') {  // raw string R"d( ... )d"
+            const size_t open = text.find('(', i);
+            const std::string close = ")" + text.substr(i + 2, open - i - 2) + "\"";
+            i = text.find(close, open) + close.size() - 1;
+            out += "\"\"";
+        } else if (c == '"' || (c == '\'' && !(i > 0 && std::isxdigit(text[i - 1])))) {
+            ++i;
+            while (i < text.size() && text[i] != c)
+                i += text[i] == '\\' ? 2 : 1;
+            out += "0";
+        } else if (c == '#' && (out.empty() || out.find_last_not_of(" \t") == std::string::npos ||
+                                out[out.find_last_not_of(" \t")] == '\n')) {
+            while (i < text.size() && !(text[i] == '\n' && text[i - 1] != '\\'))
+                ++i;
+            out += '\n';
+        } else {
+            out += c;
+        }
+    }
+    return out;
+}
+
+//! The name a declaration head declares ("" for none): `struct X`, `using X =`, a function's
+//! name before its parameters, a variable's before its initializer.
+std::string declared_name(std::string head) {
+    head = std::regex_replace(head, re(R"(\s+)"), " ");
+    head = std::regex_replace(head, re(R"(^\s*template\s*<[^{};]*?>\s*)"), "");
+    std::smatch m;
+    if (std::regex_search(head, m, re(R"(^\s*using\s+namespace\b)")) ||
+        std::regex_search(head, m, re(R"(^\s*using\s+[\w:]+::\w+\s*$)")) ||
+        std::regex_search(head, m, re(R"(^\s*(extern|friend|return)\b)")))
+        return "";
+    if (std::regex_search(head, m, re(R"(^\s*using\s+(\w+)\s*=)")))
+        return m[1];
+    if (std::regex_search(head, m,
+                          re(R"(^\s*(?:struct|class|union|enum(?:\s+class|\s+struct)?)\s+)"
+                             R"((?:\[\[[^\]]*\]\]\s*)?(\w+))")))
+        return m[1];
+    const size_t cut = head.find_first_of("=([");
+    const std::string before = head.substr(0, cut);
+    if (std::regex_search(before, m, re(R"((\w+)\s*$)"))) {
+        const std::string name = m[1];
+        if (name == "operator" || name == "const" || name == "noexcept" || name == "override")
+            return "";
+        return name;
+    }
+    return "";
+}
+
+//! The names a source defines with internal linkage at namespace scope (in an anonymous
+//! namespace, or `static`), each prefixed by its enclosing named namespaces.
+std::set<std::string> file_scope_names(const std::string& source) {
+    const std::string text = strip(source);
+    std::set<std::string> names;
+    // The open scopes: "ns NAME", "anon" or "" (a class, function or initializer body).
+    std::vector<std::string> scopes;
+    std::string head;
+    auto at_namespace_scope = [&] {
+        for (const auto& s : scopes)
+            if (s.empty())
+                return false;
+        return true;
+    };
+    auto prefix = [&] {
+        std::string p;
+        for (const auto& s : scopes)
+            p += (s == "anon" ? std::string("{anon}") : s.substr(3)) + "::";
+        return p;
+    };
+    auto declare = [&] {
+        if (!at_namespace_scope())
+            return;
+        const bool anonymous = !scopes.empty() && scopes.back() == "anon";
+        const bool is_static = std::regex_search(head, re(R"(^\s*static\b)"));
+        if (!anonymous && !is_static)
+            return;
+        const std::string name = declared_name(head);
+        if (!name.empty())
+            names.insert(prefix() + name);
+    };
+    for (const char c : text) {
+        if (c == '{') {
+            std::smatch m;
+            if (at_namespace_scope() &&
+                std::regex_search(head, m, re(R"((?:^|\s)namespace(\s+[\w:]+)?\s*$)"))) {
+                scopes.push_back(
+                    m[1].matched ? "ns " + std::regex_replace(std::string(m[1]), re(R"(\s)"), "")
+                                 : "anon");
+            } else {
+                declare();
+                scopes.push_back("");
+            }
+            head.clear();
+        } else if (c == '}') {
+            if (!scopes.empty())
+                scopes.pop_back();
+            head.clear();
+        } else if (c == ';') {
+            declare();
+            head.clear();
+        } else {
+            head += c;
+        }
+    }
+    return names;
+}
+
+std::string read_file(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+TEST(UnityNames, the_scanner_finds_file_scope_names_and_only_those) {
+    const std::string source = R"(
+#include <string>
+#define NOT_A_NAME 1
+namespace lapedit {
+namespace {
+constexpr const char* kWho = "read_off; {";  // a comment with kHidden;
+template <class F>
+void for_each(int n, F&& f) { int local = 0; }
+struct Welder { int member_; void add(); };
+using Rows = std::vector<int>;
+std::vector<int> known_rows(const Mesh& m, int k = 3) { return {}; }
+const std::map<int, int> kTable = {{1, 2}};
+}  // namespace
+static int counter = 0;
+int public_function() { static int inside = 1; return inside; }
+namespace io_detail {
+namespace {
+void write_text() {}
+}  // namespace
+}  // namespace io_detail
+}  // namespace lapedit
+)";
+    const std::set<std::string> expected = {"lapedit::{anon}::kWho",
+                                            "lapedit::{anon}::for_each",
+                                            "lapedit::{anon}::Welder",
+                                            "lapedit::{anon}::Rows",
+                                            "lapedit::{anon}::known_rows",
+                                            "lapedit::{anon}::kTable",
+                                            "lapedit::counter",
+                                            "lapedit::io_detail::{anon}::write_text"};
+    EXPECT_EQ(file_scope_names(source), expected);
+}
+
+TEST(UnityNames, no_two_files_of_a_unity_library_define_the_same_file_scope_name) {
+    const fs::path root = lapedit::test::source_path("");
+    int files = 0;
+    for (const std::string& library : kUnityLibraries) {
+        ASSERT_TRUE(fs::is_directory(root / library)) << library;
+        std::map<std::string, std::string> first_file;  // name -> the file that defines it
+        std::vector<fs::path> sources;
+        for (const auto& entry : fs::recursive_directory_iterator(root / library))
+            if (entry.is_regular_file() && entry.path().extension() == ".cpp")
+                sources.push_back(entry.path());
+        std::sort(sources.begin(), sources.end());
+        for (const fs::path& p : sources) {
+            ++files;
+            const std::string rel = fs::relative(p, root).string();
+            for (const std::string& name : file_scope_names(read_file(p))) {
+                const auto [it, inserted] = first_file.emplace(name, rel);
+                EXPECT_TRUE(inserted)
+                    << library << ": " << name << " is defined at file scope in both " << it->second
+                    << " and " << rel
+                    << "; the sanitizer trees compile the library as unity sources, where the "
+                       "two collide: rename one of them";
+            }
+        }
+    }
+    EXPECT_GT(files, 50);
+}
+
+}  // namespace
