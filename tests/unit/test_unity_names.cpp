@@ -4,6 +4,7 @@
 // become overloads of each other. This test reads the sources of every library built that way
 // and fails when a file-scope name of one file is defined again in another file of the same
 // library, so a collision shows up in the Release suite, not only in a sanitizer build.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -92,8 +93,10 @@ std::string declared_name(std::string head) {
         return m[1];
     const size_t cut = head.find_first_of("=([");
     const std::string before = head.substr(0, cut);
-    if (std::regex_search(before, m, re(R"((\w+)\s*$)"))) {
-        const std::string name = m[1];
+    if (std::regex_search(before, m, re(R"((::\s*)?(\w+)\s*$)"))) {
+        if (m[1].matched)  // a member or a qualified name, defined elsewhere
+            return "";
+        const std::string name = m[2];
         if (name == "operator" || name == "const" || name == "noexcept" || name == "override")
             return "";
         return name;
@@ -101,11 +104,11 @@ std::string declared_name(std::string head) {
     return "";
 }
 
-//! The names a source defines with internal linkage at namespace scope (in an anonymous
-//! namespace, or `static`), each prefixed by its enclosing named namespaces.
-std::set<std::string> file_scope_names(const std::string& source) {
+//! The names a source declares at namespace scope, each prefixed by its enclosing named
+//! namespaces, and whether it has internal linkage (in an anonymous namespace, or `static`).
+std::map<std::string, bool> namespace_scope_names(const std::string& source) {
     const std::string text = strip(source);
-    std::set<std::string> names;
+    std::map<std::string, bool> names;
     // The open scopes: "ns NAME", "anon" or "" (a class, function or initializer body).
     std::vector<std::string> scopes;
     std::string head;
@@ -118,7 +121,8 @@ std::set<std::string> file_scope_names(const std::string& source) {
     auto prefix = [&] {
         std::string p;
         for (const auto& s : scopes)
-            p += (s == "anon" ? std::string("{anon}") : s.substr(3)) + "::";
+            if (s != "anon")
+                p += s.substr(3) + "::";
         return p;
     };
     auto declare = [&] {
@@ -126,11 +130,9 @@ std::set<std::string> file_scope_names(const std::string& source) {
             return;
         const bool anonymous = !scopes.empty() && scopes.back() == "anon";
         const bool is_static = std::regex_search(head, re(R"(^\s*static\b)"));
-        if (!anonymous && !is_static)
-            return;
         const std::string name = declared_name(head);
         if (!name.empty())
-            names.insert(prefix() + name);
+            names[prefix() + name] |= anonymous || is_static;
     };
     for (const char c : text) {
         if (c == '{') {
@@ -166,7 +168,7 @@ std::string read_file(const fs::path& p) {
     return s.str();
 }
 
-TEST(UnityNames, the_scanner_finds_file_scope_names_and_only_those) {
+TEST(UnityNames, the_scanner_finds_namespace_scope_names_and_their_linkage) {
     const std::string source = R"(
 #include <string>
 #define NOT_A_NAME 1
@@ -180,6 +182,7 @@ using Rows = std::vector<int>;
 std::vector<int> known_rows(const Mesh& m, int k = 3) { return {}; }
 const std::map<int, int> kTable = {{1, 2}};
 }  // namespace
+void Welder::add() {}
 static int counter = 0;
 int public_function() { static int inside = 1; return inside; }
 namespace io_detail {
@@ -189,39 +192,49 @@ void write_text() {}
 }  // namespace io_detail
 }  // namespace lapedit
 )";
-    const std::set<std::string> expected = {"lapedit::{anon}::kWho",
-                                            "lapedit::{anon}::for_each",
-                                            "lapedit::{anon}::Welder",
-                                            "lapedit::{anon}::Rows",
-                                            "lapedit::{anon}::known_rows",
-                                            "lapedit::{anon}::kTable",
-                                            "lapedit::counter",
-                                            "lapedit::io_detail::{anon}::write_text"};
-    EXPECT_EQ(file_scope_names(source), expected);
+    const std::map<std::string, bool> expected = {{"lapedit::kWho", true},
+                                                  {"lapedit::for_each", true},
+                                                  {"lapedit::Welder", true},
+                                                  {"lapedit::Rows", true},
+                                                  {"lapedit::known_rows", true},
+                                                  {"lapedit::kTable", true},
+                                                  {"lapedit::counter", true},
+                                                  {"lapedit::public_function", false},
+                                                  {"lapedit::io_detail::write_text", true}};
+    EXPECT_EQ(namespace_scope_names(source), expected);
 }
 
-TEST(UnityNames, no_two_files_of_a_unity_library_define_the_same_file_scope_name) {
+// A name of internal linkage may appear in one file of a library only: in a unity source a
+// second definition is a redefinition or an overload, and a public function of the same name
+// in another file is hidden from the calls in the anonymous namespace (or hides it).
+TEST(UnityNames, no_file_scope_name_of_a_unity_library_is_declared_in_another_of_its_files) {
     const fs::path root = lapedit::test::source_path("");
     int files = 0;
     for (const std::string& library : kUnityLibraries) {
         ASSERT_TRUE(fs::is_directory(root / library)) << library;
-        std::map<std::string, std::string> first_file;  // name -> the file that defines it
         std::vector<fs::path> sources;
         for (const auto& entry : fs::recursive_directory_iterator(root / library))
             if (entry.is_regular_file() && entry.path().extension() == ".cpp")
                 sources.push_back(entry.path());
         std::sort(sources.begin(), sources.end());
+        // name -> (file, internal linkage) of every file that declares it
+        std::map<std::string, std::vector<std::pair<std::string, bool>>> declared;
         for (const fs::path& p : sources) {
             ++files;
-            const std::string rel = fs::relative(p, root).string();
-            for (const std::string& name : file_scope_names(read_file(p))) {
-                const auto [it, inserted] = first_file.emplace(name, rel);
-                EXPECT_TRUE(inserted)
-                    << library << ": " << name << " is defined at file scope in both " << it->second
-                    << " and " << rel
-                    << "; the sanitizer trees compile the library as unity sources, where the "
-                       "two collide: rename one of them";
-            }
+            for (const auto& [name, internal] : namespace_scope_names(read_file(p)))
+                declared[name].emplace_back(fs::relative(p, root).string(), internal);
+        }
+        for (const auto& [name, where] : declared) {
+            const bool internal =
+                std::any_of(where.begin(), where.end(), [](const auto& w) { return w.second; });
+            if (where.size() < 2 || !internal)
+                continue;
+            std::string list;
+            for (const auto& [file, is_internal] : where)
+                list += " " + file + (is_internal ? " (file scope)" : " (public)");
+            ADD_FAILURE() << library << ": " << name << " is declared in" << list
+                          << "; the sanitizer trees compile the library as unity sources, "
+                             "where they collide: rename the file-scope one";
         }
     }
     EXPECT_GT(files, 50);

@@ -103,7 +103,7 @@ void store(HandleBasis& basis, const std::vector<BasisBlock>& blocks, Layout lay
     basis = std::move(next);
 }
 
-void check_targets(const HandleBasis& basis, const MatrixXd& targets, const char* who) {
+void check_basis_targets(const HandleBasis& basis, const MatrixXd& targets, const char* who) {
     if (targets.rows() != basis.num_anchors || targets.cols() != 3) {
         throw InvalidInputException(std::string(who) + ": expected " +
                                     std::to_string(basis.num_anchors) + " by 3 targets, got " +
@@ -618,7 +618,7 @@ MatrixXd handle_basis_solve(const HandleBasis& basis, const MatrixXd& coefficien
 
 bool handle_basis_fit_maps(const HandleBasis& basis, const MatrixXd& targets,
                            std::vector<Matrix34d>& maps) {
-    check_targets(basis, targets, "handle_basis_fit_maps");
+    check_basis_targets(basis, targets, "handle_basis_fit_maps");
     maps.assign(basis.blocks.size(), Matrix34d::Zero());
     for (size_t b = 0; b < basis.blocks.size(); ++b) {
         const BasisBlock& block = basis.blocks[b];
@@ -658,7 +658,7 @@ bool handle_basis_fit_maps(const HandleBasis& basis, const MatrixXd& targets,
 }
 
 bool handle_basis_frame(const HandleBasis& basis, const MatrixXd& targets, MatrixXd& X) {
-    check_targets(basis, targets, "handle_basis_frame");
+    check_basis_targets(basis, targets, "handle_basis_frame");
     if (!handle_basis_offset_current(basis, targets))
         return false;
     std::vector<Matrix34d> maps;
