@@ -161,7 +161,7 @@ void roi_controls(const EditorView& view, UiState& ui, UiActions& out) {
     ImGui::EndDisabled();
 }
 
-const char* phase_name(SolveStatus::Phase phase) {
+const char* solver_phase_name(SolveStatus::Phase phase) {
     switch (phase) {
         case SolveStatus::Phase::Idle:
             return "idle";
@@ -181,7 +181,7 @@ void figures(const EditorView& view, PanelState& panels) {
     } else {
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - status.since).count();
-        ImGui::Text("Solver: %s for %.1f s", phase_name(status.phase), s);
+        ImGui::Text("Solver: %s for %.1f s", solver_phase_name(status.phase), s);
     }
     // A solve whose structure was already factored reports 0: say so, with the last real one.
     if (editor.last_prepare_ms() > 0) {

@@ -37,7 +37,7 @@ std::string genus_text(const MeshStatistics& s) {
 
 }  // namespace
 
-const char* status_phase_name(SolveStatus::Phase phase) {
+const char* phase_name(SolveStatus::Phase phase) {
     switch (phase) {
         case SolveStatus::Phase::Idle:
             return "idle";
@@ -55,7 +55,7 @@ std::string progress_text(const SolveStatus& status, bool busy,
     if (status.phase != SolveStatus::Phase::Idle) {
         const double seconds =
             std::max(0.0, std::chrono::duration<double>(now - status.since).count());
-        std::snprintf(text, sizeof text, "%s... %.1f s", status_phase_name(status.phase), seconds);
+        std::snprintf(text, sizeof text, "%s... %.1f s", phase_name(status.phase), seconds);
         return text;
     }
     if (!busy)
@@ -127,7 +127,7 @@ std::vector<InfoRow> editing_rows(const EditorView& view,
     } else {
         const double seconds =
             std::max(0.0, std::chrono::duration<double>(now - status.since).count());
-        rows.push_back({"Solver", format("%s %.1f s", status_phase_name(status.phase), seconds)});
+        rows.push_back({"Solver", format("%s %.1f s", phase_name(status.phase), seconds)});
     }
     // A structure found in the solver's cache is not prepared again: its prepare time is 0.
     const double prepare = editor.last_prepare_ms(), solve = editor.last_solve_ms();

@@ -24,9 +24,9 @@ constexpr std::size_t kTriangleBytes = 50;
 // An ordered map, not a hash table: a file can be crafted so that every corner has the same
 // hash, which makes welding through a hash table quadratic; the tree is O(log n) per corner
 // whatever the coordinates are (docs/robustness.md, "Cases tried").
-class StlWelder {
+class Welder {
 public:
-    explicit StlWelder(std::size_t expected_vertices) { positions_.reserve(3 * expected_vertices); }
+    explicit Welder(std::size_t expected_vertices) { positions_.reserve(3 * expected_vertices); }
 
     int add(double x, double y, double z) {
         const Key key{x + 0.0, y + 0.0, z + 0.0};
@@ -67,7 +67,7 @@ struct Dropped {
 // Adds one triangle of welded corners; one whose corners weld into fewer than three vertices
 // is counted in `dropped` instead (its corners are not added: they would be isolated vertices).
 // Returns what is wrong with a coordinate, or "".
-std::string add_triangle(const double corners[9], StlWelder& welder, std::vector<int>& triangles,
+std::string add_triangle(const double corners[9], Welder& welder, std::vector<int>& triangles,
                          Dropped& dropped, std::size_t facet) {
     for (int k = 0; k < 9; ++k) {
         if (std::string problem = coordinate_problem(corners[k]); !problem.empty())
@@ -90,7 +90,7 @@ std::string add_triangle(const double corners[9], StlWelder& welder, std::vector
 }
 
 // The mesh of the facets kept; refused when every facet was dropped (nothing is left to edit).
-Mesh finish(const std::string& name, const StlWelder& welder, const std::vector<int>& triangles,
+Mesh finish(const std::string& name, const Welder& welder, const std::vector<int>& triangles,
             const Dropped& dropped) {
     if (triangles.empty() && dropped.count > 0) {
         throw IOException(message(kReadStl, name,
@@ -107,7 +107,7 @@ std::uint32_t little_endian_u32(const char* p) {
 }
 
 Mesh parse_binary(std::string_view data, std::uint32_t count, const std::string& name) {
-    StlWelder welder(count / 2 + 3);  // closed meshes have about half as many vertices as faces
+    Welder welder(count / 2 + 3);  // closed meshes have about half as many vertices as faces
     std::vector<int> triangles;
     triangles.reserve(3 * static_cast<std::size_t>(count));
     Dropped dropped;
@@ -173,7 +173,7 @@ private:
 
 Mesh parse_ascii(std::string_view text, const std::string& name) {
     StlTokens tokens(text, name);
-    StlWelder welder(text.size() / 400);
+    Welder welder(text.size() / 400);
     std::vector<int> triangles;
     std::vector<double> corners;
     std::string_view token;
