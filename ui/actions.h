@@ -61,6 +61,11 @@ struct UiActions {
 
     //! Shorthand for commands.push_back.
     void emit(Command command) { commands.push_back(std::move(command)); }
+    //! Emits `command` when there is one (a helper that may find nothing to do).
+    void emit_if(std::optional<Command> command) {
+        if (command)
+            commands.push_back(std::move(*command));
+    }
 };
 
 }  // namespace lapedit::ui

@@ -9,13 +9,6 @@
 
 namespace lapedit::ui {
 
-namespace {
-
-// Must match the height the status bar takes at the bottom (help_window.cpp).
-constexpr float kStatusBarHeight = 24.0f;
-
-}  // namespace
-
 float side_panel_label_width() {
     // The longest label beside a field or slider ("Anchor weight", "Pivot offset", "Iterations")
     // and the gap before it.

@@ -21,6 +21,8 @@ class MeshStatisticsCache;  // ui/panels/info_stats.h
 
 //! Default width of the side panel in window units (the viewport is the rest of the window).
 inline constexpr float kSidePanelWidth = 330.0f;
+//! Height of the status bar at the bottom of the window (the side panel ends above it).
+inline constexpr float kStatusBarHeight = 24.0f;
 //! The narrowest and widest the person can drag it.
 inline constexpr float kSidePanelMinWidth = 260.0f, kSidePanelMaxWidth = 900.0f;
 

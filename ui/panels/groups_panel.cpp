@@ -15,11 +15,6 @@ namespace lapedit::ui {
 
 namespace {
 
-void emit_if(UiActions& out, std::optional<Command> c) {
-    if (c)
-        out.emit(std::move(*c));
-}
-
 void selection_controls(const EditorView& view, UiState& ui, UiActions& out) {
     const Document& doc = view.doc();
     const Mesh& mesh = view.editor.rest();
@@ -56,18 +51,18 @@ void selection_controls(const EditorView& view, UiState& ui, UiActions& out) {
         if (&a != actions)
             ImGui::SameLine();
         if (ImGui::SmallButton(a.label))
-            emit_if(out, select_command(doc, apply_selection_action(mesh, doc, a.action)));
+            out.emit_if(select_command(doc, apply_selection_action(mesh, doc, a.action)));
         item_tooltip(a.tip);
     }
     const int conflict = selection_conflict(doc);
     ImGui::BeginDisabled(doc.selection.empty() || conflict >= 0);
     if (ImGui::Button("Selection -> handle group (Ctrl+G)")) {
         ui.active_group = doc.next_group_id;
-        emit_if(out, group_from_selection_command(doc, AnchorKind::Handle));
+        out.emit_if(group_from_selection_command(doc, AnchorKind::Handle));
     }
     if (ImGui::Button("Selection -> fixed group (Ctrl+Shift+G)")) {
         ui.active_group = doc.next_group_id;
-        emit_if(out, group_from_selection_command(doc, AnchorKind::Fixed));
+        out.emit_if(group_from_selection_command(doc, AnchorKind::Fixed));
     }
     ImGui::EndDisabled();
     // Always one line, so the group rows below never move with the selection.
@@ -127,7 +122,7 @@ void group_row(const EditorView& view, UiState& ui, UiActions& out, const Group&
     item_tooltip("Switch between handle and fixed");
     ImGui::SameLine(0.0f, gap);
     if (ImGui::SmallButton("sel"))
-        emit_if(out, select_command(view.doc(), g.vertices));
+        out.emit_if(select_command(view.doc(), g.vertices));
     item_tooltip("Select its vertices");
     ImGui::SameLine(0.0f, gap);
     if (ImGui::SmallButton("x")) {

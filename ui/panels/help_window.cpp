@@ -58,9 +58,6 @@ void control_table(const char* title, const Rows& rows) {
     ImGui::Spacing();
 }
 
-// Must match the height editor_ui leaves under the side panel.
-constexpr float kStatusBarHeight = 24.0f;
-
 }  // namespace
 
 void help_window(const EditorView&, UiState& ui) {

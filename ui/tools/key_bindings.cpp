@@ -32,11 +32,6 @@ void resize_brush(UiState& ui, double factor) {
         b.radius_pixels = static_cast<float>(std::clamp(b.radius_pixels * factor, 1.0, 1000.0));
 }
 
-void emit_if(UiActions& out, std::optional<Command> c) {
-    if (c)
-        out.emit(std::move(*c));
-}
-
 //! L over a selected vertex: keep the part of the selection connected to it (drop what a
 //! selection through the mesh took on the far side); over an unselected one: add the connected
 //! part of the mesh under the cursor.
@@ -50,14 +45,14 @@ void select_connected(const EditorView& view, const UiState& ui, UiActions& out)
     std::vector<int> next =
         inside ? connected_part(mesh, doc.selection, {v})
                : combine_selection(doc.selection, connected_part(mesh, {}, {v}), SelectOp::Add);
-    emit_if(out, select_command(doc, std::move(next)));
+    out.emit_if(select_command(doc, std::move(next)));
 }
 
 // ---- what the keys do ----------------------------------------------------------------------
 
 void selection_action(KeyCall& c, SelectionAction a) {
     const Document& doc = c.view.doc();
-    emit_if(c.out, select_command(doc, apply_selection_action(c.view.editor.rest(), doc, a)));
+    c.out.emit_if(select_command(doc, apply_selection_action(c.view.editor.rest(), doc, a)));
 }
 
 //! Ctrl+G (Ctrl+Shift+G): the selection as a handle (fixed) group, made the active one.
@@ -287,7 +282,7 @@ const std::vector<KeyBinding>& table() {
          "select none",
          S::View,
          {{.key = 'A', .alt = true}},
-         [](KeyCall& c) { emit_if(c.out, select_command(c.view.doc(), {})); }},
+         [](KeyCall& c) { c.out.emit_if(select_command(c.view.doc(), {})); }},
         {"Selection and groups",
          "Ctrl+I",
          "invert the selection",

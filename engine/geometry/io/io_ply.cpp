@@ -17,7 +17,7 @@ namespace lapedit {
 namespace io_detail {
 namespace {
 
-constexpr const char* kWho = "read_ply";
+constexpr const char* kReadPly = "read_ply";
 
 enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 
@@ -101,7 +101,7 @@ bool is_text(std::string_view line) {
 PlyHeader parse_header(std::string_view data, const std::string& name) {
     LineReader lines(data);
     const auto fail = [&](const std::string& what) {
-        throw IOException(message(kWho, name, lines.line_number(), what));
+        throw IOException(message(kReadPly, name, lines.line_number(), what));
     };
     std::string_view line;
     if (!lines.next(line) || trim(line) != "ply") {
@@ -238,7 +238,7 @@ public:
 
     [[noreturn]] void fail(const std::string& what) const {
         throw IOException(
-            message(kWho, name_, *element_ + " " + std::to_string(index_) + ": " + what));
+            message(kReadPly, name_, *element_ + " " + std::to_string(index_) + ": " + what));
     }
 
 private:
@@ -344,7 +344,7 @@ public:
     }
 
     [[noreturn]] void fail(const std::string& what) const {
-        throw IOException(message(kWho, name_, line_offset_ + lines_.line_number(),
+        throw IOException(message(kReadPly, name_, line_offset_ + lines_.line_number(),
                                   *element_ + " " + std::to_string(index_) + ": " + what));
     }
 
@@ -406,7 +406,7 @@ double color_channel(double value, PlyType type) {
 PlyLayout find_layout(const PlyHeader& header, const std::string& name) {
     PlyLayout layout;
     const auto fail = [&](const std::string& what) {
-        throw IOException(message(kWho, name, what));
+        throw IOException(message(kReadPly, name, what));
     };
     for (std::size_t e = 0; e < header.elements.size(); ++e) {
         const PlyElement& element = header.elements[e];
@@ -546,7 +546,7 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
                 rgb_values.insert(rgb_values.end(), rgb, rgb + 3);
         }
     }
-    Mesh mesh = make_polygon_mesh(kWho, name, positions, std::move(offsets), std::move(corners),
+    Mesh mesh = make_polygon_mesh(kReadPly, name, positions, std::move(offsets), std::move(corners),
                                   header.notes);
     if (colors) {
         // Vertex order and count are kept by make_polygon_mesh, so row i is vertex i's colour.
@@ -562,7 +562,7 @@ Mesh read_body(Source& source, const PlyHeader& header, const PlyLayout& layout,
 }  // namespace
 
 Mesh parse_ply(std::string_view data, const std::string& name, MatrixXd* colors) {
-    data = skip_byte_order_mark(data, kWho, name);
+    data = skip_byte_order_mark(data, kReadPly, name);
     const PlyHeader header = parse_header(data, name);
     try {
         const PlyLayout layout = find_layout(header, name);

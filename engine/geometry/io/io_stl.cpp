@@ -16,7 +16,7 @@ namespace lapedit {
 namespace io_detail {
 namespace {
 
-constexpr const char* kWho = "read_stl";
+constexpr const char* kReadStl = "read_stl";
 constexpr std::size_t kHeaderBytes = 84;  // 80-byte header and a uint32 triangle count
 constexpr std::size_t kTriangleBytes = 50;
 
@@ -93,11 +93,11 @@ std::string add_triangle(const double corners[9], Welder& welder, std::vector<in
 Mesh finish(const std::string& name, const Welder& welder, const std::vector<int>& triangles,
             const Dropped& dropped) {
     if (triangles.empty() && dropped.count > 0) {
-        throw IOException(message(kWho, name,
+        throw IOException(message(kReadStl, name,
                                   "every facet is degenerate (" + count_of(dropped.count, "facet") +
                                       ", each with two corners at the same position)"));
     }
-    return make_mesh(kWho, name, welder.positions(), triangles, dropped.notes());
+    return make_mesh(kReadStl, name, welder.positions(), triangles, dropped.notes());
 }
 
 std::uint32_t little_endian_u32(const char* p) {
@@ -119,7 +119,8 @@ Mesh parse_binary(std::string_view data, std::uint32_t count, const std::string&
         }
         if (const std::string error = add_triangle(corners, welder, triangles, dropped, t);
             !error.empty()) {
-            throw IOException(message(kWho, name, "triangle " + std::to_string(t) + ": " + error));
+            throw IOException(
+                message(kReadStl, name, "triangle " + std::to_string(t) + ": " + error));
         }
     }
     return finish(name, welder, triangles, dropped);
@@ -161,7 +162,7 @@ public:
     }
 
     [[noreturn]] void fail(const std::string& what) const {
-        throw IOException(message(kWho, name_, lines_.line_number(), what));
+        throw IOException(message(kReadStl, name_, lines_.line_number(), what));
     }
 
 private:
@@ -255,19 +256,19 @@ Mesh parse_stl(std::string_view data, const std::string& name) {
             return parse_binary(data, count, name);
         }
     }
-    data = skip_byte_order_mark(data, kWho, name);
+    data = skip_byte_order_mark(data, kReadStl, name);
     if (looks_like_ascii_stl(data))
         return parse_ascii(data, name);
     if (data.size() >= kHeaderBytes) {
         const std::uint32_t count = little_endian_u32(data.data() + 80);
         throw IOException(message(
-            kWho, name,
+            kReadStl, name,
             "not ascii STL (which starts with \"solid\") and not binary STL: its header says " +
                 std::to_string(count) + " triangles, which take " +
                 std::to_string(kHeaderBytes + kTriangleBytes * std::uint64_t(count)) +
                 " bytes, but the file has " + std::to_string(data.size()) + " bytes"));
     }
-    throw IOException(message(kWho, name,
+    throw IOException(message(kReadStl, name,
                               "not ascii STL (which starts with \"solid\") and too short for "
                               "binary STL (" +
                                   std::to_string(data.size()) + " bytes, at least 84 needed)"));
