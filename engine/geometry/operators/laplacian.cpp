@@ -75,12 +75,8 @@ Vector3d intrinsic_cotangents(const Vector3d& l) {
 }
 
 // Cotangent of the angle at each corner k: cot = (a·b) / |a×b| with a, b the two edges leaving k.
-// All three share |a×b| = twice the area. With `m` applied, from the mollified lengths.
-Vector3d corner_cotangents(const Mesh& mesh, int f, const Mollification& m) {
-    if (m.applied())
-        return intrinsic_cotangents(mollified_lengths(mesh, f, m.epsilon));
-    const Corners c = corners(mesh, f);
-    const double twice_area = (c.p[1] - c.p[0]).cross(c.p[2] - c.p[0]).norm();
+// The cotangents at a triangle's three corners, given twice its area.
+Vector3d cotangents_of(const Corners& c, double twice_area) {
     Vector3d cot;
     for (int k = 0; k < 3; ++k) {
         const Vector3d a = c.p[(k + 1) % 3] - c.p[k];
@@ -88,6 +84,14 @@ Vector3d corner_cotangents(const Mesh& mesh, int f, const Mollification& m) {
         cot[k] = a.dot(b) / twice_area;
     }
     return cot;
+}
+
+// All three share |a×b| = twice the area. With `m` applied, from the mollified lengths.
+Vector3d corner_cotangents(const Mesh& mesh, int f, const Mollification& m) {
+    if (m.applied())
+        return intrinsic_cotangents(mollified_lengths(mesh, f, m.epsilon));
+    const Corners c = corners(mesh, f);
+    return cotangents_of(c, (c.p[1] - c.p[0]).cross(c.p[2] - c.p[0]).norm());
 }
 
 // The corners of polygon p as rows.
@@ -105,11 +109,7 @@ bool triangle_cotangents(const Vector3d& a, const Vector3d& b, const Vector3d& c
     const double twice_area = (b - a).cross(c - a).norm();
     if (has_zero_area(t, twice_area))
         return false;
-    for (int k = 0; k < 3; ++k) {
-        const Vector3d u = t.p[(k + 1) % 3] - t.p[k];
-        const Vector3d v = t.p[(k + 2) % 3] - t.p[k];
-        cot[k] = u.dot(v) / twice_area;
-    }
+    cot = cotangents_of(t, twice_area);
     return true;
 }
 
