@@ -1,5 +1,6 @@
 #include "app/lapedit/bench.h"
 
+#include <charconv>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -22,13 +23,17 @@ namespace lapedit {
 namespace {
 
 constexpr const char* kBenchUsage =
-    "usage: lapedit bench [--quick] [--sizes 1|2|3] [--frames N] [--mesh FILE.off]\n"
+    "usage: lapedit bench [--quick] [--sizes 1|2|3|4] [--frames N] [--mesh FILE.off]\n"
     "                     [--editor-path] [--json[=FILE]] [--plot FILE.png]\n"
     "  --quick      26K only, 20 frames (the ctest smoke test)\n"
-    "  --sizes k    the first k of 26K, 104K, 416K (default 3)\n"
+    "  --sizes k    the first k of 26K, 104K, 416K, 1.66M (default 3; 4 wants about 8 GB)\n"
     "  --editor-path  only the editor-path rows (and the bandwidth), each size\n"
     "  --json       JSON on stdout instead of the table; --json=FILE writes it to FILE\n"
     "  --plot FILE  drag frame time against vertex count, log-log, as PNG\n";
+
+// The sizes: the mesh and its midpoint subdivisions.
+constexpr int kMaxSizes = 4;
+constexpr const char* kSizeLabels[kMaxSizes] = {"26K", "104K", "416K", "1.66M"};
 
 // The command line.
 struct BenchOptions {
@@ -44,6 +49,18 @@ struct BenchOptions {
 #endif
 };
 
+// `text` as a whole number of an option's range, or an InvalidInputException naming both.
+int whole_number(const std::string& option, const std::string& text, int lo, int hi) {
+    int value = 0;
+    const char* end = text.data() + text.size();
+    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+    if (ec != std::errc() || ptr != end || value < lo || value > hi)
+        throw InvalidInputException("lapedit bench: " + option + " takes a whole number from " +
+                                    std::to_string(lo) + " to " + std::to_string(hi) + ", not '" +
+                                    text + "'");
+    return value;
+}
+
 // Reads `args` into `o`; returns -1 to run, else the exit status (after --help or an error).
 int parse_options(const std::vector<std::string>& args, BenchOptions& o) {
     for (size_t i = 0; i < args.size(); ++i) {
@@ -57,9 +74,9 @@ int parse_options(const std::vector<std::string>& args, BenchOptions& o) {
             o.sizes = 1;
             o.ctx.frames = 20;
         } else if (a == "--sizes") {
-            o.sizes = std::stoi(value());
+            o.sizes = whole_number(a, value(), 1, kMaxSizes);
         } else if (a == "--frames") {
-            o.ctx.frames = std::stoi(value());
+            o.ctx.frames = whole_number(a, value(), 1, 1000000);
         } else if (a == "--editor-path") {
             o.editor_path_only = true;
         } else if (a == "--mesh") {
@@ -77,10 +94,6 @@ int parse_options(const std::vector<std::string>& args, BenchOptions& o) {
             std::cerr << "lapedit bench: unknown option '" << a << "'\n" << kBenchUsage;
             return 2;
         }
-    }
-    if (o.sizes < 1 || o.sizes > 3 || o.ctx.frames < 1) {
-        std::cerr << "lapedit bench: --sizes must be 1, 2 or 3 and --frames positive\n";
-        return 2;
     }
     return -1;
 }
@@ -190,20 +203,24 @@ void write_outputs(const BenchOptions& o, const std::vector<SizeFigures>& figure
 
 int run_bench(const std::vector<std::string>& args) {
     BenchOptions o;
-    if (const int status = parse_options(args, o); status >= 0)
-        return status;
+    try {
+        if (const int status = parse_options(args, o); status >= 0)
+            return status;
+    } catch (const InvalidInputException& e) {
+        std::cerr << e.what() << "\n" << kBenchUsage;
+        return 2;
+    }
     o.ctx.cgal = cgal_available();
     std::cerr << "lapedit bench: measuring the read bandwidth\n";
     o.ctx.bandwidth_gbs = measure_read_bandwidth(std::size_t(512) << 20, 2, 5);
 
     Mesh mesh = read_mesh(o.mesh_path);
-    static const char* labels[] = {"26K", "104K", "416K"};
     std::vector<SizeFigures> figures;
     for (int k = 0; k < o.sizes; ++k) {
         if (k > 0)
             mesh = midpoint_subdivision(mesh);
         figures.push_back(
-            measure_size(mesh, labels[k], k == o.sizes - 1, o.ctx, o.editor_path_only));
+            measure_size(mesh, kSizeLabels[k], k == o.sizes - 1, o.ctx, o.editor_path_only));
     }
     write_outputs(o, figures);
     return 0;

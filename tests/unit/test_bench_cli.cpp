@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include "engine/edit/editing_methods.h"
 #include "tests/unit/support.h"
@@ -102,4 +104,27 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     char signature[8] = {};
     image.read(signature, 8);
     EXPECT_EQ(std::string(signature + 1, 3), "PNG");
+}
+
+TEST(BenchCli, refuses_sizes_and_frames_out_of_range_naming_the_option) {
+    const std::string dir = lapedit::test::temp_dir();
+    struct Case {
+        std::string arguments, expected;
+    };
+    for (const Case& c :
+         {Case{"--sizes 5", "--sizes takes a whole number from 1 to 4, not '5'"},
+          Case{"--sizes 0", "--sizes takes a whole number from 1 to 4, not '0'"},
+          Case{"--sizes 3x", "not '3x'"}, Case{"--sizes 99999999999", "not '99999999999'"},
+          Case{"--frames 0", "--frames takes a whole number from 1"},
+          Case{"--frames", "--frames needs a value"}}) {
+        const std::string log = dir + "/log.txt";
+        const std::string command = kLapedit + " bench " + c.arguments + " > /dev/null 2> " + log;
+        const int status = std::system(command.c_str());
+        ASSERT_TRUE(WIFEXITED(status)) << c.arguments;
+        EXPECT_EQ(WEXITSTATUS(status), 2) << c.arguments;
+        std::ifstream in(log);
+        const std::string text((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
+        EXPECT_NE(text.find(c.expected), std::string::npos) << c.arguments << ": " << text;
+    }
 }
