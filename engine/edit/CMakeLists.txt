@@ -1,5 +1,6 @@
-# engine/edit: the editor model (EditorState, Commands, sessions) and the SolveService thread.
-# GL-free: it depends on engine/geometry only, so it is tested without a display.
+# engine/edit: the editor model (Document, Commands, the Editor, sessions) and the SolveService
+# thread. GL-free: it depends on engine/geometry and the GL-free render_core (colormaps) only, so
+# it is tested without a display.
 file(GLOB LAPEDIT_EDIT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/persistence/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/jobs/*.cpp)
 add_library(lapedit_edit STATIC ${LAPEDIT_EDIT_SOURCES})

@@ -4,7 +4,7 @@
 //! ends do with an option comes from that row. The session's "settings" object
 //! (settings_to_json, settings_from_json), the range check of the settings commands and of
 //! `lap` (check_setting), `lap`'s flags (app/lap/lap_options.cpp), the panel widgets
-//! (ui/panels/option_widgets.h) and the StructureKey's option fields (how a setting enters
+//! (ui/panels/option_controls.h) and the StructureKey's option fields (how a setting enters
 //! the key, its hash, and so same_factorization / same_system) all read deform_options().
 //!
 //! The settings commands (set_weights, set_method, ...) are read, written and applied through

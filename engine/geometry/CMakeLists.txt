@@ -1,5 +1,5 @@
-# engine/geometry: pure C++ and Eigen (plus CHOLMOD, Spectra, tinyobjloader behind .cpp files).
-# No GL, GLFW, ImGui or GLM here: tests/unit/test_layering.cpp checks it.
+# engine/geometry: pure C++ and Eigen (plus CHOLMOD, Spectra, tinyobjloader and stb behind .cpp
+# files). No GL, GLFW, ImGui or GLM here: tests/unit/test_layering.cpp checks it.
 file(GLOB_RECURSE LAPEDIT_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(lapedit_geometry STATIC ${LAPEDIT_GEOMETRY_SOURCES})
 add_library(lapedit::geometry ALIAS lapedit_geometry)

@@ -1,7 +1,8 @@
 #pragma once
 
-//! \file What to draw, as plain data (no GL types): the editor fills it from EditorState each
-//! frame and a replay fills it from a session, so both draw the same picture. Heavy per-vertex
+//! \file What to draw, as plain data (no GL types): engine/scene fills it from a Document
+//! (document_view_state) for the editor window and for a replay alike, so both draw the same
+//! picture. Heavy per-vertex
 //! data (positions, fields, colours, uvs, ROI mask) is uploaded once through the Renderer's
 //! setters; this struct only says how to show it.
 

@@ -30,7 +30,7 @@ struct SceneOverlay {
 std::pair<double, double> field_range(const VectorXd& values, const FieldSettings& settings);
 
 //! The colour of vertices without a value (a painted function shown raw, unpainted vertices):
-//! magenta, which none of the colormaps contains (tests/unit/test_render_core checks), so an
+//! magenta, which none of the colormaps contains (tests/unit/test_ui_panels.cpp checks), so an
 //! unknown value never reads as a colormap's end.
 inline constexpr Rgba kUnknownValueColor{1.0f, 0.0f, 1.0f, 1.0f};
 

@@ -2,8 +2,8 @@
 
 //! \file The local step's kernel: the rotation nearest to a 3 by 3 covariance, ARAP's
 //! Procrustes problem, computed by a one-sided Jacobi SVD written out for the fixed 3 by 3 case
-//! (faster than Eigen's general decompositions, docs/performance.md "Rotations"; as accurate as
-//! JacobiSVD: tests/unit/test_arap_rotation.cpp).
+//! (faster than Eigen's general decompositions: docs/performance.md, "ARAP re-run after the
+//! local and global step work"; as accurate as JacobiSVD: tests/unit/test_arap_rotation.cpp).
 
 #include <Eigen/Core>
 

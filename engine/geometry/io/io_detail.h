@@ -1,6 +1,6 @@
 #pragma once
 
-//! \file Internals shared by the mesh readers and writers (engine/geometry/io_*.cpp): line and
+//! \file Internals shared by the mesh readers and writers (engine/geometry/io/io_*.cpp): line and
 //! token splitting, strict number parsing, error formatting and mesh assembly. Not part of the
 //! public API; include engine/geometry/io/io.h instead.
 

@@ -14,8 +14,8 @@
 //! estimate is about H·h²/2 and laplacian_curvature about H·h²/4: halving the edge length
 //! roughly quarters them, and scaling a mesh by s scales them by s (where H scales by 1/s).
 //! The umbrella δ also has a tangential part where the spacing is uneven, O(h) instead of
-//! O(h²) across a kink in the spacing: on icosphere(4) the naive value varies by ×3.8 over the
-//! sphere (largest along the base icosahedron's edges). The cotangent δ has no such drift.
+//! O(h²) across a kink in the spacing: on an icosphere the naive value varies several-fold over
+//! the sphere (largest along the base icosahedron's edges). The cotangent δ has no such drift.
 //!
 //! Boundary vertices: on the boundary Σ_j w_ij (v_i − v_j) measures the curvature of the
 //! boundary curve, not of the surface (it is nonzero on a flat disc), so mean_curvature and

@@ -301,8 +301,8 @@ void lanczos_eigenpairs(const SparseMatrix& L, const VectorXd& mass, int count,
     step = "the Rayleigh-Ritz step after Lanczos";
     report_progress(options.progress, "eigenpairs: Rayleigh-Ritz", -1);
     // Rayleigh–Ritz with L itself on the span found: the huge ν of the kernel costs Lanczos some
-    // orthogonality (about 1e-9 measured on icosphere(3)); this restores it to rounding and takes
-    // the eigenvalues from L rather than through the shift-inverse. O(#V·count²).
+    // orthogonality (far above rounding); this restores it to rounding and takes the eigenvalues
+    // from L rather than through the shift-inverse. O(#V·count²).
     const VectorXd inv_sqrt_mass = mass.cwiseSqrt().cwiseInverse();
     const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(psi).householderQ() *
                        MatrixXd::Identity(n, static_cast<int>(psi.cols()));
@@ -332,9 +332,9 @@ int krylov_dimension(int n, int nev) {
     return std::min(n, std::max(2 * nev + 1, nev + 20));
 }
 
-// Conservative flop rates (one core of a slow machine; one core here gives about 4 and 5 times
-// these): Eigen's dense tridiagonalization is bound by memory bandwidth, Lanczos by the
-// back-substitutions and the Gram-Schmidt products.
+// Conservative flop rates, those of one core of a slow machine, so an estimate errs on the long
+// side (docs/performance.md has a current core's): Eigen's dense tridiagonalization is bound by
+// memory bandwidth, Lanczos by the back-substitutions and the Gram-Schmidt products.
 constexpr double kDenseFlopsPerSecond = 3e9;
 constexpr double kLanczosFlopsPerSecond = 2e9;
 
