@@ -1,10 +1,9 @@
 #pragma once
 
-//! \file What to draw, as plain data (no GL types): engine/scene fills it from a Document
-//! (document_view_state) for the editor window and for a replay alike, so both draw the same
-//! picture. Heavy per-vertex
-//! data (positions, fields, colours, uvs, ROI mask) is uploaded once through the Renderer's
-//! setters; this struct only says how to show it.
+//! \file What to draw, as plain data (no GL types): document_view_state (engine/scene) fills it
+//! from a Document for the window and for replay alike, so both draw the same picture. Heavy
+//! per-vertex data (positions, fields, colours, uvs, ROI mask) is uploaded once through the
+//! Renderer's setters; this struct only says how to show it.
 
 #include <vector>
 
