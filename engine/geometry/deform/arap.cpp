@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/core/huge_pages.h"
 #include "engine/geometry/deform/arap_rotation.h"
 
 namespace lapedit {
@@ -132,6 +133,117 @@ double build_rhs(ArapData& d, int begin, int end) {
     return 0;
 }
 
+// Sizes the half-edge arrays of `d` for `count` half-edges.
+void resize_half_edges(ArapData& d, size_t count) {
+    resize_advised(d.neighbors, count);
+    resize_advised(d.weights, count);
+    d.rest_edges.resize(3, static_cast<Eigen::Index>(count));
+    advise_huge_pages(d.rest_edges.data(), d.rest_edges.size() * sizeof(double));
+}
+
+// The one-rings of the rotation vertices from the weight matrix (uniform and polygon weights):
+// column v of W (= row v, W symmetric) in ascending rows, the zero weights left out.
+void matrix_rings(const Mesh& rest, const WeightOptions& options, int nrot, ArapData& d,
+                  std::vector<double>& weight_sum) {
+    const DeformationPatch& patch = d.patch;
+    const MatrixXd& V = rest.positions();
+    const SparseMatrix W = weight_matrix(rest, options);
+    d.offsets.assign(nrot + 1, 0);
+    for (int a = 0; a < nrot; ++a) {
+        int count = 0;
+        for (SparseMatrix::InnerIterator it(W, patch.vertices[a]); it; ++it)
+            count += it.value() != 0 ? 1 : 0;  // clamped away: adds nothing to E
+        d.offsets[a + 1] = d.offsets[a] + count;
+    }
+    resize_half_edges(d, d.offsets[nrot]);
+    for (int a = 0; a < nrot; ++a) {
+        const int v = patch.vertices[a];
+        int h = d.offsets[a];
+        for (SparseMatrix::InnerIterator it(W, v); it; ++it) {
+            if (it.value() == 0)
+                continue;
+            d.neighbors[h] = patch.local[it.row()];
+            d.weights[h] = it.value();
+            d.rest_edges.col(h) = (V.row(v) - V.row(it.row())).transpose();
+            weight_sum[a] += it.value();
+            ++h;
+        }
+    }
+}
+
+// The same rings for cotangent weights on triangles (or a polygon mesh's fan), straight from
+// the faces into the mesh's adjacency, without the weight matrix: each face adds half its
+// corner's cotangent to the opposite edge, in face order, as weight_matrix's triplet sum does,
+// then the sum is clamped as there, so the weights are the same bits. False for the other
+// weights (matrix_rings builds those).
+bool cotangent_rings(const Mesh& rest, const WeightOptions& options, int nrot, ArapData& d,
+                     std::vector<double>& weight_sum) {
+    const bool polygonal = rest.has_polygons() && options.polygons == PolygonOperator::Polygon;
+    if (options.weights != Weights::Cotangent || polygonal)
+        return false;
+    const DeformationPatch& patch = d.patch;
+    const MatrixXd& V = rest.positions();
+    const MatrixXi& F = rest.faces();
+    const Topology& topo = rest.topology();
+    const std::vector<int>& ring_start = topo.adjacency_offsets;
+    const std::vector<int>& ring = topo.adjacency;
+    auto slot_of = [&](int i, int j) {
+        int s = ring_start[i];
+        while (ring[s] != j)
+            ++s;
+        return s;
+    };
+    // Only the rotation vertices' rings are read: without an ROI, every vertex's.
+    std::vector<char> wanted;
+    if (!patch.whole_mesh) {
+        wanted.assign(rest.num_vertices(), 0);
+        for (int a = 0; a < nrot; ++a)
+            wanted[patch.vertices[a]] = 1;
+    }
+    const MatrixXd C = face_cotangents(rest);
+    std::vector<double> slot_weight;
+    resize_advised(slot_weight, ring.size());
+    for (int f = 0; f < F.rows(); ++f) {
+        for (int k = 0; k < 3; ++k) {
+            const int i = F(f, (k + 1) % 3), j = F(f, (k + 2) % 3);
+            const double half = 0.5 * C(f, k);
+            if (patch.whole_mesh || wanted[i])
+                slot_weight[slot_of(i, j)] += half;
+            if (patch.whole_mesh || wanted[j])
+                slot_weight[slot_of(j, i)] += half;
+        }
+    }
+    auto weight_at = [&](int s) {
+        const double w = slot_weight[s];
+        return options.clamp ? std::max(w, options.clamp_min) : w;
+    };
+    d.offsets.assign(nrot + 1, 0);
+    for (int a = 0; a < nrot; ++a) {
+        const int v = patch.vertices[a];
+        int count = 0;
+        for (int s = ring_start[v]; s < ring_start[v + 1]; ++s)
+            count += weight_at(s) != 0 ? 1 : 0;  // clamped away: adds nothing to E
+        d.offsets[a + 1] = d.offsets[a] + count;
+    }
+    resize_half_edges(d, d.offsets[nrot]);
+    for (int a = 0; a < nrot; ++a) {
+        const int v = patch.vertices[a];
+        int h = d.offsets[a];
+        for (int s = ring_start[v]; s < ring_start[v + 1]; ++s) {
+            const double w = weight_at(s);
+            if (w == 0)
+                continue;
+            const int u = ring[s];
+            d.neighbors[h] = patch.local[u];
+            d.weights[h] = w;
+            d.rest_edges.col(h) = (V.row(v) - V.row(u)).transpose();
+            weight_sum[a] += w;
+            ++h;
+        }
+    }
+    return true;
+}
+
 // Q = Σ_ab w_ab (e_a − e_b)(e_a − e_b)ᵀ over the rotation vertices' half-edges, straight into
 // compressed columns: column a holds Σ_b w_ab on the diagonal and −w_ab for each neighbour
 // b < nrot (W symmetric, so column a is row a). The diagonal is `weight_sum[a]`, the same sum
@@ -232,29 +344,9 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     const DeformationPatch& patch = next.patch;
     const MatrixXd& V = rest.positions();
     const int nrot = rotation_count(patch);
-
-    const SparseMatrix W = weight_matrix(rest, options.weights);
-    next.offsets.assign(1, 0);
     std::vector<double> weight_sum(nrot, 0.0);
-    for (int a = 0; a < nrot; ++a) {
-        const int v = patch.vertices[a];
-        for (SparseMatrix::InnerIterator it(W, v); it; ++it) {  // column v = row v: W symmetric
-            if (it.value() == 0)
-                continue;  // clamped away: adds nothing to E
-            const int b = patch.local[it.row()];
-            next.neighbors.push_back(b);
-            next.weights.push_back(it.value());
-            weight_sum[a] += it.value();
-        }
-        next.offsets.push_back(static_cast<int>(next.neighbors.size()));
-    }
-    next.rest_edges.resize(3, static_cast<Eigen::Index>(next.neighbors.size()));
-    for (int a = 0; a < nrot; ++a) {
-        for (int h = next.offsets[a]; h < next.offsets[a + 1]; ++h) {
-            next.rest_edges.col(h) =
-                (V.row(patch.vertices[a]) - V.row(patch.vertices[next.neighbors[h]])).transpose();
-        }
-    }
+    if (!cotangent_rings(rest, options.weights, nrot, next, weight_sum))
+        matrix_rings(rest, options.weights, nrot, next, weight_sum);
 
     // The twin of half-edge a → b is b → a. Every neighbour of an unknown (ROI) vertex is a
     // rotation vertex, so only the ROI's half-edges need one (the rest get -1, never read).
@@ -263,17 +355,19 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
         for (int h = next.offsets[a]; h < next.offsets[a + 1]; ++h) {
             const int b = next.neighbors[h];
             for (int g = next.offsets[b]; g < next.offsets[b + 1]; ++g) {
-                if (next.neighbors[g] == a)
+                if (next.neighbors[g] == a) {  // a ring holds each neighbour once
                     next.twins[h] = g;
+                    break;
+                }
             }
         }
     }
 
     const std::vector<int> known = known_rows(rest, patch, handles, weight_sum, who);
     if (static_cast<int>(known.size()) < nrot) {
-        const SparseMatrix Q = arap_system_matrix(next, weight_sum, nrot);
-        // The global step sweeps this factor on every iteration.
-        min_quad_with_fixed_precompute(Q, known, next.system, options.backend,
+        SparseMatrix Q = arap_system_matrix(next, weight_sum, nrot);
+        // The global step sweeps this factor on every iteration; the system keeps Q.
+        min_quad_with_fixed_precompute(std::move(Q), known, next.system, options.backend,
                                        SweepLayout::AutoFrames);
     } else {
         // Nothing is free (every ROI vertex is a handle): no system to factor.
@@ -282,13 +376,17 @@ void arap_precompute(const Mesh& rest, const std::vector<int>& handles, const st
     }
     fill_known_values(next, V);
 
-    next.rotations.assign(nrot, Eigen::Matrix3d::Identity());
-    next.covariances.assign(nrot, Eigen::Matrix3d::Zero());
-    next.rotated_edges = next.rest_edges;
-    next.vertex_energy.assign(nrot, 0.0);
+    // Sized, not filled: the first solve's local step is a full one (local_valid is false) and
+    // writes every rotation, covariance, rotated edge and energy before anything reads them,
+    // and build_rhs writes every row of rhs.
+    resize_advised(next.rotations, nrot);
+    resize_advised(next.covariances, nrot);
+    next.rotated_edges.resize(3, next.rest_edges.cols());
+    advise_huge_pages(next.rotated_edges.data(), next.rotated_edges.size() * sizeof(double));
+    next.vertex_energy.resize(nrot);
     next.moved.assign(patch.size(), 1);
     next.positions.resize(3, patch.size());
-    next.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(next.system.unknown.size()), 3);
+    next.rhs.resize(static_cast<Eigen::Index>(next.system.unknown.size()), 3);
     data = std::move(next);
 }
 
@@ -317,7 +415,7 @@ bool arap_change_handles(const Mesh& rest, ArapData& data, const std::vector<int
     // The warm start (guess, rotations, positions) stays: the last shape goes on from here.
     data.handles = handles;
     fill_known_values(data, data.rest);
-    data.rhs = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.unknown.size()), 3);
+    data.rhs.resize(static_cast<Eigen::Index>(data.system.unknown.size()), 3);
     return true;
 }
 

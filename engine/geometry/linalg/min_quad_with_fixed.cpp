@@ -43,7 +43,7 @@ SparseMatrix select_block(const SparseMatrix& Q, const std::vector<int>& new_row
 
 }  // namespace
 
-void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int>& known,
+void min_quad_with_fixed_precompute(SparseMatrix Q, const std::vector<int>& known,
                                     MinQuadWithFixedData& data, SolverBackend backend,
                                     SweepLayout sweep_layout) {
     const std::string who = __func__;
@@ -81,16 +81,10 @@ void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int
         }
     }
     const int u = static_cast<int>(result.unknown.size());
-    SparseMatrix Qc;
-    const SparseMatrix* Qp = &Q;
-    if (!Q.isCompressed()) {
-        Qc = Q;
-        Qc.makeCompressed();
-        Qp = &Qc;
-    }
-    result.Q_uk = select_block(*Qp, unknown_row, u, known);
+    Q.makeCompressed();  // nothing to do when it is
+    result.Q_uk = select_block(Q, unknown_row, u, known);
     if (u > 0) {
-        const SparseMatrix Q_uu = select_block(*Qp, unknown_row, u, result.unknown);
+        const SparseMatrix Q_uu = select_block(Q, unknown_row, u, result.unknown);
         try {
             result.solver.compute(Q_uu);
         } catch (const SolverException& e) {
@@ -100,7 +94,7 @@ void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int
                 e.what());
         }
     }
-    result.Q = *Qp;
+    result.Q = std::move(Q);
     result.slot = std::move(unknown_row);
     data = std::move(result);
 }

@@ -37,8 +37,9 @@ struct MinQuadWithFixedData {
 //! Factorization's (AutoFrames for a system solved on every frame).
 //! \throw InvalidInputException if Q is not square, a known id is out of range or repeated;
 //! SolverException if Q_uu is not positive definite (for a Laplacian: a component without a
-//! known vertex).
-void min_quad_with_fixed_precompute(const SparseMatrix& Q, const std::vector<int>& known,
+//! known vertex). Q is kept in `data` (data.Q): pass a matrix built for it by std::move (or a
+//! temporary) to keep it without a copy.
+void min_quad_with_fixed_precompute(SparseMatrix Q, const std::vector<int>& known,
                                     MinQuadWithFixedData& data,
                                     SolverBackend backend = default_solver_backend(),
                                     SweepLayout sweep_layout = SweepLayout::Auto);
