@@ -79,6 +79,7 @@ IterativeFigures measure_arap(const Mesh& mesh, const Controls& c, int iteration
             cgal_arap_times(mesh, c.fixed, c.handles, T.bottomRows(c.handles.size()));
         r.cgal_preprocess = cgal.preprocess_s;
         r.cgal_deform = cgal.deform_s;
+        r.cgal_assembly = cgal.assembly_s();
     }
     return r;
 }

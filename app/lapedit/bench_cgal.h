@@ -15,6 +15,14 @@ struct CgalArapTimes {
     bool available = false;   //!< false: built without CGAL, the other fields are 0
     double preprocess_s = 0;  //!< Surface_mesh_deformation::preprocess()
     double deform_s = 0;      //!< one deform(1) with the handles at their targets (best of 3)
+    //! What CGAL assembles before its factorization, the counterpart of lapedit's ARAP
+    //! assembly: the constructor (its cotangent weight of every half-edge) plus the matrix
+    //! preprocess() builds from them (its set_coef loop into CGAL's Eigen_sparse_matrix and
+    //! the compressed matrix), run here on its own since preprocess() times it together with
+    //! the factorization.
+    double weights_s = 0;
+    double matrix_s = 0;
+    double assembly_s() const { return weights_s + matrix_s; }
 };
 
 //! Whether this build has CGAL.

@@ -45,6 +45,9 @@ struct IterativeFigures : MethodFigures {
     double frame = kNotMeasured;  //!< the whole solve of a drag frame (fewest iterations), median
     //! CGAL's Surface_mesh_deformation on the same controls (ARAP's reference).
     double cgal_preprocess = kNotMeasured, cgal_deform = kNotMeasured;
+    //! CGAL's counterpart of `assemble`: its constructor's half-edge weights plus the matrix
+    //! its preprocess() builds from them, without the factorization (bench_cgal.h).
+    double cgal_assembly = kNotMeasured;
     double prepare() const { return assemble + analyze + factor; }
 };
 

@@ -48,6 +48,7 @@ json iterative_json(const IterativeFigures& f) {
     // The reference, CGAL on the same controls.
     j["cgal_preprocess_s"] = number(f.cgal_preprocess);
     j["cgal_deform1_s"] = number(f.cgal_deform);
+    j["cgal_assembly_s"] = number(f.cgal_assembly);
     return j;
 }
 

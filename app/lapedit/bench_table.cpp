@@ -124,10 +124,11 @@ void method_rows(const Rows& row) {
         if (is_iterative(*def))
             iterative_rows(row, *def);
     }
-    row("CGAL ORIGINAL_ARAP: preprocess / deform(1)", [](const SizeFigures& s) {
-        const IterativeFigures& f = s.iterative_of(EditingMethod::Arap);
-        return ms(f.cgal_preprocess) + " / " + ms(f.cgal_deform);
-    });
+    row("CGAL ORIGINAL_ARAP: preprocess / deform(1) / assembly (weights + matrix)",
+        [](const SizeFigures& s) {
+            const IterativeFigures& f = s.iterative_of(EditingMethod::Arap);
+            return ms(f.cgal_preprocess) + " / " + ms(f.cgal_deform) + " / " + ms(f.cgal_assembly);
+        });
 }
 
 void target_rows(std::ostream& out, const std::vector<SizeFigures>& sizes) {

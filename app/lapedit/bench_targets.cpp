@@ -30,6 +30,8 @@ void reference_targets(const SizeFigures& s, std::vector<Target>& t) {
                  ratio(arap.local + arap.global, arap.cgal_deform), 0.15, "ratio"});
     t.push_back({"ARAP preprocess vs CGAL preprocess", z,
                  ratio(arap.prepare(), arap.cgal_preprocess), 0.2, "ratio"});
+    t.push_back({"ARAP assembly vs CGAL's (its weights + the same matrix, no factorization)", z,
+                 ratio(arap.assemble, arap.cgal_assembly), 2.0, "ratio"});
     t.push_back(
         {"least-squares prepare (assemble + analyze + factor + basis) vs Eigen "
          "SimplicialLLT (AMD) analyze + factor",

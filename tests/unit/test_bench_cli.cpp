@@ -76,7 +76,12 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     }
     const bool cgal = j.at("cgal_available").get<bool>();
     const auto& targets = j.at("targets");
-    ASSERT_EQ(targets.size(), ui.is_null() ? 16u : 17u);
+    ASSERT_EQ(targets.size(), ui.is_null() ? 17u : 18u);
+    if (cgal) {
+        // The ARAP assembly's reference: CGAL's weights and matrix, apart from its preprocess.
+        const nlohmann::json& arap = size.at("arap");
+        EXPECT_GT(arap.at("cgal_assembly_s").get<double>(), 0.0);
+    }
     std::set<std::string> names;
     for (const auto& t : targets) {
         const std::string name = t.at("name");
