@@ -260,6 +260,8 @@ SparseMatrix arap_system_matrix(const ArapData& d, const std::vector<double>& we
         outer[a + 1] = outer[a] + count;
     }
     Q.resizeNonZeros(outer[nrot]);
+    advise_huge_pages(Q.valuePtr(), sizeof(double) * outer[nrot]);
+    advise_huge_pages(Q.innerIndexPtr(), sizeof(int) * outer[nrot]);
     std::copy(outer.begin(), outer.end(), Q.outerIndexPtr());
     int* rows = Q.innerIndexPtr();
     double* values = Q.valuePtr();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -14,6 +16,7 @@
 #include <dlfcn.h>
 
 #include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/core/huge_pages.h"
 #include "engine/geometry/linalg/factorization_supernodal.h"
 #include "engine/geometry/linalg/factorization_sweep.h"
 
@@ -33,9 +36,32 @@ constexpr long long parallel_min_nonzeros = 150000;
 // (docs/solvers.md has the figures). Both libraries are looked up at run time, as CHOLMOD loaded
 // them, so a build with another BLAS or OpenMP runtime simply skips what it does not have. Once per
 // process: max-active-levels 0 makes every OpenMP region run on the thread that meets it.
+// CHOLMOD's large blocks (the factor's values and indices, its workspaces) are written once
+// right after their allocation: advised for huge pages there (core/huge_pages.h), as a first
+// touch of fresh 4 KB pages costs more than the writing on a virtual machine.
+void* advised_malloc(size_t bytes) {
+    void* p = std::malloc(bytes);
+    advise_huge_pages(p, bytes);
+    return p;
+}
+void* advised_calloc(size_t count, size_t size) {
+    void* p = std::calloc(count, size);  // a fresh mapping is not written by calloc
+    if (p && count <= SIZE_MAX / size)
+        advise_huge_pages(p, count * size);
+    return p;
+}
+void* advised_realloc(void* old, size_t bytes) {
+    void* p = std::realloc(old, bytes);
+    advise_huge_pages(p, bytes);
+    return p;
+}
+
 void limit_library_threads() {
     static std::once_flag once;
     std::call_once(once, [] {
+        SuiteSparse_config.malloc_func = advised_malloc;
+        SuiteSparse_config.calloc_func = advised_calloc;
+        SuiteSparse_config.realloc_func = advised_realloc;
         using SetInt = void (*)(int);
         if (auto f = reinterpret_cast<SetInt>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels")))
             f(0);

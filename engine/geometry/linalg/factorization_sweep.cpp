@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/core/huge_pages.h"
 
 namespace lapedit::detail {
 
@@ -217,8 +218,8 @@ void SweepFactor::build(const Columns& in, const int* perm, bool ldl, const doub
     diag_.resize(n);
     colptr_.resize(n + 1);
     split_.resize(n);
-    rows_.resize(static_cast<std::size_t>(total));
-    values_.resize(static_cast<std::size_t>(total));
+    resize_advised(rows_, static_cast<std::size_t>(total));
+    resize_advised(values_, static_cast<std::size_t>(total));
     const int top_begin = n1_ + n2_;
     std::vector<std::pair<int, double>> column;
     sorted_ = sorted;

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/core/huge_pages.h"
 
 namespace lapedit {
 
@@ -26,6 +27,8 @@ SparseMatrix select_block(const SparseMatrix& Q, const std::vector<int>& new_row
     }
     SparseMatrix S(num_rows, num_cols);
     S.resizeNonZeros(outer[num_cols]);
+    advise_huge_pages(S.valuePtr(), sizeof(double) * outer[num_cols]);
+    advise_huge_pages(S.innerIndexPtr(), sizeof(int) * outer[num_cols]);
     std::copy(outer.begin(), outer.end(), S.outerIndexPtr());
     int q = 0;
     for (int c = 0; c < num_cols; ++c) {
