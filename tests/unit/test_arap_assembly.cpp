@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/geometry/core/huge_pages.h"
 #include "engine/geometry/deform/arap.h"
 #include "engine/geometry/io/io.h"
 #include "engine/geometry/mesh/shapes.h"
@@ -167,4 +168,31 @@ TEST(ArapAssembly, the_global_matrix_is_the_clamped_laplacian) {
 TEST(ArapAssembly, the_armadillo_rings_are_the_weight_matrix) {
     const Mesh mesh = read_mesh(test::cgal_mesh_path("armadillo.off"));
     expect_rings_of_weight_matrix(mesh, {0, 1000, 20000}, {}, ArapOptions{}.weights, "armadillo");
+}
+
+TEST(HugePages, advised_buffers_hold_what_plain_ones_do) {
+    // The advice changes where the pages come from, never the contents.
+    const std::size_t count = (kHugePageAdviceMinBytes / sizeof(double)) * 3 + 17;
+    std::vector<double> fresh;
+    resize_advised(fresh, count);
+    ASSERT_EQ(fresh.size(), count);
+    for (std::size_t i = 0; i < count; i += 4099)
+        ASSERT_EQ(fresh[i], 0.0) << i;
+    for (std::size_t i = 0; i < count; ++i)
+        fresh[i] = static_cast<double>(i) * 0.5;
+    EXPECT_EQ(fresh[count - 1], static_cast<double>(count - 1) * 0.5);
+    // A vector with elements keeps them when it grows; a small one is a plain resize.
+    std::vector<int> grown(5, 7);
+    resize_advised(grown, count);
+    EXPECT_EQ(grown[4], 7);
+    EXPECT_EQ(grown[5], 0);
+    EXPECT_EQ(grown.size(), count);
+    std::vector<int> small;
+    resize_advised(small, 3);
+    EXPECT_EQ(small, std::vector<int>(3, 0));
+    advise_huge_pages(nullptr, count);  // nothing to advise: no effect, no crash
+    MatrixXd m(3, static_cast<Eigen::Index>(count / 3));
+    advise_huge_pages(m.data(), m.size() * sizeof(double));
+    m.setConstant(2.0);
+    EXPECT_EQ(m.sum(), 2.0 * static_cast<double>(m.size()));
 }
