@@ -46,7 +46,7 @@ void* advised_malloc(size_t bytes) {
 }
 void* advised_calloc(size_t count, size_t size) {
     void* p = std::calloc(count, size);  // a fresh mapping is not written by calloc
-    if (p && count <= SIZE_MAX / size)
+    if (p && size > 0 && count <= SIZE_MAX / size)
         advise_huge_pages(p, count * size);
     return p;
 }
