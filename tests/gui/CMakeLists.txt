@@ -5,7 +5,7 @@
 find_program(LAPEDIT_XVFB_RUN xvfb-run)
 find_program(LAPEDIT_XDOTOOL xdotool)
 
-foreach(name test_gui_smoke test_gui_e2e test_gui_recovery)
+foreach(name test_gui_smoke test_gui_e2e test_gui_recovery test_polygon_gui)
   add_executable(${name} ${name}.cpp gui_driver.cpp)
   target_link_libraries(${name} PRIVATE lapedit_app lapedit_test_support GTest::gtest)
   lapedit_test_paths(${name})
@@ -27,8 +27,10 @@ if(LAPEDIT_XVFB_RUN AND LAPEDIT_XDOTOOL)
     COMMAND ${LAPEDIT_XVFB_RUN} -a -s "${LAPEDIT_XVFB_SERVER_ARGS}" $<TARGET_FILE:test_gui_e2e>)
   add_test(NAME gui_recovery
     COMMAND ${LAPEDIT_XVFB_RUN} -a -s "${LAPEDIT_XVFB_SERVER_ARGS}" $<TARGET_FILE:test_gui_recovery>)
-  set_tests_properties(gui_smoke gui_e2e gui_recovery PROPERTIES
+  add_test(NAME gui_polygon
+    COMMAND ${LAPEDIT_XVFB_RUN} -a -s "${LAPEDIT_XVFB_SERVER_ARGS}" $<TARGET_FILE:test_polygon_gui>)
+  set_tests_properties(gui_smoke gui_e2e gui_recovery gui_polygon PROPERTIES
     LABELS "xvfb;gui" RUN_SERIAL TRUE TIMEOUT 300 ENVIRONMENT "LAPEDIT_GUI_UNDER_XVFB=1")
 else()
-  message(WARNING "xvfb-run or xdotool not found: the GUI tests (gui_smoke, gui_e2e, gui_recovery) are not registered")
+  message(WARNING "xvfb-run or xdotool not found: the GUI tests (gui_smoke, gui_e2e, gui_recovery, gui_polygon) are not registered")
 endif()
