@@ -41,7 +41,7 @@ foreach(src ${LAPEDIT_UNIT_TESTS})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE lapedit::geometry lapedit::edit lapedit_cli
                         lapedit_test_support lapedit_test_lap_runner GTest::gtest_main)
-  if(name MATCHES "^test_ui_" AND TARGET lapedit_ui)
+  if((name MATCHES "^test_ui_" OR name STREQUAL "test_polygon_tools") AND TARGET lapedit_ui)
     target_link_libraries(${name} PRIVATE lapedit::ui)
   endif()
   lapedit_test_paths(${name})

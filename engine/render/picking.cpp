@@ -55,7 +55,14 @@ void check_positions(const MatrixXd& V, const char* who) {
 
 }  // namespace
 
-Picker::Picker(const Mesh& mesh) : Picker(mesh.positions(), mesh.faces()) {}
+Picker::Picker(const Mesh& mesh) : Picker(mesh.positions(), mesh.faces()) {
+    if (mesh.has_polygons()) {
+        const PolygonFaces& p = mesh.polygons();
+        polygon_offsets_ = p.offsets;
+        polygon_corners_ = p.corners;
+        triangle_polygon_ = p.triangle_polygon;
+    }
+}
 
 Picker::Picker(const MatrixXd& V, const MatrixXi& F) {
     check_positions(V, "Picker");
@@ -352,6 +359,20 @@ std::optional<PickHit> Picker::pick(const Ray& ray, double t_max) const {
     hit.t = best;
     hit.point = ray.at(best);
     double nearest = std::numeric_limits<double>::infinity();
+    if (!triangle_polygon_.empty()) {
+        // A polygon's fan triangle may lie nearer to a corner it does not have.
+        const int polygon = triangle_polygon_[hit.face];
+        for (int c = polygon_offsets_[polygon]; c < polygon_offsets_[polygon + 1]; ++c) {
+            const int vid = polygon_corners_[c];
+            const Eigen::Map<const Vector3d> p(&positions_[3 * vid]);
+            const double dist = (p - hit.point).squaredNorm();
+            if (dist < nearest) {
+                nearest = dist;
+                hit.vertex = vid;
+            }
+        }
+        return hit;
+    }
     for (int c = 0; c < 3; ++c) {
         const int vid = faces_[3 * best_slot + c];
         const Eigen::Map<const Vector3d> p(&positions_[3 * vid]);

@@ -18,7 +18,9 @@ struct PickHit {
     int face = -1;
     //! Weights of the corners F(face,0), F(face,1), F(face,2) at the hit point (sum to 1).
     Vector3d barycentric = Vector3d::Zero();
-    //! The corner of the hit face nearest (Euclidean) to the hit point.
+    //! The corner of the hit face nearest (Euclidean) to the hit point; on a polygon mesh
+    //! (a Picker built from a Mesh with polygons) the nearest corner of the polygon whose fan
+    //! triangle was hit.
     int vertex = -1;
     //! Ray parameter of the hit: point = ray.origin + t·ray.direction.
     double t = 0.0;
@@ -33,7 +35,8 @@ class Picker {
 public:
     //! An empty picker: pick() finds nothing.
     Picker() = default;
-    //! Builds the hierarchy over the faces of `mesh` at its current positions.
+    //! Builds the hierarchy over the faces of `mesh` at its current positions (a polygon
+    //! mesh's fan triangles; a hit names the nearest corner of its polygon).
     explicit Picker(const Mesh& mesh);
     //! V  #V by 3 positions, F  #F by 3 vertex ids.
     //! \throw InvalidInputException if V or F is not #. by 3, V has a non-finite entry, or a
@@ -75,6 +78,8 @@ private:
     std::vector<int> face_ids_;
     //! Children always come after their parent, so a reverse sweep refits bottom-up.
     std::vector<Node> nodes_;
+    //! A polygon mesh's polygons (PolygonFaces' CSR and triangle_polygon); empty otherwise.
+    std::vector<int> polygon_offsets_, polygon_corners_, triangle_polygon_;
 };
 
 }  // namespace lapedit

@@ -25,6 +25,7 @@ double edge_length(const MatrixXd& V, int a, int b) {
 // of a large mesh costs the region, not the mesh. Farther vertices hold an upper bound or +inf.
 VectorXd dijkstra(const Mesh& mesh, const std::vector<int>& sources, double cutoff) {
     const Topology& t = mesh.topology();
+    const PolygonFaces* polygons = mesh.has_polygons() ? &mesh.polygons() : nullptr;
     const MatrixXd& V = mesh.positions();
     VectorXd dist =
         VectorXd::Constant(mesh.num_vertices(), std::numeric_limits<double>::infinity());
@@ -41,12 +42,24 @@ VectorXd dijkstra(const Mesh& mesh, const std::vector<int>& sources, double cuto
             break;
         if (d > dist[v])
             continue;  // stale entry: a shorter path was found after it was queued
-        for (const int u : t.neighbors(v)) {
+        const auto relax = [&](int u) {
             const double du = d + edge_length(V, v, u);
             if (du < dist[u]) {
                 dist[u] = du;
                 queue.emplace(du, u);
             }
+        };
+        if (polygons) {
+            // Every corner pair of a polygon: distances do not depend on which way a fan ran.
+            for (const int p : polygons->polygons_of(v)) {
+                for (const int u : polygons->polygon(p)) {
+                    if (u != v)
+                        relax(u);
+                }
+            }
+        } else {
+            for (const int u : t.neighbors(v))
+                relax(u);
         }
     }
     return dist;

@@ -10,7 +10,9 @@
 namespace lapedit {
 
 //! Shortest edge-path distance from the nearest of `sources` to every vertex (#V);
-//! +infinity where unreachable (another component, isolated vertices).
+//! +infinity where unreachable (another component, isolated vertices). On a polygon mesh the
+//! paths run between any two corners of a polygon (its sides and diagonals), not along the
+//! fan triangulation's edges.
 //! \throw InvalidInputException if a source id is out of range or `sources` is empty.
 VectorXd dijkstra_distances(const Mesh& mesh, const std::vector<int>& sources);
 
