@@ -66,7 +66,8 @@ void parameterize(BatchRun& run) {
         run.time(what.c_str(), [&] { return run_parameterization(run.mesh, request); });
     const DistortionReport report = parameterization_distortion(run.mesh, result);
     run.out << "lap: parameterization (" << to_string(result.method) << "): " << report.flipped
-            << " flipped of " << report.num_faces << " triangles, angle distortion median "
+            << " flipped of " << report.num_faces
+            << (report.per_polygon ? " polygons" : " triangles") << ", angle distortion median "
             << report.angle.median << " max " << report.angle.max << "\n";
     run.uv = result.uv;
     if (!o.distortion.empty()) {

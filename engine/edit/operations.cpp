@@ -137,7 +137,11 @@ FieldResult compute_field(const Mesh& mesh, const FieldRequest& r) {
             break;
         }
         case FieldKind::Distortion:
-            if (r.uv && r.uv_faces) {
+            if (r.uv && r.uv_faces && mesh.has_polygons() && *r.uv_faces == mesh.faces()) {
+                // A polygon mesh mapped whole: per polygon.
+                out.values =
+                    vertex_angle_distortion(mesh, parameterization_distortion(mesh, *r.uv));
+            } else if (r.uv && r.uv_faces) {
                 // Over the chart's faces only: a cut's faces overlap the chart and are not mapped.
                 const Mesh chart(mesh.positions(), *r.uv_faces);
                 out.values =

@@ -105,7 +105,7 @@ void stats_table(const DistortionReport& d) {
 
 void distortion_report(const Document& doc, PanelState& p, UiActions& out) {
     const DistortionReport& d = *doc.distortion;
-    ImGui::Text("%d faces, %d flipped", d.num_faces, d.flipped);
+    ImGui::Text("%d %s, %d flipped", d.num_faces, d.per_polygon ? "polygons" : "faces", d.flipped);
     if (d.flipped > 0) {
         ImGui::SameLine();
         ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.3f, 1.0f), "(not a bijection)");

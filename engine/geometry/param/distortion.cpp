@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <string>
 
 #include "engine/geometry/core/exceptions.h"
@@ -33,6 +34,90 @@ DistortionStats summarize(std::vector<double> values) {
     s.p95 = rank(0.95);
     s.p99 = rank(0.99);
     return s;
+}
+
+// σ1 / σ2 of [a b; c d]: σ = √((a+d)²+(c−b)²)/2 ± √((a−d)²+(c+b)²)/2.
+double singular_value_ratio(double a, double b, double c, double d) {
+    const double s_plus = 0.5 * std::hypot(a + d, c - b);
+    const double s_minus = 0.5 * std::hypot(a - d, c + b);
+    return (s_plus + s_minus) / std::abs(s_plus - s_minus);
+}
+
+// The polygons whose fan triangles are all among `face_ids` (a chart may hold part of one).
+std::vector<int> whole_polygons(const Mesh& mesh, const std::vector<int>& face_ids) {
+    const PolygonFaces& P = mesh.polygons();
+    std::vector<int> count(P.num_polygons(), 0);
+    for (const int f : face_ids)
+        ++count[P.triangle_polygon[f]];
+    std::vector<int> ids;
+    for (int p = 0; p < P.num_polygons(); ++p) {
+        const int triangles = P.triangle_offsets[p + 1] - P.triangle_offsets[p];
+        if (triangles > 0 && count[p] == triangles)
+            ids.push_back(p);
+    }
+    return ids;
+}
+
+// One polygon's 3D area, signed uv area and angle distortion: J is the least-squares affine
+// map from the corners in an orthonormal frame of the polygon's plane (its Newell normal) to
+// their uv, exact for a planar polygon mapped affinely (a triangle's J). Returns 2 for a
+// degenerate 3D polygon, 1 for a degenerate uv one, else 0.
+int polygon_distortion(const MatrixXd& V, const MatrixXd& uv, std::span<const int> corners,
+                       double& area3, double& signed_uv_area, double& angle) {
+    const int k = static_cast<int>(corners.size());
+    Vector3d centre = Vector3d::Zero();
+    Eigen::Vector2d uv_centre = Eigen::Vector2d::Zero();
+    for (const int c : corners) {
+        centre += row3(V, c);
+        uv_centre += uv.row(c).transpose();
+    }
+    centre /= k;
+    uv_centre /= k;
+    Vector3d normal = Vector3d::Zero();
+    double spread3 = 0, spread2 = 0, cross2 = 0;
+    for (int i = 0; i < k; ++i) {
+        const Vector3d a = row3(V, corners[i]) - centre;
+        const Vector3d b = row3(V, corners[(i + 1) % k]) - centre;
+        const Eigen::Vector2d u = uv.row(corners[i]).transpose() - uv_centre;
+        const Eigen::Vector2d w = uv.row(corners[(i + 1) % k]).transpose() - uv_centre;
+        normal += a.cross(b);
+        cross2 += u.x() * w.y() - u.y() * w.x();
+        spread3 += a.squaredNorm();
+        spread2 += u.squaredNorm();
+    }
+    const double cross3 = normal.norm();
+    area3 = 0.5 * cross3;
+    signed_uv_area = 0.5 * cross2;
+    if (!(cross3 > kNoise * spread3)) {
+        area3 = 0;
+        angle = kNaN;
+        return 2;
+    }
+    if (!(std::abs(cross2) > kNoise * spread2)) {
+        angle = std::numeric_limits<double>::infinity();
+        return 1;
+    }
+    const Vector3d n = normal / cross3;
+    Vector3d ex = Vector3d::Zero();
+    for (const int c : corners) {  // the corner farthest from the centre sets the frame's x
+        const Vector3d a = row3(V, c) - centre;
+        const Vector3d in_plane = a - a.dot(n) * n;
+        if (in_plane.squaredNorm() > ex.squaredNorm())
+            ex = in_plane;
+    }
+    ex.normalize();
+    const Vector3d ey = n.cross(ex);
+    Eigen::Matrix2d QQ = Eigen::Matrix2d::Zero(), DQ = Eigen::Matrix2d::Zero();
+    for (const int c : corners) {
+        const Vector3d a = row3(V, c) - centre;
+        const Eigen::Vector2d q(a.dot(ex), a.dot(ey));
+        const Eigen::Vector2d d = uv.row(c).transpose() - uv_centre;
+        QQ += q * q.transpose();
+        DQ += d * q.transpose();
+    }
+    const Eigen::Matrix2d J = DQ * QQ.inverse();
+    angle = singular_value_ratio(J(0, 0), J(0, 1), J(1, 0), J(1, 1));
+    return 0;
 }
 
 }  // namespace
@@ -69,6 +154,10 @@ DistortionReport parameterization_distortion(const Mesh& mesh, const MatrixXd& u
         r.face_ids.resize(mesh.num_faces());
         std::iota(r.face_ids.begin(), r.face_ids.end(), 0);
     }
+    if (mesh.has_polygons()) {
+        r.per_polygon = true;
+        r.face_ids = whole_polygons(mesh, r.face_ids);
+    }
     const int m = static_cast<int>(r.face_ids.size());
     r.num_faces = m;
     r.signed_uv_area.resize(m);
@@ -80,7 +169,16 @@ DistortionReport parameterization_distortion(const Mesh& mesh, const MatrixXd& u
     VectorXd area3(m);
     std::vector<char> degenerate(m, 0);  // 1: uv, 2: 3D
     int positive = 0, negative = 0;
-    for (int i = 0; i < m; ++i) {
+    for (int i = 0; i < m && r.per_polygon; ++i) {
+        degenerate[i] = static_cast<char>(
+            polygon_distortion(V, uv, mesh.polygons().polygon(r.face_ids[i]), area3[i],
+                               r.signed_uv_area[i], r.angle_distortion[i]));
+        r.degenerate_3d += degenerate[i] == 2;
+        r.degenerate_uv += degenerate[i] == 1;
+        if (degenerate[i] == 0)
+            (r.signed_uv_area[i] > 0 ? positive : negative)++;
+    }
+    for (int i = 0; i < m && !r.per_polygon; ++i) {
         const int f = r.face_ids[i];
         const Vector3d p0 = row3(V, F(f, 0)), e1 = row3(V, F(f, 1)) - p0,
                        e2 = row3(V, F(f, 2)) - p0;
@@ -166,6 +264,13 @@ VectorXd vertex_angle_distortion(const Mesh& mesh, const DistortionReport& repor
     VectorXd sum = VectorXd::Zero(mesh.num_vertices());
     VectorXd count = VectorXd::Zero(mesh.num_vertices());
     for (size_t i = 0; i < report.face_ids.size(); ++i) {
+        if (report.per_polygon) {
+            for (const int v : mesh.polygons().polygon(report.face_ids[i])) {
+                sum[v] += report.angle_distortion[static_cast<Eigen::Index>(i)];
+                count[v] += 1;
+            }
+            continue;
+        }
         for (int k = 0; k < 3; ++k) {
             const int v = mesh.faces()(report.face_ids[i], k);
             sum[v] += report.angle_distortion[static_cast<Eigen::Index>(i)];

@@ -24,6 +24,11 @@ struct DistortionStats {
 };
 
 struct DistortionReport {
+    //! A polygon mesh's report is per polygon: face_ids, flipped_faces and the per-face values
+    //! are its polygons' (the polygons whose fan triangles were all considered), each measured
+    //! by the least-squares affine map of its corners (exact for a planar polygon mapped
+    //! affinely; a triangle's Jacobian).
+    bool per_polygon = false;
     int num_faces = 0;          //!< faces considered (= face_ids.size())
     int flipped = 0;            //!< non-degenerate faces whose uv orientation opposes the majority
     int degenerate_uv = 0;      //!< uv triangles whose signed area is zero or below rounding noise
@@ -44,9 +49,11 @@ struct DistortionReport {
 };
 
 //! Distortion of `uv` (#V by 2) over the faces `face_ids` (ids into mesh.faces(); all faces
-//! when not given). A uv triangle is degenerate when |e1 × e2| ≤ 16 ε |e1| |e2| (its sine is at the
-//! level of rounding, ε = machine epsilon) or it has a zero-length edge; flips are counted among
-//! the others against the majority orientation.
+//! when not given); on a polygon mesh over the polygons they cover whole (per_polygon). A uv
+//! triangle is degenerate when |e1 × e2| ≤ 16 ε |e1| |e2| (its sine is at the level of
+//! rounding, ε = machine epsilon) or it has a zero-length edge (a polygon: its shoelace area
+//! against its corners' spread); flips are counted among the others against the majority
+//! orientation.
 //! \throw InvalidInputException if uv is not #V by 2 or not finite, or a face id is out of
 //! range.
 DistortionReport parameterization_distortion(const Mesh& mesh, const MatrixXd& uv,
