@@ -17,6 +17,25 @@ std::vector<char> mask_of(int n, const std::vector<int>& ids) {
     return mask;
 }
 
+// Calls f(w) for the vertices one ring from v: on a polygon mesh every other corner of the
+// polygons around v (a quad's diagonal corners too, both of them, as the polygon operators
+// couple them), else the Topology's neighbours. A corner may come more than once.
+template <typename F>
+void for_each_neighbor(const Mesh& mesh, int v, F&& f) {
+    if (mesh.has_polygons()) {
+        const PolygonFaces& P = mesh.polygons();
+        for (const int p : P.polygons_of(v)) {
+            for (const int w : P.polygon(p)) {
+                if (w != v)
+                    f(w);
+            }
+        }
+        return;
+    }
+    for (const int w : mesh.topology().neighbors(v))
+        f(w);
+}
+
 void sort_unique(std::vector<int>& ids) {
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
@@ -44,12 +63,10 @@ std::vector<int> combine_selection(const std::vector<int>& selection, std::vecto
 
 std::vector<int> grow_selection(const Mesh& mesh, const std::vector<int>& selection) {
     std::vector<char> mask = mask_of(mesh.num_vertices(), selection);
-    const Topology& t = mesh.topology();
     for (const int v : selection) {
         if (v < 0 || v >= mesh.num_vertices())
             continue;
-        for (const int w : t.neighbors(v))
-            mask[w] = 1;
+        for_each_neighbor(mesh, v, [&](int w) { mask[w] = 1; });
     }
     return ids_of(mask);
 }
@@ -57,16 +74,9 @@ std::vector<int> grow_selection(const Mesh& mesh, const std::vector<int>& select
 std::vector<int> shrink_selection(const Mesh& mesh, const std::vector<int>& selection) {
     const std::vector<char> mask = mask_of(mesh.num_vertices(), selection);
     std::vector<char> kept = mask;
-    const Topology& t = mesh.topology();
     for (int v = 0; v < mesh.num_vertices(); ++v) {
-        if (!mask[v])
-            continue;
-        for (const int w : t.neighbors(v)) {
-            if (!mask[w]) {
-                kept[v] = 0;
-                break;
-            }
-        }
+        if (mask[v])
+            for_each_neighbor(mesh, v, [&](int w) { kept[v] &= mask[w]; });
     }
     return ids_of(kept);
 }

@@ -3,6 +3,8 @@
 //! \file Vertex selections over a mesh's connectivity: grow or shrink by one ring, the
 //! connected part, the inverse, and combining a picked set with the current selection.
 //! Selections are ascending vertex ids without duplicates (as the `select` command stores them).
+//! A vertex's neighbours are the Topology's; on a polygon mesh every other corner of the
+//! polygons around it (both diagonal corners of a quad, not the fan's one diagonal).
 
 #include <vector>
 

@@ -16,6 +16,7 @@
 #include <imgui.h>
 
 #include "engine/edit/editor.h"
+#include "engine/edit/selection.h"
 #include "engine/geometry/mesh/shapes.h"
 #include "engine/geometry/operators/geodesic.h"
 #include "engine/render/picking.h"
@@ -301,6 +302,27 @@ TEST(PolygonGeodesic, the_disk_on_a_quad_grid_is_symmetric_whichever_way_the_fan
     const VectorXd df = dijkstra_distances(fan, {centre});
     EXPECT_NE(std::min(df[centre + n + 1], df[centre + n - 1]),
               std::max(df[centre + n + 1], df[centre + n - 1]));
+}
+
+TEST(PolygonSelection, grow_and_shrink_take_whole_polygons_around_a_vertex) {
+    const Mesh quads = quad_grid(10, 10);
+    const int n = 11, centre = 5 * n + 5;
+    const auto block = [&](int radius) {
+        std::vector<int> ids;
+        for (int dy = -radius; dy <= radius; ++dy)
+            for (int dx = -radius; dx <= radius; ++dx)
+                ids.push_back(centre + dy * n + dx);
+        std::sort(ids.begin(), ids.end());
+        return ids;
+    };
+    EXPECT_EQ(grow_selection(quads, {centre}), block(1)) << "the 4 quads around it, both diagonals";
+    EXPECT_EQ(grow_selection(quads, block(1)), block(2));
+    EXPECT_EQ(shrink_selection(quads, block(2)), block(1));
+    EXPECT_EQ(shrink_selection(quads, block(1)), std::vector<int>{centre});
+    // The fan triangulation has one diagonal per cell: 7 of the 9.
+    const Mesh fan(quads.positions(), quads.faces());
+    EXPECT_EQ(grow_selection(fan, {centre}).size(), 7u);
+    EXPECT_EQ(connected_part(quads, block(2), {centre}), block(2));
 }
 
 }  // namespace
