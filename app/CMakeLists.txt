@@ -55,7 +55,8 @@ endif()
 # the GLFW main loop.
 if(TARGET lapedit_ui)
   find_package(glfw3 3.3 REQUIRED)
-  add_library(lapedit_app STATIC lapedit/editor_app.cpp lapedit/gui_main.cpp)
+  add_library(lapedit_app STATIC lapedit/editor_app.cpp lapedit/editor_app_files.cpp
+    lapedit/gui_main.cpp)
   target_include_directories(lapedit_app PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(lapedit_app PUBLIC lapedit::ui PRIVATE glfw)
   target_compile_definitions(lapedit_app PRIVATE LAPEDIT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")

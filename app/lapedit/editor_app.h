@@ -159,6 +159,9 @@ public:
 
 private:
     struct Opened;
+    //! The document the options name (a session, a mesh, else the assets' bar, else a
+    //! generated one). \throw InvalidInputException with the status line when it cannot open.
+    void open_first_document();
     //! Frames drawn after any change: ImGui needs a couple to open a popup and size a window.
     static constexpr int kSettleFrames = 3;
     //! While background work runs and nothing else changes, the status line's clock is
