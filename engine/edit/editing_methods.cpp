@@ -155,6 +155,16 @@ struct SystemSolver : LinearSolver<Data> {
     }
 };
 
+// A method's options with the key's weights (the kind and the polygon operator); the rest are
+// the method's defaults.
+template <class Options>
+Options options_of(const StructureKey& k) {
+    Options o;
+    o.weights.weights = k.weights;
+    o.weights.polygons = k.polygons;
+    return o;
+}
+
 // The linear methods' one skeleton: the solver with its change of anchors and basis update
 // (null: none; a change of the anchors prepares anew), the method's precompute, its solve.
 template <class Solver>
@@ -174,9 +184,7 @@ std::unique_ptr<PreparedSolver> prepare_linear(
 }
 
 std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const StructureKey& k) {
-    EditingOptions o;
-    o.weights.weights = k.weights;
-    o.weights.polygons = k.polygons;
+    auto o = options_of<EditingOptions>(k);
     o.anchor_weight = k.anchor_weight;
     return prepare_linear<LeastSquaresSolver>(
         mesh, k,
@@ -187,9 +195,7 @@ std::unique_ptr<PreparedSolver> prepare_least_squares(const Mesh& mesh, const St
 }
 
 std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKey& k) {
-    EditingOptions o;
-    o.weights.weights = k.weights;
-    o.weights.polygons = k.polygons;
+    const auto o = options_of<EditingOptions>(k);
     return prepare_linear<SystemSolver<HardEditingData>>(
         mesh, k, [&](HardEditingData& d) { hard_editing_precompute(mesh, k.anchors, o, d); },
         hard_editing_solve, hard_editing_change_anchors, handle_basis_update);
@@ -198,9 +204,7 @@ std::unique_ptr<PreparedSolver> prepare_hard(const Mesh& mesh, const StructureKe
 // Every anchor is a handle of the region (prepare_editing refused anchors outside it).
 // No change of the anchors: ROI editing prepares anew when they change.
 std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey& k) {
-    RoiEditingOptions o;
-    o.weights.weights = k.weights;
-    o.weights.polygons = k.polygons;
+    auto o = options_of<RoiEditingOptions>(k);
     o.handle_mode =
         k.handle_as_boundary ? RoiHandleMode::BoundaryCondition : RoiHandleMode::KeepLaplacianRow;
     o.handle_weight = k.anchor_weight;
@@ -210,9 +214,7 @@ std::unique_ptr<PreparedSolver> prepare_roi(const Mesh& mesh, const StructureKey
 }
 
 std::unique_ptr<PreparedSolver> prepare_bilaplacian(const Mesh& mesh, const StructureKey& k) {
-    BilaplacianOptions o;
-    o.weights.weights = k.weights;
-    o.weights.polygons = k.polygons;
+    const auto o = options_of<BilaplacianOptions>(k);
     return prepare_linear<SystemSolver<BilaplacianData>>(
         mesh, k, [&](BilaplacianData& d) { bilaplacian_precompute(mesh, k.anchors, k.roi, o, d); },
         bilaplacian_solve, bilaplacian_change_handles, handle_basis_update);
@@ -268,9 +270,8 @@ struct ArapSolver : PreparedSolver {
 
 std::unique_ptr<PreparedSolver> prepare_arap(const Mesh& mesh, const StructureKey& k) {
     auto s = std::make_unique<ArapSolver>(mesh);
-    ArapOptions o;  // cotangent weights clamped at 0 (arap.h), the kind from the key
-    o.weights.weights = k.weights;
-    o.weights.polygons = k.polygons;
+    // Cotangent weights clamped at 0 (arap.h), the kind from the key.
+    const auto o = options_of<ArapOptions>(k);
     arap_precompute(mesh, k.anchors, k.roi, o, s->data);
     return s;
 }

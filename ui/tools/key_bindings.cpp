@@ -91,6 +91,13 @@ void begin_transform(KeyCall& c, GizmoMode mode) {
     begin_gizmo_from_keys(c.view, c.ui, mode);
 }
 
+//! Enter and Esc: `End` confirms or cancels the transform, and the keys after it do not run.
+template <void (*End)(UiState&, UiActions&)>
+void end_transform(KeyCall& c) {
+    End(c.ui, c.out);
+    c.done = true;
+}
+
 void toggle_view(KeyCall& c, ViewToggle which) {
     c.out.emit(toggle_view_command(c.view.doc().view, which));
 }
@@ -369,20 +376,13 @@ const std::vector<KeyBinding>& table() {
          [](KeyCall& c) { c.changed |= gizmo_type(c.ui, '\b'); },
          true},
         {"While moving, rotating or scaling a group", "Enter", "confirm (one transform_group)",
-         S::Transform, keys({GLFW_KEY_ENTER, GLFW_KEY_KP_ENTER}),
-         [](KeyCall& c) {
-             gizmo_confirm(c.ui, c.out);
-             c.done = true;
-         }},
+         S::Transform, keys({GLFW_KEY_ENTER, GLFW_KEY_KP_ENTER}), end_transform<gizmo_confirm>},
         {"While moving, rotating or scaling a group",
          "Esc",
          "cancel: the group stays as it was",
          S::Transform,
          {key(GLFW_KEY_ESCAPE)},
-         [](KeyCall& c) {
-             gizmo_cancel(c.ui, c.out);
-             c.done = true;
-         }},
+         end_transform<gizmo_cancel>},
         // Commands.
         {"Commands",
          "Ctrl+Z",

@@ -102,6 +102,22 @@ MatrixXd polygon_corners(const Mesh& mesh, std::span<const int> polygon) {
     return X;
 }
 
+// Calls `triangle(c, a, b, d)` on each triangle of a polygon mesh (its corners' ids and
+// positions) and `polygon(c, X)` on each larger polygon (its corners' ids, their positions as
+// the rows of X).
+template <class Triangle, class Polygon>
+void for_each_polygon(const Mesh& mesh, const Triangle& triangle, const Polygon& polygon) {
+    const PolygonFaces& polygons = mesh.polygons();
+    for (int p = 0; p < polygons.num_polygons(); ++p) {
+        const auto c = polygons.polygon(p);
+        const MatrixXd X = polygon_corners(mesh, c);
+        if (c.size() == 3)
+            triangle(c, X.row(0).transpose(), X.row(1).transpose(), X.row(2).transpose());
+        else
+            polygon(c, X);
+    }
+}
+
 // Cotangents at the three corners of the triangle (a, b, c); false when it has zero area (it
 // then adds nothing: its cotangents are unbounded).
 bool triangle_cotangents(const Vector3d& a, const Vector3d& b, const Vector3d& c, Vector3d& cot) {
@@ -144,23 +160,19 @@ MatrixXd polygon_element(const MatrixXd& X, const VectorXd& w) {
 // polygon; a pair that is one vertex twice, at a bridge, is left out: it only moves weight
 // within that vertex).
 void polygon_cotangent_triplets(const Mesh& mesh, std::vector<Triplet>& triplets) {
-    const PolygonFaces& polygons = mesh.polygons();
-    for (int p = 0; p < polygons.num_polygons(); ++p) {
-        const auto c = polygons.polygon(p);
-        const MatrixXd X = polygon_corners(mesh, c);
-        const auto n = static_cast<int>(c.size());
-        if (n == 3) {
-            Vector3d cot;
-            if (!triangle_cotangents(X.row(0).transpose(), X.row(1).transpose(),
-                                     X.row(2).transpose(), cot))
-                continue;
-            for (int k = 0; k < 3; ++k) {
-                const int i = c[(k + 1) % 3], j = c[(k + 2) % 3];
-                triplets.emplace_back(i, j, 0.5 * cot[k]);
-                triplets.emplace_back(j, i, 0.5 * cot[k]);
-            }
-            continue;
+    const auto triangle = [&](std::span<const int> c, const Vector3d& a, const Vector3d& b,
+                              const Vector3d& d) {
+        Vector3d cot;
+        if (!triangle_cotangents(a, b, d, cot))
+            return;
+        for (int k = 0; k < 3; ++k) {
+            const int i = c[(k + 1) % 3], j = c[(k + 2) % 3];
+            triplets.emplace_back(i, j, 0.5 * cot[k]);
+            triplets.emplace_back(j, i, 0.5 * cot[k]);
         }
+    };
+    const auto polygon = [&](std::span<const int> c, const MatrixXd& X) {
+        const auto n = static_cast<int>(c.size());
         const MatrixXd L = polygon_element(X, virtual_vertex_weights(X));
         // One value per pair, in both orders: W is exactly symmetric.
         for (int a = 0; a < n; ++a) {
@@ -171,7 +183,8 @@ void polygon_cotangent_triplets(const Mesh& mesh, std::vector<Triplet>& triplets
                 triplets.emplace_back(c[b], c[a], -L(a, b));
             }
         }
-    }
+    };
+    for_each_polygon(mesh, triangle, polygon);
 }
 
 // How the diagonal of the assembled matrix is filled from the weights.
@@ -506,18 +519,14 @@ Vector3d triangle_shares(const Vector3d& a, const Vector3d& b, const Vector3d& c
 // vertex's (P's rows sum to one, so the row sums of Pᵀ M P are M_ii + w_i M_vv).
 VectorXd polygon_vertex_areas(const Mesh& mesh, MassType type) {
     VectorXd A = VectorXd::Zero(mesh.num_vertices());
-    const PolygonFaces& polygons = mesh.polygons();
-    for (int p = 0; p < polygons.num_polygons(); ++p) {
-        const auto c = polygons.polygon(p);
-        const MatrixXd X = polygon_corners(mesh, c);
+    const auto triangle = [&](std::span<const int> c, const Vector3d& a, const Vector3d& b,
+                              const Vector3d& d) {
+        const Vector3d s = triangle_shares(a, b, d, type);
+        for (int k = 0; k < 3; ++k)
+            A[c[k]] += s[k];
+    };
+    const auto polygon = [&](std::span<const int> c, const MatrixXd& X) {
         const auto n = static_cast<int>(c.size());
-        if (n == 3) {
-            const Vector3d s = triangle_shares(X.row(0).transpose(), X.row(1).transpose(),
-                                               X.row(2).transpose(), type);
-            for (int k = 0; k < 3; ++k)
-                A[c[k]] += s[k];
-            continue;
-        }
         const VectorXd w = virtual_vertex_weights(X);
         const Vector3d x = X.transpose() * w;
         VectorXd local = VectorXd::Zero(n + 1);
@@ -530,7 +539,8 @@ VectorXd polygon_vertex_areas(const Mesh& mesh, MassType type) {
         }
         for (int i = 0; i < n; ++i)
             A[c[i]] += local[i] + w[i] * local[n];
-    }
+    };
+    for_each_polygon(mesh, triangle, polygon);
     return A;
 }
 
