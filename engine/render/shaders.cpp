@@ -1,6 +1,8 @@
 #include "engine/render/shaders.h"
 
 #include <algorithm>
+#include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -11,6 +13,48 @@ namespace lapedit {
 
 namespace {
 
+// What one stage passes to the next, declared once: `out` in the stage that writes it, `in` in
+// the stage that reads it (the geometry stage reads one per corner of its triangle: arrays).
+struct Varying {
+    const char* interpolation;  // "" (smooth), "flat " or "noperspective "
+    const char* type;
+    const char* name;
+};
+using Interface = std::span<const Varying>;
+
+// Mesh: vertex stage to geometry stage.
+constexpr Varying kMeshCorner[] = {{"", "vec3", "v_view_pos"}, {"", "vec3", "v_normal"},
+                                   {"", "vec2", "v_scalar"},   {"", "vec3", "v_color"},
+                                   {"", "vec2", "v_uv"},       {"", "float", "v_roi"}};
+
+// Mesh: geometry stage to fragment stage.
+constexpr Varying kMeshSurface[] = {{"", "vec3", "f_normal"},
+                                    {"flat ", "vec3", "f_face_normal"},
+                                    {"noperspective ", "vec3", "f_edge"},
+                                    {"", "vec2", "f_scalar"},
+                                    {"", "vec3", "f_color"},
+                                    {"", "vec2", "f_uv"},
+                                    {"", "float", "f_roi"}};
+
+constexpr Varying kPointVaryings[] = {
+    {"", "vec4", "v_color"}, {"", "float", "v_size"}, {"", "float", "v_ring"}};
+
+constexpr Varying kOverlayVaryings[] = {{"", "vec4", "v_color"}, {"", "float", "v_t"}};
+
+// `vars` declared with `storage` ("in", "out"), each name followed by `suffix` ("[]").
+std::string declare(Interface vars, const char* storage, const char* suffix = "") {
+    std::string out;
+    for (const Varying& v : vars)
+        out +=
+            std::string(v.interpolation) + storage + " " + v.type + " " + v.name + suffix + ";\n";
+    return out;
+}
+
+// A stage's source: GLSL 330, the declarations of what it reads and writes, then its code.
+std::string stage(const std::string& declarations, const char* code) {
+    return "#version 330 core\n" + declarations + code;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Mesh. Wireframe choice: a geometry shader over the indexed triangles, not an unindexed draw
 // with per-corner barycentrics. It keeps one vertex per mesh vertex, so update_positions uploads
@@ -19,7 +63,8 @@ namespace {
 // same width whatever the triangle's shape or slant; and the same stage gives exact flat-shading
 // face normals.
 // ---------------------------------------------------------------------------------------------
-constexpr const char* kMeshVertex = R"(#version 330 core
+// Writes kMeshCorner.
+constexpr const char* kMeshVertex = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec2 a_scalar;  // value, 1 = known / 0 = missing
@@ -28,12 +73,6 @@ layout(location = 4) in vec2 a_uv;
 layout(location = 5) in float a_roi;
 uniform mat4 u_view;
 uniform mat4 u_projection;
-out vec3 v_view_pos;
-out vec3 v_normal;
-out vec2 v_scalar;
-out vec3 v_color;
-out vec2 v_uv;
-out float v_roi;
 void main() {
     vec4 p = u_view * vec4(a_position, 1.0);
     v_view_pos = p.xyz;
@@ -46,25 +85,13 @@ void main() {
 }
 )";
 
-constexpr const char* kMeshGeometry = R"(#version 330 core
+// Reads kMeshCorner (per corner), writes kMeshSurface.
+constexpr const char* kMeshGeometry = R"(
 layout(triangles) in;
 layout(triangle_strip, max_vertices = 3) out;
-in vec3 v_view_pos[];
-in vec3 v_normal[];
-in vec2 v_scalar[];
-in vec3 v_color[];
-in vec2 v_uv[];
-in float v_roi[];
 uniform vec2 u_viewport;
 uniform bool u_use_edge_mask;
 uniform usamplerBuffer u_edge_mask;
-out vec3 f_normal;
-flat out vec3 f_face_normal;
-noperspective out vec3 f_edge;
-out vec2 f_scalar;
-out vec3 f_color;
-out vec2 f_uv;
-out float f_roi;
 void main() {
     vec2 s[3];
     bool visible = true;
@@ -99,14 +126,8 @@ void main() {
 }
 )";
 
-constexpr const char* kMeshFragment = R"(#version 330 core
-in vec3 f_normal;
-flat in vec3 f_face_normal;
-noperspective in vec3 f_edge;
-in vec2 f_scalar;
-in vec3 f_color;
-in vec2 f_uv;
-in float f_roi;
+// Reads kMeshSurface.
+constexpr const char* kMeshFragment = R"(
 uniform int u_color_source;  // 0 uniform, 1 scalar field, 2 vertex colours, 3 texture
 uniform vec4 u_base_color;
 uniform bool u_lighting;
@@ -171,7 +192,8 @@ void main() {
 )";
 
 // ---------------------------------------------------------------------------------------------
-constexpr const char* kPointVertex = R"(#version 330 core
+// Writes kPointVaryings.
+constexpr const char* kPointVertex = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec4 a_color;
 layout(location = 2) in float a_size;
@@ -180,9 +202,6 @@ uniform mat4 u_view;
 uniform mat4 u_projection;
 uniform bool u_orthographic;
 uniform float u_world_per_pixel;  // at unit depth (perspective) or everywhere (orthographic)
-out vec4 v_color;
-out float v_size;
-out float v_ring;
 void main() {
     vec4 p = u_view * vec4(a_position, 1.0);
     // Pull the dot towards the eye by its radius, so it sits on the surface instead of being
@@ -197,10 +216,8 @@ void main() {
 }
 )";
 
-constexpr const char* kPointFragment = R"(#version 330 core
-in vec4 v_color;
-in float v_size;
-in float v_ring;
+// Reads kPointVaryings.
+constexpr const char* kPointFragment = R"(
 uniform vec4 u_ring_color;
 out vec4 frag_color;
 void main() {
@@ -222,13 +239,12 @@ void main() {
 )";
 
 // ---------------------------------------------------------------------------------------------
-constexpr const char* kOverlayVertex = R"(#version 330 core
+// Writes kOverlayVaryings.
+constexpr const char* kOverlayVertex = R"(
 layout(location = 0) in vec2 a_pixel;  // framebuffer pixels, top-left origin
 layout(location = 1) in vec4 a_color;
 layout(location = 2) in float a_t;     // >= 0: colormap coordinate; < 0: use a_color
 uniform vec2 u_viewport;
-out vec4 v_color;
-out float v_t;
 void main() {
     gl_Position = vec4(2.0 * a_pixel.x / u_viewport.x - 1.0, 1.0 - 2.0 * a_pixel.y / u_viewport.y,
                        0.0, 1.0);
@@ -237,9 +253,8 @@ void main() {
 }
 )";
 
-constexpr const char* kOverlayFragment = R"(#version 330 core
-in vec4 v_color;
-in float v_t;
+// Reads kOverlayVaryings.
+constexpr const char* kOverlayFragment = R"(
 uniform sampler1D u_colormap;
 out vec4 frag_color;
 void main() {
@@ -332,15 +347,23 @@ int ShaderProgram::uniform(const char* name) const {
 }
 
 ShaderProgram make_mesh_program() {
-    return ShaderProgram("mesh", kMeshVertex, kMeshGeometry, kMeshFragment);
+    const std::string vertex = stage(declare(kMeshCorner, "out"), kMeshVertex);
+    const std::string geometry =
+        stage(declare(kMeshCorner, "in", "[]") + declare(kMeshSurface, "out"), kMeshGeometry);
+    const std::string fragment = stage(declare(kMeshSurface, "in"), kMeshFragment);
+    return ShaderProgram("mesh", vertex.c_str(), geometry.c_str(), fragment.c_str());
 }
 
 ShaderProgram make_point_program() {
-    return ShaderProgram("points", kPointVertex, nullptr, kPointFragment);
+    const std::string vertex = stage(declare(kPointVaryings, "out"), kPointVertex);
+    const std::string fragment = stage(declare(kPointVaryings, "in"), kPointFragment);
+    return ShaderProgram("points", vertex.c_str(), nullptr, fragment.c_str());
 }
 
 ShaderProgram make_overlay_program() {
-    return ShaderProgram("overlay", kOverlayVertex, nullptr, kOverlayFragment);
+    const std::string vertex = stage(declare(kOverlayVaryings, "out"), kOverlayVertex);
+    const std::string fragment = stage(declare(kOverlayVaryings, "in"), kOverlayFragment);
+    return ShaderProgram("overlay", vertex.c_str(), nullptr, fragment.c_str());
 }
 
 }  // namespace lapedit
