@@ -57,6 +57,15 @@ auto set_true(bool LapOptions::*member) {
     };
 }
 
+// A whole number of at least `min` (an optional member: set when given).
+auto at_least(std::optional<int> LapOptions::*member, int min) {
+    return [member, min](LapOptions& o, const std::vector<std::string>& v, const std::string& f) {
+        o.*member = to_int(f, v[0]);
+        if (*(o.*member) < min)
+            fail(f + ": must be at least " + std::to_string(min));
+    };
+}
+
 // A choice read through the enum's one name table (enum_names.h).
 template <class E>
 auto one_of(E LapOptions::*member, const NameTable<E>& names) {
@@ -99,12 +108,8 @@ std::pair<std::string, Flag> flag_of(const DeformOption& row, const LapFlag& lap
     Flag flag;
     flag.help = lap.help;
     if (lap.value_name) {
-        std::string value = lap.value_name;
-        if (value.empty()) {
-            for (const std::string& c : row.choices())
-                value += (value.empty() ? "" : "|") + c;
-        }
-        flag.values = {value};
+        const std::string value = lap.value_name;
+        flag.values = {value.empty() ? flag_values(row) : value};
     }
     flag.apply = [&row, &lap](LapOptions& o, const std::vector<std::string>& v,
                               const std::string& f) {
@@ -270,19 +275,11 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
         {"-max_spectral_mb",
          {{"n"},
           "the most memory a spectral request may need, in MiB (default half the memory)",
-          [](LapOptions& o, const V& v, const std::string& f) {
-              o.max_spectral_mb = to_int(f, v[0]);
-              if (*o.max_spectral_mb < 1)
-                  fail(f + ": must be at least 1");
-          }}},
+          at_least(&LapOptions::max_spectral_mb, 1)}},
         {"-max_spectral_minutes",
          {{"n"},
           "the longest a spectral request may take by its estimate (default 10)",
-          [](LapOptions& o, const V& v, const std::string& f) {
-              o.max_spectral_minutes = to_int(f, v[0]);
-              if (*o.max_spectral_minutes < 1)
-                  fail(f + ": must be at least 1");
-          }}},
+          at_least(&LapOptions::max_spectral_minutes, 1)}},
         {"-seed",
          {{"n"},
           "random seed of the membrane's sampled fixed vertices (default 1)",

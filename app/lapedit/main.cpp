@@ -1,6 +1,7 @@
 // lapedit: the editor executable (docs/cli.md). Without a subcommand it opens the editor window
 // on a mesh or a session; `replay` runs sessions headlessly; `generate` writes the meshes the
 // project ships in assets/.
+#include <algorithm>
 #include <charconv>
 #include <iostream>
 #include <string>
@@ -36,16 +37,43 @@ constexpr const char* kUsage =
     "Without a file the editor opens on the bar of assets/meshes. The controls are in the\n"
     "editor's help window (H) and docs/editor.md.\n";
 
+// The shapes `generate` writes: the resolution when none is given, the largest one taken (the
+// sphere grows as 4^res), the mesh at a resolution.
+struct Shape {
+    const char* name;
+    int default_resolution;
+    int most;
+    lapedit::Mesh (*make)(int resolution);
+};
+const Shape kShapes[] = {
+    {"sphere", 3, 8, [](int r) { return lapedit::icosphere(r); }},
+    {"cube", 8, 2048, [](int r) { return lapedit::cube(r); }},
+    {"torus", 48, 2048, [](int r) { return lapedit::torus(r, r / 2); }},
+    {"bar", 24, 2048, [](int r) { return lapedit::bar(r); }},
+    {"grid", 20, 2048, [](int r) { return lapedit::grid(r, r); }},
+    {"quad_sphere", 8, 2048, [](int r) { return lapedit::quad_sphere(r); }},
+    {"quad_cube", 8, 2048, [](int r) { return lapedit::quad_cube(r); }},
+    {"quad_torus", 48, 2048, [](int r) { return lapedit::quad_torus(r, r / 2); }},
+    {"quad_bar", 24, 2048, [](int r) { return lapedit::quad_bar(r); }},
+    {"quad_grid", 20, 2048, [](int r) { return lapedit::quad_grid(r, r); }},
+    {"bumpy", 80, 2048, [](int r) { return lapedit::bumpy_strip(r, std::max(1, r / 4)); }},
+};
+
 int generate(const std::vector<std::string>& args) {
     if (args.size() < 2 || args.size() > 3) {
         std::cerr << "lapedit generate: expected a shape and an output file\n" << kUsage;
         return 2;
     }
-    const std::string& shape = args[0];
+    const std::string& name = args[0];
+    const Shape* shape = nullptr;
+    for (const Shape& s : kShapes) {
+        if (name == s.name)
+            shape = &s;
+    }
     int res = -1;
     if (args.size() == 3) {
-        // Bounded so a typo cannot ask for billions of triangles (the sphere grows as 4^res).
-        const int most = shape == "sphere" ? 8 : 2048;
+        // Bounded so a typo cannot ask for billions of triangles.
+        const int most = shape ? shape->most : 2048;
         const char* first = args[2].data();
         const char* last = first + args[2].size();
         const auto [end, ec] = std::from_chars(first, last, res);
@@ -55,33 +83,11 @@ int generate(const std::vector<std::string>& args) {
             return 2;
         }
     }
-    lapedit::Mesh mesh;
-    if (shape == "sphere") {
-        mesh = lapedit::icosphere(res < 0 ? 3 : res);
-    } else if (shape == "cube") {
-        mesh = lapedit::cube(res < 0 ? 8 : res);
-    } else if (shape == "torus") {
-        mesh = lapedit::torus(res < 0 ? 48 : res, res < 0 ? 24 : res / 2);
-    } else if (shape == "bar") {
-        mesh = lapedit::bar(res < 0 ? 24 : res);
-    } else if (shape == "grid") {
-        mesh = lapedit::grid(res < 0 ? 20 : res, res < 0 ? 20 : res);
-    } else if (shape == "quad_sphere") {
-        mesh = lapedit::quad_sphere(res < 0 ? 8 : res);
-    } else if (shape == "quad_cube") {
-        mesh = lapedit::quad_cube(res < 0 ? 8 : res);
-    } else if (shape == "quad_torus") {
-        mesh = lapedit::quad_torus(res < 0 ? 48 : res, res < 0 ? 24 : res / 2);
-    } else if (shape == "quad_bar") {
-        mesh = lapedit::quad_bar(res < 0 ? 24 : res);
-    } else if (shape == "quad_grid") {
-        mesh = lapedit::quad_grid(res < 0 ? 20 : res, res < 0 ? 20 : res);
-    } else if (shape == "bumpy") {
-        mesh = lapedit::bumpy_strip(res < 0 ? 80 : res, res < 0 ? 20 : std::max(1, res / 4));
-    } else {
-        std::cerr << "lapedit generate: unknown shape '" << shape << "'\n" << kUsage;
+    if (!shape) {
+        std::cerr << "lapedit generate: unknown shape '" << name << "'\n" << kUsage;
         return 2;
     }
+    const lapedit::Mesh mesh = shape->make(res < 0 ? shape->default_resolution : res);
     lapedit::write_mesh(mesh, args[1]);
     std::cout << "lapedit: wrote " << args[1] << " (" << mesh.num_vertices() << " vertices, "
               << mesh.num_polygons() << " faces"

@@ -23,6 +23,17 @@ bool fsync_file(const std::string& path) {
     return ok;
 }
 
+//! The counts that are not zero, by the name of their path (counts[i] is E's value i).
+template <class E>
+json counts_by_name(const int* counts, int n) {
+    json j = json::object();
+    for (int i = 0; i < n; ++i) {
+        if (counts[i] != 0)
+            j[to_string(static_cast<E>(i))] = counts[i];
+    }
+    return j;
+}
+
 }  // namespace
 
 const char* to_string(ReplayScreenshots mode) {
@@ -38,26 +49,11 @@ const char* to_string(ReplayScreenshots mode) {
 }
 
 json solve_path_json(const SolvePathCounts& c) {
-    auto paths = [](const int* counts) {
-        json j = json::object();
-        for (int i = 0; i < kSolvePaths; ++i) {
-            if (counts[i] != 0)
-                j[to_string(static_cast<SolvePath>(i))] = counts[i];
-        }
-        return j;
-    };
-    auto structures = [](const int* counts) {
-        json j = json::object();
-        for (int i = 0; i < kStructurePaths; ++i) {
-            if (counts[i] != 0)
-                j[to_string(static_cast<StructurePath>(i))] = counts[i];
-        }
-        return j;
-    };
-    return {{"previews", paths(c.preview)},
-            {"commits", paths(c.commit)},
-            {"preview_structures", structures(c.preview_structure)},
-            {"commit_structures", structures(c.commit_structure)}};
+    return {
+        {"previews", counts_by_name<SolvePath>(c.preview, kSolvePaths)},
+        {"commits", counts_by_name<SolvePath>(c.commit, kSolvePaths)},
+        {"preview_structures", counts_by_name<StructurePath>(c.preview_structure, kStructurePaths)},
+        {"commit_structures", counts_by_name<StructurePath>(c.commit_structure, kStructurePaths)}};
 }
 
 CommandLog::CommandLog(std::string path) : path_(std::move(path)), file_(path_) {
