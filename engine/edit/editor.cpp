@@ -42,6 +42,19 @@ size_t vector_bytes(const std::vector<T>& v) {
     return v.capacity() * sizeof(T);
 }
 
+//! A command's job over `doc` at the pose the job starts from: run(rest, that document, command).
+template <class C>
+std::function<JobOutput(const Pose&, Progress*)> job_at_pose(
+    std::shared_ptr<const Mesh> rest, Document doc, C command,
+    JobOutput (*run)(const Mesh&, const Document&, const C&)) {
+    return [rest = std::move(rest), doc = std::move(doc), command = std::move(command), run](
+               const Pose& pose, Progress*) {
+        Document d = doc;
+        d.positions = pose.positions;
+        return run(*rest, d, command);
+    };
+}
+
 }  // namespace
 
 Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> camera,
@@ -124,22 +137,12 @@ void Editor::start_work(const Command& command, const CommandEffects& effects) {
     }
     if (effects.membrane) {
         post_job(kPose, ProblemKind::Membrane,
-                 [rest = rest_, doc, membrane = std::get<MembraneCommand>(command)](
-                     const Pose& pose, Progress*) {
-                     Document d = doc;
-                     d.positions = pose.positions;
-                     return membrane_job(*rest, d, membrane);
-                 });
+                 job_at_pose(rest_, doc, std::get<MembraneCommand>(command), membrane_job));
         moves = true;
     }
     if (effects.parameterize) {
         post_job(kUv, ProblemKind::Parameterization,
-                 [rest = rest_, doc, parameterize = std::get<ParameterizeCommand>(command)](
-                     const Pose& pose, Progress*) {
-                     Document d = doc;
-                     d.positions = pose.positions;
-                     return parameterize_job(*rest, d, parameterize);
-                 });
+                 job_at_pose(rest_, doc, std::get<ParameterizeCommand>(command), parameterize_job));
     }
     // Every field depends on the positions (curvature, eigenvectors, the cotangent weights of
     // interpolation, distortion): new positions recompute it, after them.

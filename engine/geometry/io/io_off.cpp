@@ -29,6 +29,16 @@ public:
         }
         return false;
     }
+    //! Line `k` of the `count` lines of `what` ("vertices"); a file that ends before it is
+    //! refused.
+    std::string_view record(std::int64_t k, std::int64_t count, const char* what) {
+        std::string_view line;
+        if (!next(line)) {
+            fail("expected " + std::to_string(count) + " " + what + ", file ends after " +
+                 std::to_string(k));
+        }
+        return line;
+    }
     std::size_t remaining() const { return lines_.remaining(); }
 
     [[noreturn]] void fail(const std::string& what) const {
@@ -109,10 +119,7 @@ Mesh parse_off(std::string_view text, const std::string& name) {
     std::vector<double> positions;
     positions.reserve(3 * bounded_count(nv, lines.remaining(), 6));
     for (std::int64_t v = 0; v < nv; ++v) {
-        if (!lines.next(line)) {
-            lines.fail("expected " + std::to_string(nv) + " vertices, file ends after " +
-                       std::to_string(v));
-        }
+        line = lines.record(v, nv, "vertices");
         std::string_view rest = line, token;
         for (int k = 0; k < 3; ++k) {
             double x = 0;
@@ -130,10 +137,7 @@ Mesh parse_off(std::string_view text, const std::string& name) {
     offsets.reserve(bounded_count(nf, lines.remaining(), 8) + 1);
     corners.reserve(3 * bounded_count(nf, lines.remaining(), 8));
     for (std::int64_t f = 0; f < nf; ++f) {
-        if (!lines.next(line)) {
-            lines.fail("expected " + std::to_string(nf) + " faces, file ends after " +
-                       std::to_string(f));
-        }
+        line = lines.record(f, nf, "faces");
         std::string_view rest = line, token;
         std::int64_t n = 0;
         if (!next_token(rest, token) || !parse_int(token, n)) {

@@ -24,6 +24,26 @@ struct Welder {
     }
 };
 
+// One side of a welded solid: the (nu + 1) × (nv + 1) points at(i, j), each quad cut into two
+// triangles along its diagonal.
+template <class At>
+void add_welded_patch(Welder& welder, std::vector<std::array<int, 3>>& T, const At& at, int nu,
+                      int nv) {
+    std::vector<int> id((nu + 1) * (nv + 1));
+    for (int j = 0; j <= nv; ++j) {
+        for (int i = 0; i <= nu; ++i)
+            id[j * (nu + 1) + i] = welder.add(at(i, j));
+    }
+    for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            const int a = id[j * (nu + 1) + i], b = id[j * (nu + 1) + i + 1];
+            const int c = id[(j + 1) * (nu + 1) + i], d = id[(j + 1) * (nu + 1) + i + 1];
+            T.push_back({a, b, d});
+            T.push_back({a, d, c});
+        }
+    }
+}
+
 MatrixXd to_matrix(const std::vector<Vector3d>& points) {
     MatrixXd V(points.size(), 3);
     for (size_t i = 0; i < points.size(); ++i)
@@ -137,21 +157,11 @@ Mesh cube(int n, double size) {
                   {Vector3d(1, -1, -1), 2 * Y, 2 * Z}, {Vector3d(-1, 1, -1), -2 * Y, 2 * Z},
                   {Vector3d(-1, 1, -1), 2 * Z, 2 * X}, {Vector3d(-1, -1, -1), 2 * X, 2 * Z}};
     for (const Side& s : sides) {
-        std::vector<int> id((n + 1) * (n + 1));
-        for (int j = 0; j <= n; ++j) {
-            for (int i = 0; i <= n; ++i) {
-                const Vector3d p = s.o + s.u * (double(i) / n) + s.v * (double(j) / n);
-                id[j * (n + 1) + i] = welder.add(p * (size / 2));
-            }
-        }
-        for (int j = 0; j < n; ++j) {
-            for (int i = 0; i < n; ++i) {
-                const int a = id[j * (n + 1) + i], b = id[j * (n + 1) + i + 1];
-                const int c = id[(j + 1) * (n + 1) + i], d = id[(j + 1) * (n + 1) + i + 1];
-                T.push_back({a, b, d});
-                T.push_back({a, d, c});
-            }
-        }
+        const auto at = [&](int i, int j) {
+            const Vector3d p = s.o + s.u * (double(i) / n) + s.v * (double(j) / n);
+            return Vector3d(p * (size / 2));
+        };
+        add_welded_patch(welder, T, at, n, n);
     }
     return Mesh(to_matrix(welder.points), to_matrix(T));
 }
@@ -188,20 +198,8 @@ Mesh bar(int segments, double length, double width) {
     Welder welder;
     std::vector<std::array<int, 3>> T;
     const int nx = 2, nz = segments;
-    auto quad_strip = [&](auto&& at, int nu, int nv) {
-        std::vector<int> id((nu + 1) * (nv + 1));
-        for (int j = 0; j <= nv; ++j) {
-            for (int i = 0; i <= nu; ++i)
-                id[j * (nu + 1) + i] = welder.add(at(i, j));
-        }
-        for (int j = 0; j < nv; ++j) {
-            for (int i = 0; i < nu; ++i) {
-                const int a = id[j * (nu + 1) + i], b = id[j * (nu + 1) + i + 1];
-                const int c = id[(j + 1) * (nu + 1) + i], d = id[(j + 1) * (nu + 1) + i + 1];
-                T.push_back({a, b, d});
-                T.push_back({a, d, c});
-            }
-        }
+    auto quad_strip = [&](const auto& at, int nu, int nv) {
+        add_welded_patch(welder, T, at, nu, nv);
     };
     const double h = width / 2;
     auto x = [&](int i) { return -h + width * i / nx; };
