@@ -250,6 +250,7 @@ void check_arguments(const CommandFault& r, const SettingsCommand& c) {
             r.fail(std::string("missing argument \"") + o->argument + "\"");
     }
 }
+
 }  // namespace
 
 void CommandFault::fail(const std::string& what) const {

@@ -23,13 +23,11 @@ using nlohmann::json;
 
 namespace {
 
-using namespace command_table;
-
 //! Reads the fields of one command from its JSON object, with messages that name the command
 //! type and the argument.
-class Reader : public CommandFault {
+class Reader : public command_table::CommandFault {
 public:
-    Reader(const json& j, std::string type) : CommandFault(std::move(type)), j_(j) {}
+    Reader(const json& j, std::string type) : command_table::CommandFault(std::move(type)), j_(j) {}
 
     template <class T, class... Extra>
     void operator()(const char* key, T& member, const Extra&... extra) {
@@ -61,7 +59,8 @@ public:
             case OptionKind::Choice: {
                 std::optional<SettingValue> v = argument<std::string>(o);
                 if (v) {
-                    if (const std::string e = choice_error(o, std::get<std::string>(*v));
+                    if (const std::string e =
+                            command_table::choice_error(o, std::get<std::string>(*v));
                         !e.empty())
                         fail(e);
                 }
@@ -243,10 +242,10 @@ Command read_command(const json& j, const std::string& type) {
                 c.arguments.push_back({o->id, std::move(*v)});
         }
     } else {
-        for_each_field(r, c);
+        command_table::for_each_field(r, c);
     }
     Command command = std::move(c);
-    check_ranges(r, command);
+    command_table::check_ranges(r, command);
     r.reject_unused();
     if (j.contains(kFailedMember))
         failed_reason(command) = j[kFailedMember].get<std::string>();
@@ -255,13 +254,13 @@ Command read_command(const json& j, const std::string& type) {
 
 //! The variant index of the command named `type`, or none.
 std::optional<size_t> type_index(const std::string& type) {
-    for (size_t i = 0; i < kTypeNames.size(); ++i) {
-        if (kTypeNames[i] && type == kTypeNames[i])
+    for (size_t i = 0; i < command_table::kTypeNames.size(); ++i) {
+        if (command_table::kTypeNames[i] && type == command_table::kTypeNames[i])
             return i;
     }
     const auto& settings = settings_command_types();
     if (std::find(settings.begin(), settings.end(), type) != settings.end())
-        return kSettingsIndex;
+        return command_table::kSettingsIndex;
     return std::nullopt;
 }
 
@@ -294,8 +293,8 @@ CameraState camera_from_json(const json& j) {
     Reader r(j, "camera");
     Command command = CameraCommand{};
     CameraCommand& c = std::get<CameraCommand>(command);
-    for_each_field(r, c);
-    check_ranges(r, command);
+    command_table::for_each_field(r, c);
+    command_table::check_ranges(r, command);
     CameraState s;
     apply_camera(c, s);
     return s;

@@ -21,13 +21,9 @@
 
 namespace lapedit::command_table {
 
-//! The names of an enum's values (anchor_kind_names).
-template <class E>
-using Names = const NameTable<E>& (*)();
-
 //! One field of a command struct: its JSON key, its member, and what a visitor needs besides
-//! (`Extra`): nothing, the names of a Named member's enum, or the member holding the vertices
-//! that a list has one entry per.
+//! (`Extra`): nothing, the function giving a Named member's names (anchor_kind_names), or the
+//! member holding the vertices that a list has one entry per.
 template <class C, class M, class Extra = std::nullptr_t>
 struct Field {
     const char* key;
@@ -55,6 +51,7 @@ constexpr Row<Fields...> row(const char* name, Fields... fields) {
     return {name, {fields...}};
 }
 
+//! set_view's "mode" and "shading": a flag under a name for each value.
 inline const NameTable<bool>& view_mode_names() {
     static const NameTable<bool> t = {{false, "3d"}, {true, "uv"}};
     return t;

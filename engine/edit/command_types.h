@@ -4,8 +4,9 @@
 //! one struct, SettingsCommand, for the settings commands, whose arguments are the rows of
 //! deform_options()), `Command` the variant of them. Panels, tools, `lap`'s translation, the
 //! Editor and the jobs exchange these; JSON is the session's form of a command only: the table
-//! in command_types.cpp (one entry per command: its name, its fields, their checks) reads one
-//! with command_from_json and writes one with command_to_json. An optional argument is a
+//! in command_table.h (one row per command: its name and its fields) reads one with
+//! command_from_json (command_read.cpp) and writes one with command_to_json
+//! (command_write.cpp); command_checks.cpp holds the checks. An optional argument is a
 //! std::optional, so a command read without it writes back without it, and a number keeps the
 //! form it was written in (2 stays 2, 2.0 stays 2.0): a session re-saves to its own bytes.
 
@@ -63,8 +64,8 @@ struct Named {
 using FailedReason = std::optional<std::string>;
 
 // One struct per command type, in the order of docs/session-format.md; the table in
-// command_types.cpp gives each field's JSON name and checks. Defaults of optional arguments are
-// applied by apply_command (they may depend on the document).
+// command_table.h gives each field's JSON name, command_checks.cpp their checks. Defaults of
+// optional arguments are applied by apply_command (they may depend on the document).
 
 struct AddAnchorCommand {
     int vertex = 0;
