@@ -34,35 +34,113 @@ add_library(lapedit_test_lap_runner STATIC unit/lap_runner.cpp)
 target_link_libraries(lapedit_test_lap_runner PUBLIC lapedit_cli)
 target_include_directories(lapedit_test_lap_runner PRIVATE ${PROJECT_SOURCE_DIR})
 
-# One executable per tests/unit/test_<area>.cpp, so an area builds and runs on its own.
-file(GLOB LAPEDIT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
-foreach(src ${LAPEDIT_UNIT_TESTS})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
+# One test program: its sources, the libraries every unit test links, its ctest registration.
+function(lapedit_unit_test name)
+  add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE lapedit::geometry lapedit::edit lapedit_cli
                         lapedit_test_support lapedit_test_lap_runner GTest::gtest_main)
-  if(name MATCHES "^test_ui_" AND TARGET lapedit_ui)
-    target_link_libraries(${name} PRIVATE lapedit::ui)
+  if(TARGET lapedit_ui)
+    foreach(src ${ARGN})
+      if(src MATCHES "/test_ui_[^/]*$")
+        target_link_libraries(${name} PRIVATE lapedit::ui)
+        break()
+      endif()
+    endforeach()
   endif()
   lapedit_test_paths(${name})
   add_dependencies(${name} lap lapedit)
-  if(name STREQUAL "test_cgal_meshes" OR name STREQUAL "test_session_budget")
+  set(labels)
+  foreach(src ${ARGN})
     # All 143 libcgal-demo meshes through four solvers: ~30 s here, several minutes under ASan,
     # where the same readers and solvers already run in the other tests and the fuzzers. The
     # session budget measures peak memory, which ASan's shadow memory multiplies.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS asan_skip)
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  endif()
-endforeach()
+    if(src MATCHES "/(test_cgal_meshes|test_session_budget)\\.cpp$")
+      set(labels LABELS asan_skip)
+    endif()
+  endforeach()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ${labels})
+  set_property(GLOBAL APPEND PROPERTY LAPEDIT_UNIT_TEST_PROGRAMS ${name})
+endfunction()
+
+# The tests of an area, one program each in the ASan tree (LAPEDIT_UNITY_TESTS); a test file
+# named in no group joins test_group_other. A group holds no test_cgal_meshes or
+# test_session_budget (label asan_skip) beside others: a label applies to a program's tests.
+set(LAPEDIT_TEST_GROUP_mesh test_mesh test_io test_io_hostile test_polygon_io test_normals
+    test_subdivision test_mollification test_layering test_unity_names)
+set(LAPEDIT_TEST_GROUP_operators test_laplacian test_polygon_laplacian test_curvature
+    test_spectral test_interpolation test_factorization test_texture test_parameterization)
+set(LAPEDIT_TEST_GROUP_deform test_arap test_arap_rotation test_bilaplacian test_membrane
+    test_handle_basis test_roi_editing test_anchor_change test_polygon_methods)
+set(LAPEDIT_TEST_GROUP_methods test_editing test_groups test_invariance test_deform_options
+    test_method_registry test_budgets test_copies)
+set(LAPEDIT_TEST_GROUP_edit test_editor test_history test_session test_recovery
+    test_solve_service test_drag_paths test_edit_status test_typed_commands test_sha256)
+set(LAPEDIT_TEST_GROUP_cli test_lap_cli test_lap_editor test_lap_image test_lap_outputs
+    test_polygon_lap test_replay test_replay_ownership test_robustness test_bench_cli)
+set(LAPEDIT_TEST_GROUP_ui test_ui_file test_ui_info test_ui_input test_ui_keys test_ui_layout
+    test_ui_panels test_ui_status test_ui_tools)
+set(LAPEDIT_TEST_GROUP_asan_skip test_cgal_meshes test_session_budget)
+set(LAPEDIT_TEST_GROUPS mesh operators deform methods edit cli ui asan_skip)
+
+# Unity sources for the test programs: an area's test files (up to nine) in one program and one
+# translation unit, so GoogleTest, Eigen and the engine's headers are parsed and their common
+# templates instantiated and instrumented once per area, and an area is one link and one test
+# discovery. tests/sanitize.sh turns it on in the ASan tree; the Release tree keeps
+# one program per file, which a developer rebuilds and runs on its own. File-scope names must be
+# unique among the test files (tests/unit/test_unity_names.cpp checks it in every tree).
+option(LAPEDIT_UNITY_TESTS "Group the test programs by area and compile them as unity sources" OFF)
+
+file(GLOB LAPEDIT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
 # The bench's editor-path rows are part of the lapedit executable; their test compiles them in.
-target_sources(test_bench_editor_path PRIVATE
-               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_editor_path.cpp
-               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_controls.cpp
-               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_figures.cpp
-               ${PROJECT_SOURCE_DIR}/app/lapedit/bench_targets.cpp
-               ${PROJECT_SOURCE_DIR}/app/lapedit/replay_report.cpp)
+set(LAPEDIT_BENCH_EDITOR_PATH_SOURCES
+    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_editor_path.cpp
+    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_controls.cpp
+    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_figures.cpp
+    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_targets.cpp
+    ${PROJECT_SOURCE_DIR}/app/lapedit/replay_report.cpp)
+if(LAPEDIT_UNITY_TESTS)
+  set(grouped)
+  foreach(group ${LAPEDIT_TEST_GROUPS})
+    set(sources)
+    foreach(name ${LAPEDIT_TEST_GROUP_${group}})
+      list(APPEND sources ${CMAKE_CURRENT_SOURCE_DIR}/unit/${name}.cpp)
+      list(APPEND grouped ${name})
+    endforeach()
+    lapedit_unit_test(test_group_${group} ${sources})
+    set_target_properties(test_group_${group} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endforeach()
+  set(others)
+  foreach(src ${LAPEDIT_UNIT_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    if(NOT name IN_LIST grouped AND NOT name STREQUAL "test_bench_editor_path")
+      list(APPEND others ${src})
+    endif()
+  endforeach()
+  if(others)
+    lapedit_unit_test(test_group_other ${others})
+    set_target_properties(test_group_other PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
+  # Its own program: the app sources it compiles in are not unity sources.
+  lapedit_unit_test(test_bench_editor_path ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_bench_editor_path.cpp
+                    ${LAPEDIT_BENCH_EDITOR_PATH_SOURCES})
+else()
+  # One program per tests/unit/test_<area>.cpp, so an area builds and runs on its own.
+  foreach(src ${LAPEDIT_UNIT_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    if(name STREQUAL "test_bench_editor_path")
+      lapedit_unit_test(${name} ${src} ${LAPEDIT_BENCH_EDITOR_PATH_SOURCES})
+    else()
+      lapedit_unit_test(${name} ${src})
+    endif()
+  endforeach()
+endif()
 target_include_directories(test_bench_editor_path PRIVATE ${PROJECT_SOURCE_DIR})
+# The unit test programs of this tree, one a line, and a target that builds them all
+# (tests/sanitize.sh asan-quick runs them).
+get_property(LAPEDIT_UNIT_TEST_PROGRAMS GLOBAL PROPERTY LAPEDIT_UNIT_TEST_PROGRAMS)
+string(REPLACE ";" "\n" programs "${LAPEDIT_UNIT_TEST_PROGRAMS}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/unit_test_programs.txt "${programs}\n")
+add_custom_target(lapedit_unit_tests DEPENDS ${LAPEDIT_UNIT_TEST_PROGRAMS})
 add_subdirectory(tsan)
 
 if(LAPEDIT_BUILD_BENCHMARKS)

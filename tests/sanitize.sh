@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # tests/sanitize.sh MODE — the sanitizer builds (docs/robustness.md, docs/testing.md). Each tree
 # is RelWithDebInfo at -O1 -g1, without the benchmarks and CGAL's bench reference, with ccache,
-# and compiles the engine and ui libraries as unity sources (LAPEDIT_UNITY_BUILD).
+# and compiles the engine and ui libraries as unity sources (LAPEDIT_UNITY_BUILD); the ASan tree
+# also groups the test programs by area, from unity sources (LAPEDIT_UNITY_TESTS).
 #
 #   ci          what ./test.sh runs by default (LAPEDIT_SANITIZERS=0 skips it): tsan,
 #               tsan-editor and asan.
@@ -61,7 +62,8 @@ tsan_environment() {
 
 run_asan() {
   local quick=$1
-  configure build-asan -DLAPEDIT_SANITIZE=address,undefined
+  # The test programs grouped by area and compiled as unity sources (LAPEDIT_UNITY_TESTS).
+  configure build-asan -DLAPEDIT_SANITIZE=address,undefined -DLAPEDIT_UNITY_TESTS=ON
   [ -e build-asan/cgal-data ] || ln -s "$root/build/cgal-data" build-asan/cgal-data
   [ -e build-asan/assimp-data ] || ln -s "$root/build/assimp-data" build-asan/assimp-data
   asan_environment
@@ -80,10 +82,11 @@ run_asan() {
     echo "asan: the whole ctest suite passed with ASan + UBSan (+ LSan but under Xvfb), no report"
     return
   fi
-  # asan-quick: every unit test executable and the session replays.
+  # asan-quick: every unit test program (one per area, or one per file in a tree configured
+  # without LAPEDIT_UNITY_TESTS; CMake lists them) and the session replays.
+  cmake --build build-asan -j"$jobs" --target lapedit_unit_tests test_sessions lap lapedit
   local units=()
-  for src in tests/unit/test_*.cpp; do units+=("$(basename "$src" .cpp)"); done
-  cmake --build build-asan -j"$jobs" --target "${units[@]}" test_sessions lap lapedit
+  mapfile -t units <build-asan/tests/unit_test_programs.txt
   local failed=()
   for t in "${units[@]}"; do
     build-asan/tests/"$t" --gtest_brief=1 >"build-asan/$t.log" 2>&1 || failed+=("$t")

@@ -30,14 +30,14 @@ constexpr int kKeyEnter = 257, kKeyEscape = 256, kKeyBackspace = 259;
 //! Small windows: every frame draws the scene.
 constexpr int kWindowWidth = 800, kWindowHeight = 600;
 
-AppOptions options_for(const std::string& mesh, const std::string& state_dir) {
+AppOptions editor_doors_options_for(const std::string& mesh, const std::string& state_dir) {
     AppOptions o;
     o.mesh_path = mesh;
     o.state_dir = state_dir;
     return o;
 }
 
-void add_three_edits(Editor& e) {
+void editor_doors_add_three_edits(Editor& e) {
     e.execute(nlohmann::json::parse(R"({"type": "add_anchor", "vertex": 0, "kind": "fixed"})"));
     e.execute(nlohmann::json::parse(R"({"type": "add_anchor", "vertex": 201, "kind": "handle"})"));
     e.execute(nlohmann::json::parse(
@@ -208,13 +208,13 @@ struct Edited {
         : state(files.state(state_name)),
           h(
               [&] {
-                  AppOptions o = options_for(files.bar, state);
+                  AppOptions o = editor_doors_options_for(files.bar, state);
                   o.save_as = save_as;
                   return o;
               }(),
               kWindowWidth, kWindowHeight) {
         h.frames(1);
-        add_three_edits(h.app().editor());
+        editor_doors_add_three_edits(h.app().editor());
         h.settle();
         h.app().idle();  // the autosave
         positions = h.app().editor().display_positions();
@@ -396,7 +396,7 @@ TEST(EditorDoors, without_unsaved_edits_every_door_opens_at_once) {
     for (const Door door : kDoors) {
         SCOPED_TRACE(door_name(door));
         const std::string state = files.state("state" + std::to_string(int(door)));
-        HeadlessEditor h(options_for(files.bar, state), kWindowWidth, kWindowHeight);
+        HeadlessEditor h(editor_doors_options_for(files.bar, state), kWindowWidth, kWindowHeight);
         h.frames(2);
         ASSERT_FALSE(h.app().unsaved());
         request_through(h, door, files.target(door));
@@ -462,10 +462,11 @@ TEST(EditorDoors, a_document_replaced_without_being_asked_stays_recoverable) {
 
 TEST(UndoHistoryWindow, undo_redo_name_the_step_and_a_click_walks_to_it) {
     const std::string dir = test::temp_dir();
-    HeadlessEditor h(options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"),
-                     kWindowWidth, kWindowHeight);
+    HeadlessEditor h(
+        editor_doors_options_for(test::source_path("assets/meshes/bar.off"), dir + "/state"),
+        kWindowWidth, kWindowHeight);
     h.frames(2);
-    add_three_edits(h.app().editor());
+    editor_doors_add_three_edits(h.app().editor());
     h.settle();
     h.io().KeyCtrl = true;
     press(h, 'Z');

@@ -15,7 +15,7 @@ namespace {
 
 using test::HeadlessEditor;
 
-AppOptions options_for(const std::string& state_dir) {
+AppOptions editor_layout_options_for(const std::string& state_dir) {
     AppOptions o;
     o.mesh_path = test::source_path("assets/meshes/bar.off");
     o.state_dir = state_dir;
@@ -27,7 +27,7 @@ TEST(EditorLayout, the_panel_width_follows_its_edge_and_the_next_editor_opens_wi
     const std::string state = test::temp_dir() + "/state";
     const std::filesystem::path prefs = std::filesystem::path(state) / "preferences.json";
     {
-        HeadlessEditor h(options_for(state));
+        HeadlessEditor h(editor_layout_options_for(state));
         h.io().BackendFlags |= ImGuiBackendFlags_HasMouseCursors;  // as the GLFW backend sets
         h.frames(3);
         EXPECT_FLOAT_EQ(h.app().ui().panel_width, ui::kSidePanelWidth);
@@ -57,13 +57,13 @@ TEST(EditorLayout, the_panel_width_follows_its_edge_and_the_next_editor_opens_wi
         EXPECT_FLOAT_EQ(j.at("panel_width").get<float>(), h.app().ui().panel_width);
     }
     {
-        HeadlessEditor next(options_for(state));
+        HeadlessEditor next(editor_layout_options_for(state));
         next.frames(2);
         EXPECT_NEAR(next.app().ui().panel_width, ui::kSidePanelWidth + 100, 2.0);
     }
     // A damaged file is no error: the default width serves.
     std::ofstream(prefs) << "{ not json";
-    HeadlessEditor third(options_for(state));
+    HeadlessEditor third(editor_layout_options_for(state));
     third.frames(2);
     EXPECT_FLOAT_EQ(third.app().ui().panel_width, ui::kSidePanelWidth);
 }

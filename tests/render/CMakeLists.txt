@@ -12,13 +12,25 @@ function(lapedit_render_test name)
   target_compile_options(${name} PRIVATE ${LAPEDIT_WARNINGS})
 endfunction()
 
-lapedit_render_test(test_render_camera lapedit::render_core)
-lapedit_render_test(test_render_picking lapedit::picking)
-lapedit_render_test(test_render_images lapedit::render_core)
+if(LAPEDIT_UNITY_TESTS)
+  # The three GL-free programs as one, from unity sources (tests/CMakeLists.txt).
+  add_executable(test_group_render test_render_camera.cpp test_render_picking.cpp
+                                   test_render_images.cpp)
+  target_link_libraries(test_group_render PRIVATE lapedit::render_core lapedit::picking
+                                                  lapedit_test_support GTest::gtest_main)
+  lapedit_test_paths(test_group_render)
+  target_compile_options(test_group_render PRIVATE ${LAPEDIT_WARNINGS})
+  set_target_properties(test_group_render PROPERTIES UNITY_BUILD ON)
+  gtest_discover_tests(test_group_render DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+else()
+  lapedit_render_test(test_render_camera lapedit::render_core)
+  lapedit_render_test(test_render_picking lapedit::picking)
+  lapedit_render_test(test_render_images lapedit::render_core)
+  foreach(name test_render_camera test_render_picking test_render_images)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endforeach()
+endif()
 lapedit_render_test(test_render_gl lapedit::render OpenGL::OpenGL)
-foreach(name test_render_camera test_render_picking test_render_images)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-endforeach()
 # Headless means no display server: the GL tests run with DISPLAY removed from the environment.
 gtest_discover_tests(test_render_gl DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS "gl" ENVIRONMENT_MODIFICATION "DISPLAY=unset:")

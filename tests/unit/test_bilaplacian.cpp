@@ -35,7 +35,7 @@ SparseMatrix full_bilaplacian(const Mesh& mesh) {
     return SparseMatrix(L * inv_mass.asDiagonal() * L);
 }
 
-MatrixXd rest_rows(const Mesh& mesh, const std::vector<int>& ids) {
+MatrixXd bilaplacian_rest_rows(const Mesh& mesh, const std::vector<int>& ids) {
     MatrixXd T(ids.size(), 3);
     for (size_t i = 0; i < ids.size(); ++i)
         T.row(i) = mesh.positions().row(ids[i]);
@@ -91,7 +91,7 @@ TEST(DeformationPatch, has_the_roi_then_two_rings) {
 TEST(Bilaplacian, handles_at_rest_leave_the_mesh_bitwise_unchanged) {
     const Mesh mesh = jittered_icosphere(3, 0.2);
     const std::vector<int> handles{0, 100, 300, 500};
-    const MatrixXd T = rest_rows(mesh, handles);
+    const MatrixXd T = bilaplacian_rest_rows(mesh, handles);
     EXPECT_EQ(bilaplacian_deform(mesh, handles, {}, T), mesh.positions());
     const std::vector<int> roi = vertices_within(mesh, 100, 0.8);
     EXPECT_EQ(bilaplacian_deform(mesh, {100}, roi, T.row(1)), mesh.positions());
@@ -111,7 +111,7 @@ TEST(Bilaplacian, outside_the_roi_is_bitwise_unchanged_and_handles_reach_their_t
     const Mesh mesh = jittered_icosphere(4, 0.2);
     const std::vector<int> roi = vertices_within(mesh, 10, 0.9);
     const std::vector<int> handles{10};
-    const MatrixXd T = rest_rows(mesh, handles) * 1.3;
+    const MatrixXd T = bilaplacian_rest_rows(mesh, handles) * 1.3;
     BilaplacianData data;
     bilaplacian_precompute(mesh, handles, roi, {}, data);
     const MatrixXd X = bilaplacian_solve(data, T);
@@ -133,7 +133,7 @@ TEST(Bilaplacian, displacement_is_biharmonic_at_every_free_vertex) {
     const Mesh mesh = jittered_icosphere(4, 0.3);
     const SparseMatrix Q = full_bilaplacian(mesh);
     const std::vector<int> handles{3, 400, 1500, 2200};
-    MatrixXd T = rest_rows(mesh, handles);
+    MatrixXd T = bilaplacian_rest_rows(mesh, handles);
     T.row(0) += Eigen::RowVector3d(0.2, 0.1, -0.3);
     T.row(2) += Eigen::RowVector3d(-0.1, 0.4, 0.0);
     {
@@ -154,7 +154,7 @@ TEST(Bilaplacian, equals_a_dense_kkt_solve_of_the_same_energy) {
     const int n = mesh.num_vertices();
     const std::vector<int> roi = vertices_within(mesh, 0, 1.4);
     const std::vector<int> handles{0, roi[roi.size() / 2]};
-    MatrixXd T = rest_rows(mesh, handles);
+    MatrixXd T = bilaplacian_rest_rows(mesh, handles);
     T.row(0) += Eigen::RowVector3d(0.3, -0.2, 0.5);
     T.row(1) += Eigen::RowVector3d(-0.1, 0.0, 0.2);
     const MatrixXd X = bilaplacian_deform(mesh, handles, roi, T);
@@ -200,7 +200,7 @@ TEST(Bilaplacian, reproduces_a_cubic_height_field_on_a_planar_grid) {
                 handles.push_back(j * (N + 1) + i);
         }
     }
-    MatrixXd T = rest_rows(mesh, handles);
+    MatrixXd T = bilaplacian_rest_rows(mesh, handles);
     for (int r = 0; r < T.rows(); ++r)
         T(r, 2) = f(T(r, 0), T(r, 1));
     const MatrixXd X = bilaplacian_deform(mesh, handles, {}, T);
@@ -224,7 +224,7 @@ std::pair<double, double> boundary_ring_displacements(int N) {
     const int center = (N / 2) * (N + 1) + N / 2;
     const std::vector<int> roi = vertices_within(mesh, center, 0.3);
     const std::vector<int> handles = vertices_within(mesh, center, 0.08);
-    MatrixXd T = rest_rows(mesh, handles);
+    MatrixXd T = bilaplacian_rest_rows(mesh, handles);
     T.col(2).array() += 0.2;
     const MatrixXd d_bi = bilaplacian_deform(mesh, handles, roi, T) - mesh.positions();
 
@@ -239,7 +239,7 @@ std::pair<double, double> boundary_ring_displacements(int N) {
             known.push_back(v);
     }
     MatrixXd Y = MatrixXd::Zero(known.size(), 3);
-    Y.topRows(handles.size()) = T - rest_rows(mesh, handles);
+    Y.topRows(handles.size()) = T - bilaplacian_rest_rows(mesh, handles);
     MinQuadWithFixedData harmonic;
     min_quad_with_fixed_precompute(symmetric_laplacian(mesh), known, harmonic);
     const MatrixXd d_harm = min_quad_with_fixed_solve(harmonic, MatrixXd(), Y);
@@ -276,7 +276,7 @@ TEST(Bilaplacian, a_precompute_serves_many_solves_and_is_linear_in_the_targets) 
     const std::vector<int> handles{0, 200, 400};
     BilaplacianData data;
     bilaplacian_precompute(mesh, handles, {}, {}, data);
-    const MatrixXd rest = rest_rows(mesh, handles);
+    const MatrixXd rest = bilaplacian_rest_rows(mesh, handles);
     MatrixXd A = rest, B = rest;
     A(0, 2) += 0.3;
     B(1, 0) -= 0.2;
@@ -301,7 +301,7 @@ TEST(Bilaplacian, real_mesh_with_roi_stays_biharmonic) {
 TEST(Bilaplacian, every_roi_vertex_a_handle_needs_no_system) {
     const Mesh mesh = icosphere(2);
     const std::vector<int> ids{4, 5};
-    MatrixXd T = rest_rows(mesh, ids);
+    MatrixXd T = bilaplacian_rest_rows(mesh, ids);
     T.array() += 0.1;
     const MatrixXd X = bilaplacian_deform(mesh, ids, ids, T);
     EXPECT_EQ(X.row(4), T.row(0));

@@ -58,7 +58,7 @@ std::string refusal(const Mesh& mesh, const SpectralOptions& options) {
 }
 
 // A bar bent by its top vertex, the bottom one fixed.
-struct BentBar {
+struct BudgetsBentBar {
     Mesh mesh = bar(20);
     std::vector<int> handles{0, mesh.num_vertices() - 1};
     MatrixXd targets() const {
@@ -176,7 +176,7 @@ TEST(SpectralBudget, a_cancelled_eigensolve_stops_between_lanczos_steps) {
 }
 
 TEST(Progress, an_arap_run_reports_monotone_fractions_and_the_same_bits) {
-    const BentBar b;
+    const BudgetsBentBar b;
     ArapOptions options;
     options.iterations = 5;
     ArapData data, same;
@@ -197,7 +197,7 @@ TEST(Progress, an_arap_run_reports_monotone_fractions_and_the_same_bits) {
 }
 
 TEST(Progress, cancelling_stops_an_arap_run_and_leaves_its_guess) {
-    const BentBar b;
+    const BudgetsBentBar b;
     ArapOptions options;
     ArapData data;
     arap_precompute(b.mesh, b.handles, {}, options, data);

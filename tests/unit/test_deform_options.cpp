@@ -52,7 +52,7 @@ OptionValue other_value(const DeformOption& o) {
     return d;
 }
 
-std::string text_of(const OptionValue& v) {
+std::string deform_options_text_of(const OptionValue& v) {
     if (const bool* b = std::get_if<bool>(&v))
         return *b ? "true" : "false";
     if (const int* i = std::get_if<int>(&v))
@@ -148,7 +148,7 @@ json json_of(const OptionValue& v) {
         v);
 }
 
-std::string refusal(const json& j) {
+std::string deform_options_refusal(const json& j) {
     try {
         command_from_json(j);
     } catch (const InvalidInputException& e) {
@@ -199,27 +199,30 @@ TEST(DeformOptions, every_row_is_an_argument_of_its_settings_command) {
         json missing = j;
         missing.erase(o.argument);
         if (o.required) {
-            EXPECT_EQ(refusal(missing), who + "missing argument \"" + o.argument + "\"");
+            EXPECT_EQ(deform_options_refusal(missing),
+                      who + "missing argument \"" + o.argument + "\"");
         } else {
-            EXPECT_EQ(refusal(missing), "accepted");
+            EXPECT_EQ(deform_options_refusal(missing), "accepted");
         }
         json wrong = j;
         wrong[o.argument] = o.kind == OptionKind::Choice ? json(1) : json("x");
-        EXPECT_EQ(refusal(wrong).rfind(who + "\"" + o.argument + "\" must be", 0), 0u)
-            << refusal(wrong);
+        EXPECT_EQ(deform_options_refusal(wrong).rfind(who + "\"" + o.argument + "\" must be", 0),
+                  0u)
+            << deform_options_refusal(wrong);
         if (o.kind == OptionKind::Choice) {
             wrong[o.argument] = "no such name";
-            EXPECT_NE(refusal(wrong).find("must be one of"), std::string::npos);
+            EXPECT_NE(deform_options_refusal(wrong).find("must be one of"), std::string::npos);
         }
         if (o.kind == OptionKind::Int || o.kind == OptionKind::Double) {
             wrong[o.argument] =
                 o.kind == OptionKind::Int ? json(static_cast<int>(o.max) + 1) : json(o.max + 1);
-            EXPECT_EQ(refusal(wrong).rfind(who + "\"" + o.name + "\" must be in", 0), 0u)
-                << refusal(wrong);
+            EXPECT_EQ(deform_options_refusal(wrong).rfind(who + "\"" + o.name + "\" must be in", 0),
+                      0u)
+                << deform_options_refusal(wrong);
         }
         json unknown = j;
         unknown["bogus"] = 1;
-        EXPECT_EQ(refusal(unknown), who + "unknown argument \"bogus\"");
+        EXPECT_EQ(deform_options_refusal(unknown), who + "unknown argument \"bogus\"");
 
         // What the panel emits for it re-reads to the same bytes.
         const json emitted = command_to_json(option_command(with(o, value), o.id));
@@ -237,7 +240,7 @@ TEST(DeformOptions, every_lap_flag_reaches_the_deform_settings) {
             OptionValue expected;
             if (lap.value_name) {
                 expected = other_value(o);
-                args.push_back(text_of(expected));
+                args.push_back(deform_options_text_of(expected));
             } else {
                 const DeformSettings set = with(
                     o, o.kind == OptionKind::Bool ? OptionValue(std::string(lap.sets) == "true")
@@ -251,7 +254,7 @@ TEST(DeformOptions, every_lap_flag_reaches_the_deform_settings) {
             EXPECT_NE(lap::lap_usage().find(std::string("  ") + lap.flag), std::string::npos);
             if (lap.value_name && o.kind != OptionKind::Choice && o.kind != OptionKind::Bool) {
                 // Out of its range: refused, naming the flag and the option.
-                const std::string bad = text_of(o.max + 1);
+                const std::string bad = deform_options_text_of(o.max + 1);
                 try {
                     lap::parse_lap_options({"m.off", lap.flag, bad});
                     ADD_FAILURE() << "accepted " << bad;

@@ -21,7 +21,7 @@
 namespace lapedit {
 namespace {
 
-nlohmann::json point(const Vector3d& p) {
+nlohmann::json edit_status_point(const Vector3d& p) {
     return nlohmann::json::array({p.x(), p.y(), p.z()});
 }
 
@@ -132,10 +132,10 @@ TEST(Problems, a_failed_field_and_a_failed_deformation_are_kept_apart) {
 // ---- a group made on a deformed shape keeps the shape still ----
 
 // The bar bent by a fixed group at one end and a handle group moved at the other.
-struct BentBar {
+struct EditStatusBentBar {
     Mesh mesh = bar(16);
     std::vector<int> low, high, middle;
-    BentBar() {
+    EditStatusBentBar() {
         for (int v = 0; v < mesh.num_vertices(); ++v) {
             const double z = mesh.positions()(v, 2);
             if (z < 0.3)
@@ -171,14 +171,15 @@ TEST(GroupOnDeformedShape, fit_affine_is_exact_on_an_affine_image_and_near_ident
 }
 
 TEST(GroupOnDeformedShape, a_translated_shape_does_not_move_when_a_group_is_made) {
-    const BentBar b;
+    const EditStatusBentBar b;
     Editor editor(b.mesh);
     // Every constraint moved by the same translation: the solution is the translated mesh.
     editor.execute({{"type", "add_group"}, {"vertices", b.low}, {"kind", "fixed"}});
     editor.execute({{"type", "add_group"}, {"vertices", b.high}, {"kind", "handle"}});
     for (const int g : {0, 1}) {
-        editor.execute(
-            {{"type", "transform_group"}, {"group", g}, {"translate", point({0.4, -0.2, 0.7})}});
+        editor.execute({{"type", "transform_group"},
+                        {"group", g},
+                        {"translate", edit_status_point({0.4, -0.2, 0.7})}});
     }
     editor.finish();
     const MatrixXd before = shown(editor);
@@ -199,12 +200,13 @@ TEST(GroupOnDeformedShape, a_translated_shape_does_not_move_when_a_group_is_made
 }
 
 TEST(GroupOnDeformedShape, a_bent_shape_barely_moves_where_the_identity_would_snap_it_back) {
-    const BentBar b;
+    const EditStatusBentBar b;
     Editor editor(b.mesh);
     editor.execute({{"type", "add_group"}, {"vertices", b.low}, {"kind", "fixed"}});
     editor.execute({{"type", "add_group"}, {"vertices", b.high}, {"kind", "handle"}});
-    editor.execute(
-        {{"type", "transform_group"}, {"group", 1}, {"translate", point({1.0, 0.0, 0.0})}});
+    editor.execute({{"type", "transform_group"},
+                    {"group", 1},
+                    {"translate", edit_status_point({1.0, 0.0, 0.0})}});
     editor.finish();
     const MatrixXd before = shown(editor);
     const double bend = (before - b.mesh.positions()).cwiseAbs().maxCoeff();
@@ -231,7 +233,7 @@ TEST(GroupOnDeformedShape, a_bent_shape_barely_moves_where_the_identity_would_sn
 }
 
 TEST(GroupOnDeformedShape, on_the_rest_pose_the_group_starts_at_the_identity_and_records_none) {
-    const BentBar b;
+    const EditStatusBentBar b;
     Editor editor(b.mesh);
     editor.execute({{"type", "add_group"}, {"vertices", b.low}, {"kind", "fixed"}});
     editor.finish();

@@ -18,16 +18,17 @@ using nlohmann::json;
 
 namespace {
 
-json point(const Vector3d& p) {
+json editor_point(const Vector3d& p) {
     return {p.x(), p.y(), p.z()};
 }
 
 std::vector<json> drag_session(const Mesh& mesh) {
-    return {{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
-            {{"type", "add_anchor"}, {"vertex", 100}, {"kind", "handle"}},
-            {{"type", "move_anchor"},
-             {"vertex", 100},
-             {"position", point(Vector3d(mesh.positions().row(100)) + Vector3d(0.3, 0.2, 0))}}};
+    return {
+        {{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
+        {{"type", "add_anchor"}, {"vertex", 100}, {"kind", "handle"}},
+        {{"type", "move_anchor"},
+         {"vertex", 100},
+         {"position", editor_point(Vector3d(mesh.positions().row(100)) + Vector3d(0.3, 0.2, 0))}}};
 }
 
 }  // namespace
@@ -83,7 +84,7 @@ TEST(Editor, arap_commits_do_not_depend_on_the_previews_before_them) {
         }
         editor.execute({{"type", "move_anchor"},
                         {"vertex", top},
-                        {"position", point(start + Vector3d(1, 0, -0.5))}});
+                        {"position", editor_point(start + Vector3d(1, 0, -0.5))}});
         editor.finish();
         return *editor.document().positions;
     };
@@ -219,9 +220,9 @@ TEST(Editor, move_anchors_moves_several_anchors_in_one_step_as_single_moves_woul
     }
     together.execute({{"type", "move_anchors"},
                       {"vertices", {200, 100}},
-                      {"positions", {point(p200 + d), point(p100 + d)}}});
-    apart.execute({{"type", "move_anchor"}, {"vertex", 100}, {"position", point(p100 + d)}});
-    apart.execute({{"type", "move_anchor"}, {"vertex", 200}, {"position", point(p200 + d)}});
+                      {"positions", {editor_point(p200 + d), editor_point(p100 + d)}}});
+    apart.execute({{"type", "move_anchor"}, {"vertex", 100}, {"position", editor_point(p100 + d)}});
+    apart.execute({{"type", "move_anchor"}, {"vertex", 200}, {"position", editor_point(p200 + d)}});
     together.finish();
     apart.finish();
     EXPECT_EQ(together.commands().size(), 4u);
@@ -242,16 +243,17 @@ TEST(Editor, move_anchors_moves_several_anchors_in_one_step_as_single_moves_woul
     };
     EXPECT_NE(message({{"type", "move_anchors"},
                        {"vertices", {100, 5}},
-                       {"positions", {point(p100), point(p100)}}})
+                       {"positions", {editor_point(p100), editor_point(p100)}}})
                   .find("move_anchors: vertex 5 is not anchored"),
               std::string::npos);
-    EXPECT_NE(
-        message({{"type", "move_anchors"}, {"vertices", {100, 200}}, {"positions", {point(p100)}}})
-            .find("one [x, y, z] per vertex (2)"),
-        std::string::npos);
+    EXPECT_NE(message({{"type", "move_anchors"},
+                       {"vertices", {100, 200}},
+                       {"positions", {editor_point(p100)}}})
+                  .find("one [x, y, z] per vertex (2)"),
+              std::string::npos);
     EXPECT_NE(message({{"type", "move_anchors"},
                        {"vertices", {100, 100}},
-                       {"positions", {point(p100), point(p100)}}})
+                       {"positions", {editor_point(p100), editor_point(p100)}}})
                   .find("listed twice"),
               std::string::npos);
     EXPECT_NE(
@@ -333,10 +335,11 @@ TEST(Editor, the_residual_is_zero_for_a_translation_and_grows_with_a_bend) {
     const Mesh mesh = bar(6);
     const int top = mesh.num_vertices() - 1;
     Editor editor(mesh);
-    editor.execute({{"type", "add_anchor"},
-                    {"vertex", 0},
-                    {"kind", "handle"},
-                    {"position", point(Vector3d(mesh.positions().row(0)) + Vector3d(1, 2, 3))}});
+    editor.execute(
+        {{"type", "add_anchor"},
+         {"vertex", 0},
+         {"kind", "handle"},
+         {"position", editor_point(Vector3d(mesh.positions().row(0)) + Vector3d(1, 2, 3))}});
     editor.finish();
     EXPECT_LE(editor.last_residual(), 1e-9);
     editor.execute({{"type", "add_anchor"}, {"vertex", top}, {"kind", "handle"}});
@@ -370,11 +373,11 @@ std::vector<CommandJson> roi_without_anchors(const Mesh& mesh) {
             {{"type", "add_anchor"}, {"vertex", 100}, {"kind", "handle"}},
             {{"type", "move_anchor"},
              {"vertex", 100},
-             {"position", point(Vector3d(mesh.positions().row(100)) + Vector3d(0.2, 0, 0))}},
+             {"position", editor_point(Vector3d(mesh.positions().row(100)) + Vector3d(0.2, 0, 0))}},
             {{"type", "roi_set"}, {"vertices", roi}},
             {{"type", "move_anchor"},
              {"vertex", 100},
-             {"position", point(Vector3d(mesh.positions().row(100)) + Vector3d(0.3, 0, 0))}},
+             {"position", editor_point(Vector3d(mesh.positions().row(100)) + Vector3d(0.3, 0, 0))}},
             {{"type", "show_field"}, {"field", "mean_curvature"}}};
 }
 
@@ -617,7 +620,8 @@ TEST(Editor, apply_shape_as_rest_keeps_the_shape_and_deforms_from_it_undoably) {
     for (size_t i = 5; i < commands.size(); ++i)
         editor.execute(commands[i]);
     const Vector3d target = shape.row(200).transpose() + Vector3d(0, 0.25, 0);
-    commands.push_back({{"type", "move_anchor"}, {"vertex", 200}, {"position", point(target)}});
+    commands.push_back(
+        {{"type", "move_anchor"}, {"vertex", 200}, {"position", editor_point(target)}});
     editor.execute(commands.back());
     editor.finish();
     // The least-squares solution on the applied rest pose (a new factorization, not the
@@ -744,7 +748,8 @@ TEST(Editor, undo_memory_is_bounded_by_its_budget_and_the_session_keeps_every_co
     Vector3d target;
     for (int i = 0; i < n; ++i) {
         target = Vector3d(mesh.positions().row(top)) + Vector3d(1e-5 * i, 0, 0);
-        editor.execute({{"type", "move_anchor"}, {"vertex", top}, {"position", point(target)}});
+        editor.execute(
+            {{"type", "move_anchor"}, {"vertex", top}, {"position", editor_point(target)}});
         if (i % 10000 == 0) {
             editor.execute({{"type", "update"}});
             editor.finish();

@@ -67,14 +67,14 @@ MatrixXd frame_targets(const MatrixXd& fixed, const std::vector<BasisBlock>& blo
 
 // The anchors of every test: 6 spread over the sphere; 0 and 1 stay fixed, 2 and 3 are single
 // handles, 4 and 5 one affine region with their rest positions.
-struct Controls {
+struct HandleBasisControls {
     std::vector<int> ids;
     std::vector<BasisBlock> blocks;
     std::vector<Matrix34d> maps;
 };
 
-Controls controls(const Mesh& mesh, const std::vector<int>& ids) {
-    Controls c;
+HandleBasisControls controls(const Mesh& mesh, const std::vector<int>& ids) {
+    HandleBasisControls c;
     c.ids = ids;
     c.blocks = {single_handle_block(2), single_handle_block(3),
                 affine_region_block({4, 5}, rows_of(mesh.positions(), {ids[4], ids[5]}))};
@@ -83,7 +83,7 @@ Controls controls(const Mesh& mesh, const std::vector<int>& ids) {
 }
 
 template <class Data, class Solve>
-void expect_basis_matches_solve(const Data& data, const Mesh& mesh, const Controls& c,
+void expect_basis_matches_solve(const Data& data, const Mesh& mesh, const HandleBasisControls& c,
                                 Solve solve) {
     HandleBasis basis;
     ASSERT_TRUE(handle_basis_precompute(data, c.blocks, basis));
@@ -107,7 +107,7 @@ const std::vector<int> kAnchors = {0, 40, 100, 250, 300, 301};
 
 TEST(HandleBasis, least_squares_matches_the_solve) {
     const Mesh mesh = jittered_sphere(3);
-    const Controls c = controls(mesh, kAnchors);
+    const HandleBasisControls c = controls(mesh, kAnchors);
     for (const bool restore : {true, false}) {
         EditingOptions o;
         o.restore_anchors = restore;
@@ -121,7 +121,7 @@ TEST(HandleBasis, least_squares_matches_the_solve) {
 
 TEST(HandleBasis, hard_constraints_match_the_solve) {
     const Mesh mesh = jittered_sphere(3);
-    const Controls c = controls(mesh, kAnchors);
+    const HandleBasisControls c = controls(mesh, kAnchors);
     HardEditingData data;
     hard_editing_precompute(mesh, c.ids, {}, data);
     expect_basis_matches_solve(data, mesh, c,
@@ -130,7 +130,7 @@ TEST(HandleBasis, hard_constraints_match_the_solve) {
 
 TEST(HandleBasis, bilaplacian_matches_the_solve_with_and_without_roi) {
     const Mesh mesh = jittered_sphere(3);
-    const Controls c = controls(mesh, kAnchors);
+    const HandleBasisControls c = controls(mesh, kAnchors);
     BilaplacianData whole;
     bilaplacian_precompute(mesh, c.ids, {}, {}, whole);
     expect_basis_matches_solve(whole, mesh, c,
@@ -151,7 +151,7 @@ TEST(HandleBasis, bilaplacian_matches_the_solve_with_and_without_roi) {
 
 TEST(HandleBasis, roi_editing_matches_the_solve_in_both_handle_modes) {
     const Mesh mesh = jittered_sphere(3);
-    const Controls c = controls(mesh, kAnchors);
+    const HandleBasisControls c = controls(mesh, kAnchors);
     std::vector<int> roi;
     for (int v = 0; v < mesh.num_vertices(); ++v) {
         if (mesh.positions()(v, 2) < 0.9)  // all but a cap: the cap's vertices are held
@@ -172,7 +172,7 @@ TEST(HandleBasis, roi_editing_matches_the_solve_in_both_handle_modes) {
 
 TEST(HandleBasis, hard_anchors_land_exactly_and_fixed_ones_stay) {
     const Mesh mesh = jittered_sphere(2);
-    const Controls c = controls(mesh, {0, 10, 20, 30, 40, 41});
+    const HandleBasisControls c = controls(mesh, {0, 10, 20, 30, 40, 41});
     HardEditingData data;
     hard_editing_precompute(mesh, c.ids, {}, data);
     HandleBasis basis;
@@ -190,7 +190,7 @@ TEST(HandleBasis, hard_anchors_land_exactly_and_fixed_ones_stay) {
 
 TEST(HandleBasis, a_moved_fixed_anchor_makes_the_offset_stale) {
     const Mesh mesh = jittered_sphere(2);
-    const Controls c = controls(mesh, {0, 10, 20, 30, 40, 41});
+    const HandleBasisControls c = controls(mesh, {0, 10, 20, 30, 40, 41});
     LeastSquaresEditingData data;
     least_squares_editing_precompute(mesh, c.ids, {}, data);
     HandleBasis basis;
@@ -208,7 +208,7 @@ TEST(HandleBasis, a_moved_fixed_anchor_makes_the_offset_stale) {
 
 TEST(HandleBasis, refuses_above_the_byte_cap_and_bad_blocks) {
     const Mesh mesh = jittered_sphere(2);
-    const Controls c = controls(mesh, {0, 10, 20, 30, 40, 41});
+    const HandleBasisControls c = controls(mesh, {0, 10, 20, 30, 40, 41});
     LeastSquaresEditingData data;
     least_squares_editing_precompute(mesh, c.ids, {}, data);
     HandleBasis basis;

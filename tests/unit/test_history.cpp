@@ -19,7 +19,7 @@ using nlohmann::json;
 
 namespace {
 
-json point(const Vector3d& p) {
+json history_point(const Vector3d& p) {
     return {p.x(), p.y(), p.z()};
 }
 
@@ -41,18 +41,22 @@ std::vector<CommandJson> every_kind(const Mesh& mesh) {
     return {
         {{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}},
         {{"type", "add_anchor"}, {"vertex", top}, {"kind", "handle"}},
-        {{"type", "move_anchor"}, {"vertex", top}, {"position", point(p_top + Vector3d(1, 0, 0))}},
+        {{"type", "move_anchor"},
+         {"vertex", top},
+         {"position", history_point(p_top + Vector3d(1, 0, 0))}},
         {{"type", "move_anchor"}, {"vertex", top}, {"position", {-0.0, 0.0, 6.0}}},
         {{"type", "set_anchor"}, {"vertex", top}, {"kind", "fixed"}},
         {{"type", "set_anchor"}, {"vertex", top}, {"kind", "handle"}},
         {{"type", "move_anchors"},
          {"vertices", {top, 0}},
-         {"positions", {point(p_top + Vector3d(0.5, 0, 0)), {0.0, 0.0, -0.1}}}},
+         {"positions", {history_point(p_top + Vector3d(0.5, 0, 0)), {0.0, 0.0, -0.1}}}},
         {{"type", "set_weights"}, {"weights", "uniform"}},
         {{"type", "set_anchor_weight"}, {"weight", 3.0}},
         {{"type", "set_constraints"}, {"hard", true}},
         {{"type", "set_constraints"}, {"hard", false}, {"live", false}},
-        {{"type", "move_anchor"}, {"vertex", top}, {"position", point(p_top + Vector3d(0, 1, 0))}},
+        {{"type", "move_anchor"},
+         {"vertex", top},
+         {"position", history_point(p_top + Vector3d(0, 1, 0))}},
         {{"type", "update"}},
         {{"type", "set_constraints"}, {"live", true}},
         {{"type", "select"}, {"vertices", lower}},
@@ -66,7 +70,9 @@ std::vector<CommandJson> every_kind(const Mesh& mesh) {
         {{"type", "clear_roi"}},
         {{"type", "set_method"}, {"method", "bilaplacian"}},
         {{"type", "set_method"}, {"method", "arap"}, {"iterations", 3}},
-        {{"type", "move_anchor"}, {"vertex", top}, {"position", point(p_top + Vector3d(1, 1, 0))}},
+        {{"type", "move_anchor"},
+         {"vertex", top},
+         {"position", history_point(p_top + Vector3d(1, 1, 0))}},
         {{"type", "apply_shape_as_rest"}},
         {{"type", "set_method"}, {"method", "laplacian"}},
         {{"type", "remove_anchor"}, {"vertex", 0}},

@@ -18,7 +18,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-WeightOptions with(Weights w) {
+WeightOptions interpolation_with(Weights w) {
     WeightOptions options;
     options.weights = w;
     return options;
@@ -49,7 +49,7 @@ Mesh two_components(const Mesh& a, const Mesh& b) {
     return Mesh(V, F);
 }
 
-std::string error_of(const Mesh& mesh, const VectorXd& values) {
+std::string interpolation_error_of(const Mesh& mesh, const VectorXd& values) {
     try {
         interpolate_function(mesh, values);
     } catch (const InvalidInputException& e) {
@@ -70,7 +70,7 @@ TEST(InterpolateFunction, is_linear_along_a_strip_with_known_ends) {
         values[j * (n + 1)] = 3.0;
         values[j * (n + 1) + n] = -1.0;
     }
-    const VectorXd f = interpolate_function(strip, values, with(Weights::Cotangent));
+    const VectorXd f = interpolate_function(strip, values, interpolation_with(Weights::Cotangent));
     for (int v = 0; v < strip.num_vertices(); ++v) {
         const double x = strip.positions()(v, 0);
         EXPECT_NEAR(f[v], 3.0 - 2.0 * x, 1e-12) << "vertex " << v;
@@ -86,10 +86,10 @@ TEST(InterpolateFunction, reproduces_linear_and_quadratic_harmonics_on_a_grid) {
     auto linear = [](double x, double y) { return 0.5 + 2.0 * x - 3.0 * y; };
     auto saddle = [](double x, double y) { return x * x - y * y; };
     for (const Weights w : {Weights::Uniform, Weights::Cotangent}) {
-        const VectorXd a =
-            interpolate_function(mesh, boundary_values(mesh, nx, ny, linear), with(w));
-        const VectorXd b =
-            interpolate_function(mesh, boundary_values(mesh, nx, ny, saddle), with(w));
+        const VectorXd a = interpolate_function(mesh, boundary_values(mesh, nx, ny, linear),
+                                                interpolation_with(w));
+        const VectorXd b = interpolate_function(mesh, boundary_values(mesh, nx, ny, saddle),
+                                                interpolation_with(w));
         for (int v = 0; v < mesh.num_vertices(); ++v) {
             const double x = mesh.positions()(v, 0), y = mesh.positions()(v, 1);
             EXPECT_NEAR(a[v], linear(x, y), 1e-12) << to_string(w) << " vertex " << v;
@@ -114,8 +114,8 @@ TEST(InterpolateFunction, cotangent_weights_reproduce_linear_functions_on_an_irr
     }
     mesh.set_positions(V);
     auto linear = [](double x, double y) { return -1.0 + 0.7 * x + 4.0 * y; };
-    const VectorXd f =
-        interpolate_function(mesh, boundary_values(mesh, n, n, linear), with(Weights::Cotangent));
+    const VectorXd f = interpolate_function(mesh, boundary_values(mesh, n, n, linear),
+                                            interpolation_with(Weights::Cotangent));
     for (int v = 0; v < mesh.num_vertices(); ++v)
         EXPECT_NEAR(f[v], linear(V(v, 0), V(v, 1)), 1e-12) << "vertex " << v;
 }
@@ -146,7 +146,7 @@ TEST(InterpolateFunction, uniform_weights_equal_a_dense_solve_of_the_seven_point
         }
     }
     const Eigen::VectorXd expected = A.partialPivLu().solve(b);
-    const VectorXd got = interpolate_function(mesh, values, with(Weights::Uniform));
+    const VectorXd got = interpolate_function(mesh, values, interpolation_with(Weights::Uniform));
     EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-12);
     // Not a boundary copy: the interior is a genuine blend.
     EXPECT_GT((got - values.array().isNaN().select(0.0, values).matrix()).norm(), 1.0);
@@ -162,7 +162,7 @@ TEST(InterpolateFunction, equals_the_seeds_square_system_with_identity_rows) {
     for (int k = 0; k < 25; ++k)
         values[(k * 37) % mesh.num_vertices()] = value(random);
     for (const Weights w : {Weights::Uniform, Weights::Cotangent}) {
-        Eigen::MatrixXd A = Eigen::MatrixXd(normalized_laplacian(mesh, with(w)));
+        Eigen::MatrixXd A = Eigen::MatrixXd(normalized_laplacian(mesh, interpolation_with(w)));
         Eigen::VectorXd b = Eigen::VectorXd::Zero(mesh.num_vertices());
         for (int v = 0; v < mesh.num_vertices(); ++v) {
             if (!std::isnan(values[v])) {
@@ -172,7 +172,7 @@ TEST(InterpolateFunction, equals_the_seeds_square_system_with_identity_rows) {
             }
         }
         const Eigen::VectorXd expected = A.partialPivLu().solve(b);
-        const VectorXd got = interpolate_function(mesh, values, with(w));
+        const VectorXd got = interpolate_function(mesh, values, interpolation_with(w));
         EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-11) << to_string(w);
     }
 }
@@ -190,7 +190,7 @@ TEST(InterpolateFunction, obeys_the_maximum_principle_on_a_random_mesh) {
     std::uniform_int_distribution<int> pick(0, mesh.num_vertices() - 1);
     for (int k = 0; k < 30; ++k)
         values[pick(random)] = value(random);
-    const VectorXd f = interpolate_function(mesh, values, with(Weights::Uniform));
+    const VectorXd f = interpolate_function(mesh, values, interpolation_with(Weights::Uniform));
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int v = 0; v < f.size(); ++v) {
         if (!std::isnan(values[v])) {
@@ -264,17 +264,19 @@ TEST(InterpolateFunction, several_columns_equal_one_at_a_time) {
 TEST(InterpolateFunction, rejects_bad_input_with_clear_messages) {
     const Mesh mesh = icosphere(1);
     const int n = mesh.num_vertices();
-    EXPECT_NE(error_of(mesh, VectorXd::Zero(n + 1)).find("expected 42 values"), std::string::npos);
-    EXPECT_NE(error_of(mesh, VectorXd::Constant(n, kNaN)).find("no vertex has a known value"),
+    EXPECT_NE(interpolation_error_of(mesh, VectorXd::Zero(n + 1)).find("expected 42 values"),
+              std::string::npos);
+    EXPECT_NE(interpolation_error_of(mesh, VectorXd::Constant(n, kNaN))
+                  .find("no vertex has a known value"),
               std::string::npos);
     VectorXd inf = VectorXd::Constant(n, kNaN);
     inf[3] = std::numeric_limits<double>::infinity();
-    EXPECT_NE(error_of(mesh, inf).find("vertex 3 is infinite"), std::string::npos);
+    EXPECT_NE(interpolation_error_of(mesh, inf).find("vertex 3 is infinite"), std::string::npos);
 
     const Mesh two = two_components(icosphere(1), cube(2));
     VectorXd values = VectorXd::Constant(two.num_vertices(), kNaN);
     values[0] = 1.0;
-    const std::string message = error_of(two, values);
+    const std::string message = interpolation_error_of(two, values);
     EXPECT_NE(message.find("interpolate_function: connected component 1"), std::string::npos)
         << message;
     EXPECT_NE(message.find("no known value"), std::string::npos) << message;
@@ -311,8 +313,8 @@ TEST(InterpolateFunction, isolated_vertices_need_a_value_of_their_own) {
     const Mesh mesh(V, sphere.faces());
     VectorXd values = VectorXd::Constant(mesh.num_vertices(), kNaN);
     values[0] = 1.0;
-    EXPECT_NE(error_of(mesh, values).find("vertex 42"), std::string::npos)
-        << error_of(mesh, values);
+    EXPECT_NE(interpolation_error_of(mesh, values).find("vertex 42"), std::string::npos)
+        << interpolation_error_of(mesh, values);
     values[42] = 7.0;
     const VectorXd f = interpolate_function(mesh, values);
     EXPECT_EQ(f[42], 7.0);

@@ -64,8 +64,14 @@ struct Transform {
     double offset = 0;
 };
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under ASan every solve of the armadillo is several times slower: there the smallest scale and
+// the largest offset make the same calls as all four, whose numbers the Release tree checks.
+const Transform kTransforms[] = {{"x1e-150", 1e-150, 0}, {"+1e12", 1, 1e12}};
+#else
 const Transform kTransforms[] = {
     {"x1e-150", 1e-150, 0}, {"x1e150", 1e150, 0}, {"+1e6", 1, 1e6}, {"+1e12", 1, 1e12}};
+#endif
 
 MatrixXd apply(const Transform& t, const MatrixXd& V) {
     return t.offset != 0 ? MatrixXd(V.array() + t.offset) : MatrixXd(V * t.scale);
@@ -73,12 +79,12 @@ MatrixXd apply(const Transform& t, const MatrixXd& V) {
 
 // The transformed mesh and the geometry its result is compared with: for an offset the same
 // rounded positions moved back (exactly) to the origin, for a scale the unit mesh.
-struct Case {
+struct InvarianceCase {
     Mesh moved;
     Mesh reference;
 };
 
-Case make_case(const Mesh& unit, const Transform& t) {
+InvarianceCase make_case(const Mesh& unit, const Transform& t) {
     const Mesh moved = with_positions(unit, apply(t, unit.positions()));
     if (t.offset == 0)
         return {moved, unit};
@@ -117,7 +123,8 @@ std::vector<int> four_anchors(const Mesh& mesh) {
     return {int(d), int(a), int(b), int(c)};
 }
 
-MatrixXd targets_for(const Mesh& mesh, const std::vector<int>& anchors, double diagonal) {
+MatrixXd invariance_targets_for(const Mesh& mesh, const std::vector<int>& anchors,
+                                double diagonal) {
     MatrixXd T(anchors.size(), 3);
     for (size_t i = 0; i < anchors.size(); ++i)
         T.row(i) = mesh.positions().row(anchors[i]);
@@ -173,7 +180,7 @@ TEST(Invariance, frame_is_identity_for_ordinary_meshes_and_exact_otherwise) {
     EXPECT_TRUE(frame_of(unit_armadillo()).identity());
     EXPECT_TRUE(frame_of(grid(4, 4, 1e-5, 1e-5)).identity());
     for (const Transform& t : kTransforms) {
-        const Case c = make_case(unit_armadillo(), t);
+        const InvarianceCase c = make_case(unit_armadillo(), t);
         const GeometryFrame frame = frame_of(c.moved);
         ASSERT_FALSE(frame.identity()) << t.name;
         // Frame coordinates are the input moved and scaled without a rounding.
@@ -195,9 +202,9 @@ TEST(Invariance, armadillo_deforms_the_same_by_every_method_at_every_scale_and_o
             method.roi ? vertices_within(unit, anchors[0], 0.3) : std::vector<int>();
         for (const Transform& t : kTransforms) {
             SCOPED_TRACE(std::string(method.name) + " " + t.name);
-            const Case c = make_case(unit, t);
+            const InvarianceCase c = make_case(unit, t);
             const double diagonal = c.reference.bounding_box_diagonal();
-            const MatrixXd T_ref = targets_for(c.reference, anchors, diagonal);
+            const MatrixXd T_ref = invariance_targets_for(c.reference, anchors, diagonal);
             const MatrixXd T = apply(t, T_ref);
             const MatrixXd want =
                 deform(c.reference, method, anchors, T_ref, diagonal, method.roi ? &roi : nullptr);
@@ -215,7 +222,7 @@ TEST(Invariance, armadillo_curvature_at_every_scale_and_offset) {
     const Mesh& unit = unit_armadillo();
     for (const Transform& t : kTransforms) {
         SCOPED_TRACE(t.name);
-        const Case c = make_case(unit, t);
+        const InvarianceCase c = make_case(unit, t);
         // Mean curvature is 1 / length: ×scale maps it back.
         EXPECT_LT(field_error(mean_curvature(c.moved), mean_curvature(c.reference), t.scale),
                   kRelative);
@@ -243,7 +250,7 @@ TEST(Invariance, armadillo_spectrum_at_every_scale_and_offset) {
     o.generalized = true;
     for (const Transform& t : kTransforms) {
         SCOPED_TRACE(t.name);
-        const Case c = make_case(unit, t);
+        const InvarianceCase c = make_case(unit, t);
         const SpectralResult got = laplacian_eigenpairs(c.moved, o);
         const SpectralResult want = laplacian_eigenpairs(c.reference, o);
         ASSERT_EQ(got.values.size(), 6);
@@ -267,7 +274,7 @@ TEST(Invariance, armadillo_parameterization_at_every_scale_and_offset) {
          {ParameterizationMethod::Harmonic, ParameterizationMethod::Lscm}) {
         for (const Transform& t : kTransforms) {
             SCOPED_TRACE(std::string(to_string(method)) + " " + t.name);
-            const Case c = make_case(unit, t);
+            const InvarianceCase c = make_case(unit, t);
             ParameterizeRequest r;
             r.method = method;
             r.vertex = four_anchors(unit)[0];

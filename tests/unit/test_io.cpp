@@ -44,7 +44,7 @@ namespace {
     return ::testing::AssertionSuccess();
 }
 
-::testing::AssertionResult contains(const std::string& text, const std::string& part) {
+::testing::AssertionResult io_contains(const std::string& text, const std::string& part) {
     if (text.find(part) != std::string::npos)
         return ::testing::AssertionSuccess();
     return ::testing::AssertionFailure()
@@ -372,7 +372,7 @@ TEST(IoExport, obj_with_normals_and_uv_reads_back) {
         write_mesh(m, dir + "/bad.ply", MeshAttributes{.colors = &wrong});
         ADD_FAILURE() << "no exception";
     } catch (const InvalidInputException& e) {
-        EXPECT_TRUE(contains(e.what(), "write_ply: colors must be #V by 3")) << e.what();
+        EXPECT_TRUE(io_contains(e.what(), "write_ply: colors must be #V by 3")) << e.what();
     }
     EXPECT_FALSE(fs::exists(dir + "/bad.ply"));
 }
@@ -463,8 +463,8 @@ TEST(IoDispatch, extensions_are_case_insensitive_and_unknown_ones_are_named) {
         write_mesh(m, dir + "/mesh.xyz");
         ADD_FAILURE() << "no exception";
     } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "write_mesh: unknown file extension \".xyz\""));
-        EXPECT_TRUE(contains(e.what(), "mesh.xyz"));
+        EXPECT_TRUE(io_contains(e.what(), "write_mesh: unknown file extension \".xyz\""));
+        EXPECT_TRUE(io_contains(e.what(), "mesh.xyz"));
     }
     EXPECT_FALSE(fs::exists(dir + "/mesh.xyz"));
 
@@ -472,14 +472,14 @@ TEST(IoDispatch, extensions_are_case_insensitive_and_unknown_ones_are_named) {
         read_mesh(dir + "/mesh.xyz");
         ADD_FAILURE() << "no exception";
     } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "read_mesh: unknown file extension \".xyz\""));
+        EXPECT_TRUE(io_contains(e.what(), "read_mesh: unknown file extension \".xyz\""));
     }
     try {
         read_mesh(dir + "/no_extension");
         ADD_FAILURE() << "no exception";
     } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "no file extension"));
-        EXPECT_TRUE(contains(e.what(), "no_extension"));
+        EXPECT_TRUE(io_contains(e.what(), "no file extension"));
+        EXPECT_TRUE(io_contains(e.what(), "no_extension"));
     }
 }
 
@@ -498,7 +498,7 @@ TEST(IoDispatch, missing_files_and_directories_are_reported_with_the_system_erro
         read_mesh(dir + "/folder.obj");
         ADD_FAILURE() << "no exception";
     } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "folder.obj\" is a directory, not a regular file"))
+        EXPECT_TRUE(io_contains(e.what(), "folder.obj\" is a directory, not a regular file"))
             << e.what();
     }
     EXPECT_THROW(read_obj(missing), IOException);
@@ -508,18 +508,18 @@ TEST(IoDispatch, a_mesh_the_mesh_constructor_rejects_is_an_io_error_naming_file_
     // Face 1 repeats vertex 2 in every format.
     const std::string off = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 2 3 2\n";
     std::string message = read_error("degenerate.off", off);
-    EXPECT_TRUE(contains(message, "degenerate.off:8:"));
-    EXPECT_TRUE(contains(message, "face 1 is degenerate (repeats vertex 2)"));
+    EXPECT_TRUE(io_contains(message, "degenerate.off:8:"));
+    EXPECT_TRUE(io_contains(message, "face 1 is degenerate (repeats vertex 2)"));
 
     message = read_error("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 3 3\n");
-    EXPECT_TRUE(contains(message, "degenerate.obj:5:"));
-    EXPECT_TRUE(contains(message, "face 1 is degenerate"));
+    EXPECT_TRUE(io_contains(message, "degenerate.obj:5:"));
+    EXPECT_TRUE(io_contains(message, "face 1 is degenerate"));
 
     message = read_error("degenerate.ply",
                          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty "
                          "float y\nproperty float z\nelement face 2\nproperty list uchar int "
                          "vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 0 1\n");
-    EXPECT_TRUE(contains(message, "degenerate.ply:14: face 1: is degenerate"));
+    EXPECT_TRUE(io_contains(message, "degenerate.ply:14: face 1: is degenerate"));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -648,7 +648,7 @@ TEST(IoOff, malformed_files_name_file_line_and_what_was_expected) {
         SCOPED_TRACE(c.name);
         const std::string message = read_error(c.name, c.text);
         for (const std::string& part : c.expected)
-            EXPECT_TRUE(contains(message, part));
+            EXPECT_TRUE(io_contains(message, part));
     }
 }
 
@@ -658,7 +658,7 @@ TEST(IoOff, stream_reader_names_the_given_name) {
         read_off(in, "from_memory.off");
         ADD_FAILURE() << "no exception";
     } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "read_off: from_memory.off:6: face refers to vertex 7"));
+        EXPECT_TRUE(io_contains(e.what(), "read_off: from_memory.off:6: face refers to vertex 7"));
     }
 }
 
@@ -686,9 +686,9 @@ TEST(IoObj, a_point_cloud_is_read_but_an_empty_file_is_an_error) {
     const Mesh points = read_text("points.obj", "v 1 2 3\nv 4 5 6\n");
     EXPECT_EQ(points.num_vertices(), 2);
     EXPECT_EQ(points.num_faces(), 0);
-    EXPECT_TRUE(contains(read_error("empty.obj", ""), "read_obj: "));
-    EXPECT_TRUE(contains(read_error("empty.obj", ""), "empty.obj: no vertices"));
-    EXPECT_TRUE(contains(read_error("prose.obj", "this is not\nan obj file\n"), "no vertices"));
+    EXPECT_TRUE(io_contains(read_error("empty.obj", ""), "read_obj: "));
+    EXPECT_TRUE(io_contains(read_error("empty.obj", ""), "empty.obj: no vertices"));
+    EXPECT_TRUE(io_contains(read_error("prose.obj", "this is not\nan obj file\n"), "no vertices"));
 }
 
 TEST(IoObj, malformed_files_name_file_and_line) {
@@ -726,7 +726,7 @@ TEST(IoObj, malformed_files_name_file_and_line) {
         SCOPED_TRACE(c.name);
         const std::string message = read_error(c.name, c.text);
         for (const std::string& part : c.expected)
-            EXPECT_TRUE(contains(message, part));
+            EXPECT_TRUE(io_contains(message, part));
     }
 }
 
@@ -851,7 +851,7 @@ TEST(IoPly, malformed_files_name_file_element_and_index) {
         SCOPED_TRACE(c.name);
         const std::string message = read_error(c.name, c.text);
         for (const std::string& part : c.expected)
-            EXPECT_TRUE(contains(message, part));
+            EXPECT_TRUE(io_contains(message, part));
     }
 }
 
@@ -946,7 +946,7 @@ TEST(IoStl, malformed_files_name_file_and_line_or_triangle) {
         SCOPED_TRACE(c.name);
         const std::string message = read_error(c.name, c.text);
         for (const std::string& part : c.expected)
-            EXPECT_TRUE(contains(message, part));
+            EXPECT_TRUE(io_contains(message, part));
     }
 }
 
@@ -1061,7 +1061,7 @@ TEST(IoCgal, every_cgal_mesh_reads_or_fails_with_an_io_error_naming_it) {
             EXPECT_GT(m.num_vertices(), 0);
             ++read;
         } catch (const IOException& e) {
-            EXPECT_TRUE(contains(e.what(), entry.path().filename().string()));
+            EXPECT_TRUE(io_contains(e.what(), entry.path().filename().string()));
             ++failed;
         }
     }
@@ -1117,7 +1117,7 @@ TEST(IoRobustness, truncated_and_corrupted_files_never_crash) {
                 EXPECT_LE(back.num_vertices(), static_cast<int>(data.size()));
             } catch (const IOException& e) {
                 ++errors;
-                EXPECT_TRUE(contains(e.what(), f.name));
+                EXPECT_TRUE(io_contains(e.what(), f.name));
             }
         }
     }
@@ -1150,8 +1150,8 @@ TEST(IoAtomicWrite, a_missing_directory_throws_and_leaves_nothing) {
         write_mesh(icosphere(0), path);
         ADD_FAILURE() << "no exception";
     } catch (const IOException& e) {
-        EXPECT_TRUE(contains(e.what(), "write_file_atomically: cannot write \"" + path + "\""));
-        EXPECT_TRUE(contains(e.what(), "No such file or directory"));
+        EXPECT_TRUE(io_contains(e.what(), "write_file_atomically: cannot write \"" + path + "\""));
+        EXPECT_TRUE(io_contains(e.what(), "No such file or directory"));
     }
     EXPECT_TRUE(directory_entries(dir).empty());
 }
@@ -1179,8 +1179,8 @@ TEST(IoAtomicWrite, a_failing_write_keeps_the_old_file) {
     ::setrlimit(RLIMIT_FSIZE, &saved);
     std::signal(SIGXFSZ, saved_handler);
 
-    EXPECT_TRUE(contains(error, "write_file_atomically: cannot write \"" + path + "\""));
-    EXPECT_TRUE(contains(error, "File too large"));
+    EXPECT_TRUE(io_contains(error, "write_file_atomically: cannot write \"" + path + "\""));
+    EXPECT_TRUE(io_contains(error, "File too large"));
     EXPECT_EQ(file_contents(path), old_contents);
     EXPECT_EQ(directory_entries(dir), (std::vector<std::string>{"mesh.off"}));
 }

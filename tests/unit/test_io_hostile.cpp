@@ -30,12 +30,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
+bool io_hostile_contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
 template <class Read>
-std::string error_of(Read&& read) {
+std::string io_hostile_error_of(Read&& read) {
     try {
         read();
     } catch (const Exception& e) {
@@ -45,12 +45,12 @@ std::string error_of(Read&& read) {
     return "";
 }
 
-std::string read_error(const std::string& name, const std::string& contents) {
+std::string io_hostile_read_error(const std::string& name, const std::string& contents) {
     const std::string path = test::write_temp_file(name, contents);
-    return error_of([&] { read_mesh(path); });
+    return io_hostile_error_of([&] { read_mesh(path); });
 }
 
-Mesh read_text(const std::string& name, const std::string& contents) {
+Mesh io_hostile_read_text(const std::string& name, const std::string& contents) {
     return read_mesh(test::write_temp_file(name, contents));
 }
 
@@ -89,7 +89,7 @@ struct Sample {
 const Sample kSamples[] = {{"m.off", kOff}, {"m.obj", kObj}, {"m.ply", kPly}, {"m.stl", kStl}};
 
 // Binary STL of the given triangles (9 floats each), normals zero.
-std::string binary_stl(const std::vector<std::array<float, 9>>& triangles) {
+std::string io_hostile_binary_stl(const std::vector<std::array<float, 9>>& triangles) {
     std::string out(80, ' ');
     const auto n = static_cast<std::uint32_t>(triangles.size());
     out.append(reinterpret_cast<const char*>(&n), 4);
@@ -109,8 +109,8 @@ std::string binary_stl(const std::vector<std::array<float, 9>>& triangles) {
 TEST(IoHostile, a_utf8_byte_order_mark_is_accepted_by_every_mesh_reader) {
     for (const Sample& s : kSamples) {
         SCOPED_TRACE(s.name);
-        const Mesh plain = read_text(std::string("plain_") + s.name, s.text);
-        const Mesh marked = read_text(std::string("bom_") + s.name, kBom + s.text);
+        const Mesh plain = io_hostile_read_text(std::string("plain_") + s.name, s.text);
+        const Mesh marked = io_hostile_read_text(std::string("bom_") + s.name, kBom + s.text);
         EXPECT_EQ(marked.positions(), plain.positions());
         EXPECT_EQ(marked.faces(), plain.faces());
         EXPECT_EQ(marked.num_faces(), 2);
@@ -126,12 +126,13 @@ TEST(IoHostile, a_utf8_byte_order_mark_is_accepted_by_every_mesh_reader) {
     const int ids[3] = {0, 1, 2};
     binary.append(reinterpret_cast<const char*>(&count), 1);
     binary.append(reinterpret_cast<const char*>(ids), sizeof ids);
-    EXPECT_EQ(read_text("bom_binary.ply", kBom + binary).num_faces(), 1);
+    EXPECT_EQ(io_hostile_read_text("bom_binary.ply", kBom + binary).num_faces(), 1);
 }
 
 TEST(IoHostile, the_bom_off_file_of_the_issue_opens) {
     // Was: `expected an OFF header, got "OFF"`.
-    const Mesh m = read_text("bom.off", kBom + "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    const Mesh m =
+        io_hostile_read_text("bom.off", kBom + "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
     EXPECT_EQ(m.num_vertices(), 3);
     EXPECT_EQ(m.num_faces(), 1);
 }
@@ -141,13 +142,15 @@ TEST(IoHostile, utf16_files_are_refused_naming_the_encoding) {
         for (const Sample& s : kSamples) {
             const std::string name = std::string(big_endian ? "be_" : "le_") + s.name;
             SCOPED_TRACE(name);
-            const std::string message = read_error(name, utf16(s.text, big_endian));
-            EXPECT_TRUE(contains(message, name + " is UTF-16 encoded; save it as UTF-8 or ASCII"))
+            const std::string message = io_hostile_read_error(name, utf16(s.text, big_endian));
+            EXPECT_TRUE(io_hostile_contains(message,
+                                            name + " is UTF-16 encoded; save it as UTF-8 or ASCII"))
                 << message;
         }
     }
-    const std::string message = read_error("utf32.obj", std::string("\xFF\xFE\0\0", 4) + "v");
-    EXPECT_TRUE(contains(message, "utf32.obj is UTF-32 encoded")) << message;
+    const std::string message =
+        io_hostile_read_error("utf32.obj", std::string("\xFF\xFE\0\0", 4) + "v");
+    EXPECT_TRUE(io_hostile_contains(message, "utf32.obj is UTF-32 encoded")) << message;
 }
 
 TEST(IoHostile, function_uv_and_session_files_accept_a_bom_and_name_utf16) {
@@ -158,19 +161,19 @@ TEST(IoHostile, function_uv_and_session_files_accept_a_bom_and_name_utf16) {
     EXPECT_EQ(read_uv(uv, 3)(1, 0), 1.0);
 
     const std::string f16 = test::write_temp_file("f16.txt", utf16("1\n2\n3\n", false));
-    EXPECT_TRUE(contains(error_of([&] { read_vertex_function(f16, 3); }),
-                         "read_vertex_function: " + f16 + " is UTF-16 encoded"));
+    EXPECT_TRUE(io_hostile_contains(io_hostile_error_of([&] { read_vertex_function(f16, 3); }),
+                                    "read_vertex_function: " + f16 + " is UTF-16 encoded"));
     const std::string uv16 = test::write_temp_file("uv16.txt", utf16("0 0\n1 0\n0 1\n", true));
-    EXPECT_TRUE(
-        contains(error_of([&] { read_uv(uv16, 3); }), "read_uv: " + uv16 + " is UTF-16 encoded"));
+    EXPECT_TRUE(io_hostile_contains(io_hostile_error_of([&] { read_uv(uv16, 3); }),
+                                    "read_uv: " + uv16 + " is UTF-16 encoded"));
 
     const std::string session =
         R"({"format": "lapedit-session", "version": 1, "mesh": {"path": "m.off"}, "commands": []})";
     const std::string s8 = test::write_temp_file("s8.json", kBom + session);
     EXPECT_EQ(load_session(s8).mesh.path, "m.off");
     const std::string s16 = test::write_temp_file("s16.json", utf16(session, false));
-    EXPECT_TRUE(contains(error_of([&] { load_session(s16); }),
-                         "load_session: " + s16 + " is UTF-16 encoded"));
+    EXPECT_TRUE(io_hostile_contains(io_hostile_error_of([&] { load_session(s16); }),
+                                    "load_session: " + s16 + " is UTF-16 encoded"));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -179,9 +182,9 @@ TEST(IoHostile, function_uv_and_session_files_accept_a_bom_and_name_utf16) {
 TEST(IoHostile, stl_facets_with_two_corners_at_one_position_are_dropped_with_a_note) {
     // Facet 1 has three equal corners (as Spider's facet 924), at a position no other facet
     // uses: dropping it must not leave an isolated vertex behind.
-    const std::string binary = binary_stl(
+    const std::string binary = io_hostile_binary_stl(
         {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {5, 5, 5, 5, 5, 5, 5, 5, 5}, {1, 0, 0, 1, 1, 0, 0, 1, 0}});
-    const Mesh m = read_text("spider.stl", binary);
+    const Mesh m = io_hostile_read_text("spider.stl", binary);
     EXPECT_EQ(m.num_faces(), 2);
     EXPECT_EQ(m.num_vertices(), 4);
     EXPECT_TRUE(m.topology().isolated_vertices.empty());
@@ -194,59 +197,63 @@ TEST(IoHostile, stl_facets_with_two_corners_at_one_position_are_dropped_with_a_n
         "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 0 0\n"
         "endloop\nendfacet\n" +
         kStl.substr(std::string("solid s\n").size());
-    const Mesh a = read_text("two_equal.stl", ascii);
+    const Mesh a = io_hostile_read_text("two_equal.stl", ascii);
     EXPECT_EQ(a.num_faces(), 2);
     ASSERT_EQ(a.read_notes().size(), 1u);
-    EXPECT_TRUE(contains(a.read_notes()[0], "1 degenerate facet dropped")) << a.read_notes()[0];
-    EXPECT_TRUE(contains(a.read_notes()[0], "first: facet 0")) << a.read_notes()[0];
+    EXPECT_TRUE(io_hostile_contains(a.read_notes()[0], "1 degenerate facet dropped"))
+        << a.read_notes()[0];
+    EXPECT_TRUE(io_hostile_contains(a.read_notes()[0], "first: facet 0")) << a.read_notes()[0];
 
     // Nothing left: refused.
-    const std::string message =
-        read_error("all_degenerate.stl", binary_stl({{5, 5, 5, 5, 5, 5, 5, 5, 5}}));
-    EXPECT_TRUE(contains(message, "all_degenerate.stl: every facet is degenerate (1 facet"))
+    const std::string message = io_hostile_read_error(
+        "all_degenerate.stl", io_hostile_binary_stl({{5, 5, 5, 5, 5, 5, 5, 5, 5}}));
+    EXPECT_TRUE(
+        io_hostile_contains(message, "all_degenerate.stl: every facet is degenerate (1 facet"))
         << message;
 }
 
 TEST(IoHostile, index_formats_still_refuse_a_face_that_repeats_a_vertex) {
-    EXPECT_TRUE(contains(read_error("r.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"),
-                         "face 0 is degenerate (repeats vertex 1)"));
-    EXPECT_TRUE(contains(read_error("r.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\n"),
-                         "face 0 is degenerate"));
+    EXPECT_TRUE(io_hostile_contains(
+        io_hostile_read_error("r.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n"),
+        "face 0 is degenerate (repeats vertex 1)"));
+    EXPECT_TRUE(
+        io_hostile_contains(io_hostile_read_error("r.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 2\n"),
+                            "face 0 is degenerate"));
 }
 
 TEST(IoHostile, mesh_notes_lists_the_readers_notes_then_mollification) {
-    const Mesh m =
-        read_text("n.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 0}}));
+    const Mesh m = io_hostile_read_text(
+        "n.stl", io_hostile_binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 0, 0, 0, 0, 0, 0, 0}}));
     EXPECT_EQ(mesh_notes(m), m.read_notes());
     EXPECT_EQ(mesh_notes(m).size(), 1u);
     EXPECT_TRUE(mesh_notes(icosphere(1)).empty());
     // A sliver (a zero-area face): the mollification note comes after the reader's.
-    const Mesh sliver =
-        read_text("sliver.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\nf 2 1 4\n");
+    const Mesh sliver = io_hostile_read_text(
+        "sliver.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\nf 2 1 4\n");
     const std::vector<std::string> notes = mesh_notes(sliver);
     ASSERT_EQ(notes.size(), 2u);
-    EXPECT_TRUE(contains(notes[0], "1 duplicate face removed")) << notes[0];
+    EXPECT_TRUE(io_hostile_contains(notes[0], "1 duplicate face removed")) << notes[0];
     EXPECT_EQ(notes[1], mollification_note(sliver));
 }
 
 TEST(IoHostile, lap_prints_every_note_of_the_mesh) {
     const std::string dir = test::temp_dir();
     const std::string path = dir + "/spider.stl";
-    std::ofstream(path, std::ios::binary) << binary_stl(
+    std::ofstream(path, std::ios::binary) << io_hostile_binary_stl(
         {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {1, 0, 0, 1, 1, 0, 0, 1, 0}, {7, 7, 7, 7, 7, 7, 7, 7, 7}});
     const test::LapRun run =
         test::lap_cli({"-batch", "-input_mesh", path, "-curvature", dir + "/c.txt"});
     ASSERT_EQ(run.code, 0) << run.err;
-    EXPECT_TRUE(contains(run.out + run.err,
-                         "lap: note: " + path +
-                             ": 1 degenerate facet dropped (two corners at the same position; "
-                             "first: facet 2)"))
+    EXPECT_TRUE(io_hostile_contains(
+        run.out + run.err, "lap: note: " + path +
+                               ": 1 degenerate facet dropped (two corners at the same position; "
+                               "first: facet 2)"))
         << run.out << run.err;
 }
 
 TEST(IoHostile, replay_reports_every_note_of_the_mesh) {
     const std::string dir = test::temp_dir();
-    std::ofstream(dir + "/spider.stl", std::ios::binary) << binary_stl(
+    std::ofstream(dir + "/spider.stl", std::ios::binary) << io_hostile_binary_stl(
         {{0, 0, 0, 1, 0, 0, 0, 1, 0}, {1, 0, 0, 1, 1, 0, 0, 1, 0}, {7, 7, 7, 7, 7, 7, 7, 7, 7}});
     std::ofstream(dir + "/s.json")
         << R"({"format": "lapedit-session", "version": 1, "mesh": {"path": "spider.stl"},
@@ -269,7 +276,7 @@ TEST(IoHostile, a_ply_header_line_without_a_keyword_is_a_comment_with_a_note) {
     std::string blender = kPly;
     blender.insert(std::string("ply\nformat ascii 1.0\n").size(),
                    "Created by Blender3D 247 - www.blender.org, source file: \n");
-    const Mesh m = read_text("blender.ply", blender);
+    const Mesh m = io_hostile_read_text("blender.ply", blender);
     EXPECT_EQ(m.num_faces(), 2);
     ASSERT_EQ(m.read_notes().size(), 1u);
     EXPECT_EQ(m.read_notes()[0],
@@ -277,20 +284,21 @@ TEST(IoHostile, a_ply_header_line_without_a_keyword_is_a_comment_with_a_note) {
               "Blender3D 247 - www.blender.org, source file:\")");
 
     // A misspelt keyword is read as a comment too, and the refusal that follows says so.
-    const std::string message =
-        read_error("keyword.ply", "ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n");
-    EXPECT_TRUE(contains(message,
-                         "keyword.ply: no vertex element; note: 1 header line without a "
-                         "PLY keyword read as a comment (first: line 3 \"elemnt vertex "
-                         "1\")"))
+    const std::string message = io_hostile_read_error(
+        "keyword.ply", "ply\nformat ascii 1.0\nelemnt vertex 1\nend_header\n");
+    EXPECT_TRUE(io_hostile_contains(message,
+                                    "keyword.ply: no vertex element; note: 1 header line without a "
+                                    "PLY keyword read as a comment (first: line 3 \"elemnt vertex "
+                                    "1\")"))
         << message;
     // Binary garbage in the header is still refused.
     const std::string garbage =
-        read_error("garbage.ply", "ply\nformat ascii 1.0\n\x01\x02\x03\nend_header\n");
-    EXPECT_TRUE(contains(garbage, "garbage.ply:3: unexpected header line")) << garbage;
+        io_hostile_read_error("garbage.ply", "ply\nformat ascii 1.0\n\x01\x02\x03\nend_header\n");
+    EXPECT_TRUE(io_hostile_contains(garbage, "garbage.ply:3: unexpected header line")) << garbage;
     // And malformed keyword lines too.
-    EXPECT_TRUE(contains(read_error("e.ply", "ply\nformat ascii 1.0\nelement vertex\nend_header\n"),
-                         "e.ply:3: expected \"element <name> <count>\""));
+    EXPECT_TRUE(io_hostile_contains(
+        io_hostile_read_error("e.ply", "ply\nformat ascii 1.0\nelement vertex\nend_header\n"),
+        "e.ply:3: expected \"element <name> <count>\""));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -331,7 +339,7 @@ TEST(IoHostile, a_face_listed_twice_is_removed_with_a_note_and_curvature_stays_f
                               std::to_string(again[0]) + "\n"
                         : "3 " + std::to_string(again[0]) + " " + std::to_string(again[1]) + " " +
                               std::to_string(again[2]) + "\n";
-        const Mesh m = read_text("twice.off", off);
+        const Mesh m = io_hostile_read_text("twice.off", off);
         EXPECT_EQ(m.faces(), flat.faces());
         ASSERT_EQ(m.read_notes().size(), 1u);
         EXPECT_EQ(m.read_notes()[0],
@@ -349,10 +357,10 @@ TEST(IoHostile, two_million_copies_of_one_triangle_read_as_one_face) {
     off.reserve(off.size() + 8 * std::size_t(copies));
     for (int f = 0; f < copies; ++f)
         off += (f % 2) ? "3 2 1 0\n" : "3 0 1 2\n";
-    const Mesh m = read_text("copies.off", off);
+    const Mesh m = io_hostile_read_text("copies.off", off);
     EXPECT_EQ(m.num_faces(), 1);
     ASSERT_EQ(m.read_notes().size(), 1u);
-    EXPECT_TRUE(contains(m.read_notes()[0], "1999999 duplicate faces removed"))
+    EXPECT_TRUE(io_hostile_contains(m.read_notes()[0], "1999999 duplicate faces removed"))
         << m.read_notes()[0];
 }
 
@@ -360,31 +368,35 @@ TEST(IoHostile, two_million_copies_of_one_triangle_read_as_one_face) {
 // Values beyond ±1e300
 
 TEST(IoHostile, coordinates_beyond_1e300_are_refused_naming_file_line_and_value) {
-    EXPECT_TRUE(contains(read_error("big.off", "OFF\n3 1 0\n0 0 0\n1e301 0 0\n0 1 0\n3 0 1 2\n"),
-                         "big.off:4: vertex 1 has a coordinate \"1e301\" outside ±1e300"));
-    EXPECT_TRUE(contains(read_error("big.obj", "v 0 0 0\nv 1 0 0\nv 0 -2e300 0\nf 1 2 3\n"),
-                         "big.obj:3: vertex 2 has a coordinate \"-2e300\" outside ±1e300"));
+    EXPECT_TRUE(io_hostile_contains(
+        io_hostile_read_error("big.off", "OFF\n3 1 0\n0 0 0\n1e301 0 0\n0 1 0\n3 0 1 2\n"),
+        "big.off:4: vertex 1 has a coordinate \"1e301\" outside ±1e300"));
+    EXPECT_TRUE(io_hostile_contains(
+        io_hostile_read_error("big.obj", "v 0 0 0\nv 1 0 0\nv 0 -2e300 0\nf 1 2 3\n"),
+        "big.obj:3: vertex 2 has a coordinate \"-2e300\" outside ±1e300"));
     std::string ply = kPly;
     ply.replace(ply.find("1 1 0\n"), 6, "1 1 1e305\n");
-    EXPECT_TRUE(contains(read_error("big.ply", ply),
-                         "big.ply:13: vertex 3: coordinate 1e+305 outside ±1e300"));
+    EXPECT_TRUE(io_hostile_contains(io_hostile_read_error("big.ply", ply),
+                                    "big.ply:13: vertex 3: coordinate 1e+305 outside ±1e300"));
     std::string stl = kStl;
     stl.replace(stl.find("vertex 0 1 0"), 12, "vertex 0 1e301 0");
-    EXPECT_TRUE(contains(read_error("big.stl", stl),
-                         "big.stl:7: facet 0: coordinate 1e+301 outside ±1e300"));
+    EXPECT_TRUE(io_hostile_contains(io_hostile_read_error("big.stl", stl),
+                                    "big.stl:7: facet 0: coordinate 1e+301 outside ±1e300"));
     // ±1e300 itself is inside.
     EXPECT_EQ(
-        read_text("edge.off", "OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 -1e300 0\n3 0 1 2\n").num_faces(),
+        io_hostile_read_text("edge.off", "OFF\n3 1 0\n0 0 0\n1e300 0 0\n0 -1e300 0\n3 0 1 2\n")
+            .num_faces(),
         1);
 }
 
 TEST(IoHostile, function_and_uv_values_beyond_1e300_are_refused) {
     const std::string f = test::write_temp_file("f.txt", "1\n1e308\n3\n");
-    EXPECT_TRUE(contains(error_of([&] { read_vertex_function(f, 3); }),
-                         "read_vertex_function: " + f + ":2: value \"1e308\" outside ±1e300"));
+    EXPECT_TRUE(
+        io_hostile_contains(io_hostile_error_of([&] { read_vertex_function(f, 3); }),
+                            "read_vertex_function: " + f + ":2: value \"1e308\" outside ±1e300"));
     const std::string uv = test::write_temp_file("uv.txt", "0 0\n1 -1e301\n0 1\n");
-    EXPECT_TRUE(contains(error_of([&] { read_uv(uv, 3); }),
-                         "read_uv: " + uv + ":2: value \"-1e301\" outside ±1e300"));
+    EXPECT_TRUE(io_hostile_contains(io_hostile_error_of([&] { read_uv(uv, 3); }),
+                                    "read_uv: " + uv + ":2: value \"-1e301\" outside ±1e300"));
     const std::string edge = test::write_temp_file("edge.txt", "1e300\n-1e300\nnan\n");
     const VectorXd values = read_vertex_function(edge, 3);
     EXPECT_EQ(values[0], 1e300);
@@ -451,7 +463,7 @@ TEST(AssimpModels, every_model_opens_or_is_refused_naming_the_file) {
             ++refused;
             std::cout << "refused " << fs::relative(file, assimp_models()).string() << ": "
                       << e.what() << "\n";
-            EXPECT_TRUE(contains(e.what(), file.string())) << e.what();
+            EXPECT_TRUE(io_hostile_contains(e.what(), file.string())) << e.what();
             EXPECT_TRUE(dynamic_cast<const IOException*>(&e) ||
                         dynamic_cast<const InvalidInputException*>(&e))
                 << e.what();
@@ -468,14 +480,15 @@ TEST(AssimpModels, the_files_the_issue_names) {
         const Mesh spider = read_mesh((assimp_models() / name).string());
         EXPECT_GT(spider.num_faces(), 1000);
         ASSERT_FALSE(spider.read_notes().empty());
-        EXPECT_TRUE(contains(spider.read_notes()[0], "first: facet 924")) << spider.read_notes()[0];
+        EXPECT_TRUE(io_hostile_contains(spider.read_notes()[0], "first: facet 924"))
+            << spider.read_notes()[0];
     }
     const Mesh wuson = read_mesh((assimp_models() / "PLY/Wuson.ply").string());
     EXPECT_EQ(wuson.num_vertices(), 11184);
     ASSERT_FALSE(wuson.read_notes().empty());
-    EXPECT_TRUE(contains(wuson.read_notes()[0], "\"Created by Blender3D 247"));
+    EXPECT_TRUE(io_hostile_contains(wuson.read_notes()[0], "\"Created by Blender3D 247"));
 
     const std::string box = (assimp_models() / "OBJ/box_UTF16BE.obj").string();
-    EXPECT_TRUE(contains(error_of([&] { read_mesh(box); }),
-                         box + " is UTF-16 encoded; save it as UTF-8 or ASCII"));
+    EXPECT_TRUE(io_hostile_contains(io_hostile_error_of([&] { read_mesh(box); }),
+                                    box + " is UTF-16 encoded; save it as UTF-8 or ASCII"));
 }

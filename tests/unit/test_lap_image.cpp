@@ -35,13 +35,13 @@ using test::LapRun;
 
 // A 4 by 1 strip in the z = 0 plane, 21 by 5 vertices: vertex (i, j) = (i / 5, j / 4, 0).
 constexpr int kNx = 20, kNy = 4;
-Mesh strip() {
+Mesh lap_image_strip() {
     return grid(kNx, kNy, 4.0, 1.0);
 }
 
 std::string write_strip(const std::string& dir) {
     const std::string path = dir + "/strip.off";
-    write_mesh(strip(), path);
+    write_mesh(lap_image_strip(), path);
     return path;
 }
 
@@ -152,7 +152,7 @@ TEST(LapImage, plain_render_has_the_default_size_and_shows_the_mesh) {
     ASSERT_EQ(image.height, kDefaultImageHeight);
     EXPECT_FALSE(is_uniform(image));
     // The strip's centre is covered (not the white background), a corner of the image is not.
-    const std::uint8_t* c = pixel_of(image, strip(), {2.0, 0.5, 0.0});
+    const std::uint8_t* c = pixel_of(image, lap_image_strip(), {2.0, 0.5, 0.0});
     EXPECT_FALSE(c[0] > 250 && c[1] > 250 && c[2] > 250);
     const std::uint8_t* corner = image.pixel(2, 2);
     EXPECT_TRUE(corner[0] > 250 && corner[1] > 250 && corner[2] > 250);
@@ -193,7 +193,7 @@ TEST(LapImage, interpolated_function_with_draw_reds_is_dark_at_the_low_end_red_a
     const Image image =
         render({mesh, "-input_function", write_end_values(dir), "-drawReds"}, dir + "/reds.png");
     ASSERT_FALSE(image.empty());
-    const Mesh m = strip();
+    const Mesh m = lap_image_strip();
     const std::uint8_t* low = pixel_of(image, m, {0.1, 0.5, 0.0});
     const std::uint8_t* high = pixel_of(image, m, {3.9, 0.5, 0.0});
     const std::uint8_t* mid = pixel_of(image, m, {2.0, 0.5, 0.0});
@@ -210,7 +210,7 @@ TEST(LapImage, three_channel_map_is_red_at_the_low_end_and_blue_at_the_high) {
     const Image image =
         render({write_strip(dir), "-input_function", write_end_values(dir)}, dir + "/rainbow.png");
     ASSERT_FALSE(image.empty());
-    const Mesh m = strip();
+    const Mesh m = lap_image_strip();
     const std::uint8_t* low = pixel_of(image, m, {0.1, 0.5, 0.0});
     const std::uint8_t* mid = pixel_of(image, m, {2.0, 0.5, 0.0});
     const std::uint8_t* high = pixel_of(image, m, {3.9, 0.5, 0.0});
@@ -234,7 +234,7 @@ TEST(LapImage, no_interp_shows_the_unknown_vertices_in_the_missing_colour) {
     EXPECT_GT(missing_raw, 10000);
     EXPECT_LT(missing_interpolated, 50);
     // The middle of the strip is an unknown vertex region: missing colour there.
-    EXPECT_TRUE(is_yellow(pixel_of(raw, strip(), {2.0, 0.5, 0.0})));
+    EXPECT_TRUE(is_yellow(pixel_of(raw, lap_image_strip(), {2.0, 0.5, 0.0})));
 }
 
 TEST(LapImage, curvature_is_shown_as_the_field_when_rendering) {
@@ -266,7 +266,7 @@ TEST(LapImage, texture_mapping_draws_the_image_through_the_uvs) {
             p[0] = 0, p[1] = 255, p[2] = 0;
         }
     write_png(dir + "/tex.png", tex);
-    const Mesh m = strip();
+    const Mesh m = lap_image_strip();
     MatrixXd uv(m.num_vertices(), 2);
     for (int v = 0; v < m.num_vertices(); ++v)
         uv.row(v) << m.positions()(v, 0) / 4.0, m.positions()(v, 1);
@@ -310,7 +310,7 @@ TEST(LapImage, a_failing_step_writes_no_png) {
     EXPECT_FALSE(std::filesystem::exists(png));
 
     // A missing texture image is named in the error, and nothing is written either.
-    const Mesh m = strip();
+    const Mesh m = lap_image_strip();
     write_uv(dir + "/uv.txt", MatrixXd::Zero(m.num_vertices(), 2));
     r = lap_cli({mesh, "-textureMapping", dir + "/no_such.png", dir + "/uv.txt", "-output_image",
                  png, "-output_mesh", dir + "/out.off"});
@@ -331,7 +331,7 @@ TEST(LapImage, the_legend_shows_when_a_field_is_drawn) {
     ASSERT_FALSE(field.empty());
     Camera camera;
     camera.set_viewport(plain.width, plain.height);
-    camera.fit_to_points(strip().positions());
+    camera.fit_to_points(lap_image_strip().positions());
     const double top = camera.project({0.0, 1.0, 0.0}).y();
     const double bottom = camera.project({0.0, 0.0, 0.0}).y();
     int differing = 0;

@@ -20,7 +20,7 @@ namespace {
 using test::lap_cli;
 using test::LapRun;
 
-bool contains(const std::string& text, const std::string& part) {
+bool lap_outputs_contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
@@ -77,7 +77,8 @@ void expect_refused(const std::string& dir, const std::vector<std::string>& args
         line += " " + a;
     EXPECT_NE(r.code, 0) << line;
     for (const std::string& w : words)
-        EXPECT_TRUE(contains(r.err, w)) << "missing '" << w << "' in: " << r.err << line;
+        EXPECT_TRUE(lap_outputs_contains(r.err, w))
+            << "missing '" << w << "' in: " << r.err << line;
     EXPECT_EQ(snapshot(dir), before) << line;
 }
 
@@ -336,12 +337,13 @@ TEST(LapFlags, spectral_on_a_small_mesh_computes_every_pair_unless_eigs_asks_for
     // An -eigs beyond the mesh is the user's: the message names it.
     const LapRun more = lap_cli({dir + "/s.off", "-batch", "-spectral", dir + "/x", "-eigs", "13"});
     EXPECT_EQ(more.code, 1);
-    EXPECT_TRUE(contains(more.err, "-eigs 13 is more than the mesh's 12 vertices")) << more.err;
+    EXPECT_TRUE(lap_outputs_contains(more.err, "-eigs 13 is more than the mesh's 12 vertices"))
+        << more.err;
     EXPECT_FALSE(fs::exists(dir + "/xvalues.txt"));
     // -spectral_filter computes its K pairs: an -eigs beside it alone would do nothing.
     const LapRun filter_eigs =
         lap_cli({dir + "/s.off", "-batch", "-spectral_filter", "3", dir + "/g.off", "-eigs", "5"});
     EXPECT_EQ(filter_eigs.code, 1);
-    EXPECT_TRUE(contains(filter_eigs.err, "-eigs needs -spectral")) << filter_eigs.err;
+    EXPECT_TRUE(lap_outputs_contains(filter_eigs.err, "-eigs needs -spectral")) << filter_eigs.err;
     EXPECT_FALSE(fs::exists(dir + "/g.off"));
 }

@@ -94,7 +94,7 @@ Mesh sheared_planar_grid(int n, double shear, double jitter, unsigned seed) {
     return Mesh(P, g.faces());
 }
 
-std::vector<char> boundary_flags(const Mesh& m) {
+std::vector<char> laplacian_boundary_flags(const Mesh& m) {
     std::vector<char> flags(m.num_vertices(), 0);
     for (const auto& loop : m.topology().boundary_loops) {
         for (int v : loop)
@@ -340,7 +340,7 @@ TEST(Laplacian, face_cotangents_of_a_3_4_5_and_an_obtuse_triangle) {
 
 TEST(Laplacian, cotangent_reproduces_linear_functions_at_interior_vertices_of_a_planar_mesh) {
     const Mesh m = sheared_planar_grid(10, 0.8, 0.35, 5);
-    const std::vector<char> boundary = boundary_flags(m);
+    const std::vector<char> boundary = laplacian_boundary_flags(m);
     // f = a·x + b·y + c·z + d is linear on the tilted plane.
     const VectorXd f =
         m.positions() * Vector3d(0.7, -1.3, 2.1) + VectorXd::Constant(m.num_vertices(), 0.4);

@@ -17,13 +17,13 @@ using namespace lapedit;
 
 namespace {
 
-WeightOptions with(Weights w) {
+WeightOptions membrane_with(Weights w) {
     WeightOptions options;
     options.weights = w;
     return options;
 }
 
-MatrixXd rows_of(const MatrixXd& V, const std::vector<int>& ids) {
+MatrixXd membrane_rows_of(const MatrixXd& V, const std::vector<int>& ids) {
     MatrixXd R(ids.size(), V.cols());
     for (size_t i = 0; i < ids.size(); ++i)
         R.row(i) = V.row(ids[i]);
@@ -42,7 +42,7 @@ std::vector<int> cube_corners(const Mesh& cube_mesh) {
     return corners;
 }
 
-std::string error_of(const Mesh& mesh, const std::vector<int>& fixed, const MatrixXd& P) {
+std::string membrane_error_of(const Mesh& mesh, const std::vector<int>& fixed, const MatrixXd& P) {
     try {
         membrane(mesh, fixed, P);
     } catch (const InvalidInputException& e) {
@@ -77,7 +77,8 @@ TEST(Membrane, over_a_planar_boundary_is_planar) {
     }
     const Mesh mesh(V, flat.faces());
     for (const Weights w : {Weights::Uniform, Weights::Cotangent}) {
-        const MatrixXd X = membrane(mesh, boundary, rows_of(V, boundary), with(w));
+        const MatrixXd X =
+            membrane(mesh, boundary, membrane_rows_of(V, boundary), membrane_with(w));
         double out_of_plane = 0, moved = 0;
         for (int v = 0; v < X.rows(); ++v) {
             out_of_plane = std::max(out_of_plane, std::abs(normal.dot(row3(X, v) - offset)));
@@ -104,7 +105,7 @@ TEST(Membrane, through_cube_corners_stays_in_their_convex_hull) {
         P.row(c) = (R * s + center).transpose();
     }
     for (const Weights w : {Weights::Uniform, Weights::Cotangent}) {
-        const MatrixXd X = membrane(mesh, corners, P, with(w));
+        const MatrixXd X = membrane(mesh, corners, P, membrane_with(w));
         // In the box's frame every coordinate lies within the corners' range.
         const MatrixXd local = (X.rowwise() - center.transpose()) * R;
         EXPECT_LE(local.cwiseAbs().maxCoeff(), half + 1e-12) << to_string(w);
@@ -124,7 +125,7 @@ TEST(Membrane, through_seven_cube_corners_stays_below_the_cut_plane) {
     const Mesh mesh = cube(6);
     std::vector<int> corners = cube_corners(mesh);
     corners.erase(corners.begin() + 7);
-    const MatrixXd X = membrane(mesh, corners, rows_of(mesh.positions(), corners));
+    const MatrixXd X = membrane(mesh, corners, membrane_rows_of(mesh.positions(), corners));
     EXPECT_LE(X.rowwise().sum().maxCoeff(), 0.5 + 1e-12);
     EXPECT_LE(X.cwiseAbs().maxCoeff(), 0.5 + 1e-12);
 }
@@ -132,7 +133,7 @@ TEST(Membrane, through_seven_cube_corners_stays_below_the_cut_plane) {
 TEST(Membrane, is_exact_at_the_fixed_vertices) {
     const Mesh mesh = icosphere(3);
     const std::vector<int> fixed{600, 3, 77, 250, 11};
-    MatrixXd P = rows_of(mesh.positions(), fixed);
+    MatrixXd P = membrane_rows_of(mesh.positions(), fixed);
     P.col(2).array() += 0.123456789;
     const MatrixXd X = membrane(mesh, fixed, P);
     for (size_t i = 0; i < fixed.size(); ++i)
@@ -193,7 +194,7 @@ TEST(Membrane, in_a_region_is_harmonic_inside_and_leaves_the_rest_untouched) {
     const double radius = 0.08 * mesh.bounding_box_diagonal();
     const int center = 1234;
     for (const Weights w : {Weights::Uniform, Weights::Cotangent}) {
-        const MembraneResult r = membrane_in_region(mesh, center, radius, with(w));
+        const MembraneResult r = membrane_in_region(mesh, center, radius, membrane_with(w));
         const std::vector<int> inside = vertices_within(mesh, center, radius);
         ASSERT_GT(inside.size(), 20u);
         EXPECT_EQ(r.interpolated, inside);
@@ -206,7 +207,7 @@ TEST(Membrane, in_a_region_is_harmonic_inside_and_leaves_the_rest_untouched) {
                 ASSERT_EQ(r.positions.row(v), mesh.positions().row(v)) << "vertex " << v;
         }
         // Harmonic inside: the seed's rows of I − D⁻¹W (of the input mesh) vanish there.
-        const MatrixXd residual = normalized_laplacian(mesh, with(w)) * r.positions;
+        const MatrixXd residual = normalized_laplacian(mesh, membrane_with(w)) * r.positions;
         double worst = 0, moved = 0;
         for (const int v : inside) {
             worst = std::max(worst, residual.row(v).norm());
@@ -233,15 +234,17 @@ TEST(Membrane, in_a_region_that_covers_everything_is_rejected) {
 
 TEST(Membrane, rejects_bad_input_with_clear_messages) {
     const Mesh mesh = icosphere(1);
-    const MatrixXd P2 = rows_of(mesh.positions(), {0, 1});
-    EXPECT_NE(error_of(mesh, {}, MatrixXd(0, 3)).find("no fixed vertex"), std::string::npos);
-    EXPECT_NE(error_of(mesh, {0, 0}, P2).find("vertex 0 is fixed twice"), std::string::npos);
-    EXPECT_NE(error_of(mesh, {0, 50}, P2).find("50"), std::string::npos);
-    EXPECT_NE(error_of(mesh, {0, 1}, MatrixXd::Zero(3, 3)).find("expected 2 by 3"),
+    const MatrixXd P2 = membrane_rows_of(mesh.positions(), {0, 1});
+    EXPECT_NE(membrane_error_of(mesh, {}, MatrixXd(0, 3)).find("no fixed vertex"),
+              std::string::npos);
+    EXPECT_NE(membrane_error_of(mesh, {0, 0}, P2).find("vertex 0 is fixed twice"),
+              std::string::npos);
+    EXPECT_NE(membrane_error_of(mesh, {0, 50}, P2).find("50"), std::string::npos);
+    EXPECT_NE(membrane_error_of(mesh, {0, 1}, MatrixXd::Zero(3, 3)).find("expected 2 by 3"),
               std::string::npos);
     MatrixXd bad = P2;
     bad(1, 1) = std::nan("");
-    EXPECT_NE(error_of(mesh, {0, 1}, bad).find("not finite"), std::string::npos);
+    EXPECT_NE(membrane_error_of(mesh, {0, 1}, bad).find("not finite"), std::string::npos);
 
     // A component without a fixed vertex.
     const Mesh b = cube(2);
@@ -250,7 +253,7 @@ TEST(Membrane, rejects_bad_input_with_clear_messages) {
     MatrixXi F(mesh.num_faces() + b.num_faces(), 3);
     F << mesh.faces(), b.faces().array() + mesh.num_vertices();
     const Mesh two(V, F);
-    const std::string message = error_of(two, {0, 1}, P2);
+    const std::string message = membrane_error_of(two, {0, 1}, P2);
     EXPECT_NE(message.find("membrane: connected component 1"), std::string::npos) << message;
 }
 
@@ -268,8 +271,8 @@ TEST(Membrane, refuses_a_component_with_a_single_fixed_vertex) {
     // One fixed vertex: every free vertex is the average of its neighbours, so the whole
     // component would sit at that vertex. Refused, naming the vertex and its component.
     const Mesh sphere = icosphere(2);
-    const MatrixXd P1 = rows_of(sphere.positions(), {7});
-    const std::string one = error_of(sphere, {7}, P1);
+    const MatrixXd P1 = membrane_rows_of(sphere.positions(), {7});
+    const std::string one = membrane_error_of(sphere, {7}, P1);
     EXPECT_NE(one.find("membrane: only one fixed vertex (vertex 7) in connected component 0"),
               std::string::npos)
         << one;
@@ -285,7 +288,8 @@ TEST(Membrane, refuses_a_component_with_a_single_fixed_vertex) {
     const Mesh two(V, F);
     const int on_cube = sphere.num_vertices() + 2;
     const std::vector<int> fixed{0, 1, on_cube};
-    const std::string message = error_of(two, fixed, rows_of(two.positions(), fixed));
+    const std::string message =
+        membrane_error_of(two, fixed, membrane_rows_of(two.positions(), fixed));
     EXPECT_NE(message.find("only one fixed vertex (vertex " + std::to_string(on_cube) +
                            ") in connected component 1"),
               std::string::npos)

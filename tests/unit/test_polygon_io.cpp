@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string error_of(const std::function<void()>& f) {
+std::string polygon_io_error_of(const std::function<void()>& f) {
     try {
         f();
     } catch (const Exception& e) {
@@ -30,7 +30,7 @@ std::string error_of(const std::function<void()>& f) {
     return "";
 }
 
-bool contains(const std::string& text, const std::string& part) {
+bool polygon_io_contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
@@ -120,14 +120,14 @@ TEST(PolygonMesh, a_repeated_corner_is_refused_naming_the_face) {
     MatrixXd V = MatrixXd::Random(6, 3);
     // Face 1 repeats vertex 2 non-adjacently, a spike 2 3 2 (3 appears once: no bridge); none
     // of its fan triangles (1 2 3) (1 3 2) (1 2 4) repeats a vertex.
-    const std::string error = error_of([&] {
+    const std::string error = polygon_io_error_of([&] {
         polygon_mesh(V, {0, 3, 8}, {0, 1, 2, 1, 2, 3, 2, 4});
     });
-    EXPECT_TRUE(contains(error, "face 1 is degenerate (repeats vertex 2)")) << error;
-    EXPECT_TRUE(contains(error_of([&] {
-                             polygon_mesh(V, {0, 4}, {0, 1, 1, 2});
-                         }),
-                         "face 0 is degenerate (repeats vertex 1)"));
+    EXPECT_TRUE(polygon_io_contains(error, "face 1 is degenerate (repeats vertex 2)")) << error;
+    EXPECT_TRUE(polygon_io_contains(polygon_io_error_of([&] {
+                                        polygon_mesh(V, {0, 4}, {0, 1, 1, 2});
+                                    }),
+                                    "face 0 is degenerate (repeats vertex 1)"));
     EXPECT_EQ(repeated_corner(std::vector<int>{0, 1, 0}), 0);
     EXPECT_EQ(repeated_corner(std::vector<int>{0, 1, 1}), 1);
     EXPECT_EQ(repeated_corner(std::vector<int>{0, 1, 2, 3}), -1);
@@ -148,11 +148,11 @@ TEST(PolygonMesh, a_repeated_corner_is_refused_naming_the_face) {
                 "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
                 "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n2 0 0\n3 0 1 2\n5 1 4 2 3 2\n";
         const std::string path = test::write_temp_file(std::string("repeat") + ext, text);
-        const std::string error = error_of([&] { read_mesh(path); });
-        EXPECT_TRUE(contains(error, path)) << error;
-        EXPECT_TRUE(contains(error, "degenerate (repeats vertex")) << error;
-        EXPECT_TRUE(std::string(ext) == ".ply" ? contains(error, "face 1")
-                                               : contains(error, "face 1 is"))
+        const std::string error = polygon_io_error_of([&] { read_mesh(path); });
+        EXPECT_TRUE(polygon_io_contains(error, path)) << error;
+        EXPECT_TRUE(polygon_io_contains(error, "degenerate (repeats vertex")) << error;
+        EXPECT_TRUE(std::string(ext) == ".ply" ? polygon_io_contains(error, "face 1")
+                                               : polygon_io_contains(error, "face 1 is"))
             << error;
     }
 }
@@ -193,11 +193,11 @@ TEST(PolygonIo, the_file_text_lists_the_polygons_as_read) {
     EXPECT_EQ(text.str(), off);
     std::ostringstream obj;
     write_obj(mesh, obj);
-    EXPECT_TRUE(contains(obj.str(), "f 1 2 3 4\nf 2 5 3\n")) << obj.str();
+    EXPECT_TRUE(polygon_io_contains(obj.str(), "f 1 2 3 4\nf 2 5 3\n")) << obj.str();
     std::ostringstream ply;
     write_ply(mesh, ply);
-    EXPECT_TRUE(contains(ply.str(), "element face 2\n")) << ply.str();
-    EXPECT_TRUE(contains(ply.str(), "4 0 1 2 3\n3 1 4 2\n")) << ply.str();
+    EXPECT_TRUE(polygon_io_contains(ply.str(), "element face 2\n")) << ply.str();
+    EXPECT_TRUE(polygon_io_contains(ply.str(), "4 0 1 2 3\n3 1 4 2\n")) << ply.str();
 }
 
 TEST(PolygonIo, stl_writes_the_fan_triangulation_and_says_so) {
@@ -216,7 +216,7 @@ TEST(PolygonIo, stl_writes_the_fan_triangulation_and_says_so) {
     std::ifstream in(path, std::ios::binary);
     std::string header(80, '\0');
     in.read(header.data(), 80);
-    EXPECT_TRUE(contains(header, "polygons fan-triangulated")) << header;
+    EXPECT_TRUE(polygon_io_contains(header, "polygons fan-triangulated")) << header;
 }
 
 TEST(PolygonIo, duplicate_polygons_are_removed_with_a_note) {
@@ -226,8 +226,9 @@ TEST(PolygonIo, duplicate_polygons_are_removed_with_a_note) {
     const Mesh mesh = read_mesh(test::write_temp_file("dup.off", off));
     EXPECT_EQ(mesh.num_polygons(), 2);
     ASSERT_EQ(mesh.read_notes().size(), 1u);
-    EXPECT_TRUE(contains(mesh.read_notes()[0], "1 duplicate face removed")) << mesh.read_notes()[0];
-    EXPECT_TRUE(contains(mesh.read_notes()[0], "first: face 2 of the file"))
+    EXPECT_TRUE(polygon_io_contains(mesh.read_notes()[0], "1 duplicate face removed"))
+        << mesh.read_notes()[0];
+    EXPECT_TRUE(polygon_io_contains(mesh.read_notes()[0], "first: face 2 of the file"))
         << mesh.read_notes()[0];
 }
 
@@ -242,12 +243,12 @@ TEST(PolygonIo, triangle_files_read_and_write_as_before) {
 
 // Debian's assimp-testmodels
 
-fs::path assimp_models() {
+fs::path polygon_io_assimp_models() {
     return fs::path(LAPEDIT_BIN_DIR).parent_path() / "assimp-data" / "models";
 }
 
 TEST(PolygonAssimp, the_polygon_files_open_and_save_with_their_faces) {
-    if (!fs::is_directory(assimp_models()))
+    if (!fs::is_directory(polygon_io_assimp_models()))
         FAIL() << "run tests/fetch_assimp_models.sh build/assimp-data";
     struct Expect {
         const char* file;
@@ -261,7 +262,7 @@ TEST(PolygonAssimp, the_polygon_files_open_and_save_with_their_faces) {
          {Expect{"OBJ/concave_polygon.obj", 1, 66}, Expect{"OBJ/testmixed.obj", 6, 4},
           Expect{"OFF/Cube.off", 6, 4}, Expect{"PLY/cube.ply", 6, 4}}) {
         SCOPED_TRACE(e.file);
-        const Mesh mesh = read_mesh((assimp_models() / e.file).string());
+        const Mesh mesh = read_mesh((polygon_io_assimp_models() / e.file).string());
         ASSERT_TRUE(mesh.has_polygons());
         EXPECT_EQ(mesh.num_polygons(), e.polygons);
         int degree = 0;

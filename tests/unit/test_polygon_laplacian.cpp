@@ -32,7 +32,7 @@ bool same_bits(const SparseMatrix& a, const SparseMatrix& b) {
     return true;
 }
 
-WeightOptions with(Weights weights, PolygonOperator polygons) {
+WeightOptions polygon_laplacian_with(Weights weights, PolygonOperator polygons) {
     WeightOptions o;
     o.weights = weights;
     o.polygons = polygons;
@@ -127,7 +127,7 @@ TEST(PolygonLaplacian, planar_quads_reproduce_linear_functions) {
     }
     // The fan triangulation reproduces them too, with other weights.
     const SparseMatrix Lfan =
-        symmetric_laplacian(mesh, with(Weights::Cotangent, PolygonOperator::Fan));
+        symmetric_laplacian(mesh, polygon_laplacian_with(Weights::Cotangent, PolygonOperator::Fan));
     EXPECT_GT((MatrixXd(L) - MatrixXd(Lfan)).cwiseAbs().maxCoeff(), 1e-3);
 }
 
@@ -154,15 +154,15 @@ TEST(PolygonLaplacian, the_regular_grid_stencil) {
         EXPECT_NEAR(A.sum(), 1.0, 1e-14);
     }
     // The umbrella: the 4 polygon edges, no diagonal.
-    const SparseMatrix U =
-        symmetric_laplacian(mesh, with(Weights::Uniform, PolygonOperator::Polygon));
+    const SparseMatrix U = symmetric_laplacian(
+        mesh, polygon_laplacian_with(Weights::Uniform, PolygonOperator::Polygon));
     EXPECT_EQ(U.coeff(v, v), 4.0);
     EXPECT_EQ(U.col(v).nonZeros(), 5);
     EXPECT_EQ(U.coeff(v, v + 6), 0.0);
     EXPECT_EQ(U.coeff(v, v + 1), -1.0);
     // The fan's umbrella has one diagonal per cell.
     const SparseMatrix Ufan =
-        symmetric_laplacian(mesh, with(Weights::Uniform, PolygonOperator::Fan));
+        symmetric_laplacian(mesh, polygon_laplacian_with(Weights::Uniform, PolygonOperator::Fan));
     EXPECT_EQ(Ufan.coeff(v, v), 6.0);
 }
 
@@ -232,13 +232,16 @@ TEST(PolygonLaplacian, triangle_meshes_are_bit_for_bit_the_triangle_operators) {
         EXPECT_FALSE(again.has_polygons());
         EXPECT_EQ(again.faces(), mesh.faces());
         for (const Weights weights : {Weights::Uniform, Weights::Cotangent}) {
-            const SparseMatrix a =
-                symmetric_laplacian(mesh, with(weights, PolygonOperator::Polygon));
-            const SparseMatrix b = symmetric_laplacian(mesh, with(weights, PolygonOperator::Fan));
+            const SparseMatrix a = symmetric_laplacian(
+                mesh, polygon_laplacian_with(weights, PolygonOperator::Polygon));
+            const SparseMatrix b =
+                symmetric_laplacian(mesh, polygon_laplacian_with(weights, PolygonOperator::Fan));
             EXPECT_TRUE(same_bits(a, b));
             EXPECT_TRUE(
-                same_bits(normalized_laplacian(mesh, with(weights, PolygonOperator::Polygon)),
-                          normalized_laplacian(again, with(weights, PolygonOperator::Fan))));
+                same_bits(normalized_laplacian(
+                              mesh, polygon_laplacian_with(weights, PolygonOperator::Polygon)),
+                          normalized_laplacian(
+                              again, polygon_laplacian_with(weights, PolygonOperator::Fan))));
         }
         const VectorXd a = vertex_areas(mesh, MassType::MixedVoronoi, PolygonOperator::Polygon);
         const VectorXd b = vertex_areas(again, MassType::MixedVoronoi, PolygonOperator::Fan);
@@ -249,9 +252,9 @@ TEST(PolygonLaplacian, triangle_meshes_are_bit_for_bit_the_triangle_operators) {
     const Mesh tris = bar(6), quads = quad_bar(6);
     EXPECT_EQ(quads.faces(), tris.faces());
     EXPECT_EQ(quads.positions(), tris.positions());
-    EXPECT_TRUE(
-        same_bits(symmetric_laplacian(quads, with(Weights::Cotangent, PolygonOperator::Fan)),
-                  symmetric_laplacian(tris)));
+    EXPECT_TRUE(same_bits(symmetric_laplacian(quads, polygon_laplacian_with(Weights::Cotangent,
+                                                                            PolygonOperator::Fan)),
+                          symmetric_laplacian(tris)));
 }
 
 TEST(PolygonLaplacian, mixed_meshes_use_each_triangle_as_its_own_element) {

@@ -42,7 +42,7 @@ Session session_with(std::size_t commands) {
     return s;
 }
 
-std::string read_file(const fs::path& path) {
+std::string recovery_read_file(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
@@ -75,7 +75,7 @@ void crash_after_save(const fs::path& dir, const Session& session, ProcessIdenti
     ASSERT_EQ(store.save(session, t0), "");
 }
 
-json point(const Vector3d& p) {
+json recovery_point(const Vector3d& p) {
     return {p.x(), p.y(), p.z()};
 }
 
@@ -343,7 +343,7 @@ TEST(Recovery, a_failing_write_keeps_the_previous_recovery_file) {
     RecoveryStore store(dir);
     store.note_change(1);
     ASSERT_EQ(store.save(session_with(2), t0), "");
-    const std::string good = read_file(store.session_file());
+    const std::string good = recovery_read_file(store.session_file());
     const auto names = files_in(dir);
 
     // A full disk, also for root: the file size limit makes write() fail with EFBIG.
@@ -359,7 +359,7 @@ TEST(Recovery, a_failing_write_keeps_the_previous_recovery_file) {
     ::signal(SIGXFSZ, old_handler);
 
     EXPECT_NE(error.find("File too large"), std::string::npos) << error;
-    EXPECT_EQ(read_file(store.session_file()), good);
+    EXPECT_EQ(recovery_read_file(store.session_file()), good);
     EXPECT_EQ(files_in(dir), names) << "no temporary left behind";
     EXPECT_TRUE(store.dirty());
 
@@ -367,7 +367,7 @@ TEST(Recovery, a_failing_write_keeps_the_previous_recovery_file) {
         fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
         EXPECT_NE(store.save(session_with(40), t0 + 6s), "");
         fs::permissions(dir, fs::perms::owner_all);
-        EXPECT_EQ(read_file(store.session_file()), good);
+        EXPECT_EQ(recovery_read_file(store.session_file()), good);
     }
 
     EXPECT_TRUE(store.due(t0 + 9s));
@@ -416,8 +416,9 @@ TEST(Recovery, a_recovered_session_replays_to_the_crashed_editors_positions) {
     const int handle = 100;
     const Vector3d rest = mesh.positions().row(handle).transpose();
     const auto move = [&](const Vector3d& offset) {
-        return json{
-            {"type", "move_anchor"}, {"vertex", handle}, {"position", point(rest + offset)}};
+        return json{{"type", "move_anchor"},
+                    {"vertex", handle},
+                    {"position", recovery_point(rest + offset)}};
     };
 
     Editor original(mesh);
@@ -490,7 +491,7 @@ TEST(Recovery, hostile_recovery_files_are_damaged_not_fatal) {
     ASSERT_EQ(::mkfifo(by_count[2].c_str(), 0600), 0);
     // A meta file whose pid is 2^32 + pid must not read as this (running) pid.
     const fs::path meta = fs::path(by_count[1]).replace_extension(".meta.json");
-    json m = json::parse(read_file(meta));
+    json m = json::parse(recovery_read_file(meta));
     m["pid"] = (1LL << 32) + ::getpid();
     std::ofstream(meta, std::ios::trunc) << m.dump();
 

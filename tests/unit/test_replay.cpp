@@ -17,18 +17,20 @@ using namespace lapedit;
 
 namespace {
 
-int run(const std::string& command) {
+int replay_run(const std::string& command) {
     return std::system((command + " > /dev/null 2>&1").c_str());
 }
 
-const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
+const std::string kReplayLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
 
 }  // namespace
 
 TEST(Replay, the_demo_session_replays_headlessly_to_the_editors_result) {
     const std::string dir = test::temp_dir();
     const std::string session_path = test::source_path("assets/sessions/demo.json");
-    ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + session_path + " --out " + dir), 0);
+    ASSERT_EQ(replay_run("env -u DISPLAY " + kReplayLapedit + " replay " + session_path +
+                         " --out " + dir),
+              0);
     const Mesh replayed = read_mesh(dir + "/final.off");
 
     const Session session = load_session(session_path);
@@ -74,13 +76,13 @@ TEST(Replay, a_bad_session_fails_and_writes_nothing) {
     json["commands"][3]["vertex"] = 5000;
     const std::string bad = dir + "/bad.json";
     std::ofstream(bad) << json.dump();
-    EXPECT_NE(run(kLapedit + " replay " + bad + " --out " + dir + "/out"), 0);
+    EXPECT_NE(replay_run(kReplayLapedit + " replay " + bad + " --out " + dir + "/out"), 0);
     EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
     json["commands"][3]["vertex"] = 201;
     json["mesh"]["sha256"] = std::string(64, 'a');
     std::ofstream(bad) << json.dump();
-    EXPECT_NE(run(kLapedit + " replay " + bad + " --out " + dir + "/out"), 0);
-    EXPECT_EQ(run(kLapedit + " replay " + bad + " --force --out " + dir + "/out"), 0);
+    EXPECT_NE(replay_run(kReplayLapedit + " replay " + bad + " --out " + dir + "/out"), 0);
+    EXPECT_EQ(replay_run(kReplayLapedit + " replay " + bad + " --force --out " + dir + "/out"), 0);
 }
 
 TEST(Replay, a_recorded_failure_replays_and_an_unrecorded_one_fails_naming_the_command) {
@@ -98,7 +100,7 @@ TEST(Replay, a_recorded_failure_replays_and_an_unrecorded_one_fails_naming_the_c
           {{"type", "roi_set"}, {"vertices", {90, 91, 92, 93}}}}}};
     const std::string path = dir + "/s.json";
     std::ofstream(path) << session.dump();
-    const std::string replay = "env -u DISPLAY " + kLapedit + " replay " + path +
+    const std::string replay = "env -u DISPLAY " + kReplayLapedit + " replay " + path +
                                " --screenshots none --out " + dir + "/out";
     const std::string log = dir + "/log.txt";
     EXPECT_NE(std::system((replay + " > " + log + " 2>&1").c_str()), 0);
@@ -110,12 +112,12 @@ TEST(Replay, a_recorded_failure_replays_and_an_unrecorded_one_fails_naming_the_c
 
     session["commands"][4]["failed"] = "bilaplacian: the handle is outside the region of interest";
     std::ofstream(path) << session.dump();
-    ASSERT_EQ(run(replay), 0);
+    ASSERT_EQ(replay_run(replay), 0);
     // The state is the one before the failed solve: the move's.
     session["commands"].erase(4);
     std::ofstream(dir + "/before.json") << session.dump();
-    ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + dir +
-                  "/before.json --screenshots none --out " + dir + "/before"),
+    ASSERT_EQ(replay_run("env -u DISPLAY " + kReplayLapedit + " replay " + dir +
+                         "/before.json --screenshots none --out " + dir + "/before"),
               0);
     EXPECT_EQ(read_mesh(dir + "/out/final.off").positions(),
               read_mesh(dir + "/before/final.off").positions());
@@ -133,7 +135,7 @@ TEST(Replay, refuses_a_membrane_over_one_anchor_naming_the_command) {
     const std::string path = dir + "/s.json";
     std::ofstream(path) << session.dump();
     const std::string log = dir + "/log.txt";
-    EXPECT_NE(std::system(("env -u DISPLAY " + kLapedit + " replay " + path +
+    EXPECT_NE(std::system(("env -u DISPLAY " + kReplayLapedit + " replay " + path +
                            " --screenshots none --out " + dir + "/out > " + log + " 2>&1")
                               .c_str()),
               0);

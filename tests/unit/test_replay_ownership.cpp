@@ -24,13 +24,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
+const std::string kReplayOwnershipLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
 
-bool contains(const std::string& text, const std::string& part) {
+bool replay_ownership_contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
-std::string read_text(const fs::path& path) {
+std::string replay_ownership_read_text(const fs::path& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream s;
     s << in.rdbuf();
@@ -38,20 +38,21 @@ std::string read_text(const fs::path& path) {
 }
 
 //! `lapedit replay ARGS` with DISPLAY unset; its exit code, and its output in `output`.
-int replay(const std::string& args, std::string* output = nullptr) {
+int replay_ownership_replay(const std::string& args, std::string* output = nullptr) {
     // One log per test: ctest runs this program's tests in parallel processes.
     const std::string log = std::string(LAPEDIT_TEST_TMP) + "/replay-ownership-" +
                             ::testing::UnitTest::GetInstance()->current_test_info()->name() +
                             ".log";
     const int status = std::system(
-        ("env -u DISPLAY " + kLapedit + " replay " + args + " > " + log + " 2>&1").c_str());
+        ("env -u DISPLAY " + kReplayOwnershipLapedit + " replay " + args + " > " + log + " 2>&1")
+            .c_str());
     if (output)
-        *output = read_text(log);
+        *output = replay_ownership_read_text(log);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 //! Every entry under `dir`: a file's bytes, a link's target, "<dir>" for a folder.
-std::map<std::string, std::string> snapshot(const fs::path& dir) {
+std::map<std::string, std::string> replay_ownership_snapshot(const fs::path& dir) {
     std::map<std::string, std::string> all;
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
         const std::string rel = e.path().lexically_relative(dir).string();
@@ -60,13 +61,13 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
         else if (e.is_directory())
             all[rel] = "<dir>";
         else
-            all[rel] = read_text(e.path());
+            all[rel] = replay_ownership_read_text(e.path());
     }
     return all;
 }
 
 //! A pid that is not running: a child that has exited and been reaped.
-pid_t dead_pid() {
+pid_t replay_ownership_dead_pid() {
     const pid_t pid = ::fork();
     if (pid == 0)
         ::_exit(0);
@@ -105,7 +106,7 @@ UserFolder user_folder() {
     UserFolder f{fs::path(lapedit::test::temp_dir()) / "o"};
     fs::create_directories(f.dir / ".replay-999998/keep");
     std::ofstream(f.dir / ".replay-999998/keep/data.txt") << "x\n";
-    const fs::path stale = f.dir / (".replay-" + std::to_string(dead_pid()));
+    const fs::path stale = f.dir / (".replay-" + std::to_string(replay_ownership_dead_pid()));
     fs::create_directories(stale / "keep");
     std::ofstream(stale / "keep/data.txt") << "y\n";
     std::ofstream(f.dir / "notes.txt") << "my notes\n";
@@ -117,7 +118,7 @@ UserFolder user_folder() {
 
 //! `before` (a snapshot) is still all there, byte for byte.
 void expect_kept(const std::map<std::string, std::string>& before, const fs::path& dir) {
-    const auto now = snapshot(dir);
+    const auto now = replay_ownership_snapshot(dir);
     for (const auto& [name, bytes] : before) {
         const auto it = now.find(name);
         ASSERT_NE(it, now.end()) << name << " was removed";
@@ -131,20 +132,26 @@ TEST(ReplayOwnership, a_stale_looking_folder_replay_did_not_make_is_left_alone) 
     // A `.replay-<pid>` folder of the user's, whose pid is not running: it looks stale but
     // replay did not make it.
     const UserFolder f = user_folder();
-    const auto before = snapshot(f.dir);
+    const auto before = replay_ownership_snapshot(f.dir);
     std::string out;
-    ASSERT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string(), &out), 0) << out;
+    ASSERT_EQ(
+        replay_ownership_replay(f.session() + " --screenshots none --out " + f.dir.string(), &out),
+        0)
+        << out;
     expect_kept(before, f.dir);
-    EXPECT_EQ(read_text(f.dir / ".replay-999998/keep/data.txt"), "x\n");
+    EXPECT_EQ(replay_ownership_read_text(f.dir / ".replay-999998/keep/data.txt"), "x\n");
     EXPECT_TRUE(fs::exists(f.dir / "final.off"));
 
     // Beside a folder that does not exist yet: `.o2.replay-<pid>` of the user's stays too.
-    const fs::path beside = f.dir.parent_path() / (".o2.replay-" + std::to_string(dead_pid()));
+    const fs::path beside =
+        f.dir.parent_path() / (".o2.replay-" + std::to_string(replay_ownership_dead_pid()));
     fs::create_directories(beside / "keep");
     std::ofstream(beside / "keep/data.txt") << "z\n";
-    ASSERT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "2", &out), 0)
+    ASSERT_EQ(replay_ownership_replay(
+                  f.session() + " --screenshots none --out " + f.dir.string() + "2", &out),
+              0)
         << out;
-    EXPECT_EQ(read_text(beside / "keep/data.txt"), "z\n");
+    EXPECT_EQ(replay_ownership_read_text(beside / "keep/data.txt"), "z\n");
     EXPECT_TRUE(fs::exists(f.dir.string() + "2/final.off"));
 }
 
@@ -160,15 +167,16 @@ TEST(ReplayOwnership, a_staging_name_taken_by_the_user_gets_another_name) {
         ::dup2(null, 1);
         ::dup2(null, 2);
         const std::string session = f.session(), out = f.dir.string();
-        ::execl(kLapedit.c_str(), "lapedit", "replay", session.c_str(), "--screenshots", "none",
-                "--out", out.c_str(), static_cast<char*>(nullptr));
+        ::execl(kReplayOwnershipLapedit.c_str(), "lapedit", "replay", session.c_str(),
+                "--screenshots", "none", "--out", out.c_str(), static_cast<char*>(nullptr));
         ::_exit(127);
     }
     int status = 0;
     ::waitpid(child, &status, 0);
     ASSERT_TRUE(WIFEXITED(status));
     EXPECT_EQ(WEXITSTATUS(status), 0);
-    EXPECT_EQ(read_text(f.dir / (".replay-" + std::to_string(child)) / "data.txt"), "mine\n");
+    EXPECT_EQ(replay_ownership_read_text(f.dir / (".replay-" + std::to_string(child)) / "data.txt"),
+              "mine\n");
     EXPECT_TRUE(fs::exists(f.dir / "final.off"));
     for (const auto& e : fs::directory_iterator(f.dir)) {
         const std::string name = e.path().filename().string();
@@ -181,18 +189,19 @@ TEST(ReplayOwnership, a_staging_name_taken_by_the_user_gets_another_name) {
 TEST(ReplayOwnership, a_staging_folder_a_killed_replay_left_is_removed) {
     // One that replay made: its marker names a pid that is gone.
     const UserFolder f = user_folder();
-    const pid_t dead = dead_pid();
+    const pid_t dead = replay_ownership_dead_pid();
     const fs::path stale = f.dir / (".replay-" + std::to_string(dead) + "-0badf00d");
     fs::create_directories(stale / "shots");
     std::ofstream(stale / ".lapedit-replay-staging")
         << "lapedit replay staging folder\npid " << dead << "\ntoken " << std::string(32, 'a')
         << "\n";
     // A marker that names another pid is not one: that folder stays.
-    const fs::path other = f.dir / (".replay-" + std::to_string(dead_pid()));
+    const fs::path other = f.dir / (".replay-" + std::to_string(replay_ownership_dead_pid()));
     fs::create_directories(other);
     std::ofstream(other / ".lapedit-replay-staging")
         << "lapedit replay staging folder\npid 1\ntoken " << std::string(32, 'b') << "\n";
-    ASSERT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string()), 0);
+    ASSERT_EQ(replay_ownership_replay(f.session() + " --screenshots none --out " + f.dir.string()),
+              0);
     EXPECT_FALSE(fs::exists(stale));
     EXPECT_TRUE(fs::exists(other / ".lapedit-replay-staging"));
 }
@@ -203,8 +212,10 @@ TEST(ReplayOwnership, screenshot_names_of_replays_own_are_refused) {
                                    ".lapedit-replay-staging", ".lapedit-previous"}) {
         f.write_session({shot(name)});
         std::string out;
-        EXPECT_EQ(replay(f.session() + " --out " + f.dir.string(), &out), 1) << name;
-        EXPECT_TRUE(contains(out, "command 3 (screenshot)") && contains(out, "replay's own"))
+        EXPECT_EQ(replay_ownership_replay(f.session() + " --out " + f.dir.string(), &out), 1)
+            << name;
+        EXPECT_TRUE(replay_ownership_contains(out, "command 3 (screenshot)") &&
+                    replay_ownership_contains(out, "replay's own"))
             << out;
     }
 }
@@ -240,31 +251,33 @@ TEST(ReplayOwnership, a_replay_into_the_users_folder_leaves_every_file_of_theirs
     };
     for (const Case& c : cases) {
         f.write_session(c.more);
-        const auto before = snapshot(f.dir);
-        EXPECT_EQ(replay(f.session() + " " + c.flags + out_dir, &out), 1) << json(c.more).dump();
+        const auto before = replay_ownership_snapshot(f.dir);
+        EXPECT_EQ(replay_ownership_replay(f.session() + " " + c.flags + out_dir, &out), 1)
+            << json(c.more).dump();
         for (const std::string& word : c.words)
-            EXPECT_TRUE(contains(out, word)) << word << " in:\n" << out;
-        EXPECT_EQ(snapshot(f.dir), before) << out;
+            EXPECT_TRUE(replay_ownership_contains(out, word)) << word << " in:\n" << out;
+        EXPECT_EQ(replay_ownership_snapshot(f.dir), before) << out;
     }
 
     // The mesh named final.off, in --out: refused, --overwrite or not.
     fs::rename(f.dir / "m.off", f.dir / "final.off");
     std::ofstream(f.dir / "s.json") << bend_session("final.off").dump();
-    auto before = snapshot(f.dir);
-    EXPECT_EQ(replay(f.session() + " --overwrite" + out_dir, &out), 1);
-    EXPECT_TRUE(contains(out, "final.off is the session's mesh")) << out;
-    EXPECT_EQ(snapshot(f.dir), before);
+    auto before = replay_ownership_snapshot(f.dir);
+    EXPECT_EQ(replay_ownership_replay(f.session() + " --overwrite" + out_dir, &out), 1);
+    EXPECT_TRUE(replay_ownership_contains(out, "final.off is the session's mesh")) << out;
+    EXPECT_EQ(replay_ownership_snapshot(f.dir), before);
     fs::rename(f.dir / "final.off", f.dir / "m.off");
 
     // A success writes its files and changes nothing of the user's.
     f.write_session({shot("a.png")});
-    before = snapshot(f.dir);
-    ASSERT_EQ(replay(f.session() + out_dir, &out), 0) << out;
+    before = replay_ownership_snapshot(f.dir);
+    ASSERT_EQ(replay_ownership_replay(f.session() + out_dir, &out), 0) << out;
     expect_kept(before, f.dir);
     for (const char* name :
          {"final.off", "final.png", "a.png", "report.json", ".lapedit-replay-manifest.json"})
         EXPECT_TRUE(fs::exists(f.dir / name)) << name;
-    const json manifest = json::parse(read_text(f.dir / ".lapedit-replay-manifest.json"));
+    const json manifest =
+        json::parse(replay_ownership_read_text(f.dir / ".lapedit-replay-manifest.json"));
     EXPECT_EQ(manifest["files"]["a.png"]["bytes"], fs::file_size(f.dir / "a.png"));
     EXPECT_FALSE(manifest["files"].contains("notes.txt"));
 }
@@ -274,55 +287,62 @@ TEST(ReplayOwnership, a_second_replay_replaces_its_own_files_and_nothing_else) {
     const std::string out_dir = " --size 32x24 --screenshots every --out " + f.dir.string();
     f.write_session({shot("a.png")});
     std::string out;
-    ASSERT_EQ(replay(f.session() + out_dir, &out), 0) << out;
-    const std::string first = read_text(f.dir / "final.off");
+    ASSERT_EQ(replay_ownership_replay(f.session() + out_dir, &out), 0) << out;
+    const std::string first = replay_ownership_read_text(f.dir / "final.off");
     // Another session into the same folder: its own earlier outputs are replaced.
     f.write_session(
         {{{"type", "move_anchor"}, {"vertex", 201}, {"position", {0, 0, 3}}}, shot("a.png")});
-    ASSERT_EQ(replay(f.session() + out_dir, &out), 0) << out;
-    EXPECT_NE(read_text(f.dir / "final.off"), first);
+    ASSERT_EQ(replay_ownership_replay(f.session() + out_dir, &out), 0) << out;
+    EXPECT_NE(replay_ownership_read_text(f.dir / "final.off"), first);
     EXPECT_TRUE(fs::exists(f.dir / "shots/004_screenshot.png"));
-    EXPECT_FALSE(contains(out, "replaced")) << out;
+    EXPECT_FALSE(replay_ownership_contains(out, "replaced")) << out;
 
     // A file of replay's that the user changed since is theirs now.
     std::ofstream(f.dir / "final.off", std::ios::app) << "# my edit\n";
-    auto before = snapshot(f.dir);
-    EXPECT_EQ(replay(f.session() + out_dir, &out), 1);
-    EXPECT_TRUE(contains(out, "final.off changed since replay wrote it") &&
-                contains(out, "--overwrite replaces it"))
+    auto before = replay_ownership_snapshot(f.dir);
+    EXPECT_EQ(replay_ownership_replay(f.session() + out_dir, &out), 1);
+    EXPECT_TRUE(replay_ownership_contains(out, "final.off changed since replay wrote it") &&
+                replay_ownership_contains(out, "--overwrite replaces it"))
         << out;
-    EXPECT_EQ(snapshot(f.dir), before);
+    EXPECT_EQ(replay_ownership_snapshot(f.dir), before);
     // So is a file of theirs in shots/: the folder is not replaced whole.
     fs::remove(f.dir / "final.off");
     std::ofstream(f.dir / "shots/mine.txt") << "keep\n";
-    before = snapshot(f.dir);
-    EXPECT_EQ(replay(f.session() + out_dir, &out), 1);
-    EXPECT_TRUE(contains(out, "shots holds shots/mine.txt, which replay did not write")) << out;
-    EXPECT_EQ(snapshot(f.dir), before);
+    before = replay_ownership_snapshot(f.dir);
+    EXPECT_EQ(replay_ownership_replay(f.session() + out_dir, &out), 1);
+    EXPECT_TRUE(
+        replay_ownership_contains(out, "shots holds shots/mine.txt, which replay did not write"))
+        << out;
+    EXPECT_EQ(replay_ownership_snapshot(f.dir), before);
 
     // --overwrite replaces it and says so, in the output and in report.json.
-    ASSERT_EQ(replay(f.session() + " --overwrite" + out_dir, &out), 0) << out;
-    EXPECT_TRUE(contains(out, "note: replaced " + (f.dir / "shots").string() +
-                                  ", which replay did not write (--overwrite)"))
+    ASSERT_EQ(replay_ownership_replay(f.session() + " --overwrite" + out_dir, &out), 0) << out;
+    EXPECT_TRUE(replay_ownership_contains(out, "note: replaced " + (f.dir / "shots").string() +
+                                                   ", which replay did not write (--overwrite)"))
         << out;
     EXPECT_FALSE(fs::exists(f.dir / "shots/mine.txt"));
-    const json report = json::parse(read_text(f.dir / "report.json"));
+    const json report = json::parse(replay_ownership_read_text(f.dir / "report.json"));
     ASSERT_TRUE(report.contains("notes")) << report.dump();
-    EXPECT_TRUE(contains(report["notes"].dump(), "replaced")) << report.dump();
-    EXPECT_EQ(read_text(f.dir / "notes.txt"), "my notes\n");
+    EXPECT_TRUE(replay_ownership_contains(report["notes"].dump(), "replaced")) << report.dump();
+    EXPECT_EQ(replay_ownership_read_text(f.dir / "notes.txt"), "my notes\n");
 }
 
 TEST(ReplayOwnership, overwrite_replaces_a_users_file_and_says_so) {
     const UserFolder f = user_folder();
     f.write_session({shot("notes.txt")});
     std::string out;
-    ASSERT_EQ(replay(f.session() + " --overwrite --size 32x24 --out " + f.dir.string(), &out), 0)
+    ASSERT_EQ(replay_ownership_replay(
+                  f.session() + " --overwrite --size 32x24 --out " + f.dir.string(), &out),
+              0)
         << out;
-    EXPECT_TRUE(contains(out, "note: replaced " + (f.dir / "notes.txt").string())) << out;
-    EXPECT_EQ(read_text(f.dir / "notes.txt").substr(1, 3), "PNG");
-    EXPECT_EQ(read_text(f.dir / ".bashrc"), "alias ll='ls -l'\n");
+    EXPECT_TRUE(replay_ownership_contains(out, "note: replaced " + (f.dir / "notes.txt").string()))
+        << out;
+    EXPECT_EQ(replay_ownership_read_text(f.dir / "notes.txt").substr(1, 3), "PNG");
+    EXPECT_EQ(replay_ownership_read_text(f.dir / ".bashrc"), "alias ll='ls -l'\n");
     // Now it is replay's: the next replay replaces it without --overwrite.
-    ASSERT_EQ(replay(f.session() + " --size 32x24 --out " + f.dir.string(), &out), 0) << out;
+    ASSERT_EQ(replay_ownership_replay(f.session() + " --size 32x24 --out " + f.dir.string(), &out),
+              0)
+        << out;
 }
 
 TEST(ReplayOwnership, screenshot_pixels_are_refused_over_their_budget_before_anything_runs) {
@@ -334,9 +354,11 @@ TEST(ReplayOwnership, screenshot_pixels_are_refused_over_their_budget_before_any
     json beside = big("b.png", 8192, 8192);
     beside["beside"] = "a.png";
     f.write_session({big("a.png", 8192, 8192), beside});
-    EXPECT_EQ(replay(f.session() + " --out " + f.dir.string() + "/r", &out), 1);
-    EXPECT_TRUE(contains(out, "command 4 (screenshot)") && contains(out, "16384x8192") &&
-                contains(out, "134217728 pixels") && contains(out, "67108864 pixels (8192x8192)"))
+    EXPECT_EQ(replay_ownership_replay(f.session() + " --out " + f.dir.string() + "/r", &out), 1);
+    EXPECT_TRUE(replay_ownership_contains(out, "command 4 (screenshot)") &&
+                replay_ownership_contains(out, "16384x8192") &&
+                replay_ownership_contains(out, "134217728 pixels") &&
+                replay_ownership_contains(out, "67108864 pixels (8192x8192)"))
         << out;
     EXPECT_FALSE(fs::exists(f.dir / "r"));
 
@@ -345,9 +367,9 @@ TEST(ReplayOwnership, screenshot_pixels_are_refused_over_their_budget_before_any
     c["beside"] = "a.png";
     d["beside"] = "b.png";
     f.write_session({big("a.png", 5000, 8192), big("b.png", 5000, 8192), c, d});
-    EXPECT_EQ(replay(f.session() + " --out " + f.dir.string() + "/r", &out), 1);
-    EXPECT_TRUE(contains(out, "command 4 (screenshot): keeping \"b.png\"") &&
-                contains(out, "81920000 pixels"))
+    EXPECT_EQ(replay_ownership_replay(f.session() + " --out " + f.dir.string() + "/r", &out), 1);
+    EXPECT_TRUE(replay_ownership_contains(out, "command 4 (screenshot): keeping \"b.png\"") &&
+                replay_ownership_contains(out, "81920000 pixels"))
         << out;
 
     // Released after its last `beside`: a then c, b then d, fit. (The session then fails at a
@@ -358,9 +380,9 @@ TEST(ReplayOwnership, screenshot_pixels_are_refused_over_their_budget_before_any
                      c,
                      big("b.png", 5000, 8192),
                      d});
-    EXPECT_EQ(replay(f.session() + " --out " + f.dir.string() + "/r", &out), 1);
-    EXPECT_TRUE(contains(out, "command 4 (roi_set)")) << out;
-    EXPECT_FALSE(contains(out, "over the budget")) << out;
+    EXPECT_EQ(replay_ownership_replay(f.session() + " --out " + f.dir.string() + "/r", &out), 1);
+    EXPECT_TRUE(replay_ownership_contains(out, "command 4 (roi_set)")) << out;
+    EXPECT_FALSE(replay_ownership_contains(out, "over the budget")) << out;
 }
 
 // ---- states that show nothing, and a membrane that would move nothing ----------------------
@@ -374,28 +396,35 @@ TEST(ReplaySilentAcceptance, a_field_or_view_without_its_input_is_a_note_naming_
                      {{"type", "show_field"}, {"field", "distortion"}},
                      {{"type", "set_view"}, {"mode", "3d"}}});
     std::string out;
-    ASSERT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 0)
+    ASSERT_EQ(replay_ownership_replay(
+                  f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out),
+              0)
         << out;
-    EXPECT_TRUE(contains(out,
-                         "note: command 3 (show_field): the function field has no values "
-                         "until some are painted (paint_function first)"))
+    EXPECT_TRUE(
+        replay_ownership_contains(out,
+                                  "note: command 3 (show_field): the function field has no values "
+                                  "until some are painted (paint_function first)"))
         << out;
-    EXPECT_TRUE(contains(out,
-                         "note: command 5 (set_view): the uv view shows the 3D view until a "
-                         "parameterization runs"))
+    EXPECT_TRUE(replay_ownership_contains(
+        out,
+        "note: command 5 (set_view): the uv view shows the 3D view until a "
+        "parameterization runs"))
         << out;
     // Once the uvs exist, the distortion field shows: no note for command 7.
-    EXPECT_FALSE(contains(out, "command 7")) << out;
-    const json report = json::parse(read_text(f.dir / "r/report.json"));
+    EXPECT_FALSE(replay_ownership_contains(out, "command 7")) << out;
+    const json report = json::parse(replay_ownership_read_text(f.dir / "r/report.json"));
     ASSERT_EQ(report["notes"].size(), 2u) << report["notes"].dump();
-    EXPECT_TRUE(contains(report["notes"][0], "command 3 (show_field)"));
+    EXPECT_TRUE(replay_ownership_contains(report["notes"][0], "command 3 (show_field)"));
 
     f.write_session({{{"type", "show_field"}, {"field", "distortion"}}});
-    ASSERT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 0)
+    ASSERT_EQ(replay_ownership_replay(
+                  f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out),
+              0)
         << out;
-    EXPECT_TRUE(contains(out,
-                         "note: command 3 (show_field): the distortion field has no values "
-                         "until a parameterization runs (parameterize first)"))
+    EXPECT_TRUE(replay_ownership_contains(
+        out,
+        "note: command 3 (show_field): the distortion field has no values "
+        "until a parameterization runs (parameterize first)"))
         << out;
 }
 
@@ -408,9 +437,12 @@ TEST(ReplaySilentAcceptance, a_membrane_that_fixes_every_vertex_is_refused) {
                                             {"mesh", {{"path", "m.off"}}},
                                             {"commands", {{{"type", "membrane"}, {"count", 202}}}}}
                                            .dump();
-    EXPECT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 1);
-    EXPECT_TRUE(contains(out, "command 0: membrane:") &&
-                contains(out, "\"count\" 202 fixes every one of the mesh's 202 vertices"))
+    EXPECT_EQ(replay_ownership_replay(
+                  f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out),
+              1);
+    EXPECT_TRUE(
+        replay_ownership_contains(out, "command 0: membrane:") &&
+        replay_ownership_contains(out, "\"count\" 202 fixes every one of the mesh's 202 vertices"))
         << out;
     EXPECT_FALSE(fs::exists(f.dir / "r"));
     std::ofstream(f.dir / "s.json") << json{{"format", "lapedit-session"},
@@ -418,7 +450,9 @@ TEST(ReplaySilentAcceptance, a_membrane_that_fixes_every_vertex_is_refused) {
                                             {"mesh", {{"path", "m.off"}}},
                                             {"commands", {{{"type", "membrane"}, {"count", 201}}}}}
                                            .dump();
-    EXPECT_EQ(replay(f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out), 0)
+    EXPECT_EQ(replay_ownership_replay(
+                  f.session() + " --screenshots none --out " + f.dir.string() + "/r", &out),
+              0)
         << out;
 }
 
@@ -436,25 +470,29 @@ TEST(ReplayOwnership, every_test_session_leaves_the_files_in_its_folder_as_they_
     for (const std::string& s : sessions) {
         list += s + " ";
         const fs::path folder = dir / fs::path(s).stem();
-        fs::create_directories(folder / (".replay-" + std::to_string(dead_pid())));
-        std::ofstream(folder / (".replay-" + std::to_string(dead_pid())) / "data.txt") << "x\n";
+        fs::create_directories(folder / (".replay-" + std::to_string(replay_ownership_dead_pid())));
+        std::ofstream(folder / (".replay-" + std::to_string(replay_ownership_dead_pid())) /
+                      "data.txt")
+            << "x\n";
         std::ofstream(folder / "notes.txt") << "notes of " << s << "\n";
         std::ofstream(folder / ".bashrc") << "# mine\n";
     }
-    auto before = snapshot(dir);
+    auto before = replay_ownership_snapshot(dir);
     std::string out;
-    ASSERT_EQ(replay(list + "--screenshots none --out " + dir.string(), &out), 0) << out;
+    ASSERT_EQ(replay_ownership_replay(list + "--screenshots none --out " + dir.string(), &out), 0)
+        << out;
     expect_kept(before, dir);
     // A file of the user's under an output name: every session refuses, nothing changes.
     for (const std::string& s : sessions)
         std::ofstream(dir / fs::path(s).stem() / "report.json") << "{}\n";
-    before = snapshot(dir);
-    EXPECT_EQ(replay(list + "--screenshots none --out " + dir.string(), &out), 1);
+    before = replay_ownership_snapshot(dir);
+    EXPECT_EQ(replay_ownership_replay(list + "--screenshots none --out " + dir.string(), &out), 1);
     for (const std::string& s : sessions) {
-        EXPECT_TRUE(contains(out, (dir / fs::path(s).stem() / "report.json").string() +
-                                      " changed since replay wrote it"))
+        EXPECT_TRUE(replay_ownership_contains(
+            out,
+            (dir / fs::path(s).stem() / "report.json").string() + " changed since replay wrote it"))
             << s << "\n"
             << out;
     }
-    EXPECT_EQ(snapshot(dir), before);
+    EXPECT_EQ(replay_ownership_snapshot(dir), before);
 }

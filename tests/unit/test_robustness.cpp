@@ -29,12 +29,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
+bool robustness_contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
 template <class F>
-std::string error_of(F&& f) {
+std::string robustness_error_of(F&& f) {
     try {
         f();
     } catch (const std::exception& e) {
@@ -43,7 +43,7 @@ std::string error_of(F&& f) {
     return "no error";
 }
 
-std::string read_text(const std::string& path) {
+std::string robustness_read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::ostringstream s;
     s << in.rdbuf();
@@ -51,23 +51,23 @@ std::string read_text(const std::string& path) {
 }
 
 // A valid session on assets/meshes/bar.off with these commands.
-json session_json(const json& commands) {
+json robustness_session_json(const json& commands) {
     return {{"format", "lapedit-session"},
             {"version", 1},
             {"mesh", {{"path", test::source_path("assets/meshes/bar.off")}}},
             {"commands", commands}};
 }
 
-const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
+const std::string kRobustnessLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
 
-int run(const std::string& command, std::string* output = nullptr) {
+int robustness_run(const std::string& command, std::string* output = nullptr) {
     // One log per test: ctest runs this program's tests in parallel processes.
     const std::string log = std::string(LAPEDIT_TEST_TMP) + "/robustness-run-" +
                             ::testing::UnitTest::GetInstance()->current_test_info()->name() +
                             ".log";
     const int code = std::system((command + " > " + log + " 2>&1").c_str());
     if (output)
-        *output = read_text(log);
+        *output = robustness_read_text(log);
     return code;
 }
 
@@ -86,12 +86,13 @@ TEST(Robustness, deeply_nested_json_is_refused_before_it_is_built) {
     deep += std::string(60000, '}');
     deep += "}]}";
     const std::string path = test::write_temp_file("deep.json", deep);
-    const std::string error = error_of([&] { load_session(path); });
-    EXPECT_TRUE(contains(error, "deep.json")) << error;
-    EXPECT_TRUE(contains(error, "more than 64 deep")) << error;
+    const std::string error = robustness_error_of([&] { load_session(path); });
+    EXPECT_TRUE(robustness_contains(error, "deep.json")) << error;
+    EXPECT_TRUE(robustness_contains(error, "more than 64 deep")) << error;
 
     const std::string arrays = std::string(1000000, '[') + std::string(1000000, ']');
-    EXPECT_TRUE(contains(error_of([&] { parse_json_bounded(arrays, "t", "arrays"); }), "deep"));
+    EXPECT_TRUE(robustness_contains(
+        robustness_error_of([&] { parse_json_bounded(arrays, "t", "arrays"); }), "deep"));
     // Brackets inside strings are text, not nesting.
     EXPECT_EQ(json_nesting_depth(R"({"a": "[[[[[[[[{{{{\"[[[["})", 100), 1);
     EXPECT_NO_THROW(parse_json_bounded(R"({"a": [[[1]]], "b": "[[[[[[["})", "t", "x", 4));
@@ -105,8 +106,9 @@ TEST(Robustness, json_integers_are_range_checked_before_narrowing) {
     EXPECT_EQ(json_int(json(-7), "n", -10, 10), -7);
     for (const json& bad : {json(4294967296LL), json(-2147483649LL), json(11), json(1.5), json("3"),
                             json(true), json(18446744073709551615ULL)}) {
-        const std::string e = error_of([&] { json_int(bad, "mesh.vertices", 0, 10); });
-        EXPECT_TRUE(contains(e, "\"mesh.vertices\" must be an integer in [0, 10], got")) << e;
+        const std::string e = robustness_error_of([&] { json_int(bad, "mesh.vertices", 0, 10); });
+        EXPECT_TRUE(robustness_contains(e, "\"mesh.vertices\" must be an integer in [0, 10], got"))
+            << e;
     }
     EXPECT_EQ(json_integer(json(9223372036854775807LL), "n", 0, INT64_MAX), INT64_MAX);
     EXPECT_THROW(json_integer(json(9223372036854775808ULL), "n", 0, INT64_MAX),
@@ -117,40 +119,42 @@ TEST(Robustness, a_vertex_beyond_32_bits_is_not_vertex_0) {
     const Mesh mesh = bar(4);
     Document doc;
     for (const json& vertex : {json(4294967296LL), json(-2147483649LL)}) {
-        const std::string e = error_of([&] {
+        const std::string e = robustness_error_of([&] {
             apply_command(mesh, {{"type", "add_anchor"}, {"vertex", vertex}, {"kind", "fixed"}},
                           doc);
         });
-        EXPECT_TRUE(contains(e, "add_anchor")) << e;
-        EXPECT_TRUE(contains(e, "\"vertex\" must be an integer in")) << e;
+        EXPECT_TRUE(robustness_contains(e, "add_anchor")) << e;
+        EXPECT_TRUE(robustness_contains(e, "\"vertex\" must be an integer in")) << e;
     }
     EXPECT_TRUE(doc.anchors.empty());
-    const std::string e = error_of([&] {
+    const std::string e = robustness_error_of([&] {
         apply_command(mesh, {{"type", "roi_paint"}, {"vertices", {1, 4294967298LL}}}, doc);
     });
-    EXPECT_TRUE(contains(e, "\"vertices\" must be an integer in")) << e;
+    EXPECT_TRUE(robustness_contains(e, "\"vertices\" must be an integer in")) << e;
 }
 
 TEST(Robustness, session_version_and_mesh_counts_beyond_32_bits_are_refused) {
-    json s = session_json(json::array());
+    json s = robustness_session_json(json::array());
     s["version"] = 4294967297LL;  // read as 1 before
-    EXPECT_TRUE(
-        contains(error_of([&] { session_from_json(s); }), "\"version\" must be an integer"));
+    EXPECT_TRUE(robustness_contains(robustness_error_of([&] { session_from_json(s); }),
+                                    "\"version\" must be an integer"));
     s["version"] = 1;
     s["mesh"]["vertices"] = (1LL << 32) + 202;  // matched a 202-vertex mesh before
-    EXPECT_TRUE(contains(error_of([&] { session_from_json(s); }), "\"mesh.vertices\""));
+    EXPECT_TRUE(robustness_contains(robustness_error_of([&] { session_from_json(s); }),
+                                    "\"mesh.vertices\""));
     s["mesh"]["vertices"] = 202;
     s["mesh"]["faces"] = -2147483649LL;
-    EXPECT_TRUE(contains(error_of([&] { session_from_json(s); }), "\"mesh.faces\""));
+    EXPECT_TRUE(
+        robustness_contains(robustness_error_of([&] { session_from_json(s); }), "\"mesh.faces\""));
     s["mesh"]["faces"] = 400;
     EXPECT_EQ(session_from_json(s).mesh.vertices, 202);
 }
 
 TEST(Robustness, obj_face_indices_beyond_32_bits_are_refused) {
     const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4294967299\n";
-    const std::string e = error_of([&] { io_detail::parse_obj(obj, "big.obj"); });
-    EXPECT_TRUE(contains(e, "big.obj:4")) << e;
-    EXPECT_TRUE(contains(e, "\"4294967299\" is not a vertex index")) << e;
+    const std::string e = robustness_error_of([&] { io_detail::parse_obj(obj, "big.obj"); });
+    EXPECT_TRUE(robustness_contains(e, "big.obj:4")) << e;
+    EXPECT_TRUE(robustness_contains(e, "\"4294967299\" is not a vertex index")) << e;
     EXPECT_THROW(io_detail::parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n", "z.obj"),
                  IOException);
     EXPECT_EQ(io_detail::parse_obj(
@@ -165,7 +169,8 @@ TEST(Robustness, numbers_beyond_a_double_are_a_named_error_and_the_batch_goes_on
     const std::string dir = test::temp_dir();
     const std::string huge = dir + "/huge.json", digits = dir + "/digits.json",
                       good = dir + "/good.json";
-    const json ok = session_json({{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}}});
+    const json ok =
+        robustness_session_json({{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}}});
     std::string text = ok.dump();
     std::ofstream(good) << text;
     std::string bad = text;
@@ -175,16 +180,16 @@ TEST(Robustness, numbers_beyond_a_double_are_a_named_error_and_the_batch_goes_on
     bad.replace(bad.find("\"vertex\":0"), 10, "\"vertex\":" + std::string(400, '7'));
     std::ofstream(digits) << bad;
     for (const std::string& path : {huge, digits}) {
-        const std::string e = error_of([&] { load_session(path); });
-        EXPECT_TRUE(contains(e, "load_session: " + path)) << e;
+        const std::string e = robustness_error_of([&] { load_session(path); });
+        EXPECT_TRUE(robustness_contains(e, "load_session: " + path)) << e;
     }
     std::string output;
-    EXPECT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + huge + " " + digits + " " + good +
-                      " --screenshots none --out " + dir + "/out",
-                  &output),
+    EXPECT_EQ(robustness_run("env -u DISPLAY " + kRobustnessLapedit + " replay " + huge + " " +
+                                 digits + " " + good + " --screenshots none --out " + dir + "/out",
+                             &output),
               1 << 8);
-    EXPECT_TRUE(contains(output, huge + ": load_session")) << output;
-    EXPECT_TRUE(contains(output, digits + ": load_session")) << output;
+    EXPECT_TRUE(robustness_contains(output, huge + ": load_session")) << output;
+    EXPECT_TRUE(robustness_contains(output, digits + ": load_session")) << output;
     EXPECT_TRUE(fs::exists(dir + "/out/good/final.off")) << output;
 }
 
@@ -195,30 +200,30 @@ TEST(Robustness, inputs_must_be_regular_files) {
     const std::string fifo = dir + "/mesh.off";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
     // Opened with O_NONBLOCK and refused after fstat: a FIFO with no writer does not block.
-    std::string e = error_of([&] { read_mesh(fifo); });
-    EXPECT_TRUE(contains(e, "is a FIFO, not a regular file")) << e;
-    e = error_of([&] { load_session(fifo); });
-    EXPECT_TRUE(contains(e, "load_session") && contains(e, "a FIFO")) << e;
-    e = error_of([&] { read_vertex_function(fifo, 3, std::nullopt); });
-    EXPECT_TRUE(contains(e, "a FIFO")) << e;
-    e = error_of([&] { read_mesh("/dev/zero.off"); });  // no such file: the open fails
-    EXPECT_TRUE(contains(e, "cannot open")) << e;
+    std::string e = robustness_error_of([&] { read_mesh(fifo); });
+    EXPECT_TRUE(robustness_contains(e, "is a FIFO, not a regular file")) << e;
+    e = robustness_error_of([&] { load_session(fifo); });
+    EXPECT_TRUE(robustness_contains(e, "load_session") && robustness_contains(e, "a FIFO")) << e;
+    e = robustness_error_of([&] { read_vertex_function(fifo, 3, std::nullopt); });
+    EXPECT_TRUE(robustness_contains(e, "a FIFO")) << e;
+    e = robustness_error_of([&] { read_mesh("/dev/zero.off"); });  // no such file: the open fails
+    EXPECT_TRUE(robustness_contains(e, "cannot open")) << e;
     fs::create_directory(dir + "/folder.off");
-    e = error_of([&] { read_mesh(dir + "/folder.off"); });
-    EXPECT_TRUE(contains(e, "is a directory")) << e;
+    e = robustness_error_of([&] { read_mesh(dir + "/folder.off"); });
+    EXPECT_TRUE(robustness_contains(e, "is a directory")) << e;
     // A character device behind a mesh-looking name (a symbolic link to /dev/zero).
     fs::create_symlink("/dev/zero", dir + "/zero.off");
-    e = error_of([&] { read_mesh(dir + "/zero.off"); });
-    EXPECT_TRUE(contains(e, "is a character device, not a regular file")) << e;
-    e = error_of([&] { load_session("/dev/urandom"); });
-    EXPECT_TRUE(contains(e, "a character device")) << e;
+    e = robustness_error_of([&] { read_mesh(dir + "/zero.off"); });
+    EXPECT_TRUE(robustness_contains(e, "is a character device, not a regular file")) << e;
+    e = robustness_error_of([&] { load_session("/dev/urandom"); });
+    EXPECT_TRUE(robustness_contains(e, "a character device")) << e;
 }
 
 TEST(Robustness, inputs_larger_than_the_limit_are_refused_unless_it_is_raised) {
     const std::string path = test::source_path("assets/meshes/bar.off");
     const auto size = fs::file_size(path);
-    const std::string e = error_of([&] { read_mesh(path, size - 1); });
-    EXPECT_TRUE(contains(e, "more than the limit of " + std::to_string(size - 1))) << e;
+    const std::string e = robustness_error_of([&] { read_mesh(path, size - 1); });
+    EXPECT_TRUE(robustness_contains(e, "more than the limit of " + std::to_string(size - 1))) << e;
     EXPECT_EQ(read_mesh(path, size).num_vertices(), read_mesh(path).num_vertices());
     // lap's flag raises (or lowers) it.
     const auto r = test::lap_cli(
@@ -232,8 +237,8 @@ TEST(Robustness, outputs_refuse_devices_fifos_and_folders_and_write_through_link
     const std::string dir = test::temp_dir();
     const std::string fifo = dir + "/h.txt";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-    std::string e = error_of([&] { write_file_atomically(fifo, "x\n"); });
-    EXPECT_TRUE(contains(e, "it is a FIFO, and outputs are regular files only")) << e;
+    std::string e = robustness_error_of([&] { write_file_atomically(fifo, "x\n"); });
+    EXPECT_TRUE(robustness_contains(e, "it is a FIFO, and outputs are regular files only")) << e;
     struct stat st;
     ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
     EXPECT_TRUE(S_ISFIFO(st.st_mode)) << "the FIFO was replaced";
@@ -245,24 +250,24 @@ TEST(Robustness, outputs_refuse_devices_fifos_and_folders_and_write_through_link
     const auto r = test::lap_cli(
         {test::source_path("assets/meshes/bar.off"), "-batch", "-curvature", null_link});
     EXPECT_EQ(r.code, 1);
-    EXPECT_TRUE(contains(r.err, "character device")) << r.err;
+    EXPECT_TRUE(robustness_contains(r.err, "character device")) << r.err;
     EXPECT_TRUE(fs::is_symlink(null_link));
     ASSERT_EQ(::stat("/dev/null", &st), 0);
     EXPECT_TRUE(S_ISCHR(st.st_mode));
 
     fs::create_directory(dir + "/folder.off");
-    e = error_of([&] { write_mesh(mesh, dir + "/folder.off"); });
-    EXPECT_TRUE(contains(e, "it is a directory")) << e;
+    e = robustness_error_of([&] { write_mesh(mesh, dir + "/folder.off"); });
+    EXPECT_TRUE(robustness_contains(e, "it is a directory")) << e;
 
     // A link to a regular file is written through: the file changes, the link stays.
     std::ofstream(dir + "/real.txt") << "old\n";
     fs::create_symlink("real.txt", dir + "/link.txt");
     write_file_atomically(dir + "/link.txt", "new\n");
     EXPECT_TRUE(fs::is_symlink(dir + "/link.txt"));
-    EXPECT_EQ(read_text(dir + "/real.txt"), "new\n");
+    EXPECT_EQ(robustness_read_text(dir + "/real.txt"), "new\n");
     fs::create_symlink("missing.txt", dir + "/dangling.txt");
-    e = error_of([&] { write_file_atomically(dir + "/dangling.txt", "x"); });
-    EXPECT_TRUE(contains(e, "symbolic link to nothing")) << e;
+    e = robustness_error_of([&] { write_file_atomically(dir + "/dangling.txt", "x"); });
+    EXPECT_TRUE(robustness_contains(e, "symbolic link to nothing")) << e;
     EXPECT_FALSE(fs::exists(dir + "/missing.txt"));
 }
 
@@ -275,11 +280,11 @@ TEST(Robustness, staged_writes_appear_together_or_not_at_all) {
         StagedWrites staged;
         write_file_atomically(dir + "/a.txt", "new a\n");
         write_file_atomically(dir + "/b.txt", "new b\n");
-        EXPECT_EQ(read_text(dir + "/a.txt"), "old a\n");
+        EXPECT_EQ(robustness_read_text(dir + "/a.txt"), "old a\n");
         EXPECT_FALSE(fs::exists(dir + "/b.txt"));
         // destroyed without commit: nothing changes, no temporary is left
     }
-    EXPECT_EQ(read_text(dir + "/a.txt"), "old a\n");
+    EXPECT_EQ(robustness_read_text(dir + "/a.txt"), "old a\n");
     EXPECT_FALSE(fs::exists(dir + "/b.txt"));
     EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
     {
@@ -288,8 +293,8 @@ TEST(Robustness, staged_writes_appear_together_or_not_at_all) {
         write_file_atomically(dir + "/b.txt", "new b\n");
         staged.commit();
     }
-    EXPECT_EQ(read_text(dir + "/a.txt"), "new a\n");
-    EXPECT_EQ(read_text(dir + "/b.txt"), "new b\n");
+    EXPECT_EQ(robustness_read_text(dir + "/a.txt"), "new a\n");
+    EXPECT_EQ(robustness_read_text(dir + "/b.txt"), "new b\n");
     EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
 }
 
@@ -302,7 +307,7 @@ TEST(Robustness, a_failed_lap_run_writes_no_file) {
                                   "-curvature", dir + "/h.txt", "-parameterize", dir + "/uv.txt",
                                   "-param_method", "harmonic", "-output_mesh", dir + "/out.off"});
     EXPECT_EQ(r.code, 1);
-    EXPECT_TRUE(contains(r.err, "out.off")) << r.err;
+    EXPECT_TRUE(robustness_contains(r.err, "out.off")) << r.err;
     EXPECT_FALSE(fs::exists(dir + "/h.txt"));
     EXPECT_FALSE(fs::exists(dir + "/uv.txt"));
     EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1)
@@ -313,12 +318,14 @@ TEST(Robustness, lap_refuses_to_overwrite_its_input_mesh) {
     const std::string dir = test::temp_dir();
     const std::string input = dir + "/in.off";
     fs::copy_file(test::source_path("assets/meshes/bar.off"), input);
-    const std::string before = read_text(input);
+    const std::string before = robustness_read_text(input);
     const auto r = test::lap_cli(
         {input, "-batch", "-anchor", "0", "0", "0", "1", "-output_mesh", dir + "/./in.off"});
     EXPECT_EQ(r.code, 1);
-    EXPECT_TRUE(contains(r.err, "-output_mesh") && contains(r.err, "is the input mesh")) << r.err;
-    EXPECT_EQ(read_text(input), before);
+    EXPECT_TRUE(robustness_contains(r.err, "-output_mesh") &&
+                robustness_contains(r.err, "is the input mesh"))
+        << r.err;
+    EXPECT_EQ(robustness_read_text(input), before);
 }
 
 // ---- item 10: -dump_matrices --------------------------------------------------------------
@@ -330,11 +337,13 @@ TEST(Robustness, dump_matrices_into_a_file_or_an_unwritable_place_is_an_error) {
     auto r = test::lap_cli(
         {mesh, "-batch", "-anchor", "0", "0", "0", "1", "-dump_matrices", dir + "/file"});
     EXPECT_EQ(r.code, 1);
-    EXPECT_TRUE(contains(r.err, "-dump_matrices") && contains(r.err, "is a file")) << r.err;
+    EXPECT_TRUE(robustness_contains(r.err, "-dump_matrices") &&
+                robustness_contains(r.err, "is a file"))
+        << r.err;
     r = test::lap_cli(
         {mesh, "-batch", "-anchor", "0", "0", "0", "1", "-dump_matrices", dir + "/file/sub"});
     EXPECT_EQ(r.code, 1);
-    EXPECT_TRUE(contains(r.err, "cannot make the folder")) << r.err;
+    EXPECT_TRUE(robustness_contains(r.err, "cannot make the folder")) << r.err;
 }
 
 // ---- item 7: batches stay inside --out ----------------------------------------------------
@@ -345,13 +354,15 @@ TEST(Robustness, batch_output_folders_stay_inside_out_and_never_collide) {
     fs::create_directories(dir + "/x");
     fs::create_directories(dir + "/y");
     std::ofstream(dir + "/x/s.json")
-        << session_json({{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}}}).dump();
-    std::ofstream(dir + "/y/s.json") << session_json(json::array()).dump();
-    std::ofstream(dir + "/y/...json") << session_json(json::array()).dump();
+        << robustness_session_json({{{"type", "add_anchor"}, {"vertex", 0}, {"kind", "fixed"}}})
+               .dump();
+    std::ofstream(dir + "/y/s.json") << robustness_session_json(json::array()).dump();
+    std::ofstream(dir + "/y/...json") << robustness_session_json(json::array()).dump();
     std::string output;
-    ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + dir + "/x/s.json " + dir +
-                      "/y/s.json " + dir + "/y/...json --screenshots none --out " + dir + "/out",
-                  &output),
+    ASSERT_EQ(robustness_run("env -u DISPLAY " + kRobustnessLapedit + " replay " + dir +
+                                 "/x/s.json " + dir + "/y/s.json " + dir +
+                                 "/y/...json --screenshots none --out " + dir + "/out",
+                             &output),
               0)
         << output;
     EXPECT_TRUE(fs::exists(dir + "/out/s/final.off"));
@@ -362,7 +373,7 @@ TEST(Robustness, batch_output_folders_stay_inside_out_and_never_collide) {
 
 TEST(Robustness, replay_removes_the_staging_folders_a_killed_replay_left) {
     const std::string dir = test::temp_dir();
-    std::ofstream(dir + "/s.json") << session_json(json::array()).dump();
+    std::ofstream(dir + "/s.json") << robustness_session_json(json::array()).dump();
     // A pid that is not running: a fresh child that has exited and been reaped.
     const pid_t dead = ::fork();
     if (dead == 0)
@@ -379,15 +390,15 @@ TEST(Robustness, replay_removes_the_staging_folders_a_killed_replay_left) {
     const std::string stale_beside = dir + "/.out.replay-" + std::to_string(dead);
     fs::create_directories(stale_beside + "/shots");
     mark(stale_beside);
-    ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + dir +
-                  "/s.json --screenshots none --out " + dir + "/out"),
+    ASSERT_EQ(robustness_run("env -u DISPLAY " + kRobustnessLapedit + " replay " + dir +
+                             "/s.json --screenshots none --out " + dir + "/out"),
               0);
     EXPECT_FALSE(fs::exists(stale_beside));
     const std::string stale_inside = dir + "/out/.replay-" + std::to_string(dead);
     fs::create_directories(stale_inside);
     mark(stale_inside);
-    ASSERT_EQ(run("env -u DISPLAY " + kLapedit + " replay " + dir +
-                  "/s.json --screenshots none --out " + dir + "/out"),
+    ASSERT_EQ(robustness_run("env -u DISPLAY " + kRobustnessLapedit + " replay " + dir +
+                             "/s.json --screenshots none --out " + dir + "/out"),
               0);
     EXPECT_FALSE(fs::exists(stale_inside));
     EXPECT_TRUE(fs::exists(dir + "/out/final.off"));
@@ -400,10 +411,10 @@ TEST(Robustness, screenshot_names_dot_and_nul_are_refused) {
     Document doc;
     for (const std::string& name :
          {std::string("."), std::string("a\0b.png", 7), std::string(300, 'x')}) {
-        const std::string e = error_of([&] {
+        const std::string e = robustness_error_of([&] {
             apply_command(mesh, {{"type", "screenshot"}, {"name", name}}, doc);
         });
-        EXPECT_TRUE(contains(e, "must be a plain file name")) << e;
+        EXPECT_TRUE(robustness_contains(e, "must be a plain file name")) << e;
     }
     EXPECT_NO_THROW(apply_command(mesh, {{"type", "screenshot"}, {"name", "a.b.png"}}, doc));
 }

@@ -24,7 +24,7 @@ RoiEditingOptions options_for(RoiHandleMode mode, Weights w = Weights::Cotangent
     return options;
 }
 
-MatrixXd rows_of(const MatrixXd& V, const std::vector<int>& ids) {
+MatrixXd roi_editing_rows_of(const MatrixXd& V, const std::vector<int>& ids) {
     MatrixXd R(ids.size(), V.cols());
     for (size_t i = 0; i < ids.size(); ++i)
         R.row(i) = V.row(ids[i]);
@@ -90,7 +90,7 @@ MatrixXd dense_roi_solution(const Mesh& mesh, const std::vector<int>& roi,
 }
 
 MatrixXd shifted(const MatrixXd& V, const std::vector<int>& ids, const Eigen::RowVector3d& s) {
-    return rows_of(V, ids).rowwise() + s;
+    return roi_editing_rows_of(V, ids).rowwise() + s;
 }
 
 std::vector<int> all_vertices(const Mesh& mesh) {
@@ -100,8 +100,9 @@ std::vector<int> all_vertices(const Mesh& mesh) {
     return ids;
 }
 
-std::string error_of(const Mesh& mesh, const std::vector<int>& roi, const std::vector<int>& handles,
-                     const RoiEditingOptions& options = {}) {
+std::string roi_editing_error_of(const Mesh& mesh, const std::vector<int>& roi,
+                                 const std::vector<int>& handles,
+                                 const RoiEditingOptions& options = {}) {
     RoiEditingData data;
     try {
         roi_editing_precompute(mesh, roi, handles, options, data);
@@ -122,8 +123,9 @@ TEST(RoiEditing, handles_at_their_rest_positions_leave_the_mesh_unchanged) {
     const std::vector<int> handles{0, roi[roi.size() / 2]};
     for (const RoiHandleMode mode : kModes) {
         for (const Weights w : {Weights::Uniform, Weights::Cotangent}) {
-            const MatrixXd X = roi_editing(mesh, roi, handles, rows_of(mesh.positions(), handles),
-                                           options_for(mode, w));
+            const MatrixXd X =
+                roi_editing(mesh, roi, handles, roi_editing_rows_of(mesh.positions(), handles),
+                            options_for(mode, w));
             EXPECT_LT((X - mesh.positions()).cwiseAbs().maxCoeff(), 1e-10)
                 << to_string(mode) << " " << to_string(w);
         }
@@ -319,25 +321,26 @@ TEST(RoiEditing, rejects_bad_input_with_clear_messages) {
                 return v;
         }
     }();
-    EXPECT_NE(error_of(mesh, {}, {}).find("region of interest is empty"), std::string::npos);
-    EXPECT_NE(error_of(mesh, roi, {outside})
+    EXPECT_NE(roi_editing_error_of(mesh, {}, {}).find("region of interest is empty"),
+              std::string::npos);
+    EXPECT_NE(roi_editing_error_of(mesh, roi, {outside})
                   .find("handle vertex " + std::to_string(outside) +
                         " is not inside the region of interest"),
               std::string::npos);
-    EXPECT_NE(error_of(mesh, roi, {0, 0}).find("vertex 0 is given as a handle twice"),
+    EXPECT_NE(roi_editing_error_of(mesh, roi, {0, 0}).find("vertex 0 is given as a handle twice"),
               std::string::npos);
-    EXPECT_NE(error_of(mesh, {0, 999}, {0}).find("999"), std::string::npos);
+    EXPECT_NE(roi_editing_error_of(mesh, {0, 999}, {0}).find("999"), std::string::npos);
     RoiEditingOptions bad;
     bad.handle_weight = 0;
-    EXPECT_NE(error_of(mesh, roi, {0}, bad).find("handle weight"), std::string::npos);
+    EXPECT_NE(roi_editing_error_of(mesh, roi, {0}, bad).find("handle weight"), std::string::npos);
     // The whole mesh without a handle: nothing fixes the translation.
-    const std::string whole = error_of(mesh, all_vertices(mesh), {});
+    const std::string whole = roi_editing_error_of(mesh, all_vertices(mesh), {});
     EXPECT_NE(whole.find("roi_editing_precompute: the region of interest covers all of "
                          "connected component 0"),
               std::string::npos)
         << whole;
-    EXPECT_EQ(error_of(mesh, all_vertices(mesh), {3}), "no error");
-    EXPECT_EQ(error_of(mesh, roi, {}), "no error");  // held by its ring
+    EXPECT_EQ(roi_editing_error_of(mesh, all_vertices(mesh), {3}), "no error");
+    EXPECT_EQ(roi_editing_error_of(mesh, roi, {}), "no error");  // held by its ring
 
     RoiEditingData data;
     roi_editing_precompute(mesh, roi, {0}, {}, data);
@@ -356,7 +359,7 @@ TEST(RoiEditing, a_roi_covering_one_of_two_components_needs_a_handle_there) {
     std::vector<int> roi = vertices_within(two, 0, 0.5);
     for (int v = a.num_vertices(); v < two.num_vertices(); ++v)
         roi.push_back(v);
-    EXPECT_NE(error_of(two, roi, {0}).find("connected component 1"), std::string::npos);
+    EXPECT_NE(roi_editing_error_of(two, roi, {0}).find("connected component 1"), std::string::npos);
     const int h = a.num_vertices() + 4;
     for (const RoiHandleMode mode : kModes) {
         const MatrixXd X =

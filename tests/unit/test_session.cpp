@@ -17,7 +17,7 @@ using nlohmann::json;
 
 namespace {
 
-std::string error_of(const Mesh& mesh, const json& command, Document& doc) {
+std::string session_error_of(const Mesh& mesh, const json& command, Document& doc) {
     try {
         apply_command(mesh, command, doc);
     } catch (const InvalidInputException& e) {
@@ -26,7 +26,7 @@ std::string error_of(const Mesh& mesh, const json& command, Document& doc) {
     return "no error";
 }
 
-bool contains(const std::string& text, const std::string& part) {
+bool session_contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
@@ -76,29 +76,35 @@ TEST(Commands, bad_commands_are_named_and_change_nothing) {
     Document doc;
     apply_command(mesh, {{"type", "add_anchor"}, {"vertex", 3}, {"kind", "handle"}}, doc);
     const Document before = doc;
-    EXPECT_TRUE(
-        contains(error_of(mesh, {{"type", "teleport"}}, doc), "unknown command type \"teleport\""));
-    EXPECT_TRUE(contains(
-        error_of(mesh, {{"type", "move_anchor"}, {"vertex", 999}, {"position", {0, 0, 0}}}, doc),
+    EXPECT_TRUE(session_contains(session_error_of(mesh, {{"type", "teleport"}}, doc),
+                                 "unknown command type \"teleport\""));
+    EXPECT_TRUE(session_contains(
+        session_error_of(mesh, {{"type", "move_anchor"}, {"vertex", 999}, {"position", {0, 0, 0}}},
+                         doc),
         "vertex 999 is out of range"));
-    EXPECT_TRUE(contains(
-        error_of(mesh, {{"type", "move_anchor"}, {"vertex", 4}, {"position", {0, 0, 0}}}, doc),
+    EXPECT_TRUE(session_contains(
+        session_error_of(mesh, {{"type", "move_anchor"}, {"vertex", 4}, {"position", {0, 0, 0}}},
+                         doc),
         "vertex 4 is not anchored"));
-    EXPECT_TRUE(contains(
-        error_of(mesh, {{"type", "move_anchor"}, {"vertex", 3}, {"position", {0, 0}}}, doc),
+    EXPECT_TRUE(session_contains(
+        session_error_of(mesh, {{"type", "move_anchor"}, {"vertex", 3}, {"position", {0, 0}}}, doc),
         "must be [x, y, z]"));
-    EXPECT_TRUE(contains(
-        error_of(mesh, {{"type", "move_anchor"}, {"vertex", 3}, {"positon", {0, 0, 0}}}, doc),
+    EXPECT_TRUE(session_contains(
+        session_error_of(mesh, {{"type", "move_anchor"}, {"vertex", 3}, {"positon", {0, 0, 0}}},
+                         doc),
         "missing argument \"position\""));
-    EXPECT_TRUE(contains(error_of(mesh, {{"type", "set_weights"}, {"weights", "cotan"}}, doc),
-                         "\"weights\" must be one of"));
-    EXPECT_TRUE(contains(error_of(mesh, {{"type", "clear_roi"}, {"everything", true}}, doc),
-                         "unknown argument \"everything\""));
+    EXPECT_TRUE(session_contains(
+        session_error_of(mesh, {{"type", "set_weights"}, {"weights", "cotan"}}, doc),
+        "\"weights\" must be one of"));
     EXPECT_TRUE(
-        contains(error_of(mesh, {{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}}, doc),
-                 "already anchored"));
-    EXPECT_TRUE(contains(error_of(mesh, {{"type", "screenshot"}, {"name", "../x.png"}}, doc),
-                         "plain file name"));
+        session_contains(session_error_of(mesh, {{"type", "clear_roi"}, {"everything", true}}, doc),
+                         "unknown argument \"everything\""));
+    EXPECT_TRUE(session_contains(
+        session_error_of(mesh, {{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}}, doc),
+        "already anchored"));
+    EXPECT_TRUE(session_contains(
+        session_error_of(mesh, {{"type", "screenshot"}, {"name", "../x.png"}}, doc),
+        "plain file name"));
     ASSERT_EQ(doc.anchors.size(), before.anchors.size());
     EXPECT_EQ(doc.anchors[0].target, before.anchors[0].target);
 }
@@ -132,30 +138,30 @@ TEST(Session, bad_sessions_get_clear_errors) {
         }
         return "no error";
     };
-    EXPECT_TRUE(contains(load_error("{ not json"), "is not valid JSON"));
+    EXPECT_TRUE(session_contains(load_error("{ not json"), "is not valid JSON"));
     json j = good;
     j["format"] = "something-else";
-    EXPECT_TRUE(contains(load_error(j.dump()), "\"format\" must be \"lapedit-session\""));
+    EXPECT_TRUE(session_contains(load_error(j.dump()), "\"format\" must be \"lapedit-session\""));
     j = good;
     j["version"] = 7;
-    EXPECT_TRUE(contains(load_error(j.dump()), "version 7 is newer"));
+    EXPECT_TRUE(session_contains(load_error(j.dump()), "version 7 is newer"));
     j = good;
     j["commands"][2]["type"] = "warp";
-    EXPECT_TRUE(contains(load_error(j.dump()), "command 2 has unknown type \"warp\""));
+    EXPECT_TRUE(session_contains(load_error(j.dump()), "command 2 has unknown type \"warp\""));
     j = good;
     j["commands"][2]["vertex"] = 5000;
-    EXPECT_TRUE(contains(load_error(j.dump()),
-                         "command 2: move_anchor: \"vertex\": vertex 5000 is out of range"));
+    EXPECT_TRUE(session_contains(
+        load_error(j.dump()), "command 2: move_anchor: \"vertex\": vertex 5000 is out of range"));
     j = good;
     j["mesh"]["sha256"] = std::string(64, '0');
-    EXPECT_TRUE(contains(load_error(j.dump()), "use --force"));
+    EXPECT_TRUE(session_contains(load_error(j.dump()), "use --force"));
     j = good;
     j["mesh"]["vertices"] = 10;
-    EXPECT_TRUE(contains(load_error(j.dump()), "recorded on a mesh of 10 vertices"));
+    EXPECT_TRUE(session_contains(load_error(j.dump()), "recorded on a mesh of 10 vertices"));
     j = good;
     j["settings"]["method"] = "magic";
-    EXPECT_TRUE(contains(load_error(j.dump()), "\"method\" must be one of") &&
-                contains(load_error(j.dump()), "got \"magic\""));
+    EXPECT_TRUE(session_contains(load_error(j.dump()), "\"method\" must be one of") &&
+                session_contains(load_error(j.dump()), "got \"magic\""));
 }
 
 TEST(Session, a_misspelt_top_level_key_is_refused_by_name) {
@@ -163,7 +169,7 @@ TEST(Session, a_misspelt_top_level_key_is_refused_by_name) {
     const Mesh mesh = icosphere(1);
     write_mesh(mesh, dir + "/m.off");
     json j = session_to_json(example_session(dir + "/m.off", mesh));
-    auto error_of = [](const json& session) -> std::string {
+    auto session_error_of = [](const json& session) -> std::string {
         try {
             session_from_json(session);
         } catch (const InvalidInputException& e) {
@@ -172,10 +178,12 @@ TEST(Session, a_misspelt_top_level_key_is_refused_by_name) {
         return "no error";
     };
     j["setings"] = {{"method", "arap"}};
-    EXPECT_TRUE(contains(error_of(j), "unknown top-level key \"setings\"")) << error_of(j);
+    EXPECT_TRUE(session_contains(session_error_of(j), "unknown top-level key \"setings\""))
+        << session_error_of(j);
     j.erase("setings");
     j["mesh"]["sha"] = "x";
-    EXPECT_TRUE(contains(error_of(j), "unknown key of \"mesh\" \"sha\"")) << error_of(j);
+    EXPECT_TRUE(session_contains(session_error_of(j), "unknown key of \"mesh\" \"sha\""))
+        << session_error_of(j);
     j["mesh"].erase("sha");
     j["description"] = "free text for people";
     EXPECT_NO_THROW(session_from_json(j));

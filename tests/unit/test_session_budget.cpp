@@ -22,7 +22,7 @@ using nlohmann::json;
 
 namespace {
 
-const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
+const std::string kSessionBudgetLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
 
 //! Runs `lapedit args…` with stdout and stderr to /dev/null; returns its exit code and sets
 //! `peak_kb` to its peak resident set size.
@@ -30,14 +30,14 @@ int run_lapedit(const std::vector<std::string>& args, long& peak_kb) {
     const pid_t pid = fork();
     if (pid == 0) {
         std::vector<char*> argv;
-        argv.push_back(const_cast<char*>(kLapedit.c_str()));
+        argv.push_back(const_cast<char*>(kSessionBudgetLapedit.c_str()));
         for (const std::string& a : args)
             argv.push_back(const_cast<char*>(a.c_str()));
         argv.push_back(nullptr);
         freopen("/dev/null", "w", stdout);
         freopen("/dev/null", "w", stderr);
         unsetenv("DISPLAY");
-        execv(kLapedit.c_str(), argv.data());
+        execv(kSessionBudgetLapedit.c_str(), argv.data());
         _exit(127);
     }
     int status = 0;

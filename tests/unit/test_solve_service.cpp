@@ -163,9 +163,9 @@ struct FakeFactory : SolverFactory {
     Counters* counters_;
 };
 
-struct Fixture {
-    explicit Fixture(std::chrono::milliseconds solve_time = 0ms, size_t cache_size = 4,
-                     std::int64_t cache_bytes = SolveService::default_cache_bytes) {
+struct SolveServiceFixture {
+    explicit SolveServiceFixture(std::chrono::milliseconds solve_time = 0ms, size_t cache_size = 4,
+                                 std::int64_t cache_bytes = SolveService::default_cache_bytes) {
         service = std::make_unique<SolveService>(
             std::make_unique<FakeFactory>(solve_time, &counters),
             [](const MatrixXd& X) { return MatrixXd::Ones(X.rows(), 3); }, cache_size, cache_bytes);
@@ -218,7 +218,7 @@ std::vector<std::shared_ptr<const SolveResult>> take_commits(SolveService& s, si
 }  // namespace
 
 TEST(SolveService, result_carries_positions_normals_and_sequence) {
-    Fixture f;
+    SolveServiceFixture f;
     const uint64_t seq = f.service->post(K("key"), target(2.0));
     const auto result = f.service->wait(seq);
     ASSERT_TRUE(result);
@@ -231,7 +231,7 @@ TEST(SolveService, result_carries_positions_normals_and_sequence) {
 TEST(SolveService, a_storm_of_drags_coalesces_and_the_last_one_wins) {
     // 200 posts take well under a millisecond each even under TSan; with 20 ms per solve, 50
     // solves would need the posting loop to last a second.
-    Fixture f(20ms);
+    SolveServiceFixture f(20ms);
     uint64_t last = 0;
     for (int i = 1; i <= 200; ++i) {
         last = f.service->post(K("drag"), target(i));
@@ -244,7 +244,7 @@ TEST(SolveService, a_storm_of_drags_coalesces_and_the_last_one_wins) {
 }
 
 TEST(SolveService, take_newer_never_returns_a_stale_result) {
-    Fixture f;
+    SolveServiceFixture f;
     const uint64_t a = f.service->post(K("k"), target(1));
     f.service->wait(a);
     EXPECT_TRUE(f.service->take_newer(0));
@@ -257,7 +257,7 @@ TEST(SolveService, take_newer_never_returns_a_stale_result) {
 }
 
 TEST(SolveService, a_new_structure_cancels_a_preparation_in_flight) {
-    Fixture f;
+    SolveServiceFixture f;
     f.service->post(K("slow-structure"), target(1));
     ASSERT_TRUE(eventually([&] { return preparing(*f.service); }));
     const uint64_t seq = f.service->post(K("fast"), target(7));
@@ -268,7 +268,7 @@ TEST(SolveService, a_new_structure_cancels_a_preparation_in_flight) {
 }
 
 TEST(SolveService, structures_are_cached_and_reused) {
-    Fixture f;
+    SolveServiceFixture f;
     f.service->wait(f.service->post(K("a"), target(1)));
     f.service->wait(f.service->post(K("b"), target(1)));
     f.service->wait(f.service->post(K("a"), target(2)));
@@ -277,7 +277,7 @@ TEST(SolveService, structures_are_cached_and_reused) {
 
 TEST(SolveService, the_cache_is_bounded_in_bytes_not_entries) {
     // Room for two 100 MB structures: preparing a third first evicts the least recent.
-    Fixture f(0ms, 4, std::int64_t(250) << 20);
+    SolveServiceFixture f(0ms, 4, std::int64_t(250) << 20);
     f.service->wait(f.service->post(K("mb100:a"), target(1)));
     f.service->wait(f.service->post(K("mb100:b"), target(1)));
     f.service->wait(f.service->post(K("mb100:c"), target(1)));
@@ -301,7 +301,7 @@ TEST(SolveService, the_cache_is_bounded_in_bytes_not_entries) {
 }
 
 TEST(SolveService, errors_are_reported_not_thrown) {
-    Fixture f;
+    SolveServiceFixture f;
     auto r = f.service->wait(f.service->post(K("broken"), target(1)));
     EXPECT_NE(r->error.find("not positive definite"), std::string::npos) << r->error;
     EXPECT_EQ(r->positions.size(), 0);
@@ -314,7 +314,7 @@ TEST(SolveService, errors_are_reported_not_thrown) {
 TEST(SolveService, out_of_memory_and_any_other_exception_become_the_requests_error) {
     // An exception that left the worker thread would end the process: std::bad_alloc and
     // anything else thrown must become an error of the request that caused it.
-    Fixture f;
+    SolveServiceFixture f;
     std::atomic<bool> called{false};
     SolveRequest request;
     request.structure_key = K("oom");
@@ -337,7 +337,7 @@ TEST(SolveService, out_of_memory_and_any_other_exception_become_the_requests_err
 }
 
 TEST(SolveService, a_commit_starts_where_its_initial_source_says_after_it_returns) {
-    Fixture f;
+    SolveServiceFixture f;
     std::atomic<bool> asked{false};
     SolveRequest request;
     request.structure_key = K("ok");
@@ -352,7 +352,7 @@ TEST(SolveService, a_commit_starts_where_its_initial_source_says_after_it_return
 }
 
 TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {
-    Fixture f;
+    SolveServiceFixture f;
     f.service->post(K("slow-big"), target(1));
     ASSERT_TRUE(eventually([&] { return f.counters.preparing.load(); }));
     // A frame loop: post a drag, poll for a result, read the status. The preparation does not
@@ -377,7 +377,7 @@ TEST(SolveService, the_ui_thread_is_not_blocked_while_a_long_preparation_runs) {
 
 TEST(SolveService, shuts_down_cleanly_with_work_in_flight) {
     for (int i = 0; i < 5; ++i) {
-        Fixture f(2ms);
+        SolveServiceFixture f(2ms);
         f.service->post(K("slow-x"), target(1));
         for (int k = 0; k < 20; ++k) {
             f.service->post(K("drag"), target(k));
@@ -390,7 +390,7 @@ TEST(SolveService, shuts_down_cleanly_with_work_in_flight) {
 }
 
 TEST(SolveService, destruction_waits_for_a_preparation_that_ignores_cancellation) {
-    Fixture f(1ms);
+    SolveServiceFixture f(1ms);
     f.service->post(K("stubborn"), target(1));
     ASSERT_TRUE(eventually([&] { return f.counters.preparing.load(); }));
     for (int k = 0; k < 20; ++k) {
@@ -407,7 +407,7 @@ TEST(SolveService, destruction_waits_for_a_preparation_that_ignores_cancellation
 }
 
 TEST(SolveService, destruction_while_a_solve_runs_waits_for_it) {
-    Fixture f;
+    SolveServiceFixture f;
     f.service->post(K("held"), target(1));
     ASSERT_TRUE(eventually([&] { return f.counters.solving.load(); }));
     f.service->post(K("held"), target(2));  // queued behind the running solve
@@ -419,7 +419,7 @@ TEST(SolveService, destruction_while_a_solve_runs_waits_for_it) {
 }
 
 TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
-    Fixture f(2ms);
+    SolveServiceFixture f(2ms);
     std::vector<uint64_t> commits;
     for (int i = 0; i < 10; ++i) {
         f.service->post(K("k"), target(100 + i));  // previews in between may be dropped
@@ -436,7 +436,7 @@ TEST(SolveService, commits_are_never_dropped_and_come_in_order) {
 }
 
 TEST(SolveService, a_preview_does_not_cancel_a_commits_preparation) {
-    Fixture f;
+    SolveServiceFixture f;
     const uint64_t c = f.service->post_commit(K("slow-commit"), target(5));
     ASSERT_TRUE(eventually([&] { return preparing(*f.service); }));
     f.service->post(K("other"), target(1));
@@ -455,7 +455,7 @@ TEST(SolveService, a_preview_does_not_cancel_a_commits_preparation) {
 // publishes, and a replay-like thread blocks in wait(). Every result read must be complete and
 // belong to the request of its sequence number; TSan checks the hand-over itself.
 TEST(SolveService, the_ui_polls_while_the_worker_publishes) {
-    Fixture f(0ms, 2);
+    SolveServiceFixture f(0ms, 2);
     const std::vector<std::string> keys = {"a", "bb", "ccc"};
     std::map<uint64_t, std::pair<std::string, double>> posted;  // seq -> key, target
     std::vector<uint64_t> commit_seqs;
@@ -558,7 +558,7 @@ TEST(SolveService, the_ui_polls_while_the_worker_publishes) {
 // Two threads post at once (the UI and, say, a command runner): sequence numbers are unique,
 // every commit is solved once, in the order of its sequence number, with its own targets.
 TEST(SolveService, posts_from_two_threads_get_unique_sequences_and_every_commit) {
-    Fixture f(0ms);
+    SolveServiceFixture f(0ms);
     struct Posted {
         std::vector<std::pair<uint64_t, double>> previews, commits;
     };
@@ -605,7 +605,7 @@ TEST(SolveService, posts_from_two_threads_get_unique_sequences_and_every_commit)
 // Commits are collected on one thread in a tight loop while another posts them and the worker
 // publishes them: each arrives once, in order, with its own targets.
 TEST(SolveService, commits_are_taken_while_the_worker_publishes_them) {
-    Fixture f;
+    SolveServiceFixture f;
     constexpr int kCommits = 300;
     std::vector<std::shared_ptr<const SolveResult>> taken;
     std::thread collector([&] {
@@ -638,7 +638,7 @@ TEST(SolveService, commits_are_taken_while_the_worker_publishes_them) {
 TEST(SolveService, anchors_past_the_correction_bound_take_over_a_background_factorization) {
     for (const char* name : {"grow", "slowgrow"}) {
         SCOPED_TRACE(name);
-        Fixture f;
+        SolveServiceFixture f;
         StructureKey key = K(name);
         const int count = 2 * kMaxChangedAnchors + 6;
         uint64_t last = 0;

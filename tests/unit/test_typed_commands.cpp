@@ -128,7 +128,7 @@ void expect_round_trip(const json& j, const std::string& where) {
     EXPECT_EQ(command_to_json(command_from_json(command_to_json(c))).dump(), j.dump()) << where;
 }
 
-std::string error_of(const json& j) {
+std::string typed_commands_error_of(const json& j) {
     try {
         command_from_json(j);
     } catch (const InvalidInputException& e) {
@@ -263,7 +263,7 @@ TEST(TypedCommands, every_kind_of_refusal_names_the_type_and_the_argument) {
          "update: \"failed\" must be a string (the reason the command's work failed)"},
     };
     for (const auto& [command, message] : bad) {
-        const std::string error = error_of(command);
+        const std::string error = typed_commands_error_of(command);
         EXPECT_EQ(error.substr(0, message.size()), message) << command.dump();
     }
 }
@@ -330,10 +330,11 @@ TEST(TypedCommands, the_typed_door_refuses_what_reading_would) {
         EXPECT_TRUE(doc.anchors.empty());
     }
     // The same commands as their JSON: refused by reading, with the same words.
-    EXPECT_EQ(error_of(command_to_json(MembraneCommand{.count = 0})),
+    EXPECT_EQ(typed_commands_error_of(command_to_json(MembraneCommand{.count = 0})),
               "membrane: \"count\" must be at least 1");
-    EXPECT_EQ(error_of(command_to_json(setting_command(DeformOptionId::Iterations, 0))),
-              "set_method: missing argument \"method\"");
+    EXPECT_EQ(
+        typed_commands_error_of(command_to_json(setting_command(DeformOptionId::Iterations, 0))),
+        "set_method: missing argument \"method\"");
 }
 
 TEST(TypedCommands, the_membrane_count_defaults_to_the_named_constant) {

@@ -114,7 +114,7 @@ public:
 };
 
 //! What a key can change in the UI state, as text (equal text: nothing changed).
-std::string snapshot(const UiState& ui) {
+std::string ui_keys_snapshot(const UiState& ui) {
     std::ostringstream s;
     const CameraPose& c = ui.camera.pose();
     s << int(ui.tools.tool) << ' ' << int(ui.tools.select_shape) << ' ' << ui.active_group << ' '
@@ -165,9 +165,9 @@ TEST_F(KeysTest, every_key_that_does_something_is_in_the_key_table) {
         for (const Mods& m : kMods) {
             ui_ = base;
             frame();
-            const std::string before = snapshot(ui_);
+            const std::string before = ui_keys_snapshot(ui_);
             const UiActions out = press(key, m.ctrl, m.shift, m.alt);
-            if (!acted(out) && snapshot(ui_) == before)
+            if (!acted(out) && ui_keys_snapshot(ui_) == before)
                 continue;
             ++effective;
             EXPECT_TRUE(in_table(key, m.ctrl, m.shift, m.alt, KeyScope::View))
@@ -189,9 +189,9 @@ TEST_F(KeysTest, during_a_transform_only_the_transform_keys_act_and_all_are_in_t
     for (int key = 32; key <= GLFW_KEY_LAST; ++key) {
         for (const Mods& m : kMods) {
             ui_ = base;
-            const std::string before = snapshot(ui_);
+            const std::string before = ui_keys_snapshot(ui_);
             const UiActions out = press(key, m.ctrl, m.shift, m.alt);
-            if (!acted(out) && snapshot(ui_) == before)
+            if (!acted(out) && ui_keys_snapshot(ui_) == before)
                 continue;
             ++effective;
             EXPECT_TRUE(in_table(key, m.ctrl, m.shift, m.alt, KeyScope::Transform))

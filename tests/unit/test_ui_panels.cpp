@@ -39,14 +39,15 @@ const Mesh& elephant() {
 }
 
 // A command as its session writes it: what the assertions below read.
-json json_of(const Command& c) {
+json ui_panels_json_of(const Command& c) {
     return command_to_json(c);
 }
 
 // Applies `command` to `doc` (which must accept it) and returns the effects.
 CommandEffects accept(const Command& command, Document& doc, const Mesh& mesh = elephant()) {
     CommandEffects effects;
-    EXPECT_NO_THROW(effects = apply_command(mesh, command, doc)) << json_of(command).dump();
+    EXPECT_NO_THROW(effects = apply_command(mesh, command, doc))
+        << ui_panels_json_of(command).dump();
     return effects;
 }
 
@@ -123,14 +124,14 @@ TEST(PanelCommands, membrane_samples_without_anchors_and_fixes_the_anchors_other
     PanelState p;
     p.membrane_count = 37;
     p.membrane_seed = 4;
-    const json sampled = json_of(membrane_command(p, false));
+    const json sampled = ui_panels_json_of(membrane_command(p, false));
     EXPECT_EQ(sampled["count"], 37);
     EXPECT_EQ(sampled["seed"], 4);
     Document doc;
     EXPECT_TRUE(accept(command_from_json(sampled), doc).membrane);
 
     const MembraneCommand over_anchors = membrane_command(p, true);
-    EXPECT_EQ(json_of(over_anchors), (json{{"type", "membrane"}}));
+    EXPECT_EQ(ui_panels_json_of(over_anchors), (json{{"type", "membrane"}}));
     accept(add_anchor(5, AnchorKind::Fixed), doc);
     // Over one anchor the engine refuses (the panel greys its button out with this reason).
     EXPECT_NE(membrane_command_refusal(elephant(), doc, over_anchors).find("only one fixed vertex"),
@@ -140,7 +141,7 @@ TEST(PanelCommands, membrane_samples_without_anchors_and_fixes_the_anchors_other
     EXPECT_EQ(membrane_command_refusal(elephant(), doc, over_anchors), "");
     EXPECT_TRUE(accept(over_anchors, doc).membrane);
 
-    const json region = json_of(membrane_region_command(100, world_radius(0.1, 2.0)));
+    const json region = ui_panels_json_of(membrane_region_command(100, world_radius(0.1, 2.0)));
     EXPECT_EQ(region["center"], 100);
     EXPECT_DOUBLE_EQ(region["radius"].get<double>(), 0.2);
     EXPECT_EQ(region.size(), 3u);  // type, center, radius
@@ -154,7 +155,7 @@ TEST(PanelCommands, parameterize_names_method_vertex_and_the_harmonic_boundary) 
             PanelState p;
             p.parameterize_method = static_cast<ParameterizationMethod>(m);
             p.parameterize_boundary = static_cast<BoundaryShape>(b);
-            const json c = json_of(parameterize_command(p, 321));
+            const json c = ui_panels_json_of(parameterize_command(p, 321));
             Document doc;
             EXPECT_TRUE(accept(command_from_json(c), doc).parameterize);
             EXPECT_EQ(c["method"], methods[m]);
@@ -436,7 +437,7 @@ const NamedPanel kPanels[] = {
     {"function", function_panel}, {"fields", fields_panel},
 };
 
-EditorView view_of(const Editor& editor) {
+EditorView ui_panels_view_of(const Editor& editor) {
     EditorView view(editor);
     view.bbox_diagonal = 2.0;
     const Mesh* mesh = &editor.rest();
@@ -552,13 +553,13 @@ TEST(UiPanels, panels_draw_every_document_state_without_emitting_on_their_own) {
         HeadlessImGui imgui;
         UiState ui;
         ui.selected_vertex = 40;
-        const EditorView view = view_of(editor);
+        const EditorView view = ui_panels_view_of(editor);
         for (const NamedPanel& p : kPanels) {
             SCOPED_TRACE(p.name);
             UiActions out;
             for (int f = 0; f < 3; ++f)
                 imgui.frame([&] { p.draw(view, ui, out); });
-            EXPECT_TRUE(out.commands.empty()) << json_of(out.commands.front()).dump();
+            EXPECT_TRUE(out.commands.empty()) << ui_panels_json_of(out.commands.front()).dump();
         }
     }
 }
@@ -580,7 +581,7 @@ TEST(UiPanels, random_clicks_only_emit_commands_the_editor_accepts) {
         HeadlessImGui imgui;
         UiState ui;
         ui.selected_vertex = 7;
-        const EditorView view = view_of(editor);
+        const EditorView view = ui_panels_view_of(editor);
         for (const NamedPanel& p : kPanels) {
             SCOPED_TRACE(p.name);
             auto frame = [&](float mx, float my, bool down) {
@@ -588,7 +589,7 @@ TEST(UiPanels, random_clicks_only_emit_commands_the_editor_accepts) {
                 UiActions out;
                 imgui.frame([&] { p.draw(view, ui, out); });
                 for (const Command& c : out.commands) {
-                    EXPECT_NO_THROW(editor.execute(c)) << json_of(c).dump();
+                    EXPECT_NO_THROW(editor.execute(c)) << ui_panels_json_of(c).dump();
                     ++emitted;
                     types.insert(command_type(c));
                 }
@@ -630,7 +631,7 @@ TEST(UiPanels, the_dijkstra_roi_is_the_geodesic_disk_at_the_world_radius) {
     UiState ui;
     ui.selected_vertex = 12;
     ui.panels.dijkstra_radius = 0.25;
-    EditorView view = view_of(editor);
+    EditorView view = ui_panels_view_of(editor);
     view.bbox_diagonal = 4.0;
     std::vector<std::pair<int, double>> asked;
     view.geodesic_disk = [&](int v, double r) {
@@ -650,7 +651,7 @@ TEST(UiPanels, the_dijkstra_roi_is_the_geodesic_disk_at_the_world_radius) {
     EXPECT_TRUE(asked.empty());  // hovering computes nothing
     imgui.click(*where, body);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]), json_of(roi_set_command({12, 3, 5})));
+    EXPECT_EQ(ui_panels_json_of(out.commands[0]), ui_panels_json_of(roi_set_command({12, 3, 5})));
     ASSERT_EQ(asked.size(), 1u);
     EXPECT_EQ(asked[0].first, 12);
     EXPECT_DOUBLE_EQ(asked[0].second, 1.0);  // 0.25 of a diagonal of 4
@@ -670,7 +671,7 @@ TEST(UiPanels, clicking_the_spectrum_shows_that_eigenvector) {
     ASSERT_GE(n, 10);
     HeadlessImGui imgui;
     UiState ui;
-    const EditorView view = view_of(editor);
+    const EditorView view = ui_panels_view_of(editor);
     UiActions out;
     ImGuiID plot = 0;
     auto body = [&] {
@@ -701,13 +702,13 @@ TEST(UiPanels, clicking_the_spectrum_shows_that_eigenvector) {
         out.commands.clear();
         imgui.click(ImVec2(x, inside->y), body);
         ASSERT_EQ(out.commands.size(), 1u);
-        EXPECT_EQ(json_of(out.commands[0])["field"], "eigenvector");
-        EXPECT_EQ(json_of(out.commands[0])["index"], index);
+        EXPECT_EQ(ui_panels_json_of(out.commands[0])["field"], "eigenvector");
+        EXPECT_EQ(ui_panels_json_of(out.commands[0])["index"], index);
     }
     out.commands.clear();
     imgui.click(ImVec2(0.5f * (left + right), inside->y), body);
     ASSERT_EQ(out.commands.size(), 1u);
-    const int index = json_of(out.commands[0])["index"].get<int>();
+    const int index = ui_panels_json_of(out.commands[0])["index"].get<int>();
     EXPECT_NEAR(index, 0.5 * (n - 1), 1.0);
     editor.execute(out.commands[0]);
     editor.finish();
@@ -721,8 +722,8 @@ namespace {
 //! Where each hoverable item of `body` is: the first point (in scan order) at which ImGui
 //! reports it hovered. Two documents whose panels differ only in state must give the same map
 //! for the items they share, or a button moved under the cursor.
-std::map<ImGuiID, std::pair<float, float>> item_map(HeadlessImGui& imgui,
-                                                    const std::function<void()>& body) {
+std::map<ImGuiID, std::pair<float, float>> ui_panels_item_map(HeadlessImGui& imgui,
+                                                              const std::function<void()>& body) {
     std::map<ImGuiID, std::pair<float, float>> where;
     for (float y = 4; y < 880; y += 4) {
         for (float x = 12; x < 330; x += 20) {
@@ -785,9 +786,9 @@ TEST(UiPanels, lines_that_depend_on_the_state_keep_their_place) {
             UiState ui;
             ui.selected_vertex = 40;
             ui.tools.tool = e == &busy ? c.busy_tool : Tool::Select;
-            const EditorView view = view_of(*e);
+            const EditorView view = ui_panels_view_of(*e);
             UiActions out;
-            maps[k++] = item_map(imgui, [&] { c.draw(view, ui, out); });
+            maps[k++] = ui_panels_item_map(imgui, [&] { c.draw(view, ui, out); });
         }
         int shared = 0;
         for (const auto& [id, at] : maps[0]) {

@@ -28,13 +28,13 @@ namespace lapedit::ui {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using UiStatusClock = std::chrono::steady_clock;
 
 std::chrono::steady_clock::duration seconds(double s) {
-    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+    return std::chrono::duration_cast<UiStatusClock::duration>(std::chrono::duration<double>(s));
 }
 
-struct Fixture {
+struct UiStatusFixture {
     Editor editor{grid(4, 4)};
     EditorView view() const {
         EditorView v{editor};
@@ -87,10 +87,10 @@ TEST(RoiLine, a_group_outside_the_region_is_counted_as_the_solve_counts_it) {
 // ---- status messages ----
 
 TEST(StatusMessages, a_message_shows_for_a_while_then_the_bar_is_quiet) {
-    Fixture f;
+    UiStatusFixture f;
     const EditorView view = f.view();
     UiState ui;
-    const Clock::time_point t0 = Clock::now();
+    const UiStatusClock::time_point t0 = UiStatusClock::now();
     post_status(ui, "saved session /s/x.json");
     EXPECT_EQ(status_line(view, ui, t0).status, "saved session /s/x.json");
     EXPECT_EQ(status_line(view, ui, t0 + seconds(kStatusMessageSeconds - 0.1)).status,
@@ -114,7 +114,7 @@ TEST(StatusMessages, an_old_message_does_not_come_back_when_a_problem_clears) {
     Editor editor(mesh);
     EditorView view{editor};
     UiState ui;
-    const Clock::time_point t0 = Clock::now();
+    const UiStatusClock::time_point t0 = UiStatusClock::now();
     post_status(ui, "opened session /s/a.json (3 commands)");
     EXPECT_EQ(status_line(view, ui, t0).status, "opened session /s/a.json (3 commands)");
     // A failed solve (the anchor outside the ROI) becomes the problem a second later.
@@ -141,7 +141,7 @@ TEST(StatusMessages, a_message_newer_than_the_problem_shows_over_it_then_the_pro
     editor.execute({{"type", "add_anchor"}, {"vertex", 0}, {"kind", "handle"}});
     editor.execute({{"type", "roi_set"}, {"vertices", {5, 6, 7}}});
     editor.finish();
-    const Clock::time_point t0 = Clock::now();
+    const UiStatusClock::time_point t0 = UiStatusClock::now();
     EXPECT_EQ(status_line(view, ui, t0).status, editor.problem());
     post_status(ui, "saved session /s/b.json");
     EXPECT_EQ(status_line(view, ui, t0 + seconds(1)).status, "saved session /s/b.json");
@@ -177,7 +177,7 @@ TEST(RecentFiles, entries_that_are_gone_or_internal_are_dropped) {
 // ---- the undo history and its messages ----
 
 TEST(UndoHistory, the_list_names_every_command_and_marks_the_present) {
-    Fixture f;
+    UiStatusFixture f;
     Editor& e = f.editor;
     e.execute({{"type", "add_anchor"}, {"vertex", 3}, {"kind", "fixed"}});
     e.execute({{"type", "add_group"}, {"vertices", {10, 11, 12}}, {"kind", "handle"}});
@@ -208,8 +208,7 @@ TEST(UndoHistory, the_list_names_every_command_and_marks_the_present) {
 }
 
 TEST(UndoHistory, every_command_type_has_its_own_words_and_failures_say_so) {
-    Command c =
-        command_from_json({{"type", "roi_paint"}, {"vertices", {1, 2}}, {"erase", true}});
+    Command c = command_from_json({{"type", "roi_paint"}, {"vertices", {1, 2}}, {"erase", true}});
     EXPECT_EQ(describe_command(c), "Erase region of interest (2 vertices)");
     c = command_from_json(
         {{"type", "roi_set"}, {"vertices", {1}}, {"failed", "prepare_editing: outside"}});

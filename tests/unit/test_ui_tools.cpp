@@ -30,13 +30,13 @@ namespace {
 using Eigen::Vector2d;
 
 // A command as its session writes it: what the assertions below read.
-nlohmann::json json_of(const Command& c) {
+nlohmann::json ui_tools_json_of(const Command& c) {
     return command_to_json(c);
 }
 
 // Window layout: a side panel on the left, the viewport the rest (window units).
-constexpr double kViewX = 330, kViewY = 20;
-constexpr int kViewW = 950, kViewH = 780;
+constexpr double kUiToolsViewX = 330, kViewY = 20;
+constexpr int kUiToolsViewW = 950, kViewH = 780;
 
 struct Input {
     Vector2d mouse{-1e6, -1e6};  // window units; far away = "no mouse"
@@ -79,7 +79,7 @@ protected:
         : editor_(std::move(mesh)), picker_(editor_.rest()) {
         ctx_ = test::create_headless_imgui(1280, 800);
 
-        view_.viewport_x = kViewX;
+        view_.viewport_x = kUiToolsViewX;
         view_.viewport_y = kViewY;
         set_scale(1.0f);
         const MatrixXd& V = editor_.rest().positions();
@@ -99,7 +99,7 @@ protected:
 
     void set_scale(float s) {
         view_.pixel_scale = s;
-        view_.viewport_width = static_cast<int>(kViewW * s);
+        view_.viewport_width = static_cast<int>(kUiToolsViewW * s);
         view_.viewport_height = static_cast<int>(kViewH * s);
         ui_.camera.set_viewport(view_.viewport_width, view_.viewport_height);
     }
@@ -146,7 +146,7 @@ protected:
 
     // Window position of viewport pixel p.
     Vector2d window_of(const Vector2d& p) const {
-        return {kViewX + p.x() / view_.pixel_scale, kViewY + p.y() / view_.pixel_scale};
+        return {kUiToolsViewX + p.x() / view_.pixel_scale, kViewY + p.y() / view_.pixel_scale};
     }
     Vector2d pixel_of(const Vector3d& point) const { return ui_.camera.project(point).head<2>(); }
     Vector2d window_of_vertex(int v) const { return window_of(pixel_of(row3(positions(), v))); }
@@ -207,7 +207,7 @@ TEST_F(ToolsTest, click_on_a_vertex_adds_a_handle_and_selects_it) {
     const int k = vertex_toward({0.3, 0.2, 1.0});
     const UiActions out = click(window_of_vertex(k));
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]),
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]),
               (CommandJson{{"type", "add_anchor"}, {"vertex", k}, {"kind", "handle"}}));
     EXPECT_EQ(ui_.selected_vertex, k);
     EXPECT_NO_THROW(run(out.commands[0]));  // the command is valid for the editor
@@ -217,7 +217,7 @@ TEST_F(ToolsTest, shift_click_adds_a_fixed_anchor) {
     const int k = vertex_toward({-0.4, 0.1, 1.0});
     const UiActions out = click(window_of_vertex(k), /*shift=*/true);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]),
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]),
               (CommandJson{{"type", "add_anchor"}, {"vertex", k}, {"kind", "fixed"}}));
 }
 
@@ -305,7 +305,7 @@ TEST_F(HandleDragTest, previews_follow_the_cursor_in_the_screen_plane_and_releas
     const UiActions up = drag(k, press, {5, -2}, 8, previews);  // 40 px right, 16 up
     EXPECT_EQ(previews, 8);
     ASSERT_EQ(up.commands.size(), 1u);
-    const CommandJson c = json_of(up.commands[0]);
+    const CommandJson c = ui_tools_json_of(up.commands[0]);
     EXPECT_EQ(c["type"], "move_anchor");
     EXPECT_EQ(c["vertex"], k);
     const Vector3d p(c["position"][0].get<double>(), c["position"][1].get<double>(),
@@ -327,7 +327,7 @@ TEST_F(HandleDragTest, works_on_a_hidpi_viewport) {
     const UiActions up = drag(k, window_of_vertex(k), {3, 3}, 6, previews);
     EXPECT_EQ(previews, 6);  // 3·√2 window units exceed the slop at once
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(json_of(up.commands[0])["type"], "move_anchor");
+    EXPECT_EQ(ui_tools_json_of(up.commands[0])["type"], "move_anchor");
 }
 
 TEST_F(HandleDragTest, a_marker_away_from_the_surface_is_grabbed_within_its_radius) {
@@ -345,7 +345,7 @@ TEST_F(HandleDragTest, a_marker_away_from_the_surface_is_grabbed_within_its_radi
     const UiActions up = drag(k, marker + Vector2d(6, 5), {0, 5}, 4, previews);
     EXPECT_EQ(previews, 4);
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(json_of(up.commands[0])["type"], "move_anchor");
+    EXPECT_EQ(ui_tools_json_of(up.commands[0])["type"], "move_anchor");
 
     // Farther than the grab radius from the marker (and over empty space): an orbit instead.
     const Eigen::Quaterniond before = ui_.camera.pose().orientation;
@@ -380,8 +380,8 @@ TEST_F(HandleDragTest, a_fixed_anchor_drags_too) {
     const UiActions up = drag(k, window_of_vertex(k), {4, 3}, 5, previews);
     EXPECT_EQ(previews, 5);
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(json_of(up.commands[0])["type"], "move_anchor");
-    EXPECT_EQ(json_of(up.commands[0])["vertex"], k);
+    EXPECT_EQ(ui_tools_json_of(up.commands[0])["type"], "move_anchor");
+    EXPECT_EQ(ui_tools_json_of(up.commands[0])["vertex"], k);
     EXPECT_NO_THROW(run(up.commands[0]));
     EXPECT_EQ(editor_.document().anchors[0].kind, AnchorKind::Fixed);
 }
@@ -415,7 +415,7 @@ TEST_F(HandleDragTest, a_selected_anchor_drags_the_other_selected_anchors_with_i
     in.left = false;
     const UiActions up = frame(in);
     ASSERT_EQ(up.commands.size(), 1u);
-    const CommandJson m = json_of(up.commands[0]);
+    const CommandJson m = ui_tools_json_of(up.commands[0]);
     EXPECT_EQ(m["type"], "move_anchors");
     EXPECT_EQ(m["vertices"], (nlohmann::json{a, b}));
     run(up.commands[0]);
@@ -436,12 +436,12 @@ TEST_F(ToolsTest, t_switches_the_selected_anchor_between_handle_and_fixed) {
     ui_.selected_vertex = 5;
     UiActions out = key('T');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]),
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]),
               (CommandJson{{"type", "set_anchor"}, {"vertex", 5}, {"kind", "fixed"}}));
     run(out.commands[0]);
     out = key('T');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0])["kind"], "handle");
+    EXPECT_EQ(ui_tools_json_of(out.commands[0])["kind"], "handle");
     ui_.selected_vertex = 6;  // no anchor there: nothing
     EXPECT_TRUE(key('T').commands.empty());
 }
@@ -467,7 +467,7 @@ TEST_F(ToolsTest, ctrl_drag_places_a_handle_at_the_release_point) {
     in.left = false;
     const UiActions up = frame(in);
     ASSERT_EQ(up.commands.size(), 1u);
-    const CommandJson c = json_of(up.commands[0]);
+    const CommandJson c = ui_tools_json_of(up.commands[0]);
     EXPECT_EQ(c["type"], "add_anchor");
     EXPECT_EQ(c["vertex"], k);
     EXPECT_EQ(c["kind"], "handle");
@@ -488,8 +488,8 @@ TEST_F(ToolsTest, ctrl_drag_places_a_handle_at_the_release_point) {
     in.left = false;
     const UiActions again = frame(in);
     ASSERT_EQ(again.commands.size(), 1u);
-    EXPECT_EQ(json_of(again.commands[0])["type"], "move_anchor");
-    EXPECT_EQ(json_of(again.commands[0])["vertex"], k);
+    EXPECT_EQ(ui_tools_json_of(again.commands[0])["type"], "move_anchor");
+    EXPECT_EQ(ui_tools_json_of(again.commands[0])["vertex"], k);
 }
 
 // ---- ImGui owns the mouse over its windows ----------------------------------------------------
@@ -667,7 +667,7 @@ TEST_F(ToolsTest, camera_keys_fit_reset_and_presets) {
 TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     UiActions out = key(GLFW_KEY_SPACE);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "update"}}));
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]), (CommandJson{{"type", "update"}}));
 
     out = key('Z', /*ctrl=*/true);
     EXPECT_TRUE(out.undo);
@@ -682,23 +682,23 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     ui_.selected_vertex = 17;
     out = key('P');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]),
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]),
               (CommandJson{{"type", "parameterize"}, {"method", "square_cut"}, {"vertex", 17}}));
     ui_.panels.parameterize_method = ParameterizationMethod::Harmonic;
     ui_.panels.parameterize_boundary = BoundaryShape::Circle;
     ui_.selected_vertex = -1;
     out = key('P');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "parameterize"},
-                                                     {"method", "harmonic"},
-                                                     {"vertex", 0},
-                                                     {"boundary", "circle"}}));
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]), (CommandJson{{"type", "parameterize"},
+                                                              {"method", "harmonic"},
+                                                              {"vertex", 0},
+                                                              {"boundary", "circle"}}));
 
     ui_.panels.membrane_count = 40;
     ui_.panels.membrane_seed = 7;
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]),
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]),
               (CommandJson{{"type", "membrane"}, {"count", 40}, {"seed", 7}}));
     // Over one anchor the membrane would collapse the mesh onto it: `m` asks, the Editor
     // refuses with the engine's reason and nothing is recorded (the rule is the engine's).
@@ -718,7 +718,7 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     run({{"type", "add_anchor"}, {"vertex", 9}, {"kind", "fixed"}});
     out = key('M');
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "membrane"}}));
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]), (CommandJson{{"type", "membrane"}}));
     run({{"type", "remove_anchor"}, {"vertex", 9}});
 
     // Delete removes the selected anchor, and only an anchor.
@@ -727,7 +727,8 @@ TEST_F(ToolsTest, editing_keys_emit_their_commands) {
     ui_.selected_vertex = 3;
     out = key(GLFW_KEY_BACKSPACE);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0]), (CommandJson{{"type", "remove_anchor"}, {"vertex", 3}}));
+    EXPECT_EQ(ui_tools_json_of(out.commands[0]),
+              (CommandJson{{"type", "remove_anchor"}, {"vertex", 3}}));
 
     // Every emitted command is one the editor accepts.
     for (const CommandJson& c :
@@ -895,7 +896,7 @@ protected:
         return all;
     }
     std::vector<int> vertices_of(const Command& c) {
-        return json_of(c)["vertices"].get<std::vector<int>>();
+        return ui_tools_json_of(c)["vertices"].get<std::vector<int>>();
     }
 };
 
@@ -905,8 +906,8 @@ TEST_F(BrushTest, screen_brush_takes_exactly_the_visible_vertices_under_the_circ
     ui_.tools.roi_brush.radius_pixels = 150;
     const UiActions out = stroke(window_of(centre), window_of(centre), 0);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0])["type"], "roi_paint");
-    EXPECT_EQ(json_of(out.commands[0])["erase"], false);
+    EXPECT_EQ(ui_tools_json_of(out.commands[0])["type"], "roi_paint");
+    EXPECT_EQ(ui_tools_json_of(out.commands[0])["erase"], false);
     const std::vector<int> got = vertices_of(out.commands[0]);
     const Vector2d c = seen(window_of(centre));
     const MatrixXd& V = positions();
@@ -955,13 +956,13 @@ TEST_F(BrushTest, a_stroke_collects_the_swept_capsule_and_right_drag_erases) {
     // Right-drag: the same path erases.
     const UiActions erase = stroke(window_of(a), window_of(b), 12, 1);
     ASSERT_EQ(erase.commands.size(), 1u);
-    EXPECT_EQ(json_of(erase.commands[0])["erase"], true);
+    EXPECT_EQ(ui_tools_json_of(erase.commands[0])["erase"], true);
     EXPECT_EQ(vertices_of(erase.commands[0]), expected);
     // The checkbox makes the left button erase too.
     ui_.tools.brush_erase = true;
     const UiActions left_erase = stroke(window_of(a), window_of(b), 3);
     ASSERT_EQ(left_erase.commands.size(), 1u);
-    EXPECT_EQ(json_of(left_erase.commands[0])["erase"], true);
+    EXPECT_EQ(ui_tools_json_of(left_erase.commands[0])["erase"], true);
 }
 
 TEST_F(BrushTest, middle_drag_pans_and_a_stroke_off_the_mesh_emits_nothing) {
@@ -980,8 +981,8 @@ TEST_F(BrushTest, function_brush_paints_its_value_and_ignores_the_right_button) 
     const Vector2d c = pixel_of(Vector3d::Zero());
     const UiActions out = stroke(window_of(c), window_of(c), 0);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0])["type"], "paint_function");
-    EXPECT_EQ(json_of(out.commands[0])["value"], 0.25);
+    EXPECT_EQ(ui_tools_json_of(out.commands[0])["type"], "paint_function");
+    EXPECT_EQ(ui_tools_json_of(out.commands[0])["value"], 0.25);
     EXPECT_EQ(vertices_of(out.commands[0]),
               reference_brush(positions(), editor_.rest().faces(), ui_.camera, seen(window_of(c)),
                               seen(window_of(c)), 40, 1e-4 * view_.bbox_diagonal));
@@ -1188,7 +1189,7 @@ TEST_F(SelectionTest, a_box_selects_exactly_the_visible_vertices_inside_it) {
     const Vector2d a = o + Vector2d(60, -150), b = o + Vector2d(400, 120);
     const UiActions out = gesture({a, a + Vector2d(100, 100), b});
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0])["type"], "select");
+    EXPECT_EQ(ui_tools_json_of(out.commands[0])["type"], "select");
     const std::vector<int> expected = box_reference(a, b, false);
     EXPECT_EQ(vertices_of(out.commands[0]), expected);
     const std::vector<int> all = box_reference(a, b, true);
@@ -1278,7 +1279,7 @@ TEST_F(SelectionTest, the_selection_brush_adds_and_right_drag_removes) {
     const Vector2d b = a + Vector2d(200, 30);
     const UiActions out = stroke(a, b, 10);
     ASSERT_EQ(out.commands.size(), 1u);
-    EXPECT_EQ(json_of(out.commands[0])["type"], "select");
+    EXPECT_EQ(ui_tools_json_of(out.commands[0])["type"], "select");
     const std::vector<int> expected = reference_brush(
         positions(), editor_.rest().faces(), ui_.camera, seen(a), seen(b), 60, tolerance());
     EXPECT_EQ(vertices_of(out.commands[0]), expected);
@@ -1368,7 +1369,7 @@ protected:
         return frame(in);
     }
     static Affine34d matrix_of(const Command& c) {
-        const nlohmann::json j = json_of(c);
+        const nlohmann::json j = ui_tools_json_of(c);
         Affine34d m;
         for (int r = 0; r < 3; ++r) {
             for (int k = 0; k < 4; ++k)
@@ -1393,7 +1394,7 @@ TEST_F(GizmoTest, g_moves_the_group_with_the_cursor_in_the_view_plane_and_enter_
     }
     const UiActions done = press_key(GLFW_KEY_ENTER, start + Vector2d(85, -45));
     ASSERT_EQ(done.commands.size(), 1u);
-    EXPECT_EQ(json_of(done.commands[0])["type"], "transform_group");
+    EXPECT_EQ(ui_tools_json_of(done.commands[0])["type"], "transform_group");
     EXPECT_EQ(ui_.tools.gizmo.mode, GizmoMode::None);
     run(done.commands[0]);
     const Vector3d moved = apply_affine(editor_.document().groups[0].affine, pivot_);
@@ -1549,7 +1550,7 @@ TEST_F(GizmoTest, dragging_an_axis_of_the_gizmo_moves_along_it_and_release_commi
     in.left = false;
     const UiActions up = frame(in);
     ASSERT_EQ(up.commands.size(), 1u);
-    EXPECT_EQ(json_of(up.commands[0])["type"], "transform_group");
+    EXPECT_EQ(ui_tools_json_of(up.commands[0])["type"], "transform_group");
     EXPECT_NO_THROW(run(up.commands[0]));
 }
 

@@ -3,7 +3,8 @@
 // define the same name at file scope (in an anonymous namespace, or `static`) collide, or worse,
 // become overloads of each other. This test reads the sources of every library built that way
 // and fails when a file-scope name of one file is defined again in another file of the same
-// library, so a collision shows up in the Release suite, not only in a sanitizer build.
+// library, so a collision shows up in the Release suite, not only in a sanitizer build. The ASan
+// tree compiles the test files of a folder the same way, which the last test guards.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -83,7 +84,8 @@ std::string declared_name(std::string head) {
     std::smatch m;
     if (std::regex_search(head, m, re(R"(^\s*using\s+namespace\b)")) ||
         std::regex_search(head, m, re(R"(^\s*using\s+[\w:]+::\w+\s*$)")) ||
-        std::regex_search(head, m, re(R"(^\s*(extern|friend|return)\b)")))
+        std::regex_search(head, m, re(R"(^\s*(extern|friend|return)\b)")) ||
+        std::regex_search(head, m, re(R"(^\s*namespace\s+\w+\s*=)")))  // an alias may repeat
         return "";
     if (std::regex_search(head, m, re(R"(^\s*using\s+(\w+)\s*=)")))
         return m[1];
@@ -98,6 +100,11 @@ std::string declared_name(std::string head) {
             return "";
         const std::string name = m[2];
         if (name == "operator" || name == "const" || name == "noexcept" || name == "override")
+            return "";
+        // A macro's invocation (TEST, TEST_F, INSTANTIATE_TEST_SUITE_P) declares no name of its
+        // own.
+        if (cut != std::string::npos && head[cut] == '(' &&
+            std::regex_match(name, re(R"([A-Z][A-Z0-9_]+)")))
             return "";
         return name;
     }
@@ -181,6 +188,8 @@ struct Welder { int member_; void add(); };
 using Rows = std::vector<int>;
 std::vector<int> known_rows(const Mesh& m, int k = 3) { return {}; }
 const std::map<int, int> kTable = {{1, 2}};
+namespace fs = std::filesystem;
+TEST(Suite, a_test) { EXPECT_TRUE(true); }
 }  // namespace
 void Welder::add() {}
 static int counter = 0;
@@ -238,6 +247,56 @@ TEST(UnityNames, no_file_scope_name_of_a_unity_library_is_declared_in_another_of
         }
     }
     EXPECT_GT(files, 50);
+}
+
+//! The test folders whose test_*.cpp files the ASan tree compiles as unity sources, several
+//! test files of one folder in one translation unit (tests/CMakeLists.txt, LAPEDIT_UNITY_TESTS).
+const std::vector<std::string> kUnityTestFolders = {"tests/unit", "tests/render", "tests/app"};
+
+//! The last component of a qualified name.
+std::string unqualified(const std::string& name) {
+    const size_t colon = name.rfind("::");
+    return colon == std::string::npos ? name : name.substr(colon + 2);
+}
+
+// The test files of a folder share one unity source in any grouping, and each opens its own
+// namespaces (`using namespace`, `lapedit::test`), so a file-scope name of one test file may
+// appear in no other test file of its folder under any namespace.
+TEST(UnityNames, no_file_scope_name_of_a_test_file_is_declared_in_another_test_file) {
+    const fs::path root = lapedit::test::source_path("");
+    int files = 0;
+    for (const std::string& folder : kUnityTestFolders) {
+        ASSERT_TRUE(fs::is_directory(root / folder)) << folder;
+        std::vector<fs::path> sources;
+        for (const auto& entry : fs::directory_iterator(root / folder))
+            if (entry.is_regular_file() && entry.path().extension() == ".cpp" &&
+                entry.path().filename().string().rfind("test_", 0) == 0)
+                sources.push_back(entry.path());
+        std::sort(sources.begin(), sources.end());
+        // unqualified name -> (file, internal linkage) of every file that declares it
+        std::map<std::string, std::vector<std::pair<std::string, bool>>> declared;
+        for (const fs::path& p : sources) {
+            ++files;
+            std::map<std::string, bool> in_file;
+            for (const auto& [name, internal] : namespace_scope_names(read_file(p)))
+                in_file[unqualified(name)] |= internal;
+            for (const auto& [name, internal] : in_file)
+                declared[name].emplace_back(fs::relative(p, root).string(), internal);
+        }
+        for (const auto& [name, where] : declared) {
+            const bool internal =
+                std::any_of(where.begin(), where.end(), [](const auto& w) { return w.second; });
+            if (where.size() < 2 || !internal)
+                continue;
+            std::string list;
+            for (const auto& [file, is_internal] : where)
+                list += " " + file + (is_internal ? " (file scope)" : " (public)");
+            ADD_FAILURE() << folder << ": " << name << " is declared in" << list
+                          << "; the ASan tree compiles the test files as unity sources, where "
+                             "they collide: rename the file-scope one";
+        }
+    }
+    EXPECT_GT(files, 60);
 }
 
 }  // namespace
