@@ -17,6 +17,13 @@ namespace {
 
 const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
 
+#if defined(__SANITIZE_ADDRESS__)
+// ASan slows every drag frame down; two frames per method still produce every figure.
+constexpr int kFrames = 2;
+#else
+constexpr int kFrames = 20;  // what --quick runs
+#endif
+
 }  // namespace
 
 TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
@@ -24,14 +31,16 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     lapedit::test::cgal_mesh_path("armadillo.off");
     const std::string dir = lapedit::test::temp_dir();
     const std::string json_path = dir + "/bench.json", png = dir + "/bench.png";
-    const std::string command = kLapedit + " bench --quick --json=" + json_path + " --plot " + png +
-                                " > " + dir + "/table.md 2> " + dir + "/log.txt";
+    const std::string command = kLapedit + " bench --quick --frames " + std::to_string(kFrames) +
+                                " --json=" + json_path + " --plot " + png + " > " + dir +
+                                "/table.md 2> " + dir + "/log.txt";
     ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir << "/log.txt";
 
     std::ifstream in(json_path);
     ASSERT_TRUE(in) << json_path;
     const nlohmann::json j = nlohmann::json::parse(in);  // throws (fails) if malformed
     ASSERT_GT(j.at("machine").at("read_bandwidth_GBps").get<double>(), 0.0);
+    EXPECT_EQ(j.at("frames").get<int>(), kFrames);
     ASSERT_EQ(j.at("sizes").size(), 1u);
     const nlohmann::json& size = j.at("sizes")[0];
     EXPECT_EQ(size.at("label"), "26K");
