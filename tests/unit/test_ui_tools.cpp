@@ -35,8 +35,8 @@ nlohmann::json ui_tools_json_of(const Command& c) {
 }
 
 // Window layout: a side panel on the left, the viewport the rest (window units).
-constexpr double kUiToolsViewX = 330, kViewY = 20;
-constexpr int kUiToolsViewW = 950, kViewH = 780;
+constexpr double kUiToolsViewX = 330, kUiToolsViewY = 20;
+constexpr int kUiToolsViewW = 950, kUiToolsViewH = 780;
 
 struct Input {
     Vector2d mouse{-1e6, -1e6};  // window units; far away = "no mouse"
@@ -80,7 +80,7 @@ protected:
         ctx_ = test::create_headless_imgui(1280, 800);
 
         view_.viewport_x = kUiToolsViewX;
-        view_.viewport_y = kViewY;
+        view_.viewport_y = kUiToolsViewY;
         set_scale(1.0f);
         const MatrixXd& V = editor_.rest().positions();
         view_.bbox_diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
@@ -100,7 +100,7 @@ protected:
     void set_scale(float s) {
         view_.pixel_scale = s;
         view_.viewport_width = static_cast<int>(kUiToolsViewW * s);
-        view_.viewport_height = static_cast<int>(kViewH * s);
+        view_.viewport_height = static_cast<int>(kUiToolsViewH * s);
         ui_.camera.set_viewport(view_.viewport_width, view_.viewport_height);
     }
 
@@ -146,7 +146,8 @@ protected:
 
     // Window position of viewport pixel p.
     Vector2d window_of(const Vector2d& p) const {
-        return {kUiToolsViewX + p.x() / view_.pixel_scale, kViewY + p.y() / view_.pixel_scale};
+        return {kUiToolsViewX + p.x() / view_.pixel_scale,
+                kUiToolsViewY + p.y() / view_.pixel_scale};
     }
     Vector2d pixel_of(const Vector3d& point) const { return ui_.camera.project(point).head<2>(); }
     Vector2d window_of_vertex(int v) const { return window_of(pixel_of(row3(positions(), v))); }
@@ -596,7 +597,7 @@ TEST_F(ToolsTest, left_drag_on_empty_space_orbits_about_the_target) {
     EXPECT_EQ(after.distance, before.distance);
     // Turntable: 50 px about +y, π per viewport height (Camera::orbit's documented rate).
     EXPECT_NEAR(before.orientation.angularDistance(after.orientation),
-                50 * std::numbers::pi / kViewH, 1e-9);
+                50 * std::numbers::pi / kUiToolsViewH, 1e-9);
     const Vector3d up = after.orientation * Vector3d::UnitY();
     EXPECT_NEAR(up.y(), 1.0, 1e-12) << "a horizontal drag only yaws";
 }

@@ -138,8 +138,19 @@ std::map<std::string, bool> namespace_scope_names(const std::string& source) {
         const bool anonymous = !scopes.empty() && scopes.back() == "anon";
         const bool is_static = std::regex_search(head, re(R"(^\s*static\b)"));
         const std::string name = declared_name(head);
-        if (!name.empty())
-            names[prefix() + name] |= anonymous || is_static;
+        if (name.empty())
+            return;
+        names[prefix() + name] |= anonymous || is_static;
+        // The further declarators of `int a = 1, b = 2;`: a name after a top-level comma.
+        int depth = 0;
+        for (size_t i = 0; i < head.size(); ++i) {
+            const char c = head[i];
+            depth += (c == '(' || c == '<' || c == '[') - (c == ')' || c == '>' || c == ']');
+            std::smatch m;
+            const std::string rest = head.substr(i + 1);
+            if (c == ',' && depth == 0 && std::regex_search(rest, m, re(R"(^\s*(\w+)\s*(=|$))")))
+                names[prefix() + std::string(m[1])] |= anonymous || is_static;
+        }
     };
     for (const char c : text) {
         if (c == '{') {
@@ -188,6 +199,7 @@ struct Welder { int member_; void add(); };
 using Rows = std::vector<int>;
 std::vector<int> known_rows(const Mesh& m, int k = 3) { return {}; }
 const std::map<int, int> kTable = {{1, 2}};
+constexpr double kLeft = 330, kTop = 20;
 namespace fs = std::filesystem;
 TEST(Suite, a_test) { EXPECT_TRUE(true); }
 }  // namespace
@@ -207,6 +219,8 @@ void write_text() {}
                                                   {"lapedit::Rows", true},
                                                   {"lapedit::known_rows", true},
                                                   {"lapedit::kTable", true},
+                                                  {"lapedit::kLeft", true},
+                                                  {"lapedit::kTop", true},
                                                   {"lapedit::counter", true},
                                                   {"lapedit::public_function", false},
                                                   {"lapedit::io_detail::write_text", true}};
