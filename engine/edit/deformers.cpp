@@ -6,6 +6,7 @@
 
 #include "engine/edit/groups.h"
 #include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/linalg/factorization.h"
 #include "engine/geometry/mesh/frame.h"
 #include "engine/geometry/operators/laplacian.h"
 
@@ -83,7 +84,19 @@ public:
                 throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
             rest.set_positions(*positions);
         }
+        // Its analysis serves the next structures of the same pattern (least squares: all).
+        KeepAnalysesScope keep;
         return with_residual(prepare_editing(rest, key), rest, key.weights, key.polygons);
+    }
+
+    // The preparation itself, stopped once its system's analysis is kept: the same matrix,
+    // so the same pattern, as the preparations to come.
+    void analyse(const StructureKey& key, const std::atomic<bool>& cancelled) override {
+        AnalysisOnlyScope only;
+        try {
+            prepare(key, cancelled);
+        } catch (const AnalysisKept&) {
+        }
     }
 
 private:

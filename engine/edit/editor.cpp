@@ -60,6 +60,7 @@ Editor::Editor(Mesh rest, DeformSettings settings, std::optional<CameraState> ca
     if (camera)
         present_.doc.camera = *camera;
     account(present_, +1);
+    solver_.open(structure_key(present_.doc));  // the first anchor's analysis, in the background
 }
 
 Editor::~Editor() = default;

@@ -166,6 +166,9 @@ public:
     StructurePath last_structure() const { return last_structure_; }
     //! What answered every solve so far (SolveService::path_counts), previews and commits apart.
     SolvePathCounts solve_path_counts() const { return solver_.path_counts(); }
+    //! Waits for the analysis the SolveService started when the mesh opened
+    //! (SolveService::open); its seconds. For the bench and tests: nothing else waits for it.
+    double wait_opened() { return solver_.wait_opened(); }
 
 private:
     //! What background work fills: positions (solves, membranes), uvs, the field.

@@ -42,10 +42,49 @@ SolveService::~SolveService() {
     wake_.notify_all();
     published_.notify_all();
     worker_.join();
+    if (open_)
+        open_->cancelled = true;  // its thread ends on its own; it holds what it reads
     if (background_) {
         background_->cancelled = true;  // a factory may give up before it starts
         background_->thread.join();
     }
+}
+
+void SolveService::open(StructureKey key) {
+    // Only least squares: its matrix LᵀL + w²SᵀS has the pattern of LᵀL whatever the anchors,
+    // while the other methods' systems lose the anchors' rows.
+    if (key.method != EditingMethod::LeastSquares)
+        return;
+    if (open_)
+        open_->cancelled = true;
+    key.anchors = {0};  // a placeholder: the pattern is the same for any anchor
+    key.anchor_blocks.clear();
+    auto work = std::make_shared<OpenWork>();
+    open_ = work;
+    std::thread([factory = factory_, work, key = std::move(key)] {
+        // Below the worker and the UI in the scheduler: a drag never waits for it.
+        setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+        const auto start = std::chrono::steady_clock::now();
+        try {
+            factory->analyse(key, work->cancelled);
+        } catch (...) {
+            // Nothing kept: the first preparation analyses, as without it.
+        }
+        {
+            std::lock_guard lock(work->mutex);
+            work->seconds = ms_since(start) / 1000;
+            work->done = true;
+        }
+        work->ended.notify_all();
+    }).detach();
+}
+
+double SolveService::wait_opened() {
+    if (!open_)
+        return 0;
+    std::unique_lock lock(open_->mutex);
+    open_->ended.wait(lock, [&] { return open_->done; });
+    return open_->seconds;
 }
 
 uint64_t SolveService::post(StructureKey structure_key, MatrixXd targets, SolveValues values) {

@@ -21,6 +21,10 @@
 //!   for a full preparation unless the bound is reached before the background one is done.
 //!   Where it takes over depends on the requests only, never on timing: the results are the
 //!   same in the editor and in a replay, bit for bit.
+//! - When a mesh opens (open()), the system of the default method, whose sparsity pattern the
+//!   mesh alone fixes, is analysed on a low-priority thread and its analysis kept, so the first
+//!   anchor's preparation only factors. A kept analysis gives the factor the direct path gives,
+//!   bit for bit, so whether it was ready changes the time of the first anchor, never its result.
 //! - Replay uses wait() to run each request to completion, through the same code.
 //! - No exception leaves the worker: std::bad_alloc and anything else thrown while preparing or
 //!   solving becomes the request's error.
@@ -54,6 +58,14 @@ public:
     virtual ~SolverFactory() = default;
     virtual std::unique_ptr<PreparedSolver> prepare(const StructureKey& key,
                                                     const std::atomic<bool>& cancelled) = 0;
+    //! Analyses the system prepare(key) would factor and keeps its symbolic analysis
+    //! (keep_analysis, engine/geometry/linalg/factorization.h) without factoring it. Runs on a
+    //! thread of its own, possibly while prepare() runs on the worker; `cancelled` says the
+    //! SolveService has gone. Default: nothing.
+    virtual void analyse(const StructureKey& key, const std::atomic<bool>& cancelled) {
+        (void)key;
+        (void)cancelled;
+    }
 };
 
 struct SolveResult;
@@ -124,6 +136,17 @@ public:
     SolveService(const SolveService&) = delete;
     SolveService& operator=(const SolveService&) = delete;
 
+    //! The mesh is open with `key`'s structure (its anchors, if any, are ignored): a least-squares
+    //! key's system, whose pattern no anchor changes, is analysed on a thread of its own at nice
+    //! 10 (SolverFactory::analyse, with one placeholder anchor: the system is singular without
+    //! one) and the analysis kept for the preparations to come. Never blocks; other methods'
+    //! patterns depend on their anchors, so nothing is done for them. The destructor does not
+    //! wait for it: a running analysis ends on its own thread.
+    void open(StructureKey key);
+    //! Blocks until the analysis open() started has ended (at once if none); its wall time in
+    //! seconds, 0 if none ran. For the bench and tests: requests never wait for it.
+    double wait_opened();
+
     //! Queues a preview (replacing any queued preview) and returns its sequence number.
     //! Never blocks on work.
     uint64_t post(StructureKey structure_key, MatrixXd targets, SolveValues values = {});
@@ -186,12 +209,21 @@ private:
         std::thread thread;
     };
 
+    //! The analysis at open (open()); shared with its detached thread.
+    struct OpenWork {
+        std::atomic<bool> cancelled{false};
+        std::mutex mutex;
+        std::condition_variable ended;
+        bool done = false;
+        double seconds = 0;
+    };
+
     struct CacheEntry {
         StructureKey key;
         std::unique_ptr<PreparedSolver> solver;
     };
 
-    std::unique_ptr<SolverFactory> factory_;
+    std::shared_ptr<SolverFactory> factory_;  // shared with the analysis at open
     std::function<MatrixXd(const MatrixXd&)> normals_;
     size_t cache_size_;
     std::int64_t cache_bytes_;
@@ -217,6 +249,7 @@ private:
     int background_count_ = 0;
     int background_waits_ = 0;
     std::unique_ptr<Background> background_;  // the pointer: worker thread (and destructor)
+    std::shared_ptr<OpenWork> open_;          // the caller's thread (open, wait_opened)
     bool stop_ = false;
     std::atomic<bool> newer_structure_{false};
     std::thread worker_;

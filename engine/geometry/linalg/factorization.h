@@ -4,6 +4,7 @@
 //! CHOLMOD and Eigen's sparse Cholesky headers stay out of every other header.
 
 #include <array>
+#include <cstdint>
 #include <memory>
 
 #include "engine/geometry/core/types.h"
@@ -117,6 +118,10 @@ public:
     //! and refactor() is needed).
     void update_diagonal(int row, double delta);
 
+    //! True when the last compute() started from a kept analysis (keep_analysis) instead of
+    //! analysing.
+    bool reused_analysis() const;
+
     //! Wall time of the last compute()'s symbolic analysis and of the last numeric
     //! factorization (compute() or refactor(), including the copy into the sweep layout), in
     //! seconds; 0 before the first. For the Info panel and `lapedit bench`.
@@ -149,6 +154,59 @@ public:
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
+};
+
+//! Symbolic analyses kept for later factorizations (CHOLMOD). A compute() of a matrix whose
+//! sparsity pattern is exactly that of a kept analysis (same size, column pointers and row ids,
+//! same CholmodLayout) starts from a copy of it instead of analysing. AMD and the supernodal
+//! analysis read the pattern alone, so the numeric factorization then is the same computation
+//! on the same analysis: the factor and every solve are bitwise what compute() alone gives.
+//! Analyses are kept by keep_analysis() and by the compute() calls on a thread inside a
+//! KeepAnalysesScope or an AnalysisOnlyScope (the SolveService's threads); elsewhere compute()
+//! only looks. Process-wide and thread-safe; at most kept_analyses_max analyses and
+//! kept_analyses_max_bytes bytes together (the least recently used leave first).
+constexpr int kept_analyses_max = 4;
+constexpr std::int64_t kept_analyses_max_bytes = std::int64_t(512) << 20;
+
+//! Analyses A's pattern (#n by #n, both triangles stored) and keeps it, unless one is kept.
+//! \return false for a backend without a kept analysis (SimplicialLLT) or an empty A.
+//! \throw SolverException if A is not square or the analysis fails.
+bool keep_analysis(const SparseMatrix& A, SolverBackend backend = default_solver_backend(),
+                   CholmodLayout layout = CholmodLayout::Auto);
+//! How many analyses are kept and their bytes (for tests and the Info panel).
+int kept_analysis_count();
+std::int64_t kept_analysis_bytes();
+//! Drops every kept analysis (tests; a factorization holding a copy keeps it).
+void drop_kept_analyses();
+
+//! While one lives on a thread, every compute() on that thread keeps the analysis it makes.
+class KeepAnalysesScope {
+public:
+    KeepAnalysesScope();
+    ~KeepAnalysesScope();
+    KeepAnalysesScope(const KeepAnalysesScope&) = delete;
+    KeepAnalysesScope& operator=(const KeepAnalysesScope&) = delete;
+
+private:
+    int previous_;
+};
+
+//! Thrown by compute() under an AnalysisOnlyScope once the analysis is kept. Not a
+//! std::exception, so the handlers of a preparation do not take it for a failure.
+struct AnalysisKept {};
+
+//! While one lives on a thread, every compute() on that thread keeps the analysis of its
+//! matrix and throws AnalysisKept instead of factoring: a method's preparation run under it
+//! stops right after its system's analysis (what the SolveService does when a mesh opens).
+class AnalysisOnlyScope {
+public:
+    AnalysisOnlyScope();
+    ~AnalysisOnlyScope();
+    AnalysisOnlyScope(const AnalysisOnlyScope&) = delete;
+    AnalysisOnlyScope& operator=(const AnalysisOnlyScope&) = delete;
+
+private:
+    int previous_;
 };
 
 }  // namespace lapedit
