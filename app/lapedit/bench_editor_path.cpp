@@ -11,9 +11,11 @@
 #include "app/lapedit/bench_figures.h"
 #include "app/lapedit/bench_report.h"
 #include "app/lapedit/replay_report.h"
+#include "engine/edit/deformers.h"
 #include "engine/edit/editor.h"
 #include "engine/edit/groups.h"
 #include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/linalg/factorization.h"
 
 namespace lapedit {
 
@@ -113,6 +115,47 @@ bool replay_matches(
     return equal;
 }
 
+// The first anchor's references (EditorPathFigures): its preparation and solve with nothing
+// kept (the direct path) and with the analysis at open kept, alternated kReferenceRuns times
+// (medians: the machine is shared); then a placeholder anchor's factorization with the first
+// anchor as its correction.
+constexpr int kReferenceRuns = 3;
+
+void first_anchor_references(const EditingMethodDef& def, const Mesh& mesh,
+                             const DeformSettings& settings, int first, EditorPathFigures& r) {
+    if (def.method != EditingMethod::LeastSquares)
+        return;
+    MatrixXd T = mesh.positions().row(first);
+    const StructureKey key = make_structure_key(settings, {first}, {}, {-1});  // a fixed anchor
+    const int placeholder = first == 0 ? 1 : 0;
+    const StructureKey at_open = make_structure_key(settings, {placeholder}, {}, {-1});
+    const auto prepare_and_solve = [&] {
+        auto solver = prepare_editing(mesh, key);
+        solver->solve(T, nullptr, make_solve_values(settings));
+    };
+    std::vector<double> direct, kept;
+    for (int k = 0; k < kReferenceRuns; ++k) {
+        drop_kept_analyses();
+        direct.push_back(time_once(prepare_and_solve));
+        // The analysis at open: the factory's, with its placeholder anchor.
+        make_deformer_factory(std::make_shared<const Mesh>(mesh))
+            ->analyse(at_open, std::atomic<bool>(false));
+        kept.push_back(time_once(prepare_and_solve));
+    }
+    r.first_anchor_direct = median(direct);
+    r.first_anchor_kept_analysis = median(kept);
+    std::unique_ptr<PreparedSolver> solver;
+    drop_kept_analyses();
+    r.placeholder_factorization = time_once([&] { solver = prepare_editing(mesh, at_open); });
+    r.first_anchor_from_placeholder = time_once([&] {
+        if (!solver->adopt(key))
+            throw SolverException(
+                "lapedit bench: editor path: the placeholder's correction failed");
+        solver->solve(T, nullptr, make_solve_values(settings));
+    });
+    drop_kept_analyses();
+}
+
 }  // namespace
 
 double editor_frame_limit_seconds(int vertices, int moved_columns, const BenchContext& ctx) {
@@ -149,9 +192,14 @@ EditorPathFigures measure_editor_path(const EditingMethodDef& def, const Mesh& m
     if (options.moves < 1)
         throw InvalidInputException("measure_editor_path: moves must be positive");
     const DeformSettings settings = editor_path_settings(def);
+    EditorPathFigures r;
+    first_anchor_references(def, mesh, settings,
+                            c.fixed.empty() ? c.handles.front() : c.fixed.front(), r);
     Editor editor(mesh, settings);
     editor.set_history_budget(0);  // as replay: the bench never undoes
-    EditorPathFigures r;
+    // The person's first click comes once the mesh has been open for the analysis' time.
+    if (def.method == EditingMethod::LeastSquares)
+        r.open_analysis = editor.wait_opened();
     r.vertices = mesh.num_vertices();
     r.handle.moved_columns = 1;
     r.group.moved_columns = 4;
@@ -245,6 +293,25 @@ void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& s
             return ms(f.first_anchor()) + " / " + ms(f.later_anchors_sum()) + " (" +
                    ms(f.later_anchors_max()) + ")";
         });
+        if (m == EditingMethod::LeastSquares) {
+            row("first anchor: direct, median / with the analysis kept, median (×) / in the "
+                "editor after the analysis at open (its time) / a placeholder's "
+                "factorization, then the first anchor by its correction (×)",
+                [](const EditorPathFigures& f) {
+                    return ms(f.first_anchor_direct) + " / " + ms(f.first_anchor_kept_analysis) +
+                           " (" + fixed(f.first_anchor_kept_analysis / f.first_anchor_direct, 2) +
+                           "×) / " + ms(f.first_anchor()) + " (" + ms(f.open_analysis) + ") / " +
+                           ms(f.placeholder_factorization) + ", " +
+                           ms(f.first_anchor_from_placeholder) + " (" +
+                           fixed(f.first_anchor_from_placeholder / f.first_anchor_direct, 3) + "×)";
+                });
+        }
+        row("slowest of anchors 2 … 26 against the direct first anchor (×)",
+            [](const EditorPathFigures& f) {
+                const double full =
+                    std::isfinite(f.first_anchor_direct) ? f.first_anchor_direct : f.first_anchor();
+                return fixed(f.later_anchors_max() / full, 3) + "×";
+            });
         row("handle drag preview median (slowest) / per second / commit",
             [](const EditorPathFigures& f) {
                 return ms(f.handle.preview) + " (" + ms(f.handle.preview_max) + ") / " +
@@ -307,6 +374,11 @@ json editor_path_json(const SizeFigures& s, const BenchContext& ctx) {
             {"group_vertices", f.group_vertices},
             {"group_drag", drag(f.group)},
             {"prepares", f.prepares},
+            {"open_analysis_s", number(f.open_analysis)},
+            {"first_anchor_direct_s", number(f.first_anchor_direct)},
+            {"first_anchor_kept_analysis_s", number(f.first_anchor_kept_analysis)},
+            {"placeholder_factorization_s", number(f.placeholder_factorization)},
+            {"first_anchor_from_placeholder_s", number(f.first_anchor_from_placeholder)},
             {"commits_equal_replay",
              f.commits_equal_replay < 0 ? json(nullptr) : json(f.commits_equal_replay == 1)}};
     }

@@ -52,6 +52,18 @@ struct EditorPathFigures {
     double group_add = kNotMeasured;  //!< add_group of the region to its committed result
     int group_vertices = 0;
     int prepares = 0;  //!< factorizations the SolveService made (cache misses)
+    //! The first anchor's references, in the same run: the analysis the SolveService makes
+    //! when the mesh opens (SolveService::open; the first anchor above is added after it), the
+    //! first anchor's preparation and solve with nothing kept (today's direct path) and with the
+    //! analysis at open kept (medians of 3, alternated), and the
+    //! alternative not taken: the factorization of a placeholder anchor's structure at open,
+    //! then the first anchor as its correction (PreparedSolver::adopt and a solve), which
+    //! gives other bits than the direct path. Least squares only (the others: unmeasured).
+    double open_analysis = kNotMeasured;
+    double first_anchor_direct = kNotMeasured;         //!< median of kReferenceRuns
+    double first_anchor_kept_analysis = kNotMeasured;  //!< the same with the analysis kept
+    double placeholder_factorization = kNotMeasured;
+    double first_anchor_from_placeholder = kNotMeasured;
     //! The commits (handle, group) against a fresh Editor that runs the same commands without
     //! the previews (what `lapedit replay` gives): 1 bitwise equal, 0 not, -1 not checked.
     int commits_equal_replay = -1;

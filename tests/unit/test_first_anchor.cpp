@@ -14,6 +14,7 @@
 #include "engine/edit/deformers.h"
 #include "engine/edit/editor.h"
 #include "engine/edit/solve_service.h"
+#include "engine/geometry/deform/laplacian_editing.h"
 #include "engine/geometry/linalg/factorization.h"
 #include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/spd_systems.h"
@@ -125,6 +126,23 @@ TEST(KeptAnalysis, scopes_keep_on_their_thread_and_analysis_only_stops_before_fa
     EXPECT_TRUE(f.reused_analysis());
     EXPECT_TRUE(f.ready());
     drop_kept_analyses();
+}
+
+TEST(KeptAnalysis, the_factory_s_analysis_at_open_is_the_one_the_first_anchor_uses) {
+    drop_kept_analyses();
+    const Mesh mesh = icosphere(3);
+    StructureKey at_open = make_structure_key(DeformSettings{}, {0}, {});
+    make_deformer_factory(std::make_shared<const Mesh>(mesh))
+        ->analyse(at_open, std::atomic<bool>(false));
+    EXPECT_EQ(kept_analysis_count(), 1);
+    // Any other anchors: the same pattern, so the kept analysis.
+    LeastSquaresEditingData data;
+    least_squares_editing_precompute(mesh, {17, 300}, EditingOptions{}, data);
+    EXPECT_TRUE(data.solver.reused_analysis());
+    EXPECT_TRUE(data.solver.ready());
+    drop_kept_analyses();
+    least_squares_editing_precompute(mesh, {17, 300}, EditingOptions{}, data);
+    EXPECT_FALSE(data.solver.reused_analysis());
 }
 
 // A factory whose analyse() blocks until released, and records what it was asked.
