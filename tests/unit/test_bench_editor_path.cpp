@@ -60,6 +60,11 @@ TEST(BenchEditorPath, every_method_gets_positive_figures_and_commits_equal_to_re
         }
         EXPECT_GE(f.prepares, 1);
         EXPECT_EQ(f.commits_equal_replay, 1);
+        // The first anchor's references: least squares only (the analysis at open).
+        const bool ls = def->method == EditingMethod::LeastSquares;
+        for (const double v : {f.open_analysis, f.first_anchor_direct, f.first_anchor_kept_analysis,
+                               f.placeholder_factorization, f.first_anchor_from_placeholder})
+            EXPECT_EQ(positive(v), ls);
         // Every addition and every preview is counted by what answered it.
         int structures = 0;
         for (const int k : f.addition_paths.commit_structure)
@@ -82,8 +87,8 @@ TEST(BenchEditorPath, every_method_gets_positive_figures_and_commits_equal_to_re
         size.editor_path.emplace_back(def->method, f);
     }
 
-    // The table has the four rows of each method and the linear ones' limits, every cell
-    // filled; the JSON an object each.
+    // The table has the five rows of each method, the linear ones' limits and least squares'
+    // first anchor references, every cell filled; the JSON an object each.
     std::ostringstream table;
     BenchContext ctx;
     ctx.bandwidth_gbs = 10;
@@ -97,12 +102,13 @@ TEST(BenchEditorPath, every_method_gets_positive_figures_and_commits_equal_to_re
     print_editor_path_rows(table, {size}, ctx);
     const std::string text = table.str();
     EXPECT_EQ(std::count(text.begin(), text.end(), '\n'),
-              4 * long(size.editor_path.size()) + linear);
+              5 * long(size.editor_path.size()) + linear + 1);
     EXPECT_EQ(text.find("–"), std::string::npos) << text;
     const nlohmann::json j = editor_path_json(size, ctx);
     for (const auto& [method, f] : size.editor_path) {
         const nlohmann::json& m = j.at(to_string(method));
         EXPECT_GT(m.at("first_anchor_s").get<double>(), 0.0);
+        EXPECT_EQ(m.at("first_anchor_direct_s").is_number(), method == EditingMethod::LeastSquares);
         EXPECT_GT(m.at("handle_drag").at("previews_per_second").get<double>(), 0.0);
         EXPECT_GT(m.at("group_drag").at("commit_s").get<double>(), 0.0);
         EXPECT_TRUE(m.at("commits_equal_replay").get<bool>());
