@@ -1,19 +1,16 @@
 // The first anchor sooner: symbolic analyses kept for later factorizations
-// (engine/geometry/linalg/factorization.h, keep_analysis), the SolveService's analysis when a
-// mesh opens (SolveService::open), and that neither changes a bit of any result.
+// (engine/geometry/linalg/factorization.h, keep_analysis), the analysis when a mesh opens
+// (DeformerFactory::analyse; SolveService::open is tested in test_solve_service.cpp), and that
+// neither changes a bit of any result.
 
 #include <atomic>
-#include <chrono>
-#include <condition_variable>
 #include <cstring>
-#include <mutex>
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "engine/edit/deformers.h"
 #include "engine/edit/editor.h"
-#include "engine/edit/solve_service.h"
 #include "engine/geometry/deform/laplacian_editing.h"
 #include "engine/geometry/linalg/factorization.h"
 #include "engine/geometry/mesh/shapes.h"
@@ -143,71 +140,6 @@ TEST(KeptAnalysis, the_factory_s_analysis_at_open_is_the_one_the_first_anchor_us
     drop_kept_analyses();
     least_squares_editing_precompute(mesh, {17, 300}, EditingOptions{}, data);
     EXPECT_FALSE(data.solver.reused_analysis());
-}
-
-// A factory whose analyse() blocks until released, and records what it was asked.
-struct GatedAnalysis : SolverFactory {
-    struct State {
-        std::mutex mutex;
-        std::condition_variable cv;
-        bool entered = false, released = false, ended = false;
-        StructureKey key;
-        int calls = 0;
-    };
-    std::shared_ptr<State> state = std::make_shared<State>();
-    std::unique_ptr<PreparedSolver> prepare(const StructureKey&,
-                                            const std::atomic<bool>&) override {
-        return nullptr;
-    }
-    void analyse(const StructureKey& key, const std::atomic<bool>& cancelled) override {
-        std::unique_lock lock(state->mutex);
-        state->key = key;
-        ++state->calls;
-        state->entered = true;
-        state->cv.notify_all();
-        state->cv.wait(lock, [&] { return state->released; });
-        EXPECT_TRUE(cancelled);  // the service went while it waited
-        state->ended = true;
-        state->cv.notify_all();
-    }
-};
-
-TEST(SolveServiceOpen, analyses_a_least_squares_key_with_a_placeholder_and_never_blocks) {
-    auto factory = std::make_unique<GatedAnalysis>();
-    const auto state = factory->state;
-    {
-        SolveService service(std::move(factory), nullptr);
-        StructureKey key;
-        key.method = EditingMethod::LeastSquares;
-        service.open(key);
-        std::unique_lock lock(state->mutex);
-        ASSERT_TRUE(
-            state->cv.wait_for(lock, std::chrono::seconds(30), [&] { return state->entered; }));
-        EXPECT_EQ(state->key.anchors, std::vector<int>{0});
-        EXPECT_EQ(state->key.method, EditingMethod::LeastSquares);
-    }  // destroyed while the analysis is blocked: the destructor does not wait for it
-    std::unique_lock lock(state->mutex);
-    EXPECT_FALSE(state->ended);
-    state->released = true;
-    state->cv.notify_all();
-    ASSERT_TRUE(state->cv.wait_for(lock, std::chrono::seconds(30), [&] { return state->ended; }));
-    EXPECT_EQ(state->calls, 1);
-}
-
-TEST(SolveServiceOpen, other_methods_are_not_analysed) {
-    auto factory = std::make_unique<GatedAnalysis>();
-    const auto state = factory->state;
-    state->released = true;
-    SolveService service(std::move(factory), nullptr);
-    for (const EditingMethod m : {EditingMethod::Hard, EditingMethod::Bilaplacian,
-                                  EditingMethod::Arap, EditingMethod::Roi}) {
-        StructureKey key;
-        key.method = m;
-        service.open(key);
-    }
-    EXPECT_EQ(service.wait_opened(), 0.0);
-    std::lock_guard lock(state->mutex);
-    EXPECT_EQ(state->calls, 0);
 }
 
 // The editor's first anchor from the analysis made at open is bitwise what a preparation that

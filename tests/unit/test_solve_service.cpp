@@ -5,9 +5,12 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <iterator>
 #include <map>
+#include <mutex>
 #include <set>
 #include <thread>
 #include <vector>
@@ -666,3 +669,72 @@ TEST(SolveService, anchors_past_the_correction_bound_take_over_a_background_fact
         EXPECT_EQ(f.counters.prepares, 5);
     }
 }
+
+namespace {
+
+// A factory whose analyse() blocks until released, and records what it was asked.
+struct GatedAnalysis : SolverFactory {
+    struct State {
+        std::mutex mutex;
+        std::condition_variable cv;
+        bool entered = false, released = false, ended = false;
+        StructureKey key;
+        int calls = 0;
+    };
+    std::shared_ptr<State> state = std::make_shared<State>();
+    std::unique_ptr<PreparedSolver> prepare(const StructureKey&,
+                                            const std::atomic<bool>&) override {
+        return nullptr;
+    }
+    void analyse(const StructureKey& key, const std::atomic<bool>& cancelled) override {
+        std::unique_lock lock(state->mutex);
+        state->key = key;
+        ++state->calls;
+        state->entered = true;
+        state->cv.notify_all();
+        state->cv.wait(lock, [&] { return state->released; });
+        EXPECT_TRUE(cancelled);  // the service went while it waited
+        state->ended = true;
+        state->cv.notify_all();
+    }
+};
+
+TEST(SolveServiceOpen, analyses_a_least_squares_key_with_a_placeholder_and_never_blocks) {
+    auto factory = std::make_unique<GatedAnalysis>();
+    const auto state = factory->state;
+    {
+        SolveService service(std::move(factory), nullptr);
+        StructureKey key;
+        key.method = EditingMethod::LeastSquares;
+        service.open(key);
+        std::unique_lock lock(state->mutex);
+        ASSERT_TRUE(
+            state->cv.wait_for(lock, std::chrono::seconds(30), [&] { return state->entered; }));
+        EXPECT_EQ(state->key.anchors, std::vector<int>{0});
+        EXPECT_EQ(state->key.method, EditingMethod::LeastSquares);
+    }  // destroyed while the analysis is blocked: the destructor does not wait for it
+    std::unique_lock lock(state->mutex);
+    EXPECT_FALSE(state->ended);
+    state->released = true;
+    state->cv.notify_all();
+    ASSERT_TRUE(state->cv.wait_for(lock, std::chrono::seconds(30), [&] { return state->ended; }));
+    EXPECT_EQ(state->calls, 1);
+}
+
+TEST(SolveServiceOpen, other_methods_are_not_analysed) {
+    auto factory = std::make_unique<GatedAnalysis>();
+    const auto state = factory->state;
+    state->released = true;
+    SolveService service(std::move(factory), nullptr);
+    for (const EditingMethod m : {EditingMethod::Hard, EditingMethod::Bilaplacian,
+                                  EditingMethod::Arap, EditingMethod::Roi}) {
+        StructureKey key;
+        key.method = m;
+        service.open(key);
+    }
+    EXPECT_EQ(service.wait_opened(), 0.0);
+    std::lock_guard lock(state->mutex);
+    EXPECT_EQ(state->calls, 0);
+}
+
+}  // namespace
