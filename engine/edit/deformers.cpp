@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "engine/edit/groups.h"
 #include "engine/geometry/core/exceptions.h"
@@ -84,8 +85,11 @@ public:
                 throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
             rest.set_positions(*positions);
         }
-        // Its analysis serves the next structures of the same pattern (least squares: all).
-        KeepAnalysesScope keep;
+        // Least squares' pattern is the same for every anchor set: its analysis serves every
+        // later structure of the mesh. The other methods' patterns change with the anchors.
+        std::optional<KeepAnalysesScope> keep;
+        if (key.method == EditingMethod::LeastSquares)
+            keep.emplace();
         return with_residual(prepare_editing(rest, key), rest, key.weights, key.polygons);
     }
 
