@@ -173,7 +173,7 @@ constexpr std::int64_t kept_analyses_max_bytes = std::int64_t(512) << 20;
 //! \throw SolverException if A is not square or the analysis fails.
 bool keep_analysis(const SparseMatrix& A, SolverBackend backend = default_solver_backend(),
                    CholmodLayout layout = CholmodLayout::Auto);
-//! How many analyses are kept and their bytes (for tests and the Info panel).
+//! How many analyses are kept and their bytes (tests and the bench).
 int kept_analysis_count();
 std::int64_t kept_analysis_bytes();
 //! Drops every kept analysis (tests; a factorization holding a copy keeps it).
