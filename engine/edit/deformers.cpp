@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "engine/edit/groups.h"
 #include "engine/geometry/core/exceptions.h"
+#include "engine/geometry/linalg/factorization.h"
 #include "engine/geometry/mesh/frame.h"
 #include "engine/geometry/operators/laplacian.h"
 
@@ -83,7 +85,22 @@ public:
                 throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
             rest.set_positions(*positions);
         }
+        // Least squares' pattern is the same for every anchor set: its analysis serves every
+        // later structure of the mesh. The other methods' patterns change with the anchors.
+        std::optional<KeepAnalysesScope> keep;
+        if (key.method == EditingMethod::LeastSquares)
+            keep.emplace();
         return with_residual(prepare_editing(rest, key), rest, key.weights, key.polygons);
+    }
+
+    // The preparation itself, stopped once its system's analysis is kept: the same matrix,
+    // so the same pattern, as the preparations to come.
+    void analyse(const StructureKey& key, const std::atomic<bool>& cancelled) override {
+        AnalysisOnlyScope only;
+        try {
+            prepare(key, cancelled);
+        } catch (const AnalysisKept&) {
+        }
     }
 
 private:
