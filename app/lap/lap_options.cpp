@@ -317,7 +317,7 @@ const std::vector<std::pair<std::string, Flag>>& flag_table() {
         option_flag("-method"),
         option_flag("-iterations"),
         option_flag("-tolerance"),
-        // Any other deformation option's flags follow here (options_flags_not_placed).
+        // Any other deformation option's flags follow here (with_option_flags).
         {"-param_method",
          {{name_list(parameterization_method_names(), "|")},
           "parameterization method (default square_cut; 'seed' is its old name)",

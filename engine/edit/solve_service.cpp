@@ -161,8 +161,6 @@ SolveStatus SolveService::status() const {
     return status_;
 }
 
-// Declared in editing_methods.h with the key; defined here, next to its one user, so the
-// SolveService's TSan test (tests/tsan, this file alone with a fake factory) links.
 // Declared in editing_methods.h with the key; defined here, next to their one user, so the
 // SolveService's TSan test (tests/tsan, this file alone with a fake factory) links.
 // The options' fields compare as one (StructureOptions, deform_options.h): an option added to

@@ -20,7 +20,7 @@ using namespace lapedit;
 
 namespace {
 
-bool same_bits(double a, double b) {
+bool assembly_same_bits(double a, double b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
@@ -47,11 +47,11 @@ void expect_rings_of_weight_matrix(const Mesh& mesh, const std::vector<int>& han
                 continue;
             ASSERT_LT(h, data.offsets[a + 1]) << what << ": vertex " << v;
             EXPECT_EQ(data.neighbors[h], patch.local[it.row()]) << what << ": vertex " << v;
-            EXPECT_TRUE(same_bits(data.weights[h], it.value()))
+            EXPECT_TRUE(assembly_same_bits(data.weights[h], it.value()))
                 << what << ": w(" << v << ", " << it.row() << ") = " << data.weights[h]
                 << " against W's " << it.value();
             for (int c = 0; c < 3; ++c) {
-                EXPECT_TRUE(same_bits(data.rest_edges(c, h), V(v, c) - V(it.row(), c)))
+                EXPECT_TRUE(assembly_same_bits(data.rest_edges(c, h), V(v, c) - V(it.row(), c)))
                     << what << ": rest edge " << h;
             }
             ++h;
@@ -160,7 +160,8 @@ TEST(ArapAssembly, the_global_matrix_is_the_clamped_laplacian) {
             sum += it.value() != 0 ? it.value() : 0.0;
         for (SparseMatrix::InnerIterator it(Q, j); it; ++it) {
             const double expected = it.row() == j ? sum : -W.coeff(it.row(), j);
-            EXPECT_TRUE(same_bits(it.value(), expected)) << "Q(" << it.row() << ", " << j << ")";
+            EXPECT_TRUE(assembly_same_bits(it.value(), expected))
+                << "Q(" << it.row() << ", " << j << ")";
         }
     }
 }

@@ -130,7 +130,7 @@ std::vector<std::string> missing_paths(const std::string& text, const Tree& tree
     return missing;
 }
 
-std::string read_text(const std::string& path) {
+std::string docs_read_text(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     EXPECT_TRUE(in) << "cannot read " << path;
     std::ostringstream s;
@@ -170,8 +170,8 @@ TEST(DocsPaths, every_path_the_docs_name_exists) {
     for (const auto& [page, at_least] : pages) {
         SCOPED_TRACE(page);
         int checked = 0;
-        const std::vector<std::string> missing =
-            missing_paths(read_text(lapedit::test::source_path(page)), source_tree(), &checked);
+        const std::vector<std::string> missing = missing_paths(
+            docs_read_text(lapedit::test::source_path(page)), source_tree(), &checked);
         for (const std::string& m : missing)
             ADD_FAILURE() << page << " " << m << " does not exist in the source tree";
         EXPECT_GE(checked, at_least) << page << ": too few paths found";

@@ -19,10 +19,10 @@
 namespace lapedit {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using DragClock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
+double seconds_since(DragClock::time_point t) {
+    return std::chrono::duration<double>(DragClock::now() - t).count();
 }
 
 struct DragTimes {
@@ -59,7 +59,7 @@ DragTimes drag(const Mesh& mesh, int n) {
         region_rest.row(i) = V.row(anchors[region[i]]);
 
     DragTimes times;
-    const auto start = Clock::now();
+    const auto start = DragClock::now();
     LeastSquaresEditingData data;
     least_squares_editing_precompute(mesh, anchors, EditingOptions{}, data);
     HandleBasis basis;
@@ -76,7 +76,7 @@ DragTimes drag(const Mesh& mesh, int n) {
     lift.leftCols<3>().setIdentity();
     for (int run = 0; run < 5; ++run) {
         constexpr int kFrames = 40;
-        auto t0 = Clock::now();
+        auto t0 = DragClock::now();
         for (int f = 0; f < kFrames; ++f) {
             T(handle, 2) = 0.01 * f;
             lift(2, 3) = 0.005 * f;
@@ -84,7 +84,7 @@ DragTimes drag(const Mesh& mesh, int n) {
             times.result = handle_basis_solve(basis, handle_basis_coefficients(basis, T, maps));
         }
         times.frame = std::min(times.frame, seconds_since(t0) / kFrames);
-        t0 = Clock::now();
+        t0 = DragClock::now();
         for (int f = 0; f < kFrames / 4; ++f) {
             T(handle, 2) = 0.01 * f;
             const MatrixXd X = least_squares_editing_solve(data, T);

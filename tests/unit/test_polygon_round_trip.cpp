@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::vector<int>> faces_of(const Mesh& mesh) {
+std::vector<std::vector<int>> round_trip_faces_of(const Mesh& mesh) {
     std::vector<int> offsets, corners;
     face_lists(mesh, offsets, corners);
     std::vector<std::vector<int>> faces;
@@ -60,7 +60,7 @@ void expect_round_trips(const Mesh& mesh, const std::string& name) {
         write_mesh(edited, path);
         const Mesh back = read_mesh(path);
         ASSERT_TRUE(back.has_polygons());
-        EXPECT_EQ(faces_of(back), faces_of(mesh));
+        EXPECT_EQ(round_trip_faces_of(back), round_trip_faces_of(mesh));
         EXPECT_EQ(back.positions(), edited.positions());  // bit for bit
     }
 }
@@ -111,7 +111,7 @@ TEST(PolygonRoundTrip, the_assimp_polygon_files_open_deform_and_save_with_their_
     const std::string path = test::temp_dir() + "/cube_arap.off";
     write_mesh(edited, path);
     const Mesh back = read_mesh(path);
-    EXPECT_EQ(faces_of(back), faces_of(cube));
+    EXPECT_EQ(round_trip_faces_of(back), round_trip_faces_of(cube));
     EXPECT_EQ(back.positions(), r.positions);
     EXPECT_GT((r.positions - V).cwiseAbs().maxCoeff(), 0.05);
 }

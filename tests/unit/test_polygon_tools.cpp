@@ -28,8 +28,8 @@ namespace {
 
 using Eigen::Vector2d;
 
-constexpr double kViewX = 330, kViewY = 20;
-constexpr int kViewW = 950, kViewH = 780;
+constexpr double kToolViewX = 330, kToolViewY = 20;
+constexpr int kToolViewW = 950, kToolViewH = 780;
 
 // The first hit of a ray over the faces F, none around `skip` (-1: all), by brute force.
 struct Hit {
@@ -57,7 +57,7 @@ std::optional<Hit> first_hit(const MatrixXd& V, const MatrixXi& F, const Ray& ra
     return best;
 }
 
-struct Input {
+struct ToolInput {
     Vector2d mouse{-1e6, -1e6};
     bool left = false, right = false;
 };
@@ -66,12 +66,12 @@ class PolygonTools : public ::testing::Test {
 protected:
     explicit PolygonTools(Mesh mesh) : editor_(std::move(mesh)), picker_(editor_.rest()) {
         ctx_ = test::create_headless_imgui(1280, 800);
-        view_.viewport_x = kViewX;
-        view_.viewport_y = kViewY;
+        view_.viewport_x = kToolViewX;
+        view_.viewport_y = kToolViewY;
         view_.pixel_scale = 1.0f;
-        view_.viewport_width = kViewW;
-        view_.viewport_height = kViewH;
-        ui_.camera.set_viewport(kViewW, kViewH);
+        view_.viewport_width = kToolViewW;
+        view_.viewport_height = kToolViewH;
+        ui_.camera.set_viewport(kToolViewW, kToolViewH);
         const MatrixXd& V = editor_.rest().positions();
         view_.bbox_diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
         view_.pick = [this](double x, double y) {
@@ -83,7 +83,7 @@ protected:
     }
     ~PolygonTools() override { ImGui::DestroyContext(ctx_); }
 
-    UiActions frame(const Input& in) {
+    UiActions frame(const ToolInput& in) {
         ImGuiIO& io = ImGui::GetIO();
         io.MousePos = ImVec2(static_cast<float>(in.mouse.x()), static_cast<float>(in.mouse.y()));
         io.MouseDown[0] = in.left;
@@ -96,7 +96,7 @@ protected:
     }
     // Press at `from`, move to `to` in `steps` frames, release: the commands of the gesture.
     UiActions gesture(const Vector2d& from, const Vector2d& to, int steps) {
-        Input in;
+        ToolInput in;
         in.mouse = from;
         frame(in);
         in.left = true;
@@ -110,7 +110,7 @@ protected:
         all.commands.insert(all.commands.end(), up.commands.begin(), up.commands.end());
         return all;
     }
-    Vector2d window_of(const Vector2d& p) const { return {kViewX + p.x(), kViewY + p.y()}; }
+    Vector2d window_of(const Vector2d& p) const { return {kToolViewX + p.x(), kToolViewY + p.y()}; }
     Vector2d pixel_of(const Vector3d& p) const { return ui_.camera.project(p).head<2>(); }
     // What the tools see for a window position: ImGui::NewFrame floors the mouse position.
     Vector2d seen(const Vector2d& w) const {
@@ -146,7 +146,7 @@ protected:
 
 // A quad grid whose interior vertices are moved in its plane so the quads are skewed: the fan
 // triangle under the cursor is often nearer to another corner of the quad than to its own.
-Mesh skewed_quad_grid() {
+Mesh tools_skewed_quad_grid() {
     Mesh mesh = quad_grid(6, 6);
     MatrixXd V = mesh.positions();
     for (int v = 0; v < V.rows(); ++v) {
@@ -162,7 +162,7 @@ Mesh skewed_quad_grid() {
 
 class QuadGridTools : public PolygonTools {
 protected:
-    QuadGridTools() : PolygonTools(skewed_quad_grid()) {}
+    QuadGridTools() : PolygonTools(tools_skewed_quad_grid()) {}
 };
 
 class QuadSphereTools : public PolygonTools {

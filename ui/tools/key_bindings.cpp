@@ -69,7 +69,7 @@ void group_from_selection(KeyCall& c, AnchorKind kind) {
 }
 
 //! G, R, S: a transform of the active group; without one the status line says what the key
-//! needs (and where the old meanings went) and nothing else changes.
+//! needs and which key resets the view, selects or paints, and nothing else changes.
 void begin_transform(KeyCall& c, GizmoMode mode) {
     const char* what = mode == GizmoMode::Translate ? "G moves"
                        : mode == GizmoMode::Rotate  ? "R rotates"

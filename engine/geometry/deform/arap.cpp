@@ -35,8 +35,8 @@ int rotation_count(const DeformationPatch& patch) {
 // vertex order and the chunks' sums in chunk order, so the result is the same bits whichever
 // thread ran which chunk, and with one thread or two.
 constexpr int kChunk = 256;
-// Below this many vertices a step takes well under a millisecond and starting a thread
-// (~50 µs, more on a loaded machine) would eat the gain: one thread.
+// Below this many vertices a step takes well under a millisecond and starting a thread would
+// eat the gain: one thread.
 constexpr int kParallelMinVertices = 8192;
 
 // f(begin, end) for every chunk of [0, n); returns the Σ of f in chunk order. With `parallel`,
