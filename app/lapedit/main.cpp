@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "       lapedit generate quad_sphere|quad_cube|quad_torus|quad_bar|quad_grid OUT [resolution]\n"
     "         (the quad variants keep their quads in OFF, OBJ and PLY)\n"
     "       lapedit replay session.json [more.json ...] --out DIR [--force]\n"
-    "       lapedit bench [--quick] [--sizes 1|2|3] [--json[=FILE]] [--plot FILE.png]\n"
+    "       lapedit bench [--quick] [--sizes 1|2|3|4] [--json[=FILE]] [--plot FILE.png]\n"
     "       (deformation timings against CGAL, Eigen and the bandwidth limit;\n"
     "       docs/performance.md)\n"
     "\n"
