@@ -359,28 +359,22 @@ std::optional<PickHit> Picker::pick(const Ray& ray, double t_max) const {
     hit.t = best;
     hit.point = ray.at(best);
     double nearest = std::numeric_limits<double>::infinity();
-    if (!triangle_polygon_.empty()) {
-        // A polygon's fan triangle may lie nearer to a corner it does not have.
-        const int polygon = triangle_polygon_[hit.face];
-        for (int c = polygon_offsets_[polygon]; c < polygon_offsets_[polygon + 1]; ++c) {
-            const int vid = polygon_corners_[c];
-            const Eigen::Map<const Vector3d> p(&positions_[3 * vid]);
-            const double dist = (p - hit.point).squaredNorm();
-            if (dist < nearest) {
-                nearest = dist;
-                hit.vertex = vid;
-            }
-        }
-        return hit;
-    }
-    for (int c = 0; c < 3; ++c) {
-        const int vid = faces_[3 * best_slot + c];
+    const auto take_if_nearer = [&](int vid) {
         const Eigen::Map<const Vector3d> p(&positions_[3 * vid]);
         const double dist = (p - hit.point).squaredNorm();
         if (dist < nearest) {
             nearest = dist;
             hit.vertex = vid;
         }
+    };
+    if (!triangle_polygon_.empty()) {
+        // A polygon's fan triangle may lie nearer to a corner it does not have.
+        const int polygon = triangle_polygon_[hit.face];
+        for (int c = polygon_offsets_[polygon]; c < polygon_offsets_[polygon + 1]; ++c)
+            take_if_nearer(polygon_corners_[c]);
+    } else {
+        for (int c = 0; c < 3; ++c)
+            take_if_nearer(faces_[3 * best_slot + c]);
     }
     return hit;
 }

@@ -54,4 +54,31 @@ std::string source_path(const std::string& relative) {
     return (std::filesystem::path(LAPEDIT_SOURCE_DIR) / relative).string();
 }
 
+std::vector<std::vector<int>> face_corner_lists(const Mesh& mesh) {
+    std::vector<int> offsets, corners;
+    face_lists(mesh, offsets, corners);
+    std::vector<std::vector<int>> faces;
+    for (std::size_t p = 0; p + 1 < offsets.size(); ++p)
+        faces.emplace_back(corners.begin() + offsets[p], corners.begin() + offsets[p + 1]);
+    return faces;
+}
+
+Mesh non_planar_quad_patch() {
+    MatrixXd V(12, 3);
+    for (int j = 0; j < 3; ++j) {
+        for (int i = 0; i < 4; ++i)
+            V.row(4 * j + i) << i, j, 0.0;
+    }
+    V(5, 2) = 0.3;  // non-planar quads around vertex 5
+    std::vector<int> offsets{0}, corners;
+    for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < 3; ++i) {
+            const int a = 4 * j + i;
+            corners.insert(corners.end(), {a, a + 1, a + 5, a + 4});
+            offsets.push_back(static_cast<int>(corners.size()));
+        }
+    }
+    return polygon_mesh(V, offsets, corners);
+}
+
 }  // namespace lapedit::test

@@ -3,6 +3,7 @@
 //! \file Helpers shared by the unit tests: temporary files and the libcgal-demo meshes.
 
 #include <string>
+#include <vector>
 
 #include "engine/geometry/mesh/mesh.h"
 
@@ -20,5 +21,12 @@ std::string cgal_mesh_path(const std::string& name);
 
 //! Path of a file under the source tree, e.g. source_path("assets/meshes/bar.off").
 std::string source_path(const std::string& relative);
+
+//! A mesh's faces as they are (polygons, or triangles), each its corner ids in order.
+std::vector<std::vector<int>> face_corner_lists(const Mesh& mesh);
+
+//! A 3 by 2 grid of quads (12 vertices) with vertex 5 lifted, so the quads around it are not
+//! planar.
+Mesh non_planar_quad_patch();
 
 }  // namespace lapedit::test

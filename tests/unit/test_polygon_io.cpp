@@ -34,39 +34,11 @@ bool polygon_io_contains(const std::string& text, const std::string& part) {
     return text.find(part) != std::string::npos;
 }
 
-std::vector<std::vector<int>> faces_of(const Mesh& mesh) {
-    std::vector<int> offsets, corners;
-    face_lists(mesh, offsets, corners);
-    std::vector<std::vector<int>> faces;
-    for (std::size_t p = 0; p + 1 < offsets.size(); ++p)
-        faces.emplace_back(corners.begin() + offsets[p], corners.begin() + offsets[p + 1]);
-    return faces;
-}
-
 // Writes `mesh` as `ext` and reads it back.
 Mesh round_trip(const Mesh& mesh, const std::string& ext) {
     const std::string path = test::temp_dir() + "/round_trip" + ext;
     write_mesh(mesh, path);
     return read_mesh(path);
-}
-
-// A 3 by 2 grid of quads (12 vertices), z lifted at one corner so a quad is not planar.
-Mesh quad_patch() {
-    MatrixXd V(12, 3);
-    for (int j = 0; j < 3; ++j) {
-        for (int i = 0; i < 4; ++i)
-            V.row(4 * j + i) << i, j, 0.0;
-    }
-    V(5, 2) = 0.3;  // non-planar quads around vertex 5
-    std::vector<int> offsets{0}, corners;
-    for (int j = 0; j < 2; ++j) {
-        for (int i = 0; i < 3; ++i) {
-            const int a = 4 * j + i;
-            corners.insert(corners.end(), {a, a + 1, a + 5, a + 4});
-            offsets.push_back(static_cast<int>(corners.size()));
-        }
-    }
-    return polygon_mesh(V, offsets, corners);
 }
 
 // A triangle, a quad and a pentagon sharing edges, plus an isolated vertex (id 8).
@@ -102,7 +74,7 @@ TEST(PolygonMesh, keeps_its_faces_beside_the_fan_triangles) {
     MatrixXd V = mesh.positions();
     V.col(0) *= 2.0;
     moved.set_positions(V);
-    EXPECT_EQ(faces_of(moved), faces_of(mesh));
+    EXPECT_EQ(lapedit::test::face_corner_lists(moved), lapedit::test::face_corner_lists(mesh));
 }
 
 TEST(PolygonMesh, all_triangles_is_a_triangle_mesh) {
@@ -165,19 +137,21 @@ TEST(PolygonMesh, a_polygon_with_a_hole_cut_open_along_a_bridge_is_kept) {
     EXPECT_EQ(repeated_corner(keyhole), -1);
     const Mesh mesh = polygon_mesh(V, {0, 10}, keyhole);
     ASSERT_TRUE(mesh.has_polygons());
-    EXPECT_EQ(faces_of(mesh), (std::vector<std::vector<int>>{keyhole}));
+    EXPECT_EQ(lapedit::test::face_corner_lists(mesh), (std::vector<std::vector<int>>{keyhole}));
     // Corner 0 is a bridge end: the fan triangles that meet it again are left out.
     EXPECT_EQ(mesh.num_faces(), 8 - 2);
-    EXPECT_EQ(faces_of(round_trip(mesh, ".obj")), faces_of(mesh));
+    EXPECT_EQ(lapedit::test::face_corner_lists(round_trip(mesh, ".obj")),
+              lapedit::test::face_corner_lists(mesh));
 }
 
 TEST(PolygonIo, quads_mixed_degrees_and_a_non_planar_quad_round_trip_in_off_obj_ply) {
-    for (const Mesh& mesh : {quad_patch(), mixed_mesh()}) {
+    for (const Mesh& mesh : {lapedit::test::non_planar_quad_patch(), mixed_mesh()}) {
         for (const char* ext : {".off", ".obj", ".ply"}) {
             SCOPED_TRACE(ext);
             const Mesh back = round_trip(mesh, ext);
             ASSERT_TRUE(back.has_polygons());
-            EXPECT_EQ(faces_of(back), faces_of(mesh));
+            EXPECT_EQ(lapedit::test::face_corner_lists(back),
+                      lapedit::test::face_corner_lists(mesh));
             EXPECT_EQ(back.faces(), mesh.faces());
             EXPECT_EQ(back.positions(), mesh.positions());  // bit for bit, the non-planar z too
             EXPECT_EQ(back.polygons().triangle_offsets, mesh.polygons().triangle_offsets);
@@ -201,7 +175,7 @@ TEST(PolygonIo, the_file_text_lists_the_polygons_as_read) {
 }
 
 TEST(PolygonIo, stl_writes_the_fan_triangulation_and_says_so) {
-    const Mesh mesh = quad_patch();
+    const Mesh mesh = lapedit::test::non_planar_quad_patch();
     const std::string dir = test::temp_dir();
     const std::string path = dir + "/quads.stl";
     write_mesh(mesh, path);
@@ -272,7 +246,8 @@ TEST(PolygonAssimp, the_polygon_files_open_and_save_with_their_faces) {
         for (const char* ext : {".off", ".obj", ".ply"}) {
             SCOPED_TRACE(ext);
             const Mesh back = round_trip(mesh, ext);
-            EXPECT_EQ(faces_of(back), faces_of(mesh));
+            EXPECT_EQ(lapedit::test::face_corner_lists(back),
+                      lapedit::test::face_corner_lists(mesh));
             EXPECT_EQ(back.positions(), mesh.positions());
         }
     }

@@ -31,15 +31,6 @@ const char* const kQuadPatch =
     "OFF\n9 4 0\n0 0 0\n1 0 0\n2 0 0\n0 1 0\n1 1 0\n2 1 0\n0 2 0\n1 2 0\n2 2 0\n"
     "4 0 1 4 3\n4 1 2 5 4\n4 3 4 7 6\n4 4 5 8 7\n";
 
-std::vector<std::vector<int>> polygon_lap_faces_of(const Mesh& mesh) {
-    std::vector<int> offsets, corners;
-    face_lists(mesh, offsets, corners);
-    std::vector<std::vector<int>> faces;
-    for (std::size_t p = 0; p + 1 < offsets.size(); ++p)
-        faces.emplace_back(corners.begin() + offsets[p], corners.begin() + offsets[p + 1]);
-    return faces;
-}
-
 TEST(PolygonLap, a_deformed_quad_patch_comes_back_with_its_quads) {
     const std::string in = test::write_temp_file("quad.off", kQuadPatch);
     const std::string dir = std::filesystem::path(in).parent_path().string();
@@ -57,7 +48,7 @@ TEST(PolygonLap, a_deformed_quad_patch_comes_back_with_its_quads) {
         ASSERT_EQ(r.code, 0) << r.err;
         const Mesh back = read_mesh(out);
         ASSERT_TRUE(back.has_polygons());
-        EXPECT_EQ(polygon_lap_faces_of(back), polygon_lap_faces_of(input));
+        EXPECT_EQ(lapedit::test::face_corner_lists(back), lapedit::test::face_corner_lists(input));
         EXPECT_GT(back.positions()(4, 2), 0.05);  // the middle rose with the lifted corner
     }
 }
@@ -113,8 +104,9 @@ TEST(PolygonLap, the_quad_bar_demo_session_saves_its_quads) {
     const Mesh rest = read_mesh(test::source_path("assets/meshes/quad_bar.off"));
     ASSERT_TRUE(bent.has_polygons());
     EXPECT_EQ(bent.num_polygons(), 200);
-    EXPECT_EQ(polygon_lap_faces_of(bent), polygon_lap_faces_of(rest));
-    EXPECT_EQ(polygon_lap_faces_of(rest), polygon_lap_faces_of(quad_bar(24)));
+    EXPECT_EQ(lapedit::test::face_corner_lists(bent), lapedit::test::face_corner_lists(rest));
+    EXPECT_EQ(lapedit::test::face_corner_lists(rest),
+              lapedit::test::face_corner_lists(quad_bar(24)));
     // The handle went where the session put it.
     EXPECT_NEAR((bent.positions().row(201) - Eigen::RowVector3d(1.5, 0.5, 3.5)).norm(), 0.0, 1e-9);
 }

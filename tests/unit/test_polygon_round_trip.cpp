@@ -20,15 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::vector<int>> round_trip_faces_of(const Mesh& mesh) {
-    std::vector<int> offsets, corners;
-    face_lists(mesh, offsets, corners);
-    std::vector<std::vector<int>> faces;
-    for (std::size_t p = 0; p + 1 < offsets.size(); ++p)
-        faces.emplace_back(corners.begin() + offsets[p], corners.begin() + offsets[p + 1]);
-    return faces;
-}
-
 // The first vertex of the first polygon held, the corner of that polygon farthest from it
 // moved along the polygon's normal by a tenth of the mesh's size: least squares, and ARAP where
 // the mesh is a closed surface.
@@ -60,27 +51,14 @@ void expect_round_trips(const Mesh& mesh, const std::string& name) {
         write_mesh(edited, path);
         const Mesh back = read_mesh(path);
         ASSERT_TRUE(back.has_polygons());
-        EXPECT_EQ(round_trip_faces_of(back), round_trip_faces_of(mesh));
+        EXPECT_EQ(lapedit::test::face_corner_lists(back), lapedit::test::face_corner_lists(mesh));
         EXPECT_EQ(back.positions(), edited.positions());  // bit for bit
     }
 }
 
 TEST(PolygonRoundTrip, a_non_planar_quad_patch_and_a_mixed_mesh_keep_their_faces) {
     // A 3 by 2 grid of quads with one corner lifted (non-planar quads around it).
-    MatrixXd V(12, 3);
-    for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 4; ++i)
-            V.row(4 * j + i) << i, j, 0.0;
-    V(5, 2) = 0.3;
-    std::vector<int> offsets{0}, corners;
-    for (int j = 0; j < 2; ++j) {
-        for (int i = 0; i < 3; ++i) {
-            const int a = 4 * j + i;
-            corners.insert(corners.end(), {a, a + 1, a + 5, a + 4});
-            offsets.push_back(static_cast<int>(corners.size()));
-        }
-    }
-    expect_round_trips(polygon_mesh(V, offsets, corners), "non_planar");
+    expect_round_trips(lapedit::test::non_planar_quad_patch(), "non_planar");
 
     // A triangle, a quad and a pentagon sharing edges.
     MatrixXd W(8, 3);
@@ -111,7 +89,7 @@ TEST(PolygonRoundTrip, the_assimp_polygon_files_open_deform_and_save_with_their_
     const std::string path = test::temp_dir() + "/cube_arap.off";
     write_mesh(edited, path);
     const Mesh back = read_mesh(path);
-    EXPECT_EQ(round_trip_faces_of(back), round_trip_faces_of(cube));
+    EXPECT_EQ(lapedit::test::face_corner_lists(back), lapedit::test::face_corner_lists(cube));
     EXPECT_EQ(back.positions(), r.positions);
     EXPECT_GT((r.positions - V).cwiseAbs().maxCoeff(), 0.05);
 }

@@ -227,6 +227,25 @@ void write_text() {}
     EXPECT_EQ(namespace_scope_names(source), expected);
 }
 
+//! name -> (file, internal linkage) of every file of one unity scope that declares it.
+using DeclaredNames = std::map<std::string, std::vector<std::pair<std::string, bool>>>;
+
+//! Fails for every name of `declared` that two files declare and one of them at file scope.
+void report_collisions(const std::string& scope, const DeclaredNames& declared,
+                       const std::string& why) {
+    for (const auto& [name, where] : declared) {
+        const bool internal =
+            std::any_of(where.begin(), where.end(), [](const auto& w) { return w.second; });
+        if (where.size() < 2 || !internal)
+            continue;
+        std::string list;
+        for (const auto& [file, is_internal] : where)
+            list += " " + file + (is_internal ? " (file scope)" : " (public)");
+        ADD_FAILURE() << scope << ": " << name << " is declared in" << list << "; " << why
+                      << ", where they collide: rename the file-scope one";
+    }
+}
+
 // A name of internal linkage may appear in one file of a library only: in a unity source a
 // second definition is a redefinition or an overload, and a public function of the same name
 // in another file is hidden from the calls in the anonymous namespace (or hides it).
@@ -241,24 +260,14 @@ TEST(UnityNames, no_file_scope_name_of_a_unity_library_is_declared_in_another_of
                 sources.push_back(entry.path());
         std::sort(sources.begin(), sources.end());
         // name -> (file, internal linkage) of every file that declares it
-        std::map<std::string, std::vector<std::pair<std::string, bool>>> declared;
+        DeclaredNames declared;
         for (const fs::path& p : sources) {
             ++files;
             for (const auto& [name, internal] : namespace_scope_names(read_file(p)))
                 declared[name].emplace_back(fs::relative(p, root).string(), internal);
         }
-        for (const auto& [name, where] : declared) {
-            const bool internal =
-                std::any_of(where.begin(), where.end(), [](const auto& w) { return w.second; });
-            if (where.size() < 2 || !internal)
-                continue;
-            std::string list;
-            for (const auto& [file, is_internal] : where)
-                list += " " + file + (is_internal ? " (file scope)" : " (public)");
-            ADD_FAILURE() << library << ": " << name << " is declared in" << list
-                          << "; the sanitizer trees compile the library as unity sources, "
-                             "where they collide: rename the file-scope one";
-        }
+        report_collisions(library, declared,
+                          "the sanitizer trees compile the library as unity sources");
     }
     EXPECT_GT(files, 50);
 }
@@ -288,7 +297,7 @@ TEST(UnityNames, no_file_scope_name_of_a_test_file_is_declared_in_another_test_f
                 sources.push_back(entry.path());
         std::sort(sources.begin(), sources.end());
         // unqualified name -> (file, internal linkage) of every file that declares it
-        std::map<std::string, std::vector<std::pair<std::string, bool>>> declared;
+        DeclaredNames declared;
         for (const fs::path& p : sources) {
             ++files;
             std::map<std::string, bool> in_file;
@@ -297,18 +306,8 @@ TEST(UnityNames, no_file_scope_name_of_a_test_file_is_declared_in_another_test_f
             for (const auto& [name, internal] : in_file)
                 declared[name].emplace_back(fs::relative(p, root).string(), internal);
         }
-        for (const auto& [name, where] : declared) {
-            const bool internal =
-                std::any_of(where.begin(), where.end(), [](const auto& w) { return w.second; });
-            if (where.size() < 2 || !internal)
-                continue;
-            std::string list;
-            for (const auto& [file, is_internal] : where)
-                list += " " + file + (is_internal ? " (file scope)" : " (public)");
-            ADD_FAILURE() << folder << ": " << name << " is declared in" << list
-                          << "; the ASan tree compiles the test files as unity sources, where "
-                             "they collide: rename the file-scope one";
-        }
+        report_collisions(folder, declared,
+                          "the ASan tree compiles the test files as unity sources");
     }
     EXPECT_GT(files, 60);
 }
