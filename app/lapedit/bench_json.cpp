@@ -121,7 +121,7 @@ json to_json(const std::vector<SizeFigures>& sizes, const BenchContext& ctx,
     j["targets"] = json::array();
     for (const SizeFigures& s : sizes) {
         j["sizes"].push_back(size_json(s, ctx));
-        for (const Target& t : targets_of(s))
+        for (const Target& t : targets_of(s, ctx))
             j["targets"].push_back(target_json(t));
     }
     return j;

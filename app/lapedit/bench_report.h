@@ -21,7 +21,7 @@ struct Target {
 };
 
 //! The targets at one size, in the order the JSON and the table list them.
-std::vector<Target> targets_of(const SizeFigures& s);
+std::vector<Target> targets_of(const SizeFigures& s, const BenchContext& ctx);
 
 //! `v` with `digits` decimals; "–" when it is not finite.
 std::string fixed(double v, int digits);

@@ -131,10 +131,11 @@ void method_rows(const Rows& row) {
         });
 }
 
-void target_rows(std::ostream& out, const std::vector<SizeFigures>& sizes) {
+void target_rows(std::ostream& out, const std::vector<SizeFigures>& sizes,
+                 const BenchContext& ctx) {
     out << "\n| target | size | value | target | met |\n|---|---|---|---|---|\n";
     for (const SizeFigures& s : sizes) {
-        for (const Target& t : targets_of(s)) {
+        for (const Target& t : targets_of(s, ctx)) {
             const bool met = std::isfinite(t.value) && t.value <= t.target;
             out << "| " << t.name << " | " << t.size << " | " << fixed(t.value, 3) << " | ≤ "
                 << fixed(t.target, 2) << (t.unit == "GB" ? " GB" : "×") << " | "
@@ -163,7 +164,7 @@ void print_table(std::ostream& out, const std::vector<SizeFigures>& sizes,
     method_rows(row);
     print_editor_path_rows(out, sizes, ctx);
     session_rows(row);
-    target_rows(out, sizes);
+    target_rows(out, sizes, ctx);
 }
 
 void write_plot(const std::string& path, const std::vector<SizeFigures>& sizes) {

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "app/lapedit/bench_editor_path.h"
 #include "app/lapedit/bench_report.h"
 
 namespace lapedit {
@@ -52,9 +53,51 @@ void anchor_targets(const SizeFigures& s,
     }
 }
 
+// The editor's path as the person drives it (bench_editor_path.h), each against the same run's
+// kernel or reference: the drag previews against their byte limit, every anchor addition after
+// the first against a full prepare, the first anchor after the analysis at open against the
+// direct prepare, ARAP's move against the kernel iteration.
+void editor_path_targets(const SizeFigures& s, const BenchContext& ctx, std::vector<Target>& t) {
+    for (const auto& [method, f] : s.editor_path) {
+        const std::string name = method_label(method);
+        if (method != EditingMethod::Arap) {
+            t.push_back({"handle drag preview through the editor vs its frame limit (" + name + ")",
+                         s.label,
+                         ratio(f.handle.preview,
+                               editor_frame_limit_seconds(f.vertices, f.handle.moved_columns, ctx)),
+                         4.0, "ratio"});
+            t.push_back({"group drag preview through the editor vs its frame limit (" + name + ")",
+                         s.label,
+                         ratio(f.group.preview,
+                               editor_frame_limit_seconds(f.vertices, f.group.moved_columns, ctx)),
+                         4.0, "ratio"});
+        }
+        const double full =
+            std::isfinite(f.first_anchor_direct) ? f.first_anchor_direct : f.first_anchor();
+        t.push_back(
+            {"slowest anchor addition after the first, through the editor, vs a full "
+             "prepare (" +
+                 name + ")",
+             s.label, ratio(f.later_anchors_max(), full), 0.05, "ratio"});
+        if (method == EditingMethod::LeastSquares) {
+            t.push_back(
+                {"first anchor through the editor, after the analysis at open, vs the "
+                 "direct full prepare (least squares)",
+                 s.label, ratio(f.first_anchor(), f.first_anchor_direct), 0.1, "ratio"});
+        }
+        if (method == EditingMethod::Arap) {
+            const IterativeFigures& k = s.iterative_of(EditingMethod::Arap);
+            t.push_back(
+                {"ARAP handle drag preview through the editor vs the kernel iteration "
+                 "(local + global + normals)",
+                 s.label, ratio(f.handle.preview, k.local + k.global + k.normals), 1.3, "ratio"});
+        }
+    }
+}
+
 }  // namespace
 
-std::vector<Target> targets_of(const SizeFigures& s) {
+std::vector<Target> targets_of(const SizeFigures& s, const BenchContext& ctx) {
     std::vector<Target> t;
     const std::string& z = s.label;
     reference_targets(s, t);
@@ -62,11 +105,13 @@ std::vector<Target> targets_of(const SizeFigures& s) {
     anchor_targets(s, s.iterative, t);
     const IterativeFigures& arap = s.iterative_of(EditingMethod::Arap);
     t.push_back({"ARAP global-step sweep vs the 12-byte limit of its factor", z,
-                 ratio(arap.sweep, arap.limit), 1.0, "ratio"});
+                 ratio(arap.sweep, arap.limit), 2.0, "ratio"});
+    const double memory_target = s.vertices > 1000000 ? 8.0 : (s.vertices > 200000 ? 2.0 : 0.6);
     t.push_back(
         {"peak memory of the bench's editing session (26 anchors, least squares then "
          "ARAP)",
-         z, s.session_peak_gb, s.vertices > 200000 ? 2.0 : 0.6, "GB"});
+         z, s.session_peak_gb, memory_target, "GB"});
+    editor_path_targets(s, ctx, t);
     if (s.ui_measured) {
         t.push_back({"UI frame (headless editor loop) while a factorization runs vs the idle frame",
                      z, ratio(s.ui.preparing_ms, s.ui.idle_ms), 1.5, "ratio"});

@@ -87,7 +87,10 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     }
     const bool cgal = j.at("cgal_available").get<bool>();
     const auto& targets = j.at("targets");
-    ASSERT_EQ(targets.size(), ui.is_null() ? 17u : 18u);
+    // 17 kernel and session targets (18 with the UI frame), then the editor path's: per linear
+    // method its two previews and its anchor additions, least squares' first anchor, ARAP's
+    // additions and its move.
+    ASSERT_EQ(targets.size(), (ui.is_null() ? 17u : 18u) + 3u * 3u + 1u + 2u);
     if (cgal) {
         // The ARAP assembly's reference: CGAL's weights and matrix, apart from its preprocess.
         const nlohmann::json& arap = size.at("arap");
