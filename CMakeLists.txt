@@ -62,18 +62,18 @@ find_package(tinyobjloader REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 add_subdirectory(third_party)
 
-# Unity builds of the engine and ui libraries (tests/sanitize.sh turns them on in the sanitizer
-# trees): a few .cpp files of one library compiled as one translation unit share the parsing and
-# instantiation of their common headers. File-scope names must then be unique per library;
-# tests/unit/test_unity_names.cpp checks it in every tree.
-option(LAPEDIT_UNITY_BUILD "Compile engine/ and ui/ libraries as unity sources" OFF)
+# Unity builds of the engine, ui and app targets (tests/sanitize.sh turns them on in the
+# sanitizer trees): a few .cpp files of one target compiled as one translation unit share the
+# parsing and instantiation of their common headers. File-scope names must then be unique per
+# folder; tests/unit/test_unity_names.cpp checks it in every tree.
+option(LAPEDIT_UNITY_BUILD "Compile the engine/, ui/ and app/ targets as unity sources" OFF)
 set(CMAKE_UNITY_BUILD ${LAPEDIT_UNITY_BUILD})
 add_subdirectory(engine)
 if(LAPEDIT_BUILD_GUI)
   add_subdirectory(ui)
 endif()
-set(CMAKE_UNITY_BUILD OFF)
 add_subdirectory(app)
+set(CMAKE_UNITY_BUILD OFF)
 
 if(LAPEDIT_BUILD_TESTS)
   enable_testing()

@@ -19,16 +19,22 @@ target_compile_options(lap PRIVATE ${LAPEDIT_WARNINGS})
 # `lapedit bench`: bench.cpp the command line and the run order; the rest one part each (the
 # controls, the methods of the method table, the least-squares extras, the session, the
 # outputs). bench_cgal and bench_ui are chosen below by what the build has.
+# The editor-path rows and what they need (the controls, the figures, the targets, report.json's
+# solve paths): a library of their own, compiled once for lapedit and for
+# tests/unit/test_bench_editor_path.cpp.
+add_library(lapedit_bench_core STATIC lapedit/bench_editor_path.cpp lapedit/bench_controls.cpp
+            lapedit/bench_figures.cpp lapedit/bench_targets.cpp lapedit/replay_report.cpp)
+target_include_directories(lapedit_bench_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lapedit_bench_core PUBLIC lapedit::geometry lapedit::edit)
+target_compile_options(lapedit_bench_core PRIVATE ${LAPEDIT_WARNINGS})
 add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp lapedit/replay_options.cpp
-                       lapedit/replay_output.cpp lapedit/replay_report.cpp
-                       lapedit/replay_shots.cpp lapedit/bench.cpp
-                       lapedit/bench_controls.cpp lapedit/bench_figures.cpp
+                       lapedit/replay_output.cpp lapedit/replay_shots.cpp lapedit/bench.cpp
                        lapedit/bench_methods.cpp lapedit/bench_linear.cpp lapedit/bench_arap.cpp
                        lapedit/bench_least_squares.cpp lapedit/bench_session.cpp
-                       lapedit/bench_targets.cpp lapedit/bench_json.cpp lapedit/bench_table.cpp
-                       lapedit/bench_machine.cpp lapedit/bench_plot.cpp
-                       lapedit/bench_editor_path.cpp)
-target_link_libraries(lapedit PRIVATE lapedit::geometry lapedit::edit lapedit::stb)
+                       lapedit/bench_json.cpp lapedit/bench_table.cpp
+                       lapedit/bench_machine.cpp lapedit/bench_plot.cpp)
+target_link_libraries(lapedit PRIVATE lapedit_bench_core lapedit::geometry lapedit::edit
+                      lapedit::stb)
 # `lapedit bench` measures the mesh of libcgal-demo that tests/fetch_cgal_meshes.sh unpacks.
 target_compile_definitions(lapedit PRIVATE
   LAPEDIT_BENCH_MESH="${PROJECT_BINARY_DIR}/cgal-data/data/meshes/armadillo.off")

@@ -39,6 +39,12 @@ function(lapedit_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE lapedit::geometry lapedit::edit lapedit_cli
                         lapedit_test_support lapedit_test_lap_runner GTest::gtest_main)
+  # The bench's editor-path rows, which lapedit compiles in from the same library.
+  foreach(src ${ARGN})
+    if(src MATCHES "/test_bench_editor_path\\.cpp$")
+      target_link_libraries(${name} PRIVATE lapedit_bench_core)
+    endif()
+  endforeach()
   if(TARGET lapedit_ui)
     foreach(src ${ARGN})
       if(src MATCHES "/(test_ui_[^/]*|test_polygon_tools\\.cpp)$")
@@ -79,25 +85,21 @@ set(LAPEDIT_TEST_GROUP_cli test_lap_cli test_lap_editor test_lap_image test_lap_
     test_polygon_lap test_replay test_replay_ownership test_robustness test_bench_cli)
 set(LAPEDIT_TEST_GROUP_ui test_ui_file test_ui_info test_ui_input test_ui_keys test_ui_layout
     test_ui_panels test_ui_status test_ui_tools)
+set(LAPEDIT_TEST_GROUP_polygon test_polygon_drag test_polygon_param test_polygon_round_trip
+    test_polygon_tools)
 set(LAPEDIT_TEST_GROUP_asan_skip test_cgal_meshes test_session_budget)
-set(LAPEDIT_TEST_GROUPS mesh operators deform methods edit cli ui asan_skip)
+set(LAPEDIT_TEST_GROUPS mesh operators deform methods edit cli ui polygon asan_skip)
 
 # Unity sources for the test programs: an area's test files (up to nine) in one program and one
 # translation unit, so GoogleTest, Eigen and the engine's headers are parsed and their common
 # templates instantiated and instrumented once per area, and an area is one link and one test
-# discovery. tests/sanitize.sh turns it on in the ASan tree; the Release tree keeps
-# one program per file, which a developer rebuilds and runs on its own. File-scope names must be
-# unique among the test files (tests/unit/test_unity_names.cpp checks it in every tree).
+# discovery. ./test.sh and ./run.sh configure build/ with it (third_party/bootstrap.sh), and
+# tests/sanitize.sh the ASan tree; configure with -DLAPEDIT_UNITY_TESTS=OFF for one program per
+# file, which rebuilds and runs on its own. File-scope names must be unique among the test files
+# (tests/unit/test_unity_names.cpp checks it in every tree).
 option(LAPEDIT_UNITY_TESTS "Group the test programs by area and compile them as unity sources" OFF)
 
 file(GLOB LAPEDIT_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
-# The bench's editor-path rows are part of the lapedit executable; their test compiles them in.
-set(LAPEDIT_BENCH_EDITOR_PATH_SOURCES
-    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_editor_path.cpp
-    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_controls.cpp
-    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_figures.cpp
-    ${PROJECT_SOURCE_DIR}/app/lapedit/bench_targets.cpp
-    ${PROJECT_SOURCE_DIR}/app/lapedit/replay_report.cpp)
 if(LAPEDIT_UNITY_TESTS)
   set(grouped)
   foreach(group ${LAPEDIT_TEST_GROUPS})
@@ -112,7 +114,7 @@ if(LAPEDIT_UNITY_TESTS)
   set(others)
   foreach(src ${LAPEDIT_UNIT_TESTS})
     get_filename_component(name ${src} NAME_WE)
-    if(NOT name IN_LIST grouped AND NOT name STREQUAL "test_bench_editor_path")
+    if(NOT name IN_LIST grouped)
       list(APPEND others ${src})
     endif()
   endforeach()
@@ -120,21 +122,13 @@ if(LAPEDIT_UNITY_TESTS)
     lapedit_unit_test(test_group_other ${others})
     set_target_properties(test_group_other PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
   endif()
-  # Its own program: the app sources it compiles in are not unity sources.
-  lapedit_unit_test(test_bench_editor_path ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_bench_editor_path.cpp
-                    ${LAPEDIT_BENCH_EDITOR_PATH_SOURCES})
 else()
   # One program per tests/unit/test_<area>.cpp, so an area builds and runs on its own.
   foreach(src ${LAPEDIT_UNIT_TESTS})
     get_filename_component(name ${src} NAME_WE)
-    if(name STREQUAL "test_bench_editor_path")
-      lapedit_unit_test(${name} ${src} ${LAPEDIT_BENCH_EDITOR_PATH_SOURCES})
-    else()
-      lapedit_unit_test(${name} ${src})
-    endif()
+    lapedit_unit_test(${name} ${src})
   endforeach()
 endif()
-target_include_directories(test_bench_editor_path PRIVATE ${PROJECT_SOURCE_DIR})
 # The unit test programs of this tree, one a line, and a target that builds them all
 # (tests/sanitize.sh asan-quick runs them).
 get_property(LAPEDIT_UNIT_TEST_PROGRAMS GLOBAL PROPERTY LAPEDIT_UNIT_TEST_PROGRAMS)

@@ -12,11 +12,12 @@
 #include "engine/geometry/core/exceptions.h"
 
 namespace lapedit::lap {
-namespace {
 
 [[noreturn]] void fail(const std::string& message) {
     throw InvalidInputException("lap: " + message);
 }
+
+namespace {
 
 double to_double(const std::string& flag, const std::string& text) {
     double value = 0;

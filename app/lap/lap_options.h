@@ -14,6 +14,9 @@
 
 namespace lapedit::lap {
 
+//! Throws InvalidInputException("lap: " + message): lap's own refusals name the program.
+[[noreturn]] void fail(const std::string& message);
+
 //! One `-anchor vertexID x y z`.
 struct AnchorArg {
     int vertex = -1;
@@ -42,7 +45,7 @@ struct LapOptions {
     bool membrane_color = false;
     bool no_interp = false;
     bool draw_reds = false;
-    std::string spectral;   //!< -spectral name → namevalues.txt, namevectors.txt
+    std::string spectral;  //!< -spectral name → namevalues.txt, namevectors.txt
     //! The deformation options' flags (-umbrella, -cotangent, -anchor_weight, -hard,
     //! -roi_handle_boundary, -method, -iterations, -tolerance): their rows of
     //! deform_options() (engine/edit/deform_options.h) set them here.

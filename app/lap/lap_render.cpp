@@ -19,13 +19,6 @@
 #endif
 
 namespace lapedit::lap {
-namespace {
-
-[[noreturn]] void fail(const std::string& message) {
-    throw InvalidInputException("lap: " + message);
-}
-
-}  // namespace
 
 bool image_rendering_available() {
 #ifdef LAPEDIT_HAVE_RENDER

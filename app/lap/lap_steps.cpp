@@ -27,10 +27,6 @@
 namespace lapedit::lap {
 namespace {
 
-[[noreturn]] void fail(const std::string& message) {
-    throw InvalidInputException("lap: " + message);
-}
-
 bool ends_with_obj(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);

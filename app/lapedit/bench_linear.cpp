@@ -112,16 +112,17 @@ LinearAlgorithm<BilaplacianData> bilaplacian() {
             [](const D& d) -> const std::vector<int>& { return d.handles; }};
 }
 
-void prepare_figures(LinearMethod& m, const std::vector<int>& anchors, const BenchContext& ctx,
-                     LinearFigures& r) {
+void linear_prepare_figures(LinearMethod& m, const std::vector<int>& anchors,
+                            const BenchContext& ctx, LinearFigures& r) {
     const double total = time_once([&] { m.prepare(anchors, SolverBackend::Cholmod); });
     factor_figures(total, m.factor(), ctx, r);
 }
 
 // The drag frames through the basis (product, normals, buffer), then the method's own solve
 // of the last frame against the basis's.
-void frame_figures(const Mesh& mesh, const Controls& c, LinearMethod& m, const HandleBasis& basis,
-                   VertexNormalsData& nd, const BenchContext& ctx, LinearFigures& r) {
+void linear_frame_figures(const Mesh& mesh, const Controls& c, LinearMethod& m,
+                          const HandleBasis& basis, VertexNormalsData& nd, const BenchContext& ctx,
+                          LinearFigures& r) {
     const std::vector<int> anchors = c.anchors();
     std::vector<double> product, normals, buffer;
     MatrixXd X, N;
@@ -145,8 +146,8 @@ void frame_figures(const Mesh& mesh, const Controls& c, LinearMethod& m, const H
 // new structure (basis and offset included). Methods with a low-rank path correct the factor
 // and the basis of the frames in place (no solve); the others prepare the new structure in
 // full. The full prepare of the 26-anchor structure is the one measured before.
-void anchor_change_figures(const Mesh& mesh, const Controls& c, LinearMethod& m, HandleBasis& basis,
-                           LinearFigures& r) {
+void linear_anchor_change_figures(const Mesh& mesh, const Controls& c, LinearMethod& m,
+                                  HandleBasis& basis, LinearFigures& r) {
     const std::vector<int> anchors = c.anchors();
     std::vector<int> added = anchors;
     added.push_back(c.extra);
@@ -203,15 +204,15 @@ LinearFigures measure_linear(const Mesh& mesh, const Controls& c, LinearMethod& 
                              VertexNormalsData& nd, const BenchContext& ctx) {
     LinearFigures r;
     const std::vector<int> anchors = c.anchors();
-    prepare_figures(m, anchors, ctx, r);
+    linear_prepare_figures(m, anchors, ctx, r);
     HandleBasis basis;
     const MatrixXd rest_targets = rows_of(mesh.positions(), anchors);
     r.basis = time_once([&] {
         if (!basis_with_offset(m.basis, m.solve, handle_blocks(c), rest_targets, basis))
             throw SolverException("lapedit bench: the handle basis exceeds its byte cap");
     });
-    frame_figures(mesh, c, m, basis, nd, ctx, r);
-    anchor_change_figures(mesh, c, m, basis, r);
+    linear_frame_figures(mesh, c, m, basis, nd, ctx, r);
+    linear_anchor_change_figures(mesh, c, m, basis, r);
     eigen_figures(m, anchors, r);
     return r;
 }

@@ -18,7 +18,7 @@ namespace lapedit {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using UiClock = std::chrono::steady_clock;
 
 double median_of(std::vector<double> v) {
     if (v.empty())
@@ -52,14 +52,14 @@ public:
 
     //! One frame; returns its wall time in ms.
     double frame() {
-        const auto start = Clock::now();
+        const auto start = UiClock::now();
         ImGuiIO& io = ImGui::GetIO();
         io.DisplaySize = ImVec2(float(width_), float(height_));
         io.DisplayFramebufferScale = ImVec2(1, 1);
         io.DeltaTime = 1.0f / 60.0f;
         ImGui_ImplOpenGL3_NewFrame();
         app_->frame({width_, height_, width_, height_, target_->framebuffer_id()});
-        return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+        return std::chrono::duration<double, std::milli>(UiClock::now() - start).count();
     }
 
 private:
@@ -76,7 +76,7 @@ UiFrameFigures ui_frame_figures(const Mesh& mesh, const std::vector<int>& fixed,
     UiFrameFigures f;
     const fs::path dir =
         fs::temp_directory_path() /
-        ("lapedit-bench-ui-" + std::to_string(Clock::now().time_since_epoch().count()));
+        ("lapedit-bench-ui-" + std::to_string(UiClock::now().time_since_epoch().count()));
     try {
         fs::create_directories(dir);
         const std::string mesh_path = (dir / "mesh.off").string();
@@ -99,14 +99,14 @@ UiFrameFigures ui_frame_figures(const Mesh& mesh, const std::vector<int>& fixed,
         editor.execute(setting_command(DeformOptionId::Method, std::string("laplacian")));
         editor.execute(AddGroupCommand{.vertices = anchors, .kind = AnchorKind::Handle});
         std::vector<double> preparing;
-        const auto start = Clock::now();
+        const auto start = UiClock::now();
         while (editor.busy()) {
             const bool was_preparing = editor.solve_status().phase == SolveStatus::Phase::Preparing;
             const double ms = loop.frame();
             if (was_preparing && editor.solve_status().phase == SolveStatus::Phase::Preparing)
                 preparing.push_back(ms);
         }
-        f.prepare_s = std::chrono::duration<double>(Clock::now() - start).count();
+        f.prepare_s = std::chrono::duration<double>(UiClock::now() - start).count();
         f.idle_ms = median_of(idle);
         f.preparing_ms = median_of(preparing);
         f.idle_frames = static_cast<int>(idle.size());

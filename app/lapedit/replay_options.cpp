@@ -36,7 +36,7 @@ constexpr const char* kReplayUsage =
 
 //! `text` as a whole number in [1, 9999999] (seven digits at most, so it cannot overflow), or
 //! 0 when it is not one.
-unsigned long whole_number(const std::string& text) {
+unsigned long small_whole_number(const std::string& text) {
     if (text.empty() || text.size() > 7 ||
         text.find_first_not_of("0123456789") != std::string::npos)
         return 0;
@@ -87,7 +87,7 @@ int replay_main(const std::vector<std::string>& args) {
             if (a == "--out") {
                 options.out = value;
             } else if (a == "--max-input-mb") {
-                const unsigned long mb = whole_number(value);
+                const unsigned long mb = small_whole_number(value);
                 if (mb == 0) {
                     return usage_error("--max-input-mb \"" + value +
                                        "\": expected a whole number of MiB in [1, 9999999]");
@@ -111,7 +111,7 @@ int replay_main(const std::vector<std::string>& args) {
             }
         } else if (a == "--max-spectral-mb" || a == "--max-spectral-minutes") {
             const std::string value = has_value ? args[++i] : "";
-            const unsigned long number = whole_number(value);
+            const unsigned long number = small_whole_number(value);
             if (number == 0) {
                 return usage_error(a + " \"" + value +
                                    "\": expected a whole number in [1, 9999999]");

@@ -20,22 +20,29 @@ namespace {
 const std::string kLapedit = std::string(LAPEDIT_BIN_DIR) + "/lapedit";
 
 #if defined(__SANITIZE_ADDRESS__)
-// ASan slows every drag frame down; two frames per method still produce every figure.
+// ASan slows every step down: two frames per method on libcgal-demo's elephant (2,775 vertices)
+// still run every part of the bench and produce every figure.
 constexpr int kFrames = 2;
+constexpr const char* kBenchMesh = "elephant.off";
+constexpr int kBenchVertices = 2775;
 #else
 constexpr int kFrames = 20;  // what --quick runs
+constexpr const char* kBenchMesh = "armadillo.off";  // the bench's own
+constexpr int kBenchVertices = 26002;
 #endif
 
 }  // namespace
 
 TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
-    // The bench reads the armadillo through its built-in path; fail clearly if it is missing.
-    lapedit::test::cgal_mesh_path("armadillo.off");
+    // Fail clearly if the mesh is missing (the bench reads the armadillo by its built-in path).
+    const std::string mesh = lapedit::test::cgal_mesh_path(kBenchMesh);
     const std::string dir = lapedit::test::temp_dir();
     const std::string json_path = dir + "/bench.json", png = dir + "/bench.png";
+    const std::string mesh_option =
+        std::string(kBenchMesh) == "armadillo.off" ? std::string() : " --mesh " + mesh;
     const std::string command = kLapedit + " bench --quick --frames " + std::to_string(kFrames) +
-                                " --json=" + json_path + " --plot " + png + " > " + dir +
-                                "/table.md 2> " + dir + "/log.txt";
+                                mesh_option + " --json=" + json_path + " --plot " + png + " > " +
+                                dir + "/table.md 2> " + dir + "/log.txt";
     ASSERT_EQ(std::system(command.c_str()), 0) << "see " << dir << "/log.txt";
 
     std::ifstream in(json_path);
@@ -46,7 +53,7 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     ASSERT_EQ(j.at("sizes").size(), 1u);
     const nlohmann::json& size = j.at("sizes")[0];
     EXPECT_EQ(size.at("label"), "26K");
-    EXPECT_EQ(size.at("vertices"), 26002);
+    EXPECT_EQ(size.at("vertices"), kBenchVertices);
     // Every method a person can pick without a region of interest is benchmarked, by the
     // method table's name: a method added to the table needs no change in the bench.
     for (const lapedit::MethodFamily& family : lapedit::method_families()) {

@@ -24,9 +24,12 @@ namespace fs = std::filesystem;
 namespace {
 
 //! The source folders whose .cpp files form one unity library each (CMakeLists.txt,
-//! LAPEDIT_UNITY_BUILD); engine/render holds three small libraries, read as one.
+//! LAPEDIT_UNITY_BUILD); engine/render holds three small libraries, app/lap two (lapedit_cli and
+//! lap) and app/lapedit four (lapedit, lapedit_bench_core, lapedit_app and the stubs), each
+//! folder read as one.
 const std::vector<std::string> kUnityLibraries = {"engine/geometry", "engine/edit", "engine/render",
-                                                  "engine/scene", "ui"};
+                                                  "engine/scene",    "ui",          "app/lap",
+                                                  "app/lapedit"};
 
 //! The compiled form of a pattern, compiled once.
 const std::regex& re(const char* pattern) {
@@ -81,6 +84,7 @@ std::string strip(const std::string& text) {
 std::string declared_name(std::string head) {
     head = std::regex_replace(head, re(R"(\s+)"), " ");
     head = std::regex_replace(head, re(R"(^\s*template\s*<[^{};]*?>\s*)"), "");
+    head = std::regex_replace(head, re(R"(\[\[[^\]]*\]\]\s*)"), "");  // [[noreturn]], [[nodiscard]]
     std::smatch m;
     if (std::regex_search(head, m, re(R"(^\s*using\s+namespace\b)")) ||
         std::regex_search(head, m, re(R"(^\s*using\s+[\w:]+::\w+\s*$)")) ||
