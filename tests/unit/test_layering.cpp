@@ -1,7 +1,8 @@
 // The engine's layers, read from the sources: engine/geometry is pure C++ + Eigen (no GL, GLFW,
 // ImGui, EGL or GLM), split into floor folders that include only the floors below them, and
 // engine/edit is GL-free. The test reads every file, so it fails the moment a wrong include,
-// an unknown folder or a file outside the floors appears.
+// an unknown folder or a file outside the floors appears. It also keeps every product source
+// under 800 lines.
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -104,4 +105,25 @@ TEST(Layering, edit_is_gl_free_and_below_scene_ui_and_app) {
     const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / "engine" / "edit";
     EXPECT_GT(count_sources_without(dir, forbidden), 20)
         << "engine/edit sources not found in " << dir;
+}
+
+TEST(Layering, no_product_source_is_over_800_lines) {
+    // A file a newcomer can read whole: past this, split it by job.
+    constexpr int max_lines = 800;
+    int files = 0;
+    for (const char* top : {"engine", "ui", "app"}) {
+        const fs::path dir = fs::path(LAPEDIT_SOURCE_DIR) / top;
+        ASSERT_TRUE(fs::is_directory(dir)) << dir;
+        for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+            if (!entry.is_regular_file() || !is_source(entry.path()))
+                continue;
+            ++files;
+            int lines = 0;
+            for_each_line(entry.path(), [&](int number, const std::string&) { lines = number; });
+            EXPECT_LE(lines, max_lines)
+                << fs::relative(entry.path(), LAPEDIT_SOURCE_DIR).string() << " has " << lines
+                << " lines; split it by job (at most " << max_lines << ")";
+        }
+    }
+    EXPECT_GT(files, 200) << "product sources not found under " << LAPEDIT_SOURCE_DIR;
 }

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
-#include <list>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -18,6 +17,7 @@
 
 #include "engine/geometry/core/exceptions.h"
 #include "engine/geometry/core/huge_pages.h"
+#include "engine/geometry/linalg/factorization_analyses.h"
 #include "engine/geometry/linalg/factorization_supernodal.h"
 #include "engine/geometry/linalg/factorization_sweep.h"
 
@@ -93,118 +93,6 @@ cholmod_sparse cholmod_view(const SparseMatrix& A) {
     s.sorted = 0;  // Eigen does not promise sorted rows after every operation
     s.packed = 1;
     return s;
-}
-
-// What compute() on this thread does with the analysis it makes: nothing (0), keeps it
-// (KeepAnalysesScope, 1), keeps it and stops there (AnalysisOnlyScope, 2).
-thread_local int keep_mode = 0;
-
-// The bytes of a symbolic factor: Perm, ColCount and (supernodal) the supernodes' columns,
-// row pointers, value pointers and row ids.
-std::int64_t symbolic_bytes(const cholmod_factor* F) {
-    std::int64_t ints = 2 * static_cast<std::int64_t>(F->n);
-    if (F->is_super)
-        ints += 3 * static_cast<std::int64_t>(F->nsuper + 1) + static_cast<std::int64_t>(F->ssize);
-    return ints * static_cast<std::int64_t>(sizeof(int));
-}
-
-// The kept analyses (keep_analysis), most recently used first. Never destroyed: a thread
-// still analysing at exit (the SolveService's analysis at open is not joined) may reach it.
-class AnalysisRegistry {
-public:
-    AnalysisRegistry() {
-        cholmod_start(&common_);
-        common_.print = 0;
-    }
-
-    // A copy of the analysis kept for A's pattern under `layout`, allocated through `common`;
-    // null if none is kept.
-    cholmod_factor* copy(const SparseMatrix& A, CholmodLayout layout, cholmod_common* common) {
-        std::lock_guard lock(mutex_);
-        for (auto it = entries_.begin(); it != entries_.end(); ++it) {
-            if (!it->matches(A, layout))
-                continue;
-            entries_.splice(entries_.begin(), entries_, it);
-            return cholmod_copy_factor(it->L, common);
-        }
-        return nullptr;
-    }
-
-    bool has(const SparseMatrix& A, CholmodLayout layout) {
-        std::lock_guard lock(mutex_);
-        return std::any_of(entries_.begin(), entries_.end(),
-                           [&](const Entry& e) { return e.matches(A, layout); });
-    }
-
-    // Keeps a copy of the symbolic factor L of A's pattern (made by cholmod_analyze).
-    void keep(const SparseMatrix& A, CholmodLayout layout, cholmod_factor* L) {
-        const std::int64_t bytes = symbolic_bytes(L) + static_cast<std::int64_t>(sizeof(int)) *
-                                                           (A.outerSize() + 1 + A.nonZeros());
-        if (bytes > kept_analyses_max_bytes)
-            return;
-        std::lock_guard lock(mutex_);
-        if (std::any_of(entries_.begin(), entries_.end(),
-                        [&](const Entry& e) { return e.matches(A, layout); }))
-            return;
-        Entry e;
-        e.layout = layout;
-        e.outer.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
-        e.inner.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-        e.L = cholmod_copy_factor(L, &common_);
-        e.bytes = bytes;
-        if (!e.L)
-            return;
-        entries_.push_front(std::move(e));
-        while (static_cast<int>(entries_.size()) > kept_analyses_max ||
-               total() > kept_analyses_max_bytes) {
-            cholmod_free_factor(&entries_.back().L, &common_);
-            entries_.pop_back();
-        }
-    }
-
-    int count() {
-        std::lock_guard lock(mutex_);
-        return static_cast<int>(entries_.size());
-    }
-    std::int64_t bytes() {
-        std::lock_guard lock(mutex_);
-        return total();
-    }
-    void clear() {
-        std::lock_guard lock(mutex_);
-        for (Entry& e : entries_)
-            cholmod_free_factor(&e.L, &common_);
-        entries_.clear();
-    }
-
-private:
-    struct Entry {
-        CholmodLayout layout = CholmodLayout::Auto;
-        std::vector<int> outer, inner;
-        cholmod_factor* L = nullptr;
-        std::int64_t bytes = 0;
-        bool matches(const SparseMatrix& A, CholmodLayout l) const {
-            return l == layout && A.outerSize() + 1 == static_cast<Eigen::Index>(outer.size()) &&
-                   A.nonZeros() == static_cast<Eigen::Index>(inner.size()) &&
-                   std::equal(outer.begin(), outer.end(), A.outerIndexPtr()) &&
-                   std::equal(inner.begin(), inner.end(), A.innerIndexPtr());
-        }
-    };
-    std::int64_t total() const {
-        std::int64_t sum = 0;
-        for (const Entry& e : entries_)
-            sum += e.bytes;
-        return sum;
-    }
-
-    std::mutex mutex_;
-    cholmod_common common_{};  // copies in and frees the kept factors
-    std::list<Entry> entries_;
-};
-
-AnalysisRegistry& kept_analyses() {
-    static AnalysisRegistry* registry = new AnalysisRegistry;  // never destroyed (see above)
-    return *registry;
 }
 
 }  // namespace
@@ -361,7 +249,7 @@ struct Factorization::Impl {
                                 : layout == CholmodLayout::Simplicial ? CHOLMOD_SIMPLICIAL
                                                                       : CHOLMOD_AUTO;
             // A kept analysis of this pattern is the one cholmod_analyze would make.
-            L = kept_analyses().copy(A, layout, &common);
+            L = detail::copy_kept_analysis(A, layout, &common);
             reused_analysis = L != nullptr;
             if (!L) {
                 cholmod_sparse view = cholmod_view(A);
@@ -370,8 +258,8 @@ struct Factorization::Impl {
                     throw SolverException(std::string(who) + ": CHOLMOD analysis failed (status " +
                                           std::to_string(common.status) + ")");
                 }
-                if (keep_mode > 0)
-                    kept_analyses().keep(A, layout, L);
+                if (detail::keep_mode() != detail::KeepMode::None)
+                    detail::keep_analysis_of(A, layout, L);
             }
         }
         analyzed = true;
@@ -580,7 +468,7 @@ void Factorization::compute(const SparseMatrix& A) {
     impl_->analyze(A, who);
     const auto analysed = std::chrono::steady_clock::now();
     impl_->analyze_seconds = std::chrono::duration<double>(analysed - start).count();
-    if (keep_mode == 2)
+    if (detail::keep_mode() == detail::KeepMode::AnalysisOnly)
         throw AnalysisKept{};
     impl_->factorize(A, who);
     impl_->factor_seconds =
@@ -796,57 +684,6 @@ long long Factorization::memory_bytes() const {
 
 long long Factorization::factor_bytes() const {
     return impl_->ready ? impl_->sweep_bytes() : 0;
-}
-
-bool keep_analysis(const SparseMatrix& A, SolverBackend backend, CholmodLayout layout) {
-    if (backend != SolverBackend::Cholmod || A.rows() == 0)
-        return false;
-    if (A.rows() != A.cols()) {
-        throw SolverException("keep_analysis: matrix is " + size_text(A) + ", not square");
-    }
-    if (!A.isCompressed()) {
-        SparseMatrix compressed = A;
-        compressed.makeCompressed();
-        return keep_analysis(compressed, backend, layout);
-    }
-    if (kept_analyses().has(A, layout))
-        return true;
-    // compute() keeps every analysis it makes; this one stops there.
-    Factorization f(backend, layout);
-    AnalysisOnlyScope scope;
-    try {
-        f.compute(A);
-    } catch (const AnalysisKept&) {
-    }
-    return true;
-}
-
-int kept_analysis_count() {
-    return kept_analyses().count();
-}
-
-std::int64_t kept_analysis_bytes() {
-    return kept_analyses().bytes();
-}
-
-void drop_kept_analyses() {
-    kept_analyses().clear();
-}
-
-KeepAnalysesScope::KeepAnalysesScope() : previous_(keep_mode) {
-    keep_mode = std::max(keep_mode, 1);
-}
-
-KeepAnalysesScope::~KeepAnalysesScope() {
-    keep_mode = previous_;
-}
-
-AnalysisOnlyScope::AnalysisOnlyScope() : previous_(keep_mode) {
-    keep_mode = 2;
-}
-
-AnalysisOnlyScope::~AnalysisOnlyScope() {
-    keep_mode = previous_;
 }
 
 }  // namespace lapedit
