@@ -40,14 +40,16 @@ double run_command(Editor& editor, const Command& command) {
     return t;
 }
 
-// Posts a preview by `post` and waits for it to land in the Editor; its seconds.
+// Posts a preview by `post` and waits for it to land in the Editor; its seconds. The wait
+// blocks (Editor::wait_preview): a loop polling every few microseconds would take a core from
+// the solve it times.
 template <class Post>
 double preview_time(Editor& editor, Post&& post) {
     const auto before = editor.display_positions_shared();
     const auto start = Clock::now();
     post();
     for (;;) {
-        editor.poll();
+        editor.wait_preview();
         const auto shown = editor.display_positions_shared();
         if (editor.previewing() && shown && shown != before)
             break;

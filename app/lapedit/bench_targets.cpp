@@ -63,6 +63,15 @@ std::vector<Target> targets_of(const SizeFigures& s) {
     const IterativeFigures& arap = s.iterative_of(EditingMethod::Arap);
     t.push_back({"ARAP global-step sweep vs the 12-byte limit of its factor", z,
                  ratio(arap.sweep, arap.limit), 1.0, "ratio"});
+    for (const auto& [method, f] : s.editor_path) {
+        if (method == EditingMethod::Arap && f.handle.moves > 0) {
+            t.push_back(
+                {"the editor's ARAP handle preview vs one kernel iteration (local + global "
+                 "+ normals)",
+                 z, ratio(f.handle.preview, arap.local + arap.global + arap.normals), 1.3,
+                 "ratio"});
+        }
+    }
     t.push_back(
         {"peak memory of the bench's editing session (26 anchors, least squares then "
          "ARAP)",

@@ -504,6 +504,12 @@ void Editor::finish() {
     }
 }
 
+void Editor::wait_preview() {
+    if (preview_seq_)
+        solver_.wait(preview_seq_);
+    poll();
+}
+
 const MatrixXd& Editor::display_positions() const {
     if (preview_)
         return *preview_;

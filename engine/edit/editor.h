@@ -107,6 +107,10 @@ public:
     bool poll();
     //! Waits for every posted solve and job, then polls.
     void finish();
+    //! Waits until the result of the last posted preview (or of a newer request) is published,
+    //! then polls; at once if no preview was posted. Blocks without spinning, so a caller that
+    //! times a preview (the bench) takes no core from the solve.
+    void wait_preview();
 
     //! Positions to draw (the newest finished preview while dragging, else the document's).
     const MatrixXd& display_positions() const;

@@ -133,6 +133,89 @@ double build_rhs(ArapData& d, int begin, int end) {
     return 0;
 }
 
+// The global step with the unknown rows' right-hand side in d.rhs: their positions into
+// d.positions. On the factor of exactly these known rows, one back-substitution. After a change
+// of the handles (a correction of the factor, system_correction.h) it is the same arithmetic as
+// min_quad_with_fixed_solve_unknowns (the same bits), fused: the right-hand side goes straight
+// into the factored rows' order, the touched rows' conditions read the factor's solution where
+// it is, and X = X_b + W·c is formed row block by row block as it is written out, so the
+// dense columns W are read once and nothing of #n rows is copied.
+void global_step(ArapData& d, bool parallel) {
+    MinQuadWithFixedData& s = d.system;
+    const int u = static_cast<int>(s.unknown.size());
+    const SystemCorrection& c = s.correction;
+    if (c.empty()) {
+        const MatrixXd X = s.solver.solve(d.rhs);
+        for (int i = 0; i < u; ++i)
+            d.positions.col(s.unknown[i]) = X.row(i).transpose();
+        return;
+    }
+    MatrixXd& Rb = d.factored_rhs;
+    Rb.setZero(s.solver.rows(), 3);
+    for (int i = 0; i < u; ++i) {
+        const int k = s.slot[s.unknown[i]];
+        if (k >= 0)
+            Rb.row(k) = d.rhs.row(i);
+    }
+    const MatrixXd Xb = s.solver.solve(Rb);
+    // Row r of the base solution over all #n rows (0 on the rows the factor holds known).
+    auto base_row = [&](int r) -> Eigen::RowVector3d {
+        const int k = s.slot[r];
+        return k >= 0 ? Eigen::RowVector3d(Xb.row(k)) : Eigen::RowVector3d::Zero();
+    };
+    // The touched rows' conditions F (system_correction.cpp's, term for term) against their
+    // values: 0 on the rows now known, the right-hand side on the rows now free.
+    const int t = c.size();
+    MatrixXd F(t, 3), values = MatrixXd::Zero(t, 3);
+    for (int i = 0; i < t; ++i) {
+        const int v = c.rows[i];
+        if (c.known[i]) {
+            F.row(i) = base_row(v);
+            continue;
+        }
+        values.row(i) = d.rhs.row(s.position[v]);
+        F.row(i) = c.shift[i] * base_row(v);
+        for (SparseMatrix::InnerIterator it(s.Q, v); it; ++it)
+            F.row(i) += it.value() * base_row(static_cast<int>(it.row()));
+    }
+    const MatrixXd R = c.row_scale.asDiagonal() * (values - F);
+    const MatrixXd coefficients = c.lu.solve(R);
+    // X = X_b + W·c on the unknown rows, a chunk of rows at a time: for each column of W its
+    // part of the chunk's rows (one pass over W, sequential in memory), the sum over the
+    // columns in column order as the dense product forms it, then X_b added.
+    const double* W = c.W.data();
+    const Eigen::Index n = c.W.rows();
+    auto fuse = [&](int begin, int end) {
+        double acc[3][kChunk];
+        const int m = end - begin;
+        for (int j = 0; j < t; ++j) {
+            const double* w = W + j * n;
+            const double c0 = coefficients(j, 0), c1 = coefficients(j, 1), c2 = coefficients(j, 2);
+            for (int q = 0; q < m; ++q) {
+                const double x = w[s.unknown[begin + q]];
+                if (j == 0) {
+                    acc[0][q] = x * c0;
+                    acc[1][q] = x * c1;
+                    acc[2][q] = x * c2;
+                } else {
+                    acc[0][q] += x * c0;
+                    acc[1][q] += x * c1;
+                    acc[2][q] += x * c2;
+                }
+            }
+        }
+        for (int q = 0; q < m; ++q) {
+            const int r = s.unknown[begin + q];
+            const Eigen::RowVector3d b = base_row(r);
+            d.positions(0, r) = b[0] + acc[0][q];
+            d.positions(1, r) = b[1] + acc[1][q];
+            d.positions(2, r) = b[2] + acc[2][q];
+        }
+        return 0.0;
+    };
+    for_chunks(u, parallel, d.chunk_sums, fuse);
+}
+
 // Sizes the half-edge arrays of `d` for `count` half-edges.
 void resize_half_edges(ArapData& d, size_t count) {
     resize_advised(d.neighbors, count);
@@ -484,9 +567,7 @@ ArapResult arap_solve(ArapData& data, const MatrixXd& targets, int iterations, d
         const auto start = Clock::now();
         if (has_unknowns) {
             for_chunks(u, parallel, data.chunk_sums, rhs);
-            const MatrixXd X = min_quad_with_fixed_solve_unknowns(data.system, data.rhs);
-            for (int i = 0; i < u; ++i)
-                data.positions.col(data.system.unknown[i]) = X.row(i).transpose();
+            global_step(data, parallel);
         }
         const auto solved = Clock::now();
         result.energy.push_back(for_chunks(nrot, parallel, data.chunk_sums, local));

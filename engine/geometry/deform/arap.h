@@ -102,9 +102,10 @@ struct ArapData {
     //! vertices next to one that moved (in an interactive drag, those around the handles),
     //! with the same bits as a full local step.
     bool local_valid = false;
-    Eigen::Matrix3Xd positions;      //!< 3 by #patch, local
-    MatrixXd rhs;                    //!< #unknown by 3, in system.unknown's order
-    MatrixXd known_term;             //!< #unknown by 3: Q_uk · known_values
+    Eigen::Matrix3Xd positions;  //!< 3 by #patch, local
+    MatrixXd rhs;                //!< #unknown by 3, in system.unknown's order
+    MatrixXd known_term;         //!< #unknown by 3: Q_uk · known_values
+    MatrixXd factored_rhs;       //!< #factored by 3: rhs in the factor's rows (after a correction)
     std::vector<double> chunk_sums;  //!< energy of each chunk of the local step
 };
 
