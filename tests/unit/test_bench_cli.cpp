@@ -87,7 +87,9 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     }
     const bool cgal = j.at("cgal_available").get<bool>();
     const auto& targets = j.at("targets");
-    ASSERT_EQ(targets.size(), ui.is_null() ? 17u : 18u);
+    // The editor's ARAP preview against the kernel's iteration is one of them (--quick runs the
+    // editor path).
+    ASSERT_EQ(targets.size(), ui.is_null() ? 18u : 19u);
     if (cgal) {
         // The ARAP assembly's reference: CGAL's weights and matrix, apart from its preprocess.
         const nlohmann::json& arap = size.at("arap");
@@ -113,6 +115,9 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
         EXPECT_EQ(t.at("met").get<bool>(), value <= t.at("target").get<double>()) << name;
     }
     EXPECT_EQ(names.size(), targets.size()) << "one entry per target";
+    EXPECT_EQ(names.count("the editor's ARAP handle preview vs one kernel iteration (local + "
+                          "global + normals)"),
+              1u);
 
     std::ifstream image(png, std::ios::binary);
     char signature[8] = {};
