@@ -26,7 +26,7 @@ constexpr int kFrames = 2;
 constexpr const char* kBenchMesh = "elephant.off";
 constexpr int kBenchVertices = 2775;
 #else
-constexpr int kFrames = 20;  // what --quick runs
+constexpr int kFrames = 20;                          // what --quick runs
 constexpr const char* kBenchMesh = "armadillo.off";  // the bench's own
 constexpr int kBenchVertices = 26002;
 #endif
@@ -123,6 +123,9 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
         EXPECT_EQ(t.at("met").get<bool>(), value <= t.at("target").get<double>()) << name;
     }
     EXPECT_EQ(names.size(), targets.size()) << "one entry per target";
+    EXPECT_EQ(names.count("ARAP handle drag preview through the editor vs the kernel iteration "
+                          "(local + global + normals)"),
+              1u);
 
     std::ifstream image(png, std::ios::binary);
     char signature[8] = {};
