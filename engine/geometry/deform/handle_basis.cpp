@@ -141,44 +141,66 @@ std::vector<BasisBlock> with_touched_singles(std::vector<BasisBlock> blocks,
     return blocks;
 }
 
-// The columns the new blocks start from (#V by #columns): an old block's (`old` built for
-// `old_anchors`, its columns `old_G`) with the same vertices in order and the same rest rows,
-// or 0 for a single handle on a touched vertex (the correction makes its column). False if a
-// block is neither.
-bool carried_columns(const HandleBasis& old, const MatrixXd& old_G,
-                     const std::vector<int>& old_anchors, const std::vector<int>& anchors,
-                     const std::vector<BasisBlock>& blocks, const Layout& layout,
-                     const std::vector<char>& touched_vertex, MatrixXd& G) {
-    G = MatrixXd::Zero(old_G.rows(), layout.W.cols());
+// The columns the new blocks start from (#V by #columns), taken from `old_G` (the columns of
+// `old`, built for `old_anchors`): an old block's with the same vertices in order and the same
+// rest rows, or 0 for a single handle on a touched vertex (the correction makes its column;
+// `fresh` marks those columns). When the old blocks come first, in order, the old matrix grows
+// in place. False if a block is neither.
+bool carried_columns(const HandleBasis& old, MatrixXd&& old_G, const std::vector<int>& old_anchors,
+                     const std::vector<int>& anchors, const std::vector<BasisBlock>& blocks,
+                     const Layout& layout, const std::vector<char>& touched_vertex, MatrixXd& G,
+                     std::vector<char>& fresh) {
+    const Eigen::Index n = old_G.rows();
+    const int columns = static_cast<int>(layout.W.cols());
+    std::vector<int> source(blocks.size(), -1);  // the old block of each new one, -1 fresh
+    fresh.assign(columns, 0);
     for (size_t b = 0; b < blocks.size(); ++b) {
         const BasisBlock& block = blocks[b];
-        bool found = false;
-        for (size_t o = 0; o < old.blocks.size() && !found; ++o) {
+        for (size_t o = 0; o < old.blocks.size() && source[b] < 0; ++o) {
             const BasisBlock& ob = old.blocks[o];
             if (ob.anchors.size() != block.anchors.size() || ob.affine() != block.affine())
                 continue;
             bool same = true;
             for (size_t j = 0; j < block.anchors.size() && same; ++j)
                 same = old_anchors[ob.anchors[j]] == anchors[block.anchors[j]];
-            if (!same || (block.affine() && ob.rest != block.rest))
-                continue;
-            G.middleCols(layout.first_column[b], block.columns()) =
-                old_G.middleCols(old.first_column[o], block.columns());
-            found = true;
+            if (same && (!block.affine() || ob.rest == block.rest))
+                source[b] = static_cast<int>(o);
         }
-        if (!found && (block.affine() || !touched_vertex[anchors[block.anchors[0]]]))
-            return false;
+        if (source[b] < 0) {
+            if (block.affine() || !touched_vertex[anchors[block.anchors[0]]])
+                return false;
+            fresh[layout.first_column[b]] = 1;
+        }
+    }
+    bool in_place = old.blocks.size() <= blocks.size() && old_G.cols() <= columns;
+    for (size_t b = 0; b < blocks.size() && in_place; ++b)
+        in_place = b < old.blocks.size() ? source[b] == static_cast<int>(b) : source[b] < 0;
+    if (in_place) {
+        const Eigen::Index kept = old_G.cols();
+        G = std::move(old_G);
+        G.conservativeResize(n, columns);  // column-major: the kept columns stay where they are
+        G.rightCols(columns - kept).setZero();
+        return true;
+    }
+    G.resize(n, columns);
+    for (size_t b = 0; b < blocks.size(); ++b) {
+        const int c = layout.first_column[b];
+        if (source[b] < 0)
+            G.col(c).setZero();
+        else
+            G.middleCols(c, blocks[b].columns()) =
+                old_G.middleCols(old.first_column[source[b]], blocks[b].columns());
     }
     return true;
 }
 
 // The offset's masked targets for the new anchors (#a by 3, 0 on the moving ones): every
-// anchor no block moves must have been a fixed anchor of the old offset, whose target it keeps.
-// False if not (or there is no offset): the next frame solves the offset.
+// anchor no block moves must have been a fixed anchor of the old offset (the caller checks
+// that there was one), whose target it keeps. False if not: the next frame solves the offset.
 bool carried_offset_targets(const HandleBasis& old, const std::vector<int>& old_anchors,
                             const std::vector<int>& anchors, const std::vector<char>& moving, int n,
                             MatrixXd& targets) {
-    if (old.offset.rows() == 0 || old.offset_targets.rows() != old.num_anchors)
+    if (old.offset_targets.rows() != old.num_anchors)
         return false;
     const std::vector<int> old_index = anchor_index(n, old_anchors);
     targets = MatrixXd::Zero(static_cast<Eigen::Index>(anchors.size()), 3);
@@ -194,10 +216,10 @@ bool carried_offset_targets(const HandleBasis& old, const std::vector<int>& old_
 }
 
 // X (#V by d) solved for the soft anchors `anchors` with their rows then replaced by targets
-// (restore_anchors): the solve's own rows there again, from the anchors' equations
+// (restore_anchors): puts the solve's own rows there again, from the anchors' equations
 // A_SS x_S = B_S − A_SN x_N (A with those anchors' w², B_S their right-hand side rows).
-MatrixXd unrestored(const LeastSquaresEditingData& data, const std::vector<int>& anchors,
-                    const MatrixXd& X, MatrixXd B_S) {
+void unrestore(const LeastSquaresEditingData& data, const std::vector<int>& anchors, MatrixXd& X,
+               MatrixXd B_S) {
     const int n = static_cast<int>(data.rest.rows());
     const double w2 = data.options.anchor_weight * data.options.anchor_weight;
     const std::vector<int> index = anchor_index(n, anchors);
@@ -219,10 +241,8 @@ MatrixXd unrestored(const LeastSquaresEditingData& data, const std::vector<int>&
     M.setFromTriplets(entries.begin(), entries.end());
     const Eigen::SimplicialLDLT<SparseMatrix> ldlt(M);
     const MatrixXd x_S = ldlt.solve(B_S);
-    MatrixXd Y = X;
     for (int i = 0; i < a; ++i)
-        Y.row(anchors[i]) = x_S.row(i);
-    return Y;
+        X.row(anchors[i]) = x_S.row(i);
 }
 
 // ---- the skeletons every method's overload fills in -----------------------------------------
@@ -252,34 +272,68 @@ std::vector<char> touched_vertices(int n, const std::vector<int>& rows,
     return touched;
 }
 
-// The update of `basis` (built for `old_anchors`, its columns read as `old_G`) to `blocks_in`
-// of the new `anchors`: the blocks carried over (with_touched_singles, carried_columns), then
-// the method's corrections. `columns(W, index, G)` corrects the carried columns G in place,
-// `offset(index, T0)` returns the corrected offset for the carried masked targets T0 (`index`:
+// The update of `basis` (built for `old_anchors`, its columns moved out as `old_G`, its
+// offset as `old_offset`) to `blocks_in` of the new `anchors`: the blocks carried over
+// (with_touched_singles, carried_columns), then the method's corrections. `columns(W, index,
+// fresh, G)` corrects the carried columns G in place (`fresh` as carried_columns gives it),
+// `offset(index, T0, X0)` the offset X0 in place for the carried masked targets T0 (`index`:
 // anchor_index of the new anchors); `exact` as store() takes it.
 template <class Columns, class Offset>
 bool update_basis(const std::vector<int>& old_anchors, const std::vector<int>& anchors,
                   const std::vector<BasisBlock>& blocks_in, const std::vector<char>& touched,
-                  const MatrixXd& old_G, const std::vector<int>& exact, HandleBasis& basis,
-                  Columns columns, Offset offset) {
+                  MatrixXd old_G, MatrixXd old_offset, const std::vector<int>& exact,
+                  HandleBasis& basis, Columns columns, Offset offset) {
     const int n = static_cast<int>(touched.size());
     const std::vector<BasisBlock> blocks = with_touched_singles(blocks_in, anchors, touched);
     Layout layout = make_layout(blocks, static_cast<int>(anchors.size()));
     MatrixXd G;
-    if (!carried_columns(basis, old_G, old_anchors, anchors, blocks, layout, touched, G))
+    std::vector<char> fresh;
+    if (!carried_columns(basis, std::move(old_G), old_anchors, anchors, blocks, layout, touched, G,
+                         fresh))
         return false;
     const std::vector<int> index = anchor_index(n, anchors);
-    columns(layout.W, index, G);
-    MatrixXd T0, X0;
-    const bool carried = carried_offset_targets(basis, old_anchors, anchors, layout.moving, n, T0);
+    columns(layout.W, index, fresh, G);
+    MatrixXd T0;
+    const bool carried =
+        old_offset.rows() == n &&
+        carried_offset_targets(basis, old_anchors, anchors, layout.moving, n, T0);
     if (carried)
-        X0 = offset(index, T0);
+        offset(index, T0, old_offset);
     store(basis, blocks, std::move(layout), std::move(G), exact);
     if (carried) {
-        basis.offset = std::move(X0);
+        basis.offset = std::move(old_offset);
         basis.offset_targets = std::move(T0);
     }
     return true;
+}
+
+// The correction of basis columns G (#V by #columns, or a patch's rows by #columns) after a
+// change of the anchors: the carried columns solve the previous changed system, so only the
+// changed rows' conditions move them (system_correction_apply_changed, O(#V) per column); the
+// fresh ones (0) get the whole correction. `values` (#t by #columns) the touched rows' values.
+void correct_columns(const CorrectionBase& base, const SystemCorrection& c,
+                     const std::vector<char>& fresh, const MatrixXd& values, MatrixXd& G) {
+    MatrixXd changed_values(c.changed.size(), values.cols());
+    for (size_t j = 0; j < c.changed.size(); ++j)
+        changed_values.row(j) = values.row(c.changed[j]);
+    system_correction_apply_changed(base, c, system_correction_changed_response(c),
+                                    changed_values, G);
+    std::vector<int> ids;
+    for (int j = 0; j < static_cast<int>(fresh.size()); ++j) {
+        if (fresh[j])
+            ids.push_back(j);
+    }
+    if (ids.empty())
+        return;
+    MatrixXd X(G.rows(), static_cast<Eigen::Index>(ids.size()));
+    MatrixXd v(values.rows(), static_cast<Eigen::Index>(ids.size()));
+    for (size_t k = 0; k < ids.size(); ++k) {
+        X.col(k) = G.col(ids[k]);
+        v.col(k) = values.col(ids[k]);
+    }
+    system_correction_apply(base, c, v, X);
+    for (size_t k = 0; k < ids.size(); ++k)
+        G.col(ids[k]) = X.col(k);
 }
 
 // The values a correction gives its touched rows (#t by W's columns): on a known row
@@ -416,40 +470,40 @@ bool handle_basis_update(const LeastSquaresEditingData& data, const std::vector<
     const SystemCorrection& c = data.correction;
     const double w2 = data.options.anchor_weight * data.options.anchor_weight;
     const bool restore = data.options.restore_anchors;
+    MatrixXd old_G = std::move(basis.G), old_offset = std::move(basis.offset);
     // The correction reads the solve's rows at the old anchors, which restore replaced.
-    MatrixXd old_G = basis.G, old_offset = basis.offset;
     if (restore) {
-        const MatrixXd old_W = make_layout(basis.blocks, basis.num_anchors).W;
-        old_G = unrestored(data, old_anchors, basis.G, w2 * old_W);
-        if (basis.offset.rows() == n && basis.offset_targets.rows() == basis.num_anchors) {
+        unrestore(data, old_anchors, old_G, w2 * make_layout(basis.blocks, basis.num_anchors).W);
+        if (old_offset.rows() == n && basis.offset_targets.rows() == basis.num_anchors) {
             MatrixXd B_S(old_anchors.size(), 3);
             for (size_t i = 0; i < old_anchors.size(); ++i)
                 B_S.row(i) = data.Lt_delta.row(old_anchors[i]) + w2 * basis.offset_targets.row(i);
-            old_offset = unrestored(data, old_anchors, basis.offset, B_S);
+            unrestore(data, old_anchors, old_offset, B_S);
         }
     }
     const CorrectionBase base{data.A, nullptr, data.solver};
-    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index, MatrixXd& G) {
+    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index,
+                             const std::vector<char>& fresh, MatrixXd& G) {
         // Every touched row is free: its value is the right-hand side, w² W on the anchors.
-        system_correction_apply(base, c, touched_values(c, index, W, w2, false), G);
+        correct_columns(base, c, fresh, touched_values(c, index, W, w2, false), G);
         if (restore) {
             for (int i = 0; i < a; ++i)
                 G.row(data.anchors[i]) = W.row(i);
         }
     };
-    const auto offset = [&](const std::vector<int>&, const MatrixXd& T0) {
+    const auto offset = [&](const std::vector<int>&, const MatrixXd& T0, MatrixXd& X0) {
         // The touched anchors all move (with_touched_singles): their masked targets are 0.
         MatrixXd v0(c.size(), 3);
         for (int i = 0; i < c.size(); ++i)
             v0.row(i) = data.Lt_delta.row(c.rows[i]);
-        system_correction_apply(base, c, v0, old_offset);
+        system_correction_apply(base, c, v0, X0);
         if (restore) {
             for (int i = 0; i < a; ++i)
-                old_offset.row(data.anchors[i]) = T0.row(i);
+                X0.row(data.anchors[i]) = T0.row(i);
         }
-        return std::move(old_offset);
     };
-    return update_basis(old_anchors, data.anchors, blocks, touched_vertices(n, c.rows), old_G,
+    return update_basis(old_anchors, data.anchors, blocks, touched_vertices(n, c.rows),
+                        std::move(old_G), std::move(old_offset),
                         restore ? data.anchors : std::vector<int>(), basis, columns, offset);
 }
 
@@ -463,17 +517,17 @@ bool handle_basis_update(const HardEditingData& data, const std::vector<int>& ol
         return false;
     const SystemCorrection& c = sys.correction;
     const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
-    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index, MatrixXd& G) {
+    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index,
+                             const std::vector<char>& fresh, MatrixXd& G) {
         // Known touched rows (anchors) take W's rows; free ones (released anchors) B = 0.
-        system_correction_apply(base, c, touched_values(c, index, W, 1.0, true), G);
+        correct_columns(base, c, fresh, touched_values(c, index, W, 1.0, true), G);
         for (int i = 0; i < a; ++i)
             G.row(data.anchors[i]) = W.row(i);
         for (const int v : data.isolated)
             G.row(v).setZero();
     };
-    const auto offset = [&](const std::vector<int>&, const MatrixXd& T0) {
+    const auto offset = [&](const std::vector<int>&, const MatrixXd& T0, MatrixXd& X0) {
         // Touched anchors move (masked 0); released ones are free with B = Lᵀδ.
-        MatrixXd X0 = basis.offset;
         MatrixXd v0 = MatrixXd::Zero(c.size(), 3);
         for (int i = 0; i < c.size(); ++i) {
             if (!c.known[i])
@@ -484,10 +538,10 @@ bool handle_basis_update(const HardEditingData& data, const std::vector<int>& ol
             X0.row(data.anchors[i]) = T0.row(i);
         for (const int v : data.isolated)
             X0.row(v) = data.rest.row(v);
-        return X0;
     };
-    return update_basis(old_anchors, data.anchors, blocks, touched_vertices(n, c.rows), basis.G,
-                        data.anchors, basis, columns, offset);
+    return update_basis(old_anchors, data.anchors, blocks, touched_vertices(n, c.rows),
+                        std::move(basis.G), std::move(basis.offset), data.anchors, basis, columns,
+                        offset);
 }
 
 bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& old_anchors,
@@ -502,24 +556,25 @@ bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& ol
         return false;
     const SystemCorrection& c = sys.correction;
     const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
-    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index, MatrixXd& G) {
+    const auto columns = [&](const MatrixXd& W, const std::vector<int>& index,
+                             const std::vector<char>& fresh, MatrixXd& G) {
         // Over the patch: the displacement's response; handles take W's rows, rings 0.
         MatrixXd X(m, G.cols());
         for (int k = 0; k < m; ++k)
             X.row(k) = G.row(patch.vertices[k]);
-        system_correction_apply(base, c, touched_values(c, index, W, 1.0, true, &patch.vertices),
-                                X);
-        G = MatrixXd::Zero(n, G.cols());
+        correct_columns(base, c, fresh,
+                        touched_values(c, index, W, 1.0, true, &patch.vertices), X);
+        G.setZero();
         for (const int k : sys.unknown)
             G.row(patch.vertices[k]) = X.row(k);
         for (int i = 0; i < h; ++i)
             G.row(data.handles[i]) = W.row(i);
     };
-    const auto offset = [&](const std::vector<int>& index, const MatrixXd& T0) {
+    const auto offset = [&](const std::vector<int>& index, const MatrixXd& T0, MatrixXd& X0) {
         // The offset's displacement D = X_0 − rest; touched handles move (target 0: D = −rest).
         MatrixXd D(m, 3);
         for (int k = 0; k < m; ++k)
-            D.row(k) = basis.offset.row(patch.vertices[k]) - data.rest.row(patch.vertices[k]);
+            D.row(k) = X0.row(patch.vertices[k]) - data.rest.row(patch.vertices[k]);
         MatrixXd v0 = MatrixXd::Zero(c.size(), 3);
         for (int i = 0; i < c.size(); ++i) {
             const int v = patch.vertices[c.rows[i]];
@@ -527,16 +582,15 @@ bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& ol
                 v0.row(i) = T0.row(index[v]) - data.rest.row(v);
         }
         system_correction_apply(base, c, v0, D);
-        MatrixXd X0 = data.rest;
+        X0 = data.rest;
         for (const int k : sys.unknown)
             X0.row(patch.vertices[k]) += D.row(k);
         for (int i = 0; i < h; ++i)
             X0.row(data.handles[i]) = T0.row(i);
-        return X0;
     };
     return update_basis(old_anchors, data.handles, blocks,
-                        touched_vertices(n, c.rows, &patch.vertices), basis.G, data.handles, basis,
-                        columns, offset);
+                        touched_vertices(n, c.rows, &patch.vertices), std::move(basis.G),
+                        std::move(basis.offset), data.handles, basis, columns, offset);
 }
 
 MatrixXd handle_basis_masked_targets(const HandleBasis& basis, const MatrixXd& targets) {

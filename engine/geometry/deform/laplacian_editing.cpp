@@ -148,9 +148,10 @@ bool least_squares_editing_change_anchors(const Mesh& rest, LeastSquaresEditingD
     std::vector<double> shift(rows.size());
     for (size_t i = 0; i < rows.size(); ++i)
         shift[i] = w2 * (double(anchored[rows[i]]) - double(data.factored_anchor[rows[i]]));
+    // The kept columns move over (data.correction loses them only on success).
     SystemCorrection c =
-        system_correction_build(CorrectionBase{data.A, nullptr, data.solver}, rows,
-                                std::vector<char>(rows.size(), 0), shift, &data.correction);
+        system_correction_extend(CorrectionBase{data.A, nullptr, data.solver}, rows,
+                                 std::vector<char>(rows.size(), 0), shift, data.correction);
     data.anchors = anchors;
     data.correction = std::move(c);
     return true;

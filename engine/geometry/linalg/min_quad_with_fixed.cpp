@@ -234,8 +234,9 @@ bool min_quad_with_fixed_change_known(MinQuadWithFixedData& data, const std::vec
     for (size_t i = 0; i < rows.size(); ++i)
         now_known[i] = position[rows[i]] > 0;
     const CorrectionBase base{data.Q, &data.slot, data.solver};
-    next.correction = system_correction_build(
-        base, rows, now_known, std::vector<double>(rows.size(), 0.0), &data.correction);
+    // The kept columns move over (data.correction loses them only on success).
+    next.correction = system_correction_extend(
+        base, rows, now_known, std::vector<double>(rows.size(), 0.0), data.correction);
     // Nothing can throw below: move the new parts in, keep the factor and Q.
     data.known = std::move(next.known);
     data.unknown = std::move(next.unknown);

@@ -25,6 +25,7 @@
 //! which is what lets a caller update a solution (a handle basis column) instead of solving
 //! again.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/LU>
@@ -53,6 +54,10 @@ struct SystemCorrection {
     std::vector<int> rows;      //!< #t touched rows, in the order they were first touched
     std::vector<char> known;    //!< #t: the row is now known (else free)
     std::vector<double> shift;  //!< #t: free rows: s_v added to Q(v, v); 0 for known rows
+    //! #d indices into `rows`, ascending: the touched rows whose state differs from the
+    //! correction this one was built from (rows it did not have included), every row when it
+    //! was built from none. A solution of that previous system misses only these conditions.
+    std::vector<int> changed;
     MatrixXd W;                 //!< #n by #t response columns, each scaled to a unit maximum
     MatrixXd C;                 //!< #t by #t conditions of the columns (rows scaled by row_scale)
     VectorXd row_scale;         //!< #t
@@ -73,6 +78,15 @@ SystemCorrection system_correction_build(const CorrectionBase& base, const std::
                                          const std::vector<double>& shift,
                                          const SystemCorrection* previous = nullptr);
 
+//! As system_correction_build from `previous`, taking its response columns instead of copying
+//! them when its rows are the first of `rows` (as the `*_change_anchors` functions give them):
+//! on success `previous` has lost its columns (W is empty), on an exception it is as it was.
+//! The columns and the result are those of system_correction_build.
+SystemCorrection system_correction_extend(const CorrectionBase& base, const std::vector<int>& rows,
+                                          const std::vector<char>& known,
+                                          const std::vector<double>& shift,
+                                          SystemCorrection& previous);
+
 //! Turns X (#n by d) into the solution of the changed system: X must be a solution of the base
 //! system (its free rows' equations hold, its known rows hold the values the changed system
 //! keeps there) or such a solution plus columns of the correction it came from. `values`
@@ -82,7 +96,32 @@ SystemCorrection system_correction_build(const CorrectionBase& base, const std::
 void system_correction_apply(const CorrectionBase& base, const SystemCorrection& correction,
                              const MatrixXd& values, MatrixXd& X);
 
+//! The response of the changed system to its changed rows (SystemCorrection::changed): the
+//! #n by #d columns W C⁻¹ E_d, one per changed row. What system_correction_apply_changed adds.
+MatrixXd system_correction_changed_response(const SystemCorrection& correction);
+
+//! Turns X (#n by d), a solution of the system `correction` was built from (`previous` of
+//! system_correction_build: every touched row's condition holds there, with the values the
+//! changed system keeps, except on the changed rows), into a solution of the changed system:
+//! X += Z · (values − F(X)) over the changed rows only, O(#n · #d) per column where
+//! system_correction_apply is O(#n · #t). `Z` from system_correction_changed_response;
+//! `values` (#d by d) as system_correction_apply's for the changed rows, in their order.
+//! Equal to system_correction_apply up to rounding (it leaves the previous system's own
+//! rounding on the other rows as it was).
+//! \throw InvalidInputException for mismatched shapes.
+void system_correction_apply_changed(const CorrectionBase& base, const SystemCorrection& correction,
+                                     const MatrixXd& Z, const MatrixXd& values, MatrixXd& X);
+
 //! Bytes of the correction's dense parts.
 std::int64_t system_correction_bytes(const SystemCorrection& correction);
+
+//! The corrections' work in this process so far (every thread), for tests that check that a
+//! change of the anchors reuses what came before, by counting rather than timing.
+struct CorrectionWork {
+    std::int64_t solved_columns = 0;   //!< response columns solved (system_correction_build)
+    std::int64_t full_columns = 0;     //!< columns through system_correction_apply (#n · #t each)
+    std::int64_t changed_columns = 0;  //!< through system_correction_apply_changed (#n · #d each)
+};
+CorrectionWork correction_work();
 
 }  // namespace lapedit
