@@ -34,8 +34,7 @@ std::vector<int> clicked_anchors(const Mesh& mesh, int count) {
 
 // The Editor's basis blocks for the first `count` clicked anchors, of which the first `fixed`
 // are fixed (-1) and the others single handles (structure_key, deformers.cpp).
-StructureKey clicked_key(EditingMethod method, const std::vector<int>& all, int count,
-                         int fixed) {
+StructureKey clicked_key(EditingMethod method, const std::vector<int>& all, int count, int fixed) {
     DeformSettings s;
     s.hard = method == EditingMethod::Hard;
     if (method == EditingMethod::Bilaplacian)
@@ -78,7 +77,8 @@ TEST_P(AnchorCost, each_addition_solves_one_column_and_corrects_the_basis_by_one
     const std::vector<int> all = clicked_anchors(mesh, kClickedAnchors);
     std::unique_ptr<PreparedSolver> solver =
         prepare_editing(mesh, clicked_key(method, all, 1, kClickedFixed));
-    solver->solve(clicked_targets(mesh, clicked_key(method, all, 1, kClickedFixed), kClickedFixed), nullptr, {});
+    solver->solve(clicked_targets(mesh, clicked_key(method, all, 1, kClickedFixed), kClickedFixed),
+                  nullptr, {});
     for (int count = 2; count <= kClickedAnchors; ++count) {
         const StructureKey key = clicked_key(method, all, count, kClickedFixed);
         const CorrectionWork before = correction_work();
@@ -117,7 +117,8 @@ TEST(AnchorCost, the_solve_service_adds_anchors_by_corrections_of_the_same_cost)
     // Below the background factorization's start, so nothing else runs meanwhile.
     const int last = SolveService::background_after;
     for (int count = 1; count <= last; ++count) {
-        const StructureKey key = clicked_key(EditingMethod::LeastSquares, all, count, kClickedFixed);
+        const StructureKey key =
+            clicked_key(EditingMethod::LeastSquares, all, count, kClickedFixed);
         const CorrectionWork before = correction_work();
         const auto result =
             service.wait(service.post_commit(key, clicked_targets(*mesh, key, kClickedFixed)));

@@ -294,9 +294,8 @@ bool update_basis(const std::vector<int>& old_anchors, const std::vector<int>& a
     const std::vector<int> index = anchor_index(n, anchors);
     columns(layout.W, index, fresh, G);
     MatrixXd T0;
-    const bool carried =
-        old_offset.rows() == n &&
-        carried_offset_targets(basis, old_anchors, anchors, layout.moving, n, T0);
+    const bool carried = old_offset.rows() == n &&
+                         carried_offset_targets(basis, old_anchors, anchors, layout.moving, n, T0);
     if (carried)
         offset(index, T0, old_offset);
     store(basis, blocks, std::move(layout), std::move(G), exact);
@@ -316,8 +315,8 @@ void correct_columns(const CorrectionBase& base, const SystemCorrection& c,
     MatrixXd changed_values(c.changed.size(), values.cols());
     for (size_t j = 0; j < c.changed.size(); ++j)
         changed_values.row(j) = values.row(c.changed[j]);
-    system_correction_apply_changed(base, c, system_correction_changed_response(c),
-                                    changed_values, G);
+    system_correction_apply_changed(base, c, system_correction_changed_response(c), changed_values,
+                                    G);
     std::vector<int> ids;
     for (int j = 0; j < static_cast<int>(fresh.size()); ++j) {
         if (fresh[j])
@@ -562,8 +561,7 @@ bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& ol
         MatrixXd X(m, G.cols());
         for (int k = 0; k < m; ++k)
             X.row(k) = G.row(patch.vertices[k]);
-        correct_columns(base, c, fresh,
-                        touched_values(c, index, W, 1.0, true, &patch.vertices), X);
+        correct_columns(base, c, fresh, touched_values(c, index, W, 1.0, true, &patch.vertices), X);
         G.setZero();
         for (const int k : sys.unknown)
             G.row(patch.vertices[k]) = X.row(k);

@@ -112,7 +112,10 @@ bool handle_basis_precompute(const RoiEditingData& data, const std::vector<Basis
 //! (least_squares_editing_change_anchors, hard_editing_change_anchors,
 //! bilaplacian_change_handles; `old_anchors` the anchors `basis` was built for), makes `basis`
 //! serve `blocks` of the new anchors without a solve: its columns and its offset are corrected
-//! (system_correction_apply, dense products), not recomputed. A block must be one of the old
+//! (dense products), not recomputed. The columns it keeps already solve the previous changed
+//! system, so only the rows whose state changed move them (system_correction_apply_changed,
+//! O(#V) per column for one changed anchor); a new column and the offset take the whole
+//! correction (system_correction_apply, O(#V · #touched)). A block must be one of the old
 //! basis (the same anchor vertices in order, the same rest rows) or a single handle on a changed
 //! anchor; the changed anchors that no block moves get a single-handle column of their own, so
 //! the offset does not depend on their targets. Returns false if a block is neither (the

@@ -35,8 +35,8 @@ MatrixXd conditions(const CorrectionBase& base, const SystemCorrection& c, const
 }
 
 // The fresh columns (`fresh`: indices into c.rows) solved and scaled, then C and its LU.
-void finish_correction(const CorrectionBase& base, SystemCorrection& c, const std::vector<int>& fresh,
-            const std::string& who) {
+void finish_correction(const CorrectionBase& base, SystemCorrection& c,
+                       const std::vector<int>& fresh, const std::string& who) {
     const int n = static_cast<int>(base.Q.rows());
     const int t = c.size();
     const std::vector<int>& rows = c.rows;
@@ -99,7 +99,6 @@ void finish_correction(const CorrectionBase& base, SystemCorrection& c, const st
     }
 }
 
-
 // Whether `previous` has exactly the first rows of `rows`, in order: its columns are then the
 // first ones of the new correction.
 bool rows_start_with(const SystemCorrection& previous, const std::vector<int>& rows) {
@@ -111,9 +110,9 @@ bool rows_start_with(const SystemCorrection& previous, const std::vector<int>& r
 // columns are moved in (the matrix grows in place) instead of copied, and moved back on a
 // failure.
 SystemCorrection build_correction(const CorrectionBase& base, const std::vector<int>& rows,
-                       const std::vector<char>& known, const std::vector<double>& shift,
-                       const SystemCorrection* previous, SystemCorrection* donor,
-                       const std::string& who) {
+                                  const std::vector<char>& known, const std::vector<double>& shift,
+                                  const SystemCorrection* previous, SystemCorrection* donor,
+                                  const std::string& who) {
     const int n = static_cast<int>(base.Q.rows());
     const int t = static_cast<int>(rows.size());
     if (known.size() != rows.size() || shift.size() != rows.size()) {
@@ -204,9 +203,9 @@ SystemCorrection system_correction_extend(const CorrectionBase& base, const std:
                                           SystemCorrection& previous) {
     const bool take = rows_start_with(previous, rows) && previous.W.cols() == previous.size() &&
                       previous.W.rows() == base.Q.rows();
-    return build_correction(base, rows, known, shift, &previous, take ? &previous : nullptr, __func__);
+    return build_correction(base, rows, known, shift, &previous, take ? &previous : nullptr,
+                            __func__);
 }
-
 
 void system_correction_apply(const CorrectionBase& base, const SystemCorrection& c,
                              const MatrixXd& values, MatrixXd& X) {

@@ -58,9 +58,9 @@ struct SystemCorrection {
     //! correction this one was built from (rows it did not have included), every row when it
     //! was built from none. A solution of that previous system misses only these conditions.
     std::vector<int> changed;
-    MatrixXd W;                 //!< #n by #t response columns, each scaled to a unit maximum
-    MatrixXd C;                 //!< #t by #t conditions of the columns (rows scaled by row_scale)
-    VectorXd row_scale;         //!< #t
+    MatrixXd W;          //!< #n by #t response columns, each scaled to a unit maximum
+    MatrixXd C;          //!< #t by #t conditions of the columns (rows scaled by row_scale)
+    VectorXd row_scale;  //!< #t
     Eigen::PartialPivLU<MatrixXd> lu;  //!< of C
 
     bool empty() const { return rows.empty(); }
