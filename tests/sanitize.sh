@@ -60,6 +60,23 @@ tsan_environment() {
   export OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1 OPENBLAS_NUM_THREADS=1
 }
 
+# ctest in build-asan with ARGS. LeakSanitizer's tracer has crashed at a test program's exit after
+# all its tests passed ("Tracer caught signal 11", "LeakSanitizer has encountered a fatal
+# error"): that failure is the sanitizer's own, not a report. Only when the log shows that and no
+# report or failed test, the failed tests run once more; every other failure stands.
+asan_ctest() {
+  (cd build-asan && ctest "$@") && return 0
+  local log=build-asan/Testing/Temporary/LastTest.log
+  if grep -q "LeakSanitizer has encountered a fatal error" "$log" &&
+    ! grep -q -e "ERROR: AddressSanitizer" -e "ERROR: LeakSanitizer: detected" \
+      -e "runtime error:" -e "\[  FAILED  \]" "$log"; then
+    echo "asan: LeakSanitizer's tracer crashed at exit (no report); the failed tests once more" >&2
+    (cd build-asan && ctest --rerun-failed --output-on-failure --timeout 1800)
+    return
+  fi
+  return 1
+}
+
 run_asan() {
   local quick=$1
   # The test programs grouped by area and compiled as unity sources (LAPEDIT_UNITY_TESTS).
@@ -71,7 +88,7 @@ run_asan() {
     # Every test of the suite: unit, render (headless EGL on llvmpipe), sessions, the GUI under
     # Xvfb; the label asan_skip marks tests that only repeat work without new code paths.
     cmake --build build-asan -j"$jobs"
-    (cd build-asan && ctest --output-on-failure --timeout 1800 -j"$jobs" -LE "asan_skip|xvfb")
+    asan_ctest --output-on-failure --timeout 1800 -j"$jobs" -LE "asan_skip|xvfb"
     # The tests under Xvfb open a GLX context through GLFW: at exit glvnd unloads Mesa's GLX
     # driver before LeakSanitizer runs, so the driver's own allocations (its strdup'ed option
     # names) show `<unknown module>` frames that no suppression can name. They run with ASan and

@@ -1,9 +1,14 @@
 #include "engine/edit/solve_service.h"
 
 #include <algorithm>
+#include <atomic>
 #include <iterator>
+#include <memory>
+#include <mutex>
 #include <new>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include <sys/resource.h>
 #include <sys/syscall.h>
@@ -20,6 +25,51 @@ double ms_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
         .count();
 }
+
+#if defined(__SANITIZE_ADDRESS__)
+// Under AddressSanitizer the analyses at open that outlive their SolveService are joined at
+// exit: LeakSanitizer's check at exit stops every thread, and a thread ending meanwhile crashed
+// its tracer. A function-local static is destroyed before that check (registered later). The
+// threads that have ended are joined as new ones come, so they do not pile up. Other builds
+// detach them: quitting never waits for an analysis.
+class OpenThreads {
+public:
+    ~OpenThreads() {
+        std::lock_guard lock(mutex_);
+        for (Entry& e : threads_)
+            e.thread.join();
+    }
+    void keep(std::thread t, std::shared_ptr<std::atomic<bool>> ended) {
+        std::lock_guard lock(mutex_);
+        for (auto it = threads_.begin(); it != threads_.end();) {
+            if (*it->ended) {
+                it->thread.join();
+                it = threads_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+        threads_.push_back({std::move(t), std::move(ended)});
+    }
+
+private:
+    struct Entry {
+        std::thread thread;
+        std::shared_ptr<std::atomic<bool>> ended;
+    };
+    std::mutex mutex_;
+    std::vector<Entry> threads_;
+};
+
+void release_open_thread(std::thread t, std::shared_ptr<std::atomic<bool>> ended) {
+    static OpenThreads threads;
+    threads.keep(std::move(t), std::move(ended));
+}
+#else
+void release_open_thread(std::thread t, std::shared_ptr<std::atomic<bool>>) {
+    t.detach();
+}
+#endif
 
 }  // namespace
 
@@ -61,7 +111,8 @@ void SolveService::open(StructureKey key) {
     key.anchor_blocks.clear();
     auto work = std::make_shared<OpenWork>();
     open_ = work;
-    std::thread([factory = factory_, work, key = std::move(key)] {
+    auto ended = std::make_shared<std::atomic<bool>>(false);
+    std::thread thread([factory = factory_, work, ended, key = std::move(key)] {
         // Below the worker and the UI in the scheduler: a drag never waits for it.
         setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
         const auto start = std::chrono::steady_clock::now();
@@ -76,7 +127,9 @@ void SolveService::open(StructureKey key) {
             work->done = true;
         }
         work->ended.notify_all();
-    }).detach();
+        *ended = true;
+    });
+    release_open_thread(std::move(thread), std::move(ended));
 }
 
 double SolveService::wait_opened() {
