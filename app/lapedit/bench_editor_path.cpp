@@ -310,9 +310,7 @@ void print_editor_path_rows(std::ostream& out, const std::vector<SizeFigures>& s
         }
         row("slowest of anchors 2 … 26 against the direct first anchor (×)",
             [](const EditorPathFigures& f) {
-                const double full =
-                    std::isfinite(f.first_anchor_direct) ? f.first_anchor_direct : f.first_anchor();
-                return fixed(f.later_anchors_max() / full, 3) + "×";
+                return fixed(f.later_anchors_max() / f.full_prepare(), 3) + "×";
             });
         row("handle drag preview median (slowest) / per second / commit",
             [](const EditorPathFigures& f) {

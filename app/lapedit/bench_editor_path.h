@@ -8,6 +8,7 @@
 //! time runs from the move to its SolveService result landing in the Editor (poll); a commit's
 //! and an addition's from the command to its result (finish), as `lapedit replay` times them.
 
+#include <cmath>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -69,6 +70,11 @@ struct EditorPathFigures {
     int commits_equal_replay = -1;
 
     double first_anchor() const { return additions.empty() ? kNotMeasured : additions.front(); }
+    //! A full prepare to weigh the later anchors against: the direct first anchor where it was
+    //! measured (least squares), else the first addition.
+    double full_prepare() const {
+        return std::isfinite(first_anchor_direct) ? first_anchor_direct : first_anchor();
+    }
     //! The additions after the first: their sum and the slowest.
     double later_anchors_sum() const;
     double later_anchors_max() const;

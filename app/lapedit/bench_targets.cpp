@@ -72,13 +72,11 @@ void editor_path_targets(const SizeFigures& s, const BenchContext& ctx, std::vec
                                editor_frame_limit_seconds(f.vertices, f.group.moved_columns, ctx)),
                          4.0, "ratio"});
         }
-        const double full =
-            std::isfinite(f.first_anchor_direct) ? f.first_anchor_direct : f.first_anchor();
         t.push_back(
             {"slowest anchor addition after the first, through the editor, vs a full "
              "prepare (" +
                  name + ")",
-             s.label, ratio(f.later_anchors_max(), full), 0.05, "ratio"});
+             s.label, ratio(f.later_anchors_max(), f.full_prepare()), 0.05, "ratio"});
         if (method == EditingMethod::LeastSquares) {
             t.push_back(
                 {"first anchor through the editor, after the analysis at open, vs the "
