@@ -46,6 +46,8 @@ if(LAPEDIT_BENCH_CGAL)
 endif()
 if(CGAL_FOUND)
   target_sources(lapedit PRIVATE lapedit/bench_cgal.cpp)
+  # CGAL's headers (and Boost's under them) stay in a translation unit of their own.
+  set_source_files_properties(lapedit/bench_cgal.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   target_link_libraries(lapedit PRIVATE CGAL::CGAL)
   message(STATUS "lapedit bench: with CGAL ${CGAL_VERSION}")
 else()

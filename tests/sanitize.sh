@@ -10,8 +10,9 @@
 #               over tests/sessions and assets/sessions/demo.json (an Editor: the SolveService
 #               worker and the job thread).
 #   tsan-editor test_editor under TSan (the Editor's job threads driven directly).
-#   asan        build-asan/ (-fsanitize=address,undefined, UBSan fatal, LSan on with
-#               tests/sanitize/lsan.supp): the whole ctest suite, GL and GUI included.
+#   asan        build-asan/ (-fsanitize=address,undefined, UBSan fatal and in the product
+#               sources only, LSan on with tests/sanitize/lsan.supp): the whole ctest suite, GL
+#               and GUI included.
 #   asan-quick  the same tree: the unit test programs and the session replays only.
 #   all         the same as ci.
 #
@@ -79,8 +80,11 @@ asan_ctest() {
 
 run_asan() {
   local quick=$1
-  # The test programs grouped by area and compiled as unity sources (LAPEDIT_UNITY_TESTS).
-  configure build-asan -DLAPEDIT_SANITIZE=address,undefined -DLAPEDIT_UNITY_TESTS=ON
+  # The test programs grouped by area and compiled as unity sources (LAPEDIT_UNITY_TESTS), with
+  # ASan but without UBSan in their own sources (LAPEDIT_TEST_UBSAN=OFF): UBSan checks the engine,
+  # ui and app sources, the code under test; docs/testing.md has the price and what it buys.
+  configure build-asan -DLAPEDIT_SANITIZE=address,undefined -DLAPEDIT_UNITY_TESTS=ON \
+    -DLAPEDIT_TEST_UBSAN=OFF
   [ -e build-asan/cgal-data ] || ln -s "$root/build/cgal-data" build-asan/cgal-data
   [ -e build-asan/assimp-data ] || ln -s "$root/build/assimp-data" build-asan/assimp-data
   asan_environment

@@ -5,9 +5,15 @@
 find_program(LAPEDIT_XVFB_RUN xvfb-run)
 find_program(LAPEDIT_XDOTOOL xdotool)
 
+# The driver (X input, processes, main) compiled once for the four programs.
+add_library(lapedit_gui_driver STATIC gui_driver.cpp)
+target_link_libraries(lapedit_gui_driver PUBLIC lapedit_app lapedit_test_support GTest::gtest)
+lapedit_test_paths(lapedit_gui_driver)
+target_compile_options(lapedit_gui_driver PRIVATE ${LAPEDIT_WARNINGS})
+
 foreach(name test_gui_smoke test_gui_e2e test_gui_recovery test_polygon_gui)
-  add_executable(${name} ${name}.cpp gui_driver.cpp)
-  target_link_libraries(${name} PRIVATE lapedit_app lapedit_test_support GTest::gtest)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE lapedit_gui_driver)
   lapedit_test_paths(${name})
   target_compile_options(${name} PRIVATE ${LAPEDIT_WARNINGS})
   add_dependencies(${name} lapedit)
