@@ -350,6 +350,109 @@ MatrixXd touched_values(const SystemCorrection& c, const std::vector<int>& index
     return values;
 }
 
+// ---- each method's response to the anchor weights W (#anchors by #columns) -----------------
+// G (#V by #columns) and `exact`, the rows that take W's targets exactly (as store() takes it).
+
+// Whether a basis over `n` vertices made with `old_anchors` can be corrected through `sys`
+// (a system of `system_size` unknowns with the slots of a correction).
+bool correctable(const MinQuadWithFixedData& sys, int system_size, int n, const HandleBasis& basis,
+                 const std::vector<int>& old_anchors) {
+    return !sys.slot.empty() && sys.n == system_size && basis.G.rows() == n &&
+           basis.num_anchors == static_cast<int>(old_anchors.size());
+}
+
+// The rows of G at `anchors` take their targets (W's rows, in order) exactly.
+void take_targets_exactly(const std::vector<int>& anchors, const MatrixXd& W, MatrixXd& G,
+                          std::vector<int>& exact) {
+    for (size_t i = 0; i < anchors.size(); ++i)
+        G.row(anchors[i]) = W.row(static_cast<Eigen::Index>(i));
+    exact = anchors;
+}
+
+MatrixXd basis_response(const LeastSquaresEditingData& data, const MatrixXd& W,
+                        std::vector<int>& exact) {
+    const int a = static_cast<int>(data.anchors.size());
+    const int n = static_cast<int>(data.rest.rows());
+    const int c = static_cast<int>(W.cols());
+    // B = w² Sᵀ W: the anchor terms of the right-hand side; Lᵀδ and the isolated pins are the
+    // offset's. Restored anchors take their targets exactly, so their rows of G are W's.
+    const double w2 = data.options.anchor_weight * data.options.anchor_weight;
+    MatrixXd B = MatrixXd::Zero(n, c);
+    for (int i = 0; i < a; ++i)
+        B.row(data.anchors[i]) += w2 * W.row(i);
+    MatrixXd G = c > 0 ? least_squares_editing_system_solve(data, B) : MatrixXd::Zero(n, 0);
+    if (data.options.restore_anchors)
+        take_targets_exactly(data.anchors, W, G, exact);
+    return G;
+}
+
+MatrixXd basis_response(const HardEditingData& data, const MatrixXd& W, std::vector<int>& exact) {
+    const int a = static_cast<int>(data.anchors.size());
+    // Known rows: the anchors (in order), then the isolated vertices (not moved by any target).
+    MatrixXd Y = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), W.cols());
+    Y.topRows(a) = W;
+    exact = data.anchors;
+    return min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
+}
+
+MatrixXd basis_response(const BilaplacianData& data, const MatrixXd& W, std::vector<int>& exact) {
+    const int h = static_cast<int>(data.handles.size());
+    const int n = static_cast<int>(data.rest.rows());
+    // The displacement d = t − v_rest is linear in t with the same response; X = rest + d on
+    // the free vertices and t on the handles (the offset carries rest and −v_rest).
+    MatrixXd G = MatrixXd::Zero(n, W.cols());
+    if (!data.system.unknown.empty() && W.cols() > 0) {
+        MatrixXd Y = MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), W.cols());
+        Y.topRows(h) = W;
+        const MatrixXd D = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
+        for (const int k : data.system.unknown)
+            G.row(data.patch.vertices[k]) = D.row(k);
+    }
+    take_targets_exactly(data.handles, W, G, exact);
+    return G;
+}
+
+MatrixXd basis_response(const RoiEditingData& data, const MatrixXd& W, std::vector<int>& exact) {
+    const int h = static_cast<int>(data.handles.size());
+    const int n = static_cast<int>(data.rest.rows());
+    const Eigen::Index c = W.cols();
+    MatrixXd G = MatrixXd::Zero(n, c);
+    if (data.num_solved > 0 && c > 0) {
+        // As roi_editing_solve with the handles' shifts replaced by W's rows.
+        const int num_local = static_cast<int>(data.local_to_global.size());
+        MatrixXd B;
+        if (!data.soft_rows.empty()) {
+            const double w2 = data.options.handle_weight * data.options.handle_weight;
+            B = MatrixXd::Zero(num_local, c);
+            for (const RoiHandleRow& r : data.soft_rows)
+                B.row(r.row) = w2 * W.row(r.handle);
+        }
+        MatrixXd Y = MatrixXd::Zero(num_local - data.num_solved, c);
+        for (const RoiHandleRow& r : data.held_rows)
+            Y.row(r.row) = W.row(r.handle);
+        const MatrixXd D = min_quad_with_fixed_solve(data.system, B, Y);
+        for (int i = 0; i < data.num_solved; ++i)
+            G.row(data.local_to_global[i]) = D.row(i);
+    }
+    exact.assign(h, -1);
+    for (const int k : data.hard_handles) {
+        G.row(data.handles[k]) = W.row(k);
+        exact[k] = data.handles[k];
+    }
+    return G;
+}
+
+// The precompute of `blocks` for a method whose anchors (or handles) are `anchors`.
+template <class Data>
+bool precompute_method_basis(const Data& data, const std::vector<int>& anchors,
+                             const std::vector<BasisBlock>& blocks, HandleBasis& basis,
+                             const HandleBasisOptions& options) {
+    return precompute_basis(
+        blocks, static_cast<int>(anchors.size()), static_cast<int>(data.rest.rows()), basis,
+        options,
+        [&](const MatrixXd& W, std::vector<int>& exact) { return basis_response(data, W, exact); });
+}
+
 }  // namespace
 
 BasisBlock single_handle_block(int anchor) {
@@ -363,100 +466,22 @@ BasisBlock affine_region_block(std::vector<int> anchors, MatrixXd rest) {
 bool handle_basis_precompute(const LeastSquaresEditingData& data,
                              const std::vector<BasisBlock>& blocks, HandleBasis& basis,
                              const HandleBasisOptions& options) {
-    const int a = static_cast<int>(data.anchors.size());
-    const int n = static_cast<int>(data.rest.rows());
-    return precompute_basis(
-        blocks, a, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
-            const int c = static_cast<int>(W.cols());
-            // B = w² Sᵀ W: the anchor terms of the right-hand side; Lᵀδ and the isolated pins are
-            // the offset's. Restored anchors take their targets exactly, so their rows of G are
-            // W's.
-            const double w2 = data.options.anchor_weight * data.options.anchor_weight;
-            MatrixXd B = MatrixXd::Zero(n, c);
-            for (int i = 0; i < a; ++i)
-                B.row(data.anchors[i]) += w2 * W.row(i);
-            MatrixXd G = c > 0 ? least_squares_editing_system_solve(data, B) : MatrixXd::Zero(n, 0);
-            if (data.options.restore_anchors) {
-                for (int i = 0; i < a; ++i)
-                    G.row(data.anchors[i]) = W.row(i);
-                exact = data.anchors;
-            }
-            return G;
-        });
+    return precompute_method_basis(data, data.anchors, blocks, basis, options);
 }
 
 bool handle_basis_precompute(const HardEditingData& data, const std::vector<BasisBlock>& blocks,
                              HandleBasis& basis, const HandleBasisOptions& options) {
-    const int a = static_cast<int>(data.anchors.size());
-    const int n = static_cast<int>(data.rest.rows());
-    return precompute_basis(
-        blocks, a, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
-            // Known rows: the anchors (in order), then the isolated vertices (not moved by any
-            // target).
-            MatrixXd Y =
-                MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), W.cols());
-            Y.topRows(a) = W;
-            exact = data.anchors;
-            return min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
-        });
+    return precompute_method_basis(data, data.anchors, blocks, basis, options);
 }
 
 bool handle_basis_precompute(const BilaplacianData& data, const std::vector<BasisBlock>& blocks,
                              HandleBasis& basis, const HandleBasisOptions& options) {
-    const int h = static_cast<int>(data.handles.size());
-    const int n = static_cast<int>(data.rest.rows());
-    return precompute_basis(
-        blocks, h, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
-            // The displacement d = t − v_rest is linear in t with the same response; X = rest + d
-            // on the free vertices and t on the handles (the offset carries rest and −v_rest).
-            MatrixXd G = MatrixXd::Zero(n, W.cols());
-            if (!data.system.unknown.empty() && W.cols() > 0) {
-                MatrixXd Y =
-                    MatrixXd::Zero(static_cast<Eigen::Index>(data.system.known.size()), W.cols());
-                Y.topRows(h) = W;
-                const MatrixXd D = min_quad_with_fixed_solve(data.system, MatrixXd(), Y);
-                for (const int k : data.system.unknown)
-                    G.row(data.patch.vertices[k]) = D.row(k);
-            }
-            for (int i = 0; i < h; ++i)
-                G.row(data.handles[i]) = W.row(i);
-            exact = data.handles;
-            return G;
-        });
+    return precompute_method_basis(data, data.handles, blocks, basis, options);
 }
 
 bool handle_basis_precompute(const RoiEditingData& data, const std::vector<BasisBlock>& blocks,
                              HandleBasis& basis, const HandleBasisOptions& options) {
-    const int h = static_cast<int>(data.handles.size());
-    const int n = static_cast<int>(data.rest.rows());
-    return precompute_basis(
-        blocks, h, n, basis, options, [&](const MatrixXd& W, std::vector<int>& exact) {
-            const Eigen::Index c = W.cols();
-            MatrixXd G = MatrixXd::Zero(n, c);
-            if (data.num_solved > 0 && c > 0) {
-                // As roi_editing_solve with the handles' shifts replaced by W's rows.
-                const int num_local = static_cast<int>(data.local_to_global.size());
-                MatrixXd B;
-                if (!data.soft_rows.empty()) {
-                    const double w2 = data.options.handle_weight * data.options.handle_weight;
-                    B = MatrixXd::Zero(num_local, c);
-                    for (const RoiHandleRow& r : data.soft_rows)
-                        B.row(r.row) = w2 * W.row(r.handle);
-                }
-                MatrixXd Y = MatrixXd::Zero(num_local - data.num_solved, c);
-                for (const RoiHandleRow& r : data.held_rows)
-                    Y.row(r.row) = W.row(r.handle);
-                const MatrixXd D = min_quad_with_fixed_solve(data.system, B, Y);
-                for (int i = 0; i < data.num_solved; ++i)
-                    G.row(data.local_to_global[i]) = D.row(i);
-            }
-            exact.assign(h, -1);
-            for (const int k : data.hard_handles) {
-                G.row(data.handles[k]) = W.row(k);
-                exact[k] = data.handles[k];
-            }
-            return G;
-        });
+    return precompute_method_basis(data, data.handles, blocks, basis, options);
 }
 
 bool handle_basis_update(const LeastSquaresEditingData& data, const std::vector<int>& old_anchors,
@@ -511,8 +536,7 @@ bool handle_basis_update(const HardEditingData& data, const std::vector<int>& ol
     const MinQuadWithFixedData& sys = data.system;
     const int n = static_cast<int>(data.rest.rows());
     const int a = static_cast<int>(data.anchors.size());
-    if (sys.slot.empty() || sys.n != n || basis.G.rows() != n ||
-        basis.num_anchors != static_cast<int>(old_anchors.size()))
+    if (!correctable(sys, n, n, basis, old_anchors))
         return false;
     const SystemCorrection& c = sys.correction;
     const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
@@ -550,8 +574,7 @@ bool handle_basis_update(const BilaplacianData& data, const std::vector<int>& ol
     const int n = static_cast<int>(data.rest.rows());
     const int h = static_cast<int>(data.handles.size());
     const int m = patch.size();
-    if (sys.slot.empty() || sys.n != m || basis.G.rows() != n ||
-        basis.num_anchors != static_cast<int>(old_anchors.size()))
+    if (!correctable(sys, m, n, basis, old_anchors))
         return false;
     const SystemCorrection& c = sys.correction;
     const CorrectionBase base{sys.Q, &sys.slot, sys.solver};
