@@ -32,7 +32,8 @@ add_executable(lapedit lapedit/main.cpp lapedit/replay.cpp lapedit/replay_option
                        lapedit/bench_methods.cpp lapedit/bench_linear.cpp lapedit/bench_arap.cpp
                        lapedit/bench_least_squares.cpp lapedit/bench_session.cpp
                        lapedit/bench_json.cpp lapedit/bench_table.cpp
-                       lapedit/bench_machine.cpp lapedit/bench_plot.cpp)
+                       lapedit/bench_machine.cpp lapedit/bench_plot.cpp
+                       lapedit/bench_series.cpp)
 target_link_libraries(lapedit PRIVATE lapedit_bench_core lapedit::geometry lapedit::edit
                       lapedit::stb)
 # `lapedit bench` measures the mesh of libcgal-demo that tests/fetch_cgal_meshes.sh unpacks.

@@ -1,6 +1,7 @@
 #include "app/lapedit/bench.h"
 
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <new>
@@ -25,11 +26,16 @@ namespace {
 constexpr const char* kBenchUsage =
     "usage: lapedit bench [--quick] [--sizes 1|2|3|4] [--frames N] [--mesh FILE.off]\n"
     "                     [--editor-path] [--json[=FILE]] [--plot FILE.png]\n"
+    "       lapedit bench --plot-from RUN.json --plot FILE.png\n"
     "  --quick      26K only, 20 frames (the ctest smoke test)\n"
     "  --sizes k    the first k of 26K, 104K, 416K, 1.66M (default 3; 4 wants about 8 GB)\n"
     "  --editor-path  only the editor-path rows (and the bandwidth), each size\n"
     "  --json       JSON on stdout instead of the table; --json=FILE writes it to FILE\n"
-    "  --plot FILE  drag frame time against vertex count, log-log, as PNG\n";
+    "  --plot FILE  drag frame time against vertex count, log-log, as PNG: the kernels' frames,\n"
+    "               the editor path's previews and ARAP's move, the limits and references dashed\n"
+    "  --plot-from RUN.json  draws the plot of a run from the JSON it wrote (--json=FILE),\n"
+    "               measuring nothing; a series the JSON has no figures for (an older run\n"
+    "               without the editor path) is left out\n";
 
 // The sizes: the mesh and its midpoint subdivisions.
 constexpr int kMaxSizes = 4;
@@ -42,6 +48,8 @@ struct BenchOptions {
     bool editor_path_only = false;
     bool json_out = false;
     std::string json_path, plot_path;
+    std::string plot_from;  // a run's JSON to draw the plot of, instead of measuring
+    bool measures = false;  // an option of a measuring run was given
 #ifdef LAPEDIT_BENCH_MESH
     std::string mesh_path = LAPEDIT_BENCH_MESH;
 #else
@@ -70,6 +78,9 @@ int parse_options(const std::vector<std::string>& args, BenchOptions& o) {
                 throw InvalidInputException("lapedit bench: " + a + " needs a value");
             return args[++i];
         };
+        // Every option but these two belongs to a run that measures.
+        if (a != "--plot" && a != "--plot-from")
+            o.measures = true;
         if (a == "--quick") {
             o.sizes = 1;
             o.ctx.frames = 20;
@@ -87,6 +98,8 @@ int parse_options(const std::vector<std::string>& args, BenchOptions& o) {
             o.json_path = a.substr(7);
         } else if (a == "--plot") {
             o.plot_path = value();
+        } else if (a == "--plot-from") {
+            o.plot_from = value();
         } else if (a == "--help" || a == "-h") {
             std::cout << kBenchUsage;
             return 0;
@@ -196,7 +209,32 @@ void write_outputs(const BenchOptions& o, const std::vector<SizeFigures>& figure
         print_table(std::cout, figures, o.ctx);
     }
     if (!o.plot_path.empty())
-        write_plot(o.plot_path, figures);
+        write_plot(o.plot_path, figures, o.ctx);
+}
+
+// --plot-from: the plot of a saved run. Everything is read and checked before the image is
+// written, so a broken JSON leaves no file; the input is never the output.
+int redraw_plot(const BenchOptions& o) {
+    if (o.plot_path.empty() || o.measures) {
+        std::cerr << "lapedit bench: --plot-from measures nothing: it takes --plot FILE.png and no "
+                     "other option\n"
+                  << kBenchUsage;
+        return 2;
+    }
+    std::vector<SizeFigures> figures;
+    BenchContext ctx;
+    try {
+        std::error_code ec;
+        if (std::filesystem::equivalent(o.plot_from, o.plot_path, ec))
+            throw InvalidInputException("lapedit bench: --plot '" + o.plot_path +
+                                        "' is the run's JSON (--plot-from); name another file");
+        figures = read_plot_figures(o.plot_from, ctx);
+    } catch (const Exception& e) {
+        std::cerr << e.what() << "\n";
+        return 2;
+    }
+    write_plot(o.plot_path, figures, ctx);
+    return 0;
 }
 
 }  // namespace
@@ -210,6 +248,8 @@ int run_bench(const std::vector<std::string>& args) {
         std::cerr << e.what() << "\n" << kBenchUsage;
         return 2;
     }
+    if (!o.plot_from.empty())
+        return redraw_plot(o);
     o.ctx.cgal = cgal_available();
     std::cerr << "lapedit bench: measuring the read bandwidth\n";
     o.ctx.bandwidth_gbs = measure_read_bandwidth(std::size_t(512) << 20, 2, 5);

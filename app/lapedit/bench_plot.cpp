@@ -230,7 +230,23 @@ void draw_frame(Canvas& canvas, const std::string& title, const std::string& x_l
     canvas.text(10, top - 25, y_label, 2, kBlack);
 }
 
-// One series (its points joined, a square at each) and its legend entry at `legend_y`.
+// A square marker centred on (x, y); an open one keeps a white centre.
+void draw_marker(Canvas& canvas, double x, double y, const PlotSeries& s) {
+    const int cx = static_cast<int>(x), cy = static_cast<int>(y);
+    canvas.rect(cx - 4, cy - 4, cx + 4, cy + 4, s.rgb);
+    if (s.hollow)
+        canvas.rect(cx - 2, cy - 2, cx + 2, cy + 2, {255, 255, 255});
+}
+
+bool has_points(const PlotSeries& s) {
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (usable(s.x[i], s.y[i]))
+            return true;
+    }
+    return false;
+}
+
+// One series (its points joined, a marker at each) and its legend entry at `legend_y`.
 void draw_series(Canvas& canvas, const Axes& a, const PlotSeries& s, int legend_y) {
     double x_prev = 0, y_prev = 0, phase = 0;
     bool have_prev = false;
@@ -240,16 +256,20 @@ void draw_series(Canvas& canvas, const Axes& a, const PlotSeries& s, int legend_
         const double x = a.px(s.x[i]), y = a.py(s.y[i]);
         if (have_prev)
             canvas.line(x_prev, y_prev, x, y, s.rgb, 3, s.dashed, phase);
-        canvas.rect(static_cast<int>(x) - 4, static_cast<int>(y) - 4, static_cast<int>(x) + 4,
-                    static_cast<int>(y) + 4, s.rgb);
         x_prev = x;
         y_prev = y;
         have_prev = true;
+    }
+    // The markers over every line of the series, so an open one stays open.
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (usable(s.x[i], s.y[i]))
+            draw_marker(canvas, a.px(s.x[i]), a.py(s.y[i]), s);
     }
     const int legend_x = Axes::left + Axes::pw;
     double legend_phase = 0;
     canvas.line(legend_x + 15, legend_y + 7, legend_x + 55, legend_y + 7, s.rgb, 3, s.dashed,
                 legend_phase);
+    draw_marker(canvas, legend_x + 35, legend_y + 7, s);
     canvas.text(legend_x + 62, legend_y, s.label, 2, kBlack);
 }
 
@@ -264,6 +284,8 @@ void write_log_log_plot(const std::string& path, const std::string& title,
     draw_frame(canvas, title, x_label, y_label);
     int legend_y = Axes::top + 10;
     for (const PlotSeries& s : series) {
+        if (!has_points(s))
+            continue;
         draw_series(canvas, axes, s, legend_y);
         legend_y += 26;
     }

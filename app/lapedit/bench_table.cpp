@@ -1,9 +1,7 @@
-#include <array>
 #include <cmath>
 #include <functional>
 
 #include "app/lapedit/bench_methods.h"
-#include "app/lapedit/bench_plot.h"
 #include "app/lapedit/bench_report.h"
 
 namespace lapedit {
@@ -165,41 +163,6 @@ void print_table(std::ostream& out, const std::vector<SizeFigures>& sizes,
     print_editor_path_rows(out, sizes, ctx);
     session_rows(row);
     target_rows(out, sizes, ctx);
-}
-
-void write_plot(const std::string& path, const std::vector<SizeFigures>& sizes) {
-    auto series = [&](const std::string& label, std::array<std::uint8_t, 3> rgb, bool dashed,
-                      const std::function<double(const SizeFigures&)>& get) {
-        PlotSeries p;
-        p.label = label;
-        p.rgb = rgb;
-        p.dashed = dashed;
-        for (const SizeFigures& s : sizes) {
-            p.x.push_back(s.vertices);
-            p.y.push_back(get(s) * 1e3);
-        }
-        return p;
-    };
-    auto ls = [](const SizeFigures& s) -> const LinearFigures& {
-        return s.linear_of(EditingMethod::LeastSquares);
-    };
-    auto arap = [](const SizeFigures& s) -> const IterativeFigures& {
-        return s.iterative_of(EditingMethod::Arap);
-    };
-    const std::vector<PlotSeries> all = {
-        series("LS frame, basis", {200, 30, 30}, false, [&](auto& s) { return ls(s).frame(); }),
-        series("LS frame, sweep", {240, 140, 40}, false,
-               [&](auto& s) { return ls(s).sweep_frame + ls(s).normals + ls(s).buffer; }),
-        series("Bi-Lap frame, basis", {40, 120, 200}, false,
-               [](auto& s) { return s.linear_of(EditingMethod::Bilaplacian).frame(); }),
-        series("ARAP iteration", {40, 160, 60}, false,
-               [&](auto& s) { return arap(s).local + arap(s).global; }),
-        series("LS 12-byte limit", {120, 120, 120}, true, [&](auto& s) { return ls(s).limit; }),
-        series("Eigen LLT solve (LS)", {150, 60, 180}, true,
-               [&](auto& s) { return ls(s).eigen_solve; }),
-        series("CGAL deform(1)", {20, 20, 20}, true, [&](auto& s) { return arap(s).cgal_deform; }),
-    };
-    write_log_log_plot(path, "Drag frame time, armadillo", "vertices", "ms", all);
 }
 
 }  // namespace lapedit

@@ -3,6 +3,7 @@
 // timings themselves (no timed tests: docs/testing.md).
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
@@ -30,6 +31,32 @@ constexpr int kFrames = 20;                          // what --quick runs
 constexpr const char* kBenchMesh = "armadillo.off";  // the bench's own
 constexpr int kBenchVertices = 26002;
 #endif
+
+// The bytes of a file; empty if it cannot be read.
+std::string bench_cli_bytes(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// `lapedit bench <arguments>` with stdout and stderr to `log`; its exit status (-1 if it did not
+// exit).
+int bench_cli_run(const std::string& arguments, const std::string& log) {
+    const int status =
+        std::system((kLapedit + " bench " + arguments + " > " + log + " 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// Writes `contents` to `path`; returns `path`.
+std::string bench_cli_write(const std::string& path, const std::string& contents) {
+    std::ofstream(path, std::ios::binary) << contents;
+    return path;
+}
+
+// An earlier run's JSON (3 sizes), kept in docs/.
+nlohmann::json bench_cli_saved_run() {
+    return nlohmann::json::parse(
+        bench_cli_bytes(lapedit::test::source_path("docs/bench-2026-12-24.json")));
+}
 
 }  // namespace
 
@@ -131,6 +158,13 @@ TEST(BenchCli, quick_run_writes_complete_json_with_finite_ratios_and_a_plot) {
     char signature[8] = {};
     image.read(signature, 8);
     EXPECT_EQ(std::string(signature + 1, 3), "PNG");
+
+    // The plot drawn again from the run's JSON, measuring nothing, is the same image.
+    const std::string redrawn = dir + "/redrawn.png";
+    ASSERT_EQ(bench_cli_run("--plot-from " + json_path + " --plot " + redrawn, dir + "/redraw.txt"),
+              0)
+        << bench_cli_bytes(dir + "/redraw.txt");
+    EXPECT_EQ(bench_cli_bytes(redrawn), bench_cli_bytes(png)) << redrawn << " differs from " << png;
 }
 
 TEST(BenchCli, refuses_sizes_and_frames_out_of_range_naming_the_option) {
@@ -143,7 +177,10 @@ TEST(BenchCli, refuses_sizes_and_frames_out_of_range_naming_the_option) {
           Case{"--sizes 0", "--sizes takes a whole number from 1 to 4, not '0'"},
           Case{"--sizes 3x", "not '3x'"}, Case{"--sizes 99999999999", "not '99999999999'"},
           Case{"--frames 0", "--frames takes a whole number from 1"},
-          Case{"--frames", "--frames needs a value"}}) {
+          Case{"--frames", "--frames needs a value"},
+          Case{"--plot-from", "--plot-from needs a value"},
+          Case{"--plot-from run.json", "--plot-from measures nothing"},
+          Case{"--plot-from run.json --plot out.png --sizes 2", "--plot-from measures nothing"}}) {
         const std::string log = dir + "/log.txt";
         const std::string command = kLapedit + " bench " + c.arguments + " > /dev/null 2> " + log;
         const int status = std::system(command.c_str());
@@ -154,4 +191,100 @@ TEST(BenchCli, refuses_sizes_and_frames_out_of_range_naming_the_option) {
                                std::istreambuf_iterator<char>());
         EXPECT_NE(text.find(c.expected), std::string::npos) << c.arguments << ": " << text;
     }
+}
+
+TEST(BenchCli, plot_from_redraws_an_earlier_run_leaving_out_what_it_has_no_figures_for) {
+    const std::string dir = lapedit::test::temp_dir();
+    const std::string saved = lapedit::test::source_path("docs/bench-2026-12-24.json");
+    const std::string whole = dir + "/whole.png", log = dir + "/log.txt";
+    ASSERT_EQ(bench_cli_run("--plot-from " + saved + " --plot " + whole, log), 0)
+        << bench_cli_bytes(log);
+    EXPECT_EQ(bench_cli_bytes(whole).rfind("\x89PNG", 0), 0u);
+
+    // A run from before the editor path: its series are left out, the kernels' drawn as before.
+    nlohmann::json older = bench_cli_saved_run();
+    for (nlohmann::json& size : older.at("sizes"))
+        ASSERT_EQ(size.erase("editor_path"), 1u);
+    const std::string older_json = bench_cli_write(dir + "/older.json", older.dump(2)),
+                      older_png = dir + "/older.png";
+    ASSERT_EQ(bench_cli_run("--plot-from " + older_json + " --plot " + older_png, log), 0)
+        << bench_cli_bytes(log);
+    EXPECT_EQ(bench_cli_bytes(older_png).rfind("\x89PNG", 0), 0u);
+    EXPECT_NE(bench_cli_bytes(older_png), bench_cli_bytes(whole)) << "the editor rows are drawn";
+
+    // A figure the run wrote as null (unmeasured) leaves that point out.
+    nlohmann::json unmeasured = bench_cli_saved_run();
+    unmeasured["sizes"][0]["least_squares"]["frame_buffer_s"] = nullptr;
+    const std::string unmeasured_json =
+        bench_cli_write(dir + "/unmeasured.json", unmeasured.dump(2));
+    ASSERT_EQ(bench_cli_run("--plot-from " + unmeasured_json + " --plot " + dir + "/u.png", log), 0)
+        << bench_cli_bytes(log);
+    EXPECT_NE(bench_cli_bytes(dir + "/u.png"), bench_cli_bytes(whole));
+}
+
+TEST(BenchCli, plot_from_refuses_a_broken_run_naming_the_field_and_writes_no_image) {
+    const std::string dir = lapedit::test::temp_dir();
+    // A sentinel number the dump writes as is, replaced in the text by what JSON cannot hold.
+    const auto with_text = [](nlohmann::json j, const nlohmann::json::json_pointer& at,
+                              const std::string& text) {
+        j[at] = 12345.678;
+        std::string s = j.dump(2);
+        const std::size_t p = s.find("12345.678");
+        return s.replace(p, 9, text);
+    };
+    const nlohmann::json run = bench_cli_saved_run();
+    const std::string text = run.dump(2);
+    const std::string cut_after = "\"frame_basis_product_s\": ";
+    nlohmann::json a_string = run, missing = run, vertices = run, bandwidth = run;
+    a_string["sizes"][1]["arap"]["local_step_s"] = "fast";
+    missing["sizes"][1]["least_squares"].erase("limit_12_byte_s");
+    vertices["sizes"][0]["vertices"] = "many";
+    bandwidth["machine"].erase("read_bandwidth_GBps");
+    using Pointer = nlohmann::json::json_pointer;
+    struct Case {
+        std::string name, contents, expected;
+    } cases[] = {
+        {"truncated", text.substr(0, text.find(cut_after) + cut_after.size()),
+         "(in \"sizes[0].bilaplacian.frame_basis_product_s\")"},
+        {"a string", a_string.dump(2),
+         "\"sizes[1].arap.local_step_s\" must be a number (null: not measured), got \"fast\""},
+        {"NaN", with_text(run, Pointer("/sizes/2/least_squares/frame_buffer_s"), "NaN"),
+         "(in \"sizes[2].least_squares.frame_buffer_s\")"},
+        {"overflow",
+         with_text(run, Pointer("/sizes/0/editor_path/hard/handle_drag/preview_median_s"), "1e999"),
+         "(in \"sizes[0].editor_path.hard.handle_drag.preview_median_s\")"},
+        {"missing", missing.dump(2), "\"sizes[1].least_squares.limit_12_byte_s\" is missing"},
+        {"vertices", vertices.dump(2), "\"sizes[0].vertices\" must be an integer"},
+        {"bandwidth", bandwidth.dump(2), "\"machine.read_bandwidth_GBps\" is missing"},
+        {"not JSON", "PNG", "not valid JSON"},
+    };
+    for (const Case& c : cases) {
+        const std::string input = bench_cli_write(dir + "/run.json", c.contents);
+        const std::string png = dir + "/out.png", log = dir + "/log.txt";
+        EXPECT_EQ(bench_cli_run("--plot-from " + input + " --plot " + png, log), 2) << c.name;
+        const std::string said = bench_cli_bytes(log);
+        EXPECT_NE(said.find("lapedit bench"), std::string::npos) << c.name << ": " << said;
+        EXPECT_NE(said.find(input), std::string::npos) << c.name << ": " << said;
+        EXPECT_NE(said.find(c.expected), std::string::npos) << c.name << ": " << said;
+        EXPECT_FALSE(std::filesystem::exists(png)) << c.name;
+    }
+    // A file that is not there, and the output named as the input (left as it was).
+    EXPECT_EQ(bench_cli_run("--plot-from " + dir + "/none.json --plot " + dir + "/out.png",
+                            dir + "/log.txt"),
+              2);
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+    const std::string input = bench_cli_write(dir + "/same.json", text);
+    EXPECT_EQ(bench_cli_run("--plot-from " + input + " --plot " + input, dir + "/log.txt"), 2);
+    EXPECT_NE(bench_cli_bytes(dir + "/log.txt").find("is the run's JSON"), std::string::npos)
+        << bench_cli_bytes(dir + "/log.txt");
+    EXPECT_EQ(bench_cli_bytes(input), text);
+}
+
+TEST(BenchCli, usage_lists_plot_from) {
+    const std::string dir = lapedit::test::temp_dir();
+    ASSERT_EQ(bench_cli_run("--help", dir + "/usage.txt"), 0);
+    const std::string usage = bench_cli_bytes(dir + "/usage.txt");
+    EXPECT_NE(usage.find("lapedit bench --plot-from RUN.json --plot FILE.png"), std::string::npos)
+        << usage;
+    EXPECT_NE(usage.find("is left out"), std::string::npos) << usage;
 }
