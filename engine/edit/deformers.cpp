@@ -1,9 +1,11 @@
 #include "engine/edit/deformers.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "engine/edit/groups.h"
 #include "engine/geometry/core/exceptions.h"
@@ -18,16 +20,35 @@ namespace {
 // coordinates, ‖L·V′ − δ‖ / ‖δ‖ with δ = L·V of the rest pose (L normalized, the structure's
 // weights). One sparse product per solve, on the worker thread. In the rest mesh's frame
 // (frame.h), where L·V has no cancellation.
-struct WithResidual : PreparedSolver {
-    std::unique_ptr<PreparedSolver> inner;
+struct ResidualOperator {
     GeometryFrame frame;
     SparseMatrix L;
     MatrixXd delta;
     double delta_norm = 1;
+};
+
+std::shared_ptr<const ResidualOperator> make_residual_operator(const Mesh& mesh, Weights weights,
+                                                               PolygonOperator polygons) {
+    auto op = std::make_shared<ResidualOperator>();
+    WeightOptions w;
+    w.weights = weights;
+    w.polygons = polygons;
+    op->frame = frame_of(mesh);
+    op->L = normalized_laplacian(mesh, w);
+    op->delta = op->frame.identity() ? MatrixXd(op->L * mesh.positions())
+                                     : MatrixXd(op->L * op->frame.to_local(mesh.positions()));
+    op->delta_norm = std::max(op->delta.norm(), std::numeric_limits<double>::min());
+    return op;
+}
+
+struct WithResidual : PreparedSolver {
+    std::unique_ptr<PreparedSolver> inner;
+    std::shared_ptr<const ResidualOperator> op;  // shared by the structures of one rest shape
     double residual = std::numeric_limits<double>::quiet_NaN();
     void measure(const MatrixXd& x) {
-        residual = frame.identity() ? (L * x - delta).norm() / delta_norm
-                                    : (L * frame.to_local(x) - delta).norm() / delta_norm;
+        const ResidualOperator& r = *op;
+        residual = r.frame.identity() ? (r.L * x - r.delta).norm() / r.delta_norm
+                                      : (r.L * r.frame.to_local(x) - r.delta).norm() / r.delta_norm;
     }
     MatrixXd solve(const MatrixXd& T, const MatrixXd* initial, const SolveValues& v) override {
         MatrixXd x = inner->solve(T, initial, v);
@@ -45,28 +66,10 @@ struct WithResidual : PreparedSolver {
     int changed_anchors() const override { return inner->changed_anchors(); }
     bool adopt(const StructureKey& key) override { return inner->adopt(key); }
     std::int64_t bytes() const override {
-        return inner->bytes() + static_cast<std::int64_t>(L.nonZeros()) * 12 +
-               static_cast<std::int64_t>(delta.size()) * 8;
+        return inner->bytes() + static_cast<std::int64_t>(op->L.nonZeros()) * 12 +
+               static_cast<std::int64_t>(op->delta.size()) * 8;
     }
 };
-
-std::unique_ptr<PreparedSolver> with_residual(std::unique_ptr<PreparedSolver> solver,
-                                              const Mesh& mesh, Weights weights,
-                                              PolygonOperator polygons) {
-    if (!solver)
-        return solver;
-    auto s = std::make_unique<WithResidual>();
-    WeightOptions w;
-    w.weights = weights;
-    w.polygons = polygons;
-    s->frame = frame_of(mesh);
-    s->L = normalized_laplacian(mesh, w);
-    s->delta = s->frame.identity() ? MatrixXd(s->L * mesh.positions())
-                                   : MatrixXd(s->L * s->frame.to_local(mesh.positions()));
-    s->delta_norm = std::max(s->delta.norm(), std::numeric_limits<double>::min());
-    s->inner = std::move(solver);
-    return s;
-}
 
 class DeformerFactory : public SolverFactory {
 public:
@@ -77,35 +80,101 @@ public:
                                             const std::atomic<bool>& cancelled) override {
         if (cancelled)
             return nullptr;
-        // A shape applied as the rest pose: the same topology with those positions.
-        Mesh rest = *rest_;
-        if (!key.rest.empty()) {
-            const auto positions = poses_ ? poses_->find(key.rest) : nullptr;
-            if (!positions)
-                throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
-            rest.set_positions(*positions);
+        std::optional<Mesh> posed;
+        const Mesh& rest = rest_of(key, posed);
+        std::unique_ptr<PreparedSolver> solver;
+        {
+            // Least squares' pattern is the same for every anchor set: its analysis serves
+            // every later structure of the mesh. The other methods' patterns change with the
+            // anchors.
+            std::optional<KeepAnalysesScope> keep;
+            if (key.method == EditingMethod::LeastSquares)
+                keep.emplace();
+            solver = prepare_editing(rest, key);
         }
-        // Least squares' pattern is the same for every anchor set: its analysis serves every
-        // later structure of the mesh. The other methods' patterns change with the anchors.
-        std::optional<KeepAnalysesScope> keep;
-        if (key.method == EditingMethod::LeastSquares)
-            keep.emplace();
-        return with_residual(prepare_editing(rest, key), rest, key.weights, key.polygons);
+        if (!solver)
+            return solver;
+        auto s = std::make_unique<WithResidual>();
+        s->op = residual_operator(rest, key);
+        s->inner = std::move(solver);
+        return s;
     }
 
     // The preparation itself, stopped once its system's analysis is kept: the same matrix,
-    // so the same pattern, as the preparations to come.
+    // so the same pattern, as the preparations to come. Then the residual's operator, which
+    // every structure of this rest shape and weights shares.
     void analyse(const StructureKey& key, const std::atomic<bool>& cancelled) override {
-        AnalysisOnlyScope only;
-        try {
-            prepare(key, cancelled);
-        } catch (const AnalysisKept&) {
+        {
+            AnalysisOnlyScope only;
+            try {
+                prepare(key, cancelled);
+            } catch (const AnalysisKept&) {
+            }
         }
+        if (cancelled)
+            return;
+        std::optional<Mesh> posed;
+        residual_operator(rest_of(key, posed), key);
     }
 
+    int residual_operator_builds() const { return builds_; }
+
 private:
+    // The rest mesh of `key`: the mesh itself, or a shape applied as the rest pose (the same
+    // topology with those positions), made in `posed`.
+    const Mesh& rest_of(const StructureKey& key, std::optional<Mesh>& posed) const {
+        if (key.rest.empty())
+            return *rest_;
+        const auto positions = poses_ ? poses_->find(key.rest) : nullptr;
+        if (!positions)
+            throw SolverException("DeformerFactory: unknown rest pose " + key.rest);
+        posed.emplace(*rest_);
+        posed->set_positions(*positions);
+        return *posed;
+    }
+
+    // The residual's operator of `key`'s rest shape and weights, built once: the analysis at
+    // open, the worker and the background factorization may ask at the same time.
+    std::shared_ptr<const ResidualOperator> residual_operator(const Mesh& rest,
+                                                              const StructureKey& key) {
+        const auto find = [&]() -> std::shared_ptr<const ResidualOperator> {
+            for (const Kept& e : kept_) {
+                if (e.rest == key.rest && e.weights == key.weights && e.polygons == key.polygons)
+                    return e.op;
+            }
+            return nullptr;
+        };
+        {
+            std::lock_guard lock(mutex_);
+            if (auto op = find())
+                return op;
+        }
+        auto op = make_residual_operator(rest, key.weights, key.polygons);
+        ++builds_;
+        std::lock_guard lock(mutex_);
+        if (auto other = find())
+            return other;  // made meanwhile on another thread: the same values
+        kept_.insert(kept_.begin(), Kept{key.rest, key.weights, key.polygons, op});
+        if (kept_.size() > kKeptOperators)
+            kept_.pop_back();
+        return op;
+    }
+
+    // A few rest shapes' operators (the latest first): a rest pose applied and undone comes
+    // back to the first.
+    static constexpr size_t kKeptOperators = 2;
+    struct Kept {
+        std::string rest;
+        Weights weights;
+        PolygonOperator polygons;
+        std::shared_ptr<const ResidualOperator> op;
+    };
+
     std::shared_ptr<const Mesh> rest_;
     std::shared_ptr<const RestPoses> poses_;
+    std::mutex mutex_;
+    std::vector<Kept> kept_;
+    std::atomic<int> builds_{0};
 };
 
 }  // namespace
@@ -174,6 +243,11 @@ MatrixXd anchor_targets(const Document& doc, const MatrixXd& rest) {
     for (size_t i = 0; i < all.size(); ++i)
         T.row(i) = all[i].target.transpose();
     return T;
+}
+
+int residual_operator_builds(const SolverFactory& factory) {
+    const auto* f = dynamic_cast<const DeformerFactory*>(&factory);
+    return f ? f->residual_operator_builds() : -1;
 }
 
 std::unique_ptr<SolverFactory> make_deformer_factory(std::shared_ptr<const Mesh> rest,

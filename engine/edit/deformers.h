@@ -49,8 +49,15 @@ MatrixXd anchor_targets(const Document& doc, const MatrixXd& rest);
 
 //! Prepares solvers for structure keys over one rest mesh (its positions replaced by
 //! `poses`' entry when the key names a rest pose): prepare_editing, plus the residual of every
-//! solve.
+//! solve. The residual's operator (the normalized Laplacian of the rest shape and its δ) is
+//! built once per rest shape and weights and shared by the structures prepared from it; its
+//! analyse() (SolverFactory) builds it too, after the analysis, so the first anchor's
+//! preparation after a mesh opens assembles, factors and builds its basis, nothing more.
 std::unique_ptr<SolverFactory> make_deformer_factory(
     std::shared_ptr<const Mesh> rest, std::shared_ptr<const RestPoses> poses = nullptr);
+
+//! How many residual operators `factory` has built; -1 if make_deformer_factory did not make
+//! it. For tests: a preparation that finds the one made at open builds none.
+int residual_operator_builds(const SolverFactory& factory);
 
 }  // namespace lapedit

@@ -3,6 +3,7 @@
 #include "engine/geometry/linalg/factorization_analyses.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <list>
 #include <mutex>
@@ -11,6 +12,7 @@
 
 #include "engine/geometry/core/exceptions.h"
 #include "engine/geometry/linalg/factorization.h"
+#include "engine/geometry/linalg/kept_analysis_uses.h"
 
 namespace lapedit {
 
@@ -18,6 +20,9 @@ namespace {
 
 // Set by the scopes alive on this thread.
 thread_local detail::KeepMode thread_keep_mode = detail::KeepMode::None;
+
+// kept_analysis_uses().
+std::atomic<int> analysis_uses{0};
 
 // The bytes of a symbolic factor: Perm, ColCount and (supernodal) the supernodes' columns,
 // row pointers, value pointers and row ids.
@@ -136,7 +141,10 @@ KeepMode keep_mode() {
 
 cholmod_factor* copy_kept_analysis(const SparseMatrix& A, CholmodLayout layout,
                                    cholmod_common* common) {
-    return kept_analyses().copy(A, layout, common);
+    cholmod_factor* L = kept_analyses().copy(A, layout, common);
+    if (L && thread_keep_mode != KeepMode::AnalysisOnly)
+        ++analysis_uses;
+    return L;
 }
 
 void keep_analysis_of(const SparseMatrix& A, CholmodLayout layout, cholmod_factor* L) {
@@ -167,6 +175,10 @@ bool keep_analysis(const SparseMatrix& A, SolverBackend backend, CholmodLayout l
     } catch (const AnalysisKept&) {
     }
     return true;
+}
+
+int kept_analysis_uses() {
+    return analysis_uses;
 }
 
 int kept_analysis_count() {
