@@ -94,10 +94,13 @@ void deform(BatchRun& run) {
     const MatrixXd T = anchor_targets(o);
     if (o.verbose)
         run.out << "lap: method " << to_string(key.method) << "\n";
-    // A factorization cannot report from inside CHOLMOD: its start is said before it.
+    // A factorization cannot report from inside CHOLMOD: its start is said before it, and its
+    // elapsed time while it runs.
     report_progress(run.progress, "build and factorization", -1);
-    std::unique_ptr<PreparedSolver> solver =
-        run.time("build and factorization", [&] { return prepare_editing(run.mesh, key); });
+    std::unique_ptr<PreparedSolver> solver = run.time("build and factorization", [&] {
+        const LapHeartbeat beat(run.progress, "build and factorization");
+        return prepare_editing(run.mesh, key);
+    });
     const MatrixXd& rest = run.mesh.positions();
     SolveValues values = make_solve_values(settings);
     values.progress = run.progress;
@@ -248,6 +251,28 @@ void texture_mapping(BatchRun& run) {
 }
 
 }  // namespace
+
+LapHeartbeat::LapHeartbeat(Progress* progress, std::string stage)
+    : progress_(progress), stage_(std::move(stage)) {
+    if (!progress_)
+        return;
+    thread_ = std::thread([this] {
+        std::unique_lock lock(mutex_);
+        // Four times a second; LapProgress prints one line a second of them.
+        while (!wake_.wait_for(lock, std::chrono::milliseconds(250), [this] { return done_; }))
+            progress_->report(stage_, -1, {});
+    });
+}
+
+LapHeartbeat::~LapHeartbeat() {
+    {
+        std::lock_guard lock(mutex_);
+        done_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable())
+        thread_.join();
+}
 
 void LapProgress::report(std::string_view stage, double fraction, std::string_view detail) {
     if (!verbose_ || fraction >= 1.0)

@@ -5,11 +5,13 @@
 //! only after every step succeeded.
 
 #include <chrono>
+#include <condition_variable>
 #include <functional>
 #include <iosfwd>
 #include <mutex>
 #include <ostream>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -64,6 +66,25 @@ private:
     std::mutex mutex_;
     std::string stage_;
     std::chrono::steady_clock::time_point stage_start_{}, printed_{};
+};
+
+//! While alive, repeats `stage` to `progress` (null: does nothing) from a thread of its own, so a
+//! step that cannot report from inside (a factorization in CHOLMOD) still shows its elapsed time:
+//! LapProgress prints it under -v at most once a second ("lap: build and factorization, 12.0 s").
+class LapHeartbeat {
+public:
+    LapHeartbeat(Progress* progress, std::string stage);
+    ~LapHeartbeat();
+    LapHeartbeat(const LapHeartbeat&) = delete;
+    LapHeartbeat& operator=(const LapHeartbeat&) = delete;
+
+private:
+    Progress* progress_;
+    std::string stage_;
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool done_ = false;
+    std::thread thread_;
 };
 
 //! The state of one `lap -batch` run.

@@ -9,11 +9,14 @@
 #include <iterator>
 #include <limits>
 #include <mutex>
+#include <regex>
+#include <sstream>
 #include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "app/lap/lap_steps.h"
 #include "engine/edit/editor.h"
 #include "engine/geometry/core/exceptions.h"
 #include "engine/geometry/core/progress.h"
@@ -299,6 +302,34 @@ TEST(Progress, lap_v_prints_the_long_steps_as_they_start) {
          "1", "-method", "arap", "-iterations", "20", "-output_mesh", dir + "/out2.off"});
     ASSERT_EQ(quiet.code, 0) << quiet.err;
     EXPECT_EQ(quiet.out.find("iteration"), std::string::npos) << quiet.out;
+}
+
+// A factorization reports nothing from inside CHOLMOD (at 1.66M vertices it takes most of a
+// minute): under -v its elapsed time is printed once a second while it runs.
+TEST(Progress, lap_v_prints_the_elapsed_time_of_a_step_that_cannot_report) {
+    std::ostringstream out;
+    lap::LapProgress progress(true, out);
+    report_progress(&progress, "build and factorization", -1);
+    {
+        const lap::LapHeartbeat beat(&progress, "build and factorization");
+        std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    }
+    const std::string text = out.str();
+    EXPECT_EQ(text.rfind("lap: build and factorization...\n", 0), 0u) << text;
+    EXPECT_TRUE(std::regex_search(
+        text, std::regex("\nlap: build and factorization, [1-9][0-9]*\\.[0-9] s\n")))
+        << text;
+    // At most one line a second: the start line and at most three more in 2.5 s.
+    EXPECT_LE(std::count(text.begin(), text.end(), '\n'), 4) << text;
+
+    std::ostringstream quiet_text;
+    lap::LapProgress quiet(false, quiet_text);
+    {
+        const lap::LapHeartbeat beat(&quiet, "build and factorization");
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    EXPECT_EQ(quiet_text.str(), "");
+    const lap::LapHeartbeat nobody(nullptr, "build and factorization");  // no sink: no thread
 }
 
 TEST(SpectralBudget, lap_refuses_a_spectral_request_over_its_flag_s_budget) {
