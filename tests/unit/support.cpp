@@ -1,6 +1,7 @@
 #include "tests/unit/support.h"
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -79,6 +80,11 @@ Mesh non_planar_quad_patch() {
         }
     }
     return polygon_mesh(V, offsets, corners);
+}
+
+bool same_matrix_bits(const MatrixXd& a, const MatrixXd& b) {
+    return a.rows() == b.rows() && a.cols() == b.cols() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
 }
 
 }  // namespace lapedit::test

@@ -25,6 +25,10 @@ std::string source_path(const std::string& relative);
 //! A mesh's faces as they are (polygons, or triangles), each its corner ids in order.
 std::vector<std::vector<int>> face_corner_lists(const Mesh& mesh);
 
+//! Whether `a` and `b` have the same shape and the same bits (memcmp: -0 and 0 differ, a NaN
+//! equals itself), the test for "bitwise the same".
+bool same_matrix_bits(const MatrixXd& a, const MatrixXd& b);
+
 //! A 3 by 2 grid of quads (12 vertices) with vertex 5 lifted, so the quads around it are not
 //! planar.
 Mesh non_planar_quad_patch();

@@ -4,7 +4,6 @@
 // neither changes a bit of any result.
 
 #include <atomic>
-#include <cstring>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -15,14 +14,10 @@
 #include "engine/geometry/linalg/factorization.h"
 #include "engine/geometry/mesh/shapes.h"
 #include "tests/unit/spd_systems.h"
+#include "tests/unit/support.h"
 
 namespace lapedit {
 namespace {
-
-bool anchor_same_bits(const MatrixXd& a, const MatrixXd& b) {
-    return a.rows() == b.rows() && a.cols() == b.cols() &&
-           std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
-}
 
 MatrixXd right_hand_sides(int n) {
     MatrixXd B(n, 3);
@@ -56,13 +51,13 @@ TEST(KeptAnalysis, a_factorization_from_a_kept_analysis_is_bitwise_the_direct_on
             EXPECT_TRUE(reused.supernodal());
         EXPECT_EQ(reused.factor_nonzeros(), direct.factor_nonzeros());
         const MatrixXd B = right_hand_sides(static_cast<int>(A.rows()));
-        EXPECT_TRUE(anchor_same_bits(reused.solve(B), direct.solve(B)));
-        EXPECT_TRUE(anchor_same_bits(reused.solve(B, SolveKernel::Serial),
-                                     direct.solve(B, SolveKernel::Serial)));
+        EXPECT_TRUE(test::same_matrix_bits(reused.solve(B), direct.solve(B)));
+        EXPECT_TRUE(test::same_matrix_bits(reused.solve(B, SolveKernel::Serial),
+                                           direct.solve(B, SolveKernel::Serial)));
         // And it factors anew from its own copy: refactor() still works.
         reused.refactor(A);
         direct.refactor(A);
-        EXPECT_TRUE(anchor_same_bits(reused.solve(B), direct.solve(B)));
+        EXPECT_TRUE(test::same_matrix_bits(reused.solve(B), direct.solve(B)));
         // The kept analysis is for another layout only: no reuse across layouts.
         Factorization other(SolverBackend::Cholmod, layout == CholmodLayout::Auto
                                                         ? CholmodLayout::Simplicial
@@ -177,12 +172,12 @@ TEST(FirstAnchor, the_analysis_at_open_changes_no_bit_of_the_editor_s_results) {
     const Vector3d p0 = mesh.positions().row(anchors[0]).transpose() + Vector3d(0, 0.05, -0.02);
     T.row(0) = p0.transpose();
     const MatrixXd batch = run_editing(mesh, key, T, {});
-    EXPECT_TRUE(anchor_same_bits(batch, opened[0]));
+    EXPECT_TRUE(test::same_matrix_bits(batch, opened[0]));
     drop_kept_analyses();
     const std::vector<MatrixXd> replayed = run(false);
     ASSERT_EQ(replayed.size(), opened.size());
     for (size_t i = 0; i < opened.size(); ++i)
-        EXPECT_TRUE(anchor_same_bits(replayed[i], opened[i])) << "after anchor " << i + 1;
+        EXPECT_TRUE(test::same_matrix_bits(replayed[i], opened[i])) << "after anchor " << i + 1;
     EXPECT_GT((opened.back() - mesh.positions()).norm(), 1e-3);
     drop_kept_analyses();
 }

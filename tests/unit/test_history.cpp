@@ -13,6 +13,7 @@
 #include "engine/edit/editor.h"
 #include "engine/edit/history_delta.h"
 #include "engine/geometry/mesh/shapes.h"
+#include "tests/unit/support.h"
 
 using namespace lapedit;
 using nlohmann::json;
@@ -98,8 +99,7 @@ bool same_matrix(const std::shared_ptr<const MatrixXd>& a,
                  const std::shared_ptr<const MatrixXd>& b) {
     if (!a || !b)
         return !a && !b;
-    return a->rows() == b->rows() && a->cols() == b->cols() &&
-           std::memcmp(a->data(), b->data(), sizeof(double) * a->size()) == 0;
+    return test::same_matrix_bits(*a, *b);
 }
 
 bool same_vector(const std::shared_ptr<const VectorXd>& a,

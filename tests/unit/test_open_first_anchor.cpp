@@ -15,14 +15,10 @@
 #include "engine/geometry/linalg/factorization.h"
 #include "engine/geometry/linalg/kept_analysis_uses.h"
 #include "engine/geometry/mesh/shapes.h"
+#include "tests/unit/support.h"
 
 namespace lapedit {
 namespace {
-
-bool open_same_bits(const MatrixXd& a, const MatrixXd& b) {
-    return a.rows() == b.rows() && a.cols() == b.cols() &&
-           std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0;
-}
 
 StructureKey fixed_anchor_key(int vertex) {
     return make_structure_key(DeformSettings{}, {vertex}, {}, {-1});
@@ -82,7 +78,7 @@ TEST(OpenFirstAnchor, the_editor_s_first_anchor_after_open_uses_the_analysis_and
     ASSERT_TRUE(direct && direct->error.empty());
     EXPECT_EQ(uses, 0);
     EXPECT_EQ(builds, 1);
-    EXPECT_TRUE(open_same_bits(opened->positions, direct->positions));
+    EXPECT_TRUE(test::same_matrix_bits(opened->positions, direct->positions));
     EXPECT_EQ(std::memcmp(&opened->residual, &direct->residual, sizeof(double)), 0);
     EXPECT_GT((opened->positions - mesh.positions()).norm(), 1e-3);
     drop_kept_analyses();
